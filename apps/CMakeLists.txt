@@ -1,0 +1,10 @@
+# apps: the ihmbench command line. main.cc is the only CLI11 translation unit; the commands
+# themselves live in their own files and see plain option structs.
+add_executable(ihmbench
+  main.cc
+  paths.cc
+  tasks_commands.cc
+  demo_command.cc
+)
+target_link_libraries(ihmbench PRIVATE ihm::core CLI11::CLI11 ihm_warnings)
+target_compile_definitions(ihmbench PRIVATE IHM_SOURCE_ROOT="${IHM_SOURCE_ROOT}")

@@ -1,0 +1,36 @@
+#pragma once
+// The CLI's commands, each filled from flags by main.cc and returning the process exit code:
+// 0 success, 2 bad input (InputError, printed as one line by main), 1 internal failure.
+#include <string>
+#include <vector>
+
+namespace ihm::apps {
+
+struct TasksListOptions {
+  std::vector<std::string> paths;  // default: <root>/scenes/tasks
+};
+int RunTasksList(const TasksListOptions& options);
+
+struct TasksValidateOptions {
+  std::vector<std::string> paths;
+};
+int RunTasksValidate(const TasksValidateOptions& options);
+
+struct TasksImportPaperOptions {
+  std::vector<std::string> csv_files;
+  std::string out_dir = "scenes/tasks/paper";
+  std::string ycb_dir = "data/ycb";
+  std::string euler;                    // sets both conventions when given
+  std::string euler_level1 = "rz-ry-rx";  // see core/paper_import.h
+  std::string euler_level3 = "rx-ry-rz";
+  double region_radius_m = 0.01;
+  double friction = 0.5;
+};
+int RunTasksImportPaper(const TasksImportPaperOptions& options);
+
+struct DemoOptions {
+  std::string out_dir = "demo-out";
+};
+int RunDemo(const DemoOptions& options);
+
+}  // namespace ihm::apps

@@ -1,0 +1,109 @@
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <numeric>
+
+#include "apps/commands.h"
+#include "apps/paths.h"
+#include "core/input_error.h"
+#include "core/mesh_query.h"
+#include "core/task.h"
+#include "core/task_assets.h"
+
+namespace ihm::apps {
+namespace {
+
+struct Span {
+  double min = 0, max = 0, mean = 0;
+};
+
+Span SpanOf(const std::vector<double>& values) {
+  if (values.empty()) return {};
+  const auto [lo, hi] = std::minmax_element(values.begin(), values.end());
+  return {*lo, *hi, std::accumulate(values.begin(), values.end(), 0.0) / values.size()};
+}
+
+}  // namespace
+
+// The main job until the simulator exists: validate the shipped tasks, summarise their objects,
+// check the Level III registration and compare the Level I task spans with the paper's figures.
+int RunDemo(const DemoOptions& options) {
+  const std::filesystem::path root = DataRoot();
+  const std::filesystem::path tasks_dir = root / "scenes" / "tasks";
+  std::printf("ihmbench demo: shipped data under %s\n", root.string().c_str());
+  std::printf("The simulator, scoring, rule checker and renderer are not built yet; this demo runs "
+              "what exists: it validates and summarises the shipped tasks.\n\n");
+
+  const auto files = ExpandJsonPaths({tasks_dir.string()});
+  MeshCache meshes;
+  std::vector<Task> tasks;
+  for (const auto& file : files) {
+    Task task = ReadTask(file);
+    CheckTaskAssets(task, meshes);
+    tasks.push_back(std::move(task));
+  }
+  int per_level[4] = {0, 0, 0, 0};
+  for (const auto& t : tasks) ++per_level[t.level];
+  std::printf("1. Validated %zu task files in %s: %d Level I, %d Level II, %d Level III.\n",
+              tasks.size(), tasks_dir.string().c_str(), per_level[1], per_level[2], per_level[3]);
+
+  std::map<std::string, const Task*> object_tasks;
+  for (const auto& t : tasks) object_tasks.emplace(t.object.id, &t);
+  std::printf("\n2. Objects (google_16k meshes, welded by position):\n");
+  std::printf("   %-26s %6s %6s %10s %11s %8s\n", "object", "V", "F", "area cm2", "volume cm3", "mass kg");
+  for (const auto& [id, task] : object_tasks) {
+    const auto mesh = meshes.Get(task->mesh_path());
+    std::printf("   %-26s %6zu %6zu %10.1f %11.1f %8.4f\n", id.c_str(), mesh->vertices.size(),
+                mesh->faces.size(), SurfaceArea(*mesh) * 1e4, EnclosedVolume(*mesh) * 1e6,
+                task->object.mass_kg);
+  }
+
+  std::printf("\n3. Level III fingertip contacts on the mesh surface (after X_MO registration):\n");
+  for (const auto& t : tasks) {
+    if (t.level != 3) continue;
+    const auto mesh = meshes.Get(t.mesh_path());
+    double worst = 0.0;
+    for (const auto* grasp : {&t.initial, &t.desired}) {
+      for (const auto& p_O : grasp->contacts_O) {
+        worst = std::max(worst, ClosestSurfacePoint(*mesh, t.object.X_MO * p_O).distance);
+      }
+    }
+    std::printf("   %-40s worst contact-to-surface distance %.2f mm\n", t.name.c_str(), worst * 1000);
+  }
+
+  // What a method must achieve: the change from H_i to H_d, with the paper's own summary of it.
+  std::vector<double> position_cm, orientation_pct;
+  for (const auto& t : tasks) {
+    if (t.level != 1) continue;
+    position_cm.push_back((t.desired.X_OH->translation() - t.initial.X_OH->translation()).norm() * 100);
+    orientation_pct.push_back(100 * QuatDistance(t.desired.X_OH->rotation(), t.initial.X_OH->rotation()));
+  }
+  const Span p = SpanOf(position_cm), o = SpanOf(orientation_pct);
+  std::printf("\n4. Level I goals relative to their initial grasps (%zu tasks):\n", position_cm.size());
+  std::printf("   position    %.2f to %.2f cm, mean %.2f cm   (paper Sec. IV-A: 0.8 to 8.33 cm, mean 4.87)\n",
+              p.min, p.max, p.mean);
+  std::printf("   orientation %.2f to %.2f %%, mean %.2f %%    (paper Sec. IV-A: 1.53 to 30.7 %%, mean 11.96)\n",
+              o.min, o.max, o.mean);
+
+  std::filesystem::create_directories(options.out_dir);
+  const std::filesystem::path csv = std::filesystem::path(options.out_dir) / "tasks.csv";
+  std::ofstream out(csv);
+  out << "name,level,object,goal_distance_cm,goal_rotation_pct\n";
+  for (const auto& t : tasks) {
+    out << t.name << "," << t.level << "," << t.object.id << ",";
+    if (t.initial.X_OH && t.desired.X_OH) {
+      out << (t.desired.X_OH->translation() - t.initial.X_OH->translation()).norm() * 100 << ","
+          << 100 * QuatDistance(t.desired.X_OH->rotation(), t.initial.X_OH->rotation());
+    } else {
+      out << ",";
+    }
+    out << "\n";
+  }
+  if (!out) throw InputError(csv.string(), "", "write failed");
+  std::printf("\nWrote %s (one row per task). Next: the Bullet world and scoring (see the README).\n",
+              csv.string().c_str());
+  return 0;
+}
+
+}  // namespace ihm::apps

@@ -1,0 +1,77 @@
+// The ihmbench command line. The only translation unit that includes CLI11: it maps flags onto
+// the option structs of apps/commands.h and turns errors into exit codes (DESIGN.md §5).
+#include <cstdio>
+#include <exception>
+
+#include <CLI/CLI.hpp>
+
+#include "apps/commands.h"
+#include "core/input_error.h"
+
+int main(int argc, char** argv) {
+  using namespace ihm::apps;
+  CLI::App app{"ihmbench: a testbed for in-hand manipulation with parallel grippers"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "ihmbench 0.1.0");
+
+  CLI::App* tasks = app.add_subcommand("tasks", "List, validate and import task files");
+  tasks->require_subcommand(1);
+
+  TasksListOptions list;
+  CLI::App* list_cmd = tasks->add_subcommand("list", "List tasks (default: the shipped ones)");
+  list_cmd->add_option("paths", list.paths, "Task files or folders");
+
+  TasksValidateOptions validate;
+  CLI::App* validate_cmd = tasks->add_subcommand("validate", "Check task files and what they refer to");
+  validate_cmd->add_option("paths", validate.paths, "Task files or folders")->required();
+
+  TasksImportPaperOptions import;
+  CLI::App* import_cmd = tasks->add_subcommand(
+      "import-paper", "Import the paper's hand_poses.csv / level3_contacts.csv as task files");
+  import_cmd->add_option("csv", import.csv_files, "bih_dataset CSV files")->required()->check(CLI::ExistingFile);
+  import_cmd->add_option("--out", import.out_dir, "Folder for the task files")->capture_default_str();
+  import_cmd->add_option("--ycb", import.ycb_dir, "Folder of YCB objects with masses.csv")->capture_default_str();
+  const auto euler_values = CLI::IsMember({"rx-ry-rz", "rz-ry-rx"});
+  import_cmd->add_option("--euler", import.euler, "How hand_poses.csv's angles compose, for every row")
+      ->check(euler_values);
+  import_cmd->add_option("--euler-level1", import.euler_level1, "The same for the Level I rows")
+      ->check(euler_values)
+      ->capture_default_str();
+  import_cmd->add_option("--euler-level3", import.euler_level3, "The same for the Level III rows")
+      ->check(euler_values)
+      ->capture_default_str();
+  import_cmd->add_option("--region-radius", import.region_radius_m,
+                         "Radius of the Level III contact discs (m)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  import_cmd->add_option("--friction", import.friction, "Object friction written into the tasks")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+
+  DemoOptions demo;
+  CLI::App* demo_cmd = app.add_subcommand("demo", "Run the default job on the shipped data");
+  demo_cmd->add_option("--out", demo.out_dir, "Output folder")->capture_default_str();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::Success& e) {
+    return app.exit(e);  // --help, --version
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "ihmbench: %s (see ihmbench --help)\n", e.what());
+    return 2;
+  }
+
+  try {
+    if (list_cmd->parsed()) return RunTasksList(list);
+    if (validate_cmd->parsed()) return RunTasksValidate(validate);
+    if (import_cmd->parsed()) return RunTasksImportPaper(import);
+    if (demo_cmd->parsed()) return RunDemo(demo);
+  } catch (const ihm::InputError& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ihmbench: internal error: %s\n", e.what());
+    return 1;
+  }
+  return 1;
+}

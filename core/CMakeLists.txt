@@ -1,0 +1,24 @@
+# core: poses, meshes, tasks, scenes, trial records, logs and the paper importer. Eigen, assimp
+# and nlohmann_json only; nothing here knows a physics engine.
+add_library(ihm_core
+  check.cc
+  input_error.cc
+  pose.cc
+  mesh.cc
+  mesh_io.cc
+  mesh_query.cc
+  task.cc
+  task_assets.cc
+  scene.cc
+  trial.cc
+  log.cc
+  csv.cc
+  paper_import.cc
+  internal/json_node.cc
+  internal/text_file.cc
+)
+add_library(ihm::core ALIAS ihm_core)
+target_include_directories(ihm_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(ihm_core
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE assimp::assimp ihm_warnings)

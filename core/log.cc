@@ -1,0 +1,233 @@
+#include "core/log.h"
+
+#include <array>
+#include <set>
+
+#include "core/input_error.h"
+#include "core/internal/json_node.h"
+
+namespace ihm {
+namespace {
+
+using internal::Json;
+using internal::JsonNode;
+
+constexpr std::array<const char*, 4> kRoleNames = {"object", "hand", "fixture", "ground"};
+constexpr std::array<const char*, 4> kPhaseNames = {"setup", "hold_initial", "execute",
+                                                    "hold_final"};
+
+const std::set<std::string> kHeaderKeys = {"format", "task", "engine", "dt_s", "hold_s", "bodies"};
+const std::set<std::string> kStepKeys = {"t", "phase", "poses", "grippers", "contacts"};
+
+template <std::size_t N>
+int IndexOf(const std::array<const char*, N>& names, const std::string& name) {
+  for (std::size_t i = 0; i < N; ++i) {
+    if (name == names[i]) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+LogHeader ParseHeader(const std::string& line, const std::string& where) {
+  const Json doc = internal::ParseJson(line, where);
+  internal::CheckFormat(doc, "ihmbench.log", 1, where);
+  const JsonNode root(doc, where);
+  LogHeader h;
+  h.task = root.At("task").String();
+  h.engine = root.At("engine").String();
+  h.dt_s = root.At("dt_s").PositiveNumber();
+  if (const auto hold = root.Find("hold_s")) h.hold_s = hold->PositiveNumber();
+  std::set<std::string> names;
+  int objects = 0;
+  for (const auto& b : root.At("bodies").Elements()) {
+    LogBody body;
+    body.name = b.At("name").NonEmptyString();
+    if (!names.insert(body.name).second) b.At("name").Fail("duplicate body \"" + body.name + "\"");
+    const JsonNode role = b.At("role");
+    const int r = IndexOf(kRoleNames, role.String());
+    if (r < 0) {
+      role.Fail("unknown role \"" + role.String() + "\" (expected object, hand, fixture or ground)");
+    }
+    body.role = static_cast<BodyRole>(r);
+    if (body.role == BodyRole::kHand) {
+      const JsonNode hand = b.At("hand");
+      body.hand = hand.Int();
+      if (body.hand < 0) hand.Fail("must be >= 0");
+    }
+    if (body.role == BodyRole::kObject) ++objects;
+    h.bodies.push_back(body);
+  }
+  if (objects != 1) {
+    root.At("bodies").Fail("exactly one body must have role \"object\", found " +
+                           std::to_string(objects));
+  }
+  for (const auto& [key, value] : doc.items()) {
+    if (!kHeaderKeys.count(key)) h.extra[key] = value;
+  }
+  return h;
+}
+
+void CheckDeclared(const LogHeader& header, const JsonNode& node, const std::string& name) {
+  if (header.FindBody(name) == nullptr) node.Fail("body \"" + name + "\" is not declared in the header");
+}
+
+LogStep ParseStep(const LogHeader& header, const std::string& line, const std::string& where) {
+  const Json doc = internal::ParseJson(line, where);
+  const JsonNode root(doc, where);
+  if (!doc.is_object()) root.Fail("expected a JSON object");
+  LogStep step;
+  step.t_s = root.At("t").Number();
+  const JsonNode phase = root.At("phase");
+  const int p = IndexOf(kPhaseNames, phase.String());
+  if (p < 0) {
+    phase.Fail("unknown phase \"" + phase.String() +
+               "\" (expected setup, hold_initial, execute or hold_final)");
+  }
+  step.phase = static_cast<Phase>(p);
+  if (const auto poses = root.Find("poses")) {
+    if (!poses->json().is_object()) poses->Fail("expected an object {body: pose}");
+    for (const auto& [name, value] : poses->json().items()) {
+      const JsonNode pose(value, where, "poses." + name);
+      CheckDeclared(header, pose, name);
+      step.X_WB[name] = pose.PoseValue();
+    }
+  }
+  if (const auto grippers = root.Find("grippers")) {
+    for (const auto& g : grippers->Elements()) {
+      GripperState state;
+      state.hand = g.At("hand").Int();
+      state.width_m = g.At("width_m").NonNegativeNumber();
+      state.force_n = g.At("force_n").Number();
+      step.grippers.push_back(state);
+    }
+  }
+  if (const auto contacts = root.Find("contacts")) {
+    for (const auto& c : contacts->Elements()) {
+      LogContact contact;
+      contact.a = c.At("a").NonEmptyString();
+      CheckDeclared(header, c.At("a"), contact.a);
+      contact.b = c.At("b").NonEmptyString();
+      CheckDeclared(header, c.At("b"), contact.b);
+      if (contact.a == contact.b) c.Fail("a body cannot touch itself (\"" + contact.a + "\")");
+      contact.point_W = c.At("point").Vec3();
+      contact.normal_W = c.At("normal").Vec3();
+      contact.normal_force_n = c.At("normal_force_n").NonNegativeNumber();
+      step.contacts.push_back(contact);
+    }
+  }
+  for (const auto& [key, value] : doc.items()) {
+    if (!kStepKeys.count(key)) step.extra[key] = value;
+  }
+  return step;
+}
+
+}  // namespace
+
+const char* BodyRoleName(BodyRole role) { return kRoleNames[static_cast<int>(role)]; }
+const char* PhaseName(Phase phase) { return kPhaseNames[static_cast<int>(phase)]; }
+
+const LogBody* LogHeader::FindBody(const std::string& name) const {
+  for (const auto& b : bodies) {
+    if (b.name == name) return &b;
+  }
+  return nullptr;
+}
+
+LogReader::LogReader(const std::filesystem::path& file) : file_(file.string()), in_(file, std::ios::binary) {
+  if (!in_) throw InputError(file_, "", "cannot open log file");
+  std::string line;
+  bool newline = false;
+  if (!ReadLine(&line, &newline)) throw InputError(file_, "", "empty log (no header line)");
+  header_ = ParseHeader(line, file_ + ":1");
+}
+
+bool LogReader::ReadLine(std::string* line, bool* ends_with_newline) {
+  while (true) {
+    if (!std::getline(in_, *line)) return false;
+    ++line_number_;
+    *ends_with_newline = !in_.eof();
+    if (line->find_first_not_of(" \t\r") != std::string::npos) return true;
+  }
+}
+
+bool LogReader::Next(LogStep* step) {
+  std::string line;
+  bool newline = false;
+  if (truncated_line_ || !ReadLine(&line, &newline)) return false;
+  const std::string where = file_ + ":" + std::to_string(line_number_);
+  LogStep parsed;
+  try {
+    parsed = ParseStep(header_, line, where);
+  } catch (const InputError&) {
+    // A killed writer leaves a last line without its newline: end the stream there.
+    if (!newline) {
+      truncated_line_ = line_number_;
+      return false;
+    }
+    throw;
+  }
+  if (parsed.t_s < last_t_s_) {
+    throw InputError(where, "t", "time goes back (" + std::to_string(parsed.t_s) + " s after " +
+                                     std::to_string(last_t_s_) + " s)");
+  }
+  last_t_s_ = parsed.t_s;
+  *step = std::move(parsed);
+  return true;
+}
+
+std::string LogHeaderToJsonLine(const LogHeader& header) {
+  Json j = Json::object();
+  j["format"] = kLogFormat;
+  j["task"] = header.task;
+  j["engine"] = header.engine;
+  j["dt_s"] = header.dt_s;
+  j["hold_s"] = header.hold_s;
+  Json bodies = Json::array();
+  for (const auto& b : header.bodies) {
+    Json bj = {{"name", b.name}, {"role", BodyRoleName(b.role)}};
+    if (b.role == BodyRole::kHand) bj["hand"] = b.hand;
+    bodies.push_back(bj);
+  }
+  j["bodies"] = bodies;
+  for (const auto& [key, value] : header.extra.items()) j[key] = value;
+  return j.dump();
+}
+
+std::string LogStepToJsonLine(const LogStep& step) {
+  Json j = Json::object();
+  j["t"] = step.t_s;
+  j["phase"] = PhaseName(step.phase);
+  Json poses = Json::object();
+  for (const auto& [name, pose] : step.X_WB) poses[name] = internal::PoseToJson(pose);
+  j["poses"] = poses;
+  Json grippers = Json::array();
+  for (const auto& g : step.grippers) {
+    grippers.push_back({{"hand", g.hand}, {"width_m", g.width_m}, {"force_n", g.force_n}});
+  }
+  j["grippers"] = grippers;
+  Json contacts = Json::array();
+  for (const auto& c : step.contacts) {
+    contacts.push_back({{"a", c.a},
+                        {"b", c.b},
+                        {"point", internal::Vec3ToJson(c.point_W)},
+                        {"normal", internal::Vec3ToJson(c.normal_W)},
+                        {"normal_force_n", c.normal_force_n}});
+  }
+  j["contacts"] = contacts;
+  for (const auto& [key, value] : step.extra.items()) j[key] = value;
+  return j.dump();
+}
+
+LogWriter::LogWriter(const std::filesystem::path& file, const LogHeader& header)
+    : file_(file.string()), out_(file, std::ios::binary | std::ios::trunc) {
+  if (!out_) throw InputError(file_, "", "cannot write log file");
+  out_ << LogHeaderToJsonLine(header) << '\n';
+}
+
+void LogWriter::Write(const LogStep& step) { out_ << LogStepToJsonLine(step) << '\n'; }
+
+void LogWriter::Close() {
+  out_.close();
+  if (out_.fail()) throw InputError(file_, "", "write failed");
+}
+
+}  // namespace ihm

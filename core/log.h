@@ -1,0 +1,109 @@
+#pragma once
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include "core/pose.h"
+
+namespace ihm {
+
+inline constexpr const char* kLogFormat = "ihmbench.log/1";
+
+enum class BodyRole { kObject, kHand, kFixture, kGround };
+const char* BodyRoleName(BodyRole role);
+
+// Every body that can touch the object, declared once in the header.
+struct LogBody {
+  std::string name;  // e.g. "hand0/finger_left"
+  BodyRole role = BodyRole::kObject;
+  int hand = -1;     // hand index for kHand, -1 otherwise
+};
+
+struct LogHeader {
+  std::string task;
+  std::string engine;
+  double dt_s = 0.0;
+  double hold_s = 5.0;
+  std::vector<LogBody> bodies;
+  nlohmann::ordered_json extra = nlohmann::ordered_json::object();
+
+  // nullptr when no body has that name.
+  const LogBody* FindBody(const std::string& name) const;
+};
+
+enum class Phase { kSetup, kHoldInitial, kExecute, kHoldFinal };
+const char* PhaseName(Phase phase);
+
+struct GripperState {
+  int hand = 0;
+  double width_m = 0.0;
+  double force_n = 0.0;
+};
+
+// A contact between bodies a and b: point and normal in the world frame, normal force in N.
+struct LogContact {
+  std::string a;
+  std::string b;
+  Eigen::Vector3d point_W = Eigen::Vector3d::Zero();
+  Eigen::Vector3d normal_W = Eigen::Vector3d::UnitZ();
+  double normal_force_n = 0.0;
+};
+
+// One recorded step. Poses are world poses X_WB of the bodies listed (not necessarily all).
+struct LogStep {
+  double t_s = 0.0;
+  Phase phase = Phase::kSetup;
+  std::map<std::string, Pose> X_WB;
+  std::vector<GripperState> grippers;
+  std::vector<LogContact> contacts;
+  nlohmann::ordered_json extra = nlohmann::ordered_json::object();
+};
+
+// Streams an ihmbench.log/1 file: the header on open, then one step per Next(). Every line is
+// checked (names declared in the header, finite numbers, unit quaternions, time never going
+// back); a bad line throws InputError naming "file:line" and the field. A last line cut short
+// (no newline and not parseable, as when a writer was killed) ends the stream instead, and
+// truncated_last_line() says so: the steps before it stay usable.
+class LogReader {
+ public:
+  explicit LogReader(const std::filesystem::path& file);
+
+  const LogHeader& header() const { return header_; }
+  // Reads the next step into *step; false at the end of the file.
+  bool Next(LogStep* step);
+  // The line number of a torn last line, if the stream ended on one.
+  std::optional<int> truncated_last_line() const { return truncated_line_; }
+
+ private:
+  bool ReadLine(std::string* line, bool* ends_with_newline);
+
+  std::string file_;
+  std::ifstream in_;
+  int line_number_ = 0;
+  LogHeader header_;
+  double last_t_s_ = -1.0;
+  std::optional<int> truncated_line_;
+};
+
+// Writes an ihmbench.log/1 file line by line.
+class LogWriter {
+ public:
+  LogWriter(const std::filesystem::path& file, const LogHeader& header);
+  void Write(const LogStep& step);
+  void Close();
+
+ private:
+  std::string file_;
+  std::ofstream out_;
+};
+
+std::string LogHeaderToJsonLine(const LogHeader& header);
+std::string LogStepToJsonLine(const LogStep& step);
+
+}  // namespace ihm

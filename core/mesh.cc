@@ -1,0 +1,83 @@
+#include "core/mesh.h"
+
+#include "core/check.h"
+
+namespace ihm {
+namespace {
+
+struct Corners {
+  const Eigen::Vector3d& a;
+  const Eigen::Vector3d& b;
+  const Eigen::Vector3d& c;
+};
+
+Corners FaceCorners(const TriangleMesh& mesh, int f) {
+  const auto& face = mesh.faces[f];
+  return {mesh.vertices[face[0]], mesh.vertices[face[1]], mesh.vertices[face[2]]};
+}
+
+}  // namespace
+
+Eigen::Vector3d FaceNormal(const TriangleMesh& mesh, int f) {
+  const Corners t = FaceCorners(mesh, f);
+  const Eigen::Vector3d n = (t.b - t.a).cross(t.c - t.a);
+  const double length = n.norm();
+  return length > 0.0 ? Eigen::Vector3d(n / length) : Eigen::Vector3d::Zero();
+}
+
+double FaceArea(const TriangleMesh& mesh, int f) {
+  const Corners t = FaceCorners(mesh, f);
+  return 0.5 * (t.b - t.a).cross(t.c - t.a).norm();
+}
+
+std::vector<Eigen::Vector3d> VertexNormals(const TriangleMesh& mesh) {
+  std::vector<Eigen::Vector3d> normals(mesh.vertices.size(), Eigen::Vector3d::Zero());
+  for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f) {
+    const Corners t = FaceCorners(mesh, f);
+    // The unnormalised cross product weights each face by twice its area.
+    const Eigen::Vector3d weighted = (t.b - t.a).cross(t.c - t.a);
+    for (int k = 0; k < 3; ++k) normals[mesh.faces[f][k]] += weighted;
+  }
+  for (auto& n : normals) {
+    const double length = n.norm();
+    if (length > 0.0) n /= length;
+  }
+  return normals;
+}
+
+Eigen::AlignedBox3d BoundingBox(const TriangleMesh& mesh) {
+  Eigen::AlignedBox3d box;
+  for (const auto& v : mesh.vertices) box.extend(v);
+  return box;
+}
+
+double SurfaceArea(const TriangleMesh& mesh) {
+  double area = 0.0;
+  for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f) area += FaceArea(mesh, f);
+  return area;
+}
+
+double EnclosedVolume(const TriangleMesh& mesh) {
+  double six_volume = 0.0;
+  for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f) {
+    const Corners t = FaceCorners(mesh, f);
+    six_volume += t.a.dot(t.b.cross(t.c));
+  }
+  return six_volume / 6.0;
+}
+
+Eigen::Vector3d VolumeCentroid(const TriangleMesh& mesh) {
+  double six_volume = 0.0;
+  Eigen::Vector3d weighted = Eigen::Vector3d::Zero();
+  for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f) {
+    const Corners t = FaceCorners(mesh, f);
+    // Tetrahedron (origin, a, b, c): signed volume det/6, centroid (a + b + c) / 4.
+    const double det = t.a.dot(t.b.cross(t.c));
+    six_volume += det;
+    weighted += det * (t.a + t.b + t.c) / 4.0;
+  }
+  IHM_DEMAND(six_volume != 0.0);
+  return weighted / six_volume;
+}
+
+}  // namespace ihm

@@ -1,0 +1,33 @@
+#pragma once
+#include <array>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+namespace ihm {
+
+// An indexed triangle mesh in the frame of its file (M), metres. Faces keep the file's triangle
+// order, so a task's {"faces": [...]} indices stay valid; they wind counter-clockwise seen from
+// outside for the YCB scans.
+struct TriangleMesh {
+  std::vector<Eigen::Vector3d> vertices;
+  std::vector<std::array<int, 3>> faces;
+
+  bool empty() const { return faces.empty(); }
+};
+
+// Unit normal of face f (zero for a degenerate face).
+Eigen::Vector3d FaceNormal(const TriangleMesh& mesh, int f);
+double FaceArea(const TriangleMesh& mesh, int f);
+// Area-weighted unit vertex normals, one per vertex.
+std::vector<Eigen::Vector3d> VertexNormals(const TriangleMesh& mesh);
+
+Eigen::AlignedBox3d BoundingBox(const TriangleMesh& mesh);
+double SurfaceArea(const TriangleMesh& mesh);
+// Signed enclosed volume by the divergence theorem: positive for a closed, outward-wound mesh.
+double EnclosedVolume(const TriangleMesh& mesh);
+// Centroid of the enclosed volume (uniform density). Requires a non-zero enclosed volume.
+Eigen::Vector3d VolumeCentroid(const TriangleMesh& mesh);
+
+}  // namespace ihm

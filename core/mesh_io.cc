@@ -1,0 +1,133 @@
+#include "core/mesh_io.h"
+
+#include <cstdint>
+#include <cstring>
+#include <unordered_map>
+#include <unordered_set>
+
+#include <assimp/Importer.hpp>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
+#include "core/input_error.h"
+
+namespace ihm {
+namespace {
+
+// Bit pattern of a float triple: welding compares positions exactly, never within a tolerance.
+struct Key3 {
+  std::uint32_t x, y, z;
+  bool operator==(const Key3&) const = default;
+};
+
+struct Key3Hash {
+  std::size_t operator()(const Key3& k) const {
+    std::uint64_t h = k.x;
+    h = h * 0x9E3779B97F4A7C15ull ^ k.y;
+    h = h * 0x9E3779B97F4A7C15ull ^ k.z;
+    return static_cast<std::size_t>(h ^ (h >> 29));
+  }
+};
+
+Key3 BitsOf(const aiVector3D& v) {
+  Key3 k{};
+  std::memcpy(&k.x, &v.x, sizeof(float));
+  std::memcpy(&k.y, &v.y, sizeof(float));
+  std::memcpy(&k.z, &v.z, sizeof(float));
+  return k;
+}
+
+struct Corner {
+  aiVector3D position;
+  Key3 normal_bits;
+  int position_group;
+};
+
+}  // namespace
+
+TriangleMesh LoadMesh(const std::filesystem::path& file, MeshLoadReport* report) {
+  const std::string name = file.string();
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec)) {
+    throw InputError(name, "", "mesh file not found");
+  }
+
+  Assimp::Importer importer;
+  // No vertex joining here: it would compare uv and normal too. PreTransformVertices bakes node
+  // transforms of formats that have them; Triangulate splits polygons into triangles.
+  const aiScene* scene = importer.ReadFile(
+      name, aiProcess_Triangulate | aiProcess_PreTransformVertices | aiProcess_SortByPType);
+  if (scene == nullptr) {
+    throw InputError(name, "", std::string("cannot read mesh: ") + importer.GetErrorString());
+  }
+
+  // Gather the triangles' corners in file order and group them by exact position.
+  std::vector<Corner> corners;
+  std::unordered_map<Key3, int, Key3Hash> group_of_position;
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    const aiMesh* mesh = scene->mMeshes[m];
+    if (!(mesh->mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;
+    for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+      const aiFace& face = mesh->mFaces[f];
+      if (face.mNumIndices != 3) continue;
+      for (int k = 0; k < 3; ++k) {
+        const unsigned i = face.mIndices[k];
+        Corner c;
+        c.position = mesh->mVertices[i];
+        c.normal_bits = mesh->HasNormals() ? BitsOf(mesh->mNormals[i]) : Key3{0, 0, 0};
+        const auto [it, inserted] =
+            group_of_position.try_emplace(BitsOf(c.position), static_cast<int>(group_of_position.size()));
+        c.position_group = it->second;
+        corners.push_back(c);
+      }
+    }
+  }
+  if (corners.empty()) throw InputError(name, "", "mesh holds no triangles");
+
+  // A position group used twice by one triangle is a collapsed edge: split it by normal there.
+  std::unordered_set<int> split_groups;
+  for (std::size_t f = 0; f < corners.size(); f += 3) {
+    const int g0 = corners[f].position_group;
+    const int g1 = corners[f + 1].position_group;
+    const int g2 = corners[f + 2].position_group;
+    if (g0 == g1 || g0 == g2) split_groups.insert(g0);
+    if (g1 == g2) split_groups.insert(g1);
+  }
+
+  struct VertexKey {
+    int group;
+    Key3 normal;
+    bool operator==(const VertexKey&) const = default;
+  };
+  struct VertexKeyHash {
+    std::size_t operator()(const VertexKey& k) const {
+      return Key3Hash{}(k.normal) * 31u + static_cast<std::size_t>(k.group);
+    }
+  };
+  std::unordered_map<VertexKey, int, VertexKeyHash> vertex_of_key;
+
+  TriangleMesh out;
+  out.faces.resize(corners.size() / 3);
+  for (std::size_t i = 0; i < corners.size(); ++i) {
+    const Corner& c = corners[i];
+    const bool split = split_groups.count(c.position_group) > 0;
+    const VertexKey key{c.position_group, split ? c.normal_bits : Key3{0, 0, 0}};
+    const auto [it, inserted] = vertex_of_key.try_emplace(key, static_cast<int>(out.vertices.size()));
+    if (inserted) {
+      out.vertices.emplace_back(c.position.x, c.position.y, c.position.z);
+    }
+    out.faces[i / 3][i % 3] = it->second;
+  }
+
+  if (report != nullptr) {
+    report->corners = static_cast<int>(corners.size());
+    report->kept_coincident = static_cast<int>(out.vertices.size() - group_of_position.size());
+    report->degenerate_faces = 0;
+    for (const auto& f : out.faces) {
+      if (f[0] == f[1] || f[0] == f[2] || f[1] == f[2]) ++report->degenerate_faces;
+    }
+  }
+  return out;
+}
+
+}  // namespace ihm

@@ -1,0 +1,166 @@
+#include "core/scene.h"
+
+#include <algorithm>
+#include <set>
+
+#include "core/internal/json_node.h"
+#include "core/internal/text_file.h"
+
+namespace ihm {
+namespace {
+
+using internal::Json;
+using internal::JsonNode;
+
+void CheckUniqueName(const JsonNode& node, const std::string& name, std::set<std::string>& seen) {
+  if (!seen.insert(name).second) node.Fail("duplicate name \"" + name + "\"");
+}
+
+}  // namespace
+
+const char* EngineName(Engine engine) {
+  return engine == Engine::kBullet ? "bullet" : "box2d";
+}
+
+Scene ParseScene(const std::string& text, const std::filesystem::path& file) {
+  const std::string file_name = file.string();
+  const Json doc = internal::ParseJson(text, file_name);
+  internal::CheckFormat(doc, "ihmbench.scene", 1, file_name);
+  const JsonNode root(doc, file_name);
+
+  Scene scene;
+  scene.file = file;
+  scene.name = root.At("name").NonEmptyString();
+  const JsonNode engine = root.At("engine");
+  const std::string engine_name = engine.String();
+  if (engine_name == "bullet") {
+    scene.engine = Engine::kBullet;
+  } else if (engine_name == "box2d") {
+    scene.engine = Engine::kBox2d;
+  } else {
+    engine.Fail("unknown engine \"" + engine_name + "\" (expected bullet or box2d)");
+  }
+
+  if (const auto physics = root.Find("physics")) {
+    if (const auto dt = physics->Find("dt_s")) scene.physics.dt_s = dt->PositiveNumber();
+    if (const auto it = physics->Find("solver_iterations")) {
+      scene.physics.solver_iterations = it->Int();
+      if (scene.physics.solver_iterations < 1) it->Fail("must be >= 1");
+    }
+    if (const auto g = physics->Find("gravity_m_s2")) scene.physics.gravity_W = g->Vec3();
+  }
+
+  std::set<std::string> names;
+  if (const auto grippers = root.Find("grippers")) {
+    for (const auto& g : grippers->Elements()) {
+      GripperSpec spec;
+      spec.name = g.At("name").NonEmptyString();
+      CheckUniqueName(g.At("name"), spec.name, names);
+      spec.preset = g.At("preset").NonEmptyString();
+      if (const auto w = g.Find("max_width_m")) spec.max_width_m = w->PositiveNumber();
+      if (const auto f = g.Find("max_force_n")) spec.max_force_n = f->PositiveNumber();
+      if (const auto pad = g.Find("pad_size_m")) {
+        spec.pad_size_m = pad->Vec3();
+        if (spec.pad_size_m->minCoeff() <= 0.0) pad->Fail("every extent must be > 0");
+      }
+      if (const auto mount = g.Find("mount_pose")) spec.X_WMount = mount->PoseValue();
+      scene.grippers.push_back(spec);
+    }
+  }
+
+  if (const auto fixtures = root.Find("fixtures")) {
+    for (const auto& f : fixtures->Elements()) {
+      FixtureSpec spec;
+      spec.name = f.At("name").NonEmptyString();
+      CheckUniqueName(f.At("name"), spec.name, names);
+      const JsonNode type = f.At("type");
+      spec.type = type.String();
+      if (std::find_if(kFixtureTypes.begin(), kFixtureTypes.end(),
+                       [&](const char* t) { return spec.type == t; }) == kFixtureTypes.end()) {
+        type.Fail("unknown fixture type \"" + spec.type +
+                  "\" (expected floor, table, wall, table_edge, peg, corner or ledge)");
+      }
+      const JsonNode size = f.At("size_m");
+      spec.size_m = size.Vec3();
+      if (spec.size_m.minCoeff() <= 0.0) size.Fail("every extent must be > 0");
+      if (const auto pose = f.Find("pose")) spec.X_WF = pose->PoseValue();
+      if (const auto mu = f.Find("friction")) spec.friction = mu->NonNegativeNumber();
+      scene.fixtures.push_back(spec);
+    }
+  }
+
+  if (const auto cameras = root.Find("cameras")) {
+    for (const auto& c : cameras->Elements()) {
+      CameraSpec spec;
+      spec.name = c.At("name").NonEmptyString();
+      if (const auto p = c.Find("position")) spec.position_W = p->Vec3();
+      if (const auto t = c.Find("target")) spec.target_W = t->Vec3();
+      if (const auto u = c.Find("up")) spec.up_W = u->Vec3();
+      if ((spec.target_W - spec.position_W).norm() == 0.0) c.Fail("position and target coincide");
+      if (const auto fov = c.Find("fov_y_deg")) {
+        spec.fov_y_deg = fov->PositiveNumber();
+        if (spec.fov_y_deg >= 180.0) fov->Fail("must be < 180");
+      }
+      if (const auto w = c.Find("width_px")) spec.width_px = w->Int();
+      if (const auto h = c.Find("height_px")) spec.height_px = h->Int();
+      if (spec.width_px < 1 || spec.height_px < 1 || spec.width_px > 8192 || spec.height_px > 8192) {
+        c.Fail("image size must be 1..8192 pixels per side");
+      }
+      scene.cameras.push_back(spec);
+    }
+  }
+  return scene;
+}
+
+Scene ReadScene(const std::filesystem::path& file) {
+  return ParseScene(internal::ReadTextFile(file, "scene"), file);
+}
+
+std::string SceneToJsonText(const Scene& scene) {
+  using internal::PoseToJson;
+  using internal::Vec3ToJson;
+  Json doc = Json::object();
+  doc["format"] = kSceneFormat;
+  doc["name"] = scene.name;
+  doc["engine"] = EngineName(scene.engine);
+  doc["physics"] = {{"dt_s", scene.physics.dt_s},
+                    {"solver_iterations", scene.physics.solver_iterations},
+                    {"gravity_m_s2", Vec3ToJson(scene.physics.gravity_W)}};
+  Json grippers = Json::array();
+  for (const auto& g : scene.grippers) {
+    Json j = {{"name", g.name}, {"preset", g.preset}};
+    if (g.max_width_m) j["max_width_m"] = *g.max_width_m;
+    if (g.max_force_n) j["max_force_n"] = *g.max_force_n;
+    if (g.pad_size_m) j["pad_size_m"] = Vec3ToJson(*g.pad_size_m);
+    j["mount_pose"] = PoseToJson(g.X_WMount);
+    grippers.push_back(j);
+  }
+  doc["grippers"] = grippers;
+  Json fixtures = Json::array();
+  for (const auto& f : scene.fixtures) {
+    fixtures.push_back({{"name", f.name},
+                        {"type", f.type},
+                        {"size_m", Vec3ToJson(f.size_m)},
+                        {"pose", PoseToJson(f.X_WF)},
+                        {"friction", f.friction}});
+  }
+  doc["fixtures"] = fixtures;
+  Json cameras = Json::array();
+  for (const auto& c : scene.cameras) {
+    cameras.push_back({{"name", c.name},
+                       {"position", Vec3ToJson(c.position_W)},
+                       {"target", Vec3ToJson(c.target_W)},
+                       {"up", Vec3ToJson(c.up_W)},
+                       {"fov_y_deg", c.fov_y_deg},
+                       {"width_px", c.width_px},
+                       {"height_px", c.height_px}});
+  }
+  doc["cameras"] = cameras;
+  return doc.dump(2) + "\n";
+}
+
+void WriteScene(const Scene& scene, const std::filesystem::path& file) {
+  internal::WriteTextFile(file, SceneToJsonText(scene));
+}
+
+}  // namespace ihm

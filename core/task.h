@@ -1,0 +1,70 @@
+#pragma once
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/pose.h"
+
+namespace ihm {
+
+inline constexpr const char* kTaskFormat = "ihmbench.task/1";
+
+// A contact region C on the object surface: a region mesh, a set of the object mesh's triangles,
+// or geodesic discs of radius_m around the grasp's listed contacts.
+struct ContactRegion {
+  enum class Kind { kMesh, kFaces, kAroundContacts };
+  Kind kind = Kind::kFaces;
+  std::filesystem::path mesh;  // kMesh: as written in the file (relative to it)
+  std::vector<int> faces;      // kFaces: indices into the object mesh's triangles
+  double radius_m = 0.0;       // kAroundContacts
+};
+
+// One end of a task: the hand pose X_OH (the paper's H) and/or a contact region, plus optional
+// contact points p_OC in the object frame O.
+struct GraspSpec {
+  std::optional<Pose> X_OH;
+  std::vector<Eigen::Vector3d> contacts_O;
+  std::optional<ContactRegion> contact_region;
+};
+
+struct ObjectSpec {
+  std::string id;              // YCB id, e.g. "009_gelatin_box"
+  std::filesystem::path mesh;  // as written in the file (relative to it)
+  double mass_kg = 0.0;
+  double friction = 0.0;
+  Pose X_MO;  // the task's object frame O in the mesh file's frame M (identity when omitted)
+};
+
+// An in-hand manipulation task (paper Sec. II-A). Level I targets H_d only, Level II C_d only,
+// Level III both. Read-only once loaded.
+struct Task {
+  std::string name;
+  int level = 1;
+  std::string source;
+  ObjectSpec object;
+  GraspSpec initial;
+  GraspSpec desired;
+  std::string notes;
+
+  // Where the task was read from; relative paths inside it resolve against its folder.
+  std::filesystem::path file;
+
+  std::filesystem::path ResolvePath(const std::filesystem::path& relative) const;
+  std::filesystem::path mesh_path() const { return ResolvePath(object.mesh); }
+};
+
+// Reads and validates an ihmbench.task/1 file: JSON shape, field types, finite numbers, unit
+// quaternions, level in {1, 2, 3} with the fields that level needs. Does not open the mesh; see
+// ValidateTaskAssets. Throws InputError naming file, field and value.
+Task ReadTask(const std::filesystem::path& file);
+// The same from text already in memory; `file` names it and anchors relative paths.
+Task ParseTask(const std::string& text, const std::filesystem::path& file);
+
+// Writes `task` to `file` in the shape of formats/task.example.json (2-space indent).
+void WriteTask(const Task& task, const std::filesystem::path& file);
+std::string TaskToJsonText(const Task& task);
+
+}  // namespace ihm

@@ -1,0 +1,266 @@
+#include "core/trial.h"
+
+#include <array>
+#include <set>
+
+#include "core/input_error.h"
+#include "core/internal/json_node.h"
+#include "core/internal/text_file.h"
+
+namespace ihm {
+namespace {
+
+using internal::Json;
+using internal::JsonNode;
+
+constexpr std::array<const char*, 5> kOutcomeNames = {"success", "dropped", "violation",
+                                                      "discarded", "error"};
+
+const std::set<std::string> kKnownKeys = {"format", "task",     "scene",      "strategy",
+                                          "engine", "seed",     "trial",      "setup",
+                                          "reached", "times",   "outcome",    "cause",
+                                          "violations", "metrics", "notes"};
+
+std::optional<double> OptionalNumber(const JsonNode& parent, const std::string& key) {
+  if (const auto n = parent.Find(key)) return n->Number();
+  return std::nullopt;
+}
+
+PoseErrors ReadPoseErrors(const JsonNode& node) {
+  PoseErrors e;
+  e.err_pos_m = OptionalNumber(node, "err_pos_m");
+  e.err_pos_pct = OptionalNumber(node, "err_pos_pct");
+  e.err_or_pct = OptionalNumber(node, "err_or_pct");
+  e.g_euc_m = OptionalNumber(node, "g_euc_m");
+  e.g_geo_m = OptionalNumber(node, "g_geo_m");
+  return e;
+}
+
+LinkContact ReadLinkContact(const JsonNode& node) {
+  LinkContact c;
+  c.link = node.At("link").NonEmptyString();
+  if (const auto mesh = node.Find("mesh")) c.mesh = mesh->NonEmptyString();
+  if (const auto pose = node.Find("pose_in_object")) c.X_OL = pose->PoseValue();
+  if (const auto points = node.Find("points")) {
+    for (const auto& p : points->Elements()) c.points_O.push_back(p.Vec3());
+  }
+  if (c.mesh && !c.X_OL) node.Fail("a contact with a \"mesh\" needs its \"pose_in_object\"");
+  if (!c.mesh && c.points_O.empty()) node.Fail("a contact needs a \"mesh\" or \"points\"");
+  return c;
+}
+
+template <typename T>
+void PutOptional(Json& j, const char* key, const std::optional<T>& value) {
+  if (value) {
+    j[key] = *value;
+  } else {
+    j[key] = nullptr;
+  }
+}
+
+}  // namespace
+
+const char* OutcomeName(Outcome outcome) { return kOutcomeNames[static_cast<int>(outcome)]; }
+
+TrialRecord ParseTrialLine(const std::string& line, const std::string& where) {
+  const Json doc = internal::ParseJson(line, where);
+  internal::CheckFormat(doc, "ihmbench.trial", 1, where);
+  const JsonNode root(doc, where);
+
+  TrialRecord r;
+  r.task = root.At("task").NonEmptyString();
+  if (const auto scene = root.Find("scene")) r.scene = scene->String();
+  if (const auto strategy = root.Find("strategy")) {
+    r.strategy_name = strategy->At("name").String();
+    if (const auto params = strategy->Find("params")) {
+      if (!params->json().is_object()) params->Fail("expected an object");
+      r.strategy_params = params->json();
+    }
+  }
+  if (const auto engine = root.Find("engine")) r.engine = engine->String();
+  if (const auto seed = root.Find("seed")) {
+    if (!seed->json().is_number_integer()) seed->Fail("expected an integer");
+    r.seed = seed->json().get<long long>();
+  }
+  if (const auto trial = root.Find("trial")) {
+    r.trial = trial->Int();
+    if (*r.trial < 0) trial->Fail("must be >= 0");
+  }
+  if (const auto setup = root.Find("setup")) {
+    if (const auto pose = setup->Find("hand_pose")) r.setup.X_OH = pose->PoseValue();
+    if (const auto errors = setup->Find("errors")) r.setup.errors = ReadPoseErrors(*errors);
+    if (const auto discarded = setup->Find("discarded")) r.setup.discarded = discarded->Bool();
+  }
+  if (const auto reached = root.Find("reached")) {
+    TrialReached out;
+    if (const auto pose = reached->Find("hand_pose")) out.X_OH = pose->PoseValue();
+    if (const auto contacts = reached->Find("contacts")) {
+      for (const auto& c : contacts->Elements()) out.contacts.push_back(ReadLinkContact(c));
+    }
+    r.reached = out;
+  }
+  if (const auto times = root.Find("times")) {
+    if (const auto t = times->Find("plan_s")) r.times.plan_s = t->NonNegativeNumber();
+    if (const auto t = times->Find("exec_s")) r.times.exec_s = t->NonNegativeNumber();
+    if (const auto t = times->Find("offline_s")) r.times.offline_s = t->NonNegativeNumber();
+  }
+  if (const auto outcome = root.Find("outcome")) {
+    const std::string name = outcome->String();
+    bool known = false;
+    for (std::size_t i = 0; i < kOutcomeNames.size(); ++i) {
+      if (name == kOutcomeNames[i]) {
+        r.outcome = static_cast<Outcome>(i);
+        known = true;
+      }
+    }
+    if (!known) {
+      outcome->Fail("unknown outcome \"" + name +
+                    "\" (expected success, dropped, violation, discarded or error)");
+    }
+  }
+  if (const auto cause = root.Find("cause")) r.cause = cause->String();
+  if (const auto violations = root.Find("violations")) {
+    for (const auto& v : violations->Elements()) {
+      Violation out;
+      out.rule = v.At("rule").NonEmptyString();
+      out.t_s = v.At("t_s").Number();
+      if (const auto detail = v.Find("detail")) out.detail = detail->String();
+      r.violations.push_back(out);
+    }
+  }
+  if (const auto metrics = root.Find("metrics")) {
+    TrialMetrics m;
+    m.err_pos_m = OptionalNumber(*metrics, "err_pos_m");
+    m.err_pos_pct = OptionalNumber(*metrics, "err_pos_pct");
+    m.err_or_pct = OptionalNumber(*metrics, "err_or_pct");
+    m.g_euc_m = OptionalNumber(*metrics, "g_euc_m");
+    m.g_geo_m = OptionalNumber(*metrics, "g_geo_m");
+    m.g_min_m = OptionalNumber(*metrics, "g_min_m");
+    if (const auto geodesic = metrics->Find("geodesic")) {
+      m.geodesic = geodesic->String();
+      if (m.geodesic != "exact" && m.geodesic != "heat") {
+        geodesic->Fail("unknown geodesic method \"" + m.geodesic + "\" (expected exact or heat)");
+      }
+    }
+    r.metrics = m;
+  }
+  if (const auto notes = root.Find("notes")) {
+    if (notes->json().is_string()) {
+      r.notes["trial"] = notes->String();
+    } else {
+      if (!notes->json().is_object()) notes->Fail("expected an object {field: reason}");
+      for (const auto& [key, value] : notes->json().items()) {
+        r.notes[key] = JsonNode(value, where, "notes." + key).String();
+      }
+    }
+  }
+  for (const auto& [key, value] : doc.items()) {
+    if (!kKnownKeys.count(key)) r.extra[key] = value;
+  }
+  return r;
+}
+
+std::string TrialToJsonLine(const TrialRecord& r) {
+  using internal::PoseToJson;
+  Json j = Json::object();
+  j["format"] = kTrialFormat;
+  j["task"] = r.task;
+  if (!r.scene.empty()) j["scene"] = r.scene;
+  if (!r.strategy_name.empty()) {
+    j["strategy"] = {{"name", r.strategy_name}, {"params", r.strategy_params}};
+  }
+  if (!r.engine.empty()) j["engine"] = r.engine;
+  if (r.seed) j["seed"] = *r.seed;
+  if (r.trial) j["trial"] = *r.trial;
+
+  Json setup = Json::object();
+  if (r.setup.X_OH) setup["hand_pose"] = PoseToJson(*r.setup.X_OH);
+  if (r.setup.errors) {
+    Json e = Json::object();
+    PutOptional(e, "err_pos_m", r.setup.errors->err_pos_m);
+    PutOptional(e, "err_pos_pct", r.setup.errors->err_pos_pct);
+    PutOptional(e, "err_or_pct", r.setup.errors->err_or_pct);
+    if (r.setup.errors->g_euc_m) e["g_euc_m"] = *r.setup.errors->g_euc_m;
+    if (r.setup.errors->g_geo_m) e["g_geo_m"] = *r.setup.errors->g_geo_m;
+    setup["errors"] = e;
+  }
+  if (r.setup.discarded) setup["discarded"] = *r.setup.discarded;
+  if (!setup.empty()) j["setup"] = setup;
+
+  if (r.reached) {
+    Json reached = Json::object();
+    if (r.reached->X_OH) reached["hand_pose"] = PoseToJson(*r.reached->X_OH);
+    Json contacts = Json::array();
+    for (const auto& c : r.reached->contacts) {
+      Json cj = {{"link", c.link}};
+      if (c.mesh) cj["mesh"] = c.mesh->generic_string();
+      if (c.X_OL) cj["pose_in_object"] = PoseToJson(*c.X_OL);
+      if (!c.points_O.empty()) {
+        Json points = Json::array();
+        for (const auto& p : c.points_O) points.push_back(internal::Vec3ToJson(p));
+        cj["points"] = points;
+      }
+      contacts.push_back(cj);
+    }
+    reached["contacts"] = contacts;
+    j["reached"] = reached;
+  }
+
+  Json times = Json::object();
+  if (r.times.plan_s) times["plan_s"] = *r.times.plan_s;
+  if (r.times.exec_s) times["exec_s"] = *r.times.exec_s;
+  if (r.times.offline_s) times["offline_s"] = *r.times.offline_s;
+  if (!times.empty()) j["times"] = times;
+
+  if (r.outcome) j["outcome"] = OutcomeName(*r.outcome);
+  if (!r.cause.empty()) j["cause"] = r.cause;
+  Json violations = Json::array();
+  for (const auto& v : r.violations) {
+    violations.push_back({{"rule", v.rule}, {"t_s", v.t_s}, {"detail", v.detail}});
+  }
+  if (r.outcome || !r.violations.empty()) j["violations"] = violations;
+
+  if (r.metrics) {
+    Json m = Json::object();
+    PutOptional(m, "err_pos_m", r.metrics->err_pos_m);
+    PutOptional(m, "err_pos_pct", r.metrics->err_pos_pct);
+    PutOptional(m, "err_or_pct", r.metrics->err_or_pct);
+    PutOptional(m, "g_euc_m", r.metrics->g_euc_m);
+    PutOptional(m, "g_geo_m", r.metrics->g_geo_m);
+    PutOptional(m, "g_min_m", r.metrics->g_min_m);
+    if (!r.metrics->geodesic.empty()) m["geodesic"] = r.metrics->geodesic;
+    j["metrics"] = m;
+  }
+  if (!r.notes.empty()) {
+    Json notes = Json::object();
+    for (const auto& [key, reason] : r.notes) notes[key] = reason;
+    j["notes"] = notes;
+  }
+  for (const auto& [key, value] : r.extra.items()) j[key] = value;
+  return j.dump();
+}
+
+std::vector<TrialRecord> ReadTrials(const std::filesystem::path& file) {
+  const std::string text = internal::ReadTextFile(file, "trials");
+  std::vector<TrialRecord> records;
+  std::size_t start = 0;
+  int line_number = 0;
+  while (start < text.size()) {
+    std::size_t end = text.find('\n', start);
+    if (end == std::string::npos) end = text.size();
+    ++line_number;
+    const std::string line = text.substr(start, end - start);
+    start = end + 1;
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    records.push_back(ParseTrialLine(line, file.string() + ":" + std::to_string(line_number)));
+  }
+  return records;
+}
+
+void WriteTrials(const std::vector<TrialRecord>& records, const std::filesystem::path& file) {
+  std::string text;
+  for (const auto& r : records) text += TrialToJsonLine(r) + "\n";
+  internal::WriteTextFile(file, text);
+}
+
+}  // namespace ihm
