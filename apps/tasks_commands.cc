@@ -74,12 +74,7 @@ int RunTasksImportPaper(const TasksImportPaperOptions& options) {
   std::filesystem::create_directories(import.out_dir);
   int level1 = 0, level3 = 0;
   for (const Task& task : result.tasks) {
-    // paper/level1/013_apple-i1-d1 → level1-013_apple-i1-d1.json
-    std::string file_name = task.name.substr(task.name.find('/') + 1);
-    for (char& c : file_name) {
-      if (c == '/') c = '-';
-    }
-    WriteTask(task, import.out_dir / (file_name + ".json"));
+    WriteTask(task, task.file);
     (task.level == 1 ? level1 : level3)++;
   }
   for (const auto& reg : result.registrations) {

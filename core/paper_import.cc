@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <Eigen/Eigenvalues>
 #include <map>
 #include <sstream>
+#include <tuple>
 
 #include "core/csv.h"
 #include "core/input_error.h"
@@ -152,6 +154,12 @@ std::string Level1SpanFinding(const std::vector<Task>& tasks, EulerOrder euler) 
 
 }  // namespace
 
+std::string PaperTaskFileName(const std::string& task_name) {
+  std::string file_name = task_name.substr(task_name.find('/') + 1);
+  std::replace(file_name.begin(), file_name.end(), '/', '-');
+  return file_name + ".json";
+}
+
 std::string YcbIdOfPaperName(const std::string& paper_name) {
   static const std::map<std::string, std::string> kIds = {
       {"apple", "013_apple"},
@@ -189,9 +197,9 @@ Registration RegisterContacts(const TriangleMesh& mesh, const std::vector<Eigen:
   }
   const Eigen::Vector3d t_candidate = t;
 
-  // Damped Gauss–Newton on r_k = n_k · (p_k + t − q_k); directions the contacts do not constrain
+  // Gauss–Newton on r_k = n_k · (p_k + t − q_k); directions the contacts do not constrain
   // (e.g. along a flat face) get no update, so the candidate frame is kept there.
-  constexpr double kMaxStep_m = 0.002, kMaxShift_m = 0.01, kDamping = 1e-9;
+  constexpr double kMaxStep_m = 0.002, kMaxShift_m = 0.01, kConstrainedFraction = 0.1;
   double rms = rms_at(t);
   for (int iteration = 0; iteration < 50; ++iteration) {
     Eigen::Matrix3d JtJ = Eigen::Matrix3d::Zero();
@@ -203,7 +211,17 @@ Registration RegisterContacts(const TriangleMesh& mesh, const std::vector<Eigen:
       JtJ += n * n.transpose();
       Jtr += n * n.dot(p + t - s.point);
     }
-    Eigen::Vector3d step = -(JtJ + kDamping * Eigen::Matrix3d::Identity()).ldlt().solve(Jtr);
+    // Pseudo-inverse over the well-constrained directions only: along a flat face the scan's
+    // noise would otherwise drag the frame sideways for no real gain.
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(JtJ);
+    Eigen::Vector3d step = Eigen::Vector3d::Zero();
+    const double largest = eigen.eigenvalues().maxCoeff();
+    for (int k = 0; k < 3; ++k) {
+      const double lambda = eigen.eigenvalues()(k);
+      if (lambda < kConstrainedFraction * largest) continue;
+      const Eigen::Vector3d axis = eigen.eigenvectors().col(k);
+      step -= axis * (axis.dot(Jtr) / lambda);
+    }
     if (step.norm() > kMaxStep_m) step *= kMaxStep_m / step.norm();
     // Backtracking: the closest points change under the step, so a full step can overshoot.
     bool improved = false;
@@ -332,6 +350,7 @@ PaperImport ImportPaperTasks(const std::vector<std::filesystem::path>& csv_files
 
     Task task = BaseTask(options, masses, r.object_id, where);
     task.name = "paper/level1/" + r.object_id + "-i" + std::to_string(grasp) + "-d" + std::to_string(desired);
+    task.file = options.out_dir / PaperTaskFileName(task.name);
     task.level = 1;
     task.source = std::string(kSource) + ", Level I, " + r.paper_name + ", hand_poses.csv line " +
                   std::to_string(r.line);
@@ -384,8 +403,21 @@ PaperImport ImportPaperTasks(const std::vector<std::filesystem::path>& csv_files
       }
     }
 
+    // The hand's z axis should run along the fingertip line (formats/README.md); say how far off.
+    for (const auto& [end, X_OH, c1, c2] : {std::tuple{"initial", X_OH_initial, c.initial_c1, c.initial_c2},
+                                            std::tuple{"desired", X_OH_desired, c.desired_c1, c.desired_c2}}) {
+      const double cos_angle = (X_OH.rotation() * Eigen::Vector3d::UnitZ()).dot((c2 - c1).normalized());
+      const double angle_deg = std::acos(std::clamp(cos_angle, -1.0, 1.0)) * 180.0 / 3.14159265358979;
+      if (angle_deg > 1.0) {
+        result.findings.push_back(where + ": " + c.paper_name + " Level III " + end +
+                                  ": the gripper's z axis is " + Fmt(angle_deg, 3) +
+                                  " degrees from the line contact 1 -> contact 2");
+      }
+    }
+
     Task task = BaseTask(options, masses, c.object_id, where);
     task.name = "paper/level3/" + c.object_id + "-task" + std::to_string(c.task_number);
+    task.file = options.out_dir / PaperTaskFileName(task.name);
     task.level = 3;
     task.source = std::string(kSource) + ", Level III, " + c.paper_name + ", region task " +
                   std::to_string(c.task_number) + ", level3_contacts.csv line " + std::to_string(c.line);

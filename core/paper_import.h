@@ -41,7 +41,9 @@ struct Registration {
 };
 
 struct PaperImport {
-  std::vector<Task> tasks;            // 100 Level I + 4 Level III for the shipped CSVs
+  // 100 Level I + 4 Level III for the shipped CSVs; each task's `file` is where it belongs in
+  // out_dir, so its relative mesh path already resolves.
+  std::vector<Task> tasks;
   std::vector<Registration> registrations;
   std::vector<std::string> findings;  // data slips and cross-check results, one line each
 };
@@ -50,6 +52,9 @@ struct PaperImport {
 // and column for malformed rows, unknown objects, non-unit quaternions or a missing mesh.
 PaperImport ImportPaperTasks(const std::vector<std::filesystem::path>& csv_files,
                              const PaperImportOptions& options);
+
+// "paper/level1/013_apple-i1-d1" → "level1-013_apple-i1-d1.json".
+std::string PaperTaskFileName(const std::string& task_name);
 
 // The paper's object names (e.g. "Phillips-head screwdriver") → YCB ids; empty when unknown.
 std::string YcbIdOfPaperName(const std::string& paper_name);

@@ -21,7 +21,7 @@ std::string Shown(const Json& value) {
 Json ParseJson(const std::string& text, const std::string& file) {
   try {
     return Json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for 1e999
     std::string what = e.what();
     // "[json.exception.parse_error.101] parse error at line 3, column 5: ..." → drop the tag.
     if (const auto pos = what.find("] "); pos != std::string::npos) what = what.substr(pos + 2);

@@ -62,9 +62,9 @@ class JsonNode {
   std::string path_;
 };
 
-// |‖q‖ − 1| allowed in files; the paper's own quaternions are rounded to three decimals (‖q‖ off
-// by up to 5e-4).
-inline constexpr double kUnitQuatTolerance = 1e-3;
+// |‖q‖ − 1| allowed in files before normalising: quaternions typed with two decimals (as people
+// copy them from a tracker's display) are off by up to 0.01; anything further is a mistake.
+inline constexpr double kUnitQuatTolerance = 1e-2;
 
 // {"position": [...], "orientation_wxyz": [...]}.
 Json PoseToJson(const Pose& pose);

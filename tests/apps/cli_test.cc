@@ -1,0 +1,168 @@
+// Golden-behaviour tests of the ihmbench binary: exit codes, one-line errors, what it prints.
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kRoot = IHM_SOURCE_ROOT;
+const fs::path kBinary = fs::path(IHM_BINARY_DIR) / "ihmbench";
+
+struct Result {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+std::string ReadAll(const fs::path& file) {
+  std::ifstream in(file);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+Result RunIhmbench(const std::string& arguments) {
+  const fs::path dir = fs::temp_directory_path() / "ihm_cli_test";
+  fs::create_directories(dir);
+  const fs::path out = dir / "stdout", err = dir / "stderr";
+  const std::string command = "cd '" + kRoot.string() + "' && '" + kBinary.string() + "' " + arguments +
+                              " >'" + out.string() + "' 2>'" + err.string() + "' </dev/null";
+  const int status = std::system(command.c_str());
+  Result r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  r.out = ReadAll(out);
+  r.err = ReadAll(err);
+  return r;
+}
+
+int CountLines(const std::string& text) {
+  return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
+}
+
+fs::path BrokenDir() {
+  const fs::path dir = fs::temp_directory_path() / "ihm_cli_broken";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::string ShippedTask() { return ReadAll(kRoot / "scenes" / "tasks" / "paper" / "level3-009_gelatin_box-task2.json"); }
+
+std::string Replace(std::string text, const std::string& from, const std::string& to) {
+  const auto pos = text.find(from);
+  EXPECT_NE(pos, std::string::npos) << from;
+  if (pos != std::string::npos) text.replace(pos, from.size(), to);
+  return text;
+}
+
+TEST(Cli, ValidatesAllShippedTasks) {
+  const Result r = RunIhmbench("tasks validate scenes/tasks/paper");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("validated 104 task files: 104 ok, 0 invalid"), std::string::npos) << r.out;
+  EXPECT_TRUE(r.err.empty()) << r.err;
+}
+
+TEST(Cli, ListsTheShippedTasks) {
+  const Result r = RunIhmbench("tasks list");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("paper/level3/033_spatula-task2"), std::string::npos);
+  EXPECT_NE(r.out.find("104 tasks"), std::string::npos);
+}
+
+// A pile of broken files: each gets exit 2 and exactly one line naming file and problem.
+TEST(Cli, EveryBrokenTaskFileGetsExitTwoAndOneLine) {
+  const fs::path dir = BrokenDir();
+  const std::string good = Replace(ShippedTask(), "../../../data/ycb/", (kRoot / "data" / "ycb").string() + "/");
+  struct Case {
+    const char* file;
+    std::string text;
+    const char* expected;
+  };
+  std::ofstream(dir / "empty.obj") << "v 0 0 0\n";
+  const std::vector<Case> cases = {
+      {"bad_json.json", good.substr(0, 100), "not valid JSON"},
+      {"empty_file.json", "", "not valid JSON"},
+      {"binary.json", std::string("\x00\xff\xfe garbage", 12), "not valid JSON"},
+      {"missing_field.json", Replace(good, "\"mass_kg\": 0.097,", ""), "field 'object.mass_kg': missing"},
+      {"mistyped.json", Replace(good, "\"friction\": 0.5", "\"friction\": [0.5]"), "field 'object.friction': expected a number"},
+      {"nonunit.json", Replace(good, "\"orientation_wxyz\": [\n        1.0,", "\"orientation_wxyz\": [\n        3.0,"),
+       "not a unit quaternion"},
+      {"nan.json", Replace(good, "\"mass_kg\": 0.097", "\"mass_kg\": NaN"), "not valid JSON"},
+      {"level.json", Replace(good, "\"level\": 3", "\"level\": 0"), "field 'level': unknown level 0"},
+      {"version.json", Replace(good, "ihmbench.task/1", "ihmbench.task/7"), "field 'format': unsupported version \"7\""},
+      {"missing_mesh.json", Replace(good, "009_gelatin_box/textured.obj", "009_gelatin_box/nothing.obj"),
+       "field 'object.mesh'"},
+      {"empty_mesh.json", Replace(good, (kRoot / "data" / "ycb" / "009_gelatin_box" / "textured.obj").string(), "empty.obj"),
+       "field 'object.mesh': \"empty.obj\""},
+  };
+  for (const Case& c : cases) {
+    std::ofstream(dir / c.file, std::ios::binary) << c.text;
+    const Result r = RunIhmbench("tasks validate '" + (dir / c.file).string() + "'");
+    EXPECT_EQ(r.exit_code, 2) << c.file << ": " << r.err;
+    EXPECT_EQ(CountLines(r.err), 1) << c.file << ": " << r.err;
+    EXPECT_NE(r.err.find(c.file), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(c.expected), std::string::npos) << c.file << ": " << r.err;
+  }
+  // All at once: one line per broken file, and the good one is still checked.
+  std::ofstream(dir / "good.json") << good;
+  const Result all = RunIhmbench("tasks validate '" + dir.string() + "'");
+  EXPECT_EQ(all.exit_code, 2);
+  EXPECT_EQ(CountLines(all.err), static_cast<int>(cases.size())) << all.err;
+  EXPECT_NE(all.out.find("1 ok, " + std::to_string(cases.size()) + " invalid"), std::string::npos) << all.out;
+}
+
+TEST(Cli, BadFlagsAndPathsGetExitTwoAndOneLine) {
+  for (const char* args : {"tasks validate --bogus x", "frobnicate", "", "tasks validate /no/such/task.json",
+                           "tasks import-paper data/paper/hand_poses.csv --euler xyz",
+                           "tasks import-paper /no/such.csv", "tasks import-paper data/paper/hand_poses.csv --region-radius -1"}) {
+    const Result r = RunIhmbench(args);
+    EXPECT_EQ(r.exit_code, 2) << args << ": " << r.err;
+    EXPECT_EQ(CountLines(r.err), 1) << args << ": " << r.err;
+  }
+}
+
+TEST(Cli, HelpExitsZero) {
+  const Result r = RunIhmbench("--help");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.out.find("tasks"), std::string::npos);
+  EXPECT_NE(r.out.find("demo"), std::string::npos);
+}
+
+TEST(Cli, ImportPaperWritesTheShippedTasksAgain) {
+  const fs::path top = fs::temp_directory_path() / "ihm_cli_import";
+  const fs::path out = top / "scenes" / "tasks" / "paper";
+  fs::remove_all(top);
+  // Mesh paths are written relative to --out, so mirror the repository's layout.
+  fs::create_directories(out);
+  fs::create_directory_symlink(kRoot / "data", top / "data");
+  const Result r = RunIhmbench("tasks import-paper data/paper/hand_poses.csv data/paper/level3_contacts.csv --out '" +
+                       out.string() + "' --ycb '" + (out / "../../../data/ycb").lexically_normal().string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("wrote 100 Level I and 4 Level III tasks"), std::string::npos);
+  EXPECT_NE(r.out.find("data slip"), std::string::npos);
+  int files = 0;
+  for (const auto& entry : fs::directory_iterator(out)) {
+    ++files;
+    EXPECT_EQ(ReadAll(entry.path()), ReadAll(kRoot / "scenes" / "tasks" / "paper" / entry.path().filename()))
+        << entry.path();
+  }
+  EXPECT_EQ(files, 104);
+}
+
+TEST(Cli, DemoRunsOnTheShippedData) {
+  const fs::path out = fs::temp_directory_path() / "ihm_cli_demo";
+  fs::remove_all(out);
+  const Result r = RunIhmbench("demo --out '" + out.string() + "'");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("Validated 104 task files"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("not built yet"), std::string::npos) << r.out;
+  EXPECT_EQ(CountLines(ReadAll(out / "tasks.csv")), 105);
+}
+
+}  // namespace

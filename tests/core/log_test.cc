@@ -1,0 +1,150 @@
+#include "core/log.h"
+
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "tests/support/expect_input_error.h"
+
+namespace ihm {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::InputErrorOf;
+
+const fs::path kExample = fs::path(IHM_SOURCE_ROOT) / "tests" / "data" / "formats" / "log.example.jsonl";
+
+fs::path Temp(const std::string& name, const std::string& content) {
+  const fs::path file = fs::temp_directory_path() / name;
+  std::ofstream(file, std::ios::binary) << content;
+  return file;
+}
+
+std::vector<std::string> Lines(const fs::path& file) {
+  std::ifstream in(file);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+TEST(Log, ReadsTheNormativeExample) {
+  LogReader reader(kExample);
+  const LogHeader& h = reader.header();
+  EXPECT_EQ(h.task, "paper/level3/009_gelatin_box-task2");
+  EXPECT_DOUBLE_EQ(h.dt_s, 0.001);
+  ASSERT_EQ(h.bodies.size(), 7u);
+  EXPECT_EQ(h.FindBody("hand1/finger_left")->hand, 1);
+  EXPECT_EQ(h.FindBody("table")->role, BodyRole::kFixture);
+  LogStep step;
+  ASSERT_TRUE(reader.Next(&step));
+  EXPECT_EQ(step.phase, Phase::kSetup);
+  EXPECT_EQ(step.contacts.size(), 2u);
+  EXPECT_DOUBLE_EQ(step.contacts[0].normal_force_n, 5.1);
+  ASSERT_TRUE(reader.Next(&step));
+  EXPECT_EQ(step.phase, Phase::kHoldInitial);
+  EXPECT_TRUE(step.X_WB.at("hand0/palm").translation().isApprox(Eigen::Vector3d(0.5, 0, 0.38)));
+  EXPECT_FALSE(reader.Next(&step));
+  EXPECT_FALSE(reader.truncated_last_line().has_value());
+}
+
+TEST(Log, WriterOutputReadsBackTheSame) {
+  LogReader reader(kExample);
+  const fs::path out = fs::temp_directory_path() / "ihm_log_roundtrip.jsonl";
+  {
+    LogWriter writer(out, reader.header());
+    LogStep step;
+    while (reader.Next(&step)) writer.Write(step);
+    writer.Close();
+  }
+  LogReader again(out);
+  EXPECT_EQ(LogHeaderToJsonLine(again.header()), LogHeaderToJsonLine(reader.header()));
+  LogStep a, b;
+  LogReader first(kExample);
+  while (first.Next(&a)) {
+    ASSERT_TRUE(again.Next(&b));
+    EXPECT_EQ(LogStepToJsonLine(a), LogStepToJsonLine(b));
+  }
+  EXPECT_FALSE(again.Next(&b));
+}
+
+TEST(Log, ATornLastLineEndsTheStreamAndIsReported) {
+  const auto lines = Lines(kExample);
+  const std::string torn = lines[0] + "\n" + lines[1] + "\n" + lines[2].substr(0, lines[2].size() / 2);
+  LogReader reader(Temp("ihm_log_torn.jsonl", torn));
+  LogStep step;
+  EXPECT_TRUE(reader.Next(&step));
+  EXPECT_FALSE(reader.Next(&step));
+  ASSERT_TRUE(reader.truncated_last_line().has_value());
+  EXPECT_EQ(*reader.truncated_last_line(), 3);
+}
+
+TEST(Log, ABadLineInTheMiddleIsAnErrorWithItsLineNumber) {
+  const auto lines = Lines(kExample);
+  const std::string text = lines[0] + "\n" + lines[1].substr(0, 20) + "\n" + lines[2] + "\n";
+  LogReader reader(Temp("ihm_log_bad_middle.jsonl", text));
+  LogStep step;
+  const std::string message = InputErrorOf([&] { reader.Next(&step); });
+  EXPECT_NE(message.find("ihm_log_bad_middle.jsonl:2: not valid JSON"), std::string::npos) << message;
+}
+
+struct Case {
+  const char* name;
+  std::string header;
+  std::string step;
+  const char* expected;
+};
+
+std::string ExampleHeader() { return Lines(kExample)[0]; }
+std::string ExampleStep() { return Lines(kExample)[1]; }
+
+std::string Replace(std::string text, const std::string& from, const std::string& to) {
+  const auto pos = text.find(from);
+  if (pos != std::string::npos) text.replace(pos, from.size(), to);
+  return text;
+}
+
+TEST(Log, MalformedHeadersAndStepsAreRejected) {
+  const std::vector<Case> cases = {
+      {"version", Replace(ExampleHeader(), "ihmbench.log/1", "ihmbench.log/3"), ExampleStep(),
+       ":1: field 'format': unsupported version \"3\""},
+      {"role", Replace(ExampleHeader(), "\"role\": \"ground\"", "\"role\": \"sky\""), ExampleStep(),
+       "field 'bodies[6].role': unknown role \"sky\""},
+      {"two objects", Replace(ExampleHeader(), "\"name\": \"table\", \"role\": \"fixture\"", "\"name\": \"table\", \"role\": \"object\""),
+       ExampleStep(), "exactly one body must have role \"object\", found 2"},
+      {"hand index", Replace(ExampleHeader(), "\"role\": \"hand\", \"hand\": 1", "\"role\": \"hand\""), ExampleStep(),
+       "field 'bodies[4].hand': missing"},
+      {"undeclared contact body", ExampleHeader(), Replace(ExampleStep(), "\"b\": \"hand0/finger_left\"", "\"b\": \"ghost\""),
+       ":2: field 'contacts[0].b': body \"ghost\" is not declared in the header"},
+      {"undeclared pose", ExampleHeader(), Replace(ExampleStep(), "\"hand0/palm\":", "\"hand9/palm\":"),
+       "field 'poses.hand9/palm': body \"hand9/palm\" is not declared"},
+      {"phase", ExampleHeader(), Replace(ExampleStep(), "\"setup\"", "\"warmup\""), "field 'phase': unknown phase \"warmup\""},
+      {"negative force", ExampleHeader(), Replace(ExampleStep(), "\"normal_force_n\": 5.1", "\"normal_force_n\": -5.1"),
+       "field 'contacts[0].normal_force_n': must be >= 0"},
+      {"quaternion", ExampleHeader(), Replace(ExampleStep(), "\"orientation_wxyz\": [1, 0, 0, 0]", "\"orientation_wxyz\": [0, 0, 0, 0]"),
+       "field 'poses.object.orientation_wxyz': not a unit quaternion (norm 0"},
+  };
+  for (const Case& c : cases) {
+    const fs::path file = Temp("ihm_log_case.jsonl", c.header + "\n" + c.step + "\n");
+    const std::string message = InputErrorOf([&] {
+      LogReader reader(file);
+      LogStep step;
+      while (reader.Next(&step)) {
+      }
+    });
+    EXPECT_NE(message.find(c.expected), std::string::npos) << c.name << ": " << message;
+  }
+}
+
+TEST(Log, TimeGoingBackIsRejected) {
+  const auto lines = Lines(kExample);
+  const std::string text = lines[0] + "\n" + lines[2] + "\n" + lines[1] + "\n";
+  LogReader reader(Temp("ihm_log_time.jsonl", text));
+  LogStep step;
+  ASSERT_TRUE(reader.Next(&step));
+  const std::string message = InputErrorOf([&] { reader.Next(&step); });
+  EXPECT_NE(message.find(":3: field 't': time goes back"), std::string::npos) << message;
+}
+
+}  // namespace
+}  // namespace ihm

@@ -1,0 +1,164 @@
+#include "core/task.h"
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+
+#include <gtest/gtest.h>
+
+#include "core/task_assets.h"
+#include "tests/support/expect_input_error.h"
+
+namespace ihm {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::InputErrorOf;
+
+const fs::path kRoot = IHM_SOURCE_ROOT;
+const fs::path kExample = kRoot / "tests" / "data" / "formats" / "task.example.json";
+
+std::string ReadAll(const fs::path& file) {
+  std::ifstream in(file);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+TEST(Task, ReadsTheNormativeExample) {
+  const Task task = ReadTask(kExample);
+  EXPECT_EQ(task.name, "paper/level3/009_gelatin_box-task2");
+  EXPECT_EQ(task.level, 3);
+  EXPECT_EQ(task.object.id, "009_gelatin_box");
+  EXPECT_DOUBLE_EQ(task.object.mass_kg, 0.097);
+  EXPECT_TRUE(task.object.X_MO.translation().isApprox(Eigen::Vector3d(-0.02277, -0.00824, 0.01449)));
+  ASSERT_TRUE(task.desired.X_OH.has_value());
+  // orientation_wxyz [0.643, 0, 0, 0.766]: w first, normalised on reading.
+  const auto q = task.desired.X_OH->quat_wxyz();
+  EXPECT_NEAR(q[0], 0.643 / std::hypot(0.643, 0.766), 1e-12);
+  EXPECT_NEAR(q[3], 0.766 / std::hypot(0.643, 0.766), 1e-12);
+  ASSERT_EQ(task.initial.contacts_O.size(), 2u);
+  EXPECT_EQ(task.desired.contact_region->kind, ContactRegion::Kind::kAroundContacts);
+  EXPECT_DOUBLE_EQ(task.desired.contact_region->radius_m, 0.01);
+  EXPECT_EQ(task.mesh_path(), (kExample.parent_path() / "../../data/ycb/009_gelatin_box/textured.obj").lexically_normal());
+}
+
+TEST(Task, RoundTripsThroughItsWriter) {
+  const Task first = ReadTask(kExample);
+  const std::string text = TaskToJsonText(first);
+  const Task second = ParseTask(text, kExample);
+  EXPECT_EQ(TaskToJsonText(second), text);
+  EXPECT_EQ(second.name, first.name);
+  EXPECT_TRUE(second.desired.X_OH->IsApprox(*first.desired.X_OH, 1e-15));
+  // Same nesting and field order as the example.
+  EXPECT_LT(text.find("\"format\""), text.find("\"name\""));
+  EXPECT_LT(text.find("\"object\""), text.find("\"initial\""));
+  EXPECT_NE(text.find("\"orientation_wxyz\""), std::string::npos);
+}
+
+TEST(Task, FaceAndMeshRegionsRoundTrip) {
+  std::string text = ReadAll(kExample);
+  text = std::regex_replace(text, std::regex(R"("contact_region": \{\s*"around_contacts": \{\s*"radius_m": 0.01\s*\}\s*\})"),
+                            R"("contact_region": {"faces": [1, 2, 3]})", std::regex_constants::format_first_only);
+  Task task = ParseTask(text, kExample);
+  ASSERT_EQ(task.initial.contact_region->kind, ContactRegion::Kind::kFaces);
+  EXPECT_EQ(task.initial.contact_region->faces, (std::vector<int>{1, 2, 3}));
+  task.desired.contact_region = ContactRegion{ContactRegion::Kind::kMesh, "regions/cd.stl", {}, 0.0};
+  const Task again = ParseTask(TaskToJsonText(task), kExample);
+  EXPECT_EQ(again.desired.contact_region->kind, ContactRegion::Kind::kMesh);
+  EXPECT_EQ(again.desired.contact_region->mesh, fs::path("regions/cd.stl"));
+}
+
+struct Malformed {
+  const char* what;
+  std::string (*edit)(std::string);
+  const char* expected;  // substring of the one-line message (field and value)
+};
+
+std::string Replace(std::string text, const std::string& from, const std::string& to) {
+  const auto pos = text.find(from);
+  EXPECT_NE(pos, std::string::npos) << from;
+  if (pos != std::string::npos) text.replace(pos, from.size(), to);
+  return text;
+}
+
+const Malformed kMalformed[] = {
+    {"bad JSON", [](std::string t) { return t.substr(0, t.size() / 2); }, "not valid JSON"},
+    {"wrong format version", [](std::string t) { return Replace(t, "ihmbench.task/1", "ihmbench.task/2"); },
+     "field 'format': unsupported version \"2\""},
+    {"not a task", [](std::string t) { return Replace(t, "ihmbench.task/1", "ihmbench.scene/1"); },
+     "is not a ihmbench.task file"},
+    {"missing format", [](std::string t) { return Replace(t, "\"format\": \"ihmbench.task/1\",", ""); },
+     "field 'format': missing"},
+    {"missing name", [](std::string t) { return Replace(t, "\"name\": \"paper/level3/009_gelatin_box-task2\",", ""); },
+     "field 'name': missing"},
+    {"unknown level", [](std::string t) { return Replace(t, "\"level\": 3", "\"level\": 4"); },
+     "field 'level': unknown level 4"},
+    {"mistyped level", [](std::string t) { return Replace(t, "\"level\": 3", "\"level\": \"three\""); },
+     "field 'level': expected an integer, got \"three\""},
+    {"mistyped mass", [](std::string t) { return Replace(t, "\"mass_kg\": 0.097", "\"mass_kg\": \"heavy\""); },
+     "field 'object.mass_kg': expected a number, got \"heavy\""},
+    {"negative mass", [](std::string t) { return Replace(t, "\"mass_kg\": 0.097", "\"mass_kg\": -1"); },
+     "field 'object.mass_kg': must be > 0, got -1"},
+    {"infinite number", [](std::string t) { return Replace(t, "\"mass_kg\": 0.097", "\"mass_kg\": 1e999"); },
+     "not valid JSON: number overflow parsing '1e999'"},
+    {"NaN literal", [](std::string t) { return Replace(t, "\"mass_kg\": 0.097", "\"mass_kg\": NaN"); },
+     "not valid JSON"},
+    {"non-unit quaternion",
+     [](std::string t) { return Replace(t, "0.643,\n        0.0,\n        0.0,\n        0.766", "0.9,\n        0.0,\n        0.0,\n        0.766"); },
+     "field 'desired.hand_pose.orientation_wxyz': not a unit quaternion (norm 1.18"},
+    {"short position",
+     [](std::string t) { return Replace(t, "-0.02,\n        -0.03,\n        -0.00115\n", "-0.02,\n        -0.03\n"); },
+     "field 'initial.hand_pose.position': expected an array of 3 numbers"},
+    {"missing hand pose for level III",
+     [](std::string t) { return Replace(t, "\"desired\": {\n    \"hand_pose\"", "\"desired\": {\n    \"hand_pose_typo\""); },
+     "field 'desired': a Level III task needs desired.hand_pose"},
+    {"unknown region kind", [](std::string t) { return Replace(t, "\"around_contacts\"", "\"around_points\""); },
+     "field 'initial.contact_region': unknown contact region kind around_points"},
+    {"zero radius", [](std::string t) { return Replace(t, "\"radius_m\": 0.01", "\"radius_m\": 0"); },
+     "field 'initial.contact_region.around_contacts.radius_m': must be > 0"},
+    {"top level array", [](std::string) { return std::string("[1, 2]"); }, "expected a JSON object at top level"},
+};
+
+class TaskMalformed : public ::testing::TestWithParam<Malformed> {};
+
+TEST_P(TaskMalformed, IsRejectedWithFileFieldAndValue) {
+  const Malformed& m = GetParam();
+  const std::string text = m.edit(ReadAll(kExample));
+  const std::string message = InputErrorOf([&] { ParseTask(text, "broken/task.json"); });
+  EXPECT_NE(message.find("broken/task.json: "), std::string::npos) << m.what << ": " << message;
+  EXPECT_NE(message.find(m.expected), std::string::npos) << m.what << ": " << message;
+  EXPECT_EQ(message.find('\n'), std::string::npos) << m.what;
+}
+
+INSTANTIATE_TEST_SUITE_P(AllCases, TaskMalformed, ::testing::ValuesIn(kMalformed));
+
+TEST(TaskAssets, MissingAndEmptyMeshesAreNamedWithTheTaskField) {
+  const fs::path dir = fs::temp_directory_path() / "ihm_task_assets_test";
+  fs::create_directories(dir);
+  std::string text = ReadAll(kExample);
+  text = Replace(text, "../../data/ycb/009_gelatin_box/textured.obj", "nowhere/missing.obj");
+  const fs::path missing = dir / "missing.json";
+  std::ofstream(missing) << text;
+  MeshCache cache;
+  std::string message = InputErrorOf([&] { CheckTaskAssets(ReadTask(missing), cache); });
+  EXPECT_NE(message.find("missing.json: field 'object.mesh': \"nowhere/missing.obj\""), std::string::npos) << message;
+  EXPECT_NE(message.find("mesh file not found"), std::string::npos) << message;
+
+  std::ofstream(dir / "empty.obj") << "# no triangles\nv 0 0 0\n";
+  const fs::path empty = dir / "empty.json";
+  std::ofstream(empty) << Replace(text, "nowhere/missing.obj", "empty.obj");
+  message = InputErrorOf([&] { CheckTaskAssets(ReadTask(empty), cache); });
+  EXPECT_NE(message.find("empty.json: field 'object.mesh': \"empty.obj\""), std::string::npos) << message;
+}
+
+TEST(TaskAssets, FaceIndexBeyondTheMeshIsRejected) {
+  Task task = ReadTask(kRoot / "scenes" / "tasks" / "paper" / "level3-009_gelatin_box-task2.json");
+  task.desired.contact_region = ContactRegion{ContactRegion::Kind::kFaces, {}, {0, 16384}, 0.0};
+  MeshCache cache;
+  const std::string message = InputErrorOf([&] { CheckTaskAssets(task, cache); });
+  EXPECT_NE(message.find("field 'desired.contact_region.faces[1]': face 16384 does not exist (the mesh has 16384 triangles)"),
+            std::string::npos)
+      << message;
+}
+
+}  // namespace
+}  // namespace ihm

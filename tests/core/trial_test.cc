@@ -1,0 +1,125 @@
+#include "core/trial.h"
+
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "tests/support/expect_input_error.h"
+
+namespace ihm {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::InputErrorOf;
+
+const fs::path kExample = fs::path(IHM_SOURCE_ROOT) / "tests" / "data" / "formats" / "trial.example.json";
+
+std::string ExampleAsOneLine() {
+  std::ifstream in(kExample);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (char& c : text) {
+    if (c == '\n') c = ' ';
+  }
+  return text;
+}
+
+TEST(Trial, ReadsTheNormativeExample) {
+  const TrialRecord r = ParseTrialLine(ExampleAsOneLine(), "example");
+  EXPECT_EQ(r.task, "paper/level3/009_gelatin_box-task2");
+  EXPECT_EQ(r.strategy_name, "pivot");
+  EXPECT_EQ(*r.seed, 7);
+  EXPECT_EQ(*r.trial, 0);
+  EXPECT_FALSE(*r.setup.discarded);
+  EXPECT_DOUBLE_EQ(*r.setup.errors->err_or_pct, 0.85);
+  ASSERT_EQ(r.reached->contacts.size(), 2u);
+  EXPECT_EQ(*r.reached->contacts[0].mesh, fs::path("grippers/yumi_finger.stl"));
+  EXPECT_TRUE(r.reached->contacts[0].X_OL.has_value());
+  EXPECT_EQ(r.reached->contacts[1].points_O.size(), 1u);
+  EXPECT_EQ(*r.outcome, Outcome::kSuccess);
+  EXPECT_DOUBLE_EQ(*r.metrics->g_min_m, 0.0000648);
+  EXPECT_EQ(r.metrics->geodesic, "heat");
+}
+
+TEST(Trial, RoundTripsAndKeepsTheExampleFieldOrder) {
+  const TrialRecord r = ParseTrialLine(ExampleAsOneLine(), "example");
+  const std::string line = TrialToJsonLine(r);
+  EXPECT_EQ(line.find('\n'), std::string::npos);
+  EXPECT_EQ(TrialToJsonLine(ParseTrialLine(line, "again")), line);
+  const char* order[] = {"\"format\"", "\"task\"", "\"scene\"", "\"strategy\"", "\"engine\"", "\"seed\"",
+                         "\"trial\"", "\"setup\"", "\"reached\"", "\"times\"", "\"outcome\"",
+                         "\"violations\"", "\"metrics\""};
+  for (std::size_t i = 1; i < std::size(order); ++i) {
+    EXPECT_LT(line.find(order[i - 1]), line.find(order[i])) << order[i];
+  }
+}
+
+// What a real-robot user writes by hand: poses and points, no simulator fields.
+TEST(Trial, AcceptsAHandWrittenRealRobotRecord) {
+  const std::string line = R"({"format": "ihmbench.trial/1", "task": "paper/level1/013_apple-i1-d1",
+    "setup": {"hand_pose": {"position": [0.056, 0.044, 0.052], "orientation_wxyz": [1, 0, 0, 0]}},
+    "reached": {"hand_pose": {"position": [0.1, 0.045, 0.016], "orientation_wxyz": [0.9817, -0.0398, 0.1810, -0.0429]}},
+    "times": {"plan_s": 0.5, "exec_s": 1.67}})";
+  const TrialRecord r = ParseTrialLine(line, "robot.jsonl:1");
+  EXPECT_TRUE(r.setup.X_OH.has_value());
+  EXPECT_FALSE(r.outcome.has_value());
+  EXPECT_FALSE(r.metrics.has_value());
+  EXPECT_TRUE(r.reached->contacts.empty());
+  EXPECT_DOUBLE_EQ(*r.times.exec_s, 1.67);
+}
+
+TEST(Trial, UnknownFieldsAndNullMetricsSurviveARewrite) {
+  const std::string line = R"({"format": "ihmbench.trial/1", "task": "t", "lab": {"robot": "yumi"},
+    "metrics": {"err_pos_m": 0.01, "err_pos_pct": null, "err_or_pct": 2.0, "g_euc_m": null,
+                "g_geo_m": null, "g_min_m": null}, "notes": {"err_pos_pct": "s_d = s_i"}})";
+  const TrialRecord r = ParseTrialLine(line, "x");
+  EXPECT_FALSE(r.metrics->err_pos_pct.has_value());
+  const std::string out = TrialToJsonLine(r);
+  EXPECT_NE(out.find("\"err_pos_pct\":null"), std::string::npos) << out;
+  EXPECT_NE(out.find("\"lab\":{\"robot\":\"yumi\"}"), std::string::npos) << out;
+  EXPECT_NE(out.find("\"notes\":{\"err_pos_pct\":\"s_d = s_i\"}"), std::string::npos) << out;
+}
+
+TEST(Trial, FileReaderNamesTheLine) {
+  const fs::path file = fs::temp_directory_path() / "ihm_trials_test.jsonl";
+  std::ofstream(file) << ExampleAsOneLine() << "\n\n" << R"({"format": "ihmbench.trial/1", "task": "t", "outcome": "won"})" << "\n";
+  const std::string message = InputErrorOf([&] { ReadTrials(file); });
+  EXPECT_NE(message.find("ihm_trials_test.jsonl:3: field 'outcome': unknown outcome \"won\""), std::string::npos) << message;
+
+  std::ofstream(file) << ExampleAsOneLine() << "\n" << ExampleAsOneLine() << "\n";
+  const auto records = ReadTrials(file);
+  ASSERT_EQ(records.size(), 2u);
+  WriteTrials(records, file);
+  EXPECT_EQ(ReadTrials(file).size(), 2u);
+}
+
+struct Case {
+  const char* line;
+  const char* expected;
+};
+
+class TrialMalformed : public ::testing::TestWithParam<Case> {};
+
+TEST_P(TrialMalformed, IsRejected) {
+  const std::string message = InputErrorOf([&] { ParseTrialLine(GetParam().line, "r.jsonl:1"); });
+  EXPECT_NE(message.find(GetParam().expected), std::string::npos) << message;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    AllCases, TrialMalformed,
+    ::testing::Values(
+        Case{R"({"format": "ihmbench.trial/2", "task": "t"})", "field 'format': unsupported version \"2\""},
+        Case{R"({"format": "ihmbench.trial/1"})", "field 'task': missing"},
+        Case{R"({"format": "ihmbench.trial/1", "task": "t", "times": {"exec_s": -1}})", "field 'times.exec_s': must be >= 0"},
+        Case{R"({"format": "ihmbench.trial/1", "task": "t", "reached": {"contacts": [{"link": "f"}]}})",
+             "field 'reached.contacts[0]': a contact needs a \"mesh\" or \"points\""},
+        Case{R"({"format": "ihmbench.trial/1", "task": "t", "reached": {"contacts": [{"link": "f", "mesh": "f.stl"}]}})",
+             "needs its \"pose_in_object\""},
+        Case{R"({"format": "ihmbench.trial/1", "task": "t", "setup": {"hand_pose": {"position": [0, 0, "x"], "orientation_wxyz": [1, 0, 0, 0]}}})",
+             "field 'setup.hand_pose.position[2]': expected a number, got \"x\""},
+        Case{R"({"format": "ihmbench.trial/1", "task": "t", "metrics": {"geodesic": "magic"}})",
+             "field 'metrics.geodesic': unknown geodesic method"},
+        Case{R"({"format": "ihmbench.trial/1", "task": "t", )", "not valid JSON"}));
+
+}  // namespace
+}  // namespace ihm
