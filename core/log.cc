@@ -1,5 +1,6 @@
 #include "core/log.h"
 
+#include <algorithm>
 #include <array>
 #include <set>
 
@@ -95,6 +96,10 @@ LogStep ParseStep(const LogHeader& header, const std::string& line, const std::s
     for (const auto& g : grippers->Elements()) {
       GripperState state;
       state.hand = g.At("hand").Int();
+      const bool declared = std::any_of(header.bodies.begin(), header.bodies.end(), [&](const LogBody& b) {
+        return b.role == BodyRole::kHand && b.hand == state.hand;
+      });
+      if (!declared) g.At("hand").Fail("no body of hand " + std::to_string(state.hand) + " is declared in the header");
       state.width_m = g.At("width_m").NonNegativeNumber();
       state.force_n = g.At("force_n").Number();
       step.grippers.push_back(state);

@@ -121,6 +121,8 @@ TEST(Log, MalformedHeadersAndStepsAreRejected) {
       {"phase", ExampleHeader(), Replace(ExampleStep(), "\"setup\"", "\"warmup\""), "field 'phase': unknown phase \"warmup\""},
       {"negative force", ExampleHeader(), Replace(ExampleStep(), "\"normal_force_n\": 5.1", "\"normal_force_n\": -5.1"),
        "field 'contacts[0].normal_force_n': must be >= 0"},
+      {"undeclared hand", ExampleHeader(), Replace(ExampleStep(), "\"grippers\": [{\"hand\": 0", "\"grippers\": [{\"hand\": 5"),
+       "field 'grippers[0].hand': no body of hand 5 is declared"},
       {"quaternion", ExampleHeader(), Replace(ExampleStep(), "\"orientation_wxyz\": [1, 0, 0, 0]", "\"orientation_wxyz\": [0, 0, 0, 0]"),
        "field 'poses.object.orientation_wxyz': not a unit quaternion (norm 0"},
   };
