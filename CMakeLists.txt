@@ -33,6 +33,7 @@ find_package(CLI11 REQUIRED)
 set(IHM_SOURCE_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
 
 add_subdirectory(core)
+add_subdirectory(scoring)
 add_subdirectory(apps)
 
 if(IHM_BUILD_TESTS)

@@ -49,6 +49,22 @@ LinkContact ReadLinkContact(const JsonNode& node) {
   return c;
 }
 
+Json ContactsToJson(const std::vector<LinkContact>& contacts) {
+  Json out = Json::array();
+  for (const auto& c : contacts) {
+    Json cj = {{"link", c.link}};
+    if (c.mesh) cj["mesh"] = c.mesh->generic_string();
+    if (c.X_OL) cj["pose_in_object"] = internal::PoseToJson(*c.X_OL);
+    if (!c.points_O.empty()) {
+      Json points = Json::array();
+      for (const auto& p : c.points_O) points.push_back(internal::Vec3ToJson(p));
+      cj["points"] = points;
+    }
+    out.push_back(cj);
+  }
+  return out;
+}
+
 template <typename T>
 void PutOptional(Json& j, const char* key, const std::optional<T>& value) {
   if (value) {
@@ -88,6 +104,9 @@ TrialRecord ParseTrialLine(const std::string& line, const std::string& where) {
   }
   if (const auto setup = root.Find("setup")) {
     if (const auto pose = setup->Find("hand_pose")) r.setup.X_OH = pose->PoseValue();
+    if (const auto contacts = setup->Find("contacts")) {
+      for (const auto& c : contacts->Elements()) r.setup.contacts.push_back(ReadLinkContact(c));
+    }
     if (const auto errors = setup->Find("errors")) r.setup.errors = ReadPoseErrors(*errors);
     if (const auto discarded = setup->Find("discarded")) r.setup.discarded = discarded->Bool();
   }
@@ -175,6 +194,7 @@ std::string TrialToJsonLine(const TrialRecord& r) {
 
   Json setup = Json::object();
   if (r.setup.X_OH) setup["hand_pose"] = PoseToJson(*r.setup.X_OH);
+  if (!r.setup.contacts.empty()) setup["contacts"] = ContactsToJson(r.setup.contacts);
   if (r.setup.errors) {
     Json e = Json::object();
     PutOptional(e, "err_pos_m", r.setup.errors->err_pos_m);
@@ -190,19 +210,7 @@ std::string TrialToJsonLine(const TrialRecord& r) {
   if (r.reached) {
     Json reached = Json::object();
     if (r.reached->X_OH) reached["hand_pose"] = PoseToJson(*r.reached->X_OH);
-    Json contacts = Json::array();
-    for (const auto& c : r.reached->contacts) {
-      Json cj = {{"link", c.link}};
-      if (c.mesh) cj["mesh"] = c.mesh->generic_string();
-      if (c.X_OL) cj["pose_in_object"] = PoseToJson(*c.X_OL);
-      if (!c.points_O.empty()) {
-        Json points = Json::array();
-        for (const auto& p : c.points_O) points.push_back(internal::Vec3ToJson(p));
-        cj["points"] = points;
-      }
-      contacts.push_back(cj);
-    }
-    reached["contacts"] = contacts;
+    reached["contacts"] = ContactsToJson(r.reached->contacts);
     j["reached"] = reached;
   }
 

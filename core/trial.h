@@ -26,12 +26,6 @@ struct PoseErrors {
   std::optional<double> g_geo_m;
 };
 
-struct TrialSetup {
-  std::optional<Pose> X_OH;  // the "human setup" hand pose Ĥ_i, object frame
-  std::optional<PoseErrors> errors;
-  std::optional<bool> discarded;
-};
-
 // A link of the hand touching the object at the end: its mesh with the pose of the link frame L
 // in the object frame O (X_OL), and/or contact points p_OC.
 struct LinkContact {
@@ -39,6 +33,13 @@ struct LinkContact {
   std::optional<std::filesystem::path> mesh;  // as written (relative to the results file)
   std::optional<Pose> X_OL;
   std::vector<Eigen::Vector3d> points_O;
+};
+
+struct TrialSetup {
+  std::optional<Pose> X_OH;  // the "human setup" hand pose Ĥ_i, object frame
+  std::vector<LinkContact> contacts;  // optional: the setup contacts, for G against C_i
+  std::optional<PoseErrors> errors;
+  std::optional<bool> discarded;
 };
 
 struct TrialReached {

@@ -1,0 +1,39 @@
+#include "scoring/pose_errors.h"
+
+namespace ihm::scoring {
+namespace {
+
+// ‖s_d − s_i‖ below this is "the same position": the percentage would divide by ~0.
+constexpr double kSamePosition_m = 1e-9;
+
+PoseError Compare(const Pose& X_target, const Pose& X_actual, const std::optional<double>& normaliser_m) {
+  PoseError e;
+  e.err_pos_m = (X_target.translation() - X_actual.translation()).norm();
+  e.err_or_pct = 100.0 * QuatDistance(X_target.rotation(), X_actual.rotation());
+  if (!normaliser_m) {
+    e.err_pos_pct_reason = "undefined: the task has no desired hand pose to normalise by";
+  } else if (*normaliser_m <= kSamePosition_m) {
+    e.err_pos_pct_reason = "undefined: the desired and initial hand positions coincide (s_d = s_i)";
+  } else {
+    e.err_pos_pct = 100.0 * e.err_pos_m / *normaliser_m;
+  }
+  return e;
+}
+
+}  // namespace
+
+PoseError ReachedPoseError(const Pose& X_OH_desired, const Pose& X_OH_reached, const Pose& X_OH_initial) {
+  return Compare(X_OH_desired, X_OH_reached, (X_OH_desired.translation() - X_OH_initial.translation()).norm());
+}
+
+PoseError SetupPoseError(const Pose& X_OH_initial, const Pose& X_OH_setup, const std::optional<Pose>& X_OH_desired) {
+  std::optional<double> normaliser;
+  if (X_OH_desired) normaliser = (X_OH_desired->translation() - X_OH_initial.translation()).norm();
+  return Compare(X_OH_initial, X_OH_setup, normaliser);
+}
+
+bool SetupDiscarded(const PoseError& setup, double limit_pct) {
+  return setup.err_or_pct > limit_pct || (setup.err_pos_pct && *setup.err_pos_pct > limit_pct);
+}
+
+}  // namespace ihm::scoring

@@ -1,0 +1,123 @@
+#include "scoring/spatial_index.h"
+
+#include <algorithm>
+#include <limits>
+#include <numeric>
+
+namespace ihm::scoring {
+
+PointKdTree::PointKdTree(std::vector<Eigen::Vector3d> points) : points_(std::move(points)) {
+  std::vector<int> ids(points_.size());
+  std::iota(ids.begin(), ids.end(), 0);
+  nodes_.reserve(points_.size());
+  root_ = Build(ids, 0, static_cast<int>(ids.size()), 0);
+}
+
+int PointKdTree::Build(std::vector<int>& ids, int begin, int end, int depth) {
+  if (begin >= end) return -1;
+  // Split on the widest axis of this subset at its median.
+  Eigen::AlignedBox3d box;
+  for (int i = begin; i < end; ++i) box.extend(points_[ids[i]]);
+  int axis = 0;
+  box.sizes().maxCoeff(&axis);
+  const int mid = (begin + end) / 2;
+  std::nth_element(ids.begin() + begin, ids.begin() + mid, ids.begin() + end,
+                   [&](int a, int b) { return points_[a][axis] < points_[b][axis]; });
+  const int node = static_cast<int>(nodes_.size());
+  nodes_.push_back({ids[mid], axis});
+  const int left = Build(ids, begin, mid, depth + 1);
+  const int right = Build(ids, mid + 1, end, depth + 1);
+  nodes_[node].left = left;
+  nodes_[node].right = right;
+  return node;
+}
+
+void PointKdTree::Search(int node, const Eigen::Vector3d& q, int exclude, int* best, double* best_d2) const {
+  if (node < 0) return;
+  const Node& n = nodes_[node];
+  const Eigen::Vector3d& p = points_[n.point];
+  if (n.point != exclude) {
+    const double d2 = (p - q).squaredNorm();
+    if (d2 < *best_d2) {
+      *best_d2 = d2;
+      *best = n.point;
+    }
+  }
+  const double delta = q[n.axis] - p[n.axis];
+  const int near = delta < 0 ? n.left : n.right;
+  const int far = delta < 0 ? n.right : n.left;
+  Search(near, q, exclude, best, best_d2);
+  if (delta * delta < *best_d2) Search(far, q, exclude, best, best_d2);
+}
+
+int PointKdTree::Nearest(const Eigen::Vector3d& q, int exclude) const {
+  int best = -1;
+  double best_d2 = std::numeric_limits<double>::infinity();
+  Search(root_, q, exclude, &best, &best_d2);
+  return best;
+}
+
+TriangleBvh::TriangleBvh(const TriangleMesh& mesh) {
+  const int n = static_cast<int>(mesh.faces.size());
+  face_boxes_.resize(n);
+  centroids_.resize(n);
+  for (int f = 0; f < n; ++f) {
+    Eigen::AlignedBox3d box;
+    for (int k = 0; k < 3; ++k) box.extend(mesh.vertices[mesh.faces[f][k]]);
+    face_boxes_[f] = box;
+    centroids_[f] = box.center();
+  }
+  order_.resize(n);
+  std::iota(order_.begin(), order_.end(), 0);
+  nodes_.reserve(2 * n / 4 + 2);
+  root_ = Build(0, n);
+}
+
+int TriangleBvh::Build(int begin, int end) {
+  if (begin >= end) return -1;
+  Node node;
+  Eigen::AlignedBox3d centre_box;
+  for (int i = begin; i < end; ++i) {
+    node.box.extend(face_boxes_[order_[i]]);
+    centre_box.extend(centroids_[order_[i]]);
+  }
+  constexpr int kLeafSize = 4;
+  const int index = static_cast<int>(nodes_.size());
+  if (end - begin <= kLeafSize) {
+    node.first = begin;
+    node.count = end - begin;
+    nodes_.push_back(node);
+    return index;
+  }
+  int axis = 0;
+  centre_box.sizes().maxCoeff(&axis);
+  const int mid = (begin + end) / 2;
+  std::nth_element(order_.begin() + begin, order_.begin() + mid, order_.begin() + end,
+                   [&](int a, int b) { return centroids_[a][axis] < centroids_[b][axis]; });
+  nodes_.push_back(node);
+  const int left = Build(begin, mid);
+  const int right = Build(mid, end);
+  nodes_[index].left = left;
+  nodes_[index].right = right;
+  return index;
+}
+
+void TriangleBvh::Overlapping(const Eigen::AlignedBox3d& box, std::vector<int>* faces) const {
+  if (root_ < 0) return;
+  std::vector<int> stack = {root_};
+  while (!stack.empty()) {
+    const Node& n = nodes_[stack.back()];
+    stack.pop_back();
+    if (!n.box.intersects(box)) continue;
+    if (n.count > 0) {
+      for (int i = n.first; i < n.first + n.count; ++i) {
+        if (face_boxes_[order_[i]].intersects(box)) faces->push_back(order_[i]);
+      }
+      continue;
+    }
+    if (n.left >= 0) stack.push_back(n.left);
+    if (n.right >= 0) stack.push_back(n.right);
+  }
+}
+
+}  // namespace ihm::scoring

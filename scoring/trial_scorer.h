@@ -1,0 +1,47 @@
+#pragma once
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/task.h"
+#include "core/task_assets.h"
+#include "core/trial.h"
+#include "scoring/contact_error.h"
+#include "scoring/object_model.h"
+#include "scoring/pose_errors.h"
+
+namespace ihm::scoring {
+
+struct ScoreOptions {
+  GeodesicMethod geodesic = GeodesicMethod::kHeat;
+  double touch_tolerance_m = kTouchTolerance_m;
+  double discard_pct = kSetupDiscardPct;
+};
+
+// Fills the setup errors, the discard decision and the metrics of trial records. Objects are
+// prepared once (ObjectModel) and desired regions once per task, then reused for every trial.
+// Not thread-safe: one scorer per thread.
+class TrialScorer {
+ public:
+  explicit TrialScorer(ScoreOptions options = {});
+
+  // Scores `trial` against `task`. Paths in the trial (link meshes) resolve against
+  // `trial_dir`. Metrics that cannot be computed are null with the reason in trial->notes.
+  // Throws InputError for a missing link mesh and the like.
+  void Score(const Task& task, TrialRecord* trial, const std::filesystem::path& trial_dir);
+
+  // The prepared object of a task (built on first use).
+  ObjectModel& Object(const Task& task);
+
+ private:
+  const std::vector<int>& Region(const Task& task, const GraspSpec& grasp, const char* end);
+
+  ScoreOptions options_;
+  MeshCache meshes_;
+  std::map<std::string, std::unique_ptr<ObjectModel>> objects_;  // key: mesh path + X_MO
+  std::map<std::string, std::vector<int>> regions_;               // key: task name + end
+};
+
+}  // namespace ihm::scoring
