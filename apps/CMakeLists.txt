@@ -5,6 +5,9 @@ add_executable(ihmbench
   paths.cc
   tasks_commands.cc
   demo_command.cc
+  report_command.cc
+  score_command.cc
+  task_index.cc
 )
-target_link_libraries(ihmbench PRIVATE ihm::core CLI11::CLI11 ihm_warnings)
+target_link_libraries(ihmbench PRIVATE ihm::core ihm::scoring CLI11::CLI11 ihm_warnings)
 target_compile_definitions(ihmbench PRIVATE IHM_SOURCE_ROOT="${IHM_SOURCE_ROOT}")

@@ -28,6 +28,22 @@ struct TasksImportPaperOptions {
 };
 int RunTasksImportPaper(const TasksImportPaperOptions& options);
 
+struct ScoreCommandOptions {
+  std::string trials_file;
+  std::string out_file;                 // default: <trials>.scored.jsonl beside the input
+  std::vector<std::string> task_paths;  // default: <root>/scenes/tasks
+  std::string geodesic = "heat";        // or "exact"
+  double touch_tolerance_m = 0.001;
+};
+int RunScore(const ScoreCommandOptions& options);
+
+struct ReportCommandOptions {
+  std::vector<std::string> results_files;
+  std::string out_dir = "report";
+  std::vector<std::string> task_paths;  // default: <root>/scenes/tasks
+};
+int RunReport(const ReportCommandOptions& options);
+
 struct DemoOptions {
   std::string out_dir = "demo-out";
 };

@@ -48,6 +48,25 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
 
+  ScoreCommandOptions score;
+  CLI::App* score_cmd = app.add_subcommand("score", "Fill the metrics of recorded trials (simulated or real robot)");
+  score_cmd->add_option("--trials", score.trials_file, "ihmbench.trial/1 JSON Lines file")->required()->check(CLI::ExistingFile);
+  score_cmd->add_option("--out", score.out_file, "Output file (default: <trials>.scored.jsonl)");
+  score_cmd->add_option("--tasks", score.task_paths, "Task files or folders (default: the shipped tasks)");
+  score_cmd->add_option("--geodesic", score.geodesic, "Geodesic distances: heat (refined, default) or exact")
+      ->check(CLI::IsMember({"heat", "exact"}))
+      ->capture_default_str();
+  score_cmd->add_option("--touch-tolerance", score.touch_tolerance_m,
+                        "Distance (m) under which a link touches the object without penetrating")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+
+  ReportCommandOptions report;
+  CLI::App* report_cmd = app.add_subcommand("report", "Tables and box plots like the paper's from scored trials");
+  report_cmd->add_option("results", report.results_files, "Scored ihmbench.trial/1 files")->required()->check(CLI::ExistingFile);
+  report_cmd->add_option("--out", report.out_dir, "Output folder")->capture_default_str();
+  report_cmd->add_option("--tasks", report.task_paths, "Task files or folders (default: the shipped tasks)");
+
   DemoOptions demo;
   CLI::App* demo_cmd = app.add_subcommand("demo", "Run the default job on the shipped data");
   demo_cmd->add_option("--out", demo.out_dir, "Output folder")->capture_default_str();
@@ -65,6 +84,8 @@ int main(int argc, char** argv) {
     if (list_cmd->parsed()) return RunTasksList(list);
     if (validate_cmd->parsed()) return RunTasksValidate(validate);
     if (import_cmd->parsed()) return RunTasksImportPaper(import);
+    if (score_cmd->parsed()) return RunScore(score);
+    if (report_cmd->parsed()) return RunReport(report);
     if (demo_cmd->parsed()) return RunDemo(demo);
   } catch (const ihm::InputError& e) {
     std::fprintf(stderr, "%s\n", e.what());

@@ -248,7 +248,7 @@ std::string TrialToJsonLine(const TrialRecord& r) {
   return j.dump();
 }
 
-std::vector<TrialRecord> ReadTrials(const std::filesystem::path& file) {
+std::vector<TrialRecord> ReadTrials(const std::filesystem::path& file, std::vector<int>* line_numbers) {
   const std::string text = internal::ReadTextFile(file, "trials");
   std::vector<TrialRecord> records;
   std::size_t start = 0;
@@ -261,6 +261,7 @@ std::vector<TrialRecord> ReadTrials(const std::filesystem::path& file) {
     start = end + 1;
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
     records.push_back(ParseTrialLine(line, file.string() + ":" + std::to_string(line_number)));
+    if (line_numbers != nullptr) line_numbers->push_back(line_number);
   }
   return records;
 }

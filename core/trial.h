@@ -97,8 +97,8 @@ TrialRecord ParseTrialLine(const std::string& line, const std::string& where);
 std::string TrialToJsonLine(const TrialRecord& record);
 
 // Reads every record of a JSON Lines file (blank lines skipped). The first bad line throws
-// InputError naming "file:line" and the field.
-std::vector<TrialRecord> ReadTrials(const std::filesystem::path& file);
+// InputError naming "file:line" and the field. *line_numbers, if given, gets each record's line.
+std::vector<TrialRecord> ReadTrials(const std::filesystem::path& file, std::vector<int>* line_numbers = nullptr);
 // Writes records, one per line, replacing the file atomically.
 void WriteTrials(const std::vector<TrialRecord>& records, const std::filesystem::path& file);
 

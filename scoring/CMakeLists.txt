@@ -9,6 +9,9 @@ add_library(ihm_scoring
   object_model.cc
   contact_error.cc
   trial_scorer.cc
+  statistics.cc
+  box_plot_svg.cc
+  report.cc
   internal/cgal_geodesics.cc
 )
 add_library(ihm::scoring ALIAS ihm_scoring)

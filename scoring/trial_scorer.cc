@@ -64,9 +64,13 @@ void TrialScorer::Score(const Task& task, TrialRecord* trial, const std::filesys
       trial->outcome = Outcome::kDiscarded;
       std::ostringstream cause;
       cause.precision(3);
-      cause << "setup error above " << options_.discard_pct << " %: position "
-            << (setup.err_pos_pct ? std::to_string(*setup.err_pos_pct) : std::string("n/a")) << " %, orientation "
-            << setup.err_or_pct << " %";
+      cause << "setup error above " << options_.discard_pct << " %: position ";
+      if (setup.err_pos_pct) {
+        cause << *setup.err_pos_pct << " %";
+      } else {
+        cause << "n/a";
+      }
+      cause << ", orientation " << setup.err_or_pct << " %";
       trial->cause = cause.str();
     }
   }

@@ -1,0 +1,351 @@
+#include "scoring/report.h"
+
+#include <fstream>
+#include <functional>
+#include <optional>
+#include <set>
+#include <sstream>
+
+#include "core/input_error.h"
+#include "scoring/box_plot_svg.h"
+#include "scoring/statistics.h"
+
+namespace ihm::scoring {
+namespace {
+
+const char* LevelName(int level) { return level == 1 ? "I" : level == 2 ? "II" : "III"; }
+
+// One trial, flattened, with what the tables need.
+struct Row {
+  const TrialRecord* trial;
+  std::string source;
+  int level;
+  std::string object;
+  std::string method;
+  bool discarded;
+  std::string outcome;  // "success" when the record has none
+};
+
+using Getter = std::function<std::optional<double>(const TrialRecord&)>;
+
+struct Column {
+  const char* header;
+  double scale;  // SI → report unit (cm, %, s)
+  Getter get;
+};
+
+std::optional<double> Scaled(const std::optional<double>& v, double scale) {
+  return v ? std::optional<double>(*v * scale) : std::nullopt;
+}
+
+std::string Fmt(const std::optional<double>& v, int digits = 3) {
+  if (!v) return "–";
+  std::ostringstream out;
+  out.precision(digits);
+  out << *v;
+  return out.str();
+}
+
+std::string Escape(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    if (c == '<') out += "&lt;";
+    else if (c == '>') out += "&gt;";
+    else if (c == '&') out += "&amp;";
+    else out += c;
+  }
+  return out;
+}
+
+std::string CsvField(const std::string& text) {
+  if (text.find_first_of(",\"\n") == std::string::npos) return text;
+  std::string out = "\"";
+  for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+// A percentage of `of` trials, or a dash when there are none.
+std::string PercentText(int n, int of, int digits) {
+  if (of <= 0) return "–";
+  std::ostringstream out;
+  out.precision(digits);
+  out << 100.0 * n / of;
+  return out.str();
+}
+
+std::string CsvNumber(const std::optional<double>& v) { return v ? Fmt(v, 8) : std::string(); }
+
+std::optional<double> MedianOf(const std::vector<const Row*>& rows, const Getter& get, double scale) {
+  std::vector<double> values;
+  for (const Row* r : rows) {
+    if (r->discarded) continue;
+    if (const auto v = get(*r->trial)) values.push_back(*v * scale);
+  }
+  if (values.empty()) return std::nullopt;
+  return Median(values);
+}
+
+const std::vector<Column>& SetupColumns() {
+  static const std::vector<Column> columns = {
+      {"setup err_pos (cm)", 100, [](const TrialRecord& t) { return t.setup.errors ? t.setup.errors->err_pos_m : std::nullopt; }},
+      {"setup err_or %", 1, [](const TrialRecord& t) { return t.setup.errors ? t.setup.errors->err_or_pct : std::nullopt; }},
+      {"setup G_euc (cm)", 100, [](const TrialRecord& t) { return t.setup.errors ? t.setup.errors->g_euc_m : std::nullopt; }},
+      {"setup G_geo (cm)", 100, [](const TrialRecord& t) { return t.setup.errors ? t.setup.errors->g_geo_m : std::nullopt; }},
+  };
+  return columns;
+}
+
+std::optional<double> Metric(const TrialRecord& t, std::optional<double> TrialMetrics::*field) {
+  return t.metrics ? (*t.metrics).*field : std::nullopt;
+}
+
+const std::vector<Column>& ReachedColumns() {
+  static const std::vector<Column> columns = {
+      {"err_pos (cm)", 100, [](const TrialRecord& t) { return Metric(t, &TrialMetrics::err_pos_m); }},
+      {"err_pos %", 1, [](const TrialRecord& t) { return Metric(t, &TrialMetrics::err_pos_pct); }},
+      {"err_or %", 1, [](const TrialRecord& t) { return Metric(t, &TrialMetrics::err_or_pct); }},
+      {"G_euc (cm)", 100, [](const TrialRecord& t) { return Metric(t, &TrialMetrics::g_euc_m); }},
+      {"G_geo (cm)", 100, [](const TrialRecord& t) { return Metric(t, &TrialMetrics::g_geo_m); }},
+      {"G_min (cm)", 100, [](const TrialRecord& t) { return Metric(t, &TrialMetrics::g_min_m); }},
+  };
+  return columns;
+}
+
+const std::vector<Column>& TimeColumns() {
+  static const std::vector<Column> columns = {
+      {"plan (s)", 1, [](const TrialRecord& t) { return t.times.plan_s; }},
+      {"execution (s)", 1, [](const TrialRecord& t) { return t.times.exec_s; }},
+      {"offline (s)", 1, [](const TrialRecord& t) { return t.times.offline_s; }},
+  };
+  return columns;
+}
+
+// "2 dropped, 1 violation (R-hold)" over the non-discarded trials.
+std::string FailureCauses(const std::vector<const Row*>& rows, int* failed) {
+  std::map<std::string, int> causes;
+  *failed = 0;
+  for (const Row* r : rows) {
+    if (r->discarded || r->outcome == "success") continue;
+    ++*failed;
+    std::string cause = r->outcome;
+    if (r->outcome == "violation" && !r->trial->violations.empty()) cause += " (" + r->trial->violations[0].rule + ")";
+    else if (!r->trial->cause.empty()) cause += " (" + r->trial->cause + ")";
+    ++causes[cause];
+  }
+  std::string text;
+  for (const auto& [cause, n] : causes) text += (text.empty() ? "" : "; ") + std::to_string(n) + " " + cause;
+  return text.empty() ? "none" : text;
+}
+
+void WriteFile(const std::filesystem::path& file, const std::string& text, ReportSummary* summary) {
+  std::ofstream out(file, std::ios::binary | std::ios::trunc);
+  out << text;
+  out.close();
+  if (!out) throw InputError(file.string(), "", "cannot write report file");
+  summary->files.push_back(file);
+}
+
+}  // namespace
+
+ReportSummary WriteReport(const ReportInput& input, const std::map<std::string, Task>& tasks,
+                          const std::filesystem::path& out_dir) {
+  std::filesystem::create_directories(out_dir);
+  ReportSummary summary;
+  std::vector<Row> rows;
+  for (std::size_t i = 0; i < input.trials.size(); ++i) {
+    const TrialRecord& t = input.trials[i];
+    const Task& task = tasks.at(t.task);
+    const bool discarded = t.setup.discarded.value_or(false) || (t.outcome && *t.outcome == Outcome::kDiscarded);
+    rows.push_back({&t, i < input.sources.size() ? input.sources[i] : "", task.level, task.object.id,
+                    t.strategy_name.empty() ? "(unnamed)" : t.strategy_name, discarded,
+                    discarded ? "discarded" : (t.outcome ? OutcomeName(*t.outcome) : "success")});
+  }
+  summary.trials = static_cast<int>(rows.size());
+
+  // trials.csv: every per-trial value, SI units.
+  std::ostringstream csv;
+  csv << "source,task,level,object,method,trial,seed,outcome,cause,discarded,setup_err_pos_m,setup_err_pos_pct,"
+         "setup_err_or_pct,setup_g_euc_m,setup_g_geo_m,err_pos_m,err_pos_pct,err_or_pct,g_euc_m,g_geo_m,g_min_m,"
+         "geodesic,plan_s,exec_s,offline_s\n";
+  auto put = [&](const std::optional<double>& v) {
+    csv << ",";
+    if (v) {
+      std::ostringstream n;
+      n.precision(10);
+      n << *v;
+      csv << n.str();
+    }
+  };
+  for (const Row& r : rows) {
+    const TrialRecord& t = *r.trial;
+    csv << CsvField(r.source) << "," << CsvField(t.task) << "," << r.level << "," << r.object << "," << CsvField(r.method)
+        << "," << (t.trial ? std::to_string(*t.trial) : "") << "," << (t.seed ? std::to_string(*t.seed) : "") << ","
+        << r.outcome << "," << CsvField(t.cause) << "," << (r.discarded ? "true" : "false");
+    const PoseErrors se = t.setup.errors.value_or(PoseErrors{});
+    put(se.err_pos_m), put(se.err_pos_pct), put(se.err_or_pct), put(se.g_euc_m), put(se.g_geo_m);
+    const TrialMetrics m = t.metrics.value_or(TrialMetrics{});
+    put(m.err_pos_m), put(m.err_pos_pct), put(m.err_or_pct), put(m.g_euc_m), put(m.g_geo_m), put(m.g_min_m);
+    csv << "," << m.geodesic;
+    put(t.times.plan_s), put(t.times.exec_s), put(t.times.offline_s);
+    csv << "\n";
+  }
+  WriteFile(out_dir / "trials.csv", csv.str(), &summary);
+
+  std::ostringstream html;
+  html << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>ihmbench report</title><style>"
+          "body{font-family:Helvetica,Arial,sans-serif;margin:2em;max-width:1400px}table{border-collapse:collapse;"
+          "margin:1em 0}td,th{border:1px solid #bbb;padding:3px 8px;text-align:right}th{background:#eee}"
+          "td:first-child,th:first-child{text-align:left}caption{text-align:left;font-weight:bold;margin:.3em 0}"
+          "</style></head><body>\n<h1>In-hand manipulation benchmark report</h1>\n<p>"
+       << rows.size()
+       << " trials. Protocol: Cruciani et al., \"Benchmarking In-Hand Manipulation\", RA-L 2020. Errors are "
+          "medians over the trials that were not discarded (setup error above 10 %); unsuccessful trials are "
+          "counted over the same trials. All per-trial values: <a href=\"trials.csv\">trials.csv</a>.</p>\n";
+
+  std::set<int> levels;
+  for (const Row& r : rows) levels.insert(r.level);
+  summary.levels = static_cast<int>(levels.size());
+  std::set<std::string> all_methods;
+  for (int level : levels) {
+    std::vector<const Row*> level_rows;
+    std::vector<std::string> methods, objects;
+    for (const Row& r : rows) {
+      if (r.level != level) continue;
+      level_rows.push_back(&r);
+      if (std::find(methods.begin(), methods.end(), r.method) == methods.end()) methods.push_back(r.method);
+      if (std::find(objects.begin(), objects.end(), r.object) == objects.end()) objects.push_back(r.object);
+      all_methods.insert(r.method);
+    }
+    std::sort(objects.begin(), objects.end());
+    const bool region_level = level != 1;
+    const bool pose_level = level != 2;
+    auto rows_of = [&](const std::string& method, const std::string& object) {
+      std::vector<const Row*> out;
+      for (const Row* r : level_rows) {
+        if (r->method == method && (object.empty() || r->object == object)) out.push_back(r);
+      }
+      return out;
+    };
+    html << "<h2>Level " << LevelName(level) << "</h2>\n";
+
+    // Results to report (Sec. III-C), one row per method.
+    std::vector<Column> columns;
+    for (const Column& c : SetupColumns()) {
+      const bool is_g = std::string(c.header).find("G_") != std::string::npos;
+      if (is_g ? region_level : pose_level) columns.push_back(c);
+    }
+    for (const Column& c : ReachedColumns()) {
+      const std::string h = c.header;
+      const bool is_g = h.find("G_") != std::string::npos;
+      if (is_g ? region_level : pose_level) columns.push_back(c);
+    }
+    for (const Column& c : TimeColumns()) columns.push_back(c);
+    html << "<table><caption>Results to report (paper Sec. III-C), medians</caption><tr><th>method</th><th>trials</th>"
+            "<th>discarded</th><th>unsuccessful %</th><th>causes</th>";
+    for (const Column& c : columns) html << "<th>" << Escape(c.header) << "</th>";
+    html << "</tr>\n";
+    std::ostringstream summary_csv;
+    summary_csv << "method,trials,discarded,unsuccessful_pct,drops_pct";
+    for (const Column& c : columns) summary_csv << "," << CsvField(c.header);
+    summary_csv << "\n";
+    for (const auto& method : methods) {
+      const auto mr = rows_of(method, "");
+      int discarded = 0, failed = 0, dropped = 0;
+      for (const Row* r : mr) {
+        discarded += r->discarded;
+        dropped += !r->discarded && r->outcome == "dropped";
+      }
+      const std::string causes = FailureCauses(mr, &failed);
+      const int kept = static_cast<int>(mr.size()) - discarded;
+      html << "<tr><td>" << Escape(method) << "</td><td>" << mr.size() << "</td><td>" << discarded << "</td><td>"
+           << PercentText(failed, kept, 3) << "</td><td>" << Escape(causes) << "</td>";
+      summary_csv << CsvField(method) << "," << mr.size() << "," << discarded << "," << PercentText(failed, kept, 6) << ","
+                  << PercentText(dropped, kept, 6);
+      for (const Column& c : columns) {
+        const auto v = MedianOf(mr, c.get, c.scale);
+        html << "<td>" << Fmt(v) << "</td>";
+        summary_csv << "," << CsvNumber(v);
+      }
+      html << "</tr>\n";
+      summary_csv << "\n";
+    }
+    html << "</table>\n";
+    const std::string summary_name = std::string("summary-level") + std::to_string(level) + ".csv";
+    WriteFile(out_dir / summary_name, summary_csv.str(), &summary);
+
+    // Table II: drops and median pose errors per method.
+    if (pose_level) {
+      html << "<table><caption>Summary like the paper's Table II (medians of all trials)</caption><tr><th>method</th>"
+              "<th>drops %</th><th>err_pos (cm)</th><th>err_pos %</th><th>err_or %</th></tr>\n";
+      for (const auto& method : methods) {
+        const auto mr = rows_of(method, "");
+        int kept = 0, dropped = 0;
+        for (const Row* r : mr) {
+          kept += !r->discarded;
+          dropped += !r->discarded && r->outcome == "dropped";
+        }
+        html << "<tr><td>" << Escape(method) << "</td><td>" << PercentText(dropped, kept, 3) << "</td>";
+        for (int k = 0; k < 3; ++k) html << "<td>" << Fmt(MedianOf(mr, ReachedColumns()[k].get, ReachedColumns()[k].scale)) << "</td>";
+        html << "</tr>\n";
+      }
+      html << "</table>\n";
+    }
+
+    // Table III: per object, one table per method.
+    for (const auto& method : methods) {
+      html << "<table><caption>Per object like the paper's Table III: " << Escape(method) << "</caption><tr><th>metric</th>";
+      for (const auto& object : objects) html << "<th>" << Escape(object) << "</th>";
+      html << "</tr>\n";
+      std::vector<Column> table3;
+      for (const Column& c : ReachedColumns()) {
+        const bool is_g = std::string(c.header).find("G_") != std::string::npos;
+        if (is_g ? region_level : pose_level) table3.push_back(c);
+      }
+      table3.push_back(TimeColumns()[0]);
+      table3.push_back(TimeColumns()[2]);
+      for (const Column& c : table3) {
+        html << "<tr><td>" << Escape(c.header) << "</td>";
+        for (const auto& object : objects) html << "<td>" << Fmt(MedianOf(rows_of(method, object), c.get, c.scale)) << "</td>";
+        html << "</tr>\n";
+      }
+      html << "</table>\n";
+    }
+
+    // Fig. 7: err_pos, err_pos %, err_or % per object and method.
+    if (pose_level) {
+      BoxPlotFigure figure;
+      figure.title = std::string("Level ") + LevelName(level) + ": errors per object and method";
+      figure.objects = objects;
+      figure.methods = methods;
+      const char* labels[] = {"Position error (cm)", "Position error %", "Orientation error %"};
+      for (int k = 0; k < 3; ++k) {
+        BoxPlotPanel panel;
+        panel.y_label = labels[k];
+        for (const auto& object : objects) {
+          std::vector<std::vector<double>> per_method;
+          for (const auto& method : methods) {
+            std::vector<double> values;
+            for (const Row* r : rows_of(method, object)) {
+              if (r->discarded) continue;
+              if (const auto v = Scaled(ReachedColumns()[k].get(*r->trial), ReachedColumns()[k].scale)) values.push_back(*v);
+            }
+            per_method.push_back(values);
+          }
+          panel.values.push_back(per_method);
+        }
+        figure.panels.push_back(panel);
+      }
+      const std::string svg_name = std::string("boxplot-level") + std::to_string(level) + ".svg";
+      WriteFile(out_dir / svg_name, BoxPlotSvg(figure), &summary);
+      html << "<p><img src=\"" << svg_name << "\" alt=\"box plots, level " << LevelName(level) << "\"></p>\n"
+           << "<p>Boxes: first to third quartile with the median as the middle line; whiskers at the extreme "
+              "inliers within 1.5 × IQR; outliers as circles.</p>\n";
+    }
+  }
+  summary.methods = static_cast<int>(all_methods.size());
+  html << "</body></html>\n";
+  WriteFile(out_dir / "index.html", html.str(), &summary);
+  return summary;
+}
+
+}  // namespace ihm::scoring

@@ -1,0 +1,34 @@
+#pragma once
+// The paper's "results to report" (Sec. III-C) from scored trial records: per level and method,
+// setup and reached errors, G_min, times (offline separate) and unsuccessful trials with their
+// causes; a Table II-like summary, Table III-like per-object tables, Fig. 7-like box plots, an
+// index.html that shows them and a CSV of every trial.
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/task.h"
+#include "core/trial.h"
+
+namespace ihm::scoring {
+
+struct ReportInput {
+  std::vector<TrialRecord> trials;
+  std::vector<std::string> sources;  // "file:line" of each trial, for the CSV
+};
+
+struct ReportSummary {
+  int trials = 0;
+  int levels = 0;
+  int methods = 0;
+  std::vector<std::filesystem::path> files;  // everything written
+};
+
+// Writes index.html, trials.csv, one summary CSV and one box-plot SVG per level into `out_dir`.
+// Every trial's task must be in `tasks` (the caller checks). A record without an outcome counts
+// as completed; discarded trials are reported but left out of errors and failure rates.
+ReportSummary WriteReport(const ReportInput& input, const std::map<std::string, Task>& tasks,
+                          const std::filesystem::path& out_dir);
+
+}  // namespace ihm::scoring
