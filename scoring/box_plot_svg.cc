@@ -39,6 +39,20 @@ double TickStep(double range) {
   return 10 * magnitude;
 }
 
+// "043_phillips_screwdriver" → {"phillips", "screwdriver"}: the name without its YCB number, in
+// at most two lines that fit under one group of boxes.
+std::vector<std::string> LabelLines(const std::string& object) {
+  std::string name = object;
+  const auto underscore = name.find('_');
+  if (underscore != std::string::npos && underscore < 6) name = name.substr(underscore + 1);
+  for (char& c : name) {
+    if (c == '_') c = ' ';
+  }
+  const auto space = name.find(' ', name.size() / 3);
+  if (name.size() <= 13 || space == std::string::npos) return {name};
+  return {name.substr(0, space), name.substr(space + 1)};
+}
+
 std::string Num(double x) {
   std::ostringstream out;
   out.precision(4);
@@ -101,8 +115,11 @@ std::string BoxPlotSvg(const BoxPlotFigure& figure) {
 
     for (std::size_t o = 0; o < figure.objects.size(); ++o) {
       const double group_left = kLeft + o * kGroupWidth + kGroupWidth * 0.1;
-      svg << "<text x=\"" << kLeft + (o + 0.5) * kGroupWidth << "\" y=\"" << bottom + 16
-          << "\" text-anchor=\"middle\">" << Escape(figure.objects[o]) << "</text>\n";
+      const auto lines = LabelLines(figure.objects[o]);
+      for (std::size_t l = 0; l < lines.size(); ++l) {
+        svg << "<text x=\"" << kLeft + (o + 0.5) * kGroupWidth << "\" y=\"" << bottom + 16 + 14 * l
+            << "\" text-anchor=\"middle\">" << Escape(lines[l]) << "</text>\n";
+      }
       for (std::size_t m = 0; m < figure.methods.size(); ++m) {
         if (o >= panel.values.size() || m >= panel.values[o].size() || panel.values[o][m].empty()) continue;
         const BoxStats box = ComputeBox(panel.values[o][m]);

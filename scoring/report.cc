@@ -195,7 +195,7 @@ ReportSummary WriteReport(const ReportInput& input, const std::map<std::string, 
   html << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>ihmbench report</title><style>"
           "body{font-family:Helvetica,Arial,sans-serif;margin:2em;max-width:1400px}table{border-collapse:collapse;"
           "margin:1em 0}td,th{border:1px solid #bbb;padding:3px 8px;text-align:right}th{background:#eee}"
-          "td:first-child,th:first-child{text-align:left}caption{text-align:left;font-weight:bold;margin:.3em 0}"
+          "td:first-child,th:first-child{text-align:left}div.wide{overflow-x:auto}caption{text-align:left;font-weight:bold;margin:.3em 0}"
           "</style></head><body>\n<h1>In-hand manipulation benchmark report</h1>\n<p>"
        << rows.size()
        << " trials. Protocol: Cruciani et al., \"Benchmarking In-Hand Manipulation\", RA-L 2020. Errors are "

@@ -155,6 +155,37 @@ TEST(Cli, ImportPaperWritesTheShippedTasksAgain) {
   EXPECT_EQ(files, 104);
 }
 
+TEST(Cli, ScoresTheRealRobotExampleAndReports) {
+  const fs::path out = fs::temp_directory_path() / "ihm_cli_score";
+  fs::remove_all(out);
+  fs::create_directories(out);
+  const Result score = RunIhmbench("score --trials docs/examples/real-robot/trials.jsonl --out '" + (out / "scored.jsonl").string() + "'");
+  ASSERT_EQ(score.exit_code, 0) << score.err;
+  EXPECT_NE(score.out.find("scored 6 trials (1 discarded"), std::string::npos) << score.out;
+  const std::string scored = ReadAll(out / "scored.jsonl");
+  EXPECT_EQ(CountLines(scored), 6);
+  EXPECT_NE(scored.find("\"g_geo_m\":"), std::string::npos);
+  const Result report = RunIhmbench("report '" + (out / "scored.jsonl").string() + "' --out '" + (out / "report").string() + "'");
+  ASSERT_EQ(report.exit_code, 0) << report.err;
+  EXPECT_TRUE(fs::exists(out / "report" / "index.html"));
+}
+
+TEST(Cli, ScoreNamesTheLineOfABadTrial) {
+  const fs::path dir = BrokenDir();
+  std::ofstream(dir / "trials.jsonl") << R"({"format": "ihmbench.trial/1", "task": "paper/level1/013_apple-i1-d1"})" << "\n"
+                                      << R"({"format": "ihmbench.trial/1", "task": "paper/level9/nothing"})" << "\n";
+  const Result r = RunIhmbench("score --trials '" + (dir / "trials.jsonl").string() + "'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(CountLines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("trials.jsonl:2: field 'task': no task named \"paper/level9/nothing\""), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "trials.scored.jsonl"));  // nothing half-written
+  for (const char* args : {"score", "score --trials /no/such.jsonl", "report", "score --trials x --geodesic fast"}) {
+    const Result bad = RunIhmbench(args);
+    EXPECT_EQ(bad.exit_code, 2) << args;
+    EXPECT_EQ(CountLines(bad.err), 1) << args << ": " << bad.err;
+  }
+}
+
 TEST(Cli, DemoRunsOnTheShippedData) {
   const fs::path out = fs::temp_directory_path() / "ihm_cli_demo";
   fs::remove_all(out);

@@ -1,0 +1,116 @@
+#include "scoring/report.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "core/trial.h"
+#include "scoring/trial_scorer.h"
+
+namespace ihm::scoring {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kTasks = fs::path(IHM_SOURCE_ROOT) / "scenes" / "tasks" / "paper";
+const fs::path kExample = fs::path(IHM_SOURCE_ROOT) / "docs" / "examples" / "real-robot";
+
+std::string ReadAll(const fs::path& file) {
+  std::ifstream in(file);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+int Count(const std::string& text, const std::string& what) {
+  int n = 0;
+  for (auto pos = text.find(what); pos != std::string::npos; pos = text.find(what, pos + 1)) ++n;
+  return n;
+}
+
+class ReportTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    for (const char* name : {"level1-013_apple-i1-d1.json", "level3-009_gelatin_box-task2.json"}) {
+      Task t = ReadTask(kTasks / name);
+      tasks_.emplace(t.name, t);
+    }
+    TrialScorer scorer;
+    for (TrialRecord& r : ReadTrials(kExample / "trials.jsonl")) {
+      scorer.Score(tasks_.at(r.task), &r, kExample);
+      input_.trials.push_back(r);
+      input_.sources.push_back("trials.jsonl");
+    }
+    out_ = fs::temp_directory_path() / "ihm_report_test";
+    fs::remove_all(out_);
+    summary_ = WriteReport(input_, tasks_, out_);
+  }
+
+  std::map<std::string, Task> tasks_;
+  ReportInput input_;
+  fs::path out_;
+  ReportSummary summary_;
+};
+
+TEST_F(ReportTest, WritesEveryFile) {
+  EXPECT_EQ(summary_.trials, 6);
+  EXPECT_EQ(summary_.levels, 2);
+  for (const char* f : {"index.html", "trials.csv", "summary-level1.csv", "summary-level3.csv", "boxplot-level1.svg",
+                        "boxplot-level3.svg"}) {
+    EXPECT_TRUE(fs::exists(out_ / f)) << f;
+  }
+  const std::string html = ReadAll(out_ / "index.html");
+  EXPECT_NE(html.find("Table II"), std::string::npos);
+  EXPECT_NE(html.find("Table III"), std::string::npos);
+  EXPECT_NE(html.find("boxplot-level3.svg"), std::string::npos);
+  EXPECT_EQ(Count(ReadAll(out_ / "trials.csv"), "\n"), 7);  // header + 6 trials
+}
+
+// Medians and rates recomputed here from the records: discarded trials are left out.
+TEST_F(ReportTest, SummaryMatchesAnIndependentComputation) {
+  std::vector<double> err_pos_cm;
+  int kept = 0, dropped = 0;
+  for (const TrialRecord& r : input_.trials) {
+    if (r.task.find("level3") == std::string::npos || r.setup.discarded.value_or(false)) continue;
+    ++kept;
+    dropped += r.outcome && *r.outcome == Outcome::kDropped;
+    if (r.metrics && r.metrics->err_pos_m) err_pos_cm.push_back(*r.metrics->err_pos_m * 100);
+  }
+  std::sort(err_pos_cm.begin(), err_pos_cm.end());
+  ASSERT_EQ(err_pos_cm.size(), 2u);
+  const double median = (err_pos_cm[0] + err_pos_cm[1]) / 2;
+
+  std::istringstream csv(ReadAll(out_ / "summary-level3.csv"));
+  std::string header_line, value_line;
+  std::getline(csv, header_line);
+  std::getline(csv, value_line);
+  auto split = [](const std::string& line) {
+    std::vector<std::string> fields;
+    std::stringstream in(line);
+    for (std::string field; std::getline(in, field, ',');) fields.push_back(field);
+    return fields;
+  };
+  const std::vector<std::string> names = split(header_line), values = split(value_line);
+  ASSERT_EQ(names.size(), values.size());
+  auto value = [&](const std::string& name) {
+    return std::stod(values[std::find(names.begin(), names.end(), name) - names.begin()]);
+  };
+  EXPECT_EQ(value("trials"), 4);
+  EXPECT_EQ(value("discarded"), 1);
+  EXPECT_NEAR(value("drops_pct"), 100.0 * dropped / kept, 1e-4);
+  EXPECT_NEAR(value("err_pos (cm)"), median, 1e-6);
+}
+
+// One box per object, method and panel; the paper's three panels.
+TEST_F(ReportTest, BoxPlotsHaveOneBoxPerObjectMethodAndPanel) {
+  const std::string svg = ReadAll(out_ / "boxplot-level1.svg");
+  EXPECT_EQ(svg.rfind("<svg", 0), 0u);
+  EXPECT_EQ(Count(svg, "fill-opacity=\"0.35\""), 3);  // 1 object × 1 method × 3 panels
+  EXPECT_NE(svg.find("Position error (cm)"), std::string::npos);
+  EXPECT_NE(svg.find("Position error %"), std::string::npos);
+  EXPECT_NE(svg.find("Orientation error %"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace ihm::scoring

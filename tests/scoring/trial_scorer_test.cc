@@ -1,0 +1,123 @@
+#include "scoring/trial_scorer.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "core/trial.h"
+#include "tests/support/expect_input_error.h"
+
+namespace ihm::scoring {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kTasks = fs::path(IHM_SOURCE_ROOT) / "scenes" / "tasks" / "paper";
+const fs::path kExample = fs::path(IHM_SOURCE_ROOT) / "docs" / "examples" / "real-robot";
+
+TrialRecord Record(const std::string& json) { return ParseTrialLine(json, "test"); }
+
+// Eq. 1–3 written out independently of the library.
+TEST(TrialScorer, LevelIMetricsMatchTheFormulas) {
+  const Task task = ReadTask(kTasks / "level1-013_apple-i1-d1.json");
+  TrialRecord r = Record(R"({"format": "ihmbench.trial/1", "task": "paper/level1/013_apple-i1-d1",
+      "reached": {"hand_pose": {"position": [0.1011, 0.0462, 0.0171], "orientation_wxyz": [0.9825, -0.0391, 0.1765, -0.0420]}}})");
+  TrialScorer scorer;
+  scorer.Score(task, &r, kExample);
+  const Eigen::Vector3d s_d = task.desired.X_OH->translation(), s_i = task.initial.X_OH->translation();
+  const Eigen::Vector3d s_r(0.1011, 0.0462, 0.0171);
+  const auto qd = task.desired.X_OH->quat_wxyz();
+  const double n = std::sqrt(0.9825 * 0.9825 + 0.0391 * 0.0391 + 0.1765 * 0.1765 + 0.0420 * 0.0420);
+  const double qr[4] = {0.9825 / n, -0.0391 / n, 0.1765 / n, -0.0420 / n};
+  double minus = 0, plus = 0;
+  for (int k = 0; k < 4; ++k) {
+    minus += (qd[k] - qr[k]) * (qd[k] - qr[k]);
+    plus += (qd[k] + qr[k]) * (qd[k] + qr[k]);
+  }
+  EXPECT_NEAR(*r.metrics->err_pos_m, (s_d - s_r).norm(), 1e-12);
+  EXPECT_NEAR(*r.metrics->err_pos_pct, 100 * (s_d - s_r).norm() / (s_d - s_i).norm(), 1e-9);
+  EXPECT_NEAR(*r.metrics->err_or_pct, 100 * std::sqrt(std::min(minus, plus)) / std::sqrt(2.0), 1e-9);
+  EXPECT_FALSE(r.metrics->g_euc_m.has_value());
+  EXPECT_NE(r.notes.at("g_euc_m").find("Level I"), std::string::npos);
+  EXPECT_NEAR(*r.metrics->g_min_m, 436.2e-6, 0.1e-6);  // apple, from the YCB data's README
+}
+
+TEST(TrialScorer, SetupAboveTenPercentIsDiscarded) {
+  const Task task = ReadTask(kTasks / "level3-009_gelatin_box-task2.json");
+  // ‖s_d − s_i‖ = √(5² + 1²) cm; 6 mm off the initial position is 11.8 %.
+  TrialRecord r = Record(R"({"format": "ihmbench.trial/1", "task": "paper/level3/009_gelatin_box-task2",
+      "setup": {"hand_pose": {"position": [-0.014, -0.03, -0.00115], "orientation_wxyz": [1, 0, 0, 0]}}})");
+  TrialScorer scorer;
+  scorer.Score(task, &r, kExample);
+  EXPECT_NEAR(*r.setup.errors->err_pos_pct, 100 * 0.006 / std::hypot(0.05, 0.01), 1e-9);
+  EXPECT_TRUE(*r.setup.discarded);
+  EXPECT_EQ(*r.outcome, Outcome::kDiscarded);
+  EXPECT_NE(r.cause.find("setup error above 10 %"), std::string::npos);
+}
+
+TEST(TrialScorer, LevelIIIContactErrorOnAFlatFace) {
+  const Task task = ReadTask(kTasks / "level3-009_gelatin_box-task2.json");
+  TrialScorer scorer;
+  // Contacts at the desired points: inside the 1 cm discs, so both errors are 0.
+  TrialRecord on = Record(R"({"format": "ihmbench.trial/1", "task": "paper/level3/009_gelatin_box-task2",
+      "reached": {"contacts": [{"link": "f1", "points": [[0.03, -0.02, -0.016]]}, {"link": "f2", "points": [[0.03, -0.02, 0.0137]]}]}})");
+  scorer.Score(task, &on, kExample);
+  EXPECT_EQ(*on.metrics->g_euc_m, 0.0);
+  EXPECT_EQ(*on.metrics->g_geo_m, 0.0);
+  EXPECT_EQ(on.metrics->geodesic, "heat");
+  // 2.5 cm along the flat bottom face: 1.5 cm beyond the disc's rim, up to the vertex spacing.
+  TrialRecord off = Record(R"({"format": "ihmbench.trial/1", "task": "paper/level3/009_gelatin_box-task2",
+      "reached": {"contacts": [{"link": "f1", "points": [[0.03, 0.005, -0.016]]}]}})");
+  scorer.Score(task, &off, kExample);
+  EXPECT_NEAR(*off.metrics->g_euc_m, 0.015, 0.0025);
+  EXPECT_GE(*off.metrics->g_geo_m, *off.metrics->g_euc_m - 1e-12);
+  EXPECT_NEAR(*off.metrics->g_geo_m, *off.metrics->g_euc_m, 0.001);  // a flat face: nearly straight
+  // The exact method agrees with the default.
+  TrialScorer exact({GeodesicMethod::kExact});
+  TrialRecord again = off;
+  exact.Score(task, &again, kExample);
+  EXPECT_NEAR(*again.metrics->g_geo_m, *off.metrics->g_geo_m, 1e-9);
+  EXPECT_EQ(again.metrics->geodesic, "exact");
+}
+
+TEST(TrialScorer, FingerPadMeshTouchingTheFace) {
+  const Task task = ReadTask(kTasks / "level3-009_gelatin_box-task2.json");
+  TrialScorer scorer;
+  std::vector<TrialRecord> records = ReadTrials(kExample / "trials.jsonl");
+  TrialRecord& r = records[2];  // finger_left is a pad mesh under the box at the desired contact
+  scorer.Score(task, &r, kExample);
+  EXPECT_EQ(r.notes.count("reached.contacts"), 0u);
+  EXPECT_EQ(*r.metrics->g_euc_m, 0.0);
+  // Lowered 5 mm, the pad no longer touches: its link is named in the notes.
+  r.reached->contacts[0].X_OL = Pose(r.reached->contacts[0].X_OL->translation() - Eigen::Vector3d(0, 0, 0.005),
+                                     r.reached->contacts[0].X_OL->rotation());
+  scorer.Score(task, &r, kExample);
+  EXPECT_NE(r.notes.at("reached.contacts").find("finger_left"), std::string::npos);
+}
+
+TEST(TrialScorer, MissingLinkMeshIsBadInput) {
+  const Task task = ReadTask(kTasks / "level3-009_gelatin_box-task2.json");
+  TrialRecord r = Record(R"({"format": "ihmbench.trial/1", "task": "paper/level3/009_gelatin_box-task2",
+      "reached": {"contacts": [{"link": "f1", "mesh": "no_such_finger.stl", "pose_in_object": {"position": [0, 0, 0], "orientation_wxyz": [1, 0, 0, 0]}}]}})");
+  TrialScorer scorer;
+  const std::string message = ihm::testing::InputErrorOf([&] { scorer.Score(task, &r, kExample); });
+  EXPECT_NE(message.find("no_such_finger.stl"), std::string::npos) << message;
+}
+
+TEST(TrialScorer, PercentIsNullWhenTheTaskDoesNotMoveTheHand) {
+  Task task = ReadTask(kTasks / "level1-013_apple-i1-d1.json");
+  task.desired.X_OH = Pose(task.initial.X_OH->translation(), task.desired.X_OH->rotation());
+  TrialRecord r = Record(R"({"format": "ihmbench.trial/1", "task": "paper/level1/013_apple-i1-d1",
+      "reached": {"hand_pose": {"position": [0.06, 0.04, 0.05], "orientation_wxyz": [1, 0, 0, 0]}}})");
+  TrialScorer scorer;
+  scorer.Score(task, &r, kExample);
+  EXPECT_TRUE(r.metrics->err_pos_m.has_value());
+  EXPECT_FALSE(r.metrics->err_pos_pct.has_value());
+  EXPECT_NE(r.notes.at("err_pos_pct").find("s_d = s_i"), std::string::npos);
+  EXPECT_NE(TrialToJsonLine(r).find("\"err_pos_pct\":null"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace ihm::scoring
