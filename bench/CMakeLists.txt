@@ -1,0 +1,4 @@
+# Benchmarks (Google Benchmark); figures are quoted in the README. Not run by the tests.
+add_executable(scoring_bench scoring_bench.cc)
+target_link_libraries(scoring_bench PRIVATE ihm::scoring benchmark::benchmark ihm_warnings)
+target_compile_definitions(scoring_bench PRIVATE IHM_SOURCE_ROOT="${IHM_SOURCE_ROOT}")

@@ -71,29 +71,40 @@ std::vector<int> ReachedVertices(ObjectModel& object, const std::vector<LinkCont
   return {vertices.begin(), vertices.end()};
 }
 
-ContactError ContactRegionError(ObjectModel& object, const std::vector<int>& region_vertices,
+PreparedRegion PrepareRegion(ObjectModel& object, std::vector<int> region_vertices) {
+  PreparedRegion region;
+  region.vertices = std::move(region_vertices);
+  region.field = object.PrepareSources(region.vertices);
+  for (int v : region.vertices) region.points.push_back(object.mesh().vertices[v]);
+  return region;
+}
+
+ContactError ContactRegionError(const ObjectModel& object, const PreparedRegion& region,
                                 const std::vector<int>& reached_vertices, GeodesicMethod method) {
   ContactError e;
-  if (region_vertices.empty() || reached_vertices.empty()) {
-    const std::string reason = region_vertices.empty() ? "undefined: the desired contact region holds no object vertex"
+  if (region.vertices.empty() || reached_vertices.empty()) {
+    const std::string reason = region.vertices.empty() ? "undefined: the desired contact region holds no object vertex"
                                                        : "undefined: no reached contact touches the object";
     e.g_euc_reason = e.g_geo_reason = reason;
     return e;
   }
-  std::vector<Eigen::Vector3d> region_points;
-  for (int v : region_vertices) region_points.push_back(object.mesh().vertices[v]);
-  const PointKdTree region_index(region_points);
+  const PointKdTree region_index(region.points);
   double g_euc = 0.0;
   for (int v : reached_vertices) {
     const Eigen::Vector3d& p = object.mesh().vertices[v];
-    g_euc = std::max(g_euc, (region_points[region_index.Nearest(p)] - p).norm());
+    g_euc = std::max(g_euc, (region.points[region_index.Nearest(p)] - p).norm());
   }
   e.g_euc_m = g_euc;
 
-  const GeodesicResult geo = object.MaxMinGeodesic(region_vertices, reached_vertices, method);
+  const GeodesicResult geo = object.MaxMinGeodesic(region.field, reached_vertices, method);
   e.g_geo_m = geo.value_m;
   if (!geo.value_m) e.g_geo_reason = "undefined: " + geo.reason;
   return e;
+}
+
+ContactError ContactRegionError(ObjectModel& object, const std::vector<int>& region_vertices,
+                                const std::vector<int>& reached_vertices, GeodesicMethod method) {
+  return ContactRegionError(object, PrepareRegion(object, region_vertices), reached_vertices, method);
 }
 
 }  // namespace ihm::scoring

@@ -36,7 +36,17 @@ struct ContactError {
   std::string g_geo_reason;
 };
 
+// A desired region prepared for scoring many trials against it.
+struct PreparedRegion {
+  std::vector<int> vertices;  // V_c
+  SourceField field;
+  std::vector<Eigen::Vector3d> points;  // their positions, for G_euc
+};
+PreparedRegion PrepareRegion(ObjectModel& object, std::vector<int> region_vertices);
+
 // Lines 11–19 with both metrics; the geodesic one with `method`.
+ContactError ContactRegionError(const ObjectModel& object, const PreparedRegion& region,
+                                const std::vector<int>& reached_vertices, GeodesicMethod method);
 ContactError ContactRegionError(ObjectModel& object, const std::vector<int>& region_vertices,
                                 const std::vector<int>& reached_vertices, GeodesicMethod method);
 

@@ -184,24 +184,27 @@ std::vector<int> ObjectModel::GeodesicIds(const std::vector<int>& vertices) cons
   return {ids.begin(), ids.end()};
 }
 
-std::vector<double> ObjectModel::LocalExact(const std::vector<int>& sources, const std::vector<int>& queries,
-                                            const Eigen::Vector3d& centre, double spread_m, double radius_m) const {
+std::vector<double> ObjectModel::LocalExact(const std::vector<int>& sources, const std::vector<double>& to_sources_m,
+                                            const std::vector<int>& queries, const Eigen::Vector3d& centre,
+                                            double spread_m, double bound_m) const {
   std::vector<double> result(queries.size(), std::numeric_limits<double>::infinity());
   std::vector<int> pending(queries.size());
   std::iota(pending.begin(), pending.end(), 0);
   for (int pass = 0; pass < 2 && !pending.empty(); ++pass) {
-    // Patch: the faces meeting the ball of radius + spread around the centre. A geodesic of length
-    // <= radius from a query (within `spread` of the centre) never leaves that ball, so an
-    // answer <= radius on the patch is the exact answer on the whole surface.
-    const double ball = radius_m + spread_m;
+    // Patch: the faces that can hold a point x with |x − q| + |x − V_c| <= bound (Euclidean
+    // distances, both lower bounds of the geodesic ones). Every point of a geodesic from a query q
+    // to the sources no longer than `bound` passes that test, so such an answer on the patch is
+    // exact on the whole surface. Per face the test uses its corners, less twice its longest edge.
     std::vector<int> local_of(geodesic_mesh_.vertices.size(), -1);
     TriangleMesh patch;
     for (const auto& face : geodesic_mesh_.faces) {
-      const Eigen::Vector3d& a = geodesic_mesh_.vertices[face[0]];
-      if ((a - centre).norm() > ball + max_edge_m_) continue;  // cheap reject
-      const Eigen::Vector3d& b = geodesic_mesh_.vertices[face[1]];
-      const Eigen::Vector3d& c = geodesic_mesh_.vertices[face[2]];
-      if ((ClosestPointOnTriangle(centre, a, b, c) - centre).norm() > ball) continue;
+      double lower = std::numeric_limits<double>::infinity(), longest = 0.0;
+      for (int k = 0; k < 3; ++k) {
+        const Eigen::Vector3d& v = geodesic_mesh_.vertices[face[k]];
+        lower = std::min(lower, (v - centre).norm() + to_sources_m[face[k]]);
+        longest = std::max(longest, (v - geodesic_mesh_.vertices[face[(k + 1) % 3]]).norm());
+      }
+      if (lower - spread_m - 2.0 * longest > bound_m) continue;
       std::array<int, 3> local{};
       for (int k = 0; k < 3; ++k) {
         int& id = local_of[face[k]];
@@ -218,32 +221,31 @@ std::vector<double> ObjectModel::LocalExact(const std::vector<int>& sources, con
       if (local_of[s] >= 0) local_sources.push_back(local_of[s]);
     }
     for (int k : pending) {
-      if (local_of[queries[k]] < 0) continue;  // a query off every face: stays unreachable
+      if (local_of[queries[k]] < 0) continue;
       local_queries.push_back(local_of[queries[k]]);
       asked.push_back(k);
     }
-    if (local_sources.empty() || local_queries.empty()) {
-      radius_m *= 2.0;
-      if (patch.faces.size() == geodesic_mesh_.faces.size()) break;
-      continue;
-    }
-    const std::vector<double> d = internal::ExactGeodesics(patch, local_sources, local_queries);
     const bool whole_mesh = patch.faces.size() == geodesic_mesh_.faces.size();
+    std::vector<double> d(asked.size(), std::numeric_limits<double>::infinity());
+    if (!local_sources.empty() && !local_queries.empty()) {
+      d = internal::ExactGeodesics(patch, local_sources, local_queries);
+    }
     std::vector<int> still;
-    double next_radius = radius_m;
+    double next_bound = 0.0;
     for (std::size_t j = 0; j < asked.size(); ++j) {
-      if (d[j] <= radius_m || whole_mesh) {
+      if (d[j] <= bound_m || whole_mesh) {
         result[asked[j]] = d[j];
       } else {
-        // The patch distance bounds the true one from above: a ball of that radius certifies it.
         still.push_back(asked[j]);
-        if (std::isfinite(d[j])) next_radius = std::max(next_radius, d[j]);
+        next_bound = std::max(next_bound, d[j]);
       }
     }
     pending = still;
-    radius_m = next_radius > radius_m ? next_radius : 2.0 * radius_m;
+    // A patch distance bounds the true one from above, so a patch of that bound certifies it;
+    // with no path on the patch at all, fall back to the whole mesh.
+    if (!std::isfinite(next_bound) || next_bound == 0.0) break;
+    bound_m = next_bound;
   }
-  // Anything still uncertified (no source reachable on two patches): the whole mesh decides.
   if (!pending.empty()) {
     std::vector<int> rest;
     for (int k : pending) rest.push_back(queries[k]);
@@ -291,19 +293,39 @@ std::vector<double> ObjectModel::LocalExactFromSource(int source, const std::vec
   return result;
 }
 
+SourceField ObjectModel::PrepareSources(const std::vector<int>& vertices) {
+  SourceField field;
+  field.sources = GeodesicIds(vertices);
+  std::set<int> components;
+  for (int s : field.sources) components.insert(component_of_[s]);
+  field.source_components.assign(components.begin(), components.end());
+  if (field.sources.empty()) return field;
+  field.heat_m = heat_->DistancesFrom(field.sources);
+  std::vector<Eigen::Vector3d> points;
+  for (int s : field.sources) points.push_back(geodesic_mesh_.vertices[s]);
+  const PointKdTree index(points);
+  field.euclidean_m.resize(geodesic_mesh_.vertices.size());
+  for (std::size_t v = 0; v < field.euclidean_m.size(); ++v) {
+    field.euclidean_m[v] = (points[index.Nearest(geodesic_mesh_.vertices[v])] - geodesic_mesh_.vertices[v]).norm();
+  }
+  return field;
+}
+
 GeodesicResult ObjectModel::MaxMinGeodesic(const std::vector<int>& sources, const std::vector<int>& queries,
                                            GeodesicMethod method) {
+  return MaxMinGeodesic(PrepareSources(sources), queries, method);
+}
+
+GeodesicResult ObjectModel::MaxMinGeodesic(const SourceField& field, const std::vector<int>& queries,
+                                           GeodesicMethod method) const {
   GeodesicResult result;
-  if (sources.empty() || queries.empty()) {
-    result.reason = sources.empty() ? "no desired-region vertex" : "no reached contact vertex";
+  const std::vector<int> g_queries = GeodesicIds(queries);
+  if (field.sources.empty() || g_queries.empty()) {
+    result.reason = field.sources.empty() ? "no desired-region vertex" : "no reached contact vertex";
     return result;
   }
-  const std::vector<int> g_sources = GeodesicIds(sources);
-  const std::vector<int> g_queries = GeodesicIds(queries);
-  std::set<int> source_components;
-  for (int s : g_sources) source_components.insert(component_of_[s]);
   for (int q : g_queries) {
-    if (!source_components.count(component_of_[q])) {
+    if (!std::binary_search(field.source_components.begin(), field.source_components.end(), component_of_[q])) {
       result.reason = "unreachable: reached contact vertex " + std::to_string(vertices_of_geodesic_[q][0]) +
                       " lies on a part of the object mesh (one of " + std::to_string(component_count_) +
                       " connected components) that holds no desired-region vertex";
@@ -313,34 +335,35 @@ GeodesicResult ObjectModel::MaxMinGeodesic(const std::vector<int>& sources, cons
 
   std::vector<double> distances;
   if (method == GeodesicMethod::kExact) {
-    distances = internal::ExactGeodesics(geodesic_mesh_, g_sources, g_queries);
+    distances = internal::ExactGeodesics(geodesic_mesh_, field.sources, g_queries);
   } else {
-    const std::vector<double> field = heat_->DistancesFrom(g_sources);
+    const std::vector<double>& heat = field.heat_m;
     double largest = 0.0;
     for (int q : g_queries) {
-      if (!std::isfinite(field[q])) {
+      if (!std::isfinite(heat[q])) {
         result.reason = "the heat method returned a non-finite distance";
         return result;
       }
-      largest = std::max(largest, field[q]);
+      largest = std::max(largest, heat[q]);
     }
     if (method == GeodesicMethod::kHeatUnrefined) {
       result.value_m = largest;
       return result;
     }
     // Only reached vertices whose estimate is near the largest can hold the maximum. Take them
-    // from the largest estimate down, in groups a few millimetres across, and get their exact
-    // distances on a local patch; stop once no remaining estimate could beat the exact maximum.
+    // from the largest estimate down, in groups a centimetre across, and get their exact
+    // distances on a certified local patch; stop once no remaining estimate could beat the
+    // exact maximum.
     std::vector<int> candidates;
     for (int q : g_queries) {
-      if (field[q] >= largest * (1.0 - kHeatRelativeSlack) - heat_slack_m_) candidates.push_back(q);
+      if (heat[q] >= largest * (1.0 - kHeatRelativeSlack) - heat_slack_m_) candidates.push_back(q);
     }
-    std::sort(candidates.begin(), candidates.end(), [&](int a, int b) { return field[a] > field[b]; });
+    std::sort(candidates.begin(), candidates.end(), [&](int a, int b) { return heat[a] > heat[b]; });
     double exact_max = 0.0;
     std::vector<char> done(candidates.size(), 0);
     for (std::size_t i = 0; i < candidates.size(); ++i) {
       if (done[i]) continue;
-      const double estimate = field[candidates[i]];
+      const double estimate = heat[candidates[i]];
       if (estimate * (1.0 + kHeatRelativeSlack) + heat_slack_m_ < exact_max) break;
       const Eigen::Vector3d first = geodesic_mesh_.vertices[candidates[i]];
       std::vector<int> group;
@@ -353,10 +376,9 @@ GeodesicResult ObjectModel::MaxMinGeodesic(const std::vector<int>& sources, cons
           done[j] = 1;
         }
       }
-      const Eigen::Vector3d centre = extent.center();
-      const double spread = 0.5 * extent.diagonal().norm();
-      // A patch just larger than the estimate; LocalExact redoes the rare underestimate.
-      const std::vector<double> d = LocalExact(g_sources, group, centre, spread,
+      // A bound just above the estimate; LocalExact redoes the rare underestimate.
+      const std::vector<double> d = LocalExact(field.sources, field.euclidean_m, group, extent.center(),
+                                               0.5 * extent.diagonal().norm(),
                                                estimate * (1.0 + kPatchMargin) + heat_slack_m_);
       for (double x : d) {
         distances.push_back(x);

@@ -30,6 +30,16 @@ struct GeodesicResult {
   std::string reason;  // set when value_m is empty
 };
 
+// What the distance to a set of object vertices (a desired region V_c) needs for every trial,
+// prepared once: the sources on the geodesic mesh, their components, and per vertex the heat
+// estimate of the geodesic distance to them and the Euclidean distance to them.
+struct SourceField {
+  std::vector<int> sources;  // geodesic-mesh vertex ids
+  std::vector<int> source_components;
+  std::vector<double> heat_m;
+  std::vector<double> euclidean_m;
+};
+
 // Everything scoring needs of one object, computed once and reused for every trial: the mesh in
 // the task frame O, a k-d tree over its vertices, a BVH over its faces, G_min, and the geodesic
 // machinery (a mesh with coincident vertices merged, its components, the heat factorisation).
@@ -53,7 +63,12 @@ class ObjectModel {
   // in O) penetrates it or comes within `tolerance_m` of it.
   std::vector<Eigen::Vector3d> IntersectionPoints(const TriangleMesh& other_O, double tolerance_m) const;
 
+  // The distance field of a vertex set (indices of mesh()); one heat solve.
+  SourceField PrepareSources(const std::vector<int>& vertices);
   // max over queries of (min over sources of the geodesic distance); vertex indices of mesh().
+  GeodesicResult MaxMinGeodesic(const SourceField& field, const std::vector<int>& queries,
+                                GeodesicMethod method) const;
+  // The same, preparing the sources on the way.
   GeodesicResult MaxMinGeodesic(const std::vector<int>& sources, const std::vector<int>& queries,
                                 GeodesicMethod method);
   // Vertices whose exact geodesic distance from the vertex nearest to center_O is <= radius_m.
@@ -61,10 +76,12 @@ class ObjectModel {
 
  private:
   // Exact distances from `sources` to `queries` (geodesic-mesh ids, all within spread_m of
-  // `centre`), computed on the patch of faces near the centre and certified: an answer no longer
-  // than radius_m is exact; a longer one is redone once on a patch that large.
-  std::vector<double> LocalExact(const std::vector<int>& sources, const std::vector<int>& queries,
-                                 const Eigen::Vector3d& centre, double spread_m, double radius_m) const;
+  // `centre`), computed on the patch of faces a geodesic no longer than bound_m can cross and so
+  // certified exact; a longer answer is redone once with its own length as the bound.
+  // to_sources_m: every vertex's Euclidean distance to the nearest source.
+  std::vector<double> LocalExact(const std::vector<int>& sources, const std::vector<double>& to_sources_m,
+                                 const std::vector<int>& queries, const Eigen::Vector3d& centre, double spread_m,
+                                 double bound_m) const;
   // Exact distances from one source to queries, +infinity for those farther than radius_m.
   std::vector<double> LocalExactFromSource(int source, const std::vector<int>& queries, double radius_m) const;
   std::vector<int> GeodesicIds(const std::vector<int>& vertices) const;

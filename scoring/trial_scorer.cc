@@ -37,11 +37,13 @@ ObjectModel& TrialScorer::Object(const Task& task) {
   return *it->second;
 }
 
-const std::vector<int>& TrialScorer::Region(const Task& task, const GraspSpec& grasp, const char* end) {
-  const std::string key = task.name + "|" + end;
+const PreparedRegion& TrialScorer::Region(const Task& task, const GraspSpec& grasp, const char* end) {
+  const std::string key = task.file.string() + "|" + task.name + "|" + end;
   auto it = regions_.find(key);
   if (it == regions_.end()) {
-    it = regions_.emplace(key, RegionVertices(Object(task), task, grasp, meshes_, options_.touch_tolerance_m)).first;
+    ObjectModel& object = Object(task);
+    it = regions_.emplace(key, PrepareRegion(object, RegionVertices(object, task, grasp, meshes_, options_.touch_tolerance_m)))
+             .first;
   }
   return it->second;
 }

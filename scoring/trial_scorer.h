@@ -36,12 +36,12 @@ class TrialScorer {
   ObjectModel& Object(const Task& task);
 
  private:
-  const std::vector<int>& Region(const Task& task, const GraspSpec& grasp, const char* end);
+  const PreparedRegion& Region(const Task& task, const GraspSpec& grasp, const char* end);
 
   ScoreOptions options_;
   MeshCache meshes_;
   std::map<std::string, std::unique_ptr<ObjectModel>> objects_;  // key: mesh path + X_MO
-  std::map<std::string, std::vector<int>> regions_;               // key: task name + end
+  std::map<std::string, PreparedRegion> regions_;                 // key: task name + end
 };
 
 }  // namespace ihm::scoring
