@@ -10,6 +10,7 @@
 #include "core/mesh_query.h"
 #include "core/task.h"
 #include "core/task_assets.h"
+#include "scoring/object_model.h"
 
 namespace ihm::apps {
 namespace {
@@ -32,8 +33,8 @@ int RunDemo(const DemoOptions& options) {
   const std::filesystem::path root = DataRoot();
   const std::filesystem::path tasks_dir = root / "scenes" / "tasks";
   std::printf("ihmbench demo: shipped data under %s\n", root.string().c_str());
-  std::printf("The simulator, scoring, rule checker and renderer are not built yet; this demo runs "
-              "what exists: it validates and summarises the shipped tasks.\n\n");
+  std::printf("The simulator, rule checker and renderer are not built yet; this demo runs what exists: "
+              "it validates and summarises the shipped tasks and scores the shipped real-robot example.\n\n");
 
   const auto files = ExpandJsonPaths({tasks_dir.string()});
   MeshCache meshes;
@@ -51,12 +52,14 @@ int RunDemo(const DemoOptions& options) {
   std::map<std::string, const Task*> object_tasks;
   for (const auto& t : tasks) object_tasks.emplace(t.object.id, &t);
   std::printf("\n2. Objects (google_16k meshes, welded by position):\n");
-  std::printf("   %-26s %6s %6s %10s %11s %8s\n", "object", "V", "F", "area cm2", "volume cm3", "mass kg");
+  std::printf("   %-26s %6s %6s %10s %11s %8s %10s\n", "object", "V", "F", "area cm2", "volume cm3", "mass kg",
+              "G_min mm");
   for (const auto& [id, task] : object_tasks) {
     const auto mesh = meshes.Get(task->mesh_path());
-    std::printf("   %-26s %6zu %6zu %10.1f %11.1f %8.4f\n", id.c_str(), mesh->vertices.size(),
+    const scoring::ObjectModel model(*mesh, task->object.X_MO);
+    std::printf("   %-26s %6zu %6zu %10.1f %11.1f %8.4f %10.4f\n", id.c_str(), mesh->vertices.size(),
                 mesh->faces.size(), SurfaceArea(*mesh) * 1e4, EnclosedVolume(*mesh) * 1e6,
-                task->object.mass_kg);
+                task->object.mass_kg, model.g_min_m() * 1e3);
   }
 
   std::printf("\n3. Level III fingertip contacts on the mesh surface (after X_MO registration):\n");
@@ -101,8 +104,22 @@ int RunDemo(const DemoOptions& options) {
     out << "\n";
   }
   if (!out) throw InputError(csv.string(), "", "write failed");
-  std::printf("\nWrote %s (one row per task). Next: the Bullet world and scoring (see the README).\n",
-              csv.string().c_str());
+  std::printf("\nWrote %s (one row per task).\n", csv.string().c_str());
+
+  // What a real-robot user does: score recorded trials, then report them like the paper.
+  std::printf("\n5. Scoring the shipped real-robot example (data/examples/real-robot):\n   ");
+  ScoreCommandOptions score;
+  score.trials_file = (root / "data" / "examples" / "real-robot" / "trials.jsonl").string();
+  score.out_file = (std::filesystem::path(options.out_dir) / "real-robot.scored.jsonl").string();
+  score.task_paths = {tasks_dir.string()};
+  RunScore(score);
+  ReportCommandOptions report;
+  report.results_files = {score.out_file};
+  report.out_dir = (std::filesystem::path(options.out_dir) / "report").string();
+  report.task_paths = score.task_paths;
+  std::printf("   ");
+  RunReport(report);
+  std::printf("\nOpen %s/report/index.html for the tables and box plots.\n", options.out_dir.c_str());
   return 0;
 }
 

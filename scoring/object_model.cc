@@ -54,9 +54,7 @@ const char* GeodesicMethodName(GeodesicMethod method) {
 }
 
 ObjectModel::ObjectModel(const TriangleMesh& mesh_M, const Pose& X_MO)
-    : mesh_O_(Transformed(mesh_M, X_MO.inverse())),
-      vertex_index_(mesh_O_.vertices),
-      face_index_(mesh_O_) {
+    : mesh_O_(Transformed(mesh_M, X_MO.inverse())), vertex_index_({}), face_index_(mesh_O_) {
   // Merge bit-identical positions for the geodesic mesh (and for G_min, which counts them once).
   std::map<std::array<double, 3>, int> id_of_position;
   geodesic_of_vertex_.resize(mesh_O_.vertices.size());
@@ -98,14 +96,6 @@ ObjectModel::ObjectModel(const TriangleMesh& mesh_M, const Pose& X_MO)
     geodesic_mesh_.faces.push_back(g);
   }
 
-  // G_min over distinct positions: nearest other point of each, in the k-d tree of unique points.
-  const PointKdTree unique_points(geodesic_mesh_.vertices);
-  g_min_m_ = std::numeric_limits<double>::infinity();
-  for (int i = 0; i < static_cast<int>(geodesic_mesh_.vertices.size()); ++i) {
-    const int j = unique_points.Nearest(geodesic_mesh_.vertices[i], i);
-    if (j >= 0) g_min_m_ = std::min(g_min_m_, (geodesic_mesh_.vertices[i] - geodesic_mesh_.vertices[j]).norm());
-  }
-
   // Drop positions no face uses any more (every face on them collapsed): the heat method's
   // Laplacian would be singular there. Their mesh vertices keep geodesic id -1.
   std::vector<int> compact(geodesic_mesh_.vertices.size(), -1);
@@ -125,6 +115,17 @@ ObjectModel::ObjectModel(const TriangleMesh& mesh_M, const Pose& X_MO)
     for (auto& g : geodesic_of_vertex_) g = compact[g];
     geodesic_mesh_ = std::move(kept);
     vertices_of_geodesic_ = std::move(kept_vertices);
+  }
+
+  // min-vertex() snaps to the cleaned surface's vertices (one per position), and G_min, the
+  // accuracy of that snapping, is measured over the same vertices. On the gelatin box this
+  // leaves out a vertex of a collapsed pocket 65 µm from its neighbour and gives 0.135 mm, the
+  // paper's Table III value (0.013 cm); the other three Level III objects match either way.
+  vertex_index_ = PointKdTree(geodesic_mesh_.vertices);
+  g_min_m_ = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < static_cast<int>(geodesic_mesh_.vertices.size()); ++i) {
+    const int j = vertex_index_.Nearest(geodesic_mesh_.vertices[i], i);
+    if (j >= 0) g_min_m_ = std::min(g_min_m_, (geodesic_mesh_.vertices[i] - geodesic_mesh_.vertices[j]).norm());
   }
 
   const int n = static_cast<int>(geodesic_mesh_.vertices.size());

@@ -51,9 +51,10 @@ class ObjectModel {
   ~ObjectModel();
 
   const TriangleMesh& mesh() const { return mesh_O_; }
-  // The paper's min-vertex(): the object vertex nearest to p_O.
-  int NearestVertex(const Eigen::Vector3d& p_O) const { return vertex_index_.Nearest(p_O); }
-  // G_min: the distance between the two closest distinct vertex positions.
+  // The paper's min-vertex(): the object vertex nearest to p_O, among the vertices of the cleaned
+  // surface (the first mesh vertex at that position).
+  int NearestVertex(const Eigen::Vector3d& p_O) const { return vertices_of_geodesic_[vertex_index_.Nearest(p_O)][0]; }
+  // G_min: the distance between the two closest distinct vertex positions of the cleaned surface.
   double g_min_m() const { return g_min_m_; }
   int components() const { return component_count_; }
   // Faces left out of the geodesic mesh beyond the collapsed ones (non-manifold input).
@@ -87,7 +88,7 @@ class ObjectModel {
   std::vector<int> GeodesicIds(const std::vector<int>& vertices) const;
 
   TriangleMesh mesh_O_;
-  PointKdTree vertex_index_;
+  PointKdTree vertex_index_;  // over geodesic_mesh_ vertices
   TriangleBvh face_index_;
   double g_min_m_ = 0.0;
 

@@ -159,7 +159,7 @@ TEST(Cli, ScoresTheRealRobotExampleAndReports) {
   const fs::path out = fs::temp_directory_path() / "ihm_cli_score";
   fs::remove_all(out);
   fs::create_directories(out);
-  const Result score = RunIhmbench("score --trials docs/examples/real-robot/trials.jsonl --out '" + (out / "scored.jsonl").string() + "'");
+  const Result score = RunIhmbench("score --trials data/examples/real-robot/trials.jsonl --out '" + (out / "scored.jsonl").string() + "'");
   ASSERT_EQ(score.exit_code, 0) << score.err;
   EXPECT_NE(score.out.find("scored 6 trials (1 discarded"), std::string::npos) << score.out;
   const std::string scored = ReadAll(out / "scored.jsonl");

@@ -16,7 +16,7 @@ namespace {
 namespace fs = std::filesystem;
 
 const fs::path kTasks = fs::path(IHM_SOURCE_ROOT) / "scenes" / "tasks" / "paper";
-const fs::path kExample = fs::path(IHM_SOURCE_ROOT) / "docs" / "examples" / "real-robot";
+const fs::path kExample = fs::path(IHM_SOURCE_ROOT) / "data" / "examples" / "real-robot";
 
 std::string ReadAll(const fs::path& file) {
   std::ifstream in(file);

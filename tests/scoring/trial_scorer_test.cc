@@ -15,7 +15,7 @@ namespace {
 namespace fs = std::filesystem;
 
 const fs::path kTasks = fs::path(IHM_SOURCE_ROOT) / "scenes" / "tasks" / "paper";
-const fs::path kExample = fs::path(IHM_SOURCE_ROOT) / "docs" / "examples" / "real-robot";
+const fs::path kExample = fs::path(IHM_SOURCE_ROOT) / "data" / "examples" / "real-robot";
 
 TrialRecord Record(const std::string& json) { return ParseTrialLine(json, "test"); }
 
@@ -117,6 +117,26 @@ TEST(TrialScorer, PercentIsNullWhenTheTaskDoesNotMoveTheHand) {
   EXPECT_FALSE(r.metrics->err_pos_pct.has_value());
   EXPECT_NE(r.notes.at("err_pos_pct").find("s_d = s_i"), std::string::npos);
   EXPECT_NE(TrialToJsonLine(r).find("\"err_pos_pct\":null"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace ihm::scoring
+
+namespace ihm::scoring {
+namespace {
+
+// The paper's Table III lists G_min (cm) for its four Level III objects: 0.013, 0.057, 0.034, 0.004.
+TEST(GMin, MatchesThePapersTableIII) {
+  const std::pair<const char*, double> expected[] = {{"level3-009_gelatin_box-task2.json", 0.013},
+                                                     {"level3-003_cracker_box-task1.json", 0.057},
+                                                     {"level3-033_spatula-task2.json", 0.034},
+                                                     {"level3-010_potted_meat_can-task4.json", 0.004}};
+  TrialScorer scorer;
+  for (const auto& [file, g_min_cm] : expected) {
+    const Task task = ReadTask(kTasks / file);
+    // Within 10 µm: the table gives three decimals (the gelatin box, 0.0135 cm, reads as truncated).
+    EXPECT_NEAR(scorer.Object(task).g_min_m() * 100, g_min_cm, 0.001) << file;
+  }
 }
 
 }  // namespace
