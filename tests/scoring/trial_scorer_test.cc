@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 
 #include <gtest/gtest.h>
 
@@ -137,6 +138,74 @@ TEST(GMin, MatchesThePapersTableIII) {
     // Within 10 µm: the table gives three decimals (the gelatin box, 0.0135 cm, reads as truncated).
     EXPECT_NEAR(scorer.Object(task).g_min_m() * 100, g_min_cm, 0.001) << file;
   }
+}
+
+}  // namespace
+}  // namespace ihm::scoring
+
+namespace ihm::scoring {
+namespace {
+
+// A Level II task targets the region only: pose errors are null with the reason, G is scored.
+TEST(TrialScorer, LevelIITaskScoresContactsOnly) {
+  Task task = ReadTask(kTasks / "level3-009_gelatin_box-task2.json");
+  task.level = 2;
+  task.name = "test/level2/gelatin";
+  task.initial.X_OH.reset();
+  task.desired.X_OH.reset();
+  TrialRecord r = Record(R"({"format": "ihmbench.trial/1", "task": "test/level2/gelatin",
+      "reached": {"hand_pose": {"position": [0.03, -0.02, 0], "orientation_wxyz": [1, 0, 0, 0]},
+                  "contacts": [{"link": "f1", "points": [[0.03, -0.02, -0.016]]}]}})");
+  TrialScorer scorer;
+  scorer.Score(task, &r, kExample);
+  EXPECT_FALSE(r.metrics->err_pos_m.has_value());
+  EXPECT_NE(r.notes.at("err_pos_m").find("Level II"), std::string::npos);
+  EXPECT_EQ(*r.metrics->g_euc_m, 0.0);
+  EXPECT_EQ(*r.metrics->g_geo_m, 0.0);
+}
+
+// The same region given as the object's faces and as a mesh of those faces (in the mesh frame M)
+// yields the same error; the mesh form reaches at most a touch tolerance further.
+TEST(TrialScorer, RegionAsMeshMatchesRegionAsFaces) {
+  const Task base = ReadTask(kTasks / "level3-009_gelatin_box-task2.json");
+  TrialScorer scorer;
+  const ObjectModel& object = scorer.Object(base);
+  const Eigen::Vector3d centre_O = base.desired.contacts_O[0];
+  std::vector<int> faces;
+  for (int f = 0; f < static_cast<int>(object.mesh().faces.size()); ++f) {
+    const auto& face = object.mesh().faces[f];
+    if ((object.mesh().vertices[face[0]] - centre_O).norm() < 0.008) faces.push_back(f);
+  }
+  ASSERT_GT(faces.size(), 20u);
+  // Write those faces as an OBJ in the mesh file's frame.
+  const fs::path dir = fs::temp_directory_path() / "ihm_region_mesh_test";
+  fs::create_directories(dir);
+  std::ofstream obj(dir / "region.obj");
+  for (int f : faces) {
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3d p_M = base.object.X_MO * object.mesh().vertices[object.mesh().faces[f][k]];
+      obj << "v " << std::setprecision(17) << p_M.x() << " " << p_M.y() << " " << p_M.z() << "\n";
+    }
+  }
+  for (std::size_t i = 0; i < faces.size(); ++i) obj << "f " << 3 * i + 1 << " " << 3 * i + 2 << " " << 3 * i + 3 << "\n";
+  obj.close();
+
+  Task by_faces = base, by_mesh = base;
+  by_faces.name = "test/faces";
+  by_faces.desired.contact_region = ContactRegion{ContactRegion::Kind::kFaces, {}, faces, 0.0};
+  by_mesh.name = "test/mesh";
+  by_mesh.file = dir / "task.json";
+  by_mesh.object.mesh = fs::absolute(base.mesh_path());
+  by_mesh.desired.contact_region = ContactRegion{ContactRegion::Kind::kMesh, "region.obj", {}, 0.0};
+  const std::string reached = R"({"format": "ihmbench.trial/1", "task": "x",
+      "reached": {"contacts": [{"link": "f1", "points": [[0.03, 0.005, -0.016]]}]}})";
+  TrialRecord a = Record(reached), b = Record(reached);
+  scorer.Score(by_faces, &a, kExample);
+  scorer.Score(by_mesh, &b, kExample);
+  EXPECT_GT(*a.metrics->g_euc_m, 0.01);
+  EXPECT_LE(*b.metrics->g_euc_m, *a.metrics->g_euc_m + 1e-12);
+  EXPECT_NEAR(*b.metrics->g_euc_m, *a.metrics->g_euc_m, 0.0025);  // within about one vertex spacing
+  EXPECT_NEAR(*b.metrics->g_geo_m, *a.metrics->g_geo_m, 0.0025);
 }
 
 }  // namespace
