@@ -33,6 +33,28 @@ struct UnionFind {
   void Join(int a, int b) { parent[Find(a)] = Find(b); }
 };
 
+// The faces of `mesh` that keep(face) accepts, as a mesh of their own; *local_of maps the mesh's
+// vertex ids to the patch's (-1 for vertices off the patch).
+template <typename Keep>
+TriangleMesh ExtractPatch(const TriangleMesh& mesh, Keep keep, std::vector<int>* local_of) {
+  local_of->assign(mesh.vertices.size(), -1);
+  TriangleMesh patch;
+  for (const auto& face : mesh.faces) {
+    if (!keep(face)) continue;
+    std::array<int, 3> local{};
+    for (int k = 0; k < 3; ++k) {
+      int& id = (*local_of)[face[k]];
+      if (id < 0) {
+        id = static_cast<int>(patch.vertices.size());
+        patch.vertices.push_back(mesh.vertices[face[k]]);
+      }
+      local[k] = id;
+    }
+    patch.faces.push_back(local);
+  }
+  return patch;
+}
+
 TriangleMesh Transformed(const TriangleMesh& mesh, const Pose& X_AB) {
   TriangleMesh out = mesh;
   for (auto& v : out.vertices) v = X_AB * v;
@@ -196,27 +218,16 @@ std::vector<double> ObjectModel::LocalExact(const std::vector<int>& sources, con
     // distances, both lower bounds of the geodesic ones). Every point of a geodesic from a query q
     // to the sources no longer than `bound` passes that test, so such an answer on the patch is
     // exact on the whole surface. Per face the test uses its corners, less twice its longest edge.
-    std::vector<int> local_of(geodesic_mesh_.vertices.size(), -1);
-    TriangleMesh patch;
-    for (const auto& face : geodesic_mesh_.faces) {
+    std::vector<int> local_of;
+    const TriangleMesh patch = ExtractPatch(geodesic_mesh_, [&](const std::array<int, 3>& face) {
       double lower = std::numeric_limits<double>::infinity(), longest = 0.0;
       for (int k = 0; k < 3; ++k) {
         const Eigen::Vector3d& v = geodesic_mesh_.vertices[face[k]];
         lower = std::min(lower, (v - centre).norm() + to_sources_m[face[k]]);
         longest = std::max(longest, (v - geodesic_mesh_.vertices[face[(k + 1) % 3]]).norm());
       }
-      if (lower - spread_m - 2.0 * longest > bound_m) continue;
-      std::array<int, 3> local{};
-      for (int k = 0; k < 3; ++k) {
-        int& id = local_of[face[k]];
-        if (id < 0) {
-          id = static_cast<int>(patch.vertices.size());
-          patch.vertices.push_back(geodesic_mesh_.vertices[face[k]]);
-        }
-        local[k] = id;
-      }
-      patch.faces.push_back(local);
-    }
+      return lower - spread_m - 2.0 * longest <= bound_m;
+    }, &local_of);
     std::vector<int> local_sources, local_queries, asked;
     for (int s : sources) {
       if (local_of[s] >= 0) local_sources.push_back(local_of[s]);
@@ -260,26 +271,13 @@ std::vector<double> ObjectModel::LocalExactFromSource(int source, const std::vec
                                                       double radius_m) const {
   // One pass: a query whose patch distance exceeds radius_m is farther than radius_m.
   const Eigen::Vector3d& centre = geodesic_mesh_.vertices[source];
-  std::vector<int> local_of(geodesic_mesh_.vertices.size(), -1);
-  TriangleMesh patch;
-  for (const auto& face : geodesic_mesh_.faces) {
+  std::vector<int> local_of;
+  const TriangleMesh patch = ExtractPatch(geodesic_mesh_, [&](const std::array<int, 3>& face) {
     const Eigen::Vector3d& a = geodesic_mesh_.vertices[face[0]];
-    if ((a - centre).norm() > radius_m + max_edge_m_) continue;
-    if ((ClosestPointOnTriangle(centre, a, geodesic_mesh_.vertices[face[1]], geodesic_mesh_.vertices[face[2]]) - centre)
-            .norm() > radius_m) {
-      continue;
-    }
-    std::array<int, 3> local{};
-    for (int k = 0; k < 3; ++k) {
-      int& id = local_of[face[k]];
-      if (id < 0) {
-        id = static_cast<int>(patch.vertices.size());
-        patch.vertices.push_back(geodesic_mesh_.vertices[face[k]]);
-      }
-      local[k] = id;
-    }
-    patch.faces.push_back(local);
-  }
+    if ((a - centre).norm() > radius_m + max_edge_m_) return false;  // cheap reject
+    const Eigen::Vector3d q = ClosestPointOnTriangle(centre, a, geodesic_mesh_.vertices[face[1]], geodesic_mesh_.vertices[face[2]]);
+    return (q - centre).norm() <= radius_m;
+  }, &local_of);
   std::vector<double> result(queries.size(), std::numeric_limits<double>::infinity());
   std::vector<int> local_queries, asked;
   for (std::size_t k = 0; k < queries.size(); ++k) {
