@@ -201,6 +201,18 @@ ReportSummary WriteReport(const ReportInput& input, const std::map<std::string, 
        << " trials. Protocol: Cruciani et al., \"Benchmarking In-Hand Manipulation\", RA-L 2020. Errors are "
           "medians over the trials that were not discarded (setup error above 10 %); unsuccessful trials are "
           "counted over the same trials. All per-trial values: <a href=\"trials.csv\">trials.csv</a>.</p>\n";
+  std::map<std::string, int> geodesics;
+  for (const Row& r : rows) {
+    if (r.trial->metrics && !r.trial->metrics->geodesic.empty()) ++geodesics[r.trial->metrics->geodesic];
+  }
+  if (!geodesics.empty()) {
+    html << "<p>G_geo computed with: ";
+    for (const auto& [method, n] : geodesics) {
+      html << Escape(method) << (method == "heat" ? " (heat method refined to certified exact distances)" : " (exact polyhedral)")
+           << " for " << n << " trials; ";
+    }
+    html << "see docs/scoring.md.</p>\n";
+  }
 
   std::set<int> levels;
   for (const Row& r : rows) levels.insert(r.level);
