@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <limits>
 #include <set>
+#include <sstream>
 
 #include "core/input_error.h"
 
@@ -53,7 +54,7 @@ std::vector<int> RegionVertices(ObjectModel& object, const Task& task, const Gra
 
 std::vector<int> ReachedVertices(ObjectModel& object, const std::vector<LinkContact>& contacts,
                                  const std::filesystem::path& base_dir, MeshCache& meshes,
-                                 std::vector<std::string>* untouched, double tolerance_m) {
+                                 std::vector<std::string>* remarks, double tolerance_m) {
   std::set<int> vertices;
   for (const auto& contact : contacts) {
     const std::size_t before = vertices.size();
@@ -64,8 +65,18 @@ std::vector<int> ReachedVertices(ObjectModel& object, const std::vector<LinkCont
       AddNearestVertices(object, object.IntersectionPoints(link_O, tolerance_m), &vertices);
     }
     AddNearestVertices(object, contact.points_O, &vertices);
-    if (vertices.size() == before && contact.points_O.empty() && untouched != nullptr) {
-      untouched->push_back(contact.link);
+    if (remarks == nullptr) continue;
+    if (vertices.size() == before && contact.points_O.empty()) {
+      remarks->push_back(contact.link + " does not touch the object within the touch tolerance");
+    }
+    for (const auto& p : contact.points_O) {
+      const double d = (object.mesh().vertices[object.NearestVertex(p)] - p).norm();
+      if (d > kFarContact_m) {
+        std::ostringstream remark;
+        remark.precision(3);
+        remark << contact.link << ": a contact point lies " << d * 1000 << " mm from the object (wrong frame?)";
+        remarks->push_back(remark.str());
+      }
     }
   }
   return {vertices.begin(), vertices.end()};

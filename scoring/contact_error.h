@@ -22,12 +22,15 @@ inline constexpr double kTouchTolerance_m = 0.001;
 std::vector<int> RegionVertices(ObjectModel& object, const Task& task, const GraspSpec& grasp,
                                 MeshCache& meshes, double tolerance_m = kTouchTolerance_m);
 
+// A contact point farther than this from every object vertex is reported: likely a wrong frame.
+inline constexpr double kFarContact_m = 0.01;
+
 // P_r: the object vertices nearest to where the listed links touch the object (lines 7–10). Link
 // meshes are in their link frame, posed by pose_in_object, and resolved against `base_dir`.
-// Links that touch nothing are named in *untouched.
+// *remarks gets one sentence per link that touches nothing and per far-off contact point.
 std::vector<int> ReachedVertices(ObjectModel& object, const std::vector<LinkContact>& contacts,
                                  const std::filesystem::path& base_dir, MeshCache& meshes,
-                                 std::vector<std::string>* untouched, double tolerance_m = kTouchTolerance_m);
+                                 std::vector<std::string>* remarks, double tolerance_m = kTouchTolerance_m);
 
 struct ContactError {
   std::optional<double> g_euc_m;

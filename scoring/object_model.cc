@@ -338,12 +338,18 @@ GeodesicResult ObjectModel::MaxMinGeodesic(const SourceField& field, const std::
   } else {
     const std::vector<double>& heat = field.heat_m;
     double largest = 0.0;
+    bool heat_failed = false;
     for (int q : g_queries) {
-      if (!std::isfinite(heat[q])) {
-        result.reason = "the heat method returned a non-finite distance";
-        return result;
-      }
-      largest = std::max(largest, heat[q]);
+      heat_failed |= !std::isfinite(heat[q]);
+      if (std::isfinite(heat[q])) largest = std::max(largest, heat[q]);
+    }
+    if (heat_failed && method == GeodesicMethod::kHeatUnrefined) {
+      result.reason = "the heat method returned a non-finite distance";
+      return result;
+    }
+    if (heat_failed) {
+      // A mesh the heat method cannot handle (e.g. degenerate triangles): answer exactly instead.
+      return MaxMinGeodesic(field, queries, GeodesicMethod::kExact);
     }
     if (method == GeodesicMethod::kHeatUnrefined) {
       result.value_m = largest;

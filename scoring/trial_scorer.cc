@@ -124,9 +124,11 @@ void TrialScorer::Score(const Task& task, TrialRecord* trial, const std::filesys
     SetOrNote(&m.g_geo_m, e.g_geo_m, e.g_geo_reason, "g_geo_m", trial);
     if (e.g_geo_m) m.geodesic = GeodesicMethodName(options_.geodesic);
     if (!untouched.empty()) {
-      std::string links;
-      for (const auto& l : untouched) links += (links.empty() ? "" : ", ") + l;
-      trial->notes["reached.contacts"] = "no contact with the object within the touch tolerance: " + links;
+      std::string text;
+      for (const auto& remark : untouched) text += (text.empty() ? "" : "; ") + remark;
+      trial->notes["reached.contacts"] = text;
+    } else {
+      trial->notes.erase("reached.contacts");
     }
   }
   m.g_min_m = object.g_min_m();

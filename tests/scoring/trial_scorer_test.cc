@@ -95,7 +95,12 @@ TEST(TrialScorer, FingerPadMeshTouchingTheFace) {
   r.reached->contacts[0].X_OL = Pose(r.reached->contacts[0].X_OL->translation() - Eigen::Vector3d(0, 0, 0.005),
                                      r.reached->contacts[0].X_OL->rotation());
   scorer.Score(task, &r, kExample);
-  EXPECT_NE(r.notes.at("reached.contacts").find("finger_left"), std::string::npos);
+  EXPECT_NE(r.notes.at("reached.contacts").find("finger_left does not touch"), std::string::npos);
+  // A point given in the wrong frame (the mesh frame, 2 cm off here) is flagged.
+  r.reached->contacts[1].points_O = {Eigen::Vector3d(0.0293, -0.0205, 0.0139) + Eigen::Vector3d(0, 0, 0.02)};
+  scorer.Score(task, &r, kExample);
+  EXPECT_NE(r.notes.at("reached.contacts").find("finger_right: a contact point lies"), std::string::npos)
+      << r.notes.at("reached.contacts");
 }
 
 TEST(TrialScorer, MissingLinkMeshIsBadInput) {
