@@ -19,4 +19,6 @@ target_link_libraries(ihm_scoring
   PUBLIC ihm::core
   PRIVATE CGAL::CGAL CGAL::Eigen3_support ihm_warnings)
 # CGAL's headers raise warnings of their own; keep ours clean without silencing them for our code.
-set_source_files_properties(internal/cgal_geodesics.cc PROPERTIES COMPILE_OPTIONS "-Wno-shadow;-Wno-pedantic")
+# -fno-sanitize=bool: CGAL 5.5's Eigen_sparse_matrix::swap swaps a bool member it never
+# initialised (Heat_method_3 calls it); UBSan would stop every heat-method test there.
+set_source_files_properties(internal/cgal_geodesics.cc PROPERTIES COMPILE_OPTIONS "-Wno-shadow;-Wno-pedantic;-fno-sanitize=bool")

@@ -33,24 +33,38 @@ struct UnionFind {
   void Join(int a, int b) { parent[Find(a)] = Find(b); }
 };
 
-// The faces of `mesh` that keep(face) accepts, as a mesh of their own; *local_of maps the mesh's
-// vertex ids to the patch's (-1 for vertices off the patch).
+// The faces of `mesh` that keep(face) accepts (the core), plus every face around a core vertex, as
+// a mesh of their own. The extra ring keeps each core vertex off the patch's border: CGAL's
+// shortest paths misbehave for sources and targets on a border (CGAL issues 6681, 8499).
+// *local_of maps the mesh's vertex ids to the patch's (-1 off the patch); *core flags, per mesh
+// vertex, the corners of core faces.
 template <typename Keep>
-TriangleMesh ExtractPatch(const TriangleMesh& mesh, Keep keep, std::vector<int>* local_of) {
+TriangleMesh ExtractPatch(const TriangleMesh& mesh, const std::vector<std::vector<int>>& faces_of_vertex, Keep keep,
+                          std::vector<int>* local_of, std::vector<char>* core) {
   local_of->assign(mesh.vertices.size(), -1);
+  core->assign(mesh.vertices.size(), 0);
+  std::vector<char> taken(mesh.faces.size(), 0);
+  for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
+    if (!keep(mesh.faces[f])) continue;
+    for (int v : mesh.faces[f]) (*core)[v] = 1;
+  }
   TriangleMesh patch;
-  for (const auto& face : mesh.faces) {
-    if (!keep(face)) continue;
-    std::array<int, 3> local{};
-    for (int k = 0; k < 3; ++k) {
-      int& id = (*local_of)[face[k]];
-      if (id < 0) {
-        id = static_cast<int>(patch.vertices.size());
-        patch.vertices.push_back(mesh.vertices[face[k]]);
+  for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
+    if (!(*core)[v]) continue;
+    for (int f : faces_of_vertex[v]) {
+      if (taken[f]) continue;
+      taken[f] = 1;
+      std::array<int, 3> local{};
+      for (int k = 0; k < 3; ++k) {
+        int& id = (*local_of)[mesh.faces[f][k]];
+        if (id < 0) {
+          id = static_cast<int>(patch.vertices.size());
+          patch.vertices.push_back(mesh.vertices[mesh.faces[f][k]]);
+        }
+        local[k] = id;
       }
-      local[k] = id;
+      patch.faces.push_back(local);
     }
-    patch.faces.push_back(local);
   }
   return patch;
 }
@@ -219,7 +233,8 @@ std::vector<double> ObjectModel::LocalExact(const std::vector<int>& sources, con
     // to the sources no longer than `bound` passes that test, so such an answer on the patch is
     // exact on the whole surface. Per face the test uses its corners, less twice its longest edge.
     std::vector<int> local_of;
-    const TriangleMesh patch = ExtractPatch(geodesic_mesh_, [&](const std::array<int, 3>& face) {
+    std::vector<char> core;
+    const TriangleMesh patch = ExtractPatch(geodesic_mesh_, faces_of_geodesic_vertex_, [&](const std::array<int, 3>& face) {
       double lower = std::numeric_limits<double>::infinity(), longest = 0.0;
       for (int k = 0; k < 3; ++k) {
         const Eigen::Vector3d& v = geodesic_mesh_.vertices[face[k]];
@@ -227,13 +242,13 @@ std::vector<double> ObjectModel::LocalExact(const std::vector<int>& sources, con
         longest = std::max(longest, (v - geodesic_mesh_.vertices[face[(k + 1) % 3]]).norm());
       }
       return lower - spread_m - 2.0 * longest <= bound_m;
-    }, &local_of);
+    }, &local_of, &core);
     std::vector<int> local_sources, local_queries, asked;
     for (int s : sources) {
-      if (local_of[s] >= 0) local_sources.push_back(local_of[s]);
+      if (core[s]) local_sources.push_back(local_of[s]);
     }
     for (int k : pending) {
-      if (local_of[queries[k]] < 0) continue;
+      if (!core[queries[k]]) continue;
       local_queries.push_back(local_of[queries[k]]);
       asked.push_back(k);
     }
@@ -272,21 +287,22 @@ std::vector<double> ObjectModel::LocalExactFromSource(int source, const std::vec
   // One pass: a query whose patch distance exceeds radius_m is farther than radius_m.
   const Eigen::Vector3d& centre = geodesic_mesh_.vertices[source];
   std::vector<int> local_of;
-  const TriangleMesh patch = ExtractPatch(geodesic_mesh_, [&](const std::array<int, 3>& face) {
+  std::vector<char> core;
+  const TriangleMesh patch = ExtractPatch(geodesic_mesh_, faces_of_geodesic_vertex_, [&](const std::array<int, 3>& face) {
     const Eigen::Vector3d& a = geodesic_mesh_.vertices[face[0]];
     if ((a - centre).norm() > radius_m + max_edge_m_) return false;  // cheap reject
     const Eigen::Vector3d q = ClosestPointOnTriangle(centre, a, geodesic_mesh_.vertices[face[1]], geodesic_mesh_.vertices[face[2]]);
     return (q - centre).norm() <= radius_m;
-  }, &local_of);
+  }, &local_of, &core);
   std::vector<double> result(queries.size(), std::numeric_limits<double>::infinity());
   std::vector<int> local_queries, asked;
   for (std::size_t k = 0; k < queries.size(); ++k) {
-    if (local_of[queries[k]] >= 0) {
+    if (core[queries[k]]) {
       local_queries.push_back(local_of[queries[k]]);
       asked.push_back(static_cast<int>(k));
     }
   }
-  if (local_of[source] < 0 || local_queries.empty()) return result;
+  if (!core[source] || local_queries.empty()) return result;
   const std::vector<double> d = internal::ExactGeodesics(patch, {local_of[source]}, local_queries);
   for (std::size_t j = 0; j < asked.size(); ++j) result[asked[j]] = d[j];
   return result;
