@@ -4,10 +4,11 @@ add_executable(ihmbench
   main.cc
   paths.cc
   tasks_commands.cc
+  check_command.cc
   demo_command.cc
   report_command.cc
   score_command.cc
   task_index.cc
 )
-target_link_libraries(ihmbench PRIVATE ihm::core ihm::scoring CLI11::CLI11 ihm_warnings)
+target_link_libraries(ihmbench PRIVATE ihm::core ihm::scoring ihm::rules CLI11::CLI11 ihm_warnings)
 target_compile_definitions(ihmbench PRIVATE IHM_SOURCE_ROOT="${IHM_SOURCE_ROOT}")

@@ -44,6 +44,13 @@ struct ReportCommandOptions {
 };
 int RunReport(const ReportCommandOptions& options);
 
+// Exit 0: every log clean; 3: a rule was broken; 2: a log is malformed (reported, others checked).
+struct CheckCommandOptions {
+  std::vector<std::string> logs;
+  bool json = false;
+};
+int RunCheck(const CheckCommandOptions& options);
+
 struct DemoOptions {
   std::string out_dir = "demo-out";
 };

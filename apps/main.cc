@@ -67,6 +67,11 @@ int main(int argc, char** argv) {
   report_cmd->add_option("--out", report.out_dir, "Output folder")->capture_default_str();
   report_cmd->add_option("--tasks", report.task_paths, "Task files or folders (default: the shipped tasks)");
 
+  CheckCommandOptions check;
+  CLI::App* check_cmd = app.add_subcommand("check", "Rule-check ihmbench.log/1 files (exit 3 when a rule is broken)");
+  check_cmd->add_option("logs", check.logs, "Log files")->required()->check(CLI::ExistingFile);
+  check_cmd->add_flag("--json", check.json, "One JSON verdict per log, one per line");
+
   DemoOptions demo;
   CLI::App* demo_cmd = app.add_subcommand("demo", "Run the default job on the shipped data");
   demo_cmd->add_option("--out", demo.out_dir, "Output folder")->capture_default_str();
@@ -86,6 +91,7 @@ int main(int argc, char** argv) {
     if (import_cmd->parsed()) return RunTasksImportPaper(import);
     if (score_cmd->parsed()) return RunScore(score);
     if (report_cmd->parsed()) return RunReport(report);
+    if (check_cmd->parsed()) return RunCheck(check);
     if (demo_cmd->parsed()) return RunDemo(demo);
   } catch (const ihm::InputError& e) {
     std::fprintf(stderr, "%s\n", e.what());

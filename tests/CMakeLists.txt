@@ -14,3 +14,4 @@ ihm_add_test(NAME scoring_contact_error_test SOURCES scoring/contact_error_test.
 ihm_add_test(NAME scoring_statistics_test SOURCES scoring/statistics_test.cc LIBS ihm::scoring)
 ihm_add_test(NAME scoring_trial_scorer_test SOURCES scoring/trial_scorer_test.cc LIBS ihm::scoring)
 ihm_add_test(NAME scoring_report_test SOURCES scoring/report_test.cc LIBS ihm::scoring)
+ihm_add_test(NAME rules_rule_checker_test SOURCES rules/rule_checker_test.cc LIBS ihm::rules)

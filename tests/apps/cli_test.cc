@@ -186,6 +186,63 @@ TEST(Cli, ScoreNamesTheLineOfABadTrial) {
   }
 }
 
+// A clean log: 5 s holds (the final one 5.1 s) around 0.1 s of manipulation, every 10 ms.
+std::string CleanLog() {
+  std::string text =
+      R"({"format": "ihmbench.log/1", "task": "t", "engine": "test", "dt_s": 0.01, "hold_s": 5.0, "bodies": [)"
+      R"({"name": "object", "role": "object"}, {"name": "hand0/palm", "role": "hand", "hand": 0},)"
+      R"({"name": "hand0/finger_left", "role": "hand", "hand": 0}, {"name": "hand0/finger_right", "role": "hand", "hand": 0},)"
+      R"({"name": "table", "role": "fixture"}]})"
+      "\n";
+  int step = 0;
+  for (const auto& [phase, count] : std::vector<std::pair<std::string, int>>{{"setup", 1}, {"hold_initial", 500}, {"execute", 10}, {"hold_final", 510}}) {
+    for (int i = 0; i < count; ++i, ++step) {
+      text += R"({"t": )" + std::to_string(step * 0.01) + R"(, "phase": ")" + phase +
+              R"(", "poses": {"object": {"position": [0.5, 0, 0.3], "orientation_wxyz": [1, 0, 0, 0]}, )"
+              R"("hand0/palm": {"position": [0.5, 0, 0.38], "orientation_wxyz": [1, 0, 0, 0]}}, "grippers": [], )"
+              R"("contacts": [{"a": "object", "b": "hand0/finger_left", "point": [0.5, -0.015, 0.3], "normal": [0, 1, 0], "normal_force_n": 5}, )"
+              R"({"a": "object", "b": "hand0/finger_right", "point": [0.5, 0.015, 0.3], "normal": [0, -1, 0], "normal_force_n": 5}]})"
+              "\n";
+    }
+  }
+  return text;
+}
+
+TEST(Cli, CheckExitCodesCleanViolationMalformedTruncated) {
+  const fs::path dir = BrokenDir();
+  const std::string clean = CleanLog();
+  std::ofstream(dir / "clean.jsonl") << clean;
+  Result r = RunIhmbench("check '" + (dir / "clean.jsonl").string() + "'");
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("success"), std::string::npos) << r.out;
+
+  // The normative example is two steps long: both holds are missing or short.
+  r = RunIhmbench("check tests/data/formats/log.example.jsonl");
+  EXPECT_EQ(r.exit_code, 3) << r.out;
+  EXPECT_NE(r.out.find("R-hold"), std::string::npos);
+
+  // A torn last line is reported, and the lines before it still count.
+  std::ofstream(dir / "torn.jsonl") << clean.substr(0, clean.size() - 40);
+  r = RunIhmbench("check '" + (dir / "torn.jsonl").string() + "'");
+  EXPECT_NE(r.out.find("is cut short"), std::string::npos) << r.out;
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+
+  // A bad line in the middle is malformed: exit 2, one line with its number; others still checked.
+  std::string bad = clean;
+  bad.insert(bad.find('\n', bad.find('\n') + 1) + 1, "{\"t\": 0.005, \"phase\": \"hold_initial\", \"contacts\": [{\"a\": \"ghost\"}]}\n");
+  std::ofstream(dir / "bad.jsonl") << bad;
+  r = RunIhmbench("check '" + (dir / "bad.jsonl").string() + "' '" + (dir / "clean.jsonl").string() + "'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(CountLines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("bad.jsonl:3: field 'contacts[0]"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("clean.jsonl: success"), std::string::npos) << r.out;
+
+  r = RunIhmbench("check --json tests/data/formats/log.example.jsonl");
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.out.find("\"outcome\":\"violation\""), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"rule\":\"R-hold\""), std::string::npos) << r.out;
+}
+
 TEST(Cli, DemoRunsOnTheShippedData) {
   const fs::path out = fs::temp_directory_path() / "ihm_cli_demo";
   fs::remove_all(out);

@@ -1,0 +1,31 @@
+#pragma once
+// Thresholds of the rule checker (DESIGN.md §2, the paper's Sec. II-E), one struct with its
+// defaults. Each is a parameter because real recordings and simulators differ in noise.
+
+namespace ihm::rules {
+
+struct RuleConfig {
+  // A contact counts when its normal force exceeds this (N): below it a logged pair is a graze
+  // or solver noise.
+  double contact_force_n = 0.01;
+  // R-hold: over each 5 s hold the hand pose relative to the object may drift this much from its
+  // pose at the hold's start (m, rad). 2 mm and 2° are above a good tracker's noise and far below
+  // a slipping grasp.
+  double hold_position_tolerance_m = 0.002;
+  double hold_orientation_tolerance_rad = 0.0349;
+  // A hold may be this much shorter than the log header's hold_s (s), for a recording's rounding.
+  double hold_duration_slack_s = 0.002;
+  // R-intervene: between two recorded steps the object moves as its last velocity predicts, up
+  // to what a contact or gravity can change: a velocity change of at most this much (m/s, rad/s).
+  // A step that misses the prediction by more (and by more than the minimum jump) is a teleport
+  // no modelled contact explains. Free fall and tosses stay far inside.
+  double max_speed_change_m_s = 4.0;
+  double max_angular_speed_change_rad_s = 100.0;
+  double min_jump_m = 0.005;
+  double min_jump_rad = 0.1;
+  // R-second-hand: two bodies of one hand whose contact normals on the object point against
+  // each other (cos below this) squeeze it, i.e. hold it.
+  double squeeze_normal_cos = -0.5;
+};
+
+}  // namespace ihm::rules
