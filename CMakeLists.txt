@@ -10,6 +10,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 option(IHM_BUILD_TESTS "Build the GoogleTest suites" ${PROJECT_IS_TOP_LEVEL})
 option(IHM_BUILD_BENCH "Build the Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
 option(IHM_USE_CCACHE "Compile through ccache when it is installed" ON)
+option(IHM_BUILD_FUZZ "Build the libFuzzer targets (needs clang; see the fuzz preset)" OFF)
 
 if(IHM_USE_CCACHE)
   find_program(IHM_CCACHE ccache)
@@ -42,6 +43,10 @@ if(IHM_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(cmake/IhmTest.cmake)
   add_subdirectory(tests)
+endif()
+
+if(IHM_BUILD_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 if(IHM_BUILD_BENCH)

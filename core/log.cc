@@ -137,8 +137,17 @@ const LogBody* LogHeader::FindBody(const std::string& name) const {
   return nullptr;
 }
 
-LogReader::LogReader(const std::filesystem::path& file) : file_(file.string()), in_(file, std::ios::binary) {
-  if (!in_) throw InputError(file_, "", "cannot open log file");
+LogReader::LogReader(const std::filesystem::path& file)
+    : file_(file.string()), in_(std::make_unique<std::ifstream>(file, std::ios::binary)) {
+  if (!*in_) throw InputError(file_, "", "cannot open log file");
+  ReadHeader();
+}
+
+LogReader::LogReader(std::unique_ptr<std::istream> in, std::string name) : file_(std::move(name)), in_(std::move(in)) {
+  ReadHeader();
+}
+
+void LogReader::ReadHeader() {
   std::string line;
   bool newline = false;
   if (!ReadLine(&line, &newline)) throw InputError(file_, "", "empty log (no header line)");
@@ -147,9 +156,9 @@ LogReader::LogReader(const std::filesystem::path& file) : file_(file.string()), 
 
 bool LogReader::ReadLine(std::string* line, bool* ends_with_newline) {
   while (true) {
-    if (!std::getline(in_, *line)) return false;
+    if (!std::getline(*in_, *line)) return false;
     ++line_number_;
-    *ends_with_newline = !in_.eof();
+    *ends_with_newline = !in_->eof();
     if (line->find_first_not_of(" \t\r") != std::string::npos) return true;
   }
 }

@@ -2,6 +2,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -73,6 +74,8 @@ struct LogStep {
 class LogReader {
  public:
   explicit LogReader(const std::filesystem::path& file);
+  // Reads from a stream already open (e.g. a log in memory); `name` stands for the file in messages.
+  LogReader(std::unique_ptr<std::istream> in, std::string name);
 
   const LogHeader& header() const { return header_; }
   // Reads the next step into *step; false at the end of the file.
@@ -83,8 +86,10 @@ class LogReader {
  private:
   bool ReadLine(std::string* line, bool* ends_with_newline);
 
+  void ReadHeader();
+
   std::string file_;
-  std::ifstream in_;
+  std::unique_ptr<std::istream> in_;
   int line_number_ = 0;
   LogHeader header_;
   double last_t_s_ = -1.0;

@@ -374,6 +374,10 @@ Verdict CheckSteps(const LogHeader& header, const std::vector<LogStep>& steps, c
 
 Verdict CheckLog(const std::filesystem::path& log, const RuleConfig& config) {
   LogReader reader(log);
+  return CheckReader(reader, config);
+}
+
+Verdict CheckReader(LogReader& reader, const RuleConfig& config) {
   std::vector<LogStep> steps;
   LogStep step;
   while (reader.Next(&step)) steps.push_back(step);

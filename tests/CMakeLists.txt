@@ -15,3 +15,10 @@ ihm_add_test(NAME scoring_statistics_test SOURCES scoring/statistics_test.cc LIB
 ihm_add_test(NAME scoring_trial_scorer_test SOURCES scoring/trial_scorer_test.cc LIBS ihm::scoring)
 ihm_add_test(NAME scoring_report_test SOURCES scoring/report_test.cc LIBS ihm::scoring)
 ihm_add_test(NAME rules_rule_checker_test SOURCES rules/rule_checker_test.cc LIBS ihm::rules)
+
+# 30 s of fuzzing the log reader and rule checker (builds its own clang tree in build/fuzz).
+find_program(IHM_CLANGXX clang++)
+if(IHM_CLANGXX)
+  add_test(NAME rules_log_fuzz COMMAND ${PROJECT_SOURCE_DIR}/scripts/fuzz-logs.sh 30)
+  set_tests_properties(rules_log_fuzz PROPERTIES LABELS "fuzz" TIMEOUT 900)
+endif()
