@@ -70,7 +70,7 @@ std::vector<int> ReachedVertices(ObjectModel& object, const std::vector<LinkCont
       remarks->push_back(contact.link + " does not touch the object within the touch tolerance");
     }
     for (const auto& p : contact.points_O) {
-      const double d = (object.mesh().vertices[object.NearestVertex(p)] - p).norm();
+      const double d = (object.mesh().vertices[object.NearestVertex(p)] - p).stableNorm();
       if (d > kFarContact_m) {
         std::ostringstream remark;
         remark.precision(3);

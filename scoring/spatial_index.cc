@@ -38,7 +38,8 @@ void PointKdTree::Search(int node, const Eigen::Vector3d& q, int exclude, int* b
   const Eigen::Vector3d& p = points_[n.point];
   if (n.point != exclude) {
     const double d2 = (p - q).squaredNorm();
-    if (d2 < *best_d2) {
+    // `*best < 0`: take the first candidate even when distances overflow to infinity.
+    if (d2 < *best_d2 || *best < 0) {
       *best_d2 = d2;
       *best = n.point;
     }
@@ -47,7 +48,7 @@ void PointKdTree::Search(int node, const Eigen::Vector3d& q, int exclude, int* b
   const int near = delta < 0 ? n.left : n.right;
   const int far = delta < 0 ? n.right : n.left;
   Search(near, q, exclude, best, best_d2);
-  if (delta * delta < *best_d2) Search(far, q, exclude, best, best_d2);
+  if (delta * delta < *best_d2 || *best < 0) Search(far, q, exclude, best, best_d2);
 }
 
 int PointKdTree::Nearest(const Eigen::Vector3d& q, int exclude) const {

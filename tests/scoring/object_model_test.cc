@@ -120,3 +120,18 @@ TEST(ObjectModel, TheTaskFrameMovesTheMesh) {
 
 }  // namespace
 }  // namespace ihm::scoring
+
+namespace ihm::scoring {
+namespace {
+
+// Absurd but finite input (a point 1e308 m away) must not break nearest-vertex queries.
+TEST(ObjectModel, NearestVertexOfAFarAwayPoint) {
+  const TriangleMesh box = testing::GridBox(0.1, 4);
+  const ObjectModel model(box, Pose());
+  const int v = model.NearestVertex({1e308, 0, 0});
+  EXPECT_GE(v, 0);
+  EXPECT_LT(v, static_cast<int>(box.vertices.size()));
+}
+
+}  // namespace
+}  // namespace ihm::scoring

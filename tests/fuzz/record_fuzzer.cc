@@ -1,0 +1,24 @@
+// libFuzzer target for the task and trial readers: any text either parses or is rejected with
+// InputError, and what parses writes back and parses again.
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+#include "core/input_error.h"
+#include "core/task.h"
+#include "core/trial.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  try {
+    const ihm::Task task = ihm::ParseTask(text, "fuzz/task.json");
+    ihm::ParseTask(ihm::TaskToJsonText(task), "fuzz/task.json");
+  } catch (const ihm::InputError&) {
+  }
+  try {
+    const ihm::TrialRecord trial = ihm::ParseTrialLine(text, "fuzz.jsonl:1");
+    ihm::ParseTrialLine(ihm::TrialToJsonLine(trial), "fuzz.jsonl:1");
+  } catch (const ihm::InputError&) {
+  }
+  return 0;
+}
