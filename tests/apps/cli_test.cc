@@ -3,7 +3,10 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <array>
+#include <cmath>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 
@@ -184,6 +187,66 @@ TEST(Cli, ScoreNamesTheLineOfABadTrial) {
     EXPECT_EQ(bad.exit_code, 2) << args;
     EXPECT_EQ(CountLines(bad.err), 1) << args << ": " << bad.err;
   }
+}
+
+// A user's own object: a 10 cm box as OBJ, a Level II task with a face region, trials given as
+// points; G against the unfolded-box closed form.
+TEST(Cli, ScoresATaskOnANewMesh) {
+  const fs::path dir = BrokenDir();
+  std::ofstream obj(dir / "box.obj");
+  // The box [0, 0.1]^3 with 1 cm squares on every face (via the grid helper's layout, written out).
+  const int n = 10;
+  std::map<std::array<int, 3>, int> id;
+  std::vector<std::array<int, 3>> faces;
+  auto vertex = [&](std::array<int, 3> g) {
+    const auto [it, inserted] = id.try_emplace(g, static_cast<int>(id.size()) + 1);
+    if (inserted) obj << "v " << g[0] * 0.01 << " " << g[1] * 0.01 << " " << g[2] * 0.01 << "\n";
+    return it->second;
+  };
+  // (origin, u, v) per face with u × v outward, in grid units.
+  const std::array<std::array<std::array<int, 3>, 3>, 6> sides = {{{{{0, 0, 0}, {0, 1, 0}, {1, 0, 0}}},
+                                                                   {{{0, 0, n}, {1, 0, 0}, {0, 1, 0}}},
+                                                                   {{{0, 0, 0}, {1, 0, 0}, {0, 0, 1}}},
+                                                                   {{{0, n, 0}, {0, 0, 1}, {1, 0, 0}}},
+                                                                   {{{0, 0, 0}, {0, 0, 1}, {0, 1, 0}}},
+                                                                   {{{n, 0, 0}, {0, 1, 0}, {0, 0, 1}}}}};
+  int top_face_at_centre = -1;
+  for (const auto& [o, u, v] : sides) {
+    for (int i = 0; i < n; ++i) {
+      for (int j = 0; j < n; ++j) {
+        auto at = [&](int a, int b) {
+          return vertex({o[0] + u[0] * a + v[0] * b, o[1] + u[1] * a + v[1] * b, o[2] + u[2] * a + v[2] * b});
+        };
+        const int p00 = at(i, j), p10 = at(i + 1, j), p11 = at(i + 1, j + 1), p01 = at(i, j + 1);
+        if (o[2] == n && i == 2 && j == 4) top_face_at_centre = static_cast<int>(faces.size());
+        faces.push_back({p00, p10, p11});
+        faces.push_back({p00, p11, p01});
+      }
+    }
+  }
+  for (const auto& f : faces) obj << "f " << f[0] << " " << f[1] << " " << f[2] << "\n";
+  obj.close();
+  // Region: the two triangles of the top-face square [2, 3] × [4, 5] cm.
+  std::ofstream(dir / "box_task.json") << R"({"format": "ihmbench.task/1", "name": "mine/box-level2", "level": 2,
+    "object": {"id": "my_box", "mesh": "box.obj", "mass_kg": 0.2, "friction": 0.5},
+    "initial": {"contact_region": {"faces": [0]}},
+    "desired": {"contact_region": {"faces": [)" << top_face_at_centre << ", " << top_face_at_centre + 1 << R"(]}}})";
+  // Reached: the right face at (10, 4, 6) cm. Nearest region vertex (3, 4, 10) cm: Euclidean
+  // √(7² + 4²) cm; over the edge, unfolded, 7 + 4 = 11 cm.
+  std::ofstream(dir / "box_trials.jsonl")
+      << R"({"format": "ihmbench.trial/1", "task": "mine/box-level2", "reached": {"contacts": [{"link": "finger", "points": [[0.1, 0.04, 0.06]]}]}})"
+      << "\n";
+  const Result r = RunIhmbench("score --trials '" + (dir / "box_trials.jsonl").string() + "' --tasks '" +
+                               (dir / "box_task.json").string() + "' --out '" + (dir / "scored.jsonl").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string scored = ReadAll(dir / "scored.jsonl");
+  auto number_after = [&](const std::string& key) {
+    const auto pos = scored.find("\"" + key + "\":");
+    return pos == std::string::npos ? -1.0 : std::stod(scored.substr(pos + key.size() + 3));
+  };
+  EXPECT_NEAR(number_after("g_euc_m"), std::hypot(0.07, 0.04), 1e-6) << scored;
+  EXPECT_NEAR(number_after("g_geo_m"), 0.11, 1e-6) << scored;
+  EXPECT_NEAR(number_after("g_min_m"), 0.01, 1e-6) << scored;  // assimp reads floats
 }
 
 // A clean log: 5 s holds (the final one 5.1 s) around 0.1 s of manipulation, every 10 ms.
