@@ -36,6 +36,8 @@ set(IHM_SOURCE_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
 add_subdirectory(core)
 add_subdirectory(scoring)
 add_subdirectory(rules)
+add_subdirectory(fixtures)
+add_subdirectory(sim)
 add_subdirectory(apps)
 
 if(IHM_BUILD_TESTS)

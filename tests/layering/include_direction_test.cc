@@ -22,7 +22,7 @@ const std::map<std::string, std::set<std::string>> kAllowedProject = {
     {"planning", {"core"}},
     {"fixtures", {"core"}},
     {"sim", {"core", "fixtures"}},
-    {"strategies", {"core", "sim", "planning"}},
+    {"strategies", {"core", "sim", "planning", "fixtures"}},
     {"render", {"core"}},
     {"apps", {"core", "scoring", "rules", "planning", "fixtures", "sim", "strategies", "render", "apps"}},
 };

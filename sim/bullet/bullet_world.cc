@@ -1,0 +1,313 @@
+#include "sim/bullet/bullet_world.h"
+
+#include <cmath>
+#include <memory>
+#include <vector>
+
+#include <btBulletDynamicsCommon.h>
+
+#include "core/check.h"
+
+namespace ihm::sim {
+namespace {
+
+// Collision margins of a few tenths of a millimetre: Bullet's default 4 cm drops a held object.
+constexpr btScalar kMargin = btScalar(0.0005);
+// Torsional friction acts only with a non-zero rolling friction (Bullet quirk).
+constexpr btScalar kRollingFriction = btScalar(1e-6);
+constexpr btScalar kSpinningFriction = btScalar(0.002);
+// Finger coupling (see ApplyFingerForces): N/m and N·s/m on the pads' mean position, and the force
+// that opens a released grip.
+constexpr double kCentringStiffness = 5000.0;
+constexpr double kCentringDamping = 15.0;
+constexpr double kOpeningForce_n = 5.0;
+
+btVector3 ToBt(const Eigen::Vector3d& v) { return btVector3(btScalar(v.x()), btScalar(v.y()), btScalar(v.z())); }
+Eigen::Vector3d FromBt(const btVector3& v) { return {v.x(), v.y(), v.z()}; }
+
+btTransform ToBt(const Pose& X) {
+  const auto q = X.quat_wxyz();
+  return btTransform(btQuaternion(btScalar(q[1]), btScalar(q[2]), btScalar(q[3]), btScalar(q[0])), ToBt(X.translation()));
+}
+
+Pose FromBt(const btTransform& X) {
+  const btQuaternion q = X.getRotation();
+  return Pose::FromPositionQuatWxyz(FromBt(X.getOrigin()), {q.w(), q.x(), q.y(), q.z()});
+}
+
+struct Hand {
+  fixtures::GripperModel model;
+  btRigidBody* palm = nullptr;
+  btRigidBody* finger[2] = {nullptr, nullptr};
+  btSliderConstraint* slider[2] = {nullptr, nullptr};
+  Pose X_WH;
+  HandCommand command;
+  std::string name;  // "hand0"
+};
+
+class BulletWorld final : public World {
+ public:
+  explicit BulletWorld(const WorldSpec& spec) : spec_(spec) {
+    dispatcher_ = std::make_unique<btCollisionDispatcher>(&configuration_);
+    world_ = std::make_unique<btDiscreteDynamicsWorld>(dispatcher_.get(), &broadphase_, &solver_, &configuration_);
+    world_->setGravity(ToBt(spec.physics.gravity_W));
+    btContactSolverInfo& info = world_->getSolverInfo();
+    info.m_numIterations = spec.physics.solver_iterations;
+    // Two friction directions per contact, or a held object creeps (ENVIRONMENT.md).
+    info.m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;
+    world_->getDispatchInfo().m_enableSatConvex = true;
+    BuildObject();
+    for (std::size_t k = 0; k < spec.hands.size(); ++k) BuildHand(static_cast<int>(k));
+    for (const auto& f : spec.fixtures) BuildFixture(f);
+  }
+
+  ~BulletWorld() override {
+    for (int i = world_->getNumConstraints() - 1; i >= 0; --i) {
+      btTypedConstraint* c = world_->getConstraint(i);
+      world_->removeConstraint(c);
+      delete c;
+    }
+    for (int i = world_->getNumCollisionObjects() - 1; i >= 0; --i) {
+      btCollisionObject* o = world_->getCollisionObjectArray()[i];
+      world_->removeCollisionObject(o);
+      if (auto* body = btRigidBody::upcast(o)) delete body->getMotionState();
+      delete o;
+    }
+  }
+
+  void Command(int hand, const HandCommand& command) override { hands_.at(hand).command = command; }
+
+  void Step() override {
+    for (Hand& h : hands_) {
+      // The palm follows its command kinematically; the fingers slide on it, pushed by forces.
+      h.X_WH = h.command.X_WH;
+      h.palm->getMotionState()->setWorldTransform(ToBt(h.X_WH * PalmOffset(h.model)));
+      ApplyFingerForces(h);
+    }
+    world_->stepSimulation(btScalar(spec_.physics.dt_s), 0, btScalar(spec_.physics.dt_s));
+    time_s_ += spec_.physics.dt_s;
+  }
+
+  double time_s() const override { return time_s_; }
+
+  Pose object_pose() const override {
+    btTransform X;
+    object_->getMotionState()->getWorldTransform(X);
+    return FromBt(X) * X_BO_;
+  }
+
+  Pose hand_pose(int hand) const override { return hands_.at(hand).X_WH; }
+
+  double finger_width_m(int hand) const override {
+    const Hand& h = hands_.at(hand);
+    const Pose X_HW = h.X_WH.inverse();
+    // Pad faces: finger 0's inner face at +thickness/2 of its centre, finger 1's at −.
+    const double z0 = (X_HW * FromBt(h.finger[0]->getCenterOfMassPosition())).z() + h.model.pad_size_m.z() / 2;
+    const double z1 = (X_HW * FromBt(h.finger[1]->getCenterOfMassPosition())).z() - h.model.pad_size_m.z() / 2;
+    return z1 - z0;
+  }
+
+  std::vector<ContactObservation> object_contacts() const override {
+    std::vector<ContactObservation> out;
+    const int manifolds = dispatcher_->getNumManifolds();
+    for (int m = 0; m < manifolds; ++m) {
+      const btPersistentManifold* manifold = dispatcher_->getManifoldByIndexInternal(m);
+      const auto* a = manifold->getBody0();
+      const auto* b = manifold->getBody1();
+      if (a != object_ && b != object_) continue;
+      for (int p = 0; p < manifold->getNumContacts(); ++p) {
+        const btManifoldPoint& point = manifold->getContactPoint(p);
+        if (point.getDistance() > kMargin * 2) continue;
+        ContactObservation c;
+        c.a = NameOf(a);
+        c.b = NameOf(b);
+        c.point_W = FromBt(point.getPositionWorldOnB());
+        c.normal_W = FromBt(point.m_normalWorldOnB);  // on B, pointing towards A: from b into a
+        c.normal_force_n = point.getAppliedImpulse() / spec_.physics.dt_s;
+        out.push_back(c);
+      }
+    }
+    return out;
+  }
+
+  std::vector<LogBody> bodies() const override {
+    std::vector<LogBody> out = {{"object", BodyRole::kObject, -1}};
+    for (std::size_t k = 0; k < hands_.size(); ++k) {
+      for (const char* part : {"/palm", "/finger_left", "/finger_right"}) {
+        out.push_back({hands_[k].name + part, BodyRole::kHand, static_cast<int>(k)});
+      }
+    }
+    for (const auto& f : spec_.fixtures) {
+      out.push_back({f.name, f.type == "floor" ? BodyRole::kGround : BodyRole::kFixture, -1});
+    }
+    return out;
+  }
+
+  std::map<std::string, Pose> body_poses() const override {
+    std::map<std::string, Pose> out = {{"object", object_pose()}};
+    for (const Hand& h : hands_) {
+      out[h.name + "/palm"] = h.X_WH;
+      out[h.name + "/finger_left"] = FromBt(h.finger[0]->getWorldTransform());
+      out[h.name + "/finger_right"] = FromBt(h.finger[1]->getWorldTransform());
+    }
+    return out;
+  }
+
+ private:
+  // Along the hand's x axis: the fingers' front edge is at +pad/2, their back (and the palm's
+  // front) finger_length behind it.
+  static double FingerCentreX(const fixtures::GripperModel& m) { return m.pad_size_m.x() / 2 - m.finger_length_m / 2; }
+  static Pose PalmOffset(const fixtures::GripperModel& m) {
+    return Pose::FromTranslation({m.pad_size_m.x() / 2 - m.finger_length_m - m.palm_size_m.x() / 2, 0, 0});
+  }
+
+  // Each finger is pushed towards the other with the grip force (or away, opening); a stiff,
+  // damped spring on their mean position keeps the pinch centred on the palm, as a parallel
+  // gripper's linkage does, so the object's weight cannot push it off centre.
+  void ApplyFingerForces(Hand& h) {
+    const btVector3 z = btMatrix3x3(ToBt(h.X_WH).getBasis()).getColumn(2);  // closing axis, world
+    const btVector3 origin = ToBt(h.X_WH.translation());
+    const double grip = h.command.grip_force_n > 0.0 ? std::min(h.command.grip_force_n, h.model.max_force_n) : -kOpeningForce_n;
+    const double mean = 0.5 * ((h.finger[0]->getCenterOfMassPosition() - origin).dot(z) +
+                               (h.finger[1]->getCenterOfMassPosition() - origin).dot(z));
+    const double mean_speed = 0.5 * (h.finger[0]->getLinearVelocity().dot(z) + h.finger[1]->getLinearVelocity().dot(z));
+    const double centring = -kCentringStiffness * mean - kCentringDamping * mean_speed;
+    h.finger[0]->applyCentralForce(z * btScalar(grip + 0.5 * centring));
+    h.finger[1]->applyCentralForce(z * btScalar(-grip + 0.5 * centring));
+  }
+
+  std::string NameOf(const btCollisionObject* o) const {
+    const int index = o->getUserIndex();
+    return index >= 0 && index < static_cast<int>(names_.size()) ? names_[index] : "?";
+  }
+
+  btRigidBody* AddBody(std::unique_ptr<btCollisionShape> shape, btScalar mass, const btTransform& X_WB,
+                       const std::string& name) {
+    btVector3 inertia(0, 0, 0);
+    if (mass > 0) shape->calculateLocalInertia(mass, inertia);
+    btRigidBody::btRigidBodyConstructionInfo info(mass, new btDefaultMotionState(X_WB), shape.get(), inertia);
+    auto* body = new btRigidBody(info);
+    body->setUserIndex(static_cast<int>(names_.size()));
+    names_.push_back(name);
+    body->setActivationState(DISABLE_DEACTIVATION);
+    world_->addRigidBody(body);
+    shapes_.push_back(std::move(shape));
+    return body;
+  }
+
+  void BuildObject() {
+    const ObjectBodySpec& o = spec_.object;
+    IHM_DEMAND(!o.hulls_O.empty());
+    auto compound = std::make_unique<btCompoundShape>();
+    std::vector<btScalar> masses;
+    double total_volume = 0.0;
+    for (const auto& hull : o.hulls_O) total_volume += std::max(EnclosedVolume(hull), 1e-12);
+    for (const auto& hull : o.hulls_O) {
+      auto convex = std::make_unique<btConvexHullShape>();
+      for (const auto& v : hull.vertices) convex->addPoint(ToBt(v), false);
+      convex->recalcLocalAabb();
+      convex->setMargin(kMargin);
+      convex->initializePolyhedralFeatures();  // for SAT contact features
+      compound->addChildShape(btTransform::getIdentity(), convex.get());
+      masses.push_back(btScalar(o.mass_kg * std::max(EnclosedVolume(hull), 1e-12) / total_volume));
+      shapes_.push_back(std::move(convex));
+    }
+    // Put the body frame at the centre of mass on the principal axes; X_BO maps back to O.
+    btTransform principal;
+    btVector3 inertia;
+    compound->calculatePrincipalAxisTransform(masses.data(), principal, inertia);
+    auto centred = std::make_unique<btCompoundShape>();
+    for (int i = 0; i < compound->getNumChildShapes(); ++i) {
+      centred->addChildShape(principal.inverse() * compound->getChildTransform(i), compound->getChildShape(i));
+    }
+    centred->setMargin(kMargin);
+    X_BO_ = FromBt(principal).inverse();
+    shapes_.push_back(std::move(compound));
+    btRigidBody::btRigidBodyConstructionInfo info(btScalar(o.mass_kg), new btDefaultMotionState(ToBt(o.X_WO) * principal),
+                                                  centred.get(), inertia);
+    object_ = new btRigidBody(info);
+    object_->setUserIndex(static_cast<int>(names_.size()));
+    names_.push_back("object");
+    object_->setFriction(btScalar(o.friction));
+    object_->setRollingFriction(kRollingFriction);
+    object_->setSpinningFriction(kSpinningFriction);
+    object_->setActivationState(DISABLE_DEACTIVATION);
+    world_->addRigidBody(object_);
+    shapes_.push_back(std::move(centred));
+  }
+
+  void BuildHand(int k) {
+    const HandSpec& spec = spec_.hands[k];
+    Hand h;
+    h.model = spec.model;
+    h.name = "hand" + std::to_string(k);
+    h.X_WH = spec.X_WH;
+    h.command.X_WH = spec.X_WH;
+    const auto& m = spec.model;
+    auto palm_shape = std::make_unique<btBoxShape>(ToBt(m.palm_size_m / 2));
+    palm_shape->setMargin(kMargin);
+    h.palm = AddBody(std::move(palm_shape), 0, ToBt(spec.X_WH * PalmOffset(m)), h.name + "/palm");
+    h.palm->setCollisionFlags(h.palm->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
+    const double half_open = std::min(spec.initial_width_m, m.max_width_m) / 2;
+    for (int side = 0; side < 2; ++side) {
+      // Finger 0 (left) on −z, finger 1 (right) on +z; each pad's inner face at ±half_open.
+      const double sign = side == 0 ? -1.0 : 1.0;
+      auto pad = std::make_unique<btBoxShape>(ToBt(Eigen::Vector3d(m.finger_length_m, m.pad_size_m.y(), m.pad_size_m.z()) / 2));
+      pad->setMargin(kMargin);
+      const Pose X_HF = Pose::FromTranslation({FingerCentreX(m), 0, sign * (half_open + m.pad_size_m.z() / 2)});
+      btRigidBody* finger = AddBody(std::move(pad), btScalar(m.finger_mass_kg), ToBt(spec.X_WH * X_HF),
+                                    h.name + (side == 0 ? "/finger_left" : "/finger_right"));
+      finger->setFriction(btScalar(m.pad_friction));
+      finger->setRollingFriction(kRollingFriction);
+      finger->setSpinningFriction(kSpinningFriction);
+      // Slider along the hand's z axis; its frames' x axes point the way the finger closes. Frame A
+      // (on the palm) sits where the finger's centre is when fully open, frame B at the finger's
+      // centre, so the slider position is how far the finger has closed: 0 to half the stroke.
+      const btQuaternion x_to_closing = sign < 0 ? btQuaternion(btVector3(0, 1, 0), btScalar(-M_PI / 2))
+                                                 : btQuaternion(btVector3(0, 1, 0), btScalar(M_PI / 2));
+      const btTransform X_PalmH = ToBt(PalmOffset(m).inverse());
+      const Eigen::Vector3d open_centre_H(FingerCentreX(m), 0, sign * (m.max_width_m / 2 + m.pad_size_m.z() / 2));
+      const btTransform frame_in_palm = X_PalmH * btTransform(x_to_closing, ToBt(open_centre_H));
+      const btTransform frame_in_finger(x_to_closing, btVector3(0, 0, 0));
+      auto* slider = new btSliderConstraint(*h.palm, *finger, frame_in_palm, frame_in_finger, true);
+      // Travel from fully open (0) to closed (half the stroke) along the closing direction.
+      slider->setLowerLinLimit(0);
+      slider->setUpperLinLimit(btScalar(m.max_width_m / 2));
+      slider->setLowerAngLimit(0);
+      slider->setUpperAngLimit(0);
+      slider->setPoweredLinMotor(false);
+      world_->addConstraint(slider, true);
+      h.finger[side] = finger;
+      h.slider[side] = slider;
+    }
+    hands_.push_back(h);
+  }
+
+  void BuildFixture(const FixtureSpec& f) {
+    auto box = std::make_unique<btBoxShape>(ToBt(f.size_m / 2));
+    box->setMargin(kMargin);
+    btRigidBody* body = AddBody(std::move(box), 0, ToBt(f.X_WF), f.name);
+    body->setFriction(btScalar(f.friction));
+  }
+
+  WorldSpec spec_;
+  btDefaultCollisionConfiguration configuration_;
+  btDbvtBroadphase broadphase_;
+  btSequentialImpulseConstraintSolver solver_;
+  std::unique_ptr<btCollisionDispatcher> dispatcher_;
+  std::unique_ptr<btDiscreteDynamicsWorld> world_;
+  std::vector<std::unique_ptr<btCollisionShape>> shapes_;
+  std::vector<std::string> names_;
+  btRigidBody* object_ = nullptr;
+  Pose X_BO_;  // the task frame O in the object body's (centre-of-mass) frame
+  std::vector<Hand> hands_;
+  double time_s_ = 0.0;
+};
+
+}  // namespace
+
+std::unique_ptr<World> MakeBulletWorld(const WorldSpec& spec) { return std::make_unique<BulletWorld>(spec); }
+
+int BulletScalarBytes() { return static_cast<int>(sizeof(btScalar)); }
+
+}  // namespace ihm::sim

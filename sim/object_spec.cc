@@ -1,0 +1,35 @@
+#include "sim/object_spec.h"
+
+#include <algorithm>
+
+#include "core/input_error.h"
+
+namespace ihm::sim {
+
+ObjectBodySpec ObjectFromTask(const Task& task, const Pose& X_WO, MeshCache& meshes) {
+  ObjectBodySpec body;
+  body.mass_kg = task.object.mass_kg;
+  body.friction = task.object.friction;
+  body.X_WO = X_WO;
+  const std::filesystem::path folder = task.mesh_path().parent_path();
+  std::vector<std::filesystem::path> hull_files;
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(folder, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind("collision_coacd_", 0) == 0 && entry.path().extension() == ".stl") hull_files.push_back(entry.path());
+  }
+  std::sort(hull_files.begin(), hull_files.end());
+  if (hull_files.empty()) {
+    throw InputError(task.file.string(), "object.mesh", "no collision hulls (collision_coacd_K.stl) beside " +
+                                                            task.mesh_path().string());
+  }
+  const Pose X_OM = task.object.X_MO.inverse();
+  for (const auto& file : hull_files) {
+    TriangleMesh hull = *meshes.Get(file);
+    for (auto& v : hull.vertices) v = X_OM * v;
+    body.hulls_O.push_back(std::move(hull));
+  }
+  return body;
+}
+
+}  // namespace ihm::sim

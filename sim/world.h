@@ -1,0 +1,70 @@
+#pragma once
+// The narrow world interface strategies use (STYLE.md): commands in, observations out, no engine
+// type crossing it. One World is one trial's mutable state; its WorldSpec is read-only.
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/log.h"
+#include "core/mesh.h"
+#include "core/pose.h"
+#include "core/scene.h"
+#include "fixtures/gripper_model.h"
+
+namespace ihm::sim {
+
+struct ObjectBodySpec {
+  std::vector<TriangleMesh> hulls_O;  // convex pieces in the task frame O (collision geometry)
+  double mass_kg = 0.1;
+  double friction = 0.5;
+  Pose X_WO;                          // initial pose
+};
+
+struct HandSpec {
+  fixtures::GripperModel model;
+  Pose X_WH;                          // initial hand pose (world)
+  double initial_width_m = 0.05;      // initial distance between the pads
+};
+
+struct WorldSpec {
+  PhysicsSettings physics;
+  ObjectBodySpec object;
+  std::vector<HandSpec> hands;
+  std::vector<FixtureSpec> fixtures;  // boxes of size_m at X_WF
+};
+
+struct HandCommand {
+  Pose X_WH;                 // where the hand should be; it moves there kinematically each step
+  double grip_force_n = 0;   // > 0 closes the fingers with at most this force; 0 opens them
+};
+
+// A contact of the object with another body this step; the normal points from b into a (as in
+// ihmbench.log/1), the force is the normal force in N.
+struct ContactObservation {
+  std::string a;
+  std::string b;
+  Eigen::Vector3d point_W = Eigen::Vector3d::Zero();
+  Eigen::Vector3d normal_W = Eigen::Vector3d::UnitZ();
+  double normal_force_n = 0.0;
+};
+
+class World {
+ public:
+  virtual ~World() = default;
+  virtual void Command(int hand, const HandCommand& command) = 0;
+  virtual void Step() = 0;  // one fixed time step of spec.physics.dt_s
+  virtual double time_s() const = 0;
+  virtual Pose object_pose() const = 0;           // X_WO
+  virtual Pose hand_pose(int hand) const = 0;     // X_WH
+  virtual double finger_width_m(int hand) const = 0;
+  virtual std::vector<ContactObservation> object_contacts() const = 0;
+  // Every body that can touch the object, with its role, for log headers.
+  virtual std::vector<LogBody> bodies() const = 0;
+  // Poses of every body, for log steps.
+  virtual std::map<std::string, Pose> body_poses() const = 0;
+};
+
+}  // namespace ihm::sim

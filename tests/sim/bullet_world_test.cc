@@ -1,0 +1,97 @@
+#include "sim/bullet/bullet_world.h"
+
+#include <cmath>
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "core/task.h"
+#include "sim/object_spec.h"
+
+namespace ihm::sim {
+namespace {
+
+namespace fs = std::filesystem;
+const fs::path kTasks = fs::path(IHM_SOURCE_ROOT) / "scenes" / "tasks" / "paper";
+
+TEST(BulletWorld, BuiltInSinglePrecision) { EXPECT_EQ(BulletScalarBytes(), 4); }
+
+// The YuMi gripper pinches the gelatin box at the Level III task's initial grasp, in the air.
+struct Pinch {
+  std::unique_ptr<World> world;
+  Pose X_WH;
+};
+
+Pinch PinchGelatinBox(double grip_force_n, const Eigen::Quaterniond& R_WO = Eigen::Quaterniond::Identity()) {
+  const Task task = ReadTask(kTasks / "level3-009_gelatin_box-task2.json");
+  MeshCache meshes;
+  WorldSpec spec;
+  // Object at 30 cm height; the hand at the task's initial pose relative to it.
+  const Pose X_WO(Eigen::Vector3d(0.5, 0.0, 0.3), R_WO);
+  spec.object = ObjectFromTask(task, X_WO, meshes);
+  HandSpec hand;
+  hand.model = fixtures::GripperFromSpec({"hand0", "yumi_smart_gripper", {}, {}, {}, {}}, "test", "grippers[0]");
+  hand.X_WH = X_WO * *task.initial.X_OH;
+  hand.initial_width_m = 0.04;
+  spec.hands.push_back(hand);
+  Pinch p{MakeBulletWorld(spec), hand.X_WH};
+  p.world->Command(0, {hand.X_WH, grip_force_n});
+  return p;
+}
+
+// Hand pose relative to the object after `seconds`.
+Pose HandInObjectAfter(World& world, double seconds) {
+  const int steps = static_cast<int>(std::lround(seconds / 0.001));
+  for (int i = 0; i < steps; ++i) world.Step();
+  return world.object_pose().inverse() * world.hand_pose(0);
+}
+
+TEST(BulletWorld, GripperHoldsTheGelatinBoxForFiveSeconds) {
+  Pinch p = PinchGelatinBox(20.0);
+  const Pose start = HandInObjectAfter(*p.world, 0.5);  // close and settle
+  EXPECT_GT(p.world->finger_width_m(0), 0.025);           // stopped by a 30 mm box, not closed
+  const Pose end = HandInObjectAfter(*p.world, 5.0);
+  const double slip_mm = (end.translation() - start.translation()).norm() * 1000;
+  EXPECT_LT(slip_mm, 1.0) << "slip " << slip_mm << " mm";
+  RecordProperty("slip_mm", std::to_string(slip_mm));
+  // Both pads press on the box.
+  int pad_contacts = 0;
+  double force = 0;
+  for (const auto& c : p.world->object_contacts()) {
+    if (c.b.find("finger") != std::string::npos || c.a.find("finger") != std::string::npos) {
+      ++pad_contacts;
+      force += c.normal_force_n;
+    }
+  }
+  EXPECT_GE(pad_contacts, 2);
+  EXPECT_GT(force, 10.0);
+}
+
+// With the grasp axis horizontal, friction at the pads carries the whole weight.
+TEST(BulletWorld, GripperHoldsTheGelatinBoxSidewaysForFiveSeconds) {
+  Pinch p = PinchGelatinBox(20.0, Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX())));
+  const Pose start = HandInObjectAfter(*p.world, 0.5);
+  const Pose end = HandInObjectAfter(*p.world, 5.0);
+  const double slip_mm = (end.translation() - start.translation()).norm() * 1000;
+  EXPECT_LT(slip_mm, 1.0) << "slip " << slip_mm << " mm";
+  EXPECT_GT(p.world->object_pose().translation().z(), 0.29);  // still in the hand
+}
+
+TEST(BulletWorld, TheObjectFallsWhenTheGripOpens) {
+  Pinch p = PinchGelatinBox(20.0);
+  HandInObjectAfter(*p.world, 0.5);
+  p.world->Command(0, {p.X_WH, 0.0});
+  HandInObjectAfter(*p.world, 0.5);
+  // Half a second of free fall from rest: about 1.2 m below (less while it slid off the pads).
+  EXPECT_LT(p.world->object_pose().translation().z(), 0.3 - 0.5);
+}
+
+TEST(BulletWorld, SameSpecSameTrajectory) {
+  Pinch a = PinchGelatinBox(15.0), b = PinchGelatinBox(15.0);
+  const Pose pa = HandInObjectAfter(*a.world, 1.0), pb = HandInObjectAfter(*b.world, 1.0);
+  EXPECT_EQ(pa.translation(), pb.translation());
+  EXPECT_EQ(pa.quat_wxyz(), pb.quat_wxyz());
+}
+
+}  // namespace
+}  // namespace ihm::sim
