@@ -7,8 +7,9 @@ add_executable(ihmbench
   check_command.cc
   demo_command.cc
   report_command.cc
+  run_command.cc
   score_command.cc
   task_index.cc
 )
-target_link_libraries(ihmbench PRIVATE ihm::core ihm::scoring ihm::rules CLI11::CLI11 ihm_warnings)
+target_link_libraries(ihmbench PRIVATE ihm::core ihm::scoring ihm::rules ihm::sim ihm::strategies CLI11::CLI11 ihm_warnings)
 target_compile_definitions(ihmbench PRIVATE IHM_SOURCE_ROOT="${IHM_SOURCE_ROOT}")

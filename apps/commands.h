@@ -51,6 +51,20 @@ struct CheckCommandOptions {
 };
 int RunCheck(const CheckCommandOptions& options);
 
+struct RunCommandOptions {
+  std::string task_file;
+  std::string scene_file;
+  std::string strategy = "hold";
+  std::string params;         // JSON object
+  int trials = 1;
+  long long seed = 0;
+  std::string log_file;       // empty: no log kept (FILE-<i>.jsonl per trial when several)
+  std::string out_file = "results.jsonl";
+  double setup_noise_m = 0.0;
+  double setup_noise_rad = 0.0;
+};
+int RunRun(const RunCommandOptions& options);
+
 struct DemoOptions {
   std::string out_dir = "demo-out";
 };

@@ -72,6 +72,19 @@ int main(int argc, char** argv) {
   check_cmd->add_option("logs", check.logs, "Log files")->required()->check(CLI::ExistingFile);
   check_cmd->add_flag("--json", check.json, "One JSON verdict per log, one per line");
 
+  RunCommandOptions run;
+  CLI::App* run_cmd = app.add_subcommand("run", "Run a task with a strategy in the Bullet world, N trials");
+  run_cmd->add_option("--task", run.task_file, "Task file")->required()->check(CLI::ExistingFile);
+  run_cmd->add_option("--scene", run.scene_file, "Scene file (e.g. scenes/open_air.json)")->required()->check(CLI::ExistingFile);
+  run_cmd->add_option("--strategy", run.strategy, "hold or scripted")->capture_default_str();
+  run_cmd->add_option("--params", run.params, "Strategy parameters as a JSON object");
+  run_cmd->add_option("--trials", run.trials, "Number of trials")->check(CLI::Range(1, 100000))->capture_default_str();
+  run_cmd->add_option("--seed", run.seed, "Seed of the first trial (trial i uses seed + i)")->capture_default_str();
+  run_cmd->add_option("--log", run.log_file, "Write the ihmbench.log/1 of each trial here");
+  run_cmd->add_option("--out", run.out_file, "Results file (ihmbench.trial/1)")->capture_default_str();
+  run_cmd->add_option("--setup-noise-m", run.setup_noise_m, "Std. dev. of the setup position error (m)")->check(CLI::NonNegativeNumber);
+  run_cmd->add_option("--setup-noise-rad", run.setup_noise_rad, "Std. dev. of the setup rotation error (rad)")->check(CLI::NonNegativeNumber);
+
   DemoOptions demo;
   CLI::App* demo_cmd = app.add_subcommand("demo", "Run the default job on the shipped data");
   demo_cmd->add_option("--out", demo.out_dir, "Output folder")->capture_default_str();
@@ -92,6 +105,7 @@ int main(int argc, char** argv) {
     if (score_cmd->parsed()) return RunScore(score);
     if (report_cmd->parsed()) return RunReport(report);
     if (check_cmd->parsed()) return RunCheck(check);
+    if (run_cmd->parsed()) return RunRun(run);
     if (demo_cmd->parsed()) return RunDemo(demo);
   } catch (const ihm::InputError& e) {
     std::fprintf(stderr, "%s\n", e.what());

@@ -50,6 +50,8 @@ Scene ParseScene(const std::string& text, const std::filesystem::path& file) {
     if (const auto g = physics->Find("gravity_m_s2")) scene.physics.gravity_W = g->Vec3();
   }
 
+  if (const auto object_pose = root.Find("object_pose")) scene.X_WO_setup = object_pose->PoseValue();
+
   std::set<std::string> names;
   if (const auto grippers = root.Find("grippers")) {
     for (const auto& g : grippers->Elements()) {
@@ -123,6 +125,7 @@ std::string SceneToJsonText(const Scene& scene) {
   doc["format"] = kSceneFormat;
   doc["name"] = scene.name;
   doc["engine"] = EngineName(scene.engine);
+  doc["object_pose"] = PoseToJson(scene.X_WO_setup);
   doc["physics"] = {{"dt_s", scene.physics.dt_s},
                     {"solver_iterations", scene.physics.solver_iterations},
                     {"gravity_m_s2", Vec3ToJson(scene.physics.gravity_W)}};

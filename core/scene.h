@@ -65,6 +65,8 @@ struct Scene {
   std::vector<GripperSpec> grippers;
   std::vector<FixtureSpec> fixtures;
   std::vector<CameraSpec> cameras;
+  // Where the task frame O of the object is placed at setup, in the world frame.
+  Pose X_WO_setup = Pose::FromTranslation({0.5, 0.0, 0.3});
   std::filesystem::path file;
 };
 

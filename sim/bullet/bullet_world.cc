@@ -246,6 +246,7 @@ class BulletWorld final : public World {
     const auto& m = spec.model;
     auto palm_shape = std::make_unique<btBoxShape>(ToBt(m.palm_size_m / 2));
     palm_shape->setMargin(kMargin);
+    palm_shape->initializePolyhedralFeatures();
     h.palm = AddBody(std::move(palm_shape), 0, ToBt(spec.X_WH * PalmOffset(m)), h.name + "/palm");
     h.palm->setCollisionFlags(h.palm->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
     const double half_open = std::min(spec.initial_width_m, m.max_width_m) / 2;
@@ -254,6 +255,9 @@ class BulletWorld final : public World {
       const double sign = side == 0 ? -1.0 : 1.0;
       auto pad = std::make_unique<btBoxShape>(ToBt(Eigen::Vector3d(m.finger_length_m, m.pad_size_m.y(), m.pad_size_m.z()) / 2));
       pad->setMargin(kMargin);
+      // Polyhedral features let SAT clip a face contact into a multi-point patch; with one
+      // point per pad the object pivots freely about it.
+      pad->initializePolyhedralFeatures();
       const Pose X_HF = Pose::FromTranslation({FingerCentreX(m), 0, sign * (half_open + m.pad_size_m.z() / 2)});
       btRigidBody* finger = AddBody(std::move(pad), btScalar(m.finger_mass_kg), ToBt(spec.X_WH * X_HF),
                                     h.name + (side == 0 ? "/finger_left" : "/finger_right"));
@@ -286,6 +290,7 @@ class BulletWorld final : public World {
   void BuildFixture(const FixtureSpec& f) {
     auto box = std::make_unique<btBoxShape>(ToBt(f.size_m / 2));
     box->setMargin(kMargin);
+    box->initializePolyhedralFeatures();
     btRigidBody* body = AddBody(std::move(box), 0, ToBt(f.X_WF), f.name);
     body->setFriction(btScalar(f.friction));
   }

@@ -306,6 +306,29 @@ TEST(Cli, CheckExitCodesCleanViolationMalformedTruncated) {
   EXPECT_NE(r.out.find("\"rule\":\"R-hold\""), std::string::npos) << r.out;
 }
 
+TEST(Cli, RunsATrialInBulletChecksAndScoresIt) {
+  const fs::path dir = BrokenDir();
+  const Result r = RunIhmbench("run --task scenes/tasks/paper/level3-009_gelatin_box-task2.json --scene scenes/open_air.json "
+                               "--strategy hold --log '" + (dir / "trial.jsonl").string() + "' --out '" +
+                               (dir / "results.jsonl").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("trial 0: "), std::string::npos) << r.out;
+  const std::string results = ReadAll(dir / "results.jsonl");
+  EXPECT_EQ(CountLines(results), 1);
+  EXPECT_NE(results.find("\"engine\":\"bullet\""), std::string::npos);
+  EXPECT_NE(results.find("\"g_euc_m\":"), std::string::npos);
+  // The log it wrote checks as a log from any source would.
+  const Result check = RunIhmbench("check '" + (dir / "trial.jsonl").string() + "'");
+  EXPECT_NE(check.exit_code, 2) << check.err;
+  for (const char* args : {"run --task scenes/tasks/paper/level3-009_gelatin_box-task2.json --scene scenes/open_air.json --strategy teleport",
+                           "run --task scenes/tasks/paper/level3-009_gelatin_box-task2.json --scene scenes/open_air.json --strategy scripted --params '{bad'",
+                           "run --task scenes/tasks/paper/level3-009_gelatin_box-task2.json --scene scenes/nowhere.json"}) {
+    const Result bad = RunIhmbench(args);
+    EXPECT_EQ(bad.exit_code, 2) << args << ": " << bad.err;
+    EXPECT_EQ(CountLines(bad.err), 1) << args << ": " << bad.err;
+  }
+}
+
 TEST(Cli, DemoRunsOnTheShippedData) {
   const fs::path out = fs::temp_directory_path() / "ihm_cli_demo";
   fs::remove_all(out);

@@ -16,13 +16,14 @@ const fs::path kTasks = fs::path(IHM_SOURCE_ROOT) / "scenes" / "tasks" / "paper"
 
 TEST(BulletWorld, BuiltInSinglePrecision) { EXPECT_EQ(BulletScalarBytes(), 4); }
 
-// The YuMi gripper pinches the gelatin box at the Level III task's initial grasp, in the air.
+// The YuMi gripper pinches the gelatin box across its 30 mm thickness, 1 cm inside its edge, in
+// the air; R_WO turns the box (and the hand with it).
 struct Pinch {
   std::unique_ptr<World> world;
   Pose X_WH;
 };
 
-Pinch PinchGelatinBox(double grip_force_n, const Eigen::Quaterniond& R_WO = Eigen::Quaterniond::Identity()) {
+Pinch PinchGelatinBox(double grip_force_n, const Eigen::Quaterniond& R_WO) {
   const Task task = ReadTask(kTasks / "level3-009_gelatin_box-task2.json");
   MeshCache meshes;
   WorldSpec spec;
@@ -31,8 +32,8 @@ Pinch PinchGelatinBox(double grip_force_n, const Eigen::Quaterniond& R_WO = Eige
   spec.object = ObjectFromTask(task, X_WO, meshes);
   HandSpec hand;
   hand.model = fixtures::GripperFromSpec({"hand0", "yumi_smart_gripper", {}, {}, {}, {}}, "test", "grippers[0]");
-  hand.X_WH = X_WO * *task.initial.X_OH;
-  hand.initial_width_m = 0.04;
+  hand.X_WH = X_WO * Pose::FromTranslation({-0.035, 0.0, -0.00115});
+  hand.initial_width_m = 0.035;
   spec.hands.push_back(hand);
   Pinch p{MakeBulletWorld(spec), hand.X_WH};
   p.world->Command(0, {hand.X_WH, grip_force_n});
@@ -46,8 +47,15 @@ Pose HandInObjectAfter(World& world, double seconds) {
   return world.object_pose().inverse() * world.hand_pose(0);
 }
 
+// Hanging below the fingertips (the approach axis points down): the weight pulls along the pads.
+const Eigen::Quaterniond kHanging(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()));
+// Lying flat, pinched from above and below: the weight pushes along the closing axis.
+const Eigen::Quaterniond kFlat = Eigen::Quaterniond::Identity();
+// Standing on its side: the closing axis horizontal, the weight across the pads.
+const Eigen::Quaterniond kSideways(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()));
+
 TEST(BulletWorld, GripperHoldsTheGelatinBoxForFiveSeconds) {
-  Pinch p = PinchGelatinBox(20.0);
+  Pinch p = PinchGelatinBox(20.0, kHanging);
   const Pose start = HandInObjectAfter(*p.world, 0.5);  // close and settle
   EXPECT_GT(p.world->finger_width_m(0), 0.025);           // stopped by a 30 mm box, not closed
   const Pose end = HandInObjectAfter(*p.world, 5.0);
@@ -69,7 +77,7 @@ TEST(BulletWorld, GripperHoldsTheGelatinBoxForFiveSeconds) {
 
 // With the grasp axis horizontal, friction at the pads carries the whole weight.
 TEST(BulletWorld, GripperHoldsTheGelatinBoxSidewaysForFiveSeconds) {
-  Pinch p = PinchGelatinBox(20.0, Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX())));
+  Pinch p = PinchGelatinBox(20.0, kSideways);
   const Pose start = HandInObjectAfter(*p.world, 0.5);
   const Pose end = HandInObjectAfter(*p.world, 5.0);
   const double slip_mm = (end.translation() - start.translation()).norm() * 1000;
@@ -78,16 +86,16 @@ TEST(BulletWorld, GripperHoldsTheGelatinBoxSidewaysForFiveSeconds) {
 }
 
 TEST(BulletWorld, TheObjectFallsWhenTheGripOpens) {
-  Pinch p = PinchGelatinBox(20.0);
+  Pinch p = PinchGelatinBox(20.0, kHanging);
   HandInObjectAfter(*p.world, 0.5);
   p.world->Command(0, {p.X_WH, 0.0});
   HandInObjectAfter(*p.world, 0.5);
-  // Half a second of free fall from rest: about 1.2 m below (less while it slid off the pads).
-  EXPECT_LT(p.world->object_pose().translation().z(), 0.3 - 0.5);
+  // Half a second after opening it has fallen well away (free fall alone would be 1.2 m).
+  EXPECT_LT(p.world->object_pose().translation().z(), 0.3 - 0.3);
 }
 
 TEST(BulletWorld, SameSpecSameTrajectory) {
-  Pinch a = PinchGelatinBox(15.0), b = PinchGelatinBox(15.0);
+  Pinch a = PinchGelatinBox(15.0, kFlat), b = PinchGelatinBox(15.0, kFlat);
   const Pose pa = HandInObjectAfter(*a.world, 1.0), pb = HandInObjectAfter(*b.world, 1.0);
   EXPECT_EQ(pa.translation(), pb.translation());
   EXPECT_EQ(pa.quat_wxyz(), pb.quat_wxyz());

@@ -1,0 +1,84 @@
+#include <cstdio>
+#include <filesystem>
+#include <unistd.h>
+
+#include "apps/commands.h"
+#include "apps/paths.h"
+#include "core/input_error.h"
+#include "core/internal/json_node.h"
+#include "core/scene.h"
+#include "core/task.h"
+#include "core/trial.h"
+#include "rules/rule_checker.h"
+#include "scoring/trial_scorer.h"
+#include "sim/bullet/bullet_world.h"
+#include "strategies/trial_runner.h"
+
+namespace ihm::apps {
+namespace {
+
+std::filesystem::path TrialLogPath(const std::filesystem::path& log, int trial, int trials) {
+  if (trials == 1) return log;
+  return log.parent_path() / (log.stem().string() + "-" + std::to_string(trial) + log.extension().string());
+}
+
+// The rule checker's verdict becomes the outcome: violation beats dropped beats success.
+void ApplyVerdict(const rules::Verdict& verdict, TrialRecord* record) {
+  if (record->outcome && *record->outcome == Outcome::kError) return;
+  for (const auto& v : verdict.violations) record->violations.push_back({v.rule, v.t_start_s, v.sentence});
+  if (!verdict.violations.empty()) {
+    record->outcome = Outcome::kViolation;
+    record->cause = verdict.violations.front().rule + ": " + verdict.violations.front().sentence;
+  } else if (verdict.dropped_at_s) {
+    record->outcome = Outcome::kDropped;
+    record->cause = "the object left the hand at " + std::to_string(*verdict.dropped_at_s) + " s";
+  } else {
+    record->outcome = Outcome::kSuccess;
+  }
+}
+
+}  // namespace
+
+int RunRun(const RunCommandOptions& options) {
+  const Task task = ReadTask(options.task_file);
+  const Scene scene = ReadScene(options.scene_file);
+  if (scene.engine != Engine::kBullet) {
+    throw InputError(options.scene_file, "engine", "only \"bullet\" scenes run yet");
+  }
+  nlohmann::ordered_json params = nlohmann::ordered_json::object();
+  if (!options.params.empty()) params = internal::ParseJson(options.params, "--params");
+  MeshCache meshes;
+  scoring::TrialScorer scorer;
+  std::vector<TrialRecord> records;
+  for (int i = 0; i < options.trials; ++i) {
+    auto strategy = strategies::MakeStrategy(options.strategy, params, "--strategy");
+    strategies::TrialOptions trial;
+    trial.trial = i;
+    trial.seed = options.seed + i;
+    trial.setup_noise_position_m = options.setup_noise_m;
+    trial.setup_noise_orientation_rad = options.setup_noise_rad;
+    // The rule checker reads the log, so there always is one; a temporary one unless asked for.
+    const std::filesystem::path log = options.log_file.empty()
+                                          ? std::filesystem::temp_directory_path() / ("ihmbench-run-" + std::to_string(::getpid()) + ".jsonl")
+                                          : TrialLogPath(options.log_file, i, options.trials);
+    trial.log_file = log;
+    TrialRecord record = strategies::RunTrial(task, scene, *strategy, params, sim::MakeBulletWorld, trial, meshes);
+    ApplyVerdict(rules::CheckLog(log), &record);
+    if (options.log_file.empty()) std::filesystem::remove(log);
+    scorer.Score(task, &record, std::filesystem::current_path());
+    const TrialMetrics m = record.metrics.value_or(TrialMetrics{});
+    std::printf("trial %d: %s", i, OutcomeName(*record.outcome));
+    if (m.err_pos_m) std::printf(", err_pos %.2f cm", *m.err_pos_m * 100);
+    if (m.err_or_pct) std::printf(", err_or %.2f %%", *m.err_or_pct);
+    if (m.g_euc_m) std::printf(", G_euc %.2f cm", *m.g_euc_m * 100);
+    if (!record.cause.empty()) std::printf(" (%s)", record.cause.c_str());
+    if (!options.log_file.empty()) std::printf(" [log %s]", log.string().c_str());
+    std::printf("\n");
+    records.push_back(std::move(record));
+  }
+  WriteTrials(records, options.out_file);
+  std::printf("wrote %zu trials to %s\n", records.size(), options.out_file.c_str());
+  return 0;
+}
+
+}  // namespace ihm::apps

@@ -1,0 +1,9 @@
+# strategies: what a trial does between its holds, and the trial procedure that runs them. They
+# see sim::World only, never an engine (the engine comes in as a factory from apps/).
+add_library(ihm_strategies
+  scripted_strategy.cc
+  strategy_factory.cc
+  trial_runner.cc
+)
+add_library(ihm::strategies ALIAS ihm_strategies)
+target_link_libraries(ihm_strategies PUBLIC ihm::core ihm::sim ihm::fixtures PRIVATE ihm_warnings)

@@ -1,0 +1,38 @@
+#pragma once
+#include <optional>
+#include <vector>
+
+#include "strategies/strategy.h"
+
+namespace ihm::strategies {
+
+// Timed keyframes for hand 0, from params:
+//   {"keyframes": [{"t_s": 1.0, "translate_m": [0, 0, 0.05], "rotate_deg": [0, 0, 30],
+//                   "grip_force_n": 15}, ...]}
+// translate_m and rotate_deg (about the world x, y, z axes, applied in that order) move the hand
+// from its pose at the start of execution; poses are interpolated linearly (slerp for rotation)
+// between keyframes; grip_force_n (0 opens) holds from its keyframe on. Execution ends at the
+// last keyframe.
+class ScriptedStrategy final : public Strategy {
+ public:
+  struct Keyframe {
+    double t_s = 0.0;
+    Eigen::Vector3d translate_m = Eigen::Vector3d::Zero();
+    Eigen::Quaterniond rotate = Eigen::Quaterniond::Identity();
+    std::optional<double> grip_force_n;
+  };
+
+  ScriptedStrategy(std::vector<Keyframe> keyframes) : keyframes_(std::move(keyframes)) {}
+  static std::unique_ptr<ScriptedStrategy> FromParams(const nlohmann::ordered_json& params, const std::string& where);
+
+  std::string name() const override { return "scripted"; }
+  void Plan(const TrialContext& context) override;
+  bool Act(const TrialContext& context, double t_s) override;
+
+ private:
+  std::vector<Keyframe> keyframes_;
+  Pose X_WH_start_;
+  double grip_force_n_ = 0.0;
+};
+
+}  // namespace ihm::strategies

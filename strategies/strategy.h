@@ -1,0 +1,37 @@
+#pragma once
+// What a strategy is: it plans (timed by the wall clock) and then acts on the world every step
+// of the execution phase (timed in simulated seconds), through sim::World only.
+#include <memory>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "core/task.h"
+#include "sim/world.h"
+
+namespace ihm::strategies {
+
+// What a strategy knows about its trial.
+struct TrialContext {
+  const Task* task = nullptr;
+  sim::World* world = nullptr;
+  Pose X_WO_setup;        // the object's pose at the start of execution
+  double grip_force_n = 0.0;
+};
+
+class Strategy {
+ public:
+  virtual ~Strategy() = default;
+  virtual std::string name() const = 0;
+  // Before execution; the runner times it as planning.
+  virtual void Plan(const TrialContext& context) { (void)context; }
+  // One step of execution at t_s seconds since it began: command the world, return false when done.
+  virtual bool Act(const TrialContext& context, double t_s) = 0;
+};
+
+// "hold" (does nothing) or "scripted" (timed hand and finger commands from params). Throws
+// InputError naming `where` and the field for an unknown name or bad params.
+std::unique_ptr<Strategy> MakeStrategy(const std::string& name, const nlohmann::ordered_json& params,
+                                       const std::string& where);
+
+}  // namespace ihm::strategies

@@ -1,0 +1,15 @@
+#include "core/input_error.h"
+#include "strategies/hold_strategy.h"
+#include "strategies/scripted_strategy.h"
+#include "strategies/strategy.h"
+
+namespace ihm::strategies {
+
+std::unique_ptr<Strategy> MakeStrategy(const std::string& name, const nlohmann::ordered_json& params,
+                                       const std::string& where) {
+  if (name == "hold") return std::make_unique<HoldStrategy>();
+  if (name == "scripted") return ScriptedStrategy::FromParams(params, where);
+  throw InputError(where, "strategy", "unknown strategy \"" + name + "\" (expected hold or scripted)");
+}
+
+}  // namespace ihm::strategies

@@ -1,0 +1,166 @@
+#include "strategies/trial_runner.h"
+
+#include <chrono>
+#include <cmath>
+#include <random>
+#include <set>
+
+#include "core/input_error.h"
+#include "sim/object_spec.h"
+
+namespace ihm::strategies {
+namespace {
+
+// A placement error drawn from the trial's own generator (no global RNG).
+Pose SetupNoise(std::mt19937_64& rng, double sigma_position_m, double sigma_rotation_rad) {
+  std::normal_distribution<double> normal(0.0, 1.0);
+  Eigen::Vector3d dp(normal(rng), normal(rng), normal(rng));
+  Eigen::Vector3d axis(normal(rng), normal(rng), normal(rng));
+  const double angle = std::abs(normal(rng)) * sigma_rotation_rad;
+  if (axis.norm() < 1e-12) axis = Eigen::Vector3d::UnitX();
+  return Pose(dp * sigma_position_m, Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis.normalized())));
+}
+
+// How much wider than the object the pads start at setup (m).
+constexpr double kSetupClearance_m = 0.004;
+
+bool Finite(const Pose& X) { return X.translation().allFinite() && X.translation().norm() < 100.0; }
+
+class Recorder {
+ public:
+  Recorder(sim::World& world, const TrialOptions& options, const LogHeader& header) : world_(world), every_(options.log_every_steps) {
+    if (options.log_file) writer_.emplace(*options.log_file, header);
+  }
+  void Record(Phase phase, double grip_force_n) {
+    if (!writer_ || (count_++ % std::max(1, every_)) != 0) return;
+    LogStep step;
+    step.t_s = world_.time_s();
+    step.phase = phase;
+    step.X_WB = world_.body_poses();
+    step.grippers.push_back({0, world_.finger_width_m(0), grip_force_n});
+    for (const auto& c : world_.object_contacts()) step.contacts.push_back({c.a, c.b, c.point_W, c.normal_W, c.normal_force_n});
+    writer_->Write(step);
+  }
+  void Close() {
+    if (writer_) writer_->Close();
+  }
+
+ private:
+  sim::World& world_;
+  int every_;
+  long long count_ = 0;
+  std::optional<LogWriter> writer_;
+};
+
+}  // namespace
+
+TrialRecord RunTrial(const Task& task, const Scene& scene, Strategy& strategy, const nlohmann::ordered_json& params,
+                     const WorldFactory& make_world, const TrialOptions& options, MeshCache& meshes) {
+  if (scene.grippers.empty()) throw InputError(scene.file.string(), "grippers", "the scene has no gripper");
+  if (!task.initial.X_OH) {
+    throw InputError(task.file.string(), "initial.hand_pose", "a simulated trial needs the initial hand pose H_i");
+  }
+  std::mt19937_64 rng(static_cast<std::uint64_t>(options.seed) * 1000003ull + static_cast<std::uint64_t>(options.trial));
+
+  sim::WorldSpec spec;
+  spec.physics = scene.physics;
+  spec.object = sim::ObjectFromTask(task, scene.X_WO_setup, meshes);
+  spec.fixtures = scene.fixtures;
+  const Pose noise = SetupNoise(rng, options.setup_noise_position_m, options.setup_noise_orientation_rad);
+  for (std::size_t k = 0; k < scene.grippers.size(); ++k) {
+    sim::HandSpec hand;
+    hand.model = fixtures::GripperFromSpec(scene.grippers[k], scene.file.string(), "grippers[" + std::to_string(k) + "]");
+    // Hand 0 takes the task's grasp (with the setup error); the others wait at their mounts.
+    hand.X_WH = k == 0 ? scene.X_WO_setup * *task.initial.X_OH * noise : scene.grippers[k].X_WMount;
+    hand.initial_width_m = hand.model.max_width_m;
+    if (k == 0) {
+      // Open just wider than the object across the closing axis, as a person placing it would:
+      // the pads then close in a few milliseconds and the object barely moves under gravity.
+      const Eigen::Vector3d z_O = (*task.initial.X_OH * noise).rotation() * Eigen::Vector3d::UnitZ();
+      double lo = 1e9, hi = -1e9;
+      for (const auto& hull : spec.object.hulls_O) {
+        for (const auto& v : hull.vertices) {
+          lo = std::min(lo, v.dot(z_O));
+          hi = std::max(hi, v.dot(z_O));
+        }
+      }
+      hand.initial_width_m = std::min(hand.model.max_width_m, hi - lo + kSetupClearance_m);
+    }
+    spec.hands.push_back(hand);
+  }
+  const double grip = options.grip_force_n.value_or(spec.hands[0].model.max_force_n);
+  std::unique_ptr<sim::World> world = make_world(spec);
+
+  TrialRecord record;
+  record.task = task.name;
+  record.scene = scene.file.empty() ? scene.name : scene.file.generic_string();
+  record.strategy_name = strategy.name();
+  record.strategy_params = params.is_object() ? params : nlohmann::ordered_json::object();
+  record.engine = EngineName(scene.engine);
+  record.seed = options.seed;
+  record.trial = options.trial;
+
+  LogHeader header;
+  header.task = task.name;
+  header.engine = record.engine;
+  header.dt_s = spec.physics.dt_s * std::max(1, options.log_every_steps);
+  header.hold_s = 5.0;
+  header.bodies = world->bodies();
+  Recorder recorder(*world, options, header);
+
+  const double dt = spec.physics.dt_s;
+  auto steps_of = [&](double seconds) { return static_cast<long long>(std::llround(seconds / dt)); };
+  std::optional<std::string> diverged;
+  auto run = [&](Phase phase, long long steps, const std::function<bool(double)>& act) {
+    const double t0 = world->time_s();
+    for (long long i = 0; i < steps && !diverged; ++i) {
+      if (act && !act(world->time_s() - t0)) return;
+      recorder.Record(phase, grip);
+      world->Step();
+      if (!Finite(world->object_pose())) diverged = "the simulation diverged at t = " + std::to_string(world->time_s()) + " s";
+    }
+  };
+
+  // 1. Setup: close the hand on the object placed at H_i, and let the grasp settle.
+  world->Command(0, {spec.hands[0].X_WH, grip});
+  run(Phase::kSetup, steps_of(options.settle_s), {});
+  const Pose X_OH_setup = world->object_pose().inverse() * world->hand_pose(0);
+  record.setup.X_OH = X_OH_setup;
+
+  // 2. The initial hold, the strategy, the final hold.
+  run(Phase::kHoldInitial, steps_of(5.0), {});
+  TrialContext context{&task, world.get(), world->object_pose(), grip};
+  const auto plan_start = std::chrono::steady_clock::now();
+  strategy.Plan(context);
+  record.times.plan_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - plan_start).count();
+  const double exec_start = world->time_s();
+  run(Phase::kExecute, steps_of(options.max_execute_s), [&](double t) { return strategy.Act(context, t); });
+  record.times.exec_s = world->time_s() - exec_start;
+  record.times.offline_s = 0.0;
+  run(Phase::kHoldFinal, steps_of(5.0), {});
+  recorder.Record(Phase::kHoldFinal, grip);
+  recorder.Close();
+
+  // 3. The reached grasp: the hand pose in the object frame and the fingers' contact points.
+  if (diverged) {
+    record.outcome = Outcome::kError;
+    record.cause = *diverged;
+    return record;
+  }
+  TrialReached reached;
+  const Pose X_OW = world->object_pose().inverse();
+  reached.X_OH = X_OW * world->hand_pose(0);
+  std::map<std::string, LinkContact> links;
+  for (const auto& c : world->object_contacts()) {
+    const std::string& other = c.a == "object" ? c.b : c.a;
+    if (other.rfind("hand", 0) != 0 || c.normal_force_n <= 0.0) continue;
+    LinkContact& link = links[other];
+    link.link = other;
+    link.points_O.push_back(X_OW * c.point_W);
+  }
+  for (auto& [name, link] : links) reached.contacts.push_back(link);
+  record.reached = reached;
+  return record;
+}
+
+}  // namespace ihm::strategies

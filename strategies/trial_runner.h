@@ -1,0 +1,41 @@
+#pragma once
+// The paper's trial procedure (Sec. II-B, II-E) in a simulated world: setup (the object placed in
+// the closed hand at H_i, with optional "human setup" noise; Ĥ_i recorded), the initial 5 s hold,
+// the strategy (planning timed by the wall clock, execution in simulated time), the final 5 s
+// hold, and the reached grasp. Every phase is written to an ihmbench.log/1 file when asked; the
+// rule checker and scoring then judge the record (apps/run_command.cc).
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <optional>
+
+#include "core/scene.h"
+#include "core/task.h"
+#include "core/task_assets.h"
+#include "core/trial.h"
+#include "sim/world.h"
+#include "strategies/strategy.h"
+
+namespace ihm::strategies {
+
+using WorldFactory = std::function<std::unique_ptr<sim::World>(const sim::WorldSpec&)>;
+
+struct TrialOptions {
+  int trial = 0;
+  long long seed = 0;
+  // The "human setup" placement error: standard deviations of a normal draw (m, rad).
+  double setup_noise_position_m = 0.0;
+  double setup_noise_orientation_rad = 0.0;
+  double settle_s = 0.3;        // closing the grip at setup
+  double max_execute_s = 30.0;  // a strategy still acting then is stopped
+  int log_every_steps = 10;     // 100 Hz at the default 1 kHz step
+  std::optional<std::filesystem::path> log_file;
+  std::optional<double> grip_force_n;  // default: the gripper's largest force
+};
+
+// Runs one trial; the record has setup, reached and times filled, and outcome "error" with a
+// cause when the simulation diverged. Throws InputError for a bad scene (e.g. no gripper).
+TrialRecord RunTrial(const Task& task, const Scene& scene, Strategy& strategy, const nlohmann::ordered_json& params,
+                     const WorldFactory& make_world, const TrialOptions& options, MeshCache& meshes);
+
+}  // namespace ihm::strategies

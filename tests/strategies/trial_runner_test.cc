@@ -1,0 +1,119 @@
+#include "strategies/trial_runner.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "rules/rule_checker.h"
+#include "sim/bullet/bullet_world.h"
+#include "tests/support/expect_input_error.h"
+
+namespace ihm::strategies {
+namespace {
+
+namespace fs = std::filesystem;
+const fs::path kRoot = IHM_SOURCE_ROOT;
+
+// The gelatin box pinched across its 30 mm thickness 1 cm inside its edge, hanging below the
+// fingertips (the scene turns the object so its x axis, the approach, points down): gravity acts
+// along the fingers, with no torque about the pinch — a grasp that must hold.
+Task CentredPinch() {
+  Task task = ReadTask(kRoot / "scenes" / "tasks" / "paper" / "level3-009_gelatin_box-task2.json");
+  task.initial.X_OH = Pose::FromTranslation({-0.035, 0.0, -0.00115});
+  return task;
+}
+
+Scene HangingScene() {
+  Scene scene = ReadScene(kRoot / "scenes" / "open_air.json");
+  scene.X_WO_setup = Pose(Eigen::Vector3d(0.5, 0.0, 0.3), Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY())));
+  return scene;
+}
+
+std::string ReadAll(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+TrialRecord RunOpenAir(const Task& task, Strategy& strategy, const nlohmann::ordered_json& params, const fs::path& log,
+                long long seed = 0) {
+  const Scene scene = HangingScene();
+  TrialOptions options;
+  options.seed = seed;
+  options.log_file = log;
+  MeshCache meshes;
+  return RunTrial(task, scene, strategy, params, sim::MakeBulletWorld, options, meshes);
+}
+
+TEST(TrialRunner, HoldingACentredPinchIsCleanAndRecordsTheGrasp) {
+  const fs::path log = fs::temp_directory_path() / "ihm_runner_hold.jsonl";
+  auto hold = MakeStrategy("hold", {}, "test");
+  const Task task = CentredPinch();
+  const TrialRecord r = RunOpenAir(task, *hold, {}, log);
+  ASSERT_TRUE(r.setup.X_OH && r.reached && r.reached->X_OH);
+  EXPECT_LT((r.setup.X_OH->translation() - task.initial.X_OH->translation()).norm(), 0.003) << r.setup.X_OH->translation().transpose();
+  EXPECT_LT((r.reached->X_OH->translation() - r.setup.X_OH->translation()).norm(), 0.002);
+  std::set<std::string> links;
+  for (const auto& c : r.reached->contacts) links.insert(c.link);
+  EXPECT_TRUE(links.count("hand0/finger_left") && links.count("hand0/finger_right"));
+  EXPECT_EQ(*r.times.exec_s, 0.0);
+  const rules::Verdict v = rules::CheckLog(log);
+  EXPECT_EQ(v.outcome(), "success") << (v.violations.empty() ? "" : v.violations[0].sentence);
+  // The log declares every body that can touch the object with its role.
+  LogReader reader(log);
+  EXPECT_EQ(reader.header().FindBody("object")->role, BodyRole::kObject);
+  EXPECT_EQ(reader.header().FindBody("hand0/finger_left")->hand, 0);
+}
+
+TEST(TrialRunner, SameInputsGiveAByteIdenticalLog) {
+  const fs::path a = fs::temp_directory_path() / "ihm_runner_a.jsonl", b = fs::temp_directory_path() / "ihm_runner_b.jsonl";
+  auto s1 = MakeStrategy("hold", {}, "test"), s2 = MakeStrategy("hold", {}, "test");
+  RunOpenAir(CentredPinch(), *s1, {}, a, 7);
+  RunOpenAir(CentredPinch(), *s2, {}, b, 7);
+  const std::string la = ReadAll(a), lb = ReadAll(b);
+  EXPECT_GT(la.size(), 10000u);
+  EXPECT_TRUE(la == lb) << "logs differ";
+}
+
+TEST(TrialRunner, OpeningTheGripDropsTheObject) {
+  const fs::path log = fs::temp_directory_path() / "ihm_runner_drop.jsonl";
+  const nlohmann::ordered_json params = nlohmann::ordered_json::parse(R"({"keyframes": [{"t_s": 0.2, "grip_force_n": 0}, {"t_s": 1.0}]})");
+  auto scripted = MakeStrategy("scripted", params, "test");
+  const TrialRecord r = RunOpenAir(CentredPinch(), *scripted, params, log);
+  EXPECT_NEAR(*r.times.exec_s, 1.0, 0.002);
+  const rules::Verdict v = rules::CheckLog(log);
+  EXPECT_TRUE(v.dropped_at_s.has_value());
+  EXPECT_NE(v.outcome(), "success");
+}
+
+TEST(TrialRunner, ScriptedMovesTheHandAndTheObjectFollows) {
+  const fs::path log = fs::temp_directory_path() / "ihm_runner_move.jsonl";
+  const nlohmann::ordered_json params = nlohmann::ordered_json::parse(R"({"keyframes": [{"t_s": 1.0, "translate_m": [0, 0, 0.05]}]})");
+  auto scripted = MakeStrategy("scripted", params, "test");
+  const TrialRecord r = RunOpenAir(CentredPinch(), *scripted, params, log);
+  LogReader reader(log);
+  LogStep step, last;
+  while (reader.Next(&step)) last = step;
+  EXPECT_NEAR(last.X_WB.at("object").translation().z(), 0.35, 0.005);  // lifted 5 cm with the hand
+  (void)r;
+  EXPECT_EQ(rules::CheckLog(log).outcome(), "success");
+}
+
+TEST(TrialRunner, BadStrategiesAndScenesAreRejected) {
+  EXPECT_NE(testing::InputErrorOf([] { MakeStrategy("teleport", {}, "cli"); }).find("unknown strategy \"teleport\""),
+            std::string::npos);
+  EXPECT_NE(testing::InputErrorOf([] { MakeStrategy("scripted", nlohmann::ordered_json::object(), "cli"); })
+                .find("field 'strategy.params.keyframes': missing"),
+            std::string::npos);
+  Scene empty = ReadScene(kRoot / "scenes" / "open_air.json");
+  empty.grippers.clear();
+  auto hold = MakeStrategy("hold", {}, "test");
+  MeshCache meshes;
+  EXPECT_NE(testing::InputErrorOf([&] { RunTrial(CentredPinch(), empty, *hold, {}, sim::MakeBulletWorld, {}, meshes); })
+                .find("the scene has no gripper"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace ihm::strategies
