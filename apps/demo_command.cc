@@ -33,8 +33,9 @@ int RunDemo(const DemoOptions& options) {
   const std::filesystem::path root = DataRoot();
   const std::filesystem::path tasks_dir = root / "scenes" / "tasks";
   std::printf("ihmbench demo: shipped data under %s\n", root.string().c_str());
-  std::printf("The simulator, rule checker and renderer are not built yet; this demo runs what exists: "
-              "it validates and summarises the shipped tasks and scores the shipped real-robot example.\n\n");
+  std::printf("The strategies beyond hold/scripted, the renderer and sweeps are not built yet; this demo runs "
+              "what exists: it validates and summarises the shipped tasks, scores the shipped real-robot example, "
+              "and runs one simulated trial.\n\n");
 
   const auto files = ExpandJsonPaths({tasks_dir.string()});
   MeshCache meshes;
@@ -119,6 +120,16 @@ int RunDemo(const DemoOptions& options) {
   report.task_paths = score.task_paths;
   std::printf("   ");
   RunReport(report);
+  // One simulated trial: the paper's gelatin-box Level III grasp held in the open-air scene,
+  // checked by the rules and scored.
+  std::printf("\n6. A simulated trial (Bullet, YuMi gripper, hold strategy) of paper/level3/009_gelatin_box-task2:\n   ");
+  RunCommandOptions run;
+  run.task_file = (tasks_dir / "paper" / "level3-009_gelatin_box-task2.json").string();
+  run.scene_file = (root / "scenes" / "open_air.json").string();
+  run.strategy = "hold";
+  run.log_file = (std::filesystem::path(options.out_dir) / "sim-trial.log.jsonl").string();
+  run.out_file = (std::filesystem::path(options.out_dir) / "sim-trial.jsonl").string();
+  RunRun(run);
   std::printf("\nOpen %s/report/index.html for the tables and box plots.\n", options.out_dir.c_str());
   return 0;
 }

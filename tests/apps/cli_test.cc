@@ -336,6 +336,8 @@ TEST(Cli, DemoRunsOnTheShippedData) {
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("Validated 104 task files"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("not built yet"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("6. A simulated trial"), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::exists(out / "sim-trial.log.jsonl"));
   EXPECT_EQ(CountLines(ReadAll(out / "tasks.csv")), 105);
 }
 
