@@ -41,16 +41,6 @@ struct HandCommand {
   double grip_force_n = 0;   // > 0 closes the fingers with at most this force; 0 opens them
 };
 
-// A contact of the object with another body this step; the normal points from b into a (as in
-// ihmbench.log/1), the force is the normal force in N.
-struct ContactObservation {
-  std::string a;
-  std::string b;
-  Eigen::Vector3d point_W = Eigen::Vector3d::Zero();
-  Eigen::Vector3d normal_W = Eigen::Vector3d::UnitZ();
-  double normal_force_n = 0.0;
-};
-
 class World {
  public:
   virtual ~World() = default;
@@ -60,7 +50,8 @@ class World {
   virtual Pose object_pose() const = 0;           // X_WO
   virtual Pose hand_pose(int hand) const = 0;     // X_WH
   virtual double finger_width_m(int hand) const = 0;
-  virtual std::vector<ContactObservation> object_contacts() const = 0;
+  // The object's contacts this step, as the log writes them (normal from b into a, force in N).
+  virtual std::vector<LogContact> object_contacts() const = 0;
   // Every body that can touch the object, with its role, for log headers.
   virtual std::vector<LogBody> bodies() const = 0;
   // Poses of every body, for log steps.

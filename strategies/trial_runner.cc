@@ -38,7 +38,7 @@ class Recorder {
     step.phase = phase;
     step.X_WB = world_.body_poses();
     step.grippers.push_back({0, world_.finger_width_m(0), grip_force_n});
-    for (const auto& c : world_.object_contacts()) step.contacts.push_back({c.a, c.b, c.point_W, c.normal_W, c.normal_force_n});
+    step.contacts = world_.object_contacts();
     writer_->Write(step);
   }
   void Close() {

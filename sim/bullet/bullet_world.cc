@@ -107,8 +107,8 @@ class BulletWorld final : public World {
     return z1 - z0;
   }
 
-  std::vector<ContactObservation> object_contacts() const override {
-    std::vector<ContactObservation> out;
+  std::vector<LogContact> object_contacts() const override {
+    std::vector<LogContact> out;
     const int manifolds = dispatcher_->getNumManifolds();
     for (int m = 0; m < manifolds; ++m) {
       const btPersistentManifold* manifold = dispatcher_->getManifoldByIndexInternal(m);
@@ -118,7 +118,7 @@ class BulletWorld final : public World {
       for (int p = 0; p < manifold->getNumContacts(); ++p) {
         const btManifoldPoint& point = manifold->getContactPoint(p);
         if (point.getDistance() > kMargin * 2) continue;
-        ContactObservation c;
+        LogContact c;
         c.a = NameOf(a);
         c.b = NameOf(b);
         c.point_W = FromBt(point.getPositionWorldOnB());
