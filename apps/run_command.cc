@@ -4,6 +4,7 @@
 
 #include "apps/commands.h"
 #include "apps/paths.h"
+#include "apps/task_index.h"
 #include "core/input_error.h"
 #include "core/internal/json_node.h"
 #include "core/scene.h"
@@ -40,7 +41,11 @@ void ApplyVerdict(const rules::Verdict& verdict, TrialRecord* record) {
 }  // namespace
 
 int RunRun(const RunCommandOptions& options) {
-  const Task task = ReadTask(options.task_file);
+  // A file, or the name of a task under the shipped scenes/tasks.
+  std::error_code ec;
+  const Task task = std::filesystem::is_regular_file(options.task_file, ec)
+                        ? ReadTask(options.task_file)
+                        : FindTask(LoadTaskIndex({(DataRoot() / "scenes" / "tasks").string()}), options.task_file, "--task");
   const Scene scene = ReadScene(options.scene_file);
   if (scene.engine != Engine::kBullet) {
     throw InputError(options.scene_file, "engine", "only \"bullet\" scenes run yet");

@@ -22,7 +22,7 @@ const Task& FindTask(const std::map<std::string, Task>& tasks, const std::string
   const auto it = tasks.find(name);
   if (it == tasks.end()) {
     throw InputError(where, "task", "no task named \"" + name + "\" among " + std::to_string(tasks.size()) +
-                                        " tasks (see --tasks)");
+                                        " tasks");
   }
   return it->second;
 }
