@@ -62,6 +62,8 @@ struct RunCommandOptions {
   std::string out_file = "results.jsonl";
   double setup_noise_m = 0.0;
   double setup_noise_rad = 0.0;
+  double initial_hold_s = 5.0;  // shorter holds break the protocol on purpose (rule stress tests)
+  double final_hold_s = 5.0;
 };
 int RunRun(const RunCommandOptions& options);
 

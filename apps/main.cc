@@ -84,6 +84,10 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--out", run.out_file, "Results file (ihmbench.trial/1)")->capture_default_str();
   run_cmd->add_option("--setup-noise-m", run.setup_noise_m, "Std. dev. of the setup position error (m)")->check(CLI::NonNegativeNumber);
   run_cmd->add_option("--setup-noise-rad", run.setup_noise_rad, "Std. dev. of the setup rotation error (rad)")->check(CLI::NonNegativeNumber);
+  run_cmd->add_option("--initial-hold-s", run.initial_hold_s, "Initial hold (the protocol: 5 s; shorter to test the rules)")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  run_cmd->add_option("--final-hold-s", run.final_hold_s, "Final hold (the protocol: 5 s; shorter to test the rules)")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
 
   DemoOptions demo;
   CLI::App* demo_cmd = app.add_subcommand("demo", "Run the default job on the shipped data");

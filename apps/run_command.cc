@@ -62,6 +62,8 @@ int RunRun(const RunCommandOptions& options) {
     trial.seed = options.seed + i;
     trial.setup_noise_position_m = options.setup_noise_m;
     trial.setup_noise_orientation_rad = options.setup_noise_rad;
+    trial.initial_hold_s = options.initial_hold_s;
+    trial.final_hold_s = options.final_hold_s;
     // The rule checker reads the log, so there always is one; a temporary one unless asked for.
     const std::filesystem::path log = options.log_file.empty()
                                           ? std::filesystem::temp_directory_path() / ("ihmbench-run-" + std::to_string(::getpid()) + ".jsonl")

@@ -128,7 +128,7 @@ TrialRecord RunTrial(const Task& task, const Scene& scene, Strategy& strategy, c
   record.setup.X_OH = X_OH_setup;
 
   // 2. The initial hold, the strategy, the final hold.
-  run(Phase::kHoldInitial, steps_of(5.0), {});
+  run(Phase::kHoldInitial, steps_of(options.initial_hold_s), {});
   TrialContext context{&task, world.get(), world->object_pose(), grip};
   const auto plan_start = std::chrono::steady_clock::now();
   strategy.Plan(context);
@@ -137,7 +137,7 @@ TrialRecord RunTrial(const Task& task, const Scene& scene, Strategy& strategy, c
   run(Phase::kExecute, steps_of(options.max_execute_s), [&](double t) { return strategy.Act(context, t); });
   record.times.exec_s = world->time_s() - exec_start;
   record.times.offline_s = 0.0;
-  run(Phase::kHoldFinal, steps_of(5.0), {});
+  run(Phase::kHoldFinal, steps_of(options.final_hold_s), {});
   recorder.Record(Phase::kHoldFinal, grip);
   recorder.Close();
 

@@ -27,6 +27,9 @@ struct TrialOptions {
   double setup_noise_position_m = 0.0;
   double setup_noise_orientation_rad = 0.0;
   double settle_s = 0.3;        // closing the grip at setup
+  // The protocol's holds are 5 s; shorter ones exist to stress-test the rule checker.
+  double initial_hold_s = 5.0;
+  double final_hold_s = 5.0;
   double max_execute_s = 30.0;  // a strategy still acting then is stopped
   int log_every_steps = 10;     // 100 Hz at the default 1 kHz step
   std::optional<std::filesystem::path> log_file;

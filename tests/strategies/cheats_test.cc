@@ -22,12 +22,13 @@ const fs::path kCheats = kRoot / "scenes" / "cheats";
 // The violations' rules, and their sentences in *sentences.
 std::set<std::string> RulesOf(const std::string& scene_file, const std::string& strategy_name,
                               const nlohmann::ordered_json& params, const std::string& log_name,
-                              std::string* sentences = nullptr) {
+                              std::string* sentences = nullptr, double final_hold_s = 5.0) {
   const Task task = ReadTask(kRoot / "scenes" / "tasks" / "paper" / "level3-009_gelatin_box-task2.json");
   const Scene scene = ReadScene(kCheats / scene_file);
   auto strategy = MakeStrategy(strategy_name, params, "test");
   TrialOptions options;
   options.log_file = fs::temp_directory_path() / log_name;
+  options.final_hold_s = final_hold_s;
   MeshCache meshes;
   RunTrial(task, scene, *strategy, params, sim::MakeBulletWorld, options, meshes);
   std::set<std::string> rules;
@@ -54,6 +55,23 @@ TEST(Cheats, LeaningOnTheTableDuringTheFinalHoldIsCaught) {
   std::string why;
   EXPECT_TRUE(RulesOf("above_table.json", "scripted", params, "ihm_cheat_lean.jsonl", &why).count(rules::kRuleHold));
   EXPECT_NE(why.find("during the final hold the object touched table"), std::string::npos) << why;
+}
+
+nlohmann::ordered_json Params(const std::string& file) {
+  return internal::ParseJson(internal::ReadTextFile(kCheats / file, "params"), file);
+}
+
+TEST(Cheats, PutDownOnTheTableAndPickedUpAgainIsCaught) {
+  std::string why;
+  EXPECT_TRUE(RulesOf("above_table.json", "scripted", Params("pick_and_place.params.json"), "ihm_cheat_pick.jsonl", &why)
+                  .count(rules::kRuleRegrasp))
+      << why;
+}
+
+TEST(Cheats, AFinalHoldThatIsTooShortIsCaught) {
+  std::string why;
+  EXPECT_TRUE(RulesOf("above_table.json", "hold", {}, "ihm_cheat_short.jsonl", &why, 3.0).count(rules::kRuleHold));
+  EXPECT_NE(why.find("the final hold lasted 3"), std::string::npos) << why;
 }
 
 }  // namespace
