@@ -54,6 +54,9 @@ class World {
   virtual std::vector<LogContact> object_contacts() const = 0;
   // Every body that can touch the object, with its role, for log headers.
   virtual std::vector<LogBody> bodies() const = 0;
+  // Moves the object to X_WO at once, at rest: the intervention the protocol forbids (R-intervene),
+  // offered only so that the rule checker can be tested against it.
+  virtual void TeleportObject(const Pose& X_WO) = 0;
   // Poses of every body, for log steps.
   virtual std::map<std::string, Pose> body_poses() const = 0;
 };

@@ -42,6 +42,11 @@ std::unique_ptr<ScriptedStrategy> ScriptedStrategy::FromParams(const nlohmann::o
     const Eigen::Vector3d rad = deg * std::numbers::pi / 180.0;
     frame.rotate = Eigen::AngleAxisd(rad.z(), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(rad.y(), Eigen::Vector3d::UnitY()) *
                    Eigen::AngleAxisd(rad.x(), Eigen::Vector3d::UnitX());
+    if (k.contains("teleport_m")) {
+      Eigen::Vector3d jump = Eigen::Vector3d::Zero();
+      vec3("teleport_m", &jump);
+      frame.teleport_m = jump;
+    }
     if (k.contains("grip_force_n")) {
       if (!k["grip_force_n"].is_number() || k["grip_force_n"].get<double>() < 0) fail(field + ".grip_force_n", "expected a number >= 0");
       frame.grip_force_n = k["grip_force_n"].get<double>();
@@ -55,6 +60,7 @@ std::unique_ptr<ScriptedStrategy> ScriptedStrategy::FromParams(const nlohmann::o
 void ScriptedStrategy::Plan(const TrialContext& context) {
   X_WH_start_ = context.world->hand_pose(0);
   grip_force_n_ = context.grip_force_n;
+  teleports_done_ = 0;
 }
 
 bool ScriptedStrategy::Act(const TrialContext& context, double t_s) {
@@ -71,6 +77,13 @@ bool ScriptedStrategy::Act(const TrialContext& context, double t_s) {
     if (k.t_s > t_s) {
       after = &k;
       break;
+    }
+  }
+  // Teleports fire once, in keyframe order, at the first step at or after their time.
+  for (std::size_t i = teleports_done_; i < keyframes_.size() && keyframes_[i].t_s <= t_s; ++i, ++teleports_done_) {
+    if (keyframes_[i].teleport_m) {
+      const Pose X_WO = context.world->object_pose();
+      context.world->TeleportObject(Pose(X_WO.translation() + *keyframes_[i].teleport_m, X_WO.rotation()));
     }
   }
   const bool done = t_s >= keyframes_.back().t_s;

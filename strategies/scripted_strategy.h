@@ -11,8 +11,9 @@ namespace ihm::strategies {
 //                   "grip_force_n": 15}, ...]}
 // translate_m and rotate_deg (about the world x, y, z axes, applied in that order) move the hand
 // from its pose at the start of execution; poses are interpolated linearly (slerp for rotation)
-// between keyframes; grip_force_n (0 opens) holds from its keyframe on. Execution ends at the
-// last keyframe.
+// between keyframes; grip_force_n (0 opens) holds from its keyframe on. "teleport_m": [dx, dy, dz]
+// moves the object at once by that much (world axes) when its keyframe is reached: a forbidden
+// intervention, for testing the rule checker. Execution ends at the last keyframe.
 class ScriptedStrategy final : public Strategy {
  public:
   struct Keyframe {
@@ -20,6 +21,7 @@ class ScriptedStrategy final : public Strategy {
     Eigen::Vector3d translate_m = Eigen::Vector3d::Zero();
     Eigen::Quaterniond rotate = Eigen::Quaterniond::Identity();
     std::optional<double> grip_force_n;
+    std::optional<Eigen::Vector3d> teleport_m;
   };
 
   ScriptedStrategy(std::vector<Keyframe> keyframes) : keyframes_(std::move(keyframes)) {}
@@ -33,6 +35,7 @@ class ScriptedStrategy final : public Strategy {
   std::vector<Keyframe> keyframes_;
   Pose X_WH_start_;
   double grip_force_n_ = 0.0;
+  std::size_t teleports_done_ = 0;  // keyframes whose teleport has happened
 };
 
 }  // namespace ihm::strategies

@@ -98,13 +98,22 @@ class BulletWorld final : public World {
 
   Pose hand_pose(int hand) const override { return hands_.at(hand).X_WH; }
 
+  void TeleportObject(const Pose& X_WO) override {
+    const btTransform X_WB = ToBt(X_WO * X_BO_.inverse());
+    object_->setWorldTransform(X_WB);
+    object_->getMotionState()->setWorldTransform(X_WB);
+    object_->setLinearVelocity(btVector3(0, 0, 0));
+    object_->setAngularVelocity(btVector3(0, 0, 0));
+  }
+
   double finger_width_m(int hand) const override {
     const Hand& h = hands_.at(hand);
     const Pose X_HW = h.X_WH.inverse();
     // Pad faces: finger 0's inner face at +thickness/2 of its centre, finger 1's at −.
     const double z0 = (X_HW * FromBt(h.finger[0]->getCenterOfMassPosition())).z() + h.model.pad_size_m.z() / 2;
     const double z1 = (X_HW * FromBt(h.finger[1]->getCenterOfMassPosition())).z() - h.model.pad_size_m.z() / 2;
-    return z1 - z0;
+    // Closed on nothing, the sliders' soft limits let the pads overlap by a few millimetres.
+    return std::max(0.0, z1 - z0);
   }
 
   std::vector<LogContact> object_contacts() const override {

@@ -74,5 +74,12 @@ TEST(Cheats, AFinalHoldThatIsTooShortIsCaught) {
   EXPECT_NE(why.find("the final hold lasted 3"), std::string::npos) << why;
 }
 
+TEST(Cheats, TeleportingTheObjectIsCaught) {
+  std::string why;
+  EXPECT_TRUE(RulesOf("above_table.json", "scripted", Params("teleport.params.json"), "ihm_cheat_teleport.jsonl", &why)
+                  .count(rules::kRuleIntervene))
+      << why;
+}
+
 }  // namespace
 }  // namespace ihm::strategies
