@@ -1,5 +1,6 @@
 #include "strategies/scripted_strategy.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -16,17 +17,19 @@ std::unique_ptr<ScriptedStrategy> ScriptedStrategy::FromParams(const nlohmann::o
     fail("keyframes", "missing (expected a list of {t_s, translate_m, rotate_deg, grip_force_n})");
   }
   std::vector<Keyframe> keyframes;
-  double last_t = 0.0;
   const auto& list = params["keyframes"];
   for (std::size_t i = 0; i < list.size(); ++i) {
     const auto& k = list[i];
     const std::string field = "keyframes[" + std::to_string(i) + "]";
     if (!k.is_object()) fail(field, "expected an object");
     Keyframe frame;
+    if (k.contains("hand")) {
+      if (!k["hand"].is_number_integer() || k["hand"].get<int>() < 0) fail(field + ".hand", "expected a hand index >= 0");
+      frame.hand = k["hand"].get<int>();
+    }
     if (!k.contains("t_s") || !k["t_s"].is_number() || !std::isfinite(k["t_s"].get<double>())) fail(field + ".t_s", "expected a number");
     frame.t_s = k["t_s"].get<double>();
-    if (frame.t_s < last_t) fail(field + ".t_s", "keyframes must not go back in time");
-    last_t = frame.t_s;
+    if (frame.t_s < 0) fail(field + ".t_s", "must be >= 0");
     auto vec3 = [&](const char* key, Eigen::Vector3d* out) {
       if (!k.contains(key)) return;
       const auto& v = k[key];
@@ -54,31 +57,57 @@ std::unique_ptr<ScriptedStrategy> ScriptedStrategy::FromParams(const nlohmann::o
     keyframes.push_back(frame);
   }
   if (keyframes.empty()) fail("keyframes", "must list at least one keyframe");
+  // Per hand, keyframes must not go back in time; the teleports fire in time order.
+  std::map<int, double> last_t;
+  for (std::size_t i = 0; i < keyframes.size(); ++i) {
+    if (keyframes[i].t_s < last_t[keyframes[i].hand]) {
+      fail("keyframes[" + std::to_string(i) + "].t_s", "keyframes of one hand must not go back in time");
+    }
+    last_t[keyframes[i].hand] = keyframes[i].t_s;
+  }
+  std::stable_sort(keyframes.begin(), keyframes.end(), [](const Keyframe& a, const Keyframe& b) { return a.t_s < b.t_s; });
   return std::make_unique<ScriptedStrategy>(std::move(keyframes));
 }
 
 void ScriptedStrategy::Plan(const TrialContext& context) {
-  X_WH_start_ = context.world->hand_pose(0);
-  grip_force_n_ = context.grip_force_n;
+  tracks_.clear();
+  tracks_[0];  // hand 0 always follows, even without keyframes of its own
+  for (const Keyframe& k : keyframes_) tracks_[k.hand].keyframes.push_back(k);
+  for (auto& [hand, track] : tracks_) {
+    track.X_WH_start = context.world->hand_pose(hand);
+    track.grip_force_n = hand == 0 ? context.grip_force_n : 0.0;
+  }
   teleports_done_ = 0;
 }
 
-bool ScriptedStrategy::Act(const TrialContext& context, double t_s) {
+void ScriptedStrategy::Follow(const TrialContext& context, int hand, Track& track, double t_s) const {
+  if (track.keyframes.empty()) {
+    context.world->Command(hand, {track.X_WH_start, track.grip_force_n});
+    return;
+  }
   // The keyframe pair around t (a virtual keyframe at t = 0 holds the start pose).
   Keyframe before;
-  const Keyframe* after = &keyframes_.front();
-  for (const Keyframe& k : keyframes_) {
+  const Keyframe* after = nullptr;
+  for (const Keyframe& k : track.keyframes) {
     if (k.t_s <= t_s) {
       before = k;
-      if (k.grip_force_n) grip_force_n_ = *k.grip_force_n;
-    }
-  }
-  for (const Keyframe& k : keyframes_) {
-    if (k.t_s > t_s) {
+      if (k.grip_force_n) track.grip_force_n = *k.grip_force_n;
+    } else if (after == nullptr) {
       after = &k;
-      break;
     }
   }
+  double alpha = 1.0;
+  const Keyframe& to = after != nullptr ? *after : track.keyframes.back();
+  if (after != nullptr && after->t_s > before.t_s) alpha = (t_s - before.t_s) / (after->t_s - before.t_s);
+  if (after == nullptr) before = to;
+  const Eigen::Vector3d translate = before.translate_m + alpha * (to.translate_m - before.translate_m);
+  const Eigen::Quaterniond rotate = before.rotate.slerp(alpha, to.rotate);
+  // Move about the hand's own origin: rotate it in place, then translate, both in world axes.
+  const Pose X_WH(track.X_WH_start.translation() + translate, rotate * track.X_WH_start.rotation());
+  context.world->Command(hand, {X_WH, track.grip_force_n});
+}
+
+bool ScriptedStrategy::Act(const TrialContext& context, double t_s) {
   // Teleports fire once, in keyframe order, at the first step at or after their time.
   for (std::size_t i = teleports_done_; i < keyframes_.size() && keyframes_[i].t_s <= t_s; ++i, ++teleports_done_) {
     if (keyframes_[i].teleport_m) {
@@ -86,16 +115,10 @@ bool ScriptedStrategy::Act(const TrialContext& context, double t_s) {
       context.world->TeleportObject(Pose(X_WO.translation() + *keyframes_[i].teleport_m, X_WO.rotation()));
     }
   }
-  const bool done = t_s >= keyframes_.back().t_s;
-  double alpha = 1.0;
-  if (!done && after->t_s > before.t_s) alpha = (t_s - before.t_s) / (after->t_s - before.t_s);
-  const Keyframe& to = done ? keyframes_.back() : *after;
-  const Eigen::Vector3d translate = before.translate_m + alpha * (to.translate_m - before.translate_m);
-  const Eigen::Quaterniond rotate = before.rotate.slerp(alpha, to.rotate);
-  // Move about the hand's own origin: rotate it in place, then translate, both in world axes.
-  const Pose X_WH(X_WH_start_.translation() + translate, rotate * X_WH_start_.rotation());
-  context.world->Command(0, {X_WH, grip_force_n_});
-  return !done;
+  for (auto& [hand, track] : tracks_) Follow(context, hand, track, t_s);
+  double last = 0.0;
+  for (const Keyframe& k : keyframes_) last = std::max(last, k.t_s);
+  return t_s < last;
 }
 
 }  // namespace ihm::strategies

@@ -1,4 +1,5 @@
 #pragma once
+#include <map>
 #include <optional>
 #include <vector>
 
@@ -6,17 +7,19 @@
 
 namespace ihm::strategies {
 
-// Timed keyframes for hand 0, from params:
+// Timed keyframes for the hands (hand 0 unless a keyframe says "hand": k), from params:
 //   {"keyframes": [{"t_s": 1.0, "translate_m": [0, 0, 0.05], "rotate_deg": [0, 0, 30],
 //                   "grip_force_n": 15}, ...]}
 // translate_m and rotate_deg (about the world x, y, z axes, applied in that order) move the hand
 // from its pose at the start of execution; poses are interpolated linearly (slerp for rotation)
 // between keyframes; grip_force_n (0 opens) holds from its keyframe on. "teleport_m": [dx, dy, dz]
 // moves the object at once by that much (world axes) when its keyframe is reached: a forbidden
-// intervention, for testing the rule checker. Execution ends at the last keyframe.
+// intervention, for testing the rule checker. Each hand follows its own keyframes; a hand with
+// none keeps its pose and grip. Execution ends at the last keyframe.
 class ScriptedStrategy final : public Strategy {
  public:
   struct Keyframe {
+    int hand = 0;
     double t_s = 0.0;
     Eigen::Vector3d translate_m = Eigen::Vector3d::Zero();
     Eigen::Quaterniond rotate = Eigen::Quaterniond::Identity();
@@ -32,9 +35,16 @@ class ScriptedStrategy final : public Strategy {
   bool Act(const TrialContext& context, double t_s) override;
 
  private:
+  // One hand's timeline: its keyframes in time order, its pose at the start, its current grip.
+  struct Track {
+    std::vector<Keyframe> keyframes;
+    Pose X_WH_start;
+    double grip_force_n = 0.0;
+  };
+  void Follow(const TrialContext& context, int hand, Track& track, double t_s) const;
+
   std::vector<Keyframe> keyframes_;
-  Pose X_WH_start_;
-  double grip_force_n_ = 0.0;
+  std::map<int, Track> tracks_;
   std::size_t teleports_done_ = 0;  // keyframes whose teleport has happened
 };
 

@@ -81,5 +81,12 @@ TEST(Cheats, TeleportingTheObjectIsCaught) {
       << why;
 }
 
+TEST(Cheats, HandingTheObjectToTheSecondHandIsCaught) {
+  std::string why;
+  EXPECT_TRUE(RulesOf("two_hands.json", "scripted", Params("handover.params.json"), "ihm_cheat_handover.jsonl", &why)
+                  .count(rules::kRuleSecondHand))
+      << why;
+}
+
 }  // namespace
 }  // namespace ihm::strategies
