@@ -80,4 +80,10 @@ Eigen::Vector3d VolumeCentroid(const TriangleMesh& mesh) {
   return weighted / six_volume;
 }
 
+TriangleMesh Transformed(const TriangleMesh& mesh, const Pose& X_AM) {
+  TriangleMesh out = mesh;
+  for (auto& v : out.vertices) v = X_AM * v;
+  return out;
+}
+
 }  // namespace ihm

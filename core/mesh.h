@@ -5,6 +5,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "core/pose.h"
+
 namespace ihm {
 
 // An indexed triangle mesh in the frame of its file (M), metres. Faces keep the file's triangle
@@ -29,5 +31,8 @@ double SurfaceArea(const TriangleMesh& mesh);
 double EnclosedVolume(const TriangleMesh& mesh);
 // Centroid of the enclosed volume (uniform density). Requires a non-zero enclosed volume.
 Eigen::Vector3d VolumeCentroid(const TriangleMesh& mesh);
+
+// The mesh with every vertex mapped from its frame M into A by X_AM.
+TriangleMesh Transformed(const TriangleMesh& mesh, const Pose& X_AM);
 
 }  // namespace ihm

@@ -10,12 +10,6 @@
 namespace ihm::scoring {
 namespace {
 
-TriangleMesh Posed(const TriangleMesh& mesh, const Pose& X_AB) {
-  TriangleMesh out = mesh;
-  for (auto& v : out.vertices) v = X_AB * v;
-  return out;
-}
-
 void AddNearestVertices(const ObjectModel& object, const std::vector<Eigen::Vector3d>& points, std::set<int>* out) {
   for (const auto& p : points) out->insert(object.NearestVertex(p));
 }
@@ -39,7 +33,7 @@ std::vector<int> RegionVertices(ObjectModel& object, const Task& task, const Gra
       break;
     case ContactRegion::Kind::kMesh: {
       const auto region_M = meshes.Get(task.ResolvePath(region.mesh));
-      const TriangleMesh region_O = Posed(*region_M, task.object.X_MO.inverse());
+      const TriangleMesh region_O = Transformed(*region_M, task.object.X_MO.inverse());
       AddNearestVertices(object, object.IntersectionPoints(region_O, tolerance_m), &vertices);
       break;
     }
@@ -61,7 +55,7 @@ std::vector<int> ReachedVertices(ObjectModel& object, const std::vector<LinkCont
     if (contact.mesh) {
       const std::filesystem::path file =
           contact.mesh->is_absolute() ? *contact.mesh : (base_dir / *contact.mesh).lexically_normal();
-      const TriangleMesh link_O = Posed(*meshes.Get(file), *contact.X_OL);
+      const TriangleMesh link_O = Transformed(*meshes.Get(file), *contact.X_OL);
       AddNearestVertices(object, object.IntersectionPoints(link_O, tolerance_m), &vertices);
     }
     AddNearestVertices(object, contact.points_O, &vertices);

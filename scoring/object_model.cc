@@ -69,12 +69,6 @@ TriangleMesh ExtractPatch(const TriangleMesh& mesh, const std::vector<std::vecto
   return patch;
 }
 
-TriangleMesh Transformed(const TriangleMesh& mesh, const Pose& X_AB) {
-  TriangleMesh out = mesh;
-  for (auto& v : out.vertices) v = X_AB * v;
-  return out;
-}
-
 }  // namespace
 
 const char* GeodesicMethodName(GeodesicMethod method) {

@@ -25,9 +25,7 @@ ObjectBodySpec ObjectFromTask(const Task& task, const Pose& X_WO, MeshCache& mes
   }
   const Pose X_OM = task.object.X_MO.inverse();
   for (const auto& file : hull_files) {
-    TriangleMesh hull = *meshes.Get(file);
-    for (auto& v : hull.vertices) v = X_OM * v;
-    body.hulls_O.push_back(std::move(hull));
+    body.hulls_O.push_back(Transformed(*meshes.Get(file), X_OM));
   }
   return body;
 }
