@@ -48,6 +48,13 @@ Scene ParseScene(const std::string& text, const std::filesystem::path& file) {
       if (scene.physics.solver_iterations < 1) it->Fail("must be >= 1");
     }
     if (const auto g = physics->Find("gravity_m_s2")) scene.physics.gravity_W = g->Vec3();
+    PhysicsSettings& p = scene.physics;
+    if (const auto m = physics->Find("contact_margin_m")) p.contact_margin_m = m->PositiveNumber();
+    if (const auto s = physics->Find("spinning_friction_m")) p.spinning_friction_m = s->NonNegativeNumber();
+    if (const auto d = physics->Find("max_penetration_m")) p.max_penetration_m = d->PositiveNumber();
+    if (const auto v = physics->Find("max_speed_m_s")) p.max_speed_m_s = v->PositiveNumber();
+    if (const auto w = physics->Find("max_spin_rad_s")) p.max_spin_rad_s = w->PositiveNumber();
+    if (const auto e = physics->Find("max_energy_jump_j")) p.max_energy_jump_j = e->PositiveNumber();
   }
 
   if (const auto object_pose = root.Find("object_pose")) scene.X_WO_setup = object_pose->PoseValue();
@@ -65,6 +72,9 @@ Scene ParseScene(const std::string& text, const std::filesystem::path& file) {
         spec.pad_size_m = pad->Vec3();
         if (spec.pad_size_m->minCoeff() <= 0.0) pad->Fail("every extent must be > 0");
       }
+      if (const auto mu = g.Find("pad_friction")) spec.pad_friction = mu->NonNegativeNumber();
+      if (const auto f = g.Find("wrist_max_force_n")) spec.wrist_max_force_n = f->PositiveNumber();
+      if (const auto t = g.Find("wrist_max_torque_nm")) spec.wrist_max_torque_nm = t->PositiveNumber();
       if (const auto mount = g.Find("mount_pose")) spec.X_WMount = mount->PoseValue();
       scene.grippers.push_back(spec);
     }
@@ -128,13 +138,22 @@ std::string SceneToJsonText(const Scene& scene) {
   doc["object_pose"] = PoseToJson(scene.X_WO_setup);
   doc["physics"] = {{"dt_s", scene.physics.dt_s},
                     {"solver_iterations", scene.physics.solver_iterations},
-                    {"gravity_m_s2", Vec3ToJson(scene.physics.gravity_W)}};
+                    {"gravity_m_s2", Vec3ToJson(scene.physics.gravity_W)},
+                    {"contact_margin_m", scene.physics.contact_margin_m},
+                    {"spinning_friction_m", scene.physics.spinning_friction_m},
+                    {"max_penetration_m", scene.physics.max_penetration_m},
+                    {"max_speed_m_s", scene.physics.max_speed_m_s},
+                    {"max_spin_rad_s", scene.physics.max_spin_rad_s},
+                    {"max_energy_jump_j", scene.physics.max_energy_jump_j}};
   Json grippers = Json::array();
   for (const auto& g : scene.grippers) {
     Json j = {{"name", g.name}, {"preset", g.preset}};
     if (g.max_width_m) j["max_width_m"] = *g.max_width_m;
     if (g.max_force_n) j["max_force_n"] = *g.max_force_n;
     if (g.pad_size_m) j["pad_size_m"] = Vec3ToJson(*g.pad_size_m);
+    if (g.pad_friction) j["pad_friction"] = *g.pad_friction;
+    if (g.wrist_max_force_n) j["wrist_max_force_n"] = *g.wrist_max_force_n;
+    if (g.wrist_max_torque_nm) j["wrist_max_torque_nm"] = *g.wrist_max_torque_nm;
     j["mount_pose"] = PoseToJson(g.X_WMount);
     grippers.push_back(j);
   }

@@ -22,6 +22,18 @@ struct PhysicsSettings {
   // 150: a 20 N pinch on the gelatin box creeps 0.16 mm in 5 s in Bullet, against 1.0 mm at 50.
   int solver_iterations = 150;
   Eigen::Vector3d gravity_W{0.0, 0.0, -9.81};          // m/s², world frame
+  // Contact model. Margins of a few tenths of a millimetre: Bullet's default 4 cm drops a held
+  // object. Spinning friction is a length (m): the torque about a contact normal is limited to it
+  // times the normal force, as a pad's contact patch of that size resists twisting.
+  double contact_margin_m = 0.0005;
+  double spinning_friction_m = 0.002;
+  // Divergence: the trial ends as `error` when a body penetrates another deeper than this, the
+  // object moves faster than max_speed_m_s or spins faster than max_spin_rad_s, or its kinetic
+  // energy jumps by more than max_energy_jump_j in one step.
+  double max_penetration_m = 0.01;
+  double max_speed_m_s = 30.0;
+  double max_spin_rad_s = 500.0;
+  double max_energy_jump_j = 1.0;
 };
 
 // A parallel-jaw gripper: a named preset (e.g. "yumi_smart_gripper") with optional overrides.
@@ -31,6 +43,9 @@ struct GripperSpec {
   std::optional<double> max_width_m;      // finger stroke
   std::optional<double> max_force_n;      // grip force limit
   std::optional<Eigen::Vector3d> pad_size_m;
+  std::optional<double> pad_friction;
+  std::optional<double> wrist_max_force_n;   // the arm's force limit at the wrist
+  std::optional<double> wrist_max_torque_nm;
   Pose X_WMount;                          // mount (base) pose in the world frame
 };
 
@@ -38,10 +53,14 @@ struct GripperSpec {
 inline constexpr std::array<const char*, 7> kFixtureTypes = {
     "floor", "table", "wall", "table_edge", "peg", "corner", "ledge"};
 
+// Geometry by type (docs/simulation.md): floor, table, wall, table_edge and ledge are boxes of
+// size_m centred at the fixture frame; a peg is a cylinder along the frame's z (diameter size_m.x,
+// height size_m.z); a corner is two 1 cm walls meeting at the frame's origin, one along +x
+// (size_m.x long), one along +y (size_m.y long), size_m.z high, standing on z = 0.
 struct FixtureSpec {
   std::string name;
   std::string type;                       // one of kFixtureTypes
-  Eigen::Vector3d size_m = Eigen::Vector3d::Zero();  // full extents (peg: diameter, diameter, height)
+  Eigen::Vector3d size_m = Eigen::Vector3d::Zero();  // full extents
   Pose X_WF;                              // fixture frame in the world frame
   double friction = 0.5;
 };

@@ -3,6 +3,7 @@
 // type crossing it. One World is one trial's mutable state; its WorldSpec is read-only.
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -37,8 +38,14 @@ struct WorldSpec {
 };
 
 struct HandCommand {
-  Pose X_WH;                 // where the hand should be; it moves there kinematically each step
+  Pose X_WH;                 // where the hand should be; the wrist controller drives it there
   double grip_force_n = 0;   // > 0 closes the fingers with at most this force; 0 opens them
+};
+
+// A force and a torque in the world frame, the torque about the hand origin.
+struct Wrench {
+  Eigen::Vector3d force_W = Eigen::Vector3d::Zero();
+  Eigen::Vector3d torque_W = Eigen::Vector3d::Zero();
 };
 
 class World {
@@ -48,8 +55,15 @@ class World {
   virtual void Step() = 0;  // one fixed time step of spec.physics.dt_s
   virtual double time_s() const = 0;
   virtual Pose object_pose() const = 0;           // X_WO
-  virtual Pose hand_pose(int hand) const = 0;     // X_WH
+  virtual int hand_count() const = 0;
+  virtual Pose hand_pose(int hand) const = 0;     // X_WH, where the hand is (not where it was sent)
   virtual double finger_width_m(int hand) const = 0;
+  // What the wrist controller applied last step, within the arm's limits: at rest, the opposite
+  // of what the world pushes on the hand with (a hand pressed into a wall reads the wall's push).
+  virtual Wrench wrist_wrench(int hand) const = 0;
+  // Why the simulation can no longer be trusted (NaN, deep penetration, energy blow-up), once it
+  // happened; the world then refuses to step further.
+  virtual std::optional<std::string> divergence() const = 0;
   // The object's contacts this step, as the log writes them (normal from b into a, force in N).
   virtual std::vector<LogContact> object_contacts() const = 0;
   // Every body that can touch the object, with its role, for log headers.

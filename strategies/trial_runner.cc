@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <set>
 
@@ -21,10 +22,14 @@ Pose SetupNoise(std::mt19937_64& rng, double sigma_position_m, double sigma_rota
   return Pose(dp * sigma_position_m, Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis.normalized())));
 }
 
+std::string FormatMm(double m) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.1f mm", m * 1000.0);
+  return text;
+}
+
 // How much wider than the object the pads start at setup (m).
 constexpr double kSetupClearance_m = 0.004;
-
-bool Finite(const Pose& X) { return X.translation().allFinite() && X.translation().norm() < 100.0; }
 
 class Recorder {
  public:
@@ -84,6 +89,12 @@ TrialRecord RunTrial(const Task& task, const Scene& scene, Strategy& strategy, c
           hi = std::max(hi, v.dot(z_O));
         }
       }
+      if (hi - lo > hand.model.max_width_m) {
+        throw InputError(task.file.string(), "initial.hand_pose",
+                         "the grasp is " + FormatMm(hi - lo) + " wide across the pads, but the gripper " +
+                             scene.grippers[0].preset + " of " + scene.file.string() + " opens to " +
+                             FormatMm(hand.model.max_width_m));
+      }
       hand.initial_width_m = std::min(hand.model.max_width_m, hi - lo + kSetupClearance_m);
     }
     spec.hands.push_back(hand);
@@ -110,14 +121,12 @@ TrialRecord RunTrial(const Task& task, const Scene& scene, Strategy& strategy, c
 
   const double dt = spec.physics.dt_s;
   auto steps_of = [&](double seconds) { return static_cast<long long>(std::llround(seconds / dt)); };
-  std::optional<std::string> diverged;
   auto run = [&](Phase phase, long long steps, const std::function<bool(double)>& act) {
     const double t0 = world->time_s();
-    for (long long i = 0; i < steps && !diverged; ++i) {
+    for (long long i = 0; i < steps && !world->divergence(); ++i) {
       if (act && !act(world->time_s() - t0)) return;
       recorder.Record(phase, grip);
       world->Step();
-      if (!Finite(world->object_pose())) diverged = "the simulation diverged at t = " + std::to_string(world->time_s()) + " s";
     }
   };
 
@@ -142,7 +151,7 @@ TrialRecord RunTrial(const Task& task, const Scene& scene, Strategy& strategy, c
   recorder.Close();
 
   // 3. The reached grasp: the hand pose in the object frame and the fingers' contact points.
-  if (diverged) {
+  if (const auto diverged = world->divergence()) {
     record.outcome = Outcome::kError;
     record.cause = *diverged;
     return record;

@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <memory>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include <btBulletDynamicsCommon.h>
@@ -11,11 +13,10 @@
 namespace ihm::sim {
 namespace {
 
-// Collision margins of a few tenths of a millimetre: Bullet's default 4 cm drops a held object.
-constexpr btScalar kMargin = btScalar(0.0005);
 // Torsional friction acts only with a non-zero rolling friction (Bullet quirk).
 constexpr btScalar kRollingFriction = btScalar(1e-6);
-constexpr btScalar kSpinningFriction = btScalar(0.002);
+// A corner fixture's walls are this thick (m).
+constexpr double kCornerWallThickness_m = 0.01;
 // Finger coupling (see ApplyFingerForces): N/m and N·s/m on the pads' mean position, and the force
 // that opens a released grip.
 constexpr double kCentringStiffness = 5000.0;
@@ -35,13 +36,35 @@ Pose FromBt(const btTransform& X) {
   return Pose::FromPositionQuatWxyz(FromBt(X.getOrigin()), {q.w(), q.x(), q.y(), q.z()});
 }
 
+// The wrist's rotation error: the rotation vector taking `from` to `to` (rad, world frame).
+btVector3 RotationVector(const btQuaternion& to, const btQuaternion& from) {
+  btQuaternion dq = to * from.inverse();
+  if (dq.w() < 0) dq = -dq;  // the short way round
+  const btScalar angle = dq.getAngle();
+  if (angle < btScalar(1e-9)) return btVector3(0, 0, 0);
+  return dq.getAxis() * angle;
+}
+
+btVector3 ClampNorm(const btVector3& v, double limit) {
+  const btScalar n = v.length();
+  return n > btScalar(limit) ? v * btScalar(limit / n) : v;
+}
+
+double KineticEnergy(const btRigidBody& body) {
+  const btVector3 w = body.getAngularVelocity();
+  const btMatrix3x3 inverse_inertia = body.getInvInertiaTensorWorld();
+  const btVector3 Iw = inverse_inertia.determinant() > 0 ? inverse_inertia.inverse() * w : btVector3(0, 0, 0);
+  return 0.5 * (1.0 / body.getInvMass()) * body.getLinearVelocity().length2() + 0.5 * w.dot(Iw);
+}
+
 struct Hand {
   fixtures::GripperModel model;
   btRigidBody* palm = nullptr;
   btRigidBody* finger[2] = {nullptr, nullptr};
   btSliderConstraint* slider[2] = {nullptr, nullptr};
-  Pose X_WH;
   HandCommand command;
+  std::optional<btTransform> previous_target;  // the palm's target one step ago, for its velocity
+  Wrench wrench;
   std::string name;  // "hand0"
 };
 
@@ -78,15 +101,21 @@ class BulletWorld final : public World {
   void Command(int hand, const HandCommand& command) override { hands_.at(hand).command = command; }
 
   void Step() override {
+    if (divergence_) return;  // a diverged world stays where it failed
     for (Hand& h : hands_) {
-      // The palm follows its command kinematically; the fingers slide on it, pushed by forces.
-      h.X_WH = h.command.X_WH;
-      h.palm->getMotionState()->setWorldTransform(ToBt(h.X_WH * PalmOffset(h.model)));
+      DriveWrist(h);
       ApplyFingerForces(h);
     }
     world_->stepSimulation(btScalar(spec_.physics.dt_s), 0, btScalar(spec_.physics.dt_s));
     time_s_ += spec_.physics.dt_s;
+    CheckDivergence();
   }
+
+  std::optional<std::string> divergence() const override { return divergence_; }
+
+  int hand_count() const override { return static_cast<int>(hands_.size()); }
+
+  Wrench wrist_wrench(int hand) const override { return hands_.at(hand).wrench; }
 
   double time_s() const override { return time_s_; }
 
@@ -96,7 +125,10 @@ class BulletWorld final : public World {
     return FromBt(X) * X_BO_;
   }
 
-  Pose hand_pose(int hand) const override { return hands_.at(hand).X_WH; }
+  Pose hand_pose(int hand) const override {
+    const Hand& h = hands_.at(hand);
+    return FromBt(h.palm->getWorldTransform()) * PalmOffset(h.model).inverse();
+  }
 
   void TeleportObject(const Pose& X_WO) override {
     const btTransform X_WB = ToBt(X_WO * X_BO_.inverse());
@@ -108,7 +140,7 @@ class BulletWorld final : public World {
 
   double finger_width_m(int hand) const override {
     const Hand& h = hands_.at(hand);
-    const Pose X_HW = h.X_WH.inverse();
+    const Pose X_HW = hand_pose(hand).inverse();
     // Pad faces: finger 0's inner face at +thickness/2 of its centre, finger 1's at −.
     const double z0 = (X_HW * FromBt(h.finger[0]->getCenterOfMassPosition())).z() + h.model.pad_size_m.z() / 2;
     const double z1 = (X_HW * FromBt(h.finger[1]->getCenterOfMassPosition())).z() - h.model.pad_size_m.z() / 2;
@@ -126,7 +158,7 @@ class BulletWorld final : public World {
       if (a != object_ && b != object_) continue;
       for (int p = 0; p < manifold->getNumContacts(); ++p) {
         const btManifoldPoint& point = manifold->getContactPoint(p);
-        if (point.getDistance() > kMargin * 2) continue;
+        if (point.getDistance() > 2 * spec_.physics.contact_margin_m) continue;
         LogContact c;
         c.a = NameOf(a);
         c.b = NameOf(b);
@@ -154,8 +186,9 @@ class BulletWorld final : public World {
 
   std::map<std::string, Pose> body_poses() const override {
     std::map<std::string, Pose> out = {{"object", object_pose()}};
-    for (const Hand& h : hands_) {
-      out[h.name + "/palm"] = h.X_WH;
+    for (std::size_t k = 0; k < hands_.size(); ++k) {
+      const Hand& h = hands_[k];
+      out[h.name + "/palm"] = hand_pose(static_cast<int>(k));
       out[h.name + "/finger_left"] = FromBt(h.finger[0]->getWorldTransform());
       out[h.name + "/finger_right"] = FromBt(h.finger[1]->getWorldTransform());
     }
@@ -170,19 +203,96 @@ class BulletWorld final : public World {
     return Pose::FromTranslation({m.pad_size_m.x() / 2 - m.finger_length_m - m.palm_size_m.x() / 2, 0, 0});
   }
 
+  // The wrist: a critically damped PD on the palm's pose towards the commanded one, with the
+  // command's own velocity fed forward, its force and torque capped at the arm's limits.
+  void DriveWrist(Hand& h) {
+    const double dt = spec_.physics.dt_s;
+    const fixtures::GripperModel& m = h.model;
+    const btTransform target = ToBt(h.command.X_WH * PalmOffset(m));
+    const btTransform previous = h.previous_target.value_or(target);
+    h.previous_target = target;
+    const btVector3 v_target = (target.getOrigin() - previous.getOrigin()) / btScalar(dt);
+    const btVector3 w_target = RotationVector(target.getRotation(), previous.getRotation()) / btScalar(dt);
+    const btTransform& X_WP = h.palm->getWorldTransform();
+    // Explicit PD: keep ω·dt small whatever the time step.
+    const double wn = std::min(2.0 * M_PI * m.wrist_bandwidth_hz, 0.3 / dt);
+    const double mass = m.wrist_mass_kg + 2.0 * m.finger_mass_kg;
+    const btVector3 force = ClampNorm(
+        btScalar(mass * wn * wn) * (target.getOrigin() - X_WP.getOrigin()) +
+            btScalar(mass * 2.0 * wn) * (v_target - h.palm->getLinearVelocity()),
+        m.wrist_max_force_n);
+    const btVector3 torque = ClampNorm(
+        btScalar(m.wrist_inertia_kg_m2 * wn * wn) * RotationVector(target.getRotation(), X_WP.getRotation()) +
+            btScalar(m.wrist_inertia_kg_m2 * 2.0 * wn) * (w_target - h.palm->getAngularVelocity()),
+        m.wrist_max_torque_nm);
+    h.palm->applyCentralForce(force);
+    h.palm->applyTorque(torque);
+    // Reported about the hand origin, where strategies think of the hand.
+    const btVector3 r_HP = X_WP.getOrigin() - ToBt(hand_pose_of(h).translation());
+    h.wrench.force_W = FromBt(force);
+    h.wrench.torque_W = FromBt(torque + r_HP.cross(force));
+  }
+
+  static Pose hand_pose_of(const Hand& h) { return FromBt(h.palm->getWorldTransform()) * PalmOffset(h.model).inverse(); }
+
   // Each finger is pushed towards the other with the grip force (or away, opening); a stiff,
   // damped spring on their mean position keeps the pinch centred on the palm, as a parallel
   // gripper's linkage does, so the object's weight cannot push it off centre.
   void ApplyFingerForces(Hand& h) {
-    const btVector3 z = btMatrix3x3(ToBt(h.X_WH).getBasis()).getColumn(2);  // closing axis, world
-    const btVector3 origin = ToBt(h.X_WH.translation());
+    const Pose X_WH = hand_pose_of(h);
+    const btVector3 z = ToBt(Eigen::Vector3d(X_WH.rotation() * Eigen::Vector3d::UnitZ()));  // closing axis, world
+    const btVector3 origin = ToBt(X_WH.translation());
     const double grip = h.command.grip_force_n > 0.0 ? std::min(h.command.grip_force_n, h.model.max_force_n) : -kOpeningForce_n;
-    const double mean = 0.5 * ((h.finger[0]->getCenterOfMassPosition() - origin).dot(z) +
-                               (h.finger[1]->getCenterOfMassPosition() - origin).dot(z));
-    const double mean_speed = 0.5 * (h.finger[0]->getLinearVelocity().dot(z) + h.finger[1]->getLinearVelocity().dot(z));
+    double mean = 0.0, mean_speed = 0.0;
+    for (btRigidBody* finger : h.finger) {
+      const btVector3 p = finger->getCenterOfMassPosition();
+      mean += 0.5 * (p - origin).dot(z);
+      // Relative to the palm, which moves too.
+      const btVector3 palm_velocity = h.palm->getVelocityInLocalPoint(p - h.palm->getCenterOfMassPosition());
+      mean_speed += 0.5 * (finger->getLinearVelocity() - palm_velocity).dot(z);
+    }
     const double centring = -kCentringStiffness * mean - kCentringDamping * mean_speed;
     h.finger[0]->applyCentralForce(z * btScalar(grip + 0.5 * centring));
     h.finger[1]->applyCentralForce(z * btScalar(-grip + 0.5 * centring));
+    // The palm carries the fingers' drive: the pair's net force acts back on it.
+    h.palm->applyCentralForce(-z * btScalar(centring));
+  }
+
+  // Ends the simulation at the first sign it cannot be trusted; names what and where.
+  void CheckDivergence() {
+    const PhysicsSettings& p = spec_.physics;
+    auto fail = [&](const std::string& why) {
+      divergence_ = "the simulation diverged at t = " + std::to_string(time_s_) + " s: " + why;
+    };
+    for (int i = 0; i < world_->getNumCollisionObjects(); ++i) {
+      const btCollisionObject* o = world_->getCollisionObjectArray()[i];
+      const btTransform& X = o->getWorldTransform();
+      const btQuaternion q = X.getRotation();
+      const btVector3 v = o->getInterpolationLinearVelocity();
+      if (!std::isfinite(X.getOrigin().length2()) || !std::isfinite(q.length2()) || !std::isfinite(v.length2()) ||
+          X.getOrigin().length() > 1000.0) {
+        return fail(NameOf(o) + " left the finite world");
+      }
+    }
+    const double speed = object_->getLinearVelocity().length();
+    const double spin = object_->getAngularVelocity().length();
+    if (speed > p.max_speed_m_s) return fail("the object moves at " + std::to_string(speed) + " m/s");
+    if (spin > p.max_spin_rad_s) return fail("the object spins at " + std::to_string(spin) + " rad/s");
+    const double energy = KineticEnergy(*object_);
+    if (energy - object_energy_j_ > p.max_energy_jump_j) {
+      return fail("the object's kinetic energy jumped by " + std::to_string(energy - object_energy_j_) + " J in one step");
+    }
+    object_energy_j_ = energy;
+    for (int m = 0; m < dispatcher_->getNumManifolds(); ++m) {
+      const btPersistentManifold* manifold = dispatcher_->getManifoldByIndexInternal(m);
+      for (int k = 0; k < manifold->getNumContacts(); ++k) {
+        const double depth = -manifold->getContactPoint(k).getDistance();
+        if (depth > p.max_penetration_m) {
+          return fail(NameOf(manifold->getBody0()) + " penetrates " + NameOf(manifold->getBody1()) + " by " +
+                      std::to_string(depth * 1000) + " mm");
+        }
+      }
+    }
   }
 
   std::string NameOf(const btCollisionObject* o) const {
@@ -190,16 +300,23 @@ class BulletWorld final : public World {
     return index >= 0 && index < static_cast<int>(names_.size()) ? names_[index] : "?";
   }
 
+  btScalar Margin() const { return btScalar(spec_.physics.contact_margin_m); }
+
+  // A body of `mass` (0: static) at X_WB; `inertia` overrides the shape's own. The robot's bodies
+  // feel no gravity: the arm compensates for its own weight.
   btRigidBody* AddBody(std::unique_ptr<btCollisionShape> shape, btScalar mass, const btTransform& X_WB,
-                       const std::string& name) {
-    btVector3 inertia(0, 0, 0);
-    if (mass > 0) shape->calculateLocalInertia(mass, inertia);
-    btRigidBody::btRigidBodyConstructionInfo info(mass, new btDefaultMotionState(X_WB), shape.get(), inertia);
+                       const std::string& name, std::optional<btVector3> inertia = {}, bool robot = false) {
+    btVector3 local_inertia(0, 0, 0);
+    if (mass > 0) shape->calculateLocalInertia(mass, local_inertia);
+    if (inertia) local_inertia = *inertia;
+    btRigidBody::btRigidBodyConstructionInfo info(mass, new btDefaultMotionState(X_WB), shape.get(), local_inertia);
     auto* body = new btRigidBody(info);
     body->setUserIndex(static_cast<int>(names_.size()));
     names_.push_back(name);
     body->setActivationState(DISABLE_DEACTIVATION);
+    if (robot) body->setFlags(body->getFlags() | BT_DISABLE_WORLD_GRAVITY);
     world_->addRigidBody(body);
+    if (robot) body->setGravity(btVector3(0, 0, 0));
     shapes_.push_back(std::move(shape));
     return body;
   }
@@ -215,7 +332,7 @@ class BulletWorld final : public World {
       auto convex = std::make_unique<btConvexHullShape>();
       for (const auto& v : hull.vertices) convex->addPoint(ToBt(v), false);
       convex->recalcLocalAabb();
-      convex->setMargin(kMargin);
+      convex->setMargin(Margin());
       convex->initializePolyhedralFeatures();  // for SAT contact features
       compound->addChildShape(btTransform::getIdentity(), convex.get());
       masses.push_back(btScalar(o.mass_kg * std::max(EnclosedVolume(hull), 1e-12) / total_volume));
@@ -229,7 +346,7 @@ class BulletWorld final : public World {
     for (int i = 0; i < compound->getNumChildShapes(); ++i) {
       centred->addChildShape(principal.inverse() * compound->getChildTransform(i), compound->getChildShape(i));
     }
-    centred->setMargin(kMargin);
+    centred->setMargin(Margin());
     X_BO_ = FromBt(principal).inverse();
     shapes_.push_back(std::move(compound));
     btRigidBody::btRigidBodyConstructionInfo info(btScalar(o.mass_kg), new btDefaultMotionState(ToBt(o.X_WO) * principal),
@@ -239,7 +356,7 @@ class BulletWorld final : public World {
     names_.push_back("object");
     object_->setFriction(btScalar(o.friction));
     object_->setRollingFriction(kRollingFriction);
-    object_->setSpinningFriction(kSpinningFriction);
+    object_->setSpinningFriction(btScalar(spec_.physics.spinning_friction_m));
     object_->setActivationState(DISABLE_DEACTIVATION);
     world_->addRigidBody(object_);
     shapes_.push_back(std::move(centred));
@@ -250,29 +367,31 @@ class BulletWorld final : public World {
     Hand h;
     h.model = spec.model;
     h.name = "hand" + std::to_string(k);
-    h.X_WH = spec.X_WH;
     h.command.X_WH = spec.X_WH;
     const auto& m = spec.model;
     auto palm_shape = std::make_unique<btBoxShape>(ToBt(m.palm_size_m / 2));
-    palm_shape->setMargin(kMargin);
+    palm_shape->setMargin(Margin());
     palm_shape->initializePolyhedralFeatures();
-    h.palm = AddBody(std::move(palm_shape), 0, ToBt(spec.X_WH * PalmOffset(m)), h.name + "/palm");
-    h.palm->setCollisionFlags(h.palm->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
+    // The palm stands for the arm's flange: the wrist's mass and inertia, driven by DriveWrist.
+    const btScalar inertia = btScalar(m.wrist_inertia_kg_m2);
+    h.palm = AddBody(std::move(palm_shape), btScalar(m.wrist_mass_kg), ToBt(spec.X_WH * PalmOffset(m)), h.name + "/palm",
+                     btVector3(inertia, inertia, inertia), true);
+    h.palm->setFriction(btScalar(m.pad_friction));
     const double half_open = std::min(spec.initial_width_m, m.max_width_m) / 2;
     for (int side = 0; side < 2; ++side) {
       // Finger 0 (left) on −z, finger 1 (right) on +z; each pad's inner face at ±half_open.
       const double sign = side == 0 ? -1.0 : 1.0;
       auto pad = std::make_unique<btBoxShape>(ToBt(Eigen::Vector3d(m.finger_length_m, m.pad_size_m.y(), m.pad_size_m.z()) / 2));
-      pad->setMargin(kMargin);
+      pad->setMargin(Margin());
       // Polyhedral features let SAT clip a face contact into a multi-point patch; with one
       // point per pad the object pivots freely about it.
       pad->initializePolyhedralFeatures();
       const Pose X_HF = Pose::FromTranslation({FingerCentreX(m), 0, sign * (half_open + m.pad_size_m.z() / 2)});
       btRigidBody* finger = AddBody(std::move(pad), btScalar(m.finger_mass_kg), ToBt(spec.X_WH * X_HF),
-                                    h.name + (side == 0 ? "/finger_left" : "/finger_right"));
+                                    h.name + (side == 0 ? "/finger_left" : "/finger_right"), {}, true);
       finger->setFriction(btScalar(m.pad_friction));
       finger->setRollingFriction(kRollingFriction);
-      finger->setSpinningFriction(kSpinningFriction);
+      finger->setSpinningFriction(btScalar(spec_.physics.spinning_friction_m));
       // Slider along the hand's z axis; its frames' x axes point the way the finger closes. Frame A
       // (on the palm) sits where the finger's centre is when fully open, frame B at the finger's
       // centre, so the slider position is how far the finger has closed: 0 to half the stroke.
@@ -296,12 +415,36 @@ class BulletWorld final : public World {
     hands_.push_back(h);
   }
 
-  void BuildFixture(const FixtureSpec& f) {
-    auto box = std::make_unique<btBoxShape>(ToBt(f.size_m / 2));
-    box->setMargin(kMargin);
+  std::unique_ptr<btBoxShape> Box(const Eigen::Vector3d& size_m) {
+    auto box = std::make_unique<btBoxShape>(ToBt(size_m / 2));
+    box->setMargin(Margin());
     box->initializePolyhedralFeatures();
-    btRigidBody* body = AddBody(std::move(box), 0, ToBt(f.X_WF), f.name);
+    return box;
+  }
+
+  // Shapes by type as core/scene.h describes them.
+  void BuildFixture(const FixtureSpec& f) {
+    std::unique_ptr<btCollisionShape> shape;
+    if (f.type == "peg") {
+      auto cylinder = std::make_unique<btCylinderShapeZ>(ToBt(Eigen::Vector3d(f.size_m.x(), f.size_m.x(), f.size_m.z()) / 2));
+      cylinder->setMargin(Margin());
+      shape = std::move(cylinder);
+    } else if (f.type == "corner") {
+      const double t = kCornerWallThickness_m, h = f.size_m.z();
+      auto corner = std::make_unique<btCompoundShape>();
+      std::unique_ptr<btBoxShape> along_x = Box({f.size_m.x(), t, h}), along_y = Box({t, f.size_m.y(), h});
+      corner->addChildShape(btTransform(btQuaternion::getIdentity(), ToBt(Eigen::Vector3d(f.size_m.x() / 2, t / 2, h / 2))), along_x.get());
+      corner->addChildShape(btTransform(btQuaternion::getIdentity(), ToBt(Eigen::Vector3d(t / 2, f.size_m.y() / 2, h / 2))), along_y.get());
+      shapes_.push_back(std::move(along_x));
+      shapes_.push_back(std::move(along_y));
+      shape = std::move(corner);
+    } else {
+      shape = Box(f.size_m);
+    }
+    btRigidBody* body = AddBody(std::move(shape), 0, ToBt(f.X_WF), f.name);
     body->setFriction(btScalar(f.friction));
+    body->setRollingFriction(kRollingFriction);
+    body->setSpinningFriction(btScalar(spec_.physics.spinning_friction_m));
   }
 
   WorldSpec spec_;
@@ -316,6 +459,8 @@ class BulletWorld final : public World {
   Pose X_BO_;  // the task frame O in the object body's (centre-of-mass) frame
   std::vector<Hand> hands_;
   double time_s_ = 0.0;
+  double object_energy_j_ = 0.0;  // last step's, for the energy-jump check
+  std::optional<std::string> divergence_;
 };
 
 }  // namespace
