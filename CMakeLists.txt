@@ -38,6 +38,7 @@ add_subdirectory(scoring)
 add_subdirectory(rules)
 add_subdirectory(fixtures)
 add_subdirectory(sim)
+add_subdirectory(planning)
 add_subdirectory(strategies)
 add_subdirectory(apps)
 

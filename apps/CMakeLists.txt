@@ -2,6 +2,7 @@
 # themselves live in their own files and see plain option structs.
 add_executable(ihmbench
   main.cc
+  objects_command.cc
   paths.cc
   tasks_commands.cc
   check_command.cc

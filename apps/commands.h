@@ -67,6 +67,14 @@ struct RunCommandOptions {
 };
 int RunRun(const RunCommandOptions& options);
 
+// The shipped objects' collision geometry and its distance from the visual mesh.
+struct ObjectsOptions {
+  std::string ycb_dir;   // default: <root>/data/ycb
+  int samples = 40000;   // surface samples per mesh
+  bool json = false;
+};
+int RunObjects(const ObjectsOptions& options);
+
 struct DemoOptions {
   std::string out_dir = "demo-out";
 };

@@ -89,6 +89,12 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--final-hold-s", run.final_hold_s, "Final hold (the protocol: 5 s; shorter to test the rules)")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
 
+  ObjectsOptions objects;
+  CLI::App* objects_cmd = app.add_subcommand("objects", "Shipped objects: collision hulls and their distance from the visual mesh");
+  objects_cmd->add_option("--ycb", objects.ycb_dir, "Folder of YCB objects (default: the shipped data/ycb)");
+  objects_cmd->add_option("--samples", objects.samples, "Surface samples per mesh")->check(CLI::Range(100, 10000000))->capture_default_str();
+  objects_cmd->add_flag("--json", objects.json, "One JSON line per object");
+
   DemoOptions demo;
   CLI::App* demo_cmd = app.add_subcommand("demo", "Run the default job on the shipped data");
   demo_cmd->add_option("--out", demo.out_dir, "Output folder")->capture_default_str();
@@ -108,6 +114,7 @@ int main(int argc, char** argv) {
     if (import_cmd->parsed()) return RunTasksImportPaper(import);
     if (score_cmd->parsed()) return RunScore(score);
     if (report_cmd->parsed()) return RunReport(report);
+    if (objects_cmd->parsed()) return RunObjects(objects);
     if (check_cmd->parsed()) return RunCheck(check);
     if (run_cmd->parsed()) return RunRun(run);
     if (demo_cmd->parsed()) return RunDemo(demo);

@@ -2,3 +2,7 @@
 add_executable(scoring_bench scoring_bench.cc)
 target_link_libraries(scoring_bench PRIVATE ihm::scoring benchmark::benchmark ihm_warnings)
 target_compile_definitions(scoring_bench PRIVATE IHM_SOURCE_ROOT="${IHM_SOURCE_ROOT}")
+
+add_executable(sim_bench sim_bench.cc)
+target_link_libraries(sim_bench PRIVATE ihm::strategies ihm::sim benchmark::benchmark ihm_warnings)
+target_compile_definitions(sim_bench PRIVATE IHM_SOURCE_ROOT="${IHM_SOURCE_ROOT}")

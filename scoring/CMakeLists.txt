@@ -10,6 +10,7 @@ add_library(ihm_scoring
   contact_error.cc
   trial_scorer.cc
   statistics.cc
+  surface_distance.cc
   box_plot_svg.cc
   report.cc
   internal/cgal_geodesics.cc

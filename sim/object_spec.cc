@@ -6,19 +6,23 @@
 
 namespace ihm::sim {
 
+std::vector<std::filesystem::path> CollisionHullFiles(const std::filesystem::path& mesh_file) {
+  std::vector<std::filesystem::path> hull_files;
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(mesh_file.parent_path(), ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind("collision_coacd_", 0) == 0 && entry.path().extension() == ".stl") hull_files.push_back(entry.path());
+  }
+  std::sort(hull_files.begin(), hull_files.end());
+  return hull_files;
+}
+
 ObjectBodySpec ObjectFromTask(const Task& task, const Pose& X_WO, MeshCache& meshes) {
   ObjectBodySpec body;
   body.mass_kg = task.object.mass_kg;
   body.friction = task.object.friction;
   body.X_WO = X_WO;
-  const std::filesystem::path folder = task.mesh_path().parent_path();
-  std::vector<std::filesystem::path> hull_files;
-  std::error_code ec;
-  for (const auto& entry : std::filesystem::directory_iterator(folder, ec)) {
-    const std::string name = entry.path().filename().string();
-    if (name.rfind("collision_coacd_", 0) == 0 && entry.path().extension() == ".stl") hull_files.push_back(entry.path());
-  }
-  std::sort(hull_files.begin(), hull_files.end());
+  const std::vector<std::filesystem::path> hull_files = CollisionHullFiles(task.mesh_path());
   if (hull_files.empty()) {
     throw InputError(task.file.string(), "object.mesh", "no collision hulls (collision_coacd_K.stl) beside " +
                                                             task.mesh_path().string());

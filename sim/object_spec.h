@@ -5,6 +5,9 @@
 
 namespace ihm::sim {
 
+// The convex hulls shipped beside a mesh (collision_coacd_K.stl, in the mesh frame M), sorted.
+std::vector<std::filesystem::path> CollisionHullFiles(const std::filesystem::path& mesh_file);
+
 // The object of a task as a simulated body: its convex collision pieces (the
 // collision_coacd_K.stl files beside the mesh, in the mesh frame) moved into the task frame O,
 // its mass and friction; placed at X_WO. Throws InputError when the mesh folder has no hulls.

@@ -19,7 +19,7 @@ const std::map<std::string, std::set<std::string>> kAllowedProject = {
     {"core", {}},
     {"scoring", {"core"}},
     {"rules", {"core"}},
-    {"planning", {"core"}},
+    {"planning", {"core", "fixtures"}},  // gripper dimensions for grasp sampling
     {"fixtures", {"core"}},
     {"sim", {"core", "fixtures"}},
     {"strategies", {"core", "sim", "planning", "fixtures"}},

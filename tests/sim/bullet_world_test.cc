@@ -31,7 +31,9 @@ Pinch PinchGelatinBox(double grip_force_n, const Eigen::Quaterniond& R_WO) {
   const Pose X_WO(Eigen::Vector3d(0.5, 0.0, 0.3), R_WO);
   spec.object = ObjectFromTask(task, X_WO, meshes);
   HandSpec hand;
-  hand.model = fixtures::GripperFromSpec({"hand0", "yumi_smart_gripper", {}, {}, {}, {}}, "test", "grippers[0]");
+  GripperSpec yumi;
+  yumi.preset = "yumi_smart_gripper";
+  hand.model = fixtures::GripperFromSpec(yumi, "test", "grippers[0]");
   hand.X_WH = X_WO * Pose::FromTranslation({-0.035, 0.0, -0.00115});
   hand.initial_width_m = 0.035;
   spec.hands.push_back(hand);

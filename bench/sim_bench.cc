@@ -1,0 +1,100 @@
+// Simulation speed: steps per second of a held object, and the real-time factor of a complete
+// trial (0.3 s setup, 5 s hold, 5 s of scripted motion, 5 s hold, logged at 100 Hz) for each
+// object of the paper's tasks in the table-edge scene, on one core.
+//   build/release/bin/sim_bench
+//   build/release/bin/sim_bench --benchmark_filter=FullTrial
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+#include <filesystem>
+#include <string>
+
+#include "core/input_error.h"
+#include "core/scene.h"
+#include "core/task.h"
+#include "sim/bullet/bullet_world.h"
+#include "strategies/scripted_strategy.h"
+#include "strategies/trial_runner.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace ihm;
+
+const fs::path kRoot = IHM_SOURCE_ROOT;
+// One task per object of the paper: its first Level I grasp, or its Level III task.
+const char* kTasks[] = {"level1-007_tuna_fish_can-i1-d1", "level1-009_gelatin_box-i1-d1",   "level1-011_banana-i1-d1",
+                        "level1-013_apple-i1-d1",         "level1-017_orange-i1-d1",        "level1-030_fork-i1-d1",
+                        "level1-033_spatula-i1-d1",       "level1-043_phillips_screwdriver-i1-d1",
+                        "level1-072-a_toy_airplane-i1-d1", "level1-073-a_lego_duplo-i1-d1", "level3-003_cracker_box-task1",
+                        "level3-010_potted_meat_can-task4"};
+
+// Five seconds of motion: up 5 cm while turning 30° about the vertical, and back.
+const nlohmann::ordered_json kMotion = nlohmann::ordered_json::parse(R"({"keyframes": [
+  {"t_s": 2.5, "translate_m": [0, 0, 0.05], "rotate_deg": [0, 0, 30]},
+  {"t_s": 5.0, "translate_m": [0, 0, 0], "rotate_deg": [0, 0, 0]}]})");
+
+// The table-edge scene with the smallest shipped gripper whose stroke takes the grasp.
+struct Setup {
+  Task task;
+  Scene scene;
+};
+
+Setup SetupFor(const char* task_name, MeshCache& meshes) {
+  Setup s{ReadTask(kRoot / "scenes" / "tasks" / "paper" / (std::string(task_name) + ".json")),
+          ReadScene(kRoot / "scenes" / "table_edge.json")};
+  for (const char* preset : {"yumi_smart_gripper", "franka_hand", "robotiq_2f85"}) {
+    s.scene.grippers[0].preset = preset;
+    try {
+      strategies::TrialOptions probe;
+      probe.initial_hold_s = probe.final_hold_s = probe.settle_s = 0.0;
+      auto strategy = strategies::ScriptedStrategy::FromParams(nlohmann::ordered_json::parse(R"({"keyframes": []})"), "bench");
+      strategies::RunTrial(s.task, s.scene, *strategy, {}, sim::MakeBulletWorld, probe, meshes);
+      return s;
+    } catch (const InputError&) {
+      // too wide for this gripper: try the next
+    }
+  }
+  return s;
+}
+
+void BM_FullTrial(benchmark::State& state) {
+  MeshCache meshes;
+  const Setup s = SetupFor(kTasks[state.range(0)], meshes);
+  strategies::TrialOptions options;
+  options.log_file = fs::temp_directory_path() / "ihmbench_sim_bench.log.jsonl";
+  double simulated_s = 0.0, wall_s = 0.0;
+  for (auto _ : state) {
+    auto strategy = strategies::ScriptedStrategy::FromParams(kMotion, "bench");
+    const auto start = std::chrono::steady_clock::now();
+    const TrialRecord record = strategies::RunTrial(s.task, s.scene, *strategy, kMotion, sim::MakeBulletWorld, options, meshes);
+    wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    simulated_s += options.settle_s + options.initial_hold_s + record.times.exec_s.value_or(0.0) + options.final_hold_s;
+  }
+  state.counters["real_time_factor"] = simulated_s / wall_s;
+  state.SetLabel(s.task.object.id + " / " + s.scene.grippers[0].preset);
+  fs::remove(*options.log_file);
+}
+BENCHMARK(BM_FullTrial)->DenseRange(0, std::size(kTasks) - 1)->Unit(benchmark::kMillisecond)->Iterations(2);
+
+// Raw stepping of a held object (no logging): simulated steps per wall-clock second.
+void BM_HoldSteps(benchmark::State& state) {
+  MeshCache meshes;
+  const Setup s = SetupFor(kTasks[state.range(0)], meshes);
+  strategies::TrialOptions options;
+  options.initial_hold_s = 1.0;
+  options.final_hold_s = 0.0;
+  auto strategy = strategies::ScriptedStrategy::FromParams(nlohmann::ordered_json::parse(R"({"keyframes": []})"), "bench");
+  long long steps = 0;
+  for (auto _ : state) {
+    strategies::RunTrial(s.task, s.scene, *strategy, {}, sim::MakeBulletWorld, options, meshes);
+    steps += static_cast<long long>((options.settle_s + options.initial_hold_s) / s.scene.physics.dt_s);
+  }
+  state.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
+  state.SetLabel(s.task.object.id);
+}
+BENCHMARK(BM_HoldSteps)->Arg(1)->Arg(10)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,7 @@
+# planning: geometry-only planners over object meshes (grasps now, the Level III graph later); no
+# engine. Depends on core and fixtures.
+add_library(ihm_planning
+  antipodal_grasps.cc
+)
+add_library(ihm::planning ALIAS ihm_planning)
+target_link_libraries(ihm_planning PUBLIC ihm::core ihm::fixtures PRIVATE ihm_warnings)

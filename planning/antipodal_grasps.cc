@@ -1,0 +1,162 @@
+#include "planning/antipodal_grasps.h"
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <random>
+
+namespace ihm::planning {
+namespace {
+
+struct Hit {
+  double t = 0.0;
+  int face = -1;
+};
+
+// The first face the ray origin + t·direction (t > 0) crosses, by Möller–Trumbore.
+std::optional<Hit> FirstHit(const TriangleMesh& mesh, const Eigen::Vector3d& origin, const Eigen::Vector3d& direction) {
+  std::optional<Hit> best;
+  for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f) {
+    const auto& face = mesh.faces[f];
+    const Eigen::Vector3d& a = mesh.vertices[face[0]];
+    const Eigen::Vector3d e1 = mesh.vertices[face[1]] - a, e2 = mesh.vertices[face[2]] - a;
+    const Eigen::Vector3d p = direction.cross(e2);
+    const double det = e1.dot(p);
+    if (std::abs(det) < 1e-15) continue;
+    const Eigen::Vector3d s = origin - a;
+    const double u = s.dot(p) / det;
+    if (u < 0.0 || u > 1.0) continue;
+    const Eigen::Vector3d q = s.cross(e1);
+    const double v = direction.dot(q) / det;
+    if (v < 0.0 || u + v > 1.0) continue;
+    const double t = e2.dot(q) / det;
+    if (t > 1e-7 && (!best || t < best->t)) best = Hit{t, f};
+  }
+  return best;
+}
+
+// A surface point drawn with probability proportional to area, with its face.
+struct SurfaceSample {
+  Eigen::Vector3d point;
+  int face;
+};
+
+std::vector<SurfaceSample> SampleSurface(const TriangleMesh& mesh, int count, std::mt19937_64& rng) {
+  std::vector<double> cumulative(mesh.faces.size());
+  double total = 0.0;
+  for (std::size_t f = 0; f < mesh.faces.size(); ++f) cumulative[f] = total += FaceArea(mesh, static_cast<int>(f));
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  std::vector<SurfaceSample> out;
+  for (int i = 0; i < count && total > 0.0; ++i) {
+    const double pick = uniform(rng) * total;
+    const int f = static_cast<int>(std::lower_bound(cumulative.begin(), cumulative.end(), pick) - cumulative.begin());
+    const auto& face = mesh.faces[std::min<std::size_t>(f, mesh.faces.size() - 1)];
+    double u = uniform(rng), v = uniform(rng);
+    if (u + v > 1.0) u = 1.0 - u, v = 1.0 - v;
+    const Eigen::Vector3d& a = mesh.vertices[face[0]];
+    out.push_back({a + u * (mesh.vertices[face[1]] - a) + v * (mesh.vertices[face[2]] - a), f});
+  }
+  return out;
+}
+
+constexpr double kPatchTolerance_m = 0.0005;
+constexpr double kWantedPatch_m = 0.006;
+
+}  // namespace
+
+double AntipodalGrasp::cost_m() const { return com_distance_m + 2.0 * std::max(0.0, kWantedPatch_m - contact_patch_m); }
+
+double ContactPatch(const TriangleMesh& mesh_O, const fixtures::GripperModel& g, const Pose& X_OH, double width_m) {
+  const Pose X_HO = X_OH.inverse();
+  Eigen::AlignedBox2d patch[2];
+  for (const auto& v_O : mesh_O.vertices) {
+    const Eigen::Vector3d p = X_HO * v_O;
+    if (std::abs(p.x()) > g.pad_size_m.x() / 2 || std::abs(p.y()) > g.pad_size_m.y() / 2) continue;
+    if (std::abs(std::abs(p.z()) - width_m / 2) > kPatchTolerance_m) continue;
+    patch[p.z() > 0].extend(Eigen::Vector2d(p.x(), p.y()));
+  }
+  double smallest = 1e9;
+  for (const auto& box : patch) smallest = std::min(smallest, box.isEmpty() ? 0.0 : box.sizes().minCoeff());
+  return smallest;
+}
+
+bool HandClearsObject(const TriangleMesh& mesh_O, const fixtures::GripperModel& g, const Pose& X_OH, double width_m,
+                      double tolerance_m) {
+  const Pose X_HO = X_OH.inverse();
+  const double front = g.pad_size_m.x() / 2, back = front - g.finger_length_m;
+  for (const auto& v_O : mesh_O.vertices) {
+    const Eigen::Vector3d p = X_HO * v_O;
+    // Each finger: the pad's thickness beyond the contact plane, along the whole finger.
+    const bool in_finger_span = p.x() > back && p.x() < front && std::abs(p.y()) < g.pad_size_m.y() / 2;
+    const double beyond_pad = std::abs(p.z()) - width_m / 2;
+    if (in_finger_span && beyond_pad > tolerance_m && beyond_pad < g.pad_size_m.z()) return false;
+    const bool in_palm = p.x() < back && p.x() > back - g.palm_size_m.x() && std::abs(p.y()) < g.palm_size_m.y() / 2 &&
+                         std::abs(p.z()) < g.palm_size_m.z() / 2;
+    if (in_palm) return false;
+  }
+  return true;
+}
+
+std::vector<AntipodalGrasp> SampleAntipodalGrasps(const TriangleMesh& mesh_O, const Eigen::Vector3d& com_O,
+                                                  const fixtures::GripperModel& gripper,
+                                                  const GraspSamplingOptions& options) {
+  std::mt19937_64 rng(options.seed);
+  const double cone_cos = 1.0 / std::sqrt(1.0 + options.friction * options.friction);
+  std::vector<AntipodalGrasp> found;
+  for (const SurfaceSample& s : SampleSurface(mesh_O, options.surface_samples, rng)) {
+    const Eigen::Vector3d n0 = FaceNormal(mesh_O, s.face);
+    if (n0.squaredNorm() < 0.5) continue;
+    const Eigen::Vector3d z = -n0;  // into the object, from finger 0 towards finger 1
+    const auto hit = FirstHit(mesh_O, s.point, z);
+    if (!hit) continue;
+    const Eigen::Vector3d n1 = FaceNormal(mesh_O, hit->face);
+    const double width = hit->t;
+    if (n1.dot(z) < cone_cos || width < options.min_width_m || width + options.clearance_m > gripper.max_width_m) continue;
+    const Eigen::Vector3d p1 = s.point + width * z, centre = 0.5 * (s.point + p1);
+    // Approach directions about the contact line; prefer the one that reaches towards the centre
+    // of mass from outside, among those whose fingers and palm clear the object.
+    const Eigen::Vector3d u = z.unitOrthogonal(), v = z.cross(u);
+    std::optional<Pose> best;
+    double best_reach = -1e9;
+    for (int k = 0; k < options.approach_angles; ++k) {
+      const double angle = 2.0 * M_PI * k / options.approach_angles;
+      const Eigen::Vector3d x = std::cos(angle) * u + std::sin(angle) * v;
+      Eigen::Matrix3d R;
+      R.col(0) = x;
+      R.col(1) = z.cross(x);
+      R.col(2) = z;
+      const Pose X_OH(centre, Eigen::Quaterniond(R));
+      const double reach = x.dot(com_O - centre);
+      if (reach > best_reach && HandClearsObject(mesh_O, gripper, X_OH, width)) {
+        best = X_OH;
+        best_reach = reach;
+      }
+    }
+    if (!best) continue;
+    AntipodalGrasp g;
+    g.X_OH = *best;
+    g.contact_O[0] = s.point;
+    g.contact_O[1] = p1;
+    g.width_m = width;
+    g.alignment = n1.dot(z);
+    g.com_distance_m = (com_O - centre - z * z.dot(com_O - centre)).norm();
+    g.contact_patch_m = ContactPatch(mesh_O, gripper, g.X_OH, width);
+    found.push_back(g);
+  }
+  std::stable_sort(found.begin(), found.end(), [](const AntipodalGrasp& a, const AntipodalGrasp& b) {
+    // Cost in 5 mm bins, then alignment: nearly central, flat and square first.
+    const long bin_a = std::lround(a.cost_m() / 0.005), bin_b = std::lround(b.cost_m() / 0.005);
+    return bin_a != bin_b ? bin_a < bin_b : a.alignment > b.alignment;
+  });
+  // One grasp per place: drop those within 5 mm (both contacts) of a better one.
+  std::vector<AntipodalGrasp> out;
+  for (const auto& g : found) {
+    const bool duplicate = std::any_of(out.begin(), out.end(), [&](const AntipodalGrasp& k) {
+      return (k.contact_O[0] - g.contact_O[0]).norm() < 0.005 && (k.contact_O[1] - g.contact_O[1]).norm() < 0.005;
+    });
+    if (!duplicate) out.push_back(g);
+  }
+  return out;
+}
+
+}  // namespace ihm::planning

@@ -1,0 +1,51 @@
+#pragma once
+// Antipodal grasps of a parallel-jaw gripper on an object mesh: pairs of surface points whose
+// normals both lie inside the friction cone of the line joining them, closer than the gripper's
+// stroke, with a hand pose whose fingers and palm clear the rest of the object.
+#include <cstdint>
+#include <vector>
+
+#include "core/mesh.h"
+#include "core/pose.h"
+#include "fixtures/gripper_model.h"
+
+namespace ihm::planning {
+
+struct GraspSamplingOptions {
+  int surface_samples = 600;       // candidate first contacts, drawn area-weighted
+  int approach_angles = 12;        // hand orientations tried about each contact line
+  double friction = 0.5;           // cone half-angle atan(friction) at both contacts
+  double clearance_m = 0.004;      // the stroke must exceed the width by this much
+  double min_width_m = 0.002;
+  std::uint64_t seed = 1;
+};
+
+struct AntipodalGrasp {
+  Pose X_OH;                       // hand frame H in the object frame O (formats/README.md)
+  Eigen::Vector3d contact_O[2];    // where finger 0 (−z side) and finger 1 (+z side) touch
+  double width_m = 0.0;
+  double alignment = 0.0;          // the smaller cos(normal, contact line) of the two contacts
+  double com_distance_m = 0.0;     // from the centre of mass to the contact line
+  // The smaller side of the smaller contact patch: how far the surface within 0.5 mm of a pad
+  // plane spreads across that pad. A patch resists twisting and tilting; a point does not.
+  double contact_patch_m = 0.0;
+  double cost_m() const;           // the ranking below
+};
+
+// Collision-free antipodal grasps, best first: by cost_m() = the contact line's distance from the
+// centre of mass, plus twice the shortfall of the contact patch below 6 mm (a grasp on a
+// rounded edge tilts under gravity however central it is). `mesh_O` is the object's surface in its task frame O, closed and
+// outward wound; `com_O` its centre of mass. Deterministic for a given seed.
+std::vector<AntipodalGrasp> SampleAntipodalGrasps(const TriangleMesh& mesh_O, const Eigen::Vector3d& com_O,
+                                                  const fixtures::GripperModel& gripper,
+                                                  const GraspSamplingOptions& options = {});
+
+// True when no object vertex lies inside the closed fingers (beyond their pads) or the palm of a
+// hand at X_OH closed to width_m; `tolerance_m` lets curved surfaces brush the pads.
+// See AntipodalGrasp::contact_patch_m.
+double ContactPatch(const TriangleMesh& mesh_O, const fixtures::GripperModel& gripper, const Pose& X_OH, double width_m);
+
+bool HandClearsObject(const TriangleMesh& mesh_O, const fixtures::GripperModel& gripper, const Pose& X_OH,
+                      double width_m, double tolerance_m = 0.001);
+
+}  // namespace ihm::planning

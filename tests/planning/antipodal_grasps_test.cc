@@ -1,0 +1,67 @@
+#include "planning/antipodal_grasps.h"
+
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "core/mesh_io.h"
+#include "tests/support/mesh_shapes.h"
+
+namespace ihm::planning {
+namespace {
+
+fixtures::GripperModel Yumi() {
+  GripperSpec spec;
+  spec.preset = "yumi_smart_gripper";
+  return fixtures::GripperFromSpec(spec, "test", "grippers[0]");
+}
+
+TEST(AntipodalGrasps, ACubeIsGraspedAcrossOppositeFaces) {
+  const TriangleMesh cube = testing::GridBox(0.03, 6);  // [0, 3 cm]^3
+  const Eigen::Vector3d centre(0.015, 0.015, 0.015);
+  const auto grasps = SampleAntipodalGrasps(cube, centre, Yumi());
+  ASSERT_GT(grasps.size(), 10u);
+  for (const auto& g : grasps) {
+    EXPECT_NEAR(g.width_m, 0.03, 1e-9);
+    EXPECT_NEAR(g.alignment, 1.0, 1e-9);
+    // The hand's z axis runs from finger 0's contact to finger 1's, through the hand origin.
+    const Eigen::Vector3d z = g.X_OH.rotation() * Eigen::Vector3d::UnitZ();
+    EXPECT_NEAR((g.contact_O[1] - g.contact_O[0]).normalized().dot(z), 1.0, 1e-9);
+    EXPECT_LT((0.5 * (g.contact_O[0] + g.contact_O[1]) - g.X_OH.translation()).norm(), 1e-12);
+    EXPECT_TRUE(HandClearsObject(cube, Yumi(), g.X_OH, g.width_m));
+  }
+  EXPECT_LT(grasps.front().com_distance_m, 0.005);  // best first: through the middle
+}
+
+TEST(AntipodalGrasps, NothingWiderThanTheStroke) {
+  const TriangleMesh cube = testing::GridBox(0.06, 4);  // 6 cm: the YuMi opens to 5 cm
+  EXPECT_TRUE(SampleAntipodalGrasps(cube, Eigen::Vector3d::Constant(0.03), Yumi()).empty());
+}
+
+TEST(AntipodalGrasps, APalmInsideTheObjectCollides) {
+  const TriangleMesh cube = testing::GridBox(0.03, 6);
+  // Hand origin at the centre, approaching along +x: the palm sits 2.5–6.5 cm behind the pads,
+  // outside the cube; pushed 4 cm further in, it is inside it.
+  const Pose outside(Eigen::Vector3d(0.015, 0.015, 0.015), Eigen::Quaterniond::Identity());
+  const Pose inside(Eigen::Vector3d(0.05, 0.015, 0.015), Eigen::Quaterniond::Identity());
+  EXPECT_TRUE(HandClearsObject(cube, Yumi(), outside, 0.03));
+  EXPECT_FALSE(HandClearsObject(cube, Yumi(), inside, 0.03));
+  // Closed narrower than the cube, the pads are inside it.
+  EXPECT_FALSE(HandClearsObject(cube, Yumi(), outside, 0.02));
+}
+
+TEST(AntipodalGrasps, SameSeedSameGrasps) {
+  const TriangleMesh mesh = LoadMesh(std::filesystem::path(IHM_SOURCE_ROOT) / "data/ycb/009_gelatin_box/textured.obj");
+  const Eigen::Vector3d com = VolumeCentroid(mesh);
+  GraspSamplingOptions options;
+  options.surface_samples = 150;
+  const auto a = SampleAntipodalGrasps(mesh, com, Yumi(), options), b = SampleAntipodalGrasps(mesh, com, Yumi(), options);
+  ASSERT_FALSE(a.empty());
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i].contact_O[0], b[i].contact_O[0]);
+  // The gelatin box (89 × 73 × 28 mm) only fits the 5 cm stroke across its thickness.
+  for (const auto& g : a) EXPECT_LT(g.width_m, 0.035);
+}
+
+}  // namespace
+}  // namespace ihm::planning
