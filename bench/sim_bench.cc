@@ -12,6 +12,7 @@
 #include "core/input_error.h"
 #include "core/scene.h"
 #include "core/task.h"
+#include "planning/antipodal_grasps.h"
 #include "sim/bullet/bullet_world.h"
 #include "strategies/scripted_strategy.h"
 #include "strategies/trial_runner.h"
@@ -34,7 +35,9 @@ const nlohmann::ordered_json kMotion = nlohmann::ordered_json::parse(R"({"keyfra
   {"t_s": 2.5, "translate_m": [0, 0, 0.05], "rotate_deg": [0, 0, 30]},
   {"t_s": 5.0, "translate_m": [0, 0, 0], "rotate_deg": [0, 0, 0]}]})");
 
-// The table-edge scene with the smallest shipped gripper whose stroke takes the grasp.
+// The table-edge scene with the smallest shipped gripper that has an antipodal grasp of the
+// object; the task's initial grasp becomes the best one the sampler finds (the paper's Level I
+// poses are palm poses of a multi-fingered hand).
 struct Setup {
   Task task;
   Scene scene;
@@ -43,16 +46,14 @@ struct Setup {
 Setup SetupFor(const char* task_name, MeshCache& meshes) {
   Setup s{ReadTask(kRoot / "scenes" / "tasks" / "paper" / (std::string(task_name) + ".json")),
           ReadScene(kRoot / "scenes" / "table_edge.json")};
+  const TriangleMesh mesh_O = Transformed(*meshes.Get(s.task.mesh_path()), s.task.object.X_MO.inverse());
   for (const char* preset : {"yumi_smart_gripper", "franka_hand", "robotiq_2f85"}) {
     s.scene.grippers[0].preset = preset;
-    try {
-      strategies::TrialOptions probe;
-      probe.initial_hold_s = probe.final_hold_s = probe.settle_s = 0.0;
-      auto strategy = strategies::ScriptedStrategy::FromParams(nlohmann::ordered_json::parse(R"({"keyframes": []})"), "bench");
-      strategies::RunTrial(s.task, s.scene, *strategy, {}, sim::MakeBulletWorld, probe, meshes);
-      return s;
-    } catch (const InputError&) {
-      // too wide for this gripper: try the next
+    const auto grasps = planning::SampleAntipodalGrasps(
+        mesh_O, VolumeCentroid(mesh_O), fixtures::GripperFromSpec(s.scene.grippers[0], "bench", "grippers[0]"));
+    if (!grasps.empty()) {
+      s.task.initial.X_OH = grasps.front().X_OH;
+      break;
     }
   }
   return s;
@@ -67,7 +68,13 @@ void BM_FullTrial(benchmark::State& state) {
   for (auto _ : state) {
     auto strategy = strategies::ScriptedStrategy::FromParams(kMotion, "bench");
     const auto start = std::chrono::steady_clock::now();
-    const TrialRecord record = strategies::RunTrial(s.task, s.scene, *strategy, kMotion, sim::MakeBulletWorld, options, meshes);
+    TrialRecord record;
+    try {
+      record = strategies::RunTrial(s.task, s.scene, *strategy, kMotion, sim::MakeBulletWorld, options, meshes);
+    } catch (const InputError& e) {
+      state.SkipWithError(e.what());  // e.g. collision hulls wider than the stroke
+      break;
+    }
     wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     simulated_s += options.settle_s + options.initial_hold_s + record.times.exec_s.value_or(0.0) + options.final_hold_s;
   }
@@ -87,7 +94,12 @@ void BM_HoldSteps(benchmark::State& state) {
   auto strategy = strategies::ScriptedStrategy::FromParams(nlohmann::ordered_json::parse(R"({"keyframes": []})"), "bench");
   long long steps = 0;
   for (auto _ : state) {
-    strategies::RunTrial(s.task, s.scene, *strategy, {}, sim::MakeBulletWorld, options, meshes);
+    try {
+      strategies::RunTrial(s.task, s.scene, *strategy, {}, sim::MakeBulletWorld, options, meshes);
+    } catch (const InputError& e) {
+      state.SkipWithError(e.what());
+      break;
+    }
     steps += static_cast<long long>((options.settle_s + options.initial_hold_s) / s.scene.physics.dt_s);
   }
   state.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);

@@ -135,6 +135,24 @@ TrialRecord RunTrial(const Task& task, const Scene& scene, Strategy& strategy, c
   run(Phase::kSetup, steps_of(options.settle_s), {});
   const Pose X_OH_setup = world->object_pose().inverse() * world->hand_pose(0);
   record.setup.X_OH = X_OH_setup;
+  // A pose whose pads do not both press on the object is no grasp: the person setting up the
+  // trial would not start it (e.g. the paper's Level I poses are palms of a multi-fingered hand).
+  std::set<std::string> pads_touching;
+  for (const auto& c : world->object_contacts()) {
+    for (const std::string* link : {&c.a, &c.b}) {
+      if (c.normal_force_n > 0.0 && link->find("hand0/finger") == 0) pads_touching.insert(*link);
+    }
+  }
+  if (world->divergence() || pads_touching.size() < 2) {
+    recorder.Close();
+    record.setup.discarded = true;
+    record.outcome = Outcome::kDiscarded;
+    record.cause = world->divergence()
+                       ? "the hand at H_i cannot hold the object: during setup " + *world->divergence()
+                       : "at H_i the gripper's pads do not both press on the object (" +
+                             std::to_string(pads_touching.size()) + " of 2 after setup): not a grasp this gripper can hold";
+    return record;
+  }
 
   // 2. The initial hold, the strategy, the final hold.
   run(Phase::kHoldInitial, steps_of(options.initial_hold_s), {});

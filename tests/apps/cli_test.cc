@@ -329,6 +329,36 @@ TEST(Cli, RunsATrialInBulletChecksAndScoresIt) {
   }
 }
 
+TEST(Cli, TheSameRunInTwoProcessesWritesTheSameLog) {
+  const fs::path dir = fs::temp_directory_path() / "ihm_cli_determinism";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string run = "run --task paper/level3/009_gelatin_box-task2 --scene scenes/table_edge.json --strategy scripted "
+                          "--params '{\"keyframes\": [{\"t_s\": 1.0, \"translate_m\": [0, 0, 0.03], \"rotate_deg\": [0, 0, 20]}]}' "
+                          "--setup-noise-m 0.001 --seed 7 --initial-hold-s 1 --final-hold-s 1";
+  for (const char* k : {"a", "b"}) {
+    const Result r = RunIhmbench(run + " --log '" + (dir / k).string() + ".jsonl' --out '" + (dir / k).string() + ".results.jsonl'");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  const std::string a = ReadAll(dir / "a.jsonl");
+  EXPECT_GT(a.size(), 10000u);
+  EXPECT_EQ(a, ReadAll(dir / "b.jsonl"));
+}
+
+TEST(Cli, AGraspWiderThanTheStrokeIsABadInput) {
+  const Result r = RunIhmbench("run --task paper/level1/072-a_toy_airplane-i1-d1 --scene scenes/open_air.json");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(CountLines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("field 'initial.hand_pose': the grasp is 185.0 mm wide"), std::string::npos) << r.err;
+}
+
+TEST(Cli, ObjectsReportsTheCollisionGeometry) {
+  const Result r = RunIhmbench("objects --json --samples 2000");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(CountLines(r.out), 12);
+  EXPECT_NE(r.out.find("{\"object\":\"009_gelatin_box\",\"faces\":16384,\"hulls\":2,"), std::string::npos) << r.out;
+}
+
 TEST(Cli, DemoRunsOnTheShippedData) {
   const fs::path out = fs::temp_directory_path() / "ihm_cli_demo";
   fs::remove_all(out);

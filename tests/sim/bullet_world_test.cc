@@ -7,6 +7,7 @@
 
 #include "core/task.h"
 #include "sim/object_spec.h"
+#include "tests/support/expect_input_error.h"
 
 namespace ihm::sim {
 namespace {
@@ -101,6 +102,104 @@ TEST(BulletWorld, SameSpecSameTrajectory) {
   const Pose pa = HandInObjectAfter(*a.world, 1.0), pb = HandInObjectAfter(*b.world, 1.0);
   EXPECT_EQ(pa.translation(), pb.translation());
   EXPECT_EQ(pa.quat_wxyz(), pb.quat_wxyz());
+}
+
+// A world with the gelatin box somewhere and the YuMi hand at X_WH, open; no gravity unless asked.
+WorldSpec HandAndBox(const Pose& X_WO, const Pose& X_WH, std::vector<FixtureSpec> fixtures, bool gravity = false) {
+  const Task task = ReadTask(kTasks / "level3-009_gelatin_box-task2.json");
+  MeshCache meshes;
+  WorldSpec spec;
+  if (!gravity) spec.physics.gravity_W.setZero();
+  spec.object = ObjectFromTask(task, X_WO, meshes);
+  HandSpec hand;
+  GripperSpec yumi;
+  yumi.preset = "yumi_smart_gripper";
+  hand.model = fixtures::GripperFromSpec(yumi, "test", "grippers[0]");
+  hand.X_WH = X_WH;
+  spec.hands.push_back(hand);
+  spec.fixtures = std::move(fixtures);
+  return spec;
+}
+
+FixtureSpec Wall(double face_x) {
+  FixtureSpec wall;
+  wall.name = "wall";
+  wall.type = "wall";
+  wall.size_m = {0.02, 0.4, 0.4};
+  wall.X_WF = Pose::FromTranslation({face_x + 0.01, 0, 0.3});
+  return wall;
+}
+
+TEST(BulletWorld, AHandPushedIntoAWallStopsAndReportsTheForce) {
+  // Fingertips (x_H = +1 cm) start 9 cm before the wall; the hand is sent 10 cm into it.
+  const Pose X_WH = Pose::FromTranslation({0.5, 0, 0.3});
+  auto world = MakeBulletWorld(HandAndBox(Pose::FromTranslation({0, 1, 0.3}), X_WH, {Wall(0.6)}));
+  world->Command(0, {Pose::FromTranslation({0.7, 0, 0.3}), 0.0});
+  for (int i = 0; i < 1500; ++i) world->Step();
+  const double x_then = world->hand_pose(0).translation().x();
+  for (int i = 0; i < 500; ++i) world->Step();
+  const double x_now = world->hand_pose(0).translation().x();
+  EXPECT_NEAR(x_now, 0.59, 0.003);                  // fingertips at the wall face
+  EXPECT_NEAR(x_now, x_then, 1e-4);                 // and stopped there
+  const Wrench w = world->wrist_wrench(0);
+  EXPECT_NEAR(w.force_W.x(), 40.0, 0.5);            // the YuMi arm's force limit, pushing on
+  EXPECT_LT(w.force_W.tail<2>().norm(), 1.0);
+  EXPECT_FALSE(world->divergence());
+}
+
+TEST(BulletWorld, TheWristFollowsACommandedMotion) {
+  const Pose X_WH = Pose::FromTranslation({0.5, 0, 0.3});
+  auto world = MakeBulletWorld(HandAndBox(Pose::FromTranslation({0, 1, 0.3}), X_WH, {}));
+  // 5 cm along y in 1 s, turning 30 degrees about z, then hold.
+  for (int i = 1; i <= 1500; ++i) {
+    const double s = std::min(1.0, i / 1000.0);
+    world->Command(0, {Pose(Eigen::Vector3d(0.5, 0.05 * s, 0.3), Eigen::Quaterniond(Eigen::AngleAxisd(s * M_PI / 6, Eigen::Vector3d::UnitZ()))), 0.0});
+    world->Step();
+  }
+  const Pose end = world->hand_pose(0);
+  EXPECT_NEAR(end.translation().y(), 0.05, 2e-4);
+  EXPECT_NEAR(Eigen::AngleAxisd(end.rotation()).angle(), M_PI / 6, 1e-3);
+}
+
+TEST(BulletWorld, DeepPenetrationEndsTheSimulationWithItsReason) {
+  // The box starts 2 cm deep inside a wall.
+  auto world = MakeBulletWorld(HandAndBox(Pose::FromTranslation({0.61, 0, 0.3}), Pose::FromTranslation({0.3, 0, 0.3}), {Wall(0.6)}));
+  world->Step();
+  ASSERT_TRUE(world->divergence());
+  EXPECT_NE(world->divergence()->find("penetrates"), std::string::npos) << *world->divergence();
+  const double t = world->time_s();
+  world->Step();  // a diverged world no longer steps
+  EXPECT_EQ(world->time_s(), t);
+}
+
+TEST(BulletWorld, AnEnergyJumpEndsTheSimulation) {
+  WorldSpec spec = HandAndBox(Pose::FromTranslation({0, 1, 0.3}), Pose::FromTranslation({0.3, 0, 0.3}), {}, true);
+  spec.physics.max_energy_jump_j = 1e-7;  // a falling 97 g box gains more than that per step
+  auto world = MakeBulletWorld(spec);
+  for (int i = 0; i < 100 && !world->divergence(); ++i) world->Step();
+  ASSERT_TRUE(world->divergence());
+  EXPECT_NE(world->divergence()->find("kinetic energy jumped"), std::string::npos) << *world->divergence();
+}
+
+TEST(BulletWorld, ADivergedWorldDoesNotDisturbAnother) {
+  auto alone = PinchGelatinBox(15.0, kFlat);
+  const Pose expected = HandInObjectAfter(*alone.world, 0.5);
+  auto healthy = PinchGelatinBox(15.0, kFlat);
+  auto broken = MakeBulletWorld(HandAndBox(Pose::FromTranslation({0.61, 0, 0.3}), Pose::FromTranslation({0.3, 0, 0.3}), {Wall(0.6)}));
+  for (int i = 0; i < 500; ++i) {
+    broken->Step();
+    healthy.world->Step();
+  }
+  EXPECT_TRUE(broken->divergence());
+  const Pose got = healthy.world->object_pose().inverse() * healthy.world->hand_pose(0);
+  EXPECT_EQ(got.translation(), expected.translation());
+}
+
+TEST(BulletWorld, AnUnknownGripperPresetNamesTheField) {
+  GripperSpec spec;
+  spec.preset = "barrett_hand";
+  const std::string message = testing::InputErrorOf([&] { fixtures::GripperFromSpec(spec, "scene.json", "grippers[1]"); });
+  EXPECT_NE(message.find("scene.json: field 'grippers[1].preset': unknown gripper preset \"barrett_hand\""), std::string::npos) << message;
 }
 
 }  // namespace
