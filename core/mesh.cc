@@ -80,6 +80,26 @@ Eigen::Vector3d VolumeCentroid(const TriangleMesh& mesh) {
   return weighted / six_volume;
 }
 
+Eigen::Matrix3d VolumeInertia(const TriangleMesh& mesh, double mass_kg) {
+  // Second moment ∫ x xᵀ dV as a sum of tetrahedra (origin, a, b, c): det/120 · (Σ v vᵀ + s sᵀ),
+  // with det = a·(b × c) and s = a + b + c.
+  double six_volume = 0.0;
+  Eigen::Matrix3d second_moment = Eigen::Matrix3d::Zero();
+  for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f) {
+    const Corners t = FaceCorners(mesh, f);
+    const double det = t.a.dot(t.b.cross(t.c));
+    const Eigen::Vector3d sum = t.a + t.b + t.c;
+    six_volume += det;
+    second_moment += det / 120.0 *
+                     (t.a * t.a.transpose() + t.b * t.b.transpose() + t.c * t.c.transpose() + sum * sum.transpose());
+  }
+  IHM_DEMAND(six_volume != 0.0);
+  const double volume = six_volume / 6.0;
+  const Eigen::Vector3d c = VolumeCentroid(mesh);
+  const Eigen::Matrix3d about_centroid = (second_moment - volume * c * c.transpose()) * (mass_kg / volume);
+  return about_centroid.trace() * Eigen::Matrix3d::Identity() - about_centroid;
+}
+
 TriangleMesh Transformed(const TriangleMesh& mesh, const Pose& X_AM) {
   TriangleMesh out = mesh;
   for (auto& v : out.vertices) v = X_AM * v;

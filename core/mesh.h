@@ -32,6 +32,10 @@ double EnclosedVolume(const TriangleMesh& mesh);
 // Centroid of the enclosed volume (uniform density). Requires a non-zero enclosed volume.
 Eigen::Vector3d VolumeCentroid(const TriangleMesh& mesh);
 
+// Inertia tensor (kg·m²) of the enclosed volume at uniform density with total `mass_kg`, about
+// VolumeCentroid, in the mesh frame. Requires a non-zero enclosed volume.
+Eigen::Matrix3d VolumeInertia(const TriangleMesh& mesh, double mass_kg);
+
 // The mesh with every vertex mapped from its frame M into A by X_AM.
 TriangleMesh Transformed(const TriangleMesh& mesh, const Pose& X_AM);
 

@@ -28,6 +28,12 @@ ObjectBodySpec ObjectFromTask(const Task& task, const Pose& X_WO, MeshCache& mes
                                                             task.mesh_path().string());
   }
   const Pose X_OM = task.object.X_MO.inverse();
+  // Mass and inertia from the visual mesh, the object's actual shape; the hulls only collide.
+  const TriangleMesh visual_O = Transformed(*meshes.Get(task.mesh_path()), X_OM);
+  if (EnclosedVolume(visual_O) > 0.0) {
+    body.com_O = VolumeCentroid(visual_O);
+    body.inertia_O = VolumeInertia(visual_O, body.mass_kg);
+  }
   for (const auto& file : hull_files) {
     body.hulls_O.push_back(Transformed(*meshes.Get(file), X_OM));
   }

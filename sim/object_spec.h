@@ -10,7 +10,8 @@ std::vector<std::filesystem::path> CollisionHullFiles(const std::filesystem::pat
 
 // The object of a task as a simulated body: its convex collision pieces (the
 // collision_coacd_K.stl files beside the mesh, in the mesh frame) moved into the task frame O,
-// its mass and friction; placed at X_WO. Throws InputError when the mesh folder has no hulls.
+// its mass (centre and inertia from the solid the visual mesh encloses) and friction; placed at
+// X_WO. Throws InputError when the mesh folder has no hulls.
 ObjectBodySpec ObjectFromTask(const Task& task, const Pose& X_WO, MeshCache& meshes);
 
 }  // namespace ihm::sim

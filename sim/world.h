@@ -20,6 +20,10 @@ namespace ihm::sim {
 struct ObjectBodySpec {
   std::vector<TriangleMesh> hulls_O;  // convex pieces in the task frame O (collision geometry)
   double mass_kg = 0.1;
+  // Mass properties of the solid the visual mesh encloses (uniform density), in O; when unset,
+  // those of the hulls (split by volume).
+  std::optional<Eigen::Vector3d> com_O;
+  std::optional<Eigen::Matrix3d> inertia_O;  // about com_O
   double friction = 0.5;
   Pose X_WO;                          // initial pose
 };

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Eigenvalues>
 #include <btBulletDynamicsCommon.h>
 
 #include "core/check.h"
@@ -339,9 +340,17 @@ class BulletWorld final : public World {
       shapes_.push_back(std::move(convex));
     }
     // Put the body frame at the centre of mass on the principal axes; X_BO maps back to O.
-    btTransform principal;
+    btTransform principal;  // X_OB
     btVector3 inertia;
-    compound->calculatePrincipalAxisTransform(masses.data(), principal, inertia);
+    if (o.com_O && o.inertia_O) {
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(*o.inertia_O);
+      Eigen::Matrix3d R_OB = eigen.eigenvectors();
+      if (R_OB.determinant() < 0) R_OB.col(2) = -R_OB.col(2);
+      principal = ToBt(Pose(*o.com_O, Eigen::Quaterniond(R_OB)));
+      inertia = ToBt(Eigen::Vector3d(eigen.eigenvalues()));
+    } else {
+      compound->calculatePrincipalAxisTransform(masses.data(), principal, inertia);
+    }
     auto centred = std::make_unique<btCompoundShape>();
     for (int i = 0; i < compound->getNumChildShapes(); ++i) {
       centred->addChildShape(principal.inverse() * compound->getChildTransform(i), compound->getChildShape(i));

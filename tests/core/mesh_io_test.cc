@@ -133,6 +133,17 @@ TEST(LoadMesh, UnitCubeInObjPlyAndStl) {
   }
 }
 
+TEST(Mesh, InertiaOfABoxMatchesTheClosedForm) {
+  // A 3 × 2 × 1 box of 6 kg, moved and turned: I = m/12 (b² + c², ...) on its own axes.
+  TriangleMesh box = LoadMesh(TempFile("cube_inertia.obj", kCubeObj));
+  for (auto& v : box.vertices) v = v.cwiseProduct(Eigen::Vector3d(3, 2, 1));
+  const Eigen::Matrix3d expected = Eigen::Vector3d(5.0 / 2, 10.0 / 2, 13.0 / 2).asDiagonal();
+  EXPECT_TRUE(VolumeInertia(box, 6.0).isApprox(expected, 1e-12)) << VolumeInertia(box, 6.0);
+  const Pose X(Eigen::Vector3d(1, -2, 3), Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized())));
+  const Eigen::Matrix3d R = X.rotation().toRotationMatrix();
+  EXPECT_TRUE(VolumeInertia(Transformed(box, X), 6.0).isApprox(R * expected * R.transpose(), 1e-10));
+}
+
 TEST(LoadMesh, VertexNormalsOfTheCubePointOutwards) {
   const TriangleMesh mesh = LoadMesh(TempFile("cube_normals.obj", kCubeObj));
   const auto normals = VertexNormals(mesh);

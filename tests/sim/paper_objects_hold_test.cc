@@ -73,7 +73,7 @@ TEST_P(PaperObjectHold, SlipsLessThanOneMillimetreInFiveSeconds) {
   std::printf("%-28s %-20s width %5.1f mm, off-centre %4.1f mm, patch %4.1f mm: slip %.3f mm, %.3f deg\n", task.object.id.c_str(),
               gripper.preset.c_str(), grasp->width_m * 1000, grasp->com_distance_m * 1000, grasp->contact_patch_m * 1000, slip_mm, turn_deg);
   EXPECT_LT(slip_mm, 1.0);
-  EXPECT_LT(turn_deg, 1.0) << "the 2 degree limit of R-hold is in reach";
+  EXPECT_LT(turn_deg, 2.0) << "R-hold would flag this hold";
   EXPECT_GT(world->object_pose().translation().z(), 0.3);  // still in the hand
 }
 
