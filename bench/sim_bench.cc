@@ -76,6 +76,10 @@ void BM_FullTrial(benchmark::State& state) {
       break;
     }
     wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (record.outcome == Outcome::kDiscarded || record.outcome == Outcome::kError) {
+      state.SkipWithError(("not a complete trial: " + record.cause).c_str());
+      break;
+    }
     simulated_s += options.settle_s + options.initial_hold_s + record.times.exec_s.value_or(0.0) + options.final_hold_s;
   }
   state.counters["real_time_factor"] = simulated_s / wall_s;

@@ -19,8 +19,8 @@ const char* EngineName(Engine engine);
 // Engine settings shared by every engine adapter; defaults are the ones a scene file may omit.
 struct PhysicsSettings {
   double dt_s = 0.001;                                 // fixed time step (1 kHz)
-  // 150: a 20 N pinch on the gelatin box creeps 0.16 mm in 5 s in Bullet, against 1.0 mm at 50.
-  int solver_iterations = 150;
+  // 30: with friction anchors the paper objects creep < 0.02 mm in 5 s (docs/simulation.md).
+  int solver_iterations = 30;
   Eigen::Vector3d gravity_W{0.0, 0.0, -9.81};          // m/s², world frame
   // Contact model. Margins of a few tenths of a millimetre: Bullet's default 4 cm drops a held
   // object. Spinning friction is a length (m): the torque about a contact normal is limited to it

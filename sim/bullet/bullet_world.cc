@@ -367,6 +367,10 @@ class BulletWorld final : public World {
     object_->setRollingFriction(kRollingFriction);
     object_->setSpinningFriction(btScalar(spec_.physics.spinning_friction_m));
     object_->setActivationState(DISABLE_DEACTIVATION);
+    // Friction anchors: a contact inside its friction cone keeps its points on both bodies, and the
+    // solver pulls them back together, so a held object does not creep as the iterative solver's
+    // residual would otherwise let it (5 mm in 5 s at 20 iterations without, 0.01 mm with).
+    object_->setCollisionFlags(object_->getCollisionFlags() | btCollisionObject::CF_HAS_FRICTION_ANCHOR);
     world_->addRigidBody(object_);
     shapes_.push_back(std::move(centred));
   }

@@ -47,7 +47,7 @@ TEST(Scene, DefaultsFillWhatAFileOmits) {
   const Scene scene = ParseScene(R"({"format": "ihmbench.scene/1", "name": "open_air", "engine": "box2d"})", "s.json");
   EXPECT_EQ(scene.engine, Engine::kBox2d);
   EXPECT_DOUBLE_EQ(scene.physics.dt_s, 0.001);
-  EXPECT_EQ(scene.physics.solver_iterations, 150);
+  EXPECT_EQ(scene.physics.solver_iterations, 30);
   EXPECT_TRUE(scene.grippers.empty());
 }
 
