@@ -72,6 +72,7 @@ struct ObjectsOptions {
   std::string ycb_dir;   // default: <root>/data/ycb
   int samples = 40000;   // surface samples per mesh
   bool json = false;
+  bool generate_hulls = false;  // write collision_ihm_K.stl beside each mesh first
 };
 int RunObjects(const ObjectsOptions& options);
 

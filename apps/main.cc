@@ -94,6 +94,8 @@ int main(int argc, char** argv) {
   objects_cmd->add_option("--ycb", objects.ycb_dir, "Folder of YCB objects (default: the shipped data/ycb)");
   objects_cmd->add_option("--samples", objects.samples, "Surface samples per mesh")->check(CLI::Range(100, 10000000))->capture_default_str();
   objects_cmd->add_flag("--json", objects.json, "One JSON line per object");
+  objects_cmd->add_flag("--generate-hulls", objects.generate_hulls,
+                        "Decompose each mesh into convex hulls (collision_ihm_K.stl) before reporting");
 
   DemoOptions demo;
   CLI::App* demo_cmd = app.add_subcommand("demo", "Run the default job on the shipped data");

@@ -11,6 +11,7 @@
 #include "core/input_error.h"
 #include "core/mesh_io.h"
 #include "scoring/surface_distance.h"
+#include "sim/convex_decomposition.h"
 #include "sim/object_spec.h"
 
 namespace ihm::apps {
@@ -32,6 +33,15 @@ int RunObjects(const ObjectsOptions& options) {
   for (const fs::path& folder : folders) {
     const fs::path mesh_file = folder / "textured.obj";
     const TriangleMesh visual = LoadMesh(mesh_file);
+    if (options.generate_hulls) {
+      for (const fs::path& old : sim::CollisionHullFiles(mesh_file)) {
+        if (old.filename().string().rfind(sim::kGeneratedHullPrefix, 0) == 0) fs::remove(old);
+      }
+      const auto pieces = sim::DecomposeConvex(visual);
+      for (std::size_t k = 0; k < pieces.size(); ++k) {
+        WriteStl(pieces[k].hull, folder / (sim::kGeneratedHullPrefix + std::to_string(k) + ".stl"));
+      }
+    }
     std::vector<TriangleMesh> hulls;
     std::size_t hull_vertices = 0;
     for (const fs::path& file : sim::CollisionHullFiles(mesh_file)) {

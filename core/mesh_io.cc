@@ -1,6 +1,7 @@
 #include "core/mesh_io.h"
 
 #include <cstdint>
+#include <fstream>
 #include <cstring>
 #include <unordered_map>
 #include <unordered_set>
@@ -128,6 +129,27 @@ TriangleMesh LoadMesh(const std::filesystem::path& file, MeshLoadReport* report)
     }
   }
   return out;
+}
+
+void WriteStl(const TriangleMesh& mesh, const std::filesystem::path& file) {
+  std::ofstream out(file, std::ios::binary);
+  if (!out) throw InputError(file.string(), "", "cannot write");
+  const char header[80] = "ihmbench binary STL";
+  out.write(header, sizeof header);
+  const std::uint32_t count = static_cast<std::uint32_t>(mesh.faces.size());
+  out.write(reinterpret_cast<const char*>(&count), sizeof count);
+  for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f) {
+    float record[12];
+    const Eigen::Vector3d n = FaceNormal(mesh, f);
+    for (int k = 0; k < 3; ++k) record[k] = static_cast<float>(n[k]);
+    for (int corner = 0; corner < 3; ++corner) {
+      for (int k = 0; k < 3; ++k) record[3 + 3 * corner + k] = static_cast<float>(mesh.vertices[mesh.faces[f][corner]][k]);
+    }
+    const std::uint16_t attributes = 0;
+    out.write(reinterpret_cast<const char*>(record), sizeof record);
+    out.write(reinterpret_cast<const char*>(&attributes), sizeof attributes);
+  }
+  if (!out) throw InputError(file.string(), "", "write failed");
 }
 
 }  // namespace ihm

@@ -21,4 +21,7 @@ struct MeshLoadReport {
 // Throws InputError naming the file when it is missing, unreadable or holds no triangles.
 TriangleMesh LoadMesh(const std::filesystem::path& file, MeshLoadReport* report = nullptr);
 
+// Writes a binary STL (float32, as the format has it); throws InputError when it cannot.
+void WriteStl(const TriangleMesh& mesh, const std::filesystem::path& file);
+
 }  // namespace ihm

@@ -12,7 +12,7 @@
 namespace ihm::planning {
 
 struct GraspSamplingOptions {
-  int surface_samples = 600;       // candidate first contacts, drawn area-weighted
+  int surface_samples = 3000;      // candidate first contacts, drawn area-weighted (rims are narrow)
   int approach_angles = 12;        // hand orientations tried about each contact line
   double friction = 0.5;           // cone half-angle atan(friction) at both contacts
   double clearance_m = 0.004;      // the stroke must exceed the width by this much

@@ -10,6 +10,11 @@
 namespace ihm::scoring {
 namespace {
 
+// Where two hulls of a decomposition meet inside the object, their cut faces may stand apart by
+// up to the hull thinning tolerance (0.5 mm, sim/convex_decomposition.h): a crack no body can
+// enter, so hull surface that close to another hull is a seam, not surface.
+constexpr double kSeam_m = 0.0006;
+
 struct Samples {
   std::vector<Eigen::Vector3d> points;
   std::vector<int> faces;  // the face of `mesh` each point lies on
@@ -34,7 +39,8 @@ void SampleInto(const TriangleMesh& mesh, int count, std::mt19937_64& rng, Sampl
   }
 }
 
-// Strictly inside a closed convex mesh: behind every face plane by more than `depth`.
+// Inside a closed convex mesh: behind every face plane by more than `depth` (a negative depth
+// counts points up to that far outside as inside, e.g. on a face shared with a neighbour).
 bool InsideConvex(const TriangleMesh& hull, const Eigen::Vector3d& p, double depth) {
   for (int f = 0; f < static_cast<int>(hull.faces.size()); ++f) {
     const Eigen::Vector3d n = FaceNormal(hull, f);
@@ -91,7 +97,8 @@ SurfaceDistance VisualToHullsDistance(const TriangleMesh& visual, const std::vec
   visual_samples.mesh = &visual;
   SampleInto(visual, samples, rng, &visual_samples);
 
-  // Hull samples in proportion to each hull's area; those inside another hull are interior.
+  // Hull samples in proportion to each hull's area; those inside another hull, or within the
+  // seam width of it (two pieces' cut faces), are interior.
   double hull_area = 0.0;
   for (const auto& h : hulls) hull_area += SurfaceArea(h);
   std::vector<Samples> hull_samples(hulls.size());
@@ -103,7 +110,7 @@ SurfaceDistance VisualToHullsDistance(const TriangleMesh& visual, const std::vec
     hull_samples[k].mesh = &hulls[k];
     for (std::size_t i = 0; i < raw.points.size(); ++i) {
       bool interior = false;
-      for (std::size_t j = 0; j < hulls.size() && !interior; ++j) interior = j != k && InsideConvex(hulls[j], raw.points[i], 1e-4);
+      for (std::size_t j = 0; j < hulls.size() && !interior; ++j) interior = j != k && InsideConvex(hulls[j], raw.points[i], -kSeam_m);
       if (interior) continue;
       hull_samples[k].points.push_back(raw.points[i]);
       hull_samples[k].faces.push_back(raw.faces[i]);

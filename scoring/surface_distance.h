@@ -19,7 +19,8 @@ struct SurfaceDistance {
 };
 
 // `hulls` are closed convex meshes in the visual mesh's frame; the parts of a hull's surface
-// inside another hull are not on the union's surface and are left out.
+// inside another hull, or within a 0.6 mm seam of it, are not on the union's surface and are
+// left out.
 SurfaceDistance VisualToHullsDistance(const TriangleMesh& visual, const std::vector<TriangleMesh>& hulls,
                                       int samples = 40000, std::uint64_t seed = 1);
 

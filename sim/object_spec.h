@@ -5,7 +5,13 @@
 
 namespace ihm::sim {
 
-// The convex hulls shipped beside a mesh (collision_coacd_K.stl, in the mesh frame M), sorted.
+// File name prefixes of collision hulls beside a mesh: ours (ihmbench objects --generate-hulls,
+// sim/convex_decomposition.h) and the CoACD ones shipped with the YCB data.
+inline constexpr const char* kGeneratedHullPrefix = "collision_ihm_";
+inline constexpr const char* kCoacdHullPrefix = "collision_coacd_";
+
+// The convex hulls beside a mesh (in the mesh frame M), sorted: the generated ones where they
+// exist, else the CoACD ones.
 std::vector<std::filesystem::path> CollisionHullFiles(const std::filesystem::path& mesh_file);
 
 // The object of a task as a simulated body: its convex collision pieces (the

@@ -79,16 +79,28 @@ TrialRecord RunTrial(const Task& task, const Scene& scene, Strategy& strategy, c
     hand.X_WH = k == 0 ? scene.X_WO_setup * *task.initial.X_OH * noise : scene.grippers[k].X_WMount;
     hand.initial_width_m = hand.model.max_width_m;
     if (k == 0) {
-      // Open just wider than the object across the closing axis, as a person placing it would:
-      // the pads then close in a few milliseconds and the object barely moves under gravity.
-      const Eigen::Vector3d z_O = (*task.initial.X_OH * noise).rotation() * Eigen::Vector3d::UnitZ();
-      double lo = 1e9, hi = -1e9;
+      // Open just wider than the object between the fingers, as a person placing it would: the
+      // pads then close in a few milliseconds and the object barely moves under gravity. The pads
+      // are centred on the hand origin, so the opening is twice the object's furthest reach
+      // along the closing axis within the fingers' sweep.
+      const Pose X_HO = (*task.initial.X_OH * noise).inverse();
+      const auto& m = hand.model;
+      double reach = 0.0;
+      auto reach_of = [&](const Eigen::Vector3d& v_O) {
+        const Eigen::Vector3d p = X_HO * v_O;
+        const bool in_sweep = p.x() <= m.pad_size_m.x() / 2 && p.x() >= m.pad_size_m.x() / 2 - m.finger_length_m &&
+                              std::abs(p.y()) <= m.pad_size_m.y() / 2;
+        // Beyond the open pads' outer faces the fingers never reach.
+        const bool reachable = std::abs(p.z()) <= m.max_width_m / 2 + m.pad_size_m.z();
+        if (in_sweep && reachable) reach = std::max(reach, std::abs(p.z()));
+      };
+      // The scan's vertices are dense where the hulls' are sparse (a box hull has its corners
+      // only); the hulls stand off the scan by less than the clearance.
+      for (const auto& v : meshes.Get(task.mesh_path())->vertices) reach_of(task.object.X_MO.inverse() * v);
       for (const auto& hull : spec.object.hulls_O) {
-        for (const auto& v : hull.vertices) {
-          lo = std::min(lo, v.dot(z_O));
-          hi = std::max(hi, v.dot(z_O));
-        }
+        for (const auto& v : hull.vertices) reach_of(v);
       }
+      const double lo = -reach, hi = reach;
       if (hi - lo > hand.model.max_width_m) {
         throw InputError(task.file.string(), "initial.hand_pose",
                          "the grasp is " + FormatMm(hi - lo) + " wide across the pads, but the gripper " +

@@ -28,3 +28,4 @@ ihm_add_test(NAME strategies_cheats_test SOURCES strategies/cheats_test.cc LIBS 
 ihm_add_test(NAME planning_antipodal_grasps_test SOURCES planning/antipodal_grasps_test.cc LIBS ihm::planning)
 ihm_add_test(NAME sim_paper_objects_hold_test SOURCES sim/paper_objects_hold_test.cc LIBS ihm::sim ihm::planning)
 ihm_add_test(NAME scoring_surface_distance_test SOURCES scoring/surface_distance_test.cc LIBS ihm::scoring)
+ihm_add_test(NAME sim_convex_decomposition_test SOURCES sim/convex_decomposition_test.cc LIBS ihm::sim)

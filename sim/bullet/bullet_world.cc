@@ -275,15 +275,7 @@ class BulletWorld final : public World {
         return fail(NameOf(o) + " left the finite world");
       }
     }
-    const double speed = object_->getLinearVelocity().length();
-    const double spin = object_->getAngularVelocity().length();
-    if (speed > p.max_speed_m_s) return fail("the object moves at " + std::to_string(speed) + " m/s");
-    if (spin > p.max_spin_rad_s) return fail("the object spins at " + std::to_string(spin) + " rad/s");
-    const double energy = KineticEnergy(*object_);
-    if (energy - object_energy_j_ > p.max_energy_jump_j) {
-      return fail("the object's kinetic energy jumped by " + std::to_string(energy - object_energy_j_) + " J in one step");
-    }
-    object_energy_j_ = energy;
+    // Penetration first: it is the cause, the speed and energy that follow are its effects.
     for (int m = 0; m < dispatcher_->getNumManifolds(); ++m) {
       const btPersistentManifold* manifold = dispatcher_->getManifoldByIndexInternal(m);
       for (int k = 0; k < manifold->getNumContacts(); ++k) {
@@ -294,6 +286,15 @@ class BulletWorld final : public World {
         }
       }
     }
+    const double speed = object_->getLinearVelocity().length();
+    const double spin = object_->getAngularVelocity().length();
+    if (speed > p.max_speed_m_s) return fail("the object moves at " + std::to_string(speed) + " m/s");
+    if (spin > p.max_spin_rad_s) return fail("the object spins at " + std::to_string(spin) + " rad/s");
+    const double energy = KineticEnergy(*object_);
+    if (energy - object_energy_j_ > p.max_energy_jump_j) {
+      return fail("the object's kinetic energy jumped by " + std::to_string(energy - object_energy_j_) + " J in one step");
+    }
+    object_energy_j_ = energy;
   }
 
   std::string NameOf(const btCollisionObject* o) const {

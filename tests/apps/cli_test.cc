@@ -1,10 +1,10 @@
 // Golden-behaviour tests of the ihmbench binary: exit codes, one-line errors, what it prints.
 #include <sys/wait.h>
 
-#include <cstdio>
-#include <filesystem>
 #include <array>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -346,17 +346,34 @@ TEST(Cli, TheSameRunInTwoProcessesWritesTheSameLog) {
 }
 
 TEST(Cli, AGraspWiderThanTheStrokeIsABadInput) {
-  const Result r = RunIhmbench("run --task paper/level1/072-a_toy_airplane-i1-d1 --scene scenes/open_air.json");
+  // The gelatin box is 28 mm thick where the task pinches it; this YuMi opens to 20 mm only.
+  const fs::path scene = BrokenDir() / "narrow_gripper.json";
+  std::ofstream(scene) << Replace(ReadAll(kRoot / "scenes" / "open_air.json"), R"("preset": "yumi_smart_gripper")",
+                                  R"("preset": "yumi_smart_gripper", "max_width_m": 0.02)");
+  const Result r = RunIhmbench("run --task paper/level3/009_gelatin_box-task2 --scene '" + scene.string() + "'");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(CountLines(r.err), 1) << r.err;
-  EXPECT_NE(r.err.find("field 'initial.hand_pose': the grasp is 185.0 mm wide"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("field 'initial.hand_pose': the grasp is "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("opens to 20.0 mm"), std::string::npos) << r.err;
 }
 
 TEST(Cli, ObjectsReportsTheCollisionGeometry) {
-  const Result r = RunIhmbench("objects --json --samples 2000");
+  const Result r = RunIhmbench("objects --json --samples 20000");
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(CountLines(r.out), 12);
-  EXPECT_NE(r.out.find("{\"object\":\"009_gelatin_box\",\"faces\":16384,\"hulls\":2,"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("{\"object\":\"009_gelatin_box\",\"faces\":16384,\"hulls\":3,"), std::string::npos) << r.out;
+  // The shipped hulls (ihmbench objects --generate-hulls) stay within 3 mm of the scans, but for
+  // two objects the decomposition's 128 pieces do not yet reach (docs/simulation.md).
+  const std::map<std::string, double> known_worse_mm = {{"072-a_toy_airplane", 10.0}, {"073-a_lego_duplo", 3.6}};
+  std::istringstream lines(r.out);
+  for (std::string line; std::getline(lines, line);) {
+    const std::string id = line.substr(11, line.find('"', 11) - 11);
+    const auto at = line.find("\"hausdorff_m\":");
+    ASSERT_NE(at, std::string::npos) << line;
+    const double hausdorff_mm = std::stod(line.substr(at + 14)) * 1000;
+    const auto known = known_worse_mm.find(id);
+    EXPECT_LT(hausdorff_mm, known == known_worse_mm.end() ? 3.0 : known->second) << id;
+  }
 }
 
 TEST(Cli, DemoRunsOnTheShippedData) {

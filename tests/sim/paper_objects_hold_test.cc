@@ -2,7 +2,6 @@
 // whose stroke takes it, at that gripper's preset force, in the best antipodal grasp the sampler
 // finds: the hand must not slip more than 1 mm relative to the object.
 #include <filesystem>
-#include <set>
 
 #include <gtest/gtest.h>
 
@@ -19,14 +18,8 @@ const fs::path kTasks = fs::path(IHM_SOURCE_ROOT) / "scenes" / "tasks" / "paper"
 
 class PaperObjectHold : public ::testing::TestWithParam<const char*> {};
 
-// The shipped CoACD hulls of these objects are far from their visual meshes (`ihmbench objects`:
-// tuna can 13 mm, banana 17 mm, spatula 9 mm, toy airplane 42 mm), so the sampled grasp on the visual mesh is
-// not the one the simulator holds; they wait for finer collision hulls (docs/simulation.md).
-const std::set<std::string> kCoarseHulls = {"007_tuna_fish_can", "011_banana", "033_spatula", "072-a_toy_airplane"};
-
 TEST_P(PaperObjectHold, SlipsLessThanOneMillimetreInFiveSeconds) {
   const Task task = ReadTask(kTasks / (std::string(GetParam()) + ".json"));
-  if (kCoarseHulls.count(task.object.id)) GTEST_SKIP() << task.object.id << ": collision hulls too coarse";
   MeshCache meshes;
   const TriangleMesh mesh_O = Transformed(*meshes.Get(task.mesh_path()), task.object.X_MO.inverse());
   const Eigen::Vector3d com_O = VolumeCentroid(mesh_O);
