@@ -1,5 +1,6 @@
 #pragma once
 #include <array>
+#include <random>
 #include <vector>
 
 #include <Eigen/Core>
@@ -35,6 +36,14 @@ Eigen::Vector3d VolumeCentroid(const TriangleMesh& mesh);
 // Inertia tensor (kg·m²) of the enclosed volume at uniform density with total `mass_kg`, about
 // VolumeCentroid, in the mesh frame. Requires a non-zero enclosed volume.
 Eigen::Matrix3d VolumeInertia(const TriangleMesh& mesh, double mass_kg);
+
+// A point drawn uniformly over the surface: a face with probability proportional to its area,
+// then uniformly inside it.
+struct SurfaceSample {
+  Eigen::Vector3d point;
+  int face = -1;
+};
+std::vector<SurfaceSample> SampleSurface(const TriangleMesh& mesh, int count, std::mt19937_64& rng);
 
 // The mesh with every vertex mapped from its frame M into A by X_AM.
 TriangleMesh Transformed(const TriangleMesh& mesh, const Pose& X_AM);

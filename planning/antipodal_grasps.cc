@@ -35,31 +35,7 @@ std::optional<Hit> FirstHit(const TriangleMesh& mesh, const Eigen::Vector3d& ori
   return best;
 }
 
-// A surface point drawn with probability proportional to area, with its face.
-struct SurfaceSample {
-  Eigen::Vector3d point;
-  int face;
-};
-
-std::vector<SurfaceSample> SampleSurface(const TriangleMesh& mesh, int count, std::mt19937_64& rng) {
-  std::vector<double> cumulative(mesh.faces.size());
-  double total = 0.0;
-  for (std::size_t f = 0; f < mesh.faces.size(); ++f) cumulative[f] = total += FaceArea(mesh, static_cast<int>(f));
-  std::uniform_real_distribution<double> uniform(0.0, 1.0);
-  std::vector<SurfaceSample> out;
-  for (int i = 0; i < count && total > 0.0; ++i) {
-    const double pick = uniform(rng) * total;
-    const int f = static_cast<int>(std::lower_bound(cumulative.begin(), cumulative.end(), pick) - cumulative.begin());
-    const auto& face = mesh.faces[std::min<std::size_t>(f, mesh.faces.size() - 1)];
-    double u = uniform(rng), v = uniform(rng);
-    if (u + v > 1.0) u = 1.0 - u, v = 1.0 - v;
-    const Eigen::Vector3d& a = mesh.vertices[face[0]];
-    out.push_back({a + u * (mesh.vertices[face[1]] - a) + v * (mesh.vertices[face[2]] - a), f});
-  }
-  return out;
-}
-
-constexpr double kPatchTolerance_m = 0.0005;
+constexpr double kPatchTolerance_m = 0.0005;  // surface this close to a pad plane touches it
 constexpr double kWantedPatch_m = 0.006;
 
 }  // namespace

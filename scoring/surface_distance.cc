@@ -22,20 +22,9 @@ struct Samples {
 };
 
 void SampleInto(const TriangleMesh& mesh, int count, std::mt19937_64& rng, Samples* out) {
-  std::vector<double> cumulative(mesh.faces.size());
-  double total = 0.0;
-  for (std::size_t f = 0; f < mesh.faces.size(); ++f) cumulative[f] = total += FaceArea(mesh, static_cast<int>(f));
-  if (total <= 0.0) return;
-  std::uniform_real_distribution<double> uniform(0.0, 1.0);
-  for (int i = 0; i < count; ++i) {
-    const auto it = std::lower_bound(cumulative.begin(), cumulative.end(), uniform(rng) * total);
-    const int f = static_cast<int>(std::min<std::ptrdiff_t>(it - cumulative.begin(), mesh.faces.size() - 1));
-    double u = uniform(rng), v = uniform(rng);
-    if (u + v > 1.0) u = 1.0 - u, v = 1.0 - v;
-    const auto& face = mesh.faces[f];
-    const Eigen::Vector3d& a = mesh.vertices[face[0]];
-    out->points.push_back(a + u * (mesh.vertices[face[1]] - a) + v * (mesh.vertices[face[2]] - a));
-    out->faces.push_back(f);
+  for (const SurfaceSample& s : SampleSurface(mesh, count, rng)) {
+    out->points.push_back(s.point);
+    out->faces.push_back(s.face);
   }
 }
 
