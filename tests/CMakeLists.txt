@@ -26,6 +26,7 @@ ihm_add_test(NAME sim_bullet_world_test SOURCES sim/bullet_world_test.cc LIBS ih
 ihm_add_test(NAME strategies_trial_runner_test SOURCES strategies/trial_runner_test.cc LIBS ihm::strategies ihm::rules ihm::sim)
 ihm_add_test(NAME strategies_cheats_test SOURCES strategies/cheats_test.cc LIBS ihm::strategies ihm::rules ihm::sim)
 ihm_add_test(NAME planning_antipodal_grasps_test SOURCES planning/antipodal_grasps_test.cc LIBS ihm::planning)
-ihm_add_test(NAME sim_paper_objects_hold_test SOURCES sim/paper_objects_hold_test.cc LIBS ihm::sim ihm::planning)
+# About 30 s (12 objects × 5.5 s simulated): in CI, labelled slow so `ctest -LE slow` skips it locally.
+ihm_add_test(NAME sim_paper_objects_hold_test SOURCES sim/paper_objects_hold_test.cc LIBS ihm::sim ihm::planning LABELS unit slow)
 ihm_add_test(NAME scoring_surface_distance_test SOURCES scoring/surface_distance_test.cc LIBS ihm::scoring)
 ihm_add_test(NAME sim_convex_decomposition_test SOURCES sim/convex_decomposition_test.cc LIBS ihm::sim)

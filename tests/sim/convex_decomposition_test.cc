@@ -1,10 +1,7 @@
 #include "sim/convex_decomposition.h"
 
-#include <filesystem>
-
 #include <gtest/gtest.h>
 
-#include "core/mesh_io.h"
 #include "tests/support/mesh_shapes.h"
 
 namespace ihm::sim {
@@ -20,7 +17,7 @@ TEST(ConvexDecomposition, AConvexBoxIsOneHullOfItsCorners) {
 }
 
 // An L of two boxes: its hull would bridge the inner corner by 2 cm, so it must be split.
-TEST(ConvexDecomposition, AnLShapeIsSplitAtItsInnerCorner) {
+TriangleMesh LShape() {
   TriangleMesh ell;
   // Outline in x-y (counter-clockwise), extruded 1 cm in z: a 4 × 4 cm square less its 2 × 2 cm
   // upper-right quarter.
@@ -39,6 +36,11 @@ TEST(ConvexDecomposition, AnLShapeIsSplitAtItsInnerCorner) {
     ell.faces.push_back({i, j, n + j});
     ell.faces.push_back({i, n + j, n + i});
   }
+  return ell;
+}
+
+TEST(ConvexDecomposition, AnLShapeIsSplitAtItsInnerCorner) {
+  const TriangleMesh ell = LShape();
   ASSERT_NEAR(EnclosedVolume(ell), 0.0012 * 0.01, 1e-12);
   const auto pieces = DecomposeConvex(ell);
   ASSERT_GE(pieces.size(), 2u);
@@ -52,10 +54,8 @@ TEST(ConvexDecomposition, AnLShapeIsSplitAtItsInnerCorner) {
 }
 
 TEST(ConvexDecomposition, IsDeterministic) {
-  const TriangleMesh banana = LoadMesh(std::filesystem::path(IHM_SOURCE_ROOT) / "data/ycb/011_banana/textured.obj");
-  DecompositionOptions options;
-  options.max_pieces = 2;  // enough to show it, quick
-  const auto a = DecomposeConvex(banana, options), b = DecomposeConvex(banana, options);
+  const TriangleMesh ell = LShape();
+  const auto a = DecomposeConvex(ell), b = DecomposeConvex(ell);
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i].hull.vertices, b[i].hull.vertices);
 }
