@@ -5,6 +5,7 @@ add_executable(ihmbench
   objects_command.cc
   paths.cc
   tasks_commands.cc
+  tasks_generate_command.cc
   check_command.cc
   demo_command.cc
   report_command.cc
@@ -12,5 +13,5 @@ add_executable(ihmbench
   score_command.cc
   task_index.cc
 )
-target_link_libraries(ihmbench PRIVATE ihm::core ihm::scoring ihm::rules ihm::sim ihm::strategies CLI11::CLI11 ihm_warnings)
+target_link_libraries(ihmbench PRIVATE ihm::core ihm::scoring ihm::rules ihm::sim ihm::strategies ihm::planning CLI11::CLI11 ihm_warnings)
 target_compile_definitions(ihmbench PRIVATE IHM_SOURCE_ROOT="${IHM_SOURCE_ROOT}")

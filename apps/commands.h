@@ -28,6 +28,19 @@ struct TasksImportPaperOptions {
 };
 int RunTasksImportPaper(const TasksImportPaperOptions& options);
 
+// The strategy task suite: primitive changes per object (apps/tasks_generate_command.cc).
+struct TasksGenerateOptions {
+  std::vector<std::string> objects = {"003_cracker_box", "007_tuna_fish_can", "009_gelatin_box",
+                                      "010_potted_meat_can", "011_banana", "033_spatula"};
+  std::string gripper = "auto";  // a preset, or the smallest stroke with a grasp of the object
+  std::string out_dir;           // default: <root>/scenes/tasks/primitives
+  std::string ycb_dir;           // default: <root>/data/ycb
+  long long seed = 1;
+  double friction = 0.5;
+  double region_radius_m = 0.01;
+};
+int RunTasksGenerate(const TasksGenerateOptions& options);
+
 struct ScoreCommandOptions {
   std::string trials_file;
   std::string out_file;                 // default: <trials>.scored.jsonl beside the input

@@ -63,9 +63,9 @@ int RunDemo(const DemoOptions& options) {
                 task->object.mass_kg, model.g_min_m() * 1e3);
   }
 
-  std::printf("\n3. Level III fingertip contacts on the mesh surface (after X_MO registration):\n");
+  std::printf("\n3. The paper's Level III fingertip contacts on the mesh surface (after X_MO registration):\n");
   for (const auto& t : tasks) {
-    if (t.level != 3) continue;
+    if (t.level != 3 || t.name.rfind("paper/", 0) != 0) continue;
     const auto mesh = meshes.Get(t.mesh_path());
     double worst = 0.0;
     for (const auto* grasp : {&t.initial, &t.desired}) {

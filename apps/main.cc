@@ -48,6 +48,20 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
 
+  TasksGenerateOptions generate;
+  CLI::App* generate_cmd = tasks->add_subcommand("generate", "Write the strategy task suite: pivot, slide and flip tasks per object");
+  generate_cmd->add_option("--objects", generate.objects, "YCB ids")->capture_default_str();
+  generate_cmd->add_option("--gripper", generate.gripper, "auto, yumi_smart_gripper, franka_hand or robotiq_2f85")
+      ->check(CLI::IsMember({"auto", "yumi_smart_gripper", "franka_hand", "robotiq_2f85"}))
+      ->capture_default_str();
+  generate_cmd->add_option("--out", generate.out_dir, "Folder for the task files (default: scenes/tasks/primitives)");
+  generate_cmd->add_option("--ycb", generate.ycb_dir, "Folder of YCB objects with masses.csv (default: data/ycb)");
+  generate_cmd->add_option("--seed", generate.seed, "Seed of the grasp sampler")->capture_default_str();
+  generate_cmd->add_option("--friction", generate.friction, "Object friction (also the antipodal cone)")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  generate_cmd->add_option("--region-radius", generate.region_radius_m, "Radius of the contact discs (m)")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+
   ScoreCommandOptions score;
   CLI::App* score_cmd = app.add_subcommand("score", "Fill the metrics of recorded trials (simulated or real robot)");
   score_cmd->add_option("--trials", score.trials_file, "ihmbench.trial/1 JSON Lines file")->required()->check(CLI::ExistingFile);
@@ -114,6 +128,7 @@ int main(int argc, char** argv) {
     if (list_cmd->parsed()) return RunTasksList(list);
     if (validate_cmd->parsed()) return RunTasksValidate(validate);
     if (import_cmd->parsed()) return RunTasksImportPaper(import);
+    if (generate_cmd->parsed()) return RunTasksGenerate(generate);
     if (score_cmd->parsed()) return RunScore(score);
     if (report_cmd->parsed()) return RunReport(report);
     if (objects_cmd->parsed()) return RunObjects(objects);

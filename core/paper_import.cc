@@ -95,18 +95,6 @@ void RequireColumns(const CsvRow& row, std::size_t count, const std::string& whe
   }
 }
 
-std::map<std::string, double> ReadMasses(const std::filesystem::path& ycb_dir) {
-  const std::filesystem::path file = ycb_dir / "masses.csv";
-  std::map<std::string, double> masses;
-  const auto rows = ReadCsv(file);
-  for (std::size_t i = 1; i < rows.size(); ++i) {
-    const std::string where = file.string() + ":" + std::to_string(rows[i].line);
-    RequireColumns(rows[i], 2, where);
-    masses[Trim(rows[i].fields[0])] = ParseNumberList(rows[i].fields[1], 1, where, "mass_kg")[0];
-  }
-  return masses;
-}
-
 std::filesystem::path MeshFileOf(const PaperImportOptions& options, const std::string& id) {
   return options.ycb_dir / id / "textured.obj";
 }
@@ -153,6 +141,18 @@ std::string Level1SpanFinding(const std::vector<Task>& tasks, EulerOrder euler) 
 }
 
 }  // namespace
+
+std::map<std::string, double> ReadYcbMasses(const std::filesystem::path& ycb_dir) {
+  const std::filesystem::path file = ycb_dir / "masses.csv";
+  std::map<std::string, double> masses;
+  const auto rows = ReadCsv(file);
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    const std::string where = file.string() + ":" + std::to_string(rows[i].line);
+    RequireColumns(rows[i], 2, where);
+    masses[Trim(rows[i].fields[0])] = ParseNumberList(rows[i].fields[1], 1, where, "mass_kg")[0];
+  }
+  return masses;
+}
 
 std::string PaperTaskFileName(const std::string& task_name) {
   std::string file_name = task_name.substr(task_name.find('/') + 1);
@@ -314,7 +314,7 @@ PaperImport ImportPaperTasks(const std::vector<std::filesystem::path>& csv_files
   }
 
   PaperImport result;
-  const auto masses = ReadMasses(options.ycb_dir);
+  const auto masses = ReadYcbMasses(options.ycb_dir);
 
   // A Level III row of hand_poses.csv is the last row of an object listed in the contacts file,
   // with an initial pose no other row shares; Level I rows come in groups of five per initial grasp.

@@ -3,6 +3,7 @@
 // hand_poses.csv (palm poses, Level I and III) and level3_contacts.csv (YuMi fingertip contacts,
 // Level III). See docs/paper-tasks.md for every decision it makes.
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -63,5 +64,8 @@ std::string YcbIdOfPaperName(const std::string& paper_name);
 // X_MO = translation to the bounding-box centre, keeps the one with the smaller RMS surface
 // distance, then refines the translation by damped Gauss–Newton on point-to-surface distances.
 Registration RegisterContacts(const TriangleMesh& mesh, const std::vector<Eigen::Vector3d>& p_O);
+
+// The YCB masses (kg) by object id from `ycb_dir`/masses.csv. Throws InputError naming the line.
+std::map<std::string, double> ReadYcbMasses(const std::filesystem::path& ycb_dir);
 
 }  // namespace ihm

@@ -2,6 +2,7 @@
 # engine. Depends on core and fixtures.
 add_library(ihm_planning
   antipodal_grasps.cc
+  primitive_tasks.cc
 )
 add_library(ihm::planning ALIAS ihm_planning)
 target_link_libraries(ihm_planning PUBLIC ihm::core ihm::fixtures PRIVATE ihm_warnings)

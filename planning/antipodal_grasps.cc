@@ -135,4 +135,32 @@ std::vector<AntipodalGrasp> SampleAntipodalGrasps(const TriangleMesh& mesh_O, co
   return out;
 }
 
+std::optional<AntipodalGrasp> PinchAt(const TriangleMesh& mesh_O, const Eigen::Vector3d& com_O,
+                                      const fixtures::GripperModel& gripper, const Pose& X_OH_guess,
+                                      const GraspSamplingOptions& options) {
+  const Eigen::Vector3d z = X_OH_guess.rotation() * Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d origin = X_OH_guess.translation();
+  const double start = gripper.max_width_m / 2 + gripper.pad_size_m.z();  // the open pads' outer faces
+  const auto hit0 = FirstHit(mesh_O, origin - start * z, z);
+  const auto hit1 = FirstHit(mesh_O, origin + start * z, -z);
+  if (!hit0 || !hit1) return std::nullopt;
+  const double cone_cos = 1.0 / std::sqrt(1.0 + options.friction * options.friction);
+  const Eigen::Vector3d n0 = FaceNormal(mesh_O, hit0->face), n1 = FaceNormal(mesh_O, hit1->face);
+  if (-n0.dot(z) < cone_cos || n1.dot(z) < cone_cos) return std::nullopt;  // each faces its pad
+  const Eigen::Vector3d p0 = origin - start * z + hit0->t * z, p1 = origin + start * z - hit1->t * z;
+  const double width = (p1 - p0).dot(z);
+  if (width < options.min_width_m || width + options.clearance_m > gripper.max_width_m) return std::nullopt;
+  AntipodalGrasp g;
+  g.X_OH = Pose(0.5 * (p0 + p1), X_OH_guess.rotation());
+  if (!HandClearsObject(mesh_O, gripper, g.X_OH, width)) return std::nullopt;
+  g.contact_O[0] = p0;
+  g.contact_O[1] = p1;
+  g.width_m = width;
+  g.alignment = std::min(-n0.dot(z), n1.dot(z));
+  const Eigen::Vector3d centre = g.X_OH.translation();
+  g.com_distance_m = (com_O - centre - z * z.dot(com_O - centre)).norm();
+  g.contact_patch_m = ContactPatch(mesh_O, gripper, g.X_OH, width);
+  return g;
+}
+
 }  // namespace ihm::planning

@@ -3,6 +3,7 @@
 // normals both lie inside the friction cone of the line joining them, closer than the gripper's
 // stroke, with a hand pose whose fingers and palm clear the rest of the object.
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "core/mesh.h"
@@ -42,6 +43,14 @@ std::vector<AntipodalGrasp> SampleAntipodalGrasps(const TriangleMesh& mesh_O, co
 
 // True when no object vertex lies inside the closed fingers (beyond their pads) or the palm of a
 // hand at X_OH closed to width_m; `tolerance_m` lets curved surfaces brush the pads.
+// The grasp of a hand at X_OH_guess closing its pads along its z axis from fully open: the first
+// surface each pad meets must face it (inside the friction cone of z), the width fit the stroke
+// less the clearance, and the hand at the pads' midpoint (X_OH_guess's orientation) clear the
+// object. None otherwise.
+std::optional<AntipodalGrasp> PinchAt(const TriangleMesh& mesh_O, const Eigen::Vector3d& com_O,
+                                      const fixtures::GripperModel& gripper, const Pose& X_OH_guess,
+                                      const GraspSamplingOptions& options = {});
+
 // See AntipodalGrasp::contact_patch_m.
 double ContactPatch(const TriangleMesh& mesh_O, const fixtures::GripperModel& gripper, const Pose& X_OH, double width_m);
 

@@ -30,3 +30,4 @@ ihm_add_test(NAME planning_antipodal_grasps_test SOURCES planning/antipodal_gras
 ihm_add_test(NAME sim_paper_objects_hold_test SOURCES sim/paper_objects_hold_test.cc LIBS ihm::sim ihm::planning LABELS unit slow)
 ihm_add_test(NAME scoring_surface_distance_test SOURCES scoring/surface_distance_test.cc LIBS ihm::scoring)
 ihm_add_test(NAME sim_convex_decomposition_test SOURCES sim/convex_decomposition_test.cc LIBS ihm::sim)
+ihm_add_test(NAME planning_primitive_tasks_test SOURCES planning/primitive_tasks_test.cc LIBS ihm::planning)

@@ -75,7 +75,8 @@ TEST(Cli, ListsTheShippedTasks) {
   const Result r = RunIhmbench("tasks list");
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("paper/level3/033_spatula-task2"), std::string::npos);
-  EXPECT_NE(r.out.find("104 tasks"), std::string::npos);
+  EXPECT_NE(r.out.find("primitives/009_gelatin_box/pivot-30"), std::string::npos);
+  EXPECT_NE(r.out.find("152 tasks"), std::string::npos);  // 104 of the paper, 48 primitives
 }
 
 // A pile of broken files: each gets exit 2 and exactly one line naming file and problem.
@@ -376,16 +377,36 @@ TEST(Cli, ObjectsReportsTheCollisionGeometry) {
   }
 }
 
+TEST(Cli, GenerateWritesTheShippedPrimitiveSuiteAgain) {
+  const fs::path out = fs::temp_directory_path() / "ihm_cli_primitives";
+  fs::remove_all(out);
+  const Result r = RunIhmbench("tasks generate --out '" + out.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("wrote 48 tasks"), std::string::npos) << r.out;
+  const fs::path shipped = kRoot / "scenes" / "tasks" / "primitives";
+  int compared = 0;
+  for (const auto& entry : fs::directory_iterator(shipped)) {
+    if (entry.path().extension() != ".json") continue;
+    // The mesh paths differ with the folder; from the mass on, the files match byte for byte.
+    const std::string mine = ReadAll(out / entry.path().filename());
+    ASSERT_NE(mine.find("\"mass_kg\""), std::string::npos) << entry.path();
+    const auto strip_mesh = [](const std::string& text) { return text.substr(text.find("\"mass_kg\"")); };
+    EXPECT_EQ(strip_mesh(mine), strip_mesh(ReadAll(entry.path()))) << entry.path();
+    ++compared;
+  }
+  EXPECT_EQ(compared, 48);
+}
+
 TEST(Cli, DemoRunsOnTheShippedData) {
   const fs::path out = fs::temp_directory_path() / "ihm_cli_demo";
   fs::remove_all(out);
   const Result r = RunIhmbench("demo --out '" + out.string() + "'");
   EXPECT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("Validated 104 task files"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("Validated 152 task files"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("not built yet"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("6. A simulated trial"), std::string::npos) << r.out;
   EXPECT_TRUE(fs::exists(out / "sim-trial.log.jsonl"));
-  EXPECT_EQ(CountLines(ReadAll(out / "tasks.csv")), 105);
+  EXPECT_EQ(CountLines(ReadAll(out / "tasks.csv")), 153);
 }
 
 }  // namespace
