@@ -33,7 +33,7 @@ int RunDemo(const DemoOptions& options) {
   const std::filesystem::path root = DataRoot();
   const std::filesystem::path tasks_dir = root / "scenes" / "tasks";
   std::printf("ihmbench demo: shipped data under %s\n", root.string().c_str());
-  std::printf("The strategies beyond hold/scripted, the renderer and sweeps are not built yet; this demo runs "
+  std::printf("The push, bimanual and toss strategies, the renderer and sweeps are not built yet; this demo runs "
               "what exists: it validates and summarises the shipped tasks, scores the shipped real-robot example, "
               "and runs one simulated trial.\n\n");
 

@@ -25,7 +25,10 @@ std::filesystem::path TrialLogPath(const std::filesystem::path& log, int trial, 
 
 // The rule checker's verdict becomes the outcome: violation beats dropped beats success.
 void ApplyVerdict(const rules::Verdict& verdict, TrialRecord* record) {
-  if (record->outcome && (*record->outcome == Outcome::kError || *record->outcome == Outcome::kDiscarded)) return;
+  if (record->outcome && (*record->outcome == Outcome::kError || *record->outcome == Outcome::kDiscarded ||
+                          *record->outcome == Outcome::kInfeasible)) {
+    return;
+  }
   for (const auto& v : verdict.violations) record->violations.push_back({v.rule, v.t_start_s, v.sentence});
   if (!verdict.violations.empty()) {
     record->outcome = Outcome::kViolation;

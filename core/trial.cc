@@ -13,8 +13,8 @@ namespace {
 using internal::Json;
 using internal::JsonNode;
 
-constexpr std::array<const char*, 5> kOutcomeNames = {"success", "dropped", "violation",
-                                                      "discarded", "error"};
+constexpr std::array<const char*, 6> kOutcomeNames = {"success", "dropped", "violation",
+                                                      "discarded", "error", "infeasible"};
 
 const std::set<std::string> kKnownKeys = {"format", "task",     "scene",      "strategy",
                                           "engine", "seed",     "trial",      "setup",

@@ -15,7 +15,8 @@ namespace ihm {
 inline constexpr const char* kTrialFormat = "ihmbench.trial/1";
 
 // The outcomes of DESIGN.md §2. A discarded trial (setup error above 10 %) is not a failure.
-enum class Outcome { kSuccess, kDropped, kViolation, kDiscarded, kError };
+// kInfeasible: the strategy cannot attempt this change (it says why in `cause`); not run.
+enum class Outcome { kSuccess, kDropped, kViolation, kDiscarded, kError, kInfeasible };
 const char* OutcomeName(Outcome outcome);
 
 struct PoseErrors {

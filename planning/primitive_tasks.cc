@@ -6,6 +6,8 @@
 namespace ihm::planning {
 namespace {
 
+constexpr double kMinPivotLever_m = 0.03;
+
 Pose Rotation(const Eigen::Vector3d& axis, double degrees) {
   return Pose(Eigen::Vector3d::Zero(), Eigen::Quaterniond(Eigen::AngleAxisd(degrees * M_PI / 180.0, axis)));
 }
@@ -19,6 +21,8 @@ std::optional<AntipodalGrasp> Desired(const TriangleMesh& mesh_O, const Eigen::V
                                       const GraspSamplingOptions& options) {
   switch (primitive.kind) {
     case PrimitiveKind::kPivot: {
+      // Gravity can only turn an object held away from its centre of mass.
+      if (initial.com_distance_m < kMinPivotLever_m) return std::nullopt;
       // The pads stay where they are: the pinch must find the same contacts.
       auto g = PinchAt(mesh_O, com_O, gripper, initial.X_OH * Rotation(Eigen::Vector3d::UnitZ(), primitive.amount), options);
       if (g && (g->contact_O[0] - initial.contact_O[0]).norm() < 0.001 && (g->contact_O[1] - initial.contact_O[1]).norm() < 0.001) {

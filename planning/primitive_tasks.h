@@ -3,7 +3,8 @@
 // antipodal grasp and a desired one that differs from it by one primitive change a parallel
 // gripper can make in hand.
 //   pivot θ  — the hand turns by θ about its closing axis z (the object turns about the line
-//              through the pads): H_d = H_i · Rz(θ); the contacts stay.
+//              through the pads): H_d = H_i · Rz(θ); the contacts stay. The initial grasp holds
+//              the object at least 3 cm from its centre of mass, so that gravity can turn it.
 //   slide d  — the hand moves by d in the pad plane (its x or y axis): the contacts move by d.
 //   flip 180 — the hand turns half a turn about its approach axis x: the fingers swap faces.
 //   flip 90  — the grasp moves to a face pair whose closing axis is at 90° (±20°) to the first.

@@ -62,6 +62,7 @@ class World {
   virtual int hand_count() const = 0;
   virtual Pose hand_pose(int hand) const = 0;     // X_WH, where the hand is (not where it was sent)
   virtual double finger_width_m(int hand) const = 0;
+  virtual double grip_force_n(int hand) const = 0;  // as commanded, within the gripper's limit
   // What the wrist controller applied last step, within the arm's limits: at rest, the opposite
   // of what the world pushes on the hand with (a hand pressed into a wall reads the wall's push).
   virtual Wrench wrist_wrench(int hand) const = 0;

@@ -69,7 +69,7 @@ std::unique_ptr<ScriptedStrategy> ScriptedStrategy::FromParams(const nlohmann::o
   return std::make_unique<ScriptedStrategy>(std::move(keyframes));
 }
 
-void ScriptedStrategy::Plan(const TrialContext& context) {
+std::optional<std::string> ScriptedStrategy::Plan(const TrialContext& context) {
   tracks_.clear();
   tracks_[0];  // hand 0 always follows, even without keyframes of its own
   for (const Keyframe& k : keyframes_) tracks_[k.hand].keyframes.push_back(k);
@@ -78,6 +78,7 @@ void ScriptedStrategy::Plan(const TrialContext& context) {
     track.grip_force_n = hand == 0 ? context.grip_force_n : 0.0;
   }
   teleports_done_ = 0;
+  return std::nullopt;
 }
 
 void ScriptedStrategy::Follow(const TrialContext& context, int hand, Track& track, double t_s) const {

@@ -31,7 +31,7 @@ class ScriptedStrategy final : public Strategy {
   static std::unique_ptr<ScriptedStrategy> FromParams(const nlohmann::ordered_json& params, const std::string& where);
 
   std::string name() const override { return "scripted"; }
-  void Plan(const TrialContext& context) override;
+  std::optional<std::string> Plan(const TrialContext& context) override;
   bool Act(const TrialContext& context, double t_s) override;
 
  private:

@@ -2,6 +2,7 @@
 // What a strategy is: it plans (timed by the wall clock) and then acts on the world every step
 // of the execution phase (timed in simulated seconds), through sim::World only.
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -23,13 +24,18 @@ class Strategy {
  public:
   virtual ~Strategy() = default;
   virtual std::string name() const = 0;
-  // Before execution; the runner times it as planning.
-  virtual void Plan(const TrialContext& context) { (void)context; }
+  // Before execution; the runner times it as planning. Returns why the strategy cannot attempt
+  // the task's change (the trial's outcome is then `infeasible`), or nothing.
+  virtual std::optional<std::string> Plan(const TrialContext& context) {
+    (void)context;
+    return std::nullopt;
+  }
   // One step of execution at t_s seconds since it began: command the world, return false when done.
   virtual bool Act(const TrialContext& context, double t_s) = 0;
 };
 
-// "hold" (does nothing) or "scripted" (timed hand and finger commands from params). Throws
+// "hold" (does nothing), "scripted" (timed hand and finger commands from params) or "pivot"
+// (strategies/pivot_strategy.h). Throws
 // InputError naming `where` and the field for an unknown name or bad params.
 std::unique_ptr<Strategy> MakeStrategy(const std::string& name, const nlohmann::ordered_json& params,
                                        const std::string& where);

@@ -1,5 +1,6 @@
 #include "core/input_error.h"
 #include "strategies/hold_strategy.h"
+#include "strategies/pivot_strategy.h"
 #include "strategies/scripted_strategy.h"
 #include "strategies/strategy.h"
 
@@ -9,7 +10,8 @@ std::unique_ptr<Strategy> MakeStrategy(const std::string& name, const nlohmann::
                                        const std::string& where) {
   if (name == "hold") return std::make_unique<HoldStrategy>();
   if (name == "scripted") return ScriptedStrategy::FromParams(params, where);
-  throw InputError(where, "strategy", "unknown strategy \"" + name + "\" (expected hold or scripted)");
+  if (name == "pivot") return PivotStrategy::FromParams(params, where);
+  throw InputError(where, "strategy", "unknown strategy \"" + name + "\" (expected hold, scripted or pivot)");
 }
 
 }  // namespace ihm::strategies

@@ -36,13 +36,13 @@ class Recorder {
   Recorder(sim::World& world, const TrialOptions& options, const LogHeader& header) : world_(world), every_(options.log_every_steps) {
     if (options.log_file) writer_.emplace(*options.log_file, header);
   }
-  void Record(Phase phase, double grip_force_n) {
+  void Record(Phase phase) {
     if (!writer_ || (count_++ % std::max(1, every_)) != 0) return;
     LogStep step;
     step.t_s = world_.time_s();
     step.phase = phase;
     step.X_WB = world_.body_poses();
-    step.grippers.push_back({0, world_.finger_width_m(0), grip_force_n});
+    step.grippers.push_back({0, world_.finger_width_m(0), world_.grip_force_n(0)});
     step.contacts = world_.object_contacts();
     writer_->Write(step);
   }
@@ -137,7 +137,7 @@ TrialRecord RunTrial(const Task& task, const Scene& scene, Strategy& strategy, c
     const double t0 = world->time_s();
     for (long long i = 0; i < steps && !world->divergence(); ++i) {
       if (act && !act(world->time_s() - t0)) return;
-      recorder.Record(phase, grip);
+      recorder.Record(phase);
       world->Step();
     }
   };
@@ -170,14 +170,20 @@ TrialRecord RunTrial(const Task& task, const Scene& scene, Strategy& strategy, c
   run(Phase::kHoldInitial, steps_of(options.initial_hold_s), {});
   TrialContext context{&task, world.get(), world->object_pose(), grip};
   const auto plan_start = std::chrono::steady_clock::now();
-  strategy.Plan(context);
+  const std::optional<std::string> infeasible = strategy.Plan(context);
   record.times.plan_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - plan_start).count();
+  if (infeasible) {
+    recorder.Close();
+    record.outcome = Outcome::kInfeasible;
+    record.cause = *infeasible;
+    return record;
+  }
   const double exec_start = world->time_s();
   run(Phase::kExecute, steps_of(options.max_execute_s), [&](double t) { return strategy.Act(context, t); });
   record.times.exec_s = world->time_s() - exec_start;
   record.times.offline_s = 0.0;
   run(Phase::kHoldFinal, steps_of(options.final_hold_s), {});
-  recorder.Record(Phase::kHoldFinal, grip);
+  recorder.Record(Phase::kHoldFinal);
   recorder.Close();
 
   // 3. The reached grasp: the hand pose in the object frame and the fingers' contact points.

@@ -1,5 +1,6 @@
 #include "sim/bullet/bullet_world.h"
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <optional>
@@ -117,6 +118,11 @@ class BulletWorld final : public World {
   int hand_count() const override { return static_cast<int>(hands_.size()); }
 
   Wrench wrist_wrench(int hand) const override { return hands_.at(hand).wrench; }
+
+  double grip_force_n(int hand) const override {
+    const Hand& h = hands_.at(hand);
+    return std::clamp(h.command.grip_force_n, 0.0, h.model.max_force_n);
+  }
 
   double time_s() const override { return time_s_; }
 

@@ -1,0 +1,147 @@
+#include "strategies/pivot_strategy.h"
+
+#include <cmath>
+
+#include "core/input_error.h"
+#include "core/mesh_io.h"
+
+namespace ihm::strategies {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+constexpr double kGripLag_s = 0.005;  // from the grip command to the pads holding again
+
+double NumberParam(const nlohmann::ordered_json& params, const char* key, double fallback, const std::string& where) {
+  if (!params.is_object() || !params.contains(key)) return fallback;
+  const auto& v = params.at(key);
+  if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() <= 0.0) {
+    throw InputError(where, std::string("params.") + key, "must be a positive number (" + v.dump() + ")");
+  }
+  return v.get<double>();
+}
+
+}  // namespace
+
+std::unique_ptr<PivotStrategy> PivotStrategy::FromParams(const nlohmann::ordered_json& params, const std::string& where) {
+  if (!params.is_null() && !params.is_object()) throw InputError(where, "params", "must be a JSON object");
+  Params p;
+  p.reorient_s = NumberParam(params, "reorient_s", p.reorient_s, where);
+  p.loose_factor = NumberParam(params, "loose_factor", p.loose_factor, where);
+  p.tolerance_deg = NumberParam(params, "tolerance_deg", p.tolerance_deg, where);
+  p.max_swing_s = NumberParam(params, "max_swing_s", p.max_swing_s, where);
+  p.min_lever_m = NumberParam(params, "min_lever_m", p.min_lever_m, where);
+  return std::make_unique<PivotStrategy>(p);
+}
+
+double PivotStrategy::TurnAboutZ(const Pose& X_HO_start, const Pose& X_HO_now) {
+  const Eigen::Vector3d x = (X_HO_now.rotation() * X_HO_start.rotation().inverse()) * Eigen::Vector3d::UnitX();
+  return std::atan2(x.y(), x.x());
+}
+
+std::optional<std::string> PivotStrategy::Plan(const TrialContext& context) {
+  const Task& task = *context.task;
+  if (!task.initial.X_OH || !task.desired.X_OH) return "pivot needs the initial and desired hand poses";
+  const Pose& X_OH_i = *task.initial.X_OH;
+  const Pose T_H = X_OH_i.inverse() * *task.desired.X_OH;  // the change in the initial hand frame
+  const Eigen::AngleAxisd turn(T_H.rotation());
+  if (turn.angle() > 1.0 * kDeg && std::abs(turn.axis().z()) < std::cos(5.0 * kDeg)) {
+    return "the change is not a turn about the grasp axis (its axis is " +
+           std::to_string(std::acos(std::min(1.0, std::abs(turn.axis().z()))) / kDeg) + " degrees off it)";
+  }
+  if (T_H.translation().norm() > 0.005) {
+    return "the change moves the grasp by " + std::to_string(T_H.translation().norm() * 1000) +
+           " mm; pivoting keeps the contacts";
+  }
+  const double theta = turn.axis().z() >= 0 ? turn.angle() : -turn.angle();
+  target_turn_rad_ = -theta;  // the hand turns by θ relative to the object: the object by −θ
+
+  // The centre of mass in the hand frame, and where it should hang when the turn is done.
+  const TriangleMesh mesh_O = Transformed(LoadMesh(task.mesh_path()), task.object.X_MO.inverse());
+  const Eigen::Vector3d com_H = X_OH_i.inverse() * VolumeCentroid(mesh_O);
+  const Eigen::Vector2d lever(com_H.x(), com_H.y());
+  if (lever.norm() < params_.min_lever_m) {
+    return "the centre of mass is " + std::to_string(lever.norm() * 1000) +
+           " mm from the grasp axis: too little for gravity to turn the object";
+  }
+  // Where "down" should be in the hand frame: a quarter turn ahead of the lever (so gravity
+  // pulls hardest at the start) for turns up to 90°, the lever's end position beyond that.
+  const Eigen::Vector3d lever_H = Eigen::Vector3d(lever.x(), lever.y(), 0.0).normalized();
+  const double ahead = std::abs(target_turn_rad_) <= M_PI / 2 ? std::copysign(M_PI / 2, target_turn_rad_) : target_turn_rad_;
+  const Eigen::Vector3d down_H = Eigen::AngleAxisd(ahead, Eigen::Vector3d::UnitZ()) * lever_H;
+
+  // Turn the hand so that its z axis is horizontal (keeping its heading) and down_H points down.
+  X_WH_start_ = context.world->hand_pose(0);
+  Eigen::Vector3d heading = X_WH_start_.rotation() * Eigen::Vector3d::UnitZ();
+  heading.z() = 0.0;
+  if (heading.norm() < 0.1) heading = X_WH_start_.rotation() * Eigen::Vector3d::UnitX(), heading.z() = 0.0;
+  if (heading.norm() < 1e-6) heading = Eigen::Vector3d::UnitX();
+  heading.normalize();
+  const Eigen::Vector3d down_W(0, 0, -1);
+  Eigen::Matrix3d in_hand, in_world;
+  in_hand << Eigen::Vector3d::UnitZ(), down_H, Eigen::Vector3d::UnitZ().cross(down_H);
+  in_world << heading, down_W, heading.cross(down_W);
+  X_WH_pivot_ = Pose(X_WH_start_.translation(), Eigen::Quaterniond(in_world * in_hand.transpose()).normalized());
+
+  const double weight_n = task.object.mass_kg * 9.81;
+  const double mu = std::max(task.object.friction, 0.05);
+  loose_grip_n_ = std::min(context.grip_force_n, params_.loose_factor * weight_n / (2.0 * mu));
+  X_HO_start_ = X_OH_i.inverse();
+  stage_ = Stage::kReorient;
+  stage_start_s_ = 0.0;
+  still_since_s_ = -1.0;
+  return std::nullopt;
+}
+
+bool PivotStrategy::Act(const TrialContext& context, double t_s) {
+  sim::World& world = *context.world;
+  const Pose X_HO = world.hand_pose(0).inverse() * world.object_pose();
+  switch (stage_) {
+    case Stage::kReorient: {
+      const double s = std::min(1.0, t_s / params_.reorient_s);
+      const double smooth = s * s * (3.0 - 2.0 * s);  // zero speed at both ends
+      const Pose X_WH(X_WH_start_.translation(), X_WH_start_.rotation().slerp(smooth, X_WH_pivot_.rotation()));
+      world.Command(0, {X_WH, context.grip_force_n});
+      if (s >= 1.0 && t_s >= params_.reorient_s + 0.3) {  // and let it settle
+        X_HO_start_ = X_HO;
+        stage_ = Stage::kSwing;
+        stage_start_s_ = t_s;
+        last_turn_rad_ = 0.0;
+        last_t_s_ = t_s;
+      }
+      return true;
+    }
+    case Stage::kSwing: {
+      world.Command(0, {X_WH_pivot_, loose_grip_n_});
+      const double turned = TurnAboutZ(X_HO_start_, X_HO);
+      // Close early by what the swing turns while the pads take hold.
+      const double dt_step = std::max(t_s - last_t_s_, 1e-6);
+      const double rate = (turned - last_turn_rad_) / dt_step;
+      const double lead = rate * kGripLag_s;
+      const bool reached = std::abs(turned + lead - target_turn_rad_) < params_.tolerance_deg * kDeg ||
+                           (turned + lead - target_turn_rad_) * (target_turn_rad_ < 0 ? -1.0 : 1.0) > 0.0;
+      // Settled: turning slower than 0.5°/s for 0.2 s, after the swing had 0.5 s to start.
+      last_t_s_ = t_s;
+      if (std::abs(rate) < 0.5 * kDeg) {
+        if (still_since_s_ < 0) still_since_s_ = t_s;
+      } else {
+        still_since_s_ = -1.0;
+      }
+      last_turn_rad_ = turned;
+      const bool settled = still_since_s_ >= 0 && t_s - still_since_s_ > 0.2 && t_s - stage_start_s_ > 0.5;
+      if (reached || settled || t_s - stage_start_s_ > params_.max_swing_s) {
+          stage_ = Stage::kRegrip;
+        stage_start_s_ = t_s;
+      }
+      return true;
+    }
+    case Stage::kRegrip:
+      world.Command(0, {X_WH_pivot_, context.grip_force_n});
+      if (t_s - stage_start_s_ > 0.3) stage_ = Stage::kDone;
+      return true;
+    case Stage::kDone:
+      return false;
+  }
+  return false;
+}
+
+}  // namespace ihm::strategies

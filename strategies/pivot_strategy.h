@@ -1,0 +1,58 @@
+#pragma once
+// Gravity pivoting: the object turns about the axis through the finger pads (the hand's z)
+// while the grip is loosened, pulled round by its own weight, and the grip closes again when the
+// observed angle reaches the target.
+//
+// The change it attempts: H_d = H_i · Rz(θ) (a turn about the closing axis, the contacts kept;
+// tolerances 5° off the axis, 5 mm of translation), with the centre of mass at least
+// `min_lever_m` off the grasp axis. Plan: the hand turns (object gripped) so that its closing
+// axis is horizontal and the object's centre of mass lies level with it, a quarter turn from
+// hanging, on the side the turn goes (for turns up to 90°; beyond, where it hangs once turned);
+// then the grip loosens to what keeps the object from sliding along the pads
+// (`loose_factor` × weight / (2 μ)), gravity swings the object towards that equilibrium, and the
+// grip closes when the angle, led by 5 ms of its rate, is within `tolerance_deg` of the target
+// (or past it), or the swing stops.
+// Parameters (JSON, all optional): reorient_s 1.5, loose_factor 1.2, tolerance_deg 1.0,
+// max_swing_s 4.0, min_lever_m 0.01.
+#include <optional>
+
+#include "core/mesh.h"
+#include "strategies/strategy.h"
+
+namespace ihm::strategies {
+
+class PivotStrategy final : public Strategy {
+ public:
+  struct Params {
+    double reorient_s = 1.5;
+    double loose_factor = 1.2;
+    double tolerance_deg = 1.0;
+    double max_swing_s = 4.0;
+    double min_lever_m = 0.01;
+  };
+  explicit PivotStrategy(Params params) : params_(params) {}
+  static std::unique_ptr<PivotStrategy> FromParams(const nlohmann::ordered_json& params, const std::string& where);
+
+  std::string name() const override { return "pivot"; }
+  std::optional<std::string> Plan(const TrialContext& context) override;
+  bool Act(const TrialContext& context, double t_s) override;
+
+  // The turn the object has made relative to the hand about the hand's z axis since `X_HO_start`
+  // (radians, right-handed about z).
+  static double TurnAboutZ(const Pose& X_HO_start, const Pose& X_HO_now);
+
+ private:
+  enum class Stage { kReorient, kSwing, kRegrip, kDone };
+  Params params_;
+  Stage stage_ = Stage::kReorient;
+  double target_turn_rad_ = 0.0;   // of the object relative to the hand: −θ
+  Pose X_WH_start_, X_WH_pivot_;   // the hand at the start and turned for the swing
+  Pose X_HO_start_;
+  double loose_grip_n_ = 0.0;
+  double stage_start_s_ = 0.0;
+  double last_turn_rad_ = 0.0;
+  double last_t_s_ = 0.0;
+  double still_since_s_ = -1.0;
+};
+
+}  // namespace ihm::strategies

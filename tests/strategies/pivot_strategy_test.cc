@@ -1,0 +1,78 @@
+#include "strategies/pivot_strategy.h"
+
+#include <cmath>
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "core/input_error.h"
+#include "rules/rule_checker.h"
+#include "sim/bullet/bullet_world.h"
+#include "strategies/trial_runner.h"
+
+namespace ihm::strategies {
+namespace {
+
+namespace fs = std::filesystem;
+const fs::path kRoot = IHM_SOURCE_ROOT;
+const fs::path kSuite = kRoot / "scenes" / "tasks" / "primitives";
+
+TrialRecord RunPivot(const std::string& task_file, const fs::path& log) {
+  const Task task = ReadTask(kSuite / task_file);
+  const Scene scene = ReadScene(kRoot / "scenes" / "open_air.json");
+  auto strategy = PivotStrategy::FromParams({}, "test");
+  TrialOptions options;
+  options.log_file = log;
+  MeshCache meshes;
+  return RunTrial(task, scene, *strategy, {}, sim::MakeBulletWorld, options, meshes);
+}
+
+// How far the object turned in the hand about the hand's z axis, initial to reached (degrees).
+double HandTurnDeg(const Task& task, const TrialRecord& r) {
+  return PivotStrategy::TurnAboutZ(task.initial.X_OH->inverse(), r.reached->X_OH->inverse()) * 180 / M_PI;
+}
+
+TEST(PivotStrategy, TurnsTheGelatinBoxThirtyDegreesInTheHand) {
+  const fs::path log = fs::temp_directory_path() / "ihm_pivot_gelatin.jsonl";
+  const TrialRecord r = RunPivot("009_gelatin_box-pivot-30.json", log);
+  ASSERT_TRUE(r.outcome == std::nullopt || *r.outcome != Outcome::kError) << r.cause;
+  ASSERT_TRUE(r.reached);
+  const Task task = ReadTask(kSuite / "009_gelatin_box-pivot-30.json");
+  // The object turns by −30° relative to the hand: the hand by +30° relative to the object.
+  EXPECT_NEAR(HandTurnDeg(task, r), -30.0, 3.0);
+  EXPECT_LT((r.reached->X_OH->translation() - task.desired.X_OH->translation()).norm(), 0.005);
+  EXPECT_TRUE(rules::CheckLog(log).violations.empty());  // a pivot in the hand breaks no rule
+}
+
+TEST(PivotStrategy, AChangeThatIsNoTurnAboutTheGraspAxisIsInfeasible) {
+  const TrialRecord r = RunPivot("009_gelatin_box-slide-0.02.json", fs::temp_directory_path() / "ihm_pivot_slide.jsonl");
+  ASSERT_TRUE(r.outcome);
+  EXPECT_EQ(*r.outcome, Outcome::kInfeasible);
+  EXPECT_NE(r.cause.find("pivoting keeps the contacts"), std::string::npos) << r.cause;
+}
+
+TEST(PivotStrategy, AGraspThroughTheCentreOfMassIsInfeasible) {
+  // The primitive suite's slide tasks grasp near the centre of mass; turned into a pivot request.
+  Task task = ReadTask(kSuite / "009_gelatin_box-slide-0.01.json");
+  task.desired = task.initial;
+  task.desired.X_OH = *task.initial.X_OH * Pose(Eigen::Vector3d::Zero(), Eigen::Quaterniond(Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ())));
+  const Scene scene = ReadScene(kRoot / "scenes" / "open_air.json");
+  auto strategy = PivotStrategy::FromParams({}, "test");
+  MeshCache meshes;
+  const TrialRecord r = RunTrial(task, scene, *strategy, {}, sim::MakeBulletWorld, {}, meshes);
+  ASSERT_TRUE(r.outcome);
+  EXPECT_EQ(*r.outcome, Outcome::kInfeasible);
+  EXPECT_NE(r.cause.find("from the grasp axis"), std::string::npos) << r.cause;
+}
+
+TEST(PivotStrategy, ABadParameterNamesItself) {
+  try {
+    PivotStrategy::FromParams(nlohmann::ordered_json::parse(R"({"loose_factor": -1})"), "--params");
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("field 'params.loose_factor'"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace ihm::strategies
