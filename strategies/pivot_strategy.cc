@@ -20,6 +20,23 @@ double NumberParam(const nlohmann::ordered_json& params, const char* key, double
   return v.get<double>();
 }
 
+// A hand orientation with its closing axis horizontal (keeping the heading of `X_WH`'s z axis
+// where it can) and the hand-frame direction `down_H` (perpendicular to z) pointing down.
+Eigen::Quaterniond HorizontalAxisWithDown(const Pose& X_WH, const Eigen::Vector3d& down_H) {
+  Eigen::Vector3d heading = X_WH.rotation() * Eigen::Vector3d::UnitZ();
+  heading.z() = 0.0;
+  if (heading.norm() < 0.1) heading = X_WH.rotation() * Eigen::Vector3d::UnitX(), heading.z() = 0.0;
+  if (heading.norm() < 1e-6) heading = Eigen::Vector3d::UnitX();
+  heading.normalize();
+  const Eigen::Vector3d down_W(0, 0, -1);
+  Eigen::Matrix3d in_hand, in_world;
+  in_hand << Eigen::Vector3d::UnitZ(), down_H, Eigen::Vector3d::UnitZ().cross(down_H);
+  in_world << heading, down_W, heading.cross(down_W);
+  return Eigen::Quaterniond(in_world * in_hand.transpose()).normalized();
+}
+
+Eigen::Vector3d PlanarDirection(const Eigen::Vector3d& v_H) { return Eigen::Vector3d(v_H.x(), v_H.y(), 0.0).normalized(); }
+
 }  // namespace
 
 std::unique_ptr<PivotStrategy> PivotStrategy::FromParams(const nlohmann::ordered_json& params, const std::string& where) {
@@ -71,16 +88,8 @@ std::optional<std::string> PivotStrategy::Plan(const TrialContext& context) {
 
   // Turn the hand so that its z axis is horizontal (keeping its heading) and down_H points down.
   X_WH_start_ = context.world->hand_pose(0);
-  Eigen::Vector3d heading = X_WH_start_.rotation() * Eigen::Vector3d::UnitZ();
-  heading.z() = 0.0;
-  if (heading.norm() < 0.1) heading = X_WH_start_.rotation() * Eigen::Vector3d::UnitX(), heading.z() = 0.0;
-  if (heading.norm() < 1e-6) heading = Eigen::Vector3d::UnitX();
-  heading.normalize();
-  const Eigen::Vector3d down_W(0, 0, -1);
-  Eigen::Matrix3d in_hand, in_world;
-  in_hand << Eigen::Vector3d::UnitZ(), down_H, Eigen::Vector3d::UnitZ().cross(down_H);
-  in_world << heading, down_W, heading.cross(down_W);
-  X_WH_pivot_ = Pose(X_WH_start_.translation(), Eigen::Quaterniond(in_world * in_hand.transpose()).normalized());
+  X_WH_pivot_ = Pose(X_WH_start_.translation(), HorizontalAxisWithDown(X_WH_start_, down_H));
+  com_O_ = VolumeCentroid(mesh_O);
 
   const double weight_n = task.object.mass_kg * 9.81;
   const double mu = std::max(task.object.friction, 0.05);
@@ -136,8 +145,23 @@ bool PivotStrategy::Act(const TrialContext& context, double t_s) {
     }
     case Stage::kRegrip:
       world.Command(0, {X_WH_pivot_, context.grip_force_n});
-      if (t_s - stage_start_s_ > 0.3) stage_ = Stage::kDone;
+      if (t_s - stage_start_s_ > 0.3) {
+        // Held again: turn so the object hangs below the grasp axis, where its weight puts no
+        // torque on the pads for the final hold.
+        X_WH_hang_ = Pose(X_WH_pivot_.translation(),
+                          HorizontalAxisWithDown(X_WH_pivot_, PlanarDirection(X_HO * com_O_)));
+        stage_ = Stage::kHang;
+        stage_start_s_ = t_s;
+      }
       return true;
+    case Stage::kHang: {
+      const double s = std::min(1.0, (t_s - stage_start_s_) / params_.reorient_s);
+      const double smooth = s * s * (3.0 - 2.0 * s);
+      world.Command(0, {Pose(X_WH_pivot_.translation(), X_WH_pivot_.rotation().slerp(smooth, X_WH_hang_.rotation())),
+                        context.grip_force_n});
+      if (t_s - stage_start_s_ > params_.reorient_s + 0.3) stage_ = Stage::kDone;
+      return true;
+    }
     case Stage::kDone:
       return false;
   }

@@ -12,6 +12,8 @@
 // (`loose_factor` × weight / (2 μ)), gravity swings the object towards that equilibrium, and the
 // grip closes when the angle, led by 5 ms of its rate, is within `tolerance_deg` of the target
 // (or past it), or the swing stops.
+// Then the hand turns (gripped) so that the object hangs below the grasp axis, its weight
+// putting no torque on the pads during the final hold.
 // Parameters (JSON, all optional): reorient_s 1.5, loose_factor 1.2, tolerance_deg 1.0,
 // max_swing_s 4.0, min_lever_m 0.01.
 #include <optional>
@@ -42,11 +44,12 @@ class PivotStrategy final : public Strategy {
   static double TurnAboutZ(const Pose& X_HO_start, const Pose& X_HO_now);
 
  private:
-  enum class Stage { kReorient, kSwing, kRegrip, kDone };
+  enum class Stage { kReorient, kSwing, kRegrip, kHang, kDone };
   Params params_;
   Stage stage_ = Stage::kReorient;
   double target_turn_rad_ = 0.0;   // of the object relative to the hand: −θ
-  Pose X_WH_start_, X_WH_pivot_;   // the hand at the start and turned for the swing
+  Pose X_WH_start_, X_WH_pivot_, X_WH_hang_;  // at the start, turned for the swing, for the hold
+  Eigen::Vector3d com_O_ = Eigen::Vector3d::Zero();
   Pose X_HO_start_;
   double loose_grip_n_ = 0.0;
   double stage_start_s_ = 0.0;
