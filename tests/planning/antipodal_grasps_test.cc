@@ -5,16 +5,13 @@
 #include <gtest/gtest.h>
 
 #include "core/mesh_io.h"
+#include "tests/support/grippers.h"
 #include "tests/support/mesh_shapes.h"
 
 namespace ihm::planning {
 namespace {
 
-fixtures::GripperModel Yumi() {
-  GripperSpec spec;
-  spec.preset = "yumi_smart_gripper";
-  return fixtures::GripperFromSpec(spec, "test", "grippers[0]");
-}
+fixtures::GripperModel Yumi() { return testing::GripperPreset("yumi_smart_gripper"); }
 
 TEST(AntipodalGrasps, ACubeIsGraspedAcrossOppositeFaces) {
   const TriangleMesh cube = testing::GridBox(0.03, 6);  // [0, 3 cm]^3

@@ -2,16 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/grippers.h"
 #include "tests/support/mesh_shapes.h"
 
 namespace ihm::planning {
 namespace {
 
-fixtures::GripperModel Yumi() {
-  GripperSpec spec;
-  spec.preset = "yumi_smart_gripper";
-  return fixtures::GripperFromSpec(spec, "test", "grippers[0]");
-}
+fixtures::GripperModel Yumi() { return testing::GripperPreset("yumi_smart_gripper"); }
 
 // A 3 × 4 × 8 cm box: the YuMi (50 mm) pinches it across 3 or 4 cm, never across 8.
 TriangleMesh Box() {

@@ -8,6 +8,7 @@
 #include "core/task.h"
 #include "sim/object_spec.h"
 #include "tests/support/expect_input_error.h"
+#include "tests/support/grippers.h"
 
 namespace ihm::sim {
 namespace {
@@ -32,9 +33,7 @@ Pinch PinchGelatinBox(double grip_force_n, const Eigen::Quaterniond& R_WO) {
   const Pose X_WO(Eigen::Vector3d(0.5, 0.0, 0.3), R_WO);
   spec.object = ObjectFromTask(task, X_WO, meshes);
   HandSpec hand;
-  GripperSpec yumi;
-  yumi.preset = "yumi_smart_gripper";
-  hand.model = fixtures::GripperFromSpec(yumi, "test", "grippers[0]");
+  hand.model = testing::GripperPreset("yumi_smart_gripper");
   hand.X_WH = X_WO * Pose::FromTranslation({-0.035, 0.0, -0.00115});
   hand.initial_width_m = 0.035;
   spec.hands.push_back(hand);
@@ -112,9 +111,7 @@ WorldSpec HandAndBox(const Pose& X_WO, const Pose& X_WH, std::vector<FixtureSpec
   if (!gravity) spec.physics.gravity_W.setZero();
   spec.object = ObjectFromTask(task, X_WO, meshes);
   HandSpec hand;
-  GripperSpec yumi;
-  yumi.preset = "yumi_smart_gripper";
-  hand.model = fixtures::GripperFromSpec(yumi, "test", "grippers[0]");
+  hand.model = testing::GripperPreset("yumi_smart_gripper");
   hand.X_WH = X_WH;
   spec.hands.push_back(hand);
   spec.fixtures = std::move(fixtures);
