@@ -48,7 +48,7 @@ int RunObjects(const ObjectsOptions& options) {
       hulls.push_back(LoadMesh(file));
       hull_vertices += hulls.back().vertices.size();
     }
-    if (hulls.empty()) throw InputError(mesh_file.string(), "", "no collision hulls (collision_coacd_K.stl) beside it");
+    if (hulls.empty()) throw InputError(mesh_file.string(), "", "no collision hulls (collision_ihm_K.stl or collision_coacd_K.stl) beside it");
     const scoring::SurfaceDistance d = scoring::VisualToHullsDistance(visual, hulls, options.samples);
     const std::string id = folder.filename().string();
     if (options.json) {

@@ -48,19 +48,10 @@ int RunTasksGenerate(const TasksGenerateOptions& options) {
     planning::GraspSamplingOptions sampling;
     sampling.seed = options.seed;
     sampling.friction = options.friction;
-    std::string preset;
-    std::vector<planning::AntipodalGrasp> grasps;
-    fixtures::GripperModel gripper;
-    for (const std::string& p : presets) {
-      GripperSpec spec;
-      spec.preset = p;
-      gripper = fixtures::GripperFromSpec(spec, "--gripper", "gripper");
-      grasps = planning::SampleAntipodalGrasps(mesh, com, gripper, sampling);
-      if (!grasps.empty()) {
-        preset = p;
-        break;
-      }
-    }
+    const auto found = planning::GraspsForSmallestGripper(mesh, com, presets, sampling);
+    const fixtures::GripperModel& gripper = found.gripper;
+    const std::vector<planning::AntipodalGrasp>& grasps = found.grasps;
+    const std::string& preset = gripper.preset;
     if (grasps.empty()) {
       std::printf("%s: no antipodal grasp for any gripper tried; skipped\n", id.c_str());
       continue;

@@ -47,15 +47,9 @@ Setup SetupFor(const char* task_name, MeshCache& meshes) {
   Setup s{ReadTask(kRoot / "scenes" / "tasks" / "paper" / (std::string(task_name) + ".json")),
           ReadScene(kRoot / "scenes" / "table_edge.json")};
   const TriangleMesh mesh_O = Transformed(*meshes.Get(s.task.mesh_path()), s.task.object.X_MO.inverse());
-  for (const char* preset : {"yumi_smart_gripper", "franka_hand", "robotiq_2f85"}) {
-    s.scene.grippers[0].preset = preset;
-    const auto grasps = planning::SampleAntipodalGrasps(
-        mesh_O, VolumeCentroid(mesh_O), fixtures::GripperFromSpec(s.scene.grippers[0], "bench", "grippers[0]"));
-    if (!grasps.empty()) {
-      s.task.initial.X_OH = grasps.front().X_OH;
-      break;
-    }
-  }
+  const auto found = planning::GraspsForSmallestGripper(mesh_O, VolumeCentroid(mesh_O), fixtures::GripperPresetNames());
+  s.scene.grippers[0].preset = found.gripper.preset;
+  if (!found.grasps.empty()) s.task.initial.X_OH = found.grasps.front().X_OH;
   return s;
 }
 

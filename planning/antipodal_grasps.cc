@@ -40,6 +40,26 @@ constexpr double kWantedPatch_m = 0.006;
 
 }  // namespace
 
+namespace {
+
+// The grasp of a hand at X_OH whose pads touch at p0 (finger 0) and p1, with its measures.
+AntipodalGrasp MakeGrasp(const TriangleMesh& mesh_O, const Eigen::Vector3d& com_O, const fixtures::GripperModel& gripper,
+                         const Pose& X_OH, const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, double alignment) {
+  AntipodalGrasp g;
+  g.X_OH = X_OH;
+  g.contact_O[0] = p0;
+  g.contact_O[1] = p1;
+  g.width_m = (p1 - p0).norm();
+  g.alignment = alignment;
+  const Eigen::Vector3d z = X_OH.rotation() * Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d to_com = com_O - X_OH.translation();
+  g.com_distance_m = (to_com - z * z.dot(to_com)).norm();
+  g.contact_patch_m = ContactPatch(mesh_O, gripper, X_OH, g.width_m);
+  return g;
+}
+
+}  // namespace
+
 double AntipodalGrasp::cost_m() const { return com_distance_m + 2.0 * std::max(0.0, kWantedPatch_m - contact_patch_m); }
 
 double ContactPatch(const TriangleMesh& mesh_O, const fixtures::GripperModel& g, const Pose& X_OH, double width_m) {
@@ -109,15 +129,7 @@ std::vector<AntipodalGrasp> SampleAntipodalGrasps(const TriangleMesh& mesh_O, co
       }
     }
     if (!best) continue;
-    AntipodalGrasp g;
-    g.X_OH = *best;
-    g.contact_O[0] = s.point;
-    g.contact_O[1] = p1;
-    g.width_m = width;
-    g.alignment = n1.dot(z);
-    g.com_distance_m = (com_O - centre - z * z.dot(com_O - centre)).norm();
-    g.contact_patch_m = ContactPatch(mesh_O, gripper, g.X_OH, width);
-    found.push_back(g);
+    found.push_back(MakeGrasp(mesh_O, com_O, gripper, *best, s.point, p1, n1.dot(z)));
   }
   std::stable_sort(found.begin(), found.end(), [](const AntipodalGrasp& a, const AntipodalGrasp& b) {
     // Cost in 5 mm bins, then alignment: nearly central, flat and square first.
@@ -150,17 +162,22 @@ std::optional<AntipodalGrasp> PinchAt(const TriangleMesh& mesh_O, const Eigen::V
   const Eigen::Vector3d p0 = origin - start * z + hit0->t * z, p1 = origin + start * z - hit1->t * z;
   const double width = (p1 - p0).dot(z);
   if (width < options.min_width_m || width + options.clearance_m > gripper.max_width_m) return std::nullopt;
-  AntipodalGrasp g;
-  g.X_OH = Pose(0.5 * (p0 + p1), X_OH_guess.rotation());
-  if (!HandClearsObject(mesh_O, gripper, g.X_OH, width)) return std::nullopt;
-  g.contact_O[0] = p0;
-  g.contact_O[1] = p1;
-  g.width_m = width;
-  g.alignment = std::min(-n0.dot(z), n1.dot(z));
-  const Eigen::Vector3d centre = g.X_OH.translation();
-  g.com_distance_m = (com_O - centre - z * z.dot(com_O - centre)).norm();
-  g.contact_patch_m = ContactPatch(mesh_O, gripper, g.X_OH, width);
-  return g;
+  const Pose X_OH(0.5 * (p0 + p1), X_OH_guess.rotation());
+  if (!HandClearsObject(mesh_O, gripper, X_OH, width)) return std::nullopt;
+  return MakeGrasp(mesh_O, com_O, gripper, X_OH, p0, p1, std::min(-n0.dot(z), n1.dot(z)));
+}
+
+GripperGrasps GraspsForSmallestGripper(const TriangleMesh& mesh_O, const Eigen::Vector3d& com_O,
+                                       const std::vector<std::string>& presets, const GraspSamplingOptions& options) {
+  GripperGrasps out;
+  for (const std::string& preset : presets) {
+    GripperSpec spec;
+    spec.preset = preset;
+    out.gripper = fixtures::GripperFromSpec(spec, "gripper presets", "preset");
+    out.grasps = SampleAntipodalGrasps(mesh_O, com_O, out.gripper, options);
+    if (!out.grasps.empty()) break;
+  }
+  return out;
 }
 
 }  // namespace ihm::planning

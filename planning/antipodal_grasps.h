@@ -4,6 +4,7 @@
 // stroke, with a hand pose whose fingers and palm clear the rest of the object.
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "core/mesh.h"
@@ -43,6 +44,15 @@ std::vector<AntipodalGrasp> SampleAntipodalGrasps(const TriangleMesh& mesh_O, co
 
 // True when no object vertex lies inside the closed fingers (beyond their pads) or the palm of a
 // hand at X_OH closed to width_m; `tolerance_m` lets curved surfaces brush the pads.
+// The first of `presets` (give them smallest stroke first) with an antipodal grasp of the object,
+// and its grasps; `grasps` is empty when none has one.
+struct GripperGrasps {
+  fixtures::GripperModel gripper;
+  std::vector<AntipodalGrasp> grasps;
+};
+GripperGrasps GraspsForSmallestGripper(const TriangleMesh& mesh_O, const Eigen::Vector3d& com_O,
+                                       const std::vector<std::string>& presets, const GraspSamplingOptions& options = {});
+
 // The grasp of a hand at X_OH_guess closing its pads along its z axis from fully open: the first
 // surface each pad meets must face it (inside the friction cone of z), the width fit the stroke
 // less the clearance, and the hand at the pads' midpoint (X_OH_guess's orientation) clear the

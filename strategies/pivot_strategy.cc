@@ -1,5 +1,6 @@
 #include "strategies/pivot_strategy.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/input_error.h"
@@ -33,6 +34,12 @@ Eigen::Quaterniond HorizontalAxisWithDown(const Pose& X_WH, const Eigen::Vector3
   in_hand << Eigen::Vector3d::UnitZ(), down_H, Eigen::Vector3d::UnitZ().cross(down_H);
   in_world << heading, down_W, heading.cross(down_W);
   return Eigen::Quaterniond(in_world * in_hand.transpose()).normalized();
+}
+
+// A 0 → 1 ramp with zero speed at both ends (smoothstep), for s in [0, 1] and clamped outside.
+double Smooth(double s) {
+  s = std::clamp(s, 0.0, 1.0);
+  return s * s * (3.0 - 2.0 * s);
 }
 
 Eigen::Vector3d PlanarDirection(const Eigen::Vector3d& v_H) { return Eigen::Vector3d(v_H.x(), v_H.y(), 0.0).normalized(); }
@@ -106,11 +113,10 @@ bool PivotStrategy::Act(const TrialContext& context, double t_s) {
   const Pose X_HO = world.hand_pose(0).inverse() * world.object_pose();
   switch (stage_) {
     case Stage::kReorient: {
-      const double s = std::min(1.0, t_s / params_.reorient_s);
-      const double smooth = s * s * (3.0 - 2.0 * s);  // zero speed at both ends
-      const Pose X_WH(X_WH_start_.translation(), X_WH_start_.rotation().slerp(smooth, X_WH_pivot_.rotation()));
+      const Pose X_WH(X_WH_start_.translation(),
+                      X_WH_start_.rotation().slerp(Smooth(t_s / params_.reorient_s), X_WH_pivot_.rotation()));
       world.Command(0, {X_WH, context.grip_force_n});
-      if (s >= 1.0 && t_s >= params_.reorient_s + 0.3) {  // and let it settle
+      if (t_s >= params_.reorient_s + 0.3) {  // and let it settle
         X_HO_start_ = X_HO;
         stage_ = Stage::kSwing;
         stage_start_s_ = t_s;
@@ -155,8 +161,7 @@ bool PivotStrategy::Act(const TrialContext& context, double t_s) {
       }
       return true;
     case Stage::kHang: {
-      const double s = std::min(1.0, (t_s - stage_start_s_) / params_.reorient_s);
-      const double smooth = s * s * (3.0 - 2.0 * s);
+      const double smooth = Smooth((t_s - stage_start_s_) / params_.reorient_s);
       world.Command(0, {Pose(X_WH_pivot_.translation(), X_WH_pivot_.rotation().slerp(smooth, X_WH_hang_.rotation())),
                         context.grip_force_n});
       if (t_s - stage_start_s_ > params_.reorient_s + 0.3) stage_ = Stage::kDone;

@@ -100,14 +100,14 @@ TrialRecord RunTrial(const Task& task, const Scene& scene, Strategy& strategy, c
       for (const auto& hull : spec.object.hulls_O) {
         for (const auto& v : hull.vertices) reach_of(v);
       }
-      const double lo = -reach, hi = reach;
-      if (hi - lo > hand.model.max_width_m) {
+      const double width = 2.0 * reach;
+      if (width > hand.model.max_width_m) {
         throw InputError(task.file.string(), "initial.hand_pose",
-                         "the grasp is " + FormatMm(hi - lo) + " wide across the pads, but the gripper " +
+                         "the grasp is " + FormatMm(width) + " wide across the pads, but the gripper " +
                              scene.grippers[0].preset + " of " + scene.file.string() + " opens to " +
                              FormatMm(hand.model.max_width_m));
       }
-      hand.initial_width_m = std::min(hand.model.max_width_m, hi - lo + kSetupClearance_m);
+      hand.initial_width_m = std::min(hand.model.max_width_m, width + kSetupClearance_m);
     }
     spec.hands.push_back(hand);
   }

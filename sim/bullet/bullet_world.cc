@@ -132,10 +132,7 @@ class BulletWorld final : public World {
     return FromBt(X) * X_BO_;
   }
 
-  Pose hand_pose(int hand) const override {
-    const Hand& h = hands_.at(hand);
-    return FromBt(h.palm->getWorldTransform()) * PalmOffset(h.model).inverse();
-  }
+  Pose hand_pose(int hand) const override { return HandPose(hands_.at(hand)); }
 
   void TeleportObject(const Pose& X_WO) override {
     const btTransform X_WB = ToBt(X_WO * X_BO_.inverse());
@@ -235,18 +232,19 @@ class BulletWorld final : public World {
     h.palm->applyCentralForce(force);
     h.palm->applyTorque(torque);
     // Reported about the hand origin, where strategies think of the hand.
-    const btVector3 r_HP = X_WP.getOrigin() - ToBt(hand_pose_of(h).translation());
+    const btVector3 r_HP = X_WP.getOrigin() - ToBt(HandPose(h).translation());
     h.wrench.force_W = FromBt(force);
     h.wrench.torque_W = FromBt(torque + r_HP.cross(force));
   }
 
-  static Pose hand_pose_of(const Hand& h) { return FromBt(h.palm->getWorldTransform()) * PalmOffset(h.model).inverse(); }
+  // Where the hand frame is: the palm's pose less the palm's offset behind the pads.
+  static Pose HandPose(const Hand& h) { return FromBt(h.palm->getWorldTransform()) * PalmOffset(h.model).inverse(); }
 
   // Each finger is pushed towards the other with the grip force (or away, opening); a stiff,
   // damped spring on their mean position keeps the pinch centred on the palm, as a parallel
   // gripper's linkage does, so the object's weight cannot push it off centre.
   void ApplyFingerForces(Hand& h) {
-    const Pose X_WH = hand_pose_of(h);
+    const Pose X_WH = HandPose(h);
     const btVector3 z = ToBt(Eigen::Vector3d(X_WH.rotation() * Eigen::Vector3d::UnitZ()));  // closing axis, world
     const btVector3 origin = ToBt(X_WH.translation());
     const double grip = h.command.grip_force_n > 0.0 ? std::min(h.command.grip_force_n, h.model.max_force_n) : -kOpeningForce_n;

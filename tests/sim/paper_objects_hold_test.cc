@@ -23,18 +23,10 @@ TEST_P(PaperObjectHold, SlipsLessThanOneMillimetreInFiveSeconds) {
   MeshCache meshes;
   const TriangleMesh mesh_O = Transformed(*meshes.Get(task.mesh_path()), task.object.X_MO.inverse());
   const Eigen::Vector3d com_O = VolumeCentroid(mesh_O);
+  const auto found = planning::GraspsForSmallestGripper(mesh_O, com_O, fixtures::GripperPresetNames());
+  const fixtures::GripperModel& gripper = found.gripper;
   std::optional<planning::AntipodalGrasp> grasp;
-  fixtures::GripperModel gripper;
-  for (const char* preset : {"yumi_smart_gripper", "franka_hand", "robotiq_2f85"}) {
-    GripperSpec spec;
-    spec.preset = preset;
-    gripper = fixtures::GripperFromSpec(spec, "test", "grippers[0]");
-    const auto grasps = planning::SampleAntipodalGrasps(mesh_O, com_O, gripper);
-    if (!grasps.empty()) {
-      grasp = grasps.front();
-      break;
-    }
-  }
+  if (!found.grasps.empty()) grasp = found.grasps.front();
   ASSERT_TRUE(grasp) << "no antipodal grasp for " << task.object.id;
 
   WorldSpec spec;
