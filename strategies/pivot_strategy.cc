@@ -81,7 +81,8 @@ std::optional<std::string> PivotStrategy::Plan(const TrialContext& context) {
 
   // The centre of mass in the hand frame, and where it should hang when the turn is done.
   const TriangleMesh mesh_O = Transformed(LoadMesh(task.mesh_path()), task.object.X_MO.inverse());
-  const Eigen::Vector3d com_H = X_OH_i.inverse() * VolumeCentroid(mesh_O);
+  com_O_ = VolumeCentroid(mesh_O);
+  const Eigen::Vector3d com_H = X_OH_i.inverse() * com_O_;
   const Eigen::Vector2d lever(com_H.x(), com_H.y());
   if (lever.norm() < params_.min_lever_m) {
     return "the centre of mass is " + std::to_string(lever.norm() * 1000) +
@@ -96,7 +97,6 @@ std::optional<std::string> PivotStrategy::Plan(const TrialContext& context) {
   // Turn the hand so that its z axis is horizontal (keeping its heading) and down_H points down.
   X_WH_start_ = context.world->hand_pose(0);
   X_WH_pivot_ = Pose(X_WH_start_.translation(), HorizontalAxisWithDown(X_WH_start_, down_H));
-  com_O_ = VolumeCentroid(mesh_O);
 
   const double weight_n = task.object.mass_kg * 9.81;
   const double mu = std::max(task.object.friction, 0.05);
