@@ -28,6 +28,39 @@ int IndexOf(const std::array<const char*, N>& names, const std::string& name) {
   return -1;
 }
 
+ShapePart ParseShapePart(const JsonNode& node) {
+  ShapePart part;
+  const int kinds = node.Has("box_m") + node.Has("cylinder_m") + node.Has("mesh");
+  if (kinds != 1) node.Fail("a shape part needs exactly one of box_m, cylinder_m or mesh");
+  if (const auto box = node.Find("box_m")) {
+    part.kind = ShapePart::Kind::kBox;
+    part.box_size_m = box->Vec3();
+    if ((part.box_size_m.array() <= 0.0).any()) box->Fail("box extents must all be > 0");
+  } else if (const auto cylinder = node.Find("cylinder_m")) {
+    part.kind = ShapePart::Kind::kCylinder;
+    const auto dims = cylinder->Elements();
+    if (dims.size() != 2) cylinder->Fail("expected [diameter, length]");
+    part.cylinder_diameter_m = dims[0].PositiveNumber();
+    part.cylinder_length_m = dims[1].PositiveNumber();
+  } else {
+    part.kind = ShapePart::Kind::kMesh;
+    part.mesh_file = node.At("mesh").NonEmptyString();
+  }
+  if (const auto pose = node.Find("pose")) part.X_BS = pose->PoseValue();
+  return part;
+}
+
+Json ShapePartToJson(const ShapePart& part) {
+  Json j = Json::object();
+  switch (part.kind) {
+    case ShapePart::Kind::kBox: j["box_m"] = internal::Vec3ToJson(part.box_size_m); break;
+    case ShapePart::Kind::kCylinder: j["cylinder_m"] = {part.cylinder_diameter_m, part.cylinder_length_m}; break;
+    case ShapePart::Kind::kMesh: j["mesh"] = part.mesh_file; break;
+  }
+  if (!part.X_BS.IsApprox(Pose(), 0.0)) j["pose"] = internal::PoseToJson(part.X_BS);
+  return j;
+}
+
 LogHeader ParseHeader(const std::string& line, const std::string& where) {
   const Json doc = internal::ParseJson(line, where);
   internal::CheckFormat(doc, "ihmbench.log", 1, where);
@@ -55,6 +88,10 @@ LogHeader ParseHeader(const std::string& line, const std::string& where) {
       if (body.hand < 0) hand.Fail("must be >= 0");
     }
     if (body.role == BodyRole::kObject) ++objects;
+    if (const auto shape = b.Find("shape")) {
+      for (const auto& part : shape->Elements()) body.shape.push_back(ParseShapePart(part));
+    }
+    if (const auto pose = b.Find("pose")) body.X_WB_fixed = pose->PoseValue();
     h.bodies.push_back(body);
   }
   if (objects != 1) {
@@ -199,6 +236,12 @@ std::string LogHeaderToJsonLine(const LogHeader& header) {
   for (const auto& b : header.bodies) {
     Json bj = {{"name", b.name}, {"role", BodyRoleName(b.role)}};
     if (b.role == BodyRole::kHand) bj["hand"] = b.hand;
+    if (!b.shape.empty()) {
+      Json shape = Json::array();
+      for (const auto& part : b.shape) shape.push_back(ShapePartToJson(part));
+      bj["shape"] = shape;
+    }
+    if (b.X_WB_fixed) bj["pose"] = internal::PoseToJson(*b.X_WB_fixed);
     bodies.push_back(bj);
   }
   j["bodies"] = bodies;

@@ -19,11 +19,25 @@ inline constexpr const char* kLogFormat = "ihmbench.log/1";
 enum class BodyRole { kObject, kHand, kFixture, kGround };
 const char* BodyRoleName(BodyRole role);
 
+// One solid of a body's visible geometry, in the body frame B (optional in a log; renderers
+// draw it, the rule checker ignores it). Exactly one of the three kinds.
+struct ShapePart {
+  enum class Kind { kBox, kCylinder, kMesh };
+  Kind kind = Kind::kBox;
+  Eigen::Vector3d box_size_m = Eigen::Vector3d::Zero();  // kBox: full extents
+  double cylinder_diameter_m = 0.0;                      // kCylinder: along the part's z
+  double cylinder_length_m = 0.0;
+  std::string mesh_file;                                 // kMesh: a file assimp reads
+  Pose X_BS;                                             // the part's frame S in the body frame
+};
+
 // Every body that can touch the object, declared once in the header.
 struct LogBody {
   std::string name;  // e.g. "hand0/finger_left"
   BodyRole role = BodyRole::kObject;
   int hand = -1;     // hand index for kHand, -1 otherwise
+  std::vector<ShapePart> shape;    // "shape": what the body looks like; empty when unknown
+  std::optional<Pose> X_WB_fixed;  // "pose": where a body that never moves is (fixtures)
 };
 
 struct LogHeader {

@@ -129,6 +129,19 @@ TrialRecord RunTrial(const Task& task, const Scene& scene, Strategy& strategy, c
   header.dt_s = spec.physics.dt_s * std::max(1, options.log_every_steps);
   header.hold_s = 5.0;
   header.bodies = world->bodies();
+  // What the object looks like, so a renderer needs nothing but the log (render/): the visual
+  // mesh, placed in O. The task file lets it find the contact regions and the desired pose too.
+  for (LogBody& body : header.bodies) {
+    if (body.role != BodyRole::kObject) continue;
+    ShapePart mesh;
+    mesh.kind = ShapePart::Kind::kMesh;
+    mesh.mesh_file = std::filesystem::absolute(task.mesh_path()).lexically_normal().string();
+    mesh.X_BS = task.object.X_MO.inverse();
+    body.shape = {mesh};
+  }
+  if (!task.file.empty()) {
+    header.extra["task_file"] = std::filesystem::absolute(task.file).lexically_normal().string();
+  }
   Recorder recorder(*world, options, header);
 
   const double dt = spec.physics.dt_s;

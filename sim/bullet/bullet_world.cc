@@ -11,14 +11,13 @@
 #include <btBulletDynamicsCommon.h>
 
 #include "core/check.h"
+#include "fixtures/fixture_shape.h"
 
 namespace ihm::sim {
 namespace {
 
 // Torsional friction acts only with a non-zero rolling friction (Bullet quirk).
 constexpr btScalar kRollingFriction = btScalar(1e-6);
-// A corner fixture's walls are this thick (m).
-constexpr double kCornerWallThickness_m = 0.01;
 // Finger coupling (see ApplyFingerForces): N/m and N·s/m on the pads' mean position, and the force
 // that opens a released grip.
 constexpr double kCentringStiffness = 5000.0;
@@ -176,14 +175,17 @@ class BulletWorld final : public World {
   }
 
   std::vector<LogBody> bodies() const override {
-    std::vector<LogBody> out = {{"object", BodyRole::kObject, -1}};
+    std::vector<LogBody> out = {{"object", BodyRole::kObject, -1, {}, {}}};
     for (std::size_t k = 0; k < hands_.size(); ++k) {
-      for (const char* part : {"/palm", "/finger_left", "/finger_right"}) {
-        out.push_back({hands_[k].name + part, BodyRole::kHand, static_cast<int>(k)});
+      const int hand = static_cast<int>(k);
+      const auto& m = hands_[k].model;
+      out.push_back({hands_[k].name + "/palm", BodyRole::kHand, hand, fixtures::PalmShape(m), {}});
+      for (const char* finger : {"/finger_left", "/finger_right"}) {
+        out.push_back({hands_[k].name + finger, BodyRole::kHand, hand, fixtures::FingerShape(m), {}});
       }
     }
     for (const auto& f : spec_.fixtures) {
-      out.push_back({f.name, f.type == "floor" ? BodyRole::kGround : BodyRole::kFixture, -1});
+      out.push_back({f.name, f.type == "floor" ? BodyRole::kGround : BodyRole::kFixture, -1, fixtures::FixtureShape(f), f.X_WF});
     }
     return out;
   }
@@ -200,19 +202,12 @@ class BulletWorld final : public World {
   }
 
  private:
-  // Along the hand's x axis: the fingers' front edge is at +pad/2, their back (and the palm's
-  // front) finger_length behind it.
-  static double FingerCentreX(const fixtures::GripperModel& m) { return m.pad_size_m.x() / 2 - m.finger_length_m / 2; }
-  static Pose PalmOffset(const fixtures::GripperModel& m) {
-    return Pose::FromTranslation({m.pad_size_m.x() / 2 - m.finger_length_m - m.palm_size_m.x() / 2, 0, 0});
-  }
-
   // The wrist: a critically damped PD on the palm's pose towards the commanded one, with the
   // command's own velocity fed forward, its force and torque capped at the arm's limits.
   void DriveWrist(Hand& h) {
     const double dt = spec_.physics.dt_s;
     const fixtures::GripperModel& m = h.model;
-    const btTransform target = ToBt(h.command.X_WH * PalmOffset(m));
+    const btTransform target = ToBt(h.command.X_WH * fixtures::X_HPalm(m));
     const btTransform previous = h.previous_target.value_or(target);
     h.previous_target = target;
     const btVector3 v_target = (target.getOrigin() - previous.getOrigin()) / btScalar(dt);
@@ -238,7 +233,7 @@ class BulletWorld final : public World {
   }
 
   // Where the hand frame is: the palm's pose less the palm's offset behind the pads.
-  static Pose HandPose(const Hand& h) { return FromBt(h.palm->getWorldTransform()) * PalmOffset(h.model).inverse(); }
+  static Pose HandPose(const Hand& h) { return FromBt(h.palm->getWorldTransform()) * fixtures::X_HPalm(h.model).inverse(); }
 
   // Each finger is pushed towards the other with the grip force (or away, opening); a stiff,
   // damped spring on their mean position keeps the pinch centred on the palm, as a parallel
@@ -392,19 +387,19 @@ class BulletWorld final : public World {
     palm_shape->initializePolyhedralFeatures();
     // The palm stands for the arm's flange: the wrist's mass and inertia, driven by DriveWrist.
     const btScalar inertia = btScalar(m.wrist_inertia_kg_m2);
-    h.palm = AddBody(std::move(palm_shape), btScalar(m.wrist_mass_kg), ToBt(spec.X_WH * PalmOffset(m)), h.name + "/palm",
+    h.palm = AddBody(std::move(palm_shape), btScalar(m.wrist_mass_kg), ToBt(spec.X_WH * fixtures::X_HPalm(m)), h.name + "/palm",
                      btVector3(inertia, inertia, inertia), true);
     h.palm->setFriction(btScalar(m.pad_friction));
     const double half_open = std::min(spec.initial_width_m, m.max_width_m) / 2;
     for (int side = 0; side < 2; ++side) {
       // Finger 0 (left) on −z, finger 1 (right) on +z; each pad's inner face at ±half_open.
       const double sign = side == 0 ? -1.0 : 1.0;
-      auto pad = std::make_unique<btBoxShape>(ToBt(Eigen::Vector3d(m.finger_length_m, m.pad_size_m.y(), m.pad_size_m.z()) / 2));
+      auto pad = std::make_unique<btBoxShape>(ToBt(fixtures::FingerBoxSize(m) / 2));
       pad->setMargin(Margin());
       // Polyhedral features let SAT clip a face contact into a multi-point patch; with one
       // point per pad the object pivots freely about it.
       pad->initializePolyhedralFeatures();
-      const Pose X_HF = Pose::FromTranslation({FingerCentreX(m), 0, sign * (half_open + m.pad_size_m.z() / 2)});
+      const Pose X_HF = Pose::FromTranslation({fixtures::FingerCentreX(m), 0, sign * (half_open + m.pad_size_m.z() / 2)});
       btRigidBody* finger = AddBody(std::move(pad), btScalar(m.finger_mass_kg), ToBt(spec.X_WH * X_HF),
                                     h.name + (side == 0 ? "/finger_left" : "/finger_right"), {}, true);
       finger->setFriction(btScalar(m.pad_friction));
@@ -415,8 +410,8 @@ class BulletWorld final : public World {
       // centre, so the slider position is how far the finger has closed: 0 to half the stroke.
       const btQuaternion x_to_closing = sign < 0 ? btQuaternion(btVector3(0, 1, 0), btScalar(-M_PI / 2))
                                                  : btQuaternion(btVector3(0, 1, 0), btScalar(M_PI / 2));
-      const btTransform X_PalmH = ToBt(PalmOffset(m).inverse());
-      const Eigen::Vector3d open_centre_H(FingerCentreX(m), 0, sign * (m.max_width_m / 2 + m.pad_size_m.z() / 2));
+      const btTransform X_PalmH = ToBt(fixtures::X_HPalm(m).inverse());
+      const Eigen::Vector3d open_centre_H(fixtures::FingerCentreX(m), 0, sign * (m.max_width_m / 2 + m.pad_size_m.z() / 2));
       const btTransform frame_in_palm = X_PalmH * btTransform(x_to_closing, ToBt(open_centre_H));
       const btTransform frame_in_finger(x_to_closing, btVector3(0, 0, 0));
       auto* slider = new btSliderConstraint(*h.palm, *finger, frame_in_palm, frame_in_finger, true);
@@ -440,24 +435,29 @@ class BulletWorld final : public World {
     return box;
   }
 
-  // Shapes by type as core/scene.h describes them.
+  std::unique_ptr<btConvexShape> PartShape(const ShapePart& part) {
+    if (part.kind != ShapePart::Kind::kCylinder) return Box(part.box_size_m);
+    const double r = part.cylinder_diameter_m / 2;
+    auto cylinder = std::make_unique<btCylinderShapeZ>(ToBt(Eigen::Vector3d(r, r, part.cylinder_length_m / 2)));
+    cylinder->setMargin(Margin());
+    return cylinder;
+  }
+
+  // Shapes by type as fixtures/fixture_shape.h defines them; a single centred part goes in as it
+  // is (a compound would only add a level of collision dispatch).
   void BuildFixture(const FixtureSpec& f) {
+    const std::vector<ShapePart> parts = fixtures::FixtureShape(f);
     std::unique_ptr<btCollisionShape> shape;
-    if (f.type == "peg") {
-      auto cylinder = std::make_unique<btCylinderShapeZ>(ToBt(Eigen::Vector3d(f.size_m.x(), f.size_m.x(), f.size_m.z()) / 2));
-      cylinder->setMargin(Margin());
-      shape = std::move(cylinder);
-    } else if (f.type == "corner") {
-      const double t = kCornerWallThickness_m, h = f.size_m.z();
-      auto corner = std::make_unique<btCompoundShape>();
-      std::unique_ptr<btBoxShape> along_x = Box({f.size_m.x(), t, h}), along_y = Box({t, f.size_m.y(), h});
-      corner->addChildShape(btTransform(btQuaternion::getIdentity(), ToBt(Eigen::Vector3d(f.size_m.x() / 2, t / 2, h / 2))), along_x.get());
-      corner->addChildShape(btTransform(btQuaternion::getIdentity(), ToBt(Eigen::Vector3d(t / 2, f.size_m.y() / 2, h / 2))), along_y.get());
-      shapes_.push_back(std::move(along_x));
-      shapes_.push_back(std::move(along_y));
-      shape = std::move(corner);
+    if (parts.size() == 1 && parts[0].X_BS.IsApprox(Pose(), 0.0)) {
+      shape = PartShape(parts[0]);
     } else {
-      shape = Box(f.size_m);
+      auto compound = std::make_unique<btCompoundShape>();
+      for (const ShapePart& part : parts) {
+        std::unique_ptr<btConvexShape> child = PartShape(part);
+        compound->addChildShape(ToBt(part.X_BS), child.get());
+        shapes_.push_back(std::move(child));
+      }
+      shape = std::move(compound);
     }
     btRigidBody* body = AddBody(std::move(shape), 0, ToBt(f.X_WF), f.name);
     body->setFriction(btScalar(f.friction));

@@ -123,6 +123,12 @@ TEST(Log, MalformedHeadersAndStepsAreRejected) {
        "field 'contacts[0].normal_force_n': must be >= 0"},
       {"undeclared hand", ExampleHeader(), Replace(ExampleStep(), "\"grippers\": [{\"hand\": 0", "\"grippers\": [{\"hand\": 5"),
        "field 'grippers[0].hand': no body of hand 5 is declared"},
+      {"shape kind", Replace(ExampleHeader(), "\"role\": \"fixture\"", "\"role\": \"fixture\", \"shape\": [{\"box_m\": [1, 1, 1], \"mesh\": \"t.obj\"}]"),
+       ExampleStep(), "field 'bodies[5].shape[0]': a shape part needs exactly one of box_m, cylinder_m or mesh"},
+      {"shape size", Replace(ExampleHeader(), "\"role\": \"fixture\"", "\"role\": \"fixture\", \"shape\": [{\"box_m\": [1, 0, 1]}]"),
+       ExampleStep(), "field 'bodies[5].shape[0].box_m': box extents must all be > 0"},
+      {"cylinder", Replace(ExampleHeader(), "\"role\": \"fixture\"", "\"role\": \"fixture\", \"shape\": [{\"cylinder_m\": [0.02]}]"),
+       ExampleStep(), "field 'bodies[5].shape[0].cylinder_m': expected [diameter, length]"},
       {"quaternion", ExampleHeader(), Replace(ExampleStep(), "\"orientation_wxyz\": [1, 0, 0, 0]", "\"orientation_wxyz\": [0, 0, 0, 0]"),
        "field 'poses.object.orientation_wxyz': not a unit quaternion (norm 0"},
   };
@@ -136,6 +142,50 @@ TEST(Log, MalformedHeadersAndStepsAreRejected) {
     });
     EXPECT_NE(message.find(c.expected), std::string::npos) << c.name << ": " << message;
   }
+}
+
+TEST(Log, BodyShapesAndFixedPosesRoundTrip) {
+  LogHeader header;
+  header.task = "t";
+  header.engine = "bullet";
+  header.dt_s = 0.01;
+  LogBody object;
+  object.name = "object";
+  ShapePart mesh;
+  mesh.kind = ShapePart::Kind::kMesh;
+  mesh.mesh_file = "data/ycb/009_gelatin_box/textured.obj";
+  mesh.X_BS = Pose::FromTranslation({0.01, 0.0, 0.0});
+  object.shape = {mesh};
+  LogBody peg;
+  peg.name = "peg";
+  peg.role = BodyRole::kFixture;
+  ShapePart cylinder;
+  cylinder.kind = ShapePart::Kind::kCylinder;
+  cylinder.cylinder_diameter_m = 0.02;
+  cylinder.cylinder_length_m = 0.1;
+  ShapePart box;
+  box.box_size_m = {0.1, 0.2, 0.3};
+  peg.shape = {cylinder, box};
+  peg.X_WB_fixed = Pose::FromTranslation({0.5, 0.1, 0.05});
+  header.bodies = {object, peg};
+  const fs::path file = Temp("ihm_log_shapes.jsonl", LogHeaderToJsonLine(header) + "\n");
+  const LogReader reader(file);
+  const LogHeader& back = reader.header();
+  ASSERT_EQ(back.bodies.size(), 2u);
+  ASSERT_EQ(back.bodies[0].shape.size(), 1u);
+  EXPECT_EQ(back.bodies[0].shape[0].kind, ShapePart::Kind::kMesh);
+  EXPECT_EQ(back.bodies[0].shape[0].mesh_file, mesh.mesh_file);
+  EXPECT_TRUE(back.bodies[0].shape[0].X_BS.IsApprox(mesh.X_BS));
+  EXPECT_FALSE(back.bodies[0].X_WB_fixed.has_value());
+  ASSERT_EQ(back.bodies[1].shape.size(), 2u);
+  EXPECT_EQ(back.bodies[1].shape[0].kind, ShapePart::Kind::kCylinder);
+  EXPECT_DOUBLE_EQ(back.bodies[1].shape[0].cylinder_diameter_m, 0.02);
+  EXPECT_DOUBLE_EQ(back.bodies[1].shape[0].cylinder_length_m, 0.1);
+  EXPECT_TRUE(back.bodies[1].shape[1].box_size_m.isApprox(box.box_size_m));
+  ASSERT_TRUE(back.bodies[1].X_WB_fixed.has_value());
+  EXPECT_TRUE(back.bodies[1].X_WB_fixed->IsApprox(*peg.X_WB_fixed));
+  // The shapes are not "extra": writing the header again gives the same line.
+  EXPECT_EQ(LogHeaderToJsonLine(back), LogHeaderToJsonLine(header));
 }
 
 TEST(Log, TimeGoingBackIsRejected) {

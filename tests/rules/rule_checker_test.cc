@@ -5,6 +5,7 @@
 #include <functional>
 #include <random>
 #include <set>
+#include <tuple>
 
 #include <gtest/gtest.h>
 
@@ -23,11 +24,19 @@ class Scenario {
     header_.engine = "test";
     header_.dt_s = kDt;
     header_.hold_s = 5.0;
-    header_.bodies = {{"object", BodyRole::kObject, -1},       {"hand0/palm", BodyRole::kHand, 0},
-                      {"hand0/finger_left", BodyRole::kHand, 0}, {"hand0/finger_right", BodyRole::kHand, 0},
-                      {"hand1/palm", BodyRole::kHand, 1},        {"hand1/finger_left", BodyRole::kHand, 1},
-                      {"hand1/finger_right", BodyRole::kHand, 1}, {"table", BodyRole::kFixture, -1},
-                      {"ground", BodyRole::kGround, -1}};
+    const std::vector<std::tuple<const char*, BodyRole, int>> bodies = {
+        {"object", BodyRole::kObject, -1},       {"hand0/palm", BodyRole::kHand, 0},
+        {"hand0/finger_left", BodyRole::kHand, 0}, {"hand0/finger_right", BodyRole::kHand, 0},
+        {"hand1/palm", BodyRole::kHand, 1},        {"hand1/finger_left", BodyRole::kHand, 1},
+        {"hand1/finger_right", BodyRole::kHand, 1}, {"table", BodyRole::kFixture, -1},
+        {"ground", BodyRole::kGround, -1}};
+    for (const auto& [name, role, hand] : bodies) {
+      LogBody body;
+      body.name = name;
+      body.role = role;
+      body.hand = hand;
+      header_.bodies.push_back(body);
+    }
   }
 
   // Appends `duration` seconds of `phase`, grasped and still unless `edit` changes the step.
