@@ -8,10 +8,11 @@ add_executable(ihmbench
   tasks_generate_command.cc
   check_command.cc
   demo_command.cc
+  render_command.cc
   report_command.cc
   run_command.cc
   score_command.cc
   task_index.cc
 )
-target_link_libraries(ihmbench PRIVATE ihm::core ihm::scoring ihm::rules ihm::sim ihm::strategies ihm::planning CLI11::CLI11 ihm_warnings)
+target_link_libraries(ihmbench PRIVATE ihm::core ihm::scoring ihm::rules ihm::sim ihm::strategies ihm::planning ihm::render CLI11::CLI11 ihm_warnings)
 target_compile_definitions(ihmbench PRIVATE IHM_SOURCE_ROOT="${IHM_SOURCE_ROOT}")

@@ -1,6 +1,7 @@
 #pragma once
 // The CLI's commands, each filled from flags by main.cc and returning the process exit code:
 // 0 success, 2 bad input (InputError, printed as one line by main), 1 internal failure.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -77,6 +78,7 @@ struct RunCommandOptions {
   double setup_noise_rad = 0.0;
   double initial_hold_s = 5.0;  // shorter holds break the protocol on purpose (rule stress tests)
   double final_hold_s = 5.0;
+  std::string video_file;       // render each trial to FILE (FILE-<i>.mp4 when several)
 };
 int RunRun(const RunCommandOptions& options);
 
@@ -88,6 +90,24 @@ struct ObjectsOptions {
   bool generate_hulls = false;  // write collision_ihm_K.stl beside each mesh first
 };
 int RunObjects(const ObjectsOptions& options);
+
+// ihmbench render: exit 0, 2 for bad input, 1 when this machine cannot render (no EGL display).
+struct RenderCommandOptions {
+  std::string log_file;
+  std::string out_file;            // .mp4: the video; .png: a contact sheet, or one frame with at_s
+  std::string sheet_file;          // a contact sheet besides a video
+  std::optional<double> at_s;
+  std::string camera = "front";    // front, side, top, follow, or a camera of the scene
+  std::string size = "640x480";
+  int fps = 30;
+  double speed = 1.0;              // 0.25: four times slower than real time
+  std::string task;                // default: the log's task_file, or a shipped task of its name
+  std::string scene_file;          // for scene cameras; default: the log's scene_file
+  std::string gl_platform = "auto";
+};
+int RunRender(const RenderCommandOptions& options);
+// The same, with RenderError left to the caller.
+int RenderLog(const RenderCommandOptions& options);
 
 struct DemoOptions {
   std::string out_dir = "demo-out";

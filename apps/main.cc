@@ -103,6 +103,24 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--final-hold-s", run.final_hold_s, "Final hold (the protocol: 5 s; shorter to test the rules)")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
 
+  run_cmd->add_option("--video", run.video_file, "Render each trial to this MP4 (as ihmbench render does)");
+
+  RenderCommandOptions render;
+  CLI::App* render_cmd = app.add_subcommand("render", "Replay a log into an MP4 video or PNG stills (headless, EGL)");
+  render_cmd->add_option("log", render.log_file, "ihmbench.log/1 file")->required()->check(CLI::ExistingFile);
+  render_cmd->add_option("--out", render.out_file, "trial.mp4 (video) or sheet.png (4 key moments; one frame with --at)")
+      ->required();
+  render_cmd->add_option("--sheet", render.sheet_file, "Also write a contact sheet (PNG)");
+  render_cmd->add_option("--at", render.at_s, "Time of the single frame a .png --out gets (s)");
+  render_cmd->add_option("--camera", render.camera, "front, side, top, follow, or a camera of the scene")->capture_default_str();
+  render_cmd->add_option("--size", render.size, "WIDTHxHEIGHT in pixels")->capture_default_str();
+  render_cmd->add_option("--fps", render.fps, "Video frames per second")->capture_default_str();
+  render_cmd->add_option("--speed", render.speed, "Playback speed (1 real time, 0.25 four times slower)")->capture_default_str();
+  render_cmd->add_option("--task", render.task, "The log's task (file or shipped name), when the log does not lead to it");
+  render_cmd->add_option("--scene", render.scene_file, "Scene file whose cameras --camera may name");
+  render_cmd->add_option("--gl-platform", render.gl_platform, "EGL platform: auto, device (GPU) or surfaceless (Mesa)")
+      ->capture_default_str();
+
   ObjectsOptions objects;
   CLI::App* objects_cmd = app.add_subcommand("objects", "Shipped objects: collision hulls and their distance from the visual mesh");
   objects_cmd->add_option("--ycb", objects.ycb_dir, "Folder of YCB objects (default: the shipped data/ycb)");
@@ -134,6 +152,7 @@ int main(int argc, char** argv) {
     if (objects_cmd->parsed()) return RunObjects(objects);
     if (check_cmd->parsed()) return RunCheck(check);
     if (run_cmd->parsed()) return RunRun(run);
+    if (render_cmd->parsed()) return RunRender(render);
     if (demo_cmd->parsed()) return RunDemo(demo);
   } catch (const ihm::InputError& e) {
     std::fprintf(stderr, "%s\n", e.what());

@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <fstream>
 #include <cstring>
+#include <string>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -42,11 +43,23 @@ struct Corner {
   aiVector3D position;
   Key3 normal_bits;
   int position_group;
+  aiVector3D uv;
 };
 
-}  // namespace
+// The diffuse map of the first material that has one, relative to the mesh file.
+std::filesystem::path DiffuseTexture(const aiScene& scene, const std::filesystem::path& file) {
+  for (unsigned m = 0; m < scene.mNumMaterials; ++m) {
+    aiString path;
+    if (scene.mMaterials[m]->GetTexture(aiTextureType_DIFFUSE, 0, &path) != AI_SUCCESS) continue;
+    // The YCB .mtl files end "map_Kd texture_map.png " with a space that assimp keeps.
+    std::string name = path.C_Str();
+    name.erase(name.find_last_not_of(" \t\r") + 1);
+    if (!name.empty()) return file.parent_path() / name;
+  }
+  return {};
+}
 
-TriangleMesh LoadMesh(const std::filesystem::path& file, MeshLoadReport* report) {
+TexturedMesh Load(const std::filesystem::path& file, MeshLoadReport* report) {
   const std::string name = file.string();
   std::error_code ec;
   if (!std::filesystem::is_regular_file(file, ec)) {
@@ -79,6 +92,7 @@ TriangleMesh LoadMesh(const std::filesystem::path& file, MeshLoadReport* report)
         const auto [it, inserted] =
             group_of_position.try_emplace(BitsOf(c.position), static_cast<int>(group_of_position.size()));
         c.position_group = it->second;
+        c.uv = mesh->HasTextureCoords(0) ? mesh->mTextureCoords[0][i] : aiVector3D(0, 0, 0);
         corners.push_back(c);
       }
     }
@@ -107,7 +121,12 @@ TriangleMesh LoadMesh(const std::filesystem::path& file, MeshLoadReport* report)
   };
   std::unordered_map<VertexKey, int, VertexKeyHash> vertex_of_key;
 
-  TriangleMesh out;
+  TexturedMesh textured;
+  textured.texture_file = DiffuseTexture(*scene, file);
+  bool has_uv = false;
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) has_uv = has_uv || scene->mMeshes[m]->HasTextureCoords(0);
+  if (has_uv) textured.face_uv.resize(corners.size() / 3);
+  TriangleMesh& out = textured.mesh;
   out.faces.resize(corners.size() / 3);
   for (std::size_t i = 0; i < corners.size(); ++i) {
     const Corner& c = corners[i];
@@ -118,6 +137,7 @@ TriangleMesh LoadMesh(const std::filesystem::path& file, MeshLoadReport* report)
       out.vertices.emplace_back(c.position.x, c.position.y, c.position.z);
     }
     out.faces[i / 3][i % 3] = it->second;
+    if (has_uv) textured.face_uv[i / 3][i % 3] = Eigen::Vector2f(c.uv.x, c.uv.y);
   }
 
   if (report != nullptr) {
@@ -128,7 +148,17 @@ TriangleMesh LoadMesh(const std::filesystem::path& file, MeshLoadReport* report)
       if (f[0] == f[1] || f[0] == f[2] || f[1] == f[2]) ++report->degenerate_faces;
     }
   }
-  return out;
+  return textured;
+}
+
+}  // namespace
+
+TriangleMesh LoadMesh(const std::filesystem::path& file, MeshLoadReport* report) {
+  return Load(file, report).mesh;
+}
+
+TexturedMesh LoadTexturedMesh(const std::filesystem::path& file, MeshLoadReport* report) {
+  return Load(file, report);
 }
 
 void WriteStl(const TriangleMesh& mesh, const std::filesystem::path& file) {

@@ -1,5 +1,9 @@
 #pragma once
+#include <array>
 #include <filesystem>
+#include <vector>
+
+#include <Eigen/Core>
 
 #include "core/mesh.h"
 
@@ -20,6 +24,15 @@ struct MeshLoadReport {
 // mesh stays manifold and its vertex count equals the OBJ `v` count.
 // Throws InputError naming the file when it is missing, unreadable or holds no triangles.
 TriangleMesh LoadMesh(const std::filesystem::path& file, MeshLoadReport* report = nullptr);
+
+// A mesh as a renderer draws it: LoadMesh's triangles (same faces, same order, so a task's face
+// indices name the same triangles) with the file's texture coordinates per corner.
+struct TexturedMesh {
+  TriangleMesh mesh;
+  std::vector<std::array<Eigen::Vector2f, 3>> face_uv;  // per face; empty when the file has none
+  std::filesystem::path texture_file;                    // the diffuse map, empty when none
+};
+TexturedMesh LoadTexturedMesh(const std::filesystem::path& file, MeshLoadReport* report = nullptr);
 
 // Writes a binary STL (float32, as the format has it); throws InputError when it cannot.
 void WriteStl(const TriangleMesh& mesh, const std::filesystem::path& file);

@@ -142,6 +142,9 @@ TrialRecord RunTrial(const Task& task, const Scene& scene, Strategy& strategy, c
   if (!task.file.empty()) {
     header.extra["task_file"] = std::filesystem::absolute(task.file).lexically_normal().string();
   }
+  if (!scene.file.empty()) {
+    header.extra["scene_file"] = std::filesystem::absolute(scene.file).lexically_normal().string();
+  }
   Recorder recorder(*world, options, header);
 
   const double dt = spec.physics.dt_s;

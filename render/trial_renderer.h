@@ -1,0 +1,92 @@
+#pragma once
+// Replays an ihmbench.log/1 (never re-simulates it) into frames, MP4 videos and contact sheets:
+// the bodies as the log's shapes describe them, contacts with force arrows, the task's contact
+// regions on the object, a ghost of the desired hand pose, the phase and time, and a red frame
+// while a rule violation is active.
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/log.h"
+#include "core/pose.h"
+#include "core/scene.h"
+#include "render/egl_context.h"
+#include "render/image.h"
+
+namespace ihm::render {
+
+enum class CameraPreset {
+  kFront,   // from in front of the robot (+x), a little above and to the side
+  kSide,    // from the robot's right (−y)
+  kTop,     // straight down, x up in the image
+  kFollow,  // the front view, aimed at the manipulating hand as it moves
+  kScene,   // a camera of the scene file (`scene_camera`)
+};
+// "front", "side", "top", "follow"; nullopt for another name (which may be a scene camera's).
+std::optional<CameraPreset> ParseCameraPreset(const std::string& name);
+
+// What the log cannot say, found by the caller in the task and the rule checker's verdict.
+struct TrialOverlays {
+  std::vector<int> initial_region_faces;  // triangles of the object's mesh (the task's C_i)
+  std::vector<int> desired_region_faces;  // the task's C_d
+  std::optional<Pose> X_OH_desired;       // the task's H_d: a ghost of hand 0 placed there
+  struct Violation {
+    double t_start_s = 0.0;
+    double t_end_s = 0.0;
+    std::string label;  // e.g. "R-hold: the object slid 4 mm in the final hold"
+  };
+  std::vector<Violation> violations;
+  std::string title;  // a line at the top, e.g. the task's name
+};
+
+// A hand's look when the log gives no shape for its bodies (a real robot's log with only the
+// palm's pose): parts in the hand frame H, and the fingers drawn from the logged width.
+struct FallbackHand {
+  std::vector<ShapePart> palm_H;
+  Eigen::Vector3d finger_box_m{0.045, 0.012, 0.006};  // length, across, thickness (closing z)
+  double finger_centre_x_m = -0.0125;                  // along H's x
+};
+
+struct RenderOptions {
+  int width = 640;
+  int height = 480;
+  int fps = 30;
+  double speed = 1.0;  // 1 real time, 0.25 four times slower
+  CameraPreset camera = CameraPreset::kFront;
+  CameraSpec scene_camera;  // for kScene
+  GlPlatform platform = GlPlatform::kAuto;
+  // Overrides the log's object mesh when set (or gives one to a log without), placed at X_OM:
+  // the mesh file's frame M in the object frame O.
+  std::filesystem::path object_mesh;
+  Pose X_OM;
+  FallbackHand fallback_hand;
+};
+
+class TrialRenderer {
+ public:
+  // Loads the meshes and textures and makes the GL context. Throws InputError (a missing mesh, a
+  // log without steps) naming `log_name`, and RenderError when the machine cannot render.
+  TrialRenderer(const LogHeader& header, std::vector<LogStep> steps, TrialOverlays overlays, RenderOptions options,
+                std::string log_name);
+  ~TrialRenderer();
+
+  double start_s() const;
+  double end_s() const;
+  const std::string& gl_description() const;
+
+  // The frame at time t (the last logged step at or before it).
+  RgbImage FrameAt(double t_s);
+  // Frames from start to end at options.fps and options.speed; returns how many were written.
+  int WriteVideo(const std::filesystem::path& file);
+  // Four key moments side by side, 2 × 2: end of setup, end of the initial hold, mid-execution,
+  // end of the final hold (a missing phase leaves its tile blank with a note).
+  RgbImage ContactSheet();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace ihm::render
