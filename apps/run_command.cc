@@ -18,9 +18,10 @@
 namespace ihm::apps {
 namespace {
 
-std::filesystem::path TrialLogPath(const std::filesystem::path& log, int trial, int trials) {
-  if (trials == 1) return log;
-  return log.parent_path() / (log.stem().string() + "-" + std::to_string(trial) + log.extension().string());
+// FILE itself for one trial, FILE-<i>.ext for trial i of several.
+std::filesystem::path PerTrialPath(const std::filesystem::path& file, int trial, int trials) {
+  if (trials == 1) return file;
+  return file.parent_path() / (file.stem().string() + "-" + std::to_string(trial) + file.extension().string());
 }
 
 // The rule checker's verdict becomes the outcome: violation beats dropped beats success.
@@ -50,6 +51,9 @@ int RunRun(const RunCommandOptions& options) {
                         ? ReadTask(options.task_file)
                         : FindTask(LoadTaskIndex({(DataRoot() / "scenes" / "tasks").string()}), options.task_file, "--task");
   const Scene scene = ReadScene(options.scene_file);
+  if (!options.video_file.empty() && std::filesystem::path(options.video_file).extension() != ".mp4") {
+    throw InputError("--video", "", "expected a .mp4 file, got \"" + options.video_file + "\"");
+  }
   if (scene.engine != Engine::kBullet) {
     throw InputError(options.scene_file, "engine", "only \"bullet\" scenes run yet");
   }
@@ -70,10 +74,22 @@ int RunRun(const RunCommandOptions& options) {
     // The rule checker reads the log, so there always is one; a temporary one unless asked for.
     const std::filesystem::path log = options.log_file.empty()
                                           ? std::filesystem::temp_directory_path() / ("ihmbench-run-" + std::to_string(::getpid()) + ".jsonl")
-                                          : TrialLogPath(options.log_file, i, options.trials);
+                                          : PerTrialPath(options.log_file, i, options.trials);
     trial.log_file = log;
     TrialRecord record = strategies::RunTrial(task, scene, *strategy, params, sim::MakeBulletWorld, trial, meshes);
     ApplyVerdict(rules::CheckLog(log), &record);
+    if (!options.video_file.empty()) {
+      RenderCommandOptions video;
+      video.log_file = log.string();
+      video.out_file = PerTrialPath(options.video_file, i, options.trials).string();
+      video.task = task.file.empty() ? task.name : task.file.string();
+      // A video that cannot be made is reported; the trial's results still count.
+      try {
+        RunRender(video);
+      } catch (const InputError& e) {
+        std::fprintf(stderr, "trial %d: no video: %s\n", i, e.what());
+      }
+    }
     if (options.log_file.empty()) std::filesystem::remove(log);
     scorer.Score(task, &record, std::filesystem::current_path());
     const TrialMetrics m = record.metrics.value_or(TrialMetrics{});

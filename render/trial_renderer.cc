@@ -47,6 +47,13 @@ Eigen::Vector3f Direction(CameraPreset preset) {
   }
 }
 
+// How many characters of the 2× font fit in `pixels`.
+std::size_t LabelFits(int pixels) {
+  std::size_t n = 1;
+  while (LabelWidth(std::string(n + 1, 'M')) <= pixels) ++n;
+  return n;
+}
+
 std::string Fixed(double value, int decimals) {
   char text[32];
   std::snprintf(text, sizeof text, "%.*f", decimals, value);
@@ -395,10 +402,21 @@ struct TrialRenderer::Impl {
     if (!overlays.title.empty()) DrawLabel(out, 8, 8 + 22, overlays.title, kText, 1);
     if (const auto* v = ActiveViolation(step.t_s)) {
       DrawBorder(out, kViolationRed, 6);
-      std::string label = v->label;
-      const std::size_t fits = static_cast<std::size_t>(std::max(4, (out->width - 24) / 12));
-      if (label.size() > fits) label = label.substr(0, fits - 3) + "...";
-      DrawLabel(out, 12, out->height - 12 - 20, label, kViolationRed);
+      // Up to two lines along the bottom, broken at a space; the rest is elided.
+      const std::size_t fits = std::max<std::size_t>(8, LabelFits(out->width - 24));
+      std::vector<std::string> lines;
+      std::string rest = v->label;
+      while (!rest.empty() && lines.size() < 2) {
+        std::size_t cut = rest.size() <= fits ? rest.size() : rest.rfind(' ', fits);
+        if (cut == std::string::npos || cut == 0) cut = std::min(fits, rest.size());
+        lines.push_back(rest.substr(0, cut));
+        rest = rest.substr(std::min(rest.size(), cut + 1));
+      }
+      if (!rest.empty()) lines.back() = lines.back().substr(0, fits - 3) + "...";
+      for (std::size_t k = 0; k < lines.size(); ++k) {
+        const int y = out->height - 12 - static_cast<int>(lines.size() - k) * 22;
+        DrawLabel(out, 12, y, lines[k], kViolationRed);
+      }
     }
   }
 };
@@ -463,7 +481,8 @@ RgbImage TrialRenderer::ContactSheet() {
   for (std::size_t k = 0; k < moments.size(); ++k) {
     const int x = static_cast<int>(k % 2) * w, y = static_cast<int>(k / 2) * h;
     RgbImage tile = moments[k].second ? FrameAt(*moments[k].second) : RgbImage(w, h, Rgb{70, 70, 76});
-    DrawLabel(&tile, 8, h - 8 - 20, moments[k].second ? moments[k].first : moments[k].first + ": NOT IN THE LOG", kText);
+    const std::string label = moments[k].second ? moments[k].first : moments[k].first + ": NOT IN THE LOG";
+    DrawLabel(&tile, std::max(8, w - 8 - LabelWidth(label)), 8, label, kText);
     Blit(tile, x, y, &sheet);
   }
   return sheet;

@@ -50,6 +50,8 @@ struct VideoWriter::Impl {
     int rc = avcodec_send_frame(codec, f);
     if (rc < 0) throw RenderError("H.264 encoder refused a frame: " + AvError(rc));
     while ((rc = avcodec_receive_packet(codec, packet)) >= 0) {
+      // Every frame lasts one tick: without a duration the MP4's edit list drops the last frame.
+      packet->duration = 1;
       av_packet_rescale_ts(packet, codec->time_base, stream->time_base);
       packet->stream_index = stream->index;
       rc = av_interleaved_write_frame(format, packet);
@@ -175,7 +177,7 @@ VideoInfo ProbeVideo(const std::filesystem::path& file) {
   };
   while (av_read_frame(format, cleanup.packet) >= 0) {
     if (cleanup.packet->stream_index == index) {
-      avcodec_send_packet(cleanup.codec, cleanup.packet);
+      while (avcodec_send_packet(cleanup.codec, cleanup.packet) == AVERROR(EAGAIN)) drain();
       drain();
     }
     av_packet_unref(cleanup.packet);

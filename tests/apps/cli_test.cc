@@ -330,6 +330,59 @@ TEST(Cli, RunsATrialInBulletChecksAndScoresIt) {
   }
 }
 
+TEST(Cli, RendersLogsIntoVideosAndStills) {
+  const fs::path dir = BrokenDir();
+  const std::string dir_s = dir.string();
+  // A hand-written log (two steps, only the palm's pose): the task is found by its name, the hand
+  // drawn from the fallback, the R-hold violation framed in red.
+  Result r = RunIhmbench("render tests/data/formats/log.example.jsonl --out '" + dir_s + "/example.mp4' --sheet '" + dir_s +
+                         "/example.png' --size 320x240");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("frames at 30 fps, 320x240"), std::string::npos) << r.out;
+  EXPECT_GT(fs::file_size(dir / "example.mp4"), 1000u);
+  EXPECT_GT(fs::file_size(dir / "example.png"), 1000u);
+
+  // A torn last line: rendered up to it, and said so.
+  const std::string example = ReadAll(kRoot / "tests" / "data" / "formats" / "log.example.jsonl");
+  std::ofstream(dir / "torn.jsonl") << example.substr(0, example.size() - 30);
+  r = RunIhmbench("render '" + dir_s + "/torn.jsonl' --out '" + dir_s + "/torn.png' --at 0");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("cut short"), std::string::npos) << r.err;
+
+  // A trial rendered as it runs, its log checked and its video written beside the results.
+  r = RunIhmbench("run --task paper/level3/009_gelatin_box-task2 --scene scenes/open_air.json --initial-hold-s 0.5 "
+                  "--final-hold-s 0.5 --out '" + dir_s + "/results.jsonl' --video '" + dir_s + "/trial.mp4'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("wrote " + dir_s + "/trial.mp4"), std::string::npos) << r.out;
+  EXPECT_EQ(CountLines(ReadAll(dir / "results.jsonl")), 1);
+
+  for (const std::string& args : {std::string("--out '") + dir_s + "/x.avi'", "--out '" + dir_s + "/x.mp4' --size 641x480",
+                                  "--out '" + dir_s + "/x.mp4' --size big", "--out '" + dir_s + "/x.mp4' --camera nowhere",
+                                  "--out '" + dir_s + "/x.mp4' --gl-platform x11", "--out '" + dir_s + "/x.mp4' --fps 0",
+                                  "--out '" + dir_s + "/x.mp4' --at 1", "--out '" + dir_s + "/x.png' --task no/such/task"}) {
+    const Result bad = RunIhmbench("render tests/data/formats/log.example.jsonl " + args);
+    EXPECT_EQ(bad.exit_code, 2) << args << ": " << bad.err;
+    EXPECT_EQ(CountLines(bad.err), 1) << args << ": " << bad.err;
+  }
+  // A log whose mesh is gone and whose task is unknown: the file and field, exit 2.
+  std::string moved = Replace(example, "\"name\": \"object\", \"role\": \"object\"",
+                              "\"name\": \"object\", \"role\": \"object\", \"shape\": [{\"mesh\": \"/gone/textured.obj\"}]");
+  moved = Replace(moved, "paper/level3/009_gelatin_box-task2", "elsewhere/task");
+  std::ofstream(dir / "moved.jsonl") << moved;
+  r = RunIhmbench("render '" + dir_s + "/moved.jsonl' --out '" + dir_s + "/moved.png'");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("moved.jsonl: field 'bodies[0].shape[0].mesh'"), std::string::npos) << r.err;
+
+  // Forcing the GPU platform where there is none: exit 1, what failed and what to install.
+  r = RunIhmbench("render tests/data/formats/log.example.jsonl --out '" + dir_s + "/gpu.png' --gl-platform device");
+  if (r.exit_code != 0) {
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_EQ(CountLines(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find("EGL device platform"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("install"), std::string::npos) << r.err;
+  }
+}
+
 TEST(Cli, TheSameRunInTwoProcessesWritesTheSameLog) {
   const fs::path dir = fs::temp_directory_path() / "ihm_cli_determinism";
   fs::remove_all(dir);

@@ -45,6 +45,7 @@ const std::vector<External>& Externals() {
       {std::regex(R"(^ompl/)"), {"strategies/"}, "OMPL"},
       {std::regex(R"(^CLI/)"), {"apps/main.cc"}, "CLI11"},
       {std::regex(R"(^assimp/)"), {"core/", "render/"}, "assimp"},
+      {std::regex(R"(^png\.h$)"), {"render/"}, "libpng"},
   };
   return kExternals;
 }
