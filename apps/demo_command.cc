@@ -33,9 +33,9 @@ int RunDemo(const DemoOptions& options) {
   const std::filesystem::path root = DataRoot();
   const std::filesystem::path tasks_dir = root / "scenes" / "tasks";
   std::printf("ihmbench demo: shipped data under %s\n", root.string().c_str());
-  std::printf("The push, bimanual and toss strategies, the renderer and sweeps are not built yet; this demo runs "
-              "what exists: it validates and summarises the shipped tasks, scores the shipped real-robot example, "
-              "and runs one simulated trial.\n\n");
+  std::printf("The push, bimanual and toss strategies and sweeps are not built yet; this demo runs what exists: "
+              "it validates and summarises the shipped tasks, scores the shipped real-robot example, and runs two "
+              "simulated trials with their videos.\n\n");
 
   const auto files = ExpandJsonPaths({tasks_dir.string()});
   MeshCache meshes;
@@ -129,8 +129,30 @@ int RunDemo(const DemoOptions& options) {
   run.strategy = "hold";
   run.log_file = (std::filesystem::path(options.out_dir) / "sim-trial.log.jsonl").string();
   run.out_file = (std::filesystem::path(options.out_dir) / "sim-trial.jsonl").string();
+  run.video_file = (std::filesystem::path(options.out_dir) / "sim-trial.mp4").string();
   RunRun(run);
-  std::printf("\nOpen %s/report/index.html for the tables and box plots.\n", options.out_dir.c_str());
+  RenderCommandOptions sheet;
+  sheet.log_file = run.log_file;
+  sheet.out_file = (std::filesystem::path(options.out_dir) / "sim-trial.png").string();
+  std::printf("   ");
+  RunRender(sheet);
+
+  // Gravity pivoting: loosen, let the box swing 30° about the grasp axis, close again.
+  std::printf("\n7. Pivoting (Bullet, YuMi gripper, pivot strategy) of primitives/009_gelatin_box/pivot-30:\n   ");
+  RunCommandOptions pivot = run;
+  pivot.task_file = (tasks_dir / "primitives" / "009_gelatin_box-pivot-30.json").string();
+  pivot.strategy = "pivot";
+  pivot.log_file = (std::filesystem::path(options.out_dir) / "pivot.log.jsonl").string();
+  pivot.out_file = (std::filesystem::path(options.out_dir) / "pivot.jsonl").string();
+  pivot.video_file = (std::filesystem::path(options.out_dir) / "pivot.mp4").string();
+  RunRun(pivot);
+  sheet.log_file = pivot.log_file;
+  sheet.out_file = (std::filesystem::path(options.out_dir) / "pivot.png").string();
+  std::printf("   ");
+  RunRender(sheet);
+  std::printf("\nOpen %s/report/index.html for the tables and box plots, %s/*.mp4 for the trials' videos and "
+              "%s/*.png for their contact sheets.\n",
+              options.out_dir.c_str(), options.out_dir.c_str(), options.out_dir.c_str());
   return 0;
 }
 

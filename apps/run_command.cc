@@ -78,6 +78,15 @@ int RunRun(const RunCommandOptions& options) {
     trial.log_file = log;
     TrialRecord record = strategies::RunTrial(task, scene, *strategy, params, sim::MakeBulletWorld, trial, meshes);
     ApplyVerdict(rules::CheckLog(log), &record);
+    scorer.Score(task, &record, std::filesystem::current_path());
+    const TrialMetrics m = record.metrics.value_or(TrialMetrics{});
+    std::printf("trial %d: %s", i, OutcomeName(*record.outcome));
+    if (m.err_pos_m) std::printf(", err_pos %.2f cm", *m.err_pos_m * 100);
+    if (m.err_or_pct) std::printf(", err_or %.2f %%", *m.err_or_pct);
+    if (m.g_euc_m) std::printf(", G_euc %.2f cm", *m.g_euc_m * 100);
+    if (!record.cause.empty()) std::printf(" (%s)", record.cause.c_str());
+    if (!options.log_file.empty()) std::printf(" [log %s]", log.string().c_str());
+    std::printf("\n");
     if (!options.video_file.empty()) {
       RenderCommandOptions video;
       video.log_file = log.string();
@@ -91,15 +100,6 @@ int RunRun(const RunCommandOptions& options) {
       }
     }
     if (options.log_file.empty()) std::filesystem::remove(log);
-    scorer.Score(task, &record, std::filesystem::current_path());
-    const TrialMetrics m = record.metrics.value_or(TrialMetrics{});
-    std::printf("trial %d: %s", i, OutcomeName(*record.outcome));
-    if (m.err_pos_m) std::printf(", err_pos %.2f cm", *m.err_pos_m * 100);
-    if (m.err_or_pct) std::printf(", err_or %.2f %%", *m.err_or_pct);
-    if (m.g_euc_m) std::printf(", G_euc %.2f cm", *m.g_euc_m * 100);
-    if (!record.cause.empty()) std::printf(" (%s)", record.cause.c_str());
-    if (!options.log_file.empty()) std::printf(" [log %s]", log.string().c_str());
-    std::printf("\n");
     records.push_back(std::move(record));
   }
   WriteTrials(records, options.out_file);

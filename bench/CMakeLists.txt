@@ -6,3 +6,7 @@ target_compile_definitions(scoring_bench PRIVATE IHM_SOURCE_ROOT="${IHM_SOURCE_R
 add_executable(sim_bench sim_bench.cc)
 target_link_libraries(sim_bench PRIVATE ihm::strategies ihm::sim ihm::planning benchmark::benchmark ihm_warnings)
 target_compile_definitions(sim_bench PRIVATE IHM_SOURCE_ROOT="${IHM_SOURCE_ROOT}")
+
+add_executable(render_bench render_bench.cc)
+target_link_libraries(render_bench PRIVATE ihm::render ihm::fixtures benchmark::benchmark ihm_warnings)
+target_compile_definitions(render_bench PRIVATE IHM_SOURCE_ROOT="${IHM_SOURCE_ROOT}")
