@@ -131,7 +131,6 @@ EglContext::EglContext(GlPlatform platform) {
 
   auto fail = [&](const std::string& what) {
     const std::string error = EglErrorName(eglGetError());
-    eglTerminate(display);
     display_ = nullptr;
     throw RenderError("EGL " + name + " platform: " + what + " (" + error + "); " + kInstallHint);
   };
@@ -162,7 +161,8 @@ EglContext::~EglContext() {
   if (display_ == nullptr) return;
   eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
   if (context_ != nullptr) eglDestroyContext(display_, context_);
-  eglTerminate(display_);
+  // No eglTerminate: the display is one per platform and process, and terminating it would pull
+  // it from under renderers on other threads. The process's exit releases it.
   eglReleaseThread();
 }
 

@@ -11,7 +11,8 @@ enum class GlPlatform { kAuto, kDevice, kSurfaceless };
 // "auto", "device" or "surfaceless"; throws InputError naming `where` for another name.
 GlPlatform ParseGlPlatform(const std::string& name, const std::string& where);
 
-// Owns an EGL display and a context current on the creating thread. Not copyable.
+// Owns an EGL context, current on the creating thread: draw on that thread only. Renderers on
+// other threads each make their own. Not copyable.
 class EglContext {
  public:
   // Throws RenderError naming the platform that failed and what to install.

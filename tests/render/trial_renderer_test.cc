@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -195,6 +196,23 @@ TEST(TrialRenderer, AVideoDecodesBackWithEveryFrameAtItsSize) {
   TrialRenderer slow = Make(f);
   EXPECT_EQ(slow.WriteVideo(mp4), 61);
   EXPECT_EQ(ProbeVideo(mp4).frames, 61);
+}
+
+TEST(TrialRenderer, RenderersOnTwoThreadsDrawTheSameFrame) {
+  const Fixture f = CubesLog();
+  std::vector<RgbImage> frames(2);
+  std::vector<std::thread> threads;
+  for (int k = 0; k < 2; ++k) {
+    threads.emplace_back([&, k] {
+      TrialRenderer renderer = Make(f);
+      for (int i = 0; i < 5; ++i) frames[k] = renderer.FrameAt(0.1 * i);
+    });
+  }
+  for (auto& t : threads) t.join();
+  ASSERT_EQ(frames[0].width, kWidth);
+  EXPECT_EQ(frames[0].rgb, frames[1].rgb);
+  // And one made afterwards, on this thread, still works.
+  EXPECT_EQ(Make(f).FrameAt(0.4).rgb, frames[0].rgb);
 }
 
 TEST(TrialRenderer, AMissingMeshNamesTheLogAndField) {
