@@ -13,6 +13,7 @@ add_library(ihm_core
   trial.cc
   log.cc
   csv.cc
+  sha256.cc
   paper_import.cc
   internal/json_node.cc
   internal/text_file.cc
