@@ -120,36 +120,28 @@ int RunDemo(const DemoOptions& options) {
   report.task_paths = score.task_paths;
   std::printf("   ");
   RunReport(report);
-  // One simulated trial: the paper's gelatin-box Level III grasp held in the open-air scene,
-  // checked by the rules and scored.
+  // A simulated trial, checked by the rules, scored, and rendered to a video and a contact sheet.
+  const std::filesystem::path out_dir = options.out_dir;
+  auto simulate = [&](const std::filesystem::path& task_file, const std::string& strategy, const std::string& stem) {
+    RunCommandOptions run;
+    run.task_file = task_file.string();
+    run.scene_file = (root / "scenes" / "open_air.json").string();
+    run.strategy = strategy;
+    run.log_file = (out_dir / (stem + ".log.jsonl")).string();
+    run.out_file = (out_dir / (stem + ".jsonl")).string();
+    run.video_file = (out_dir / (stem + ".mp4")).string();
+    RunRun(run);
+    RenderCommandOptions sheet;
+    sheet.log_file = run.log_file;
+    sheet.out_file = (out_dir / (stem + ".png")).string();
+    std::printf("   ");
+    RunRender(sheet);
+  };
   std::printf("\n6. A simulated trial (Bullet, YuMi gripper, hold strategy) of paper/level3/009_gelatin_box-task2:\n   ");
-  RunCommandOptions run;
-  run.task_file = (tasks_dir / "paper" / "level3-009_gelatin_box-task2.json").string();
-  run.scene_file = (root / "scenes" / "open_air.json").string();
-  run.strategy = "hold";
-  run.log_file = (std::filesystem::path(options.out_dir) / "sim-trial.log.jsonl").string();
-  run.out_file = (std::filesystem::path(options.out_dir) / "sim-trial.jsonl").string();
-  run.video_file = (std::filesystem::path(options.out_dir) / "sim-trial.mp4").string();
-  RunRun(run);
-  RenderCommandOptions sheet;
-  sheet.log_file = run.log_file;
-  sheet.out_file = (std::filesystem::path(options.out_dir) / "sim-trial.png").string();
-  std::printf("   ");
-  RunRender(sheet);
-
+  simulate(tasks_dir / "paper" / "level3-009_gelatin_box-task2.json", "hold", "sim-trial");
   // Gravity pivoting: loosen, let the box swing 30° about the grasp axis, close again.
   std::printf("\n7. Pivoting (Bullet, YuMi gripper, pivot strategy) of primitives/009_gelatin_box/pivot-30:\n   ");
-  RunCommandOptions pivot = run;
-  pivot.task_file = (tasks_dir / "primitives" / "009_gelatin_box-pivot-30.json").string();
-  pivot.strategy = "pivot";
-  pivot.log_file = (std::filesystem::path(options.out_dir) / "pivot.log.jsonl").string();
-  pivot.out_file = (std::filesystem::path(options.out_dir) / "pivot.jsonl").string();
-  pivot.video_file = (std::filesystem::path(options.out_dir) / "pivot.mp4").string();
-  RunRun(pivot);
-  sheet.log_file = pivot.log_file;
-  sheet.out_file = (std::filesystem::path(options.out_dir) / "pivot.png").string();
-  std::printf("   ");
-  RunRender(sheet);
+  simulate(tasks_dir / "primitives" / "009_gelatin_box-pivot-30.json", "pivot", "pivot");
   std::printf("\nOpen %s/report/index.html for the tables and box plots, %s/*.mp4 for the trials' videos and "
               "%s/*.png for their contact sheets.\n",
               options.out_dir.c_str(), options.out_dir.c_str(), options.out_dir.c_str());
