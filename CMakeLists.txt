@@ -41,6 +41,7 @@ add_subdirectory(sim)
 add_subdirectory(planning)
 add_subdirectory(strategies)
 add_subdirectory(render)
+add_subdirectory(sweep)
 add_subdirectory(apps)
 
 if(IHM_BUILD_TESTS)

@@ -10,10 +10,10 @@
 #include "core/scene.h"
 #include "core/task.h"
 #include "core/trial.h"
-#include "rules/rule_checker.h"
 #include "scoring/trial_scorer.h"
-#include "sim/bullet/bullet_world.h"
+#include "strategies/strategy.h"
 #include "strategies/trial_runner.h"
+#include "sweep/checked_trial.h"
 
 namespace ihm::apps {
 namespace {
@@ -22,24 +22,6 @@ namespace {
 std::filesystem::path PerTrialPath(const std::filesystem::path& file, int trial, int trials) {
   if (trials == 1) return file;
   return file.parent_path() / (file.stem().string() + "-" + std::to_string(trial) + file.extension().string());
-}
-
-// The rule checker's verdict becomes the outcome: violation beats dropped beats success.
-void ApplyVerdict(const rules::Verdict& verdict, TrialRecord* record) {
-  if (record->outcome && (*record->outcome == Outcome::kError || *record->outcome == Outcome::kDiscarded ||
-                          *record->outcome == Outcome::kInfeasible)) {
-    return;
-  }
-  for (const auto& v : verdict.violations) record->violations.push_back({v.rule, v.t_start_s, v.sentence});
-  if (!verdict.violations.empty()) {
-    record->outcome = Outcome::kViolation;
-    record->cause = verdict.violations.front().rule + ": " + verdict.violations.front().sentence;
-  } else if (verdict.dropped_at_s) {
-    record->outcome = Outcome::kDropped;
-    record->cause = "the object left the hand at " + std::to_string(*verdict.dropped_at_s) + " s";
-  } else {
-    record->outcome = Outcome::kSuccess;
-  }
 }
 
 }  // namespace
@@ -59,11 +41,11 @@ int RunRun(const RunCommandOptions& options) {
   }
   nlohmann::ordered_json params = nlohmann::ordered_json::object();
   if (!options.params.empty()) params = internal::ParseJson(options.params, "--params");
+  strategies::MakeStrategy(options.strategy, params, "--strategy");  // a bad name or params: before any trial
   MeshCache meshes;
   scoring::TrialScorer scorer;
   std::vector<TrialRecord> records;
   for (int i = 0; i < options.trials; ++i) {
-    auto strategy = strategies::MakeStrategy(options.strategy, params, "--strategy");
     strategies::TrialOptions trial;
     trial.trial = i;
     trial.seed = options.seed + i;
@@ -76,9 +58,7 @@ int RunRun(const RunCommandOptions& options) {
                                           ? std::filesystem::temp_directory_path() / ("ihmbench-run-" + std::to_string(::getpid()) + ".jsonl")
                                           : PerTrialPath(options.log_file, i, options.trials);
     trial.log_file = log;
-    TrialRecord record = strategies::RunTrial(task, scene, *strategy, params, sim::MakeBulletWorld, trial, meshes);
-    ApplyVerdict(rules::CheckLog(log), &record);
-    scorer.Score(task, &record, std::filesystem::current_path());
+    TrialRecord record = sweep::RunCheckedTrial(task, scene, options.strategy, params, trial, meshes, scorer);
     const TrialMetrics m = record.metrics.value_or(TrialMetrics{});
     std::printf("trial %d: %s", i, OutcomeName(*record.outcome));
     if (m.err_pos_m) std::printf(", err_pos %.2f cm", *m.err_pos_m * 100);

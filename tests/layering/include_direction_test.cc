@@ -24,7 +24,8 @@ const std::map<std::string, std::set<std::string>> kAllowedProject = {
     {"sim", {"core", "fixtures"}},
     {"strategies", {"core", "sim", "planning", "fixtures"}},
     {"render", {"core"}},
-    {"apps", {"core", "scoring", "rules", "planning", "fixtures", "sim", "strategies", "render", "apps"}},
+    {"sweep", {"core", "scoring", "rules", "sim", "strategies"}},
+    {"apps", {"core", "scoring", "rules", "planning", "fixtures", "sim", "strategies", "render", "sweep", "apps"}},
 };
 
 // Third-party header families and the only places that may include them.
