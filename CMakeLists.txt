@@ -29,6 +29,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(assimp REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(ZLIB REQUIRED)
 
 # The repository root, used by the CLI to find shipped data when run from elsewhere.
 set(IHM_SOURCE_ROOT ${CMAKE_CURRENT_SOURCE_DIR})

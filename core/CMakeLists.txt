@@ -1,5 +1,5 @@
-# core: poses, meshes, tasks, scenes, trial records, logs and the paper importer. Eigen, assimp
-# and nlohmann_json only; nothing here knows a physics engine.
+# core: poses, meshes, tasks, scenes, trial records, logs and the paper importer. Eigen, assimp,
+# nlohmann_json and zlib only; nothing here knows a physics engine.
 add_library(ihm_core
   check.cc
   input_error.cc
@@ -14,6 +14,7 @@ add_library(ihm_core
   log.cc
   csv.cc
   sha256.cc
+  gzip.cc
   paper_import.cc
   internal/json_node.cc
   internal/text_file.cc
@@ -22,4 +23,4 @@ add_library(ihm::core ALIAS ihm_core)
 target_include_directories(ihm_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ihm_core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE assimp::assimp ihm_warnings)
+  PRIVATE assimp::assimp ZLIB::ZLIB ihm_warnings)

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <array>
 #include <set>
+#include <sstream>
 
+#include "core/gzip.h"
 #include "core/input_error.h"
 #include "core/internal/json_node.h"
 
@@ -174,8 +176,14 @@ const LogBody* LogHeader::FindBody(const std::string& name) const {
   return nullptr;
 }
 
-LogReader::LogReader(const std::filesystem::path& file)
-    : file_(file.string()), in_(std::make_unique<std::ifstream>(file, std::ios::binary)) {
+LogReader::LogReader(const std::filesystem::path& file) : file_(file.string()) {
+  if (file.extension() == ".gz") {
+    // A kept sweep log: decompressed whole (a 15 s trial is a few MB). A file cut short reads
+    // as far as it goes, and its last line is then reported as torn.
+    in_ = std::make_unique<std::istringstream>(ReadGzipFile(file));
+  } else {
+    in_ = std::make_unique<std::ifstream>(file, std::ios::binary);
+  }
   if (!*in_) throw InputError(file_, "", "cannot open log file");
   ReadHeader();
 }

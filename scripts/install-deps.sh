@@ -5,7 +5,7 @@ set -euo pipefail
 
 packages=(
   cmake ninja-build g++ pkg-config ccache git
-  libeigen3-dev libassimp-dev nlohmann-json3-dev libcli11-dev
+  libeigen3-dev libassimp-dev nlohmann-json3-dev libcli11-dev zlib1g-dev
   libcgal-dev libgmp-dev libmpfr-dev libtbb-dev
   libbullet-dev libbullet-extras-dev libbox2d-dev
   libompl-dev libboost-filesystem-dev

@@ -2,6 +2,8 @@
 # run, sweep and demo share. Orchestration only: the physics, rules and metrics live elsewhere.
 add_library(ihm_sweep
   checked_trial.cc
+  suite.cc
+  sweep_plan.cc
 )
 add_library(ihm::sweep ALIAS ihm_sweep)
 target_link_libraries(ihm_sweep

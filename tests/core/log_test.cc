@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "core/gzip.h"
+
 #include "tests/support/expect_input_error.h"
 
 namespace ihm {
@@ -186,6 +188,34 @@ TEST(Log, BodyShapesAndFixedPosesRoundTrip) {
   EXPECT_TRUE(back.bodies[1].X_WB_fixed->IsApprox(*peg.X_WB_fixed));
   // The shapes are not "extra": writing the header again gives the same line.
   EXPECT_EQ(LogHeaderToJsonLine(back), LogHeaderToJsonLine(header));
+}
+
+TEST(Log, AGzipLogReadsAsThePlainOneAndACutOneEndsOnATornLine) {
+  const fs::path plain = kExample;
+  const fs::path gz = fs::temp_directory_path() / "ihm_log_example.jsonl.gz";
+  GzipFile(plain, gz);
+  LogReader a(plain), b(gz);
+  EXPECT_EQ(LogHeaderToJsonLine(a.header()), LogHeaderToJsonLine(b.header()));
+  LogStep sa, sb;
+  int steps = 0;
+  while (a.Next(&sa)) {
+    ASSERT_TRUE(b.Next(&sb));
+    EXPECT_EQ(LogStepToJsonLine(sa), LogStepToJsonLine(sb));
+    ++steps;
+  }
+  EXPECT_FALSE(b.Next(&sb));
+  EXPECT_EQ(steps, 2);
+  // A gzip file cut in the middle (a sweep killed while compressing): what it holds, then torn.
+  const std::string bytes = [&] {
+    std::ifstream in(gz, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }();
+  const fs::path cut = Temp("ihm_log_cut.jsonl.gz", bytes.substr(0, bytes.size() * 3 / 4));
+  bool truncated = false;
+  const std::string text = ReadGzipFile(cut, &truncated);
+  EXPECT_TRUE(truncated);
+  EXPECT_LT(text.size(), fs::file_size(plain));
+  EXPECT_NE(InputErrorOf([&] { ReadGzipFile(plain); }).find("not a gzip file"), std::string::npos);
 }
 
 TEST(Log, TimeGoingBackIsRejected) {

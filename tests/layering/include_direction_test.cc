@@ -47,6 +47,7 @@ const std::vector<External>& Externals() {
       {std::regex(R"(^CLI/)"), {"apps/main.cc"}, "CLI11"},
       {std::regex(R"(^assimp/)"), {"core/", "render/"}, "assimp"},
       {std::regex(R"(^png\.h$)"), {"render/"}, "libpng"},
+      {std::regex(R"(^zlib\.h$)"), {"core/gzip.cc"}, "zlib"},
   };
   return kExternals;
 }
