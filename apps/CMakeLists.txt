@@ -12,6 +12,7 @@ add_executable(ihmbench
   report_command.cc
   run_command.cc
   score_command.cc
+  sweep_command.cc
   task_index.cc
 )
 target_link_libraries(ihmbench PRIVATE ihm::core ihm::scoring ihm::rules ihm::sim ihm::strategies ihm::planning ihm::render ihm::sweep CLI11::CLI11 ihm_warnings)

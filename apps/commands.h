@@ -109,6 +109,26 @@ int RunRender(const RenderCommandOptions& options);
 // The same, with RenderError left to the caller.
 int RenderLog(const RenderCommandOptions& options);
 
+// ihmbench sweep: exit 0 once every trial has a record (failed trials are results too).
+struct SweepCommandOptions {
+  std::string suite_file;
+  std::string out_dir;
+  std::string resume_dir;           // continue the sweep in this folder
+  std::vector<std::string> strategies;
+  std::optional<int> trials;
+  std::vector<std::string> vary;    // KEY=LO:HI:N
+  int jobs = 1;
+  std::string shard;                // K/N
+  bool logs = false;                // keep each trial's log, gzip-compressed
+};
+int RunSweepCommand(const SweepCommandOptions& options);
+
+struct MergeCommandOptions {
+  std::vector<std::string> shard_dirs;
+  std::string out_dir;
+};
+int RunMerge(const MergeCommandOptions& options);
+
 struct DemoOptions {
   std::string out_dir = "demo-out";
 };

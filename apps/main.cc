@@ -121,6 +121,23 @@ int main(int argc, char** argv) {
   render_cmd->add_option("--gl-platform", render.gl_platform, "EGL platform: auto, device (GPU) or surfaceless (Mesa)")
       ->capture_default_str();
 
+  SweepCommandOptions sweep;
+  CLI::App* sweep_cmd = app.add_subcommand("sweep", "Run a suite's trials in parallel into a folder (resumable, shardable)");
+  sweep_cmd->add_option("suite", sweep.suite_file, "ihmbench.suite/1 file");
+  sweep_cmd->add_option("--out", sweep.out_dir, "Folder for manifest.json, trials.jsonl, results.jsonl, logs/");
+  sweep_cmd->add_option("--resume", sweep.resume_dir, "Continue the sweep in this folder: run only what is missing");
+  sweep_cmd->add_option("--strategies", sweep.strategies, "Only these strategies (comma-separated)")->delimiter(',');
+  sweep_cmd->add_option("--trials", sweep.trials, "Trials per task and configuration (default: the suite's)");
+  sweep_cmd->add_option("--vary", sweep.vary, "KEY=LO:HI:N, repeatable (friction, mass_scale, pad_friction, ...)");
+  sweep_cmd->add_option("--jobs", sweep.jobs, "Worker threads")->capture_default_str();
+  sweep_cmd->add_option("--shard", sweep.shard, "K/N: run the K-th of N deterministic shares (for a cluster)");
+  sweep_cmd->add_flag("--logs", sweep.logs, "Keep each trial's log as logs/<id>.jsonl.gz");
+
+  MergeCommandOptions merge;
+  CLI::App* merge_cmd = app.add_subcommand("merge", "Combine the shards of one sweep into one result set");
+  merge_cmd->add_option("shards", merge.shard_dirs, "The shards' folders")->required()->check(CLI::ExistingDirectory);
+  merge_cmd->add_option("--out", merge.out_dir, "Folder for the merged results")->required();
+
   ObjectsOptions objects;
   CLI::App* objects_cmd = app.add_subcommand("objects", "Shipped objects: collision hulls and their distance from the visual mesh");
   objects_cmd->add_option("--ycb", objects.ycb_dir, "Folder of YCB objects (default: the shipped data/ycb)");
@@ -153,6 +170,8 @@ int main(int argc, char** argv) {
     if (check_cmd->parsed()) return RunCheck(check);
     if (run_cmd->parsed()) return RunRun(run);
     if (render_cmd->parsed()) return RunRender(render);
+    if (sweep_cmd->parsed()) return RunSweepCommand(sweep);
+    if (merge_cmd->parsed()) return RunMerge(merge);
     if (demo_cmd->parsed()) return RunDemo(demo);
   } catch (const ihm::InputError& e) {
     std::fprintf(stderr, "%s\n", e.what());

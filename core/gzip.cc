@@ -12,7 +12,8 @@ namespace ihm {
 void GzipFile(const std::filesystem::path& source, const std::filesystem::path& target) {
   std::ifstream in(source, std::ios::binary);
   if (!in) throw InputError(source.string(), "", "cannot read");
-  gzFile out = gzopen(target.string().c_str(), "wb6");
+  // Level 1: a log compresses about 6× in a third of the time level 6 takes.
+  gzFile out = gzopen(target.string().c_str(), "wb1");
   if (out == nullptr) throw InputError(target.string(), "", "cannot write");
   std::vector<char> chunk(1 << 16);
   bool ok = true;

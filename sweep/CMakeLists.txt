@@ -4,6 +4,9 @@ add_library(ihm_sweep
   checked_trial.cc
   suite.cc
   sweep_plan.cc
+  manifest.cc
+  results_file.cc
+  sweep_runner.cc
 )
 add_library(ihm::sweep ALIAS ihm_sweep)
 target_link_libraries(ihm_sweep

@@ -34,7 +34,7 @@ Suite ReadSuite(const std::filesystem::path& file) {
   suite.name = root.At("name").NonEmptyString();
   const std::filesystem::path dir = file.parent_path();
   if (const auto paths = root.Find("task_paths")) {
-    for (const auto& p : paths->Elements()) suite.task_paths.push_back(dir / p.NonEmptyString());
+    for (const auto& p : paths->Elements()) suite.task_paths.push_back((dir / p.NonEmptyString()).lexically_normal());
   }
   if (const auto trials = root.Find("trials")) {
     suite.trials = trials->Int();
@@ -49,7 +49,7 @@ Suite ReadSuite(const std::filesystem::path& file) {
     SuiteEntry entry;
     for (const auto& glob : e.At("tasks").Elements()) entry.task_globs.push_back(glob.NonEmptyString());
     if (entry.task_globs.empty()) e.At("tasks").Fail("list at least one task name or pattern");
-    entry.scene_file = dir / e.At("scene").NonEmptyString();
+    entry.scene_file = std::filesystem::absolute(dir / e.At("scene").NonEmptyString()).lexically_normal();
     if (const auto strategies = e.Find("strategies")) {
       for (const auto& s : strategies->Elements()) entry.strategies.push_back(ParseStrategy(s));
     }

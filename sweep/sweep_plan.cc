@@ -98,7 +98,9 @@ void ParseShard(const std::string& text, SweepOptions* options) {
   options->shard_count = n;
 }
 
-SweepPlan MakePlan(const Suite& suite, const SweepOptions& options, const std::map<std::string, Task>& task_index) {
+SweepPlan MakePlan(const Suite& suite, const SweepOptions& options, const std::map<std::string, Task>& task_index,
+                   const std::filesystem::path& data_root) {
+  const std::filesystem::path root = std::filesystem::absolute(data_root).lexically_normal();
   SweepPlan plan;
   plan.inputs.push_back({"suite", suite.file, Sha256OfFile(suite.file)});
   const int trials = options.trials.value_or(suite.trials);
@@ -116,8 +118,10 @@ SweepPlan MakePlan(const Suite& suite, const SweepOptions& options, const std::m
     const SuiteEntry& entry = suite.entries[e];
     const std::string where = suite.file.string();
     const std::string field = "entries[" + std::to_string(e) + "]";
-    const Scene scene = ReadScene(entry.scene_file);
+    Scene scene = ReadScene(entry.scene_file);
     hash_input("scene", entry.scene_file);
+    const std::filesystem::path relative = entry.scene_file.lexically_relative(root);
+    if (!relative.empty() && *relative.begin() != "..") scene.file = relative;
 
     std::set<std::string> names;  // sorted: the canonical task order
     for (std::size_t g = 0; g < entry.task_globs.size(); ++g) {
@@ -194,7 +198,7 @@ SweepPlan MakePlan(const Suite& suite, const SweepOptions& options, const std::m
             p.options.trial = t;
             p.options.seed = suite.seed + t;  // the same noise for every strategy and variation
             p.key = {{"task", name},
-                     {"scene", entry.scene_file.filename().string()},
+                     {"scene", scene.file.generic_string()},
                      {"strategy", strategy.name},
                      {"params", strategy.params},
                      {"vary", vary_json},

@@ -63,8 +63,11 @@ struct SweepPlan {
   std::vector<InputFile> inputs;
 };
 
-// Expands the suite over the task index (name → task). Throws InputError for a pattern that
-// matches no task, an unknown strategy or variation key, a scene that does not load.
-SweepPlan MakePlan(const Suite& suite, const SweepOptions& options, const std::map<std::string, Task>& task_index);
+// Expands the suite over the task index (name → task). Trial records name a scene under
+// `data_root` by its path relative to it ("scenes/open_air.json"), any other by its absolute path,
+// so that a resumed, sharded or merged sweep writes the same records. Throws InputError for a
+// pattern that matches no task, an unknown strategy or variation key, a scene that does not load.
+SweepPlan MakePlan(const Suite& suite, const SweepOptions& options, const std::map<std::string, Task>& task_index,
+                   const std::filesystem::path& data_root);
 
 }  // namespace ihm::sweep

@@ -1,0 +1,39 @@
+#pragma once
+// Runs a sweep plan into a folder: the trials not yet in its trials.jsonl, on worker threads that
+// each own their world, mesh cache and scorer; then results.jsonl in canonical order.
+#include <cstdio>
+#include <filesystem>
+
+#include "sweep/sweep_plan.h"
+
+namespace ihm::sweep {
+
+struct RunnerOptions {
+  int jobs = 1;
+  bool keep_logs = false;         // logs/<id>.jsonl.gz per trial
+  std::FILE* progress = nullptr;  // where progress goes (nullptr: nowhere)
+  bool progress_bar = false;      // a redrawn bar (a terminal) rather than plain lines
+};
+
+struct SweepSummary {
+  int shard_trials = 0;   // this folder's share of the sweep
+  int already_done = 0;   // found in trials.jsonl
+  int ran = 0;
+  int failed = 0;         // error or infeasible
+  int torn_line = 0;      // the line number of a torn last line that was cut off, 0 if none
+  double wall_s = 0.0;
+  double trials_s = 0.0;     // the trials' own time (simulate, check, score), summed over workers
+  double machinery_s = 0.0;  // the sweep's: reading what is done, records, syncs, logs, results.jsonl
+};
+
+// `out_dir` must hold the sweep's manifest.json already. Throws InputError for a malformed
+// trials.jsonl; a trial's own failure is recorded as its outcome and the sweep goes on.
+SweepSummary RunSweep(const SweepPlan& plan, const std::filesystem::path& out_dir, const RunnerOptions& options);
+
+// Writes results.jsonl: the records of `plan` (every trial of the whole sweep, or of a shard) in
+// canonical order, taken from the given trials.jsonl files. Throws InputError listing how many are
+// missing when some are.
+void WriteCanonicalResults(const SweepPlan& plan, const std::vector<std::filesystem::path>& trial_files,
+                           const std::filesystem::path& results_file);
+
+}  // namespace ihm::sweep
