@@ -7,6 +7,7 @@ add_executable(ihmbench
   tasks_commands.cc
   tasks_generate_command.cc
   check_command.cc
+  compare_command.cc
   demo_command.cc
   render_command.cc
   report_command.cc

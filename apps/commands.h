@@ -129,6 +129,14 @@ struct MergeCommandOptions {
 };
 int RunMerge(const MergeCommandOptions& options);
 
+// ihmbench compare A B: exit 0 when both hold the same trials with the same results (times.plan_s
+// aside), 3 when they differ.
+struct CompareCommandOptions {
+  std::string a;
+  std::string b;
+};
+int RunCompare(const CompareCommandOptions& options);
+
 struct DemoOptions {
   std::string out_dir = "demo-out";
 };

@@ -138,6 +138,11 @@ int main(int argc, char** argv) {
   merge_cmd->add_option("shards", merge.shard_dirs, "The shards' folders")->required()->check(CLI::ExistingDirectory);
   merge_cmd->add_option("--out", merge.out_dir, "Folder for the merged results")->required();
 
+  CompareCommandOptions compare;
+  CLI::App* compare_cmd = app.add_subcommand("compare", "Do two result files hold the same trials and results? (exit 0 / 3)");
+  compare_cmd->add_option("a", compare.a, "ihmbench.trial/1 file")->required()->check(CLI::ExistingFile);
+  compare_cmd->add_option("b", compare.b, "ihmbench.trial/1 file")->required()->check(CLI::ExistingFile);
+
   ObjectsOptions objects;
   CLI::App* objects_cmd = app.add_subcommand("objects", "Shipped objects: collision hulls and their distance from the visual mesh");
   objects_cmd->add_option("--ycb", objects.ycb_dir, "Folder of YCB objects (default: the shipped data/ycb)");
@@ -172,6 +177,7 @@ int main(int argc, char** argv) {
     if (render_cmd->parsed()) return RunRender(render);
     if (sweep_cmd->parsed()) return RunSweepCommand(sweep);
     if (merge_cmd->parsed()) return RunMerge(merge);
+    if (compare_cmd->parsed()) return RunCompare(compare);
     if (demo_cmd->parsed()) return RunDemo(demo);
   } catch (const ihm::InputError& e) {
     std::fprintf(stderr, "%s\n", e.what());

@@ -34,3 +34,9 @@ ihm_add_test(NAME sim_convex_decomposition_test SOURCES sim/convex_decomposition
 ihm_add_test(NAME planning_primitive_tasks_test SOURCES planning/primitive_tasks_test.cc LIBS ihm::planning)
 ihm_add_test(NAME strategies_pivot_strategy_test SOURCES strategies/pivot_strategy_test.cc LIBS ihm::strategies ihm::rules ihm::sim)
 ihm_add_test(NAME render_trial_renderer_test SOURCES render/trial_renderer_test.cc LIBS ihm::render)
+
+# A single-node Slurm cluster on localhost runs a 2-shard array sweep and the merge (root; installs
+# slurm-wlm and munge when missing, about 25 s the first time).
+add_test(NAME sweep_slurm_test COMMAND ${PROJECT_SOURCE_DIR}/tests/slurm/slurm_sweep_test.sh
+         $<TARGET_FILE:ihmbench> ${PROJECT_SOURCE_DIR})
+set_tests_properties(sweep_slurm_test PROPERTIES LABELS "slurm" TIMEOUT 600 SKIP_RETURN_CODE 77)
