@@ -34,7 +34,7 @@ Suite ReadSuite(const std::filesystem::path& file) {
   suite.name = root.At("name").NonEmptyString();
   const std::filesystem::path dir = file.parent_path();
   if (const auto paths = root.Find("task_paths")) {
-    for (const auto& p : paths->Elements()) suite.task_paths.push_back((dir / p.NonEmptyString()).lexically_normal());
+    for (const auto& p : paths->Elements()) suite.task_paths.push_back(std::filesystem::absolute(dir / p.NonEmptyString()).lexically_normal());
   }
   if (const auto trials = root.Find("trials")) {
     suite.trials = trials->Int();

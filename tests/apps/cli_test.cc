@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 #include <string>
 
@@ -381,6 +382,157 @@ TEST(Cli, RendersLogsIntoVideosAndStills) {
     EXPECT_NE(r.err.find("EGL device platform"), std::string::npos) << r.err;
     EXPECT_NE(r.err.find("install"), std::string::npos) << r.err;
   }
+}
+
+// A sweep of the small test suite (8 trials: 3 gelatin-box tasks and a cracker box too wide for
+// the YuMi, 2 trials each) into a fresh folder.
+Result Sweep(const fs::path& out, const std::string& flags = "") {
+  fs::remove_all(out);
+  return RunIhmbench("sweep tests/data/suites/small.json --out '" + out.string() + "' " + flags);
+}
+
+int IdsIn(const fs::path& trials, std::set<std::string>* ids) {
+  std::ifstream in(trials);
+  int lines = 0;
+  for (std::string line; std::getline(in, line); ++lines) {
+    const auto at = line.find("\"sweep\":{\"id\":\"");
+    if (at != std::string::npos) ids->insert(line.substr(at + 15, 16));
+  }
+  return lines;
+}
+
+TEST(Cli, ASweepIsTheSameWhateverItsJobsKillsAndShards) {
+  const fs::path base = fs::temp_directory_path() / "ihm_cli_sweep";
+  Result r = Sweep(base / "one", "--jobs 1");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("8 trials (0 already done, 8 run, 2 failed)"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("sweep: 8/8 trials"), std::string::npos) << r.err;  // plain progress lines off a terminal
+  EXPECT_EQ(CountLines(ReadAll(base / "one" / "results.jsonl")), 8);
+  // The cracker box is wider than the YuMi opens: that trial is an error with its reason, the rest ran.
+  const std::string results = ReadAll(base / "one" / "results.jsonl");
+  EXPECT_NE(results.find("\"outcome\":\"error\",\"cause\":\""), std::string::npos);
+  EXPECT_NE(results.find("opens to"), std::string::npos);
+
+  r = Sweep(base / "two", "--jobs 2");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = RunIhmbench("compare '" + (base / "one" / "results.jsonl").string() + "' '" + (base / "two" / "results.jsonl").string() + "'");
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+
+  // Killed (SIGKILL) at three moments, then resumed: the same results, no trial twice.
+  for (const char* after : {"0.3", "0.9", "1.6"}) {
+    const fs::path dir = base / (std::string("killed-") + after);
+    fs::remove_all(dir);
+    RunIhmbench("sweep tests/data/suites/small.json --out '" + dir.string() + "' --jobs 2 & sleep " + after +
+                "; kill -9 $! 2>/dev/null; wait");
+    if (!fs::exists(dir / "manifest.json")) continue;  // killed before it began: nothing to resume
+    r = RunIhmbench("sweep --resume '" + dir.string() + "' --jobs 2");
+    ASSERT_EQ(r.exit_code, 0) << after << ": " << r.err;
+    std::set<std::string> ids;
+    EXPECT_EQ(IdsIn(dir / "trials.jsonl", &ids), 8) << after;
+    EXPECT_EQ(ids.size(), 8u) << after;
+    r = RunIhmbench("compare '" + (base / "one" / "results.jsonl").string() + "' '" + (dir / "results.jsonl").string() + "'");
+    EXPECT_EQ(r.exit_code, 0) << after << ": " << r.out;
+  }
+
+  // A torn last line (a kill in the middle of a write) is cut off and its trial run again.
+  const fs::path torn = base / "torn";
+  fs::remove_all(torn);
+  fs::create_directories(torn);
+  fs::copy_file(base / "one" / "manifest.json", torn / "manifest.json");
+  const std::string all = ReadAll(base / "one" / "trials.jsonl");
+  const std::size_t third = all.find('\n', all.find('\n', all.find('\n') + 1) + 1);
+  std::ofstream(torn / "trials.jsonl") << all.substr(0, third + 1) << all.substr(third + 1, 100);
+  r = RunIhmbench("sweep --resume '" + torn.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("trials.jsonl:4: the last line was torn"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("(3 already done, 5 run"), std::string::npos) << r.out;
+  r = RunIhmbench("compare '" + (base / "one" / "results.jsonl").string() + "' '" + (torn / "results.jsonl").string() + "'");
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+
+  // Three shards, merged in any order, are the unsharded sweep.
+  std::string shards;
+  for (int k = 0; k < 3; ++k) {
+    const fs::path dir = base / ("shard-" + std::to_string(k));
+    r = Sweep(dir, "--shard " + std::to_string(k) + "/3");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    shards = "'" + dir.string() + "' " + shards;
+  }
+  r = RunIhmbench("merge " + shards + "--out '" + (base / "merged").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(ReadAll(base / "merged" / "results.jsonl").size() > 0, true);
+  r = RunIhmbench("compare '" + (base / "one" / "results.jsonl").string() + "' '" + (base / "merged" / "results.jsonl").string() + "'");
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  // A missing shard, a shard of another sweep: refused with one line.
+  r = RunIhmbench("merge '" + (base / "shard-0").string() + "' '" + (base / "shard-2").string() + "' --out '" + (base / "bad").string() + "'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("missing shard(s) 1 of the 3"), std::string::npos) << r.err;
+  r = RunIhmbench("merge '" + (base / "shard-0").string() + "' '" + (base / "one").string() + "' --out '" + (base / "bad").string() + "'");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_EQ(CountLines(r.err), 1) << r.err;
+}
+
+TEST(Cli, SweepVariationsLogsAndBadInput) {
+  const fs::path base = fs::temp_directory_path() / "ihm_cli_sweep_vary";
+  Result r = Sweep(base / "vary", "--trials 1 --vary friction=0.3:0.7:3 --logs --jobs 2");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("12 trials"), std::string::npos) << r.out;  // 4 tasks × 3 frictions
+  const std::string results = ReadAll(base / "vary" / "results.jsonl");
+  EXPECT_NE(results.find("\"vary\":{\"friction\":0.3}"), std::string::npos);
+  EXPECT_NE(results.find("\"vary\":{\"friction\":0.5}"), std::string::npos);
+  EXPECT_NE(results.find("\"vary\":{\"friction\":0.7}"), std::string::npos);
+  // Kept logs are gzip files that check and render read.
+  int logs = 0;
+  fs::path a_log;
+  for (const auto& e : fs::directory_iterator(base / "vary" / "logs")) {
+    ++logs;
+    a_log = e.path();
+  }
+  EXPECT_EQ(logs, 9);  // the cracker box's trials never started a log
+  r = RunIhmbench("check '" + a_log.string() + "'");
+  EXPECT_NE(r.exit_code, 2) << r.err;
+
+  const fs::path dir = BrokenDir();
+  std::ofstream(dir / "bad.json") << "{\"format\": \"ihmbench.suite/1\", \"name\": \"x\", \"entries\": []}";
+  std::ofstream(dir / "nomatch.json") << "{\"format\": \"ihmbench.suite/1\", \"name\": \"x\", \"entries\": "
+                                         "[{\"tasks\": [\"nothing/*\"], \"scene\": \"" + (kRoot / "scenes" / "open_air.json").string() +
+                                         "\", \"strategies\": [\"hold\"]}]}";
+  std::ofstream(dir / "strategy.json") << "{\"format\": \"ihmbench.suite/1\", \"name\": \"x\", \"entries\": "
+                                          "[{\"tasks\": [\"paper/*\"], \"scene\": \"" + (kRoot / "scenes" / "open_air.json").string() +
+                                          "\", \"strategies\": [\"juggle\"]}]}";
+  const std::string out = " --out '" + (dir / "out").string() + "'";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"sweep '" + (dir / "bad.json").string() + "'" + out, "field 'entries': a suite needs at least one entry"},
+      {"sweep '" + (dir / "nomatch.json").string() + "'" + out, "field 'entries[0].tasks[0]': \"nothing/*\" matches no task"},
+      {"sweep '" + (dir / "strategy.json").string() + "'" + out, "juggle"},
+      {"sweep tests/data/suites/small.json --vary grip=1:2:3" + out, "--vary: unknown key \"grip\""},
+      {"sweep tests/data/suites/small.json --vary friction=0.1:x:3" + out, "\"x\" is not a number"},
+      {"sweep tests/data/suites/small.json --shard 3/3" + out, "--shard: expected K/N with 0 <= K < N"},
+      {"sweep tests/data/suites/small.json --strategies pivot" + out, "no strategy to run"},
+      {"sweep --resume '" + (dir / "nowhere").string() + "'", "holds no sweep"},
+      {"sweep tests/data/suites/small.json --out '" + (base / "vary").string() + "'", "already holds a sweep"},
+  };
+  for (const auto& [args, expected] : cases) {
+    r = RunIhmbench(args);
+    EXPECT_EQ(r.exit_code, 2) << args << ": " << r.err;
+    EXPECT_EQ(CountLines(r.err), 1) << args << ": " << r.err;
+    EXPECT_NE(r.err.find(expected), std::string::npos) << args << ": " << r.err;
+  }
+  // An input that changed since the sweep began: resume refuses.
+  const fs::path changed = base / "changed";
+  fs::remove_all(changed);
+  fs::create_directories(changed);
+  fs::copy_file(kRoot / "tests" / "data" / "suites" / "small.json", changed / "suite.json");
+  std::string suite = ReadAll(changed / "suite.json");
+  for (std::size_t at; (at = suite.find("../../../scenes")) != std::string::npos;) {
+    suite.replace(at, 15, (kRoot / "scenes").string());
+  }
+  std::ofstream(changed / "suite.json") << suite;
+  r = RunIhmbench("sweep '" + (changed / "suite.json").string() + "' --out '" + (changed / "out").string() + "' --trials 1");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ofstream(changed / "suite.json") << Replace(suite, "\"seed\": 3", "\"seed\": 4");
+  r = RunIhmbench("sweep --resume '" + (changed / "out").string() + "'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("changed since the sweep began"), std::string::npos) << r.err;
 }
 
 TEST(Cli, TheSameRunInTwoProcessesWritesTheSameLog) {
