@@ -3,6 +3,7 @@
 #include <fstream>
 #include <map>
 #include <numeric>
+#include <thread>
 
 #include "apps/commands.h"
 #include "apps/paths.h"
@@ -10,6 +11,7 @@
 #include "core/mesh_query.h"
 #include "core/task.h"
 #include "core/task_assets.h"
+#include "core/trial.h"
 #include "scoring/object_model.h"
 
 namespace ihm::apps {
@@ -27,15 +29,16 @@ Span SpanOf(const std::vector<double>& values) {
 
 }  // namespace
 
-// The main job until the simulator exists: validate the shipped tasks, summarise their objects,
-// check the Level III registration and compare the Level I task spans with the paper's figures.
+// The main job: validate and summarise the shipped tasks, score the real-robot example, then
+// sweep every strategy over a representative subset of the tasks (scenes/suites/demo.json), five
+// trials each, report it like the paper, and render one trial of each strategy.
 int RunDemo(const DemoOptions& options) {
   const std::filesystem::path root = DataRoot();
   const std::filesystem::path tasks_dir = root / "scenes" / "tasks";
   std::printf("ihmbench demo: shipped data under %s\n", root.string().c_str());
-  std::printf("The push, bimanual and toss strategies and sweeps are not built yet; this demo runs what exists: "
-              "it validates and summarises the shipped tasks, scores the shipped real-robot example, and runs two "
-              "simulated trials with their videos.\n\n");
+  std::printf("It validates and summarises the shipped tasks, scores the shipped real-robot example, sweeps the "
+              "strategies built so far (hold, pivot; push, bimanual and toss are to come) over the paper's Level III "
+              "tasks and primitive tasks, five trials each, reports them and renders a video of each strategy.\n\n");
 
   const auto files = ExpandJsonPaths({tasks_dir.string()});
   MeshCache meshes;
@@ -116,35 +119,56 @@ int RunDemo(const DemoOptions& options) {
   RunScore(score);
   ReportCommandOptions report;
   report.results_files = {score.out_file};
-  report.out_dir = (std::filesystem::path(options.out_dir) / "report").string();
+  report.out_dir = (std::filesystem::path(options.out_dir) / "real-robot-report").string();
   report.task_paths = score.task_paths;
   std::printf("   ");
   RunReport(report);
-  // A simulated trial, checked by the rules, scored, and rendered to a video and a contact sheet.
+
+  // Every strategy on the demo suite, in parallel; a fresh sweep each time (it is deterministic).
   const std::filesystem::path out_dir = options.out_dir;
-  auto simulate = [&](const std::filesystem::path& task_file, const std::string& strategy, const std::string& stem) {
-    RunCommandOptions run;
-    run.task_file = task_file.string();
-    run.scene_file = (root / "scenes" / "open_air.json").string();
-    run.strategy = strategy;
-    run.log_file = (out_dir / (stem + ".log.jsonl")).string();
-    run.out_file = (out_dir / (stem + ".jsonl")).string();
-    run.video_file = (out_dir / (stem + ".mp4")).string();
-    RunRun(run);
-    RenderCommandOptions sheet;
-    sheet.log_file = run.log_file;
-    sheet.out_file = (out_dir / (stem + ".png")).string();
-    std::printf("   ");
-    RunRender(sheet);
-  };
-  std::printf("\n6. A simulated trial (Bullet, YuMi gripper, hold strategy) of paper/level3/009_gelatin_box-task2:\n   ");
-  simulate(tasks_dir / "paper" / "level3-009_gelatin_box-task2.json", "hold", "sim-trial");
-  // Gravity pivoting: loosen, let the box swing 30° about the grasp axis, close again.
-  std::printf("\n7. Pivoting (Bullet, YuMi gripper, pivot strategy) of primitives/009_gelatin_box/pivot-30:\n   ");
-  simulate(tasks_dir / "primitives" / "009_gelatin_box-pivot-30.json", "pivot", "pivot");
-  std::printf("\nOpen %s/report/index.html for the tables and box plots, %s/*.mp4 for the trials' videos and "
-              "%s/*.png for their contact sheets.\n",
-              options.out_dir.c_str(), options.out_dir.c_str(), options.out_dir.c_str());
+  const std::filesystem::path sweep_dir = out_dir / "sweep";
+  std::filesystem::remove_all(sweep_dir);
+  SweepCommandOptions sweep;
+  sweep.suite_file = (root / "scenes" / "suites" / "demo.json").string();
+  sweep.out_dir = sweep_dir.string();
+  sweep.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  sweep.logs = true;
+  std::printf("\n6. Sweeping scenes/suites/demo.json (Bullet; YuMi and Franka grippers; %d jobs):\n", sweep.jobs);
+  std::fflush(stdout);
+  RunSweepCommand(sweep);
+
+  std::printf("\n7. The report of the sweep:\n   ");
+  ReportCommandOptions sweep_report;
+  sweep_report.results_files = {(sweep_dir / "results.jsonl").string()};
+  sweep_report.out_dir = (out_dir / "report").string();
+  sweep_report.task_paths = {tasks_dir.string()};
+  RunReport(sweep_report);
+
+  // One video per strategy: its first successful trial, else its first trial with a log.
+  std::printf("\n8. A video of each strategy (from the sweep's kept logs):\n");
+  std::filesystem::create_directories(out_dir / "videos");
+  std::map<std::string, std::pair<int, std::string>> chosen;  // strategy → (rank, sweep id)
+  for (const TrialRecord& r : ReadTrials(sweep_dir / "results.jsonl")) {
+    const std::string id = r.extra.contains("sweep") ? r.extra["sweep"].value("id", "") : "";
+    const bool has_log = std::filesystem::exists(sweep_dir / "logs" / (id + ".jsonl.gz"));
+    const int rank = !has_log ? 3 : r.outcome == Outcome::kSuccess ? 0 : 1;
+    auto& best = chosen.try_emplace(r.strategy_name, 3, std::string()).first->second;
+    if (rank < best.first) best = {rank, id};
+  }
+  for (const auto& [strategy, pick] : chosen) {
+    if (pick.first >= 3) continue;
+    RenderCommandOptions video;
+    video.log_file = (sweep_dir / "logs" / (pick.second + ".jsonl.gz")).string();
+    video.out_file = (out_dir / "videos" / (strategy + ".mp4")).string();
+    video.sheet_file = (out_dir / "videos" / (strategy + ".png")).string();
+    std::printf("   %s: ", strategy.c_str());
+    std::fflush(stdout);
+    RunRender(video);
+  }
+  std::printf("\nOpen %s/report/index.html for the sweep's tables and box plots, %s/videos/ for a video and a "
+              "contact sheet of each strategy, %s/real-robot-report/index.html for the real-robot example; the "
+              "trials are in %s/sweep/results.jsonl, their logs in %s/sweep/logs/.\n",
+              out_dir.c_str(), out_dir.c_str(), out_dir.c_str(), out_dir.c_str(), out_dir.c_str());
   return 0;
 }
 

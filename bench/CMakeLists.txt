@@ -10,3 +10,7 @@ target_compile_definitions(sim_bench PRIVATE IHM_SOURCE_ROOT="${IHM_SOURCE_ROOT}
 add_executable(render_bench render_bench.cc)
 target_link_libraries(render_bench PRIVATE ihm::render ihm::fixtures benchmark::benchmark ihm_warnings)
 target_compile_definitions(render_bench PRIVATE IHM_SOURCE_ROOT="${IHM_SOURCE_ROOT}")
+
+add_executable(sweep_bench sweep_bench.cc)
+target_link_libraries(sweep_bench PRIVATE ihm::sweep benchmark::benchmark ihm_warnings)
+target_compile_definitions(sweep_bench PRIVATE IHM_SOURCE_ROOT="${IHM_SOURCE_ROOT}")

@@ -1,13 +1,22 @@
 #include "sweep/sweep_runner.h"
 
+#include <signal.h>
+#include <sys/mman.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
 #include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <climits>
+#include <cstring>
+#include <new>
 
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <fstream>
 #include <mutex>
-#include <thread>
 
 #include "core/gzip.h"
 #include "core/input_error.h"
@@ -101,6 +110,101 @@ TrialRecord FailedTrial(const PlannedTrial& p, const Task& task, const Scene& sc
   return r;
 }
 
+// What a worker process tells the sweep, one fixed-size message per write(): atomic on a pipe.
+struct WorkerMessage {
+  enum Kind : char { kStarted = 'S', kDone = 'D', kFatal = 'F' } kind = kDone;
+  int pid = 0;
+  int index = -1;  // into the pending list
+  int failed = 0;
+  long long trial_ns = 0;
+  long long machinery_ns = 0;
+  char text[256] = {};
+};
+static_assert(sizeof(WorkerMessage) <= PIPE_BUF);
+static_assert(std::atomic<long long>::is_always_lock_free, "the shared counter must be address-free");
+
+void Send(int fd, const WorkerMessage& m) {
+  while (::write(fd, &m, sizeof m) < 0 && errno == EINTR) {
+  }
+}
+
+// One trial from start to its record in trials.jsonl: run, check, score; compress the kept log
+// before appending (a record means its log is whole).
+WorkerMessage RunOne(const SweepPlan& plan, const PlannedTrial& p, const std::filesystem::path& logs_dir, bool keep_logs,
+                     MeshCache& meshes, scoring::TrialScorer& scorer, ResultsAppender& appender) {
+  const Task& task = plan.tasks[static_cast<std::size_t>(p.task)];
+  const Scene& scene = plan.scenes[static_cast<std::size_t>(p.scene)];
+  const auto trial_start = Clock::now();
+  strategies::TrialOptions trial_options = p.options;
+  const std::filesystem::path log = logs_dir / (p.id + ".jsonl");
+  trial_options.log_file = log;
+  TrialRecord record;
+  try {
+    record = RunCheckedTrial(task, scene, p.strategy.name, p.strategy.params, trial_options, meshes, scorer);
+  } catch (const std::exception& e) {
+    // A trial that cannot run is a result, with its reason; the sweep goes on.
+    record = FailedTrial(p, task, scene, e.what());
+  }
+  const auto trial_end = Clock::now();
+  nlohmann::ordered_json vary = nlohmann::ordered_json::object();
+  for (const auto& [key, value] : p.vary) vary[key] = value;
+  record.extra["sweep"] = {{"id", p.id}, {"index", p.index}, {"vary", vary}};
+  std::error_code ec;
+  if (keep_logs && std::filesystem::exists(log, ec)) {
+    const std::filesystem::path gz = log.string() + ".gz";
+    GzipFile(log, gz.string() + ".tmp");
+    std::filesystem::rename(gz.string() + ".tmp", gz);
+  }
+  std::filesystem::remove(log, ec);
+  appender.Append(TrialToJsonLine(record));
+  WorkerMessage done;
+  done.failed = record.outcome == Outcome::kError || record.outcome == Outcome::kInfeasible;
+  done.trial_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(trial_end - trial_start).count();
+  done.machinery_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - trial_end).count();
+  return done;
+}
+
+// A worker process: takes the next pending trial from the shared counter until none is left.
+// It dies with the sweep (PR_SET_PDEATHSIG), so a killed sweep leaves no worker writing behind it.
+[[noreturn]] void WorkerMain(const SweepPlan& plan, const std::vector<const PlannedTrial*>& pending,
+                             std::atomic<long long>* next, const std::filesystem::path& out_dir,
+                             const std::filesystem::path& logs_dir, bool keep_logs, int report_fd, pid_t parent) {
+  ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+  if (::getppid() != parent) ::_exit(1);
+  WorkerMessage m;
+  m.pid = static_cast<int>(::getpid());
+  try {
+    MeshCache meshes;
+    scoring::TrialScorer scorer;
+    ResultsAppender appender(out_dir / "trials.jsonl");
+    for (long long i; (i = (*next)++) < static_cast<long long>(pending.size());) {
+      m.kind = WorkerMessage::kStarted;
+      m.index = static_cast<int>(i);
+      Send(report_fd, m);
+      WorkerMessage done = RunOne(plan, *pending[static_cast<std::size_t>(i)], logs_dir, keep_logs, meshes, scorer, appender);
+      done.kind = WorkerMessage::kDone;
+      done.pid = m.pid;
+      done.index = m.index;
+      Send(report_fd, done);
+    }
+  } catch (const std::exception& e) {
+    // The results cannot be written (a full disk, a removed folder): every worker stops.
+    m.kind = WorkerMessage::kFatal;
+    std::snprintf(m.text, sizeof m.text, "%s", e.what());
+    Send(report_fd, m);
+    next->store(static_cast<long long>(pending.size()));
+    ::_exit(3);
+  }
+  ::_exit(0);
+}
+
+std::string DeathOf(int status) {
+  if (WIFSIGNALED(status)) {
+    return "signal " + std::to_string(WTERMSIG(status)) + ", " + strsignal(WTERMSIG(status));
+  }
+  return "exit status " + std::to_string(WEXITSTATUS(status));
+}
+
 }  // namespace
 
 SweepSummary RunSweep(const SweepPlan& plan, const std::filesystem::path& out_dir, const RunnerOptions& options) {
@@ -119,78 +223,82 @@ SweepSummary RunSweep(const SweepPlan& plan, const std::filesystem::path& out_di
   }
   const std::filesystem::path logs_dir = out_dir / (options.keep_logs ? "logs" : "tmp");
   std::filesystem::create_directories(logs_dir);
-  ResultsAppender appender(trials_file);
+  ResultsAppender appender(trials_file);  // the sweep's own records: trials whose worker died
   Progress progress(options, summary.shard_trials, summary.already_done);
 
-  std::atomic<std::size_t> next{0};
-  std::atomic<long long> trial_ns{0}, machinery_ns{0};
+  // Worker processes, not threads: two Bullet trials in two processes run 1.9× as fast as one on
+  // two cores, in two threads of one process 1.7× (docs/sweeps.md); and a trial that crashes
+  // takes only its worker down.
+  void* shared = ::mmap(nullptr, sizeof(std::atomic<long long>), PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
+  if (shared == MAP_FAILED) throw std::runtime_error("mmap of the sweep's work counter failed");
+  auto* next = new (shared) std::atomic<long long>(0);
+  long long trial_ns = 0, machinery_ns = 0;
+  std::string fatal;
   const double setup_s = std::chrono::duration<double>(Clock::now() - started).count();
-  std::mutex error_mutex;
-  std::exception_ptr fatal;
-  auto worker = [&] {
-    MeshCache meshes;
-    scoring::TrialScorer scorer;
-    while (true) {
-      const std::size_t i = next++;
-      if (i >= pending.size()) return;
-      const PlannedTrial& p = *pending[i];
-      const Task& task = plan.tasks[static_cast<std::size_t>(p.task)];
-      const Scene& scene = plan.scenes[static_cast<std::size_t>(p.scene)];
-      const auto trial_start = Clock::now();
-      strategies::TrialOptions trial_options = p.options;
-      const std::filesystem::path log = logs_dir / (p.id + ".jsonl");
-      trial_options.log_file = log;
-      TrialRecord record;
-      try {
-        record = RunCheckedTrial(task, scene, p.strategy.name, p.strategy.params, trial_options, meshes, scorer);
-      } catch (const std::exception& e) {
-        // A trial that cannot run is a result, with its reason; the sweep goes on.
-        record = FailedTrial(p, task, scene, e.what());
+  const long long total = static_cast<long long>(pending.size());
+  while (fatal.empty() && next->load() < total) {
+    int report[2];
+    if (::pipe(report) != 0) throw std::runtime_error("pipe for the sweep's workers failed");
+    std::fflush(nullptr);
+    const int jobs = static_cast<int>(std::clamp<long long>(options.jobs, 1, std::max(1LL, total - next->load())));
+    std::map<int, int> in_flight;  // worker pid → pending index (-1: between trials)
+    for (int j = 0; j < jobs; ++j) {
+      const pid_t pid = ::fork();
+      if (pid < 0) throw std::runtime_error("fork of a sweep worker failed");
+      if (pid == 0) {
+        ::close(report[0]);
+        WorkerMain(plan, pending, next, out_dir, logs_dir, options.keep_logs, report[1], ::getppid());
       }
-      const auto trial_end = Clock::now();
-      trial_ns += std::chrono::duration_cast<std::chrono::nanoseconds>(trial_end - trial_start).count();
+      in_flight[static_cast<int>(pid)] = -1;
+    }
+    ::close(report[1]);
+    WorkerMessage m;
+    for (ssize_t n; (n = ::read(report[0], &m, sizeof m)) != 0;) {
+      if (n < 0 && errno == EINTR) continue;
+      if (n != static_cast<ssize_t>(sizeof m)) break;
+      if (m.kind == WorkerMessage::kStarted) in_flight[m.pid] = m.index;
+      if (m.kind == WorkerMessage::kFatal) fatal = m.text;
+      if (m.kind == WorkerMessage::kDone) {
+        in_flight[m.pid] = -1;
+        trial_ns += m.trial_ns;
+        machinery_ns += m.machinery_ns;
+        ++summary.ran;
+        summary.failed += m.failed;
+        progress.TrialDone(m.failed != 0);
+      }
+    }
+    ::close(report[0]);
+    for (const auto& [pid, index] : in_flight) {
+      int status = 0;
+      while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+      }
+      if (index < 0 || !fatal.empty()) continue;
+      // The worker died inside a trial: that trial is an error, and a new round takes the rest.
+      const PlannedTrial& p = *pending[static_cast<std::size_t>(index)];
+      TrialRecord record = FailedTrial(p, plan.tasks[static_cast<std::size_t>(p.task)],
+                                       plan.scenes[static_cast<std::size_t>(p.scene)],
+                                       "the worker process died (" + DeathOf(status) + ") running this trial");
       nlohmann::ordered_json vary = nlohmann::ordered_json::object();
       for (const auto& [key, value] : p.vary) vary[key] = value;
       record.extra["sweep"] = {{"id", p.id}, {"index", p.index}, {"vary", vary}};
-      try {
-        std::error_code ec;
-        if (options.keep_logs && std::filesystem::exists(log, ec)) {
-          // Compressed aside and renamed, before the record: a record means its log is whole.
-          const std::filesystem::path gz = log.string() + ".gz";
-          GzipFile(log, gz.string() + ".tmp");
-          std::filesystem::rename(gz.string() + ".tmp", gz);
-        }
-        std::filesystem::remove(log, ec);
-        appender.Append(TrialToJsonLine(record));
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(error_mutex);
-        if (!fatal) fatal = std::current_exception();
-        next = pending.size();  // a results file that cannot be written stops every worker
-        return;
-      }
-      const bool failed = record.outcome == Outcome::kError || record.outcome == Outcome::kInfeasible;
-      progress.TrialDone(failed);
-      machinery_ns += std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - trial_end).count();
+      appender.Append(TrialToJsonLine(record));
+      ++summary.ran;
+      ++summary.failed;
+      progress.TrialDone(true);
     }
-  };
-  const int jobs = std::max(1, std::min<int>(options.jobs, static_cast<int>(std::max<std::size_t>(1, pending.size()))));
-  std::vector<std::thread> threads;
-  for (int j = 1; j < jobs; ++j) threads.emplace_back(worker);
-  worker();
-  for (auto& t : threads) t.join();
+  }
+  ::munmap(shared, sizeof(std::atomic<long long>));
   progress.Finish();
-  if (fatal) std::rethrow_exception(fatal);
+  if (!fatal.empty()) throw InputError((out_dir / "trials.jsonl").string(), "", fatal);
   std::error_code ec;
   if (!options.keep_logs) std::filesystem::remove_all(logs_dir, ec);
 
-  summary.ran = static_cast<int>(pending.size());
-  summary.failed = progress.failed();
-  summary.trials_s = static_cast<double>(trial_ns.load()) * 1e-9;
+  summary.trials_s = static_cast<double>(trial_ns) * 1e-9;
   const auto results_start = Clock::now();
   WriteCanonicalResults(plan, {trials_file}, out_dir / "results.jsonl");
   const auto finished = Clock::now();
   summary.wall_s = std::chrono::duration<double>(finished - started).count();
-  summary.machinery_s = static_cast<double>(machinery_ns.load()) * 1e-9 + setup_s +
+  summary.machinery_s = static_cast<double>(machinery_ns) * 1e-9 + setup_s +
                         std::chrono::duration<double>(finished - results_start).count();
   return summary;
 }

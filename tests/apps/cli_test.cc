@@ -422,7 +422,7 @@ TEST(Cli, ASweepIsTheSameWhateverItsJobsKillsAndShards) {
   for (const char* after : {"0.3", "0.9", "1.6"}) {
     const fs::path dir = base / (std::string("killed-") + after);
     fs::remove_all(dir);
-    RunIhmbench("sweep tests/data/suites/small.json --out '" + dir.string() + "' --jobs 2 & sleep " + after +
+    RunIhmbench("sweep tests/data/suites/small.json --out '" + dir.string() + "' --jobs 2 >/dev/null 2>&1 & sleep " + after +
                 "; kill -9 $! 2>/dev/null; wait");
     if (!fs::exists(dir / "manifest.json")) continue;  // killed before it began: nothing to resume
     r = RunIhmbench("sweep --resume '" + dir.string() + "' --jobs 2");
@@ -469,6 +469,19 @@ TEST(Cli, ASweepIsTheSameWhateverItsJobsKillsAndShards) {
   r = RunIhmbench("merge '" + (base / "shard-0").string() + "' '" + (base / "one").string() + "' --out '" + (base / "bad").string() + "'");
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_EQ(CountLines(r.err), 1) << r.err;
+}
+
+TEST(Cli, ATrialWhoseWorkerCrashesIsAnErrorAndTheSweepGoesOn) {
+  const fs::path dir = fs::temp_directory_path() / "ihm_cli_sweep_crash";
+  fs::remove_all(dir);
+  // A segmentation fault in one worker, half a second in (inside its first trial).
+  const Result r = RunIhmbench("sweep tests/data/suites/small.json --out '" + dir.string() + "' --jobs 2 >/dev/null 2>&1 & sleep 0.5; "
+                               "kill -SEGV $(pgrep -P $! | head -1); wait $!");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  const std::string results = ReadAll(dir / "results.jsonl");
+  EXPECT_EQ(CountLines(results), 8);
+  EXPECT_NE(results.find("the worker process died (signal 11, Segmentation fault) running this trial"), std::string::npos)
+      << results.substr(0, 2000);
 }
 
 TEST(Cli, SweepVariationsLogsAndBadInput) {
@@ -608,10 +621,15 @@ TEST(Cli, DemoRunsOnTheShippedData) {
   const Result r = RunIhmbench("demo --out '" + out.string() + "'");
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("Validated 152 task files"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("not built yet"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("6. A simulated trial"), std::string::npos) << r.out;
-  EXPECT_TRUE(fs::exists(out / "sim-trial.log.jsonl"));
+  EXPECT_NE(r.out.find("110 trials (0 already done, 110 run"), std::string::npos) << r.out;
   EXPECT_EQ(CountLines(ReadAll(out / "tasks.csv")), 153);
+  EXPECT_EQ(CountLines(ReadAll(out / "sweep" / "results.jsonl")), 110);
+  EXPECT_TRUE(fs::exists(out / "report" / "index.html"));
+  EXPECT_TRUE(fs::exists(out / "real-robot-report" / "index.html"));
+  for (const char* strategy : {"hold", "pivot"}) {
+    EXPECT_GT(fs::file_size(out / "videos" / (std::string(strategy) + ".mp4")), 10000u) << strategy;
+    EXPECT_TRUE(fs::exists(out / "videos" / (std::string(strategy) + ".png"))) << strategy;
+  }
 }
 
 }  // namespace
