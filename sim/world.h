@@ -78,6 +78,10 @@ class World {
   virtual void TeleportObject(const Pose& X_WO) = 0;
   // Poses of every body, for log steps.
   virtual std::map<std::string, Pose> body_poses() const = 0;
+  // What the world was built from, read-only: a strategy plans with the scene's fixtures and the
+  // hands' dimensions as a robot's planner knows its cell.
+  virtual const std::vector<FixtureSpec>& fixtures() const = 0;
+  virtual const fixtures::GripperModel& gripper(int hand) const = 0;
 };
 
 }  // namespace ihm::sim

@@ -1,7 +1,9 @@
 # strategies: what a trial does between its holds, and the trial procedure that runs them. They
 # see sim::World only, never an engine (the engine comes in as a factory from apps/).
 add_library(ihm_strategies
+  internal/motion.cc
   pivot_strategy.cc
+  push_strategy.cc
   scripted_strategy.cc
   strategy_factory.cc
   trial_runner.cc

@@ -5,42 +5,13 @@
 
 #include "core/input_error.h"
 #include "core/mesh_io.h"
+#include "strategies/internal/motion.h"
 
 namespace ihm::strategies {
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 constexpr double kGripLag_s = 0.005;  // from the grip command to the pads holding again
-
-double NumberParam(const nlohmann::ordered_json& params, const char* key, double fallback, const std::string& where) {
-  if (!params.is_object() || !params.contains(key)) return fallback;
-  const auto& v = params.at(key);
-  if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() <= 0.0) {
-    throw InputError(where, std::string("params.") + key, "must be a positive number (" + v.dump() + ")");
-  }
-  return v.get<double>();
-}
-
-// A hand orientation with its closing axis horizontal (keeping the heading of `X_WH`'s z axis
-// where it can) and the hand-frame direction `down_H` (perpendicular to z) pointing down.
-Eigen::Quaterniond HorizontalAxisWithDown(const Pose& X_WH, const Eigen::Vector3d& down_H) {
-  Eigen::Vector3d heading = X_WH.rotation() * Eigen::Vector3d::UnitZ();
-  heading.z() = 0.0;
-  if (heading.norm() < 0.1) heading = X_WH.rotation() * Eigen::Vector3d::UnitX(), heading.z() = 0.0;
-  if (heading.norm() < 1e-6) heading = Eigen::Vector3d::UnitX();
-  heading.normalize();
-  const Eigen::Vector3d down_W(0, 0, -1);
-  Eigen::Matrix3d in_hand, in_world;
-  in_hand << Eigen::Vector3d::UnitZ(), down_H, Eigen::Vector3d::UnitZ().cross(down_H);
-  in_world << heading, down_W, heading.cross(down_W);
-  return Eigen::Quaterniond(in_world * in_hand.transpose()).normalized();
-}
-
-// A 0 → 1 ramp with zero speed at both ends (smoothstep), for s in [0, 1] and clamped outside.
-double Smooth(double s) {
-  s = std::clamp(s, 0.0, 1.0);
-  return s * s * (3.0 - 2.0 * s);
-}
 
 Eigen::Vector3d PlanarDirection(const Eigen::Vector3d& v_H) { return Eigen::Vector3d(v_H.x(), v_H.y(), 0.0).normalized(); }
 
@@ -49,11 +20,11 @@ Eigen::Vector3d PlanarDirection(const Eigen::Vector3d& v_H) { return Eigen::Vect
 std::unique_ptr<PivotStrategy> PivotStrategy::FromParams(const nlohmann::ordered_json& params, const std::string& where) {
   if (!params.is_null() && !params.is_object()) throw InputError(where, "params", "must be a JSON object");
   Params p;
-  p.reorient_s = NumberParam(params, "reorient_s", p.reorient_s, where);
-  p.loose_factor = NumberParam(params, "loose_factor", p.loose_factor, where);
-  p.tolerance_deg = NumberParam(params, "tolerance_deg", p.tolerance_deg, where);
-  p.max_swing_s = NumberParam(params, "max_swing_s", p.max_swing_s, where);
-  p.min_lever_m = NumberParam(params, "min_lever_m", p.min_lever_m, where);
+  p.reorient_s = internal::PositiveParam(params, "reorient_s", p.reorient_s, where);
+  p.loose_factor = internal::PositiveParam(params, "loose_factor", p.loose_factor, where);
+  p.tolerance_deg = internal::PositiveParam(params, "tolerance_deg", p.tolerance_deg, where);
+  p.max_swing_s = internal::PositiveParam(params, "max_swing_s", p.max_swing_s, where);
+  p.min_lever_m = internal::PositiveParam(params, "min_lever_m", p.min_lever_m, where);
   return std::make_unique<PivotStrategy>(p);
 }
 
@@ -96,7 +67,7 @@ std::optional<std::string> PivotStrategy::Plan(const TrialContext& context) {
 
   // Turn the hand so that its z axis is horizontal (keeping its heading) and down_H points down.
   X_WH_start_ = context.world->hand_pose(0);
-  X_WH_pivot_ = Pose(X_WH_start_.translation(), HorizontalAxisWithDown(X_WH_start_, down_H));
+  X_WH_pivot_ = Pose(X_WH_start_.translation(), internal::HorizontalAxisWithDown(X_WH_start_, down_H));
 
   const double weight_n = task.object.mass_kg * 9.81;
   const double mu = std::max(task.object.friction, 0.05);
@@ -114,7 +85,7 @@ bool PivotStrategy::Act(const TrialContext& context, double t_s) {
   switch (stage_) {
     case Stage::kReorient: {
       const Pose X_WH(X_WH_start_.translation(),
-                      X_WH_start_.rotation().slerp(Smooth(t_s / params_.reorient_s), X_WH_pivot_.rotation()));
+                      X_WH_start_.rotation().slerp(internal::Smooth(t_s / params_.reorient_s), X_WH_pivot_.rotation()));
       world.Command(0, {X_WH, context.grip_force_n});
       if (t_s >= params_.reorient_s + 0.3) {  // and let it settle
         X_HO_start_ = X_HO;
@@ -155,13 +126,13 @@ bool PivotStrategy::Act(const TrialContext& context, double t_s) {
         // Held again: turn so the object hangs below the grasp axis, where its weight puts no
         // torque on the pads for the final hold.
         X_WH_hang_ = Pose(X_WH_pivot_.translation(),
-                          HorizontalAxisWithDown(X_WH_pivot_, PlanarDirection(X_HO * com_O_)));
+                          internal::HorizontalAxisWithDown(X_WH_pivot_, PlanarDirection(X_HO * com_O_)));
         stage_ = Stage::kHang;
         stage_start_s_ = t_s;
       }
       return true;
     case Stage::kHang: {
-      const double smooth = Smooth((t_s - stage_start_s_) / params_.reorient_s);
+      const double smooth = internal::Smooth((t_s - stage_start_s_) / params_.reorient_s);
       world.Command(0, {Pose(X_WH_pivot_.translation(), X_WH_pivot_.rotation().slerp(smooth, X_WH_hang_.rotation())),
                         context.grip_force_n});
       if (t_s - stage_start_s_ > params_.reorient_s + 0.3) stage_ = Stage::kDone;

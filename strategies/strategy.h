@@ -34,8 +34,8 @@ class Strategy {
   virtual bool Act(const TrialContext& context, double t_s) = 0;
 };
 
-// "hold" (does nothing), "scripted" (timed hand and finger commands from params) or "pivot"
-// (strategies/pivot_strategy.h). Throws
+// "hold" (does nothing), "scripted" (timed hand and finger commands from params), "pivot"
+// (strategies/pivot_strategy.h) or "push" (strategies/push_strategy.h). Throws
 // InputError naming `where` and the field for an unknown name or bad params.
 std::unique_ptr<Strategy> MakeStrategy(const std::string& name, const nlohmann::ordered_json& params,
                                        const std::string& where);

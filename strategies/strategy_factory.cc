@@ -1,6 +1,7 @@
 #include "core/input_error.h"
 #include "strategies/hold_strategy.h"
 #include "strategies/pivot_strategy.h"
+#include "strategies/push_strategy.h"
 #include "strategies/scripted_strategy.h"
 #include "strategies/strategy.h"
 
@@ -11,7 +12,8 @@ std::unique_ptr<Strategy> MakeStrategy(const std::string& name, const nlohmann::
   if (name == "hold") return std::make_unique<HoldStrategy>();
   if (name == "scripted") return ScriptedStrategy::FromParams(params, where);
   if (name == "pivot") return PivotStrategy::FromParams(params, where);
-  throw InputError(where, "strategy", "unknown strategy \"" + name + "\" (expected hold, scripted or pivot)");
+  if (name == "push") return PushStrategy::FromParams(params, where);
+  throw InputError(where, "strategy", "unknown strategy \"" + name + "\" (expected hold, scripted, pivot or push)");
 }
 
 }  // namespace ihm::strategies

@@ -190,6 +190,9 @@ class BulletWorld final : public World {
     return out;
   }
 
+  const std::vector<FixtureSpec>& fixtures() const override { return spec_.fixtures; }
+  const fixtures::GripperModel& gripper(int hand) const override { return hands_.at(hand).model; }
+
   std::map<std::string, Pose> body_poses() const override {
     std::map<std::string, Pose> out = {{"object", object_pose()}};
     for (std::size_t k = 0; k < hands_.size(); ++k) {

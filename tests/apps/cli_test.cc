@@ -1,5 +1,6 @@
 // Golden-behaviour tests of the ihmbench binary: exit codes, one-line errors, what it prints.
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cmath>
@@ -32,7 +33,8 @@ std::string ReadAll(const fs::path& file) {
 }
 
 Result RunIhmbench(const std::string& arguments) {
-  const fs::path dir = fs::temp_directory_path() / "ihm_cli_test";
+  // One folder per process: CTest runs the demo's entry beside the others.
+  const fs::path dir = fs::temp_directory_path() / ("ihm_cli_test-" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const fs::path out = dir / "stdout", err = dir / "stderr";
   const std::string command = "cd '" + kRoot.string() + "' && '" + kBinary.string() + "' " + arguments +
@@ -621,12 +623,12 @@ TEST(Cli, DemoRunsOnTheShippedData) {
   const Result r = RunIhmbench("demo --out '" + out.string() + "'");
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("Validated 152 task files"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("110 trials (0 already done, 110 run"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("210 trials (0 already done, 210 run"), std::string::npos) << r.out;
   EXPECT_EQ(CountLines(ReadAll(out / "tasks.csv")), 153);
-  EXPECT_EQ(CountLines(ReadAll(out / "sweep" / "results.jsonl")), 110);
+  EXPECT_EQ(CountLines(ReadAll(out / "sweep" / "results.jsonl")), 210);
   EXPECT_TRUE(fs::exists(out / "report" / "index.html"));
   EXPECT_TRUE(fs::exists(out / "real-robot-report" / "index.html"));
-  for (const char* strategy : {"hold", "pivot"}) {
+  for (const char* strategy : {"hold", "pivot", "push"}) {
     EXPECT_GT(fs::file_size(out / "videos" / (std::string(strategy) + ".mp4")), 10000u) << strategy;
     EXPECT_TRUE(fs::exists(out / "videos" / (std::string(strategy) + ".png"))) << strategy;
   }

@@ -1,0 +1,26 @@
+#pragma once
+// Small pieces the strategies share: parameter reading, hand orientations, smooth ramps.
+#include <string>
+
+#include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
+
+#include "core/pose.h"
+
+namespace ihm::strategies::internal {
+
+// params[key] as a positive number, `fallback` when absent; throws InputError naming `where`
+// and params.key otherwise.
+double PositiveParam(const nlohmann::ordered_json& params, const char* key, double fallback, const std::string& where);
+
+// A hand orientation with its closing axis horizontal (keeping the heading of `X_WH`'s z axis
+// where it can) and the hand-frame direction `down_H` (perpendicular to z) pointing down.
+Eigen::Quaterniond HorizontalAxisWithDown(const Pose& X_WH, const Eigen::Vector3d& down_H);
+
+// A 0 → 1 ramp with zero speed at both ends (smoothstep), for s in [0, 1] and clamped outside.
+double Smooth(double s);
+
+// The pose a fraction `s` (smoothed) of the way from `a` to `b`: position lerped, rotation slerped.
+Pose Between(const Pose& a, const Pose& b, double s);
+
+}  // namespace ihm::strategies::internal

@@ -1,0 +1,211 @@
+#include "strategies/push_strategy.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/input_error.h"
+#include "core/mesh.h"
+#include "core/mesh_io.h"
+#include "strategies/internal/motion.h"
+
+namespace ihm::strategies {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+// The box corners of the hand in its frame H at pad distance `width_m`: palm and both fingers.
+std::vector<Eigen::Vector3d> HandCorners(const fixtures::GripperModel& m, double width_m) {
+  std::vector<Eigen::Vector3d> corners;
+  auto add_box = [&](const Eigen::Vector3d& centre, const Eigen::Vector3d& size) {
+    for (int i = 0; i < 8; ++i) {
+      corners.push_back(centre + 0.5 * Eigen::Vector3d((i & 1) ? size.x() : -size.x(), (i & 2) ? size.y() : -size.y(),
+                                                       (i & 4) ? size.z() : -size.z()));
+    }
+  };
+  add_box(fixtures::X_HPalm(m).translation(), m.palm_size_m);
+  const Eigen::Vector3d finger = fixtures::FingerBoxSize(m);
+  for (double side : {-1.0, 1.0}) {
+    add_box(Eigen::Vector3d(fixtures::FingerCentreX(m), 0, side * (width_m / 2 + finger.z() / 2)), finger);
+  }
+  return corners;
+}
+
+// A fixture's top face when it is a box standing upright: its height and its frame.
+struct Support {
+  const FixtureSpec* fixture = nullptr;
+  double top_z = 0.0;
+};
+
+bool IsUprightBox(const FixtureSpec& f) {
+  if (f.type != "table" && f.type != "table_edge" && f.type != "ledge" && f.type != "floor") return false;
+  return (f.X_WF.rotation() * Eigen::Vector3d::UnitZ()).z() > 0.999;
+}
+
+}  // namespace
+
+std::unique_ptr<PushStrategy> PushStrategy::FromParams(const nlohmann::ordered_json& params, const std::string& where) {
+  if (!params.is_null() && !params.is_object()) throw InputError(where, "params", "must be a JSON object");
+  Params p;
+  p.lift_m = internal::PositiveParam(params, "lift_m", p.lift_m, where);
+  p.move_s = internal::PositiveParam(params, "move_s", p.move_s, where);
+  p.clearance_m = internal::PositiveParam(params, "clearance_m", p.clearance_m, where);
+  p.lower_speed_m_s = internal::PositiveParam(params, "lower_speed_m_s", p.lower_speed_m_s, where);
+  p.loose_fraction = internal::PositiveParam(params, "loose_fraction", p.loose_fraction, where);
+  p.push_speed_m_s = internal::PositiveParam(params, "push_speed_m_s", p.push_speed_m_s, where);
+  p.tolerance_m = internal::PositiveParam(params, "tolerance_m", p.tolerance_m, where);
+  p.margin_m = internal::PositiveParam(params, "margin_m", p.margin_m, where);
+  if (p.loose_fraction >= 1.0) throw InputError(where, "params.loose_fraction", "must be below 1");
+  return std::make_unique<PushStrategy>(p);
+}
+
+std::optional<std::string> PushStrategy::Plan(const TrialContext& context) {
+  const Task& task = *context.task;
+  sim::World& world = *context.world;
+  if (!task.initial.X_OH || !task.desired.X_OH) return "push needs the initial and desired hand poses";
+  const Pose& X_OH_i = *task.initial.X_OH;
+  const Pose T_H = X_OH_i.inverse() * *task.desired.X_OH;
+  const double turn_deg = Eigen::AngleAxisd(T_H.rotation()).angle() / kDeg;
+  if (turn_deg > 2.0) return "the change turns the grasp by " + std::to_string(turn_deg) + " degrees; pushing slides it";
+  const Eigen::Vector3d slide_O = task.desired.X_OH->translation() - X_OH_i.translation();
+  slide_m_ = slide_O.norm();
+  if (slide_m_ < 0.001) return "the change slides the grasp by less than 1 mm";
+  slide_O_ = slide_O / slide_m_;
+  // The slide in the hand frame: along the pads, never across them (that would open the hand).
+  const Eigen::Vector3d down_H = X_OH_i.rotation().inverse() * slide_O_;
+  if (std::abs(down_H.z()) > std::sin(10 * kDeg)) return "the change slides the grasp along the closing axis";
+  const Eigen::Vector3d down_in_plane = Eigen::Vector3d(down_H.x(), down_H.y(), 0.0).normalized();
+
+  // The fingers must stay short of the object's far end along the slide, by more than the slide.
+  const fixtures::GripperModel& gripper = world.gripper(0);
+  const TriangleMesh mesh_H = Transformed(LoadMesh(task.mesh_path()), X_OH_i.inverse() * task.object.X_MO.inverse());
+  double object_reach = -std::numeric_limits<double>::infinity();
+  for (const auto& v : mesh_H.vertices) object_reach = std::max(object_reach, v.dot(down_in_plane));
+  double hand_reach = -std::numeric_limits<double>::infinity();
+  for (const auto& c : HandCorners(gripper, world.finger_width_m(0))) hand_reach = std::max(hand_reach, c.dot(down_in_plane));
+  if (object_reach - hand_reach < slide_m_ + 0.003) {
+    return "the hand reaches within " + std::to_string((object_reach - hand_reach) * 1000) +
+           " mm of the object's end along the slide; sliding " + std::to_string(slide_m_ * 1000) +
+           " mm would put it on the support";
+  }
+
+  // The support: the highest upright box top below the object, wide enough to set it on.
+  X_WH_start_ = world.hand_pose(0);
+  std::optional<Support> support;
+  for (const FixtureSpec& f : world.fixtures()) {
+    if (!IsUprightBox(f)) continue;
+    const double top = f.X_WF.translation().z() + f.size_m.z() / 2;
+    if (top > X_WH_start_.translation().z() - 0.02) continue;
+    if (f.size_m.x() < 2 * params_.margin_m || f.size_m.y() < 2 * params_.margin_m) continue;
+    if (!support || top > support->top_z) support = Support{&f, top};
+  }
+  if (!support) return "the scene has no table, ledge or floor below the object to push against";
+  support_top_z_ = support->top_z;
+  support_name_ = support->fixture->name;
+
+  // Up, turned so the slide points down, over the support, the object's low end just above it.
+  X_WH_lifted_ = Pose(X_WH_start_.translation() + Eigen::Vector3d(0, 0, params_.lift_m), X_WH_start_.rotation());
+  const Eigen::Quaterniond R_WH_push = internal::HorizontalAxisWithDown(X_WH_start_, down_in_plane);
+  X_WH_turned_ = Pose(X_WH_lifted_.translation(), R_WH_push);
+  hand_reach_m_ = hand_reach;
+  const double safe_z = support_top_z_ + params_.clearance_m + object_reach;
+  if (X_WH_turned_.translation().z() < safe_z + 0.02) {
+    X_WH_turned_ = Pose(Eigen::Vector3d(X_WH_lifted_.translation().x(), X_WH_lifted_.translation().y(), safe_z + 0.02), R_WH_push);
+    X_WH_lifted_ = Pose(X_WH_turned_.translation(), X_WH_start_.rotation());
+  }
+  // Where the object's low end lands: the nearest point of the support's top, inside its margin.
+  Eigen::Vector3d low_W = X_WH_turned_ * Eigen::Vector3d::Zero();
+  {
+    double best = -std::numeric_limits<double>::infinity();
+    for (const auto& v : mesh_H.vertices) {
+      if (v.dot(down_in_plane) > best) {
+        best = v.dot(down_in_plane);
+        low_W = X_WH_turned_ * v;
+      }
+    }
+  }
+  const Pose& X_WF = support->fixture->X_WF;
+  Eigen::Vector3d low_F = X_WF.inverse() * low_W;
+  const Eigen::Vector3d half = support->fixture->size_m / 2;
+  low_F.x() = std::clamp(low_F.x(), -half.x() + params_.margin_m, half.x() - params_.margin_m);
+  low_F.y() = std::clamp(low_F.y(), -half.y() + params_.margin_m, half.y() - params_.margin_m);
+  const Eigen::Vector3d shift = X_WF * low_F - low_W;
+  X_WH_above_ = Pose(X_WH_turned_.translation() + Eigen::Vector3d(shift.x(), shift.y(), 0.0) +
+                         Eigen::Vector3d(0, 0, safe_z - X_WH_turned_.translation().z()),
+                     R_WH_push);
+
+  const double weight_n = task.object.mass_kg * 9.81;
+  loose_grip_n_ = std::max({2.0, params_.loose_fraction * context.grip_force_n, 0.5 * weight_n});
+  Enter(Stage::kLift, 0.0);
+  return std::nullopt;
+}
+
+bool PushStrategy::Act(const TrialContext& context, double t_s) {
+  sim::World& world = *context.world;
+  const double grip = context.grip_force_n;
+  const double in_stage = t_s - stage_start_s_;
+  switch (stage_) {
+    case Stage::kLift:
+      world.Command(0, {internal::Between(X_WH_start_, X_WH_lifted_, in_stage / params_.move_s), grip});
+      if (in_stage >= params_.move_s) Enter(Stage::kTurn, t_s);
+      return true;
+    case Stage::kTurn:
+      world.Command(0, {internal::Between(X_WH_lifted_, X_WH_turned_, in_stage / params_.move_s), grip});
+      if (in_stage >= params_.move_s) Enter(Stage::kCarry, t_s);
+      return true;
+    case Stage::kCarry:
+      world.Command(0, {internal::Between(X_WH_turned_, X_WH_above_, in_stage / params_.move_s), grip});
+      if (in_stage >= params_.move_s + 0.2) Enter(Stage::kLower, t_s);
+      return true;
+    case Stage::kLower: {
+      // Down until the support carries some of the object's weight, then stay where the hand is.
+      const double depth = std::min(in_stage * params_.lower_speed_m_s, 3 * params_.clearance_m);
+      world.Command(0, {Pose(X_WH_above_.translation() - Eigen::Vector3d(0, 0, depth), X_WH_above_.rotation()), grip});
+      double support_force = 0.0;
+      for (const LogContact& c : world.object_contacts()) {
+        if (c.a == support_name_ || c.b == support_name_) support_force += c.normal_force_n;
+      }
+      if (support_force > 0.2 || depth >= 3 * params_.clearance_m) {
+        X_WH_hold_ = world.hand_pose(0);
+        s_OH_start_ = (world.object_pose().inverse() * world.hand_pose(0)).translation();
+        Enter(Stage::kLoosen, t_s);
+      }
+      return true;
+    }
+    case Stage::kLoosen:
+      world.Command(0, {X_WH_hold_, loose_grip_n_});
+      if (in_stage >= 0.3) Enter(Stage::kPush, t_s);
+      return true;
+    case Stage::kPush: {
+      // The target runs ahead at push speed; the pads slip while the support holds the object.
+      const Pose X_OH_now = world.object_pose().inverse() * world.hand_pose(0);
+      const double slid = (X_OH_now.translation() - s_OH_start_).dot(slide_O_);
+      const double travel = std::min(in_stage * params_.push_speed_m_s, slide_m_ + 0.01);
+      const double hand_low = world.hand_pose(0).translation().z() - hand_reach_m_;
+      if (slid >= slide_m_ - params_.tolerance_m || hand_low < support_top_z_ + 0.002 ||
+          in_stage * params_.push_speed_m_s > slide_m_ + 0.02) {
+        X_WH_hold_ = world.hand_pose(0);
+        Enter(Stage::kGrip, t_s);
+        return true;
+      }
+      world.Command(0, {Pose(X_WH_hold_.translation() - Eigen::Vector3d(0, 0, travel), X_WH_hold_.rotation()), loose_grip_n_});
+      return true;
+    }
+    case Stage::kGrip:
+      world.Command(0, {X_WH_hold_, grip});
+      if (in_stage >= 0.3) {
+        X_WH_above_ = Pose(X_WH_hold_.translation() + Eigen::Vector3d(0, 0, params_.lift_m), X_WH_hold_.rotation());
+        Enter(Stage::kRaise, t_s);
+      }
+      return true;
+    case Stage::kRaise:
+      world.Command(0, {internal::Between(X_WH_hold_, X_WH_above_, in_stage / params_.move_s), grip});
+      if (in_stage >= params_.move_s + 0.2) Enter(Stage::kDone, t_s);
+      return true;
+    case Stage::kDone:
+      return false;
+  }
+  return false;
+}
+
+}  // namespace ihm::strategies

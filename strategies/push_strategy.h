@@ -1,0 +1,57 @@
+#pragma once
+// Pushing against the environment (the paper's extrinsic dexterity, allowed by its rules while
+// the hand keeps contact): to slide the grasp by d, the hand turns the grasped object so that the
+// slide direction points down, sets the object on a horizontal support (a table's top, a ledge,
+// the floor), loosens the grip and pushes down by d — the support holds the object while the pads
+// slide over it — then grips again and lifts it off for the final hold. The change must be a
+// translation of the grasp whose direction leaves the fingers short of the object's far end.
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "core/pose.h"
+#include "strategies/strategy.h"
+
+namespace ihm::strategies {
+
+class PushStrategy final : public Strategy {
+ public:
+  struct Params {
+    double lift_m = 0.1;          // straight up first, clear of any fixture
+    double move_s = 1.5;          // each of: lift, turn, carry over the support
+    double clearance_m = 0.01;    // above the support before lowering onto it
+    double lower_speed_m_s = 0.02;
+    double loose_fraction = 0.25; // of the full grip while pushing (at least 2 N)
+    double push_speed_m_s = 0.01;
+    double tolerance_m = 0.0005;
+    double margin_m = 0.05;       // from the support's edges
+  };
+  explicit PushStrategy(Params params) : params_(params) {}
+  static std::unique_ptr<PushStrategy> FromParams(const nlohmann::ordered_json& params, const std::string& where);
+
+  std::string name() const override { return "push"; }
+  std::optional<std::string> Plan(const TrialContext& context) override;
+  bool Act(const TrialContext& context, double t_s) override;
+
+ private:
+  enum class Stage { kLift, kTurn, kCarry, kLower, kLoosen, kPush, kGrip, kRaise, kDone };
+  void Enter(Stage stage, double t_s) {
+    stage_ = stage;
+    stage_start_s_ = t_s;
+  }
+
+  Params params_;
+  Stage stage_ = Stage::kLift;
+  double stage_start_s_ = 0.0;
+  Eigen::Vector3d slide_O_ = Eigen::Vector3d::Zero();  // the hand's displacement in O, unit
+  double slide_m_ = 0.0;
+  Eigen::Vector3d s_OH_start_ = Eigen::Vector3d::Zero();  // where the hand is in O before pushing
+  double support_top_z_ = 0.0;
+  double hand_reach_m_ = 0.0;   // the hand's lowest point below its origin, turned for the push
+  double loose_grip_n_ = 0.0;
+  std::string support_name_;
+  Pose X_WH_start_, X_WH_lifted_, X_WH_turned_, X_WH_above_, X_WH_hold_;
+};
+
+}  // namespace ihm::strategies

@@ -1,0 +1,78 @@
+#include "strategies/push_strategy.h"
+
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "core/input_error.h"
+#include "rules/rule_checker.h"
+#include "sim/bullet/bullet_world.h"
+#include "strategies/trial_runner.h"
+
+namespace ihm::strategies {
+namespace {
+
+namespace fs = std::filesystem;
+const fs::path kRoot = IHM_SOURCE_ROOT;
+const fs::path kSuite = kRoot / "scenes" / "tasks" / "primitives";
+
+TrialRecord RunPush(const Task& task, const std::string& scene_file, const fs::path& log) {
+  const Scene scene = ReadScene(kRoot / "scenes" / scene_file);
+  auto strategy = PushStrategy::FromParams({}, "test");
+  TrialOptions options;
+  options.log_file = log;
+  MeshCache meshes;
+  return RunTrial(task, scene, *strategy, {}, sim::MakeBulletWorld, options, meshes);
+}
+
+TEST(PushStrategy, SlidesTheCrackerBoxGraspFourCentimetresAgainstTheTable) {
+  const fs::path log = fs::temp_directory_path() / "ihm_push_cracker.jsonl";
+  const Task task = ReadTask(kSuite / "003_cracker_box-slide-0.04.json");
+  const TrialRecord r = RunPush(task, "table_edge_franka.json", log);
+  ASSERT_TRUE(r.outcome == std::nullopt || *r.outcome == Outcome::kSuccess) << r.cause;
+  ASSERT_TRUE(r.reached);
+  const double slid = (r.reached->X_OH->translation() - task.initial.X_OH->translation()).norm();
+  EXPECT_NEAR(slid, 0.04, 0.004);
+  EXPECT_LT((r.reached->X_OH->translation() - task.desired.X_OH->translation()).norm(), 0.004);
+  // Pushing against the table while the hand keeps contact is allowed, and seen as a push.
+  const rules::Verdict verdict = rules::CheckLog(log);
+  EXPECT_TRUE(verdict.violations.empty()) << verdict.violations.front().sentence;
+  bool pushed = false;
+  for (const auto& a : verdict.allowed) pushed = pushed || a.what == "push";
+  EXPECT_TRUE(pushed);
+}
+
+TEST(PushStrategy, ASlideTowardsThePalmIsInfeasible) {
+  // The cracker box's 2 cm slide moves the hand back along its approach: the palm is there.
+  const Task task = ReadTask(kSuite / "003_cracker_box-slide-0.02.json");
+  const TrialRecord r = RunPush(task, "table_edge_franka.json", fs::temp_directory_path() / "ihm_push_palm.jsonl");
+  ASSERT_TRUE(r.outcome);
+  EXPECT_EQ(*r.outcome, Outcome::kInfeasible);
+  EXPECT_NE(r.cause.find("of the object's end along the slide"), std::string::npos) << r.cause;
+}
+
+TEST(PushStrategy, NoSupportOrATurnIsInfeasible) {
+  const Task slide = ReadTask(kSuite / "003_cracker_box-slide-0.04.json");
+  TrialRecord r = RunPush(slide, "open_air_franka.json", fs::temp_directory_path() / "ihm_push_air.jsonl");
+  ASSERT_TRUE(r.outcome);
+  EXPECT_EQ(*r.outcome, Outcome::kInfeasible);
+  EXPECT_NE(r.cause.find("no table, ledge or floor"), std::string::npos) << r.cause;
+
+  const Task turn = ReadTask(kSuite / "003_cracker_box-pivot-30.json");
+  r = RunPush(turn, "table_edge_franka.json", fs::temp_directory_path() / "ihm_push_turn.jsonl");
+  ASSERT_TRUE(r.outcome);
+  EXPECT_EQ(*r.outcome, Outcome::kInfeasible);
+  EXPECT_NE(r.cause.find("pushing slides it"), std::string::npos) << r.cause;
+}
+
+TEST(PushStrategy, BadParamsNameTheField) {
+  try {
+    PushStrategy::FromParams(nlohmann::ordered_json{{"loose_fraction", 1.5}}, "suite.json");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("params.loose_fraction"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace ihm::strategies
