@@ -44,7 +44,8 @@ bool IsUprightBox(const FixtureSpec& f) {
 
 }  // namespace
 
-std::unique_ptr<PushStrategy> PushStrategy::FromParams(const nlohmann::ordered_json& params, const std::string& where) {
+std::unique_ptr<PushStrategy> PushStrategy::FromParams(const nlohmann::ordered_json& params, const std::string& where,
+                                                       Pusher pusher) {
   if (!params.is_null() && !params.is_object()) throw InputError(where, "params", "must be a JSON object");
   Params p;
   p.lift_m = internal::PositiveParam(params, "lift_m", p.lift_m, where);
@@ -55,8 +56,33 @@ std::unique_ptr<PushStrategy> PushStrategy::FromParams(const nlohmann::ordered_j
   p.push_speed_m_s = internal::PositiveParam(params, "push_speed_m_s", p.push_speed_m_s, where);
   p.tolerance_m = internal::PositiveParam(params, "tolerance_m", p.tolerance_m, where);
   p.margin_m = internal::PositiveParam(params, "margin_m", p.margin_m, where);
+  p.max_turn_deg = internal::PositiveParam(params, "max_turn_deg", p.max_turn_deg, where);
   if (p.loose_fraction >= 1.0) throw InputError(where, "params.loose_fraction", "must be below 1");
-  return std::make_unique<PushStrategy>(p);
+  return std::make_unique<PushStrategy>(p, pusher);
+}
+
+Pose PushStrategy::SecondHandUnder(const sim::World& world, const Eigen::Vector3d& p_W) const {
+  // Fingertips up, closed on nothing: the two pads' front faces side by side make a flat top.
+  const fixtures::GripperModel& m = world.gripper(1);
+  Eigen::Vector3d side = p_W - world.hand_pose(1).translation();
+  side.z() = 0.0;
+  side = side.norm() > 1e-6 ? side.normalized() : Eigen::Vector3d::UnitX();
+  Eigen::Matrix3d R;
+  R.col(0) = Eigen::Vector3d::UnitZ();  // approach: up
+  R.col(2) = side;                      // closing axis: horizontal, towards the object
+  R.col(1) = R.col(2).cross(R.col(0));
+  const Eigen::Quaterniond R_WH1(R);
+  return Pose(p_W - R_WH1 * Eigen::Vector3d(m.pad_size_m.x() / 2, 0, 0), R_WH1);
+}
+
+bool PushStrategy::TouchesSupport(const sim::World& world) const {
+  double force = 0.0;
+  for (const LogContact& c : world.object_contacts()) {
+    const bool support = pusher_ == Pusher::kFixture ? (c.a == support_name_ || c.b == support_name_)
+                                                      : (c.a.rfind("hand1/", 0) == 0 || c.b.rfind("hand1/", 0) == 0);
+    if (support) force += c.normal_force_n;
+  }
+  return force > 0.2;
 }
 
 std::optional<std::string> PushStrategy::Plan(const TrialContext& context) {
@@ -89,50 +115,67 @@ std::optional<std::string> PushStrategy::Plan(const TrialContext& context) {
            " mm would put it on the support";
   }
 
-  // The support: the highest upright box top below the object, wide enough to set it on.
+  // Up, turned so the slide points down.
   X_WH_start_ = world.hand_pose(0);
-  std::optional<Support> support;
-  for (const FixtureSpec& f : world.fixtures()) {
-    if (!IsUprightBox(f)) continue;
-    const double top = f.X_WF.translation().z() + f.size_m.z() / 2;
-    if (top > X_WH_start_.translation().z() - 0.02) continue;
-    if (f.size_m.x() < 2 * params_.margin_m || f.size_m.y() < 2 * params_.margin_m) continue;
-    if (!support || top > support->top_z) support = Support{&f, top};
-  }
-  if (!support) return "the scene has no table, ledge or floor below the object to push against";
-  support_top_z_ = support->top_z;
-  support_name_ = support->fixture->name;
-
-  // Up, turned so the slide points down, over the support, the object's low end just above it.
   X_WH_lifted_ = Pose(X_WH_start_.translation() + Eigen::Vector3d(0, 0, params_.lift_m), X_WH_start_.rotation());
   const Eigen::Quaterniond R_WH_push = internal::HorizontalAxisWithDown(X_WH_start_, down_in_plane);
   X_WH_turned_ = Pose(X_WH_lifted_.translation(), R_WH_push);
   hand_reach_m_ = hand_reach;
-  const double safe_z = support_top_z_ + params_.clearance_m + object_reach;
-  if (X_WH_turned_.translation().z() < safe_z + 0.02) {
-    X_WH_turned_ = Pose(Eigen::Vector3d(X_WH_lifted_.translation().x(), X_WH_lifted_.translation().y(), safe_z + 0.02), R_WH_push);
-    X_WH_lifted_ = Pose(X_WH_turned_.translation(), X_WH_start_.rotation());
-  }
-  // Where the object's low end lands: the nearest point of the support's top, inside its margin.
-  Eigen::Vector3d low_W = X_WH_turned_ * Eigen::Vector3d::Zero();
-  {
-    double best = -std::numeric_limits<double>::infinity();
-    for (const auto& v : mesh_H.vertices) {
-      if (v.dot(down_in_plane) > best) {
-        best = v.dot(down_in_plane);
-        low_W = X_WH_turned_ * v;
-      }
+  // The object's low end once turned, in H: of the points within 3 mm of its far end along the
+  // slide, the one nearest the slide's line through the pads, so that the support's push passes
+  // through the grasp and does not turn the object in the loosened grip.
+  Eigen::Vector3d low_H = mesh_H.vertices.front();
+  double low_off_axis = std::numeric_limits<double>::infinity();
+  for (const auto& v : mesh_H.vertices) {
+    if (v.dot(down_in_plane) < object_reach - 0.003) continue;
+    const double off_axis = (v - v.dot(down_in_plane) * down_in_plane).norm();
+    if (off_axis < low_off_axis) {
+      low_off_axis = off_axis;
+      low_H = v;
     }
   }
-  const Pose& X_WF = support->fixture->X_WF;
-  Eigen::Vector3d low_F = X_WF.inverse() * low_W;
-  const Eigen::Vector3d half = support->fixture->size_m / 2;
-  low_F.x() = std::clamp(low_F.x(), -half.x() + params_.margin_m, half.x() - params_.margin_m);
-  low_F.y() = std::clamp(low_F.y(), -half.y() + params_.margin_m, half.y() - params_.margin_m);
-  const Eigen::Vector3d shift = X_WF * low_F - low_W;
-  X_WH_above_ = Pose(X_WH_turned_.translation() + Eigen::Vector3d(shift.x(), shift.y(), 0.0) +
-                         Eigen::Vector3d(0, 0, safe_z - X_WH_turned_.translation().z()),
-                     R_WH_push);
+
+  if (pusher_ == Pusher::kSecondHand) {
+    // The support is hand 1's fingertips, raised under the object's low end where it is.
+    if (world.hand_count() < 2) return "bimanual pushing needs a second hand in the scene (scenes/two_hands.json)";
+    X_WH_above_ = X_WH_turned_;
+    const Eigen::Vector3d low_W = X_WH_turned_ * low_H;
+    support_top_z_ = low_W.z() - params_.clearance_m;
+    X_WH1_start_ = world.hand_pose(1);
+    X_WH1_support_ = SecondHandUnder(world, Eigen::Vector3d(low_W.x(), low_W.y(), support_top_z_));
+    X_WH1_below_ = Pose(X_WH1_support_.translation() - Eigen::Vector3d(0, 0, 0.06), X_WH1_support_.rotation());
+    support_name_ = "hand1";
+  } else {
+    // The support: the highest upright box top below the object, wide enough to set it on.
+    std::optional<Support> support;
+    for (const FixtureSpec& f : world.fixtures()) {
+      if (!IsUprightBox(f)) continue;
+      const double top = f.X_WF.translation().z() + f.size_m.z() / 2;
+      if (top > X_WH_start_.translation().z() - 0.02) continue;
+      if (f.size_m.x() < 2 * params_.margin_m || f.size_m.y() < 2 * params_.margin_m) continue;
+      if (!support || top > support->top_z) support = Support{&f, top};
+    }
+    if (!support) return "the scene has no table, ledge or floor below the object to push against";
+    support_top_z_ = support->top_z;
+    support_name_ = support->fixture->name;
+    // High enough to carry the object over the support, its low end just above the top...
+    const double safe_z = support_top_z_ + params_.clearance_m + object_reach;
+    if (X_WH_turned_.translation().z() < safe_z + 0.02) {
+      X_WH_turned_ = Pose(Eigen::Vector3d(X_WH_lifted_.translation().x(), X_WH_lifted_.translation().y(), safe_z + 0.02), R_WH_push);
+      X_WH_lifted_ = Pose(X_WH_turned_.translation(), X_WH_start_.rotation());
+    }
+    // ... landing on the nearest point of the support's top, inside its margin.
+    const Eigen::Vector3d low_W = X_WH_turned_ * low_H;
+    const Pose& X_WF = support->fixture->X_WF;
+    Eigen::Vector3d low_F = X_WF.inverse() * low_W;
+    const Eigen::Vector3d half = support->fixture->size_m / 2;
+    low_F.x() = std::clamp(low_F.x(), -half.x() + params_.margin_m, half.x() - params_.margin_m);
+    low_F.y() = std::clamp(low_F.y(), -half.y() + params_.margin_m, half.y() - params_.margin_m);
+    const Eigen::Vector3d shift = X_WF * low_F - low_W;
+    X_WH_above_ = Pose(X_WH_turned_.translation() + Eigen::Vector3d(shift.x(), shift.y(), 0.0) +
+                           Eigen::Vector3d(0, 0, safe_z - X_WH_turned_.translation().z()),
+                       R_WH_push);
+  }
 
   const double weight_n = task.object.mass_kg * 9.81;
   loose_grip_n_ = std::max({2.0, params_.loose_fraction * context.grip_force_n, 0.5 * weight_n});
@@ -144,6 +187,21 @@ bool PushStrategy::Act(const TrialContext& context, double t_s) {
   sim::World& world = *context.world;
   const double grip = context.grip_force_n;
   const double in_stage = t_s - stage_start_s_;
+  // The second hand: under the object while hand 0 lifts and turns it, up to it while hand 0
+  // waits, still while it pushes, and down and away once hand 0 grips again.
+  if (pusher_ == Pusher::kSecondHand) {
+    constexpr double kCloseOnNothing_n = 2.0;
+    Pose X_WH1 = X_WH1_support_;
+    if (stage_ == Stage::kLift) X_WH1 = internal::Between(X_WH1_start_, X_WH1_below_, in_stage / (2 * params_.move_s));
+    if (stage_ == Stage::kTurn) {
+      X_WH1 = internal::Between(X_WH1_start_, X_WH1_below_, (in_stage + params_.move_s) / (2 * params_.move_s));
+    }
+    if (stage_ == Stage::kCarry) X_WH1 = internal::Between(X_WH1_below_, X_WH1_support_, in_stage / params_.move_s);
+    if (stage_ == Stage::kRaise || stage_ == Stage::kDone) {
+      X_WH1 = internal::Between(X_WH1_support_, X_WH1_below_, stage_ == Stage::kDone ? 1.0 : in_stage / params_.move_s);
+    }
+    world.Command(1, {X_WH1, kCloseOnNothing_n});
+  }
   switch (stage_) {
     case Stage::kLift:
       world.Command(0, {internal::Between(X_WH_start_, X_WH_lifted_, in_stage / params_.move_s), grip});
@@ -161,13 +219,11 @@ bool PushStrategy::Act(const TrialContext& context, double t_s) {
       // Down until the support carries some of the object's weight, then stay where the hand is.
       const double depth = std::min(in_stage * params_.lower_speed_m_s, 3 * params_.clearance_m);
       world.Command(0, {Pose(X_WH_above_.translation() - Eigen::Vector3d(0, 0, depth), X_WH_above_.rotation()), grip});
-      double support_force = 0.0;
-      for (const LogContact& c : world.object_contacts()) {
-        if (c.a == support_name_ || c.b == support_name_) support_force += c.normal_force_n;
-      }
-      if (support_force > 0.2 || depth >= 3 * params_.clearance_m) {
+      if (TouchesSupport(world) || depth >= 3 * params_.clearance_m) {
         X_WH_hold_ = world.hand_pose(0);
-        s_OH_start_ = (world.object_pose().inverse() * world.hand_pose(0)).translation();
+        const Pose X_OH = world.object_pose().inverse() * world.hand_pose(0);
+        s_OH_start_ = X_OH.translation();
+        R_OH_start_ = X_OH.rotation();
         Enter(Stage::kLoosen, t_s);
       }
       return true;
@@ -182,8 +238,11 @@ bool PushStrategy::Act(const TrialContext& context, double t_s) {
       const double slid = (X_OH_now.translation() - s_OH_start_).dot(slide_O_);
       const double travel = std::min(in_stage * params_.push_speed_m_s, slide_m_ + 0.01);
       const double hand_low = world.hand_pose(0).translation().z() - hand_reach_m_;
+      // Stop too when the object starts to turn in the loose grip rather than slide: gripped
+      // again it stays in the hand, where pushing on would tip it out.
+      const double turned = Eigen::AngleAxisd(R_OH_start_.inverse() * X_OH_now.rotation()).angle();
       if (slid >= slide_m_ - params_.tolerance_m || hand_low < support_top_z_ + 0.002 ||
-          in_stage * params_.push_speed_m_s > slide_m_ + 0.02) {
+          in_stage * params_.push_speed_m_s > slide_m_ + 0.02 || turned > params_.max_turn_deg * kDeg) {
         X_WH_hold_ = world.hand_pose(0);
         Enter(Stage::kGrip, t_s);
         return true;

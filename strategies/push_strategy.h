@@ -5,6 +5,10 @@
 // the floor), loosens the grip and pushes down by d — the support holds the object while the pads
 // slide over it — then grips again and lifts it off for the final hold. The change must be a
 // translation of the grasp whose direction leaves the fingers short of the object's far end.
+//
+// The bimanual variant ("bimanual") has no fixture: the second hand holds one finger's outer
+// face up under the object as the support, its fingers open (it never closes on the object: the
+// paper's rules allow a second hand that pushes with one side), and moves away afterwards.
 #include <optional>
 #include <string>
 
@@ -26,32 +30,42 @@ class PushStrategy final : public Strategy {
     double push_speed_m_s = 0.01;
     double tolerance_m = 0.0005;
     double margin_m = 0.05;       // from the support's edges
+    double max_turn_deg = 5.0;    // the object turning this much in the hand ends the push
   };
-  explicit PushStrategy(Params params) : params_(params) {}
-  static std::unique_ptr<PushStrategy> FromParams(const nlohmann::ordered_json& params, const std::string& where);
+  enum class Pusher { kFixture, kSecondHand };
+  PushStrategy(Params params, Pusher pusher) : params_(params), pusher_(pusher) {}
+  static std::unique_ptr<PushStrategy> FromParams(const nlohmann::ordered_json& params, const std::string& where,
+                                                  Pusher pusher = Pusher::kFixture);
 
-  std::string name() const override { return "push"; }
+  std::string name() const override { return pusher_ == Pusher::kFixture ? "push" : "bimanual"; }
   std::optional<std::string> Plan(const TrialContext& context) override;
   bool Act(const TrialContext& context, double t_s) override;
 
  private:
   enum class Stage { kLift, kTurn, kCarry, kLower, kLoosen, kPush, kGrip, kRaise, kDone };
+  // Where hand 1 holds its pushing finger: its left finger's outer face up, centred under p_W.
+  Pose SecondHandUnder(const sim::World& world, const Eigen::Vector3d& p_W) const;
+  bool TouchesSupport(const sim::World& world) const;
   void Enter(Stage stage, double t_s) {
     stage_ = stage;
     stage_start_s_ = t_s;
   }
 
   Params params_;
+  Pusher pusher_;
   Stage stage_ = Stage::kLift;
   double stage_start_s_ = 0.0;
   Eigen::Vector3d slide_O_ = Eigen::Vector3d::Zero();  // the hand's displacement in O, unit
   double slide_m_ = 0.0;
   Eigen::Vector3d s_OH_start_ = Eigen::Vector3d::Zero();  // where the hand is in O before pushing
+  Eigen::Quaterniond R_OH_start_ = Eigen::Quaterniond::Identity();
   double support_top_z_ = 0.0;
   double hand_reach_m_ = 0.0;   // the hand's lowest point below its origin, turned for the push
   double loose_grip_n_ = 0.0;
   std::string support_name_;
   Pose X_WH_start_, X_WH_lifted_, X_WH_turned_, X_WH_above_, X_WH_hold_;
+  // The second hand: where it starts, waits below the support point, and pushes from.
+  Pose X_WH1_start_, X_WH1_below_, X_WH1_support_;
 };
 
 }  // namespace ihm::strategies

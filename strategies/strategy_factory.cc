@@ -13,7 +13,9 @@ std::unique_ptr<Strategy> MakeStrategy(const std::string& name, const nlohmann::
   if (name == "scripted") return ScriptedStrategy::FromParams(params, where);
   if (name == "pivot") return PivotStrategy::FromParams(params, where);
   if (name == "push") return PushStrategy::FromParams(params, where);
-  throw InputError(where, "strategy", "unknown strategy \"" + name + "\" (expected hold, scripted, pivot or push)");
+  if (name == "bimanual") return PushStrategy::FromParams(params, where, PushStrategy::Pusher::kSecondHand);
+  throw InputError(where, "strategy",
+                   "unknown strategy \"" + name + "\" (expected hold, scripted, pivot, push or bimanual)");
 }
 
 }  // namespace ihm::strategies

@@ -16,9 +16,10 @@ namespace fs = std::filesystem;
 const fs::path kRoot = IHM_SOURCE_ROOT;
 const fs::path kSuite = kRoot / "scenes" / "tasks" / "primitives";
 
-TrialRecord RunPush(const Task& task, const std::string& scene_file, const fs::path& log) {
+TrialRecord RunPush(const Task& task, const std::string& scene_file, const fs::path& log,
+                    PushStrategy::Pusher pusher = PushStrategy::Pusher::kFixture) {
   const Scene scene = ReadScene(kRoot / "scenes" / scene_file);
-  auto strategy = PushStrategy::FromParams({}, "test");
+  auto strategy = PushStrategy::FromParams({}, "test", pusher);
   TrialOptions options;
   options.log_file = log;
   MeshCache meshes;
@@ -40,6 +41,28 @@ TEST(PushStrategy, SlidesTheCrackerBoxGraspFourCentimetresAgainstTheTable) {
   bool pushed = false;
   for (const auto& a : verdict.allowed) pushed = pushed || a.what == "push";
   EXPECT_TRUE(pushed);
+}
+
+TEST(PushStrategy, TheSecondHandsFingertipsCanBeTheSupport) {
+  const fs::path log = fs::temp_directory_path() / "ihm_bimanual_cracker.jsonl";
+  const Task task = ReadTask(kSuite / "003_cracker_box-slide-0.04.json");
+  const TrialRecord r = RunPush(task, "two_hands_franka.json", log, PushStrategy::Pusher::kSecondHand);
+  ASSERT_TRUE(r.outcome == std::nullopt || *r.outcome == Outcome::kSuccess) << r.cause;
+  ASSERT_TRUE(r.reached);
+  EXPECT_LT((r.reached->X_OH->translation() - task.desired.X_OH->translation()).norm(), 0.005);
+  // Hand 1 pushed with its fingertips from one side, never squeezed, and was gone for the final
+  // hold: the rules see an allowed second-hand push and nothing else.
+  const rules::Verdict verdict = rules::CheckLog(log);
+  EXPECT_TRUE(verdict.violations.empty()) << verdict.violations.front().sentence;
+  bool pushed = false;
+  for (const auto& a : verdict.allowed) pushed = pushed || a.what == "second-hand push";
+  EXPECT_TRUE(pushed);
+
+  const TrialRecord alone = RunPush(task, "table_edge_franka.json", fs::temp_directory_path() / "ihm_bimanual_one.jsonl",
+                                    PushStrategy::Pusher::kSecondHand);
+  ASSERT_TRUE(alone.outcome);
+  EXPECT_EQ(*alone.outcome, Outcome::kInfeasible);
+  EXPECT_NE(alone.cause.find("needs a second hand"), std::string::npos) << alone.cause;
 }
 
 TEST(PushStrategy, ASlideTowardsThePalmIsInfeasible) {
