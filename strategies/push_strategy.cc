@@ -2,12 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 
 #include "core/input_error.h"
 #include "core/mesh.h"
 #include "core/mesh_io.h"
+#include "fixtures/fixture_shape.h"
 #include "strategies/internal/motion.h"
+#include "strategies/motion_planner.h"
 
 namespace ihm::strategies {
 namespace {
@@ -73,6 +76,40 @@ Pose PushStrategy::SecondHandUnder(const sim::World& world, const Eigen::Vector3
   R.col(1) = R.col(2).cross(R.col(0));
   const Eigen::Quaterniond R_WH1(R);
   return Pose(p_W - R_WH1 * Eigen::Vector3d(m.pad_size_m.x() / 2, 0, 0), R_WH1);
+}
+
+std::string PushStrategy::PlanTravel(const sim::World& world, const TriangleMesh& mesh_H, const Eigen::Vector3d& down_H,
+                                     const std::string& task_name) {
+  // The load: palm, fingers and the object's box, this one aligned with the slide so that it is
+  // tight along it (the object's end must come within a centimetre of the support's top).
+  const fixtures::GripperModel& m = world.gripper(0);
+  const double width = world.finger_width_m(0);
+  std::vector<Box> load_H = {{fixtures::X_HPalm(m), m.palm_size_m}};
+  for (double side : {-1.0, 1.0}) {
+    load_H.push_back({Pose::FromTranslation({fixtures::FingerCentreX(m), 0, side * (width / 2 + m.pad_size_m.z() / 2)}),
+                      fixtures::FingerBoxSize(m)});
+  }
+  Eigen::Matrix3d R_HD;
+  R_HD << down_H, Eigen::Vector3d::UnitZ().cross(down_H), Eigen::Vector3d::UnitZ();
+  Eigen::AlignedBox3d box_D;
+  for (const auto& v : mesh_H.vertices) box_D.extend(R_HD.transpose() * v);
+  load_H.push_back({Pose(R_HD * box_D.center(), Eigen::Quaterniond(R_HD)), box_D.sizes()});
+  std::vector<Box> obstacles_W;
+  for (const FixtureSpec& f : world.fixtures()) {
+    for (const ShapePart& part : fixtures::FixtureShape(f)) {
+      const Eigen::Vector3d size = part.kind == ShapePart::Kind::kCylinder
+                                       ? Eigen::Vector3d(part.cylinder_diameter_m, part.cylinder_diameter_m, part.cylinder_length_m)
+                                       : part.box_size_m;
+      obstacles_W.push_back({f.X_WF * part.X_BS, size});
+    }
+  }
+  MotionPlanOptions options;
+  options.clearance_m = params_.clearance_m / 2;
+  options.seed = std::hash<std::string>{}(task_name);
+  const MotionPlan plan = PlanHandMotion(X_WH_lifted_, X_WH_above_, load_H, obstacles_W, options);
+  if (!plan.solved) return "no way to the support: " + plan.why;
+  travel_WH_ = plan.waypoints_WH;
+  return {};
 }
 
 bool PushStrategy::TouchesSupport(const sim::World& world) const {
@@ -175,6 +212,9 @@ std::optional<std::string> PushStrategy::Plan(const TrialContext& context) {
     X_WH_above_ = Pose(X_WH_turned_.translation() + Eigen::Vector3d(shift.x(), shift.y(), 0.0) +
                            Eigen::Vector3d(0, 0, safe_z - X_WH_turned_.translation().z()),
                        R_WH_push);
+    // From the lifted hand to above the support: a collision-free motion among the fixtures.
+    const std::string why = PlanTravel(world, mesh_H, down_in_plane, task.name);
+    if (!why.empty()) return why;
   }
 
   const double weight_n = task.object.mass_kg * 9.81;
@@ -205,7 +245,30 @@ bool PushStrategy::Act(const TrialContext& context, double t_s) {
   switch (stage_) {
     case Stage::kLift:
       world.Command(0, {internal::Between(X_WH_start_, X_WH_lifted_, in_stage / params_.move_s), grip});
-      if (in_stage >= params_.move_s) Enter(Stage::kTurn, t_s);
+      if (in_stage >= params_.move_s) {
+        travel_leg_ = 0;
+        Enter(pusher_ == Pusher::kFixture ? Stage::kTravel : Stage::kTurn, t_s);
+      }
+      return true;
+    case Stage::kTravel: {
+      // Along the planned waypoints, each leg at most 10 cm/s and 1 rad/s, at rest at each one.
+      const Pose& from = travel_WH_[travel_leg_];
+      const Pose& to = travel_WH_[travel_leg_ + 1];
+      const double leg_s = std::max({0.3, (to.translation() - from.translation()).norm() / 0.1,
+                                     from.rotation().angularDistance(to.rotation()) / 1.0});
+      world.Command(0, {internal::Between(from, to, in_stage / leg_s), grip});
+      if (in_stage >= leg_s) {
+        if (++travel_leg_ + 1 < travel_WH_.size()) {
+          Enter(Stage::kTravel, t_s);
+        } else {
+          Enter(Stage::kSettle, t_s);
+        }
+      }
+      return true;
+    }
+    case Stage::kSettle:
+      world.Command(0, {X_WH_above_, grip});
+      if (in_stage >= 0.2) Enter(Stage::kLower, t_s);
       return true;
     case Stage::kTurn:
       world.Command(0, {internal::Between(X_WH_lifted_, X_WH_turned_, in_stage / params_.move_s), grip});

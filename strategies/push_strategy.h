@@ -11,9 +11,11 @@
 // paper's rules allow a second hand that pushes with one side), and moves away afterwards.
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "core/mesh.h"
 #include "core/pose.h"
 #include "strategies/strategy.h"
 
@@ -42,10 +44,15 @@ class PushStrategy final : public Strategy {
   bool Act(const TrialContext& context, double t_s) override;
 
  private:
-  enum class Stage { kLift, kTurn, kCarry, kLower, kLoosen, kPush, kGrip, kRaise, kDone };
+  // Fixture: lift, travel (planned), settle, lower, ... Second hand: lift, turn, carry, lower, ...
+  enum class Stage { kLift, kTravel, kSettle, kTurn, kCarry, kLower, kLoosen, kPush, kGrip, kRaise, kDone };
   // Where hand 1 holds its pushing finger: its left finger's outer face up, centred under p_W.
   Pose SecondHandUnder(const sim::World& world, const Eigen::Vector3d& p_W) const;
   bool TouchesSupport(const sim::World& world) const;
+  // Plans travel_WH_ from the lifted hand to above the support (OMPL, strategies/motion_planner.h);
+  // returns why there is none, or nothing.
+  std::string PlanTravel(const sim::World& world, const TriangleMesh& mesh_H, const Eigen::Vector3d& down_H,
+                         const std::string& task_name);
   void Enter(Stage stage, double t_s) {
     stage_ = stage;
     stage_start_s_ = t_s;
@@ -64,6 +71,8 @@ class PushStrategy final : public Strategy {
   double loose_grip_n_ = 0.0;
   std::string support_name_;
   Pose X_WH_start_, X_WH_lifted_, X_WH_turned_, X_WH_above_, X_WH_hold_;
+  std::vector<Pose> travel_WH_;  // the planned way from lifted to above the support
+  std::size_t travel_leg_ = 0;
   // The second hand: where it starts, waits below the support point, and pushes from.
   Pose X_WH1_start_, X_WH1_below_, X_WH1_support_;
 };

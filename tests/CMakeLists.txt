@@ -45,3 +45,4 @@ add_test(NAME sweep_slurm_test COMMAND ${PROJECT_SOURCE_DIR}/tests/slurm/slurm_s
          $<TARGET_FILE:ihmbench> ${PROJECT_SOURCE_DIR})
 set_tests_properties(sweep_slurm_test PROPERTIES LABELS "slurm" TIMEOUT 600 SKIP_RETURN_CODE 77)
 ihm_add_test(NAME strategies_push_strategy_test SOURCES strategies/push_strategy_test.cc LIBS ihm::strategies ihm::rules ihm::sim)
+ihm_add_test(NAME strategies_motion_planner_test SOURCES strategies/motion_planner_test.cc LIBS ihm::strategies)

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "core/input_error.h"
+#include "core/log.h"
 #include "rules/rule_checker.h"
 #include "sim/bullet/bullet_world.h"
 #include "strategies/trial_runner.h"
@@ -16,14 +17,18 @@ namespace fs = std::filesystem;
 const fs::path kRoot = IHM_SOURCE_ROOT;
 const fs::path kSuite = kRoot / "scenes" / "tasks" / "primitives";
 
-TrialRecord RunPush(const Task& task, const std::string& scene_file, const fs::path& log,
-                    PushStrategy::Pusher pusher = PushStrategy::Pusher::kFixture) {
-  const Scene scene = ReadScene(kRoot / "scenes" / scene_file);
+TrialRecord RunPushIn(const Task& task, const Scene& scene, const fs::path& log,
+                      PushStrategy::Pusher pusher = PushStrategy::Pusher::kFixture) {
   auto strategy = PushStrategy::FromParams({}, "test", pusher);
   TrialOptions options;
   options.log_file = log;
   MeshCache meshes;
   return RunTrial(task, scene, *strategy, {}, sim::MakeBulletWorld, options, meshes);
+}
+
+TrialRecord RunPush(const Task& task, const std::string& scene_file, const fs::path& log,
+                    PushStrategy::Pusher pusher = PushStrategy::Pusher::kFixture) {
+  return RunPushIn(task, ReadScene(kRoot / "scenes" / scene_file), log, pusher);
 }
 
 TEST(PushStrategy, SlidesTheCrackerBoxGraspFourCentimetresAgainstTheTable) {
@@ -41,6 +46,35 @@ TEST(PushStrategy, SlidesTheCrackerBoxGraspFourCentimetresAgainstTheTable) {
   bool pushed = false;
   for (const auto& a : verdict.allowed) pushed = pushed || a.what == "push";
   EXPECT_TRUE(pushed);
+}
+
+TEST(PushStrategy, TheWayToTheTableGoesAroundAWallInBetween) {
+  // The box starts 35 cm beyond the table's edge with a wall between: the straight way to the
+  // table crosses the wall, the OMPL-planned one does not touch it.
+  Scene scene = ReadScene(kRoot / "scenes" / "table_edge_franka.json");
+  scene.X_WO_setup = Pose::FromTranslation({0.75, 0.0, 0.3});
+  FixtureSpec wall;
+  wall.name = "wall";
+  wall.type = "wall";
+  wall.size_m = {0.02, 0.3, 0.3};
+  wall.X_WF = Pose::FromTranslation({0.55, 0.0, 0.41});
+  scene.fixtures.push_back(wall);
+  const fs::path log = fs::temp_directory_path() / "ihm_push_wall.jsonl";
+  const Task task = ReadTask(kSuite / "003_cracker_box-slide-0.04.json");
+  const TrialRecord r = RunPushIn(task, scene, log);
+  ASSERT_TRUE(r.outcome == std::nullopt || *r.outcome == Outcome::kSuccess) << r.cause;
+  EXPECT_LT((r.reached->X_OH->translation() - task.desired.X_OH->translation()).norm(), 0.004);
+  LogReader reader(log);
+  LogStep step;
+  int wall_contacts = 0, table_contacts = 0;
+  while (reader.Next(&step)) {
+    for (const LogContact& c : step.contacts) {
+      wall_contacts += c.b == "wall" || c.a == "wall";
+      table_contacts += c.b == "table" || c.a == "table";
+    }
+  }
+  EXPECT_EQ(wall_contacts, 0);
+  EXPECT_GT(table_contacts, 0);  // it did reach the table, behind the wall
 }
 
 TEST(PushStrategy, TheSecondHandsFingertipsCanBeTheSupport) {
