@@ -1,6 +1,7 @@
 # strategies: what a trial does between its holds, and the trial procedure that runs them. They
 # see sim::World only, never an engine (the engine comes in as a factory from apps/).
 add_library(ihm_strategies
+  auto_strategy.cc
   internal/motion.cc
   motion_planner.cc
   pivot_strategy.cc

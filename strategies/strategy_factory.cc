@@ -1,4 +1,5 @@
 #include "core/input_error.h"
+#include "strategies/auto_strategy.h"
 #include "strategies/hold_strategy.h"
 #include "strategies/pivot_strategy.h"
 #include "strategies/push_strategy.h"
@@ -14,8 +15,12 @@ std::unique_ptr<Strategy> MakeStrategy(const std::string& name, const nlohmann::
   if (name == "pivot") return PivotStrategy::FromParams(params, where);
   if (name == "push") return PushStrategy::FromParams(params, where);
   if (name == "bimanual") return PushStrategy::FromParams(params, where, PushStrategy::Pusher::kSecondHand);
+  if (name == "auto") {
+    if (params.is_object() && !params.empty()) throw InputError(where, "params", "auto takes no parameters");
+    return std::make_unique<AutoStrategy>();
+  }
   throw InputError(where, "strategy",
-                   "unknown strategy \"" + name + "\" (expected hold, scripted, pivot, push or bimanual)");
+                   "unknown strategy \"" + name + "\" (expected hold, scripted, pivot, push, bimanual or auto)");
 }
 
 }  // namespace ihm::strategies

@@ -1,0 +1,31 @@
+#include "strategies/auto_strategy.h"
+
+#include "strategies/pivot_strategy.h"
+#include "strategies/push_strategy.h"
+
+namespace ihm::strategies {
+
+AutoStrategy::AutoStrategy() {
+  candidates_.push_back(PivotStrategy::FromParams({}, "auto"));
+  candidates_.push_back(PushStrategy::FromParams({}, "auto"));
+  candidates_.push_back(PushStrategy::FromParams({}, "auto", PushStrategy::Pusher::kSecondHand));
+}
+
+std::optional<std::string> AutoStrategy::Plan(const TrialContext& context) {
+  std::string reasons;
+  for (auto& candidate : candidates_) {
+    const std::optional<std::string> why = candidate->Plan(context);
+    if (!why) {
+      chosen_ = candidate.get();
+      return std::nullopt;
+    }
+    reasons += (reasons.empty() ? "" : "; ") + candidate->name() + ": " + *why;
+  }
+  return "no strategy can attempt it (" + reasons + ")";
+}
+
+bool AutoStrategy::Act(const TrialContext& context, double t_s) {
+  return chosen_ != nullptr && chosen_->Act(context, t_s);
+}
+
+}  // namespace ihm::strategies
