@@ -37,7 +37,7 @@ int RunDemo(const DemoOptions& options) {
   const std::filesystem::path tasks_dir = root / "scenes" / "tasks";
   std::printf("ihmbench demo: shipped data under %s\n", root.string().c_str());
   std::printf("It validates and summarises the shipped tasks, scores the shipped real-robot example, sweeps the "
-              "strategies built so far (hold, pivot, push, bimanual, auto; toss-and-catch is to come) over the paper's Level III "
+              "strategies (hold, pivot, push, bimanual, toss, auto) over the paper's Level III "
               "tasks and primitive tasks, five trials each, reports them and renders a video of each strategy.\n\n");
 
   const auto files = ExpandJsonPaths({tasks_dir.string()});

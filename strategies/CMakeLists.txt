@@ -8,6 +8,7 @@ add_library(ihm_strategies
   push_strategy.cc
   scripted_strategy.cc
   strategy_factory.cc
+  toss_strategy.cc
   trial_runner.cc
 )
 add_library(ihm::strategies ALIAS ihm_strategies)

@@ -2,6 +2,7 @@
 
 #include "strategies/pivot_strategy.h"
 #include "strategies/push_strategy.h"
+#include "strategies/toss_strategy.h"
 
 namespace ihm::strategies {
 
@@ -9,6 +10,7 @@ AutoStrategy::AutoStrategy() {
   candidates_.push_back(PivotStrategy::FromParams({}, "auto"));
   candidates_.push_back(PushStrategy::FromParams({}, "auto"));
   candidates_.push_back(PushStrategy::FromParams({}, "auto", PushStrategy::Pusher::kSecondHand));
+  candidates_.push_back(TossStrategy::FromParams({}, "auto"));
 }
 
 std::optional<std::string> AutoStrategy::Plan(const TrialContext& context) {

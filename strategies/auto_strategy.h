@@ -1,8 +1,8 @@
 #pragma once
-// "auto": the first of pivot, push and bimanual that can attempt the task's change in this
+// "auto": the first of pivot, push, bimanual and toss that can attempt the task's change in this
 // scene (each strategy's own Plan decides), with its default parameters; infeasible, with every
 // candidate's reason, when none can. The choice depends on the task and scene only (the order
-// is fixed: pivot, push, bimanual), so it is the same in every trial of a task in a scene; the
+// is fixed: pivot, push, bimanual, toss: the gentler first), so it is the same in every trial of a task in a scene; the
 // record names the strategy "auto".
 #include <memory>
 #include <string>

@@ -35,8 +35,8 @@ class Strategy {
 };
 
 // "hold" (does nothing), "scripted" (timed hand and finger commands from params), "pivot"
-// (strategies/pivot_strategy.h), "push" or "bimanual" (strategies/push_strategy.h), or "auto"
-// (strategies/auto_strategy.h). Throws
+// (strategies/pivot_strategy.h), "push" or "bimanual" (strategies/push_strategy.h), "toss"
+// (strategies/toss_strategy.h), or "auto" (strategies/auto_strategy.h). Throws
 // InputError naming `where` and the field for an unknown name or bad params.
 std::unique_ptr<Strategy> MakeStrategy(const std::string& name, const nlohmann::ordered_json& params,
                                        const std::string& where);

@@ -4,6 +4,7 @@
 #include "strategies/pivot_strategy.h"
 #include "strategies/push_strategy.h"
 #include "strategies/scripted_strategy.h"
+#include "strategies/toss_strategy.h"
 #include "strategies/strategy.h"
 
 namespace ihm::strategies {
@@ -15,12 +16,13 @@ std::unique_ptr<Strategy> MakeStrategy(const std::string& name, const nlohmann::
   if (name == "pivot") return PivotStrategy::FromParams(params, where);
   if (name == "push") return PushStrategy::FromParams(params, where);
   if (name == "bimanual") return PushStrategy::FromParams(params, where, PushStrategy::Pusher::kSecondHand);
+  if (name == "toss") return TossStrategy::FromParams(params, where);
   if (name == "auto") {
     if (params.is_object() && !params.empty()) throw InputError(where, "params", "auto takes no parameters");
     return std::make_unique<AutoStrategy>();
   }
   throw InputError(where, "strategy",
-                   "unknown strategy \"" + name + "\" (expected hold, scripted, pivot, push, bimanual or auto)");
+                   "unknown strategy \"" + name + "\" (expected hold, scripted, pivot, push, bimanual, toss or auto)");
 }
 
 }  // namespace ihm::strategies

@@ -623,12 +623,12 @@ TEST(Cli, DemoRunsOnTheShippedData) {
   const Result r = RunIhmbench("demo --out '" + out.string() + "'");
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("Validated 152 task files"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("400 trials (0 already done, 400 run"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("480 trials (0 already done, 480 run"), std::string::npos) << r.out;
   EXPECT_EQ(CountLines(ReadAll(out / "tasks.csv")), 153);
-  EXPECT_EQ(CountLines(ReadAll(out / "sweep" / "results.jsonl")), 400);
+  EXPECT_EQ(CountLines(ReadAll(out / "sweep" / "results.jsonl")), 480);
   EXPECT_TRUE(fs::exists(out / "report" / "index.html"));
   EXPECT_TRUE(fs::exists(out / "real-robot-report" / "index.html"));
-  for (const char* strategy : {"hold", "pivot", "push", "bimanual", "auto"}) {
+  for (const char* strategy : {"hold", "pivot", "push", "bimanual", "toss", "auto"}) {
     EXPECT_GT(fs::file_size(out / "videos" / (std::string(strategy) + ".mp4")), 10000u) << strategy;
     EXPECT_TRUE(fs::exists(out / "videos" / (std::string(strategy) + ".png"))) << strategy;
   }

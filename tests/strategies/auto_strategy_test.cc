@@ -41,7 +41,7 @@ TEST(AutoStrategy, SaysWhyNoneCanAttemptAFlip) {
   EXPECT_EQ(flip.chosen(), nullptr);
   ASSERT_TRUE(r.outcome);
   EXPECT_EQ(*r.outcome, Outcome::kInfeasible);
-  for (const char* candidate : {"pivot: ", "push: ", "bimanual: "}) {
+  for (const char* candidate : {"pivot: ", "push: ", "bimanual: ", "toss: "}) {
     EXPECT_NE(r.cause.find(candidate), std::string::npos) << r.cause;
   }
 }

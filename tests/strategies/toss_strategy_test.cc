@@ -1,0 +1,73 @@
+#include "strategies/toss_strategy.h"
+
+#include <cmath>
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "core/log.h"
+#include "rules/rule_checker.h"
+#include "sim/bullet/bullet_world.h"
+#include "strategies/pivot_strategy.h"
+#include "strategies/trial_runner.h"
+
+namespace ihm::strategies {
+namespace {
+
+namespace fs = std::filesystem;
+const fs::path kRoot = IHM_SOURCE_ROOT;
+const fs::path kSuite = kRoot / "scenes" / "tasks" / "primitives";
+
+TrialRecord RunToss(const Task& task, const fs::path& log) {
+  auto strategy = TossStrategy::FromParams({}, "test");
+  TrialOptions options;
+  options.log_file = log;
+  MeshCache meshes;
+  return RunTrial(task, ReadScene(kRoot / "scenes" / "open_air.json"), *strategy, {}, sim::MakeBulletWorld, options, meshes);
+}
+
+TEST(TossStrategy, TurnsTheGelatinBoxAQuarterTurnInFlightAndCatchesIt) {
+  const fs::path log = fs::temp_directory_path() / "ihm_toss_gelatin.jsonl";
+  const Task task = ReadTask(kSuite / "009_gelatin_box-pivot-90.json");
+  const TrialRecord r = RunToss(task, log);
+  ASSERT_TRUE(r.outcome == std::nullopt || *r.outcome == Outcome::kSuccess) << r.cause;
+  ASSERT_TRUE(r.reached);
+  const double turned_deg =
+      PivotStrategy::TurnAboutZ(task.initial.X_OH->inverse(), r.reached->X_OH->inverse()) * 180 / M_PI;
+  EXPECT_NEAR(turned_deg, -90.0, 5.0);
+  EXPECT_LT((r.reached->X_OH->translation() - task.desired.X_OH->translation()).norm(), 0.005);
+
+  // The rules see a toss, allowed, and nothing else; in its flight the object touches nothing.
+  const rules::Verdict verdict = rules::CheckLog(log);
+  EXPECT_TRUE(verdict.violations.empty()) << verdict.violations.front().sentence;
+  std::optional<rules::AllowedEvent> toss;
+  for (const auto& a : verdict.allowed) {
+    if (a.what == "toss") toss = a;
+  }
+  ASSERT_TRUE(toss);
+  EXPECT_GT(toss->t_end_s - toss->t_start_s, 0.1);
+  LogReader reader(log);
+  LogStep step;
+  int flight_steps = 0;
+  while (reader.Next(&step)) {
+    if (step.t_s <= toss->t_start_s || step.t_s >= toss->t_end_s) continue;
+    ++flight_steps;
+    EXPECT_TRUE(step.contacts.empty()) << "a contact at t = " << step.t_s << " s, in flight";
+  }
+  EXPECT_GT(flight_steps, 5);
+}
+
+TEST(TossStrategy, OnlyTurnsAboutTheGraspAxisAreTossed) {
+  const TrialRecord slide = RunToss(ReadTask(kSuite / "009_gelatin_box-slide-0.02.json"),
+                                    fs::temp_directory_path() / "ihm_toss_slide.jsonl");
+  ASSERT_TRUE(slide.outcome);
+  EXPECT_EQ(*slide.outcome, Outcome::kInfeasible);
+  EXPECT_NE(slide.cause.find("keeps them"), std::string::npos) << slide.cause;
+  const TrialRecord flip = RunToss(ReadTask(kSuite / "009_gelatin_box-flip-180.json"),
+                                   fs::temp_directory_path() / "ihm_toss_flip.jsonl");
+  ASSERT_TRUE(flip.outcome);
+  EXPECT_EQ(*flip.outcome, Outcome::kInfeasible);
+}
+
+}  // namespace
+}  // namespace ihm::strategies
