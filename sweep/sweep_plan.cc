@@ -143,9 +143,8 @@ SweepPlan MakePlan(const Suite& suite, const SweepOptions& options, const std::m
     if (entry.strategies.empty()) {
       for (const auto& name : options.strategies) configs.push_back({name, Json::object()});
     }
-    if (configs.empty()) {
-      throw InputError(where, field + ".strategies", "no strategy to run (the entry lists none that --strategies keeps)");
-    }
+    if (configs.empty() && !entry.strategies.empty()) continue;  // --strategies keeps none of this entry's
+    if (configs.empty()) throw InputError(where, field + ".strategies", "no strategy to run: list some, or pass --strategies");
     for (const auto& c : configs) {
       strategies::MakeStrategy(c.name, c.params, where + ": " + field);  // a bad name or params: now, not mid-sweep
       used_strategies.insert(c.name);

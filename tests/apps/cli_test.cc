@@ -522,7 +522,7 @@ TEST(Cli, SweepVariationsLogsAndBadInput) {
       {"sweep tests/data/suites/small.json --vary grip=1:2:3" + out, "--vary: unknown key \"grip\""},
       {"sweep tests/data/suites/small.json --vary friction=0.1:x:3" + out, "\"x\" is not a number"},
       {"sweep tests/data/suites/small.json --shard 3/3" + out, "--shard: expected K/N with 0 <= K < N"},
-      {"sweep tests/data/suites/small.json --strategies pivot" + out, "no strategy to run"},
+      {"sweep tests/data/suites/small.json --strategies pivot" + out, "--strategies: \"pivot\" is in no entry"},
       {"sweep --resume '" + (dir / "nowhere").string() + "'", "holds no sweep"},
       {"sweep tests/data/suites/small.json --out '" + (base / "vary").string() + "'", "already holds a sweep"},
   };
