@@ -5,6 +5,7 @@
 #include <memory>
 #include <random>
 
+#include <ompl/base/PlannerTerminationCondition.h>
 #include <ompl/base/ScopedState.h>
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/StateSampler.h>
@@ -164,9 +165,14 @@ MotionPlan PlanHandMotion(const Pose& start, const Pose& goal, const std::vector
   auto planner = std::make_shared<og::RRTConnect>(setup.getSpaceInformation());
   planner->setNearestNeighbors<ompl::NearestNeighborsLinear>();  // no random pivots
   setup.setPlanner(planner);
-  const ob::PlannerStatus status = setup.solve(options.time_limit_s);
+  int iterations = 0;
+  const ob::PlannerTerminationCondition stop = ob::plannerOrTerminationCondition(
+      ob::PlannerTerminationCondition([&] { return ++iterations > options.max_iterations; }),
+      ob::timedPlannerTerminationCondition(options.time_limit_s));
+  const ob::PlannerStatus status = setup.solve(stop);
+  plan.iterations = iterations;
   if (status != ob::PlannerStatus::EXACT_SOLUTION) {
-    plan.why = "no collision-free hand motion found in " + std::to_string(options.time_limit_s) + " s (" +
+    plan.why = "no collision-free hand motion found in " + std::to_string(options.max_iterations) + " iterations (" +
                status.asString() + ")";
     return plan;
   }

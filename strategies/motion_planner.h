@@ -25,7 +25,11 @@ bool LoadCollides(const Pose& X_WH, const std::vector<Box>& load_H, const std::v
 
 struct MotionPlanOptions {
   double clearance_m = 0.01;
-  double time_limit_s = 1.0;
+  // The search stops after this many planner iterations: a count, not a time, so that whether a
+  // path is found never depends on how busy the machine is. time_limit_s only guards against a
+  // search that would run far longer than any should.
+  int max_iterations = 100000;  // condition checks, a few per RRT-Connect step
+  double time_limit_s = 60.0;
   double margin_m = 0.3;           // the search space: the box around start and goal, grown by this
   double check_step_m = 0.004;     // motions are checked every this much (translation or arc at 10 cm)
   std::uint64_t seed = 0;
@@ -35,6 +39,7 @@ struct MotionPlan {
   bool solved = false;
   std::string why;                 // when not solved
   std::vector<Pose> waypoints_WH;  // start first, goal last
+  int iterations = 0;              // of the planner (0 when the straight motion was clear)
 };
 
 MotionPlan PlanHandMotion(const Pose& start_WH, const Pose& goal_WH, const std::vector<Box>& load_H,

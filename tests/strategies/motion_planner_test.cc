@@ -55,7 +55,9 @@ TEST(MotionPlanner, TheSameSeedGivesTheSamePathWhateverWasPlannedBefore) {
   other.seed = 12;
   PlanHandMotion(scene.start, scene.goal, scene.load_H, scene.obstacles, other);
   const MotionPlan again = PlanHandMotion(scene.start, scene.goal, scene.load_H, scene.obstacles, options);
-  ASSERT_TRUE(first.solved && again.solved);
+  ASSERT_TRUE(first.solved && again.solved) << first.why << again.why;
+  EXPECT_EQ(first.iterations, again.iterations);
+
   ASSERT_EQ(first.waypoints_WH.size(), again.waypoints_WH.size());
   for (std::size_t i = 0; i < first.waypoints_WH.size(); ++i) {
     EXPECT_TRUE(first.waypoints_WH[i].IsApprox(again.waypoints_WH[i], 1e-12)) << i;
