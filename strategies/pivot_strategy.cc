@@ -35,19 +35,11 @@ double PivotStrategy::TurnAboutZ(const Pose& X_HO_start, const Pose& X_HO_now) {
 
 std::optional<std::string> PivotStrategy::Plan(const TrialContext& context) {
   const Task& task = *context.task;
-  if (!task.initial.X_OH || !task.desired.X_OH) return "pivot needs the initial and desired hand poses";
+  std::string why;
+  const std::optional<double> turn = internal::TurnAboutGraspAxis(task, &why);
+  if (!turn) return why + "; pivoting keeps the contacts and turns about the grasp axis";
   const Pose& X_OH_i = *task.initial.X_OH;
-  const Pose T_H = X_OH_i.inverse() * *task.desired.X_OH;  // the change in the initial hand frame
-  const Eigen::AngleAxisd turn(T_H.rotation());
-  if (turn.angle() > 1.0 * kDeg && std::abs(turn.axis().z()) < std::cos(5.0 * kDeg)) {
-    return "the change is not a turn about the grasp axis (its axis is " +
-           std::to_string(std::acos(std::min(1.0, std::abs(turn.axis().z()))) / kDeg) + " degrees off it)";
-  }
-  if (T_H.translation().norm() > 0.005) {
-    return "the change moves the grasp by " + std::to_string(T_H.translation().norm() * 1000) +
-           " mm; pivoting keeps the contacts";
-  }
-  const double theta = turn.axis().z() >= 0 ? turn.angle() : -turn.angle();
+  const double theta = *turn;
   target_turn_rad_ = -theta;  // the hand turns by θ relative to the object: the object by −θ
 
   // The centre of mass in the hand frame, and where it should hang when the turn is done.

@@ -29,15 +29,10 @@ std::unique_ptr<TossStrategy> TossStrategy::FromParams(const nlohmann::ordered_j
 
 std::optional<std::string> TossStrategy::Plan(const TrialContext& context) {
   const Task& task = *context.task;
-  if (!task.initial.X_OH || !task.desired.X_OH) return "toss needs the initial and desired hand poses";
-  const Pose& X_OH_i = *task.initial.X_OH;
-  const Pose T_H = X_OH_i.inverse() * *task.desired.X_OH;
-  const Eigen::AngleAxisd turn(T_H.rotation());
-  if (turn.angle() > 1.0 * kDeg && std::abs(turn.axis().z()) < std::cos(5.0 * kDeg)) {
-    return "the change is not a turn about the grasp axis; a toss spins the object about it";
-  }
-  if (T_H.translation().norm() > 0.005) return "the change moves the contacts; a toss keeps them";
-  const double theta = turn.axis().z() >= 0 ? turn.angle() : -turn.angle();
+  std::string why;
+  const std::optional<double> turn = internal::TurnAboutGraspAxis(task, &why);
+  if (!turn) return why + "; a toss spins the object about the grasp axis and keeps them";
+  const double theta = *turn;
   if (std::abs(theta) < 10 * kDeg) return "a turn under 10 degrees is too small to toss";
   target_turn_rad_ = -theta;  // the hand turns by θ relative to the object: the object by −θ
   com_O_ = VolumeCentroid(Transformed(LoadMesh(task.mesh_path()), task.object.X_MO.inverse()));

@@ -29,6 +29,26 @@ Eigen::Quaterniond HorizontalAxisWithDown(const Pose& X_WH, const Eigen::Vector3
   return Eigen::Quaterniond(in_world * in_hand.transpose()).normalized();
 }
 
+std::optional<double> TurnAboutGraspAxis(const Task& task, std::string* why) {
+  constexpr double kDeg = M_PI / 180.0;
+  if (!task.initial.X_OH || !task.desired.X_OH) {
+    *why = "it needs the initial and desired hand poses";
+    return std::nullopt;
+  }
+  const Pose T_H = task.initial.X_OH->inverse() * *task.desired.X_OH;  // the change in the initial hand frame
+  const Eigen::AngleAxisd turn(T_H.rotation());
+  if (turn.angle() > 1.0 * kDeg && std::abs(turn.axis().z()) < std::cos(5.0 * kDeg)) {
+    *why = "the change is not a turn about the grasp axis (its axis is " +
+           std::to_string(std::acos(std::min(1.0, std::abs(turn.axis().z()))) / kDeg) + " degrees off it)";
+    return std::nullopt;
+  }
+  if (T_H.translation().norm() > 0.005) {
+    *why = "the change moves the grasp by " + std::to_string(T_H.translation().norm() * 1000) + " mm";
+    return std::nullopt;
+  }
+  return turn.axis().z() >= 0 ? turn.angle() : -turn.angle();
+}
+
 double Smooth(double s) {
   s = std::clamp(s, 0.0, 1.0);
   return s * s * (3.0 - 2.0 * s);

@@ -1,11 +1,13 @@
 #pragma once
 // Small pieces the strategies share: parameter reading, hand orientations, smooth ramps.
+#include <optional>
 #include <string>
 
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
 #include "core/pose.h"
+#include "core/task.h"
 
 namespace ihm::strategies::internal {
 
@@ -16,6 +18,11 @@ double PositiveParam(const nlohmann::ordered_json& params, const char* key, doub
 // A hand orientation with its closing axis horizontal (keeping the heading of `X_WH`'s z axis
 // where it can) and the hand-frame direction `down_H` (perpendicular to z) pointing down.
 Eigen::Quaterniond HorizontalAxisWithDown(const Pose& X_WH, const Eigen::Vector3d& down_H);
+
+// The angle θ (radians, signed about the hand's z) of a task whose change H_i⁻¹·H_d is a turn
+// about the grasp axis that keeps the contacts; otherwise nullopt and *why says what it is instead
+// ("... not a turn about the grasp axis ..." or "the change moves the grasp by ... mm").
+std::optional<double> TurnAboutGraspAxis(const Task& task, std::string* why);
 
 // A 0 → 1 ramp with zero speed at both ends (smoothstep), for s in [0, 1] and clamped outside.
 double Smooth(double s);
