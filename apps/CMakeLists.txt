@@ -4,6 +4,7 @@ add_executable(ihmbench
   main.cc
   objects_command.cc
   paths.cc
+  plan_command.cc
   tasks_commands.cc
   tasks_generate_command.cc
   check_command.cc

@@ -137,6 +137,18 @@ struct CompareCommandOptions {
 };
 int RunCompare(const CompareCommandOptions& options);
 
+// ihmbench plan: exit 0 with a plan, 3 when there is none (the reason is printed), 2 for bad input.
+struct PlanCommandOptions {
+  std::string task_file;            // a file, or a shipped task's name
+  std::string gripper = "auto";     // a preset (or yumi, franka, robotiq), or the smallest that fits
+  double area_size_m = 0.01;
+  int angle_steps = 36;
+  std::string cache_dir;            // default: planning::DefaultCacheDir()
+  bool no_cache = false;
+  bool json = false;
+};
+int RunPlan(const PlanCommandOptions& options);
+
 struct DemoOptions {
   std::string out_dir = "demo-out";
 };

@@ -151,6 +151,18 @@ int main(int argc, char** argv) {
   objects_cmd->add_flag("--generate-hulls", objects.generate_hulls,
                         "Decompose each mesh into convex hulls (collision_ihm_K.stl) before reporting");
 
+  PlanCommandOptions plan;
+  CLI::App* plan_cmd = app.add_subcommand("plan", "Plan a Level III in-hand path on the Dexterous Manipulation Graph");
+  plan_cmd->add_option("--task", plan.task_file, "Task file or shipped task name")->required();
+  plan_cmd->add_option("--gripper", plan.gripper, "auto, yumi, franka, robotiq, or a preset name")->capture_default_str();
+  plan_cmd->add_option("--area-size-m", plan.area_size_m, "Diameter of the graph's surface areas")
+      ->check(CLI::Range(0.002, 0.05))->capture_default_str();
+  plan_cmd->add_option("--angle-steps", plan.angle_steps, "Finger orientations per area")
+      ->check(CLI::Range(4, 360))->capture_default_str();
+  plan_cmd->add_option("--cache", plan.cache_dir, "Graph cache folder (default: $IHMBENCH_CACHE or ~/.cache/ihmbench)");
+  plan_cmd->add_flag("--no-cache", plan.no_cache, "Build the graph without reading or writing the cache");
+  plan_cmd->add_flag("--json", plan.json, "One JSON object instead of text");
+
   DemoOptions demo;
   CLI::App* demo_cmd = app.add_subcommand("demo", "Run the default job on the shipped data");
   demo_cmd->add_option("--out", demo.out_dir, "Output folder")->capture_default_str();
@@ -178,6 +190,7 @@ int main(int argc, char** argv) {
     if (sweep_cmd->parsed()) return RunSweepCommand(sweep);
     if (merge_cmd->parsed()) return RunMerge(merge);
     if (compare_cmd->parsed()) return RunCompare(compare);
+    if (plan_cmd->parsed()) return RunPlan(plan);
     if (demo_cmd->parsed()) return RunDemo(demo);
   } catch (const ihm::InputError& e) {
     std::fprintf(stderr, "%s\n", e.what());

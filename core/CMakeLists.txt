@@ -7,6 +7,7 @@ add_library(ihm_core
   mesh.cc
   mesh_io.cc
   mesh_query.cc
+  triangle_bvh.cc
   task.cc
   task_assets.cc
   scene.cc

@@ -1,8 +1,11 @@
-# planning: geometry-only planners over object meshes (grasps now, the Level III graph later); no
-# engine. Depends on core and fixtures.
+# planning: geometry-only planners over object meshes (antipodal grasps, the Level III
+# manipulation graph); no engine. Depends on core and fixtures.
 add_library(ihm_planning
   antipodal_grasps.cc
   primitive_tasks.cc
+  manipulation_graph.cc
+  graph_cache.cc
+  dmg_task.cc
 )
 add_library(ihm::planning ALIAS ihm_planning)
 target_link_libraries(ihm_planning PUBLIC ihm::core ihm::fixtures PRIVATE ihm_warnings)

@@ -5,35 +5,10 @@
 #include <optional>
 #include <random>
 
+#include "core/triangle_bvh.h"
+
 namespace ihm::planning {
 namespace {
-
-struct Hit {
-  double t = 0.0;
-  int face = -1;
-};
-
-// The first face the ray origin + t·direction (t > 0) crosses, by Möller–Trumbore.
-std::optional<Hit> FirstHit(const TriangleMesh& mesh, const Eigen::Vector3d& origin, const Eigen::Vector3d& direction) {
-  std::optional<Hit> best;
-  for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f) {
-    const auto& face = mesh.faces[f];
-    const Eigen::Vector3d& a = mesh.vertices[face[0]];
-    const Eigen::Vector3d e1 = mesh.vertices[face[1]] - a, e2 = mesh.vertices[face[2]] - a;
-    const Eigen::Vector3d p = direction.cross(e2);
-    const double det = e1.dot(p);
-    if (std::abs(det) < 1e-15) continue;
-    const Eigen::Vector3d s = origin - a;
-    const double u = s.dot(p) / det;
-    if (u < 0.0 || u > 1.0) continue;
-    const Eigen::Vector3d q = s.cross(e1);
-    const double v = direction.dot(q) / det;
-    if (v < 0.0 || u + v > 1.0) continue;
-    const double t = e2.dot(q) / det;
-    if (t > 1e-7 && (!best || t < best->t)) best = Hit{t, f};
-  }
-  return best;
-}
 
 constexpr double kPatchTolerance_m = 0.0005;  // surface this close to a pad plane touches it
 constexpr double kWantedPatch_m = 0.006;
@@ -103,7 +78,7 @@ std::vector<AntipodalGrasp> SampleAntipodalGrasps(const TriangleMesh& mesh_O, co
     const Eigen::Vector3d n0 = FaceNormal(mesh_O, s.face);
     if (n0.squaredNorm() < 0.5) continue;
     const Eigen::Vector3d z = -n0;  // into the object, from finger 0 towards finger 1
-    const auto hit = FirstHit(mesh_O, s.point, z);
+    const auto hit = FirstRayHit(mesh_O, s.point, z);
     if (!hit) continue;
     const Eigen::Vector3d n1 = FaceNormal(mesh_O, hit->face);
     const double width = hit->t;
@@ -153,8 +128,8 @@ std::optional<AntipodalGrasp> PinchAt(const TriangleMesh& mesh_O, const Eigen::V
   const Eigen::Vector3d z = X_OH_guess.rotation() * Eigen::Vector3d::UnitZ();
   const Eigen::Vector3d origin = X_OH_guess.translation();
   const double start = gripper.max_width_m / 2 + gripper.pad_size_m.z();  // the open pads' outer faces
-  const auto hit0 = FirstHit(mesh_O, origin - start * z, z);
-  const auto hit1 = FirstHit(mesh_O, origin + start * z, -z);
+  const auto hit0 = FirstRayHit(mesh_O, origin - start * z, z);
+  const auto hit1 = FirstRayHit(mesh_O, origin + start * z, -z);
   if (!hit0 || !hit1) return std::nullopt;
   const double cone_cos = 1.0 / std::sqrt(1.0 + options.friction * options.friction);
   const Eigen::Vector3d n0 = FaceNormal(mesh_O, hit0->face), n1 = FaceNormal(mesh_O, hit1->face);

@@ -1,13 +1,13 @@
 #pragma once
-// Spatial indices for scoring: a k-d tree over points (nearest vertex, "min-vertex" of the
-// paper's Algorithm 1) and a bounding-volume hierarchy over triangles (candidate face pairs of
-// intersect()). Both are built once per object and only read afterwards.
+// A k-d tree over points for scoring (nearest vertex, "min-vertex" of the paper's Algorithm 1),
+// built once per object and only read afterwards. The triangle hierarchy is core/triangle_bvh.h.
 #include <vector>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
 #include "core/mesh.h"
+#include "core/triangle_bvh.h"
 
 namespace ihm::scoring {
 
@@ -30,29 +30,6 @@ class PointKdTree {
   void Search(int node, const Eigen::Vector3d& q, int exclude, int* best, double* best_d2) const;
 
   std::vector<Eigen::Vector3d> points_;
-  std::vector<Node> nodes_;
-  int root_ = -1;
-};
-
-class TriangleBvh {
- public:
-  explicit TriangleBvh(const TriangleMesh& mesh);
-
-  // Faces whose bounding box overlaps `box` (appended to *faces).
-  void Overlapping(const Eigen::AlignedBox3d& box, std::vector<int>* faces) const;
-
- private:
-  struct Node {
-    Eigen::AlignedBox3d box;
-    int first = 0;   // leaf: range in order_
-    int count = 0;   // 0 for inner nodes
-    int left = -1, right = -1;
-  };
-  int Build(int begin, int end);
-
-  std::vector<Eigen::AlignedBox3d> face_boxes_;
-  std::vector<Eigen::Vector3d> centroids_;
-  std::vector<int> order_;
   std::vector<Node> nodes_;
   int root_ = -1;
 };

@@ -36,6 +36,7 @@ ihm_add_test(NAME sim_paper_objects_hold_test SOURCES sim/paper_objects_hold_tes
 ihm_add_test(NAME scoring_surface_distance_test SOURCES scoring/surface_distance_test.cc LIBS ihm::scoring)
 ihm_add_test(NAME sim_convex_decomposition_test SOURCES sim/convex_decomposition_test.cc LIBS ihm::sim)
 ihm_add_test(NAME planning_primitive_tasks_test SOURCES planning/primitive_tasks_test.cc LIBS ihm::planning)
+ihm_add_test(NAME planning_manipulation_graph_test SOURCES planning/manipulation_graph_test.cc LIBS ihm::planning ihm::scoring)
 ihm_add_test(NAME strategies_pivot_strategy_test SOURCES strategies/pivot_strategy_test.cc LIBS ihm::strategies ihm::rules ihm::sim)
 ihm_add_test(NAME render_trial_renderer_test SOURCES render/trial_renderer_test.cc LIBS ihm::render)
 
