@@ -1,6 +1,7 @@
 // ihmbench compare: are two result sets the same trials with the same results? Records pair up by
-// their sweep id (else task, scene, strategy, seed and trial); the planner's wall-clock time
-// (times.plan_s) is the one field allowed to differ, since no two runs measure it alike.
+// their sweep id (else task, scene, strategy, seed and trial); the planner's wall-clock times
+// (times.plan_s, and times.offline_s: a graph built or read from the cache) are the fields allowed
+// to differ, since no two runs measure them alike.
 #include <cstdio>
 #include <map>
 
@@ -26,6 +27,7 @@ std::map<std::string, std::string> Load(const std::string& file) {
   for (std::size_t i = 0; i < records.size(); ++i) {
     TrialRecord r = records[i];
     r.times.plan_s.reset();
+    r.times.offline_s.reset();
     const auto [it, inserted] = out.emplace(KeyOf(r), TrialToJsonLine(r));
     if (!inserted) throw InputError(file + ":" + std::to_string(lines[i]), "", "the same trial twice");
   }
@@ -47,7 +49,7 @@ int RunCompare(const CompareCommandOptions& options) {
   }
   for (const auto& [key, line] : b) only_b += !a.count(key);
   if (only_a + only_b + differ == 0) {
-    std::printf("same: %zu trials with the same results (times.plan_s aside)\n", a.size());
+    std::printf("same: %zu trials with the same results (times.plan_s and offline_s aside)\n", a.size());
     return 0;
   }
   std::printf("%d trials differ, %d only in %s, %d only in %s\n", differ, only_a, options.a.c_str(), only_b, options.b.c_str());

@@ -14,3 +14,7 @@ target_compile_definitions(render_bench PRIVATE IHM_SOURCE_ROOT="${IHM_SOURCE_RO
 add_executable(sweep_bench sweep_bench.cc)
 target_link_libraries(sweep_bench PRIVATE ihm::sweep benchmark::benchmark ihm_warnings)
 target_compile_definitions(sweep_bench PRIVATE IHM_SOURCE_ROOT="${IHM_SOURCE_ROOT}")
+
+add_executable(planning_bench planning_bench.cc)
+target_link_libraries(planning_bench PRIVATE ihm::planning benchmark::benchmark ihm_warnings)
+target_compile_definitions(planning_bench PRIVATE IHM_SOURCE_ROOT="${IHM_SOURCE_ROOT}")

@@ -2,6 +2,7 @@
 # see sim::World only, never an engine (the engine comes in as a factory from apps/).
 add_library(ihm_strategies
   auto_strategy.cc
+  dmg_strategy.cc
   internal/motion.cc
   motion_planner.cc
   pivot_strategy.cc
@@ -12,7 +13,7 @@ add_library(ihm_strategies
   trial_runner.cc
 )
 add_library(ihm::strategies ALIAS ihm_strategies)
-target_link_libraries(ihm_strategies PUBLIC ihm::core ihm::sim ihm::fixtures PRIVATE ihm_warnings)
+target_link_libraries(ihm_strategies PUBLIC ihm::core ihm::sim ihm::fixtures ihm::planning PRIVATE ihm_warnings)
 # OMPL, in motion_planner.cc only: its config gives variables; its headers need Boost.
 find_package(ompl REQUIRED)
 target_include_directories(ihm_strategies SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})

@@ -16,6 +16,7 @@ namespace ihm::strategies {
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
+constexpr double kSupportGap_m = 0.003;  // left between the hand and the support when the push is done
 
 // The box corners of the hand in its frame H at pad distance `width_m`: palm and both fingers.
 std::vector<Eigen::Vector3d> HandCorners(const fixtures::GripperModel& m, double width_m) {
@@ -125,19 +126,13 @@ bool PushStrategy::TouchesSupport(const sim::World& world) const {
 std::optional<std::string> PushStrategy::Plan(const TrialContext& context) {
   const Task& task = *context.task;
   sim::World& world = *context.world;
-  if (!task.initial.X_OH || !task.desired.X_OH) return "push needs the initial and desired hand poses";
+  std::string why_not;
+  const std::optional<Eigen::Vector3d> slide_H = internal::SlideAlongPads(task, &why_not);
+  if (!slide_H) return why_not + "; pushing slides the grasp along the pads";
   const Pose& X_OH_i = *task.initial.X_OH;
-  const Pose T_H = X_OH_i.inverse() * *task.desired.X_OH;
-  const double turn_deg = Eigen::AngleAxisd(T_H.rotation()).angle() / kDeg;
-  if (turn_deg > 2.0) return "the change turns the grasp by " + std::to_string(turn_deg) + " degrees; pushing slides it";
-  const Eigen::Vector3d slide_O = task.desired.X_OH->translation() - X_OH_i.translation();
-  slide_m_ = slide_O.norm();
-  if (slide_m_ < 0.001) return "the change slides the grasp by less than 1 mm";
-  slide_O_ = slide_O / slide_m_;
-  // The slide in the hand frame: along the pads, never across them (that would open the hand).
-  const Eigen::Vector3d down_H = X_OH_i.rotation().inverse() * slide_O_;
-  if (std::abs(down_H.z()) > std::sin(10 * kDeg)) return "the change slides the grasp along the closing axis";
-  const Eigen::Vector3d down_in_plane = Eigen::Vector3d(down_H.x(), down_H.y(), 0.0).normalized();
+  slide_m_ = slide_H->norm();
+  slide_O_ = X_OH_i.rotation() * *slide_H / slide_m_;
+  const Eigen::Vector3d down_in_plane = Eigen::Vector3d(slide_H->x(), slide_H->y(), 0.0).normalized();
 
   // The fingers must stay short of the object's far end along the slide, by more than the slide.
   const fixtures::GripperModel& gripper = world.gripper(0);
@@ -146,7 +141,8 @@ std::optional<std::string> PushStrategy::Plan(const TrialContext& context) {
   for (const auto& v : mesh_H.vertices) object_reach = std::max(object_reach, v.dot(down_in_plane));
   double hand_reach = -std::numeric_limits<double>::infinity();
   for (const auto& c : HandCorners(gripper, world.finger_width_m(0))) hand_reach = std::max(hand_reach, c.dot(down_in_plane));
-  if (object_reach - hand_reach < slide_m_ + 0.003) {
+  reachable_slide_m_ = object_reach - hand_reach - kSupportGap_m;
+  if (slide_m_ > reachable_slide_m_) {
     return "the hand reaches within " + std::to_string((object_reach - hand_reach) * 1000) +
            " mm of the object's end along the slide; sliding " + std::to_string(slide_m_ * 1000) +
            " mm would put it on the support";

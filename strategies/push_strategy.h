@@ -42,6 +42,9 @@ class PushStrategy final : public Strategy {
   std::string name() const override { return pusher_ == Pusher::kFixture ? "push" : "bimanual"; }
   std::optional<std::string> Plan(const TrialContext& context) override;
   bool Act(const TrialContext& context, double t_s) override;
+  // After Plan, even one that refused for it: how far the slide's direction allows pushing before
+  // the hand would meet the support (negative when not at all; 0 before Plan got that far).
+  double reachable_slide_m() const { return reachable_slide_m_; }
 
  private:
   // Fixture: lift, travel (planned), settle, lower, ... Second hand: lift, turn, carry, lower, ...
@@ -64,6 +67,7 @@ class PushStrategy final : public Strategy {
   double stage_start_s_ = 0.0;
   Eigen::Vector3d slide_O_ = Eigen::Vector3d::Zero();  // the hand's displacement in O, unit
   double slide_m_ = 0.0;
+  double reachable_slide_m_ = 0.0;
   Eigen::Vector3d s_OH_start_ = Eigen::Vector3d::Zero();  // where the hand is in O before pushing
   Eigen::Quaterniond R_OH_start_ = Eigen::Quaterniond::Identity();
   double support_top_z_ = 0.0;

@@ -32,11 +32,17 @@ class Strategy {
   }
   // One step of execution at t_s seconds since it began: command the world, return false when done.
   virtual bool Act(const TrialContext& context, double t_s) = 0;
+  // Of Plan's time, what was offline work (a graph built or read once per object); the trial
+  // reports it as times.offline_s and the rest as times.plan_s.
+  virtual double offline_s() const { return 0.0; }
+  // What the strategy did, for the trial record's extra "strategy_report" (null: nothing to say).
+  virtual nlohmann::ordered_json report() const { return nullptr; }
 };
 
 // "hold" (does nothing), "scripted" (timed hand and finger commands from params), "pivot"
 // (strategies/pivot_strategy.h), "push" or "bimanual" (strategies/push_strategy.h), "toss"
-// (strategies/toss_strategy.h), or "auto" (strategies/auto_strategy.h). Throws
+// (strategies/toss_strategy.h), "auto" (strategies/auto_strategy.h) or "dmg"
+// (strategies/dmg_strategy.h). Throws
 // InputError naming `where` and the field for an unknown name or bad params.
 std::unique_ptr<Strategy> MakeStrategy(const std::string& name, const nlohmann::ordered_json& params,
                                        const std::string& where);

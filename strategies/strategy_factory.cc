@@ -1,5 +1,6 @@
 #include "core/input_error.h"
 #include "strategies/auto_strategy.h"
+#include "strategies/dmg_strategy.h"
 #include "strategies/hold_strategy.h"
 #include "strategies/pivot_strategy.h"
 #include "strategies/push_strategy.h"
@@ -21,8 +22,9 @@ std::unique_ptr<Strategy> MakeStrategy(const std::string& name, const nlohmann::
     if (params.is_object() && !params.empty()) throw InputError(where, "params", "auto takes no parameters");
     return std::make_unique<AutoStrategy>();
   }
+  if (name == "dmg") return DmgStrategy::FromParams(params, where);
   throw InputError(where, "strategy",
-                   "unknown strategy \"" + name + "\" (expected hold, scripted, pivot, push, bimanual, toss or auto)");
+                   "unknown strategy \"" + name + "\" (expected hold, scripted, pivot, push, bimanual, toss, auto or dmg)");
 }
 
 }  // namespace ihm::strategies

@@ -187,8 +187,12 @@ TrialRecord RunTrial(const Task& task, const Scene& scene, Strategy& strategy, c
   TrialContext context{&task, world.get(), world->object_pose(), grip};
   const auto plan_start = std::chrono::steady_clock::now();
   const std::optional<std::string> infeasible = strategy.Plan(context);
-  record.times.plan_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - plan_start).count();
+  // Offline work inside Plan (a graph built or read once per object) is reported apart.
+  record.times.offline_s = strategy.offline_s();
+  record.times.plan_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - plan_start).count() - *record.times.offline_s;
   if (infeasible) {
+    if (auto report = strategy.report(); !report.is_null()) record.extra["strategy_report"] = report;
     recorder.Close();
     record.outcome = Outcome::kInfeasible;
     record.cause = *infeasible;
@@ -197,7 +201,7 @@ TrialRecord RunTrial(const Task& task, const Scene& scene, Strategy& strategy, c
   const double exec_start = world->time_s();
   run(Phase::kExecute, steps_of(options.max_execute_s), [&](double t) { return strategy.Act(context, t); });
   record.times.exec_s = world->time_s() - exec_start;
-  record.times.offline_s = 0.0;
+  if (auto report = strategy.report(); !report.is_null()) record.extra["strategy_report"] = report;
   run(Phase::kHoldFinal, steps_of(options.final_hold_s), {});
   recorder.Record(Phase::kHoldFinal);
   recorder.Close();

@@ -30,7 +30,7 @@ struct TrialOptions {
   // The protocol's holds are 5 s; shorter ones exist to stress-test the rule checker.
   double initial_hold_s = 5.0;
   double final_hold_s = 5.0;
-  double max_execute_s = 30.0;  // a strategy still acting then is stopped
+  double max_execute_s = 90.0;  // a strategy still acting then is stopped (dmg runs several moves)
   int log_every_steps = 10;     // 100 Hz at the default 1 kHz step
   std::optional<std::filesystem::path> log_file;
   std::optional<double> grip_force_n;  // default: the gripper's largest force

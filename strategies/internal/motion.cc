@@ -49,6 +49,31 @@ std::optional<double> TurnAboutGraspAxis(const Task& task, std::string* why) {
   return turn.axis().z() >= 0 ? turn.angle() : -turn.angle();
 }
 
+std::optional<Eigen::Vector3d> SlideAlongPads(const Task& task, std::string* why) {
+  constexpr double kDeg = M_PI / 180.0;
+  if (!task.initial.X_OH || !task.desired.X_OH) {
+    *why = "it needs the initial and desired hand poses";
+    return std::nullopt;
+  }
+  const Pose T_H = task.initial.X_OH->inverse() * *task.desired.X_OH;
+  const double turn_deg = Eigen::AngleAxisd(T_H.rotation()).angle() / kDeg;
+  if (turn_deg > 2.0) {
+    *why = "the change turns the grasp by " + std::to_string(turn_deg) + " degrees";
+    return std::nullopt;
+  }
+  const Eigen::Vector3d slide_H = T_H.translation();
+  if (slide_H.norm() < 0.001) {
+    *why = "the change slides the grasp by less than 1 mm";
+    return std::nullopt;
+  }
+  // Along the pads, never across them (that would open the hand).
+  if (std::abs(slide_H.z()) > std::sin(10 * kDeg) * slide_H.norm()) {
+    *why = "the change slides the grasp along the closing axis";
+    return std::nullopt;
+  }
+  return slide_H;
+}
+
 double Smooth(double s) {
   s = std::clamp(s, 0.0, 1.0);
   return s * s * (3.0 - 2.0 * s);

@@ -24,6 +24,11 @@ Eigen::Quaterniond HorizontalAxisWithDown(const Pose& X_WH, const Eigen::Vector3
 // ("... not a turn about the grasp axis ..." or "the change moves the grasp by ... mm").
 std::optional<double> TurnAboutGraspAxis(const Task& task, std::string* why);
 
+// The displacement (metres, in the initial hand frame H) of a task whose change H_i⁻¹·H_d is a
+// slide of the grasp along the pads (turning it by at most 2°, at most 10° off the pad plane);
+// otherwise nullopt and *why says what it is instead.
+std::optional<Eigen::Vector3d> SlideAlongPads(const Task& task, std::string* why);
+
 // A 0 → 1 ramp with zero speed at both ends (smoothstep), for s in [0, 1] and clamped outside.
 double Smooth(double s);
 

@@ -13,6 +13,7 @@
 #include <string>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 namespace {
 
@@ -615,6 +616,82 @@ TEST(Cli, GenerateWritesTheShippedPrimitiveSuiteAgain) {
     ++compared;
   }
   EXPECT_EQ(compared, 48);
+}
+
+TEST(Cli, PlansLevelThreeTasksOnTheManipulationGraph) {
+  const fs::path dir = BrokenDir();
+  const std::string cache = (dir / "cache").string();
+  // The paper's task: planned, its graph cached, then read back for the same plan.
+  Result r = RunIhmbench("plan --task paper/level3/009_gelatin_box-task2 --cache '" + cache + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("built in"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("planned errors: err_pos"), std::string::npos) << r.out;
+  const std::string first_plan = r.out.substr(r.out.find("moves"));
+  r = RunIhmbench("plan --task paper/level3/009_gelatin_box-task2 --cache '" + cache + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("read from the cache"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.substr(r.out.find("moves")), first_plan);
+
+  // A hand-written task: a half turn and 5 cm across the gelatin box. The palm clears the box
+  // only with the fingers pointing inwards from an edge, so the turn must pass through −y.
+  const std::string task = R"({"format": "ihmbench.task/1", "name": "handwritten/gelatin-half-turn", "level": 3,
+    "object": {"id": "009_gelatin_box", "mesh": ")" + (kRoot / "data/ycb/009_gelatin_box/textured.obj").string() + R"(",
+               "mass_kg": 0.097, "friction": 0.5,
+               "X_MO": {"position": [-0.022766, -0.008271, 0.015015], "orientation_wxyz": [1, 0, 0, 0]}},
+    "initial": {"hand_pose": {"position": [0.025, 0.015, -0.00115], "orientation_wxyz": [0, 0, 0, 1]},
+                "contacts": [[0.025, 0.015, -0.016], [0.025, 0.015, 0.0137]],
+                "contact_region": {"around_contacts": {"radius_m": 0.01}}},
+    "desired": {"hand_pose": {"position": [-0.025, 0.015, -0.00115], "orientation_wxyz": [1, 0, 0, 0]},
+                "contacts": [[-0.025, 0.015, -0.016], [-0.025, 0.015, 0.0137]],
+                "contact_region": {"around_contacts": {"radius_m": 0.01}}}})";
+  std::ofstream(dir / "half-turn.json") << task;
+  r = RunIhmbench("plan --task '" + (dir / "half-turn.json").string() + "' --no-cache --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto plan = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(plan["found"].get<bool>());
+  double turned_deg = 0.0;
+  for (const auto& step : plan["steps"]) {
+    if (step["move"] == "rotate") turned_deg += step["angle_deg"].get<double>();
+  }
+  EXPECT_NEAR(turned_deg, 180.0, 1.0);
+  EXPECT_LT(plan["metrics"]["err_pos_m"].get<double>(), 0.003);
+  EXPECT_LT(plan["metrics"]["g_euc_m"].get<double>(), 0.01);
+
+  // No plan is an outcome (exit 3, the reason said); bad input is exit 2 with one line.
+  r = RunIhmbench("plan --task paper/level3/003_cracker_box-task1 --gripper yumi --no-cache");
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_NE(r.out.find("no plan: the initial grasp is no pinch"), std::string::npos) << r.out;
+  for (const char* args : {"plan --task nowhere.json", "plan --task paper/level3/003_cracker_box-task1 --gripper claw",
+                           "plan --task paper/level3/003_cracker_box-task1 --area-size-m 0"}) {
+    const Result bad = RunIhmbench(args);
+    EXPECT_EQ(bad.exit_code, 2) << args << ": " << bad.err;
+    EXPECT_EQ(CountLines(bad.err), 1) << args << ": " << bad.err;
+  }
+}
+
+TEST(Cli, RunsTheDmgStrategyAndReportsItsMoves) {
+  const fs::path dir = BrokenDir();
+  const Result r = RunIhmbench("run --task paper/level3/009_gelatin_box-task2 --scene scenes/table_edge.json --strategy dmg "
+                               "--params '{\"cache_dir\": \"" + (dir / "cache").string() + "\"}' --out '" +
+                               (dir / "results.jsonl").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto record = nlohmann::json::parse(ReadAll(dir / "results.jsonl"));
+  EXPECT_EQ(record["outcome"], "success") << record.dump();
+  EXPECT_GT(record["times"]["offline_s"].get<double>(), 0.0);
+  EXPECT_FALSE(record["strategy_report"]["executed"].empty()) << record.dump();
+  EXPECT_LT(record["metrics"]["err_pos_m"].get<double>(), 0.015) << record.dump();
+  // No in-hand plan (a flip: the fingers swap faces, which no walk on the surface does): an
+  // infeasible trial, not an error.
+  const Result none = RunIhmbench("run --task primitives/009_gelatin_box/flip-180 --scene scenes/table_edge.json --strategy dmg "
+                                  "--params '{\"cache_dir\": \"\"}' --out '" + (dir / "none.jsonl").string() + "'");
+  ASSERT_EQ(none.exit_code, 0) << none.err;
+  const auto infeasible = nlohmann::json::parse(ReadAll(dir / "none.jsonl"));
+  EXPECT_EQ(infeasible["outcome"], "infeasible") << infeasible.dump();
+  EXPECT_NE(infeasible["cause"].get<std::string>().find("no in-hand plan"), std::string::npos) << infeasible.dump();
+  const Result bad = RunIhmbench("run --task paper/level3/009_gelatin_box-task2 --scene scenes/table_edge.json --strategy dmg "
+                                 "--params '{\"angle_steps\": 2.5}'");
+  EXPECT_EQ(bad.exit_code, 2) << bad.err;
+  EXPECT_EQ(CountLines(bad.err), 1) << bad.err;
 }
 
 TEST(Cli, DemoRunsOnTheShippedData) {

@@ -119,7 +119,7 @@ TEST(PushStrategy, NoSupportOrATurnIsInfeasible) {
   r = RunPush(turn, "table_edge_franka.json", fs::temp_directory_path() / "ihm_push_turn.jsonl");
   ASSERT_TRUE(r.outcome);
   EXPECT_EQ(*r.outcome, Outcome::kInfeasible);
-  EXPECT_NE(r.cause.find("pushing slides it"), std::string::npos) << r.cause;
+  EXPECT_NE(r.cause.find("pushing slides the grasp along the pads"), std::string::npos) << r.cause;
 }
 
 TEST(PushStrategy, BadParamsNameTheField) {

@@ -1,0 +1,252 @@
+#include "strategies/dmg_strategy.h"
+
+#include <chrono>
+#include <cmath>
+#include <algorithm>
+#include <cstdio>
+
+#include "core/input_error.h"
+#include "planning/dmg_task.h"
+#include "planning/graph_cache.h"
+#include "strategies/internal/motion.h"
+#include "strategies/pivot_strategy.h"
+#include "strategies/push_strategy.h"
+#include "strategies/toss_strategy.h"
+
+namespace ihm::strategies {
+namespace {
+
+constexpr double kHandRadius_m = 0.1;      // the hand's own reach round its origin
+constexpr double kClearance_m = 0.02;
+constexpr double kTransferSpeed_m_s = 0.1;
+// A push may turn the object further than alone (the next move is a rotation that turns it back).
+const nlohmann::ordered_json push_params_ = {{"max_turn_deg", 15.0}};
+
+std::string Describe(const planning::InHandStep& step) {
+  char text[96];
+  if (step.kind == planning::InHandStep::Kind::kRotate) {
+    std::snprintf(text, sizeof text, "rotate %+.1f deg", step.angle_rad * 180.0 / M_PI);
+  } else {
+    std::snprintf(text, sizeof text, "translate %.2f cm", step.displacement_O.norm() * 100.0);
+  }
+  return text;
+}
+
+// The signed angle about `axis` from a to b, both projected onto the plane normal to it.
+double AngleAbout(const Eigen::Vector3d& axis, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  const Eigen::Vector3d pa = a - axis * axis.dot(a), pb = b - axis * axis.dot(b);
+  return std::atan2(axis.dot(pa.cross(pb)), pa.dot(pb));
+}
+
+}  // namespace
+
+std::unique_ptr<DmgStrategy> DmgStrategy::FromParams(const nlohmann::ordered_json& params, const std::string& where) {
+  if (!params.is_null() && !params.is_object()) throw InputError(where, "params", "must be a JSON object");
+  Params p;
+  p.area_size_m = internal::PositiveParam(params, "area_size_m", p.area_size_m, where);
+  p.max_turn_deg = internal::PositiveParam(params, "max_turn_deg", p.max_turn_deg, where);
+  const double steps = internal::PositiveParam(params, "angle_steps", p.angle_steps, where);
+  if (steps < 4 || steps > 360 || steps != std::floor(steps)) {
+    throw InputError(where, "params.angle_steps", "must be a whole number from 4 to 360");
+  }
+  p.angle_steps = static_cast<int>(steps);
+  if (params.is_object() && params.contains("cache_dir")) {
+    if (!params["cache_dir"].is_string()) throw InputError(where, "params.cache_dir", "must be a string (a folder)");
+    p.cache_dir = params["cache_dir"].get<std::string>();
+  }
+  if (params.is_object()) {
+    for (const auto& [key, value] : params.items()) {
+      if (key != "area_size_m" && key != "angle_steps" && key != "cache_dir" && key != "max_turn_deg") {
+        throw InputError(where, "params." + key, "unknown parameter of dmg (area_size_m, angle_steps, max_turn_deg, cache_dir)");
+      }
+    }
+  }
+  return std::make_unique<DmgStrategy>(p);
+}
+
+std::optional<std::string> DmgStrategy::Plan(const TrialContext& context) {
+  const Task& task = *context.task;
+  if (!task.initial.X_OH || !task.desired.X_OH) return "dmg needs the initial and desired hand poses";
+  planning::GraphOptions options;
+  options.area_size_m = params_.area_size_m;
+  options.angle_steps = params_.angle_steps;
+  const std::filesystem::path cache = params_.cache_dir ? std::filesystem::path(*params_.cache_dir) : planning::DefaultCacheDir();
+  // The scene's own gripper, as the robot's planner knows its hand.
+  const planning::TaskPlan result = planning::PlanTask(task, {context.world->gripper(0), ""}, options, cache);
+  offline_s_ = result.graph->offline_s;
+  plan_ = result.plan;
+  object_vertices_O_ = result.graph->graph.mesh().vertices;
+  if (!plan_.found) return "no in-hand plan: " + plan_.reason;
+  // The moves to execute: the plan's steps, rotations cut into turns of at most max_turn_deg
+  // (a gravity pivot overshoots and slips on large swings).
+  moves_.clear();
+  Pose X_OH_before = *task.initial.X_OH;
+  for (const planning::InHandStep& step : plan_.steps) {
+    const int pieces = step.kind == planning::InHandStep::Kind::kRotate
+                           ? std::max(1, static_cast<int>(std::ceil(std::abs(step.angle_rad) / (params_.max_turn_deg * M_PI / 180.0) - 1e-9)))
+                           : 1;
+    for (int i = 1; i <= pieces; ++i) {
+      planning::InHandStep piece = step;
+      if (pieces > 1) {
+        piece.angle_rad = step.angle_rad / pieces;
+        piece.X_OH_after = Pose(step.X_OH_after.translation(),
+                                X_OH_before.rotation() * Eigen::Quaterniond(Eigen::AngleAxisd(step.angle_rad * i / pieces, Eigen::Vector3d::UnitZ())));
+      }
+      moves_.push_back(piece);
+    }
+    X_OH_before = step.X_OH_after;
+  }
+  move_ = 0;
+  executed_.clear();
+  stopped_.clear();
+  if (moves_.empty()) return std::nullopt;
+  // Whether the first move can be attempted at all (its executor plans again once the hand is
+  // clear of the fixtures).
+  if (auto why = ChooseExecutor(0, context, 0.0)) return "move 1 (" + Describe(moves_[0]) + "): " + *why;
+  executed_.clear();
+  if (auto why = StartMove(0, context, 0.0)) return "move 1 (" + Describe(moves_[0]) + "): " + *why;
+  return std::nullopt;
+}
+
+Pose DmgStrategy::ClearPose(const sim::World& world) const {
+  // A sphere round the hand that holds the object and the hand, raised until it clears every
+  // fixture's bounding box.
+  const Pose X_WH = world.hand_pose(0);
+  const Pose X_OH = world.object_pose().inverse() * X_WH;
+  double radius = kHandRadius_m;
+  for (const auto& v : object_vertices_O_) radius = std::max(radius, (v - X_OH.translation()).norm());
+  radius += kClearance_m;
+  Eigen::Vector3d centre = X_WH.translation();
+  for (const FixtureSpec& f : world.fixtures()) {
+    Eigen::AlignedBox3d box;
+    for (int i = 0; i < 8; ++i) {
+      box.extend(f.X_WF * Eigen::Vector3d((i & 1 ? 0.5 : -0.5) * f.size_m.x(), (i & 2 ? 0.5 : -0.5) * f.size_m.y(),
+                                          (i & 4 ? 0.5 : -0.5) * f.size_m.z()));
+    }
+    const Eigen::Vector2d nearest = centre.head<2>().cwiseMax(box.min().head<2>()).cwiseMin(box.max().head<2>());
+    const double off = (centre.head<2>() - nearest).norm();
+    if (off >= radius) continue;
+    centre.z() = std::max(centre.z(), box.max().z() + std::sqrt(radius * radius - off * off));
+  }
+  return Pose(centre, X_WH.rotation());
+}
+
+std::optional<std::string> DmgStrategy::StartMove(std::size_t index, const TrialContext& context, double t_s) {
+  // Turns happen in the open: first up, clear of every fixture, if the hand is not already.
+  if (moves_[index].kind == planning::InHandStep::Kind::kRotate) {
+    const Pose clear = ClearPose(*context.world);
+    if ((clear.translation() - context.world->hand_pose(0).translation()).norm() > 0.002) {
+      executor_.reset();
+      transfer_from_ = context.world->hand_pose(0);
+      transfer_to_ = clear;
+      transfer_start_s_ = t_s;
+      transfer_s_ = std::max(0.5, (clear.translation() - transfer_from_.translation()).norm() / kTransferSpeed_m_s);
+      move_ = index;
+      transferring_ = true;
+      return std::nullopt;
+    }
+  }
+  return ChooseExecutor(index, context, t_s);
+}
+
+std::optional<std::string> DmgStrategy::ChooseExecutor(std::size_t index, const TrialContext& context, double t_s) {
+  const planning::InHandStep& step = moves_[index];
+  sim::World& world = *context.world;
+  const Pose X_OH_now = world.object_pose().inverse() * world.hand_pose(0);
+  move_task_ = *context.task;
+  move_task_.name = context.task->name + " (move " + std::to_string(index + 1) + ")";
+  move_task_.level = 1;
+  move_task_.initial = GraspSpec{X_OH_now, {}, std::nullopt};
+  const Eigen::Matrix3d R_now = X_OH_now.rotation().toRotationMatrix();
+  const Eigen::Vector3d z_now = R_now.col(2);
+  Pose X_OH_goal;
+  std::vector<std::unique_ptr<Strategy>> candidates;
+  if (step.kind == planning::InHandStep::Kind::kRotate) {
+    // What is left to turn about the grasp axis as it is now, to the planned heading.
+    const double turn = AngleAbout(z_now, R_now.col(0), step.X_OH_after.rotation() * Eigen::Vector3d::UnitX());
+    X_OH_goal = X_OH_now * Pose(Eigen::Vector3d::Zero(), Eigen::Quaterniond(Eigen::AngleAxisd(turn, Eigen::Vector3d::UnitZ())));
+    candidates.push_back(PivotStrategy::FromParams({}, "dmg"));
+    candidates.push_back(TossStrategy::FromParams({}, "dmg"));
+  } else {
+    // What is left to slide, across the grasp axis as it is now.
+    Eigen::Vector3d d = step.X_OH_after.translation() - X_OH_now.translation();
+    d -= z_now * z_now.dot(d);
+    X_OH_goal = Pose(X_OH_now.translation() + d, X_OH_now.rotation());
+    candidates.push_back(PushStrategy::FromParams(push_params_, "dmg"));
+    candidates.push_back(PushStrategy::FromParams(push_params_, "dmg", PushStrategy::Pusher::kSecondHand));
+  }
+  move_task_.desired = GraspSpec{X_OH_goal, {}, std::nullopt};
+  const TrialContext move_context{&move_task_, context.world, world.object_pose(), context.grip_force_n};
+  const auto start = [&](std::unique_ptr<Strategy> executor, const std::string& note) {
+    executor_ = std::move(executor);
+    move_ = index;
+    move_start_s_ = t_s;
+    executed_.push_back(Describe(step) + " by " + executor_->name() + note);
+  };
+  std::string reasons;
+  double reachable_m = 0.0;
+  for (auto& candidate : candidates) {
+    const std::optional<std::string> why = candidate->Plan(move_context);
+    if (!why) {
+      start(std::move(candidate), "");
+      return std::nullopt;
+    }
+    reasons += (reasons.empty() ? "" : "; ") + candidate->name() + ": " + *why;
+    if (const auto* push = dynamic_cast<const PushStrategy*>(candidate.get())) reachable_m = std::max(reachable_m, push->reachable_slide_m());
+  }
+  // A translation the hand cannot push all the way (it would meet the support first): push as
+  // far as it can, and say so.
+  const double wanted_m = (X_OH_goal.translation() - X_OH_now.translation()).norm();
+  if (step.kind == planning::InHandStep::Kind::kTranslate && reachable_m > 0.002 && reachable_m < wanted_m) {
+    const double pushed_m = reachable_m - 0.001;
+    move_task_.desired.X_OH = Pose(X_OH_now.translation() + (X_OH_goal.translation() - X_OH_now.translation()) * (pushed_m / wanted_m),
+                                    X_OH_now.rotation());
+    for (auto pusher : {PushStrategy::Pusher::kFixture, PushStrategy::Pusher::kSecondHand}) {
+      std::unique_ptr<Strategy> push = PushStrategy::FromParams(push_params_, "dmg", pusher);
+      if (!push->Plan(move_context)) {
+        char note[128];
+        std::snprintf(note, sizeof note, ", only %.2f of %.2f cm: the hand would meet the support", pushed_m * 100, wanted_m * 100);
+        start(std::move(push), note);
+        return std::nullopt;
+      }
+    }
+  }
+  executor_.reset();
+  return reasons;
+}
+
+bool DmgStrategy::Act(const TrialContext& context, double t_s) {
+  if (transferring_) {
+    const double s = (t_s - transfer_start_s_) / transfer_s_;
+    context.world->Command(0, {internal::Between(transfer_from_, transfer_to_, s), context.grip_force_n});
+    if (s < 1.0 + 0.3 / transfer_s_) return true;  // there, and settled
+    transferring_ = false;
+    if (auto why = ChooseExecutor(move_, context, t_s)) {
+      stopped_ = "move " + std::to_string(move_ + 1) + " (" + Describe(moves_[move_]) + "): " + *why;
+      return false;
+    }
+    return true;
+  }
+  if (!executor_) return false;
+  const TrialContext move_context{&move_task_, context.world, context.X_WO_setup, context.grip_force_n};
+  if (executor_->Act(move_context, t_s - move_start_s_)) return true;
+  if (move_ + 1 >= moves_.size()) {
+    executor_.reset();
+    return false;
+  }
+  if (auto why = StartMove(move_ + 1, context, t_s)) {
+    stopped_ = "move " + std::to_string(move_ + 2) + " (" + Describe(moves_[move_ + 1]) + "): " + *why;
+    return false;
+  }
+  return true;
+}
+
+nlohmann::ordered_json DmgStrategy::report() const {
+  nlohmann::ordered_json planned = nlohmann::ordered_json::array();
+  for (const auto& step : plan_.steps) planned.push_back(Describe(step));
+  nlohmann::ordered_json j = {{"planned", planned}, {"executed", executed_}};
+  if (!stopped_.empty()) j["stopped"] = stopped_;
+  return j;
+}
+
+}  // namespace ihm::strategies
