@@ -29,14 +29,15 @@ Span SpanOf(const std::vector<double>& values) {
 
 }  // namespace
 
-// The main job: validate and summarise the shipped tasks, score the real-robot example, then
-// sweep every strategy over a representative subset of the tasks (scenes/suites/demo.json), five
+// The main job: validate and summarise the shipped tasks, score the real-robot example, plan the
+// paper's Level III tasks, then sweep every strategy over a representative subset of the tasks (scenes/suites/demo.json), five
 // trials each, report it like the paper, and render one trial of each strategy.
 int RunDemo(const DemoOptions& options) {
   const std::filesystem::path root = DataRoot();
   const std::filesystem::path tasks_dir = root / "scenes" / "tasks";
   std::printf("ihmbench demo: shipped data under %s\n", root.string().c_str());
-  std::printf("It validates and summarises the shipped tasks, scores the shipped real-robot example, sweeps the "
+  std::printf("It validates and summarises the shipped tasks, scores the shipped real-robot example, plans the paper's "
+              "Level III tasks on the manipulation graph, sweeps the "
               "strategies (hold, pivot, push, bimanual, toss, auto) over the paper's Level III "
               "tasks and primitive tasks, five trials each, reports them and renders a video of each strategy.\n\n");
 
@@ -124,6 +125,18 @@ int RunDemo(const DemoOptions& options) {
   std::printf("   ");
   RunReport(report);
 
+  // The Level III planner on the paper's four tasks (its Table III), graphs cached in the output.
+  std::printf("\n6. Planning the paper's Level III tasks on the Dexterous Manipulation Graph (paper's Table III: "
+              "graph 10-18 s, plans 0.07-23 ms, planned err_pos 0.27-0.61 cm):\n");
+  for (const Task& t : tasks) {
+    if (t.level != 3 || t.name.rfind("paper/", 0) != 0) continue;
+    PlanCommandOptions plan;
+    plan.task_file = t.file.string();
+    plan.cache_dir = (std::filesystem::path(options.out_dir) / "dmg-cache").string();
+    std::fflush(stdout);
+    RunPlan(plan);
+  }
+
   // Every strategy on the demo suite, in parallel; a fresh sweep each time (it is deterministic).
   const std::filesystem::path out_dir = options.out_dir;
   const std::filesystem::path sweep_dir = out_dir / "sweep";
@@ -133,11 +146,11 @@ int RunDemo(const DemoOptions& options) {
   sweep.out_dir = sweep_dir.string();
   sweep.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   sweep.logs = true;
-  std::printf("\n6. Sweeping scenes/suites/demo.json (Bullet; YuMi and Franka grippers; %d jobs):\n", sweep.jobs);
+  std::printf("\n7. Sweeping scenes/suites/demo.json (Bullet; YuMi and Franka grippers; %d jobs):\n", sweep.jobs);
   std::fflush(stdout);
   RunSweepCommand(sweep);
 
-  std::printf("\n7. The report of the sweep:\n   ");
+  std::printf("\n8. The report of the sweep:\n   ");
   ReportCommandOptions sweep_report;
   sweep_report.results_files = {(sweep_dir / "results.jsonl").string()};
   sweep_report.out_dir = (out_dir / "report").string();
@@ -145,7 +158,7 @@ int RunDemo(const DemoOptions& options) {
   RunReport(sweep_report);
 
   // One video per strategy: its first successful trial, else its first trial with a log.
-  std::printf("\n8. A video of each strategy (from the sweep's kept logs):\n");
+  std::printf("\n9. A video of each strategy (from the sweep's kept logs):\n");
   std::filesystem::create_directories(out_dir / "videos");
   std::map<std::string, std::pair<int, std::string>> chosen;  // strategy → (rank, sweep id)
   for (const TrialRecord& r : ReadTrials(sweep_dir / "results.jsonl")) {

@@ -41,10 +41,7 @@ std::string Pct(const std::optional<double>& v) {
 }  // namespace
 
 int RunPlan(const PlanCommandOptions& options) {
-  std::error_code ec;
-  const Task task = std::filesystem::is_regular_file(options.task_file, ec)
-                        ? ReadTask(options.task_file)
-                        : FindTask(LoadTaskIndex({(DataRoot() / "scenes" / "tasks").string()}), options.task_file, "--task");
+  const Task task = ReadTaskFileOrName(options.task_file, "--task");
   planning::GraphOptions graph_options;
   graph_options.area_size_m = options.area_size_m;
   graph_options.angle_steps = options.angle_steps;

@@ -27,11 +27,7 @@ std::filesystem::path PerTrialPath(const std::filesystem::path& file, int trial,
 }  // namespace
 
 int RunRun(const RunCommandOptions& options) {
-  // A file, or the name of a task under the shipped scenes/tasks.
-  std::error_code ec;
-  const Task task = std::filesystem::is_regular_file(options.task_file, ec)
-                        ? ReadTask(options.task_file)
-                        : FindTask(LoadTaskIndex({(DataRoot() / "scenes" / "tasks").string()}), options.task_file, "--task");
+  const Task task = ReadTaskFileOrName(options.task_file, "--task");
   const Scene scene = ReadScene(options.scene_file);
   if (!options.video_file.empty() && std::filesystem::path(options.video_file).extension() != ".mp4") {
     throw InputError("--video", "", "expected a .mp4 file, got \"" + options.video_file + "\"");

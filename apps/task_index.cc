@@ -18,6 +18,12 @@ std::map<std::string, Task> LoadTaskIndex(const std::vector<std::string>& paths)
   return tasks;
 }
 
+Task ReadTaskFileOrName(const std::string& file_or_name, const std::string& where) {
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(file_or_name, ec)) return ReadTask(file_or_name);
+  return FindTask(LoadTaskIndex({(DataRoot() / "scenes" / "tasks").string()}), file_or_name, where);
+}
+
 const Task& FindTask(const std::map<std::string, Task>& tasks, const std::string& name, const std::string& where) {
   const auto it = tasks.find(name);
   if (it == tasks.end()) {

@@ -110,19 +110,27 @@ std::optional<std::string> DmgStrategy::Plan(const TrialContext& context) {
 
 Pose DmgStrategy::ClearPose(const sim::World& world) const {
   // A sphere round the hand that holds the object and the hand, raised until it clears every
-  // fixture's bounding box.
+  // fixture's bounding box and the room the other hands take.
   const Pose X_WH = world.hand_pose(0);
   const Pose X_OH = world.object_pose().inverse() * X_WH;
   double radius = kHandRadius_m;
   for (const auto& v : object_vertices_O_) radius = std::max(radius, (v - X_OH.translation()).norm());
   radius += kClearance_m;
   Eigen::Vector3d centre = X_WH.translation();
+  std::vector<Eigen::AlignedBox3d> obstacles;
   for (const FixtureSpec& f : world.fixtures()) {
     Eigen::AlignedBox3d box;
     for (int i = 0; i < 8; ++i) {
       box.extend(f.X_WF * Eigen::Vector3d((i & 1 ? 0.5 : -0.5) * f.size_m.x(), (i & 2 ? 0.5 : -0.5) * f.size_m.y(),
                                           (i & 4 ? 0.5 : -0.5) * f.size_m.z()));
     }
+    obstacles.push_back(box);
+  }
+  for (int hand = 1; hand < world.hand_count(); ++hand) {  // the other hands, as the room they take
+    const Eigen::Vector3d p = world.hand_pose(hand).translation();
+    obstacles.emplace_back(p - Eigen::Vector3d::Constant(kHandRadius_m), p + Eigen::Vector3d::Constant(kHandRadius_m));
+  }
+  for (const Eigen::AlignedBox3d& box : obstacles) {
     const Eigen::Vector2d nearest = centre.head<2>().cwiseMax(box.min().head<2>()).cwiseMin(box.max().head<2>());
     const double off = (centre.head<2>() - nearest).norm();
     if (off >= radius) continue;

@@ -19,20 +19,36 @@ constexpr double kDeg = M_PI / 180.0;
 constexpr double kSupportGap_m = 0.003;  // left between the hand and the support when the push is done
 
 // The box corners of the hand in its frame H at pad distance `width_m`: palm and both fingers.
-std::vector<Eigen::Vector3d> HandCorners(const fixtures::GripperModel& m, double width_m) {
-  std::vector<Eigen::Vector3d> corners;
-  auto add_box = [&](const Eigen::Vector3d& centre, const Eigen::Vector3d& size) {
-    for (int i = 0; i < 8; ++i) {
-      corners.push_back(centre + 0.5 * Eigen::Vector3d((i & 1) ? size.x() : -size.x(), (i & 2) ? size.y() : -size.y(),
-                                                       (i & 4) ? size.z() : -size.z()));
-    }
-  };
-  add_box(fixtures::X_HPalm(m).translation(), m.palm_size_m);
+// The hand as boxes in its frame H: the palm and the two fingers closed to width_m.
+std::vector<Box> HandBoxes(const fixtures::GripperModel& m, double width_m) {
+  std::vector<Box> boxes = {{fixtures::X_HPalm(m), m.palm_size_m}};
   const Eigen::Vector3d finger = fixtures::FingerBoxSize(m);
   for (double side : {-1.0, 1.0}) {
-    add_box(Eigen::Vector3d(fixtures::FingerCentreX(m), 0, side * (width_m / 2 + finger.z() / 2)), finger);
+    boxes.push_back({Pose::FromTranslation({fixtures::FingerCentreX(m), 0, side * (width_m / 2 + finger.z() / 2)}), finger});
+  }
+  return boxes;
+}
+
+std::vector<Eigen::Vector3d> HandCorners(const fixtures::GripperModel& m, double width_m) {
+  std::vector<Eigen::Vector3d> corners;
+  for (const Box& box : HandBoxes(m, width_m)) {
+    for (int i = 0; i < 8; ++i) {
+      corners.push_back(box.X_FB * (0.5 * Eigen::Vector3d((i & 1) ? box.size_m.x() : -box.size_m.x(),
+                                                          (i & 2) ? box.size_m.y() : -box.size_m.y(),
+                                                          (i & 4) ? box.size_m.z() : -box.size_m.z())));
+    }
   }
   return corners;
+}
+
+// Whether two hands, as boxes, come within clearance_m of each other.
+bool HandsMeet(const std::vector<Box>& a_H, const Pose& X_WA, const std::vector<Box>& b_H, const Pose& X_WB, double clearance_m) {
+  for (const Box& a : a_H) {
+    for (const Box& b : b_H) {
+      if (BoxesOverlap({X_WA * a.X_FB, a.size_m}, {X_WB * b.X_FB, b.size_m}, clearance_m)) return true;
+    }
+  }
+  return false;
 }
 
 // A fixture's top face when it is a box standing upright: its height and its frame.
@@ -83,13 +99,7 @@ std::string PushStrategy::PlanTravel(const sim::World& world, const TriangleMesh
                                      const std::string& task_name) {
   // The load: palm, fingers and the object's box, this one aligned with the slide so that it is
   // tight along it (the object's end must come within a centimetre of the support's top).
-  const fixtures::GripperModel& m = world.gripper(0);
-  const double width = world.finger_width_m(0);
-  std::vector<Box> load_H = {{fixtures::X_HPalm(m), m.palm_size_m}};
-  for (double side : {-1.0, 1.0}) {
-    load_H.push_back({Pose::FromTranslation({fixtures::FingerCentreX(m), 0, side * (width / 2 + m.pad_size_m.z() / 2)}),
-                      fixtures::FingerBoxSize(m)});
-  }
+  std::vector<Box> load_H = HandBoxes(world.gripper(0), world.finger_width_m(0));
   Eigen::Matrix3d R_HD;
   R_HD << down_H, Eigen::Vector3d::UnitZ().cross(down_H), Eigen::Vector3d::UnitZ();
   Eigen::AlignedBox3d box_D;
@@ -142,11 +152,14 @@ std::optional<std::string> PushStrategy::Plan(const TrialContext& context) {
   double hand_reach = -std::numeric_limits<double>::infinity();
   for (const auto& c : HandCorners(gripper, world.finger_width_m(0))) hand_reach = std::max(hand_reach, c.dot(down_in_plane));
   reachable_slide_m_ = object_reach - hand_reach - kSupportGap_m;
-  if (slide_m_ > reachable_slide_m_) {
-    return "the hand reaches within " + std::to_string((object_reach - hand_reach) * 1000) +
-           " mm of the object's end along the slide; sliding " + std::to_string(slide_m_ * 1000) +
-           " mm would put it on the support";
-  }
+  const std::string hand_meets_support = "the hand reaches within " + std::to_string((object_reach - hand_reach) * 1000) +
+                                         " mm of the object's end along the slide; sliding " +
+                                         std::to_string(slide_m_ * 1000) + " mm would put it on the support";
+  // A table's top is as wide as the object's end: the hand must stay above it. The second hand's
+  // fingertips are narrower, and the hand may pass beside them (checked below).
+  const bool clears_support_plane = slide_m_ <= reachable_slide_m_;
+  hand_passes_support_ = false;
+  if (!clears_support_plane && pusher_ == Pusher::kFixture) return hand_meets_support;
 
   // Up, turned so the slide points down.
   X_WH_start_ = world.hand_pose(0);
@@ -178,6 +191,16 @@ std::optional<std::string> PushStrategy::Plan(const TrialContext& context) {
     X_WH1_support_ = SecondHandUnder(world, Eigen::Vector3d(low_W.x(), low_W.y(), support_top_z_));
     X_WH1_below_ = Pose(X_WH1_support_.translation() - Eigen::Vector3d(0, 0, 0.06), X_WH1_support_.rotation());
     support_name_ = "hand1";
+    if (!clears_support_plane) {
+      // Where hand 0 ends: lowered onto the support, then pushed down by the slide.
+      const Pose X_WH_end(X_WH_turned_.translation() - Eigen::Vector3d(0, 0, params_.clearance_m + slide_m_), R_WH_push);
+      if (HandsMeet(HandBoxes(gripper, world.finger_width_m(0)), X_WH_end, HandBoxes(world.gripper(1), 0.0), X_WH1_support_,
+                    kSupportGap_m)) {
+        return hand_meets_support + " (hand 1's fingers)";
+      }
+      reachable_slide_m_ = slide_m_;
+    }
+    hand_passes_support_ = !clears_support_plane;
   } else {
     // The support: the highest upright box top below the object, wide enough to set it on.
     std::optional<Support> support;
@@ -300,7 +323,8 @@ bool PushStrategy::Act(const TrialContext& context, double t_s) {
       // Stop too when the object starts to turn in the loose grip rather than slide: gripped
       // again it stays in the hand, where pushing on would tip it out.
       const double turned = Eigen::AngleAxisd(R_OH_start_.inverse() * X_OH_now.rotation()).angle();
-      if (slid >= slide_m_ - params_.tolerance_m || hand_low < support_top_z_ + 0.002 ||
+      const bool hand_at_support = !hand_passes_support_ && hand_low < support_top_z_ + 0.002;
+      if (slid >= slide_m_ - params_.tolerance_m || hand_at_support ||
           in_stage * params_.push_speed_m_s > slide_m_ + 0.02 || turned > params_.max_turn_deg * kDeg) {
         X_WH_hold_ = world.hand_pose(0);
         Enter(Stage::kGrip, t_s);

@@ -68,6 +68,7 @@ class PushStrategy final : public Strategy {
   Eigen::Vector3d slide_O_ = Eigen::Vector3d::Zero();  // the hand's displacement in O, unit
   double slide_m_ = 0.0;
   double reachable_slide_m_ = 0.0;
+  bool hand_passes_support_ = false;  // hand 0 goes beside hand 1's fingertips, below their top
   Eigen::Vector3d s_OH_start_ = Eigen::Vector3d::Zero();  // where the hand is in O before pushing
   Eigen::Quaterniond R_OH_start_ = Eigen::Quaterniond::Identity();
   double support_top_z_ = 0.0;

@@ -680,6 +680,16 @@ TEST(Cli, RunsTheDmgStrategyAndReportsItsMoves) {
   EXPECT_GT(record["times"]["offline_s"].get<double>(), 0.0);
   EXPECT_FALSE(record["strategy_report"]["executed"].empty()) << record.dump();
   EXPECT_LT(record["metrics"]["err_pos_m"].get<double>(), 0.015) << record.dump();
+  // The potted meat can's plan slides to 1 cm from the can's end: beyond what a table allows the
+  // Franka's palm, within what the second hand's narrower fingertips do.
+  const Result can = RunIhmbench("run --task paper/level3/010_potted_meat_can-task4 --scene scenes/two_hands_franka.json "
+                                 "--strategy dmg --params '{\"cache_dir\": \"\"}' --out '" + (dir / "can.jsonl").string() + "'");
+  ASSERT_EQ(can.exit_code, 0) << can.err;
+  const auto can_record = nlohmann::json::parse(ReadAll(dir / "can.jsonl"));
+  EXPECT_EQ(can_record["outcome"], "success") << can_record.dump();
+  EXPECT_EQ(can_record["strategy_report"]["executed"][0], "translate 5.62 cm by bimanual") << can_record.dump();
+  EXPECT_LT(can_record["metrics"]["err_pos_m"].get<double>(), 0.015) << can_record.dump();
+
   // No in-hand plan (a flip: the fingers swap faces, which no walk on the surface does): an
   // infeasible trial, not an error.
   const Result none = RunIhmbench("run --task primitives/009_gelatin_box/flip-180 --scene scenes/table_edge.json --strategy dmg "
@@ -701,6 +711,13 @@ TEST(Cli, DemoRunsOnTheShippedData) {
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("Validated 152 task files"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("480 trials (0 already done, 480 run"), std::string::npos) << r.out;
+  for (const char* task : {"009_gelatin_box-task2", "003_cracker_box-task1", "033_spatula-task2", "010_potted_meat_can-task4"}) {
+    EXPECT_NE(r.out.find(std::string("paper/level3/") + task + ": "), std::string::npos) << task;
+  }
+  // Each of the four planned, with its planned errors.
+  std::size_t planned = 0;
+  for (std::size_t at = r.out.find("planned errors:"); at != std::string::npos; at = r.out.find("planned errors:", at + 1)) ++planned;
+  EXPECT_EQ(planned, 4u) << r.out;
   EXPECT_EQ(CountLines(ReadAll(out / "tasks.csv")), 153);
   EXPECT_EQ(CountLines(ReadAll(out / "sweep" / "results.jsonl")), 480);
   EXPECT_TRUE(fs::exists(out / "report" / "index.html"));
