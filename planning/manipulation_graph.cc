@@ -27,6 +27,13 @@ constexpr double kTurnPenalty_rad = 0.2;  // what one more rotation costs in the
 
 double Wrap(double angle) { return std::remainder(angle, 2.0 * M_PI); }
 
+std::string Mm(double m) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.1f mm", m * 1000.0);
+  return text;
+}
+
+
 // Faces sharing an edge, by welded vertex index.
 std::vector<std::vector<int>> FaceNeighbours(const TriangleMesh& mesh) {
   std::unordered_map<std::uint64_t, std::vector<int>> by_edge;
@@ -63,7 +70,8 @@ double HandReach(const fixtures::GripperModel& g, double width_m) {
 }  // namespace
 
 std::vector<std::optional<Pinch>> PinchesAround(const std::vector<Eigen::Vector3d>& local,
-                                                const fixtures::GripperModel& g, const GraphOptions& options) {
+                                                const fixtures::GripperModel& g, const GraphOptions& options,
+                                                std::vector<std::string>* why) {
   const int n = options.angle_steps;
   const double step = 2.0 * M_PI / n;
   const double front = g.pad_size_m.x() / 2, back = front - g.finger_length_m, half_pad = g.pad_size_m.y() / 2;
@@ -104,12 +112,28 @@ std::vector<std::optional<Pinch>> PinchesAround(const std::vector<Eigen::Vector3
     if (r < -back + half_pad) visit(alpha - M_PI, half_width);      // behind it
   }
   std::vector<std::optional<Pinch>> pinches(n);
+  if (why) why->assign(n, "");
+  const auto blocked = [&](int k, const std::string& reason) {
+    if (why) (*why)[k] = reason;
+  };
   for (int k = 0; k < n; ++k) {
-    if (!std::isfinite(low[k]) || low[k] < -options.seat_tolerance_m) continue;  // finger 1 would seat elsewhere
+    if (!std::isfinite(low[k])) {
+      blocked(k, "no surface between the pads");
+      continue;
+    }
+    if (low[k] < -options.seat_tolerance_m) {
+      blocked(k, "finger 1 would seat on surface " + Mm(-low[k]) + " proud of the contact (a bump or rim under the finger; at most " +
+                     Mm(options.seat_tolerance_m) + ")");
+      continue;
+    }
     Pinch pinch;
     pinch.finger1_z = std::min(low[k], 0.0);
     pinch.width_m = high[k] - pinch.finger1_z;
-    if (pinch.width_m < options.min_width_m || pinch.width_m + options.clearance_m > g.max_width_m) continue;
+    if (pinch.width_m < options.min_width_m || pinch.width_m + options.clearance_m > g.max_width_m) {
+      blocked(k, "the pads close at " + Mm(pinch.width_m) + ", outside the stroke less clearance (" +
+                     Mm(g.max_width_m - options.clearance_m) + ")");
+      continue;
+    }
     // The palm, behind the fingers, centred between the pads.
     const double c = cos_k[k], s = sin_k[k], middle = pinch.finger1_z + pinch.width_m / 2;
     const bool palm_hits = std::any_of(local.begin(), local.end(), [&](const Eigen::Vector3d& p) {
@@ -118,7 +142,11 @@ std::vector<std::optional<Pinch>> PinchesAround(const std::vector<Eigen::Vector3
       if (x >= back || x <= back - g.palm_size_m.x()) return false;
       return std::abs(-s * p.x() + c * p.y()) < g.palm_size_m.y() / 2;
     });
-    if (!palm_hits) pinches[k] = pinch;
+    if (palm_hits) {
+      blocked(k, "the palm meets the object");
+      continue;
+    }
+    pinches[k] = pinch;
   }
   return pinches;
 }
@@ -265,16 +293,7 @@ ManipulationGraph ManipulationGraph::Build(TriangleMesh mesh_O, const fixtures::
   for (int a = 0; a < static_cast<int>(graph.areas_.size()); ++a) {
     SurfaceArea& area = graph.areas_[a];
     if (area.width_m <= 0.0) continue;
-    const Eigen::Vector3d z = -area.normal_O, t2 = z.cross(area.tangent_O);
-    const Eigen::Vector3d centre = area.contact_O + 0.5 * gripper.max_width_m * z;
-    const double reach = HandReach(gripper, gripper.max_width_m) + options.collision_tolerance_m;
-    std::vector<Eigen::Vector3d> local;  // (t1, t2, z) coordinates from the contact
-    for (const auto& v : mesh.vertices) {
-      if ((v - centre).squaredNorm() > reach * reach) continue;
-      const Eigen::Vector3d d = v - area.contact_O;
-      local.emplace_back(d.dot(area.tangent_O), d.dot(t2), d.dot(z));
-    }
-    const std::vector<std::optional<Pinch>> pinches = PinchesAround(local, gripper, options);
+    const std::vector<std::optional<Pinch>> pinches = PinchesAround(graph.LocalVertices(a), gripper, options);
     for (int k = 0; k < options.angle_steps; ++k) area.angle_free[k] = pinches[k].has_value();
   }
 
@@ -306,6 +325,20 @@ ManipulationGraph ManipulationGraph::Build(TriangleMesh mesh_O, const fixtures::
   }
   graph.BuildNodes();
   return graph;
+}
+
+std::vector<Eigen::Vector3d> ManipulationGraph::LocalVertices(int area_index) const {
+  const SurfaceArea& area = areas_[area_index];
+  const Eigen::Vector3d z = -area.normal_O, t2 = z.cross(area.tangent_O);
+  const Eigen::Vector3d centre = area.contact_O + 0.5 * gripper_.max_width_m * z;
+  const double reach = HandReach(gripper_, gripper_.max_width_m) + options_.collision_tolerance_m;
+  std::vector<Eigen::Vector3d> local;
+  for (const auto& v : mesh_O_.vertices) {
+    if ((v - centre).squaredNorm() > reach * reach) continue;
+    const Eigen::Vector3d d = v - area.contact_O;
+    local.emplace_back(d.dot(area.tangent_O), d.dot(t2), d.dot(z));
+  }
+  return local;
 }
 
 void ManipulationGraph::BuildNodes() {
@@ -402,11 +435,6 @@ std::optional<GraspEnd> ResolveGrasp(const GraspSpec& grasp, const TriangleMesh&
   return GraspEnd{X_OH, X_OH.translation() + (hit->t - reach_m) * z};
 }
 
-std::string Mm(double m) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.1f mm", m * 1000.0);
-  return text;
-}
 
 }  // namespace
 
@@ -450,18 +478,37 @@ InHandPlan ManipulationGraph::Plan(const GraspSpec& initial, const GraspSpec& de
   };
   const auto locate = [&](const GraspEnd& g, const char* which, End* end) -> std::string {
     const Eigen::Matrix3d R = g.X_OH.rotation().toRotationMatrix();
-    end->area = AreaAt(g.contact_O, R.col(2));
-    if (end->area < 0) return std::string("no surface area faces the ") + which + " grasp's finger 1";
-    const SurfaceArea& area = areas_[end->area];
-    if (area.width_m <= 0.0) {
+    const int nearest = AreaAt(g.contact_O, R.col(2));
+    if (nearest < 0) return std::string("no surface area faces the ") + which + " grasp's finger 1";
+    // The grasp lies between area centres: when the nearest area cannot hold it (near an edge or
+    // a rim, millimetres decide), a neighbour within an area's size on the same face may.
+    const double cos_edge = std::cos(options_.edge_normal_deg * kDeg);
+    std::vector<std::pair<double, int>> candidates = {{0.0, nearest}};
+    for (int a = 0; a < static_cast<int>(areas_.size()); ++a) {
+      const double d = (areas_[a].contact_O - g.contact_O).norm();
+      if (a != nearest && d <= options_.area_size_m && areas_[a].normal_O.dot(areas_[nearest].normal_O) >= cos_edge) {
+        candidates.push_back({d, a});
+      }
+    }
+    std::sort(candidates.begin() + 1, candidates.end());
+    for (const auto& [d, a] : candidates) {
+      if (areas_[a].width_m <= 0.0) continue;
+      const double angle = AngleAt(a, R);
+      const int node = NodeAt(a, angle, 1);
+      if (node < 0) continue;
+      *end = End{a, node, angle};
+      return "";
+    }
+    // Why not, as the nearest area sees it.
+    if (areas_[nearest].width_m <= 0.0) {
       return std::string("the ") + which + " grasp is no pinch this gripper can make (" + gripper_.preset +
              ": the object there is not within its " + Mm(gripper_.max_width_m) + " stroke less " +
              Mm(options_.clearance_m) + " clearance, or its far side is outside the friction cone)";
     }
-    end->angle = AngleAt(end->area, R);
-    end->node = NodeAt(end->area, end->angle, 1);
-    if (end->node < 0) return std::string("the ") + which + " grasp's hand collides with the object (by the gripper model)";
-    return "";
+    std::vector<std::string> why;
+    PinchesAround(LocalVertices(nearest), gripper_, options_, &why);
+    return std::string("the ") + which + " grasp cannot be made at its angle on the graph's area: " +
+           why[StepOf(AngleAt(nearest, R))];
   };
   End from, to;
   if (std::string why = locate(*start, "initial", &from); !why.empty()) return finish(why);
@@ -490,7 +537,7 @@ InHandPlan ManipulationGraph::Plan(const GraspSpec& initial, const GraspSpec& de
     }
   }
   if (!std::isfinite(cost[to.node])) {
-    return finish("no plan: no walk over the surface joins the initial grasp (area " + std::to_string(from.area) +
+    return finish("no walk over the surface joins the initial grasp (area " + std::to_string(from.area) +
                   ") to the desired one (area " + std::to_string(to.area) +
                   "); a pinch that stays on the same pair of faces cannot cross an edge, and the hand must clear the object on the way");
   }

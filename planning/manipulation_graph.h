@@ -47,9 +47,10 @@ struct Pinch {
 // The pinch of a hand at each of the options' angle steps about an area's normal (step k at
 // k · 2π / angle_steps), against object vertices given in the area's (t1, t2, inward normal)
 // coordinates from its contact; none where finger 1 would seat more than seat_tolerance_m away,
-// the width leaves the stroke, or the palm meets the object.
+// the width leaves the stroke, or the palm meets the object (*why, when given, says which per step).
 std::vector<std::optional<Pinch>> PinchesAround(const std::vector<Eigen::Vector3d>& local,
-                                                const fixtures::GripperModel& gripper, const GraphOptions& options);
+                                                const fixtures::GripperModel& gripper, const GraphOptions& options,
+                                                std::vector<std::string>* why = nullptr);
 
 struct SurfaceArea {
   std::vector<int> faces;
@@ -132,6 +133,9 @@ class ManipulationGraph {
   };
   ManipulationGraph(TriangleMesh mesh_O, const fixtures::GripperModel& gripper, const GraphOptions& options);
   void BuildNodes();  // nodes_ and node_links_ from areas_ and links_
+  // The object's vertices within the hand's reach of an area, in its (t1, t2, inward normal)
+  // coordinates from its contact: what PinchesAround tests.
+  std::vector<Eigen::Vector3d> LocalVertices(int area) const;
   int NodeAt(int area, double angle_rad, int tolerance_steps) const;
   // Whether finger 1 can slide straight from one point to another at the hand orientation R_OH:
   // every area on the way free at that angle and on the first one's face.

@@ -80,7 +80,7 @@ TEST(ManipulationGraph, TurnsWhereTheHandClearsTheObjectAndSlidesWhereItMust) {
   // Pointing along −x from the start would put the palm on the box: no plan may start that way.
   const InHandPlan blocked = graph.Plan(PinchZ(-0.025, 0, M_PI, 0.01), PinchZ(0.025, 0, M_PI, 0.01));
   EXPECT_FALSE(blocked.found);
-  EXPECT_NE(blocked.reason.find("collides"), std::string::npos) << blocked.reason;
+  EXPECT_NE(blocked.reason.find("the palm meets the object"), std::string::npos) << blocked.reason;
 }
 
 TEST(ManipulationGraph, CrossingAnEdgeIsImpossibleForAPinchThatStaysOnItsFaces) {
