@@ -19,6 +19,8 @@ namespace {
 constexpr double kHandRadius_m = 0.1;      // the hand's own reach round its origin
 constexpr double kClearance_m = 0.02;
 constexpr double kTransferSpeed_m_s = 0.1;
+constexpr double kMinTurn_rad = 2.0 * M_PI / 180.0;
+constexpr double kMinSlide_m = 0.002;
 // A push may turn the object further than alone (the next move is a rotation that turns it back).
 const nlohmann::ordered_json push_params_ = {{"max_turn_deg", 15.0}};
 
@@ -80,11 +82,21 @@ std::optional<std::string> DmgStrategy::Plan(const TrialContext& context) {
   // The moves to execute: the plan's steps, rotations cut into turns of at most max_turn_deg
   // (a gravity pivot overshoots and slips on large swings).
   moves_.clear();
+  skipped_.clear();
   Pose X_OH_before = *task.initial.X_OH;
   for (const planning::InHandStep& step : plan_.steps) {
     const int pieces = step.kind == planning::InHandStep::Kind::kRotate
                            ? std::max(1, static_cast<int>(std::ceil(std::abs(step.angle_rad) / (params_.max_turn_deg * M_PI / 180.0) - 1e-9)))
                            : 1;
+    // Moves finer than the executors resolve (the axis's drift along the surface, the last few
+    // millimetres) are left out, and the report says so.
+    const bool tiny = step.kind == planning::InHandStep::Kind::kRotate ? std::abs(step.angle_rad) < kMinTurn_rad
+                                                                       : step.displacement_O.norm() < kMinSlide_m;
+    if (tiny) {
+      skipped_.push_back(Describe(step));
+      X_OH_before = step.X_OH_after;
+      continue;
+    }
     for (int i = 1; i <= pieces; ++i) {
       planning::InHandStep piece = step;
       if (pieces > 1) {
@@ -99,11 +111,15 @@ std::optional<std::string> DmgStrategy::Plan(const TrialContext& context) {
   move_ = 0;
   executed_.clear();
   stopped_.clear();
+  finishing_ = false;
+  transferring_ = false;
   if (moves_.empty()) return std::nullopt;
-  // Whether the first move can be attempted at all (its executor plans again once the hand is
+  // Whether a first rotation can be attempted at all (its executor plans again once the hand is
   // clear of the fixtures).
-  if (auto why = ChooseExecutor(0, context, 0.0)) return "move 1 (" + Describe(moves_[0]) + "): " + *why;
-  executed_.clear();
+  if (moves_[0].kind == planning::InHandStep::Kind::kRotate) {
+    if (auto why = ChooseExecutor(0, context, 0.0)) return "move 1 (" + Describe(moves_[0]) + "): " + *why;
+    executed_.clear();
+  }
   if (auto why = StartMove(0, context, 0.0)) return "move 1 (" + Describe(moves_[0]) + "): " + *why;
   return std::nullopt;
 }
@@ -139,21 +155,22 @@ Pose DmgStrategy::ClearPose(const sim::World& world) const {
   return Pose(centre, X_WH.rotation());
 }
 
+bool DmgStrategy::BeginTransfer(const TrialContext& context, double t_s) {
+  const Pose clear = ClearPose(*context.world);
+  if ((clear.translation() - context.world->hand_pose(0).translation()).norm() <= 0.002) return false;
+  executor_.reset();
+  transfer_from_ = context.world->hand_pose(0);
+  transfer_to_ = clear;
+  transfer_start_s_ = t_s;
+  transfer_s_ = std::max(0.5, (clear.translation() - transfer_from_.translation()).norm() / kTransferSpeed_m_s);
+  transferring_ = true;
+  return true;
+}
+
 std::optional<std::string> DmgStrategy::StartMove(std::size_t index, const TrialContext& context, double t_s) {
+  move_ = index;
   // Turns happen in the open: first up, clear of every fixture, if the hand is not already.
-  if (moves_[index].kind == planning::InHandStep::Kind::kRotate) {
-    const Pose clear = ClearPose(*context.world);
-    if ((clear.translation() - context.world->hand_pose(0).translation()).norm() > 0.002) {
-      executor_.reset();
-      transfer_from_ = context.world->hand_pose(0);
-      transfer_to_ = clear;
-      transfer_start_s_ = t_s;
-      transfer_s_ = std::max(0.5, (clear.translation() - transfer_from_.translation()).norm() / kTransferSpeed_m_s);
-      move_ = index;
-      transferring_ = true;
-      return std::nullopt;
-    }
-  }
+  if (moves_[index].kind == planning::InHandStep::Kind::kRotate && BeginTransfer(context, t_s)) return std::nullopt;
   return ChooseExecutor(index, context, t_s);
 }
 
@@ -229,30 +246,36 @@ bool DmgStrategy::Act(const TrialContext& context, double t_s) {
     context.world->Command(0, {internal::Between(transfer_from_, transfer_to_, s), context.grip_force_n});
     if (s < 1.0 + 0.3 / transfer_s_) return true;  // there, and settled
     transferring_ = false;
+    if (finishing_) return false;
     if (auto why = ChooseExecutor(move_, context, t_s)) {
       stopped_ = "move " + std::to_string(move_ + 1) + " (" + Describe(moves_[move_]) + "): " + *why;
-      return false;
+      return Finish(context, t_s);
     }
     return true;
   }
   if (!executor_) return false;
   const TrialContext move_context{&move_task_, context.world, context.X_WO_setup, context.grip_force_n};
   if (executor_->Act(move_context, t_s - move_start_s_)) return true;
-  if (move_ + 1 >= moves_.size()) {
-    executor_.reset();
-    return false;
-  }
+  if (move_ + 1 >= moves_.size()) return Finish(context, t_s);
   if (auto why = StartMove(move_ + 1, context, t_s)) {
     stopped_ = "move " + std::to_string(move_ + 2) + " (" + Describe(moves_[move_ + 1]) + "): " + *why;
-    return false;
+    return Finish(context, t_s);
   }
   return true;
+}
+
+bool DmgStrategy::Finish(const TrialContext& context, double t_s) {
+  // The final hold is the hand's alone: the object is carried clear of the fixtures for it.
+  executor_.reset();
+  finishing_ = BeginTransfer(context, t_s);
+  return finishing_;
 }
 
 nlohmann::ordered_json DmgStrategy::report() const {
   nlohmann::ordered_json planned = nlohmann::ordered_json::array();
   for (const auto& step : plan_.steps) planned.push_back(Describe(step));
   nlohmann::ordered_json j = {{"planned", planned}, {"executed", executed_}};
+  if (!skipped_.empty()) j["skipped"] = skipped_;
   if (!stopped_.empty()) j["stopped"] = stopped_;
   return j;
 }

@@ -52,6 +52,10 @@ class DmgStrategy final : public Strategy {
   std::optional<std::string> ChooseExecutor(std::size_t index, const TrialContext& context, double t_s);
   // The hand raised until the object and hand, turning in place, clear every fixture.
   Pose ClearPose(const sim::World& world) const;
+  // Starts carrying the object up to ClearPose; false when it is there already.
+  bool BeginTransfer(const TrialContext& context, double t_s);
+  // After the last move (or one that cannot start): clear of the fixtures for the final hold.
+  bool Finish(const TrialContext& context, double t_s);
 
   Params params_;
   planning::InHandPlan plan_;
@@ -62,10 +66,12 @@ class DmgStrategy final : public Strategy {
   Task move_task_;                     // the move's own task: from the observed grasp to the planned one
   std::unique_ptr<Strategy> executor_;
   std::vector<Eigen::Vector3d> object_vertices_O_;
-  bool transferring_ = false;          // carrying the object clear before a rotation
+  bool transferring_ = false;          // carrying the object clear before a rotation or the final hold
+  bool finishing_ = false;             // that transfer ends the execution
   Pose transfer_from_, transfer_to_;
   double transfer_start_s_ = 0.0, transfer_s_ = 0.0;
-  std::vector<std::string> executed_;  // per move: "pivot +83.3 deg", ...
+  std::vector<std::string> executed_;  // per move: "rotate +41.7 deg by pivot", ...
+  std::vector<std::string> skipped_;   // planned moves too small to execute
   std::string stopped_;                // why execution stopped before the last move
 };
 
