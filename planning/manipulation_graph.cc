@@ -446,12 +446,22 @@ bool ManipulationGraph::StraightIsFree(const Eigen::Vector3d& from_O, const Eige
   const double length = (to_O - from_O).norm();
   const int samples = static_cast<int>(std::ceil(length / (options_.area_size_m / 2)));
   const double cos_edge = std::cos(options_.edge_normal_deg * kDeg);
+  // Each point on the way needs an area within an area's size, on the first one's face,
+  // free at the hand's angle (a step either way allowed: the angles are the graph's resolution).
+  const int n = options_.angle_steps;
+  const auto free_at = [&](int a) {
+    const int step = StepOf(AngleAt(a, R_OH));
+    const auto& free = areas_[a].angle_free;
+    return areas_[a].width_m > 0.0 && (free[step] || free[(step + 1) % n] || free[(step + n - 1) % n]);
+  };
   for (int i = 1; i < samples; ++i) {
     const Eigen::Vector3d p = from_O + (to_O - from_O) * (static_cast<double>(i) / samples);
-    const int a = AreaAt(p, z);
-    if (a < 0 || (areas_[a].contact_O - p).norm() > options_.area_size_m) return false;
-    if (areas_[a].normal_O.dot(areas_[first].normal_O) < cos_edge) return false;
-    if (!areas_[a].angle_free[StepOf(AngleAt(a, R_OH))]) return false;
+    bool passes = false;
+    for (int a = 0; a < static_cast<int>(areas_.size()) && !passes; ++a) {
+      passes = (areas_[a].contact_O - p).norm() <= options_.area_size_m &&
+               areas_[a].normal_O.dot(areas_[first].normal_O) >= cos_edge && -areas_[a].normal_O.dot(z) > 0.0 && free_at(a);
+    }
+    if (!passes) return false;
   }
   return true;
 }
