@@ -86,7 +86,7 @@ std::optional<std::string> DmgStrategy::Plan(const TrialContext& context) {
   Pose X_OH_before = *task.initial.X_OH;
   for (const planning::InHandStep& step : plan_.steps) {
     const int pieces = step.kind == planning::InHandStep::Kind::kRotate
-                           ? std::max(1, static_cast<int>(std::ceil(std::abs(step.angle_rad) / (params_.max_turn_deg * M_PI / 180.0) - 0.02)))
+                           ? std::max(1, static_cast<int>(std::ceil(std::abs(step.angle_rad) / (params_.max_turn_deg * M_PI / 180.0) - 0.005)))
                            : 1;
     // Moves finer than the executors resolve (the axis's drift along the surface, the last few
     // millimetres) are left out, and the report says so.

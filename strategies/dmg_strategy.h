@@ -6,6 +6,8 @@
 // has no support). Each move starts from the grasp observed when the one before it ended and aims
 // at the planned grasp after it: a rotation turns the remaining angle about the current grasp
 // axis, a translation slides by the remaining displacement across it, so errors do not pile up.
+// Moves under 2° or 2 mm are skipped (reported); at the end the object is carried clear of the
+// fixtures for the final hold.
 //
 // The graph is the offline step (the trial's times.offline_s, cached on disk, see
 // planning/graph_cache.h); the graph search and the first move's plan are the trial's plan time;
