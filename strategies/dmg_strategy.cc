@@ -1,8 +1,7 @@
 #include "strategies/dmg_strategy.h"
 
-#include <chrono>
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include "core/input_error.h"
@@ -22,7 +21,7 @@ constexpr double kTransferSpeed_m_s = 0.1;
 constexpr double kMinTurn_rad = 2.0 * M_PI / 180.0;
 constexpr double kMinSlide_m = 0.002;
 // A push may turn the object further than alone (the next move is a rotation that turns it back).
-const nlohmann::ordered_json push_params_ = {{"max_turn_deg", 15.0}};
+nlohmann::ordered_json PushParams() { return {{"max_turn_deg", 15.0}}; }
 
 std::string Describe(const planning::InHandStep& step) {
   char text[96];
@@ -197,8 +196,8 @@ std::optional<std::string> DmgStrategy::ChooseExecutor(std::size_t index, const 
     Eigen::Vector3d d = step.X_OH_after.translation() - X_OH_now.translation();
     d -= z_now * z_now.dot(d);
     X_OH_goal = Pose(X_OH_now.translation() + d, X_OH_now.rotation());
-    candidates.push_back(PushStrategy::FromParams(push_params_, "dmg"));
-    candidates.push_back(PushStrategy::FromParams(push_params_, "dmg", PushStrategy::Pusher::kSecondHand));
+    candidates.push_back(PushStrategy::FromParams(PushParams(), "dmg"));
+    candidates.push_back(PushStrategy::FromParams(PushParams(), "dmg", PushStrategy::Pusher::kSecondHand));
   }
   move_task_.desired = GraspSpec{X_OH_goal, {}, std::nullopt};
   const TrialContext move_context{&move_task_, context.world, world.object_pose(), context.grip_force_n};
@@ -227,7 +226,7 @@ std::optional<std::string> DmgStrategy::ChooseExecutor(std::size_t index, const 
     move_task_.desired.X_OH = Pose(X_OH_now.translation() + (X_OH_goal.translation() - X_OH_now.translation()) * (pushed_m / wanted_m),
                                     X_OH_now.rotation());
     for (auto pusher : {PushStrategy::Pusher::kFixture, PushStrategy::Pusher::kSecondHand}) {
-      std::unique_ptr<Strategy> push = PushStrategy::FromParams(push_params_, "dmg", pusher);
+      std::unique_ptr<Strategy> push = PushStrategy::FromParams(PushParams(), "dmg", pusher);
       if (!push->Plan(move_context)) {
         char note[128];
         std::snprintf(note, sizeof note, ", only %.2f of %.2f cm: the hand would meet the support", pushed_m * 100, wanted_m * 100);
