@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "core/mesh_io.h"
+#include "bench/paper_tasks.h"
 #include "core/task.h"
 #include "planning/dmg_task.h"
 #include "planning/manipulation_graph.h"
@@ -17,16 +18,12 @@ namespace fs = std::filesystem;
 using namespace ihm;
 using namespace ihm::planning;
 
-const fs::path kRoot = IHM_SOURCE_ROOT;
-const char* kLevel3[] = {"level3-009_gelatin_box-task2", "level3-003_cracker_box-task1", "level3-033_spatula-task2",
-                         "level3-010_potted_meat_can-task4"};
 
-Task Level3(int index) { return ReadTask(kRoot / "scenes" / "tasks" / "paper" / (std::string(kLevel3[index]) + ".json")); }
 
 TriangleMesh MeshO(const Task& task) { return Transformed(LoadMesh(task.mesh_path()), task.object.X_MO.inverse()); }
 
 void BM_GraphBuild(benchmark::State& state) {
-  const Task task = Level3(static_cast<int>(state.range(0)));
+  const Task task = bench::Level3Task(static_cast<int>(state.range(0)));
   const GraphOptions options;
   const ChosenGripper gripper = ChooseGripper(task, "auto", options, "bench");
   const TriangleMesh mesh = MeshO(task);
@@ -45,7 +42,7 @@ BENCHMARK(BM_GraphBuild)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
 
 // What a run with a warm cache pays: the mesh loaded, its hash checked, the graph read back.
 void BM_GraphFromCache(benchmark::State& state) {
-  const Task task = Level3(static_cast<int>(state.range(0)));
+  const Task task = bench::Level3Task(static_cast<int>(state.range(0)));
   const GraphOptions options;
   const ChosenGripper gripper = ChooseGripper(task, "auto", options, "bench");
   const fs::path cache = fs::temp_directory_path() / "ihmbench-planning-bench";
@@ -59,7 +56,7 @@ void BM_GraphFromCache(benchmark::State& state) {
 BENCHMARK(BM_GraphFromCache)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
 
 void BM_Plan(benchmark::State& state) {
-  const Task task = Level3(static_cast<int>(state.range(0)));
+  const Task task = bench::Level3Task(static_cast<int>(state.range(0)));
   const GraphOptions options;
   const ManipulationGraph graph = ManipulationGraph::Build(MeshO(task), ChooseGripper(task, "auto", options, "bench").gripper, options);
   std::size_t moves = 0;

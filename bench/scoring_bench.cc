@@ -9,6 +9,7 @@
 #include <random>
 
 #include "core/mesh_io.h"
+#include "bench/paper_tasks.h"
 #include "core/task.h"
 #include "core/trial.h"
 #include "scoring/trial_scorer.h"
@@ -20,13 +21,10 @@ using namespace ihm;
 using namespace ihm::scoring;
 
 const fs::path kRoot = IHM_SOURCE_ROOT;
-const char* kLevel3[] = {"level3-009_gelatin_box-task2", "level3-003_cracker_box-task1", "level3-033_spatula-task2",
-                         "level3-010_potted_meat_can-task4"};
 const char* kObjects[] = {"003_cracker_box", "007_tuna_fish_can", "009_gelatin_box", "010_potted_meat_can",
                           "011_banana", "013_apple", "017_orange", "030_fork", "033_spatula",
                           "043_phillips_screwdriver", "072-a_toy_airplane", "073-a_lego_duplo"};
 
-Task Level3(int index) { return ReadTask(kRoot / "scenes" / "tasks" / "paper" / (std::string(kLevel3[index]) + ".json")); }
 
 // A reached grasp 1.5 cm from the desired one: the fingertip contacts moved along the object.
 TrialRecord ShiftedTrial(const Task& task, ObjectModel& object) {
@@ -59,7 +57,7 @@ BENCHMARK(BM_ObjectPrecompute)->DenseRange(0, 11)->Unit(benchmark::kMillisecond)
 
 // Per task: the desired region's vertices (geodesic discs) and its distance fields.
 void BM_RegionPrecompute(benchmark::State& state) {
-  const Task task = Level3(static_cast<int>(state.range(0)));
+  const Task task = bench::Level3Task(static_cast<int>(state.range(0)));
   TrialScorer scorer;
   ObjectModel& object = scorer.Object(task);
   MeshCache meshes;
@@ -73,7 +71,7 @@ BENCHMARK(BM_RegionPrecompute)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
 
 // A whole Level III trial (setup, Eq. 1–3, G_euc, G_geo, G_min) after precompute.
 void BM_ScoreLevel3Trial(benchmark::State& state) {
-  const Task task = Level3(static_cast<int>(state.range(0)));
+  const Task task = bench::Level3Task(static_cast<int>(state.range(0)));
   const GeodesicMethod method = state.range(1) == 0 ? GeodesicMethod::kHeat : GeodesicMethod::kExact;
   TrialScorer scorer({method});
   const TrialRecord trial = ShiftedTrial(task, scorer.Object(task));
