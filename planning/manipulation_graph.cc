@@ -6,6 +6,7 @@
 #include <fstream>
 #include <queue>
 #include <set>
+#include <tuple>
 #include <unordered_map>
 
 #include <unistd.h>
@@ -478,8 +479,10 @@ InHandPlan ManipulationGraph::Plan(const GraspSpec& initial, const GraspSpec& de
   const double reach = gripper_.max_width_m;
   const std::optional<GraspEnd> start = ResolveGrasp(initial, mesh_O_, bvh_, reach);
   const std::optional<GraspEnd> goal = ResolveGrasp(desired, mesh_O_, bvh_, reach);
-  if (!start) return finish("the initial grasp has no hand pose, or its closing axis meets no surface");
-  if (!goal) return finish("the desired grasp has no hand pose, or its closing axis meets no surface");
+  for (const auto& [grasp, end, which] : {std::tuple{&initial, &start, "initial"}, std::tuple{&desired, &goal, "desired"}}) {
+    if (!grasp->X_OH) return finish(std::string("the ") + which + " grasp has no hand pose (the planner needs H_i and H_d: a Level I or III task)");
+    if (!*end) return finish(std::string("the ") + which + " hand's closing axis meets no surface");
+  }
 
   // Where each grasp sits on the graph.
   struct End {
