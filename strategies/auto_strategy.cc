@@ -1,5 +1,6 @@
 #include "strategies/auto_strategy.h"
 
+#include "strategies/dmg_strategy.h"
 #include "strategies/pivot_strategy.h"
 #include "strategies/push_strategy.h"
 #include "strategies/toss_strategy.h"
@@ -11,6 +12,7 @@ AutoStrategy::AutoStrategy() {
   candidates_.push_back(PushStrategy::FromParams({}, "auto"));
   candidates_.push_back(PushStrategy::FromParams({}, "auto", PushStrategy::Pusher::kSecondHand));
   candidates_.push_back(TossStrategy::FromParams({}, "auto"));
+  candidates_.push_back(DmgStrategy::FromParams({}, "auto"));  // a sequence, when no single one will do
 }
 
 std::optional<std::string> AutoStrategy::Plan(const TrialContext& context) {
@@ -24,6 +26,19 @@ std::optional<std::string> AutoStrategy::Plan(const TrialContext& context) {
     reasons += (reasons.empty() ? "" : "; ") + candidate->name() + ": " + *why;
   }
   return "no strategy can attempt it (" + reasons + ")";
+}
+
+double AutoStrategy::offline_s() const {
+  double total = 0.0;  // a candidate that planned and refused spent it too
+  for (const auto& candidate : candidates_) total += candidate->offline_s();
+  return total;
+}
+
+nlohmann::ordered_json AutoStrategy::report() const {
+  if (chosen_ == nullptr) return nullptr;
+  nlohmann::ordered_json j = {{"chosen", chosen_->name()}};
+  if (auto inner = chosen_->report(); !inner.is_null()) j["report"] = inner;
+  return j;
 }
 
 bool AutoStrategy::Act(const TrialContext& context, double t_s) {

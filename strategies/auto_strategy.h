@@ -1,9 +1,11 @@
 #pragma once
 // "auto": the first of pivot, push, bimanual and toss that can attempt the task's change in this
-// scene (each strategy's own Plan decides), with its default parameters; infeasible, with every
-// candidate's reason, when none can. The choice depends on the task and scene only (the order
-// is fixed: pivot, push, bimanual, toss: the gentler first), so it is the same in every trial of a task in a scene; the
-// record names the strategy "auto".
+// scene (each strategy's own Plan decides), with its default parameters; when none can alone,
+// dmg, which plans a sequence of them on the manipulation graph; infeasible, with every
+// candidate's reason, when that fails too. The choice depends on the task and scene only (the
+// order is fixed: pivot, push, bimanual, toss, dmg: the gentler and simpler first), so it is the
+// same in every trial of a task in a scene; the record names the strategy "auto" and its
+// strategy_report the one chosen.
 #include <memory>
 #include <string>
 #include <vector>
@@ -18,6 +20,8 @@ class AutoStrategy final : public Strategy {
   std::string name() const override { return "auto"; }
   std::optional<std::string> Plan(const TrialContext& context) override;
   bool Act(const TrialContext& context, double t_s) override;
+  double offline_s() const override;
+  nlohmann::ordered_json report() const override;
   // The strategy Plan chose, or nullptr before Plan or when none could.
   const Strategy* chosen() const { return chosen_; }
 

@@ -35,13 +35,31 @@ TEST(AutoStrategy, PicksTheStrategyThatCanAttemptTheChange) {
   EXPECT_EQ(slide.chosen()->name(), "push");
 }
 
+// The paper's gelatin box task turns and slides the grasp: no single strategy does both, the
+// manipulation graph's sequence of pivots and pushes does.
+TEST(AutoStrategy, ComposesASequenceWhenNoSingleStrategyWill) {
+  AutoStrategy level3;
+  TrialOptions options;
+  options.initial_hold_s = 0.5;
+  options.final_hold_s = 0.5;
+  MeshCache meshes;
+  const TrialRecord r = RunTrial(ReadTask(kRoot / "scenes" / "tasks" / "paper" / "level3-009_gelatin_box-task2.json"),
+                                 ReadScene(kRoot / "scenes" / "table_edge.json"), level3, {}, sim::MakeBulletWorld, options, meshes);
+  ASSERT_NE(level3.chosen(), nullptr) << r.cause;
+  EXPECT_EQ(level3.chosen()->name(), "dmg");
+  EXPECT_EQ(r.extra["strategy_report"]["chosen"], "dmg");
+  EXPECT_GE(r.extra["strategy_report"]["report"]["executed"].size(), 3u) << r.extra.dump();
+  ASSERT_TRUE(r.times.offline_s);
+  EXPECT_GT(*r.times.offline_s, 0.0);
+}
+
 TEST(AutoStrategy, SaysWhyNoneCanAttemptAFlip) {
   AutoStrategy flip;
   const TrialRecord r = RunAuto(flip, "009_gelatin_box-flip-180.json", "open_air.json");
   EXPECT_EQ(flip.chosen(), nullptr);
   ASSERT_TRUE(r.outcome);
   EXPECT_EQ(*r.outcome, Outcome::kInfeasible);
-  for (const char* candidate : {"pivot: ", "push: ", "bimanual: ", "toss: "}) {
+  for (const char* candidate : {"pivot: ", "push: ", "bimanual: ", "toss: ", "dmg: "}) {
     EXPECT_NE(r.cause.find(candidate), std::string::npos) << r.cause;
   }
 }
