@@ -18,8 +18,6 @@
 namespace ihm::apps {
 namespace {
 
-nlohmann::ordered_json Vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
-
 nlohmann::ordered_json Optional(const std::optional<double>& v) {
   return v ? nlohmann::ordered_json(*v) : nlohmann::ordered_json(nullptr);
 }
@@ -88,7 +86,7 @@ int RunPlan(const PlanCommandOptions& options) {
       if (step.kind == planning::InHandStep::Kind::kRotate) {
         s = {{"move", "rotate"}, {"angle_deg", step.angle_rad * 180.0 / M_PI}};
       } else {
-        s = {{"move", "translate"}, {"distance_m", step.displacement_O.norm()}, {"displacement_m", Vec(step.displacement_O)}};
+        s = {{"move", "translate"}, {"distance_m", step.displacement_O.norm()}, {"displacement_m", internal::Vec3ToJson(step.displacement_O)}};
       }
       s["hand_pose"] = internal::PoseToJson(step.X_OH_after);
       steps.push_back(s);
@@ -96,7 +94,7 @@ int RunPlan(const PlanCommandOptions& options) {
     j["steps"] = steps;
     if (plan.found) {
       j["planned"] = {{"hand_pose", internal::PoseToJson(plan.X_OH_final)},
-                      {"contacts", {Vec(plan.contacts_final_O[0]), Vec(plan.contacts_final_O[1])}}};
+                      {"contacts", {internal::Vec3ToJson(plan.contacts_final_O[0]), internal::Vec3ToJson(plan.contacts_final_O[1])}}};
       j["metrics"] = {{"err_pos_m", Optional(metrics->err_pos_m)}, {"err_pos_pct", Optional(metrics->err_pos_pct)},
                       {"err_or_pct", Optional(metrics->err_or_pct)}, {"g_euc_m", Optional(metrics->g_euc_m)},
                       {"g_geo_m", Optional(metrics->g_geo_m)},       {"g_min_m", Optional(metrics->g_min_m)},

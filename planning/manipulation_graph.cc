@@ -15,6 +15,7 @@
 
 #include "core/check.h"
 #include "core/input_error.h"
+#include "core/internal/json_node.h"
 #include "core/mesh_query.h"
 #include "core/sha256.h"
 
@@ -161,7 +162,6 @@ std::string MeshDigest(const TriangleMesh& mesh) {
   return hash.HexDigest();
 }
 
-nlohmann::ordered_json Vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 Eigen::Vector3d Vec(const nlohmann::ordered_json& j) { return {j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()}; }
 
 nlohmann::ordered_json OptionsJson(const GraphOptions& o) {
@@ -175,9 +175,9 @@ nlohmann::ordered_json OptionsJson(const GraphOptions& o) {
 nlohmann::ordered_json GripperJson(const fixtures::GripperModel& g) {
   return {{"preset", g.preset},
           {"max_width_m", g.max_width_m},
-          {"pad_size_m", Vec(g.pad_size_m)},
+          {"pad_size_m", internal::Vec3ToJson(g.pad_size_m)},
           {"finger_length_m", g.finger_length_m},
-          {"palm_size_m", Vec(g.palm_size_m)}};
+          {"palm_size_m", internal::Vec3ToJson(g.palm_size_m)}};
 }
 
 }  // namespace
@@ -732,10 +732,10 @@ void ManipulationGraph::Save(const std::filesystem::path& file) const {
     nlohmann::ordered_json links = nlohmann::ordered_json::array();
     for (const AreaLink& l : links_[a]) links.push_back({l.to, l.angle_offset_rad, l.distance_m});
     areas.push_back({{"faces", area.faces},
-                     {"contact", Vec(area.contact_O)},
-                     {"normal", Vec(area.normal_O)},
-                     {"tangent", Vec(area.tangent_O)},
-                     {"opposite", Vec(area.opposite_O)},
+                     {"contact", internal::Vec3ToJson(area.contact_O)},
+                     {"normal", internal::Vec3ToJson(area.normal_O)},
+                     {"tangent", internal::Vec3ToJson(area.tangent_O)},
+                     {"opposite", internal::Vec3ToJson(area.opposite_O)},
                      {"width_m", area.width_m},
                      {"opposite_area", area.opposite_area},
                      {"free", free},

@@ -203,7 +203,6 @@ std::optional<std::string> DmgStrategy::ChooseExecutor(std::size_t index, const 
   const TrialContext move_context{&move_task_, context.world, world.object_pose(), context.grip_force_n};
   const auto start = [&](std::unique_ptr<Strategy> executor, const std::string& note) {
     executor_ = std::move(executor);
-    move_ = index;
     move_start_s_ = t_s;
     executed_.push_back(Describe(step) + " by " + executor_->name() + note);
   };

@@ -13,24 +13,25 @@ namespace {
 namespace fs = std::filesystem;
 const fs::path kRoot = IHM_SOURCE_ROOT;
 
+// `task` relative to scenes/tasks.
 TrialRecord RunAuto(AutoStrategy& strategy, const std::string& task, const std::string& scene) {
   TrialOptions options;
   options.log_file = fs::temp_directory_path() / "ihm_auto.jsonl";
   options.initial_hold_s = 0.5;  // the choice is made after the initial hold; the rest is not under test
   options.final_hold_s = 0.5;
   MeshCache meshes;
-  return RunTrial(ReadTask(kRoot / "scenes" / "tasks" / "primitives" / task), ReadScene(kRoot / "scenes" / scene),
+  return RunTrial(ReadTask(kRoot / "scenes" / "tasks" / task), ReadScene(kRoot / "scenes" / scene),
                   strategy, {}, sim::MakeBulletWorld, options, meshes);
 }
 
 TEST(AutoStrategy, PicksTheStrategyThatCanAttemptTheChange) {
   AutoStrategy turn;
-  RunAuto(turn, "009_gelatin_box-pivot-30.json", "open_air.json");
+  RunAuto(turn, "primitives/009_gelatin_box-pivot-30.json", "open_air.json");
   ASSERT_NE(turn.chosen(), nullptr);
   EXPECT_EQ(turn.chosen()->name(), "pivot");
 
   AutoStrategy slide;
-  RunAuto(slide, "003_cracker_box-slide-0.04.json", "table_edge_franka.json");
+  RunAuto(slide, "primitives/003_cracker_box-slide-0.04.json", "table_edge_franka.json");
   ASSERT_NE(slide.chosen(), nullptr);
   EXPECT_EQ(slide.chosen()->name(), "push");
 }
@@ -39,12 +40,7 @@ TEST(AutoStrategy, PicksTheStrategyThatCanAttemptTheChange) {
 // manipulation graph's sequence of pivots and pushes does.
 TEST(AutoStrategy, ComposesASequenceWhenNoSingleStrategyWill) {
   AutoStrategy level3;
-  TrialOptions options;
-  options.initial_hold_s = 0.5;
-  options.final_hold_s = 0.5;
-  MeshCache meshes;
-  const TrialRecord r = RunTrial(ReadTask(kRoot / "scenes" / "tasks" / "paper" / "level3-009_gelatin_box-task2.json"),
-                                 ReadScene(kRoot / "scenes" / "table_edge.json"), level3, {}, sim::MakeBulletWorld, options, meshes);
+  const TrialRecord r = RunAuto(level3, "paper/level3-009_gelatin_box-task2.json", "table_edge.json");
   ASSERT_NE(level3.chosen(), nullptr) << r.cause;
   EXPECT_EQ(level3.chosen()->name(), "dmg");
   EXPECT_EQ(r.extra["strategy_report"]["chosen"], "dmg");
@@ -55,7 +51,7 @@ TEST(AutoStrategy, ComposesASequenceWhenNoSingleStrategyWill) {
 
 TEST(AutoStrategy, SaysWhyNoneCanAttemptAFlip) {
   AutoStrategy flip;
-  const TrialRecord r = RunAuto(flip, "009_gelatin_box-flip-180.json", "open_air.json");
+  const TrialRecord r = RunAuto(flip, "primitives/009_gelatin_box-flip-180.json", "open_air.json");
   EXPECT_EQ(flip.chosen(), nullptr);
   ASSERT_TRUE(r.outcome);
   EXPECT_EQ(*r.outcome, Outcome::kInfeasible);
