@@ -41,16 +41,6 @@ std::vector<Eigen::Vector3d> HandCorners(const fixtures::GripperModel& m, double
   return corners;
 }
 
-// Whether two hands, as boxes, come within clearance_m of each other.
-bool HandsMeet(const std::vector<Box>& a_H, const Pose& X_WA, const std::vector<Box>& b_H, const Pose& X_WB, double clearance_m) {
-  for (const Box& a : a_H) {
-    for (const Box& b : b_H) {
-      if (BoxesOverlap({X_WA * a.X_FB, a.size_m}, {X_WB * b.X_FB, b.size_m}, clearance_m)) return true;
-    }
-  }
-  return false;
-}
-
 // A fixture's top face when it is a box standing upright: its height and its frame.
 struct Support {
   const FixtureSpec* fixture = nullptr;
@@ -194,8 +184,9 @@ std::optional<std::string> PushStrategy::Plan(const TrialContext& context) {
     if (!clears_support_plane) {
       // Where hand 0 ends: lowered onto the support, then pushed down by the slide.
       const Pose X_WH_end(X_WH_turned_.translation() - Eigen::Vector3d(0, 0, params_.clearance_m + slide_m_), R_WH_push);
-      if (HandsMeet(HandBoxes(gripper, world.finger_width_m(0)), X_WH_end, HandBoxes(world.gripper(1), 0.0), X_WH1_support_,
-                    kSupportGap_m)) {
+      std::vector<Box> hand1_W;
+      for (const Box& b : HandBoxes(world.gripper(1), 0.0)) hand1_W.push_back({X_WH1_support_ * b.X_FB, b.size_m});
+      if (LoadCollides(X_WH_end, HandBoxes(gripper, world.finger_width_m(0)), hand1_W, kSupportGap_m)) {
         return hand_meets_support + " (hand 1's fingers)";
       }
       reachable_slide_m_ = slide_m_;
