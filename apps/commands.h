@@ -42,6 +42,15 @@ struct TasksGenerateOptions {
 };
 int RunTasksGenerate(const TasksGenerateOptions& options);
 
+// ihmbench tasks planar: the planar (SE(2)) version of tasks whose change lies in the pad plane.
+struct TasksPlanarOptions {
+  std::vector<std::string> tasks;  // files or shipped names
+  std::string out_dir;             // <out>/<object>/<change>.json per task; default: <root>/scenes/tasks/planar
+  double max_offset_m = 0.002;     // how far the change may leave the plane to be projected onto it
+  double max_tilt_deg = 2.0;
+};
+int RunTasksPlanar(const TasksPlanarOptions& options);
+
 struct ScoreCommandOptions {
   std::string trials_file;
   std::string out_file;                 // default: <trials>.scored.jsonl beside the input
@@ -79,6 +88,7 @@ struct RunCommandOptions {
   double initial_hold_s = 5.0;  // shorter holds break the protocol on purpose (rule stress tests)
   double final_hold_s = 5.0;
   std::string video_file;       // render each trial to FILE (FILE-<i>.mp4 when several)
+  std::string engine;           // bullet or box2d; empty: the scene's
 };
 int RunRun(const RunCommandOptions& options);
 

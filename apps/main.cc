@@ -62,6 +62,15 @@ int main(int argc, char** argv) {
   generate_cmd->add_option("--region-radius", generate.region_radius_m, "Radius of the contact discs (m)")
       ->check(CLI::PositiveNumber)->capture_default_str();
 
+  TasksPlanarOptions planar;
+  CLI::App* planar_cmd = tasks->add_subcommand("planar", "Write the planar (SE(2)) version of tasks whose change lies in the pad plane");
+  planar_cmd->add_option("--task", planar.tasks, "Task files or shipped task names")->required();
+  planar_cmd->add_option("--out", planar.out_dir, "Folder for the planar tasks, one <object>/<change>.json each (default: scenes/tasks/planar)");
+  planar_cmd->add_option("--max-offset-m", planar.max_offset_m, "Largest shift along the closing axis projected away")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  planar_cmd->add_option("--max-tilt-deg", planar.max_tilt_deg, "Largest tilt of the turn's axis projected away")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+
   ScoreCommandOptions score;
   CLI::App* score_cmd = app.add_subcommand("score", "Fill the metrics of recorded trials (simulated or real robot)");
   score_cmd->add_option("--trials", score.trials_file, "ihmbench.trial/1 JSON Lines file")->required()->check(CLI::ExistingFile);
@@ -103,6 +112,7 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--final-hold-s", run.final_hold_s, "Final hold (the protocol: 5 s; shorter to test the rules)")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
 
+  run_cmd->add_option("--engine", run.engine, "bullet or box2d (the planar mode, planar tasks only); default: the scene's");
   run_cmd->add_option("--video", run.video_file, "Render each trial to this MP4 (as ihmbench render does)");
 
   RenderCommandOptions render;
@@ -181,6 +191,7 @@ int main(int argc, char** argv) {
     if (validate_cmd->parsed()) return RunTasksValidate(validate);
     if (import_cmd->parsed()) return RunTasksImportPaper(import);
     if (generate_cmd->parsed()) return RunTasksGenerate(generate);
+    if (planar_cmd->parsed()) return RunTasksPlanar(planar);
     if (score_cmd->parsed()) return RunScore(score);
     if (report_cmd->parsed()) return RunReport(report);
     if (objects_cmd->parsed()) return RunObjects(objects);

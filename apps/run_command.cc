@@ -28,12 +28,15 @@ std::filesystem::path PerTrialPath(const std::filesystem::path& file, int trial,
 
 int RunRun(const RunCommandOptions& options) {
   const Task task = ReadTaskFileOrName(options.task_file, "--task");
-  const Scene scene = ReadScene(options.scene_file);
+  Scene scene = ReadScene(options.scene_file);
   if (!options.video_file.empty() && std::filesystem::path(options.video_file).extension() != ".mp4") {
     throw InputError("--video", "", "expected a .mp4 file, got \"" + options.video_file + "\"");
   }
-  if (scene.engine != Engine::kBullet) {
-    throw InputError(options.scene_file, "engine", "only \"bullet\" scenes run yet");
+  if (!options.engine.empty()) {
+    if (options.engine != "bullet" && options.engine != "box2d") {
+      throw InputError("--engine", "", "unknown engine \"" + options.engine + "\" (expected bullet or box2d)");
+    }
+    scene.engine = options.engine == "bullet" ? Engine::kBullet : Engine::kBox2d;
   }
   nlohmann::ordered_json params = nlohmann::ordered_json::object();
   if (!options.params.empty()) params = internal::ParseJson(options.params, "--params");

@@ -1,9 +1,11 @@
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <map>
 
 #include "apps/commands.h"
 #include "apps/paths.h"
+#include "apps/task_index.h"
 #include "core/input_error.h"
 #include "core/paper_import.h"
 #include "core/task.h"
@@ -90,6 +92,34 @@ int RunTasksImportPaper(const TasksImportPaperOptions& options) {
   for (const auto& finding : result.findings) std::printf("note: %s\n", finding.c_str());
   std::printf("wrote %d Level I and %d Level III tasks to %s\n", level1, level3,
               import.out_dir.string().c_str());
+  return 0;
+}
+
+int RunTasksPlanar(const TasksPlanarOptions& options) {
+  // All tasks first: a bad one writes nothing.
+  std::vector<Task> planar;
+  for (const std::string& name : options.tasks) {
+    const Task task = ReadTaskFileOrName(name, "--task");
+    planar.push_back(PlanarVersion(task, options.max_offset_m, options.max_tilt_deg * M_PI / 180.0));
+  }
+  for (Task& task : planar) {
+    // "planar/<object>/<change>" goes to <out>/<object>/<change>.json.
+    const std::string relative = task.name.substr(std::string("planar/").size());
+    const std::filesystem::path dir = options.out_dir.empty() ? DataRoot() / "scenes" / "tasks" / "planar" : std::filesystem::path(options.out_dir);
+    const std::filesystem::path file = std::filesystem::absolute(dir / (relative + ".json")).lexically_normal();
+    // Paths inside a task are relative to it: re-anchor them at the new file.
+    const std::filesystem::path mesh = std::filesystem::absolute(task.mesh_path()).lexically_normal();
+    for (GraspSpec* grasp : {&task.initial, &task.desired}) {
+      if (grasp->contact_region && grasp->contact_region->kind == ContactRegion::Kind::kMesh) {
+        const auto region = std::filesystem::absolute(task.ResolvePath(grasp->contact_region->mesh)).lexically_normal();
+        grasp->contact_region->mesh = region.lexically_relative(file.parent_path());
+      }
+    }
+    task.object.mesh = mesh.lexically_relative(file.parent_path());
+    std::filesystem::create_directories(file.parent_path());
+    WriteTask(task, file);
+    std::printf("%s -> %s\n", task.name.c_str(), file.string().c_str());
+  }
   return 0;
 }
 

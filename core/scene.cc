@@ -55,6 +55,16 @@ Scene ParseScene(const std::string& text, const std::filesystem::path& file) {
     if (const auto v = physics->Find("max_speed_m_s")) p.max_speed_m_s = v->PositiveNumber();
     if (const auto w = physics->Find("max_spin_rad_s")) p.max_spin_rad_s = w->PositiveNumber();
     if (const auto e = physics->Find("max_energy_jump_j")) p.max_energy_jump_j = e->PositiveNumber();
+    if (const auto o = physics->Find("planar_outline")) {
+      const std::string outline = o->String();
+      if (outline == "shadow") {
+        p.planar_outline = PhysicsSettings::PlanarOutline::kShadow;
+      } else if (outline == "section") {
+        p.planar_outline = PhysicsSettings::PlanarOutline::kSection;
+      } else {
+        o->Fail("unknown planar outline \"" + outline + "\" (expected shadow or section)");
+      }
+    }
   }
 
   if (const auto object_pose = root.Find("object_pose")) scene.X_WO_setup = object_pose->PoseValue();
@@ -145,6 +155,9 @@ std::string SceneToJsonText(const Scene& scene) {
                     {"max_speed_m_s", scene.physics.max_speed_m_s},
                     {"max_spin_rad_s", scene.physics.max_spin_rad_s},
                     {"max_energy_jump_j", scene.physics.max_energy_jump_j}};
+  if (scene.engine == Engine::kBox2d) {
+    doc["physics"]["planar_outline"] = scene.physics.planar_outline == PhysicsSettings::PlanarOutline::kShadow ? "shadow" : "section";
+  }
   Json grippers = Json::array();
   for (const auto& g : scene.grippers) {
     Json j = {{"name", g.name}, {"preset", g.preset}};

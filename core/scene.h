@@ -34,6 +34,11 @@ struct PhysicsSettings {
   double max_speed_m_s = 30.0;
   double max_spin_rad_s = 500.0;
   double max_energy_jump_j = 1.0;
+  // The planar (box2d) engine's object: each convex hull's shadow on the plane with the depth it
+  // spans ("shadow": every part of the object meets what it would meet in 3-D), or only the hulls'
+  // cross-section in the grasp plane ("section": the object as an extruded slice). docs/planar.md.
+  enum class PlanarOutline { kShadow, kSection };
+  PlanarOutline planar_outline = PlanarOutline::kShadow;
 };
 
 // A parallel-jaw gripper: a named preset (e.g. "yumi_smart_gripper") with optional overrides.

@@ -1,5 +1,10 @@
 #include "core/task.h"
 
+#include <cmath>
+#include <cstdio>
+
+#include <Eigen/Geometry>
+
 #include "core/input_error.h"
 #include "core/internal/json_node.h"
 #include "core/internal/text_file.h"
@@ -87,7 +92,56 @@ Json GraspToJson(const GraspSpec& grasp) {
   return out;
 }
 
+std::string PlanarResidualText(const PlanarResidual& r) {
+  char text[96];
+  std::snprintf(text, sizeof text, "%.2f mm along the closing axis, turn axis tilted %.2f deg", r.offset_m * 1000,
+                r.tilt_rad * 180.0 / M_PI);
+  return text;
+}
+
 }  // namespace
+
+PlanarResidual PlanarResidualOf(const Pose& X_OH_i, const Pose& X_OH_d) {
+  const Pose T_H = X_OH_i.inverse() * X_OH_d;  // the change in the initial hand frame
+  const Eigen::Quaterniond& q = T_H.rotation();
+  PlanarResidual r;
+  r.offset_m = T_H.translation().z();
+  // Swing-twist: the swing is the part of the turn that is not about z.
+  r.tilt_rad = 2.0 * std::acos(std::min(1.0, std::hypot(q.w(), q.z())));
+  return r;
+}
+
+Task PlanarVersion(const Task& task, double max_offset_m, double max_tilt_rad) {
+  const std::string file = task.file.string();
+  if (!task.initial.X_OH) throw InputError(file, "initial.hand_pose", "a planar task needs the initial hand pose");
+  Task out = task;
+  out.planar = true;
+  // primitives/<object>/<change> becomes planar/<object>/<change>.
+  if (task.name.rfind("planar/", 0) != 0) {
+    const std::string rest = task.name.rfind("primitives/", 0) == 0 ? task.name.substr(11) : task.name;
+    out.name = "planar/" + rest;
+  }
+  if (!task.desired.X_OH) return out;
+  const PlanarResidual r = PlanarResidualOf(*task.initial.X_OH, *task.desired.X_OH);
+  if (std::abs(r.offset_m) > max_offset_m || r.tilt_rad > max_tilt_rad) {
+    throw InputError(file, "desired.hand_pose", "the change leaves the initial pad plane: " + PlanarResidualText(r));
+  }
+  const Pose T_H = task.initial.X_OH->inverse() * *task.desired.X_OH;
+  const Eigen::Quaterniond& q = T_H.rotation();
+  const double theta = 2.0 * std::atan2(q.z(), q.w());
+  const Pose T_planar(Eigen::Vector3d(T_H.translation().x(), T_H.translation().y(), 0.0),
+                      Eigen::Quaterniond(Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitZ())));
+  const Pose X_OH_d = *task.initial.X_OH * T_planar;
+  // The desired contacts ride with the hand onto the plane.
+  const Pose moved = X_OH_d * task.desired.X_OH->inverse();
+  for (auto& c : out.desired.contacts_O) c = moved * c;
+  out.desired.X_OH = X_OH_d;
+  char note[160];
+  std::snprintf(note, sizeof note, "Planar version (ihmbench tasks planar): H_d projected onto the pad plane of H_i, removing %s.",
+                PlanarResidualText(r).c_str());
+  out.notes = task.notes.empty() ? note : task.notes + " " + note;
+  return out;
+}
 
 std::filesystem::path Task::ResolvePath(const std::filesystem::path& relative) const {
   if (relative.is_absolute()) return relative;
@@ -120,6 +174,17 @@ Task ParseTask(const std::string& text, const std::filesystem::path& file) {
 
   task.initial = ReadGrasp(root.At("initial"), task.level, "initial");
   task.desired = ReadGrasp(root.At("desired"), task.level, "desired");
+  if (const auto planar = root.Find("planar")) {
+    task.planar = planar->Bool();
+    if (task.planar && !task.initial.X_OH) planar->Fail("a planar task needs initial.hand_pose: its pad plane is the task's plane");
+    if (task.planar && task.desired.X_OH) {
+      const PlanarResidual r = PlanarResidualOf(*task.initial.X_OH, *task.desired.X_OH);
+      if (std::abs(r.offset_m) > kPlanarOffsetTolerance_m || r.tilt_rad > kPlanarTiltTolerance_rad) {
+        planar->Fail("the change from the initial to the desired hand pose leaves the initial pad plane (" +
+                     PlanarResidualText(r) + "); `ihmbench tasks planar` derives a planar version");
+      }
+    }
+  }
   return task;
 }
 
@@ -141,6 +206,7 @@ std::string TaskToJsonText(const Task& task) {
   doc["object"] = object;
   doc["initial"] = GraspToJson(task.initial);
   doc["desired"] = GraspToJson(task.desired);
+  if (task.planar) doc["planar"] = true;
   if (!task.notes.empty()) doc["notes"] = task.notes;
   return doc.dump(2) + "\n";
 }

@@ -48,6 +48,10 @@ struct Task {
   GraspSpec initial;
   GraspSpec desired;
   std::string notes;
+  // A planar (SE(2)) task: its change lies in the pad plane of H_i (through the hand origin,
+  // normal to the closing axis z): a turn about z and a shift across it. The box2d engine runs
+  // these only; docs/planar.md.
+  bool planar = false;
 
   // Where the task was read from; relative paths inside it resolve against its folder.
   std::filesystem::path file;
@@ -62,6 +66,23 @@ struct Task {
 Task ReadTask(const std::filesystem::path& file);
 // The same from text already in memory; `file` names it and anchors relative paths.
 Task ParseTask(const std::string& text, const std::filesystem::path& file);
+
+// How far a change of the hand from H_i to H_d leaves H_i's pad plane: the shift along the
+// closing axis z (m, signed) and the tilt of the turn away from a turn about z (rad).
+struct PlanarResidual {
+  double offset_m = 0.0;
+  double tilt_rad = 0.0;
+};
+PlanarResidual PlanarResidualOf(const Pose& X_OH_i, const Pose& X_OH_d);
+// What a planar task may leave out of the plane: numerical noise, no more.
+inline constexpr double kPlanarOffsetTolerance_m = 0.0005;
+inline constexpr double kPlanarTiltTolerance_rad = 0.5 * 3.14159265358979323846 / 180.0;
+
+// The planar version of a task whose change lies in H_i's pad plane within max_offset_m and
+// max_tilt_rad: H_d projected onto the plane (its desired contacts moved with it), planar set,
+// named "planar/<name>". Throws InputError naming the task file and "desired.hand_pose" when the
+// change leaves the plane by more, or the task has no H_i or H_d.
+Task PlanarVersion(const Task& task, double max_offset_m, double max_tilt_rad);
 
 // Writes `task` to `file` in the shape of formats/task.example.json (2-space indent).
 void WriteTask(const Task& task, const std::filesystem::path& file);

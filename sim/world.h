@@ -84,4 +84,12 @@ class World {
   virtual const fixtures::GripperModel& gripper(int hand) const = 0;
 };
 
+// The bodies every engine builds from `spec`, with their roles and shapes, in the order the log
+// header lists them: the object, each hand's palm and fingers ("hand<k>/palm", "/finger_left",
+// "/finger_right"), the fixtures.
+std::vector<LogBody> WorldBodies(const WorldSpec& spec);
+std::string HandName(int hand);  // "hand0"
+// A finger box's pose in the hand frame at pad distance width_m: finger 0 (left) on −z, 1 on +z.
+Pose X_HFinger(const fixtures::GripperModel& model, int side, double width_m);
+
 }  // namespace ihm::sim

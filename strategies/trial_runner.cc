@@ -22,6 +22,27 @@ Pose SetupNoise(std::mt19937_64& rng, double sigma_position_m, double sigma_rota
   return Pose(dp * sigma_position_m, Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis.normalized())));
 }
 
+// The same draw, kept in the pad plane of the hand (its x-y plane): a planar task's setup error
+// is an SE(2) one, so that both engines start the same planar trial.
+Pose PlanarSetupNoise(const Pose& noise) {
+  const Eigen::Quaterniond& q = noise.rotation();
+  const double theta = 2.0 * std::atan2(q.z(), q.w());
+  return Pose(Eigen::Vector3d(noise.translation().x(), noise.translation().y(), 0.0),
+              Eigen::Quaterniond(Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitZ())));
+}
+
+// Where a planar trial's object goes: the scene's placement turned about the hand's origin so that
+// the hand's closing axis lies along the world's ±y (the nearer one). The task's plane is then the
+// scene's x–z plane, vertical, where a planar scene's fixtures stand across it.
+Pose PlanarPlacement(const Pose& X_WO_scene, const Pose& X_OH_i) {
+  const Pose X_WH = X_WO_scene * X_OH_i;
+  const Eigen::Vector3d z = X_WH.rotation() * Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d target(0.0, z.y() >= 0.0 ? 1.0 : -1.0, 0.0);
+  const Eigen::Quaterniond turn = Eigen::Quaterniond::FromTwoVectors(z, target);
+  const Pose X_WH_planar(X_WH.translation(), (turn * X_WH.rotation()).normalized());
+  return X_WH_planar * X_OH_i.inverse();
+}
+
 std::string FormatMm(double m) {
   char text[32];
   std::snprintf(text, sizeof text, "%.1f mm", m * 1000.0);
@@ -67,16 +88,23 @@ TrialRecord RunTrial(const Task& task, const Scene& scene, Strategy& strategy, c
   }
   std::mt19937_64 rng(static_cast<std::uint64_t>(options.seed) * 1000003ull + static_cast<std::uint64_t>(options.trial));
 
+  if (scene.engine == Engine::kBox2d && !task.planar) {
+    throw InputError(task.file.string(), "planar",
+                     "the box2d engine runs planar tasks only (\"planar\": true); `ihmbench tasks planar --task " + task.name +
+                         "` derives one when the change lies in the pad plane");
+  }
+  const Pose X_WO_setup = task.planar ? PlanarPlacement(scene.X_WO_setup, *task.initial.X_OH) : scene.X_WO_setup;
   sim::WorldSpec spec;
   spec.physics = scene.physics;
-  spec.object = sim::ObjectFromTask(task, scene.X_WO_setup, meshes);
+  spec.object = sim::ObjectFromTask(task, X_WO_setup, meshes);
   spec.fixtures = scene.fixtures;
-  const Pose noise = SetupNoise(rng, options.setup_noise_position_m, options.setup_noise_orientation_rad);
+  Pose noise = SetupNoise(rng, options.setup_noise_position_m, options.setup_noise_orientation_rad);
+  if (task.planar) noise = PlanarSetupNoise(noise);
   for (std::size_t k = 0; k < scene.grippers.size(); ++k) {
     sim::HandSpec hand;
     hand.model = fixtures::GripperFromSpec(scene.grippers[k], scene.file.string(), "grippers[" + std::to_string(k) + "]");
     // Hand 0 takes the task's grasp (with the setup error); the others wait at their mounts.
-    hand.X_WH = k == 0 ? scene.X_WO_setup * *task.initial.X_OH * noise : scene.grippers[k].X_WMount;
+    hand.X_WH = k == 0 ? X_WO_setup * *task.initial.X_OH * noise : scene.grippers[k].X_WMount;
     hand.initial_width_m = hand.model.max_width_m;
     if (k == 0) {
       // Open just wider than the object between the fingers, as a person placing it would: the
@@ -112,7 +140,12 @@ TrialRecord RunTrial(const Task& task, const Scene& scene, Strategy& strategy, c
     spec.hands.push_back(hand);
   }
   const double grip = options.grip_force_n.value_or(spec.hands[0].model.max_force_n);
-  std::unique_ptr<sim::World> world = make_world(spec);
+  std::unique_ptr<sim::World> world;
+  try {
+    world = make_world(spec);
+  } catch (const std::invalid_argument& e) {  // a world its engine cannot build from this setup
+    throw InputError(scene.file.string(), "engine", e.what());
+  }
 
   TrialRecord record;
   record.task = task.name;

@@ -1,6 +1,6 @@
 #include "sweep/checked_trial.h"
 
-#include "sim/bullet/bullet_world.h"
+#include "sim/world_factory.h"
 #include "strategies/strategy.h"
 
 namespace ihm::sweep {
@@ -26,7 +26,8 @@ TrialRecord RunCheckedTrial(const Task& task, const Scene& scene, const std::str
                             const nlohmann::ordered_json& params, const strategies::TrialOptions& options,
                             MeshCache& meshes, scoring::TrialScorer& scorer) {
   auto strategy = strategies::MakeStrategy(strategy_name, params, "strategy");
-  TrialRecord record = strategies::RunTrial(task, scene, *strategy, params, sim::MakeBulletWorld, options, meshes);
+  auto make_world = [&](const sim::WorldSpec& spec) { return sim::MakeWorld(scene.engine, spec); };
+  TrialRecord record = strategies::RunTrial(task, scene, *strategy, params, make_world, options, meshes);
   ApplyVerdict(rules::CheckLog(*options.log_file), &record);
   scorer.Score(task, &record, std::filesystem::current_path());
   return record;

@@ -174,21 +174,7 @@ class BulletWorld final : public World {
     return out;
   }
 
-  std::vector<LogBody> bodies() const override {
-    std::vector<LogBody> out = {{"object", BodyRole::kObject, -1, {}, {}}};
-    for (std::size_t k = 0; k < hands_.size(); ++k) {
-      const int hand = static_cast<int>(k);
-      const auto& m = hands_[k].model;
-      out.push_back({hands_[k].name + "/palm", BodyRole::kHand, hand, fixtures::PalmShape(m), {}});
-      for (const char* finger : {"/finger_left", "/finger_right"}) {
-        out.push_back({hands_[k].name + finger, BodyRole::kHand, hand, fixtures::FingerShape(m), {}});
-      }
-    }
-    for (const auto& f : spec_.fixtures) {
-      out.push_back({f.name, f.type == "floor" ? BodyRole::kGround : BodyRole::kFixture, -1, fixtures::FixtureShape(f), f.X_WF});
-    }
-    return out;
-  }
+  std::vector<LogBody> bodies() const override { return WorldBodies(spec_); }
 
   const std::vector<FixtureSpec>& fixtures() const override { return spec_.fixtures; }
   const fixtures::GripperModel& gripper(int hand) const override { return hands_.at(hand).model; }
@@ -382,7 +368,7 @@ class BulletWorld final : public World {
     const HandSpec& spec = spec_.hands[k];
     Hand h;
     h.model = spec.model;
-    h.name = "hand" + std::to_string(k);
+    h.name = HandName(k);
     h.command.X_WH = spec.X_WH;
     const auto& m = spec.model;
     auto palm_shape = std::make_unique<btBoxShape>(ToBt(m.palm_size_m / 2));
@@ -402,7 +388,7 @@ class BulletWorld final : public World {
       // Polyhedral features let SAT clip a face contact into a multi-point patch; with one
       // point per pad the object pivots freely about it.
       pad->initializePolyhedralFeatures();
-      const Pose X_HF = Pose::FromTranslation({fixtures::FingerCentreX(m), 0, sign * (half_open + m.pad_size_m.z() / 2)});
+      const Pose X_HF = X_HFinger(m, side, 2 * half_open);
       btRigidBody* finger = AddBody(std::move(pad), btScalar(m.finger_mass_kg), ToBt(spec.X_WH * X_HF),
                                     h.name + (side == 0 ? "/finger_left" : "/finger_right"), {}, true);
       finger->setFriction(btScalar(m.pad_friction));

@@ -80,7 +80,7 @@ TEST(Cli, ListsTheShippedTasks) {
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("paper/level3/033_spatula-task2"), std::string::npos);
   EXPECT_NE(r.out.find("primitives/009_gelatin_box/pivot-30"), std::string::npos);
-  EXPECT_NE(r.out.find("152 tasks"), std::string::npos);  // 104 of the paper, 48 primitives
+  EXPECT_NE(r.out.find("191 tasks"), std::string::npos);  // 104 of the paper, 48 primitives, 39 planar
 }
 
 // A pile of broken files: each gets exit 2 and exactly one line naming file and problem.
@@ -618,6 +618,82 @@ TEST(Cli, GenerateWritesTheShippedPrimitiveSuiteAgain) {
   EXPECT_EQ(compared, 48);
 }
 
+TEST(Cli, TasksPlanarWritesTheShippedPlanarTasksAgain) {
+  const fs::path out = fs::temp_directory_path() / "ihm_cli_planar";
+  fs::remove_all(out);
+  std::string tasks;
+  for (const auto& entry : fs::directory_iterator(kRoot / "scenes" / "tasks" / "primitives")) {
+    const std::string name = entry.path().filename().string();
+    if ((name.find("-pivot-") != std::string::npos || name.find("-slide-") != std::string::npos) &&
+        name != "011_banana-slide-0.04.json") {
+      tasks += " '" + entry.path().string() + "'";
+    }
+  }
+  const Result r = RunIhmbench("tasks planar --out '" + out.string() + "' --task" + tasks);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  int compared = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(kRoot / "scenes" / "tasks" / "planar")) {
+    if (entry.path().extension() != ".json") continue;
+    const fs::path mine = out / entry.path().lexically_relative(kRoot / "scenes" / "tasks" / "planar");
+    const auto from_mass = [](const std::string& text) { return text.substr(std::min(text.size(), text.find("\"mass_kg\""))); };
+    EXPECT_EQ(from_mass(ReadAll(mine)), from_mass(ReadAll(entry.path()))) << entry.path();
+    ++compared;
+  }
+  EXPECT_EQ(compared, 39);
+  // Changes that leave the pad plane have no planar version; nothing is written for them.
+  fs::remove_all(out);
+  for (const char* task : {"primitives/011_banana/slide-0.04", "primitives/009_gelatin_box/flip-180"}) {
+    const Result bad = RunIhmbench("tasks planar --out '" + out.string() + "' --task " + task);
+    EXPECT_EQ(bad.exit_code, 2) << task;
+    EXPECT_EQ(CountLines(bad.err), 1) << bad.err;
+    EXPECT_NE(bad.err.find("desired.hand_pose"), std::string::npos) << bad.err;
+  }
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(Cli, RunsPlanarTasksInBox2dAndInBullet) {
+  const fs::path dir = BrokenDir();
+  const std::string log = (dir / "planar.jsonl").string();
+  Result r = RunIhmbench("run --task planar/009_gelatin_box/pivot-30 --scene scenes/planar/open_air.json --strategy pivot --log '" +
+                         log + "' --out '" + (dir / "box2d.jsonl").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("trial 0: success"), std::string::npos) << r.out;
+  const std::string box2d = ReadAll(dir / "box2d.jsonl");
+  EXPECT_NE(box2d.find("\"engine\":\"box2d\""), std::string::npos);
+  const auto record = nlohmann::json::parse(box2d);
+  EXPECT_LT(record["metrics"]["err_or_pct"].get<double>(), 5.0);  // a 30 degree pivot made
+  // Its log checks clean, as a Bullet log does.
+  EXPECT_EQ(RunIhmbench("check '" + log + "'").exit_code, 0);
+  // The same task in Bullet, from the same scene.
+  r = RunIhmbench("run --task planar/009_gelatin_box/pivot-30 --scene scenes/planar/open_air.json --engine bullet --strategy pivot --out '" +
+                  (dir / "bullet.jsonl").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(ReadAll(dir / "bullet.jsonl").find("\"engine\":\"bullet\""), std::string::npos);
+  // A push against the table and a bimanual push, in the plane.
+  r = RunIhmbench("run --task planar/033_spatula/slide-0.03 --scene scenes/planar/table_edge.json --strategy push --out '" +
+                  (dir / "push.jsonl").string() + "'");
+  EXPECT_NE(r.out.find("trial 0: success, err_pos 0."), std::string::npos) << r.out << r.err;
+  r = RunIhmbench("run --task planar/033_spatula/slide-0.03 --scene scenes/planar/two_hands_franka.json --strategy bimanual --out '" +
+                  (dir / "bimanual.jsonl").string() + "'");
+  EXPECT_NE(r.out.find("trial 0: success, err_pos 0."), std::string::npos) << r.out << r.err;
+
+  // A task that is not planar, a task whose change leaves its plane, an unknown engine.
+  std::string text = ReadAll(kRoot / "scenes" / "tasks" / "primitives" / "009_gelatin_box-flip-180.json");
+  text.insert(text.rfind('}'), ", \"planar\": true");
+  const size_t mesh = text.find("../../../data");
+  text.replace(mesh, 13, (kRoot / "data").string());
+  std::ofstream(dir / "flip.json") << text;
+  for (const auto& [args, field] : std::vector<std::pair<std::string, std::string>>{
+           {"run --task primitives/009_gelatin_box/pivot-30 --scene scenes/planar/open_air.json", "'planar'"},
+           {"run --task '" + (dir / "flip.json").string() + "' --scene scenes/planar/open_air.json", "'planar'"},
+           {"run --task planar/009_gelatin_box/pivot-30 --scene scenes/open_air.json --engine ode", "--engine"}}) {
+    const Result bad = RunIhmbench(args + " --out '" + (dir / "bad.jsonl").string() + "'");
+    EXPECT_EQ(bad.exit_code, 2) << args << ": " << bad.err;
+    EXPECT_EQ(CountLines(bad.err), 1) << bad.err;
+    EXPECT_NE(bad.err.find(field), std::string::npos) << bad.err;
+  }
+}
+
 TEST(Cli, PlansLevelThreeTasksOnTheManipulationGraph) {
   const fs::path dir = BrokenDir();
   const std::string cache = (dir / "cache").string();
@@ -709,7 +785,7 @@ TEST(Cli, DemoRunsOnTheShippedData) {
   fs::remove_all(out);
   const Result r = RunIhmbench("demo --out '" + out.string() + "'");
   EXPECT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("Validated 152 task files"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("Validated 191 task files"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("480 trials (0 already done, 480 run"), std::string::npos) << r.out;
   for (const char* task : {"009_gelatin_box-task2", "003_cracker_box-task1", "033_spatula-task2", "010_potted_meat_can-task4"}) {
     EXPECT_NE(r.out.find(std::string("paper/level3/") + task + ": "), std::string::npos) << task;
