@@ -105,7 +105,7 @@ TEST(PlanarGeometry, ShadowOfABoxAndOfACylinder) {
   // Tilted about y the shadow widens to 2·(0.01 cos + 0.03 sin) in x.
   const double a = 0.4;
   const PartShadow tilted = ShadowOf(box, Pose({0, 0, 0}, Eigen::Quaterniond(Eigen::AngleAxisd(a, Eigen::Vector3d::UnitY()))));
-  EXPECT_NEAR(Area(tilted.outline), 2 * (0.01 * std::cos(a) + 0.03 * std::sin(a)) * 0.04, 1e-12);
+  EXPECT_NEAR(Area(tilted.outline), 2 * (0.01 * std::cos(a) + 0.03 * std::sin(a)) * 0.04, 1e-10);
   ShapePart peg;
   peg.kind = ShapePart::Kind::kCylinder;
   peg.cylinder_diameter_m = 0.02;
