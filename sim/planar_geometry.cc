@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include <Eigen/Geometry>
 
@@ -90,6 +91,23 @@ Polygon2 ShadowOfHull(const TriangleMesh& hull_P) {
   return ConvexHull2(points);
 }
 
+Polygon2 SimplifyConvex(Polygon2 polygon, double max_cut_m) {
+  while (polygon.size() > 3) {
+    std::size_t best = 0;
+    double best_cut = 1e300;
+    for (std::size_t i = 0; i < polygon.size(); ++i) {
+      const Eigen::Vector2d& a = polygon[(i + polygon.size() - 1) % polygon.size()];
+      const Eigen::Vector2d& b = polygon[(i + 1) % polygon.size()];
+      const double chord = (b - a).norm();
+      const double cut = chord > 0.0 ? Cross(a, polygon[i], b) / -chord : 0.0;
+      if (std::abs(cut) < best_cut) best_cut = std::abs(cut), best = i;
+    }
+    if (best_cut >= max_cut_m) break;
+    polygon.erase(polygon.begin() + static_cast<long>(best));
+  }
+  return polygon;
+}
+
 std::vector<Polygon2> SplitConvex(const Polygon2& polygon, int max_vertices) {
   std::vector<Polygon2> pieces;
   const int n = static_cast<int>(polygon.size());
@@ -128,13 +146,25 @@ PartShadow ShadowOf(const ShapePart& part, const Pose& X_PS) {
   return out;
 }
 
-std::optional<DepthRange> DepthAlongZ(const std::vector<TriangleMesh>& hulls_P, const Eigen::Vector2d& xy) {
+DepthField::DepthField(std::vector<TriangleMesh> hulls_P) {
+  for (auto& mesh : hulls_P) {
+    Hull hull{std::move(mesh), Eigen::Vector2d::Constant(1e300), Eigen::Vector2d::Constant(-1e300)};
+    for (const auto& v : hull.mesh.vertices) {
+      hull.low = hull.low.cwiseMin(v.head<2>());
+      hull.high = hull.high.cwiseMax(v.head<2>());
+    }
+    hulls_.push_back(std::move(hull));
+  }
+}
+
+std::optional<DepthRange> DepthField::At(const Eigen::Vector2d& xy) const {
   std::optional<DepthRange> out;
-  for (const auto& hull : hulls_P) {
-    for (const auto& f : hull.faces) {
-      const Eigen::Vector3d& a = hull.vertices[f[0]];
-      const Eigen::Vector3d& b = hull.vertices[f[1]];
-      const Eigen::Vector3d& c = hull.vertices[f[2]];
+  for (const Hull& hull : hulls_) {
+    if ((xy.array() < hull.low.array()).any() || (xy.array() > hull.high.array()).any()) continue;
+    for (const auto& f : hull.mesh.faces) {
+      const Eigen::Vector3d& a = hull.mesh.vertices[f[0]];
+      const Eigen::Vector3d& b = hull.mesh.vertices[f[1]];
+      const Eigen::Vector3d& c = hull.mesh.vertices[f[2]];
       // Barycentric coordinates of xy in the face's shadow.
       const double det = (b.x() - a.x()) * (c.y() - a.y()) - (c.x() - a.x()) * (b.y() - a.y());
       if (std::abs(det) < 1e-18) continue;
@@ -148,6 +178,94 @@ std::optional<DepthRange> DepthAlongZ(const std::vector<TriangleMesh>& hulls_P, 
     }
   }
   return out;
+}
+
+double Area(const Polygon2& polygon) {
+  double twice = 0.0;
+  for (std::size_t i = 0; i < polygon.size(); ++i) {
+    const auto& a = polygon[i];
+    const auto& b = polygon[(i + 1) % polygon.size()];
+    twice += a.x() * b.y() - a.y() * b.x();
+  }
+  return twice / 2;
+}
+
+namespace {
+
+// The part of convex `subject` inside convex `clip` (both counter-clockwise): Sutherland–Hodgman.
+Polygon2 Intersection(const Polygon2& subject, const Polygon2& clip) {
+  Polygon2 out = subject;
+  for (std::size_t e = 0; e < clip.size() && !out.empty(); ++e) {
+    const Eigen::Vector2d& p = clip[e];
+    const Eigen::Vector2d& q = clip[(e + 1) % clip.size()];
+    auto inside = [&](const Eigen::Vector2d& x) { return Cross(p, q, x) >= 0.0; };
+    Polygon2 in = std::move(out);
+    out.clear();
+    for (std::size_t i = 0; i < in.size(); ++i) {
+      const Eigen::Vector2d& a = in[i];
+      const Eigen::Vector2d& b = in[(i + 1) % in.size()];
+      if (inside(a)) out.push_back(a);
+      if (inside(a) != inside(b)) {
+        const double t = Cross(p, q, a) / (Cross(p, q, a) - Cross(p, q, b));
+        out.push_back(a + t * (b - a));
+      }
+    }
+  }
+  return out;
+}
+
+double Diameter(const Polygon2& polygon) {
+  double d = 0.0;
+  for (const auto& a : polygon) {
+    for (const auto& b : polygon) d = std::max(d, (a - b).norm());
+  }
+  return d;
+}
+
+bool BoxesMeet(const PlanarPiece& a, const PlanarPiece& b, double gap) {
+  for (int axis = 0; axis < 2; ++axis) {
+    double a_low = 1e300, a_high = -1e300, b_low = 1e300, b_high = -1e300;
+    for (const auto& p : a.outline) a_low = std::min(a_low, p[axis]), a_high = std::max(a_high, p[axis]);
+    for (const auto& p : b.outline) b_low = std::min(b_low, p[axis]), b_high = std::max(b_high, p[axis]);
+    if (a_high + gap < b_low || b_high + gap < a_low) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+std::vector<PlanarPiece> MergePieces(std::vector<PlanarPiece> pieces, double max_bridge_m) {
+  // The pair's merged piece, if it bridges nothing deeper than max_bridge_m.
+  auto merge = [&](const PlanarPiece& a, const PlanarPiece& b) -> std::optional<PlanarPiece> {
+    if (!BoxesMeet(a, b, max_bridge_m)) return std::nullopt;
+    const DepthRange depth{std::min(a.depth.low, b.depth.low), std::max(a.depth.high, b.depth.high)};
+    const double shallower = std::min(a.depth.high - a.depth.low, b.depth.high - b.depth.low);
+    if (depth.high - depth.low > shallower + 2 * max_bridge_m) return std::nullopt;
+    std::vector<Eigen::Vector2d> points = a.outline;
+    points.insert(points.end(), b.outline.begin(), b.outline.end());
+    Polygon2 hull = ConvexHull2(points);
+    if (hull.empty()) return std::nullopt;
+    const double union_area = Area(a.outline) + Area(b.outline) - std::max(0.0, Area(Intersection(a.outline, b.outline)));
+    if (Area(hull) - union_area > max_bridge_m * Diameter(hull)) return std::nullopt;
+    return PlanarPiece{std::move(hull), depth};
+  };
+  bool changed = true;
+  while (changed) {
+    changed = false;
+    for (std::size_t i = 0; i < pieces.size(); ++i) {
+      for (std::size_t j = i + 1; j < pieces.size();) {
+        if (auto merged = merge(pieces[i], pieces[j])) {
+          pieces[i] = std::move(*merged);
+          pieces.erase(pieces.begin() + static_cast<long>(j));
+          changed = true;
+          j = i + 1;  // the grown piece may now take ones it passed over
+        } else {
+          ++j;
+        }
+      }
+    }
+  }
+  return pieces;
 }
 
 }  // namespace ihm::sim

@@ -45,6 +45,11 @@ Polygon2 SectionAtZ0(const TriangleMesh& hull_P);
 // A convex polyhedron's shadow on the plane: the hull of its vertices projected along z.
 Polygon2 ShadowOfHull(const TriangleMesh& hull_P);
 
+// A convex polygon with the vertices dropped whose corner cut (the vertex's distance from the
+// chord that replaces it) is under max_cut_m, smallest first: fewer vertices, an outline at most
+// that much inside the original.
+Polygon2 SimplifyConvex(Polygon2 polygon, double max_cut_m);
+
 // A convex polygon cut into convex pieces of at most max_vertices vertices (a fan from vertex 0).
 std::vector<Polygon2> SplitConvex(const Polygon2& polygon, int max_vertices);
 
@@ -65,8 +70,31 @@ struct PartShadow {
 // points per end.
 PartShadow ShadowOf(const ShapePart& part, const Pose& X_PS);
 
-// How far a union of convex hulls (in P) spans along the line through (x, y) parallel to z;
-// empty when the line misses every hull.
-std::optional<DepthRange> DepthAlongZ(const std::vector<TriangleMesh>& hulls_P, const Eigen::Vector2d& xy);
+// A union of convex hulls (in P), ready for asking how far it spans along lines parallel to z.
+class DepthField {
+ public:
+  explicit DepthField(std::vector<TriangleMesh> hulls_P);
+  // Along the line through (x, y); empty when it misses every hull.
+  std::optional<DepthRange> At(const Eigen::Vector2d& xy) const;
+
+ private:
+  struct Hull {
+    TriangleMesh mesh;
+    Eigen::Vector2d low, high;  // its shadow's bounding box
+  };
+  std::vector<Hull> hulls_;
+};
+
+// A convex piece of a planar body: its outline and the depth it spans.
+struct PlanarPiece {
+  Polygon2 outline;
+  DepthRange depth;
+};
+double Area(const Polygon2& polygon);
+// Pieces merged two at a time where the convex hull of the pair adds no more area than a strip
+// max_bridge_m wide along its diameter (it bridges no deeper concavity) and their depths are
+// alike (the merged one no deeper than the shallower of the two plus 2 · max_bridge_m). Fewer
+// pieces, fewer contacts for Box2D to find: the spatula's 111 hulls leave a handful.
+std::vector<PlanarPiece> MergePieces(std::vector<PlanarPiece> pieces, double max_bridge_m);
 
 }  // namespace ihm::sim

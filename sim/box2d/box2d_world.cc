@@ -78,6 +78,30 @@ Eigen::Vector2d ClampNorm(const Eigen::Vector2d& v, double limit) {
   return n > limit ? v * (limit / n) : v;
 }
 
+// The object's convex pieces from its hulls (in a frame whose z is the plane's normal): each
+// hull's shadow or section with its depth, merged where that bridges less than a millimetre and
+// thinned where that cuts less than a third of one (the hulls themselves are within 1.5 mm of the
+// scan): the spatula's 111 hulls leave 65 pieces.
+std::vector<PlanarPiece> ObjectPieces(const std::vector<TriangleMesh>& hulls_A, PhysicsSettings::PlanarOutline outline) {
+  constexpr double kMaxBridge_m = 0.001;
+  constexpr double kMaxCut_m = 0.0003;
+  std::vector<PlanarPiece> pieces;
+  for (const auto& hull : hulls_A) {
+    PlanarPiece piece;
+    piece.outline = outline == PhysicsSettings::PlanarOutline::kSection ? SectionAtZ0(hull) : ShadowOfHull(hull);
+    if (piece.outline.empty()) continue;
+    piece.depth = {1e300, -1e300};
+    for (const auto& v : hull.vertices) {
+      piece.depth.low = std::min(piece.depth.low, v.z());
+      piece.depth.high = std::max(piece.depth.high, v.z());
+    }
+    pieces.push_back(std::move(piece));
+  }
+  pieces = MergePieces(std::move(pieces), kMaxBridge_m);
+  for (auto& piece : pieces) piece.outline = SimplifyConvex(std::move(piece.outline), kMaxCut_m);
+  return pieces;
+}
+
 struct Hand {
   fixtures::GripperModel model;
   std::string name;
@@ -267,25 +291,21 @@ class Box2dWorld final : public World {
     def.type = b2_dynamicBody;
     def.bullet = true;  // tossed objects must not tunnel through thin fixtures
     object_ = world_.CreateBody(&def);
+    // Pieces in the object's attitude to the plane, then placed in it.
+    const SplitPose X_PO0 = SplitInPlane(X_PO0_);
+    const Pose planar0 = X_PO0.planar.ToPose();
+    std::vector<TriangleMesh> hulls_A;
+    for (const auto& hull_O : o.hulls_O) hulls_A.push_back(Transformed(hull_O, X_PO0.attitude));
+    const std::vector<PlanarPiece> pieces = ObjectPieces(hulls_A, spec_.physics.planar_outline);
+    std::vector<TriangleMesh> hulls_P;
+    for (const auto& hull_A : hulls_A) hulls_P.push_back(Transformed(hull_A, planar0));
+    depth_field_.emplace(std::move(hulls_P));
     double area_m2 = 0.0;
-    const bool use_section = spec_.physics.planar_outline == PhysicsSettings::PlanarOutline::kSection;
-    for (const auto& hull_O : o.hulls_O) {
-      TriangleMesh hull_P = Transformed(hull_O, X_PO0_);
-      hulls_P0_.push_back(hull_P);
-      const Polygon2 outline = use_section ? SectionAtZ0(hull_P) : ShadowOfHull(hull_P);
-      if (outline.empty()) continue;
-      // Each piece is as deep as the hull it comes from.
-      FixtureTag tag{0, {1e300, -1e300}};
-      for (const auto& v : hull_P.vertices) {
-        tag.depth.low = std::min(tag.depth.low, v.z());
-        tag.depth.high = std::max(tag.depth.high, v.z());
-      }
-      for (std::size_t i = 0; i < outline.size(); ++i) {
-        const auto& a = outline[i];
-        const auto& b = outline[(i + 1) % outline.size()];
-        area_m2 += 0.5 * (a.x() * b.y() - a.y() * b.x());
-      }
-      AddOutline(object_, nullptr, outline, tag, o.friction);
+    for (const PlanarPiece& piece : pieces) {
+      Polygon2 outline;
+      for (const auto& p : piece.outline) outline.push_back((planar0 * Eigen::Vector3d(p.x(), p.y(), 0.0)).head<2>());
+      area_m2 += Area(outline);
+      AddOutline(object_, nullptr, outline, {0, piece.depth}, o.friction);
     }
     if (object_->GetFixtureList() == nullptr) {
       throw std::invalid_argument("the object has no outline in hand 0's pad plane");
@@ -382,7 +402,8 @@ class Box2dWorld final : public World {
     const PlanarPose object = PlanarOf(object_);
     const Pose X_P0P = object.ToPose().inverse();  // the object's pose at setup, from its pose now
     const Pose X_OH = X_P0P * hand.ToPose();
-    if (h.width_cache && h.width_cache->first.IsApprox(X_OH, 1e-6) &&
+    // 10 µm or 10⁻⁵ of a turn off changes the width by less than the hulls' own error.
+    if (h.width_cache && h.width_cache->first.IsApprox(X_OH, 1e-5) &&
         std::abs(h.width_cache_depth_m - h.attitude.translation().z()) < 1e-6) {
       return h.width_cache->second;
     }
@@ -393,7 +414,7 @@ class Box2dWorld final : public World {
                                           Eigen::Vector2d(half.x(), -half.y()), Eigen::Vector2d(-half.x(), -half.y())}) {
       const Eigen::Vector3d p_P = hand.ToPose() * Eigen::Vector3d(offset.x(), offset.y(), 0.0);
       const Eigen::Vector3d p_P0 = X_P0P * p_P;
-      if (const auto depth = DepthAlongZ(hulls_P0_, p_P0.head<2>())) {
+      if (const auto depth = depth_field_->At(p_P0.head<2>())) {
         width = std::max(width.value_or(0.0), 2.0 * std::max(std::abs(depth->low - mid_depth), std::abs(depth->high - mid_depth)));
       }
     }
@@ -563,7 +584,7 @@ class Box2dWorld final : public World {
   double s_;           // Box2D units per metre
   Pose X_WP_;          // the plane
   Pose X_PO0_;         // the object at setup, in the plane frame
-  std::vector<TriangleMesh> hulls_P0_;  // the object's hulls at setup, in the plane frame
+  std::optional<DepthField> depth_field_;  // the object's hulls at setup, in the plane frame
   DepthFilter filter_;
   ContactRule rule_;
   b2World world_;

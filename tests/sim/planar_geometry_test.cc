@@ -10,12 +10,6 @@
 namespace ihm::sim {
 namespace {
 
-double Area(const Polygon2& p) {
-  double a = 0.0;
-  for (std::size_t i = 0; i < p.size(); ++i) a += p[i].x() * p[(i + 1) % p.size()].y() - p[i].y() * p[(i + 1) % p.size()].x();
-  return a / 2;
-}
-
 bool IsConvexCcw(const Polygon2& p) {
   for (std::size_t i = 0; i < p.size(); ++i) {
     const Eigen::Vector2d a = p[(i + 1) % p.size()] - p[i], b = p[(i + 2) % p.size()] - p[(i + 1) % p.size()];
@@ -118,16 +112,38 @@ TEST(PlanarGeometry, ShadowOfABoxAndOfACylinder) {
 }
 
 TEST(PlanarGeometry, DepthAlongZOfAUnionOfHulls) {
-  const std::vector<TriangleMesh> hulls = {Cube(0.01, Pose()), Cube(0.01, Pose::FromTranslation({0.015, 0, 0.02}))};
-  const auto inside_one = DepthAlongZ(hulls, {-0.005, 0.0});
+  const DepthField hulls({Cube(0.01, Pose()), Cube(0.01, Pose::FromTranslation({0.015, 0, 0.02}))});
+  const auto inside_one = hulls.At({-0.005, 0.0});
   ASSERT_TRUE(inside_one);
   EXPECT_NEAR(inside_one->low, -0.01, 1e-12);
   EXPECT_NEAR(inside_one->high, 0.01, 1e-12);
-  const auto both = DepthAlongZ(hulls, {0.008, 0.002});
+  const auto both = hulls.At({0.008, 0.002});
   ASSERT_TRUE(both);
   EXPECT_NEAR(both->low, -0.01, 1e-12);
   EXPECT_NEAR(both->high, 0.03, 1e-12);
-  EXPECT_FALSE(DepthAlongZ(hulls, {0.05, 0.0}));
+  EXPECT_FALSE(hulls.At({0.05, 0.0}));
+}
+
+PlanarPiece Square(double x0, double y0, double side, DepthRange depth) {
+  return {{{x0, y0}, {x0 + side, y0}, {x0 + side, y0 + side}, {x0, y0 + side}}, depth};
+}
+
+TEST(PlanarGeometry, MergesPiecesThatMakeAConvexWholeOfLikeDepth) {
+  // Four squares in a row make one bar; a fifth on top of its middle would make a T, and stays
+  // apart; a sixth in the row but much deeper stays apart too.
+  std::vector<PlanarPiece> pieces;
+  for (int i = 0; i < 4; ++i) pieces.push_back(Square(0.01 * i, 0.0, 0.01, {-0.01, 0.01}));
+  pieces.push_back(Square(0.015, 0.01, 0.01, {-0.01, 0.01}));
+  pieces.push_back(Square(0.04, 0.0, 0.01, {-0.05, 0.05}));
+  const std::vector<PlanarPiece> merged = MergePieces(pieces, 0.0005);
+  ASSERT_EQ(merged.size(), 3u);
+  double area = 0.0;
+  for (const auto& piece : merged) {
+    EXPECT_TRUE(IsConvexCcw(piece.outline));
+    area += Area(piece.outline);
+  }
+  EXPECT_NEAR(area, 6 * 1e-4, 1e-12);
+  EXPECT_NEAR(Area(merged[0].outline), 4e-4, 1e-12);  // the bar
 }
 
 }  // namespace
