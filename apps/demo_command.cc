@@ -178,10 +178,39 @@ int RunDemo(const DemoOptions& options) {
     std::fflush(stdout);
     RunRender(video);
   }
+  // The planar mode: the same strategies on the planar versions of the pivots and slides, in Box2D.
+  const std::filesystem::path planar_dir = out_dir / "planar-sweep";
+  std::filesystem::remove_all(planar_dir);
+  SweepCommandOptions planar;
+  planar.suite_file = (root / "scenes" / "suites" / "planar.json").string();
+  planar.out_dir = planar_dir.string();
+  planar.jobs = sweep.jobs;
+  planar.logs = true;
+  std::printf("\n10. Sweeping scenes/suites/planar.json in the planar mode (Box2D; 39 planar tasks; %d jobs):\n", planar.jobs);
+  std::fflush(stdout);
+  RunSweepCommand(planar);
+  std::printf("   ");
+  ReportCommandOptions planar_report;
+  planar_report.results_files = {(planar_dir / "results.jsonl").string()};
+  planar_report.out_dir = (out_dir / "planar-report").string();
+  planar_report.task_paths = {tasks_dir.string()};
+  RunReport(planar_report);
+  for (const TrialRecord& r : ReadTrials(planar_dir / "results.jsonl")) {
+    if (r.strategy_name != "pivot" || r.outcome != Outcome::kSuccess || !r.extra.contains("sweep")) continue;
+    RenderCommandOptions video;
+    video.log_file = (planar_dir / "logs" / (r.extra["sweep"].value("id", "") + ".jsonl.gz")).string();
+    video.out_file = (out_dir / "videos" / "planar-pivot.mp4").string();
+    std::printf("   planar pivot: ");
+    std::fflush(stdout);
+    RunRender(video);
+    break;
+  }
+
   std::printf("\nOpen %s/report/index.html for the sweep's tables and box plots, %s/videos/ for a video and a "
-              "contact sheet of each strategy, %s/real-robot-report/index.html for the real-robot example; the "
-              "trials are in %s/sweep/results.jsonl, their logs in %s/sweep/logs/.\n",
-              out_dir.c_str(), out_dir.c_str(), out_dir.c_str(), out_dir.c_str(), out_dir.c_str());
+              "contact sheet of each strategy, %s/real-robot-report/index.html for the real-robot example, "
+              "%s/planar-report/index.html for the planar sweep; the trials are in %s/sweep/results.jsonl, their "
+              "logs in %s/sweep/logs/.\n",
+              out_dir.c_str(), out_dir.c_str(), out_dir.c_str(), out_dir.c_str(), out_dir.c_str(), out_dir.c_str());
   return 0;
 }
 

@@ -18,3 +18,7 @@ target_compile_definitions(sweep_bench PRIVATE IHM_SOURCE_ROOT="${IHM_SOURCE_ROO
 add_executable(planning_bench planning_bench.cc)
 target_link_libraries(planning_bench PRIVATE ihm::planning benchmark::benchmark ihm_warnings)
 target_compile_definitions(planning_bench PRIVATE IHM_SOURCE_ROOT="${IHM_SOURCE_ROOT}")
+
+add_executable(planar_bench planar_bench.cc)
+target_link_libraries(planar_bench PRIVATE ihm::sweep ihm::scoring benchmark::benchmark ihm_warnings)
+target_compile_definitions(planar_bench PRIVATE IHM_SOURCE_ROOT="${IHM_SOURCE_ROOT}")

@@ -318,7 +318,7 @@ class Box2dWorld final : public World {
       const Eigen::Vector3d n_O = X_PO0_.rotation().inverse() * Eigen::Vector3d::UnitZ();
       inertia_kg_m2 = n_O.dot(*o.inertia_O * n_O);
     } else {
-      // The section as a prism: Box2D's own mass properties at the object's density per area.
+      // The pieces as prisms: Box2D's own mass properties at the object's density per area.
       for (b2Fixture* f = object_->GetFixtureList(); f; f = f->GetNext()) f->SetDensity(float(o.mass_kg / (area_m2 * s_ * s_)));
       object_->ResetMassData();
       com_P = Eigen::Vector3d(object_->GetLocalCenter().x / s_, object_->GetLocalCenter().y / s_, 0.0);
@@ -437,8 +437,13 @@ class Box2dWorld final : public World {
       if (!ObjectInGap(h)) h.width_m = std::max(0.0, h.width_m - kCloseSpeed_m_s * dt);
       return;
     }
-    const double stop = Between(h, width_on_object) ? *width_on_object : 0.0;
-    h.width_m = std::max(stop, h.width_m - kCloseSpeed_m_s * dt);
+    if (!Between(h, width_on_object)) {
+      h.width_m = std::max(0.0, h.width_m - kCloseSpeed_m_s * dt);
+    } else if (h.grip[0] || h.width_m - *width_on_object <= kCloseSpeed_m_s * dt) {
+      h.width_m = *width_on_object;  // pressing pads stay on the faces as the object slides under them
+    } else {
+      h.width_m -= kCloseSpeed_m_s * dt;
+    }
   }
 
   // Whether the object overlaps the space between a hand's fingers, in the plane and in depth.
@@ -469,10 +474,10 @@ class Box2dWorld final : public World {
   void SetObjectBetween(Hand& h, bool between) {
     if (between == h.object_between) return;
     h.object_between = between;
-    for (std::size_t i = 1; i < h.parts.size(); ++i) {  // parts[0] is the palm
-      if (TagOf(h.parts[i])->name == h.name_index[0]) continue;
-      TagOf(h.parts[i])->holds = between;
-      h.parts[i]->Refilter();
+    for (b2Fixture* part : h.parts) {
+      if (TagOf(part)->name == h.name_index[0]) continue;  // the palm
+      TagOf(part)->holds = between;
+      part->Refilter();
     }
   }
 

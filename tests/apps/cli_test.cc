@@ -787,6 +787,9 @@ TEST(Cli, DemoRunsOnTheShippedData) {
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("Validated 191 task files"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("480 trials (0 already done, 480 run"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("1053 trials (0 already done, 1053 run"), std::string::npos) << r.out;  // the planar suite
+  EXPECT_TRUE(fs::exists(out / "planar-report" / "index.html"));
+  EXPECT_TRUE(fs::exists(out / "videos" / "planar-pivot.mp4"));
   for (const char* task : {"009_gelatin_box-task2", "003_cracker_box-task1", "033_spatula-task2", "010_potted_meat_can-task4"}) {
     EXPECT_NE(r.out.find(std::string("paper/level3/") + task + ": "), std::string::npos) << task;
   }

@@ -116,6 +116,15 @@ const Malformed kMalformed[] = {
     {"zero radius", [](std::string t) { return Replace(t, "\"radius_m\": 0.01", "\"radius_m\": 0"); },
      "field 'initial.contact_region.around_contacts.radius_m': must be > 0"},
     {"top level array", [](std::string) { return std::string("[1, 2]"); }, "expected a JSON object at top level"},
+    {"planar not a boolean", [](std::string t) { return Replace(t, "\"level\": 3", "\"level\": 3, \"planar\": \"yes\""); },
+     "field 'planar': expected true or false"},
+    {"planar with a change out of the plane",
+     [](std::string t) {
+       // The example's turn is about the closing axis; about the approach axis it leaves the plane.
+       t = Replace(t, "0.643,\n        0.0,\n        0.0,\n        0.766", "0.643,\n        0.766,\n        0.0,\n        0.0");
+       return Replace(t, "\"level\": 3", "\"level\": 3, \"planar\": true");
+     },
+     "field 'planar': the change from the initial to the desired hand pose leaves the initial pad plane"},
 };
 
 class TaskMalformed : public ::testing::TestWithParam<Malformed> {};
@@ -130,6 +139,49 @@ TEST_P(TaskMalformed, IsRejectedWithFileFieldAndValue) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllCases, TaskMalformed, ::testing::ValuesIn(kMalformed));
+
+const fs::path kPrimitives = kRoot / "scenes" / "tasks" / "primitives";
+
+TEST(PlanarTask, ASlideProjectedOntoThePadPlane) {
+  const Task slide = ReadTask(kPrimitives / "011_banana-slide-0.02.json");
+  EXPECT_FALSE(slide.planar);
+  const Task planar = PlanarVersion(slide, 0.002, 0.035);
+  EXPECT_TRUE(planar.planar);
+  EXPECT_EQ(planar.name, "planar/011_banana/slide-0.02");
+  const PlanarResidual r = PlanarResidualOf(*planar.initial.X_OH, *planar.desired.X_OH);
+  EXPECT_NEAR(r.offset_m, 0.0, 1e-12);
+  EXPECT_NEAR(r.tilt_rad, 0.0, 1e-7);
+  // The projection moves H_d by what the change had out of the plane, and the contacts with it.
+  const Pose moved = *planar.desired.X_OH * slide.desired.X_OH->inverse();
+  EXPECT_LT(moved.translation().norm(), 0.002);
+  for (std::size_t i = 0; i < slide.desired.contacts_O.size(); ++i) {
+    EXPECT_TRUE((moved * slide.desired.contacts_O[i]).isApprox(planar.desired.contacts_O[i], 1e-12));
+  }
+  // It reads back as a planar task.
+  const Task again = ParseTask(TaskToJsonText(planar), kPrimitives / "again.json");
+  EXPECT_TRUE(again.planar);
+  EXPECT_TRUE(again.desired.X_OH->IsApprox(*planar.desired.X_OH, 1e-12));
+}
+
+TEST(PlanarTask, AChangeOutOfThePlaneHasNoPlanarVersion) {
+  const Task flip = ReadTask(kPrimitives / "009_gelatin_box-flip-180.json");
+  const std::string message = InputErrorOf([&] { PlanarVersion(flip, 0.002, 0.035); });
+  EXPECT_NE(message.find("field 'desired.hand_pose': the change leaves the initial pad plane"), std::string::npos) << message;
+  // Within the bounds only: the banana's 4 cm slide leaves the plane by 2.2 mm.
+  const Task slide = ReadTask(kPrimitives / "011_banana-slide-0.04.json");
+  EXPECT_THROW(PlanarVersion(slide, 0.002, 0.035), InputError);
+  EXPECT_TRUE(PlanarVersion(slide, 0.003, 0.035).planar);
+}
+
+TEST(PlanarTask, TheResidualOfATurnAboutAnotherAxis) {
+  const Pose X_OH_i = Pose::FromTranslation({0.01, 0.0, 0.0});
+  const double tilt = 0.1;
+  const Pose T(Eigen::Vector3d(0.0, 0.0, 0.004), Eigen::Quaterniond(Eigen::AngleAxisd(tilt, Eigen::Vector3d::UnitX())) *
+                                                      Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ())));
+  const PlanarResidual r = PlanarResidualOf(X_OH_i, X_OH_i * T);
+  EXPECT_NEAR(r.offset_m, 0.004, 1e-12);
+  EXPECT_NEAR(r.tilt_rad, tilt, 1e-12);
+}
 
 TEST(TaskAssets, MissingAndEmptyMeshesAreNamedWithTheTaskField) {
   const fs::path dir = fs::temp_directory_path() / "ihm_task_assets_test";
