@@ -114,7 +114,9 @@ struct Hand {
   HandCommand command;
   std::optional<PlanarPose> previous_target;
   Wrench wrench;
-  b2FrictionJoint* grip[2] = {nullptr, nullptr};  // the pads' hold on the object, left and right
+  // Both pads' hold on the object: they press at the same point of the plane, so one joint
+  // carries the friction of the two (half the solver's work of a joint each).
+  b2FrictionJoint* grip = nullptr;
   int name_index[3] = {0, 0, 0};                  // palm, finger_left, finger_right
   // The last WidthOnObject: the hand's planar pose on the object at setup, and the width there.
   std::optional<std::pair<Pose, std::optional<double>>> width_cache;
@@ -216,7 +218,7 @@ class Box2dWorld final : public World {
       const Hand& h = hands_[k];
       const Pose X_WH = hand_pose(static_cast<int>(k));
       for (int side = 0; side < 2; ++side) {
-        if (!h.grip[side]) continue;
+        if (!h.grip) continue;
         const double sign = side == 0 ? -1.0 : 1.0;
         LogContact lc;
         lc.a = names_[h.name_index[1 + side]];
@@ -439,7 +441,7 @@ class Box2dWorld final : public World {
     }
     if (!Between(h, width_on_object)) {
       h.width_m = std::max(0.0, h.width_m - kCloseSpeed_m_s * dt);
-    } else if (h.grip[0] || h.width_m - *width_on_object <= kCloseSpeed_m_s * dt) {
+    } else if (h.grip || h.width_m - *width_on_object <= kCloseSpeed_m_s * dt) {
       h.width_m = *width_on_object;  // pressing pads stay on the faces as the object slides under them
     } else {
       h.width_m -= kCloseSpeed_m_s * dt;
@@ -482,14 +484,12 @@ class Box2dWorld final : public World {
   }
 
   void ReleaseGrip(Hand& h) {
-    for (auto*& joint : h.grip) {
-      if (joint) world_.DestroyJoint(joint);
-      joint = nullptr;
-    }
+    if (h.grip) world_.DestroyJoint(h.grip);
+    h.grip = nullptr;
   }
 
-  // A closed pad holds the object by friction: a friction joint at the pad's centre, its force
-  // limited to μ·F and its torque to μ·F times the pad patch's mean radius.
+  // Closed pads hold the object by friction: a friction joint at the pads' centre, its force
+  // limited to 2·μ·F (two pads) and its torque to that times the pad patch's mean radius.
   void UpdateGrip(Hand& h, const std::optional<double>& on_object) {
     const double force = std::clamp(h.command.grip_force_n, 0.0, h.model.max_force_n);
     const bool holding = Between(h, on_object) && h.width_m <= *on_object + 1e-6;
@@ -497,20 +497,15 @@ class Box2dWorld final : public World {
     const double mu = h.model.pad_friction * spec_.object.friction;
     const double patch_radius_m = 2.0 / 3.0 * std::sqrt(h.model.pad_size_m.x() * h.model.pad_size_m.y() / M_PI);
     const b2Vec2 anchor = h.body->GetPosition();
-    for (auto*& joint : h.grip) {
-      if (joint && b2Distance(joint->GetAnchorB(), anchor) > kReanchor_m * s_) {
-        world_.DestroyJoint(joint);
-        joint = nullptr;
-      }
-      if (!joint) {
-        b2FrictionJointDef def;
-        def.Initialize(h.body, object_, anchor);
-        def.collideConnected = true;  // the palm still meets the object
-        joint = static_cast<b2FrictionJoint*>(world_.CreateJoint(&def));
-      }
-      joint->SetMaxForce(float(mu * force * s_));
-      joint->SetMaxTorque(float(mu * force * patch_radius_m * s_ * s_));
+    if (h.grip && b2Distance(h.grip->GetAnchorB(), anchor) > kReanchor_m * s_) ReleaseGrip(h);
+    if (!h.grip) {
+      b2FrictionJointDef def;
+      def.Initialize(h.body, object_, anchor);
+      def.collideConnected = true;  // the palm still meets the object
+      h.grip = static_cast<b2FrictionJoint*>(world_.CreateJoint(&def));
     }
+    h.grip->SetMaxForce(float(2.0 * mu * force * s_));
+    h.grip->SetMaxTorque(float(2.0 * mu * force * patch_radius_m * s_ * s_));
   }
 
   // The wrist, as in the Bullet world: a critically damped PD on the hand's planar pose with the
