@@ -130,6 +130,7 @@ struct SweepCommandOptions {
   int jobs = 1;
   std::string shard;                // K/N
   bool logs = false;                // keep each trial's log, gzip-compressed
+  std::string engine;               // bullet or box2d for every scene; empty: each scene's
 };
 int RunSweepCommand(const SweepCommandOptions& options);
 

@@ -27,6 +27,28 @@ Span SpanOf(const std::vector<double>& values) {
   return {*lo, *hi, std::accumulate(values.begin(), values.end(), 0.0) / values.size()};
 }
 
+// A fresh sweep of a shipped suite into `sweep_dir`, with logs, on every core (the sweep is
+// deterministic, so a rerun gives the same results).
+void SweepShippedSuite(const std::filesystem::path& root, const std::string& suite, const std::filesystem::path& sweep_dir) {
+  std::filesystem::remove_all(sweep_dir);
+  SweepCommandOptions sweep;
+  sweep.suite_file = (root / "scenes" / "suites" / suite).string();
+  sweep.out_dir = sweep_dir.string();
+  sweep.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  sweep.logs = true;
+  std::fflush(stdout);
+  RunSweepCommand(sweep);
+}
+
+void ReportSweep(const std::filesystem::path& sweep_dir, const std::filesystem::path& report_dir,
+                 const std::filesystem::path& tasks_dir) {
+  ReportCommandOptions report;
+  report.results_files = {(sweep_dir / "results.jsonl").string()};
+  report.out_dir = report_dir.string();
+  report.task_paths = {tasks_dir.string()};
+  RunReport(report);
+}
+
 }  // namespace
 
 // The main job: validate and summarise the shipped tasks, score the real-robot example, plan the
@@ -137,25 +159,15 @@ int RunDemo(const DemoOptions& options) {
     RunPlan(plan);
   }
 
-  // Every strategy on the demo suite, in parallel; a fresh sweep each time (it is deterministic).
+  // Every strategy on the demo suite, in parallel.
   const std::filesystem::path out_dir = options.out_dir;
   const std::filesystem::path sweep_dir = out_dir / "sweep";
-  std::filesystem::remove_all(sweep_dir);
-  SweepCommandOptions sweep;
-  sweep.suite_file = (root / "scenes" / "suites" / "demo.json").string();
-  sweep.out_dir = sweep_dir.string();
-  sweep.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  sweep.logs = true;
-  std::printf("\n7. Sweeping scenes/suites/demo.json (Bullet; YuMi and Franka grippers; %d jobs):\n", sweep.jobs);
-  std::fflush(stdout);
-  RunSweepCommand(sweep);
+  const unsigned jobs = std::max(1u, std::thread::hardware_concurrency());
+  std::printf("\n7. Sweeping scenes/suites/demo.json (Bullet; YuMi and Franka grippers; %u jobs):\n", jobs);
+  SweepShippedSuite(root, "demo.json", sweep_dir);
 
   std::printf("\n8. The report of the sweep:\n   ");
-  ReportCommandOptions sweep_report;
-  sweep_report.results_files = {(sweep_dir / "results.jsonl").string()};
-  sweep_report.out_dir = (out_dir / "report").string();
-  sweep_report.task_paths = {tasks_dir.string()};
-  RunReport(sweep_report);
+  ReportSweep(sweep_dir, out_dir / "report", tasks_dir);
 
   // One video per strategy: its first successful trial, else its first trial with a log.
   std::printf("\n9. A video of each strategy (from the sweep's kept logs):\n");
@@ -178,23 +190,13 @@ int RunDemo(const DemoOptions& options) {
     std::fflush(stdout);
     RunRender(video);
   }
+
   // The planar mode: the same strategies on the planar versions of the pivots and slides, in Box2D.
   const std::filesystem::path planar_dir = out_dir / "planar-sweep";
-  std::filesystem::remove_all(planar_dir);
-  SweepCommandOptions planar;
-  planar.suite_file = (root / "scenes" / "suites" / "planar.json").string();
-  planar.out_dir = planar_dir.string();
-  planar.jobs = sweep.jobs;
-  planar.logs = true;
-  std::printf("\n10. Sweeping scenes/suites/planar.json in the planar mode (Box2D; 39 planar tasks; %d jobs):\n", planar.jobs);
-  std::fflush(stdout);
-  RunSweepCommand(planar);
+  std::printf("\n10. Sweeping scenes/suites/planar.json in the planar mode (Box2D; 39 planar tasks; %u jobs):\n", jobs);
+  SweepShippedSuite(root, "planar.json", planar_dir);
   std::printf("   ");
-  ReportCommandOptions planar_report;
-  planar_report.results_files = {(planar_dir / "results.jsonl").string()};
-  planar_report.out_dir = (out_dir / "planar-report").string();
-  planar_report.task_paths = {tasks_dir.string()};
-  RunReport(planar_report);
+  ReportSweep(planar_dir, out_dir / "planar-report", tasks_dir);
   for (const TrialRecord& r : ReadTrials(planar_dir / "results.jsonl")) {
     if (r.strategy_name != "pivot" || r.outcome != Outcome::kSuccess || !r.extra.contains("sweep")) continue;
     RenderCommandOptions video;

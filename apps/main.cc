@@ -142,6 +142,7 @@ int main(int argc, char** argv) {
   sweep_cmd->add_option("--jobs", sweep.jobs, "Worker threads")->capture_default_str();
   sweep_cmd->add_option("--shard", sweep.shard, "K/N: run the K-th of N deterministic shares (for a cluster)");
   sweep_cmd->add_flag("--logs", sweep.logs, "Keep each trial's log as logs/<id>.jsonl.gz");
+  sweep_cmd->add_option("--engine", sweep.engine, "bullet or box2d for every scene of the suite (default: each scene's)");
 
   MergeCommandOptions merge;
   CLI::App* merge_cmd = app.add_subcommand("merge", "Combine the shards of one sweep into one result set");

@@ -17,6 +17,7 @@ Manifest MakeManifest(const SweepPlan& plan, const std::filesystem::path& suite_
   m.suite_file = std::filesystem::absolute(suite_file).lexically_normal();
   m.strategies = options.strategies;
   m.trials = options.trials;
+  if (options.engine) m.engine = EngineName(*options.engine);
   m.vary = vary_texts;
   m.shard_index = options.shard_index;
   m.shard_count = options.shard_count;
@@ -34,6 +35,7 @@ void WriteManifest(const Manifest& m, const std::filesystem::path& file) {
   j["suite"] = m.suite_file.string();
   j["strategies"] = m.strategies;
   if (m.trials) j["trials"] = *m.trials;
+  if (m.engine) j["engine"] = *m.engine;
   j["vary"] = m.vary;
   j["shard"] = std::to_string(m.shard_index) + "/" + std::to_string(m.shard_count);
   j["keep_logs"] = m.keep_logs;
@@ -65,6 +67,10 @@ Manifest ReadManifest(const std::filesystem::path& file) {
   m.suite_file = root.At("suite").NonEmptyString();
   for (const auto& s : root.At("strategies").Elements()) m.strategies.push_back(s.NonEmptyString());
   if (const auto trials = root.Find("trials")) m.trials = trials->Int();
+  if (const auto engine = root.Find("engine")) {
+    m.engine = engine->String();
+    if (*m.engine != "bullet" && *m.engine != "box2d") engine->Fail("unknown engine \"" + *m.engine + "\"");
+  }
   for (const auto& v : root.At("vary").Elements()) m.vary.push_back(v.NonEmptyString());
   SweepOptions shard;
   ParseShard(root.At("shard").String(), &shard);
@@ -83,6 +89,7 @@ SweepOptions OptionsOf(const Manifest& m) {
   SweepOptions o;
   o.strategies = m.strategies;
   o.trials = m.trials;
+  if (m.engine) o.engine = *m.engine == "bullet" ? Engine::kBullet : Engine::kBox2d;
   for (const auto& v : m.vary) o.vary.push_back(ParseVariation(v));
   o.shard_index = m.shard_index;
   o.shard_count = m.shard_count;

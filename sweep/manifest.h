@@ -18,6 +18,7 @@ struct Manifest {
   std::filesystem::path suite_file;   // absolute
   std::vector<std::string> strategies;
   std::optional<int> trials;
+  std::optional<std::string> engine;  // --engine, when given
   std::vector<std::string> vary;      // as given
   int shard_index = 0;
   int shard_count = 1;

@@ -119,6 +119,7 @@ SweepPlan MakePlan(const Suite& suite, const SweepOptions& options, const std::m
     const std::string where = suite.file.string();
     const std::string field = "entries[" + std::to_string(e) + "]";
     Scene scene = ReadScene(entry.scene_file);
+    if (options.engine) scene.engine = *options.engine;
     hash_input("scene", entry.scene_file);
     const std::filesystem::path relative = entry.scene_file.lexically_relative(root);
     if (!relative.empty() && *relative.begin() != "..") scene.file = relative;
@@ -203,6 +204,7 @@ SweepPlan MakePlan(const Suite& suite, const SweepOptions& options, const std::m
                      {"vary", vary_json},
                      {"trial", t},
                      {"seed", p.options.seed}};
+            if (options.engine) p.key["engine"] = EngineName(*options.engine);
             const std::string key_text = std::to_string(p.index) + " " + p.key.dump();
             sweep_hash.Update(key_text + "\n");
             p.id = Hex16(key_text);

@@ -31,6 +31,7 @@ struct SweepOptions {
   std::vector<std::string> strategies;  // only these (by name); empty: the suite's
   std::optional<int> trials;            // overrides the suite's
   std::vector<Variation> vary;
+  std::optional<Engine> engine;         // overrides every scene's (--engine); part of each trial's key
   int shard_index = 0;                  // --shard K/N runs the trials whose index % N == K
   int shard_count = 1;
 };

@@ -694,6 +694,29 @@ TEST(Cli, RunsPlanarTasksInBox2dAndInBullet) {
   }
 }
 
+TEST(Cli, SweepsInTheEngineNamedAndKeepsItOnResume) {
+  const fs::path dir = BrokenDir();
+  std::ofstream(dir / "suite.json") << R"({"format": "ihmbench.suite/1", "name": "planar-few", "trials": 2, "seed": 0,
+    "entries": [{"tasks": ["planar/009_gelatin_box/pivot-30"], "scene": ")" << (kRoot / "scenes" / "open_air.json").string()
+                                    << R"(", "strategies": ["pivot"]}]})";
+  const std::string out = (dir / "sweep").string();
+  Result r = RunIhmbench("sweep '" + (dir / "suite.json").string() + "' --engine box2d --out '" + out + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string results = ReadAll(dir / "sweep" / "results.jsonl");
+  EXPECT_EQ(CountLines(results), 2);
+  EXPECT_NE(results.find("\"engine\":\"box2d\""), std::string::npos) << results;
+  EXPECT_EQ(results.find("\"engine\":\"bullet\""), std::string::npos);
+  EXPECT_NE(ReadAll(dir / "sweep" / "manifest.json").find("\"engine\": \"box2d\""), std::string::npos);
+  // Resumed, it finds everything done in the engine it was begun in.
+  r = RunIhmbench("sweep --resume '" + out + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("2 already done, 0 run"), std::string::npos) << r.out;
+  r = RunIhmbench("sweep '" + (dir / "suite.json").string() + "' --engine ode --out '" + (dir / "other").string() + "'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(CountLines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("--engine"), std::string::npos) << r.err;
+}
+
 TEST(Cli, PlansLevelThreeTasksOnTheManipulationGraph) {
   const fs::path dir = BrokenDir();
   const std::string cache = (dir / "cache").string();
@@ -797,7 +820,7 @@ TEST(Cli, DemoRunsOnTheShippedData) {
   std::size_t planned = 0;
   for (std::size_t at = r.out.find("planned errors:"); at != std::string::npos; at = r.out.find("planned errors:", at + 1)) ++planned;
   EXPECT_EQ(planned, 4u) << r.out;
-  EXPECT_EQ(CountLines(ReadAll(out / "tasks.csv")), 153);
+  EXPECT_EQ(CountLines(ReadAll(out / "tasks.csv")), 192);  // a header and 191 tasks
   EXPECT_EQ(CountLines(ReadAll(out / "sweep" / "results.jsonl")), 480);
   EXPECT_TRUE(fs::exists(out / "report" / "index.html"));
   EXPECT_TRUE(fs::exists(out / "real-robot-report" / "index.html"));
