@@ -34,10 +34,12 @@ SplitPose SplitInPlane(const Pose& X_PA) {
 }
 
 std::optional<Pose> PadPlaneFrame(const Pose& X_WH, const Eigen::Vector3d& gravity_W, double tolerance_rad) {
-  if (gravity_W.norm() < 1e-9) return std::nullopt;
   const Eigen::Vector3d z = X_WH.rotation() * Eigen::Vector3d::UnitZ();
-  const Eigen::Vector3d up = -gravity_W.normalized();
-  if (std::abs(z.dot(up)) > std::sin(tolerance_rad)) return std::nullopt;
+  const bool weightless = gravity_W.norm() < 1e-9;
+  // Without gravity any direction across the closing axis will do for y: the world's z, or x.
+  Eigen::Vector3d up = weightless ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d(-gravity_W.normalized());
+  if (weightless && std::abs(z.dot(up)) > 0.9) up = Eigen::Vector3d::UnitX();
+  if (std::abs(z.dot(up)) > std::sin(tolerance_rad) && !weightless) return std::nullopt;
   const Eigen::Vector3d y = (up - z * z.dot(up)).normalized();
   Eigen::Matrix3d R;
   R.col(0) = y.cross(z);

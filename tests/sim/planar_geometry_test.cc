@@ -51,7 +51,13 @@ TEST(PlanarGeometry, PadPlaneIsVerticalWithYUp) {
   EXPECT_TRUE(X_WP->translation().isApprox(X_WH.translation()));
   // A vertical closing axis leaves no gravity in the plane.
   EXPECT_FALSE(PadPlaneFrame(Pose(), g, 1e-3));
-  EXPECT_FALSE(PadPlaneFrame(X_WH, Eigen::Vector3d::Zero(), 1e-3));
+  // Weightless, any closing axis has a plane; y is the world's z where it can be.
+  const auto weightless = PadPlaneFrame(X_WH, Eigen::Vector3d::Zero(), 1e-3);
+  ASSERT_TRUE(weightless);
+  EXPECT_TRUE((weightless->rotation() * Eigen::Vector3d::UnitY()).isApprox(Eigen::Vector3d::UnitZ(), 1e-12));
+  const auto vertical = PadPlaneFrame(Pose(), Eigen::Vector3d::Zero(), 1e-3);
+  ASSERT_TRUE(vertical);
+  EXPECT_NEAR((vertical->rotation() * Eigen::Vector3d::UnitZ()).dot(Eigen::Vector3d::UnitZ()), 1.0, 1e-12);
 }
 
 TEST(PlanarGeometry, ConvexHullDropsInnerAndCollinearPoints) {
