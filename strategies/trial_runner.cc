@@ -32,13 +32,18 @@ Pose PlanarSetupNoise(const Pose& noise) {
 }
 
 // Where a planar trial's object goes: the scene's placement turned about the hand's origin so that
-// the hand's closing axis lies along the world's ±y (the nearer one). The task's plane is then the
-// scene's x–z plane, vertical, where a planar scene's fixtures stand across it.
-Pose PlanarPlacement(const Pose& X_WO_scene, const Pose& X_OH_i) {
+// the hand's closing axis lies along the world's ±y (the nearer one), made square to gravity (the
+// world's x where gravity is along y). The task's plane is then the scene's x–z plane, vertical,
+// where a planar scene's fixtures stand across it.
+Pose PlanarPlacement(const Pose& X_WO_scene, const Pose& X_OH_i, const Eigen::Vector3d& gravity_W) {
   const Pose X_WH = X_WO_scene * X_OH_i;
   const Eigen::Vector3d z = X_WH.rotation() * Eigen::Vector3d::UnitZ();
-  const Eigen::Vector3d target(0.0, z.y() >= 0.0 ? 1.0 : -1.0, 0.0);
-  const Eigen::Quaterniond turn = Eigen::Quaterniond::FromTwoVectors(z, target);
+  const Eigen::Vector3d down = gravity_W.norm() > 1e-9 ? Eigen::Vector3d(gravity_W.normalized()) : Eigen::Vector3d::Zero();
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitY() - down * down.y();
+  if (axis.norm() < 0.1) axis = Eigen::Vector3d::UnitX() - down * down.x();
+  axis.normalize();
+  if (z.dot(axis) < 0.0) axis = -axis;
+  const Eigen::Quaterniond turn = Eigen::Quaterniond::FromTwoVectors(z, axis);
   const Pose X_WH_planar(X_WH.translation(), (turn * X_WH.rotation()).normalized());
   return X_WH_planar * X_OH_i.inverse();
 }
@@ -93,7 +98,8 @@ TrialRecord RunTrial(const Task& task, const Scene& scene, Strategy& strategy, c
                      "the box2d engine runs planar tasks only (\"planar\": true); `ihmbench tasks planar --task " + task.name +
                          "` derives one when the change lies in the pad plane");
   }
-  const Pose X_WO_setup = task.planar ? PlanarPlacement(scene.X_WO_setup, *task.initial.X_OH) : scene.X_WO_setup;
+  const Pose X_WO_setup =
+      task.planar ? PlanarPlacement(scene.X_WO_setup, *task.initial.X_OH, scene.physics.gravity_W) : scene.X_WO_setup;
   sim::WorldSpec spec;
   spec.physics = scene.physics;
   spec.object = sim::ObjectFromTask(task, X_WO_setup, meshes);
