@@ -150,6 +150,15 @@ class Box2dWorld final : public World {
   void Step() override {
     if (divergence_) return;
     const double dt = spec_.physics.dt_s;
+    // A non-finite command would reach Box2D's asserts: it ends the trial as a divergence.
+    for (std::size_t k = 0; k < hands_.size(); ++k) {
+      const HandCommand& c = hands_[k].command;
+      if (!c.X_WH.translation().allFinite() || !c.X_WH.rotation().coeffs().allFinite() || !std::isfinite(c.grip_force_n)) {
+        divergence_ = "the simulation stopped at t = " + std::to_string(time_s_) + " s: hand " + std::to_string(k) +
+                      " was commanded a non-finite pose or force";
+        return;
+      }
+    }
     for (std::size_t k = 0; k < hands_.size(); ++k) {
       Hand& h = hands_[k];
       const SplitPose target = SplitInPlane(X_WP_.inverse() * h.command.X_WH);

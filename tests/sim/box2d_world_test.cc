@@ -168,6 +168,18 @@ TEST(Box2dWorld, SolidsBesideEachOtherAlongTheNormalDoNotMeet) {
   EXPECT_FALSE(touched_behind);
 }
 
+TEST(Box2dWorld, ANonFiniteCommandEndsTheTrialInsteadOfReachingBox2d) {
+  const WorldSpec spec = PinchedBox();
+  auto world = MakeBox2dWorld(spec);
+  Pose bad = spec.hands[0].X_WH;
+  bad = Pose(Eigen::Vector3d(std::nan(""), 0.0, 0.0), bad.rotation());
+  world->Command(0, {bad, 20.0});
+  world->Step();
+  ASSERT_TRUE(world->divergence());
+  EXPECT_NE(world->divergence()->find("non-finite"), std::string::npos) << *world->divergence();
+  EXPECT_TRUE(world->object_pose().translation().allFinite());
+}
+
 TEST(Box2dWorld, NeedsAHorizontalClosingAxis) {
   WorldSpec spec = PinchedBox();
   spec.hands[0].X_WH = Pose::FromTranslation({0.5, 0, 0.3});  // closing axis vertical
