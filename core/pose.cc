@@ -57,4 +57,16 @@ double QuatDistance(const Eigen::Quaterniond& q_a, const Eigen::Quaterniond& q_b
   return std::min(minus, plus) / std::sqrt(2.0);
 }
 
+double TwistAboutZ(const Eigen::Quaterniond& q) {
+  if (std::hypot(q.w(), q.z()) < 1e-12) return 0.0;  // a half-turn swing: no twist to speak of
+  return std::remainder(2.0 * std::atan2(q.z(), q.w()), 2.0 * M_PI);
+}
+
+double SwingAngle(const Eigen::Quaterniond& q) { return 2.0 * std::acos(std::min(1.0, std::hypot(q.w(), q.z()))); }
+
+Pose InPlanePart(const Pose& X) {
+  return Pose(Eigen::Vector3d(X.translation().x(), X.translation().y(), 0.0),
+              Eigen::Quaterniond(Eigen::AngleAxisd(TwistAboutZ(X.rotation()), Eigen::Vector3d::UnitZ())));
+}
+
 }  // namespace ihm

@@ -48,4 +48,10 @@ Eigen::Quaterniond QuatFromEuler(double tx, double ty, double tz, EulerOrder ord
 // The paper's Eq. 3 without the factor 100: min(|q_a − q_b|, |q_a + q_b|) / √2, in [0, 1].
 double QuatDistance(const Eigen::Quaterniond& q_a, const Eigen::Quaterniond& q_b);
 
+// A rotation's turn about z (its twist, in (−π, π]) and the rest, its swing: q = twist · swing.
+double TwistAboutZ(const Eigen::Quaterniond& q);
+double SwingAngle(const Eigen::Quaterniond& q);  // how far the rotation tilts z (rad)
+// The part of a pose that stays in its frame's x–y plane: the twist about z and the shift in x, y.
+Pose InPlanePart(const Pose& X);
+
 }  // namespace ihm

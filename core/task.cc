@@ -3,8 +3,6 @@
 #include <cmath>
 #include <cstdio>
 
-#include <Eigen/Geometry>
-
 #include "core/input_error.h"
 #include "core/internal/json_node.h"
 #include "core/internal/text_file.h"
@@ -103,11 +101,9 @@ std::string PlanarResidualText(const PlanarResidual& r) {
 
 PlanarResidual PlanarResidualOf(const Pose& X_OH_i, const Pose& X_OH_d) {
   const Pose T_H = X_OH_i.inverse() * X_OH_d;  // the change in the initial hand frame
-  const Eigen::Quaterniond& q = T_H.rotation();
   PlanarResidual r;
   r.offset_m = T_H.translation().z();
-  // Swing-twist: the swing is the part of the turn that is not about z.
-  r.tilt_rad = 2.0 * std::acos(std::min(1.0, std::hypot(q.w(), q.z())));
+  r.tilt_rad = SwingAngle(T_H.rotation());  // the part of the turn that is not about z
   return r;
 }
 
@@ -126,12 +122,7 @@ Task PlanarVersion(const Task& task, double max_offset_m, double max_tilt_rad) {
   if (std::abs(r.offset_m) > max_offset_m || r.tilt_rad > max_tilt_rad) {
     throw InputError(file, "desired.hand_pose", "the change leaves the initial pad plane: " + PlanarResidualText(r));
   }
-  const Pose T_H = task.initial.X_OH->inverse() * *task.desired.X_OH;
-  const Eigen::Quaterniond& q = T_H.rotation();
-  const double theta = 2.0 * std::atan2(q.z(), q.w());
-  const Pose T_planar(Eigen::Vector3d(T_H.translation().x(), T_H.translation().y(), 0.0),
-                      Eigen::Quaterniond(Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitZ())));
-  const Pose X_OH_d = *task.initial.X_OH * T_planar;
+  const Pose X_OH_d = *task.initial.X_OH * InPlanePart(task.initial.X_OH->inverse() * *task.desired.X_OH);
   // The desired contacts ride with the hand onto the plane.
   const Pose moved = X_OH_d * task.desired.X_OH->inverse();
   for (auto& c : out.desired.contacts_O) c = moved * c;

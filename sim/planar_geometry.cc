@@ -20,12 +20,9 @@ Pose PlanarPose::ToPose() const {
 }
 
 SplitPose SplitInPlane(const Pose& X_PA) {
-  // Swing-twist: the twist is the rotation's part about z.
   const Eigen::Quaterniond q = X_PA.rotation();
   SplitPose out;
-  const double twist_norm = std::hypot(q.w(), q.z());
-  out.planar.theta = twist_norm < 1e-12 ? 0.0 : 2.0 * std::atan2(q.z(), q.w());
-  out.planar.theta = std::remainder(out.planar.theta, 2.0 * M_PI);
+  out.planar.theta = TwistAboutZ(q);
   out.planar.x = X_PA.translation().x();
   out.planar.y = X_PA.translation().y();
   const Eigen::Quaterniond twist(Eigen::AngleAxisd(out.planar.theta, Eigen::Vector3d::UnitZ()));

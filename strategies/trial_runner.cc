@@ -22,15 +22,6 @@ Pose SetupNoise(std::mt19937_64& rng, double sigma_position_m, double sigma_rota
   return Pose(dp * sigma_position_m, Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis.normalized())));
 }
 
-// The same draw, kept in the pad plane of the hand (its x-y plane): a planar task's setup error
-// is an SE(2) one, so that both engines start the same planar trial.
-Pose PlanarSetupNoise(const Pose& noise) {
-  const Eigen::Quaterniond& q = noise.rotation();
-  const double theta = 2.0 * std::atan2(q.z(), q.w());
-  return Pose(Eigen::Vector3d(noise.translation().x(), noise.translation().y(), 0.0),
-              Eigen::Quaterniond(Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitZ())));
-}
-
 // Where a planar trial's object goes: the scene's placement turned about the hand's origin so that
 // the hand's closing axis lies along the world's ±y (the nearer one), made square to gravity (the
 // world's x where gravity is along y). The task's plane is then the scene's x–z plane, vertical,
@@ -105,7 +96,9 @@ TrialRecord RunTrial(const Task& task, const Scene& scene, Strategy& strategy, c
   spec.object = sim::ObjectFromTask(task, X_WO_setup, meshes);
   spec.fixtures = scene.fixtures;
   Pose noise = SetupNoise(rng, options.setup_noise_position_m, options.setup_noise_orientation_rad);
-  if (task.planar) noise = PlanarSetupNoise(noise);
+  // A planar task's setup error stays in the hand's pad plane (SE(2)), so both engines start the
+  // same planar trial.
+  if (task.planar) noise = InPlanePart(noise);
   for (std::size_t k = 0; k < scene.grippers.size(); ++k) {
     sim::HandSpec hand;
     hand.model = fixtures::GripperFromSpec(scene.grippers[k], scene.file.string(), "grippers[" + std::to_string(k) + "]");

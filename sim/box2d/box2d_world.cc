@@ -118,9 +118,14 @@ struct Hand {
   // carries the friction of the two (half the solver's work of a joint each).
   b2FrictionJoint* grip = nullptr;
   int name_index[3] = {0, 0, 0};                  // palm, finger_left, finger_right
-  // The last WidthOnObject: the hand's planar pose on the object at setup, and the width there.
-  std::optional<std::pair<Pose, std::optional<double>>> width_cache;
-  double width_cache_depth_m = 0.0;
+  // The last WidthOnObject: where the hand was on the object (its planar pose in the object's
+  // setup frame, and its depth), and the width there.
+  struct WidthCache {
+    Pose X_P0H;
+    double depth_m = 0.0;
+    std::optional<double> width_m;
+  };
+  std::optional<WidthCache> width_cache;
   bool object_between = false;  // the object lies between the pads (they touch it by the grip only)
 };
 
@@ -225,9 +230,9 @@ class Box2dWorld final : public World {
     // contact at its centre on the object's face.
     for (std::size_t k = 0; k < hands_.size(); ++k) {
       const Hand& h = hands_[k];
+      if (!h.grip) continue;
       const Pose X_WH = hand_pose(static_cast<int>(k));
       for (int side = 0; side < 2; ++side) {
-        if (!h.grip) continue;
         const double sign = side == 0 ? -1.0 : 1.0;
         LogContact lc;
         lc.a = names_[h.name_index[1 + side]];
@@ -269,18 +274,14 @@ class Box2dWorld final : public World {
   void AddOutline(b2Body* body, std::vector<b2Fixture*>* into, const Polygon2& outline, const FixtureTag& tag,
                   double friction) {
     for (const Polygon2& piece : SplitConvex(outline, b2_maxPolygonVertices)) {
-      std::vector<b2Vec2> points;
+      Polygon2 welded;
       for (const auto& p : piece) {
-        const b2Vec2 q = ToB2(p);
-        if (points.empty() || (b2Distance(q, points.back()) > kWeld_m * s_ && b2Distance(q, points.front()) > kWeld_m * s_)) {
-          points.push_back(q);
-        }
+        if (welded.empty() || ((p - welded.back()).norm() > kWeld_m && (p - welded.front()).norm() > kWeld_m)) welded.push_back(p);
       }
-      if (points.size() < 3) continue;
-      double area = 0.0;
-      for (std::size_t i = 0; i < points.size(); ++i) area += b2Cross(points[i], points[(i + 1) % points.size()]);
       // Box2D replaces a degenerate polygon by a unit box: slivers are left out instead.
-      if (area / 2 < kWeld_m * kWeld_m * s_ * s_ * 4) continue;
+      if (welded.size() < 3 || Area(welded) < 4 * kWeld_m * kWeld_m) continue;
+      std::vector<b2Vec2> points;
+      for (const auto& p : welded) points.push_back(ToB2(p));
       b2PolygonShape shape;
       shape.Set(points.data(), static_cast<int32>(points.size()));
       tags_.push_back(tag);
@@ -412,14 +413,13 @@ class Box2dWorld final : public World {
     const PlanarPose hand = PlanarOf(h.body);
     const PlanarPose object = PlanarOf(object_);
     const Pose X_P0P = object.ToPose().inverse();  // the object's pose at setup, from its pose now
-    const Pose X_OH = X_P0P * hand.ToPose();
+    const Pose X_P0H = X_P0P * hand.ToPose();
+    const double mid_depth = h.attitude.translation().z();
     // 10 µm or 10⁻⁵ of a turn off changes the width by less than the hulls' own error.
-    if (h.width_cache && h.width_cache->first.IsApprox(X_OH, 1e-5) &&
-        std::abs(h.width_cache_depth_m - h.attitude.translation().z()) < 1e-6) {
-      return h.width_cache->second;
+    if (h.width_cache && h.width_cache->X_P0H.IsApprox(X_P0H, 1e-5) && std::abs(h.width_cache->depth_m - mid_depth) < 1e-6) {
+      return h.width_cache->width_m;
     }
     std::optional<double> width;
-    const double mid_depth = h.attitude.translation().z();
     const Eigen::Vector2d half(0.4 * h.model.pad_size_m.x(), 0.4 * h.model.pad_size_m.y());
     for (const Eigen::Vector2d& offset : {Eigen::Vector2d(0, 0), Eigen::Vector2d(half.x(), half.y()), Eigen::Vector2d(-half.x(), half.y()),
                                           Eigen::Vector2d(half.x(), -half.y()), Eigen::Vector2d(-half.x(), -half.y())}) {
@@ -429,8 +429,7 @@ class Box2dWorld final : public World {
         width = std::max(width.value_or(0.0), 2.0 * std::max(std::abs(depth->low - mid_depth), std::abs(depth->high - mid_depth)));
       }
     }
-    h.width_cache = {X_OH, width};
-    h.width_cache_depth_m = mid_depth;
+    h.width_cache = Hand::WidthCache{X_P0H, mid_depth, width};
     return width;
   }
 

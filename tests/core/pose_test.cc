@@ -56,4 +56,14 @@ TEST(Pose, QuatDistanceTreatsMinusQAsTheSameRotation) {
 }
 
 }  // namespace
+TEST(Pose, SplitsATurnIntoItsTwistAboutZAndItsSwing) {
+  const Eigen::Quaterniond twist(Eigen::AngleAxisd(2.5, Eigen::Vector3d::UnitZ()));
+  const Eigen::Quaterniond swing(Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 0).normalized()));
+  EXPECT_NEAR(TwistAboutZ(twist * swing), 2.5, 1e-12);
+  EXPECT_NEAR(SwingAngle(twist * swing), 0.3, 1e-12);
+  EXPECT_NEAR(TwistAboutZ(Eigen::Quaterniond(Eigen::AngleAxisd(-3.0, Eigen::Vector3d::UnitZ()))), -3.0, 1e-12);
+  const Pose in_plane = InPlanePart(Pose({0.1, 0.2, 0.3}, twist * swing));
+  EXPECT_TRUE(in_plane.IsApprox(Pose({0.1, 0.2, 0.0}, twist), 1e-12));
+}
+
 }  // namespace ihm
