@@ -52,6 +52,14 @@ int CountLines(const std::string& text) {
   return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
 }
 
+// A bad input as the CLI must answer it: exit 2 and one line on stderr, naming `expected` if given.
+void ExpectBadInput(const std::string& arguments, const std::string& expected = "") {
+  const Result bad = RunIhmbench(arguments);
+  EXPECT_EQ(bad.exit_code, 2) << arguments << ": " << bad.err;
+  EXPECT_EQ(CountLines(bad.err), 1) << arguments << ": " << bad.err;
+  EXPECT_NE(bad.err.find(expected), std::string::npos) << arguments << ": " << bad.err;
+}
+
 fs::path BrokenDir() {
   const fs::path dir = fs::temp_directory_path() / "ihm_cli_broken";
   fs::remove_all(dir);
@@ -188,9 +196,7 @@ TEST(Cli, ScoreNamesTheLineOfABadTrial) {
   EXPECT_NE(r.err.find("trials.jsonl:2: field 'task': no task named \"paper/level9/nothing\""), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir / "trials.scored.jsonl"));  // nothing half-written
   for (const char* args : {"score", "score --trials /no/such.jsonl", "report", "score --trials x --geodesic fast"}) {
-    const Result bad = RunIhmbench(args);
-    EXPECT_EQ(bad.exit_code, 2) << args;
-    EXPECT_EQ(CountLines(bad.err), 1) << args << ": " << bad.err;
+    ExpectBadInput(args);
   }
 }
 
@@ -328,9 +334,7 @@ TEST(Cli, RunsATrialInBulletChecksAndScoresIt) {
   for (const char* args : {"run --task scenes/tasks/paper/level3-009_gelatin_box-task2.json --scene scenes/open_air.json --strategy teleport",
                            "run --task scenes/tasks/paper/level3-009_gelatin_box-task2.json --scene scenes/open_air.json --strategy scripted --params '{bad'",
                            "run --task scenes/tasks/paper/level3-009_gelatin_box-task2.json --scene scenes/nowhere.json"}) {
-    const Result bad = RunIhmbench(args);
-    EXPECT_EQ(bad.exit_code, 2) << args << ": " << bad.err;
-    EXPECT_EQ(CountLines(bad.err), 1) << args << ": " << bad.err;
+    ExpectBadInput(args);
   }
 }
 
@@ -364,9 +368,7 @@ TEST(Cli, RendersLogsIntoVideosAndStills) {
                                   "--out '" + dir_s + "/x.mp4' --size big", "--out '" + dir_s + "/x.mp4' --camera nowhere",
                                   "--out '" + dir_s + "/x.mp4' --gl-platform x11", "--out '" + dir_s + "/x.mp4' --fps 0",
                                   "--out '" + dir_s + "/x.mp4' --at 1", "--out '" + dir_s + "/x.png' --task no/such/task"}) {
-    const Result bad = RunIhmbench("render tests/data/formats/log.example.jsonl " + args);
-    EXPECT_EQ(bad.exit_code, 2) << args << ": " << bad.err;
-    EXPECT_EQ(CountLines(bad.err), 1) << args << ": " << bad.err;
+    ExpectBadInput("render tests/data/formats/log.example.jsonl " + args);
   }
   // A log whose mesh is gone and whose task is unknown: the file and field, exit 2.
   std::string moved = Replace(example, "\"name\": \"object\", \"role\": \"object\"",
@@ -643,10 +645,7 @@ TEST(Cli, TasksPlanarWritesTheShippedPlanarTasksAgain) {
   // Changes that leave the pad plane have no planar version; nothing is written for them.
   fs::remove_all(out);
   for (const char* task : {"primitives/011_banana/slide-0.04", "primitives/009_gelatin_box/flip-180"}) {
-    const Result bad = RunIhmbench("tasks planar --out '" + out.string() + "' --task " + task);
-    EXPECT_EQ(bad.exit_code, 2) << task;
-    EXPECT_EQ(CountLines(bad.err), 1) << bad.err;
-    EXPECT_NE(bad.err.find("desired.hand_pose"), std::string::npos) << bad.err;
+    ExpectBadInput("tasks planar --out '" + out.string() + "' --task " + task, "desired.hand_pose");
   }
   EXPECT_FALSE(fs::exists(out));
 }
@@ -687,10 +686,7 @@ TEST(Cli, RunsPlanarTasksInBox2dAndInBullet) {
            {"run --task primitives/009_gelatin_box/pivot-30 --scene scenes/planar/open_air.json", "'planar'"},
            {"run --task '" + (dir / "flip.json").string() + "' --scene scenes/planar/open_air.json", "'planar'"},
            {"run --task planar/009_gelatin_box/pivot-30 --scene scenes/open_air.json --engine ode", "--engine"}}) {
-    const Result bad = RunIhmbench(args + " --out '" + (dir / "bad.jsonl").string() + "'");
-    EXPECT_EQ(bad.exit_code, 2) << args << ": " << bad.err;
-    EXPECT_EQ(CountLines(bad.err), 1) << bad.err;
-    EXPECT_NE(bad.err.find(field), std::string::npos) << bad.err;
+    ExpectBadInput(args + " --out '" + (dir / "bad.jsonl").string() + "'", field);
   }
 }
 
@@ -711,10 +707,7 @@ TEST(Cli, SweepsInTheEngineNamedAndKeepsItOnResume) {
   r = RunIhmbench("sweep --resume '" + out + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("2 already done, 0 run"), std::string::npos) << r.out;
-  r = RunIhmbench("sweep '" + (dir / "suite.json").string() + "' --engine ode --out '" + (dir / "other").string() + "'");
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_EQ(CountLines(r.err), 1) << r.err;
-  EXPECT_NE(r.err.find("--engine"), std::string::npos) << r.err;
+  ExpectBadInput("sweep '" + (dir / "suite.json").string() + "' --engine ode --out '" + (dir / "other").string() + "'", "--engine");
 }
 
 TEST(Cli, PlansLevelThreeTasksOnTheManipulationGraph) {
@@ -762,9 +755,7 @@ TEST(Cli, PlansLevelThreeTasksOnTheManipulationGraph) {
   EXPECT_NE(r.out.find("no plan: the initial grasp is no pinch"), std::string::npos) << r.out;
   for (const char* args : {"plan --task nowhere.json", "plan --task paper/level3/003_cracker_box-task1 --gripper claw",
                            "plan --task paper/level3/003_cracker_box-task1 --area-size-m 0"}) {
-    const Result bad = RunIhmbench(args);
-    EXPECT_EQ(bad.exit_code, 2) << args << ": " << bad.err;
-    EXPECT_EQ(CountLines(bad.err), 1) << args << ": " << bad.err;
+    ExpectBadInput(args);
   }
 }
 
@@ -797,10 +788,8 @@ TEST(Cli, RunsTheDmgStrategyAndReportsItsMoves) {
   const auto infeasible = nlohmann::json::parse(ReadAll(dir / "none.jsonl"));
   EXPECT_EQ(infeasible["outcome"], "infeasible") << infeasible.dump();
   EXPECT_NE(infeasible["cause"].get<std::string>().find("no in-hand plan"), std::string::npos) << infeasible.dump();
-  const Result bad = RunIhmbench("run --task paper/level3/009_gelatin_box-task2 --scene scenes/table_edge.json --strategy dmg "
-                                 "--params '{\"angle_steps\": 2.5}'");
-  EXPECT_EQ(bad.exit_code, 2) << bad.err;
-  EXPECT_EQ(CountLines(bad.err), 1) << bad.err;
+  ExpectBadInput("run --task paper/level3/009_gelatin_box-task2 --scene scenes/table_edge.json --strategy dmg "
+                 "--params '{\"angle_steps\": 2.5}'");
 }
 
 TEST(Cli, DemoRunsOnTheShippedData) {
