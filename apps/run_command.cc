@@ -32,12 +32,7 @@ int RunRun(const RunCommandOptions& options) {
   if (!options.video_file.empty() && std::filesystem::path(options.video_file).extension() != ".mp4") {
     throw InputError("--video", "", "expected a .mp4 file, got \"" + options.video_file + "\"");
   }
-  if (!options.engine.empty()) {
-    if (options.engine != "bullet" && options.engine != "box2d") {
-      throw InputError("--engine", "", "unknown engine \"" + options.engine + "\" (expected bullet or box2d)");
-    }
-    scene.engine = options.engine == "bullet" ? Engine::kBullet : Engine::kBox2d;
-  }
+  if (!options.engine.empty()) scene.engine = ParseEngineName(options.engine, "--engine", "");
   nlohmann::ordered_json params = nlohmann::ordered_json::object();
   if (!options.params.empty()) params = internal::ParseJson(options.params, "--params");
   strategies::MakeStrategy(options.strategy, params, "--strategy");  // a bad name or params: before any trial

@@ -78,12 +78,7 @@ int RunSweepCommand(const SweepCommandOptions& options) {
   }
   for (const auto& v : options.vary) sweep_options.vary.push_back(sweep::ParseVariation(v));
   if (!options.shard.empty()) sweep::ParseShard(options.shard, &sweep_options);
-  if (!options.engine.empty()) {
-    if (options.engine != "bullet" && options.engine != "box2d") {
-      throw InputError("--engine", "", "unknown engine \"" + options.engine + "\" (expected bullet or box2d)");
-    }
-    sweep_options.engine = options.engine == "bullet" ? Engine::kBullet : Engine::kBox2d;
-  }
+  if (!options.engine.empty()) sweep_options.engine = ParseEngineName(options.engine, "--engine", "");
 
   const fs::path out = options.out_dir;
   std::error_code ec;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <set>
 
+#include "core/input_error.h"
 #include "core/internal/json_node.h"
 #include "core/internal/text_file.h"
 
@@ -22,6 +23,18 @@ const char* EngineName(Engine engine) {
   return engine == Engine::kBullet ? "bullet" : "box2d";
 }
 
+std::optional<Engine> EngineFromName(const std::string& name) {
+  if (name == "bullet") return Engine::kBullet;
+  if (name == "box2d") return Engine::kBox2d;
+  return std::nullopt;
+}
+
+Engine ParseEngineName(const std::string& name, const std::string& file, const std::string& field) {
+  const std::optional<Engine> engine = EngineFromName(name);
+  if (!engine) throw InputError(file, field, "unknown engine \"" + name + "\" (expected bullet or box2d)");
+  return *engine;
+}
+
 Scene ParseScene(const std::string& text, const std::filesystem::path& file) {
   const std::string file_name = file.string();
   const Json doc = internal::ParseJson(text, file_name);
@@ -32,14 +45,9 @@ Scene ParseScene(const std::string& text, const std::filesystem::path& file) {
   scene.file = file;
   scene.name = root.At("name").NonEmptyString();
   const JsonNode engine = root.At("engine");
-  const std::string engine_name = engine.String();
-  if (engine_name == "bullet") {
-    scene.engine = Engine::kBullet;
-  } else if (engine_name == "box2d") {
-    scene.engine = Engine::kBox2d;
-  } else {
-    engine.Fail("unknown engine \"" + engine_name + "\" (expected bullet or box2d)");
-  }
+  const std::optional<Engine> engine_kind = EngineFromName(engine.String());
+  if (!engine_kind) engine.Fail("unknown engine \"" + engine.String() + "\" (expected bullet or box2d)");
+  scene.engine = *engine_kind;
 
   if (const auto physics = root.Find("physics")) {
     if (const auto dt = physics->Find("dt_s")) scene.physics.dt_s = dt->PositiveNumber();

@@ -15,6 +15,10 @@ inline constexpr const char* kSceneFormat = "ihmbench.scene/1";
 
 enum class Engine { kBullet, kBox2d };
 const char* EngineName(Engine engine);
+// "bullet" or "box2d"; empty for any other name.
+std::optional<Engine> EngineFromName(const std::string& name);
+// The same, or InputError naming `file` and `field`: unknown engine "<name>" (expected ...).
+Engine ParseEngineName(const std::string& name, const std::string& file, const std::string& field);
 
 // Engine settings shared by every engine adapter; defaults are the ones a scene file may omit.
 struct PhysicsSettings {

@@ -69,7 +69,7 @@ Manifest ReadManifest(const std::filesystem::path& file) {
   if (const auto trials = root.Find("trials")) m.trials = trials->Int();
   if (const auto engine = root.Find("engine")) {
     m.engine = engine->String();
-    if (*m.engine != "bullet" && *m.engine != "box2d") engine->Fail("unknown engine \"" + *m.engine + "\"");
+    if (!EngineFromName(*m.engine)) engine->Fail("unknown engine \"" + *m.engine + "\" (expected bullet or box2d)");
   }
   for (const auto& v : root.At("vary").Elements()) m.vary.push_back(v.NonEmptyString());
   SweepOptions shard;
@@ -89,7 +89,7 @@ SweepOptions OptionsOf(const Manifest& m) {
   SweepOptions o;
   o.strategies = m.strategies;
   o.trials = m.trials;
-  if (m.engine) o.engine = *m.engine == "bullet" ? Engine::kBullet : Engine::kBox2d;
+  if (m.engine) o.engine = EngineFromName(*m.engine);
   for (const auto& v : m.vary) o.vary.push_back(ParseVariation(v));
   o.shard_index = m.shard_index;
   o.shard_count = m.shard_count;
