@@ -19,19 +19,9 @@ constexpr double kDeg = M_PI / 180.0;
 constexpr double kSupportGap_m = 0.003;  // left between the hand and the support when the push is done
 
 // The box corners of the hand in its frame H at pad distance `width_m`: palm and both fingers.
-// The hand as boxes in its frame H: the palm and the two fingers closed to width_m.
-std::vector<Box> HandBoxes(const fixtures::GripperModel& m, double width_m) {
-  std::vector<Box> boxes = {{fixtures::X_HPalm(m), m.palm_size_m}};
-  const Eigen::Vector3d finger = fixtures::FingerBoxSize(m);
-  for (double side : {-1.0, 1.0}) {
-    boxes.push_back({Pose::FromTranslation({fixtures::FingerCentreX(m), 0, side * (width_m / 2 + finger.z() / 2)}), finger});
-  }
-  return boxes;
-}
-
 std::vector<Eigen::Vector3d> HandCorners(const fixtures::GripperModel& m, double width_m) {
   std::vector<Eigen::Vector3d> corners;
-  for (const Box& box : HandBoxes(m, width_m)) {
+  for (const Box& box : internal::HandBoxes(m, width_m)) {
     for (int i = 0; i < 8; ++i) {
       corners.push_back(box.X_FB * (0.5 * Eigen::Vector3d((i & 1) ? box.size_m.x() : -box.size_m.x(),
                                                           (i & 2) ? box.size_m.y() : -box.size_m.y(),
@@ -89,7 +79,7 @@ std::string PushStrategy::PlanTravel(const sim::World& world, const TriangleMesh
                                      const std::string& task_name) {
   // The load: palm, fingers and the object's box, this one aligned with the slide so that it is
   // tight along it (the object's end must come within a centimetre of the support's top).
-  std::vector<Box> load_H = HandBoxes(world.gripper(0), world.finger_width_m(0));
+  std::vector<Box> load_H = internal::HandBoxes(world.gripper(0), world.finger_width_m(0));
   Eigen::Matrix3d R_HD;
   R_HD << down_H, Eigen::Vector3d::UnitZ().cross(down_H), Eigen::Vector3d::UnitZ();
   Eigen::AlignedBox3d box_D;
@@ -185,8 +175,8 @@ std::optional<std::string> PushStrategy::Plan(const TrialContext& context) {
       // Where hand 0 ends: lowered onto the support, then pushed down by the slide.
       const Pose X_WH_end(X_WH_turned_.translation() - Eigen::Vector3d(0, 0, params_.clearance_m + slide_m_), R_WH_push);
       std::vector<Box> hand1_W;
-      for (const Box& b : HandBoxes(world.gripper(1), 0.0)) hand1_W.push_back({X_WH1_support_ * b.X_FB, b.size_m});
-      if (LoadCollides(X_WH_end, HandBoxes(gripper, world.finger_width_m(0)), hand1_W, kSupportGap_m)) {
+      for (const Box& b : internal::HandBoxes(world.gripper(1), 0.0)) hand1_W.push_back({X_WH1_support_ * b.X_FB, b.size_m});
+      if (LoadCollides(X_WH_end, internal::HandBoxes(gripper, world.finger_width_m(0)), hand1_W, kSupportGap_m)) {
         return hand_meets_support + " (hand 1's fingers)";
       }
       reachable_slide_m_ = slide_m_;

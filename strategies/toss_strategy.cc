@@ -2,11 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "core/input_error.h"
+#include "core/internal/json_node.h"
 #include "core/mesh.h"
 #include "core/mesh_io.h"
 #include "strategies/internal/motion.h"
+#include "strategies/motion_planner.h"
 #include "strategies/pivot_strategy.h"
 
 namespace ihm::strategies {
@@ -14,6 +17,56 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 const Eigen::Vector3d kGravity_W(0, 0, -9.81);
+constexpr double kOpenBudget_s = 0.08;   // planned for the pads to open before the hand backs off
+constexpr double kCloseBudget_s = 0.06;  // planned for the pads to close at the new grasp
+constexpr double kCatch_s = 0.05;        // the hand stays on the flight while the pads close
+
+// The object as boxes in its frame O: slabs of its vertices across its longest extent, so a long
+// or curved object (spatula, banana) is not one box that the open hand could never clear.
+std::vector<Box> ObjectBoxes(const TriangleMesh& mesh_O, int slabs) {
+  Eigen::AlignedBox3d all;
+  for (const auto& v : mesh_O.vertices) all.extend(v);
+  int axis = 0;
+  all.sizes().maxCoeff(&axis);
+  std::vector<Eigen::AlignedBox3d> boxes(slabs);
+  for (const auto& v : mesh_O.vertices) {
+    const double s = (v[axis] - all.min()[axis]) / std::max(all.sizes()[axis], 1e-9);
+    boxes[std::clamp(static_cast<int>(s * slabs), 0, slabs - 1)].extend(v);
+  }
+  std::vector<Box> out;
+  for (const auto& b : boxes) {
+    if (!b.isEmpty()) out.push_back({Pose::FromTranslation(b.center()), b.sizes()});
+  }
+  return out;
+}
+
+// The hand backed off along its approach axis (−x) from X_OH until it can turn freely about
+// that axis: its fingertips `clearance_m` behind every vertex of the object within reach of its
+// turning boxes, and its boxes clear of the object's; nothing if not within 30 cm.
+std::optional<Pose> BackedOff(const Pose& X_OH, const std::vector<Box>& hand_H, const TriangleMesh& mesh_O,
+                              const std::vector<Box>& object_O, double clearance_m) {
+  double reach = 0.0, front = -std::numeric_limits<double>::infinity();
+  for (const Box& b : hand_H) {
+    for (int i = 0; i < 8; ++i) {
+      const Eigen::Vector3d c = b.X_FB * (0.5 * Eigen::Vector3d((i & 1) ? b.size_m.x() : -b.size_m.x(),
+                                                                (i & 2) ? b.size_m.y() : -b.size_m.y(),
+                                                                (i & 4) ? b.size_m.z() : -b.size_m.z()));
+      reach = std::max(reach, std::hypot(c.y(), c.z()));
+      front = std::max(front, c.x());
+    }
+  }
+  double back = 0.0;
+  const Pose X_HO = X_OH.inverse();
+  for (const auto& v_O : mesh_O.vertices) {
+    const Eigen::Vector3d v = X_HO * v_O;
+    if (std::hypot(v.y(), v.z()) < reach + clearance_m) back = std::max(back, front + clearance_m - v.x());
+  }
+  for (double s = back; s <= 0.3; s += 0.002) {
+    const Pose X = X_OH * Pose::FromTranslation(Eigen::Vector3d(-s, 0, 0));
+    if (!LoadCollides(X, hand_H, object_O, clearance_m)) return X;
+  }
+  return std::nullopt;
+}
 
 }  // namespace
 
@@ -24,28 +77,124 @@ std::unique_ptr<TossStrategy> TossStrategy::FromParams(const nlohmann::ordered_j
   p.throw_s = internal::PositiveParam(params, "throw_s", p.throw_s, where);
   p.lead_s = internal::PositiveParam(params, "lead_s", p.lead_s, where);
   p.brake_s = internal::PositiveParam(params, "brake_s", p.brake_s, where);
+  if (params.is_object() && params.contains("regrasp")) {
+    if (!params.at("regrasp").is_boolean()) throw InputError(where, "params.regrasp", "must be true or false (" + params.at("regrasp").dump() + ")");
+    p.regrasp = params.at("regrasp").get<bool>();
+  }
+  p.accel_m_s2 = internal::PositiveParam(params, "accel_m_s2", p.accel_m_s2, where);
+  p.throw_accel_m_s2 = internal::PositiveParam(params, "throw_accel_m_s2", p.throw_accel_m_s2, where);
+  p.angular_accel_rad_s2 = internal::PositiveParam(params, "angular_accel_rad_s2", p.angular_accel_rad_s2, where);
+  p.clearance_m = internal::PositiveParam(params, "clearance_m", p.clearance_m, where);
+  p.max_flight_s = internal::PositiveParam(params, "max_flight_s", p.max_flight_s, where);
   return std::make_unique<TossStrategy>(p);
 }
 
 std::optional<std::string> TossStrategy::Plan(const TrialContext& context) {
   const Task& task = *context.task;
-  std::string why;
-  const std::optional<double> turn = internal::TurnAboutGraspAxis(task, &why);
-  if (!turn) return why + "; a toss spins the object about the grasp axis and keeps them";
-  const double theta = *turn;
-  if (std::abs(theta) < 10 * kDeg) return "a turn under 10 degrees is too small to toss";
-  target_turn_rad_ = -theta;  // the hand turns by θ relative to the object: the object by −θ
   com_O_ = VolumeCentroid(Transformed(LoadMesh(task.mesh_path()), task.object.X_MO.inverse()));
-  // Up and back to the release height in flight_s; spun so that it turns −θ relative to the
-  // hand (which stops turning at the release) in that time.
   X_WH_start_ = context.world->hand_pose(0);
-  throw_velocity_W_ = -kGravity_W * params_.flight_s / 2;
-  spin_axis_W_ = X_WH_start_.rotation() * Eigen::Vector3d::UnitZ();
-  spin_rad_s_ = target_turn_rad_ / params_.flight_s;
   stage_ = Stage::kThrow;
   stage_start_s_ = 0.0;
   previous_t_s_ = -1.0;
+  std::string why;
+  const std::optional<double> turn = internal::TurnAboutGraspAxis(task, &why);
+  if (!turn && !params_.regrasp) return why + "; a toss spins the object about the grasp axis and keeps them (regrasp is off)";
+  if (!turn) return PlanRegrasp(context, why);
+  regrasp_ = false;
+  const double theta = *turn;
+  if (std::abs(theta) < 10 * kDeg) return "a turn under 10 degrees is too small to toss";
+  target_turn_rad_ = -theta;  // the hand turns by θ relative to the object: the object by −θ
+  // Up and back to the release height in flight_s; spun so that it turns −θ relative to the
+  // hand (which stops turning at the release) in that time.
+  throw_s_ = params_.throw_s;
+  throw_velocity_W_ = -kGravity_W * params_.flight_s / 2;
+  spin_axis_W_ = X_WH_start_.rotation() * Eigen::Vector3d::UnitZ();
+  spin_rad_s_ = target_turn_rad_ / params_.flight_s;
   return std::nullopt;
+}
+
+std::optional<std::string> TossStrategy::PlanRegrasp(const TrialContext& context, const std::string& why_not_turn) {
+  const Task& task = *context.task;
+  const sim::World& world = *context.world;
+  std::string why_not_slide;
+  if (internal::SlideAlongPads(task, &why_not_slide)) return why_not_turn + "; a slide along the pads is pushed, not tossed";
+  const Pose X_OH_i = world.object_pose().inverse() * world.hand_pose(0);
+  const Pose& X_OH_d = *task.desired.X_OH;
+  const double turn_deg = X_OH_i.rotation().angularDistance(X_OH_d.rotation()) / kDeg;
+  if (turn_deg < 20.0) {
+    return why_not_turn + ", and turns the grasp by " + std::to_string(turn_deg) +
+           " degrees; a toss regrasps turns of 20 degrees or more";
+  }
+  const fixtures::GripperModel& gripper = world.gripper(0);
+  open_width_m_ = gripper.max_width_m;
+  const auto& contacts = task.desired.contacts_O;
+  if (contacts.size() == 2 && (contacts[1] - contacts[0]).norm() > open_width_m_ - 0.004) {
+    return "the desired grasp is " + std::to_string((contacts[1] - contacts[0]).norm() * 1000) +
+           " mm wide; the open hand, " + std::to_string(open_width_m_ * 1000) + " mm, could not catch it";
+  }
+
+  // The way round, in the object frame: back off, go round (OMPL), come in.
+  const TriangleMesh mesh_O = Transformed(LoadMesh(task.mesh_path()), task.object.X_MO.inverse());
+  const std::vector<Box> object_O = ObjectBoxes(mesh_O, 8);
+  const std::vector<Box> hand_H = internal::HandBoxes(gripper, open_width_m_);
+  const std::optional<Pose> off_i = BackedOff(X_OH_i, hand_H, mesh_O, object_O, params_.clearance_m);
+  const std::optional<Pose> off_d = BackedOff(X_OH_d, hand_H, mesh_O, object_O, params_.clearance_m);
+  if (!off_i || !off_d) return "the open hand cannot back off the object along its approach axis";
+  MotionPlanOptions options;
+  options.clearance_m = params_.clearance_m;
+  options.margin_m = 0.15;
+  options.seed = std::hash<std::string>{}(task.name);
+  // The straight turn from one backed-off pose to the other, backed off further where that
+  // clears it (the object's boxes reach past its vertices); else OMPL's way between them.
+  std::vector<Pose> way;
+  for (double extra = 0.0; extra <= 0.08 && way.empty(); extra += 0.005) {
+    const Pose a = *off_i * Pose::FromTranslation(Eigen::Vector3d(-extra, 0, 0));
+    const Pose b = *off_d * Pose::FromTranslation(Eigen::Vector3d(-extra, 0, 0));
+    if (MotionClear(a, b, hand_H, object_O, options)) way = {a, b};
+  }
+  if (way.empty()) {
+    const MotionPlan plan = PlanHandMotion(*off_i, *off_d, hand_H, object_O, options);
+    if (!plan.solved) return "no way round the object for the open hand: " + plan.why;
+    way = plan.waypoints_WH;
+  }
+  regrasp_OH_ = {X_OH_i};
+  for (const Pose& p : way) regrasp_OH_.push_back(p);
+  regrasp_OH_.push_back(X_OH_d);
+
+  // Each leg a smooth start-stop under the relative acceleration limits (a smoothstep over T
+  // peaks at 6·d/T²).
+  regrasp_leg_end_s_.clear();
+  double t = 0.0;
+  for (std::size_t k = 0; k + 1 < regrasp_OH_.size(); ++k) {
+    const double d = (regrasp_OH_[k + 1].translation() - regrasp_OH_[k].translation()).norm();
+    const double angle = regrasp_OH_[k].rotation().angularDistance(regrasp_OH_[k + 1].rotation());
+    t += std::max({0.02, std::sqrt(6 * d / params_.accel_m_s2), std::sqrt(6 * angle / params_.angular_accel_rad_s2)});
+    regrasp_leg_end_s_.push_back(t);
+  }
+  const double flight_s = kOpenBudget_s + t + kCloseBudget_s;
+  if (flight_s > params_.max_flight_s) {
+    return "the regrasp needs " + std::to_string(flight_s) + " s in flight (max_flight_s " +
+           std::to_string(params_.max_flight_s) + ")";
+  }
+  regrasp_ = true;
+  throw_velocity_W_ = -kGravity_W * flight_s / 2;
+  throw_s_ = std::max(params_.throw_s, throw_velocity_W_.norm() / params_.throw_accel_m_s2);
+  spin_axis_W_ = X_WH_start_.rotation() * Eigen::Vector3d::UnitZ();
+  spin_rad_s_ = 0.0;
+  return std::nullopt;
+}
+
+nlohmann::ordered_json TossStrategy::report() const {
+  if (!regrasp_) return nullptr;
+  nlohmann::ordered_json way = nlohmann::ordered_json::array();
+  for (std::size_t k = 0; k < regrasp_OH_.size(); ++k) {
+    way.push_back({{"X_OH", ihm::internal::PoseToJson(regrasp_OH_[k])}, {"t_s", k == 0 ? 0.0 : regrasp_leg_end_s_[k - 1]}});
+  }
+  return {{"regrasp", true},
+          {"flight_s", 2 * throw_velocity_W_.norm() / -kGravity_W.z()},
+          {"throw_speed_m_s", throw_velocity_W_.norm()},
+          {"throw_s", throw_s_},
+          {"way_round", way}};
 }
 
 Pose TossStrategy::PredictedObject(double t) const {
@@ -55,6 +204,17 @@ Pose TossStrategy::PredictedObject(double t) const {
                                                 : Eigen::Quaterniond::Identity();
   const Eigen::Quaterniond R_WO = (spin * X_WO_release_.rotation()).normalized();
   return Pose(com_W - R_WO * com_O_, R_WO);
+}
+
+Pose TossStrategy::RegraspAt(double t) const {
+  double leg_start = 0.0;
+  for (std::size_t k = 0; k < regrasp_leg_end_s_.size(); ++k) {
+    if (t < regrasp_leg_end_s_[k]) {
+      return internal::Between(regrasp_OH_[k], regrasp_OH_[k + 1], (t - leg_start) / (regrasp_leg_end_s_[k] - leg_start));
+    }
+    leg_start = regrasp_leg_end_s_[k];
+  }
+  return regrasp_OH_.back();
 }
 
 bool TossStrategy::Act(const TrialContext& context, double t_s) {
@@ -72,18 +232,19 @@ bool TossStrategy::Act(const TrialContext& context, double t_s) {
   }
   X_WO_previous_ = X_WO;
   previous_t_s_ = t_s;
+  auto command = [&](const Pose& X_WH, double grip_n) { world.Command(0, {X_WH, grip_n}); };
   // The hand on the grasp point of the predicted flight, t seconds after the release.
   auto grasp_point = [&](double t) { return PredictedObject(t) * X_HO_release_.inverse().translation(); };
 
   switch (stage_) {
     case Stage::kThrow: {
       // Speed and spin ramp up together; the object turns with the hand about the grasp axis.
-      const double s = std::min(in_stage, params_.throw_s);
-      const Eigen::Vector3d p = X_WH_start_.translation() + throw_velocity_W_ * s * s / (2 * params_.throw_s);
-      const double angle = spin_rad_s_ * s * s / (2 * params_.throw_s);
+      const double s = std::min(in_stage, throw_s_);
+      const Eigen::Vector3d p = X_WH_start_.translation() + throw_velocity_W_ * s * s / (2 * throw_s_);
+      const double angle = spin_rad_s_ * s * s / (2 * throw_s_);
       const Eigen::Quaterniond R = Eigen::Quaterniond(Eigen::AngleAxisd(angle, spin_axis_W_)) * X_WH_start_.rotation();
-      world.Command(0, {Pose(p, R.normalized()), grip});
-      if (in_stage >= params_.throw_s) {
+      command(Pose(p, R.normalized()), grip);
+      if (in_stage >= throw_s_) {
         // Release: open, and keep the state the flight is predicted from.
         X_WO_release_ = X_WO;
         X_WH_release_ = world.hand_pose(0);
@@ -92,6 +253,8 @@ bool TossStrategy::Act(const TrialContext& context, double t_s) {
         omega_W_ = omega;
         last_turn_rad_ = 0.0;
         release_t_s_ = t_s;
+        regrasp_start_s_ = -1.0;
+        if (regrasp_) regrasp_OH_.front() = X_HO_release_.inverse();
         stage_ = Stage::kFlight;
         stage_start_s_ = t_s;
       }
@@ -99,7 +262,21 @@ bool TossStrategy::Act(const TrialContext& context, double t_s) {
     }
     case Stage::kFlight: {
       const double flight = t_s - release_t_s_;
-      world.Command(0, {Pose(grasp_point(flight), X_WH_release_.rotation()), 0.0});
+      if (regrasp_) {
+        // On the object as it is seen (the hand follows its flight whatever it does), once the
+        // pads have opened, along the way round.
+        if (regrasp_start_s_ < 0 && (world.finger_width_m(0) > open_width_m_ - 0.002 || flight > 2 * kOpenBudget_s)) {
+          regrasp_start_s_ = t_s;
+        }
+        const double along = regrasp_start_s_ < 0 ? 0.0 : t_s - regrasp_start_s_;
+        command(X_WO * RegraspAt(along), 0.0);
+        if (along >= regrasp_leg_end_s_.back()) {
+          stage_ = Stage::kCatch;
+          stage_start_s_ = t_s;
+        }
+        return true;
+      }
+      command(Pose(grasp_point(flight), X_WH_release_.rotation()), 0.0);
       // Close when the observed turn in the hand, led by the pads' closing time, reaches θ.
       const double turned = PivotStrategy::TurnAboutZ(X_HO_release_, world.hand_pose(0).inverse() * X_WO);
       const double rate = dt > 0 ? (turned - last_turn_rad_) / dt : 0.0;
@@ -114,11 +291,13 @@ bool TossStrategy::Act(const TrialContext& context, double t_s) {
     case Stage::kCatch: {
       // Still along the flight while the pads close, then brake from there.
       const double flight = t_s - release_t_s_;
-      const Eigen::Vector3d p = grasp_point(flight);
-      world.Command(0, {Pose(p, X_WH_release_.rotation()), grip});
-      if (in_stage >= 0.05) {
-        catch_position_W_ = p;
-        catch_velocity_W_ = (grasp_point(flight + 0.001) - p) / 0.001;
+      const Pose X_WH = regrasp_ ? X_WO * regrasp_OH_.back() : Pose(grasp_point(flight), X_WH_release_.rotation());
+      command(X_WH, grip);
+      if (in_stage >= kCatch_s) {
+        catch_position_W_ = X_WH.translation();
+        catch_rotation_W_ = X_WH.rotation();
+        catch_velocity_W_ = regrasp_ ? Eigen::Vector3d(v_com)
+                                     : Eigen::Vector3d((grasp_point(flight + 0.001) - X_WH.translation()) / 0.001);
         stage_ = Stage::kBrake;
         stage_start_s_ = t_s;
       }
@@ -128,7 +307,7 @@ bool TossStrategy::Act(const TrialContext& context, double t_s) {
       // The velocity falls linearly to zero over brake_s.
       const double s = std::min(in_stage, params_.brake_s);
       const Eigen::Vector3d p = catch_position_W_ + catch_velocity_W_ * (s - s * s / (2 * params_.brake_s));
-      world.Command(0, {Pose(p, X_WH_release_.rotation()), grip});
+      command(Pose(p, catch_rotation_W_), grip);
       if (in_stage >= params_.brake_s + 0.3) stage_ = Stage::kDone;
       return true;
     }

@@ -1,11 +1,18 @@
 #pragma once
-// Toss and catch (the paper's rules allow free flight caught again): for a turn of the grasp
-// about its axis by θ, the hand throws the object up while spinning it about the grasp axis,
-// opens, follows the grasp point along the flight the release state predicts (ballistic centre
-// of mass, constant spin), and closes when the object has turned θ in the open hand, led by the
-// pads' closing time; then it brakes to rest for the final hold.
+// Toss and catch (the paper's rules allow free flight caught again), in two forms.
+// A turn of the grasp about its axis by θ: the hand throws the object up while spinning it about
+// the grasp axis, opens, follows the grasp point along the flight the release state predicts
+// (ballistic centre of mass, constant spin), and closes when the object has turned θ in the open
+// hand, led by the pads' closing time.
+// A flip or another large turn off the grasp axis: the hand throws the object straight up
+// without spin, opens, and regrasps it in flight: in the object's frame it backs off along its
+// approach axis until the open hand clears the object, goes round it on a path OMPL plans among
+// the object's boxes, and comes in along the new approach axis to the desired grasp, where it
+// closes. The throw is as fast as that takes.
+// Both then brake to rest for the final hold.
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -21,6 +28,13 @@ class TossStrategy final : public Strategy {
     double throw_s = 0.2;     // accelerating to the release speed and spin
     double lead_s = 0.02;     // closing starts this long before the turn is reached
     double brake_s = 0.4;     // from the catch to rest
+    // Regrasps in flight:
+    bool regrasp = true;                   // false: only turns about the grasp axis are tossed
+    double accel_m_s2 = 8.0;               // of the hand relative to the object
+    double throw_accel_m_s2 = 12.0;        // of the throw, when flight_s's throw_s is too short
+    double angular_accel_rad_s2 = 250.0;   // of the hand relative to the object
+    double clearance_m = 0.008;            // between the open hand and the object's boxes, going round
+    double max_flight_s = 1.2;             // a regrasp that needs longer is infeasible
   };
   explicit TossStrategy(Params params) : params_(params) {}
   static std::unique_ptr<TossStrategy> FromParams(const nlohmann::ordered_json& params, const std::string& where);
@@ -28,13 +42,22 @@ class TossStrategy final : public Strategy {
   std::string name() const override { return "toss"; }
   std::optional<std::string> Plan(const TrialContext& context) override;
   bool Act(const TrialContext& context, double t_s) override;
+  // For a regrasp: the planned flight, throw speed and the way round (object frame).
+  nlohmann::ordered_json report() const override;
 
  private:
   enum class Stage { kThrow, kFlight, kCatch, kBrake, kDone };
+  // Plans the regrasp of a change that is not a turn about the grasp axis (`why_not_turn` says
+  // what it is); returns why it cannot, or nothing.
+  std::optional<std::string> PlanRegrasp(const TrialContext& context, const std::string& why_not_turn);
   // Where the object is predicted t seconds after the release, from its state then.
   Pose PredictedObject(double t) const;
+  // The regrasp path's hand pose in the object frame, t seconds after it starts.
+  Pose RegraspAt(double t) const;
 
   Params params_;
+  bool regrasp_ = false;          // a regrasp in flight, not a spin about the grasp axis
+  double throw_s_ = 0.0;          // params_.throw_s, or longer for a regrasp's faster throw
   Stage stage_ = Stage::kThrow;
   double stage_start_s_ = 0.0;
   double target_turn_rad_ = 0.0;  // of the object in the hand frame, about z
@@ -51,6 +74,13 @@ class TossStrategy final : public Strategy {
   double last_turn_rad_ = 0.0;
   double release_t_s_ = 0.0;
   Eigen::Vector3d catch_position_W_ = Eigen::Vector3d::Zero(), catch_velocity_W_ = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond catch_rotation_W_ = Eigen::Quaterniond::Identity();
+  // The regrasp: the hand's way round the object (object frame, at rest at each waypoint), the
+  // time each leg ends, the open width, and when the hand set off along it.
+  std::vector<Pose> regrasp_OH_;
+  std::vector<double> regrasp_leg_end_s_;
+  double open_width_m_ = 0.0;
+  double regrasp_start_s_ = -1.0;
 };
 
 }  // namespace ihm::strategies

@@ -74,6 +74,15 @@ std::optional<Eigen::Vector3d> SlideAlongPads(const Task& task, std::string* why
   return slide_H;
 }
 
+std::vector<Box> HandBoxes(const fixtures::GripperModel& m, double width_m) {
+  std::vector<Box> boxes = {{fixtures::X_HPalm(m), m.palm_size_m}};
+  const Eigen::Vector3d finger = fixtures::FingerBoxSize(m);
+  for (double side : {-1.0, 1.0}) {
+    boxes.push_back({Pose::FromTranslation({fixtures::FingerCentreX(m), 0, side * (width_m / 2 + finger.z() / 2)}), finger});
+  }
+  return boxes;
+}
+
 double Smooth(double s) {
   s = std::clamp(s, 0.0, 1.0);
   return s * s * (3.0 - 2.0 * s);

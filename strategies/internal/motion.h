@@ -2,12 +2,15 @@
 // Small pieces the strategies share: parameter reading, hand orientations, smooth ramps.
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
 #include "core/pose.h"
 #include "core/task.h"
+#include "fixtures/gripper_model.h"
+#include "strategies/motion_planner.h"
 
 namespace ihm::strategies::internal {
 
@@ -28,6 +31,9 @@ std::optional<double> TurnAboutGraspAxis(const Task& task, std::string* why);
 // slide of the grasp along the pads (turning it by at most 2°, at most 10° off the pad plane);
 // otherwise nullopt and *why says what it is instead.
 std::optional<Eigen::Vector3d> SlideAlongPads(const Task& task, std::string* why);
+
+// The hand as boxes in its frame H: the palm and the two fingers closed to width_m.
+std::vector<Box> HandBoxes(const fixtures::GripperModel& m, double width_m);
 
 // A 0 → 1 ramp with zero speed at both ends (smoothstep), for s in [0, 1] and clamped outside.
 double Smooth(double s);

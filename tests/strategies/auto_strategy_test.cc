@@ -49,15 +49,27 @@ TEST(AutoStrategy, ComposesASequenceWhenNoSingleStrategyWill) {
   EXPECT_GT(*r.times.offline_s, 0.0);
 }
 
-TEST(AutoStrategy, SaysWhyNoneCanAttemptAFlip) {
+// A flip crosses an edge of the box: nothing in the hand does it, toss's regrasp in flight does.
+TEST(AutoStrategy, RegraspsAFlipInFlightWhenNothingInTheHandWill) {
   AutoStrategy flip;
   const TrialRecord r = RunAuto(flip, "primitives/009_gelatin_box-flip-180.json", "open_air.json");
-  EXPECT_EQ(flip.chosen(), nullptr);
+  ASSERT_NE(flip.chosen(), nullptr) << r.cause;
+  EXPECT_EQ(flip.chosen()->name(), "toss");
+  EXPECT_EQ(r.extra["strategy_report"]["report"]["regrasp"], true) << r.extra.dump();
+}
+
+// The paper's spatula task in open air: no support to push on, and its regrasp would need the
+// spatula over a second in the air.
+TEST(AutoStrategy, SaysWhyNoneCanAttemptIt) {
+  AutoStrategy none;
+  const TrialRecord r = RunAuto(none, "paper/level3-033_spatula-task2.json", "open_air.json");
+  EXPECT_EQ(none.chosen(), nullptr);
   ASSERT_TRUE(r.outcome);
   EXPECT_EQ(*r.outcome, Outcome::kInfeasible);
   for (const char* candidate : {"pivot: ", "push: ", "bimanual: ", "toss: ", "dmg: "}) {
     EXPECT_NE(r.cause.find(candidate), std::string::npos) << r.cause;
   }
+  EXPECT_NE(r.cause.find("in flight"), std::string::npos) << r.cause;
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/input_error.h"
 #include "core/log.h"
 #include "rules/rule_checker.h"
 #include "sim/bullet/bullet_world.h"
@@ -18,8 +19,8 @@ namespace fs = std::filesystem;
 const fs::path kRoot = IHM_SOURCE_ROOT;
 const fs::path kSuite = kRoot / "scenes" / "tasks" / "primitives";
 
-TrialRecord RunToss(const Task& task, const fs::path& log) {
-  auto strategy = TossStrategy::FromParams({}, "test");
+TrialRecord RunToss(const Task& task, const fs::path& log, const nlohmann::ordered_json& params = {}) {
+  auto strategy = TossStrategy::FromParams(params, "test");
   TrialOptions options;
   options.log_file = log;
   MeshCache meshes;
@@ -57,16 +58,56 @@ TEST(TossStrategy, TurnsTheGelatinBoxAQuarterTurnInFlightAndCatchesIt) {
   EXPECT_GT(flight_steps, 5);
 }
 
-TEST(TossStrategy, OnlyTurnsAboutTheGraspAxisAreTossed) {
+// Half a turn about the approach axis: the pads change sides. The hand backs off the box in
+// flight, turns and comes in again; the box touches nothing between release and catch.
+TEST(TossStrategy, FlipsTheGelatinBoxByARegraspInFlight) {
+  const fs::path log = fs::temp_directory_path() / "ihm_toss_flip.jsonl";
+  const Task task = ReadTask(kSuite / "009_gelatin_box-flip-180.json");
+  const TrialRecord r = RunToss(task, log);
+  ASSERT_TRUE(r.outcome == std::nullopt || *r.outcome == Outcome::kSuccess) << r.cause;
+  ASSERT_TRUE(r.reached);
+  EXPECT_LT((r.reached->X_OH->translation() - task.desired.X_OH->translation()).norm(), 0.005);
+  EXPECT_LT(r.reached->X_OH->rotation().angularDistance(task.desired.X_OH->rotation()), 5 * M_PI / 180);
+  ASSERT_TRUE(r.extra.contains("strategy_report")) << r.extra.dump();
+  const auto& report = r.extra["strategy_report"];
+  EXPECT_EQ(report["regrasp"], true);
+  EXPECT_LE(report["flight_s"].get<double>(), 1.2);
+
+  const rules::Verdict verdict = rules::CheckLog(log);
+  EXPECT_TRUE(verdict.violations.empty()) << verdict.violations.front().sentence;
+  std::optional<rules::AllowedEvent> toss;
+  for (const auto& a : verdict.allowed) {
+    if (a.what == "toss") toss = a;
+  }
+  ASSERT_TRUE(toss);
+  EXPECT_GT(toss->t_end_s - toss->t_start_s, 0.5);
+  LogReader reader(log);
+  LogStep step;
+  int flight_steps = 0;
+  while (reader.Next(&step)) {
+    if (step.t_s <= toss->t_start_s || step.t_s >= toss->t_end_s) continue;
+    ++flight_steps;
+    EXPECT_TRUE(step.contacts.empty()) << "a contact at t = " << step.t_s << " s, in flight";
+  }
+  EXPECT_GT(flight_steps, 30);
+}
+
+TEST(TossStrategy, SlidesAreNotTossedNorFlipsWithoutRegrasp) {
   const TrialRecord slide = RunToss(ReadTask(kSuite / "009_gelatin_box-slide-0.02.json"),
                                     fs::temp_directory_path() / "ihm_toss_slide.jsonl");
   ASSERT_TRUE(slide.outcome);
   EXPECT_EQ(*slide.outcome, Outcome::kInfeasible);
-  EXPECT_NE(slide.cause.find("keeps them"), std::string::npos) << slide.cause;
-  const TrialRecord flip = RunToss(ReadTask(kSuite / "009_gelatin_box-flip-180.json"),
-                                   fs::temp_directory_path() / "ihm_toss_flip.jsonl");
-  ASSERT_TRUE(flip.outcome);
-  EXPECT_EQ(*flip.outcome, Outcome::kInfeasible);
+  EXPECT_NE(slide.cause.find("pushed, not tossed"), std::string::npos) << slide.cause;
+  const Task flip = ReadTask(kSuite / "009_gelatin_box-flip-180.json");
+  const TrialRecord no_regrasp = RunToss(flip, fs::temp_directory_path() / "ihm_toss_flip_off.jsonl", {{"regrasp", false}});
+  ASSERT_TRUE(no_regrasp.outcome);
+  EXPECT_EQ(*no_regrasp.outcome, Outcome::kInfeasible);
+  EXPECT_NE(no_regrasp.cause.find("regrasp is off"), std::string::npos) << no_regrasp.cause;
+  const TrialRecord too_long = RunToss(flip, fs::temp_directory_path() / "ihm_toss_flip_short.jsonl", {{"max_flight_s", 0.3}});
+  ASSERT_TRUE(too_long.outcome);
+  EXPECT_EQ(*too_long.outcome, Outcome::kInfeasible);
+  EXPECT_NE(too_long.cause.find("in flight"), std::string::npos) << too_long.cause;
+  EXPECT_THROW(TossStrategy::FromParams({{"regrasp", "yes"}}, "test"), InputError);
 }
 
 }  // namespace
