@@ -99,7 +99,7 @@ int main(int argc, char** argv) {
   CLI::App* run_cmd = app.add_subcommand("run", "Run a task with a strategy in the Bullet world, N trials");
   run_cmd->add_option("--task", run.task_file, "Task file, or the name of a shipped task")->required();
   run_cmd->add_option("--scene", run.scene_file, "Scene file (e.g. scenes/open_air.json)")->required()->check(CLI::ExistingFile);
-  run_cmd->add_option("--strategy", run.strategy, "hold, scripted, pivot, push, bimanual, toss or auto")->capture_default_str();
+  run_cmd->add_option("--strategy", run.strategy, "hold, scripted, pivot, push, bimanual, toss, auto or dmg")->capture_default_str();
   run_cmd->add_option("--params", run.params, "Strategy parameters as a JSON object");
   run_cmd->add_option("--trials", run.trials, "Number of trials")->check(CLI::Range(1, 100000))->capture_default_str();
   run_cmd->add_option("--seed", run.seed, "Seed of the first trial (trial i uses seed + i)")->capture_default_str();

@@ -11,9 +11,8 @@ AutoStrategy::AutoStrategy() {
   candidates_.push_back(PivotStrategy::FromParams({}, "auto"));
   candidates_.push_back(PushStrategy::FromParams({}, "auto"));
   candidates_.push_back(PushStrategy::FromParams({}, "auto", PushStrategy::Pusher::kSecondHand));
-  candidates_.push_back(TossStrategy::FromParams({{"regrasp", false}}, "auto"));
+  candidates_.push_back(TossStrategy::FromParams({}, "auto"));
   candidates_.push_back(DmgStrategy::FromParams({}, "auto"));  // a sequence, when no single one will do
-  candidates_.push_back(TossStrategy::FromParams({}, "auto"));  // the regrasp in flight, last
 }
 
 std::optional<std::string> AutoStrategy::Plan(const TrialContext& context) {

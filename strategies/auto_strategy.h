@@ -1,12 +1,12 @@
 #pragma once
-// "auto": the first of pivot, push, bimanual and toss (its spin about the grasp axis) that can
-// attempt the task's change in this scene (each strategy's own Plan decides), with its default
-// parameters; when none can alone, dmg, which plans a sequence of them on the manipulation graph;
-// when that fails too, toss's regrasp in flight; infeasible, with every candidate's reason, when
-// nothing can. The choice depends on the task and scene only (the order is fixed: the gentler
-// and simpler first, the object in the hand before the object in the air), so it is the same in
-// every trial of a task in a scene; the record names the strategy "auto" and its strategy_report
-// the one chosen.
+// "auto": the first of pivot, push, bimanual and toss (its spin about the grasp axis, or its
+// regrasp in flight) that can attempt the task's change in this scene (each strategy's own Plan
+// decides), with its default parameters; when none can alone, dmg, which plans a sequence of them
+// on the manipulation graph; infeasible, with every candidate's reason, when that fails too. The
+// choice depends on the task and scene only (the order is fixed: pivot, push, bimanual, toss,
+// dmg: the gentler and simpler first, one move before a sequence), so it is the same in every
+// trial of a task in a scene; the record names the strategy "auto" and its strategy_report the
+// one chosen.
 #include <memory>
 #include <string>
 #include <vector>

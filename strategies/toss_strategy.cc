@@ -98,7 +98,7 @@ std::optional<std::string> TossStrategy::Plan(const TrialContext& context) {
   previous_t_s_ = -1.0;
   std::string why;
   const std::optional<double> turn = internal::TurnAboutGraspAxis(task, &why);
-  if (!turn && !params_.regrasp) return why + "; a toss spins the object about the grasp axis and keeps them (regrasp is off)";
+  if (!turn && !params_.regrasp) return why + "; with regrasp off, a toss spins the object about the grasp axis and keeps them";
   if (!turn) return PlanRegrasp(context, why);
   regrasp_ = false;
   const double theta = *turn;

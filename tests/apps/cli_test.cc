@@ -798,7 +798,7 @@ TEST(Cli, DemoRunsOnTheShippedData) {
   const Result r = RunIhmbench("demo --out '" + out.string() + "'");
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("Validated 191 task files"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("480 trials (0 already done, 480 run"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("570 trials (0 already done, 570 run"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("1053 trials (0 already done, 1053 run"), std::string::npos) << r.out;  // the planar suite
   EXPECT_TRUE(fs::exists(out / "planar-report" / "index.html"));
   EXPECT_TRUE(fs::exists(out / "videos" / "planar-pivot.mp4"));
@@ -810,7 +810,7 @@ TEST(Cli, DemoRunsOnTheShippedData) {
   for (std::size_t at = r.out.find("planned errors:"); at != std::string::npos; at = r.out.find("planned errors:", at + 1)) ++planned;
   EXPECT_EQ(planned, 4u) << r.out;
   EXPECT_EQ(CountLines(ReadAll(out / "tasks.csv")), 192);  // a header and 191 tasks
-  EXPECT_EQ(CountLines(ReadAll(out / "sweep" / "results.jsonl")), 480);
+  EXPECT_EQ(CountLines(ReadAll(out / "sweep" / "results.jsonl")), 570);
   EXPECT_TRUE(fs::exists(out / "report" / "index.html"));
   EXPECT_TRUE(fs::exists(out / "real-robot-report" / "index.html"));
   for (const char* strategy : {"hold", "pivot", "push", "bimanual", "toss", "auto"}) {

@@ -36,11 +36,12 @@ TEST(AutoStrategy, PicksTheStrategyThatCanAttemptTheChange) {
   EXPECT_EQ(slide.chosen()->name(), "push");
 }
 
-// The paper's gelatin box task turns and slides the grasp: no single strategy does both, the
-// manipulation graph's sequence of pivots and pushes does.
+// The paper's spatula task turns and slides the grasp: no pivot or push does both, and its regrasp
+// in flight would take over a second in the air; the manipulation graph's sequence of pivots and
+// pushes does it.
 TEST(AutoStrategy, ComposesASequenceWhenNoSingleStrategyWill) {
   AutoStrategy level3;
-  const TrialRecord r = RunAuto(level3, "paper/level3-009_gelatin_box-task2.json", "table_edge.json");
+  const TrialRecord r = RunAuto(level3, "paper/level3-033_spatula-task2.json", "table_edge.json");
   ASSERT_NE(level3.chosen(), nullptr) << r.cause;
   EXPECT_EQ(level3.chosen()->name(), "dmg");
   EXPECT_EQ(r.extra["strategy_report"]["chosen"], "dmg");
@@ -49,8 +50,8 @@ TEST(AutoStrategy, ComposesASequenceWhenNoSingleStrategyWill) {
   EXPECT_GT(*r.times.offline_s, 0.0);
 }
 
-// A flip crosses an edge of the box: nothing in the hand does it, toss's regrasp in flight does.
-TEST(AutoStrategy, RegraspsAFlipInFlightWhenNothingInTheHandWill) {
+// A flip crosses an edge of the box: no pivot or push does it, toss's regrasp in flight does.
+TEST(AutoStrategy, RegraspsAFlipInFlight) {
   AutoStrategy flip;
   const TrialRecord r = RunAuto(flip, "primitives/009_gelatin_box-flip-180.json", "open_air.json");
   ASSERT_NE(flip.chosen(), nullptr) << r.cause;

@@ -102,7 +102,7 @@ TEST(TossStrategy, SlidesAreNotTossedNorFlipsWithoutRegrasp) {
   const TrialRecord no_regrasp = RunToss(flip, fs::temp_directory_path() / "ihm_toss_flip_off.jsonl", {{"regrasp", false}});
   ASSERT_TRUE(no_regrasp.outcome);
   EXPECT_EQ(*no_regrasp.outcome, Outcome::kInfeasible);
-  EXPECT_NE(no_regrasp.cause.find("regrasp is off"), std::string::npos) << no_regrasp.cause;
+  EXPECT_NE(no_regrasp.cause.find("with regrasp off"), std::string::npos) << no_regrasp.cause;
   const TrialRecord too_long = RunToss(flip, fs::temp_directory_path() / "ihm_toss_flip_short.jsonl", {{"max_flight_s", 0.3}});
   ASSERT_TRUE(too_long.outcome);
   EXPECT_EQ(*too_long.outcome, Outcome::kInfeasible);
