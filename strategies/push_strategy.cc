@@ -11,6 +11,7 @@
 #include "fixtures/fixture_shape.h"
 #include "strategies/internal/motion.h"
 #include "strategies/motion_planner.h"
+#include "strategies/pivot_strategy.h"
 
 namespace ihm::strategies {
 namespace {
@@ -57,6 +58,9 @@ std::unique_ptr<PushStrategy> PushStrategy::FromParams(const nlohmann::ordered_j
   p.tolerance_m = internal::PositiveParam(params, "tolerance_m", p.tolerance_m, where);
   p.margin_m = internal::PositiveParam(params, "margin_m", p.margin_m, where);
   p.max_turn_deg = internal::PositiveParam(params, "max_turn_deg", p.max_turn_deg, where);
+  p.turn_speed_deg_s = internal::PositiveParam(params, "turn_speed_deg_s", p.turn_speed_deg_s, where);
+  p.turn_grip_fraction = internal::PositiveParam(params, "turn_grip_fraction", p.turn_grip_fraction, where);
+  p.turn_tolerance_deg = internal::PositiveParam(params, "turn_tolerance_deg", p.turn_tolerance_deg, where);
   if (p.loose_fraction >= 1.0) throw InputError(where, "params.loose_fraction", "must be below 1");
   return std::make_unique<PushStrategy>(p, pusher);
 }
@@ -118,23 +122,73 @@ std::optional<std::string> PushStrategy::Plan(const TrialContext& context) {
   sim::World& world = *context.world;
   std::string why_not;
   const std::optional<Eigen::Vector3d> slide_H = internal::SlideAlongPads(task, &why_not);
-  if (!slide_H) return why_not + "; pushing slides the grasp along the pads";
+  turn_rad_ = 0.0;
+  if (!slide_H) {
+    // Against a table the support can hold the object while the hand turns about the grasp axis.
+    std::string why_not_turn;
+    const std::optional<double> turn =
+        pusher_ == Pusher::kFixture ? internal::TurnAboutGraspAxis(task, &why_not_turn) : std::nullopt;
+    if (!turn || std::abs(*turn) < 5 * kDeg) {
+      return why_not + (pusher_ == Pusher::kFixture ? "; pushing slides the grasp along the pads, or turns it 5 degrees or more about the grasp axis"
+                                                    : "; pushing slides the grasp along the pads");
+    }
+    turn_rad_ = *turn;
+  }
   const Pose& X_OH_i = *task.initial.X_OH;
-  slide_m_ = slide_H->norm();
-  slide_O_ = X_OH_i.rotation() * *slide_H / slide_m_;
-  const Eigen::Vector3d down_in_plane = Eigen::Vector3d(slide_H->x(), slide_H->y(), 0.0).normalized();
-
-  // The fingers must stay short of the object's far end along the slide, by more than the slide.
   const fixtures::GripperModel& gripper = world.gripper(0);
   const TriangleMesh mesh_H = Transformed(LoadMesh(task.mesh_path()), X_OH_i.inverse() * task.object.X_MO.inverse());
-  double object_reach = -std::numeric_limits<double>::infinity();
-  for (const auto& v : mesh_H.vertices) object_reach = std::max(object_reach, v.dot(down_in_plane));
-  double hand_reach = -std::numeric_limits<double>::infinity();
-  for (const auto& c : HandCorners(gripper, world.finger_width_m(0))) hand_reach = std::max(hand_reach, c.dot(down_in_plane));
-  reachable_slide_m_ = object_reach - hand_reach - kSupportGap_m;
-  const std::string hand_meets_support = "the hand reaches within " + std::to_string((object_reach - hand_reach) * 1000) +
-                                         " mm of the object's end along the slide; sliding " +
-                                         std::to_string(slide_m_ * 1000) + " mm would put it on the support";
+  const std::vector<Eigen::Vector3d> hand_corners = HandCorners(gripper, world.finger_width_m(0));
+  auto reach_along = [](const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& dir) {
+    double reach = -std::numeric_limits<double>::infinity();
+    for (const auto& p : points) reach = std::max(reach, p.dot(dir));
+    return reach;
+  };
+  Eigen::Vector3d down_in_plane;
+  double object_reach = 0.0, hand_reach = 0.0;
+  std::string hand_meets_support;
+  if (turn_rad_ == 0.0) {
+    slide_m_ = slide_H->norm();
+    slide_O_ = X_OH_i.rotation() * *slide_H / slide_m_;
+    down_in_plane = Eigen::Vector3d(slide_H->x(), slide_H->y(), 0.0).normalized();
+    // The fingers must stay short of the object's far end along the slide, by more than the slide.
+    object_reach = reach_along(mesh_H.vertices, down_in_plane);
+    hand_reach = reach_along(hand_corners, down_in_plane);
+    reachable_slide_m_ = object_reach - hand_reach - kSupportGap_m;
+    hand_meets_support = "the hand reaches within " + std::to_string((object_reach - hand_reach) * 1000) +
+                         " mm of the object's end along the slide; sliding " + std::to_string(slide_m_ * 1000) +
+                         " mm would put it on the support";
+  } else {
+    // The object's end that stands on the support while the hand turns by θ about z: in the hand
+    // frame the down direction turns by −θ, and the hand must stay above the support throughout.
+    // The loosened pads cannot keep the object from toppling, so it must stand: its centre of
+    // mass over the footprint (its points within 1 mm of the support) in the pad plane. Of 72
+    // directions in that plane whose turn keeps the hand 5 mm above, the steadiest.
+    slide_m_ = 0.0;
+    const Eigen::Vector3d com_H = VolumeCentroid(mesh_H);
+    double best = -std::numeric_limits<double>::infinity(), best_steady = best;
+    for (int k = 0; k < 72; ++k) {
+      const double a = 2 * M_PI * k / 72;
+      const Eigen::Vector3d dir(std::cos(a), std::sin(a), 0.0), across(-std::sin(a), std::cos(a), 0.0);
+      const double reach = reach_along(mesh_H.vertices, dir);
+      double hand = -std::numeric_limits<double>::infinity();
+      for (int j = 0; j <= 12; ++j) {
+        hand = std::max(hand, reach_along(hand_corners, Eigen::AngleAxisd(-turn_rad_ * j / 12, Eigen::Vector3d::UnitZ()) * dir));
+      }
+      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+      for (const auto& v : mesh_H.vertices) {
+        if (v.dot(dir) < reach - 0.001) continue;
+        lo = std::min(lo, v.dot(across));
+        hi = std::max(hi, v.dot(across));
+      }
+      const double steady = std::min(com_H.dot(across) - lo, hi - com_H.dot(across));
+      const double clear = reach - hand;
+      const bool better = clear >= kSupportGap_m + 0.002 ? (best < kSupportGap_m + 0.002 || steady > best_steady) : clear > best;
+      if (better) best = clear, best_steady = steady, down_in_plane = dir, object_reach = reach, hand_reach = hand;
+    }
+    reachable_slide_m_ = best - kSupportGap_m;
+    hand_meets_support = "turning by " + std::to_string(turn_rad_ / kDeg) + " degrees on a support, the hand would come within " +
+                         std::to_string(best * 1000) + " mm of it";
+  }
   // A table's top is as wide as the object's end: the hand must stay above it. The second hand's
   // fingertips are narrower, and the hand may pass beside them (checked below).
   const bool clears_support_plane = slide_m_ <= reachable_slide_m_;
@@ -293,11 +347,37 @@ bool PushStrategy::Act(const TrialContext& context, double t_s) {
     }
     case Stage::kLoosen:
       world.Command(0, {X_WH_hold_, loose_grip_n_});
-      if (in_stage >= 0.3) Enter(Stage::kPush, t_s);
+      if (in_stage >= 0.3) {
+        last_turned_rad_ = 0.0;
+        last_t_s_ = t_s;
+        Enter(Stage::kPush, t_s);
+      }
       return true;
     case Stage::kPush: {
-      // The target runs ahead at push speed; the pads slip while the support holds the object.
       const Pose X_OH_now = world.object_pose().inverse() * world.hand_pose(0);
+      if (turn_rad_ != 0.0) {
+        // The hand turns about its grasp axis at turn speed; the pads slip about the object,
+        // which the support's friction holds. Stop when it has turned θ in the hand (led by 20 ms
+        // of its rate), or slid 5 mm, or the hand has turned 20° past θ.
+        const double hand_turn = std::min(in_stage * params_.turn_speed_deg_s * kDeg, std::abs(turn_rad_) + 20 * kDeg);
+        const Pose X_HO_start = Pose(s_OH_start_, R_OH_start_).inverse();
+        const double turned = -PivotStrategy::TurnAboutZ(X_HO_start, X_OH_now.inverse()) * (turn_rad_ < 0 ? -1.0 : 1.0);
+        const double rate = t_s > last_t_s_ ? (turned - last_turned_rad_) / (t_s - last_t_s_) : 0.0;
+        last_turned_rad_ = turned;
+        last_t_s_ = t_s;
+        const bool slid = (X_OH_now.translation() - s_OH_start_).norm() > 0.005;
+        if (turned + 0.02 * rate >= std::abs(turn_rad_) - params_.turn_tolerance_deg * kDeg || slid ||
+            hand_turn >= std::abs(turn_rad_) + 20 * kDeg) {
+          X_WH_hold_ = world.hand_pose(0);
+          Enter(Stage::kGrip, t_s);
+          return true;
+        }
+        const double signed_turn = turn_rad_ < 0 ? -hand_turn : hand_turn;
+        world.Command(0, {X_WH_hold_ * Pose(Eigen::Vector3d::Zero(), Eigen::Quaterniond(Eigen::AngleAxisd(signed_turn, Eigen::Vector3d::UnitZ()))),
+                          std::max(0.5, params_.turn_grip_fraction * world.gripper(0).max_force_n)});
+        return true;
+      }
+      // The target runs ahead at push speed; the pads slip while the support holds the object.
       const double slid = (X_OH_now.translation() - s_OH_start_).dot(slide_O_);
       const double travel = std::min(in_stage * params_.push_speed_m_s, slide_m_ + 0.01);
       const double hand_low = world.hand_pose(0).translation().z() - hand_reach_m_;

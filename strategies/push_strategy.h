@@ -5,6 +5,9 @@
 // the floor), loosens the grip and pushes down by d — the support holds the object while the pads
 // slide over it — then grips again and lifts it off for the final hold. The change must be a
 // translation of the grasp whose direction leaves the fingers short of the object's far end.
+// A turn of the grasp by θ about its axis is pushed the same way, but once the object stands on
+// the support the hand turns about its grasp axis instead: the support's friction holds the
+// object while the loosened pads turn about it.
 //
 // The bimanual variant ("bimanual") has no fixture: the second hand holds one finger's outer
 // face up under the object as the support, its fingers open (it never closes on the object: the
@@ -33,6 +36,12 @@ class PushStrategy final : public Strategy {
     double tolerance_m = 0.0005;
     double margin_m = 0.05;       // from the support's edges
     double max_turn_deg = 5.0;    // the object turning this much in the hand ends the push
+    // A turn on the support (the fixture pusher only):
+    double turn_speed_deg_s = 20.0;   // of the hand about its grasp axis
+    double turn_tolerance_deg = 1.0;
+    // The support carries the object, the pads only keep it: this fraction of the gripper's
+    // largest force, at least 0.5 N (YuMi 0.6 N, Franka 2.1 N; less, the Franka's pads let go).
+    double turn_grip_fraction = 0.03;
   };
   enum class Pusher { kFixture, kSecondHand };
   PushStrategy(Params params, Pusher pusher) : params_(params), pusher_(pusher) {}
@@ -67,6 +76,8 @@ class PushStrategy final : public Strategy {
   double stage_start_s_ = 0.0;
   Eigen::Vector3d slide_O_ = Eigen::Vector3d::Zero();  // the hand's displacement in O, unit
   double slide_m_ = 0.0;
+  double turn_rad_ = 0.0;        // a turn on the support instead of a slide (θ of H_d = H_i·Rz(θ))
+  double last_turned_rad_ = 0.0, last_t_s_ = 0.0;  // the turn's last observation, for its rate
   double reachable_slide_m_ = 0.0;
   bool hand_passes_support_ = false;  // hand 0 goes beside hand 1's fingertips, below their top
   Eigen::Vector3d s_OH_start_ = Eigen::Vector3d::Zero();  // where the hand is in O before pushing

@@ -8,6 +8,7 @@
 #include "core/log.h"
 #include "rules/rule_checker.h"
 #include "sim/bullet/bullet_world.h"
+#include "strategies/pivot_strategy.h"
 #include "strategies/trial_runner.h"
 
 namespace ihm::strategies {
@@ -108,18 +109,43 @@ TEST(PushStrategy, ASlideTowardsThePalmIsInfeasible) {
   EXPECT_NE(r.cause.find("of the object's end along the slide"), std::string::npos) << r.cause;
 }
 
-TEST(PushStrategy, NoSupportOrATurnIsInfeasible) {
+TEST(PushStrategy, NoSupportAFlipOrABimanualTurnIsInfeasible) {
   const Task slide = ReadTask(kSuite / "003_cracker_box-slide-0.04.json");
   TrialRecord r = RunPush(slide, "open_air_franka.json", fs::temp_directory_path() / "ihm_push_air.jsonl");
   ASSERT_TRUE(r.outcome);
   EXPECT_EQ(*r.outcome, Outcome::kInfeasible);
   EXPECT_NE(r.cause.find("no table, ledge or floor"), std::string::npos) << r.cause;
 
+  const Task flip = ReadTask(kSuite / "009_gelatin_box-flip-180.json");
+  r = RunPush(flip, "table_edge.json", fs::temp_directory_path() / "ihm_push_flip.jsonl");
+  ASSERT_TRUE(r.outcome);
+  EXPECT_EQ(*r.outcome, Outcome::kInfeasible);
+  EXPECT_NE(r.cause.find("or turns it 5 degrees or more about the grasp axis"), std::string::npos) << r.cause;
+
   const Task turn = ReadTask(kSuite / "003_cracker_box-pivot-30.json");
-  r = RunPush(turn, "table_edge_franka.json", fs::temp_directory_path() / "ihm_push_turn.jsonl");
+  r = RunPush(turn, "two_hands_franka.json", fs::temp_directory_path() / "ihm_push_turn.jsonl", PushStrategy::Pusher::kSecondHand);
   ASSERT_TRUE(r.outcome);
   EXPECT_EQ(*r.outcome, Outcome::kInfeasible);
   EXPECT_NE(r.cause.find("pushing slides the grasp along the pads"), std::string::npos) << r.cause;
+}
+
+// A turn about the grasp axis pushed against the table: the box stands on it while the loosened
+// pads turn about the box.
+TEST(PushStrategy, TurnsTheGelatinBoxGraspSixtyDegreesOnTheTable) {
+  const fs::path log = fs::temp_directory_path() / "ihm_push_turn_gelatin.jsonl";
+  const Task task = ReadTask(kSuite / "009_gelatin_box-pivot-60.json");
+  const TrialRecord r = RunPush(task, "table_edge.json", log);
+  ASSERT_TRUE(r.outcome == std::nullopt || *r.outcome == Outcome::kSuccess) << r.cause;
+  ASSERT_TRUE(r.reached);
+  const double turned_deg =
+      PivotStrategy::TurnAboutZ(task.initial.X_OH->inverse(), r.reached->X_OH->inverse()) * 180 / M_PI;
+  EXPECT_NEAR(turned_deg, -60.0, 4.0);
+  EXPECT_LT((r.reached->X_OH->translation() - task.desired.X_OH->translation()).norm(), 0.006);
+  const rules::Verdict verdict = rules::CheckLog(log);
+  EXPECT_TRUE(verdict.violations.empty()) << verdict.violations.front().sentence;
+  bool pushed = false;
+  for (const auto& a : verdict.allowed) pushed = pushed || a.what == "push";
+  EXPECT_TRUE(pushed);
 }
 
 TEST(PushStrategy, BadParamsNameTheField) {
