@@ -6,6 +6,7 @@
 #include "core/input_error.h"
 #include "core/mesh_io.h"
 #include "strategies/internal/motion.h"
+#include "strategies/motion_planner.h"
 
 namespace ihm::strategies {
 namespace {
@@ -57,9 +58,47 @@ std::optional<std::string> PivotStrategy::Plan(const TrialContext& context) {
   const double ahead = std::abs(target_turn_rad_) <= M_PI / 2 ? std::copysign(M_PI / 2, target_turn_rad_) : target_turn_rad_;
   const Eigen::Vector3d down_H = Eigen::AngleAxisd(ahead, Eigen::Vector3d::UnitZ()) * lever_H;
 
-  // Turn the hand so that its z axis is horizontal (keeping its heading) and down_H points down.
-  X_WH_start_ = context.world->hand_pose(0);
-  X_WH_pivot_ = Pose(X_WH_start_.translation(), internal::HorizontalAxisWithDown(X_WH_start_, down_H));
+  // Turn the hand so that its z axis is horizontal (keeping its heading) and down_H points down,
+  // where the object can swing round the grasp axis clear of every fixture and other hand (its
+  // swing as the square prism round the axis that holds it): in place if it can, else raised
+  // until it can, on an OMPL-planned way there (strategies/motion_planner.h).
+  const sim::World& world = *context.world;
+  X_WH_start_ = world.hand_pose(0);
+  const Eigen::Quaterniond R_WH_pivot = internal::HorizontalAxisWithDown(X_WH_start_, down_H);
+  const TriangleMesh mesh_H = Transformed(mesh_O, X_OH_i.inverse());
+  Eigen::AlignedBox3d object_H, swing_H;
+  double radius = 0.0;
+  for (const auto& v : mesh_H.vertices) {
+    object_H.extend(v);
+    radius = std::max(radius, std::hypot(v.x(), v.y()));
+  }
+  swing_H.extend(Eigen::Vector3d(-radius, -radius, object_H.min().z()));
+  swing_H.extend(Eigen::Vector3d(radius, radius, object_H.max().z()));
+  std::vector<Box> load_H = internal::HandBoxes(world.gripper(0), world.finger_width_m(0));
+  std::vector<Box> swing_load_H = load_H;
+  load_H.push_back({Pose::FromTranslation(object_H.center()), object_H.sizes()});
+  swing_load_H.push_back({Pose::FromTranslation(swing_H.center()), swing_H.sizes()});
+  std::vector<Box> obstacles_W = internal::FixtureBoxes(world.fixtures());
+  for (int k = 1; k < world.hand_count(); ++k) {
+    for (const Box& b : internal::HandBoxes(world.gripper(k), world.finger_width_m(k))) {
+      obstacles_W.push_back({world.hand_pose(k) * b.X_FB, b.size_m});
+    }
+  }
+  constexpr double kSwingClearance_m = 0.01;
+  std::optional<Pose> swing_pose;
+  for (double up = 0.0; up <= 0.4 && !swing_pose; up += 0.02) {
+    const Pose candidate(X_WH_start_.translation() + Eigen::Vector3d(0, 0, up), R_WH_pivot);
+    if (!LoadCollides(candidate, swing_load_H, obstacles_W, kSwingClearance_m)) swing_pose = candidate;
+  }
+  if (!swing_pose) return "no room to swing the object within 40 cm above it";
+  X_WH_pivot_ = *swing_pose;
+  MotionPlanOptions options;
+  options.clearance_m = kSwingClearance_m / 2;
+  options.seed = std::hash<std::string>{}(task.name);
+  const MotionPlan way = PlanHandMotion(X_WH_start_, X_WH_pivot_, load_H, obstacles_W, options);
+  if (!way.solved) return "no way to where the object can swing: " + way.why;
+  approach_WH_ = way.waypoints_WH;
+  approach_leg_ = 0;
 
   const double weight_n = task.object.mass_kg * 9.81;
   const double mu = std::max(task.object.friction, 0.05);
@@ -76,10 +115,15 @@ bool PivotStrategy::Act(const TrialContext& context, double t_s) {
   const Pose X_HO = world.hand_pose(0).inverse() * world.object_pose();
   switch (stage_) {
     case Stage::kReorient: {
-      const Pose X_WH(X_WH_start_.translation(),
-                      X_WH_start_.rotation().slerp(internal::Smooth(t_s / params_.reorient_s), X_WH_pivot_.rotation()));
-      world.Command(0, {X_WH, context.grip_force_n});
-      if (t_s >= params_.reorient_s + 0.3) {  // and let it settle
+      // Along the planned way, each leg in reorient_s or at up to 10 cm/s, at rest at each waypoint.
+      const Pose& from = approach_WH_[approach_leg_];
+      const Pose& to = approach_WH_[approach_leg_ + 1];
+      const double leg_s = std::max(params_.reorient_s, (to.translation() - from.translation()).norm() / 0.1);
+      world.Command(0, {internal::Between(from, to, (t_s - stage_start_s_) / leg_s), context.grip_force_n});
+      if (t_s - stage_start_s_ >= leg_s && approach_leg_ + 2 < approach_WH_.size()) {
+        ++approach_leg_;
+        stage_start_s_ = t_s;
+      } else if (t_s - stage_start_s_ >= leg_s + 0.3) {  // and let it settle
         X_HO_start_ = X_HO;
         stage_ = Stage::kSwing;
         stage_start_s_ = t_s;
@@ -107,7 +151,7 @@ bool PivotStrategy::Act(const TrialContext& context, double t_s) {
       last_turn_rad_ = turned;
       const bool settled = still_since_s_ >= 0 && t_s - still_since_s_ > 0.2 && t_s - stage_start_s_ > 0.5;
       if (reached || settled || t_s - stage_start_s_ > params_.max_swing_s) {
-          stage_ = Stage::kRegrip;
+        stage_ = Stage::kRegrip;
         stage_start_s_ = t_s;
       }
       return true;

@@ -17,6 +17,7 @@
 // Parameters (JSON, all optional): reorient_s 1.5, loose_factor 1.2, tolerance_deg 1.0,
 // max_swing_s 4.0, min_lever_m 0.01.
 #include <optional>
+#include <vector>
 
 #include "core/mesh.h"
 #include "strategies/strategy.h"
@@ -49,6 +50,8 @@ class PivotStrategy final : public Strategy {
   Stage stage_ = Stage::kReorient;
   double target_turn_rad_ = 0.0;   // of the object relative to the hand: −θ
   Pose X_WH_start_, X_WH_pivot_, X_WH_hang_;  // at the start, turned for the swing, for the hold
+  std::vector<Pose> approach_WH_;  // the planned way from the start to X_WH_pivot_
+  std::size_t approach_leg_ = 0;
   Eigen::Vector3d com_O_ = Eigen::Vector3d::Zero();
   Pose X_HO_start_;
   double loose_grip_n_ = 0.0;

@@ -8,7 +8,6 @@
 #include "core/input_error.h"
 #include "core/mesh.h"
 #include "core/mesh_io.h"
-#include "fixtures/fixture_shape.h"
 #include "strategies/internal/motion.h"
 #include "strategies/motion_planner.h"
 #include "strategies/pivot_strategy.h"
@@ -89,15 +88,7 @@ std::string PushStrategy::PlanTravel(const sim::World& world, const TriangleMesh
   Eigen::AlignedBox3d box_D;
   for (const auto& v : mesh_H.vertices) box_D.extend(R_HD.transpose() * v);
   load_H.push_back({Pose(R_HD * box_D.center(), Eigen::Quaterniond(R_HD)), box_D.sizes()});
-  std::vector<Box> obstacles_W;
-  for (const FixtureSpec& f : world.fixtures()) {
-    for (const ShapePart& part : fixtures::FixtureShape(f)) {
-      const Eigen::Vector3d size = part.kind == ShapePart::Kind::kCylinder
-                                       ? Eigen::Vector3d(part.cylinder_diameter_m, part.cylinder_diameter_m, part.cylinder_length_m)
-                                       : part.box_size_m;
-      obstacles_W.push_back({f.X_WF * part.X_BS, size});
-    }
-  }
+  const std::vector<Box> obstacles_W = internal::FixtureBoxes(world.fixtures());
   MotionPlanOptions options;
   options.clearance_m = params_.clearance_m / 2;
   options.seed = std::hash<std::string>{}(task_name);

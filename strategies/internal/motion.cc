@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/input_error.h"
+#include "fixtures/fixture_shape.h"
 
 namespace ihm::strategies::internal {
 
@@ -79,6 +80,19 @@ std::vector<Box> HandBoxes(const fixtures::GripperModel& m, double width_m) {
   const Eigen::Vector3d finger = fixtures::FingerBoxSize(m);
   for (double side : {-1.0, 1.0}) {
     boxes.push_back({Pose::FromTranslation({fixtures::FingerCentreX(m), 0, side * (width_m / 2 + finger.z() / 2)}), finger});
+  }
+  return boxes;
+}
+
+std::vector<Box> FixtureBoxes(const std::vector<FixtureSpec>& fixtures) {
+  std::vector<Box> boxes;
+  for (const FixtureSpec& f : fixtures) {
+    for (const ShapePart& part : fixtures::FixtureShape(f)) {
+      const Eigen::Vector3d size = part.kind == ShapePart::Kind::kCylinder
+                                       ? Eigen::Vector3d(part.cylinder_diameter_m, part.cylinder_diameter_m, part.cylinder_length_m)
+                                       : part.box_size_m;
+      boxes.push_back({f.X_WF * part.X_BS, size});
+    }
   }
   return boxes;
 }

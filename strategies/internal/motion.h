@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/pose.h"
+#include "core/scene.h"
 #include "core/task.h"
 #include "fixtures/gripper_model.h"
 #include "strategies/motion_planner.h"
@@ -34,6 +35,9 @@ std::optional<Eigen::Vector3d> SlideAlongPads(const Task& task, std::string* why
 
 // The hand as boxes in its frame H: the palm and the two fingers closed to width_m.
 std::vector<Box> HandBoxes(const fixtures::GripperModel& m, double width_m);
+
+// The scene's fixtures as boxes in the world frame (a cylinder as its bounding box).
+std::vector<Box> FixtureBoxes(const std::vector<FixtureSpec>& fixtures);
 
 // A 0 → 1 ramp with zero speed at both ends (smoothstep), for s in [0, 1] and clamped outside.
 double Smooth(double s);

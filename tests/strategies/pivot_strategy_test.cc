@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "core/input_error.h"
+#include "core/log.h"
 #include "rules/rule_checker.h"
 #include "sim/bullet/bullet_world.h"
 #include "strategies/trial_runner.h"
@@ -17,9 +18,9 @@ namespace fs = std::filesystem;
 const fs::path kRoot = IHM_SOURCE_ROOT;
 const fs::path kSuite = kRoot / "scenes" / "tasks" / "primitives";
 
-TrialRecord RunPivot(const std::string& task_file, const fs::path& log) {
+TrialRecord RunPivot(const std::string& task_file, const fs::path& log, const std::string& scene_file = "open_air.json") {
   const Task task = ReadTask(kSuite / task_file);
-  const Scene scene = ReadScene(kRoot / "scenes" / "open_air.json");
+  const Scene scene = ReadScene(kRoot / "scenes" / scene_file);
   auto strategy = PivotStrategy::FromParams({}, "test");
   TrialOptions options;
   options.log_file = log;
@@ -42,6 +43,25 @@ TEST(PivotStrategy, TurnsTheGelatinBoxThirtyDegreesInTheHand) {
   EXPECT_NEAR(HandTurnDeg(task, r), -30.0, 3.0);
   EXPECT_LT((r.reached->X_OH->translation() - task.desired.X_OH->translation()).norm(), 0.005);
   EXPECT_TRUE(rules::CheckLog(log).violations.empty());  // a pivot in the hand breaks no rule
+}
+
+// Beside the table the box would swing into it: the hand first goes up, on a planned way, to
+// where the swing is clear, and nothing but the hand touches the box after the setup.
+TEST(PivotStrategy, RisesClearOfTheTableToSwing) {
+  const fs::path log = fs::temp_directory_path() / "ihm_pivot_table.jsonl";
+  const TrialRecord r = RunPivot("009_gelatin_box-pivot-30.json", log, "table_edge.json");
+  ASSERT_TRUE(r.outcome == std::nullopt || *r.outcome == Outcome::kSuccess) << r.cause;
+  const Task task = ReadTask(kSuite / "009_gelatin_box-pivot-30.json");
+  EXPECT_NEAR(HandTurnDeg(task, r), -30.0, 3.0);
+  EXPECT_TRUE(rules::CheckLog(log).violations.empty());
+  LogReader reader(log);
+  LogStep step;
+  while (reader.Next(&step)) {
+    if (step.phase == Phase::kSetup) continue;
+    for (const LogContact& c : step.contacts) {
+      EXPECT_TRUE(c.a.rfind("hand0/", 0) == 0 || c.b.rfind("hand0/", 0) == 0) << c.a << " touches " << c.b << " at t = " << step.t_s;
+    }
+  }
 }
 
 TEST(PivotStrategy, AChangeThatIsNoTurnAboutTheGraspAxisIsInfeasible) {
