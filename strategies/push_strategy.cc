@@ -216,6 +216,22 @@ std::optional<std::string> PushStrategy::Plan(const TrialContext& context) {
     X_WH1_support_ = SecondHandUnder(world, Eigen::Vector3d(low_W.x(), low_W.y(), support_top_z_));
     X_WH1_below_ = Pose(X_WH1_support_.translation() - Eigen::Vector3d(0, 0, 0.06), X_WH1_support_.rotation());
     support_name_ = "hand1";
+    // Its way there, while hand 0 lifts and turns: clear of the fixtures and of hand 0 with the
+    // object where they will be when it arrives (OMPL where the straight way is not). Where they
+    // start and pass is not checked: the goal lies under the turned object, where the unturned
+    // one may have been.
+    std::vector<Box> obstacles_W = internal::FixtureBoxes(world.fixtures());
+    std::vector<Box> load0_H = internal::HandBoxes(gripper, world.finger_width_m(0));
+    Eigen::AlignedBox3d object_H;
+    for (const auto& v : mesh_H.vertices) object_H.extend(v);
+    load0_H.push_back({Pose::FromTranslation(object_H.center()), object_H.sizes()});
+    for (const Box& b : load0_H) obstacles_W.push_back({X_WH_turned_ * b.X_FB, b.size_m});
+    MotionPlanOptions options;
+    options.clearance_m = params_.clearance_m / 2;
+    options.seed = std::hash<std::string>{}(task.name + "/hand1");
+    const MotionPlan way1 = PlanHandMotion(X_WH1_start_, X_WH1_below_, internal::HandBoxes(world.gripper(1), 0.0), obstacles_W, options);
+    if (!way1.solved) return "no way for the second hand to below the object: " + way1.why;
+    approach1_WH_ = way1.waypoints_WH;
     if (!clears_support_plane) {
       // Where hand 0 ends: lowered onto the support, then pushed down by the slide.
       const Pose X_WH_end(X_WH_turned_.translation() - Eigen::Vector3d(0, 0, params_.clearance_m + slide_m_), R_WH_push);
@@ -277,10 +293,8 @@ bool PushStrategy::Act(const TrialContext& context, double t_s) {
   if (pusher_ == Pusher::kSecondHand) {
     constexpr double kCloseOnNothing_n = 2.0;
     Pose X_WH1 = X_WH1_support_;
-    if (stage_ == Stage::kLift) X_WH1 = internal::Between(X_WH1_start_, X_WH1_below_, in_stage / (2 * params_.move_s));
-    if (stage_ == Stage::kTurn) {
-      X_WH1 = internal::Between(X_WH1_start_, X_WH1_below_, (in_stage + params_.move_s) / (2 * params_.move_s));
-    }
+    if (stage_ == Stage::kLift) X_WH1 = internal::AlongWay(approach1_WH_, in_stage / (2 * params_.move_s));
+    if (stage_ == Stage::kTurn) X_WH1 = internal::AlongWay(approach1_WH_, (in_stage + params_.move_s) / (2 * params_.move_s));
     if (stage_ == Stage::kCarry) X_WH1 = internal::Between(X_WH1_below_, X_WH1_support_, in_stage / params_.move_s);
     if (stage_ == Stage::kRaise || stage_ == Stage::kDone) {
       X_WH1 = internal::Between(X_WH1_support_, X_WH1_below_, stage_ == Stage::kDone ? 1.0 : in_stage / params_.move_s);

@@ -89,8 +89,10 @@ class PushStrategy final : public Strategy {
   Pose X_WH_start_, X_WH_lifted_, X_WH_turned_, X_WH_above_, X_WH_hold_;
   std::vector<Pose> travel_WH_;  // the planned way from lifted to above the support
   std::size_t travel_leg_ = 0;
-  // The second hand: where it starts, waits below the support point, and pushes from.
+  // The second hand: where it starts, waits below the support point, and pushes from, and its
+  // planned way from the first to the second.
   Pose X_WH1_start_, X_WH1_below_, X_WH1_support_;
+  std::vector<Pose> approach1_WH_;
 };
 
 }  // namespace ihm::strategies

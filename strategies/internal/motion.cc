@@ -107,4 +107,19 @@ Pose Between(const Pose& a, const Pose& b, double s) {
   return Pose(a.translation() + k * (b.translation() - a.translation()), a.rotation().slerp(k, b.rotation()));
 }
 
+Pose AlongWay(const std::vector<Pose>& way, double s) {
+  std::vector<double> length(way.size(), 0.0);  // of the way up to each pose
+  for (std::size_t k = 1; k < way.size(); ++k) {
+    length[k] = length[k - 1] + (way[k].translation() - way[k - 1].translation()).norm() +
+                0.1 * way[k - 1].rotation().angularDistance(way[k].rotation());
+  }
+  const double at = std::clamp(s, 0.0, 1.0) * length.back();
+  for (std::size_t k = 1; k < way.size(); ++k) {
+    if (at <= length[k] && length[k] > length[k - 1]) {
+      return Between(way[k - 1], way[k], (at - length[k - 1]) / (length[k] - length[k - 1]));
+    }
+  }
+  return way.back();
+}
+
 }  // namespace ihm::strategies::internal

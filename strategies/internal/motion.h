@@ -45,4 +45,8 @@ double Smooth(double s);
 // The pose a fraction `s` (smoothed) of the way from `a` to `b`: position lerped, rotation slerped.
 Pose Between(const Pose& a, const Pose& b, double s);
 
+// The pose a fraction `s` of the way along `way` (at least one pose), each leg given time in
+// proportion to its length (translation, and 10 cm per radian of turn) and smoothed at both ends.
+Pose AlongWay(const std::vector<Pose>& way, double s);
+
 }  // namespace ihm::strategies::internal

@@ -8,6 +8,7 @@
 #include "core/log.h"
 #include "rules/rule_checker.h"
 #include "sim/bullet/bullet_world.h"
+#include "strategies/internal/motion.h"
 #include "strategies/pivot_strategy.h"
 #include "strategies/trial_runner.h"
 
@@ -98,6 +99,33 @@ TEST(PushStrategy, TheSecondHandsFingertipsCanBeTheSupport) {
   ASSERT_TRUE(alone.outcome);
   EXPECT_EQ(*alone.outcome, Outcome::kInfeasible);
   EXPECT_NE(alone.cause.find("needs a second hand"), std::string::npos) << alone.cause;
+}
+
+// A plate between the second hand's mount and the object: the straight way crosses it, the
+// planned one goes round, and no logged pose of hand 1 overlaps it.
+TEST(PushStrategy, TheSecondHandGoesRoundAPlateOnItsWay) {
+  Scene scene = ReadScene(kRoot / "scenes" / "two_hands_franka.json");
+  FixtureSpec plate;
+  plate.name = "plate";
+  plate.type = "wall";
+  plate.size_m = {0.2, 0.01, 0.12};
+  plate.X_WF = Pose::FromTranslation({0.5, 0.14, 0.26});
+  scene.fixtures.push_back(plate);
+  const fs::path log = fs::temp_directory_path() / "ihm_bimanual_plate.jsonl";
+  const Task task = ReadTask(kSuite / "003_cracker_box-slide-0.04.json");
+  const TrialRecord r = RunPushIn(task, scene, log, PushStrategy::Pusher::kSecondHand);
+  ASSERT_TRUE(r.outcome == std::nullopt || *r.outcome == Outcome::kSuccess) << r.cause;
+  const std::vector<Box> hand1_H = internal::HandBoxes(fixtures::GripperFromSpec(scene.grippers[1], "scene", "grippers[1]"), 0.0);
+  LogReader reader(log);
+  LogStep step;
+  int steps = 0;
+  while (reader.Next(&step)) {
+    const auto palm = step.X_WB.find("hand1/palm");
+    ASSERT_NE(palm, step.X_WB.end());
+    ++steps;
+    EXPECT_FALSE(LoadCollides(palm->second, hand1_H, {{plate.X_WF, plate.size_m}}, 0.0)) << "at t = " << step.t_s;
+  }
+  EXPECT_GT(steps, 100);
 }
 
 TEST(PushStrategy, ASlideTowardsThePalmIsInfeasible) {
