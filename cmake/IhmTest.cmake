@@ -13,4 +13,14 @@ function(ihm_add_test)
     IHM_BINARY_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
   add_test(NAME ${ARG_NAME} COMMAND ${ARG_NAME})
   set_tests_properties(${ARG_NAME} PROPERTIES LABELS "${ARG_LABELS}")
+  ihm_private_tmpdir(${ARG_NAME})
+endfunction()
+
+# A test's temporary files go to a folder of its own in this build (TMPDIR, which
+# std::filesystem::temp_directory_path and mktemp honour), so two builds testing on one machine,
+# or a test and a run by hand, never write the same /tmp file.
+function(ihm_private_tmpdir test_name)
+  set(dir "${CMAKE_BINARY_DIR}/test-tmp/${test_name}")
+  file(MAKE_DIRECTORY "${dir}")
+  set_property(TEST ${test_name} APPEND PROPERTY ENVIRONMENT_MODIFICATION "TMPDIR=set:${dir}")
 endfunction()

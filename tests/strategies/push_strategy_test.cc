@@ -33,6 +33,17 @@ TrialRecord RunPush(const Task& task, const std::string& scene_file, const fs::p
   return RunPushIn(task, ReadScene(kRoot / "scenes" / scene_file), log, pusher);
 }
 
+// A wall-type box fixture added to the scene, its centre at p_W.
+const FixtureSpec& AddWall(Scene& scene, const std::string& name, const Eigen::Vector3d& size_m, const Eigen::Vector3d& p_W) {
+  FixtureSpec wall;
+  wall.name = name;
+  wall.type = "wall";
+  wall.size_m = size_m;
+  wall.X_WF = Pose::FromTranslation(p_W);
+  scene.fixtures.push_back(wall);
+  return scene.fixtures.back();
+}
+
 TEST(PushStrategy, SlidesTheCrackerBoxGraspFourCentimetresAgainstTheTable) {
   const fs::path log = fs::temp_directory_path() / "ihm_push_cracker.jsonl";
   const Task task = ReadTask(kSuite / "003_cracker_box-slide-0.04.json");
@@ -55,12 +66,7 @@ TEST(PushStrategy, TheWayToTheTableGoesAroundAWallInBetween) {
   // table crosses the wall, the OMPL-planned one does not touch it.
   Scene scene = ReadScene(kRoot / "scenes" / "table_edge_franka.json");
   scene.X_WO_setup = Pose::FromTranslation({0.75, 0.0, 0.3});
-  FixtureSpec wall;
-  wall.name = "wall";
-  wall.type = "wall";
-  wall.size_m = {0.02, 0.3, 0.3};
-  wall.X_WF = Pose::FromTranslation({0.55, 0.0, 0.41});
-  scene.fixtures.push_back(wall);
+  AddWall(scene, "wall", {0.02, 0.3, 0.3}, {0.55, 0.0, 0.41});
   const fs::path log = fs::temp_directory_path() / "ihm_push_wall.jsonl";
   const Task task = ReadTask(kSuite / "003_cracker_box-slide-0.04.json");
   const TrialRecord r = RunPushIn(task, scene, log);
@@ -105,12 +111,7 @@ TEST(PushStrategy, TheSecondHandsFingertipsCanBeTheSupport) {
 // planned one goes round, and no logged pose of hand 1 overlaps it.
 TEST(PushStrategy, TheSecondHandGoesRoundAPlateOnItsWay) {
   Scene scene = ReadScene(kRoot / "scenes" / "two_hands_franka.json");
-  FixtureSpec plate;
-  plate.name = "plate";
-  plate.type = "wall";
-  plate.size_m = {0.2, 0.01, 0.12};
-  plate.X_WF = Pose::FromTranslation({0.5, 0.14, 0.26});
-  scene.fixtures.push_back(plate);
+  const FixtureSpec plate = AddWall(scene, "plate", {0.2, 0.01, 0.12}, {0.5, 0.14, 0.26});
   const fs::path log = fs::temp_directory_path() / "ihm_bimanual_plate.jsonl";
   const Task task = ReadTask(kSuite / "003_cracker_box-slide-0.04.json");
   const TrialRecord r = RunPushIn(task, scene, log, PushStrategy::Pusher::kSecondHand);

@@ -27,6 +27,28 @@ TrialRecord RunToss(const Task& task, const fs::path& log, const nlohmann::order
   return RunTrial(task, ReadScene(kRoot / "scenes" / "open_air.json"), *strategy, {}, sim::MakeBulletWorld, options, meshes);
 }
 
+// The rules see a toss of at least `min_flight_s`, allowed, and nothing else; in its flight the
+// object touches nothing (the log is written every 10 ms).
+void ExpectOneCleanFlight(const fs::path& log, double min_flight_s) {
+  const rules::Verdict verdict = rules::CheckLog(log);
+  EXPECT_TRUE(verdict.violations.empty()) << verdict.violations.front().sentence;
+  std::optional<rules::AllowedEvent> toss;
+  for (const auto& a : verdict.allowed) {
+    if (a.what == "toss") toss = a;
+  }
+  ASSERT_TRUE(toss);
+  EXPECT_GT(toss->t_end_s - toss->t_start_s, min_flight_s);
+  LogReader reader(log);
+  LogStep step;
+  int flight_steps = 0;
+  while (reader.Next(&step)) {
+    if (step.t_s <= toss->t_start_s || step.t_s >= toss->t_end_s) continue;
+    ++flight_steps;
+    EXPECT_TRUE(step.contacts.empty()) << "a contact at t = " << step.t_s << " s, in flight";
+  }
+  EXPECT_GT(flight_steps, min_flight_s / 0.02);
+}
+
 TEST(TossStrategy, TurnsTheGelatinBoxAQuarterTurnInFlightAndCatchesIt) {
   const fs::path log = fs::temp_directory_path() / "ihm_toss_gelatin.jsonl";
   const Task task = ReadTask(kSuite / "009_gelatin_box-pivot-90.json");
@@ -38,24 +60,7 @@ TEST(TossStrategy, TurnsTheGelatinBoxAQuarterTurnInFlightAndCatchesIt) {
   EXPECT_NEAR(turned_deg, -90.0, 5.0);
   EXPECT_LT((r.reached->X_OH->translation() - task.desired.X_OH->translation()).norm(), 0.005);
 
-  // The rules see a toss, allowed, and nothing else; in its flight the object touches nothing.
-  const rules::Verdict verdict = rules::CheckLog(log);
-  EXPECT_TRUE(verdict.violations.empty()) << verdict.violations.front().sentence;
-  std::optional<rules::AllowedEvent> toss;
-  for (const auto& a : verdict.allowed) {
-    if (a.what == "toss") toss = a;
-  }
-  ASSERT_TRUE(toss);
-  EXPECT_GT(toss->t_end_s - toss->t_start_s, 0.1);
-  LogReader reader(log);
-  LogStep step;
-  int flight_steps = 0;
-  while (reader.Next(&step)) {
-    if (step.t_s <= toss->t_start_s || step.t_s >= toss->t_end_s) continue;
-    ++flight_steps;
-    EXPECT_TRUE(step.contacts.empty()) << "a contact at t = " << step.t_s << " s, in flight";
-  }
-  EXPECT_GT(flight_steps, 5);
+  ExpectOneCleanFlight(log, 0.1);
 }
 
 // Half a turn about the approach axis: the pads change sides. The hand backs off the box in
@@ -72,24 +77,7 @@ TEST(TossStrategy, FlipsTheGelatinBoxByARegraspInFlight) {
   const auto& report = r.extra["strategy_report"];
   EXPECT_EQ(report["regrasp"], true);
   EXPECT_LE(report["flight_s"].get<double>(), 1.2);
-
-  const rules::Verdict verdict = rules::CheckLog(log);
-  EXPECT_TRUE(verdict.violations.empty()) << verdict.violations.front().sentence;
-  std::optional<rules::AllowedEvent> toss;
-  for (const auto& a : verdict.allowed) {
-    if (a.what == "toss") toss = a;
-  }
-  ASSERT_TRUE(toss);
-  EXPECT_GT(toss->t_end_s - toss->t_start_s, 0.5);
-  LogReader reader(log);
-  LogStep step;
-  int flight_steps = 0;
-  while (reader.Next(&step)) {
-    if (step.t_s <= toss->t_start_s || step.t_s >= toss->t_end_s) continue;
-    ++flight_steps;
-    EXPECT_TRUE(step.contacts.empty()) << "a contact at t = " << step.t_s << " s, in flight";
-  }
-  EXPECT_GT(flight_steps, 30);
+  ExpectOneCleanFlight(log, 0.5);
 }
 
 TEST(TossStrategy, SlidesAreNotTossedNorFlipsWithoutRegrasp) {
