@@ -1,6 +1,7 @@
 // Simulation speed: steps per second of a held object, and the real-time factor of a complete
 // trial (0.3 s setup, 5 s hold, 5 s of scripted motion, 5 s hold, logged at 100 Hz) for each
-// object of the paper's tasks in the table-edge scene, on one core.
+// object of the paper's tasks in the table-edge scene, on one core; the trial's second argument
+// is the scene's sleep_at_rest_s (0: every step integrated, 0.5: the shipped scenes').
 //   build/release/bin/sim_bench
 //   build/release/bin/sim_bench --benchmark_filter=FullTrial
 #include <benchmark/benchmark.h>
@@ -14,6 +15,7 @@
 #include "core/task.h"
 #include "planning/antipodal_grasps.h"
 #include "sim/bullet/bullet_world.h"
+#include "strategies/hold_strategy.h"
 #include "strategies/scripted_strategy.h"
 #include "strategies/trial_runner.h"
 
@@ -55,7 +57,8 @@ Setup SetupFor(const char* task_name, MeshCache& meshes) {
 
 void BM_FullTrial(benchmark::State& state) {
   MeshCache meshes;
-  const Setup s = SetupFor(kTasks[state.range(0)], meshes);
+  Setup s = SetupFor(kTasks[state.range(0)], meshes);
+  s.scene.physics.sleep_at_rest_s = static_cast<double>(state.range(1)) / 10;
   strategies::TrialOptions options;
   options.log_file = fs::temp_directory_path() / "ihmbench_sim_bench.log.jsonl";
   double simulated_s = 0.0, wall_s = 0.0;
@@ -80,20 +83,24 @@ void BM_FullTrial(benchmark::State& state) {
   state.SetLabel(s.task.object.id + " / " + s.scene.grippers[0].preset);
   fs::remove(*options.log_file);
 }
-BENCHMARK(BM_FullTrial)->DenseRange(0, std::size(kTasks) - 1)->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(BM_FullTrial)
+    ->ArgsProduct({benchmark::CreateDenseRange(0, std::size(kTasks) - 1, 1), {0, 5}})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(2);
 
-// Raw stepping of a held object (no logging): simulated steps per wall-clock second.
+// Raw stepping of a held object (no logging, no sleeping): simulated steps per wall-clock second.
 void BM_HoldSteps(benchmark::State& state) {
   MeshCache meshes;
-  const Setup s = SetupFor(kTasks[state.range(0)], meshes);
+  Setup s = SetupFor(kTasks[state.range(0)], meshes);
+  s.scene.physics.sleep_at_rest_s = 0.0;
   strategies::TrialOptions options;
   options.initial_hold_s = 1.0;
   options.final_hold_s = 0.0;
-  auto strategy = strategies::ScriptedStrategy::FromParams(nlohmann::ordered_json::parse(R"({"keyframes": []})"), "bench");
+  strategies::HoldStrategy strategy;
   long long steps = 0;
   for (auto _ : state) {
     try {
-      strategies::RunTrial(s.task, s.scene, *strategy, {}, sim::MakeBulletWorld, options, meshes);
+      strategies::RunTrial(s.task, s.scene, strategy, {}, sim::MakeBulletWorld, options, meshes);
     } catch (const InputError& e) {
       state.SkipWithError(e.what());
       break;

@@ -63,6 +63,7 @@ Scene ParseScene(const std::string& text, const std::filesystem::path& file) {
     if (const auto v = physics->Find("max_speed_m_s")) p.max_speed_m_s = v->PositiveNumber();
     if (const auto w = physics->Find("max_spin_rad_s")) p.max_spin_rad_s = w->PositiveNumber();
     if (const auto e = physics->Find("max_energy_jump_j")) p.max_energy_jump_j = e->PositiveNumber();
+    if (const auto r = physics->Find("sleep_at_rest_s")) p.sleep_at_rest_s = r->NonNegativeNumber();
     if (const auto o = physics->Find("planar_outline")) {
       const std::string outline = o->String();
       if (outline == "shadow") {
@@ -162,7 +163,8 @@ std::string SceneToJsonText(const Scene& scene) {
                     {"max_penetration_m", scene.physics.max_penetration_m},
                     {"max_speed_m_s", scene.physics.max_speed_m_s},
                     {"max_spin_rad_s", scene.physics.max_spin_rad_s},
-                    {"max_energy_jump_j", scene.physics.max_energy_jump_j}};
+                    {"max_energy_jump_j", scene.physics.max_energy_jump_j},
+                    {"sleep_at_rest_s", scene.physics.sleep_at_rest_s}};
   if (scene.engine == Engine::kBox2d) {
     doc["physics"]["planar_outline"] = scene.physics.planar_outline == PhysicsSettings::PlanarOutline::kShadow ? "shadow" : "section";
   }

@@ -38,6 +38,10 @@ struct PhysicsSettings {
   double max_speed_m_s = 30.0;
   double max_spin_rad_s = 500.0;
   double max_energy_jump_j = 1.0;
+  // Sleeping: once every moving body has stayed within 0.01 mm and 0.0002 rad of where it was for
+  // this long under unchanged commands, the world stops integrating until a command changes (a
+  // body resting in a grasp or on a table stays where it is); 0 integrates every step.
+  double sleep_at_rest_s = 0.5;
   // The planar (box2d) engine's object: each convex hull's shadow on the plane with the depth it
   // spans ("shadow": every part of the object meets what it would meet in 3-D), or only the hulls'
   // cross-section in the grasp plane ("section": the object as an extruded slice). docs/planar.md.

@@ -23,6 +23,12 @@ constexpr btScalar kRollingFriction = btScalar(1e-6);
 constexpr double kCentringStiffness = 5000.0;
 constexpr double kCentringDamping = 15.0;
 constexpr double kOpeningForce_n = 5.0;
+// At rest (PhysicsSettings::sleep_at_rest_s): how far a body may move and still count as resting.
+// In a firm grasp the contact solver's jitter moves a body by up to 10 µm and 0.0002 rad, and a
+// palm on a wrist holding the potted meat can rocks by 0.0005 rad.
+constexpr double kRestDrift_m = 3e-5;
+constexpr double kRestDrift_rad = 2e-4;
+constexpr double kWristWobble_rad = 1e-3;
 
 btVector3 ToBt(const Eigen::Vector3d& v) { return btVector3(btScalar(v.x()), btScalar(v.y()), btScalar(v.z())); }
 Eigen::Vector3d FromBt(const btVector3& v) { return {v.x(), v.y(), v.z()}; }
@@ -44,6 +50,14 @@ btVector3 RotationVector(const btQuaternion& to, const btQuaternion& from) {
   const btScalar angle = dq.getAngle();
   if (angle < btScalar(1e-9)) return btVector3(0, 0, 0);
   return dq.getAxis() * angle;
+}
+
+// The angle between two orientations, from the rotation's vector part: exact near zero, where
+// single precision's acos of the scalar part cannot tell apart angles under 7e-4 rad.
+double AngleBetween(const btQuaternion& a, const btQuaternion& b) {
+  const btQuaternion dq = a * b.inverse();
+  const double s = std::sqrt(double(dq.x()) * dq.x() + double(dq.y()) * dq.y() + double(dq.z()) * dq.z());
+  return 2.0 * std::asin(std::min(1.0, s));
 }
 
 btVector3 ClampNorm(const btVector3& v, double limit) {
@@ -83,6 +97,7 @@ class BulletWorld final : public World {
     BuildObject();
     for (std::size_t k = 0; k < spec.hands.size(); ++k) BuildHand(static_cast<int>(k));
     for (const auto& f : spec.fixtures) BuildFixture(f);
+    WatchRest();
   }
 
   ~BulletWorld() override {
@@ -99,17 +114,23 @@ class BulletWorld final : public World {
     }
   }
 
-  void Command(int hand, const HandCommand& command) override { hands_.at(hand).command = command; }
+  void Command(int hand, const HandCommand& command) override {
+    HandCommand& current = hands_.at(hand).command;
+    if (current.grip_force_n != command.grip_force_n || !current.X_WH.IsApprox(command.X_WH, 0.0)) WakeUp();
+    current = command;
+  }
 
   void Step() override {
     if (divergence_) return;  // a diverged world stays where it failed
+    time_s_ += spec_.physics.dt_s;
+    if (asleep_) return;  // nothing moves and nothing is commanded to: the state stands as it is
     for (Hand& h : hands_) {
       DriveWrist(h);
       ApplyFingerForces(h);
     }
     world_->stepSimulation(btScalar(spec_.physics.dt_s), 0, btScalar(spec_.physics.dt_s));
-    time_s_ += spec_.physics.dt_s;
     CheckDivergence();
+    if (!divergence_) UpdateRest();
   }
 
   std::optional<std::string> divergence() const override { return divergence_; }
@@ -139,6 +160,7 @@ class BulletWorld final : public World {
     object_->getMotionState()->setWorldTransform(X_WB);
     object_->setLinearVelocity(btVector3(0, 0, 0));
     object_->setAngularVelocity(btVector3(0, 0, 0));
+    WakeUp();
   }
 
   double finger_width_m(int hand) const override {
@@ -245,6 +267,45 @@ class BulletWorld final : public World {
     h.finger[1]->applyCentralForce(z * btScalar(-grip + 0.5 * centring));
     // The palm carries the fingers' drive: the pair's net force acts back on it.
     h.palm->applyCentralForce(-z * btScalar(centring));
+  }
+
+  // Sleeping, as engines put resting bodies to sleep, but judged on where the bodies are, not on
+  // their speed: a firm grasp's contact jitter keeps speeds above any useful threshold while the
+  // bodies go nowhere. The world sleeps once every watched pose has stayed within its tolerance of
+  // where it was at the start of a sleep_at_rest_s window.
+  void UpdateRest() {
+    if (spec_.physics.sleep_at_rest_s <= 0.0) return;
+    bool resting = rest_anchor_.size() == rest_watch_.size();
+    for (std::size_t i = 0; resting && i < rest_watch_.size(); ++i) {
+      const btTransform X = rest_watch_[i].Pose();
+      resting = X.getOrigin().distance(rest_anchor_[i].getOrigin()) <= btScalar(rest_watch_[i].drift_m) &&
+                AngleBetween(X.getRotation(), rest_anchor_[i].getRotation()) <= rest_watch_[i].drift_rad;
+    }
+    if (!resting) {
+      rest_anchor_.clear();
+      for (const RestWatch& w : rest_watch_) rest_anchor_.push_back(w.Pose());
+      rest_since_s_ = time_s_;
+      return;
+    }
+    asleep_ = time_s_ - rest_since_s_ >= spec_.physics.sleep_at_rest_s - 0.5 * spec_.physics.dt_s;
+  }
+
+  // What rest means: every body within kRestDrift_m of where it was; the object's orientation
+  // within kRestDrift_rad of where it was in hand 0 (a grasp that turns never sleeps), and the
+  // hands' within the wobble of a servoed wrist, which cannot drift (its PD holds the palm on its
+  // command, the sliders hold the fingers on the palm, and the object rocks along with them).
+  void WatchRest() {
+    for (const Hand& h : hands_) {
+      for (const btRigidBody* body : {h.palm, h.finger[0], h.finger[1]}) {
+        rest_watch_.push_back({body, nullptr, kRestDrift_m, kWristWobble_rad});
+      }
+    }
+    rest_watch_.push_back({object_, hands_.empty() ? nullptr : hands_[0].palm, kRestDrift_m, kRestDrift_rad});
+  }
+
+  void WakeUp() {
+    asleep_ = false;
+    rest_anchor_.clear();
   }
 
   // Ends the simulation at the first sign it cannot be trusted; names what and where.
@@ -468,6 +529,22 @@ class BulletWorld final : public World {
   double time_s_ = 0.0;
   double object_energy_j_ = 0.0;  // last step's, for the energy-jump check
   std::optional<std::string> divergence_;
+  // A body, and how far it may wander and still count as resting: its position in the world, its
+  // orientation relative to another body's (the world's when null).
+  struct RestWatch {
+    const btRigidBody* body;
+    const btRigidBody* turning_with;
+    double drift_m, drift_rad;
+    btTransform Pose() const {
+      const btTransform& X = body->getWorldTransform();
+      if (!turning_with) return X;
+      return btTransform(turning_with->getWorldTransform().getRotation().inverse() * X.getRotation(), X.getOrigin());
+    }
+  };
+  std::vector<RestWatch> rest_watch_;
+  std::vector<btTransform> rest_anchor_;  // the watched poses when the current rest window began
+  double rest_since_s_ = 0.0;
+  bool asleep_ = false;
 };
 
 }  // namespace

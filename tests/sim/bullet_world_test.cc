@@ -25,10 +25,12 @@ struct Pinch {
   Pose X_WH;
 };
 
-Pinch PinchGelatinBox(double grip_force_n, const Eigen::Quaterniond& R_WO) {
+// Sleeping off unless asked for: the hold tests measure the contact physics' own creep.
+Pinch PinchGelatinBox(double grip_force_n, const Eigen::Quaterniond& R_WO, double sleep_at_rest_s = 0.0) {
   const Task task = ReadTask(kTasks / "level3-009_gelatin_box-task2.json");
   MeshCache meshes;
   WorldSpec spec;
+  spec.physics.sleep_at_rest_s = sleep_at_rest_s;
   // Object at 30 cm height; the hand at the task's initial pose relative to it.
   const Pose X_WO(Eigen::Vector3d(0.5, 0.0, 0.3), R_WO);
   spec.object = ObjectFromTask(task, X_WO, meshes);
@@ -101,6 +103,35 @@ TEST(BulletWorld, SameSpecSameTrajectory) {
   const Pose pa = HandInObjectAfter(*a.world, 1.0), pb = HandInObjectAfter(*b.world, 1.0);
   EXPECT_EQ(pa.translation(), pb.translation());
   EXPECT_EQ(pa.quat_wxyz(), pb.quat_wxyz());
+}
+
+// Bit for bit where the object and the hand were `steps` steps ago.
+bool StandsStill(World& world, int steps) {
+  const Pose object = world.object_pose(), hand = world.hand_pose(0);
+  for (int i = 0; i < steps; ++i) world.Step();
+  return world.object_pose().translation() == object.translation() && world.object_pose().quat_wxyz() == object.quat_wxyz() &&
+         world.hand_pose(0).translation() == hand.translation() && world.hand_pose(0).quat_wxyz() == hand.quat_wxyz();
+}
+
+TEST(BulletWorld, AGraspAtRestSleepsAndWakesWhenCommanded) {
+  Pinch awake = PinchGelatinBox(20.0, kHanging, 0.0), sleeping = PinchGelatinBox(20.0, kHanging, 0.5);
+  HandInObjectAfter(*awake.world, 1.5);
+  HandInObjectAfter(*sleeping.world, 1.5);
+  EXPECT_FALSE(StandsStill(*awake.world, 100));  // the contact solver's jitter
+  EXPECT_TRUE(StandsStill(*sleeping.world, 100));
+  EXPECT_NEAR(sleeping.world->time_s(), 1.6, 1e-9);  // asleep, time goes on
+  // A new command wakes it: the hand carries the box 2 cm up.
+  const double z0 = sleeping.world->object_pose().translation().z();
+  sleeping.world->Command(0, {Pose::FromTranslation({0, 0, 0.02}) * sleeping.X_WH, 20.0});
+  HandInObjectAfter(*sleeping.world, 0.5);
+  EXPECT_NEAR(sleeping.world->object_pose().translation().z() - z0, 0.02, 0.001);
+}
+
+TEST(BulletWorld, ASlippingGraspNeverSleeps) {
+  // 0.2 N of grip cannot carry the 97 g box hanging from the pads: it slides out and falls.
+  Pinch p = PinchGelatinBox(0.2, kHanging, 0.5);
+  HandInObjectAfter(*p.world, 1.5);
+  EXPECT_LT(p.world->object_pose().translation().z(), 0.2);
 }
 
 // A world with the gelatin box somewhere and the YuMi hand at X_WH, open; no gravity unless asked.

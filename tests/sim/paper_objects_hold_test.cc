@@ -30,6 +30,7 @@ TEST_P(PaperObjectHold, SlipsLessThanOneMillimetreInFiveSeconds) {
   ASSERT_TRUE(grasp) << "no antipodal grasp for " << task.object.id;
 
   WorldSpec spec;
+  spec.physics.sleep_at_rest_s = 0.0;  // the contact physics' own creep, every step integrated
   const Pose X_WO = Pose::FromTranslation({0.5, 0.0, 0.4});
   spec.object = ObjectFromTask(task, X_WO, meshes);
   HandSpec hand;

@@ -28,7 +28,9 @@ TrialRecord RunToss(const Task& task, const fs::path& log, const nlohmann::order
 }
 
 // The rules see a toss of at least `min_flight_s`, allowed, and nothing else; in its flight the
-// object touches nothing (the log is written every 10 ms).
+// object touches nothing (the log is written every 10 ms). A touch is what the rules count as
+// one: a logged contact pressing with more than contact_force_n (the log also lists points within
+// the contact margin that carry no force).
 void ExpectOneCleanFlight(const fs::path& log, double min_flight_s) {
   const rules::Verdict verdict = rules::CheckLog(log);
   EXPECT_TRUE(verdict.violations.empty()) << verdict.violations.front().sentence;
@@ -44,7 +46,9 @@ void ExpectOneCleanFlight(const fs::path& log, double min_flight_s) {
   while (reader.Next(&step)) {
     if (step.t_s <= toss->t_start_s || step.t_s >= toss->t_end_s) continue;
     ++flight_steps;
-    EXPECT_TRUE(step.contacts.empty()) << "a contact at t = " << step.t_s << " s, in flight";
+    for (const LogContact& c : step.contacts) {
+      EXPECT_LE(c.normal_force_n, rules::RuleConfig{}.contact_force_n) << "a touch at t = " << step.t_s << " s, in flight";
+    }
   }
   EXPECT_GT(flight_steps, min_flight_s / 0.02);
 }
