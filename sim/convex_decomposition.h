@@ -1,8 +1,8 @@
 #pragma once
 // Collision geometry for an object: a few convex hulls whose union stays within a tolerance of
-// the scanned surface. The solid is split in halves (the worst piece, across its longest side)
-// until every piece's hull bridges no concavity deeper than the tolerance; each hull is then
-// thinned to the points that matter. Deterministic: the same mesh and options give the same
+// the scanned surface. The solid is split in two (the worst piece, across an axis, at a quarter,
+// half or three quarters of it or through its worst point) until every piece's hull bridges no
+// concavity deeper than the tolerance; each hull is then thinned to the points that matter. Deterministic: the same mesh and options give the same
 // hulls. Implemented with Bullet's hull computer (sim/bullet/convex_decomposition.cc).
 #include <vector>
 

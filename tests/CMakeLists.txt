@@ -9,7 +9,7 @@ ihm_add_test(NAME core_paper_import_test SOURCES core/paper_import_test.cc LIBS 
 ihm_add_test(NAME core_sha256_test SOURCES core/sha256_test.cc LIBS ihm::core)
 ihm_add_test(NAME apps_cli_test SOURCES apps/cli_test.cc LIBS)
 add_dependencies(apps_cli_test ihmbench)
-# The demo sweeps 570 trials (about 8.5 min on two cores): its own CTest entry, labelled slow.
+# The demo sweeps 570 trials (about 6 min on two cores): its own CTest entry, labelled slow.
 set_tests_properties(apps_cli_test PROPERTIES ENVIRONMENT "GTEST_FILTER=-Cli.DemoRunsOnTheShippedData")
 add_test(NAME apps_cli_demo_test COMMAND apps_cli_test --gtest_filter=Cli.DemoRunsOnTheShippedData)
 set_tests_properties(apps_cli_demo_test PROPERTIES LABELS "unit;slow" TIMEOUT 1800)

@@ -106,9 +106,15 @@ struct Surface {
   std::vector<Vec> normals;
 };
 
+// Where a hull is furthest from the solid, and how far: a point of the hull or of the surface.
+struct ErrorSpot {
+  double depth_m = 0.0;
+  Vec at = Vec::Zero();
+};
+
 // The deepest concavity a hull bridges, seen from the hull: over samples of its faces outside the
-// solid (by the nearest face's normal), the largest distance to the surface.
-double HullError(const TriangleMesh& hull, const Surface& surface, std::mt19937_64& rng) {
+// solid (by the nearest face's normal), the largest distance to the surface, at that surface point.
+ErrorSpot HullError(const TriangleMesh& hull, const Surface& surface, std::mt19937_64& rng) {
   const TriangleMesh& mesh = *surface.mesh;
   Eigen::AlignedBox3d region = BoundingBox(hull);
   region.extend(region.min() - Vec::Constant(0.01)).extend(region.max() + Vec::Constant(0.01));
@@ -129,7 +135,7 @@ double HullError(const TriangleMesh& hull, const Surface& surface, std::mt19937_
       samples.push_back(a + u * (hull.vertices[face[1]] - a) + v * (hull.vertices[face[2]] - a));
     }
   }
-  double error = 0.0;
+  ErrorSpot worst;
   for (const Vec& q : samples) {
     double best = 1e9;
     int best_face = -1;
@@ -141,9 +147,9 @@ double HullError(const TriangleMesh& hull, const Surface& surface, std::mt19937_
       const double d = (q - c).norm();
       if (d < best) best = d, best_face = f, best_point = c;
     }
-    if (best_face >= 0 && best > error && surface.normals[best_face].dot(q - best_point) > 0.0) error = best;
+    if (best_face >= 0 && best > worst.depth_m && surface.normals[best_face].dot(q - best_point) > 0.0) worst = {best, best_point};
   }
-  return error;
+  return worst;
 }
 
 // Points of the solid's cross-section by the plane x[axis] = value inside `box`: a grid of about
@@ -196,10 +202,13 @@ std::vector<Vec> CutPoints(const TriangleMesh& mesh, int axis, double value, con
 
 // ... and seen from the surface: the deepest of the piece's surface vertices under its hull (a
 // narrow slot the hull's faces pass close to but over).
-double BuriedDepth(const TriangleMesh& hull, const std::vector<Vec>& surface_points) {
+ErrorSpot BuriedDepth(const TriangleMesh& hull, const std::vector<Vec>& surface_points) {
   const std::vector<Vec> normals = FaceNormals(hull);
-  double deepest = 0.0;
-  for (const Vec& p : surface_points) deepest = std::max(deepest, -OutsideDistance(hull, normals, p));
+  ErrorSpot deepest;
+  for (const Vec& p : surface_points) {
+    const double depth = -OutsideDistance(hull, normals, p);
+    if (depth > deepest.depth_m) deepest = {depth, p};
+  }
   return deepest;
 }
 
@@ -208,6 +217,7 @@ struct Piece {
   std::vector<Vec> points;   // surface vertices and cut points of the solid inside box
   std::vector<Vec> surface;  // the surface vertices alone
   DecompositionPiece result;
+  Vec worst_at = Vec::Zero();  // the surface point where result.error_m was found
   bool splittable = true;
 };
 
@@ -226,10 +236,13 @@ std::vector<DecompositionPiece> DecomposeConvex(const TriangleMesh& mesh, const 
   auto evaluate = [&](Piece& piece) {
     double residual = 0.0;
     piece.result.hull = SimplifiedHull(piece.points, options, &residual);
-    piece.result.error_m = piece.result.hull.empty()
-                               ? 0.0
-                               : std::max({residual, HullError(piece.result.hull, surface, rng),
-                                           BuriedDepth(piece.result.hull, piece.surface)});
+    piece.result.error_m = 0.0;
+    if (piece.result.hull.empty()) return;
+    const ErrorSpot bridged = HullError(piece.result.hull, surface, rng);
+    const ErrorSpot buried = BuriedDepth(piece.result.hull, piece.surface);
+    const ErrorSpot& worst = bridged.depth_m >= buried.depth_m ? bridged : buried;
+    piece.result.error_m = std::max(residual, worst.depth_m);
+    piece.worst_at = worst.at;
   };
 
   std::vector<Piece> pieces(1);
@@ -245,16 +258,20 @@ std::vector<DecompositionPiece> DecomposeConvex(const TriangleMesh& mesh, const 
       }
     }
     if (worst < 0) break;
-    // Across one of the three axes at a quarter, half or three quarters of what the piece holds:
-    // whichever leaves the smaller worst error in its parts (ties: the middle, the longer side).
+    // Across one of the three axes at a quarter, half or three quarters of what the piece holds,
+    // or through the surface point of its worst error (a cut there parts a concave corner's two
+    // sides): whichever leaves the smaller worst error in its parts (ties: the middle, the longer
+    // side).
     Eigen::AlignedBox3d extent;
     for (const Vec& p : pieces[worst].points) extent.extend(p);
     std::optional<std::pair<Piece, Piece>> best;
     double best_error = 1e9;
-    for (int candidate = 0; candidate < 9; ++candidate) {
+    for (int candidate = 0; candidate < 12; ++candidate) {
       const int axis = candidate % 3;
       if (extent.sizes()[axis] < 2 * options.cut_spacing_m) continue;
-      const double value = extent.min()[axis] + extent.sizes()[axis] * (0.25 + 0.25 * (candidate / 3 == 0 ? 1 : candidate / 3 == 1 ? 0 : 2));
+      const double value = candidate >= 9 ? pieces[worst].worst_at[axis]
+                           : extent.min()[axis] + extent.sizes()[axis] * (0.25 + 0.25 * (candidate / 3 == 0 ? 1 : candidate / 3 == 1 ? 0 : 2));
+      if (value < extent.min()[axis] + options.cut_spacing_m || value > extent.max()[axis] - options.cut_spacing_m) continue;
       Piece low, high;
       low.box = high.box = pieces[worst].box;
       low.box.max()[axis] = value;

@@ -585,10 +585,10 @@ TEST(Cli, ObjectsReportsTheCollisionGeometry) {
   const Result r = RunIhmbench("objects --json --samples 20000");
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(CountLines(r.out), 12);
-  EXPECT_NE(r.out.find("{\"object\":\"009_gelatin_box\",\"faces\":16384,\"hulls\":3,"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("{\"object\":\"009_gelatin_box\",\"faces\":16384,\"hulls\":6,"), std::string::npos) << r.out;
   // The shipped hulls (ihmbench objects --generate-hulls) stay within 3 mm of the scans, but for
-  // two objects the decomposition's 128 pieces do not yet reach (docs/simulation.md).
-  const std::map<std::string, double> known_worse_mm = {{"072-a_toy_airplane", 10.0}, {"073-a_lego_duplo", 3.6}};
+  // the toy airplane the decomposition's 128 pieces do not yet reach (docs/simulation.md).
+  const std::map<std::string, double> known_worse_mm = {{"072-a_toy_airplane", 8.6}};
   std::istringstream lines(r.out);
   for (std::string line; std::getline(lines, line);) {
     const std::string id = line.substr(11, line.find('"', 11) - 11);
