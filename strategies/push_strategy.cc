@@ -22,11 +22,7 @@ constexpr double kSupportGap_m = 0.003;  // left between the hand and the suppor
 std::vector<Eigen::Vector3d> HandCorners(const fixtures::GripperModel& m, double width_m) {
   std::vector<Eigen::Vector3d> corners;
   for (const Box& box : internal::HandBoxes(m, width_m)) {
-    for (int i = 0; i < 8; ++i) {
-      corners.push_back(box.X_FB * (0.5 * Eigen::Vector3d((i & 1) ? box.size_m.x() : -box.size_m.x(),
-                                                          (i & 2) ? box.size_m.y() : -box.size_m.y(),
-                                                          (i & 4) ? box.size_m.z() : -box.size_m.z())));
-    }
+    for (const Eigen::Vector3d& c : internal::BoxCorners(box)) corners.push_back(c);
   }
   return corners;
 }

@@ -47,10 +47,7 @@ std::optional<Pose> BackedOff(const Pose& X_OH, const std::vector<Box>& hand_H, 
                               const std::vector<Box>& object_O, double clearance_m) {
   double reach = 0.0, front = -std::numeric_limits<double>::infinity();
   for (const Box& b : hand_H) {
-    for (int i = 0; i < 8; ++i) {
-      const Eigen::Vector3d c = b.X_FB * (0.5 * Eigen::Vector3d((i & 1) ? b.size_m.x() : -b.size_m.x(),
-                                                                (i & 2) ? b.size_m.y() : -b.size_m.y(),
-                                                                (i & 4) ? b.size_m.z() : -b.size_m.z()));
+    for (const Eigen::Vector3d& c : internal::BoxCorners(b)) {
       reach = std::max(reach, std::hypot(c.y(), c.z()));
       front = std::max(front, c.x());
     }

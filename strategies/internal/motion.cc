@@ -75,6 +75,16 @@ std::optional<Eigen::Vector3d> SlideAlongPads(const Task& task, std::string* why
   return slide_H;
 }
 
+std::vector<Eigen::Vector3d> BoxCorners(const Box& box) {
+  const Eigen::Vector3d half = box.size_m / 2;
+  std::vector<Eigen::Vector3d> corners;
+  for (int i = 0; i < 8; ++i) {
+    corners.push_back(box.X_FB * Eigen::Vector3d((i & 1) ? half.x() : -half.x(), (i & 2) ? half.y() : -half.y(),
+                                                 (i & 4) ? half.z() : -half.z()));
+  }
+  return corners;
+}
+
 std::vector<Box> HandBoxes(const fixtures::GripperModel& m, double width_m) {
   std::vector<Box> boxes = {{fixtures::X_HPalm(m), m.palm_size_m}};
   const Eigen::Vector3d finger = fixtures::FingerBoxSize(m);

@@ -36,6 +36,9 @@ std::optional<Eigen::Vector3d> SlideAlongPads(const Task& task, std::string* why
 // The hand as boxes in its frame H: the palm and the two fingers closed to width_m.
 std::vector<Box> HandBoxes(const fixtures::GripperModel& m, double width_m);
 
+// A box's eight corners, in the frame its pose X_FB is given in.
+std::vector<Eigen::Vector3d> BoxCorners(const Box& box);
+
 // The scene's fixtures as boxes in the world frame (a cylinder as its bounding box).
 std::vector<Box> FixtureBoxes(const std::vector<FixtureSpec>& fixtures);
 
