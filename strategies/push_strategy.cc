@@ -27,15 +27,91 @@ std::vector<Eigen::Vector3d> HandCorners(const fixtures::GripperModel& m, double
   return corners;
 }
 
-// A fixture's top face when it is a box standing upright: its height and its frame.
-struct Support {
+// A fixture face the object can be pushed against, in the world frame: its centre, its outward
+// normal, two axes in it with the half sizes along them (a peg's top: its radius along both).
+struct SupportFace {
   const FixtureSpec* fixture = nullptr;
-  double top_z = 0.0;
+  Eigen::Vector3d centre_W, normal_W, u_W, v_W;
+  double half_u_m = 0.0, half_v_m = 0.0;
+  bool wall = false;  // a side, pushed sideways; otherwise a top, pushed down
+  bool Wide(double margin_m) const { return half_u_m >= margin_m && half_v_m >= margin_m; }
 };
 
-bool IsUprightBox(const FixtureSpec& f) {
-  if (f.type != "table" && f.type != "table_edge" && f.type != "ledge" && f.type != "floor") return false;
-  return (f.X_WF.rotation() * Eigen::Vector3d::UnitZ()).z() > 0.999;
+// The top of a table, ledge, floor or peg standing upright.
+std::optional<SupportFace> TopFace(const FixtureSpec& f) {
+  if (f.type != "table" && f.type != "table_edge" && f.type != "ledge" && f.type != "floor" && f.type != "peg") {
+    return std::nullopt;
+  }
+  const Eigen::Matrix3d R_WF = f.X_WF.rotation().toRotationMatrix();
+  if (R_WF.col(2).z() < 0.999) return std::nullopt;
+  SupportFace face{&f, f.X_WF * Eigen::Vector3d(0, 0, f.size_m.z() / 2), R_WF.col(2), R_WF.col(0), R_WF.col(1),
+                   f.size_m.x() / 2, f.size_m.y() / 2};
+  if (f.type == "peg") face.half_u_m = face.half_v_m = f.size_m.x() / 2 / std::sqrt(2.0);  // the square in its disk
+  return face;
+}
+
+// Of a wall's upright sides, the one that faces p_W.
+std::optional<SupportFace> WallFace(const FixtureSpec& f, const Eigen::Vector3d& p_W) {
+  if (f.type != "wall") return std::nullopt;
+  const Eigen::Matrix3d R_WF = f.X_WF.rotation().toRotationMatrix();
+  std::optional<SupportFace> best;
+  double best_ahead = 0.0;
+  for (int axis = 0; axis < 2; ++axis) {
+    for (double sign : {-1.0, 1.0}) {
+      const Eigen::Vector3d n = sign * R_WF.col(axis);
+      if (std::abs(n.z()) > 0.01) continue;
+      const Eigen::Vector3d centre = f.X_WF.translation() + n * f.size_m[axis] / 2;
+      const double ahead = (p_W - centre).dot(n);
+      if (ahead <= best_ahead) continue;
+      const int other = 1 - axis;
+      best = SupportFace{&f, centre, n, R_WF.col(2), R_WF.col(other), f.size_m.z() / 2, f.size_m[other] / 2, true};
+      best_ahead = ahead;
+    }
+  }
+  return best;
+}
+
+// The face to push against: the one named, else the highest wide top below p_W, else the
+// nearest wall side facing it, else the highest peg top below it. Nothing, with *why.
+std::optional<SupportFace> ChooseSupport(const std::vector<FixtureSpec>& fixtures, const std::string& name,
+                                         const Eigen::Vector3d& p_W, double margin_m, std::string* why) {
+  const auto below = [&](const SupportFace& face) { return face.centre_W.z() <= p_W.z() - 0.02; };
+  if (!name.empty()) {
+    for (const FixtureSpec& f : fixtures) {
+      if (f.name != name) continue;
+      if (auto top = TopFace(f); top && below(*top)) return top;
+      if (auto side = WallFace(f, p_W)) return side;
+      *why = "fixture '" + name + "' has no face to push against: a table, ledge, floor or peg top below the object, or a wall's side facing it";
+      return std::nullopt;
+    }
+    *why = "the scene has no fixture named '" + name + "' (params.fixture)";
+    return std::nullopt;
+  }
+  std::optional<SupportFace> wide, wall, peg;
+  for (const FixtureSpec& f : fixtures) {
+    if (auto top = TopFace(f); top && below(*top)) {
+      std::optional<SupportFace>& slot = top->Wide(margin_m) ? wide : peg;
+      if (!slot || top->centre_W.z() > slot->centre_W.z()) slot = top;
+    } else if (auto side = WallFace(f, p_W)) {
+      if (!wall || (p_W - side->centre_W).dot(side->normal_W) < (p_W - wall->centre_W).dot(wall->normal_W)) wall = side;
+    }
+  }
+  if (wide) return wide;
+  if (wall) return wall;
+  if (peg) return peg;
+  *why = "the scene has no table, ledge, floor or peg below the object, nor a wall, to push against";
+  return std::nullopt;
+}
+
+// A hand orientation for pushing sideways into a wall: the hand-frame direction `slide_H`
+// (perpendicular to z) along `push_W` (horizontal), the closing axis vertical, so that the lower
+// pad carries the object's weight while the loosened grip slides; z keeps the side `X_WH`'s z has.
+Eigen::Quaterniond ClosingAxisUpWithSlideAlong(const Pose& X_WH, const Eigen::Vector3d& slide_H, const Eigen::Vector3d& push_W) {
+  const Eigen::Vector3d up_W(0, 0, (X_WH.rotation() * Eigen::Vector3d::UnitZ()).z() < 0 ? -1.0 : 1.0);
+  Eigen::Matrix3d in_hand, in_world;
+  in_hand << slide_H, Eigen::Vector3d::UnitZ(), slide_H.cross(Eigen::Vector3d::UnitZ());
+  in_world << push_W, up_W, push_W.cross(up_W);
+  return Eigen::Quaterniond(in_world * in_hand.transpose()).normalized();
 }
 
 }  // namespace
@@ -49,6 +125,7 @@ std::unique_ptr<PushStrategy> PushStrategy::FromParams(const nlohmann::ordered_j
   p.clearance_m = internal::PositiveParam(params, "clearance_m", p.clearance_m, where);
   p.lower_speed_m_s = internal::PositiveParam(params, "lower_speed_m_s", p.lower_speed_m_s, where);
   p.loose_fraction = internal::PositiveParam(params, "loose_fraction", p.loose_fraction, where);
+  p.tip_loose_fraction = internal::PositiveParam(params, "tip_loose_fraction", p.tip_loose_fraction, where);
   p.push_speed_m_s = internal::PositiveParam(params, "push_speed_m_s", p.push_speed_m_s, where);
   p.tolerance_m = internal::PositiveParam(params, "tolerance_m", p.tolerance_m, where);
   p.margin_m = internal::PositiveParam(params, "margin_m", p.margin_m, where);
@@ -57,6 +134,15 @@ std::unique_ptr<PushStrategy> PushStrategy::FromParams(const nlohmann::ordered_j
   p.turn_grip_fraction = internal::PositiveParam(params, "turn_grip_fraction", p.turn_grip_fraction, where);
   p.turn_tolerance_deg = internal::PositiveParam(params, "turn_tolerance_deg", p.turn_tolerance_deg, where);
   if (p.loose_fraction >= 1.0) throw InputError(where, "params.loose_fraction", "must be below 1");
+  if (p.tip_loose_fraction >= 1.0) throw InputError(where, "params.tip_loose_fraction", "must be below 1");
+  if (params.is_object() && params.contains("fixture")) {
+    const auto& fixture = params.at("fixture");
+    if (!fixture.is_string() || fixture.get<std::string>().empty()) {
+      throw InputError(where, "params.fixture", "must be a fixture's name, not " + fixture.dump());
+    }
+    if (pusher == Pusher::kSecondHand) throw InputError(where, "params.fixture", "bimanual pushes against the second hand, not a fixture");
+    p.fixture = fixture.get<std::string>();
+  }
   return std::make_unique<PushStrategy>(p, pusher);
 }
 
@@ -176,16 +262,34 @@ std::optional<std::string> PushStrategy::Plan(const TrialContext& context) {
     hand_meets_support = "turning by " + std::to_string(turn_rad_ / kDeg) + " degrees on a support, the hand would come within " +
                          std::to_string(best * 1000) + " mm of it";
   }
-  // A table's top is as wide as the object's end: the hand must stay above it. The second hand's
-  // fingertips are narrower, and the hand may pass beside them (checked below).
+  // A table's top or a wall is as wide as the object's end: the hand must stay short of it. A
+  // peg's top and the second hand's fingertips are narrower, and the hand may pass beside them
+  // (checked below).
   const bool clears_support_plane = slide_m_ <= reachable_slide_m_;
   hand_passes_support_ = false;
-  if (!clears_support_plane && pusher_ == Pusher::kFixture) return hand_meets_support;
-
-  // Up, turned so the slide points down.
   X_WH_start_ = world.hand_pose(0);
+  std::optional<SupportFace> face;
+  push_W_ = -Eigen::Vector3d::UnitZ();
+  if (pusher_ == Pusher::kFixture) {
+    std::string why;
+    face = ChooseSupport(world.fixtures(), params_.fixture, X_WH_start_.translation(), params_.margin_m, &why);
+    if (!face) return why;
+    const bool wide = face->Wide(params_.margin_m);
+    if (turn_rad_ != 0.0 && (face->wall || !wide)) {
+      return "turning the grasp on a support needs a wide top to stand the object on; fixture '" + face->fixture->name +
+             "' is a " + (face->wall ? "wall" : "narrow top");
+    }
+    if (face->wall && task.planar) {
+      return "pushing against wall '" + face->fixture->name + "' turns the closing axis vertical, out of a planar task's plane";
+    }
+    if (!clears_support_plane && (face->wall || wide)) return hand_meets_support;
+    push_W_ = -face->normal_W;
+  }
+
+  // Up, turned so the slide points into the support's face: down, or into the wall.
   X_WH_lifted_ = Pose(X_WH_start_.translation() + Eigen::Vector3d(0, 0, params_.lift_m), X_WH_start_.rotation());
-  const Eigen::Quaterniond R_WH_push = internal::HorizontalAxisWithDown(X_WH_start_, down_in_plane);
+  const Eigen::Quaterniond R_WH_push = face && face->wall ? ClosingAxisUpWithSlideAlong(X_WH_start_, down_in_plane, push_W_)
+                                                          : internal::HorizontalAxisWithDown(X_WH_start_, down_in_plane);
   X_WH_turned_ = Pose(X_WH_lifted_.translation(), R_WH_push);
   hand_reach_m_ = hand_reach;
   // The object's low end once turned, in H: of the points within 3 mm of its far end along the
@@ -207,9 +311,10 @@ std::optional<std::string> PushStrategy::Plan(const TrialContext& context) {
     if (world.hand_count() < 2) return "bimanual pushing needs a second hand in the scene (scenes/two_hands.json)";
     X_WH_above_ = X_WH_turned_;
     const Eigen::Vector3d low_W = X_WH_turned_ * low_H;
-    support_top_z_ = low_W.z() - params_.clearance_m;
+    const double support_top_z = low_W.z() - params_.clearance_m;
+    support_level_m_ = -support_top_z;
     X_WH1_start_ = world.hand_pose(1);
-    X_WH1_support_ = SecondHandUnder(world, Eigen::Vector3d(low_W.x(), low_W.y(), support_top_z_));
+    X_WH1_support_ = SecondHandUnder(world, Eigen::Vector3d(low_W.x(), low_W.y(), support_top_z));
     X_WH1_below_ = Pose(X_WH1_support_.translation() - Eigen::Vector3d(0, 0, 0.06), X_WH1_support_.rotation());
     support_name_ = "hand1";
     // Its way there, while hand 0 lifts and turns: clear of the fixtures and of hand 0 with the
@@ -240,42 +345,48 @@ std::optional<std::string> PushStrategy::Plan(const TrialContext& context) {
     }
     hand_passes_support_ = !clears_support_plane;
   } else {
-    // The support: the highest upright box top below the object, wide enough to set it on.
-    std::optional<Support> support;
-    for (const FixtureSpec& f : world.fixtures()) {
-      if (!IsUprightBox(f)) continue;
-      const double top = f.X_WF.translation().z() + f.size_m.z() / 2;
-      if (top > X_WH_start_.translation().z() - 0.02) continue;
-      if (f.size_m.x() < 2 * params_.margin_m || f.size_m.y() < 2 * params_.margin_m) continue;
-      if (!support || top > support->top_z) support = Support{&f, top};
+    support_name_ = face->fixture->name;
+    support_level_m_ = face->centre_W.dot(push_W_);
+    if (!face->wall) {
+      // High enough to carry the object over the top, its low end just above it.
+      const double safe_z = face->centre_W.z() + params_.clearance_m + object_reach;
+      if (X_WH_turned_.translation().z() < safe_z + 0.02) {
+        X_WH_turned_ = Pose(Eigen::Vector3d(X_WH_lifted_.translation().x(), X_WH_lifted_.translation().y(), safe_z + 0.02), R_WH_push);
+        X_WH_lifted_ = Pose(X_WH_turned_.translation(), X_WH_start_.rotation());
+      }
     }
-    if (!support) return "the scene has no table, ledge or floor below the object to push against";
-    support_top_z_ = support->top_z;
-    support_name_ = support->fixture->name;
-    // High enough to carry the object over the support, its low end just above the top...
-    const double safe_z = support_top_z_ + params_.clearance_m + object_reach;
-    if (X_WH_turned_.translation().z() < safe_z + 0.02) {
-      X_WH_turned_ = Pose(Eigen::Vector3d(X_WH_lifted_.translation().x(), X_WH_lifted_.translation().y(), safe_z + 0.02), R_WH_push);
-      X_WH_lifted_ = Pose(X_WH_turned_.translation(), X_WH_start_.rotation());
-    }
-    // ... landing on the nearest point of the support's top, inside its margin.
-    const Eigen::Vector3d low_W = X_WH_turned_ * low_H;
-    const Pose& X_WF = support->fixture->X_WF;
-    Eigen::Vector3d low_F = X_WF.inverse() * low_W;
-    const Eigen::Vector3d half = support->fixture->size_m / 2;
-    low_F.x() = std::clamp(low_F.x(), -half.x() + params_.margin_m, half.x() - params_.margin_m);
-    low_F.y() = std::clamp(low_F.y(), -half.y() + params_.margin_m, half.y() - params_.margin_m);
-    const Eigen::Vector3d shift = X_WF * low_F - low_W;
-    X_WH_above_ = Pose(X_WH_turned_.translation() + Eigen::Vector3d(shift.x(), shift.y(), 0.0) +
-                           Eigen::Vector3d(0, 0, safe_z - X_WH_turned_.translation().z()),
+    // The object's end a clearance off the face (its farthest point along the push), at the
+    // nearest point inside the face's margins (on a face narrower than them, its centre).
+    const Eigen::Vector3d low_from_centre = X_WH_turned_ * low_H - face->centre_W;
+    const auto into_face = [&](const Eigen::Vector3d& axis, double half) {
+      const double keep = half - std::min(params_.margin_m, half);
+      const double along = low_from_centre.dot(axis);
+      return (std::clamp(along, -keep, keep) - along) * axis;
+    };
+    const double off_face = face->centre_W.dot(face->normal_W) + params_.clearance_m + object_reach -
+                            X_WH_turned_.translation().dot(face->normal_W);
+    X_WH_above_ = Pose(X_WH_turned_.translation() + into_face(face->u_W, face->half_u_m) + into_face(face->v_W, face->half_v_m) +
+                           off_face * face->normal_W,
                        R_WH_push);
-    // From the lifted hand to above the support: a collision-free motion among the fixtures.
+    if (!clears_support_plane) {
+      // A narrow top: the hand may pass beside it, where its palm and fingers clear the fixture
+      // at the end of the push.
+      const Pose X_WH_end(X_WH_above_.translation() + push_W_ * (params_.clearance_m + slide_m_), R_WH_push);
+      if (LoadCollides(X_WH_end, internal::HandBoxes(gripper, world.finger_width_m(0)), internal::FixtureBoxes({*face->fixture}),
+                       kSupportGap_m)) {
+        return hand_meets_support + " (" + support_name_ + "'s sides)";
+      }
+      reachable_slide_m_ = slide_m_;
+      hand_passes_support_ = true;
+    }
+    // From the lifted hand to in front of the face: a collision-free motion among the fixtures.
     const std::string why = PlanTravel(world, mesh_H, down_in_plane, task.name);
     if (!why.empty()) return why;
   }
 
   const double weight_n = task.object.mass_kg * 9.81;
-  loose_grip_n_ = std::max({2.0, params_.loose_fraction * context.grip_force_n, 0.5 * weight_n});
+  const bool may_tip = face && (face->wall || !face->Wide(params_.margin_m));
+  loose_grip_n_ = std::max({2.0, (may_tip ? params_.tip_loose_fraction : params_.loose_fraction) * context.grip_force_n, 0.5 * weight_n});
   Enter(Stage::kLift, 0.0);
   return std::nullopt;
 }
@@ -336,7 +447,7 @@ bool PushStrategy::Act(const TrialContext& context, double t_s) {
     case Stage::kLower: {
       // Down until the support carries some of the object's weight, then stay where the hand is.
       const double depth = std::min(in_stage * params_.lower_speed_m_s, 3 * params_.clearance_m);
-      world.Command(0, {Pose(X_WH_above_.translation() - Eigen::Vector3d(0, 0, depth), X_WH_above_.rotation()), grip});
+      world.Command(0, {Pose(X_WH_above_.translation() + push_W_ * depth, X_WH_above_.rotation()), grip});
       if (TouchesSupport(world) || depth >= 3 * params_.clearance_m) {
         X_WH_hold_ = world.hand_pose(0);
         const Pose X_OH = world.object_pose().inverse() * world.hand_pose(0);
@@ -381,24 +492,24 @@ bool PushStrategy::Act(const TrialContext& context, double t_s) {
       // The target runs ahead at push speed; the pads slip while the support holds the object.
       const double slid = (X_OH_now.translation() - s_OH_start_).dot(slide_O_);
       const double travel = std::min(in_stage * params_.push_speed_m_s, slide_m_ + 0.01);
-      const double hand_low = world.hand_pose(0).translation().z() - hand_reach_m_;
+      const double hand_lead = world.hand_pose(0).translation().dot(push_W_) + hand_reach_m_;
       // Stop too when the object starts to turn in the loose grip rather than slide: gripped
       // again it stays in the hand, where pushing on would tip it out.
       const double turned = Eigen::AngleAxisd(R_OH_start_.inverse() * X_OH_now.rotation()).angle();
-      const bool hand_at_support = !hand_passes_support_ && hand_low < support_top_z_ + 0.002;
+      const bool hand_at_support = !hand_passes_support_ && hand_lead > support_level_m_ - 0.002;
       if (slid >= slide_m_ - params_.tolerance_m || hand_at_support ||
           in_stage * params_.push_speed_m_s > slide_m_ + 0.02 || turned > params_.max_turn_deg * kDeg) {
         X_WH_hold_ = world.hand_pose(0);
         Enter(Stage::kGrip, t_s);
         return true;
       }
-      world.Command(0, {Pose(X_WH_hold_.translation() - Eigen::Vector3d(0, 0, travel), X_WH_hold_.rotation()), loose_grip_n_});
+      world.Command(0, {Pose(X_WH_hold_.translation() + push_W_ * travel, X_WH_hold_.rotation()), loose_grip_n_});
       return true;
     }
     case Stage::kGrip:
       world.Command(0, {X_WH_hold_, grip});
       if (in_stage >= 0.3) {
-        X_WH_above_ = Pose(X_WH_hold_.translation() + Eigen::Vector3d(0, 0, params_.lift_m), X_WH_hold_.rotation());
+        X_WH_above_ = Pose(X_WH_hold_.translation() - push_W_ * params_.lift_m, X_WH_hold_.rotation());  // off the face
         Enter(Stage::kRaise, t_s);
       }
       return true;

@@ -1,10 +1,12 @@
 #pragma once
 // Pushing against the environment (the paper's extrinsic dexterity, allowed by its rules while
 // the hand keeps contact): to slide the grasp by d, the hand turns the grasped object so that the
-// slide direction points down, sets the object on a horizontal support (a table's top, a ledge,
-// the floor), loosens the grip and pushes down by d — the support holds the object while the pads
-// slide over it — then grips again and lifts it off for the final hold. The change must be a
-// translation of the grasp whose direction leaves the fingers short of the object's far end.
+// slide direction points at a fixture's face, sets the object's end on it, loosens the grip and
+// pushes on by d — the fixture holds the object while the pads slide over it — then grips again
+// and backs off for the final hold. The face is a table's, ledge's or floor's top (pushed down),
+// a peg's top (the hand may pass beside it), or a wall's side (pushed sideways, the closing axis
+// vertical so that the lower pad carries the weight). The change must be a translation of the
+// grasp whose direction leaves the fingers short of the object's far end.
 // A turn of the grasp by θ about its axis is pushed the same way, but once the object stands on
 // the support the hand turns about its grasp axis instead: the support's friction holds the
 // object while the loosened pads turn about it.
@@ -32,6 +34,9 @@ class PushStrategy final : public Strategy {
     double clearance_m = 0.01;    // above the support before lowering onto it
     double lower_speed_m_s = 0.02;
     double loose_fraction = 0.25; // of the full grip while pushing (at least 2 N)
+    // Instead, against a wall or a narrow top (a peg's), where the loosened pads must also keep
+    // the object from tipping: its weight across the pads, or the small top under one point.
+    double tip_loose_fraction = 0.5;
     double push_speed_m_s = 0.01;
     double tolerance_m = 0.0005;
     double margin_m = 0.05;       // from the support's edges
@@ -42,6 +47,9 @@ class PushStrategy final : public Strategy {
     // The support carries the object, the pads only keep it: this fraction of the gripper's
     // largest force, at least 0.5 N (YuMi 0.6 N, Franka 2.1 N; less, the Franka's pads let go).
     double turn_grip_fraction = 0.03;
+    // The fixture to push against, by name; empty: the highest wide top below the object, else
+    // the nearest wall, else the highest peg top below it.
+    std::string fixture;
   };
   enum class Pusher { kFixture, kSecondHand };
   PushStrategy(Params params, Pusher pusher) : params_(params), pusher_(pusher) {}
@@ -82,8 +90,9 @@ class PushStrategy final : public Strategy {
   bool hand_passes_support_ = false;  // hand 0 goes beside hand 1's fingertips, below their top
   Eigen::Vector3d s_OH_start_ = Eigen::Vector3d::Zero();  // where the hand is in O before pushing
   Eigen::Quaterniond R_OH_start_ = Eigen::Quaterniond::Identity();
-  double support_top_z_ = 0.0;
-  double hand_reach_m_ = 0.0;   // the hand's lowest point below its origin, turned for the push
+  Eigen::Vector3d push_W_ = -Eigen::Vector3d::UnitZ();  // the way the hand pushes: into the support's face
+  double support_level_m_ = 0.0;  // the support's face along push_W_
+  double hand_reach_m_ = 0.0;     // the hand's farthest point along push_W_ from its origin
   double loose_grip_n_ = 0.0;
   std::string support_name_;
   Pose X_WH_start_, X_WH_lifted_, X_WH_turned_, X_WH_above_, X_WH_hold_;

@@ -20,8 +20,9 @@ const fs::path kRoot = IHM_SOURCE_ROOT;
 const fs::path kSuite = kRoot / "scenes" / "tasks" / "primitives";
 
 TrialRecord RunPushIn(const Task& task, const Scene& scene, const fs::path& log,
-                      PushStrategy::Pusher pusher = PushStrategy::Pusher::kFixture) {
-  auto strategy = PushStrategy::FromParams({}, "test", pusher);
+                      PushStrategy::Pusher pusher = PushStrategy::Pusher::kFixture,
+                      const nlohmann::ordered_json& params = {}) {
+  auto strategy = PushStrategy::FromParams(params, "test", pusher);
   TrialOptions options;
   options.log_file = log;
   MeshCache meshes;
@@ -59,6 +60,85 @@ TEST(PushStrategy, SlidesTheCrackerBoxGraspFourCentimetresAgainstTheTable) {
   bool pushed = false;
   for (const auto& a : verdict.allowed) pushed = pushed || a.what == "push";
   EXPECT_TRUE(pushed);
+}
+
+// The largest normal force the fixture `name` put on the object in the log, and the hand 0
+// palm's positions while it did.
+struct FixturePush {
+  double peak_n = 0.0;
+  std::vector<Eigen::Vector3d> palm_W;
+};
+FixturePush PushedBy(const fs::path& log_file, const std::string& name) {
+  FixturePush push;
+  LogReader log(log_file);
+  LogStep step;
+  while (log.Next(&step)) {
+    double force = 0.0;
+    for (const LogContact& c : step.contacts) force += c.a == name || c.b == name ? c.normal_force_n : 0.0;
+    push.peak_n = std::max(push.peak_n, force);
+    if (force > 1.0) push.palm_W.push_back(step.X_WB.at("hand0/palm").translation());
+  }
+  return push;
+}
+
+// Against a wall the object's end is pushed sideways, the closing axis vertical.
+TEST(PushStrategy, SlidesTheCrackerBoxGraspAgainstAWall) {
+  const fs::path log = fs::temp_directory_path() / "ihm_push_wall.jsonl";
+  const Task task = ReadTask(kSuite / "003_cracker_box-slide-0.04.json");
+  const TrialRecord r = RunPushIn(task, ReadScene(kRoot / "scenes" / "wall_franka.json"), log,
+                                  PushStrategy::Pusher::kFixture, {{"fixture", "wall"}});
+  ASSERT_TRUE(r.outcome == std::nullopt || *r.outcome == Outcome::kSuccess) << r.cause;
+  ASSERT_TRUE(r.reached);
+  EXPECT_LT((r.reached->X_OH->translation() - task.desired.X_OH->translation()).norm(), 0.004);
+  const FixturePush push = PushedBy(log, "wall");
+  EXPECT_GT(push.peak_n, 5.0);
+  ASSERT_GE(push.palm_W.size(), 2u);
+  // The hand moved towards the wall (+x), not down, while the wall pushed back.
+  const Eigen::Vector3d moved = push.palm_W.back() - push.palm_W.front();
+  EXPECT_GT(moved.x(), 0.02);
+  EXPECT_LT(std::abs(moved.z()), 0.005);
+  const rules::Verdict verdict = rules::CheckLog(log);
+  EXPECT_TRUE(verdict.violations.empty()) << verdict.violations.front().sentence;
+  bool pushed = false;
+  for (const auto& a : verdict.allowed) pushed = pushed || a.what == "push";
+  EXPECT_TRUE(pushed);
+}
+
+// A peg's 2 cm top carries the box's end; the hand passes beside the peg once the slide takes it
+// below the top.
+TEST(PushStrategy, SlidesTheCrackerBoxGraspOnAPegsTop) {
+  const fs::path log = fs::temp_directory_path() / "ihm_push_peg.jsonl";
+  const Task task = ReadTask(kSuite / "003_cracker_box-slide-0.05.json");
+  const TrialRecord r = RunPushIn(task, ReadScene(kRoot / "scenes" / "peg_franka.json"), log,
+                                  PushStrategy::Pusher::kFixture, {{"fixture", "peg"}});
+  ASSERT_TRUE(r.outcome == std::nullopt || *r.outcome == Outcome::kSuccess) << r.cause;
+  ASSERT_TRUE(r.reached);
+  EXPECT_LT((r.reached->X_OH->translation() - task.desired.X_OH->translation()).norm(), 0.004);
+  EXPECT_GT(PushedBy(log, "peg").peak_n, 5.0);
+  EXPECT_EQ(PushedBy(log, "floor").peak_n, 0.0);
+  const rules::Verdict verdict = rules::CheckLog(log);
+  EXPECT_TRUE(verdict.violations.empty()) << verdict.violations.front().sentence;
+}
+
+TEST(PushStrategy, AFixtureThatCannotCarryThePushIsInfeasible) {
+  const Task slide = ReadTask(kSuite / "003_cracker_box-slide-0.04.json");
+  const Scene wall = ReadScene(kRoot / "scenes" / "wall_franka.json");
+  const fs::path log = fs::temp_directory_path() / "ihm_push_bad_fixture.jsonl";
+  TrialRecord r = RunPushIn(slide, wall, log, PushStrategy::Pusher::kFixture, {{"fixture", "shelf"}});
+  ASSERT_TRUE(r.outcome);
+  EXPECT_EQ(*r.outcome, Outcome::kInfeasible);
+  EXPECT_NE(r.cause.find("no fixture named 'shelf'"), std::string::npos) << r.cause;
+  // Turning the grasp needs a top to stand the object on, not a wall.
+  const Task turn = ReadTask(kSuite / "003_cracker_box-pivot-30.json");
+  r = RunPushIn(turn, wall, log, PushStrategy::Pusher::kFixture, {{"fixture", "wall"}});
+  ASSERT_TRUE(r.outcome);
+  EXPECT_EQ(*r.outcome, Outcome::kInfeasible);
+  EXPECT_NE(r.cause.find("needs a wide top"), std::string::npos) << r.cause;
+  // Without a name, the floor below is preferred to the wall.
+  r = RunPushIn(slide, wall, log);
+  ASSERT_TRUE(r.outcome == std::nullopt || *r.outcome == Outcome::kSuccess) << r.cause;
+  EXPECT_GT(PushedBy(log, "floor").peak_n, 0.2);
+  EXPECT_EQ(PushedBy(log, "wall").peak_n, 0.0);
 }
 
 TEST(PushStrategy, TheWayToTheTableGoesAroundAWallInBetween) {
@@ -143,7 +223,7 @@ TEST(PushStrategy, NoSupportAFlipOrABimanualTurnIsInfeasible) {
   TrialRecord r = RunPush(slide, "open_air_franka.json", fs::temp_directory_path() / "ihm_push_air.jsonl");
   ASSERT_TRUE(r.outcome);
   EXPECT_EQ(*r.outcome, Outcome::kInfeasible);
-  EXPECT_NE(r.cause.find("no table, ledge or floor"), std::string::npos) << r.cause;
+  EXPECT_NE(r.cause.find("no table, ledge, floor or peg below the object, nor a wall"), std::string::npos) << r.cause;
 
   const Task flip = ReadTask(kSuite / "009_gelatin_box-flip-180.json");
   r = RunPush(flip, "table_edge.json", fs::temp_directory_path() / "ihm_push_flip.jsonl");
@@ -183,6 +263,14 @@ TEST(PushStrategy, BadParamsNameTheField) {
     FAIL() << "no error";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("params.loose_fraction"), std::string::npos) << e.what();
+  }
+  for (const auto& fixture : {nlohmann::ordered_json(3), nlohmann::ordered_json("")}) {
+    try {
+      PushStrategy::FromParams(nlohmann::ordered_json{{"fixture", fixture}}, "suite.json");
+      FAIL() << "no error for " << fixture.dump();
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("params.fixture"), std::string::npos) << e.what();
+    }
   }
 }
 
