@@ -57,10 +57,11 @@ bool HandClearsObject(const TriangleMesh& mesh_O, const fixtures::GripperModel& 
   const double front = g.pad_size_m.x() / 2, back = front - g.finger_length_m;
   for (const auto& v_O : mesh_O.vertices) {
     const Eigen::Vector3d p = X_HO * v_O;
-    // Each finger: the pad's thickness beyond the contact plane, along the whole finger.
+    // Each finger, along its whole length, sweeps from the full stroke to the contact plane: no
+    // part of the object may lie in that sweep (the trial's setup opens the hand past any).
     const bool in_finger_span = p.x() > back && p.x() < front && std::abs(p.y()) < g.pad_size_m.y() / 2;
     const double beyond_pad = std::abs(p.z()) - width_m / 2;
-    if (in_finger_span && beyond_pad > tolerance_m && beyond_pad < g.pad_size_m.z()) return false;
+    if (in_finger_span && beyond_pad > tolerance_m && std::abs(p.z()) <= g.max_width_m / 2 + g.pad_size_m.z()) return false;
     const bool in_palm = p.x() < back && p.x() > back - g.palm_size_m.x() && std::abs(p.y()) < g.palm_size_m.y() / 2 &&
                          std::abs(p.z()) < g.palm_size_m.z() / 2;
     if (in_palm) return false;

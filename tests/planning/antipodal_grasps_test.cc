@@ -47,6 +47,24 @@ TEST(AntipodalGrasps, APalmInsideTheObjectCollides) {
   EXPECT_FALSE(HandClearsObject(cube, Yumi(), outside, 0.02));
 }
 
+// A part of the object behind the contact plane but within the fingers' stroke: the closed pads
+// clear it, the fingers closing from the open stroke would not (the trial's setup opens past it).
+TEST(AntipodalGrasps, APartInTheFingersStrokeCollides) {
+  TriangleMesh mesh = testing::GridBox(0.02, 4);  // [0, 2 cm]^3, grasped across z at its centre
+  const Pose X_OH(Eigen::Vector3d(0.01, 0.01, 0.01), Eigen::Quaterniond::Identity());
+  EXPECT_TRUE(HandClearsObject(mesh, Yumi(), X_OH, 0.02));
+  // A 5 mm cube 8–13 mm beyond the right pad's contact plane (its pad is 6 mm thick, the open
+  // stroke reaches 25 mm from the axis), 2–2.5 cm behind the fingertips.
+  TriangleMesh part = testing::GridBox(0.005, 2);
+  const int offset = static_cast<int>(mesh.vertices.size());
+  for (const auto& v : part.vertices) mesh.vertices.push_back(v + Eigen::Vector3d(-0.01, 0.0075, 0.028));
+  for (const auto& f : part.faces) mesh.faces.push_back({f[0] + offset, f[1] + offset, f[2] + offset});
+  EXPECT_FALSE(HandClearsObject(mesh, Yumi(), X_OH, 0.02));
+  // Beyond the open fingers' outer faces (31 mm from the axis) it is out of their way.
+  for (int k = offset; k < static_cast<int>(mesh.vertices.size()); ++k) mesh.vertices[k].z() += 0.015;
+  EXPECT_TRUE(HandClearsObject(mesh, Yumi(), X_OH, 0.02));
+}
+
 TEST(AntipodalGrasps, SameSeedSameGrasps) {
   const TriangleMesh mesh = LoadMesh(std::filesystem::path(IHM_SOURCE_ROOT) / "data/ycb/009_gelatin_box/textured.obj");
   const Eigen::Vector3d com = VolumeCentroid(mesh);
