@@ -358,10 +358,9 @@ Verdict CheckSteps(const LogHeader& header, const std::vector<LogStep>& steps, c
   verdict.manipulating_hand = ManipulatingHand(states);
   CheckHold(states, Phase::kHoldInitial, header, verdict.manipulating_hand, config, &verdict);
   CheckReleases(states, &verdict);
-  // A final hold is owed only by an object still in the robot's hands.
-  if (!verdict.dropped_at_s || std::any_of(states.begin(), states.end(), [](const StepState& s) {
-        return s.phase == Phase::kHoldFinal;
-      })) {
+  // A final hold is owed only by an object still in the robot's hands when it begins.
+  const auto final_hold = std::find_if(states.begin(), states.end(), [](const StepState& s) { return s.phase == Phase::kHoldFinal; });
+  if (!verdict.dropped_at_s || (final_hold != states.end() && final_hold->t_s <= *verdict.dropped_at_s)) {
     CheckHold(states, Phase::kHoldFinal, header, verdict.manipulating_hand, config, &verdict);
   }
   CheckSecondHand(states, verdict.manipulating_hand, config, &verdict);

@@ -47,6 +47,17 @@ std::string FormatMm(double m) {
 
 // How much wider than the object the pads start at setup (m).
 constexpr double kSetupClearance_m = 0.004;
+// An object touching nothing this far from every hand has fallen away: in open air nothing
+// would stop its fall (a toss's hand stays within a few centimetres of it).
+constexpr double kFellAway_m = 1.0;
+
+bool FellAway(const sim::World& world) {
+  const Eigen::Vector3d p_W = world.object_pose().translation();
+  for (int k = 0; k < world.hand_count(); ++k) {
+    if ((world.hand_pose(k).translation() - p_W).norm() < kFellAway_m) return false;
+  }
+  return world.object_contacts().empty();
+}
 
 class Recorder {
  public:
@@ -181,12 +192,14 @@ TrialRecord RunTrial(const Task& task, const Scene& scene, Strategy& strategy, c
 
   const double dt = spec.physics.dt_s;
   auto steps_of = [&](double seconds) { return static_cast<long long>(std::llround(seconds / dt)); };
+  std::optional<double> fell_away_s;  // when the object was found fallen away from every hand
   auto run = [&](Phase phase, long long steps, const std::function<bool(double)>& act) {
     const double t0 = world->time_s();
-    for (long long i = 0; i < steps && !world->divergence(); ++i) {
+    for (long long i = 0; i < steps && !world->divergence() && !fell_away_s; ++i) {
       if (act && !act(world->time_s() - t0)) return;
       recorder.Record(phase);
       world->Step();
+      if (phase != Phase::kSetup && FellAway(*world)) fell_away_s = world->time_s();
     }
   };
 
@@ -242,6 +255,13 @@ TrialRecord RunTrial(const Task& task, const Scene& scene, Strategy& strategy, c
   if (const auto diverged = world->divergence()) {
     record.outcome = Outcome::kError;
     record.cause = *diverged;
+    return record;
+  }
+  if (fell_away_s) {
+    // No grasp was reached; the trial stopped there rather than let the object fall for ever.
+    record.outcome = Outcome::kDropped;
+    record.cause = "the object fell away from the hand: at " + std::to_string(*fell_away_s) +
+                   " s it touched nothing and was 1 m from every hand";
     return record;
   }
   TrialReached reached;

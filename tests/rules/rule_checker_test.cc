@@ -239,6 +239,22 @@ const Case kCases[] = {
        return s;
      },
      {}, "dropped"},
+    {"dropped, the trial stopped as the final hold began (no hold is owed)",
+     [] {
+       Scenario s;
+       s.Run(Phase::kSetup, 0.1).Run(Phase::kHoldInitial, 5.0).Run(Phase::kExecute, 2.0, [](double t, LogStep& st) {
+         if (t > 1.5) {
+           Scenario::Release(st);
+           st.X_WB["object"] = Pose::FromTranslation({0.5, 0.0, 0.3 - 4.9 * (t - 1.5) * (t - 1.5)});
+         }
+       });
+       s.Run(Phase::kHoldFinal, 0.01, [](double, LogStep& st) {
+         Scenario::Release(st);
+         st.X_WB["object"] = Pose::FromTranslation({0.5, 0.0, 0.3 - 4.9 * 0.25});
+       });
+       return s;
+     },
+     {}, "dropped"},
 };
 
 class RuleTable : public ::testing::TestWithParam<Case> {};

@@ -81,10 +81,22 @@ TEST(TrialRunner, OpeningTheGripDropsTheObject) {
   const nlohmann::ordered_json params = nlohmann::ordered_json::parse(R"({"keyframes": [{"t_s": 0.2, "grip_force_n": 0}, {"t_s": 1.0}]})");
   auto scripted = MakeStrategy("scripted", params, "test");
   const TrialRecord r = RunOpenAir(CentredPinch(), *scripted, params, log);
-  EXPECT_NEAR(*r.times.exec_s, 1.0, 0.002);
+  // In open air nothing stops the fall: once the box touches nothing 1 m from the hand (0.45 s of
+  // free fall after the pads let go) the trial stops as a drop, with no reached grasp.
+  ASSERT_TRUE(r.outcome);
+  EXPECT_EQ(*r.outcome, Outcome::kDropped) << r.cause;
+  EXPECT_FALSE(r.reached);
+  EXPECT_GT(*r.times.exec_s, 0.6);
+  EXPECT_LT(*r.times.exec_s, 0.8);
   const rules::Verdict v = rules::CheckLog(log);
-  EXPECT_TRUE(v.dropped_at_s.has_value());
-  EXPECT_NE(v.outcome(), "success");
+  ASSERT_TRUE(v.dropped_at_s.has_value());
+  EXPECT_GT(*v.dropped_at_s, 5.3);  // after the initial hold (setup 0.3 s, hold 5 s) ...
+  EXPECT_LT(*v.dropped_at_s, 5.6);  // ... once the pads, told to open at 0.2 s, let go
+  EXPECT_EQ(v.outcome(), "dropped");
+  LogReader reader(log);
+  LogStep step, last;
+  while (reader.Next(&step)) last = step;
+  EXPECT_LT(last.X_WB.at("object").translation().z(), 0.3 - 0.9);  // fallen, and not for ever
 }
 
 TEST(TrialRunner, ScriptedMovesTheHandAndTheObjectFollows) {
