@@ -1,5 +1,6 @@
 #include "strategies/push_strategy.h"
 
+#include <algorithm>
 #include <filesystem>
 
 #include <gtest/gtest.h>
@@ -34,6 +35,14 @@ TrialRecord RunPush(const Task& task, const std::string& scene_file, const fs::p
   return RunPushIn(task, ReadScene(kRoot / "scenes" / scene_file), log, pusher);
 }
 
+// The rules find no violation in the log, and see the allowed behaviour `allowed` (a "push").
+void ExpectNoViolationAnd(const fs::path& log, const std::string& allowed) {
+  const rules::Verdict verdict = rules::CheckLog(log);
+  EXPECT_TRUE(verdict.violations.empty()) << verdict.violations.front().sentence;
+  const bool seen = std::any_of(verdict.allowed.begin(), verdict.allowed.end(), [&](const auto& a) { return a.what == allowed; });
+  EXPECT_TRUE(seen) << "no allowed " << allowed;
+}
+
 // A wall-type box fixture added to the scene, its centre at p_W.
 const FixtureSpec& AddWall(Scene& scene, const std::string& name, const Eigen::Vector3d& size_m, const Eigen::Vector3d& p_W) {
   FixtureSpec wall;
@@ -55,11 +64,7 @@ TEST(PushStrategy, SlidesTheCrackerBoxGraspFourCentimetresAgainstTheTable) {
   EXPECT_NEAR(slid, 0.04, 0.004);
   EXPECT_LT((r.reached->X_OH->translation() - task.desired.X_OH->translation()).norm(), 0.004);
   // Pushing against the table while the hand keeps contact is allowed, and seen as a push.
-  const rules::Verdict verdict = rules::CheckLog(log);
-  EXPECT_TRUE(verdict.violations.empty()) << verdict.violations.front().sentence;
-  bool pushed = false;
-  for (const auto& a : verdict.allowed) pushed = pushed || a.what == "push";
-  EXPECT_TRUE(pushed);
+  ExpectNoViolationAnd(log, "push");
 }
 
 // The largest normal force the fixture `name` put on the object in the log, and the hand 0
@@ -97,11 +102,7 @@ TEST(PushStrategy, SlidesTheCrackerBoxGraspAgainstAWall) {
   const Eigen::Vector3d moved = push.palm_W.back() - push.palm_W.front();
   EXPECT_GT(moved.x(), 0.02);
   EXPECT_LT(std::abs(moved.z()), 0.005);
-  const rules::Verdict verdict = rules::CheckLog(log);
-  EXPECT_TRUE(verdict.violations.empty()) << verdict.violations.front().sentence;
-  bool pushed = false;
-  for (const auto& a : verdict.allowed) pushed = pushed || a.what == "push";
-  EXPECT_TRUE(pushed);
+  ExpectNoViolationAnd(log, "push");
 }
 
 // A peg's 2 cm top carries the box's end; the hand passes beside the peg once the slide takes it
@@ -174,11 +175,7 @@ TEST(PushStrategy, TheSecondHandsFingertipsCanBeTheSupport) {
   EXPECT_LT((r.reached->X_OH->translation() - task.desired.X_OH->translation()).norm(), 0.005);
   // Hand 1 pushed with its fingertips from one side, never squeezed, and was gone for the final
   // hold: the rules see an allowed second-hand push and nothing else.
-  const rules::Verdict verdict = rules::CheckLog(log);
-  EXPECT_TRUE(verdict.violations.empty()) << verdict.violations.front().sentence;
-  bool pushed = false;
-  for (const auto& a : verdict.allowed) pushed = pushed || a.what == "second-hand push";
-  EXPECT_TRUE(pushed);
+  ExpectNoViolationAnd(log, "second-hand push");
 
   const TrialRecord alone = RunPush(task, "table_edge_franka.json", fs::temp_directory_path() / "ihm_bimanual_one.jsonl",
                                     PushStrategy::Pusher::kSecondHand);
@@ -250,11 +247,7 @@ TEST(PushStrategy, TurnsTheGelatinBoxGraspSixtyDegreesOnTheTable) {
       PivotStrategy::TurnAboutZ(task.initial.X_OH->inverse(), r.reached->X_OH->inverse()) * 180 / M_PI;
   EXPECT_NEAR(turned_deg, -60.0, 4.0);
   EXPECT_LT((r.reached->X_OH->translation() - task.desired.X_OH->translation()).norm(), 0.006);
-  const rules::Verdict verdict = rules::CheckLog(log);
-  EXPECT_TRUE(verdict.violations.empty()) << verdict.violations.front().sentence;
-  bool pushed = false;
-  for (const auto& a : verdict.allowed) pushed = pushed || a.what == "push";
-  EXPECT_TRUE(pushed);
+  ExpectNoViolationAnd(log, "push");
 }
 
 TEST(PushStrategy, BadParamsNameTheField) {
