@@ -71,36 +71,43 @@ std::optional<SupportFace> WallFace(const FixtureSpec& f, const Eigen::Vector3d&
   return best;
 }
 
-// The face to push against: the one named, else the highest wide top below p_W, else the
-// nearest wall side facing it, else the highest peg top below it. Nothing, with *why.
-std::optional<SupportFace> ChooseSupport(const std::vector<FixtureSpec>& fixtures, const std::string& name,
-                                         const Eigen::Vector3d& p_W, double margin_m, std::string* why) {
+// The faces to push against, in the order to try them: the one named; else the wide tops below
+// p_W, highest first, then the wall sides facing it, nearest first, then the narrow (peg) tops
+// below it, highest first. None, with *why.
+std::vector<SupportFace> SupportCandidates(const std::vector<FixtureSpec>& fixtures, const std::string& name,
+                                           const Eigen::Vector3d& p_W, double margin_m, std::string* why) {
   const auto below = [&](const SupportFace& face) { return face.centre_W.z() <= p_W.z() - 0.02; };
   if (!name.empty()) {
     for (const FixtureSpec& f : fixtures) {
       if (f.name != name) continue;
-      if (auto top = TopFace(f); top && below(*top)) return top;
-      if (auto side = WallFace(f, p_W)) return side;
+      if (auto top = TopFace(f); top && below(*top)) return {*top};
+      if (auto side = WallFace(f, p_W)) return {*side};
       *why = "fixture '" + name + "' has no face to push against: a table, ledge, floor or peg top below the object, or a wall's side facing it";
-      return std::nullopt;
+      return {};
     }
     *why = "the scene has no fixture named '" + name + "' (params.fixture)";
-    return std::nullopt;
+    return {};
   }
-  std::optional<SupportFace> wide, wall, peg;
+  std::vector<SupportFace> wide, walls, narrow;
   for (const FixtureSpec& f : fixtures) {
     if (auto top = TopFace(f); top && below(*top)) {
-      std::optional<SupportFace>& slot = top->Wide(margin_m) ? wide : peg;
-      if (!slot || top->centre_W.z() > slot->centre_W.z()) slot = top;
+      (top->Wide(margin_m) ? wide : narrow).push_back(*top);
     } else if (auto side = WallFace(f, p_W)) {
-      if (!wall || (p_W - side->centre_W).dot(side->normal_W) < (p_W - wall->centre_W).dot(wall->normal_W)) wall = side;
+      walls.push_back(*side);
     }
   }
-  if (wide) return wide;
-  if (wall) return wall;
-  if (peg) return peg;
-  *why = "the scene has no table, ledge, floor or peg below the object, nor a wall, to push against";
-  return std::nullopt;
+  const auto higher = [](const SupportFace& a, const SupportFace& b) { return a.centre_W.z() > b.centre_W.z(); };
+  const auto nearer = [&](const SupportFace& a, const SupportFace& b) {
+    return (p_W - a.centre_W).dot(a.normal_W) < (p_W - b.centre_W).dot(b.normal_W);
+  };
+  std::stable_sort(wide.begin(), wide.end(), higher);
+  std::stable_sort(walls.begin(), walls.end(), nearer);
+  std::stable_sort(narrow.begin(), narrow.end(), higher);
+  std::vector<SupportFace> all = wide;
+  all.insert(all.end(), walls.begin(), walls.end());
+  all.insert(all.end(), narrow.begin(), narrow.end());
+  if (all.empty()) *why = "the scene has no table, ledge, floor or peg below the object, nor a wall, to push against";
+  return all;
 }
 
 // A hand orientation for pushing sideways into a wall: the hand-frame direction `slide_H`
@@ -266,31 +273,7 @@ std::optional<std::string> PushStrategy::Plan(const TrialContext& context) {
   // peg's top and the second hand's fingertips are narrower, and the hand may pass beside them
   // (checked below).
   const bool clears_support_plane = slide_m_ <= reachable_slide_m_;
-  hand_passes_support_ = false;
   X_WH_start_ = world.hand_pose(0);
-  std::optional<SupportFace> face;
-  push_W_ = -Eigen::Vector3d::UnitZ();
-  if (pusher_ == Pusher::kFixture) {
-    std::string why;
-    face = ChooseSupport(world.fixtures(), params_.fixture, X_WH_start_.translation(), params_.margin_m, &why);
-    if (!face) return why;
-    const bool wide = face->Wide(params_.margin_m);
-    if (turn_rad_ != 0.0 && (face->wall || !wide)) {
-      return "turning the grasp on a support needs a wide top to stand the object on; fixture '" + face->fixture->name +
-             "' is a " + (face->wall ? "wall" : "narrow top");
-    }
-    if (face->wall && task.planar) {
-      return "pushing against wall '" + face->fixture->name + "' turns the closing axis vertical, out of a planar task's plane";
-    }
-    if (!clears_support_plane && (face->wall || wide)) return hand_meets_support;
-    push_W_ = -face->normal_W;
-  }
-
-  // Up, turned so the slide points into the support's face: down, or into the wall.
-  X_WH_lifted_ = Pose(X_WH_start_.translation() + Eigen::Vector3d(0, 0, params_.lift_m), X_WH_start_.rotation());
-  const Eigen::Quaterniond R_WH_push = face && face->wall ? ClosingAxisUpWithSlideAlong(X_WH_start_, down_in_plane, push_W_)
-                                                          : internal::HorizontalAxisWithDown(X_WH_start_, down_in_plane);
-  X_WH_turned_ = Pose(X_WH_lifted_.translation(), R_WH_push);
   hand_reach_m_ = hand_reach;
   // The object's low end once turned, in H: of the points within 3 mm of its far end along the
   // slide, the one nearest the slide's line through the pads, so that the support's push passes
@@ -305,10 +288,20 @@ std::optional<std::string> PushStrategy::Plan(const TrialContext& context) {
       low_H = v;
     }
   }
+  // Up, then turned so the slide points into the support's face: down, or into a wall.
+  const auto lift_and_turn = [&](const Eigen::Quaterniond& R_WH_push) {
+    X_WH_lifted_ = Pose(X_WH_start_.translation() + Eigen::Vector3d(0, 0, params_.lift_m), X_WH_start_.rotation());
+    X_WH_turned_ = Pose(X_WH_lifted_.translation(), R_WH_push);
+  };
+  hand_passes_support_ = false;
+  std::optional<SupportFace> face;
 
   if (pusher_ == Pusher::kSecondHand) {
     // The support is hand 1's fingertips, raised under the object's low end where it is.
     if (world.hand_count() < 2) return "bimanual pushing needs a second hand in the scene (scenes/two_hands.json)";
+    push_W_ = -Eigen::Vector3d::UnitZ();
+    const Eigen::Quaterniond R_WH_push = internal::HorizontalAxisWithDown(X_WH_start_, down_in_plane);
+    lift_and_turn(R_WH_push);
     X_WH_above_ = X_WH_turned_;
     const Eigen::Vector3d low_W = X_WH_turned_ * low_H;
     const double support_top_z = low_W.z() - params_.clearance_m;
@@ -345,43 +338,73 @@ std::optional<std::string> PushStrategy::Plan(const TrialContext& context) {
     }
     hand_passes_support_ = !clears_support_plane;
   } else {
-    support_name_ = face->fixture->name;
-    support_level_m_ = face->centre_W.dot(push_W_);
-    if (!face->wall) {
-      // High enough to carry the object over the top, its low end just above it.
-      const double safe_z = face->centre_W.z() + params_.clearance_m + object_reach;
-      if (X_WH_turned_.translation().z() < safe_z + 0.02) {
-        X_WH_turned_ = Pose(Eigen::Vector3d(X_WH_lifted_.translation().x(), X_WH_lifted_.translation().y(), safe_z + 0.02), R_WH_push);
-        X_WH_lifted_ = Pose(X_WH_turned_.translation(), X_WH_start_.rotation());
+    // Each candidate face in turn, until one can carry the push and has a way there; else the
+    // first one's reason.
+    const auto plan_on = [&](const SupportFace& f) -> std::string {
+      const bool wide = f.Wide(params_.margin_m);
+      if (turn_rad_ != 0.0 && (f.wall || !wide)) {
+        return "turning the grasp on a support needs a wide top to stand the object on; fixture '" + f.fixture->name +
+               "' is a " + (f.wall ? "wall" : "narrow top");
       }
-    }
-    // The object's end a clearance off the face (its farthest point along the push), at the
-    // nearest point inside the face's margins (on a face narrower than them, its centre).
-    const Eigen::Vector3d low_from_centre = X_WH_turned_ * low_H - face->centre_W;
-    const auto into_face = [&](const Eigen::Vector3d& axis, double half) {
-      const double keep = half - std::min(params_.margin_m, half);
-      const double along = low_from_centre.dot(axis);
-      return (std::clamp(along, -keep, keep) - along) * axis;
+      if (f.wall && task.planar) {
+        return "pushing against wall '" + f.fixture->name + "' turns the closing axis vertical, out of a planar task's plane";
+      }
+      if (!clears_support_plane && (f.wall || wide)) return hand_meets_support;
+      push_W_ = -f.normal_W;
+      const Eigen::Quaterniond R_WH_push = f.wall ? ClosingAxisUpWithSlideAlong(X_WH_start_, down_in_plane, push_W_)
+                                                  : internal::HorizontalAxisWithDown(X_WH_start_, down_in_plane);
+      lift_and_turn(R_WH_push);
+      support_name_ = f.fixture->name;
+      support_level_m_ = f.centre_W.dot(push_W_);
+      if (!f.wall) {
+        // High enough to carry the object over the top, its low end just above it.
+        const double safe_z = f.centre_W.z() + params_.clearance_m + object_reach;
+        if (X_WH_turned_.translation().z() < safe_z + 0.02) {
+          X_WH_turned_ = Pose(Eigen::Vector3d(X_WH_lifted_.translation().x(), X_WH_lifted_.translation().y(), safe_z + 0.02), R_WH_push);
+          X_WH_lifted_ = Pose(X_WH_turned_.translation(), X_WH_start_.rotation());
+        }
+      }
+      // The object's end a clearance off the face (its farthest point along the push), at the
+      // nearest point inside the face's margins (on a face narrower than them, its centre).
+      const Eigen::Vector3d low_from_centre = X_WH_turned_ * low_H - f.centre_W;
+      const auto into_face = [&](const Eigen::Vector3d& axis, double half) {
+        const double keep = half - std::min(params_.margin_m, half);
+        const double along = low_from_centre.dot(axis);
+        return (std::clamp(along, -keep, keep) - along) * axis;
+      };
+      const double off_face =
+          f.centre_W.dot(f.normal_W) + params_.clearance_m + object_reach - X_WH_turned_.translation().dot(f.normal_W);
+      X_WH_above_ = Pose(X_WH_turned_.translation() + into_face(f.u_W, f.half_u_m) + into_face(f.v_W, f.half_v_m) +
+                             off_face * f.normal_W,
+                         R_WH_push);
+      hand_passes_support_ = !clears_support_plane;
+      if (hand_passes_support_) {
+        // A narrow top: the hand may pass beside it, where its palm and fingers clear the
+        // fixture at the end of the push.
+        const Pose X_WH_end(X_WH_above_.translation() + push_W_ * (params_.clearance_m + slide_m_), R_WH_push);
+        if (LoadCollides(X_WH_end, internal::HandBoxes(gripper, world.finger_width_m(0)), internal::FixtureBoxes({*f.fixture}),
+                         kSupportGap_m)) {
+          return hand_meets_support + " (" + support_name_ + "'s sides)";
+        }
+      }
+      // From the lifted hand to in front of the face: a collision-free motion among the fixtures.
+      return PlanTravel(world, mesh_H, down_in_plane, task.name);
     };
-    const double off_face = face->centre_W.dot(face->normal_W) + params_.clearance_m + object_reach -
-                            X_WH_turned_.translation().dot(face->normal_W);
-    X_WH_above_ = Pose(X_WH_turned_.translation() + into_face(face->u_W, face->half_u_m) + into_face(face->v_W, face->half_v_m) +
-                           off_face * face->normal_W,
-                       R_WH_push);
-    if (!clears_support_plane) {
-      // A narrow top: the hand may pass beside it, where its palm and fingers clear the fixture
-      // at the end of the push.
-      const Pose X_WH_end(X_WH_above_.translation() + push_W_ * (params_.clearance_m + slide_m_), R_WH_push);
-      if (LoadCollides(X_WH_end, internal::HandBoxes(gripper, world.finger_width_m(0)), internal::FixtureBoxes({*face->fixture}),
-                       kSupportGap_m)) {
-        return hand_meets_support + " (" + support_name_ + "'s sides)";
+    std::string why;
+    const std::vector<SupportFace> faces =
+        SupportCandidates(world.fixtures(), params_.fixture, X_WH_start_.translation(), params_.margin_m, &why);
+    if (faces.empty()) return why;
+    std::string first_why;
+    for (const SupportFace& f : faces) {
+      const std::string why_not = plan_on(f);
+      if (why_not.empty()) {
+        face = f;
+        break;
       }
-      reachable_slide_m_ = slide_m_;
-      hand_passes_support_ = true;
+      if (first_why.empty()) first_why = why_not;
     }
-    // From the lifted hand to in front of the face: a collision-free motion among the fixtures.
-    const std::string why = PlanTravel(world, mesh_H, down_in_plane, task.name);
-    if (!why.empty()) return why;
+    if (!face) return first_why;
+    if (hand_passes_support_) reachable_slide_m_ = slide_m_;
   }
 
   const double weight_n = task.object.mass_kg * 9.81;

@@ -47,8 +47,9 @@ class PushStrategy final : public Strategy {
     // The support carries the object, the pads only keep it: this fraction of the gripper's
     // largest force, at least 0.5 N (YuMi 0.6 N, Franka 2.1 N; less, the Franka's pads let go).
     double turn_grip_fraction = 0.03;
-    // The fixture to push against, by name; empty: the highest wide top below the object, else
-    // the nearest wall, else the highest peg top below it.
+    // The fixture to push against, by name; empty: the wide tops below the object (highest
+    // first), then the walls facing it (nearest first), then the narrow tops, the first that can
+    // carry the push and has a way there.
     std::string fixture;
   };
   enum class Pusher { kFixture, kSecondHand };

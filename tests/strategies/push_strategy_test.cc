@@ -142,6 +142,25 @@ TEST(PushStrategy, AFixtureThatCannotCarryThePushIsInfeasible) {
   EXPECT_EQ(PushedBy(log, "wall").peak_n, 0.0);
 }
 
+// Without a name the supports are tried in turn: the floor first, but a 6 cm ledge over it
+// blocks the way down, so the push goes to the ledge.
+TEST(PushStrategy, WhereTheWayToTheFloorIsBlockedTheLedgeAboveIt) {
+  const fs::path log = fs::temp_directory_path() / "ihm_push_ledge.jsonl";
+  Scene scene = ReadScene(kRoot / "scenes" / "table_edge_franka.json");
+  FixtureSpec& ledge = scene.fixtures.front();  // the table, made a narrow ledge beside the object
+  ledge.name = "ledge";
+  ledge.type = "ledge";
+  ledge.size_m = {0.06, 0.4, 0.02};
+  ledge.X_WF = Pose::FromTranslation({0.5, 0.2, 0.15});
+  const Task task = ReadTask(kSuite / "003_cracker_box-slide-0.04.json");
+  const TrialRecord r = RunPushIn(task, scene, log);
+  ASSERT_TRUE(r.outcome == std::nullopt || *r.outcome == Outcome::kSuccess) << r.cause;
+  ASSERT_TRUE(r.reached);
+  EXPECT_LT((r.reached->X_OH->translation() - task.desired.X_OH->translation()).norm(), 0.004);
+  EXPECT_GT(PushedBy(log, "ledge").peak_n, 5.0);
+  EXPECT_EQ(PushedBy(log, "floor").peak_n, 0.0);
+}
+
 TEST(PushStrategy, TheWayToTheTableGoesAroundAWallInBetween) {
   // The box starts 35 cm beyond the table's edge with a wall between: the straight way to the
   // table crosses the wall, the OMPL-planned one does not touch it.
