@@ -28,7 +28,7 @@ std::vector<Eigen::Vector3d> HandCorners(const fixtures::GripperModel& m, double
 }
 
 // A fixture face the object can be pushed against, in the world frame: its centre, its outward
-// normal, two axes in it with the half sizes along them (a peg's top: its radius along both).
+// normal, two axes in it with the half sizes along them (a peg's top: the square in its disk).
 struct SupportFace {
   const FixtureSpec* fixture = nullptr;
   Eigen::Vector3d centre_W, normal_W, u_W, v_W;
@@ -293,6 +293,12 @@ std::optional<std::string> PushStrategy::Plan(const TrialContext& context) {
     X_WH_lifted_ = Pose(X_WH_start_.translation() + Eigen::Vector3d(0, 0, params_.lift_m), X_WH_start_.rotation());
     X_WH_turned_ = Pose(X_WH_lifted_.translation(), R_WH_push);
   };
+  // Whether hand 0, lowered onto the support and pushed on by the slide, clears the support's
+  // boxes: past a narrow support's top, it passes beside it.
+  const auto ends_clear_of = [&](const std::vector<Box>& support_W) {
+    const Pose X_WH_end(X_WH_above_.translation() + push_W_ * (params_.clearance_m + slide_m_), X_WH_above_.rotation());
+    return !LoadCollides(X_WH_end, internal::HandBoxes(gripper, world.finger_width_m(0)), support_W, kSupportGap_m);
+  };
   hand_passes_support_ = false;
   std::optional<SupportFace> face;
 
@@ -327,13 +333,9 @@ std::optional<std::string> PushStrategy::Plan(const TrialContext& context) {
     if (!way1.solved) return "no way for the second hand to below the object: " + way1.why;
     approach1_WH_ = way1.waypoints_WH;
     if (!clears_support_plane) {
-      // Where hand 0 ends: lowered onto the support, then pushed down by the slide.
-      const Pose X_WH_end(X_WH_turned_.translation() - Eigen::Vector3d(0, 0, params_.clearance_m + slide_m_), R_WH_push);
       std::vector<Box> hand1_W;
       for (const Box& b : internal::HandBoxes(world.gripper(1), 0.0)) hand1_W.push_back({X_WH1_support_ * b.X_FB, b.size_m});
-      if (LoadCollides(X_WH_end, internal::HandBoxes(gripper, world.finger_width_m(0)), hand1_W, kSupportGap_m)) {
-        return hand_meets_support + " (hand 1's fingers)";
-      }
+      if (!ends_clear_of(hand1_W)) return hand_meets_support + " (hand 1's fingers)";
       reachable_slide_m_ = slide_m_;
     }
     hand_passes_support_ = !clears_support_plane;
@@ -378,14 +380,8 @@ std::optional<std::string> PushStrategy::Plan(const TrialContext& context) {
                              off_face * f.normal_W,
                          R_WH_push);
       hand_passes_support_ = !clears_support_plane;
-      if (hand_passes_support_) {
-        // A narrow top: the hand may pass beside it, where its palm and fingers clear the
-        // fixture at the end of the push.
-        const Pose X_WH_end(X_WH_above_.translation() + push_W_ * (params_.clearance_m + slide_m_), R_WH_push);
-        if (LoadCollides(X_WH_end, internal::HandBoxes(gripper, world.finger_width_m(0)), internal::FixtureBoxes({*f.fixture}),
-                         kSupportGap_m)) {
-          return hand_meets_support + " (" + support_name_ + "'s sides)";
-        }
+      if (hand_passes_support_ && !ends_clear_of(internal::FixtureBoxes({*f.fixture}))) {
+        return hand_meets_support + " (" + support_name_ + "'s sides)";  // a narrow top the hand cannot pass
       }
       // From the lifted hand to in front of the face: a collision-free motion among the fixtures.
       return PlanTravel(world, mesh_H, down_in_plane, task.name);
@@ -396,12 +392,12 @@ std::optional<std::string> PushStrategy::Plan(const TrialContext& context) {
     if (faces.empty()) return why;
     std::string first_why;
     for (const SupportFace& f : faces) {
-      const std::string why_not = plan_on(f);
-      if (why_not.empty()) {
+      const std::string cannot = plan_on(f);
+      if (cannot.empty()) {
         face = f;
         break;
       }
-      if (first_why.empty()) first_why = why_not;
+      if (first_why.empty()) first_why = cannot;
     }
     if (!face) return first_why;
     if (hand_passes_support_) reachable_slide_m_ = slide_m_;
