@@ -61,18 +61,21 @@ bool FellAway(const sim::World& world) {
 
 class Recorder {
  public:
-  Recorder(sim::World& world, const TrialOptions& options, const LogHeader& header) : world_(world), every_(options.log_every_steps) {
+  Recorder(sim::World& world, const TrialOptions& options, const LogHeader& header, TrialLog* kept)
+      : world_(world), every_(options.log_every_steps), kept_(kept) {
     if (options.log_file) writer_.emplace(*options.log_file, header);
+    if (kept_) kept_->header = header;
   }
   void Record(Phase phase) {
-    if (!writer_ || (count_++ % std::max(1, every_)) != 0) return;
+    if ((!writer_ && !kept_) || (count_++ % std::max(1, every_)) != 0) return;
     LogStep step;
     step.t_s = world_.time_s();
     step.phase = phase;
     step.X_WB = world_.body_poses();
     step.grippers.push_back({0, world_.finger_width_m(0), world_.grip_force_n(0)});
     step.contacts = world_.object_contacts();
-    writer_->Write(step);
+    if (writer_) writer_->Write(step);
+    if (kept_) kept_->steps.push_back(std::move(step));
   }
   void Close() {
     if (writer_) writer_->Close();
@@ -83,12 +86,13 @@ class Recorder {
   int every_;
   long long count_ = 0;
   std::optional<LogWriter> writer_;
+  TrialLog* kept_;
 };
 
 }  // namespace
 
 TrialRecord RunTrial(const Task& task, const Scene& scene, Strategy& strategy, const nlohmann::ordered_json& params,
-                     const WorldFactory& make_world, const TrialOptions& options, MeshCache& meshes) {
+                     const WorldFactory& make_world, const TrialOptions& options, MeshCache& meshes, TrialLog* kept) {
   if (scene.grippers.empty()) throw InputError(scene.file.string(), "grippers", "the scene has no gripper");
   if (!task.initial.X_OH) {
     throw InputError(task.file.string(), "initial.hand_pose", "a simulated trial needs the initial hand pose H_i");
@@ -188,7 +192,7 @@ TrialRecord RunTrial(const Task& task, const Scene& scene, Strategy& strategy, c
   if (!scene.file.empty()) {
     header.extra["scene_file"] = std::filesystem::absolute(scene.file).lexically_normal().string();
   }
-  Recorder recorder(*world, options, header);
+  Recorder recorder(*world, options, header, kept);
 
   const double dt = spec.physics.dt_s;
   auto steps_of = [&](double seconds) { return static_cast<long long>(std::llround(seconds / dt)); };

@@ -9,6 +9,7 @@
 #include <memory>
 #include <optional>
 
+#include "core/log.h"
 #include "core/scene.h"
 #include "core/task.h"
 #include "core/task_assets.h"
@@ -36,9 +37,17 @@ struct TrialOptions {
   std::optional<double> grip_force_n;  // default: the gripper's largest force
 };
 
+// The log of a trial as it was written: its header and every logged step.
+struct TrialLog {
+  LogHeader header;
+  std::vector<LogStep> steps;
+};
+
 // Runs one trial; the record has setup, reached and times filled, and outcome "error" with a
 // cause when the simulation diverged. Throws InputError for a bad scene (e.g. no gripper).
+// `kept`, when given, also receives the log (as written to options.log_file, if any), so a
+// caller can check it without reading the file back.
 TrialRecord RunTrial(const Task& task, const Scene& scene, Strategy& strategy, const nlohmann::ordered_json& params,
-                     const WorldFactory& make_world, const TrialOptions& options, MeshCache& meshes);
+                     const WorldFactory& make_world, const TrialOptions& options, MeshCache& meshes, TrialLog* kept = nullptr);
 
 }  // namespace ihm::strategies

@@ -27,8 +27,11 @@ TrialRecord RunCheckedTrial(const Task& task, const Scene& scene, const std::str
                             MeshCache& meshes, scoring::TrialScorer& scorer) {
   auto strategy = strategies::MakeStrategy(strategy_name, params, "strategy");
   auto make_world = [&](const sim::WorldSpec& spec) { return sim::MakeWorld(scene.engine, spec); };
-  TrialRecord record = strategies::RunTrial(task, scene, *strategy, params, make_world, options, meshes);
-  ApplyVerdict(rules::CheckLog(*options.log_file), &record);
+  // The rules read the log as written, kept in memory: reading the file back cost a Box2D
+  // trial a third of its time and a Bullet trial a fifth.
+  strategies::TrialLog log;
+  TrialRecord record = strategies::RunTrial(task, scene, *strategy, params, make_world, options, meshes, &log);
+  ApplyVerdict(rules::CheckSteps(log.header, log.steps), &record);
   scorer.Score(task, &record, std::filesystem::current_path());
   return record;
 }

@@ -37,13 +37,13 @@ std::string ReadAll(const fs::path& file) {
 }
 
 TrialRecord RunOpenAir(const Task& task, Strategy& strategy, const nlohmann::ordered_json& params, const fs::path& log,
-                long long seed = 0) {
+                long long seed = 0, TrialLog* kept = nullptr) {
   const Scene scene = HangingScene();
   TrialOptions options;
   options.seed = seed;
   options.log_file = log;
   MeshCache meshes;
-  return RunTrial(task, scene, strategy, params, sim::MakeBulletWorld, options, meshes);
+  return RunTrial(task, scene, strategy, params, sim::MakeBulletWorld, options, meshes, kept);
 }
 
 TEST(TrialRunner, HoldingACentredPinchIsCleanAndRecordsTheGrasp) {
@@ -97,6 +97,32 @@ TEST(TrialRunner, OpeningTheGripDropsTheObject) {
   LogStep step, last;
   while (reader.Next(&step)) last = step;
   EXPECT_LT(last.X_WB.at("object").translation().z(), 0.3 - 0.9);  // fallen, and not for ever
+}
+
+// Sweeps and `ihmbench run` check the log kept in memory instead of reading the file back: it is
+// the file, line for line, and the rules give it the same verdict.
+TEST(TrialRunner, TheKeptLogIsTheLogAsWritten) {
+  const fs::path log = fs::temp_directory_path() / "ihm_runner_kept.jsonl";
+  const nlohmann::ordered_json params = nlohmann::ordered_json::parse(R"({"keyframes": [{"t_s": 0.2, "grip_force_n": 0}, {"t_s": 1.0}]})");
+  auto scripted = MakeStrategy("scripted", params, "test");
+  TrialLog kept;
+  RunOpenAir(CentredPinch(), *scripted, params, log, 3, &kept);
+  std::ifstream in(log);
+  std::string line;
+  ASSERT_TRUE(std::getline(in, line));
+  EXPECT_EQ(line, LogHeaderToJsonLine(kept.header));
+  std::size_t i = 0;
+  for (; std::getline(in, line); ++i) {
+    ASSERT_LT(i, kept.steps.size());
+    ASSERT_EQ(line, LogStepToJsonLine(kept.steps[i])) << "step " << i;
+  }
+  EXPECT_EQ(i, kept.steps.size());
+  EXPECT_GT(i, 500u);
+  const rules::Verdict from_file = rules::CheckLog(log), from_memory = rules::CheckSteps(kept.header, kept.steps);
+  EXPECT_EQ(from_memory.outcome(), from_file.outcome());
+  EXPECT_EQ(from_memory.outcome(), "dropped");
+  EXPECT_EQ(from_memory.dropped_at_s, from_file.dropped_at_s);
+  EXPECT_EQ(from_memory.violations.size(), from_file.violations.size());
 }
 
 TEST(TrialRunner, ScriptedMovesTheHandAndTheObjectFollows) {
