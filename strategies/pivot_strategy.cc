@@ -26,6 +26,13 @@ std::unique_ptr<PivotStrategy> PivotStrategy::FromParams(const nlohmann::ordered
   p.tolerance_deg = internal::PositiveParam(params, "tolerance_deg", p.tolerance_deg, where);
   p.max_swing_s = internal::PositiveParam(params, "max_swing_s", p.max_swing_s, where);
   p.min_lever_m = internal::PositiveParam(params, "min_lever_m", p.min_lever_m, where);
+  if (params.is_object() && params.contains("swing_grip")) {
+    const auto& v = params["swing_grip"];
+    if (!v.is_string() || (v != "weight" && v != "load")) {
+      throw InputError(where, "params.swing_grip", "must be \"weight\" or \"load\", not " + v.dump());
+    }
+    p.swing_grip = v.get<std::string>();
+  }
   return std::make_unique<PivotStrategy>(p);
 }
 
@@ -103,6 +110,8 @@ std::optional<std::string> PivotStrategy::Plan(const TrialContext& context) {
   const double weight_n = task.object.mass_kg * 9.81;
   const double mu = std::max(task.object.friction, 0.05);
   loose_grip_n_ = std::min(context.grip_force_n, params_.loose_factor * weight_n / (2.0 * mu));
+  grip_per_accel_n_ = params_.loose_factor * task.object.mass_kg / (2.0 * mu);
+  lever_m_ = lever.norm();
   X_HO_start_ = X_OH_i.inverse();
   stage_ = Stage::kReorient;
   stage_start_s_ = 0.0;
@@ -133,11 +142,15 @@ bool PivotStrategy::Act(const TrialContext& context, double t_s) {
       return true;
     }
     case Stage::kSwing: {
-      world.Command(0, {X_WH_pivot_, loose_grip_n_});
       const double turned = TurnAboutZ(X_HO_start_, X_HO);
       // Close early by what the swing turns while the pads take hold.
       const double dt_step = std::max(t_s - last_t_s_, 1e-6);
       const double rate = (turned - last_turn_rad_) / dt_step;
+      double grip_n = loose_grip_n_;
+      if (params_.swing_grip == "load") {
+        grip_n = std::min(context.grip_force_n, loose_grip_n_ + grip_per_accel_n_ * rate * rate * lever_m_);
+      }
+      world.Command(0, {X_WH_pivot_, grip_n});
       const double lead = rate * kGripLag_s;
       const bool reached = std::abs(turned + lead - target_turn_rad_) < params_.tolerance_deg * kDeg ||
                            (turned + lead - target_turn_rad_) * (target_turn_rad_ < 0 ? -1.0 : 1.0) > 0.0;

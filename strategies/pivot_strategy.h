@@ -15,8 +15,9 @@
 // Then the hand turns (gripped) so that the object hangs below the grasp axis, its weight
 // putting no torque on the pads during the final hold.
 // Parameters (JSON, all optional): reorient_s 1.5, loose_factor 1.2, tolerance_deg 1.0,
-// max_swing_s 4.0, min_lever_m 0.01.
+// max_swing_s 4.0, min_lever_m 0.01, swing_grip "weight" (or "load", below).
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "core/mesh.h"
@@ -32,6 +33,10 @@ class PivotStrategy final : public Strategy {
     double tolerance_deg = 1.0;
     double max_swing_s = 4.0;
     double min_lever_m = 0.01;
+    // The grip in the swing: "weight" holds loose_factor × weight / (2 μ) throughout; "load"
+    // grows it with the swing's centripetal pull, loose_factor × m (g + ω² r) / (2 μ) at the
+    // observed rate ω and lever r, so the object does not slide out along the pads.
+    std::string swing_grip = "weight";
   };
   explicit PivotStrategy(Params params) : params_(params) {}
   static std::unique_ptr<PivotStrategy> FromParams(const nlohmann::ordered_json& params, const std::string& where);
@@ -55,6 +60,8 @@ class PivotStrategy final : public Strategy {
   Eigen::Vector3d com_O_ = Eigen::Vector3d::Zero();
   Pose X_HO_start_;
   double loose_grip_n_ = 0.0;
+  double grip_per_accel_n_ = 0.0;  // loose_factor × m / (2 μ): grip per m/s² the pads must carry
+  double lever_m_ = 0.0;           // the centre of mass off the grasp axis
   double stage_start_s_ = 0.0;
   double last_turn_rad_ = 0.0;
   double last_t_s_ = 0.0;

@@ -18,14 +18,15 @@ namespace fs = std::filesystem;
 const fs::path kRoot = IHM_SOURCE_ROOT;
 const fs::path kSuite = kRoot / "scenes" / "tasks" / "primitives";
 
-TrialRecord RunPivot(const std::string& task_file, const fs::path& log, const std::string& scene_file = "open_air.json") {
+TrialRecord RunPivot(const std::string& task_file, const fs::path& log, const std::string& scene_file = "open_air.json",
+                     const nlohmann::ordered_json& params = nlohmann::ordered_json::object()) {
   const Task task = ReadTask(kSuite / task_file);
   const Scene scene = ReadScene(kRoot / "scenes" / scene_file);
-  auto strategy = PivotStrategy::FromParams({}, "test");
+  auto strategy = PivotStrategy::FromParams(params, "test");
   TrialOptions options;
   options.log_file = log;
   MeshCache meshes;
-  return RunTrial(task, scene, *strategy, {}, sim::MakeBulletWorld, options, meshes);
+  return RunTrial(task, scene, *strategy, params, sim::MakeBulletWorld, options, meshes);
 }
 
 // How far the object turned in the hand about the hand's z axis, initial to reached (degrees).
@@ -85,12 +86,33 @@ TEST(PivotStrategy, AGraspThroughTheCentreOfMassIsInfeasible) {
   EXPECT_NE(r.cause.find("from the grasp axis"), std::string::npos) << r.cause;
 }
 
+// The spatula's quarter turn slides its handle out along the loosened pads as it swings; a grip
+// that grows with the swing's centripetal pull ("load") keeps it at least 1 cm closer.
+TEST(PivotStrategy, ALoadSwingGripKeepsTheSpatulaCloserInItsQuarterTurn) {
+  const Task task = ReadTask(kSuite / "033_spatula-pivot-90.json");
+  auto grasp_error_m = [&](const char* swing_grip) {
+    const fs::path log = fs::temp_directory_path() / "ihm_pivot_spatula.jsonl";
+    const nlohmann::ordered_json params = {{"swing_grip", swing_grip}};
+    const TrialRecord r = RunPivot("033_spatula-pivot-90.json", log, "open_air.json", params);
+    EXPECT_TRUE(r.reached) << swing_grip << ": " << r.cause;
+    return r.reached ? (r.reached->X_OH->translation() - task.desired.X_OH->translation()).norm() : 1.0;
+  };
+  const double weight_m = grasp_error_m("weight"), load_m = grasp_error_m("load");
+  EXPECT_LT(load_m, weight_m - 0.01) << "weight " << weight_m << " m, load " << load_m << " m";
+}
+
 TEST(PivotStrategy, ABadParameterNamesItself) {
   try {
     PivotStrategy::FromParams(nlohmann::ordered_json::parse(R"({"loose_factor": -1})"), "--params");
     FAIL() << "accepted";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("field 'params.loose_factor'"), std::string::npos) << e.what();
+  }
+  try {
+    PivotStrategy::FromParams(nlohmann::ordered_json::parse(R"({"swing_grip": "ramp"})"), "--params");
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("field 'params.swing_grip'"), std::string::npos) << e.what();
   }
 }
 
