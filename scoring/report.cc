@@ -2,7 +2,9 @@
 
 #include <fstream>
 #include <functional>
+#include <map>
 #include <optional>
+#include <regex>
 #include <set>
 #include <sstream>
 
@@ -120,9 +122,16 @@ const std::vector<Column>& TimeColumns() {
   return columns;
 }
 
-// "2 dropped, 1 violation (R-hold)" over the non-discarded trials.
+// "2 dropped; 1 violation (R-hold)" over the non-discarded trials. Causes that differ only in
+// their numbers (ten infeasible tosses, each a few ms longer in the air) count as one, shown as
+// the first of them was given.
 std::string FailureCauses(const std::vector<const Row*>& rows, int* failed) {
-  std::map<std::string, int> causes;
+  static const std::regex kNumber(R"([0-9]+(\.[0-9]+)?)");
+  struct Cause {
+    std::string first;
+    int count = 0;
+  };
+  std::map<std::string, Cause> causes;  // by the cause with its numbers masked
   *failed = 0;
   for (const Row* r : rows) {
     if (r->discarded || r->outcome == "success") continue;
@@ -130,10 +139,11 @@ std::string FailureCauses(const std::vector<const Row*>& rows, int* failed) {
     std::string cause = r->outcome;
     if (r->outcome == "violation" && !r->trial->violations.empty()) cause += " (" + r->trial->violations[0].rule + ")";
     else if (!r->trial->cause.empty()) cause += " (" + r->trial->cause + ")";
-    ++causes[cause];
+    Cause& c = causes[std::regex_replace(cause, kNumber, "#")];
+    if (c.count++ == 0) c.first = cause;
   }
   std::string text;
-  for (const auto& [cause, n] : causes) text += (text.empty() ? "" : "; ") + std::to_string(n) + " " + cause;
+  for (const auto& [key, c] : causes) text += (text.empty() ? "" : "; ") + std::to_string(c.count) + " " + c.first;
   return text.empty() ? "none" : text;
 }
 

@@ -102,6 +102,38 @@ TEST_F(ReportTest, SummaryMatchesAnIndependentComputation) {
   EXPECT_NEAR(value("err_pos (cm)"), median, 1e-6);
 }
 
+// Ten infeasible trials whose reasons differ only in a number are one cause, counted ten times,
+// not ten causes side by side.
+TEST_F(ReportTest, CausesThatDifferOnlyInTheirNumbersAreCountedTogether) {
+  ReportInput input = input_;
+  const TrialRecord& base = *std::find_if(input_.trials.begin(), input_.trials.end(), [](const TrialRecord& r) {
+    return r.task.find("level3") != std::string::npos && !r.setup.discarded.value_or(false);
+  });
+  for (int i = 0; i < 10; ++i) {
+    TrialRecord t = base;
+    t.strategy_name = "toss";
+    t.trial = i;
+    t.outcome = Outcome::kInfeasible;
+    t.cause = "the regrasp needs 1.2" + std::to_string(10 + i) + " s in flight";
+    t.metrics.reset();
+    input.trials.push_back(t);
+    input.sources.push_back("synthetic");
+  }
+  TrialRecord other = base;
+  other.strategy_name = "toss";
+  other.outcome = Outcome::kInfeasible;
+  other.cause = "the scene has no table";
+  input.trials.push_back(other);
+  input.sources.push_back("synthetic");
+  const fs::path out = fs::temp_directory_path() / "ihm_report_causes_test";
+  fs::remove_all(out);
+  WriteReport(input, tasks_, out);
+  const std::string html = ReadAll(out / "index.html");
+  EXPECT_EQ(Count(html, "10 infeasible (the regrasp needs 1.210 s in flight)"), 1) << html;
+  EXPECT_EQ(Count(html, "needs 1.211 s"), 0);
+  EXPECT_EQ(Count(html, "1 infeasible (the scene has no table)"), 1);
+}
+
 // One box per object, method and panel; the paper's three panels.
 TEST_F(ReportTest, BoxPlotsHaveOneBoxPerObjectMethodAndPanel) {
   const std::string svg = ReadAll(out_ / "boxplot-level1.svg");
