@@ -72,7 +72,10 @@ class BoxHullPrefilterAlgorithm final : public btActivatingCollisionAlgorithm {
 bool BoxApartFromHull(const btBoxShape& box, const btTransform& X_WBox, const btConvexHullShape& hull, const btTransform& X_WHull,
                       double gap_m) {
   const btConvexPolyhedron* polyhedron = hull.getConvexPolyhedron();
-  if (polyhedron == nullptr) return false;
+  // Bullet decides for a hull without polyhedral features, or a scaled shape (whose polyhedron's
+  // vertices may not be where the shape is); the world builds neither.
+  const btVector3 unit(1, 1, 1);
+  if (polyhedron == nullptr || hull.getLocalScaling() != unit || box.getLocalScaling() != unit) return false;
   // The box as its polyhedron has it: vertices at the half extents with the margin.
   const btVector3 a = box.getHalfExtentsWithMargin();
   const btScalar gap = btScalar(gap_m);

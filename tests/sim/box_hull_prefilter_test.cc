@@ -87,5 +87,19 @@ TEST(BoxHullPrefilter, LeavesAnEdgeEdgeSeparationToBullet) {
   EXPECT_TRUE(BoxApartFromHull(box, X_WBox, hull, X_WHullHigh, 1e-5));
 }
 
+// A scaled shape is left to Bullet, however far apart.
+TEST(BoxHullPrefilter, LeavesScaledShapesToBullet) {
+  btBoxShape box(btVector3(0.01f, 0.01f, 0.01f));
+  box.initializePolyhedralFeatures();
+  btConvexHullShape hull;
+  for (int i = 0; i < 8; ++i) hull.addPoint(btVector3(i & 1 ? 0.01f : -0.01f, i & 2 ? 0.01f : -0.01f, i & 4 ? 0.01f : -0.01f), false);
+  hull.recalcLocalAabb();
+  hull.initializePolyhedralFeatures();
+  const btTransform X_WBox = btTransform::getIdentity(), X_WHull(btQuaternion::getIdentity(), btVector3(0, 0, 0.5f));
+  ASSERT_TRUE(BoxApartFromHull(box, X_WBox, hull, X_WHull, 1e-5));
+  hull.setLocalScaling(btVector3(2, 2, 2));
+  EXPECT_FALSE(BoxApartFromHull(box, X_WBox, hull, X_WHull, 1e-5));
+}
+
 }  // namespace
 }  // namespace ihm::sim
