@@ -168,6 +168,13 @@ int RunDemo(const DemoOptions& options) {
 
   std::printf("\n8. The report of the sweep:\n   ");
   ReportSweep(sweep_dir, out_dir / "report", tasks_dir);
+  {
+    // The comparison a user wants first (README, "Strategies × task kinds").
+    std::ifstream kinds(out_dir / "report" / "kinds.md");
+    const std::string table((std::istreambuf_iterator<char>(kinds)), std::istreambuf_iterator<char>());
+    std::printf("\n   Strategies × task kinds (succeeded of attempted · median err_pos · median err_or; demo-out/report/kinds.md):\n%s",
+                table.c_str());
+  }
 
   // One video per strategy: its first successful trial, else its first trial with a log.
   std::printf("\n9. A video of each strategy (from the sweep's kept logs):\n");

@@ -13,6 +13,7 @@ add_library(ihm_scoring
   surface_distance.cc
   box_plot_svg.cc
   report.cc
+  task_kind.cc
   internal/cgal_geodesics.cc
 )
 add_library(ihm::scoring ALIAS ihm_scoring)

@@ -1,7 +1,9 @@
 #include "scoring/report.h"
 
+#include <algorithm>
 #include <fstream>
 #include <functional>
+#include <iomanip>
 #include <map>
 #include <optional>
 #include <regex>
@@ -11,6 +13,7 @@
 #include "core/input_error.h"
 #include "scoring/box_plot_svg.h"
 #include "scoring/statistics.h"
+#include "scoring/task_kind.h"
 
 namespace ihm::scoring {
 namespace {
@@ -26,6 +29,7 @@ struct Row {
   std::string method;
   bool discarded;
   std::string outcome;  // "success" when the record has none
+  TaskKind kind;
 };
 
 using Getter = std::function<std::optional<double>(const TrialRecord&)>;
@@ -147,6 +151,98 @@ std::string FailureCauses(const std::vector<const Row*>& rows, int* failed) {
   return text.empty() ? "none" : text;
 }
 
+// The strategies × task kinds table, as Markdown: per method and kind, the trials that
+// succeeded (kept every rule, held the object, not discarded) of those attempted (not answered
+// infeasible), then the median err_pos and err_or over them, and what else happened; "—" where
+// the method answered infeasible to every trial of the kind. Last, the median plan and execution
+// times over the attempted trials.
+std::string KindsMarkdown(const std::vector<Row>& rows) {
+  std::vector<TaskKind> kinds;
+  std::vector<std::string> methods;
+  for (const Row& r : rows) {
+    if (std::none_of(kinds.begin(), kinds.end(), [&](const TaskKind& k) { return k.label == r.kind.label; })) kinds.push_back(r.kind);
+    if (std::find(methods.begin(), methods.end(), r.method) == methods.end()) methods.push_back(r.method);
+  }
+  std::stable_sort(kinds.begin(), kinds.end(), [](const TaskKind& a, const TaskKind& b) { return a.order < b.order; });
+  auto number = [](const std::optional<double>& v, int digits) {
+    if (!v) return std::string("–");
+    std::ostringstream out;
+    out << std::fixed << std::setprecision(digits) << *v;
+    return out.str();
+  };
+  std::ostringstream md;
+  md << "| strategy |";
+  for (const TaskKind& k : kinds) md << " " << k.label << " |";
+  md << " median plan / execution |\n|---|";
+  for (std::size_t i = 0; i <= kinds.size(); ++i) md << "---|";
+  md << "\n";
+  for (const std::string& method : methods) {
+    md << "| " << method << " |";
+    std::vector<const Row*> attempted_all;
+    for (const TaskKind& k : kinds) {
+      std::vector<const Row*> attempted, succeeded;
+      int seen = 0;
+      std::map<std::string, int> others;
+      for (const Row& r : rows) {
+        if (r.method != method || r.kind.label != k.label) continue;
+        ++seen;
+        if (r.outcome == "infeasible") continue;
+        attempted.push_back(&r);
+        attempted_all.push_back(&r);
+        if (r.outcome == "success") succeeded.push_back(&r);
+        else ++others[r.outcome];
+      }
+      if (seen == 0) {
+        md << " |";
+        continue;
+      }
+      if (attempted.empty()) {
+        md << " — |";
+        continue;
+      }
+      md << " " << succeeded.size() << "/" << attempted.size() << " · "
+         << number(MedianOf(succeeded, ReachedColumns()[0].get, ReachedColumns()[0].scale), 2) << " cm · "
+         << number(MedianOf(succeeded, ReachedColumns()[2].get, ReachedColumns()[2].scale), 1) << " %";
+      std::string extra;
+      for (const auto& [outcome, n] : others) extra += (extra.empty() ? "" : ", ") + std::to_string(n) + " " + outcome;
+      if (!extra.empty()) md << " (" << extra << ")";
+      md << " |";
+    }
+    // Times over every attempted trial, discarded ones included: they ran the strategy.
+    std::vector<double> plan, exec;
+    for (const Row* r : attempted_all) {
+      if (r->trial->times.plan_s) plan.push_back(*r->trial->times.plan_s);
+      if (r->trial->times.exec_s) exec.push_back(*r->trial->times.exec_s);
+    }
+    md << " " << (plan.empty() ? std::string("–") : number(Median(plan), 2)) << " / "
+       << (exec.empty() ? std::string("–") : number(Median(exec), 1)) << " s |\n";
+  }
+  return md.str();
+}
+
+// A Markdown table (as KindsMarkdown writes it) as an HTML one.
+std::string MarkdownTableToHtml(const std::string& markdown, const std::string& caption) {
+  std::ostringstream html;
+  html << "<div class=\"wide\"><table><caption>" << Escape(caption) << "</caption>\n";
+  std::istringstream lines(markdown);
+  int n = 0;
+  for (std::string line; std::getline(lines, line); ++n) {
+    if (n == 1) continue;  // the |---| line
+    const char* cell = n == 0 ? "th" : "td";
+    html << "<tr>";
+    std::size_t start = line.find('|') + 1;
+    for (std::size_t end; (end = line.find('|', start)) != std::string::npos; start = end + 1) {
+      std::string text = line.substr(start, end - start);
+      text = text.substr(text.find_first_not_of(' ') == std::string::npos ? text.size() : text.find_first_not_of(' '));
+      while (!text.empty() && text.back() == ' ') text.pop_back();
+      html << "<" << cell << ">" << Escape(text) << "</" << cell << ">";
+    }
+    html << "</tr>\n";
+  }
+  html << "</table></div>\n";
+  return html.str();
+}
+
 void WriteFile(const std::filesystem::path& file, const std::string& text, ReportSummary* summary) {
   std::ofstream out(file, std::ios::binary | std::ios::trunc);
   out << text;
@@ -168,7 +264,7 @@ ReportSummary WriteReport(const ReportInput& input, const std::map<std::string, 
     const bool discarded = t.setup.discarded.value_or(false) || (t.outcome && *t.outcome == Outcome::kDiscarded);
     rows.push_back({&t, i < input.sources.size() ? input.sources[i] : "", task.level, task.object.id,
                     t.strategy_name.empty() ? "(unnamed)" : t.strategy_name, discarded,
-                    discarded ? "discarded" : (t.outcome ? OutcomeName(*t.outcome) : "success")});
+                    discarded ? "discarded" : (t.outcome ? OutcomeName(*t.outcome) : "success"), KindOf(task)});
   }
   summary.trials = static_cast<int>(rows.size());
 
@@ -223,6 +319,12 @@ ReportSummary WriteReport(const ReportInput& input, const std::map<std::string, 
     }
     html << "see docs/scoring.md.</p>\n";
   }
+
+  const std::string kinds = KindsMarkdown(rows);
+  WriteFile(out_dir / "kinds.md", kinds, &summary);
+  html << "<h2>Strategies × task kinds</h2>\n"
+       << MarkdownTableToHtml(kinds, "Per method and kind of change: succeeded of attempted (not infeasible) · median err_pos · "
+                                     "median err_or over the successes; — where every trial was infeasible (also in kinds.md)");
 
   std::set<int> levels;
   for (const Row& r : rows) levels.insert(r.level);

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "core/trial.h"
+#include "scoring/task_kind.h"
 #include "scoring/trial_scorer.h"
 
 namespace ihm::scoring {
@@ -132,6 +133,47 @@ TEST_F(ReportTest, CausesThatDifferOnlyInTheirNumbersAreCountedTogether) {
   EXPECT_EQ(Count(html, "10 infeasible (the regrasp needs 1.210 s in flight)"), 1) << html;
   EXPECT_EQ(Count(html, "needs 1.211 s"), 0);
   EXPECT_EQ(Count(html, "1 infeasible (the scene has no table)"), 1);
+}
+
+// Kinds come from the change H_i⁻¹ · H_d, so a hand-written task is classified like the suite's.
+TEST(TaskKind, ReadsTheChangeFromTheHandPoses) {
+  const fs::path suite = fs::path(IHM_SOURCE_ROOT) / "scenes" / "tasks" / "primitives";
+  EXPECT_EQ(KindOf(ReadTask(suite / "009_gelatin_box-pivot-30.json")).label, "pivot 30°");
+  EXPECT_EQ(KindOf(ReadTask(suite / "033_spatula-pivot-90.json")).label, "pivot 90°");
+  EXPECT_EQ(KindOf(ReadTask(suite / "003_cracker_box-slide-0.04.json")).label, "slide");
+  EXPECT_EQ(KindOf(ReadTask(suite / "003_cracker_box-flip-180.json")).label, "flip 180°");
+  EXPECT_EQ(KindOf(ReadTask(kTasks / "level3-009_gelatin_box-task2.json")).label, "paper Level III");
+  Task task = ReadTask(suite / "009_gelatin_box-pivot-30.json");
+  task.name = "mine/turn";
+  task.desired.X_OH = *task.initial.X_OH * Pose(Eigen::Vector3d::Zero(), Eigen::Quaterniond(Eigen::AngleAxisd(-0.7854, Eigen::Vector3d::UnitZ())));
+  EXPECT_EQ(KindOf(task).label, "pivot 45°");
+  task.desired.X_OH = *task.initial.X_OH * Pose::FromTranslation({0.0, 0.03, 0.0});
+  EXPECT_EQ(KindOf(task).label, "slide");
+  task.desired.X_OH = *task.initial.X_OH * Pose(Eigen::Vector3d::Zero(), Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX())));
+  EXPECT_EQ(KindOf(task).label, "flip 90°");
+  EXPECT_LT(KindOf(ReadTask(suite / "009_gelatin_box-pivot-30.json")).order, KindOf(ReadTask(suite / "003_cracker_box-slide-0.04.json")).order);
+}
+
+// The strategies × task kinds table: per method and kind, successes of the attempted trials,
+// counted here from the records.
+TEST_F(ReportTest, KindsTableCountsSuccessesOfTheAttempted) {
+  const std::string kinds = ReadAll(out_ / "kinds.md");
+  ASSERT_NE(kinds.find("| strategy | paper Level I | paper Level III | median plan / execution |"), std::string::npos) << kinds;
+  std::map<std::string, std::pair<int, int>> counts;  // level → (succeeded, attempted)
+  std::string method;
+  for (const TrialRecord& r : input_.trials) {
+    method = r.strategy_name.empty() ? "(unnamed)" : r.strategy_name;
+    const std::string level = r.task.find("level3") != std::string::npos ? "III" : "I";
+    if (r.outcome && *r.outcome == Outcome::kInfeasible) continue;
+    ++counts[level].second;
+    const bool discarded = r.setup.discarded.value_or(false) || (r.outcome && *r.outcome == Outcome::kDiscarded);
+    counts[level].first += !discarded && (!r.outcome || *r.outcome == Outcome::kSuccess);
+  }
+  for (const auto& [level, c] : counts) {
+    const std::string cell = std::to_string(c.first) + "/" + std::to_string(c.second) + " · ";
+    EXPECT_NE(kinds.find(cell), std::string::npos) << level << ": " << cell << " in\n" << kinds;
+  }
+  EXPECT_NE(ReadAll(out_ / "index.html").find("Strategies × task kinds"), std::string::npos);
 }
 
 // One box per object, method and panel; the paper's three panels.
