@@ -311,6 +311,14 @@ class BulletWorld final : public World {
     rest_anchor_.clear();
   }
 
+  bool OfOneHand(const btCollisionObject* a, const btCollisionObject* b) const {
+    for (const Hand& h : hands_) {
+      const auto in = [&](const btCollisionObject* o) { return o == h.palm || o == h.finger[0] || o == h.finger[1]; };
+      if (in(a) && in(b)) return true;
+    }
+    return false;
+  }
+
   // Ends the simulation at the first sign it cannot be trusted; names what and where.
   void CheckDivergence() {
     const PhysicsSettings& p = spec_.physics;
@@ -327,9 +335,12 @@ class BulletWorld final : public World {
         return fail(NameOf(o) + " left the finite world");
       }
     }
-    // Penetration first: it is the cause, the speed and energy that follow are its effects.
+    // Penetration first: it is the cause, the speed and energy that follow are its effects. The
+    // two fingers of a hand closed on nothing press into each other at their sliders' soft limit
+    // (10 mm at 2 ms steps under a Robotiq's 235 N): the hand's own affair, not a blow-up.
     for (int m = 0; m < dispatcher_->getNumManifolds(); ++m) {
       const btPersistentManifold* manifold = dispatcher_->getManifoldByIndexInternal(m);
+      if (OfOneHand(manifold->getBody0(), manifold->getBody1())) continue;
       for (int k = 0; k < manifold->getNumContacts(); ++k) {
         const double depth = -manifold->getContactPoint(k).getDistance();
         if (depth > p.max_penetration_m) {

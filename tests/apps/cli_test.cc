@@ -581,6 +581,28 @@ TEST(Cli, AGraspWiderThanTheStrokeIsABadInput) {
   EXPECT_NE(r.err.find("opens to 20.0 mm"), std::string::npos) << r.err;
 }
 
+// A hand-written scene: a Robotiq 2F-85 at 2 ms steps, opening on the potted meat can and then
+// closing on nothing. Its fingers press 10 mm into each other at their sliders' soft limit,
+// which is the hand's own affair: the trial is a drop the rules see, not a diverged `error`.
+TEST(Cli, AHandClosingOnNothingAtCoarseStepsIsNoDivergence) {
+  const fs::path scene = fs::temp_directory_path() / "ihm_cli_robotiq_2ms.json";
+  std::ofstream(scene) << R"({"format": "ihmbench.scene/1", "name": "corner_robotiq", "engine": "bullet",
+  "object_pose": {"position": [0.4, 0.1, 0.35], "orientation_wxyz": [0.9659, 0.0, 0.0, 0.2588]},
+  "physics": {"dt_s": 0.002, "solver_iterations": 15, "gravity_m_s2": [0.0, 0.0, -9.81]},
+  "grippers": [{"name": "hand0", "preset": "robotiq_2f85"}],
+  "fixtures": [
+    {"name": "corner", "type": "corner", "size_m": [0.3, 0.3, 0.2],
+     "pose": {"position": [0.4, 0.1, 0.0], "orientation_wxyz": [1.0, 0.0, 0.0, 0.0]}, "friction": 0.7},
+    {"name": "floor", "type": "floor", "size_m": [4.0, 4.0, 0.02],
+     "pose": {"position": [0.0, 0.0, -0.01], "orientation_wxyz": [1.0, 0.0, 0.0, 0.0]}, "friction": 0.8}]})";
+  const Result r = RunIhmbench(
+      "run --task primitives/010_potted_meat_can/pivot-30 --scene '" + scene.string() +
+      R"(' --strategy scripted --params '{"keyframes": [{"t_s": 0.2, "grip_force_n": 0}, {"t_s": 1.0, "grip_force_n": 100}, {"t_s": 4.0, "grip_force_n": 100}]}')");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.find("error"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("trial 0: "), std::string::npos) << r.out;
+}
+
 TEST(Cli, ObjectsReportsTheCollisionGeometry) {
   const Result r = RunIhmbench("objects --json --samples 20000");
   EXPECT_EQ(r.exit_code, 0) << r.err;
