@@ -234,9 +234,12 @@ std::optional<std::string> PushStrategy::Plan(const TrialContext& context) {
     object_reach = reach_along(mesh_H.vertices, down_in_plane);
     hand_reach = reach_along(hand_corners, down_in_plane);
     reachable_slide_m_ = object_reach - hand_reach - kSupportGap_m;
-    hand_meets_support = "the hand reaches within " + std::to_string((object_reach - hand_reach) * 1000) +
-                         " mm of the object's end along the slide; sliding " + std::to_string(slide_m_ * 1000) +
-                         " mm would put it on the support";
+    const double short_of_end_m = object_reach - hand_reach;  // < 0: the hand reaches past the object's end
+    hand_meets_support = (short_of_end_m >= 0.0 ? "the hand reaches within " + std::to_string(short_of_end_m * 1000) +
+                                                      " mm of the object's end along the slide"
+                                                : "the hand reaches " + std::to_string(-short_of_end_m * 1000) +
+                                                      " mm past the object's end along the slide") +
+                         "; sliding " + std::to_string(slide_m_ * 1000) + " mm would put it on the support";
   } else {
     // The object's end that stands on the support while the hand turns by θ about z: in the hand
     // frame the down direction turns by −θ, and the hand must stay above the support throughout.

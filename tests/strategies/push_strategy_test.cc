@@ -231,7 +231,7 @@ TEST(PushStrategy, ASlideTowardsThePalmIsInfeasible) {
   const TrialRecord r = RunPush(task, "table_edge_franka.json", fs::temp_directory_path() / "ihm_push_palm.jsonl");
   ASSERT_TRUE(r.outcome);
   EXPECT_EQ(*r.outcome, Outcome::kInfeasible);
-  EXPECT_NE(r.cause.find("of the object's end along the slide"), std::string::npos) << r.cause;
+  EXPECT_NE(r.cause.find("mm past the object's end along the slide"), std::string::npos) << r.cause;  // the palm reaches past it
 }
 
 TEST(PushStrategy, NoSupportAFlipOrABimanualTurnIsInfeasible) {
