@@ -1,5 +1,6 @@
 #pragma once
-// The paper's "results to report" (Sec. III-C) from scored trial records: per level and method,
+// The paper's "results to report" (Sec. III-C) from scored trial records, and first the
+// strategies × task kinds table over all of them: per level and method,
 // setup and reached errors, G_min, times (offline separate) and unsuccessful trials with their
 // causes; a Table II-like summary, Table III-like per-object tables, Fig. 7-like box plots, an
 // index.html that shows them and a CSV of every trial.
@@ -25,7 +26,8 @@ struct ReportSummary {
   std::vector<std::filesystem::path> files;  // everything written
 };
 
-// Writes index.html, trials.csv, one summary CSV and one box-plot SVG per level into `out_dir`.
+// Writes index.html, trials.csv, kinds.md (the strategies × task kinds table), one summary CSV
+// and one box-plot SVG per level into `out_dir`.
 // Every trial's task must be in `tasks` (the caller checks). A record without an outcome counts
 // as completed; discarded trials are reported but left out of errors and failure rates.
 ReportSummary WriteReport(const ReportInput& input, const std::map<std::string, Task>& tasks,
