@@ -257,29 +257,85 @@ std::string LogHeaderToJsonLine(const LogHeader& header) {
   return j.dump();
 }
 
+namespace {
+
+// The pieces of a step's line, written as nlohmann::json's dump() writes them (the same bytes as
+// building the JSON tree and dumping it, without the tree's hundreds of small allocations).
+void AppendJson(std::string* out, const Json& value) { *out += value.dump(); }
+void AppendNumber(std::string* out, double value) { AppendJson(out, Json(value)); }
+void AppendVec3(std::string* out, const Eigen::Vector3d& v) {
+  *out += '[';
+  AppendNumber(out, v.x());
+  *out += ',';
+  AppendNumber(out, v.y());
+  *out += ',';
+  AppendNumber(out, v.z());
+  *out += ']';
+}
+
+}  // namespace
+
 std::string LogStepToJsonLine(const LogStep& step) {
-  Json j = Json::object();
-  j["t"] = step.t_s;
-  j["phase"] = PhaseName(step.phase);
-  Json poses = Json::object();
-  for (const auto& [name, pose] : step.X_WB) poses[name] = internal::PoseToJson(pose);
-  j["poses"] = poses;
-  Json grippers = Json::array();
-  for (const auto& g : step.grippers) {
-    grippers.push_back({{"hand", g.hand}, {"width_m", g.width_m}, {"force_n", g.force_n}});
+  std::string out;
+  out.reserve(256 + 160 * step.X_WB.size() + 200 * step.contacts.size());
+  out += "{\"t\":";
+  AppendNumber(&out, step.t_s);
+  out += ",\"phase\":";
+  AppendJson(&out, Json(PhaseName(step.phase)));
+  out += ",\"poses\":{";
+  bool first = true;
+  for (const auto& [name, pose] : step.X_WB) {
+    if (!first) out += ',';
+    first = false;
+    AppendJson(&out, Json(name));
+    out += ":{\"position\":";
+    AppendVec3(&out, pose.translation());
+    out += ",\"orientation_wxyz\":[";
+    const auto q = pose.quat_wxyz();
+    for (int k = 0; k < 4; ++k) {
+      if (k > 0) out += ',';
+      AppendNumber(&out, q[k]);
+    }
+    out += "]}";
   }
-  j["grippers"] = grippers;
-  Json contacts = Json::array();
-  for (const auto& c : step.contacts) {
-    contacts.push_back({{"a", c.a},
-                        {"b", c.b},
-                        {"point", internal::Vec3ToJson(c.point_W)},
-                        {"normal", internal::Vec3ToJson(c.normal_W)},
-                        {"normal_force_n", c.normal_force_n}});
+  out += "},\"grippers\":[";
+  for (std::size_t i = 0; i < step.grippers.size(); ++i) {
+    const GripperState& g = step.grippers[i];
+    if (i > 0) out += ',';
+    out += "{\"hand\":";
+    AppendJson(&out, Json(g.hand));
+    out += ",\"width_m\":";
+    AppendNumber(&out, g.width_m);
+    out += ",\"force_n\":";
+    AppendNumber(&out, g.force_n);
+    out += '}';
   }
-  j["contacts"] = contacts;
-  for (const auto& [key, value] : step.extra.items()) j[key] = value;
-  return j.dump();
+  out += "],\"contacts\":[";
+  for (std::size_t i = 0; i < step.contacts.size(); ++i) {
+    const LogContact& c = step.contacts[i];
+    if (i > 0) out += ',';
+    out += "{\"a\":";
+    AppendJson(&out, Json(c.a));
+    out += ",\"b\":";
+    AppendJson(&out, Json(c.b));
+    out += ",\"point\":";
+    AppendVec3(&out, c.point_W);
+    out += ",\"normal\":";
+    AppendVec3(&out, c.normal_W);
+    out += ",\"normal_force_n\":";
+    AppendNumber(&out, c.normal_force_n);
+    out += '}';
+  }
+  out += ']';
+  for (const auto& [key, value] : step.extra.items()) {
+    if (key == "t" || key == "phase" || key == "poses" || key == "grippers" || key == "contacts") continue;  // never extra
+    out += ',';
+    AppendJson(&out, Json(key));
+    out += ':';
+    AppendJson(&out, value);
+  }
+  out += '}';
+  return out;
 }
 
 LogWriter::LogWriter(const std::filesystem::path& file, const LogHeader& header)
