@@ -70,6 +70,42 @@ TEST(Log, WriterOutputReadsBackTheSame) {
   EXPECT_FALSE(again.Next(&b));
 }
 
+// A step's line is what dumping the JSON tree of the format would give, byte for byte: numbers
+// as nlohmann writes them (shortest round trip, "1.0" for whole values, exponents), keys in the
+// format's order, names escaped, extra fields last.
+TEST(Log, AStepLineIsTheDumpOfItsJsonTree) {
+  LogStep step;
+  step.t_s = 5.3100000000000005;
+  step.phase = Phase::kExecute;
+  step.X_WB["hand0/palm"] = Pose(Eigen::Vector3d(0.5, -1e-7, 12345678.25), Eigen::Quaterniond(0.5, 0.5, -0.5, 0.5));
+  step.X_WB["object \"quoted\""] = Pose::FromTranslation({1.0, 0.0, -0.3});
+  step.grippers.push_back({0, 0.0299999, 20.0});
+  step.grippers.push_back({1, 0.085, 1e-300});
+  step.contacts.push_back({"object", "hand0/finger_left", Eigen::Vector3d(0.1, 0.2, 0.3), Eigen::Vector3d(0, 0, -1), 19.97});
+  step.extra["note"] = "from a robot";
+  step.extra["count"] = 3;
+  nlohmann::ordered_json tree = nlohmann::ordered_json::object();
+  tree["t"] = step.t_s;
+  tree["phase"] = "execute";
+  nlohmann::ordered_json poses = nlohmann::ordered_json::object();
+  for (const auto& [name, pose] : step.X_WB) {
+    const auto q = pose.quat_wxyz();
+    poses[name] = {{"position", {pose.translation().x(), pose.translation().y(), pose.translation().z()}},
+                   {"orientation_wxyz", {q[0], q[1], q[2], q[3]}}};
+  }
+  tree["poses"] = poses;
+  tree["grippers"] = nlohmann::ordered_json::array();
+  for (const auto& g : step.grippers) tree["grippers"].push_back({{"hand", g.hand}, {"width_m", g.width_m}, {"force_n", g.force_n}});
+  tree["contacts"] = nlohmann::ordered_json::array();
+  for (const auto& c : step.contacts) {
+    tree["contacts"].push_back({{"a", c.a}, {"b", c.b}, {"point", {c.point_W.x(), c.point_W.y(), c.point_W.z()}},
+                                {"normal", {c.normal_W.x(), c.normal_W.y(), c.normal_W.z()}}, {"normal_force_n", c.normal_force_n}});
+  }
+  tree["note"] = "from a robot";
+  tree["count"] = 3;
+  EXPECT_EQ(LogStepToJsonLine(step), tree.dump());
+}
+
 TEST(Log, ATornLastLineEndsTheStreamAndIsReported) {
   const auto lines = Lines(kExample);
   const std::string torn = lines[0] + "\n" + lines[1] + "\n" + lines[2].substr(0, lines[2].size() / 2);
