@@ -11,7 +11,7 @@ namespace {
 // the scale of a hand (1e-8 m), far below any gap that matters.
 constexpr double kApartGap_m = 1e-5;
 
-// Bullet's convex-convex algorithm behind the bounds test. The manifold is this algorithm's (or
+// Bullet's convex-convex algorithm behind the face-axis test. The manifold is this algorithm's (or
 // the one it was given), created on the first call as Bullet's own algorithm creates it, so the
 // world's manifolds come and go in the same order; Bullet's algorithm runs on it without owning it.
 class BoxHullPrefilterAlgorithm final : public btActivatingCollisionAlgorithm {
@@ -36,8 +36,8 @@ class BoxHullPrefilterAlgorithm final : public btActivatingCollisionAlgorithm {
     const btCollisionObjectWrapper* box = box_first ? body0 : body1;
     const btCollisionObjectWrapper* hull = box_first ? body1 : body0;
     const bool apart = BoxApartFromHull(*static_cast<const btBoxShape*>(box->getCollisionShape()), box->getWorldTransform(),
-                                              *static_cast<const btConvexHullShape*>(hull->getCollisionShape()), hull->getWorldTransform(),
-                                              kApartGap_m);
+                                        *static_cast<const btConvexHullShape*>(hull->getCollisionShape()), hull->getWorldTransform(),
+                                        kApartGap_m);
     if (!apart) Bullet(body0, body1).processCollision(body0, body1, dispatch_info, result);
     if (own_manifold_) result->refreshContactPoints();
   }

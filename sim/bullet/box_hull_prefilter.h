@@ -4,8 +4,8 @@
 // holds most of a small object's pieces: in a held tuna can's trial, 99 % of those tests find the
 // pair apart. Here the box is first tested against the hull on the box's and the hull's face
 // axes, with a few operations per face; a pair apart there is apart for Bullet too, and gets what
-// Bullet gives a separated pair (no new contact point, its manifold refreshed). Every other pair goes to Bullet's own
-// convex-convex algorithm unchanged, so the contacts are Bullet's.
+// Bullet gives a separated pair (no new contact point, its manifold refreshed). Every other pair
+// goes to Bullet's own convex-convex algorithm unchanged, so the contacts are Bullet's.
 #include <BulletCollision/NarrowPhaseCollision/btGjkEpaPenetrationDepthSolver.h>
 #include <btBulletCollisionCommon.h>
 
