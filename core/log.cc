@@ -263,14 +263,22 @@ namespace {
 // building the JSON tree and dumping it, without the tree's hundreds of small allocations).
 void AppendJson(std::string* out, const Json& value) { *out += value.dump(); }
 void AppendNumber(std::string* out, double value) { AppendJson(out, Json(value)); }
+
+// `open`, then each item as `append` writes it, comma-separated, then `close`.
+template <typename Items, typename Append>
+void AppendList(std::string* out, char open, const Items& items, Append append, char close) {
+  *out += open;
+  bool first = true;
+  for (const auto& item : items) {
+    if (!first) *out += ',';
+    first = false;
+    append(item);
+  }
+  *out += close;
+}
+
 void AppendVec3(std::string* out, const Eigen::Vector3d& v) {
-  *out += '[';
-  AppendNumber(out, v.x());
-  *out += ',';
-  AppendNumber(out, v.y());
-  *out += ',';
-  AppendNumber(out, v.z());
-  *out += ']';
+  AppendList(out, '[', std::array<double, 3>{v.x(), v.y(), v.z()}, [&](double x) { AppendNumber(out, x); }, ']');
 }
 
 }  // namespace
@@ -282,26 +290,17 @@ std::string LogStepToJsonLine(const LogStep& step) {
   AppendNumber(&out, step.t_s);
   out += ",\"phase\":";
   AppendJson(&out, Json(PhaseName(step.phase)));
-  out += ",\"poses\":{";
-  bool first = true;
-  for (const auto& [name, pose] : step.X_WB) {
-    if (!first) out += ',';
-    first = false;
-    AppendJson(&out, Json(name));
+  out += ",\"poses\":";
+  AppendList(&out, '{', step.X_WB, [&](const auto& named) {
+    AppendJson(&out, Json(named.first));
     out += ":{\"position\":";
-    AppendVec3(&out, pose.translation());
-    out += ",\"orientation_wxyz\":[";
-    const auto q = pose.quat_wxyz();
-    for (int k = 0; k < 4; ++k) {
-      if (k > 0) out += ',';
-      AppendNumber(&out, q[k]);
-    }
-    out += "]}";
-  }
-  out += "},\"grippers\":[";
-  for (std::size_t i = 0; i < step.grippers.size(); ++i) {
-    const GripperState& g = step.grippers[i];
-    if (i > 0) out += ',';
+    AppendVec3(&out, named.second.translation());
+    out += ",\"orientation_wxyz\":";
+    AppendList(&out, '[', named.second.quat_wxyz(), [&](double q) { AppendNumber(&out, q); }, ']');
+    out += '}';
+  }, '}');
+  out += ",\"grippers\":";
+  AppendList(&out, '[', step.grippers, [&](const GripperState& g) {
     out += "{\"hand\":";
     AppendJson(&out, Json(g.hand));
     out += ",\"width_m\":";
@@ -309,11 +308,9 @@ std::string LogStepToJsonLine(const LogStep& step) {
     out += ",\"force_n\":";
     AppendNumber(&out, g.force_n);
     out += '}';
-  }
-  out += "],\"contacts\":[";
-  for (std::size_t i = 0; i < step.contacts.size(); ++i) {
-    const LogContact& c = step.contacts[i];
-    if (i > 0) out += ',';
+  }, ']');
+  out += ",\"contacts\":";
+  AppendList(&out, '[', step.contacts, [&](const LogContact& c) {
     out += "{\"a\":";
     AppendJson(&out, Json(c.a));
     out += ",\"b\":";
@@ -325,8 +322,7 @@ std::string LogStepToJsonLine(const LogStep& step) {
     out += ",\"normal_force_n\":";
     AppendNumber(&out, c.normal_force_n);
     out += '}';
-  }
-  out += ']';
+  }, ']');
   for (const auto& [key, value] : step.extra.items()) {
     if (key == "t" || key == "phase" || key == "poses" || key == "grippers" || key == "contacts") continue;  // never extra
     out += ',';
