@@ -151,12 +151,12 @@ std::string FailureCauses(const std::vector<const Row*>& rows, int* failed) {
   return text.empty() ? "none" : text;
 }
 
-// The strategies × task kinds table, as Markdown: per method and kind, the trials that
+// The strategies × task kinds table, as rows of cells (the first the header): per method and kind, the trials that
 // succeeded (kept every rule, held the object, not discarded) of those attempted (not answered
 // infeasible), then the median err_pos and err_or over them, and what else happened; "—" where
 // the method answered infeasible to every trial of the kind. Last, the median plan and execution
 // times over the attempted trials.
-std::string KindsMarkdown(const std::vector<Row>& rows) {
+std::vector<std::vector<std::string>> KindsTable(const std::vector<Row>& rows) {
   std::vector<TaskKind> kinds;
   std::vector<std::string> methods;
   for (const Row& r : rows) {
@@ -170,14 +170,11 @@ std::string KindsMarkdown(const std::vector<Row>& rows) {
     out << std::fixed << std::setprecision(digits) << *v;
     return out.str();
   };
-  std::ostringstream md;
-  md << "| strategy |";
-  for (const TaskKind& k : kinds) md << " " << k.label << " |";
-  md << " median plan / execution |\n|---|";
-  for (std::size_t i = 0; i <= kinds.size(); ++i) md << "---|";
-  md << "\n";
+  std::vector<std::vector<std::string>> table(1, {"strategy"});
+  for (const TaskKind& k : kinds) table[0].push_back(k.label);
+  table[0].push_back("median plan / execution");
   for (const std::string& method : methods) {
-    md << "| " << method << " |";
+    std::vector<std::string>& cells = table.emplace_back(1, method);
     std::vector<const Row*> attempted_all;
     for (const TaskKind& k : kinds) {
       std::vector<const Row*> attempted, succeeded;
@@ -192,21 +189,17 @@ std::string KindsMarkdown(const std::vector<Row>& rows) {
         if (r.outcome == "success") succeeded.push_back(&r);
         else ++others[r.outcome];
       }
-      if (seen == 0) {
-        md << " |";
+      if (seen == 0 || attempted.empty()) {
+        cells.push_back(seen == 0 ? "" : "—");
         continue;
       }
-      if (attempted.empty()) {
-        md << " — |";
-        continue;
-      }
-      md << " " << succeeded.size() << "/" << attempted.size() << " · "
-         << number(MedianOf(succeeded, ReachedColumns()[0].get, ReachedColumns()[0].scale), 2) << " cm · "
-         << number(MedianOf(succeeded, ReachedColumns()[2].get, ReachedColumns()[2].scale), 1) << " %";
+      std::string cell = std::to_string(succeeded.size()) + "/" + std::to_string(attempted.size()) + " · " +
+                         number(MedianOf(succeeded, ReachedColumns()[0].get, ReachedColumns()[0].scale), 2) + " cm · " +
+                         number(MedianOf(succeeded, ReachedColumns()[2].get, ReachedColumns()[2].scale), 1) + " %";
       std::string extra;
       for (const auto& [outcome, n] : others) extra += (extra.empty() ? "" : ", ") + std::to_string(n) + " " + outcome;
-      if (!extra.empty()) md << " (" << extra << ")";
-      md << " |";
+      if (!extra.empty()) cell += " (" + extra + ")";
+      cells.push_back(cell);
     }
     // Times over every attempted trial, discarded ones included: they ran the strategy.
     std::vector<double> plan, exec;
@@ -214,29 +207,34 @@ std::string KindsMarkdown(const std::vector<Row>& rows) {
       if (r->trial->times.plan_s) plan.push_back(*r->trial->times.plan_s);
       if (r->trial->times.exec_s) exec.push_back(*r->trial->times.exec_s);
     }
-    md << " " << (plan.empty() ? std::string("–") : number(Median(plan), 2)) << " / "
-       << (exec.empty() ? std::string("–") : number(Median(exec), 1)) << " s |\n";
+    cells.push_back((plan.empty() ? std::string("–") : number(Median(plan), 2)) + " / " +
+                    (exec.empty() ? std::string("–") : number(Median(exec), 1)) + " s");
+  }
+  return table;
+}
+
+std::string MarkdownOf(const std::vector<std::vector<std::string>>& table) {
+  std::ostringstream md;
+  for (std::size_t r = 0; r < table.size(); ++r) {
+    md << "|";
+    for (const std::string& cell : table[r]) md << (cell.empty() ? "" : " " + cell) << " |";
+    md << "\n";
+    if (r == 0) {
+      md << "|";
+      for (std::size_t c = 0; c < table[0].size(); ++c) md << "---|";
+      md << "\n";
+    }
   }
   return md.str();
 }
 
-// A Markdown table (as KindsMarkdown writes it) as an HTML one.
-std::string MarkdownTableToHtml(const std::string& markdown, const std::string& caption) {
+std::string HtmlOf(const std::vector<std::vector<std::string>>& table, const std::string& caption) {
   std::ostringstream html;
   html << "<div class=\"wide\"><table><caption>" << Escape(caption) << "</caption>\n";
-  std::istringstream lines(markdown);
-  int n = 0;
-  for (std::string line; std::getline(lines, line); ++n) {
-    if (n == 1) continue;  // the |---| line
-    const char* cell = n == 0 ? "th" : "td";
+  for (std::size_t r = 0; r < table.size(); ++r) {
+    const char* tag = r == 0 ? "th" : "td";
     html << "<tr>";
-    std::size_t start = line.find('|') + 1;
-    for (std::size_t end; (end = line.find('|', start)) != std::string::npos; start = end + 1) {
-      std::string text = line.substr(start, end - start);
-      text = text.substr(text.find_first_not_of(' ') == std::string::npos ? text.size() : text.find_first_not_of(' '));
-      while (!text.empty() && text.back() == ' ') text.pop_back();
-      html << "<" << cell << ">" << Escape(text) << "</" << cell << ">";
-    }
+    for (const std::string& cell : table[r]) html << "<" << tag << ">" << Escape(cell) << "</" << tag << ">";
     html << "</tr>\n";
   }
   html << "</table></div>\n";
@@ -320,10 +318,10 @@ ReportSummary WriteReport(const ReportInput& input, const std::map<std::string, 
     html << "see docs/scoring.md.</p>\n";
   }
 
-  const std::string kinds = KindsMarkdown(rows);
-  WriteFile(out_dir / "kinds.md", kinds, &summary);
+  const std::vector<std::vector<std::string>> kinds = KindsTable(rows);
+  WriteFile(out_dir / "kinds.md", MarkdownOf(kinds), &summary);
   html << "<h2>Strategies × task kinds</h2>\n"
-       << MarkdownTableToHtml(kinds, "Per method and kind of change: succeeded of attempted (not infeasible) · median err_pos · "
+       << HtmlOf(kinds, "Per method and kind of change: succeeded of attempted (not infeasible) · median err_pos · "
                                      "median err_or over the successes; — where every trial was infeasible (also in kinds.md)");
 
   std::set<int> levels;
