@@ -12,7 +12,7 @@ namespace ihm::sim {
 
 struct DecompositionOptions {
   double tolerance_m = 0.0015;    // largest gap a hull may bridge over a concavity
-  int max_pieces = 128;
+  int max_pieces = 2048;          // a bound on the work; the tolerance decides
   int max_hull_vertices = 128;
   double simplify_m = 0.0005;     // a thinned hull leaves no piece point further out than this
   double cut_spacing_m = 0.002;   // sampling of the solid's cross-section on each cut

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <map>
 #include <optional>
 #include <random>
 
@@ -34,7 +35,7 @@ TriangleMesh Hull(const std::vector<Vec>& points) {
     for (const auto* e = first->getNextEdgeOfFace(); e != first; e = e->getNextEdgeOfFace()) polygon.push_back(e->getSourceVertex());
     for (std::size_t k = 1; k + 1 < polygon.size(); ++k) mesh.faces.push_back({polygon[0], polygon[k], polygon[k + 1]});
   }
-  if (mesh.faces.empty() || std::abs(EnclosedVolume(mesh)) < 1e-12) return {};
+  if (mesh.faces.empty() || std::abs(EnclosedVolume(mesh)) < 1e-15) return {};
   if (EnclosedVolume(mesh) < 0) {
     for (auto& face : mesh.faces) std::swap(face[1], face[2]);
   }
@@ -99,12 +100,66 @@ TriangleMesh SimplifiedHull(const std::vector<Vec>& points, const DecompositionO
   }
 }
 
-// The object's surface with per-face boxes and normals, for the hull-error estimate.
+// The object's surface with per-face boxes and normals, for the hull-error estimate, and the
+// angle-weighted pseudo-normals of its vertices and edges: the sign of (q - c)·n at q's closest
+// point c, with n the normal of the feature c lies on, says outside or inside exactly on a closed
+// mesh (Bærentzen and Aanæs 2005), where a face normal alone is wrong beside sharp edges.
 struct Surface {
   const TriangleMesh* mesh = nullptr;
   std::vector<Eigen::AlignedBox3d> boxes;
   std::vector<Vec> normals;
+  std::vector<Vec> vertex_normals;
+  std::vector<std::array<Vec, 3>> edge_normals;  // per face, of its edge from corner k to k + 1
 };
+
+Surface MakeSurface(const TriangleMesh& mesh) {
+  Surface surface;
+  surface.mesh = &mesh;
+  surface.normals = FaceNormals(mesh);
+  surface.vertex_normals.assign(mesh.vertices.size(), Vec::Zero());
+  std::map<std::pair<int, int>, Vec> edge_sums;
+  for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f) {
+    const auto& face = mesh.faces[f];
+    Eigen::AlignedBox3d box;
+    for (int k = 0; k < 3; ++k) {
+      box.extend(mesh.vertices[face[k]]);
+      const Vec e1 = (mesh.vertices[face[(k + 1) % 3]] - mesh.vertices[face[k]]).normalized();
+      const Vec e2 = (mesh.vertices[face[(k + 2) % 3]] - mesh.vertices[face[k]]).normalized();
+      surface.vertex_normals[face[k]] += std::acos(std::clamp(e1.dot(e2), -1.0, 1.0)) * surface.normals[f];
+      const auto key = std::minmax(face[k], face[(k + 1) % 3]);
+      edge_sums.try_emplace(key, Vec::Zero()).first->second += surface.normals[f];
+    }
+    surface.boxes.push_back(box);
+  }
+  for (const auto& face : mesh.faces) {
+    std::array<Vec, 3> normals;
+    for (int k = 0; k < 3; ++k) normals[k] = edge_sums.at(std::minmax(face[k], face[(k + 1) % 3]));
+    surface.edge_normals.push_back(normals);
+  }
+  return surface;
+}
+
+// The pseudo-normal at c, the closest point to some q on face f: the face's, an edge's or a
+// vertex's, by where c lies in the triangle.
+Vec PseudoNormalAt(const Surface& surface, int f, const Vec& c) {
+  const auto& face = surface.mesh->faces[f];
+  const Vec& a = surface.mesh->vertices[face[0]];
+  const Vec ab = surface.mesh->vertices[face[1]] - a, ac = surface.mesh->vertices[face[2]] - a, ap = c - a;
+  const double d00 = ab.dot(ab), d01 = ab.dot(ac), d11 = ac.dot(ac), d20 = ap.dot(ab), d21 = ap.dot(ac);
+  const double denom = d00 * d11 - d01 * d01;
+  if (denom <= 0.0) return surface.normals[f];
+  const double v = (d11 * d20 - d01 * d21) / denom, w = (d00 * d21 - d01 * d20) / denom;
+  const std::array<double, 3> weight = {1.0 - v - w, v, w};  // of corners 0, 1, 2
+  constexpr double kOnBoundary = 1e-6;
+  const std::array<bool, 3> zero = {weight[0] < kOnBoundary, weight[1] < kOnBoundary, weight[2] < kOnBoundary};
+  for (int k = 0; k < 3; ++k) {
+    if (zero[(k + 1) % 3] && zero[(k + 2) % 3]) return surface.vertex_normals[face[k]];
+  }
+  for (int k = 0; k < 3; ++k) {
+    if (zero[(k + 2) % 3]) return surface.edge_normals[f][k];  // on the edge from corner k to k + 1
+  }
+  return surface.normals[f];
+}
 
 // Where a hull is furthest from the solid, and how far: a point of the hull or of the surface.
 struct ErrorSpot {
@@ -113,7 +168,8 @@ struct ErrorSpot {
 };
 
 // The deepest concavity a hull bridges, seen from the hull: over samples of its faces outside the
-// solid (by the nearest face's normal), the largest distance to the surface, at that surface point.
+// solid (by the pseudo-normal at the closest surface point), the largest distance to the surface,
+// at that surface point.
 ErrorSpot HullError(const TriangleMesh& hull, const Surface& surface, std::mt19937_64& rng) {
   const TriangleMesh& mesh = *surface.mesh;
   Eigen::AlignedBox3d region = BoundingBox(hull);
@@ -147,7 +203,9 @@ ErrorSpot HullError(const TriangleMesh& hull, const Surface& surface, std::mt199
       const double d = (q - c).norm();
       if (d < best) best = d, best_face = f, best_point = c;
     }
-    if (best_face >= 0 && best > worst.depth_m && surface.normals[best_face].dot(q - best_point) > 0.0) worst = {best, best_point};
+    if (best_face >= 0 && best > worst.depth_m && PseudoNormalAt(surface, best_face, best_point).dot(q - best_point) > 0.0) {
+      worst = {best, best_point};
+    }
   }
   return worst;
 }
@@ -224,14 +282,7 @@ struct Piece {
 }  // namespace
 
 std::vector<DecompositionPiece> DecomposeConvex(const TriangleMesh& mesh, const DecompositionOptions& options) {
-  Surface surface;
-  surface.mesh = &mesh;
-  for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f) {
-    Eigen::AlignedBox3d box;
-    for (int v : mesh.faces[f]) box.extend(mesh.vertices[v]);
-    surface.boxes.push_back(box);
-  }
-  surface.normals = FaceNormals(mesh);
+  const Surface surface = MakeSurface(mesh);
   std::mt19937_64 rng(1);
   auto evaluate = [&](Piece& piece) {
     double residual = 0.0;
@@ -249,7 +300,8 @@ std::vector<DecompositionPiece> DecomposeConvex(const TriangleMesh& mesh, const 
   pieces[0].box = BoundingBox(mesh);
   pieces[0].points = pieces[0].surface = mesh.vertices;
   evaluate(pieces[0]);
-  while (static_cast<int>(pieces.size()) < options.max_pieces) {
+  // Each round splits a piece or marks it whole; rounds that drop an empty part do not add one.
+  for (int round = 0; static_cast<int>(pieces.size()) < options.max_pieces && round < 4 * options.max_pieces; ++round) {
     int worst = -1;
     for (int i = 0; i < static_cast<int>(pieces.size()); ++i) {
       if (pieces[i].splittable && pieces[i].result.error_m > options.tolerance_m &&
@@ -286,7 +338,13 @@ std::vector<DecompositionPiece> DecomposeConvex(const TriangleMesh& mesh, const 
       high.points.insert(high.points.end(), cut.begin(), cut.end());
       evaluate(low);
       evaluate(high);
-      if (low.result.hull.empty() || high.result.hull.empty()) continue;
+      // A part with no volume holds only points on the piece's faces, which the pieces beside it
+      // cover: it is dropped. (A sliver split into such parts bridged empty space.) Dropping one
+      // must lower the error, or the same piece would come back forever.
+      if ((low.result.hull.empty() || high.result.hull.empty()) &&
+          std::max(low.result.error_m, high.result.error_m) >= pieces[worst].result.error_m) {
+        continue;
+      }
       const double error = std::max(low.result.error_m, high.result.error_m) - 1e-6 * extent.sizes()[axis];
       if (error < best_error) {
         best_error = error;
@@ -298,8 +356,9 @@ std::vector<DecompositionPiece> DecomposeConvex(const TriangleMesh& mesh, const 
       continue;
     }
     Piece low = std::move(best->first), high = std::move(best->second);
-    pieces[worst] = std::move(low);
-    pieces.push_back(std::move(high));
+    pieces.erase(pieces.begin() + worst);
+    if (!low.result.hull.empty()) pieces.insert(pieces.begin() + worst, std::move(low));
+    if (!high.result.hull.empty()) pieces.push_back(std::move(high));
   }
   std::vector<DecompositionPiece> out;
   for (auto& piece : pieces) {

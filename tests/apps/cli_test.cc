@@ -608,17 +608,14 @@ TEST(Cli, ObjectsReportsTheCollisionGeometry) {
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(CountLines(r.out), 12);
   EXPECT_NE(r.out.find("{\"object\":\"009_gelatin_box\",\"faces\":16384,\"hulls\":6,"), std::string::npos) << r.out;
-  // The shipped hulls (ihmbench objects --generate-hulls) stay within 3 mm of the scans, but for
-  // the toy airplane the decomposition's 128 pieces do not yet reach (docs/simulation.md).
-  const std::map<std::string, double> known_worse_mm = {{"072-a_toy_airplane", 8.6}};
+  // The shipped hulls (ihmbench objects --generate-hulls) stay within 3 mm of the scans.
   std::istringstream lines(r.out);
   for (std::string line; std::getline(lines, line);) {
     const std::string id = line.substr(11, line.find('"', 11) - 11);
     const auto at = line.find("\"hausdorff_m\":");
     ASSERT_NE(at, std::string::npos) << line;
     const double hausdorff_mm = std::stod(line.substr(at + 14)) * 1000;
-    const auto known = known_worse_mm.find(id);
-    EXPECT_LT(hausdorff_mm, known == known_worse_mm.end() ? 3.0 : known->second) << id;
+    EXPECT_LT(hausdorff_mm, 3.0) << id;
   }
 }
 
