@@ -26,6 +26,7 @@ std::unique_ptr<PivotStrategy> PivotStrategy::FromParams(const nlohmann::ordered
   p.tolerance_deg = internal::PositiveParam(params, "tolerance_deg", p.tolerance_deg, where);
   p.max_swing_s = internal::PositiveParam(params, "max_swing_s", p.max_swing_s, where);
   p.min_lever_m = internal::PositiveParam(params, "min_lever_m", p.min_lever_m, where);
+  p.max_swing_deg = internal::PositiveParam(params, "max_swing_deg", p.max_swing_deg, where);
   if (params.is_object() && params.contains("swing_grip")) {
     const auto& v = params["swing_grip"];
     if (!v.is_string() || (v != "weight" && v != "load")) {
@@ -34,6 +35,12 @@ std::unique_ptr<PivotStrategy> PivotStrategy::FromParams(const nlohmann::ordered
     p.swing_grip = v.get<std::string>();
   }
   return std::make_unique<PivotStrategy>(p);
+}
+
+Pose PivotStrategy::LevelForSwing(const Pose& X_WH, const Pose& X_HO, double turn_rad) const {
+  const Eigen::Vector3d lever_H = PlanarDirection(X_HO * com_O_);
+  const Eigen::Vector3d down_H = Eigen::AngleAxisd(std::copysign(M_PI / 2, turn_rad), Eigen::Vector3d::UnitZ()) * lever_H;
+  return Pose(X_WH.translation(), internal::HorizontalAxisWithDown(X_WH, down_H));
 }
 
 double PivotStrategy::TurnAboutZ(const Pose& X_HO_start, const Pose& X_HO_now) {
@@ -59,10 +66,13 @@ std::optional<std::string> PivotStrategy::Plan(const TrialContext& context) {
     return "the centre of mass is " + std::to_string(lever.norm() * 1000) +
            " mm from the grasp axis: too little for gravity to turn the object";
   }
-  // Where "down" should be in the hand frame: a quarter turn ahead of the lever (so gravity
-  // pulls hardest at the start) for turns up to 90°, the lever's end position beyond that.
+  // In equal swings of at most max_swing_deg. Where "down" should be in the hand frame for the
+  // first: a quarter turn ahead of the lever (so gravity pulls hardest at the start) for swings up
+  // to 90°, the lever's end position beyond that.
+  swings_left_ = std::max(1, static_cast<int>(std::ceil(std::abs(target_turn_rad_) / (params_.max_swing_deg * kDeg) - 1e-9)));
+  swing_target_rad_ = target_turn_rad_ / swings_left_;
   const Eigen::Vector3d lever_H = Eigen::Vector3d(lever.x(), lever.y(), 0.0).normalized();
-  const double ahead = std::abs(target_turn_rad_) <= M_PI / 2 ? std::copysign(M_PI / 2, target_turn_rad_) : target_turn_rad_;
+  const double ahead = std::abs(swing_target_rad_) <= M_PI / 2 ? std::copysign(M_PI / 2, swing_target_rad_) : swing_target_rad_;
   const Eigen::Vector3d down_H = Eigen::AngleAxisd(ahead, Eigen::Vector3d::UnitZ()) * lever_H;
 
   // Turn the hand so that its z axis is horizontal (keeping its heading) and down_H points down,
@@ -92,10 +102,18 @@ std::optional<std::string> PivotStrategy::Plan(const TrialContext& context) {
     }
   }
   constexpr double kSwingClearance_m = 0.01;
+  // Clear for every swing: between swings the hand turns about its grasp axis by about a swing.
+  const auto swings_clear = [&](const Pose& X_WH) {
+    for (int k = 0; k < swings_left_; ++k) {
+      const Pose X_WH_k = X_WH * Pose(Eigen::Vector3d::Zero(), Eigen::Quaterniond(Eigen::AngleAxisd(-k * swing_target_rad_, Eigen::Vector3d::UnitZ())));
+      if (LoadCollides(X_WH_k, swing_load_H, obstacles_W, kSwingClearance_m)) return false;
+    }
+    return true;
+  };
   std::optional<Pose> swing_pose;
   for (double up = 0.0; up <= 0.4 && !swing_pose; up += 0.02) {
     const Pose candidate(X_WH_start_.translation() + Eigen::Vector3d(0, 0, up), R_WH_pivot);
-    if (!LoadCollides(candidate, swing_load_H, obstacles_W, kSwingClearance_m)) swing_pose = candidate;
+    if (swings_clear(candidate)) swing_pose = candidate;
   }
   if (!swing_pose) return "no room to swing the object within 40 cm above it";
   X_WH_pivot_ = *swing_pose;
@@ -133,7 +151,7 @@ bool PivotStrategy::Act(const TrialContext& context, double t_s) {
         ++approach_leg_;
         stage_start_s_ = t_s;
       } else if (t_s - stage_start_s_ >= leg_s + 0.3) {  // and let it settle
-        X_HO_start_ = X_HO;
+        X_HO_start_ = X_HO_first_ = X_HO;
         stage_ = Stage::kSwing;
         stage_start_s_ = t_s;
         last_turn_rad_ = 0.0;
@@ -152,8 +170,8 @@ bool PivotStrategy::Act(const TrialContext& context, double t_s) {
       }
       world.Command(0, {X_WH_pivot_, grip_n});
       const double lead = rate * kGripLag_s;
-      const bool reached = std::abs(turned + lead - target_turn_rad_) < params_.tolerance_deg * kDeg ||
-                           (turned + lead - target_turn_rad_) * (target_turn_rad_ < 0 ? -1.0 : 1.0) > 0.0;
+      const bool reached = std::abs(turned + lead - swing_target_rad_) < params_.tolerance_deg * kDeg ||
+                           (turned + lead - swing_target_rad_) * (swing_target_rad_ < 0 ? -1.0 : 1.0) > 0.0;
       // Settled: turning slower than 0.5°/s for 0.2 s, after the swing had 0.5 s to start.
       last_t_s_ = t_s;
       if (std::abs(rate) < 0.5 * kDeg) {
@@ -171,7 +189,14 @@ bool PivotStrategy::Act(const TrialContext& context, double t_s) {
     }
     case Stage::kRegrip:
       world.Command(0, {X_WH_pivot_, context.grip_force_n});
-      if (t_s - stage_start_s_ > 0.3) {
+      if (t_s - stage_start_s_ > 0.3 && swings_left_ > 1) {
+        // Held again, with swings to go: level for the next, aiming at what is left of the turn.
+        --swings_left_;
+        swing_target_rad_ = (target_turn_rad_ - TurnAboutZ(X_HO_first_, X_HO)) / swings_left_;
+        X_WH_next_ = LevelForSwing(X_WH_pivot_, X_HO, swing_target_rad_);
+        stage_ = Stage::kNextSwing;
+        stage_start_s_ = t_s;
+      } else if (t_s - stage_start_s_ > 0.3) {
         // Held again: turn so the object hangs below the grasp axis, where its weight puts no
         // torque on the pads for the final hold.
         X_WH_hang_ = Pose(X_WH_pivot_.translation(),
@@ -180,6 +205,21 @@ bool PivotStrategy::Act(const TrialContext& context, double t_s) {
         stage_start_s_ = t_s;
       }
       return true;
+    case Stage::kNextSwing: {
+      const double smooth = internal::Smooth((t_s - stage_start_s_) / params_.reorient_s);
+      world.Command(0, {Pose(X_WH_pivot_.translation(), X_WH_pivot_.rotation().slerp(smooth, X_WH_next_.rotation())),
+                        context.grip_force_n});
+      if (t_s - stage_start_s_ > params_.reorient_s + 0.3) {
+        X_WH_pivot_ = X_WH_next_;
+        X_HO_start_ = X_HO;
+        stage_ = Stage::kSwing;
+        stage_start_s_ = t_s;
+        last_turn_rad_ = 0.0;
+        last_t_s_ = t_s;
+        still_since_s_ = -1.0;
+      }
+      return true;
+    }
     case Stage::kHang: {
       const double smooth = internal::Smooth((t_s - stage_start_s_) / params_.reorient_s);
       world.Command(0, {Pose(X_WH_pivot_.translation(), X_WH_pivot_.rotation().slerp(smooth, X_WH_hang_.rotation())),

@@ -14,8 +14,10 @@
 // (or past it), or the swing stops.
 // Then the hand turns (gripped) so that the object hangs below the grasp axis, its weight
 // putting no torque on the pads during the final hold.
+// A turn larger than `max_swing_deg` is made in equal swings, the hand turned level again
+// between them.
 // Parameters (JSON, all optional): reorient_s 1.5, loose_factor 1.2, tolerance_deg 1.0,
-// max_swing_s 4.0, min_lever_m 0.01, swing_grip "weight" (or "load", below).
+// max_swing_s 4.0, min_lever_m 0.01, swing_grip "weight" (or "load", below), max_swing_deg 60.
 #include <optional>
 #include <string>
 #include <vector>
@@ -37,6 +39,9 @@ class PivotStrategy final : public Strategy {
     // grows it with the swing's centripetal pull, loose_factor × m (g + ω² r) / (2 μ) at the
     // observed rate ω and lever r, so the object does not slide out along the pads.
     std::string swing_grip = "weight";
+    // A larger turn is made in equal swings of at most this, each started level with the axis:
+    // one long swing gathers speed, and its pull along the pads slides the object out.
+    double max_swing_deg = 60.0;
   };
   explicit PivotStrategy(Params params) : params_(params) {}
   static std::unique_ptr<PivotStrategy> FromParams(const nlohmann::ordered_json& params, const std::string& where);
@@ -50,7 +55,10 @@ class PivotStrategy final : public Strategy {
   static double TurnAboutZ(const Pose& X_HO_start, const Pose& X_HO_now);
 
  private:
-  enum class Stage { kReorient, kSwing, kRegrip, kHang, kDone };
+  enum class Stage { kReorient, kSwing, kRegrip, kNextSwing, kHang, kDone };
+  // Where the hand turns, gripped, so that the object's centre of mass lies level with the grasp
+  // axis a quarter turn ahead of where it is (`turn_rad`'s way), from its pose X_WH.
+  Pose LevelForSwing(const Pose& X_WH, const Pose& X_HO, double turn_rad) const;
   Params params_;
   Stage stage_ = Stage::kReorient;
   double target_turn_rad_ = 0.0;   // of the object relative to the hand: −θ
@@ -58,7 +66,11 @@ class PivotStrategy final : public Strategy {
   std::vector<Pose> approach_WH_;  // the planned way from the start to X_WH_pivot_
   std::size_t approach_leg_ = 0;
   Eigen::Vector3d com_O_ = Eigen::Vector3d::Zero();
-  Pose X_HO_start_;
+  Pose X_HO_start_;       // when the current swing started
+  Pose X_HO_first_;       // when the first swing started
+  int swings_left_ = 1;   // including the current one
+  double swing_target_rad_ = 0.0;  // of the current swing
+  Pose X_WH_next_;        // turned for the next swing
   double loose_grip_n_ = 0.0;
   double grip_per_accel_n_ = 0.0;  // loose_factor × m / (2 μ): grip per m/s² the pads must carry
   double lever_m_ = 0.0;           // the centre of mass off the grasp axis

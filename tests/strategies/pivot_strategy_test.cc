@@ -65,6 +65,39 @@ TEST(PivotStrategy, RisesClearOfTheTableToSwing) {
   }
 }
 
+// How many times the grip of hand 0 was loosened below `below_n` in the execution (the swings).
+int LoosenedGrips(const fs::path& log, double below_n) {
+  LogReader reader(log);
+  LogStep step;
+  int count = 0;
+  bool loose = false;
+  while (reader.Next(&step)) {
+    if (step.phase != Phase::kExecute) continue;
+    const bool now = step.grippers.at(0).force_n < below_n;
+    count += now && !loose;
+    loose = now;
+  }
+  return count;
+}
+
+// A quarter turn is made in two swings of 45° (max_swing_deg 60), the hand turned level again in
+// between; with max_swing_deg 90, in one. Each swing gathers less speed, so the box slides less
+// along the pads.
+TEST(PivotStrategy, AQuarterTurnIsMadeInTwoSwings) {
+  const Task task = ReadTask(kSuite / "009_gelatin_box-pivot-90.json");
+  const fs::path log = fs::temp_directory_path() / "ihm_pivot_quarter.jsonl";
+  const TrialRecord two = RunPivot("009_gelatin_box-pivot-90.json", log);
+  ASSERT_TRUE(two.reached) << two.cause;
+  EXPECT_EQ(LoosenedGrips(log, 5.0), 2);
+  EXPECT_NEAR(HandTurnDeg(task, two), -90.0, 6.0);
+  EXPECT_TRUE(rules::CheckLog(log).violations.empty());
+  const TrialRecord one = RunPivot("009_gelatin_box-pivot-90.json", log, "open_air.json", {{"max_swing_deg", 90}});
+  ASSERT_TRUE(one.reached) << one.cause;
+  EXPECT_EQ(LoosenedGrips(log, 5.0), 1);
+  auto grasp_error_m = [&](const TrialRecord& r) { return (r.reached->X_OH->translation() - task.desired.X_OH->translation()).norm(); };
+  EXPECT_LT(grasp_error_m(two), grasp_error_m(one));
+}
+
 TEST(PivotStrategy, AChangeThatIsNoTurnAboutTheGraspAxisIsInfeasible) {
   const TrialRecord r = RunPivot("009_gelatin_box-slide-0.02.json", fs::temp_directory_path() / "ihm_pivot_slide.jsonl");
   ASSERT_TRUE(r.outcome);
