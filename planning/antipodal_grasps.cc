@@ -51,6 +51,21 @@ double ContactPatch(const TriangleMesh& mesh_O, const fixtures::GripperModel& g,
   return smallest;
 }
 
+double OpeningWidth(const std::vector<Eigen::Vector3d>& points_O, const fixtures::GripperModel& g, const Pose& X_OH,
+                    double margin_m) {
+  const Pose X_HO = X_OH.inverse();
+  double reach = 0.0;
+  for (const auto& v_O : points_O) {
+    const Eigen::Vector3d p = X_HO * v_O;
+    const bool in_sweep = p.x() <= g.pad_size_m.x() / 2 + margin_m && p.x() >= g.pad_size_m.x() / 2 - g.finger_length_m - margin_m &&
+                          std::abs(p.y()) <= g.pad_size_m.y() / 2 + margin_m;
+    // Beyond the open pads' outer faces the fingers never reach.
+    const bool reachable = std::abs(p.z()) <= g.max_width_m / 2 + g.pad_size_m.z();
+    if (in_sweep && reachable) reach = std::max(reach, std::abs(p.z()));
+  }
+  return 2.0 * reach;
+}
+
 bool HandClearsObject(const TriangleMesh& mesh_O, const fixtures::GripperModel& g, const Pose& X_OH, double width_m,
                       double tolerance_m) {
   const Pose X_HO = X_OH.inverse();
@@ -99,7 +114,8 @@ std::vector<AntipodalGrasp> SampleAntipodalGrasps(const TriangleMesh& mesh_O, co
       R.col(2) = z;
       const Pose X_OH(centre, Eigen::Quaterniond(R));
       const double reach = x.dot(com_O - centre);
-      if (reach > best_reach && HandClearsObject(mesh_O, gripper, X_OH, width)) {
+      if (reach > best_reach && HandClearsObject(mesh_O, gripper, X_OH, width) &&
+          OpeningWidth(mesh_O.vertices, gripper, X_OH, options.hull_standoff_m) + 2 * options.hull_standoff_m <= gripper.max_width_m) {
         best = X_OH;
         best_reach = reach;
       }

@@ -18,6 +18,9 @@ struct GraspSamplingOptions {
   int approach_angles = 12;        // hand orientations tried about each contact line
   double friction = 0.5;           // cone half-angle atan(friction) at both contacts
   double clearance_m = 0.004;      // the stroke must exceed the width by this much
+  // ... and the opening over the scan, its sweep widened by this, by twice this: the collision
+  // hulls stand up to 3 mm off the scan (ihmbench objects), and the setup opens the hand over them.
+  double hull_standoff_m = 0.003;
   double min_width_m = 0.002;
   std::uint64_t seed = 1;
 };
@@ -42,8 +45,6 @@ std::vector<AntipodalGrasp> SampleAntipodalGrasps(const TriangleMesh& mesh_O, co
                                                   const fixtures::GripperModel& gripper,
                                                   const GraspSamplingOptions& options = {});
 
-// True when no object vertex lies inside the closed fingers (beyond their pads) or the palm of a
-// hand at X_OH closed to width_m; `tolerance_m` lets curved surfaces brush the pads.
 // The first of `presets` (give them smallest stroke first) with an antipodal grasp of the object,
 // and its grasps; `grasps` is empty when none has one.
 struct GripperGrasps {
@@ -64,6 +65,15 @@ std::optional<AntipodalGrasp> PinchAt(const TriangleMesh& mesh_O, const Eigen::V
 // See AntipodalGrasp::contact_patch_m.
 double ContactPatch(const TriangleMesh& mesh_O, const fixtures::GripperModel& gripper, const Pose& X_OH, double width_m);
 
+// How wide a hand at X_OH must open for its fingers to pass over `points_O`: the pads are centred
+// on the hand origin, so twice the farthest of the points within the fingers' sweep along the
+// closing axis (those the open fingers can reach), the sweep widened by `margin_m` on each side.
+// The trial's setup opens the hand this wide over the scan and the hulls (margin 0).
+double OpeningWidth(const std::vector<Eigen::Vector3d>& points_O, const fixtures::GripperModel& gripper, const Pose& X_OH,
+                    double margin_m = 0.0);
+
+// True when no object vertex lies inside the closed fingers (beyond their pads) or the palm of a
+// hand at X_OH closed to width_m; `tolerance_m` lets curved surfaces brush the pads.
 bool HandClearsObject(const TriangleMesh& mesh_O, const fixtures::GripperModel& gripper, const Pose& X_OH,
                       double width_m, double tolerance_m = 0.001);
 

@@ -7,6 +7,7 @@
 #include <set>
 
 #include "core/input_error.h"
+#include "planning/antipodal_grasps.h"
 #include "sim/object_spec.h"
 
 namespace ihm::strategies {
@@ -122,27 +123,14 @@ TrialRecord RunTrial(const Task& task, const Scene& scene, Strategy& strategy, c
     hand.initial_width_m = hand.model.max_width_m;
     if (k == 0) {
       // Open just wider than the object between the fingers, as a person placing it would: the
-      // pads then close in a few milliseconds and the object barely moves under gravity. The pads
-      // are centred on the hand origin, so the opening is twice the object's furthest reach
-      // along the closing axis within the fingers' sweep.
-      const Pose X_HO = (*task.initial.X_OH * noise).inverse();
-      const auto& m = hand.model;
-      double reach = 0.0;
-      auto reach_of = [&](const Eigen::Vector3d& v_O) {
-        const Eigen::Vector3d p = X_HO * v_O;
-        const bool in_sweep = p.x() <= m.pad_size_m.x() / 2 && p.x() >= m.pad_size_m.x() / 2 - m.finger_length_m &&
-                              std::abs(p.y()) <= m.pad_size_m.y() / 2;
-        // Beyond the open pads' outer faces the fingers never reach.
-        const bool reachable = std::abs(p.z()) <= m.max_width_m / 2 + m.pad_size_m.z();
-        if (in_sweep && reachable) reach = std::max(reach, std::abs(p.z()));
-      };
+      // pads then close in a few milliseconds and the object barely moves under gravity.
       // The scan's vertices are dense where the hulls' are sparse (a box hull has its corners
       // only); the hulls stand off the scan by less than the clearance.
-      for (const auto& v : meshes.Get(task.mesh_path())->vertices) reach_of(task.object.X_MO.inverse() * v);
-      for (const auto& hull : spec.object.hulls_O) {
-        for (const auto& v : hull.vertices) reach_of(v);
-      }
-      const double width = 2.0 * reach;
+      const Pose X_OH = *task.initial.X_OH * noise;
+      std::vector<Eigen::Vector3d> points_O;
+      for (const auto& v : meshes.Get(task.mesh_path())->vertices) points_O.push_back(task.object.X_MO.inverse() * v);
+      for (const auto& hull : spec.object.hulls_O) points_O.insert(points_O.end(), hull.vertices.begin(), hull.vertices.end());
+      const double width = planning::OpeningWidth(points_O, hand.model, X_OH);
       if (width > hand.model.max_width_m) {
         throw InputError(task.file.string(), "initial.hand_pose",
                          "the grasp is " + FormatMm(width) + " wide across the pads, but the gripper " +

@@ -65,6 +65,32 @@ TEST(AntipodalGrasps, APartInTheFingersStrokeCollides) {
   EXPECT_TRUE(HandClearsObject(mesh, Yumi(), X_OH, 0.02));
 }
 
+// The trial's setup opens the hand over the collision hulls too, which stand up to 3 mm off the
+// scan, also beside the pads: with that margin every sampled grasp of the toy airplane opens
+// within the YuMi's stroke over its 1,184 hulls; without it some need more than the stroke.
+TEST(AntipodalGrasps, TheOpeningOverTheHullsFitsTheStroke) {
+  const std::filesystem::path folder = std::filesystem::path(IHM_SOURCE_ROOT) / "data/ycb/072-a_toy_airplane";
+  const TriangleMesh mesh = LoadMesh(folder / "textured.obj");
+  std::vector<Eigen::Vector3d> hull_points;
+  for (const auto& entry : std::filesystem::directory_iterator(folder)) {
+    if (entry.path().filename().string().rfind("collision_ihm_", 0) != 0) continue;
+    const TriangleMesh hull = LoadMesh(entry.path());
+    hull_points.insert(hull_points.end(), hull.vertices.begin(), hull.vertices.end());
+  }
+  ASSERT_GT(hull_points.size(), 1000u);
+  auto widest_opening_m = [&](double standoff_m) {
+    GraspSamplingOptions options;
+    options.hull_standoff_m = standoff_m;
+    double widest = 0.0;
+    for (const auto& g : SampleAntipodalGrasps(mesh, VolumeCentroid(mesh), Yumi(), options)) {
+      widest = std::max(widest, OpeningWidth(hull_points, Yumi(), g.X_OH));
+    }
+    return widest;
+  };
+  EXPECT_LE(widest_opening_m(GraspSamplingOptions{}.hull_standoff_m), Yumi().max_width_m);
+  EXPECT_GT(widest_opening_m(0.0), Yumi().max_width_m);
+}
+
 TEST(AntipodalGrasps, SameSeedSameGrasps) {
   const TriangleMesh mesh = LoadMesh(std::filesystem::path(IHM_SOURCE_ROOT) / "data/ycb/009_gelatin_box/textured.obj");
   const Eigen::Vector3d com = VolumeCentroid(mesh);
