@@ -248,6 +248,16 @@ std::optional<std::string> PushStrategy::Plan(const TrialContext& context) {
     // directions in that plane whose turn keeps the hand 5 mm above, the steadiest.
     slide_m_ = 0.0;
     const Eigen::Vector3d com_H = VolumeCentroid(mesh_H);
+    com_O_ = X_OH_i * com_H;
+    Eigen::AlignedBox3d swing_H;
+    double radius = 0.0;
+    for (const auto& v : mesh_H.vertices) {
+      radius = std::max(radius, std::hypot(v.x(), v.y()));
+      swing_H.extend(Eigen::Vector3d(0, 0, v.z()));
+    }
+    swing_H.extend(Eigen::Vector3d(-radius, -radius, swing_H.min().z())).extend(Eigen::Vector3d(radius, radius, swing_H.max().z()));
+    swing_load_H_ = internal::HandBoxes(gripper, world.finger_width_m(0));
+    swing_load_H_.push_back({Pose::FromTranslation(swing_H.center()), swing_H.sizes()});
     double best = -std::numeric_limits<double>::infinity(), best_steady = best;
     for (int k = 0; k < 72; ++k) {
       const double a = 2 * M_PI * k / 72;
@@ -537,7 +547,27 @@ bool PushStrategy::Act(const TrialContext& context, double t_s) {
       return true;
     case Stage::kRaise:
       world.Command(0, {internal::Between(X_WH_hold_, X_WH_above_, in_stage / params_.move_s), grip});
-      if (in_stage >= params_.move_s + 0.2) Enter(Stage::kDone, t_s);
+      if (in_stage >= params_.move_s + 0.2) {
+        // After a turn the object's weight may twist it in the pads through the final hold: where
+        // its swing is clear of the fixtures, the hand turns about its grasp axis so that it hangs
+        // below the axis, as pivot does.
+        const Pose X_HO = world.hand_pose(0).inverse() * world.object_pose();
+        Eigen::Vector3d com_H = X_HO * com_O_;
+        com_H.z() = 0.0;
+        const bool hang = turn_rad_ != 0.0 && com_H.norm() > 1e-3 &&
+                          !LoadCollides(X_WH_above_, swing_load_H_, internal::FixtureBoxes(world.fixtures()), kSupportGap_m);
+        if (!hang) {
+          Enter(Stage::kDone, t_s);
+          return true;
+        }
+        X_WH_hang_ = Pose(X_WH_above_.translation(), internal::HorizontalAxisWithDown(X_WH_above_, com_H.normalized()));
+        Enter(Stage::kHang, t_s);
+      }
+      return true;
+    case Stage::kHang:
+      world.Command(0, {Pose(X_WH_above_.translation(), X_WH_above_.rotation().slerp(internal::Smooth(in_stage / params_.move_s), X_WH_hang_.rotation())),
+                        grip});
+      if (in_stage >= params_.move_s + 0.3) Enter(Stage::kDone, t_s);
       return true;
     case Stage::kDone:
       return false;

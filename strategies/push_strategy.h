@@ -22,6 +22,7 @@
 
 #include "core/mesh.h"
 #include "core/pose.h"
+#include "strategies/motion_planner.h"
 #include "strategies/strategy.h"
 
 namespace ihm::strategies {
@@ -66,7 +67,7 @@ class PushStrategy final : public Strategy {
 
  private:
   // Fixture: lift, travel (planned), settle, lower, ... Second hand: lift, turn, carry, lower, ...
-  enum class Stage { kLift, kTravel, kSettle, kTurn, kCarry, kLower, kLoosen, kPush, kGrip, kRaise, kDone };
+  enum class Stage { kLift, kTravel, kSettle, kTurn, kCarry, kLower, kLoosen, kPush, kGrip, kRaise, kHang, kDone };
   // Where hand 1 holds its pushing finger: its left finger's outer face up, centred under p_W.
   Pose SecondHandUnder(const sim::World& world, const Eigen::Vector3d& p_W) const;
   bool TouchesSupport(const sim::World& world) const;
@@ -96,7 +97,11 @@ class PushStrategy final : public Strategy {
   double hand_reach_m_ = 0.0;     // the hand's farthest point along push_W_ from its origin
   double loose_grip_n_ = 0.0;
   std::string support_name_;
-  Pose X_WH_start_, X_WH_lifted_, X_WH_turned_, X_WH_above_, X_WH_hold_;
+  Pose X_WH_start_, X_WH_lifted_, X_WH_turned_, X_WH_above_, X_WH_hold_, X_WH_hang_;
+  // After a turn: the object's centre of mass, and its swing about the grasp axis (the box round
+  // the axis that holds every turn of it), for turning it to hang below the axis in the air.
+  Eigen::Vector3d com_O_ = Eigen::Vector3d::Zero();
+  std::vector<Box> swing_load_H_;
   std::vector<Pose> travel_WH_;  // the planned way from lifted to above the support
   std::size_t travel_leg_ = 0;
   // The second hand: where it starts, waits below the support point, and pushes from, and its

@@ -7,6 +7,7 @@
 
 #include "core/input_error.h"
 #include "core/log.h"
+#include "core/mesh_io.h"
 #include "rules/rule_checker.h"
 #include "sim/bullet/bullet_world.h"
 #include "strategies/internal/motion.h"
@@ -267,6 +268,17 @@ TEST(PushStrategy, TurnsTheGelatinBoxGraspSixtyDegreesOnTheTable) {
   EXPECT_NEAR(turned_deg, -60.0, 4.0);
   EXPECT_LT((r.reached->X_OH->translation() - task.desired.X_OH->translation()).norm(), 0.006);
   ExpectNoViolationAnd(log, "push");
+  // Turned, the box hangs below the grasp axis for the final hold: its centre of mass under the
+  // axis, so its weight puts no torque on the pads.
+  LogReader reader(log);
+  LogStep step, last;
+  while (reader.Next(&step)) last = step;
+  const Pose X_WH = last.X_WB.at("hand0/palm"), X_WO = last.X_WB.at("object");
+  const Eigen::Vector3d com_W = X_WO * VolumeCentroid(Transformed(LoadMesh(task.mesh_path()), task.object.X_MO.inverse()));
+  const Eigen::Vector3d axis_W = X_WH.rotation() * Eigen::Vector3d::UnitZ(), off_W = com_W - X_WH.translation();
+  const Eigen::Vector3d lever_W = off_W - axis_W * axis_W.dot(off_W);
+  EXPECT_LT(std::abs(axis_W.z()), 0.02);                  // the closing axis horizontal
+  EXPECT_LT(lever_W.normalized().z(), -0.99) << lever_W.transpose();  // and the lever straight down
 }
 
 TEST(PushStrategy, BadParamsNameTheField) {
