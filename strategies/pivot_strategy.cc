@@ -83,18 +83,12 @@ std::optional<std::string> PivotStrategy::Plan(const TrialContext& context) {
   X_WH_start_ = world.hand_pose(0);
   const Eigen::Quaterniond R_WH_pivot = internal::HorizontalAxisWithDown(X_WH_start_, down_H);
   const TriangleMesh mesh_H = Transformed(mesh_O, X_OH_i.inverse());
-  Eigen::AlignedBox3d object_H, swing_H;
-  double radius = 0.0;
-  for (const auto& v : mesh_H.vertices) {
-    object_H.extend(v);
-    radius = std::max(radius, std::hypot(v.x(), v.y()));
-  }
-  swing_H.extend(Eigen::Vector3d(-radius, -radius, object_H.min().z()));
-  swing_H.extend(Eigen::Vector3d(radius, radius, object_H.max().z()));
+  Eigen::AlignedBox3d object_H;
+  for (const auto& v : mesh_H.vertices) object_H.extend(v);
   std::vector<Box> load_H = internal::HandBoxes(world.gripper(0), world.finger_width_m(0));
   std::vector<Box> swing_load_H = load_H;
   load_H.push_back({Pose::FromTranslation(object_H.center()), object_H.sizes()});
-  swing_load_H.push_back({Pose::FromTranslation(swing_H.center()), swing_H.sizes()});
+  swing_load_H.push_back(internal::SwingBox(mesh_H));
   std::vector<Box> obstacles_W = internal::FixtureBoxes(world.fixtures());
   for (int k = 1; k < world.hand_count(); ++k) {
     for (const Box& b : internal::HandBoxes(world.gripper(k), world.finger_width_m(k))) {
@@ -200,7 +194,7 @@ bool PivotStrategy::Act(const TrialContext& context, double t_s) {
         // Held again: turn so the object hangs below the grasp axis, where its weight puts no
         // torque on the pads for the final hold.
         X_WH_hang_ = Pose(X_WH_pivot_.translation(),
-                          internal::HorizontalAxisWithDown(X_WH_pivot_, PlanarDirection(X_HO * com_O_)));
+                          internal::HorizontalAxisWithBelow(X_WH_pivot_, X_HO * com_O_));
         stage_ = Stage::kHang;
         stage_start_s_ = t_s;
       }

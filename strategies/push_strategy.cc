@@ -249,15 +249,8 @@ std::optional<std::string> PushStrategy::Plan(const TrialContext& context) {
     slide_m_ = 0.0;
     const Eigen::Vector3d com_H = VolumeCentroid(mesh_H);
     com_O_ = X_OH_i * com_H;
-    Eigen::AlignedBox3d swing_H;
-    double radius = 0.0;
-    for (const auto& v : mesh_H.vertices) {
-      radius = std::max(radius, std::hypot(v.x(), v.y()));
-      swing_H.extend(Eigen::Vector3d(0, 0, v.z()));
-    }
-    swing_H.extend(Eigen::Vector3d(-radius, -radius, swing_H.min().z())).extend(Eigen::Vector3d(radius, radius, swing_H.max().z()));
     swing_load_H_ = internal::HandBoxes(gripper, world.finger_width_m(0));
-    swing_load_H_.push_back({Pose::FromTranslation(swing_H.center()), swing_H.sizes()});
+    swing_load_H_.push_back(internal::SwingBox(mesh_H));
     double best = -std::numeric_limits<double>::infinity(), best_steady = best;
     for (int k = 0; k < 72; ++k) {
       const double a = 2 * M_PI * k / 72;
@@ -551,16 +544,14 @@ bool PushStrategy::Act(const TrialContext& context, double t_s) {
         // After a turn the object's weight may twist it in the pads through the final hold: where
         // its swing is clear of the fixtures, the hand turns about its grasp axis so that it hangs
         // below the axis, as pivot does.
-        const Pose X_HO = world.hand_pose(0).inverse() * world.object_pose();
-        Eigen::Vector3d com_H = X_HO * com_O_;
-        com_H.z() = 0.0;
-        const bool hang = turn_rad_ != 0.0 && com_H.norm() > 1e-3 &&
+        const Eigen::Vector3d com_H = world.hand_pose(0).inverse() * world.object_pose() * com_O_;
+        const bool hang = turn_rad_ != 0.0 && std::hypot(com_H.x(), com_H.y()) > 1e-3 &&
                           !LoadCollides(X_WH_above_, swing_load_H_, internal::FixtureBoxes(world.fixtures()), kSupportGap_m);
         if (!hang) {
           Enter(Stage::kDone, t_s);
           return true;
         }
-        X_WH_hang_ = Pose(X_WH_above_.translation(), internal::HorizontalAxisWithDown(X_WH_above_, com_H.normalized()));
+        X_WH_hang_ = Pose(X_WH_above_.translation(), internal::HorizontalAxisWithBelow(X_WH_above_, com_H));
         Enter(Stage::kHang, t_s);
       }
       return true;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "core/input_error.h"
 #include "fixtures/fixture_shape.h"
@@ -28,6 +29,21 @@ Eigen::Quaterniond HorizontalAxisWithDown(const Pose& X_WH, const Eigen::Vector3
   in_hand << Eigen::Vector3d::UnitZ(), down_H, Eigen::Vector3d::UnitZ().cross(down_H);
   in_world << heading, down_W, heading.cross(down_W);
   return Eigen::Quaterniond(in_world * in_hand.transpose()).normalized();
+}
+
+Eigen::Quaterniond HorizontalAxisWithBelow(const Pose& X_WH, const Eigen::Vector3d& point_H) {
+  return HorizontalAxisWithDown(X_WH, Eigen::Vector3d(point_H.x(), point_H.y(), 0.0).normalized());
+}
+
+Box SwingBox(const TriangleMesh& mesh_H) {
+  double radius = 0.0, z_min = std::numeric_limits<double>::infinity(), z_max = -z_min;
+  for (const auto& v : mesh_H.vertices) {
+    radius = std::max(radius, std::hypot(v.x(), v.y()));
+    z_min = std::min(z_min, v.z());
+    z_max = std::max(z_max, v.z());
+  }
+  Eigen::AlignedBox3d swing_H(Eigen::Vector3d(-radius, -radius, z_min), Eigen::Vector3d(radius, radius, z_max));
+  return {Pose::FromTranslation(swing_H.center()), swing_H.sizes()};
 }
 
 std::optional<double> TurnAboutGraspAxis(const Task& task, std::string* why) {

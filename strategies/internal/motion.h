@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
+#include "core/mesh.h"
 #include "core/pose.h"
 #include "core/scene.h"
 #include "core/task.h"
@@ -22,6 +23,13 @@ double PositiveParam(const nlohmann::ordered_json& params, const char* key, doub
 // A hand orientation with its closing axis horizontal (keeping the heading of `X_WH`'s z axis
 // where it can) and the hand-frame direction `down_H` (perpendicular to z) pointing down.
 Eigen::Quaterniond HorizontalAxisWithDown(const Pose& X_WH, const Eigen::Vector3d& down_H);
+
+// The same with the closing axis horizontal and `point_H` (say, the centre of mass; off the axis)
+// straight below the axis: how the hand holds an object whose weight should put no torque on it.
+Eigen::Quaterniond HorizontalAxisWithBelow(const Pose& X_WH, const Eigen::Vector3d& point_H);
+
+// The box in H round the hand's z axis (the grasp axis) that holds `mesh_H` in every turn about it.
+Box SwingBox(const TriangleMesh& mesh_H);
 
 // The angle θ (radians, signed about the hand's z) of a task whose change H_i⁻¹·H_d is a turn
 // about the grasp axis that keeps the contacts; otherwise nullopt and *why says what it is instead
