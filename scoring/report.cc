@@ -52,6 +52,14 @@ std::string Fmt(const std::optional<double>& v, int digits = 3) {
   return out.str();
 }
 
+// With `digits` decimals (Fmt gives significant digits): the kinds table's 0.34 cm and 1.2 %.
+std::string Fixed(const std::optional<double>& v, int digits) {
+  if (!v) return "–";
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(digits) << *v;
+  return out.str();
+}
+
 std::string Escape(const std::string& text) {
   std::string out;
   for (char c : text) {
@@ -164,12 +172,6 @@ std::vector<std::vector<std::string>> KindsTable(const std::vector<Row>& rows) {
     if (std::find(methods.begin(), methods.end(), r.method) == methods.end()) methods.push_back(r.method);
   }
   std::stable_sort(kinds.begin(), kinds.end(), [](const TaskKind& a, const TaskKind& b) { return a.order < b.order; });
-  auto number = [](const std::optional<double>& v, int digits) {
-    if (!v) return std::string("–");
-    std::ostringstream out;
-    out << std::fixed << std::setprecision(digits) << *v;
-    return out.str();
-  };
   std::vector<std::vector<std::string>> table(1, {"strategy"});
   for (const TaskKind& k : kinds) table[0].push_back(k.label);
   table[0].push_back("median plan / execution");
@@ -194,8 +196,8 @@ std::vector<std::vector<std::string>> KindsTable(const std::vector<Row>& rows) {
         continue;
       }
       std::string cell = std::to_string(succeeded.size()) + "/" + std::to_string(attempted.size()) + " · " +
-                         number(MedianOf(succeeded, ReachedColumns()[0].get, ReachedColumns()[0].scale), 2) + " cm · " +
-                         number(MedianOf(succeeded, ReachedColumns()[2].get, ReachedColumns()[2].scale), 1) + " %";
+                         Fixed(MedianOf(succeeded, ReachedColumns()[0].get, ReachedColumns()[0].scale), 2) + " cm · " +
+                         Fixed(MedianOf(succeeded, ReachedColumns()[2].get, ReachedColumns()[2].scale), 1) + " %";
       std::string extra;
       for (const auto& [outcome, n] : others) extra += (extra.empty() ? "" : ", ") + std::to_string(n) + " " + outcome;
       if (!extra.empty()) cell += " (" + extra + ")";
@@ -207,8 +209,8 @@ std::vector<std::vector<std::string>> KindsTable(const std::vector<Row>& rows) {
       if (r->trial->times.plan_s) plan.push_back(*r->trial->times.plan_s);
       if (r->trial->times.exec_s) exec.push_back(*r->trial->times.exec_s);
     }
-    cells.push_back((plan.empty() ? std::string("–") : number(Median(plan), 2)) + " / " +
-                    (exec.empty() ? std::string("–") : number(Median(exec), 1)) + " s");
+    const auto median = [](const std::vector<double>& v) { return v.empty() ? std::nullopt : std::optional<double>(Median(v)); };
+    cells.push_back(Fixed(median(plan), 2) + " / " + Fixed(median(exec), 1) + " s");
   }
   return table;
 }
