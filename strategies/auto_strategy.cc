@@ -1,6 +1,9 @@
 #include "strategies/auto_strategy.h"
 
+#include <cmath>
+
 #include "strategies/dmg_strategy.h"
+#include "strategies/internal/motion.h"
 #include "strategies/pivot_strategy.h"
 #include "strategies/push_strategy.h"
 #include "strategies/toss_strategy.h"
@@ -16,11 +19,20 @@ AutoStrategy::AutoStrategy() {
 }
 
 std::optional<std::string> AutoStrategy::Plan(const TrialContext& context) {
+  // Candidates by index into candidates_: pivot, push, bimanual, toss, dmg.
+  std::vector<int> order = {0, 1, 2, 3, 4};
+  // A turn about the grasp axis beyond a swing of pivot's goes to toss's spin first: the object
+  // turns about the pads' patch, off the axis, so gravity pivoting misses a quarter turn by 1.4 cm
+  // where toss's spin lands within 0.2 cm (docs/strategies.md).
+  std::string not_a_turn;
+  const std::optional<double> turn = internal::TurnAboutGraspAxis(*context.task, &not_a_turn);
+  if (turn && std::abs(*turn) > kPivotFirstUpTo_deg * M_PI / 180.0 + 1e-9) order = {3, 0, 1, 2, 4};
   std::string reasons;
-  for (auto& candidate : candidates_) {
+  for (const int k : order) {
+    Strategy* candidate = candidates_[k].get();
     const std::optional<std::string> why = candidate->Plan(context);
     if (!why) {
-      chosen_ = candidate.get();
+      chosen_ = candidate;
       return std::nullopt;
     }
     reasons += (reasons.empty() ? "" : "; ") + candidate->name() + ": " + *why;

@@ -3,10 +3,11 @@
 // regrasp in flight) that can attempt the task's change in this scene (each strategy's own Plan
 // decides), with its default parameters; when none can alone, dmg, which plans a sequence of them
 // on the manipulation graph; infeasible, with every candidate's reason, when that fails too. The
-// choice depends on the task and scene only (the order is fixed: pivot, push, bimanual, toss,
-// dmg: the gentler and simpler first, one move before a sequence), so it is the same in every
-// trial of a task in a scene; the record names the strategy "auto" and its strategy_report the
-// one chosen.
+// choice depends on the task and scene only, so it is the same in every trial of a task in a
+// scene; the record names the strategy "auto" and its strategy_report the one chosen. The order
+// is pivot, push, bimanual, toss, dmg (the gentler and simpler first, one move before a
+// sequence), except for a turn about the grasp axis of more than kPivotFirstUpTo_deg: toss,
+// pivot, push, bimanual, dmg, as gravity pivoting misses quarter turns and toss's spin does not.
 #include <memory>
 #include <string>
 #include <vector>
@@ -17,6 +18,8 @@ namespace ihm::strategies {
 
 class AutoStrategy final : public Strategy {
  public:
+  // pivot's max_swing_deg: a larger turn takes pivot two swings, and misses by centimetres.
+  static constexpr double kPivotFirstUpTo_deg = 60.0;
   AutoStrategy();
   std::string name() const override { return "auto"; }
   std::optional<std::string> Plan(const TrialContext& context) override;

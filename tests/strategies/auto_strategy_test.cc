@@ -36,6 +36,21 @@ TEST(AutoStrategy, PicksTheStrategyThatCanAttemptTheChange) {
   EXPECT_EQ(slide.chosen()->name(), "push");
 }
 
+// A quarter turn about the grasp axis goes to toss's spin before pivot: gravity pivoting misses
+// it by over a centimetre; a 60° turn stays with pivot.
+TEST(AutoStrategy, SpinsAQuarterTurnInsteadOfPivotingIt) {
+  AutoStrategy quarter;
+  const TrialRecord r = RunAuto(quarter, "primitives/009_gelatin_box-pivot-90.json", "open_air.json");
+  ASSERT_NE(quarter.chosen(), nullptr) << r.cause;
+  EXPECT_EQ(quarter.chosen()->name(), "toss");
+  EXPECT_FALSE(r.extra["strategy_report"].contains("report")) << r.extra.dump();  // a spin: no regrasp to report
+
+  AutoStrategy sixty;
+  RunAuto(sixty, "primitives/009_gelatin_box-pivot-60.json", "open_air.json");
+  ASSERT_NE(sixty.chosen(), nullptr);
+  EXPECT_EQ(sixty.chosen()->name(), "pivot");
+}
+
 // The paper's spatula task turns and slides the grasp: no pivot or push does both, and its regrasp
 // in flight would take over a second in the air; the manipulation graph's sequence of pivots and
 // pushes does it.
