@@ -1,5 +1,6 @@
 #include "strategies/auto_strategy.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "strategies/dmg_strategy.h"
@@ -19,17 +20,18 @@ AutoStrategy::AutoStrategy() {
 }
 
 std::optional<std::string> AutoStrategy::Plan(const TrialContext& context) {
-  // Candidates by index into candidates_: pivot, push, bimanual, toss, dmg.
-  std::vector<int> order = {0, 1, 2, 3, 4};
+  std::vector<Strategy*> order;
+  for (auto& candidate : candidates_) order.push_back(candidate.get());
   // A turn about the grasp axis beyond a swing of pivot's goes to toss's spin first: the object
   // turns about the pads' patch, off the axis, so gravity pivoting misses a quarter turn by 1.4 cm
   // where toss's spin lands within 0.2 cm (docs/strategies.md).
   std::string not_a_turn;
   const std::optional<double> turn = internal::TurnAboutGraspAxis(*context.task, &not_a_turn);
-  if (turn && std::abs(*turn) > kPivotFirstUpTo_deg * M_PI / 180.0 + 1e-9) order = {3, 0, 1, 2, 4};
+  if (turn && std::abs(*turn) > kPivotFirstUpTo_deg * M_PI / 180.0 + 1e-9) {
+    std::stable_partition(order.begin(), order.end(), [](const Strategy* s) { return s->name() == "toss"; });
+  }
   std::string reasons;
-  for (const int k : order) {
-    Strategy* candidate = candidates_[k].get();
+  for (Strategy* candidate : order) {
     const std::optional<std::string> why = candidate->Plan(context);
     if (!why) {
       chosen_ = candidate;
