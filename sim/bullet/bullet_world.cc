@@ -12,7 +12,7 @@
 
 #include "core/check.h"
 #include "fixtures/fixture_shape.h"
-#include "sim/bullet/box_hull_prefilter.h"
+#include "sim/bullet/box_hull_collision.h"
 
 namespace ihm::sim {
 namespace {
@@ -88,8 +88,8 @@ class BulletWorld final : public World {
  public:
   explicit BulletWorld(const WorldSpec& spec) : spec_(spec) {
     dispatcher_ = std::make_unique<btCollisionDispatcher>(&configuration_);
-    dispatcher_->registerCollisionCreateFunc(BOX_SHAPE_PROXYTYPE, CONVEX_HULL_SHAPE_PROXYTYPE, &box_hull_prefilter_);
-    dispatcher_->registerCollisionCreateFunc(CONVEX_HULL_SHAPE_PROXYTYPE, BOX_SHAPE_PROXYTYPE, &box_hull_prefilter_);
+    dispatcher_->registerCollisionCreateFunc(BOX_SHAPE_PROXYTYPE, CONVEX_HULL_SHAPE_PROXYTYPE, &box_hull_collision_);
+    dispatcher_->registerCollisionCreateFunc(CONVEX_HULL_SHAPE_PROXYTYPE, BOX_SHAPE_PROXYTYPE, &box_hull_collision_);
     world_ = std::make_unique<btDiscreteDynamicsWorld>(dispatcher_.get(), &broadphase_, &solver_, &configuration_);
     world_->setGravity(ToBt(spec.physics.gravity_W));
     btContactSolverInfo& info = world_->getSolverInfo();
@@ -531,7 +531,7 @@ class BulletWorld final : public World {
 
   WorldSpec spec_;
   btDefaultCollisionConfiguration configuration_;
-  BoxHullPrefilterCreateFunc box_hull_prefilter_;  // before the dispatcher, which holds its algorithms
+  BoxHullCollisionCreateFunc box_hull_collision_;  // before the dispatcher, which holds its algorithms
   btDbvtBroadphase broadphase_;
   btSequentialImpulseConstraintSolver solver_;
   std::unique_ptr<btCollisionDispatcher> dispatcher_;

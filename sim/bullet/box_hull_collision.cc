@@ -1,0 +1,261 @@
+#include "sim/bullet/box_hull_collision.h"
+
+#include <map>
+#include <utility>
+
+#include <BulletCollision/CollisionDispatch/btCollisionObjectWrapper.h>
+#include <BulletCollision/CollisionDispatch/btConvexConvexAlgorithm.h>
+#include <BulletCollision/NarrowPhaseCollision/btPolyhedralContactClipping.h>
+
+namespace ihm::sim {
+namespace {
+
+// An edge pair becomes the axis only when it is this much shallower than the best face normal. A
+// pad lying flat on a hull face makes its edges and the face's nearly coplanar: their pairs give
+// the face's own depth give or take rounding, and an edge-edge contact there would be spurious.
+constexpr btScalar kEdgeTolerance_m = 1e-6f;
+// Edges closer to parallel than this (sin² of their angle) span no axis of their own.
+constexpr btScalar kParallelSin2 = 1e-10f;
+
+// Whether the arcs a-b and c-d cross on the Gauss map (b_x_a = b x a, d_x_c = d x c): c and d lie
+// on either side of a-b's plane, a and b on either side of c-d's, and the arcs share a hemisphere.
+// Gregorius, "The Separating Axis Test between Convex Polyhedra", GDC 2013.
+bool ArcsCross(const btVector3& a, const btVector3& b, const btVector3& b_x_a, const btVector3& c, const btVector3& d,
+               const btVector3& d_x_c) {
+  const btScalar cba = c.dot(b_x_a), dba = d.dot(b_x_a), adc = a.dot(d_x_c), bdc = b.dot(d_x_c);
+  return cba * dba < 0 && adc * bdc < 0 && cba * bdc > 0;
+}
+
+// The best axis found so far, in the frame of Q (the polyhedron with more vertices; P, the other,
+// is moved into Q's frame): depth of P in Q along it, and the way P moves to come apart.
+struct Candidate {
+  btScalar depth = BT_LARGE_FLOAT;
+  btVector3 normal_QP_Q{0, 0, 0};
+  int p_edge = -1, q_edge = -1;
+};
+
+}  // namespace
+
+PolyhedronFeatures FeaturesOf(const btConvexPolyhedron& polyhedron) {
+  PolyhedronFeatures features;
+  features.polyhedron = &polyhedron;
+  const int num_faces = polyhedron.m_faces.size();
+  for (int f = 0; f < num_faces; ++f) {
+    const btScalar* plane = polyhedron.m_faces[f].m_plane;  // n.x + d = 0, n outward
+    features.face_normals.emplace_back(plane[0], plane[1], plane[2]);
+    features.face_offsets.push_back(-plane[3]);
+  }
+  // Each face walks its loop one way; the face across an edge walks it the other way.
+  std::map<std::pair<int, int>, int> face_walking;
+  for (int f = 0; f < num_faces; ++f) {
+    const auto& loop = polyhedron.m_faces[f].m_indices;
+    for (int k = 0; k < loop.size(); ++k) {
+      if (!face_walking.emplace(std::pair(loop[k], loop[(k + 1) % loop.size()]), f).second) return features;  // not closed
+    }
+  }
+  for (const auto& [walk, face0] : face_walking) {
+    const auto twin = face_walking.find({walk.second, walk.first});
+    if (twin == face_walking.end()) return features;
+    if (walk.first > walk.second) continue;  // each edge once
+    const int face1 = twin->second;
+    features.edges.push_back({walk.first, walk.second, face0, face1, features.face_normals[face1].cross(features.face_normals[face0])});
+  }
+  features.closed = !features.edges.empty();
+  return features;
+}
+
+std::optional<PenetrationAxis> FindPenetrationAxis(const PolyhedronFeatures& a, const btTransform& X_WA, const PolyhedronFeatures& b,
+                                                   const btTransform& X_WB) {
+  const bool a_is_p = a.polyhedron->m_vertices.size() <= b.polyhedron->m_vertices.size();
+  const PolyhedronFeatures& p = a_is_p ? a : b;
+  const PolyhedronFeatures& q = a_is_p ? b : a;
+  const btTransform& X_WQ = a_is_p ? X_WB : X_WA;
+  const btTransform X_QP = X_WQ.inverseTimes(a_is_p ? X_WA : X_WB);
+  const btMatrix3x3& R_QP = X_QP.getBasis();
+  const btAlignedObjectArray<btVector3>& vertices_q = q.polyhedron->m_vertices;
+  const int num_p = p.polyhedron->m_vertices.size(), num_q = vertices_q.size();
+
+  // P's vertices in Q's frame, on the stack for a box-sized P.
+  btVector3 stack_p[32];
+  std::vector<btVector3> heap_p;
+  btVector3* vertices_p = stack_p;
+  if (num_p > 32) {
+    heap_p.resize(num_p);
+    vertices_p = heap_p.data();
+  }
+  for (int i = 0; i < num_p; ++i) vertices_p[i] = X_QP * p.polyhedron->m_vertices[i];
+
+  // Along P's outward face normal u, P reaches its face and Q from its lowest vertex: P is that
+  // deep and comes apart moving along -u. Along Q's face normal n, P comes apart moving along n.
+  Candidate face;
+  const auto p_faces = [&] {
+    for (std::size_t f = 0; f < p.face_normals.size(); ++f) {
+      const btVector3 u = R_QP * p.face_normals[f];
+      btScalar lowest_q = BT_LARGE_FLOAT;
+      for (int i = 0; i < num_q; ++i) lowest_q = btMin(lowest_q, u.dot(vertices_q[i]));
+      const btScalar depth = p.face_offsets[f] + u.dot(X_QP.getOrigin()) - lowest_q;
+      if (depth < 0) return false;
+      if (depth < face.depth) face = {depth, -u};
+    }
+    return true;
+  };
+  const auto q_faces = [&] {
+    for (std::size_t f = 0; f < q.face_normals.size(); ++f) {
+      const btVector3& n = q.face_normals[f];
+      btScalar lowest_p = BT_LARGE_FLOAT;
+      for (int i = 0; i < num_p; ++i) lowest_p = btMin(lowest_p, n.dot(vertices_p[i]));
+      const btScalar depth = q.face_offsets[f] - lowest_p;
+      if (depth < 0) return false;
+      if (depth < face.depth) face = {depth, n};
+    }
+    return true;
+  };
+  // A's faces first, as Bullet's SAT takes them, so that a tie between parallel faces goes the same way.
+  if (!(a_is_p ? p_faces() && q_faces() : q_faces() && p_faces())) return std::nullopt;
+
+  // Edge pairs whose arcs cross on the Gauss map of P and of Q turned inside out (-Q): the axis u
+  // across both edges, pointing out of P, meets P's support on P's edge and Q's on Q's.
+  Candidate edge;
+  for (std::size_t i = 0; i < p.edges.size(); ++i) {
+    const PolyhedronFeatures::Edge& e = p.edges[i];
+    const btVector3 a0 = R_QP * p.face_normals[e.face0], a1 = R_QP * p.face_normals[e.face1];
+    const btVector3 a_arc = R_QP * e.arc_normal;
+    const btVector3& p0 = vertices_p[e.vertex0];
+    const btVector3 along_p = vertices_p[e.vertex1] - p0;
+    for (std::size_t j = 0; j < q.edges.size(); ++j) {
+      const PolyhedronFeatures::Edge& g = q.edges[j];
+      // -Q's arc runs between -n0 and -n1; (-n1) x (-n0) is the edge's own arc normal.
+      if (!ArcsCross(a0, a1, a_arc, -q.face_normals[g.face0], -q.face_normals[g.face1], g.arc_normal)) continue;
+      const btVector3& q0 = vertices_q[g.vertex0];
+      const btVector3 along_q = vertices_q[g.vertex1] - q0;
+      btVector3 u = along_p.cross(along_q);
+      const btScalar length2 = u.length2();
+      if (length2 <= kParallelSin2 * along_p.length2() * along_q.length2()) continue;
+      u /= btSqrt(length2);
+      if (u.dot(a0 + a1) < 0) u = -u;  // on P's arc: out of P
+      const btScalar depth = u.dot(p0 - q0);
+      if (depth < 0) return std::nullopt;
+      if (depth < edge.depth) edge = {depth, -u, static_cast<int>(i), static_cast<int>(j)};
+    }
+  }
+
+  const bool edge_wins = edge.depth < face.depth - kEdgeTolerance_m;
+  const Candidate& best = edge_wins ? edge : face;
+  PenetrationAxis axis;
+  axis.depth_m = best.depth;
+  axis.normal_W = X_WQ.getBasis() * best.normal_QP_Q;
+  if (!a_is_p) axis.normal_W = -axis.normal_W;  // P is B: A moves the other way
+  if (edge_wins) {
+    // The nearest points of the two edges' lines (Ericson, Real-Time Collision Detection, 5.1.8).
+    const PolyhedronFeatures::Edge& e = p.edges[best.p_edge];
+    const PolyhedronFeatures::Edge& g = q.edges[best.q_edge];
+    const btVector3 &p0 = vertices_p[e.vertex0], &q0 = vertices_q[g.vertex0];
+    const btVector3 d_p = vertices_p[e.vertex1] - p0, d_q = vertices_q[g.vertex1] - q0, r = p0 - q0;
+    const btScalar pp = d_p.dot(d_p), qq = d_q.dot(d_q), pq = d_p.dot(d_q), pr = d_p.dot(r), qr = d_q.dot(r);
+    const btScalar denominator = pp * qq - pq * pq;  // > 0: the edges are not parallel
+    const btVector3 on_p = p0 + d_p * ((pq * qr - pr * qq) / denominator);
+    const btVector3 on_q = q0 + d_q * ((pp * qr - pq * pr) / denominator);
+    axis.edge_pair = true;
+    axis.point_on_B_W = X_WQ * (a_is_p ? on_q : on_p);
+  }
+  return axis;
+}
+
+namespace {
+
+// The box-hull pair's algorithm: the test above, then Bullet's clipping, as Bullet's convex-convex
+// algorithm does after its own SAT. The manifold is this algorithm's (or the one it was given),
+// created on the first call as Bullet's own algorithm creates it, so the world's manifolds come
+// and go in the same order. Shapes without features go to Bullet's algorithm on the same manifold.
+class BoxHullCollisionAlgorithm final : public btActivatingCollisionAlgorithm {
+ public:
+  BoxHullCollisionAlgorithm(const btCollisionAlgorithmConstructionInfo& info, const btCollisionObjectWrapper* body0,
+                            const btCollisionObjectWrapper* body1, BoxHullCollisionCreateFunc* create)
+      : btActivatingCollisionAlgorithm(info, body0, body1), manifold_(info.m_manifold), create_(create) {}
+
+  ~BoxHullCollisionAlgorithm() override {
+    delete bullet_;
+    if (own_manifold_ && manifold_ != nullptr) m_dispatcher->releaseManifold(manifold_);
+  }
+
+  void processCollision(const btCollisionObjectWrapper* body0, const btCollisionObjectWrapper* body1, const btDispatcherInfo& dispatch_info,
+                        btManifoldResult* result) override {
+    if (manifold_ == nullptr) {
+      manifold_ = m_dispatcher->getNewManifold(body0->getCollisionObject(), body1->getCollisionObject());
+      own_manifold_ = true;
+    }
+    result->setPersistentManifold(manifold_);
+    if (!looked_up_) {  // a pair's shapes stay the same
+      a_ = create_->Features(*body0->getCollisionShape());
+      b_ = create_->Features(*body1->getCollisionShape());
+      looked_up_ = true;
+    }
+    if (a_ != nullptr && b_ != nullptr) {
+      Collide(*a_, body0->getWorldTransform(), *b_, body1->getWorldTransform(), *result);
+    } else {
+      Bullet(body0, body1).processCollision(body0, body1, dispatch_info, result);
+    }
+    if (own_manifold_) result->refreshContactPoints();
+  }
+
+  btScalar calculateTimeOfImpact(btCollisionObject* body0, btCollisionObject* body1, const btDispatcherInfo& dispatch_info,
+                                 btManifoldResult* result) override {
+    return bullet_ != nullptr ? bullet_->calculateTimeOfImpact(body0, body1, dispatch_info, result) : btScalar(1);
+  }
+
+  void getAllContactManifolds(btManifoldArray& manifolds) override {
+    if (manifold_ != nullptr && own_manifold_) manifolds.push_back(manifold_);
+  }
+
+ private:
+  void Collide(const PolyhedronFeatures& a, const btTransform& X_WA, const PolyhedronFeatures& b, const btTransform& X_WB,
+               btManifoldResult& result) {
+    const std::optional<PenetrationAxis> axis = FindPenetrationAxis(a, X_WA, b, X_WB);
+    if (!axis) return;  // apart: no new point, the manifold refreshed
+    // Bullet's SAT adds the edge pair's own point when the lines are more than √ε apart (0.35 mm).
+    if (axis->edge_pair && axis->depth_m * axis->depth_m > SIMD_EPSILON) {
+      result.addContactPoint(axis->normal_W, axis->point_on_B_W, -axis->depth_m);
+    }
+    const btScalar threshold = manifold_->getContactBreakingThreshold() + result.m_closestPointDistanceThreshold;
+    btPolyhedralContactClipping::clipHullAgainstHull(axis->normal_W, *a.polyhedron, *b.polyhedron, X_WA, X_WB, btScalar(-1e30f) - threshold,
+                                                     threshold, create_->clip_in, create_->clip_out, result);
+  }
+
+  btConvexConvexAlgorithm& Bullet(const btCollisionObjectWrapper* body0, const btCollisionObjectWrapper* body1) {
+    if (bullet_ == nullptr) {
+      btCollisionAlgorithmConstructionInfo info(m_dispatcher, 0);
+      info.m_manifold = manifold_;
+      bullet_ = new btConvexConvexAlgorithm(manifold_, info, body0, body1, create_->depth_solver(), 0, 3);  // Bullet's defaults
+    }
+    return *bullet_;
+  }
+
+  btPersistentManifold* manifold_;
+  bool own_manifold_ = false;
+  bool looked_up_ = false;
+  BoxHullCollisionCreateFunc* create_;
+  const PolyhedronFeatures* a_ = nullptr;  // body0's, or null when Bullet decides
+  const PolyhedronFeatures* b_ = nullptr;
+  btConvexConvexAlgorithm* bullet_ = nullptr;
+};
+
+}  // namespace
+
+const PolyhedronFeatures* BoxHullCollisionCreateFunc::Features(const btCollisionShape& shape) {
+  const btConvexPolyhedron* polyhedron = static_cast<const btPolyhedralConvexShape&>(shape).getConvexPolyhedron();
+  if (polyhedron == nullptr || shape.getLocalScaling() != btVector3(1, 1, 1)) return nullptr;
+  auto [it, inserted] = features_.try_emplace(polyhedron);
+  if (inserted) it->second = FeaturesOf(*polyhedron);
+  return it->second.closed ? &it->second : nullptr;
+}
+
+btCollisionAlgorithm* BoxHullCollisionCreateFunc::CreateCollisionAlgorithm(btCollisionAlgorithmConstructionInfo& info,
+                                                                           const btCollisionObjectWrapper* body0,
+                                                                           const btCollisionObjectWrapper* body1) {
+  // The dispatcher's pool holds algorithms the size of Bullet's convex-convex one.
+  static_assert(sizeof(BoxHullCollisionAlgorithm) <= sizeof(btConvexConvexAlgorithm));
+  void* memory = info.m_dispatcher1->allocateCollisionAlgorithm(sizeof(BoxHullCollisionAlgorithm));
+  return new (memory) BoxHullCollisionAlgorithm(info, body0, body1, this);
+}
+
+}  // namespace ihm::sim

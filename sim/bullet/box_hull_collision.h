@@ -1,0 +1,68 @@
+#pragma once
+// Contacts between a box (a pad, a finger, the palm, a fixture) and a convex hull piece of the
+// object. Bullet's separating axis test (btPolyhedralContactClipping::findSeparatingAxis) projects
+// every vertex of both shapes on every face normal and every pair of edge directions: for a hull
+// piece of 128 vertices under a pad that is about 1,200 axes of 136 vertices each, 80-90 % of an
+// awake trial. The test here finds the same axis of least penetration from the face normals (one
+// support computation each) and from the only edge pairs that can give it, those that form a face
+// of the Minkowski difference (their arcs cross on the Gauss map). Its axis then goes to Bullet's
+// contact clipping, as in Bullet's convex-convex algorithm, so the contact points are Bullet's.
+#include <optional>
+#include <unordered_map>
+#include <vector>
+
+#include <BulletCollision/CollisionShapes/btConvexPolyhedron.h>
+#include <BulletCollision/NarrowPhaseCollision/btGjkEpaPenetrationDepthSolver.h>
+#include <BulletCollision/NarrowPhaseCollision/btPolyhedralContactClipping.h>
+#include <btBulletCollisionCommon.h>
+
+namespace ihm::sim {
+
+// What the test needs of a convex polyhedron beyond Bullet's btConvexPolyhedron: each face's plane
+// and each edge with the two faces it joins, all in the polyhedron's frame.
+struct PolyhedronFeatures {
+  struct Edge {
+    int vertex0, vertex1;
+    int face0, face1;      // face0 walks vertex0 -> vertex1, face1 the other way
+    btVector3 arc_normal;  // n(face1) x n(face0): the plane of the edge's arc on the Gauss map
+  };
+  const btConvexPolyhedron* polyhedron = nullptr;
+  std::vector<btVector3> face_normals;  // unit, outward
+  std::vector<btScalar> face_offsets;   // n.x on the face
+  std::vector<Edge> edges;
+  bool closed = false;  // every face edge has its twin in another face; if not, Bullet's SAT decides
+};
+PolyhedronFeatures FeaturesOf(const btConvexPolyhedron& polyhedron);
+
+// The axis along which A is least deep in B, or nothing when a face normal or an edge pair
+// separates them.
+struct PenetrationAxis {
+  btVector3 normal_W;  // unit, from B towards A: the way A moves to come apart
+  btScalar depth_m;    // how far A must move along normal_W, >= 0
+  bool edge_pair = false;
+  btVector3 point_on_B_W;  // for an edge pair: the point of B's edge line nearest A's
+};
+std::optional<PenetrationAxis> FindPenetrationAxis(const PolyhedronFeatures& a, const btTransform& X_WA, const PolyhedronFeatures& b,
+                                                   const btTransform& X_WB);
+
+// Register with dispatcher.registerCollisionCreateFunc for (BOX, CONVEX_HULL) and
+// (CONVEX_HULL, BOX); it must outlive the dispatcher's algorithms. It keeps each polyhedron's
+// features, built on first contact, for as long as it lives (the world's shapes live as long).
+class BoxHullCollisionCreateFunc : public btCollisionAlgorithmCreateFunc {
+ public:
+  btCollisionAlgorithm* CreateCollisionAlgorithm(btCollisionAlgorithmConstructionInfo& info, const btCollisionObjectWrapper* body0,
+                                                 const btCollisionObjectWrapper* body1) override;
+  // The features of a shape's polyhedron; null for a scaled shape or one without polyhedral
+  // features (whose polyhedron may not be where the shape is), which go to Bullet's algorithm.
+  const PolyhedronFeatures* Features(const btCollisionShape& shape);
+  btConvexPenetrationDepthSolver* depth_solver() { return &depth_solver_; }
+  // The contact clipping's scratch, one for the world's pairs (a world collides one pair at a time);
+  // an algorithm must stay the size of Bullet's convex-convex one, which has no room for it.
+  btVertexArray clip_in, clip_out;
+
+ private:
+  std::unordered_map<const btConvexPolyhedron*, PolyhedronFeatures> features_;
+  btGjkEpaPenetrationDepthSolver depth_solver_;  // Bullet's default, for the shapes it decides
+};
+
+}  // namespace ihm::sim
