@@ -396,8 +396,8 @@ class BulletWorld final : public World {
     for (const auto& hull : o.hulls_O) {
       auto convex = std::make_unique<btConvexHullShape>();
       for (const auto& v : hull.vertices) convex->addPoint(ToBt(v), false);
-      convex->recalcLocalAabb();
       convex->setMargin(Margin());
+      convex->recalcLocalAabb();  // after the margin, which it takes in (Bullet's default is 4 cm)
       convex->initializePolyhedralFeatures();  // for SAT contact features
       compound->addChildShape(btTransform::getIdentity(), convex.get());
       masses.push_back(btScalar(o.mass_kg * std::max(EnclosedVolume(hull), 1e-12) / total_volume));
