@@ -1,5 +1,7 @@
 #include "sim/bullet/box_hull_collision.h"
 
+#include <algorithm>
+#include <iterator>
 #include <map>
 #include <utility>
 
@@ -16,15 +18,6 @@ namespace {
 constexpr btScalar kEdgeTolerance_m = 1e-6f;
 // Edges closer to parallel than this (sin² of their angle) span no axis of their own.
 constexpr btScalar kParallelSin2 = 1e-10f;
-
-// Whether the arcs a-b and c-d cross on the Gauss map (b_x_a = b x a, d_x_c = d x c): c and d lie
-// on either side of a-b's plane, a and b on either side of c-d's, and the arcs share a hemisphere.
-// Gregorius, "The Separating Axis Test between Convex Polyhedra", GDC 2013.
-bool ArcsCross(const btVector3& a, const btVector3& b, const btVector3& b_x_a, const btVector3& c, const btVector3& d,
-               const btVector3& d_x_c) {
-  const btScalar cba = c.dot(b_x_a), dba = d.dot(b_x_a), adc = a.dot(d_x_c), bdc = b.dot(d_x_c);
-  return cba * dba < 0 && adc * bdc < 0 && cba * bdc > 0;
-}
 
 // The best axis found so far, in the frame of Q (the polyhedron with more vertices; P, the other,
 // is moved into Q's frame): depth of P in Q along it, and the way P moves to come apart.
@@ -59,6 +52,14 @@ PolyhedronFeatures FeaturesOf(const btConvexPolyhedron& polyhedron) {
     if (walk.first > walk.second) continue;  // each edge once
     const int face1 = twin->second;
     features.edges.push_back({walk.first, walk.second, face0, face1, features.face_normals[face1].cross(features.face_normals[face0])});
+  }
+  for (int i = 0; i < static_cast<int>(features.edges.size()); ++i) {
+    const btVector3 n = features.edges[i].arc_normal.normalized();
+    auto plane = std::find_if(features.arc_planes.begin(), features.arc_planes.end(),
+                              [&](const PolyhedronFeatures::ArcPlane& a) { return btFabs(a.normal.dot(n)) > 1 - 1e-6f; });
+    if (plane == features.arc_planes.end()) plane = features.arc_planes.insert(plane, {n, {}, {}});
+    plane->edges.push_back(i);
+    plane->signs.push_back(plane->normal.dot(n) > 0 ? 1 : -1);
   }
   features.closed = !features.edges.empty();
   return features;
@@ -114,28 +115,58 @@ std::optional<PenetrationAxis> FindPenetrationAxis(const PolyhedronFeatures& a, 
   if (!(a_is_p ? p_faces() && q_faces() : q_faces() && p_faces())) return std::nullopt;
 
   // Edge pairs whose arcs cross on the Gauss map of P and of Q turned inside out (-Q): the axis u
-  // across both edges, pointing out of P, meets P's support on P's edge and Q's on Q's.
+  // across both edges, pointing out of P, meets P's support on P's edge and Q's on Q's. The arcs
+  // a0-a1 (P's) and c-d = -n0..-n1 (-Q's) cross when c and d lie on either side of a0-a1's plane,
+  // a0 and a1 on either side of c-d's, and the arcs share a hemisphere (Gregorius, "The Separating
+  // Axis Test between Convex Polyhedra", GDC 2013). The first test is the same for all of P's arcs
+  // in one plane (a box's four parallel edges), and passes only Q's edges on its silhouette there.
+  const std::size_t num_q_faces = q.face_normals.size(), num_q_edges = q.edges.size();
+  btScalar stack_side[256];
+  int stack_silhouette[384];
+  std::vector<btScalar> heap_side;
+  std::vector<int> heap_silhouette;
+  btScalar* side_q = stack_side;
+  int* silhouette = stack_silhouette;
+  if (num_q_faces > std::size(stack_side)) {
+    heap_side.resize(num_q_faces);
+    side_q = heap_side.data();
+  }
+  if (num_q_edges > std::size(stack_silhouette)) {
+    heap_silhouette.resize(num_q_edges);
+    silhouette = heap_silhouette.data();
+  }
   Candidate edge;
-  for (std::size_t i = 0; i < p.edges.size(); ++i) {
-    const PolyhedronFeatures::Edge& e = p.edges[i];
-    const btVector3 a0 = R_QP * p.face_normals[e.face0], a1 = R_QP * p.face_normals[e.face1];
-    const btVector3 a_arc = R_QP * e.arc_normal;
-    const btVector3& p0 = vertices_p[e.vertex0];
-    const btVector3 along_p = vertices_p[e.vertex1] - p0;
-    for (std::size_t j = 0; j < q.edges.size(); ++j) {
-      const PolyhedronFeatures::Edge& g = q.edges[j];
-      // -Q's arc runs between -n0 and -n1; (-n1) x (-n0) is the edge's own arc normal.
-      if (!ArcsCross(a0, a1, a_arc, -q.face_normals[g.face0], -q.face_normals[g.face1], g.arc_normal)) continue;
-      const btVector3& q0 = vertices_q[g.vertex0];
-      const btVector3 along_q = vertices_q[g.vertex1] - q0;
-      btVector3 u = along_p.cross(along_q);
-      const btScalar length2 = u.length2();
-      if (length2 <= kParallelSin2 * along_p.length2() * along_q.length2()) continue;
-      u /= btSqrt(length2);
-      if (u.dot(a0 + a1) < 0) u = -u;  // on P's arc: out of P
-      const btScalar depth = u.dot(p0 - q0);
-      if (depth < 0) return std::nullopt;
-      if (depth < edge.depth) edge = {depth, -u, static_cast<int>(i), static_cast<int>(j)};
+  for (const PolyhedronFeatures::ArcPlane& plane : p.arc_planes) {
+    const btVector3 plane_normal = R_QP * plane.normal;
+    for (std::size_t f = 0; f < num_q_faces; ++f) side_q[f] = q.face_normals[f].dot(plane_normal);
+    int num_silhouette = 0;
+    for (std::size_t j = 0; j < num_q_edges; ++j) {
+      if (side_q[q.edges[j].face0] * side_q[q.edges[j].face1] < 0) silhouette[num_silhouette++] = static_cast<int>(j);
+    }
+    for (std::size_t k = 0; k < plane.edges.size(); ++k) {
+      const int i = plane.edges[k];
+      const PolyhedronFeatures::Edge& e = p.edges[i];
+      const btVector3 a0 = R_QP * p.face_normals[e.face0], a1 = R_QP * p.face_normals[e.face1];
+      const btVector3& p0 = vertices_p[e.vertex0];
+      const btVector3 along_p = vertices_p[e.vertex1] - p0;
+      for (int s = 0; s < num_silhouette; ++s) {
+        const int j = silhouette[s];
+        const PolyhedronFeatures::Edge& g = q.edges[j];
+        const btScalar c_a = -plane.signs[k] * side_q[g.face0];  // c . (a1 x a0), up to a positive factor
+        // (-n1) x (-n0) = n1 x n0 is Q's edge's own arc normal.
+        const btScalar a0_g = a0.dot(g.arc_normal), a1_g = a1.dot(g.arc_normal);
+        if (a0_g * a1_g >= 0 || c_a * a1_g <= 0) continue;
+        const btVector3& q0 = vertices_q[g.vertex0];
+        const btVector3 along_q = vertices_q[g.vertex1] - q0;
+        btVector3 u = along_p.cross(along_q);
+        const btScalar length2 = u.length2();
+        if (length2 <= kParallelSin2 * along_p.length2() * along_q.length2()) continue;
+        u /= btSqrt(length2);
+        if (u.dot(a0 + a1) < 0) u = -u;  // on P's arc: out of P
+        const btScalar depth = u.dot(p0 - q0);
+        if (depth < 0) return std::nullopt;
+        if (depth < edge.depth) edge = {depth, -u, i, j};
+      }
     }
   }
 

@@ -30,6 +30,14 @@ struct PolyhedronFeatures {
   std::vector<btVector3> face_normals;  // unit, outward
   std::vector<btScalar> face_offsets;   // n.x on the face
   std::vector<Edge> edges;
+  // Edges whose arcs lie in one plane of the Gauss map (a box's 12 edges make 3): the plane's unit
+  // normal, and each edge with the sign of its arc normal along it.
+  struct ArcPlane {
+    btVector3 normal;
+    std::vector<int> edges;
+    std::vector<btScalar> signs;
+  };
+  std::vector<ArcPlane> arc_planes;
   bool closed = false;  // every face edge has its twin in another face; if not, Bullet's SAT decides
 };
 PolyhedronFeatures FeaturesOf(const btConvexPolyhedron& polyhedron);
