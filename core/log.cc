@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <set>
 #include <sstream>
 
@@ -262,7 +263,31 @@ namespace {
 // The pieces of a step's line, written as nlohmann::json's dump() writes them (the same bytes as
 // building the JSON tree and dumping it, without the tree's hundreds of small allocations).
 void AppendJson(std::string* out, const Json& value) { *out += value.dump(); }
-void AppendNumber(std::string* out, double value) { AppendJson(out, Json(value)); }
+
+// A double as dump() writes it: null when not finite, else nlohmann's own shortest round-trip
+// digits (the function dump() calls), straight into the line instead of through a string.
+void AppendNumber(std::string* out, double value) {
+  if (!std::isfinite(value)) {
+    *out += "null";
+    return;
+  }
+  std::array<char, 64> digits;
+  const char* end = nlohmann::detail::to_chars(digits.data(), digits.data() + digits.size(), value);
+  out->append(digits.data(), static_cast<std::size_t>(end - digits.data()));
+}
+
+// A string as dump() writes it; a name of printable ASCII needs no escaping, anything else goes
+// through dump().
+void AppendString(std::string* out, const std::string& text) {
+  const bool plain = std::all_of(text.begin(), text.end(), [](char c) { return c >= 0x20 && c < 0x7f && c != '"' && c != '\\'; });
+  if (!plain) {
+    AppendJson(out, Json(text));
+    return;
+  }
+  *out += '"';
+  *out += text;
+  *out += '"';
+}
 
 // `open`, then each item as `append` writes it, comma-separated, then `close`.
 template <typename Items, typename Append>
@@ -289,10 +314,10 @@ std::string LogStepToJsonLine(const LogStep& step) {
   out += "{\"t\":";
   AppendNumber(&out, step.t_s);
   out += ",\"phase\":";
-  AppendJson(&out, Json(PhaseName(step.phase)));
+  AppendString(&out, PhaseName(step.phase));
   out += ",\"poses\":";
   AppendList(&out, '{', step.X_WB, [&](const auto& named) {
-    AppendJson(&out, Json(named.first));
+    AppendString(&out, named.first);
     out += ":{\"position\":";
     AppendVec3(&out, named.second.translation());
     out += ",\"orientation_wxyz\":";
@@ -302,7 +327,7 @@ std::string LogStepToJsonLine(const LogStep& step) {
   out += ",\"grippers\":";
   AppendList(&out, '[', step.grippers, [&](const GripperState& g) {
     out += "{\"hand\":";
-    AppendJson(&out, Json(g.hand));
+    out += std::to_string(g.hand);
     out += ",\"width_m\":";
     AppendNumber(&out, g.width_m);
     out += ",\"force_n\":";
@@ -312,9 +337,9 @@ std::string LogStepToJsonLine(const LogStep& step) {
   out += ",\"contacts\":";
   AppendList(&out, '[', step.contacts, [&](const LogContact& c) {
     out += "{\"a\":";
-    AppendJson(&out, Json(c.a));
+    AppendString(&out, c.a);
     out += ",\"b\":";
-    AppendJson(&out, Json(c.b));
+    AppendString(&out, c.b);
     out += ",\"point\":";
     AppendVec3(&out, c.point_W);
     out += ",\"normal\":";

@@ -1,5 +1,6 @@
 #include "core/log.h"
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -81,7 +82,9 @@ TEST(Log, AStepLineIsTheDumpOfItsJsonTree) {
   step.X_WB["object \"quoted\""] = Pose::FromTranslation({1.0, 0.0, -0.3});
   step.grippers.push_back({0, 0.0299999, 20.0});
   step.grippers.push_back({1, 0.085, 1e-300});
+  step.grippers.push_back({12, -0.0, std::nan("")});  // written as dump() writes them: -0.0 and null
   step.contacts.push_back({"object", "hand0/finger_left", Eigen::Vector3d(0.1, 0.2, 0.3), Eigen::Vector3d(0, 0, -1), 19.97});
+  step.contacts.push_back({"na\u00efve\ttab", "back\\slash", Eigen::Vector3d(1e21, 3.0, -1e-5), Eigen::Vector3d(0, 1, 0), 5e-324});
   step.extra["note"] = "from a robot";
   step.extra["count"] = 3;
   nlohmann::ordered_json tree = nlohmann::ordered_json::object();
