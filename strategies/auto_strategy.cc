@@ -23,7 +23,7 @@ std::optional<std::string> AutoStrategy::Plan(const TrialContext& context) {
   std::vector<Strategy*> order;
   for (auto& candidate : candidates_) order.push_back(candidate.get());
   // A turn about the grasp axis beyond a swing of pivot's goes to toss's spin first: the object
-  // turns about the pads' patch, off the axis, so gravity pivoting misses a quarter turn by 1.4 cm
+  // turns about the pads' patch, off the axis, so gravity pivoting misses a quarter turn by 1.5 cm
   // where toss's spin lands within 0.2 cm (docs/strategies.md).
   std::string not_a_turn;
   const std::optional<double> turn = internal::TurnAboutGraspAxis(*context.task, &not_a_turn);
