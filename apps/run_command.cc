@@ -47,11 +47,13 @@ int RunRun(const RunCommandOptions& options) {
     trial.setup_noise_orientation_rad = options.setup_noise_rad;
     trial.initial_hold_s = options.initial_hold_s;
     trial.final_hold_s = options.final_hold_s;
-    // The rule checker reads the log, so there always is one; a temporary one unless asked for.
+    // The rules check the steps kept in memory; a log file is written when asked for, or for the
+    // video (a temporary one then).
+    const bool temporary_log = options.log_file.empty() && !options.video_file.empty();
     const std::filesystem::path log = options.log_file.empty()
                                           ? std::filesystem::temp_directory_path() / ("ihmbench-run-" + std::to_string(::getpid()) + ".jsonl")
                                           : PerTrialPath(options.log_file, i, options.trials);
-    trial.log_file = log;
+    if (!options.log_file.empty() || temporary_log) trial.log_file = log;
     TrialRecord record = sweep::RunCheckedTrial(task, scene, options.strategy, params, trial, meshes, scorer);
     const TrialMetrics m = record.metrics.value_or(TrialMetrics{});
     std::printf("trial %d: %s", i, OutcomeName(*record.outcome));
@@ -73,7 +75,7 @@ int RunRun(const RunCommandOptions& options) {
         std::fprintf(stderr, "trial %d: no video: %s\n", i, e.what());
       }
     }
-    if (options.log_file.empty()) std::filesystem::remove(log);
+    if (temporary_log) std::filesystem::remove(log);
     records.push_back(std::move(record));
   }
   WriteTrials(records, options.out_file);

@@ -136,8 +136,9 @@ WorkerMessage RunOne(const SweepPlan& plan, const PlannedTrial& p, const std::fi
   const Scene& scene = plan.scenes[static_cast<std::size_t>(p.scene)];
   const auto trial_start = Clock::now();
   strategies::TrialOptions trial_options = p.options;
+  // The rules check the steps kept in memory: a log no one keeps is not written at all.
   const std::filesystem::path log = logs_dir / (p.id + ".jsonl");
-  trial_options.log_file = log;
+  if (keep_logs) trial_options.log_file = log;
   TrialRecord record;
   try {
     record = RunCheckedTrial(task, scene, p.strategy.name, p.strategy.params, trial_options, meshes, scorer);
@@ -154,8 +155,8 @@ WorkerMessage RunOne(const SweepPlan& plan, const PlannedTrial& p, const std::fi
     const std::filesystem::path gz = log.string() + ".gz";
     GzipFile(log, gz.string() + ".tmp");
     std::filesystem::rename(gz.string() + ".tmp", gz);
+    std::filesystem::remove(log, ec);
   }
-  std::filesystem::remove(log, ec);
   appender.Append(TrialToJsonLine(record));
   WorkerMessage done;
   done.failed = record.outcome == Outcome::kError || record.outcome == Outcome::kInfeasible;
@@ -221,8 +222,8 @@ SweepSummary RunSweep(const SweepPlan& plan, const std::filesystem::path& out_di
       pending.push_back(&p);
     }
   }
-  const std::filesystem::path logs_dir = out_dir / (options.keep_logs ? "logs" : "tmp");
-  std::filesystem::create_directories(logs_dir);
+  const std::filesystem::path logs_dir = out_dir / "logs";  // written only with --logs
+  if (options.keep_logs) std::filesystem::create_directories(logs_dir);
   ResultsAppender appender(trials_file);  // the sweep's own records: trials whose worker died
   Progress progress(options, summary.shard_trials, summary.already_done);
 
@@ -290,8 +291,6 @@ SweepSummary RunSweep(const SweepPlan& plan, const std::filesystem::path& out_di
   ::munmap(shared, sizeof(std::atomic<long long>));
   progress.Finish();
   if (!fatal.empty()) throw InputError((out_dir / "trials.jsonl").string(), "", fatal);
-  std::error_code ec;
-  if (!options.keep_logs) std::filesystem::remove_all(logs_dir, ec);
 
   summary.trials_s = static_cast<double>(trial_ns) * 1e-9;
   const auto results_start = Clock::now();

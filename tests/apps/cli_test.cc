@@ -423,13 +423,19 @@ TEST(Cli, ASweepIsTheSameWhateverItsJobsKillsAndShards) {
   r = RunIhmbench("compare '" + (base / "one" / "results.jsonl").string() + "' '" + (base / "two" / "results.jsonl").string() + "'");
   EXPECT_EQ(r.exit_code, 0) << r.out;
 
-  // Killed (SIGKILL) at three moments, then resumed: the same results, no trial twice.
-  for (const char* after : {"0.3", "0.9", "1.6"}) {
-    const fs::path dir = base / (std::string("killed-") + after);
+  // Killed (SIGKILL) at three moments, then resumed: the same results, no trial twice. The
+  // moments are counted in records, not seconds (the whole sweep takes half a second): when
+  // its manifest is written, after 3 records, after 6.
+  for (const int after : {0, 3, 6}) {
+    const fs::path dir = base / ("killed-" + std::to_string(after));
     fs::remove_all(dir);
-    RunIhmbench("sweep tests/data/suites/small.json --out '" + dir.string() + "' --jobs 2 >/dev/null 2>&1 & sleep " + after +
-                "; kill -9 $! 2>/dev/null; wait");
-    if (!fs::exists(dir / "manifest.json")) continue;  // killed before it began: nothing to resume
+    const std::string records = "$(cat '" + (dir / "trials.jsonl").string() + "' 2>/dev/null | wc -l)";
+    RunIhmbench("sweep tests/data/suites/small.json --out '" + dir.string() + "' --jobs 2 >/dev/null 2>&1 & S=$!; "
+                "until [ -f '" + (dir / "manifest.json").string() + "' ] && [ " + records + " -ge " + std::to_string(after) + " ] || "
+                "! kill -0 $S 2>/dev/null; do sleep 0.001; done; kill -9 $S 2>/dev/null; wait");
+    ASSERT_TRUE(fs::exists(dir / "manifest.json")) << after;
+    // Killed before the end, but for the last moment, which may come as the sweep finishes.
+    if (after < 6) EXPECT_LT(CountLines(ReadAll(dir / "trials.jsonl")), 8) << after;
     r = RunIhmbench("sweep --resume '" + dir.string() + "' --jobs 2");
     ASSERT_EQ(r.exit_code, 0) << after << ": " << r.err;
     std::set<std::string> ids;
@@ -479,9 +485,12 @@ TEST(Cli, ASweepIsTheSameWhateverItsJobsKillsAndShards) {
 TEST(Cli, ATrialWhoseWorkerCrashesIsAnErrorAndTheSweepGoesOn) {
   const fs::path dir = fs::temp_directory_path() / "ihm_cli_sweep_crash";
   fs::remove_all(dir);
-  // A segmentation fault in one worker, half a second in (inside its first trial).
-  const Result r = RunIhmbench("sweep tests/data/suites/small.json --out '" + dir.string() + "' --jobs 2 >/dev/null 2>&1 & sleep 0.5; "
-                               "kill -SEGV $(pgrep -P $! | head -1); wait $!");
+  // A segmentation fault in a worker inside a trial: one that has the trial's log open (kept logs
+  // are written while the trial runs), found by polling the workers' open files.
+  const Result r = RunIhmbench("sweep tests/data/suites/small.json --out '" + dir.string() + "' --logs --jobs 2 >/dev/null 2>&1 & S=$!; "
+                               "while kill -0 $S 2>/dev/null; do for p in $(pgrep -P $S); do "
+                               "if ls -l /proc/$p/fd 2>/dev/null | grep -q 'logs/[^/]*[.]jsonl$'; then kill -SEGV $p; break 2; fi; "
+                               "done; sleep 0.002; done; wait $S");
   EXPECT_EQ(r.exit_code, 0) << r.err;
   const std::string results = ReadAll(dir / "results.jsonl");
   EXPECT_EQ(CountLines(results), 8);
