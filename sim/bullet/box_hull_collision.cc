@@ -51,7 +51,16 @@ PolyhedronFeatures FeaturesOf(const btConvexPolyhedron& polyhedron) {
     if (twin == face_walking.end()) return features;
     if (walk.first > walk.second) continue;  // each edge once
     const int face1 = twin->second;
-    features.edges.push_back({walk.first, walk.second, face0, face1, features.face_normals[face1].cross(features.face_normals[face0])});
+    const btVector3& n0 = features.face_normals[face0];
+    const btVector3& n1 = features.face_normals[face1];
+    const btVector3 arc_normal = n1.cross(n0);
+    if (arc_normal.length2() < kParallelSin2) {
+      // Faces turned back on each other: a flat piece, whose edges' arcs are half circles with no
+      // plane of their own. Bullet's SAT decides it.
+      if (n0.dot(n1) < 0) return features;
+      continue;  // two faces in one plane: their edge is no feature
+    }
+    features.edges.push_back({walk.first, walk.second, face0, face1, arc_normal});
   }
   for (int i = 0; i < static_cast<int>(features.edges.size()); ++i) {
     const btVector3 n = features.edges[i].arc_normal.normalized();

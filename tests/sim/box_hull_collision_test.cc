@@ -224,6 +224,23 @@ TEST(BoxHullCollision, GivesBulletsContactPoints) {
   EXPECT_GT(compared, 100);
 }
 
+// A flat piece (points in one plane) has faces turned back on each other and edges without a
+// plane on the Gauss map: no features, Bullet decides; a pad pressed on it still gets contacts.
+TEST(BoxHullCollision, LeavesAFlatPieceToBullet) {
+  btConvexHullShape flat;
+  for (const btVector3& v : {btVector3(-0.01f, -0.01f, 0), btVector3(0.01f, -0.01f, 0), btVector3(0.01f, 0.01f, 0), btVector3(-0.01f, 0.01f, 0),
+                             btVector3(0, 0.012f, 0)}) {
+    flat.addPoint(v, false);
+  }
+  flat.setMargin(0.0005f);
+  flat.recalcLocalAabb();
+  flat.initializePolyhedralFeatures();
+  ASSERT_NE(flat.getConvexPolyhedron(), nullptr);
+  EXPECT_FALSE(FeaturesOf(*flat.getConvexPolyhedron()).closed);
+  BoxHullCollisionCreateFunc create;
+  EXPECT_EQ(create.Features(flat), nullptr);
+}
+
 // A scaled shape, whose polyhedron is not where the shape is, has no features: Bullet decides.
 TEST(BoxHullCollision, LeavesScaledShapesToBullet) {
   BoxHullCollisionCreateFunc create;
