@@ -38,7 +38,9 @@ struct PolyhedronFeatures {
     std::vector<btScalar> signs;
   };
   std::vector<ArcPlane> arc_planes;
-  bool closed = false;  // every face edge has its twin in another face; if not, Bullet's SAT decides
+  // Every face edge has its twin in another face and the polyhedron is not flat; if not, Bullet's
+  // SAT decides.
+  bool closed = false;
 };
 PolyhedronFeatures FeaturesOf(const btConvexPolyhedron& polyhedron);
 
