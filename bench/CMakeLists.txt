@@ -23,9 +23,7 @@ add_executable(planar_bench planar_bench.cc)
 target_link_libraries(planar_bench PRIVATE ihm::sweep ihm::scoring benchmark::benchmark ihm_warnings)
 target_compile_definitions(planar_bench PRIVATE IHM_SOURCE_ROOT="${IHM_SOURCE_ROOT}")
 
-# Bullet's own API too: the separating axis tests side by side.
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(BULLET_BENCH REQUIRED IMPORTED_TARGET bullet)
+# Bullet's own API too (sim/ finds it): the separating axis tests side by side.
 add_executable(contact_bench contact_bench.cc)
-target_link_libraries(contact_bench PRIVATE ihm::sim PkgConfig::BULLET_BENCH benchmark::benchmark ihm_warnings)
+target_link_libraries(contact_bench PRIVATE ihm::sim PkgConfig::BULLET benchmark::benchmark ihm_warnings)
 set_source_files_properties(contact_bench.cc PROPERTIES COMPILE_OPTIONS "-Wno-shadow;-Wno-pedantic;-Wno-unused-parameter")

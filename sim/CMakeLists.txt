@@ -2,7 +2,8 @@
 # Box2D implementation (sim/box2d/). Bullet is Debian's single-precision build (pkg-config
 # `bullet`); tests/sim checks sizeof(btScalar). Box2D is Debian's 2.4.1 (CMake config box2d).
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet)
+# GLOBAL: the tests and benchmarks that hold a Bullet piece against Bullet itself link it too.
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET GLOBAL bullet)
 find_package(box2d CONFIG REQUIRED)
 add_library(ihm_sim
   object_spec.cc

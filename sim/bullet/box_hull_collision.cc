@@ -1,9 +1,9 @@
 #include "sim/bullet/box_hull_collision.h"
 
 #include <algorithm>
-#include <iterator>
 #include <map>
 #include <utility>
+#include <vector>
 
 #include <BulletCollision/CollisionDispatch/btCollisionObjectWrapper.h>
 #include <BulletCollision/CollisionDispatch/btConvexConvexAlgorithm.h>
@@ -18,6 +18,21 @@ namespace {
 constexpr btScalar kEdgeTolerance_m = 1e-6f;
 // Edges closer to parallel than this (sin² of their angle) span no axis of their own.
 constexpr btScalar kParallelSin2 = 1e-10f;
+
+// n values on the stack when they fit in N, else on the heap: the test runs for every pair in
+// contact every step, and a box's few values should cost no allocation.
+template <typename T, std::size_t N>
+class Scratch {
+ public:
+  explicit Scratch(std::size_t n) {
+    if (n > N) heap_.resize(n);
+  }
+  T* data() { return heap_.empty() ? stack_ : heap_.data(); }
+
+ private:
+  T stack_[N];
+  std::vector<T> heap_;
+};
 
 // The best axis found so far, in the frame of Q (the polyhedron with more vertices; P, the other,
 // is moved into Q's frame): depth of P in Q along it, and the way P moves to come apart.
@@ -85,14 +100,9 @@ std::optional<PenetrationAxis> FindPenetrationAxis(const PolyhedronFeatures& a, 
   const btAlignedObjectArray<btVector3>& vertices_q = q.polyhedron->m_vertices;
   const int num_p = p.polyhedron->m_vertices.size(), num_q = vertices_q.size();
 
-  // P's vertices in Q's frame, on the stack for a box-sized P.
-  btVector3 stack_p[32];
-  std::vector<btVector3> heap_p;
-  btVector3* vertices_p = stack_p;
-  if (num_p > 32) {
-    heap_p.resize(num_p);
-    vertices_p = heap_p.data();
-  }
+  // P's vertices in Q's frame.
+  Scratch<btVector3, 32> scratch_p(static_cast<std::size_t>(num_p));
+  btVector3* vertices_p = scratch_p.data();
   for (int i = 0; i < num_p; ++i) vertices_p[i] = X_QP * p.polyhedron->m_vertices[i];
 
   // Along P's outward face normal u, P reaches its face and Q from its lowest vertex: P is that
@@ -130,20 +140,10 @@ std::optional<PenetrationAxis> FindPenetrationAxis(const PolyhedronFeatures& a, 
   // Axis Test between Convex Polyhedra", GDC 2013). The first test is the same for all of P's arcs
   // in one plane (a box's four parallel edges), and passes only Q's edges on its silhouette there.
   const std::size_t num_q_faces = q.face_normals.size(), num_q_edges = q.edges.size();
-  btScalar stack_side[256];
-  int stack_silhouette[384];
-  std::vector<btScalar> heap_side;
-  std::vector<int> heap_silhouette;
-  btScalar* side_q = stack_side;
-  int* silhouette = stack_silhouette;
-  if (num_q_faces > std::size(stack_side)) {
-    heap_side.resize(num_q_faces);
-    side_q = heap_side.data();
-  }
-  if (num_q_edges > std::size(stack_silhouette)) {
-    heap_silhouette.resize(num_q_edges);
-    silhouette = heap_silhouette.data();
-  }
+  Scratch<btScalar, 256> scratch_side(num_q_faces);
+  Scratch<int, 384> scratch_silhouette(num_q_edges);
+  btScalar* side_q = scratch_side.data();
+  int* silhouette = scratch_silhouette.data();
   Candidate edge;
   for (const PolyhedronFeatures::ArcPlane& plane : p.arc_planes) {
     const btVector3 plane_normal = R_QP * plane.normal;
