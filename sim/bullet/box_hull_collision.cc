@@ -1,6 +1,7 @@
 #include "sim/bullet/box_hull_collision.h"
 
 #include <algorithm>
+#include <cstring>
 #include <map>
 #include <utility>
 #include <vector>
@@ -33,6 +34,56 @@ class Scratch {
   T stack_[N];
   std::vector<T> heap_;
 };
+
+// kLanes values at a time, in the compiler's vector extension: each lane does in the same order
+// what the scalar btVector3::dot does, so the results are the same bits (no fused multiply-add
+// is enabled), only computed side by side.
+constexpr int kLanes = PolyhedronFeatures::kColumnLanes;
+using Lanes = btScalar __attribute__((vector_size(kLanes * sizeof(btScalar))));
+
+Lanes Load(const btScalar* values) {
+  Lanes lanes;
+  std::memcpy(&lanes, values, sizeof lanes);
+  return lanes;
+}
+
+static_assert(kLanes == 4);
+Lanes Broadcast(btScalar value) { return Lanes{value, value, value, value}; }
+
+// v.x * u.x + v.y * u.y + v.z * u.z for the columns' entries i .. i + kLanes - 1.
+Lanes Dots(const PolyhedronFeatures::Columns& columns, std::size_t i, const Lanes& ux, const Lanes& uy, const Lanes& uz) {
+  return Load(&columns.x[i]) * ux + Load(&columns.y[i]) * uy + Load(&columns.z[i]) * uz;
+}
+
+// The lowest and highest u . v over the columns' points v.
+std::pair<btScalar, btScalar> Extent(const PolyhedronFeatures::Columns& columns, const btVector3& u) {
+  const Lanes ux = Broadcast(u.x()), uy = Broadcast(u.y()), uz = Broadcast(u.z());
+  Lanes lowest = Broadcast(BT_LARGE_FLOAT), highest = Broadcast(-BT_LARGE_FLOAT);
+  for (std::size_t i = 0; i < columns.x.size(); i += kLanes) {
+    const Lanes d = Dots(columns, i, ux, uy, uz);
+    lowest = lowest < d ? lowest : d;
+    highest = highest > d ? highest : d;
+  }
+  std::pair<btScalar, btScalar> extent(lowest[0], highest[0]);
+  for (int k = 1; k < kLanes; ++k) {
+    extent.first = btMin(extent.first, lowest[k]);
+    extent.second = btMax(extent.second, highest[k]);
+  }
+  return extent;
+}
+
+template <typename Point>
+PolyhedronFeatures::Columns ColumnsOf(int count, const Point& point) {
+  PolyhedronFeatures::Columns columns;
+  const int padded = (count + kLanes - 1) / kLanes * kLanes;
+  for (int i = 0; i < padded; ++i) {
+    const btVector3& v = point(i < count ? i : 0);
+    columns.x.push_back(v.x());
+    columns.y.push_back(v.y());
+    columns.z.push_back(v.z());
+  }
+  return columns;
+}
 
 // The best axis found so far, in the frame of Q (the polyhedron with more vertices; P, the other,
 // is moved into Q's frame): depth of P in Q along it, and the way P moves to come apart.
@@ -85,6 +136,21 @@ PolyhedronFeatures FeaturesOf(const btConvexPolyhedron& polyhedron) {
     plane->edges.push_back(i);
     plane->signs.push_back(plane->normal.dot(n) > 0 ? 1 : -1);
   }
+  features.vertex_columns = ColumnsOf(polyhedron.m_vertices.size(), [&](int i) { return polyhedron.m_vertices[i]; });
+  features.normal_columns = ColumnsOf(num_faces, [&](int f) { return features.face_normals[f]; });
+  features.padded_face_offsets = features.face_offsets;
+  features.padded_face_offsets.resize(features.normal_columns.x.size(), features.face_offsets.front());
+  std::vector<bool> paired(num_faces, false);
+  for (int f = 0; f < num_faces; ++f) {
+    if (paired[f]) continue;
+    int opposite = -1;
+    for (int g = f + 1; g < num_faces && opposite < 0; ++g) {
+      if (!paired[g] && features.face_normals[g] == -features.face_normals[f]) opposite = g;
+    }
+    paired[f] = true;
+    if (opposite >= 0) paired[opposite] = true;
+    features.opposite_faces.emplace_back(f, opposite);
+  }
   features.closed = !features.edges.empty();
   return features;
 }
@@ -98,7 +164,7 @@ std::optional<PenetrationAxis> FindPenetrationAxis(const PolyhedronFeatures& a, 
   const btTransform X_QP = X_WQ.inverseTimes(a_is_p ? X_WA : X_WB);
   const btMatrix3x3& R_QP = X_QP.getBasis();
   const btAlignedObjectArray<btVector3>& vertices_q = q.polyhedron->m_vertices;
-  const int num_p = p.polyhedron->m_vertices.size(), num_q = vertices_q.size();
+  const int num_p = p.polyhedron->m_vertices.size();
 
   // P's vertices in Q's frame.
   Scratch<btVector3, 32> scratch_p(static_cast<std::size_t>(num_p));
@@ -107,31 +173,54 @@ std::optional<PenetrationAxis> FindPenetrationAxis(const PolyhedronFeatures& a, 
 
   // Along P's outward face normal u, P reaches its face and Q from its lowest vertex: P is that
   // deep and comes apart moving along -u. Along Q's face normal n, P comes apart moving along n.
+  // Any negative depth separates the shapes; of the rest the least deep wins (below).
+  const std::size_t num_p_faces = p.face_normals.size(), num_q_faces = q.face_normals.size();
+  Scratch<btScalar, 256> scratch_q_depth(q.padded_face_offsets.size());
+  btScalar* depth_q = scratch_q_depth.data();
+  for (std::size_t f = 0; f < q.padded_face_offsets.size(); f += kLanes) {
+    const Lanes nx = Load(&q.normal_columns.x[f]), ny = Load(&q.normal_columns.y[f]), nz = Load(&q.normal_columns.z[f]);
+    Lanes lowest_p = Broadcast(BT_LARGE_FLOAT);
+    for (int i = 0; i < num_p; ++i) {
+      const Lanes d = nx * Broadcast(vertices_p[i].x()) + ny * Broadcast(vertices_p[i].y()) + nz * Broadcast(vertices_p[i].z());
+      lowest_p = lowest_p < d ? lowest_p : d;
+    }
+    const Lanes depth = Load(&q.padded_face_offsets[f]) - lowest_p;
+    for (int k = 0; k < kLanes; ++k) {
+      if (depth[k] < 0) return std::nullopt;
+      depth_q[f + k] = depth[k];
+    }
+  }
+  Scratch<btScalar, 32> scratch_p_depth(num_p_faces);
+  btScalar* depth_p = scratch_p_depth.data();
+  for (const auto& [f, opposite] : p.opposite_faces) {
+    const btVector3 u = R_QP * p.face_normals[f];
+    const auto [lowest_q, highest_q] = Extent(q.vertex_columns, u);
+    depth_p[f] = p.face_offsets[f] + u.dot(X_QP.getOrigin()) - lowest_q;
+    if (depth_p[f] < 0) return std::nullopt;
+    if (opposite < 0) continue;
+    // The opposite face's normal is exactly -u, and its lowest vertex of Q along it -highest_q.
+    depth_p[opposite] = p.face_offsets[opposite] + (R_QP * p.face_normals[opposite]).dot(X_QP.getOrigin()) + highest_q;
+    if (depth_p[opposite] < 0) return std::nullopt;
+  }
   Candidate face;
-  const auto p_faces = [&] {
-    for (std::size_t f = 0; f < p.face_normals.size(); ++f) {
-      const btVector3 u = R_QP * p.face_normals[f];
-      btScalar lowest_q = BT_LARGE_FLOAT;
-      for (int i = 0; i < num_q; ++i) lowest_q = btMin(lowest_q, u.dot(vertices_q[i]));
-      const btScalar depth = p.face_offsets[f] + u.dot(X_QP.getOrigin()) - lowest_q;
-      if (depth < 0) return false;
-      if (depth < face.depth) face = {depth, -u};
+  const auto take_p_faces = [&] {
+    for (std::size_t f = 0; f < num_p_faces; ++f) {
+      if (depth_p[f] < face.depth) face = {depth_p[f], -(R_QP * p.face_normals[f])};
     }
-    return true;
   };
-  const auto q_faces = [&] {
-    for (std::size_t f = 0; f < q.face_normals.size(); ++f) {
-      const btVector3& n = q.face_normals[f];
-      btScalar lowest_p = BT_LARGE_FLOAT;
-      for (int i = 0; i < num_p; ++i) lowest_p = btMin(lowest_p, n.dot(vertices_p[i]));
-      const btScalar depth = q.face_offsets[f] - lowest_p;
-      if (depth < 0) return false;
-      if (depth < face.depth) face = {depth, n};
+  const auto take_q_faces = [&] {
+    for (std::size_t f = 0; f < num_q_faces; ++f) {
+      if (depth_q[f] < face.depth) face = {depth_q[f], q.face_normals[f]};
     }
-    return true;
   };
   // A's faces first, as Bullet's SAT takes them, so that a tie between parallel faces goes the same way.
-  if (!(a_is_p ? p_faces() && q_faces() : q_faces() && p_faces())) return std::nullopt;
+  if (a_is_p) {
+    take_p_faces();
+    take_q_faces();
+  } else {
+    take_q_faces();
+    take_p_faces();
+  }
 
   // Edge pairs whose arcs cross on the Gauss map of P and of Q turned inside out (-Q): the axis u
   // across both edges, pointing out of P, meets P's support on P's edge and Q's on Q's. The arcs
@@ -139,18 +228,23 @@ std::optional<PenetrationAxis> FindPenetrationAxis(const PolyhedronFeatures& a, 
   // a0 and a1 on either side of c-d's, and the arcs share a hemisphere (Gregorius, "The Separating
   // Axis Test between Convex Polyhedra", GDC 2013). The first test is the same for all of P's arcs
   // in one plane (a box's four parallel edges), and passes only Q's edges on its silhouette there.
-  const std::size_t num_q_faces = q.face_normals.size(), num_q_edges = q.edges.size();
-  Scratch<btScalar, 256> scratch_side(num_q_faces);
+  const std::size_t num_q_edges = q.edges.size();
+  Scratch<btScalar, 256> scratch_side(q.padded_face_offsets.size());
   Scratch<int, 384> scratch_silhouette(num_q_edges);
   btScalar* side_q = scratch_side.data();
   int* silhouette = scratch_silhouette.data();
   Candidate edge;
   for (const PolyhedronFeatures::ArcPlane& plane : p.arc_planes) {
     const btVector3 plane_normal = R_QP * plane.normal;
-    for (std::size_t f = 0; f < num_q_faces; ++f) side_q[f] = q.face_normals[f].dot(plane_normal);
+    const Lanes px = Broadcast(plane_normal.x()), py = Broadcast(plane_normal.y()), pz = Broadcast(plane_normal.z());
+    for (std::size_t f = 0; f < q.padded_face_offsets.size(); f += kLanes) {
+      const Lanes side = Dots(q.normal_columns, f, px, py, pz);
+      std::memcpy(&side_q[f], &side, sizeof side);
+    }
     int num_silhouette = 0;
-    for (std::size_t j = 0; j < num_q_edges; ++j) {
-      if (side_q[q.edges[j].face0] * side_q[q.edges[j].face1] < 0) silhouette[num_silhouette++] = static_cast<int>(j);
+    for (std::size_t j = 0; j < num_q_edges; ++j) {  // without a branch: about one edge in ten is on it
+      silhouette[num_silhouette] = static_cast<int>(j);
+      num_silhouette += side_q[q.edges[j].face0] * side_q[q.edges[j].face1] < 0;
     }
     for (std::size_t k = 0; k < plane.edges.size(); ++k) {
       const int i = plane.edges[k];

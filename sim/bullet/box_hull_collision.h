@@ -8,6 +8,7 @@
 // of the Minkowski difference (their arcs cross on the Gauss map). Its axis then goes to Bullet's
 // contact clipping, as in Bullet's convex-convex algorithm, so the contact points are Bullet's.
 #include <optional>
+#include <utility>
 #include <unordered_map>
 #include <vector>
 
@@ -38,6 +39,17 @@ struct PolyhedronFeatures {
     std::vector<btScalar> signs;
   };
   std::vector<ArcPlane> arc_planes;
+  // The projections on an axis run over every vertex or face normal, so those are also kept as
+  // columns of x, y and z, padded with copies of the first to a multiple of kColumnLanes.
+  static constexpr int kColumnLanes = 4;
+  struct Columns {
+    std::vector<btScalar> x, y, z;
+  };
+  Columns vertex_columns, normal_columns;
+  std::vector<btScalar> padded_face_offsets;
+  // The faces, each once, in pairs with the face whose normal is exactly its negative (-1 where
+  // there is none): one pass over the other shape's vertices gives both their depths.
+  std::vector<std::pair<int, int>> opposite_faces;
   // Every face edge has its twin in another face and the polyhedron is not flat; if not, Bullet's
   // SAT decides.
   bool closed = false;

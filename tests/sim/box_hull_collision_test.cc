@@ -67,6 +67,15 @@ TEST(PolyhedronFeatures, AreClosedForABoxAndAHull) {
   EXPECT_TRUE(f.closed);
   EXPECT_EQ(f.face_normals.size(), 6u);
   EXPECT_EQ(f.edges.size(), 12u);
+  // A box's faces come in three pairs of exactly opposite normals, each pair measured in one pass.
+  ASSERT_EQ(f.opposite_faces.size(), 3u);
+  for (const auto& [face, opposite] : f.opposite_faces) {
+    ASSERT_GE(opposite, 0);
+    EXPECT_EQ(f.face_normals[opposite], -f.face_normals[face]);
+  }
+  EXPECT_EQ(f.vertex_columns.x.size(), 8u);
+  EXPECT_EQ(f.normal_columns.x.size(), 8u);  // 6 padded to a multiple of 4
+  EXPECT_EQ(f.normal_columns.z[6], f.face_normals[0].z());
   std::mt19937_64 rng(3);
   const auto hull = RandomHull(rng, 60, btVector3(0.02f, 0.015f, 0.01f));
   const btConvexPolyhedron& p = *hull->getConvexPolyhedron();
