@@ -88,7 +88,15 @@ std::unique_ptr<TossStrategy> TossStrategy::FromParams(const nlohmann::ordered_j
 
 std::optional<std::string> TossStrategy::Plan(const TrialContext& context) {
   const Task& task = *context.task;
-  com_O_ = VolumeCentroid(Transformed(LoadMesh(task.mesh_path()), task.object.X_MO.inverse()));
+  const TriangleMesh mesh_O = Transformed(LoadMesh(task.mesh_path()), task.object.X_MO.inverse());
+  com_O_ = VolumeCentroid(mesh_O);
+  object_boxes_O_ = ObjectBoxes(mesh_O, 8);
+  obstacles_W_ = internal::FixtureBoxes(context.world->fixtures());
+  for (int k = 1; k < context.world->hand_count(); ++k) {
+    for (const Box& b : internal::HandBoxes(context.world->gripper(k), context.world->finger_width_m(k))) {
+      obstacles_W_.push_back({context.world->hand_pose(k) * b.X_FB, b.size_m});
+    }
+  }
   X_WH_start_ = context.world->hand_pose(0);
   stage_ = Stage::kThrow;
   stage_start_s_ = 0.0;
@@ -214,6 +222,11 @@ Pose TossStrategy::RegraspAt(double t) const {
   return regrasp_OH_.back();
 }
 
+bool TossStrategy::RunsInto(const sim::World& world, const Pose& X_WH, double width_m, const Pose& X_WO) const {
+  return LoadCollides(X_WH, internal::HandBoxes(world.gripper(0), width_m), obstacles_W_, 0.0) ||
+         LoadCollides(X_WO, object_boxes_O_, obstacles_W_, 0.0);
+}
+
 bool TossStrategy::Act(const TrialContext& context, double t_s) {
   sim::World& world = *context.world;
   const double grip = context.grip_force_n;
@@ -252,6 +265,7 @@ bool TossStrategy::Act(const TrialContext& context, double t_s) {
         release_t_s_ = t_s;
         regrasp_start_s_ = -1.0;
         if (regrasp_) regrasp_OH_.front() = X_HO_release_.inverse();
+        clear_at_release_ = !RunsInto(world, X_WH_release_, world.gripper(0).max_width_m, X_WO_release_);
         stage_ = Stage::kFlight;
         stage_start_s_ = t_s;
       }
@@ -279,7 +293,12 @@ bool TossStrategy::Act(const TrialContext& context, double t_s) {
       const double rate = dt > 0 ? (turned - last_turn_rad_) / dt : 0.0;
       last_turn_rad_ = turned;
       const bool reached = (turned + rate * params_.lead_s - target_turn_rad_) * (target_turn_rad_ < 0 ? -1.0 : 1.0) >= 0.0;
-      if (reached || flight > 2 * params_.flight_s) {
+      // Fallen below the release and about to carry the object into a fixture: catch it now,
+      // turned or not, rather than let it land.
+      const bool landing = clear_at_release_ && flight > params_.flight_s &&
+                           RunsInto(world, Pose(grasp_point(flight + kCatch_s), X_WH_release_.rotation()), world.gripper(0).max_width_m,
+                                    PredictedObject(flight + kCatch_s));
+      if (reached || landing || flight > 2 * params_.flight_s) {
         stage_ = Stage::kCatch;
         stage_start_s_ = t_s;
       }
@@ -295,6 +314,27 @@ bool TossStrategy::Act(const TrialContext& context, double t_s) {
         catch_rotation_W_ = X_WH.rotation();
         catch_velocity_W_ = regrasp_ ? Eigen::Vector3d(v_com)
                                      : Eigen::Vector3d((grasp_point(flight + 0.001) - X_WH.translation()) / 0.001);
+        // Braking over brake_s the hand runs on by v·brake_s/2; where that would carry the object
+        // into a fixture it was clear of, brake harder.
+        brake_actual_s_ = params_.brake_s;
+        const Pose X_HO_caught = X_WH.inverse() * X_WO;
+        const auto runs_into_braking = [&](double brake_s) {  // anywhere along the way to rest
+          for (int k = 1; k <= 8; ++k) {
+            const double s = brake_s * k / 8;
+            const Pose X_WH_braking(catch_position_W_ + catch_velocity_W_ * (s - s * s / (2 * brake_s)), catch_rotation_W_);
+            if (RunsInto(world, X_WH_braking, world.finger_width_m(0), X_WH_braking * X_HO_caught)) return true;
+          }
+          return false;
+        };
+        if (!RunsInto(world, X_WH, world.finger_width_m(0), X_WO)) {
+          // As hard as the arm can: its force limit on the hand and the object.
+          const fixtures::GripperModel& m = world.gripper(0);
+          const double hardest_m_s2 = m.wrist_max_force_n / (m.wrist_mass_kg + 2 * m.finger_mass_kg + context.task->object.mass_kg);
+          const double hardest_s = catch_velocity_W_.norm() / hardest_m_s2;
+          while (brake_actual_s_ > hardest_s && runs_into_braking(brake_actual_s_)) {
+            brake_actual_s_ = std::max(hardest_s, 0.8 * brake_actual_s_);
+          }
+        }
         stage_ = Stage::kBrake;
         stage_start_s_ = t_s;
       }
@@ -302,10 +342,10 @@ bool TossStrategy::Act(const TrialContext& context, double t_s) {
     }
     case Stage::kBrake: {
       // The velocity falls linearly to zero over brake_s.
-      const double s = std::min(in_stage, params_.brake_s);
-      const Eigen::Vector3d p = catch_position_W_ + catch_velocity_W_ * (s - s * s / (2 * params_.brake_s));
+      const double s = std::min(in_stage, brake_actual_s_);
+      const Eigen::Vector3d p = catch_position_W_ + catch_velocity_W_ * (s - s * s / (2 * brake_actual_s_));
       command(Pose(p, catch_rotation_W_), grip);
-      if (in_stage >= params_.brake_s + 0.3) stage_ = Stage::kDone;
+      if (in_stage >= brake_actual_s_ + 0.3) stage_ = Stage::kDone;
       return true;
     }
     case Stage::kDone:

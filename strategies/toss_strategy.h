@@ -9,7 +9,10 @@
 // approach axis until the open hand clears the object, goes round it on a path OMPL plans among
 // the object's boxes, and comes in along the new approach axis to the desired grasp, where it
 // closes. The throw is as fast as that takes.
-// Both then brake to rest for the final hold.
+// Both then brake to rest for the final hold. Neither lets the object or the hand run into a
+// fixture (or another hand) they were clear of at the release: a spin that has fallen below the
+// release and would carry the object into one is caught there, turned or not, and a brake that
+// would run into one is made shorter, down to what the arm's force limit allows.
 #include <optional>
 #include <string>
 #include <vector>
@@ -17,6 +20,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/pose.h"
+#include "strategies/internal/motion.h"
 #include "strategies/strategy.h"
 
 namespace ihm::strategies {
@@ -27,7 +31,7 @@ class TossStrategy final : public Strategy {
     double flight_s = 0.25;   // the planned time in the air
     double throw_s = 0.2;     // accelerating to the release speed and spin
     double lead_s = 0.02;     // closing starts this long before the turn is reached
-    double brake_s = 0.4;     // from the catch to rest
+    double brake_s = 0.4;     // from the catch to rest (shorter where that would run into a fixture)
     // Regrasps in flight:
     bool regrasp = true;                   // false: only turns about the grasp axis are tossed
     double accel_m_s2 = 8.0;               // of the hand relative to the object
@@ -54,6 +58,8 @@ class TossStrategy final : public Strategy {
   Pose PredictedObject(double t) const;
   // The regrasp path's hand pose in the object frame, t seconds after it starts.
   Pose RegraspAt(double t) const;
+  // Whether the hand at X_WH (fingers at width_m) or the object at X_WO overlaps obstacles_W_.
+  bool RunsInto(const sim::World& world, const Pose& X_WH, double width_m, const Pose& X_WO) const;
 
   Params params_;
   bool regrasp_ = false;          // a regrasp in flight, not a spin about the grasp axis
@@ -81,6 +87,13 @@ class TossStrategy final : public Strategy {
   std::vector<double> regrasp_leg_end_s_;
   double open_width_m_ = 0.0;
   double regrasp_start_s_ = -1.0;
+  // Keeping clear of the fixtures (and other hands) below: the object as boxes in its frame, the
+  // obstacles, whether the open hand and the object were clear of them at the release, and the
+  // brake's duration (brake_s, or shorter where braking that long would run into them).
+  std::vector<Box> object_boxes_O_;
+  std::vector<Box> obstacles_W_;
+  bool clear_at_release_ = false;
+  double brake_actual_s_ = 0.0;
 };
 
 }  // namespace ihm::strategies

@@ -19,12 +19,13 @@ namespace fs = std::filesystem;
 const fs::path kRoot = IHM_SOURCE_ROOT;
 const fs::path kSuite = kRoot / "scenes" / "tasks" / "primitives";
 
-TrialRecord RunToss(const Task& task, const fs::path& log, const nlohmann::ordered_json& params = {}) {
+TrialRecord RunToss(const Task& task, const fs::path& log, const nlohmann::ordered_json& params = {},
+                    const std::string& scene = "open_air.json") {
   auto strategy = TossStrategy::FromParams(params, "test");
   TrialOptions options;
   options.log_file = log;
   MeshCache meshes;
-  return RunTrial(task, ReadScene(kRoot / "scenes" / "open_air.json"), *strategy, {}, sim::MakeBulletWorld, options, meshes);
+  return RunTrial(task, ReadScene(kRoot / "scenes" / scene), *strategy, {}, sim::MakeBulletWorld, options, meshes);
 }
 
 // The rules see a toss of at least `min_flight_s`, allowed, and nothing else; in its flight the
@@ -65,6 +66,34 @@ TEST(TossStrategy, TurnsTheGelatinBoxAQuarterTurnInFlightAndCatchesIt) {
   EXPECT_LT((r.reached->X_OH->translation() - task.desired.X_OH->translation()).norm(), 0.005);
 
   ExpectOneCleanFlight(log, 0.1);
+}
+
+// Beside the table edge, a screwdriver that has not turned its 60° by the time it falls back
+// past the release: followed further down, it landed on the floor and was pressed into it for
+// the final hold. It is caught before it lands, braked clear of the table, and from the release
+// on it touches nothing but the hand (a task from `ihmbench tasks generate --seed 7`).
+TEST(TossStrategy, ASpinBesideATableIsCaughtAndBrakedClearOfIt) {
+  const fs::path log = fs::temp_directory_path() / "ihm_toss_table.jsonl";
+  const Task task = ReadTask(kRoot / "tests" / "data" / "tasks" / "043_phillips_screwdriver-pivot-60.json");
+  const TrialRecord r = RunToss(task, log, {}, "table_edge.json");
+  ASSERT_TRUE(r.outcome == std::nullopt || *r.outcome == Outcome::kSuccess) << r.cause;
+  const rules::Verdict verdict = rules::CheckLog(log);
+  EXPECT_TRUE(verdict.violations.empty()) << verdict.violations.front().sentence;
+  double released_s = -1.0;
+  for (const auto& a : verdict.allowed) {
+    if (a.what == "toss") released_s = a.t_start_s;
+  }
+  ASSERT_GT(released_s, 0.0);
+  LogReader reader(log);
+  LogStep step;
+  while (reader.Next(&step)) {
+    if (step.t_s < released_s) continue;
+    for (const LogContact& c : step.contacts) {
+      const bool hand = c.a.rfind("hand0/", 0) == 0 || c.b.rfind("hand0/", 0) == 0;
+      EXPECT_TRUE(hand || c.normal_force_n <= rules::RuleConfig{}.contact_force_n)
+          << c.a << " on " << c.b << " at t = " << step.t_s << " s";
+    }
+  }
 }
 
 // Half a turn about the approach axis: the pads change sides. The hand backs off the box in
