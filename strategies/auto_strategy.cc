@@ -1,7 +1,6 @@
 #include "strategies/auto_strategy.h"
 
 #include <algorithm>
-#include <cmath>
 
 #include "strategies/dmg_strategy.h"
 #include "strategies/internal/motion.h"
@@ -22,12 +21,12 @@ AutoStrategy::AutoStrategy() {
 std::optional<std::string> AutoStrategy::Plan(const TrialContext& context) {
   std::vector<Strategy*> order;
   for (auto& candidate : candidates_) order.push_back(candidate.get());
-  // A turn about the grasp axis beyond a swing of pivot's goes to toss's spin first: the object
-  // turns about the pads' patch, off the axis, so gravity pivoting misses a quarter turn by 1.5 cm
-  // where toss's spin lands within 0.2 cm (docs/strategies.md).
+  // A turn about the grasp axis goes to toss's spin first: gravity pivoting turns the object
+  // about the pads' loaded patch, off the axis, misses a quarter turn by 1.5 cm, and lets light,
+  // long objects (the fork, the toy airplane) fall at 60°, where toss's spin lands every turn
+  // of the demo within 0.3 cm (docs/strategies.md). Pivot stays for what toss will not throw.
   std::string not_a_turn;
-  const std::optional<double> turn = internal::TurnAboutGraspAxis(*context.task, &not_a_turn);
-  if (turn && std::abs(*turn) > kPivotFirstUpTo_deg * M_PI / 180.0 + 1e-9) {
+  if (internal::TurnAboutGraspAxis(*context.task, &not_a_turn)) {
     std::stable_partition(order.begin(), order.end(), [](const Strategy* s) { return s->name() == "toss"; });
   }
   std::string reasons;

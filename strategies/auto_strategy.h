@@ -6,8 +6,8 @@
 // choice depends on the task and scene only, so it is the same in every trial of a task in a
 // scene; the record names the strategy "auto" and its strategy_report the one chosen. The order
 // is pivot, push, bimanual, toss, dmg (the gentler and simpler first, one move before a
-// sequence), except for a turn about the grasp axis of more than kPivotFirstUpTo_deg: toss,
-// pivot, push, bimanual, dmg, as gravity pivoting misses quarter turns and toss's spin does not.
+// sequence), except for a turn about the grasp axis: toss, pivot, push, bimanual, dmg, as
+// toss's spin lands turns that gravity pivoting misses or drops (docs/strategies.md).
 #include <memory>
 #include <string>
 #include <vector>
@@ -18,8 +18,6 @@ namespace ihm::strategies {
 
 class AutoStrategy final : public Strategy {
  public:
-  // pivot's max_swing_deg: a larger turn takes pivot two swings, and misses by centimetres.
-  static constexpr double kPivotFirstUpTo_deg = 60.0;
   AutoStrategy();
   std::string name() const override { return "auto"; }
   std::optional<std::string> Plan(const TrialContext& context) override;

@@ -115,6 +115,17 @@ std::optional<std::string> TossStrategy::Plan(const TrialContext& context) {
   throw_velocity_W_ = -kGravity_W * params_.flight_s / 2;
   spin_axis_W_ = X_WH_start_.rotation() * Eigen::Vector3d::UnitZ();
   spin_rad_s_ = target_turn_rad_ / params_.flight_s;
+  // Room above: the open hand and the object at the top of the flight, clear of whatever they
+  // were clear of before the throw (a ledge over the hand, say).
+  const sim::World& world = *context.world;
+  const Eigen::Vector3d rise_W = throw_velocity_W_ * params_.flight_s / 4;  // up to the apex: g·T²/8
+  const Pose X_WO = world.object_pose();
+  const double open_m = world.gripper(0).max_width_m;
+  if (!RunsInto(world, X_WH_start_, open_m, X_WO) &&
+      RunsInto(world, Pose(X_WH_start_.translation() + rise_W, X_WH_start_.rotation()), open_m,
+               Pose(X_WO.translation() + rise_W, X_WO.rotation()))) {
+    return "no room above to throw: the object would rise " + std::to_string(rise_W.norm() * 100) + " cm into a fixture";
+  }
   return std::nullopt;
 }
 

@@ -13,20 +13,26 @@ namespace {
 namespace fs = std::filesystem;
 const fs::path kRoot = IHM_SOURCE_ROOT;
 
-// `task` relative to scenes/tasks.
-TrialRecord RunAuto(AutoStrategy& strategy, const std::string& task, const std::string& scene) {
+TrialRecord RunAuto(AutoStrategy& strategy, const Task& task, const std::string& scene) {
   TrialOptions options;
   options.log_file = fs::temp_directory_path() / "ihm_auto.jsonl";
   options.initial_hold_s = 0.5;  // the choice is made after the initial hold; the rest is not under test
   options.final_hold_s = 0.5;
   MeshCache meshes;
-  return RunTrial(ReadTask(kRoot / "scenes" / "tasks" / task), ReadScene(kRoot / "scenes" / scene),
-                  strategy, {}, sim::MakeBulletWorld, options, meshes);
+  return RunTrial(task, ReadScene(kRoot / "scenes" / scene), strategy, {}, sim::MakeBulletWorld, options, meshes);
+}
+
+// `task` relative to scenes/tasks.
+TrialRecord RunAuto(AutoStrategy& strategy, const std::string& task, const std::string& scene) {
+  return RunAuto(strategy, ReadTask(kRoot / "scenes" / "tasks" / task), scene);
 }
 
 TEST(AutoStrategy, PicksTheStrategyThatCanAttemptTheChange) {
+  // A turn of 5°: too small to toss, pivoted.
+  Task small = ReadTask(kRoot / "scenes" / "tasks" / "primitives" / "009_gelatin_box-pivot-30.json");
+  small.desired.X_OH = *small.initial.X_OH * Pose(Eigen::Vector3d::Zero(), Eigen::Quaterniond(Eigen::AngleAxisd(5 * M_PI / 180, Eigen::Vector3d::UnitZ())));
   AutoStrategy turn;
-  RunAuto(turn, "primitives/009_gelatin_box-pivot-30.json", "open_air.json");
+  RunAuto(turn, small, "open_air.json");
   ASSERT_NE(turn.chosen(), nullptr);
   EXPECT_EQ(turn.chosen()->name(), "pivot");
 
@@ -36,9 +42,9 @@ TEST(AutoStrategy, PicksTheStrategyThatCanAttemptTheChange) {
   EXPECT_EQ(slide.chosen()->name(), "push");
 }
 
-// A quarter turn about the grasp axis goes to toss's spin before pivot: gravity pivoting misses
-// it by over a centimetre; a 60° turn stays with pivot.
-TEST(AutoStrategy, SpinsAQuarterTurnInsteadOfPivotingIt) {
+// A turn about the grasp axis goes to toss's spin before pivot: gravity pivoting misses a
+// quarter turn by over a centimetre, and drops light, long objects at 60°.
+TEST(AutoStrategy, SpinsATurnInsteadOfPivotingIt) {
   AutoStrategy quarter;
   const TrialRecord r = RunAuto(quarter, "primitives/009_gelatin_box-pivot-90.json", "open_air.json");
   ASSERT_NE(quarter.chosen(), nullptr) << r.cause;
@@ -48,7 +54,7 @@ TEST(AutoStrategy, SpinsAQuarterTurnInsteadOfPivotingIt) {
   AutoStrategy sixty;
   RunAuto(sixty, "primitives/009_gelatin_box-pivot-60.json", "open_air.json");
   ASSERT_NE(sixty.chosen(), nullptr);
-  EXPECT_EQ(sixty.chosen()->name(), "pivot");
+  EXPECT_EQ(sixty.chosen()->name(), "toss");
 }
 
 // The paper's spatula task turns and slides the grasp: no pivot or push does both, and its regrasp

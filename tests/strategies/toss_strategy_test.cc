@@ -19,13 +19,17 @@ namespace fs = std::filesystem;
 const fs::path kRoot = IHM_SOURCE_ROOT;
 const fs::path kSuite = kRoot / "scenes" / "tasks" / "primitives";
 
-TrialRecord RunToss(const Task& task, const fs::path& log, const nlohmann::ordered_json& params = {},
-                    const std::string& scene = "open_air.json") {
+TrialRecord RunToss(const Task& task, const fs::path& log, const nlohmann::ordered_json& params, const Scene& scene) {
   auto strategy = TossStrategy::FromParams(params, "test");
   TrialOptions options;
   options.log_file = log;
   MeshCache meshes;
-  return RunTrial(task, ReadScene(kRoot / "scenes" / scene), *strategy, {}, sim::MakeBulletWorld, options, meshes);
+  return RunTrial(task, scene, *strategy, {}, sim::MakeBulletWorld, options, meshes);
+}
+
+TrialRecord RunToss(const Task& task, const fs::path& log, const nlohmann::ordered_json& params = {},
+                    const std::string& scene = "open_air.json") {
+  return RunToss(task, log, params, ReadScene(kRoot / "scenes" / scene));
 }
 
 // The rules see a toss of at least `min_flight_s`, allowed, and nothing else; in its flight the
@@ -111,6 +115,22 @@ TEST(TossStrategy, FlipsTheGelatinBoxByARegraspInFlight) {
   EXPECT_EQ(report["regrasp"], true);
   EXPECT_LE(report["flight_s"].get<double>(), 1.2);
   ExpectOneCleanFlight(log, 0.5);
+}
+
+// A ledge 6 cm over the object leaves no room for the spin's 7.7 cm rise: infeasible, where
+// auto then pivots instead.
+TEST(TossStrategy, ASpinNeedsRoomAbove) {
+  Scene scene = ReadScene(kRoot / "scenes" / "open_air.json");
+  FixtureSpec ledge;
+  ledge.name = "ledge";
+  ledge.type = "ledge";
+  ledge.size_m = Eigen::Vector3d(0.6, 0.6, 0.02);
+  ledge.X_WF = Pose::FromTranslation(scene.X_WO_setup.translation() + Eigen::Vector3d(0, 0, 0.06 + 0.01));
+  scene.fixtures.push_back(ledge);
+  const TrialRecord r = RunToss(ReadTask(kSuite / "009_gelatin_box-pivot-90.json"), fs::temp_directory_path() / "ihm_toss_ledge.jsonl", {}, scene);
+  ASSERT_TRUE(r.outcome);
+  EXPECT_EQ(*r.outcome, Outcome::kInfeasible) << r.cause;
+  EXPECT_NE(r.cause.find("no room above"), std::string::npos) << r.cause;
 }
 
 TEST(TossStrategy, SlidesAreNotTossedNorFlipsWithoutRegrasp) {
