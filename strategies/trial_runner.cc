@@ -46,6 +46,12 @@ std::string FormatMm(double m) {
   return text;
 }
 
+// The setup's grasp has settled when, over the last 50 ms, the object moved in the hand by at
+// most 0.1 mm and 0.1° (2 mm/s, 2°/s: a firm grasp's contact jitter stays well under it).
+constexpr double kSettleWindow_s = 0.05;
+constexpr double kSettledShift_m = 1e-4;
+constexpr double kSettledTurn_rad = 0.1 * M_PI / 180.0;
+
 // How much wider than the object the pads start at setup (m).
 constexpr double kSetupClearance_m = 0.004;
 // An object touching nothing this far from every hand has fallen away: in open air nothing
@@ -195,9 +201,20 @@ TrialRecord RunTrial(const Task& task, const Scene& scene, Strategy& strategy, c
     }
   };
 
-  // 1. Setup: close the hand on the object placed at H_i, and let the grasp settle.
+  // 1. Setup: close the hand on the object placed at H_i, and let the grasp settle: settle_s, and
+  // on while the object still moves in the hand faster than kSettled (a high force's pads jolt
+  // it into a turn that lasts longer), at most max_settle_s. Ĥ_i is where it came to rest.
   world->Command(0, {spec.hands[0].X_WH, grip});
-  run(Phase::kSetup, steps_of(options.settle_s), {});
+  const double settle_window_s = std::min(kSettleWindow_s, options.settle_s);
+  run(Phase::kSetup, steps_of(options.settle_s - settle_window_s), {});
+  for (double settled_s = options.settle_s;; settled_s += settle_window_s) {
+    const Pose X_OH_before = world->object_pose().inverse() * world->hand_pose(0);
+    run(Phase::kSetup, steps_of(settle_window_s), {});
+    const Pose X_OH_after = world->object_pose().inverse() * world->hand_pose(0);
+    const bool at_rest = (X_OH_after.translation() - X_OH_before.translation()).norm() <= kSettledShift_m &&
+                         X_OH_after.rotation().angularDistance(X_OH_before.rotation()) <= kSettledTurn_rad;
+    if (at_rest || settled_s >= options.max_settle_s || world->divergence()) break;
+  }
   const Pose X_OH_setup = world->object_pose().inverse() * world->hand_pose(0);
   record.setup.X_OH = X_OH_setup;
   // A pose whose pads do not both press on the object is no grasp: the person setting up the

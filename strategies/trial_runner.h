@@ -28,6 +28,7 @@ struct TrialOptions {
   double setup_noise_position_m = 0.0;
   double setup_noise_orientation_rad = 0.0;
   double settle_s = 0.3;        // closing the grip at setup
+  double max_settle_s = 1.5;    // and on until the object rests in the hand, at most this long
   // The protocol's holds are 5 s; shorter ones exist to stress-test the rule checker.
   double initial_hold_s = 5.0;
   double final_hold_s = 5.0;

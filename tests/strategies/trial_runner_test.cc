@@ -66,6 +66,31 @@ TEST(TrialRunner, HoldingACentredPinchIsCleanAndRecordsTheGrasp) {
   EXPECT_EQ(reader.header().FindBody("hand0/finger_left")->hand, 0);
 }
 
+// The Robotiq's 235 N pads jolt this tuna can grasp into a turn that lasts past the first
+// 0.3 s: setup goes on until the can rests in the hand, so the initial hold does not slip (it
+// slipped 2.2 mm and 1.85°, R-hold, when setup stopped at 0.3 s).
+TEST(TrialRunner, SetupWaitsForTheGraspToSettle) {
+  const fs::path log = fs::temp_directory_path() / "ihm_runner_settle.jsonl";
+  const Task task = ReadTask(kRoot / "tests" / "data" / "tasks" / "007_tuna_fish_can-pivot-30-robotiq.json");
+  Scene scene = ReadScene(kRoot / "scenes" / "open_air.json");
+  scene.grippers[0].preset = "robotiq_2f85";
+  auto hold = MakeStrategy("hold", {}, "test");
+  TrialOptions options;
+  options.log_file = log;
+  MeshCache meshes;
+  const TrialRecord r = RunTrial(task, scene, *hold, {}, sim::MakeBulletWorld, options, meshes);
+  const rules::Verdict v = rules::CheckLog(log);
+  EXPECT_EQ(v.outcome(), "success") << (v.violations.empty() ? "" : v.violations[0].sentence);
+  double setup_end_s = 0.0;
+  LogReader reader(log);
+  LogStep step;
+  while (reader.Next(&step)) {
+    if (step.phase == Phase::kSetup) setup_end_s = step.t_s;
+  }
+  EXPECT_GT(setup_end_s, 0.35);  // longer than settle_s
+  EXPECT_LE(setup_end_s, options.max_settle_s);
+}
+
 TEST(TrialRunner, SameInputsGiveAByteIdenticalLog) {
   const fs::path a = fs::temp_directory_path() / "ihm_runner_a.jsonl", b = fs::temp_directory_path() / "ihm_runner_b.jsonl";
   auto s1 = MakeStrategy("hold", {}, "test"), s2 = MakeStrategy("hold", {}, "test");
