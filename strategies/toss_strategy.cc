@@ -20,6 +20,11 @@ const Eigen::Vector3d kGravity_W(0, 0, -9.81);
 constexpr double kOpenBudget_s = 0.08;   // planned for the pads to open before the hand backs off
 constexpr double kCloseBudget_s = 0.06;  // planned for the pads to close at the new grasp
 constexpr double kCatch_s = 0.05;        // the hand stays on the flight while the pads close
+// The pads close on the flying object with at most this force, and grip fully once the hand
+// brakes. The Franka's 70 N catches hold; the Robotiq's 235 N drives its pads across the open
+// stroke into the object at several m/s, and Bullet's contact throws it (its kinetic energy
+// jumps by over 1 J in a step: a divergence).
+constexpr double kCatchGrip_n = 80.0;
 
 // The object as boxes in its frame O: slabs of its vertices across its longest extent, so a long
 // or curved object (spatula, banana) is not one box that the open hand could never clear.
@@ -319,7 +324,7 @@ bool TossStrategy::Act(const TrialContext& context, double t_s) {
       // Still along the flight while the pads close, then brake from there.
       const double flight = t_s - release_t_s_;
       const Pose X_WH = regrasp_ ? X_WO * regrasp_OH_.back() : Pose(grasp_point(flight), X_WH_release_.rotation());
-      command(X_WH, grip);
+      command(X_WH, std::min(grip, kCatchGrip_n));
       if (in_stage >= kCatch_s) {
         catch_position_W_ = X_WH.translation();
         catch_rotation_W_ = X_WH.rotation();

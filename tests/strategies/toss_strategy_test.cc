@@ -117,6 +117,21 @@ TEST(TossStrategy, FlipsTheGelatinBoxByARegraspInFlight) {
   ExpectOneCleanFlight(log, 0.5);
 }
 
+// The Robotiq's 235 N would drive its open pads into the flying can at several m/s (Bullet then
+// threw the can: a divergence). The catch closes with at most 80 N and grips fully once caught.
+TEST(TossStrategy, TheRobotiqCatchesWithoutSlammingItsPads) {
+  Scene scene = ReadScene(kRoot / "scenes" / "open_air.json");
+  scene.grippers[0].preset = "robotiq_2f85";
+  const Task task = ReadTask(kRoot / "tests" / "data" / "tasks" / "007_tuna_fish_can-pivot-30-robotiq.json");
+  const fs::path log = fs::temp_directory_path() / "ihm_toss_robotiq.jsonl";
+  const TrialRecord r = RunToss(task, log, {}, scene);
+  ASSERT_TRUE(r.outcome == std::nullopt || *r.outcome == Outcome::kSuccess) << r.cause;
+  ASSERT_TRUE(r.reached);
+  const double turned_deg = PivotStrategy::TurnAboutZ(task.initial.X_OH->inverse(), r.reached->X_OH->inverse()) * 180 / M_PI;
+  EXPECT_NEAR(turned_deg, -30.0, 5.0);
+  ExpectOneCleanFlight(log, 0.1);
+}
+
 // A ledge 6 cm over the object leaves no room for the spin's 7.7 cm rise: infeasible, where
 // auto then pivots instead.
 TEST(TossStrategy, ASpinNeedsRoomAbove) {
