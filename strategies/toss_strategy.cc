@@ -120,16 +120,36 @@ std::optional<std::string> TossStrategy::Plan(const TrialContext& context) {
   throw_velocity_W_ = -kGravity_W * params_.flight_s / 2;
   spin_axis_W_ = X_WH_start_.rotation() * Eigen::Vector3d::UnitZ();
   spin_rad_s_ = target_turn_rad_ / params_.flight_s;
-  // Room above: the open hand and the object at the top of the flight, clear of whatever they
-  // were clear of before the throw (a ledge over the hand, say).
+  // Room for the flight: the open hand and the object at eight moments of the flight as planned
+  // (released where the throw ends, up and turned by half its speed and spin times throw_s; the
+  // object's centre of mass then flies off at the throw's speed plus the spin's pull round the
+  // grasp axis; the hand on its grasp point), clear of whatever they were clear of before the
+  // throw: a ledge over the hand, a wall the spinning object would drift or swing into.
   const sim::World& world = *context.world;
-  const Eigen::Vector3d rise_W = throw_velocity_W_ * params_.flight_s / 4;  // up to the apex: g·T²/8
   const Pose X_WO = world.object_pose();
   const double open_m = world.gripper(0).max_width_m;
-  if (!RunsInto(world, X_WH_start_, open_m, X_WO) &&
-      RunsInto(world, Pose(X_WH_start_.translation() + rise_W, X_WH_start_.rotation()), open_m,
-               Pose(X_WO.translation() + rise_W, X_WO.rotation()))) {
-    return "no room above to throw: the object would rise " + std::to_string(rise_W.norm() * 100) + " cm into a fixture";
+  if (!RunsInto(world, X_WH_start_, open_m, X_WO)) {
+    const Eigen::Quaterniond turned_at_release(Eigen::AngleAxisd(spin_rad_s_ * throw_s_ / 2, spin_axis_W_));
+    X_WH_release_ = Pose(X_WH_start_.translation() + throw_velocity_W_ * throw_s_ / 2, turned_at_release * X_WH_start_.rotation());
+    X_HO_release_ = X_WH_start_.inverse() * X_WO;
+    X_WO_release_ = X_WH_release_ * X_HO_release_;
+    omega_W_ = spin_axis_W_ * spin_rad_s_;
+    v_com_W_ = throw_velocity_W_ + omega_W_.cross(X_WO_release_ * com_O_ - X_WH_release_.translation());
+    for (int k = 1; k <= 8; ++k) {  // the throw, the object gripped
+      const double s = throw_s_ * k / 8, ramp = s * s / (2 * throw_s_);
+      const Pose X_WH_throwing(X_WH_start_.translation() + throw_velocity_W_ * ramp,
+                               Eigen::Quaterniond(Eigen::AngleAxisd(spin_rad_s_ * ramp, spin_axis_W_)) * X_WH_start_.rotation());
+      if (RunsInto(world, X_WH_throwing, world.finger_width_m(0), X_WH_throwing * X_HO_release_)) {
+        return "no room to toss: the throw would carry the object or the hand into a fixture";
+      }
+    }
+    for (int k = 1; k <= 8; ++k) {  // the flight
+      const Pose X_WO_flying = PredictedObject(params_.flight_s * k / 8);
+      const Pose X_WH_following(X_WO_flying * X_HO_release_.inverse().translation(), X_WH_release_.rotation());
+      if (RunsInto(world, X_WH_following, open_m, X_WO_flying)) {
+        return "no room to toss: " + std::to_string(k * 100 / 8) + " % into its flight the object or the open hand would meet a fixture";
+      }
+    }
   }
   return std::nullopt;
 }

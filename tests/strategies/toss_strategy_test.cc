@@ -145,7 +145,7 @@ TEST(TossStrategy, ASpinNeedsRoomAbove) {
   const TrialRecord r = RunToss(ReadTask(kSuite / "009_gelatin_box-pivot-90.json"), fs::temp_directory_path() / "ihm_toss_ledge.jsonl", {}, scene);
   ASSERT_TRUE(r.outcome);
   EXPECT_EQ(*r.outcome, Outcome::kInfeasible) << r.cause;
-  EXPECT_NE(r.cause.find("no room above"), std::string::npos) << r.cause;
+  EXPECT_NE(r.cause.find("no room to toss"), std::string::npos) << r.cause;
 }
 
 TEST(TossStrategy, SlidesAreNotTossedNorFlipsWithoutRegrasp) {
