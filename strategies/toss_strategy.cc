@@ -263,6 +263,29 @@ bool TossStrategy::RunsInto(const sim::World& world, const Pose& X_WH, double wi
          LoadCollides(X_WO, object_boxes_O_, obstacles_W_, 0.0);
 }
 
+double TossStrategy::BrakeDuration(const sim::World& world, const Pose& X_WH_caught, const Pose& X_WO, double mass_kg) const {
+  // Braking over brake_s the hand runs on by v·brake_s/2; where that would carry the object into
+  // a fixture it was clear of at the catch, brake harder, as hard as the arm's force limit can
+  // brake the hand and the object.
+  double brake_s = params_.brake_s;
+  const double width_m = world.finger_width_m(0);
+  if (RunsInto(world, X_WH_caught, width_m, X_WO)) return brake_s;
+  const Pose X_HO_caught = X_WH_caught.inverse() * X_WO;
+  const auto runs_into_braking = [&](double duration_s) {  // anywhere along the way to rest
+    for (int k = 1; k <= 8; ++k) {
+      const double s = duration_s * k / 8;
+      const Pose X_WH(catch_position_W_ + catch_velocity_W_ * (s - s * s / (2 * duration_s)), catch_rotation_W_);
+      if (RunsInto(world, X_WH, width_m, X_WH * X_HO_caught)) return true;
+    }
+    return false;
+  };
+  const fixtures::GripperModel& m = world.gripper(0);
+  const double hardest_m_s2 = m.wrist_max_force_n / (m.wrist_mass_kg + 2 * m.finger_mass_kg + mass_kg);
+  const double hardest_s = catch_velocity_W_.norm() / hardest_m_s2;
+  while (brake_s > hardest_s && runs_into_braking(brake_s)) brake_s = std::max(hardest_s, 0.8 * brake_s);
+  return brake_s;
+}
+
 bool TossStrategy::Act(const TrialContext& context, double t_s) {
   sim::World& world = *context.world;
   const double grip = context.grip_force_n;
@@ -350,27 +373,7 @@ bool TossStrategy::Act(const TrialContext& context, double t_s) {
         catch_rotation_W_ = X_WH.rotation();
         catch_velocity_W_ = regrasp_ ? Eigen::Vector3d(v_com)
                                      : Eigen::Vector3d((grasp_point(flight + 0.001) - X_WH.translation()) / 0.001);
-        // Braking over brake_s the hand runs on by v·brake_s/2; where that would carry the object
-        // into a fixture it was clear of, brake harder.
-        brake_actual_s_ = params_.brake_s;
-        const Pose X_HO_caught = X_WH.inverse() * X_WO;
-        const auto runs_into_braking = [&](double brake_s) {  // anywhere along the way to rest
-          for (int k = 1; k <= 8; ++k) {
-            const double s = brake_s * k / 8;
-            const Pose X_WH_braking(catch_position_W_ + catch_velocity_W_ * (s - s * s / (2 * brake_s)), catch_rotation_W_);
-            if (RunsInto(world, X_WH_braking, world.finger_width_m(0), X_WH_braking * X_HO_caught)) return true;
-          }
-          return false;
-        };
-        if (!RunsInto(world, X_WH, world.finger_width_m(0), X_WO)) {
-          // As hard as the arm can: its force limit on the hand and the object.
-          const fixtures::GripperModel& m = world.gripper(0);
-          const double hardest_m_s2 = m.wrist_max_force_n / (m.wrist_mass_kg + 2 * m.finger_mass_kg + context.task->object.mass_kg);
-          const double hardest_s = catch_velocity_W_.norm() / hardest_m_s2;
-          while (brake_actual_s_ > hardest_s && runs_into_braking(brake_actual_s_)) {
-            brake_actual_s_ = std::max(hardest_s, 0.8 * brake_actual_s_);
-          }
-        }
+        brake_actual_s_ = BrakeDuration(world, X_WH, X_WO, context.task->object.mass_kg);
         stage_ = Stage::kBrake;
         stage_start_s_ = t_s;
       }

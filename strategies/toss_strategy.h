@@ -60,6 +60,9 @@ class TossStrategy final : public Strategy {
   Pose RegraspAt(double t) const;
   // Whether the hand at X_WH (fingers at width_m) or the object at X_WO overlaps obstacles_W_.
   bool RunsInto(const sim::World& world, const Pose& X_WH, double width_m, const Pose& X_WO) const;
+  // From the catch (the hand at X_WH_caught, the object at X_WO, catch_position_W_ and
+  // catch_velocity_W_ set) to rest: brake_s, or shorter where that would run into obstacles_W_.
+  double BrakeDuration(const sim::World& world, const Pose& X_WH_caught, const Pose& X_WO, double mass_kg) const;
 
   Params params_;
   bool regrasp_ = false;          // a regrasp in flight, not a spin about the grasp axis
