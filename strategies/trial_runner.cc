@@ -202,8 +202,9 @@ TrialRecord RunTrial(const Task& task, const Scene& scene, Strategy& strategy, c
   };
 
   // 1. Setup: close the hand on the object placed at H_i, and let the grasp settle: settle_s, and
-  // on while the object still moves in the hand faster than kSettled (a high force's pads jolt
-  // it into a turn that lasts longer), at most max_settle_s. Ĥ_i is where it came to rest.
+  // on while the object still moves in the hand by more than kSettledShift_m or kSettledTurn_rad
+  // in a window (a high force's pads jolt it into a turn that lasts longer), at most
+  // max_settle_s. Ĥ_i is where it came to rest.
   world->Command(0, {spec.hands[0].X_WH, grip});
   const double settle_window_s = std::min(kSettleWindow_s, options.settle_s);
   run(Phase::kSetup, steps_of(options.settle_s - settle_window_s), {});
