@@ -89,12 +89,7 @@ std::optional<std::string> PivotStrategy::Plan(const TrialContext& context) {
   std::vector<Box> swing_load_H = load_H;
   load_H.push_back({Pose::FromTranslation(object_H.center()), object_H.sizes()});
   swing_load_H.push_back(internal::SwingBox(mesh_H));
-  std::vector<Box> obstacles_W = internal::FixtureBoxes(world.fixtures());
-  for (int k = 1; k < world.hand_count(); ++k) {
-    for (const Box& b : internal::HandBoxes(world.gripper(k), world.finger_width_m(k))) {
-      obstacles_W.push_back({world.hand_pose(k) * b.X_FB, b.size_m});
-    }
-  }
+  const std::vector<Box> obstacles_W = internal::ObstacleBoxes(world);
   constexpr double kSwingClearance_m = 0.01;
   // Clear for every swing: between swings the hand turns about its grasp axis by about a swing.
   const auto swings_clear = [&](const Pose& X_WH) {

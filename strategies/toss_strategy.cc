@@ -96,12 +96,7 @@ std::optional<std::string> TossStrategy::Plan(const TrialContext& context) {
   const TriangleMesh mesh_O = Transformed(LoadMesh(task.mesh_path()), task.object.X_MO.inverse());
   com_O_ = VolumeCentroid(mesh_O);
   object_boxes_O_ = ObjectBoxes(mesh_O, 8);
-  obstacles_W_ = internal::FixtureBoxes(context.world->fixtures());
-  for (int k = 1; k < context.world->hand_count(); ++k) {
-    for (const Box& b : internal::HandBoxes(context.world->gripper(k), context.world->finger_width_m(k))) {
-      obstacles_W_.push_back({context.world->hand_pose(k) * b.X_FB, b.size_m});
-    }
-  }
+  obstacles_W_ = internal::ObstacleBoxes(*context.world);
   X_WH_start_ = context.world->hand_pose(0);
   stage_ = Stage::kThrow;
   stage_start_s_ = 0.0;

@@ -123,6 +123,14 @@ std::vector<Box> FixtureBoxes(const std::vector<FixtureSpec>& fixtures) {
   return boxes;
 }
 
+std::vector<Box> ObstacleBoxes(const sim::World& world) {
+  std::vector<Box> boxes = FixtureBoxes(world.fixtures());
+  for (int k = 1; k < world.hand_count(); ++k) {
+    for (const Box& b : HandBoxes(world.gripper(k), world.finger_width_m(k))) boxes.push_back({world.hand_pose(k) * b.X_FB, b.size_m});
+  }
+  return boxes;
+}
+
 double Smooth(double s) {
   s = std::clamp(s, 0.0, 1.0);
   return s * s * (3.0 - 2.0 * s);

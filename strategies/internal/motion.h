@@ -12,6 +12,7 @@
 #include "core/scene.h"
 #include "core/task.h"
 #include "fixtures/gripper_model.h"
+#include "sim/world.h"
 #include "strategies/motion_planner.h"
 
 namespace ihm::strategies::internal {
@@ -49,6 +50,9 @@ std::vector<Eigen::Vector3d> BoxCorners(const Box& box);
 
 // The scene's fixtures as boxes in the world frame (a cylinder as its bounding box).
 std::vector<Box> FixtureBoxes(const std::vector<FixtureSpec>& fixtures);
+
+// What hand 0 must keep clear of: the world's fixtures and its other hands where they are now.
+std::vector<Box> ObstacleBoxes(const sim::World& world);
 
 // A 0 → 1 ramp with zero speed at both ends (smoothstep), for s in [0, 1] and clamped outside.
 double Smooth(double s);
