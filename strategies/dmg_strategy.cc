@@ -254,9 +254,10 @@ bool DmgStrategy::Act(const TrialContext& context, double t_s) {
   if (!executor_) return false;
   const TrialContext move_context{&move_task_, context.world, context.X_WO_setup, context.grip_force_n};
   if (executor_->Act(move_context, t_s - move_start_s_)) return true;
-  if (move_ + 1 >= moves_.size()) return Finish(context, t_s);
-  if (auto why = StartMove(move_ + 1, context, t_s)) {
-    stopped_ = "move " + std::to_string(move_ + 2) + " (" + Describe(moves_[move_ + 1]) + "): " + *why;
+  const std::size_t next = move_ + 1;
+  if (next >= moves_.size()) return Finish(context, t_s);
+  if (auto why = StartMove(next, context, t_s)) {  // StartMove makes move_ the next one
+    stopped_ = "move " + std::to_string(next + 1) + " (" + Describe(moves_[next]) + "): " + *why;
     return Finish(context, t_s);
   }
   return true;

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "sim/bullet/bullet_world.h"
+#include "strategies/dmg_strategy.h"
 #include "strategies/trial_runner.h"
 
 namespace ihm::strategies {
@@ -92,6 +93,23 @@ TEST(AutoStrategy, SaysWhyNoneCanAttemptIt) {
     EXPECT_NE(r.cause.find(candidate), std::string::npos) << r.cause;
   }
   EXPECT_NE(r.cause.find("in flight"), std::string::npos) << r.cause;
+}
+
+// The fork's 4 cm slide plans a push and then a 3.9° turn, which neither pivot (the centre of
+// mass 3 mm off the axis) nor toss (under 10°) can make: the report names that second move.
+// (It named the move after it, past the plan's end, until 2026-12-17.)
+TEST(DmgStrategy, NamesTheMoveThatCouldNotStart) {
+  auto dmg = DmgStrategy::FromParams({}, "test");
+  TrialOptions options;
+  options.log_file = fs::temp_directory_path() / "ihm_dmg_stopped.jsonl";
+  MeshCache meshes;
+  const TrialRecord r = RunTrial(ReadTask(kRoot / "tests" / "data" / "tasks" / "030_fork-slide-0.04.json"),
+                                 ReadScene(kRoot / "scenes" / "table_edge.json"), *dmg, {}, sim::MakeBulletWorld, options, meshes);
+  ASSERT_TRUE(r.extra.contains("strategy_report")) << r.extra.dump();
+  const auto& report = r.extra["strategy_report"];
+  ASSERT_EQ(report["planned"].size(), 2u) << report.dump();
+  ASSERT_TRUE(report.contains("stopped")) << report.dump();
+  EXPECT_EQ(report["stopped"].get<std::string>().rfind("move 2 (rotate", 0), 0u) << report.dump();
 }
 
 }  // namespace
