@@ -136,6 +136,8 @@ PolyhedronFeatures FeaturesOf(const btConvexPolyhedron& polyhedron) {
     plane->edges.push_back(i);
     plane->signs.push_back(plane->normal.dot(n) > 0 ? 1 : -1);
   }
+  features.closed = !features.edges.empty();
+  if (!features.closed) return features;  // no faces to pad with: Bullet's SAT decides
   features.vertex_columns = ColumnsOf(polyhedron.m_vertices.size(), [&](int i) { return polyhedron.m_vertices[i]; });
   features.normal_columns = ColumnsOf(num_faces, [&](int f) { return features.face_normals[f]; });
   features.padded_face_offsets = features.face_offsets;
@@ -151,7 +153,6 @@ PolyhedronFeatures FeaturesOf(const btConvexPolyhedron& polyhedron) {
     if (opposite >= 0) paired[opposite] = true;
     features.opposite_faces.emplace_back(f, opposite);
   }
-  features.closed = !features.edges.empty();
   return features;
 }
 

@@ -86,6 +86,14 @@ TEST(PolyhedronFeatures, AreClosedForABoxAndAHull) {
   for (const auto& e : g.edges) EXPECT_NE(e.face0, e.face1);
 }
 
+// A polyhedron without faces (Bullet leaves one so for degenerate points) has no features: it
+// goes to Bullet's SAT, and building its (empty) columns must not read a face that is not there.
+TEST(PolyhedronFeatures, AreNotClosedWithoutFaces) {
+  btConvexPolyhedron empty;
+  empty.m_vertices.push_back(btVector3(0, 0, 0));
+  EXPECT_FALSE(FeaturesOf(empty).closed);
+}
+
 // A pad against hull pieces like the decomposition's (24 and 128 points), at random poses around
 // each other: the test finds apart what Bullet's SAT finds apart, and otherwise an axis as shallow
 // as Bullet's, but for pairs within a micrometre of touching.
