@@ -72,6 +72,36 @@ std::pair<btScalar, btScalar> Extent(const PolyhedronFeatures::Columns& columns,
   return extent;
 }
 
+bool AnyNegative(const Lanes& values) {
+  bool negative = false;
+  for (int k = 0; k < kLanes; ++k) negative |= values[k] < 0;
+  return negative;
+}
+
+// The depths of P in Q along Q's face normals f .. f + kLanes - 1 (P's vertices in Q's frame).
+Lanes DepthsOfQ(const PolyhedronFeatures& q, std::size_t f, const btVector3* vertices_p, int num_p) {
+  const Lanes nx = Load(&q.normal_columns.x[f]), ny = Load(&q.normal_columns.y[f]), nz = Load(&q.normal_columns.z[f]);
+  Lanes lowest_p = Broadcast(BT_LARGE_FLOAT);
+  for (int i = 0; i < num_p; ++i) {
+    const Lanes d = nx * Broadcast(vertices_p[i].x()) + ny * Broadcast(vertices_p[i].y()) + nz * Broadcast(vertices_p[i].z());
+    lowest_p = lowest_p < d ? lowest_p : d;
+  }
+  return Load(&q.padded_face_offsets[f]) - lowest_p;
+}
+
+// The depths of P in Q along P's face normals of opposite_faces[k]: the face's, and its opposite's
+// (BT_LARGE_FLOAT where it has none).
+std::pair<btScalar, btScalar> DepthsOfP(const PolyhedronFeatures& p, const PolyhedronFeatures& q, const btTransform& X_QP, std::size_t k) {
+  const auto [f, opposite] = p.opposite_faces[k];
+  const btMatrix3x3& R_QP = X_QP.getBasis();
+  const btVector3 u = R_QP * p.face_normals[f];
+  const auto [lowest_q, highest_q] = Extent(q.vertex_columns, u);
+  const btScalar depth = p.face_offsets[f] + u.dot(X_QP.getOrigin()) - lowest_q;
+  if (opposite < 0) return {depth, BT_LARGE_FLOAT};
+  // The opposite face's normal is exactly -u, and its lowest vertex of Q along it -highest_q.
+  return {depth, p.face_offsets[opposite] + (R_QP * p.face_normals[opposite]).dot(X_QP.getOrigin()) + highest_q};
+}
+
 template <typename Point>
 PolyhedronFeatures::Columns ColumnsOf(int count, const Point& point) {
   PolyhedronFeatures::Columns columns;
@@ -157,7 +187,7 @@ PolyhedronFeatures FeaturesOf(const btConvexPolyhedron& polyhedron) {
 }
 
 std::optional<PenetrationAxis> FindPenetrationAxis(const PolyhedronFeatures& a, const btTransform& X_WA, const PolyhedronFeatures& b,
-                                                   const btTransform& X_WB) {
+                                                   const btTransform& X_WB, SeparatingFaces* last) {
   const bool a_is_p = a.polyhedron->m_vertices.size() <= b.polyhedron->m_vertices.size();
   const PolyhedronFeatures& p = a_is_p ? a : b;
   const PolyhedronFeatures& q = a_is_p ? b : a;
@@ -175,33 +205,39 @@ std::optional<PenetrationAxis> FindPenetrationAxis(const PolyhedronFeatures& a, 
   // Along P's outward face normal u, P reaches its face and Q from its lowest vertex: P is that
   // deep and comes apart moving along -u. Along Q's face normal n, P comes apart moving along n.
   // Any negative depth separates the shapes; of the rest the least deep wins (below).
+  SeparatingFaces unused;
+  SeparatingFaces& separating = last != nullptr ? *last : unused;
+  if (separating.kind == SeparatingFaces::kBlockOfQ && separating.index < static_cast<int>(q.padded_face_offsets.size()) &&
+      AnyNegative(DepthsOfQ(q, static_cast<std::size_t>(separating.index), vertices_p, num_p))) {
+    return std::nullopt;
+  }
+  if (separating.kind == SeparatingFaces::kPairOfP && separating.index < static_cast<int>(p.opposite_faces.size())) {
+    const auto [depth, opposite_depth] = DepthsOfP(p, q, X_QP, static_cast<std::size_t>(separating.index));
+    if (depth < 0 || opposite_depth < 0) return std::nullopt;
+  }
+  separating.kind = SeparatingFaces::kNone;
   const std::size_t num_p_faces = p.face_normals.size(), num_q_faces = q.face_normals.size();
   Scratch<btScalar, 256> scratch_q_depth(q.padded_face_offsets.size());
   btScalar* depth_q = scratch_q_depth.data();
   for (std::size_t f = 0; f < q.padded_face_offsets.size(); f += kLanes) {
-    const Lanes nx = Load(&q.normal_columns.x[f]), ny = Load(&q.normal_columns.y[f]), nz = Load(&q.normal_columns.z[f]);
-    Lanes lowest_p = Broadcast(BT_LARGE_FLOAT);
-    for (int i = 0; i < num_p; ++i) {
-      const Lanes d = nx * Broadcast(vertices_p[i].x()) + ny * Broadcast(vertices_p[i].y()) + nz * Broadcast(vertices_p[i].z());
-      lowest_p = lowest_p < d ? lowest_p : d;
+    const Lanes depth = DepthsOfQ(q, f, vertices_p, num_p);
+    if (AnyNegative(depth)) {
+      separating = {SeparatingFaces::kBlockOfQ, static_cast<int>(f)};
+      return std::nullopt;
     }
-    const Lanes depth = Load(&q.padded_face_offsets[f]) - lowest_p;
-    for (int k = 0; k < kLanes; ++k) {
-      if (depth[k] < 0) return std::nullopt;
-      depth_q[f + k] = depth[k];
-    }
+    std::memcpy(&depth_q[f], &depth, sizeof depth);
   }
   Scratch<btScalar, 32> scratch_p_depth(num_p_faces);
   btScalar* depth_p = scratch_p_depth.data();
-  for (const auto& [f, opposite] : p.opposite_faces) {
-    const btVector3 u = R_QP * p.face_normals[f];
-    const auto [lowest_q, highest_q] = Extent(q.vertex_columns, u);
-    depth_p[f] = p.face_offsets[f] + u.dot(X_QP.getOrigin()) - lowest_q;
-    if (depth_p[f] < 0) return std::nullopt;
-    if (opposite < 0) continue;
-    // The opposite face's normal is exactly -u, and its lowest vertex of Q along it -highest_q.
-    depth_p[opposite] = p.face_offsets[opposite] + (R_QP * p.face_normals[opposite]).dot(X_QP.getOrigin()) + highest_q;
-    if (depth_p[opposite] < 0) return std::nullopt;
+  for (std::size_t k = 0; k < p.opposite_faces.size(); ++k) {
+    const auto [f, opposite] = p.opposite_faces[k];
+    const auto [depth, opposite_depth] = DepthsOfP(p, q, X_QP, k);
+    if (depth < 0 || opposite_depth < 0) {
+      separating = {SeparatingFaces::kPairOfP, static_cast<int>(k)};
+      return std::nullopt;
+    }
+    depth_p[f] = depth;
+    if (opposite >= 0) depth_p[opposite] = opposite_depth;
   }
   Candidate face;
   const auto take_p_faces = [&] {
@@ -345,7 +381,7 @@ class BoxHullCollisionAlgorithm final : public btActivatingCollisionAlgorithm {
  private:
   void Collide(const PolyhedronFeatures& a, const btTransform& X_WA, const PolyhedronFeatures& b, const btTransform& X_WB,
                btManifoldResult& result) {
-    const std::optional<PenetrationAxis> axis = FindPenetrationAxis(a, X_WA, b, X_WB);
+    const std::optional<PenetrationAxis> axis = FindPenetrationAxis(a, X_WA, b, X_WB, &separating_);
     if (!axis) return;  // apart: no new point, the manifold refreshed
     // Bullet's SAT adds the edge pair's own point when the lines are more than √ε apart (0.35 mm).
     if (axis->edge_pair && axis->depth_m * axis->depth_m > SIMD_EPSILON) {
@@ -371,6 +407,7 @@ class BoxHullCollisionAlgorithm final : public btActivatingCollisionAlgorithm {
   BoxHullCollisionCreateFunc* create_;
   const PolyhedronFeatures* a_ = nullptr;  // body0's, or null when Bullet decides
   const PolyhedronFeatures* b_ = nullptr;
+  SeparatingFaces separating_;  // the faces that last kept the pair apart
   btConvexConvexAlgorithm* bullet_ = nullptr;
 };
 

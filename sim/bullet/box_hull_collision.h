@@ -64,8 +64,18 @@ struct PenetrationAxis {
   bool edge_pair = false;
   btVector3 point_on_B_W;  // for an edge pair: the point of B's edge line nearest A's
 };
+// The face normals that last separated a pair, tried first: a pair apart one step (most pairs the
+// broadphase hands over) is most often apart along the same face the next. The faces are named in
+// the test's own terms, so a hint only ever repeats a projection the whole test would make.
+struct SeparatingFaces {
+  enum Kind : int { kNone, kBlockOfQ, kPairOfP };
+  Kind kind = kNone;
+  int index = 0;  // Q's faces kColumnLanes at a time from this one, or P's opposite_faces entry
+};
+
+// With `last`, the faces in it go first and it is updated; the answer is the same either way.
 std::optional<PenetrationAxis> FindPenetrationAxis(const PolyhedronFeatures& a, const btTransform& X_WA, const PolyhedronFeatures& b,
-                                                   const btTransform& X_WB);
+                                                   const btTransform& X_WB, SeparatingFaces* last = nullptr);
 
 // Register with dispatcher.registerCollisionCreateFunc for (BOX, CONVEX_HULL) and
 // (CONVEX_HULL, BOX); it must outlive the dispatcher's algorithms. It keeps each polyhedron's

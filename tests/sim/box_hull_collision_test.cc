@@ -146,6 +146,56 @@ TEST(FindPenetrationAxis, AgreesWithBulletsSat) {
   }
 }
 
+// A pad wandering around a hull piece in small steps, as it does near the object each step: with
+// the faces that last kept them apart tried first, the answer is exactly the one without them, and
+// most apart poses are settled by those faces alone.
+TEST(FindPenetrationAxis, AnswersTheSameWithTheLastSeparatingFaces) {
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> step(0.0, 1.0);
+  const auto box = Pad();
+  for (const int points : {24, 128}) {
+    const auto hull = RandomHull(rng, points, btVector3(0.015f, 0.01f, 0.004f));
+    const PolyhedronFeatures fb = FeaturesOf(*box->getConvexPolyhedron()), fh = FeaturesOf(*hull->getConvexPolyhedron());
+    for (const bool box_first : {true, false}) {
+      btQuaternion R_WBox = RandomRotation(rng);
+      const btVector3 away = btVector3(btScalar(step(rng)), btScalar(step(rng)), btScalar(step(rng))).normalized();
+      const btTransform X_WHull = btTransform::getIdentity();
+      SeparatingFaces last;
+      int apart = 0, settled_by_last = 0, touching = 0;
+      for (int k = 0; k < 20000; ++k) {
+        // In and out along one direction (0 to 40 mm from the hull's centre every 2,000 steps), with
+        // 50 µm of jitter and a turn of 0.3° a step.
+        const double reach_m = 0.02 * (1.0 - std::cos(2.0 * M_PI * k / 2000.0));
+        const btVector3 jitter(btScalar(step(rng)), btScalar(step(rng)), btScalar(step(rng)));
+        const btVector3 spin(btScalar(step(rng)), btScalar(step(rng)), btScalar(step(rng)));
+        R_WBox = btQuaternion(spin.normalized(), btScalar(0.005)) * R_WBox;
+        const btTransform X_WBox(R_WBox, away * btScalar(reach_m) + jitter * btScalar(5e-5));
+        const PolyhedronFeatures& a = box_first ? fb : fh;
+        const PolyhedronFeatures& b = box_first ? fh : fb;
+        const btTransform& X_WA = box_first ? X_WBox : X_WHull;
+        const btTransform& X_WB = box_first ? X_WHull : X_WBox;
+        const SeparatingFaces before = last;
+        const auto fresh = FindPenetrationAxis(a, X_WA, b, X_WB);
+        const auto hinted = FindPenetrationAxis(a, X_WA, b, X_WB, &last);
+        ASSERT_EQ(fresh.has_value(), hinted.has_value()) << "step " << k;
+        if (!fresh) {
+          ++apart;
+          settled_by_last += before.kind != SeparatingFaces::kNone && last.kind == before.kind && last.index == before.index;
+          continue;
+        }
+        ++touching;
+        EXPECT_EQ(last.kind, SeparatingFaces::kNone);
+        EXPECT_EQ(fresh->depth_m, hinted->depth_m);
+        EXPECT_EQ(fresh->normal_W, hinted->normal_W);
+        EXPECT_EQ(fresh->edge_pair, hinted->edge_pair);
+      }
+      EXPECT_GT(touching, 1000) << points << " points";  // the walk spans both outcomes
+      EXPECT_GT(apart, 1000) << points << " points";
+      EXPECT_GT(settled_by_last, apart / 2) << points << " points";
+    }
+  }
+}
+
 // Two cubes' edges crossing at right angles, 1 mm into each other: the axis is the edge pair's,
 // vertical, 1 mm deep, and B's nearest point is on its bottom edge.
 TEST(FindPenetrationAxis, FindsAnEdgeEdgeAxis) {
