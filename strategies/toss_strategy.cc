@@ -20,6 +20,9 @@ const Eigen::Vector3d kGravity_W(0, 0, -9.81);
 constexpr double kOpenBudget_s = 0.08;   // planned for the pads to open before the hand backs off
 constexpr double kCloseBudget_s = 0.06;  // planned for the pads to close at the new grasp
 constexpr double kCatch_s = 0.05;        // the hand stays on the flight while the pads close
+// A regrasp in flight is for a change of at least this much: anything smaller, the throw is not worth.
+constexpr double kMinRegraspTurn_deg = 20.0;
+constexpr double kMinRegraspMove_m = 0.005;
 // The pads close on the flying object with at most this force, and grip fully once the hand
 // brakes. The Franka's 70 N catches hold; the Robotiq's 235 N drives its pads across the open
 // stroke into the object at several m/s, and Bullet's contact throws it (its kinetic energy
@@ -43,6 +46,29 @@ std::vector<Box> ObjectBoxes(const TriangleMesh& mesh_O, int slabs) {
     if (!b.isEmpty()) out.push_back({Pose::FromTranslation(b.center()), b.sizes()});
   }
   return out;
+}
+
+// How far from the grasp axis the nearest part of the object lies that the fingers of a hand at
+// X_OH, closed to width_m, would strike as they open to the full stroke: a part behind a finger
+// (a wing beside the grasped fin) within the stroke beyond its outer face, and within its length
+// and width widened by kStrikeMargin_m (the collision pieces reach a little past the scan).
+// Nothing when the opening is clear.
+constexpr double kStrikeMargin_m = 0.002;
+std::optional<double> StruckByOpening(const TriangleMesh& mesh_O, const fixtures::GripperModel& gripper, const Pose& X_OH, double width_m) {
+  const double tip_x = gripper.pad_size_m.x() / 2 + kStrikeMargin_m;
+  const double root_x = gripper.pad_size_m.x() / 2 - gripper.finger_length_m - kStrikeMargin_m;
+  const double side_y = gripper.pad_size_m.y() / 2 + kStrikeMargin_m;
+  const double behind = width_m / 2 + gripper.pad_size_m.z();
+  const double reach = gripper.max_width_m / 2 + gripper.pad_size_m.z() + kStrikeMargin_m;
+  const Pose X_HO = X_OH.inverse();
+  std::optional<double> nearest;
+  for (const auto& v_O : mesh_O.vertices) {
+    const Eigen::Vector3d v = X_HO * v_O;
+    if (v.x() < root_x || v.x() > tip_x || std::abs(v.y()) > side_y) continue;
+    const double z = std::abs(v.z());
+    if (z > behind && z < reach && (!nearest || z < *nearest)) nearest = z;
+  }
+  return nearest;
 }
 
 // The hand backed off along its approach axis (−x) from X_OH until it can turn freely about
@@ -101,6 +127,13 @@ std::optional<std::string> TossStrategy::Plan(const TrialContext& context) {
   stage_ = Stage::kThrow;
   stage_start_s_ = 0.0;
   previous_t_s_ = -1.0;
+  // Both forms open the pads at the release: a part of the object in a finger's way out would be
+  // struck and kicked off its flight (a toy airplane's, into a wall beside it).
+  const Pose X_OH_now = context.world->object_pose().inverse() * X_WH_start_;
+  if (const std::optional<double> struck = StruckByOpening(mesh_O, context.world->gripper(0), X_OH_now, context.world->finger_width_m(0))) {
+    return "opening the hand at the release would strike the object " + std::to_string(*struck * 1000) +
+           " mm from the grasp axis, behind a finger";
+  }
   std::string why;
   const std::optional<double> turn = internal::TurnAboutGraspAxis(task, &why);
   if (!turn && !params_.regrasp) return why + "; with regrasp off, a toss spins the object about the grasp axis and keeps them";
@@ -152,14 +185,14 @@ std::optional<std::string> TossStrategy::Plan(const TrialContext& context) {
 std::optional<std::string> TossStrategy::PlanRegrasp(const TrialContext& context, const std::string& why_not_turn) {
   const Task& task = *context.task;
   const sim::World& world = *context.world;
-  std::string why_not_slide;
-  if (internal::SlideAlongPads(task, &why_not_slide)) return why_not_turn + "; a slide along the pads is pushed, not tossed";
   const Pose X_OH_i = world.object_pose().inverse() * world.hand_pose(0);
   const Pose& X_OH_d = *task.desired.X_OH;
   const double turn_deg = X_OH_i.rotation().angularDistance(X_OH_d.rotation()) / kDeg;
-  if (turn_deg < 20.0) {
-    return why_not_turn + ", and turns the grasp by " + std::to_string(turn_deg) +
-           " degrees; a toss regrasps turns of 20 degrees or more";
+  const double move_m = (X_OH_d.translation() - X_OH_i.translation()).norm();
+  if (turn_deg < kMinRegraspTurn_deg && move_m < kMinRegraspMove_m) {
+    return why_not_turn + ", and turns the grasp by " + std::to_string(turn_deg) + " degrees and moves it by " +
+           std::to_string(move_m * 1000) + " mm; a toss regrasps turns of " + std::to_string(int(kMinRegraspTurn_deg)) +
+           " degrees or moves of " + std::to_string(int(kMinRegraspMove_m * 1000)) + " mm or more";
   }
   const fixtures::GripperModel& gripper = world.gripper(0);
   open_width_m_ = gripper.max_width_m;
@@ -217,6 +250,30 @@ std::optional<std::string> TossStrategy::PlanRegrasp(const TrialContext& context
   throw_s_ = std::max(params_.throw_s, throw_velocity_W_.norm() / params_.throw_accel_m_s2);
   spin_axis_W_ = X_WH_start_.rotation() * Eigen::Vector3d::UnitZ();
   spin_rad_s_ = 0.0;
+  // Room for the throw and the flight: the hand gripping the object on its way up (8 moments),
+  // then the object flying straight up and back without turning and the open hand on its way
+  // round it (16 moments), clear of whatever they were clear of before the throw.
+  const Pose X_WO = world.object_pose();
+  if (!RunsInto(world, X_WH_start_, open_width_m_, X_WO)) {
+    const Pose X_HO = X_WH_start_.inverse() * X_WO;
+    for (int k = 1; k <= 8; ++k) {
+      const double s = throw_s_ * k / 8;
+      const Pose X_WH_throwing = Pose::FromTranslation(throw_velocity_W_ * (s * s / (2 * throw_s_))) * X_WH_start_;
+      if (RunsInto(world, X_WH_throwing, world.finger_width_m(0), X_WH_throwing * X_HO)) {
+        return "no room to toss: the throw would carry the object or the hand into a fixture";
+      }
+    }
+    const Pose X_WO_release = Pose::FromTranslation(throw_velocity_W_ * (throw_s_ / 2)) * X_WO;
+    for (int k = 1; k <= 16; ++k) {
+      const double in_flight_s = flight_s * k / 16;
+      const Pose X_WO_flying =
+          Pose::FromTranslation(throw_velocity_W_ * in_flight_s + 0.5 * kGravity_W * in_flight_s * in_flight_s) * X_WO_release;
+      const Pose X_WH_round = X_WO_flying * RegraspAt(std::max(0.0, in_flight_s - kOpenBudget_s));
+      if (RunsInto(world, X_WH_round, open_width_m_, X_WO_flying)) {
+        return "no room to toss: " + std::to_string(k * 100 / 16) + " % into its flight the object or the open hand would meet a fixture";
+      }
+    }
+  }
   return std::nullopt;
 }
 

@@ -4,11 +4,13 @@
 // the grasp axis, opens, follows the grasp point along the flight the release state predicts
 // (ballistic centre of mass, constant spin), and closes when the object has turned θ in the open
 // hand, led by the pads' closing time.
-// A flip or another large turn off the grasp axis: the hand throws the object straight up
-// without spin, opens, and regrasps it in flight: in the object's frame it backs off along its
-// approach axis until the open hand clears the object, goes round it on a path OMPL plans among
-// the object's boxes, and comes in along the new approach axis to the desired grasp, where it
-// closes. The throw is as fast as that takes.
+// Any other change of the grasp (a flip, a turn off the grasp axis, a slide along the pads) of
+// 20° or 5 mm or more: the hand throws the object straight up without spin, opens, and regrasps
+// it in flight: in the object's frame it backs off along its approach axis until the open hand
+// clears the object, goes round it on a path OMPL plans among the object's boxes, and comes in
+// along the new approach axis to the desired grasp, where it closes. The throw is as fast as
+// that takes, and the throw and the flight must have room.
+// Neither opens where a finger would strike the object on its way out (a part behind it).
 // Both then brake to rest for the final hold. Neither lets the object or the hand run into a
 // fixture (or another hand) they were clear of at the release: a spin that has fallen below the
 // release and would carry the object into one is caught there, turned or not, and a brake that

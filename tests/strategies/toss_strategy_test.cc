@@ -148,12 +148,66 @@ TEST(TossStrategy, ASpinNeedsRoomAbove) {
   EXPECT_NE(r.cause.find("no room to toss"), std::string::npos) << r.cause;
 }
 
-TEST(TossStrategy, SlidesAreNotTossedNorFlipsWithoutRegrasp) {
-  const TrialRecord slide = RunToss(ReadTask(kSuite / "009_gelatin_box-slide-0.02.json"),
-                                    fs::temp_directory_path() / "ihm_toss_slide.jsonl");
-  ASSERT_TRUE(slide.outcome);
-  EXPECT_EQ(*slide.outcome, Outcome::kInfeasible);
-  EXPECT_NE(slide.cause.find("pushed, not tossed"), std::string::npos) << slide.cause;
+// The banana's slide, which push cannot make (its widening cross-section catches the loosened
+// pads, docs/strategies.md): regrasped in flight, 2 cm further along, touching nothing in between.
+TEST(TossStrategy, SlidesTheBananaByARegraspInFlight) {
+  const fs::path log = fs::temp_directory_path() / "ihm_toss_slide.jsonl";
+  const Task task = ReadTask(kSuite / "011_banana-slide-0.02.json");
+  const TrialRecord r = RunToss(task, log, {}, "table_edge.json");
+  ASSERT_TRUE(r.outcome == std::nullopt || *r.outcome == Outcome::kSuccess) << r.cause;
+  ASSERT_TRUE(r.reached);
+  EXPECT_LT((r.reached->X_OH->translation() - task.desired.X_OH->translation()).norm(), 0.003);
+  EXPECT_LT(r.reached->X_OH->rotation().angularDistance(task.desired.X_OH->rotation()), 5 * M_PI / 180);
+  ASSERT_TRUE(r.extra.contains("strategy_report")) << r.extra.dump();
+  EXPECT_EQ(r.extra["strategy_report"]["regrasp"], true);
+  ExpectOneCleanFlight(log, 0.3);
+}
+
+// A regrasp's throw goes up tens of centimetres: under a ledge 30 cm over the object there is no
+// room, and a change of 2 mm is not worth a throw.
+TEST(TossStrategy, ARegraspNeedsRoomAndAChangeWorthTheThrow) {
+  Scene scene = ReadScene(kRoot / "scenes" / "open_air.json");
+  FixtureSpec ledge;
+  ledge.name = "ledge";
+  ledge.type = "ledge";
+  ledge.size_m = Eigen::Vector3d(0.6, 0.6, 0.02);
+  ledge.X_WF = Pose::FromTranslation(scene.X_WO_setup.translation() + Eigen::Vector3d(0, 0, 0.3 + 0.01));
+  scene.fixtures.push_back(ledge);
+  const Task slide = ReadTask(kSuite / "009_gelatin_box-slide-0.02.json");
+  const TrialRecord under_ledge = RunToss(slide, fs::temp_directory_path() / "ihm_toss_slide_ledge.jsonl", {}, scene);
+  ASSERT_TRUE(under_ledge.outcome);
+  EXPECT_EQ(*under_ledge.outcome, Outcome::kInfeasible) << under_ledge.cause;
+  EXPECT_NE(under_ledge.cause.find("no room to toss"), std::string::npos) << under_ledge.cause;
+  Task small = slide;
+  const Eigen::Vector3d move = slide.desired.X_OH->translation() - slide.initial.X_OH->translation();
+  small.desired.X_OH = Pose(slide.initial.X_OH->translation() + move * 0.2, slide.desired.X_OH->rotation());
+  const TrialRecord tiny = RunToss(small, fs::temp_directory_path() / "ihm_toss_slide_tiny.jsonl");
+  ASSERT_TRUE(tiny.outcome);
+  EXPECT_EQ(*tiny.outcome, Outcome::kInfeasible) << tiny.cause;
+  EXPECT_NE(tiny.cause.find("too small to toss"), std::string::npos) << tiny.cause;
+}
+
+// The toy airplane held by its tail, set up with seed 5's noise (1 mm, 0.01 rad): the left
+// finger's outer face lies 3 mm from a part of it, which the finger struck as it opened at the
+// release (31 N), kicking the airplane 19 cm sideways into the wall beside it (R-regrasp).
+// Opening there is refused.
+TEST(TossStrategy, DoesNotOpenIntoThePartBehindAFinger) {
+  const Task task = ReadTask(kRoot / "tests" / "data" / "tasks" / "072-a_toy_airplane-slide-0.03.json");
+  auto strategy = TossStrategy::FromParams({}, "test");
+  TrialOptions options;
+  options.log_file = fs::temp_directory_path() / "ihm_toss_airplane.jsonl";
+  options.seed = 5;
+  options.setup_noise_position_m = 0.001;
+  options.setup_noise_orientation_rad = 0.01;
+  MeshCache meshes;
+  const TrialRecord r =
+      RunTrial(task, ReadScene(kRoot / "scenes" / "wall.json"), *strategy, {}, sim::MakeBulletWorld, options, meshes);
+  ASSERT_TRUE(r.outcome);
+  EXPECT_EQ(*r.outcome, Outcome::kInfeasible) << r.cause;
+  EXPECT_NE(r.cause.find("would strike the object"), std::string::npos) << r.cause;
+}
+
+TEST(TossStrategy, FlipsAreNotTossedWithoutRegraspNorOverTheFlightLimit) {
   const Task flip = ReadTask(kSuite / "009_gelatin_box-flip-180.json");
   const TrialRecord no_regrasp = RunToss(flip, fs::temp_directory_path() / "ihm_toss_flip_off.jsonl", {{"regrasp", false}});
   ASSERT_TRUE(no_regrasp.outcome);
