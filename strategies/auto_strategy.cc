@@ -3,7 +3,6 @@
 #include <algorithm>
 
 #include "strategies/dmg_strategy.h"
-#include "strategies/internal/motion.h"
 #include "strategies/pivot_strategy.h"
 #include "strategies/push_strategy.h"
 #include "strategies/toss_strategy.h"
@@ -21,14 +20,13 @@ AutoStrategy::AutoStrategy() {
 std::optional<std::string> AutoStrategy::Plan(const TrialContext& context) {
   std::vector<Strategy*> order;
   for (auto& candidate : candidates_) order.push_back(candidate.get());
-  // A turn about the grasp axis goes to toss's spin first: gravity pivoting turns the object
-  // about the pads' loaded patch, off the axis, misses a quarter turn by 1.5 cm, and lets light,
-  // long objects (the fork, the toy airplane) fall at 60°, where toss's spin lands every turn
-  // of the demo within 0.3 cm (docs/strategies.md). Pivot stays for what toss will not throw.
-  std::string not_a_turn;
-  if (internal::TurnAboutGraspAxis(*context.task, &not_a_turn)) {
-    std::stable_partition(order.begin(), order.end(), [](const Strategy* s) { return s->name() == "toss"; });
-  }
+  // Toss first, whatever the change: gravity pivoting turns the object about the pads' loaded
+  // patch, off the axis, misses a quarter turn by 1.5 cm and lets light, long objects (the fork,
+  // the toy airplane) fall at 60°, where toss's spin lands every turn of the demo within 0.3 cm;
+  // push slides a widening object (the banana, the spatula) barely half way, where the regrasp
+  // in flight lands within a millimetre (docs/strategies.md). The others stay for what toss
+  // will not throw: a turn under 10°, no room to throw, a flight too long.
+  std::stable_partition(order.begin(), order.end(), [](const Strategy* s) { return s->name() == "toss"; });
   std::string reasons;
   for (Strategy* candidate : order) {
     const std::optional<std::string> why = candidate->Plan(context);

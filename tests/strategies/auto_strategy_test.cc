@@ -14,13 +14,17 @@ namespace {
 namespace fs = std::filesystem;
 const fs::path kRoot = IHM_SOURCE_ROOT;
 
-TrialRecord RunAuto(AutoStrategy& strategy, const Task& task, const std::string& scene) {
+TrialRecord RunAuto(AutoStrategy& strategy, const Task& task, const Scene& scene) {
   TrialOptions options;
   options.log_file = fs::temp_directory_path() / "ihm_auto.jsonl";
   options.initial_hold_s = 0.5;  // the choice is made after the initial hold; the rest is not under test
   options.final_hold_s = 0.5;
   MeshCache meshes;
-  return RunTrial(task, ReadScene(kRoot / "scenes" / scene), strategy, {}, sim::MakeBulletWorld, options, meshes);
+  return RunTrial(task, scene, strategy, {}, sim::MakeBulletWorld, options, meshes);
+}
+
+TrialRecord RunAuto(AutoStrategy& strategy, const Task& task, const std::string& scene) {
+  return RunAuto(strategy, task, ReadScene(kRoot / "scenes" / scene));
 }
 
 // `task` relative to scenes/tasks.
@@ -37,10 +41,28 @@ TEST(AutoStrategy, PicksTheStrategyThatCanAttemptTheChange) {
   ASSERT_NE(turn.chosen(), nullptr);
   EXPECT_EQ(turn.chosen()->name(), "pivot");
 
+  // A slide under a ledge 45 cm over the box: no room to throw, pushed.
+  Scene scene = ReadScene(kRoot / "scenes" / "table_edge_franka.json");
+  FixtureSpec ledge;
+  ledge.name = "ledge";
+  ledge.type = "ledge";
+  ledge.size_m = Eigen::Vector3d(0.3, 0.3, 0.02);
+  ledge.X_WF = Pose::FromTranslation(scene.X_WO_setup.translation() + Eigen::Vector3d(0, 0, 0.45 + 0.01));
+  scene.fixtures.push_back(ledge);
   AutoStrategy slide;
-  RunAuto(slide, "primitives/003_cracker_box-slide-0.04.json", "table_edge_franka.json");
-  ASSERT_NE(slide.chosen(), nullptr);
+  const TrialRecord r = RunAuto(slide, ReadTask(kRoot / "scenes" / "tasks" / "primitives" / "003_cracker_box-slide-0.04.json"), scene);
+  ASSERT_NE(slide.chosen(), nullptr) << r.cause;
   EXPECT_EQ(slide.chosen()->name(), "push");
+}
+
+// The banana's slide, which push makes barely half way (its widening cross-section catches the
+// loosened pads), goes to toss's regrasp in flight first.
+TEST(AutoStrategy, RegraspsASlideInFlight) {
+  AutoStrategy slide;
+  const TrialRecord r = RunAuto(slide, "primitives/011_banana-slide-0.02.json", "table_edge.json");
+  ASSERT_NE(slide.chosen(), nullptr) << r.cause;
+  EXPECT_EQ(slide.chosen()->name(), "toss");
+  EXPECT_EQ(r.extra["strategy_report"]["report"]["regrasp"], true) << r.extra.dump();
 }
 
 // A turn about the grasp axis goes to toss's spin before pivot: gravity pivoting misses a
