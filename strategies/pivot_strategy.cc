@@ -13,6 +13,8 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 constexpr double kGripLag_s = 0.005;  // from the grip command to the pads holding again
+constexpr double kLoadedContact_n = 0.05;  // a finger contact carrying the object
+constexpr int kFallingSteps = 5;           // in a row, for FallingOut: a swing's contacts flicker
 
 Eigen::Vector3d PlanarDirection(const Eigen::Vector3d& v_H) { return Eigen::Vector3d(v_H.x(), v_H.y(), 0.0).normalized(); }
 
@@ -27,6 +29,7 @@ std::unique_ptr<PivotStrategy> PivotStrategy::FromParams(const nlohmann::ordered
   p.max_swing_s = internal::PositiveParam(params, "max_swing_s", p.max_swing_s, where);
   p.min_lever_m = internal::PositiveParam(params, "min_lever_m", p.min_lever_m, where);
   p.max_swing_deg = internal::PositiveParam(params, "max_swing_deg", p.max_swing_deg, where);
+  p.max_fall_m_s = internal::PositiveParam(params, "max_fall_m_s", p.max_fall_m_s, where);
   if (params.is_object() && params.contains("swing_grip")) {
     const auto& v = params["swing_grip"];
     if (!v.is_string() || (v != "weight" && v != "load")) {
@@ -126,6 +129,21 @@ std::optional<std::string> PivotStrategy::Plan(const TrialContext& context) {
   return std::nullopt;
 }
 
+bool PivotStrategy::FallingOut(const sim::World& world, const Pose& X_HO, double t_s) {
+  const double dt = std::max(t_s - last_t_s_, 1e-6);
+  // Where the object's point at the hand's axis went since the last step.
+  const double speed = (X_HO * X_HO_last_.inverse()).translation().norm() / dt;
+  X_HO_last_ = X_HO;
+  const std::string fingers = sim::HandName(0) + "/finger";
+  bool loaded = false;
+  for (const LogContact& c : world.object_contacts()) {
+    const std::string& other = c.a == "object" ? c.b : c.a;
+    loaded |= other.rfind(fingers, 0) == 0 && c.normal_force_n >= kLoadedContact_n;
+  }
+  unloaded_steps_ = !loaded && speed > params_.max_fall_m_s ? unloaded_steps_ + 1 : 0;
+  return unloaded_steps_ >= kFallingSteps;
+}
+
 bool PivotStrategy::Act(const TrialContext& context, double t_s) {
   sim::World& world = *context.world;
   const Pose X_HO = world.hand_pose(0).inverse() * world.object_pose();
@@ -140,7 +158,8 @@ bool PivotStrategy::Act(const TrialContext& context, double t_s) {
         ++approach_leg_;
         stage_start_s_ = t_s;
       } else if (t_s - stage_start_s_ >= leg_s + 0.3) {  // and let it settle
-        X_HO_start_ = X_HO_first_ = X_HO;
+        X_HO_start_ = X_HO_first_ = X_HO_last_ = X_HO;
+        unloaded_steps_ = 0;
         stage_ = Stage::kSwing;
         stage_start_s_ = t_s;
         last_turn_rad_ = 0.0;
@@ -149,6 +168,13 @@ bool PivotStrategy::Act(const TrialContext& context, double t_s) {
       return true;
     }
     case Stage::kSwing: {
+      if (FallingOut(world, X_HO, t_s)) {
+        // Grip at once: the turn stops short, but the object stays in the hand.
+        stage_ = Stage::kRegrip;
+        stage_start_s_ = t_s;
+        world.Command(0, {X_WH_pivot_, context.grip_force_n});
+        return true;
+      }
       const double turned = TurnAboutZ(X_HO_start_, X_HO);
       // Close early by what the swing turns while the pads take hold.
       const double dt_step = std::max(t_s - last_t_s_, 1e-6);
@@ -200,7 +226,8 @@ bool PivotStrategy::Act(const TrialContext& context, double t_s) {
                         context.grip_force_n});
       if (t_s - stage_start_s_ > params_.reorient_s + 0.3) {
         X_WH_pivot_ = X_WH_next_;
-        X_HO_start_ = X_HO;
+        X_HO_start_ = X_HO_last_ = X_HO;
+        unloaded_steps_ = 0;
         stage_ = Stage::kSwing;
         stage_start_s_ = t_s;
         last_turn_rad_ = 0.0;

@@ -42,6 +42,10 @@ class PivotStrategy final : public Strategy {
     // A larger turn is made in equal swings of at most this, each started level with the axis:
     // one long swing gathers speed, and its pull along the pads slides the object out.
     double max_swing_deg = 60.0;
+    // Falling out rather than swinging: no finger contact carries the object while its point at
+    // the hand's axis moves faster than this, five steps in a row. The grip then closes at once,
+    // the turn short but the object kept (the fork and the toy airplane fell at 60° and 90°).
+    double max_fall_m_s = 0.1;
   };
   explicit PivotStrategy(Params params) : params_(params) {}
   static std::unique_ptr<PivotStrategy> FromParams(const nlohmann::ordered_json& params, const std::string& where);
@@ -59,6 +63,9 @@ class PivotStrategy final : public Strategy {
   // Where the hand turns, gripped, so that the object's centre of mass lies level with the grasp
   // axis a quarter turn ahead of where it is (`turn_rad`'s way), from its pose X_WH.
   Pose LevelForSwing(const Pose& X_WH, const Pose& X_HO, double turn_rad) const;
+  // Whether the object is falling out of the loosened pads rather than swinging in them (see
+  // Params::max_fall_m_s); called every swing step.
+  bool FallingOut(const sim::World& world, const Pose& X_HO, double t_s);
   Params params_;
   Stage stage_ = Stage::kReorient;
   double target_turn_rad_ = 0.0;   // of the object relative to the hand: −θ
@@ -78,6 +85,8 @@ class PivotStrategy final : public Strategy {
   double last_turn_rad_ = 0.0;
   double last_t_s_ = 0.0;
   double still_since_s_ = -1.0;
+  Pose X_HO_last_;        // last swing step's, for FallingOut
+  int unloaded_steps_ = 0;
 };
 
 }  // namespace ihm::strategies

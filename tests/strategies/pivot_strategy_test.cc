@@ -134,6 +134,32 @@ TEST(PivotStrategy, ALoadSwingGripKeepsTheSpatulaCloserInItsQuarterTurn) {
   EXPECT_LT(load_m, weight_m - 0.01) << "weight " << weight_m << " m, load " << load_m << " m";
 }
 
+// The fork's hulls touch the fingers only at their edge: loosened to 0.4 N for its 60° turn, it
+// swings free and leaves the pads within 0.1 s (R-toss, landed on the floor). Once no finger
+// carries it and it falls past the hand's axis, the grip closes: the turn is short, the fork kept.
+TEST(PivotStrategy, GripsAgainWhenTheObjectFallsOutOfTheLoosenedPads) {
+  const Task task = ReadTask(kRoot / "tests" / "data" / "tasks" / "030_fork-pivot-60.json");
+  const Scene scene = ReadScene(kRoot / "scenes" / "table_edge.json");
+  const fs::path log = fs::temp_directory_path() / "ihm_pivot_fork.jsonl";
+  for (const double max_fall_m_s : {100.0, 0.1}) {  // the guard off, then at its default
+    auto strategy = PivotStrategy::FromParams({{"max_fall_m_s", max_fall_m_s}}, "test");
+    TrialOptions options;
+    options.log_file = log;
+    MeshCache meshes;
+    const TrialRecord r = RunTrial(task, scene, *strategy, {}, sim::MakeBulletWorld, options, meshes);
+    const rules::Verdict verdict = rules::CheckLog(log);
+    if (max_fall_m_s > 1.0) {
+      EXPECT_TRUE(verdict.dropped_at_s.has_value()) << "the fork no longer falls without the guard: the test shows nothing";
+      continue;
+    }
+    ASSERT_TRUE(r.outcome == std::nullopt || *r.outcome != Outcome::kError) << r.cause;
+    EXPECT_FALSE(verdict.dropped_at_s.has_value());
+    EXPECT_TRUE(verdict.violations.empty()) << verdict.violations.front().sentence;
+    ASSERT_TRUE(r.reached);
+    EXPECT_GT(std::abs(HandTurnDeg(task, r)), 10.0);  // turned some of the way
+  }
+}
+
 TEST(PivotStrategy, ABadParameterNamesItself) {
   try {
     PivotStrategy::FromParams(nlohmann::ordered_json::parse(R"({"loose_factor": -1})"), "--params");
