@@ -7,6 +7,7 @@
 #include "sim/bullet/bullet_world.h"
 #include "strategies/dmg_strategy.h"
 #include "strategies/trial_runner.h"
+#include "tests/support/scenes.h"
 
 namespace ihm::strategies {
 namespace {
@@ -42,13 +43,7 @@ TEST(AutoStrategy, PicksTheStrategyThatCanAttemptTheChange) {
   EXPECT_EQ(turn.chosen()->name(), "pivot");
 
   // A slide under a ledge 45 cm over the box: no room to throw, pushed.
-  Scene scene = ReadScene(kRoot / "scenes" / "table_edge_franka.json");
-  FixtureSpec ledge;
-  ledge.name = "ledge";
-  ledge.type = "ledge";
-  ledge.size_m = Eigen::Vector3d(0.3, 0.3, 0.02);
-  ledge.X_WF = Pose::FromTranslation(scene.X_WO_setup.translation() + Eigen::Vector3d(0, 0, 0.45 + 0.01));
-  scene.fixtures.push_back(ledge);
+  const Scene scene = testing::WithLedgeOver(ReadScene(kRoot / "scenes" / "table_edge_franka.json"), 0.45, 0.3);
   AutoStrategy slide;
   const TrialRecord r = RunAuto(slide, ReadTask(kRoot / "scenes" / "tasks" / "primitives" / "003_cracker_box-slide-0.04.json"), scene);
   ASSERT_NE(slide.chosen(), nullptr) << r.cause;

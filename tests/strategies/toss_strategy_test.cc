@@ -11,6 +11,7 @@
 #include "sim/bullet/bullet_world.h"
 #include "strategies/pivot_strategy.h"
 #include "strategies/trial_runner.h"
+#include "tests/support/scenes.h"
 
 namespace ihm::strategies {
 namespace {
@@ -135,13 +136,7 @@ TEST(TossStrategy, TheRobotiqCatchesWithoutSlammingItsPads) {
 // A ledge 6 cm over the object leaves no room for the spin's 7.7 cm rise: infeasible, where
 // auto then pivots instead.
 TEST(TossStrategy, ASpinNeedsRoomAbove) {
-  Scene scene = ReadScene(kRoot / "scenes" / "open_air.json");
-  FixtureSpec ledge;
-  ledge.name = "ledge";
-  ledge.type = "ledge";
-  ledge.size_m = Eigen::Vector3d(0.6, 0.6, 0.02);
-  ledge.X_WF = Pose::FromTranslation(scene.X_WO_setup.translation() + Eigen::Vector3d(0, 0, 0.06 + 0.01));
-  scene.fixtures.push_back(ledge);
+  const Scene scene = testing::WithLedgeOver(ReadScene(kRoot / "scenes" / "open_air.json"), 0.06);
   const TrialRecord r = RunToss(ReadTask(kSuite / "009_gelatin_box-pivot-90.json"), fs::temp_directory_path() / "ihm_toss_ledge.jsonl", {}, scene);
   ASSERT_TRUE(r.outcome);
   EXPECT_EQ(*r.outcome, Outcome::kInfeasible) << r.cause;
@@ -166,13 +161,7 @@ TEST(TossStrategy, SlidesTheBananaByARegraspInFlight) {
 // A regrasp's throw goes up tens of centimetres: under a ledge 30 cm over the object there is no
 // room, and a change of 2 mm is not worth a throw.
 TEST(TossStrategy, ARegraspNeedsRoomAndAChangeWorthTheThrow) {
-  Scene scene = ReadScene(kRoot / "scenes" / "open_air.json");
-  FixtureSpec ledge;
-  ledge.name = "ledge";
-  ledge.type = "ledge";
-  ledge.size_m = Eigen::Vector3d(0.6, 0.6, 0.02);
-  ledge.X_WF = Pose::FromTranslation(scene.X_WO_setup.translation() + Eigen::Vector3d(0, 0, 0.3 + 0.01));
-  scene.fixtures.push_back(ledge);
+  const Scene scene = testing::WithLedgeOver(ReadScene(kRoot / "scenes" / "open_air.json"), 0.3);
   const Task slide = ReadTask(kSuite / "009_gelatin_box-slide-0.02.json");
   const TrialRecord under_ledge = RunToss(slide, fs::temp_directory_path() / "ihm_toss_slide_ledge.jsonl", {}, scene);
   ASSERT_TRUE(under_ledge.outcome);
