@@ -185,6 +185,10 @@ std::optional<std::string> TossStrategy::Plan(const TrialContext& context) {
 std::optional<std::string> TossStrategy::PlanRegrasp(const TrialContext& context, const std::string& why_not_turn) {
   const Task& task = *context.task;
   const sim::World& world = *context.world;
+  // Box2D's pads hold the object by the planar friction limits, which a release and a catch at
+  // another grasp do not carry over (a slide ended where it began, 2.2 cm off); both engines
+  // refuse it, so that they agree on what a planar task's strategies can do (docs/planar.md).
+  if (task.planar) return why_not_turn + "; a planar task is not regrasped in flight (its slides are pushed)";
   const Pose X_OH_i = world.object_pose().inverse() * world.hand_pose(0);
   const Pose& X_OH_d = *task.desired.X_OH;
   const double turn_deg = X_OH_i.rotation().angularDistance(X_OH_d.rotation()) / kDeg;

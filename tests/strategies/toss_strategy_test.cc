@@ -196,6 +196,17 @@ TEST(TossStrategy, DoesNotOpenIntoThePartBehindAFinger) {
   EXPECT_NE(r.cause.find("would strike the object"), std::string::npos) << r.cause;
 }
 
+// A planar task's slide: Box2D's pads do not carry a release and a catch at another grasp (the
+// banana's ended where it began), so neither engine regrasps it; push does it.
+TEST(TossStrategy, APlanarSlideIsNotRegrasped) {
+  const Task task = ReadTask(kRoot / "scenes" / "tasks" / "planar" / "011_banana" / "slide-0.02.json");
+  ASSERT_TRUE(task.planar);
+  const TrialRecord r = RunToss(task, fs::temp_directory_path() / "ihm_toss_planar.jsonl", {}, "table_edge.json");
+  ASSERT_TRUE(r.outcome);
+  EXPECT_EQ(*r.outcome, Outcome::kInfeasible) << r.cause;
+  EXPECT_NE(r.cause.find("planar task is not regrasped"), std::string::npos) << r.cause;
+}
+
 TEST(TossStrategy, FlipsAreNotTossedWithoutRegraspNorOverTheFlightLimit) {
   const Task flip = ReadTask(kSuite / "009_gelatin_box-flip-180.json");
   const TrialRecord no_regrasp = RunToss(flip, fs::temp_directory_path() / "ihm_toss_flip_off.jsonl", {{"regrasp", false}});
