@@ -197,7 +197,7 @@ TEST(TossStrategy, DoesNotOpenIntoThePartBehindAFinger) {
 }
 
 // A planar task's slide: Box2D's pads do not carry a release and a catch at another grasp (the
-// banana's ended where it began), so neither engine regrasps it; push does it.
+// gelatin box's 2 cm slide ended where it began), so neither engine regrasps it; push does it.
 TEST(TossStrategy, APlanarSlideIsNotRegrasped) {
   const Task task = ReadTask(kRoot / "scenes" / "tasks" / "planar" / "011_banana" / "slide-0.02.json");
   ASSERT_TRUE(task.planar);
