@@ -163,14 +163,7 @@ std::optional<std::string> TossStrategy::Plan(const TrialContext& context) {
     X_WO_release_ = X_WH_release_ * X_HO_release_;
     omega_W_ = spin_axis_W_ * spin_rad_s_;
     v_com_W_ = throw_velocity_W_ + omega_W_.cross(X_WO_release_ * com_O_ - X_WH_release_.translation());
-    for (int k = 1; k <= 8; ++k) {  // the throw, the object gripped
-      const double s = throw_s_ * k / 8, ramp = s * s / (2 * throw_s_);
-      const Pose X_WH_throwing(X_WH_start_.translation() + throw_velocity_W_ * ramp,
-                               Eigen::Quaterniond(Eigen::AngleAxisd(spin_rad_s_ * ramp, spin_axis_W_)) * X_WH_start_.rotation());
-      if (RunsInto(world, X_WH_throwing, world.finger_width_m(0), X_WH_throwing * X_HO_release_)) {
-        return "no room to toss: the throw would carry the object or the hand into a fixture";
-      }
-    }
+    if (ThrowRunsInto(world, X_HO_release_)) return "no room to toss: the throw would carry the object or the hand into a fixture";
     for (int k = 1; k <= 8; ++k) {  // the flight
       const Pose X_WO_flying = PredictedObject(params_.flight_s * k / 8);
       const Pose X_WH_following(X_WO_flying * X_HO_release_.inverse().translation(), X_WH_release_.rotation());
@@ -259,13 +252,8 @@ std::optional<std::string> TossStrategy::PlanRegrasp(const TrialContext& context
   // round it (16 moments), clear of whatever they were clear of before the throw.
   const Pose X_WO = world.object_pose();
   if (!RunsInto(world, X_WH_start_, open_width_m_, X_WO)) {
-    const Pose X_HO = X_WH_start_.inverse() * X_WO;
-    for (int k = 1; k <= 8; ++k) {
-      const double s = throw_s_ * k / 8;
-      const Pose X_WH_throwing = Pose::FromTranslation(throw_velocity_W_ * (s * s / (2 * throw_s_))) * X_WH_start_;
-      if (RunsInto(world, X_WH_throwing, world.finger_width_m(0), X_WH_throwing * X_HO)) {
-        return "no room to toss: the throw would carry the object or the hand into a fixture";
-      }
+    if (ThrowRunsInto(world, X_WH_start_.inverse() * X_WO)) {
+      return "no room to toss: the throw would carry the object or the hand into a fixture";
     }
     const Pose X_WO_release = Pose::FromTranslation(throw_velocity_W_ * (throw_s_ / 2)) * X_WO;
     for (int k = 1; k <= 16; ++k) {
@@ -317,6 +305,16 @@ Pose TossStrategy::RegraspAt(double t) const {
 bool TossStrategy::RunsInto(const sim::World& world, const Pose& X_WH, double width_m, const Pose& X_WO) const {
   return LoadCollides(X_WH, internal::HandBoxes(world.gripper(0), width_m), obstacles_W_, 0.0) ||
          LoadCollides(X_WO, object_boxes_O_, obstacles_W_, 0.0);
+}
+
+bool TossStrategy::ThrowRunsInto(const sim::World& world, const Pose& X_HO) const {
+  for (int k = 1; k <= 8; ++k) {  // the hand speeding up and turning as Act's throw does, gripped
+    const double s = throw_s_ * k / 8, ramp = s * s / (2 * throw_s_);
+    const Pose X_WH_throwing(X_WH_start_.translation() + throw_velocity_W_ * ramp,
+                             Eigen::Quaterniond(Eigen::AngleAxisd(spin_rad_s_ * ramp, spin_axis_W_)) * X_WH_start_.rotation());
+    if (RunsInto(world, X_WH_throwing, world.finger_width_m(0), X_WH_throwing * X_HO)) return true;
+  }
+  return false;
 }
 
 double TossStrategy::BrakeDuration(const sim::World& world, const Pose& X_WH_caught, const Pose& X_WO, double mass_kg) const {

@@ -62,6 +62,9 @@ class TossStrategy final : public Strategy {
   Pose RegraspAt(double t) const;
   // Whether the hand at X_WH (fingers at width_m) or the object at X_WO overlaps obstacles_W_.
   bool RunsInto(const sim::World& world, const Pose& X_WH, double width_m, const Pose& X_WO) const;
+  // Whether the throw, planned (throw_s_, throw_velocity_W_, spin_rad_s_ set), would carry the hand
+  // gripping the object at X_HO into something it was clear of, at eight moments of it.
+  bool ThrowRunsInto(const sim::World& world, const Pose& X_HO) const;
   // From the catch (the hand at X_WH_caught, the object at X_WO, catch_position_W_ and
   // catch_velocity_W_ set) to rest: brake_s, or shorter where that would run into obstacles_W_.
   double BrakeDuration(const sim::World& world, const Pose& X_WH_caught, const Pose& X_WO, double mass_kg) const;
