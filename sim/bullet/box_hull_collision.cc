@@ -335,9 +335,9 @@ std::optional<PenetrationAxis> FindPenetrationAxis(const PolyhedronFeatures& a, 
 namespace {
 
 // The box-hull pair's algorithm: the test above, then Bullet's clipping, as Bullet's convex-convex
-// algorithm does after its own SAT. The manifold is this algorithm's (or the one it was given),
-// created on the first call as Bullet's own algorithm creates it, so the world's manifolds come
-// and go in the same order. Shapes without features go to Bullet's algorithm on the same manifold.
+// algorithm does after its own SAT; the points go to the body pair's manifold (contact_reduction.h),
+// which the world commits after collision detection. Shapes without features go to Bullet's
+// algorithm, on a manifold of their own created on the first call as Bullet's algorithm creates it.
 class BoxHullCollisionAlgorithm final : public btActivatingCollisionAlgorithm {
  public:
   BoxHullCollisionAlgorithm(const btCollisionAlgorithmConstructionInfo& info, const btCollisionObjectWrapper* body0,
@@ -351,21 +351,21 @@ class BoxHullCollisionAlgorithm final : public btActivatingCollisionAlgorithm {
 
   void processCollision(const btCollisionObjectWrapper* body0, const btCollisionObjectWrapper* body1, const btDispatcherInfo& dispatch_info,
                         btManifoldResult* result) override {
-    if (manifold_ == nullptr) {
-      manifold_ = m_dispatcher->getNewManifold(body0->getCollisionObject(), body1->getCollisionObject());
-      own_manifold_ = true;
-    }
-    result->setPersistentManifold(manifold_);
     if (!looked_up_) {  // a pair's shapes stay the same
       a_ = create_->Features(*body0->getCollisionShape());
       b_ = create_->Features(*body1->getCollisionShape());
       looked_up_ = true;
     }
     if (a_ != nullptr && b_ != nullptr) {
-      Collide(*a_, body0->getWorldTransform(), *b_, body1->getWorldTransform(), *result);
-    } else {
-      Bullet(body0, body1).processCollision(body0, body1, dispatch_info, result);
+      Collide(body0, body1, result->m_closestPointDistanceThreshold);
+      return;
     }
+    if (manifold_ == nullptr) {
+      manifold_ = m_dispatcher->getNewManifold(body0->getCollisionObject(), body1->getCollisionObject());
+      own_manifold_ = true;
+    }
+    result->setPersistentManifold(manifold_);
+    Bullet(body0, body1).processCollision(body0, body1, dispatch_info, result);
     if (own_manifold_) result->refreshContactPoints();
   }
 
@@ -374,22 +374,39 @@ class BoxHullCollisionAlgorithm final : public btActivatingCollisionAlgorithm {
     return bullet_ != nullptr ? bullet_->calculateTimeOfImpact(body0, body1, dispatch_info, result) : btScalar(1);
   }
 
-  void getAllContactManifolds(btManifoldArray& manifolds) override {
+  void getAllContactManifolds(btManifoldArray& manifolds) override {  // the body pair's is not this algorithm's
     if (manifold_ != nullptr && own_manifold_) manifolds.push_back(manifold_);
   }
 
  private:
-  void Collide(const PolyhedronFeatures& a, const btTransform& X_WA, const PolyhedronFeatures& b, const btTransform& X_WB,
-               btManifoldResult& result) {
-    const std::optional<PenetrationAxis> axis = FindPenetrationAxis(a, X_WA, b, X_WB, &separating_);
-    if (!axis) return;  // apart: no new point, the manifold refreshed
+  // Hands the clipped points to the body pair.
+  struct ToBodyPair final : btDiscreteCollisionDetectorInterface::Result {
+    BodyPairContacts* pairs;
+    const btCollisionObjectWrapper *body0, *body1;
+    void setShapeIdentifiersA(int, int) override {}
+    void setShapeIdentifiersB(int, int) override {}
+    void addContactPoint(const btVector3& normal_on_B_W, const btVector3& point_on_B_W, btScalar distance) override {
+      pairs->Add(body0, body1, normal_on_B_W, point_on_B_W, distance);
+    }
+  };
+
+  void Collide(const btCollisionObjectWrapper* body0, const btCollisionObjectWrapper* body1, btScalar closest_point_threshold) {
+    const btTransform& X_WA = body0->getWorldTransform();
+    const btTransform& X_WB = body1->getWorldTransform();
+    BodyPairContacts& pairs = create_->body_pairs();
+    const btScalar threshold =
+        pairs.Manifold(*m_dispatcher, body0->getCollisionObject(), body1->getCollisionObject()).getContactBreakingThreshold() +
+        closest_point_threshold;
+    const std::optional<PenetrationAxis> axis = FindPenetrationAxis(*a_, X_WA, *b_, X_WB, &separating_);
+    if (!axis) return;  // apart: no new point
+    ToBodyPair out;
+    out.pairs = &pairs, out.body0 = body0, out.body1 = body1;
     // Bullet's SAT adds the edge pair's own point when the lines are more than √ε apart (0.35 mm).
     if (axis->edge_pair && axis->depth_m * axis->depth_m > SIMD_EPSILON) {
-      result.addContactPoint(axis->normal_W, axis->point_on_B_W, -axis->depth_m);
+      out.addContactPoint(axis->normal_W, axis->point_on_B_W, -axis->depth_m);
     }
-    const btScalar threshold = manifold_->getContactBreakingThreshold() + result.m_closestPointDistanceThreshold;
-    btPolyhedralContactClipping::clipHullAgainstHull(axis->normal_W, *a.polyhedron, *b.polyhedron, X_WA, X_WB, btScalar(-1e30f) - threshold,
-                                                     threshold, create_->clip_in, create_->clip_out, result);
+    btPolyhedralContactClipping::clipHullAgainstHull(axis->normal_W, *a_->polyhedron, *b_->polyhedron, X_WA, X_WB, btScalar(-1e30f) - threshold,
+                                                     threshold, create_->clip_in, create_->clip_out, out);
   }
 
   btConvexConvexAlgorithm& Bullet(const btCollisionObjectWrapper* body0, const btCollisionObjectWrapper* body1) {

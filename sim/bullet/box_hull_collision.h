@@ -17,6 +17,8 @@
 #include <BulletCollision/NarrowPhaseCollision/btPolyhedralContactClipping.h>
 #include <btBulletCollisionCommon.h>
 
+#include "sim/bullet/contact_reduction.h"
+
 namespace ihm::sim {
 
 // What the test needs of a convex polyhedron beyond Bullet's btConvexPolyhedron: each face's plane
@@ -80,6 +82,8 @@ std::optional<PenetrationAxis> FindPenetrationAxis(const PolyhedronFeatures& a, 
 // Register with dispatcher.registerCollisionCreateFunc for (BOX, CONVEX_HULL) and
 // (CONVEX_HULL, BOX); it must outlive the dispatcher's algorithms. It keeps each polyhedron's
 // features, built on first contact, for as long as it lives (the world's shapes live as long).
+// Its algorithms' points reach the manifolds only when body_pairs() commits them, after each
+// collision detection; body_pairs().Release gives the manifolds back before the dispatcher goes.
 class BoxHullCollisionCreateFunc : public btCollisionAlgorithmCreateFunc {
  public:
   btCollisionAlgorithm* CreateCollisionAlgorithm(btCollisionAlgorithmConstructionInfo& info, const btCollisionObjectWrapper* body0,
@@ -88,6 +92,7 @@ class BoxHullCollisionCreateFunc : public btCollisionAlgorithmCreateFunc {
   // features (whose polyhedron may not be where the shape is), which go to Bullet's algorithm.
   const PolyhedronFeatures* Features(const btCollisionShape& shape);
   btConvexPenetrationDepthSolver* depth_solver() { return &depth_solver_; }
+  BodyPairContacts& body_pairs() { return body_pairs_; }
   // The contact clipping's scratch, one for the world's pairs (a world collides one pair at a time);
   // an algorithm must stay the size of Bullet's convex-convex one, which has no room for it.
   btVertexArray clip_in, clip_out;
@@ -95,6 +100,7 @@ class BoxHullCollisionCreateFunc : public btCollisionAlgorithmCreateFunc {
  private:
   std::unordered_map<const btConvexPolyhedron*, PolyhedronFeatures> features_;
   btGjkEpaPenetrationDepthSolver depth_solver_;  // Bullet's default, for the shapes it decides
+  BodyPairContacts body_pairs_;
 };
 
 }  // namespace ihm::sim

@@ -84,13 +84,31 @@ struct Hand {
   std::string name;  // "hand0"
 };
 
+// Bullet's world, whose box-hull pairs' points reach their body pairs' manifolds after collision
+// detection (contact_reduction.h).
+class BodyPairDynamicsWorld final : public btDiscreteDynamicsWorld {
+ public:
+  BodyPairDynamicsWorld(btCollisionDispatcher* dispatcher, btBroadphaseInterface* broadphase, btConstraintSolver* solver,
+                        btCollisionConfiguration* configuration, BodyPairContacts* body_pairs)
+      : btDiscreteDynamicsWorld(dispatcher, broadphase, solver, configuration), body_pairs_(body_pairs) {}
+
+  void performDiscreteCollisionDetection() override {
+    btDiscreteDynamicsWorld::performDiscreteCollisionDetection();
+    body_pairs_->Commit(*getDispatcher());
+  }
+
+ private:
+  BodyPairContacts* body_pairs_;
+};
+
 class BulletWorld final : public World {
  public:
   explicit BulletWorld(const WorldSpec& spec) : spec_(spec) {
     dispatcher_ = std::make_unique<btCollisionDispatcher>(&configuration_);
     dispatcher_->registerCollisionCreateFunc(BOX_SHAPE_PROXYTYPE, CONVEX_HULL_SHAPE_PROXYTYPE, &box_hull_collision_);
     dispatcher_->registerCollisionCreateFunc(CONVEX_HULL_SHAPE_PROXYTYPE, BOX_SHAPE_PROXYTYPE, &box_hull_collision_);
-    world_ = std::make_unique<btDiscreteDynamicsWorld>(dispatcher_.get(), &broadphase_, &solver_, &configuration_);
+    world_ = std::make_unique<BodyPairDynamicsWorld>(dispatcher_.get(), &broadphase_, &solver_, &configuration_,
+                                                     &box_hull_collision_.body_pairs());
     world_->setGravity(ToBt(spec.physics.gravity_W));
     btContactSolverInfo& info = world_->getSolverInfo();
     info.m_numIterations = spec.physics.solver_iterations;
@@ -115,6 +133,7 @@ class BulletWorld final : public World {
       if (auto* body = btRigidBody::upcast(o)) delete body->getMotionState();
       delete o;
     }
+    box_hull_collision_.body_pairs().Release(*dispatcher_);
   }
 
   void Command(int hand, const HandCommand& command) override {

@@ -236,12 +236,24 @@ TEST(FindPenetrationAxis, PrefersTheFaceToCoplanarEdges) {
   EXPECT_NEAR(axis->normal_W.z(), 1.0, 1e-6);
 }
 
-// In a world, a pad pressed into a hull gets the same contact points from the algorithm here as
-// from Bullet's own convex-convex algorithm.
+// Every contact point the world has Bullet make, in order.
+struct Collected : btDiscreteCollisionDetectorInterface::Result {
+  std::vector<btVector3> points_on_B_W;
+  void setShapeIdentifiersA(int, int) override {}
+  void setShapeIdentifiersB(int, int) override {}
+  void addContactPoint(const btVector3&, const btVector3& point_on_B_W, btScalar) override { points_on_B_W.push_back(point_on_B_W); }
+};
+
+// In a world, a pad pressed into a hull gets its contact points from Bullet's own separating axis
+// test and clipping, as Bullet's convex-convex algorithm runs them: all of them where there are
+// four or fewer, else the body pair's manifold keeps four (or three) of them.
 TEST(BoxHullCollision, GivesBulletsContactPoints) {
   std::mt19937_64 rng(11);
   const auto hull = RandomHull(rng, 40, btVector3(0.02f, 0.02f, 0.01f));
   const auto pad = Pad();
+  struct Found {
+    std::vector<btVector3> clipped, manifold;  // Bullet's clipped points; the manifold's
+  };
   const auto points = [&](bool ours, const btTransform& X_WPad) {
     btDefaultCollisionConfiguration configuration;
     btCollisionDispatcher dispatcher(&configuration);
@@ -261,16 +273,31 @@ TEST(BoxHullCollision, GivesBulletsContactPoints) {
     world.addCollisionObject(&pad_object);
     world.addCollisionObject(&hull_object);
     world.performDiscreteCollisionDetection();
-    std::vector<btVector3> found;
+    create.body_pairs().Commit(dispatcher);
+    Found found;
     for (int m = 0; m < dispatcher.getNumManifolds(); ++m) {
       const btPersistentManifold* manifold = dispatcher.getManifoldByIndexInternal(m);
-      for (int i = 0; i < manifold->getNumContacts(); ++i) found.push_back(manifold->getContactPoint(i).getPositionWorldOnB());
+      for (int i = 0; i < manifold->getNumContacts(); ++i) found.manifold.push_back(manifold->getContactPoint(i).getPositionWorldOnB());
     }
+    // Bullet's test and clipping on the same pair, within the breaking threshold of its manifold.
+    btPersistentManifold* probe = dispatcher.getNewManifold(&pad_object, &hull_object);
+    const btScalar threshold = probe->getContactBreakingThreshold();
+    dispatcher.releaseManifold(probe);
+    Collected bullet;
+    btVector3 axis;
+    if (btPolyhedralContactClipping::findSeparatingAxis(*pad->getConvexPolyhedron(), *hull->getConvexPolyhedron(), X_WPad,
+                                                        btTransform::getIdentity(), axis, bullet)) {
+      btVertexArray in, out;
+      btPolyhedralContactClipping::clipHullAgainstHull(axis, *pad->getConvexPolyhedron(), *hull->getConvexPolyhedron(), X_WPad,
+                                                       btTransform::getIdentity(), btScalar(-1e30f) - threshold, threshold, in, out, bullet);
+    }
+    found.clipped = bullet.points_on_B_W;
     world.removeCollisionObject(&pad_object);
     world.removeCollisionObject(&hull_object);
+    create.body_pairs().Commit(dispatcher);  // the pair no longer met gives its manifold back
     return found;
   };
-  int compared = 0;
+  int compared = 0, reduced = 0;
   for (int trial = 0; trial < 200; ++trial) {
     // The pad's face down on the hull's top, tilted a little, up to 1 mm in.
     btVector3 lo, hi;
@@ -279,15 +306,29 @@ TEST(BoxHullCollision, GivesBulletsContactPoints) {
     const btQuaternion tilt(btVector3(btScalar(uniform(rng)), btScalar(uniform(rng)), 0).normalized(), btScalar(0.2 * uniform(rng)));
     const btTransform X_WPad(tilt * btQuaternion(btVector3(0, 0, 1), btScalar(3 * uniform(rng))),
                              btVector3(btScalar(0.01 * uniform(rng)), btScalar(0.01 * uniform(rng)), hi.z() - 0.0005f + btScalar(0.002 * uniform(rng))));
-    const std::vector<btVector3> bullet = points(false, X_WPad), ours = points(true, X_WPad);
-    if (bullet.empty()) {
-      EXPECT_TRUE(ours.empty()) << "trial " << trial;
+    const Found bullet = points(false, X_WPad), ours = points(true, X_WPad);
+    if (bullet.manifold.empty()) {
+      EXPECT_TRUE(ours.manifold.empty()) << "trial " << trial;
       continue;
     }
     ++compared;
-    ASSERT_EQ(ours.size(), bullet.size()) << "trial " << trial;
-    for (std::size_t i = 0; i < bullet.size(); ++i) EXPECT_LT(ours[i].distance(bullet[i]), 1e-5) << "trial " << trial << " point " << i;
+    if (bullet.clipped.size() <= 4) {  // Bullet's manifold holds them all, merging near ones as ours does
+      ASSERT_EQ(ours.manifold.size(), bullet.manifold.size()) << "trial " << trial;
+      for (std::size_t i = 0; i < bullet.manifold.size(); ++i) {
+        EXPECT_LT(ours.manifold[i].distance(bullet.manifold[i]), 1e-5) << "trial " << trial << " point " << i;
+      }
+    } else {
+      ++reduced;
+      EXPECT_GE(ours.manifold.size(), 3u) << "trial " << trial;
+      EXPECT_LE(ours.manifold.size(), 4u) << "trial " << trial;
+    }
+    for (const btVector3& p : ours.manifold) {  // each of them one of Bullet's clipped points
+      double nearest = 1e30;
+      for (const btVector3& q : bullet.clipped) nearest = std::min(nearest, double(p.distance(q)));
+      EXPECT_LT(nearest, 1e-5) << "trial " << trial;
+    }
   }
+  EXPECT_GT(reduced, 10);
   EXPECT_GT(compared, 100);
 }
 

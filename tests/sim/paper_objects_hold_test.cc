@@ -2,6 +2,9 @@
 // whose stroke takes it, at that gripper's preset force, in the best antipodal grasp the sampler
 // finds: the hand must not slip more than 1 mm relative to the object.
 #include <filesystem>
+#include <map>
+#include <string>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -61,6 +64,10 @@ TEST_P(PaperObjectHold, SlipsLessThanOneMillimetreInFiveSeconds) {
   EXPECT_LT(slip_mm, 1.0);
   EXPECT_LT(turn_deg, 2.0) << "R-hold would flag this hold";
   EXPECT_GT(world->object_pose().translation().z(), 0.3);  // still in the hand
+  // However many hull pieces a pad lies on, the pair's manifold holds at most four points.
+  std::map<std::pair<std::string, std::string>, int> points_per_pair;
+  for (const LogContact& c : world->object_contacts()) ++points_per_pair[{c.a, c.b}];
+  for (const auto& [pair, points] : points_per_pair) EXPECT_LE(points, 4) << pair.first << " – " << pair.second;
 }
 
 INSTANTIATE_TEST_SUITE_P(Paper, PaperObjectHold,
