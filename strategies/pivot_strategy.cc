@@ -4,7 +4,6 @@
 #include <cmath>
 
 #include "core/input_error.h"
-#include "core/mesh_io.h"
 #include "strategies/internal/motion.h"
 #include "strategies/motion_planner.h"
 
@@ -61,7 +60,7 @@ std::optional<std::string> PivotStrategy::Plan(const TrialContext& context) {
   target_turn_rad_ = -theta;  // the hand turns by θ relative to the object: the object by −θ
 
   // The centre of mass in the hand frame, and where it should hang when the turn is done.
-  const TriangleMesh mesh_O = Transformed(LoadMesh(task.mesh_path()), task.object.X_MO.inverse());
+  const TriangleMesh mesh_O = Transformed(*internal::ObjectMesh_M(context), task.object.X_MO.inverse());
   com_O_ = VolumeCentroid(mesh_O);
   const Eigen::Vector3d com_H = X_OH_i.inverse() * com_O_;
   const Eigen::Vector2d lever(com_H.x(), com_H.y());

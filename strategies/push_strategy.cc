@@ -7,7 +7,6 @@
 
 #include "core/input_error.h"
 #include "core/mesh.h"
-#include "core/mesh_io.h"
 #include "strategies/internal/motion.h"
 #include "strategies/motion_planner.h"
 #include "strategies/pivot_strategy.h"
@@ -216,7 +215,7 @@ std::optional<std::string> PushStrategy::Plan(const TrialContext& context) {
   }
   const Pose& X_OH_i = *task.initial.X_OH;
   const fixtures::GripperModel& gripper = world.gripper(0);
-  const TriangleMesh mesh_H = Transformed(LoadMesh(task.mesh_path()), X_OH_i.inverse() * task.object.X_MO.inverse());
+  const TriangleMesh mesh_H = Transformed(*internal::ObjectMesh_M(context), X_OH_i.inverse() * task.object.X_MO.inverse());
   const std::vector<Eigen::Vector3d> hand_corners = HandCorners(gripper, world.finger_width_m(0));
   auto reach_along = [](const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& dir) {
     double reach = -std::numeric_limits<double>::infinity();

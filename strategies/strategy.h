@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/task.h"
+#include "core/task_assets.h"
 #include "sim/world.h"
 
 namespace ihm::strategies {
@@ -18,6 +19,7 @@ struct TrialContext {
   sim::World* world = nullptr;
   Pose X_WO_setup;        // the object's pose at the start of execution
   double grip_force_n = 0.0;
+  MeshCache* meshes = nullptr;  // the trial's, so a plan loads the object's mesh once a process
 };
 
 class Strategy {

@@ -7,7 +7,6 @@
 #include "core/input_error.h"
 #include "core/internal/json_node.h"
 #include "core/mesh.h"
-#include "core/mesh_io.h"
 #include "strategies/internal/motion.h"
 #include "strategies/motion_planner.h"
 #include "strategies/pivot_strategy.h"
@@ -119,7 +118,7 @@ std::unique_ptr<TossStrategy> TossStrategy::FromParams(const nlohmann::ordered_j
 
 std::optional<std::string> TossStrategy::Plan(const TrialContext& context) {
   const Task& task = *context.task;
-  const TriangleMesh mesh_O = Transformed(LoadMesh(task.mesh_path()), task.object.X_MO.inverse());
+  const TriangleMesh mesh_O = Transformed(*internal::ObjectMesh_M(context), task.object.X_MO.inverse());
   com_O_ = VolumeCentroid(mesh_O);
   object_boxes_O_ = ObjectBoxes(mesh_O, 8);
   obstacles_W_ = internal::ObstacleBoxes(*context.world);
@@ -200,7 +199,7 @@ std::optional<std::string> TossStrategy::PlanRegrasp(const TrialContext& context
   }
 
   // The way round, in the object frame: back off, go round (OMPL), come in.
-  const TriangleMesh mesh_O = Transformed(LoadMesh(task.mesh_path()), task.object.X_MO.inverse());
+  const TriangleMesh mesh_O = Transformed(*internal::ObjectMesh_M(context), task.object.X_MO.inverse());
   const std::vector<Box> object_O = ObjectBoxes(mesh_O, 8);
   const std::vector<Box> hand_H = internal::HandBoxes(gripper, open_width_m_);
   const std::optional<Pose> off_i = BackedOff(X_OH_i, hand_H, mesh_O, object_O, params_.clearance_m);

@@ -239,7 +239,7 @@ TrialRecord RunTrial(const Task& task, const Scene& scene, Strategy& strategy, c
 
   // 2. The initial hold, the strategy, the final hold.
   run(Phase::kHoldInitial, steps_of(options.initial_hold_s), {});
-  TrialContext context{&task, world.get(), world->object_pose(), grip};
+  TrialContext context{&task, world.get(), world->object_pose(), grip, &meshes};
   const auto plan_start = std::chrono::steady_clock::now();
   const std::optional<std::string> infeasible = strategy.Plan(context);
   // Offline work inside Plan (a graph built or read once per object) is reported apart.

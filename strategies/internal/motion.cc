@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "core/input_error.h"
+#include "core/mesh_io.h"
 #include "fixtures/fixture_shape.h"
 
 namespace ihm::strategies::internal {
@@ -44,6 +45,11 @@ Box SwingBox(const TriangleMesh& mesh_H) {
   }
   Eigen::AlignedBox3d swing_H(Eigen::Vector3d(-radius, -radius, z_min), Eigen::Vector3d(radius, radius, z_max));
   return {Pose::FromTranslation(swing_H.center()), swing_H.sizes()};
+}
+
+std::shared_ptr<const TriangleMesh> ObjectMesh_M(const TrialContext& context) {
+  const std::filesystem::path file = context.task->mesh_path();
+  return context.meshes != nullptr ? context.meshes->Get(file) : std::make_shared<const TriangleMesh>(LoadMesh(file));
 }
 
 std::optional<double> TurnAboutGraspAxis(const Task& task, std::string* why) {

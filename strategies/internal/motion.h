@@ -1,5 +1,6 @@
 #pragma once
 // Small pieces the strategies share: parameter reading, hand orientations, smooth ramps.
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -14,6 +15,7 @@
 #include "fixtures/gripper_model.h"
 #include "sim/world.h"
 #include "strategies/motion_planner.h"
+#include "strategies/strategy.h"
 
 namespace ihm::strategies::internal {
 
@@ -53,6 +55,9 @@ std::vector<Box> FixtureBoxes(const std::vector<FixtureSpec>& fixtures);
 
 // What hand 0 must keep clear of: the world's fixtures and its other hands where they are now.
 std::vector<Box> ObstacleBoxes(const sim::World& world);
+
+// The task's object mesh in its mesh frame M, from the trial's cache (from its file without one).
+std::shared_ptr<const TriangleMesh> ObjectMesh_M(const TrialContext& context);
 
 // A 0 → 1 ramp with zero speed at both ends (smoothstep), for s in [0, 1] and clamped outside.
 double Smooth(double s);

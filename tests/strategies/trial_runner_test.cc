@@ -163,6 +163,36 @@ TEST(TrialRunner, ScriptedMovesTheHandAndTheObjectFollows) {
   EXPECT_EQ(rules::CheckLog(log).outcome(), "success");
 }
 
+// A strategy's plan reads the object's mesh through the trial's cache, as the world's setup does:
+// once a process, not once a trial. With the mesh in the cache, its file may even be gone.
+TEST(TrialRunner, PlansReadTheObjectMeshFromTheTrialsCache) {
+  const fs::path dir = fs::temp_directory_path() / "ihm_runner_cached_mesh";
+  fs::remove_all(dir);
+  fs::copy(kRoot / "data" / "ycb" / "009_gelatin_box", dir);
+  Task task = ReadTask(kRoot / "scenes" / "tasks" / "primitives" / "009_gelatin_box-pivot-30.json");
+  task.object.mesh = dir / "textured.obj";
+  const Scene scene = ReadScene(kRoot / "scenes" / "open_air.json");
+  TrialOptions options;
+  options.initial_hold_s = options.final_hold_s = 0.5;
+  MeshCache meshes;
+  auto hold = MakeStrategy("hold", {}, "test");
+  const TrialRecord held = RunTrial(task, scene, *hold, {}, sim::MakeBulletWorld, options, meshes);
+  EXPECT_FALSE(held.outcome) << held.cause;  // ran to its end, for the rules to judge
+  fs::remove(dir / "textured.obj");
+  for (const char* name : {"pivot", "push", "toss"}) {
+    auto strategy = MakeStrategy(name, {}, "test");
+    const TrialRecord r = RunTrial(task, scene, *strategy, {}, sim::MakeBulletWorld, options, meshes);
+    EXPECT_NE(r.outcome, Outcome::kError) << name << ": " << r.cause;
+    EXPECT_NE(r.outcome, Outcome::kDiscarded) << name << ": " << r.cause;
+  }
+  MeshCache empty;  // without it the file is needed, and its absence named
+  auto pivot = MakeStrategy("pivot", {}, "test");
+  const std::string error =
+      testing::InputErrorOf([&] { RunTrial(task, scene, *pivot, {}, sim::MakeBulletWorld, options, empty); });
+  EXPECT_NE(error.find("textured.obj"), std::string::npos) << error;
+  fs::remove_all(dir);
+}
+
 TEST(TrialRunner, BadStrategiesAndScenesAreRejected) {
   EXPECT_NE(testing::InputErrorOf([] { MakeStrategy("teleport", {}, "cli"); }).find("unknown strategy \"teleport\""),
             std::string::npos);
