@@ -22,10 +22,6 @@ btManifoldPoint PointOf(const btPersistentManifold& manifold, const ContactCandi
                          manifold.getBody1()->getWorldTransform().invXform(c.point_on_B_W), c.normal_on_B_W, c.distance);
 }
 
-}  // namespace
-
-namespace {
-
 // Up to four of candidates[from] spanning them (see SpanningContacts).
 std::vector<int> Span(const std::vector<ContactCandidate>& candidates, const std::vector<int>& from) {
   const int n = static_cast<int>(from.size());
