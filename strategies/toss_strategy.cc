@@ -136,7 +136,7 @@ std::optional<std::string> TossStrategy::Plan(const TrialContext& context) {
   std::string why;
   const std::optional<double> turn = internal::TurnAboutGraspAxis(task, &why);
   if (!turn && !params_.regrasp) return why + "; with regrasp off, a toss spins the object about the grasp axis and keeps them";
-  if (!turn) return PlanRegrasp(context, why);
+  if (!turn) return PlanRegrasp(context, mesh_O, why);
   regrasp_ = false;
   const double theta = *turn;
   if (std::abs(theta) < 10 * kDeg) return "a turn under 10 degrees is too small to toss";
@@ -174,7 +174,8 @@ std::optional<std::string> TossStrategy::Plan(const TrialContext& context) {
   return std::nullopt;
 }
 
-std::optional<std::string> TossStrategy::PlanRegrasp(const TrialContext& context, const std::string& why_not_turn) {
+std::optional<std::string> TossStrategy::PlanRegrasp(const TrialContext& context, const TriangleMesh& mesh_O,
+                                                     const std::string& why_not_turn) {
   const Task& task = *context.task;
   const sim::World& world = *context.world;
   // Box2D's pads hold the object by the planar friction limits, which a release and a catch at
@@ -199,7 +200,6 @@ std::optional<std::string> TossStrategy::PlanRegrasp(const TrialContext& context
   }
 
   // The way round, in the object frame: back off, go round (OMPL), come in.
-  const TriangleMesh mesh_O = Transformed(*internal::ObjectMesh_M(context), task.object.X_MO.inverse());
   const std::vector<Box> object_O = ObjectBoxes(mesh_O, 8);
   const std::vector<Box> hand_H = internal::HandBoxes(gripper, open_width_m_);
   const std::optional<Pose> off_i = BackedOff(X_OH_i, hand_H, mesh_O, object_O, params_.clearance_m);

@@ -55,7 +55,7 @@ class TossStrategy final : public Strategy {
   enum class Stage { kThrow, kFlight, kCatch, kBrake, kDone };
   // Plans the regrasp of a change that is not a turn about the grasp axis (`why_not_turn` says
   // what it is); returns why it cannot, or nothing.
-  std::optional<std::string> PlanRegrasp(const TrialContext& context, const std::string& why_not_turn);
+  std::optional<std::string> PlanRegrasp(const TrialContext& context, const TriangleMesh& mesh_O, const std::string& why_not_turn);
   // Where the object is predicted t seconds after the release, from its state then.
   Pose PredictedObject(double t) const;
   // The regrasp path's hand pose in the object frame, t seconds after it starts.
