@@ -64,14 +64,12 @@ std::vector<int> Span(const std::vector<ContactCandidate>& candidates, const std
 
 std::vector<int> SpanningContacts(const std::vector<ContactCandidate>& candidates) {
   const int n = static_cast<int>(candidates.size());
+  std::vector<int> all(n);
+  for (int i = 0; i < n; ++i) all[i] = i;
+  if (n <= kContactsPerBodyPair) return all;
   std::vector<int> touching, apart;
   for (int i = 0; i < n; ++i) (candidates[i].distance <= 0 ? touching : apart).push_back(i);
-  if (n <= kContactsPerBodyPair) {
-    std::vector<int> all(n);
-    for (int i = 0; i < n; ++i) all[i] = i;
-    return all;
-  }
-  std::vector<int> chosen = Span(candidates, touching.empty() ? apart : touching);
+  std::vector<int> chosen = Span(candidates, touching.empty() ? all : touching);
   // Room left: the points about to touch farthest from those chosen, so a turn meets them.
   while (chosen.size() < kContactsPerBodyPair && !touching.empty() && !apart.empty()) {
     auto nearest_chosen = [&](int i) {
@@ -90,28 +88,25 @@ std::vector<int> SpanningContacts(const std::vector<ContactCandidate>& candidate
   return chosen;
 }
 
-const btPersistentManifold& BodyPairContacts::Manifold(btDispatcher& dispatcher, const btCollisionObject* a, const btCollisionObject* b) {
+BodyPairContacts::Pair* BodyPairContacts::Find(const btCollisionObject* a, const btCollisionObject* b) {
   for (Pair& pair : pairs_) {
-    if ((pair.body0 == a && pair.body1 == b) || (pair.body0 == b && pair.body1 == a)) {
-      pair.met = true;
-      return *pair.manifold;
-    }
+    if ((pair.body0 == a && pair.body1 == b) || (pair.body0 == b && pair.body1 == a)) return &pair;
   }
-  pairs_.push_back({a, b, dispatcher.getNewManifold(a, b), {}, {}, true});
-  return *pairs_.back().manifold;
+  return nullptr;
 }
 
-BodyPairContacts::Pair& BodyPairContacts::Find(const btCollisionObject* a, const btCollisionObject* b) {
-  for (Pair& pair : pairs_) {
-    if ((pair.body0 == a && pair.body1 == b) || (pair.body0 == b && pair.body1 == a)) return pair;
-  }
-  IHM_DEMAND(!"a contact between bodies whose manifold was never asked for");
-  return pairs_.front();
+const btPersistentManifold& BodyPairContacts::Manifold(btDispatcher& dispatcher, const btCollisionObject* a, const btCollisionObject* b) {
+  Pair* pair = Find(a, b);
+  if (pair == nullptr) pair = &pairs_.emplace_back(Pair{a, b, dispatcher.getNewManifold(a, b), {}, {}, false});
+  pair->met = true;
+  return *pair->manifold;
 }
 
 void BodyPairContacts::Add(const btCollisionObjectWrapper* a, const btCollisionObjectWrapper* b, const btVector3& normal_on_B_W,
                            const btVector3& point_on_B_W, btScalar distance) {
-  Pair& pair = Find(a->getCollisionObject(), b->getCollisionObject());
+  Pair* found = Find(a->getCollisionObject(), b->getCollisionObject());
+  IHM_DEMAND(found != nullptr);  // Manifold() comes first
+  Pair& pair = *found;
   ContactCandidate c;
   c.distance = distance;
   if (pair.body0 == a->getCollisionObject()) {

@@ -62,7 +62,7 @@ class BodyPairContacts {
     std::vector<int> entry;  // scratch: the manifold point each candidate is, or finds again (-1: none)
     bool met = false;
   };
-  Pair& Find(const btCollisionObject* a, const btCollisionObject* b);
+  Pair* Find(const btCollisionObject* a, const btCollisionObject* b);  // null when never met
   void CommitPair(Pair& pair);
 
   std::vector<Pair> pairs_;
