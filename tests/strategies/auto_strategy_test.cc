@@ -50,15 +50,18 @@ TEST(AutoStrategy, PicksTheStrategyThatCanAttemptTheChange) {
   EXPECT_EQ(slide.chosen()->name(), "push");
 }
 
-// The banana's slide, which push makes barely half way (its widening cross-section catches the
-// loosened pads), goes to toss's regrasp in flight first.
-TEST(AutoStrategy, RegraspsASlideInFlight) {
-  AutoStrategy slide;
-  const TrialRecord r = RunAuto(slide, "primitives/011_banana-slide-0.02.json", "table_edge.json");
-  ASSERT_NE(slide.chosen(), nullptr) << r.cause;
-  EXPECT_EQ(slide.chosen()->name(), "toss");
+// Auto gives the task in the scene to toss's regrasp in flight.
+void ExpectRegraspedInFlight(const char* task, const char* scene) {
+  AutoStrategy strategy;
+  const TrialRecord r = RunAuto(strategy, task, scene);
+  ASSERT_NE(strategy.chosen(), nullptr) << r.cause;
+  EXPECT_EQ(strategy.chosen()->name(), "toss");
   EXPECT_EQ(r.extra["strategy_report"]["report"]["regrasp"], true) << r.extra.dump();
 }
+
+// The banana's slide, which push makes barely half way (its widening cross-section catches the
+// loosened pads), goes to toss's regrasp in flight first.
+TEST(AutoStrategy, RegraspsASlideInFlight) { ExpectRegraspedInFlight("primitives/011_banana-slide-0.02.json", "table_edge.json"); }
 
 // A turn about the grasp axis goes to toss's spin before pivot: gravity pivoting misses a
 // quarter turn by over a centimetre, and drops light, long objects at 60°.
@@ -90,13 +93,7 @@ TEST(AutoStrategy, ComposesASequenceWhenNoSingleStrategyWill) {
 }
 
 // A flip crosses an edge of the box: no pivot or push does it, toss's regrasp in flight does.
-TEST(AutoStrategy, RegraspsAFlipInFlight) {
-  AutoStrategy flip;
-  const TrialRecord r = RunAuto(flip, "primitives/009_gelatin_box-flip-180.json", "open_air.json");
-  ASSERT_NE(flip.chosen(), nullptr) << r.cause;
-  EXPECT_EQ(flip.chosen()->name(), "toss");
-  EXPECT_EQ(r.extra["strategy_report"]["report"]["regrasp"], true) << r.extra.dump();
-}
+TEST(AutoStrategy, RegraspsAFlipInFlight) { ExpectRegraspedInFlight("primitives/009_gelatin_box-flip-180.json", "open_air.json"); }
 
 // The paper's spatula task in open air: no support to push on, and its regrasp would need the
 // spatula over a second in the air.
