@@ -102,6 +102,28 @@ std::pair<btScalar, btScalar> DepthsOfP(const PolyhedronFeatures& p, const Polyh
   return {depth, p.face_offsets[opposite] + (R_QP * p.face_normals[opposite]).dot(X_QP.getOrigin()) + highest_q};
 }
 
+// The depth along the axis across P's edge i and Q's edge j, when their arcs cross on the Gauss
+// maps (the test below, for one pair): then P's support along it is on its edge and Q's on its.
+std::optional<btScalar> EdgePairDepth(const PolyhedronFeatures& p, const PolyhedronFeatures& q, const btMatrix3x3& R_QP,
+                                      const btVector3* vertices_p, int i, int j) {
+  const PolyhedronFeatures::Edge& e = p.edges[i];
+  const PolyhedronFeatures::Edge& g = q.edges[j];
+  const btVector3 arc_p = R_QP * e.arc_normal;
+  const btScalar side0 = arc_p.dot(q.face_normals[g.face0]), side1 = arc_p.dot(q.face_normals[g.face1]);
+  const btVector3 a0 = R_QP * p.face_normals[e.face0], a1 = R_QP * p.face_normals[e.face1];
+  const btScalar a0_g = a0.dot(g.arc_normal), a1_g = a1.dot(g.arc_normal);
+  if (side0 * side1 >= 0 || a0_g * a1_g >= 0 || -side0 * a1_g <= 0) return std::nullopt;
+  const btVector3& p0 = vertices_p[e.vertex0];
+  const btVector3& q0 = q.polyhedron->m_vertices[g.vertex0];
+  const btVector3 along_p = vertices_p[e.vertex1] - p0, along_q = q.polyhedron->m_vertices[g.vertex1] - q0;
+  btVector3 u = along_p.cross(along_q);
+  const btScalar length2 = u.length2();
+  if (length2 <= kParallelSin2 * along_p.length2() * along_q.length2()) return std::nullopt;
+  u /= btSqrt(length2);
+  if (u.dot(a0 + a1) < 0) u = -u;
+  return u.dot(p0 - q0);
+}
+
 template <typename Point>
 PolyhedronFeatures::Columns ColumnsOf(int count, const Point& point) {
   PolyhedronFeatures::Columns columns;
@@ -215,6 +237,11 @@ std::optional<PenetrationAxis> FindPenetrationAxis(const PolyhedronFeatures& a, 
     const auto [depth, opposite_depth] = DepthsOfP(p, q, X_QP, static_cast<std::size_t>(separating.index));
     if (depth < 0 || opposite_depth < 0) return std::nullopt;
   }
+  if (separating.kind == SeparatingFaces::kEdgePair && separating.index < static_cast<int>(p.edges.size()) &&
+      separating.q_edge < static_cast<int>(q.edges.size())) {
+    const std::optional<btScalar> depth = EdgePairDepth(p, q, R_QP, vertices_p, separating.index, separating.q_edge);
+    if (depth && *depth < 0) return std::nullopt;
+  }
   separating.kind = SeparatingFaces::kNone;
   const std::size_t num_p_faces = p.face_normals.size(), num_q_faces = q.face_normals.size();
   Scratch<btScalar, 256> scratch_q_depth(q.padded_face_offsets.size());
@@ -304,7 +331,10 @@ std::optional<PenetrationAxis> FindPenetrationAxis(const PolyhedronFeatures& a, 
         u /= btSqrt(length2);
         if (u.dot(a0 + a1) < 0) u = -u;  // on P's arc: out of P
         const btScalar depth = u.dot(p0 - q0);
-        if (depth < 0) return std::nullopt;
+        if (depth < 0) {
+          separating = {SeparatingFaces::kEdgePair, i, j};
+          return std::nullopt;
+        }
         if (depth < edge.depth) edge = {depth, -u, i, j};
       }
     }

@@ -66,13 +66,15 @@ struct PenetrationAxis {
   bool edge_pair = false;
   btVector3 point_on_B_W;  // for an edge pair: the point of B's edge line nearest A's
 };
-// The face normals that last separated a pair, tried first: a pair apart one step (most pairs the
-// broadphase hands over) is most often apart along the same face the next. The faces are named in
-// the test's own terms, so a hint only ever repeats a projection the whole test would make.
+// The face normals (or the edge pair) that last separated a pair, tried first: a pair apart one
+// step (most pairs the broadphase hands over) is most often apart along the same axis the next.
+// They are named in the test's own terms, so a hint only ever repeats a projection the whole test
+// would make (an edge pair's only while their arcs still cross, as the whole test requires).
 struct SeparatingFaces {
-  enum Kind : int { kNone, kBlockOfQ, kPairOfP };
+  enum Kind : int { kNone, kBlockOfQ, kPairOfP, kEdgePair };
   Kind kind = kNone;
-  int index = 0;  // Q's faces kColumnLanes at a time from this one, or P's opposite_faces entry
+  int index = 0;      // Q's faces kColumnLanes at a time from this one, P's opposite_faces entry, or P's edge
+  int q_edge = 0;     // kEdgePair: Q's edge
 };
 
 // With `last`, the faces in it go first and it is updated; the answer is the same either way.

@@ -147,7 +147,7 @@ TEST(FindPenetrationAxis, AgreesWithBulletsSat) {
 }
 
 // A pad wandering around a hull piece in small steps, as it does near the object each step: with
-// the faces that last kept them apart tried first, the answer is exactly the one without them, and
+// the faces (or the edge pair) that last kept them apart tried first, the answer is exactly the one without them, and
 // most apart poses are settled by those faces alone.
 TEST(FindPenetrationAxis, AnswersTheSameWithTheLastSeparatingFaces) {
   std::mt19937_64 rng(11);
@@ -161,7 +161,7 @@ TEST(FindPenetrationAxis, AnswersTheSameWithTheLastSeparatingFaces) {
       const btVector3 away = btVector3(btScalar(step(rng)), btScalar(step(rng)), btScalar(step(rng))).normalized();
       const btTransform X_WHull = btTransform::getIdentity();
       SeparatingFaces last;
-      int apart = 0, settled_by_last = 0, touching = 0;
+      int apart = 0, settled_by_last = 0, settled_by_edges = 0, touching = 0;
       for (int k = 0; k < 20000; ++k) {
         // In and out along one direction (0 to 40 mm from the hull's centre every 2,000 steps), with
         // 50 µm of jitter and a turn of 0.3° a step.
@@ -180,7 +180,10 @@ TEST(FindPenetrationAxis, AnswersTheSameWithTheLastSeparatingFaces) {
         ASSERT_EQ(fresh.has_value(), hinted.has_value()) << "step " << k;
         if (!fresh) {
           ++apart;
-          settled_by_last += before.kind != SeparatingFaces::kNone && last.kind == before.kind && last.index == before.index;
+          const bool settled = before.kind != SeparatingFaces::kNone && last.kind == before.kind && last.index == before.index &&
+                               last.q_edge == before.q_edge;
+          settled_by_last += settled;
+          settled_by_edges += settled && before.kind == SeparatingFaces::kEdgePair;
           continue;
         }
         ++touching;
@@ -192,6 +195,7 @@ TEST(FindPenetrationAxis, AnswersTheSameWithTheLastSeparatingFaces) {
       EXPECT_GT(touching, 1000) << points << " points";  // the walk spans both outcomes
       EXPECT_GT(apart, 1000) << points << " points";
       EXPECT_GT(settled_by_last, apart / 2) << points << " points";
+      EXPECT_GT(settled_by_edges, 0) << points << " points";  // an edge pair's axis is a hint too
     }
   }
 }
