@@ -78,6 +78,17 @@ bool AnyNegative(const Lanes& values) {
   return negative;
 }
 
+// The widest separation among the lanes' depths (the most negative, negated).
+btScalar Gap(const Lanes& depths) {
+  btScalar gap = 0;
+  for (int k = 0; k < kLanes; ++k) gap = btMax(gap, -depths[k]);
+  return gap;
+}
+
+// The motion bound keeps a pair apart only with this much of its gap to spare, far above the
+// float rounding of a depth in a hull's frame (about 1e-8 m).
+constexpr btScalar kMotionSlack_m = 1e-6f;
+
 // The depths of P in Q along Q's face normals f .. f + kLanes - 1 (P's vertices in Q's frame).
 Lanes DepthsOfQ(const PolyhedronFeatures& q, std::size_t f, const btVector3* vertices_p, int num_p) {
   const Lanes nx = Load(&q.normal_columns.x[f]), ny = Load(&q.normal_columns.y[f]), nz = Load(&q.normal_columns.z[f]);
@@ -190,6 +201,9 @@ PolyhedronFeatures FeaturesOf(const btConvexPolyhedron& polyhedron) {
   }
   features.closed = !features.edges.empty();
   if (!features.closed) return features;  // no faces to pad with: Bullet's SAT decides
+  for (int i = 0; i < polyhedron.m_vertices.size(); ++i) {
+    features.max_vertex_norm = btMax(features.max_vertex_norm, polyhedron.m_vertices[i].length());
+  }
   features.vertex_columns = ColumnsOf(polyhedron.m_vertices.size(), [&](int i) { return polyhedron.m_vertices[i]; });
   features.normal_columns = ColumnsOf(num_faces, [&](int f) { return features.face_normals[f]; });
   features.padded_face_offsets = features.face_offsets;
@@ -219,6 +233,29 @@ std::optional<PenetrationAxis> FindPenetrationAxis(const PolyhedronFeatures& a, 
   const btAlignedObjectArray<btVector3>& vertices_q = q.polyhedron->m_vertices;
   const int num_p = p.polyhedron->m_vertices.size();
 
+  SeparatingFaces unused;
+  SeparatingFaces& separating = last != nullptr ? *last : unused;
+  if (separating.kind != SeparatingFaces::kNone && separating.gap_m > kMotionSlack_m) {
+    // A point v of P moved by (R - R0) v + (t - t0): at most |t - t0| + |R - R0|_F |v|.
+    const btMatrix3x3& R0 = separating.X_QP.getBasis();
+    btScalar rotated2 = 0;
+    for (int i = 0; i < 3; ++i) rotated2 += (R_QP[i] - R0[i]).length2();
+    const btScalar moved = (X_QP.getOrigin() - separating.X_QP.getOrigin()).length() + btSqrt(rotated2) * p.max_vertex_norm;
+    if (moved < separating.gap_m - kMotionSlack_m) {
+      ++separating.kept_by_motion;
+      return std::nullopt;
+    }
+  }
+  // Apart along the hint's axis by gap: kept, with where P is now, for the motion bound above.
+  const auto apart = [&](SeparatingFaces::Kind kind, int index, int q_edge, btScalar gap) {
+    separating.kind = kind;
+    separating.index = index;
+    separating.q_edge = q_edge;
+    separating.gap_m = gap;
+    separating.X_QP = X_QP;
+    return std::nullopt;
+  };
+
   // P's vertices in Q's frame.
   Scratch<btVector3, 32> scratch_p(static_cast<std::size_t>(num_p));
   btVector3* vertices_p = scratch_p.data();
@@ -227,20 +264,18 @@ std::optional<PenetrationAxis> FindPenetrationAxis(const PolyhedronFeatures& a, 
   // Along P's outward face normal u, P reaches its face and Q from its lowest vertex: P is that
   // deep and comes apart moving along -u. Along Q's face normal n, P comes apart moving along n.
   // Any negative depth separates the shapes; of the rest the least deep wins (below).
-  SeparatingFaces unused;
-  SeparatingFaces& separating = last != nullptr ? *last : unused;
-  if (separating.kind == SeparatingFaces::kBlockOfQ && separating.index < static_cast<int>(q.padded_face_offsets.size()) &&
-      AnyNegative(DepthsOfQ(q, static_cast<std::size_t>(separating.index), vertices_p, num_p))) {
-    return std::nullopt;
+  if (separating.kind == SeparatingFaces::kBlockOfQ && separating.index < static_cast<int>(q.padded_face_offsets.size())) {
+    const Lanes depth = DepthsOfQ(q, static_cast<std::size_t>(separating.index), vertices_p, num_p);
+    if (AnyNegative(depth)) return apart(SeparatingFaces::kBlockOfQ, separating.index, 0, Gap(depth));
   }
   if (separating.kind == SeparatingFaces::kPairOfP && separating.index < static_cast<int>(p.opposite_faces.size())) {
     const auto [depth, opposite_depth] = DepthsOfP(p, q, X_QP, static_cast<std::size_t>(separating.index));
-    if (depth < 0 || opposite_depth < 0) return std::nullopt;
+    if (depth < 0 || opposite_depth < 0) return apart(SeparatingFaces::kPairOfP, separating.index, 0, -btMin(depth, opposite_depth));
   }
   if (separating.kind == SeparatingFaces::kEdgePair && separating.index < static_cast<int>(p.edges.size()) &&
       separating.q_edge < static_cast<int>(q.edges.size())) {
     const std::optional<btScalar> depth = EdgePairDepth(p, q, R_QP, vertices_p, separating.index, separating.q_edge);
-    if (depth && *depth < 0) return std::nullopt;
+    if (depth && *depth < 0) return apart(SeparatingFaces::kEdgePair, separating.index, separating.q_edge, -*depth);
   }
   separating.kind = SeparatingFaces::kNone;
   const std::size_t num_p_faces = p.face_normals.size(), num_q_faces = q.face_normals.size();
@@ -248,10 +283,7 @@ std::optional<PenetrationAxis> FindPenetrationAxis(const PolyhedronFeatures& a, 
   btScalar* depth_q = scratch_q_depth.data();
   for (std::size_t f = 0; f < q.padded_face_offsets.size(); f += kLanes) {
     const Lanes depth = DepthsOfQ(q, f, vertices_p, num_p);
-    if (AnyNegative(depth)) {
-      separating = {SeparatingFaces::kBlockOfQ, static_cast<int>(f)};
-      return std::nullopt;
-    }
+    if (AnyNegative(depth)) return apart(SeparatingFaces::kBlockOfQ, static_cast<int>(f), 0, Gap(depth));
     std::memcpy(&depth_q[f], &depth, sizeof depth);
   }
   Scratch<btScalar, 32> scratch_p_depth(num_p_faces);
@@ -259,10 +291,7 @@ std::optional<PenetrationAxis> FindPenetrationAxis(const PolyhedronFeatures& a, 
   for (std::size_t k = 0; k < p.opposite_faces.size(); ++k) {
     const auto [f, opposite] = p.opposite_faces[k];
     const auto [depth, opposite_depth] = DepthsOfP(p, q, X_QP, k);
-    if (depth < 0 || opposite_depth < 0) {
-      separating = {SeparatingFaces::kPairOfP, static_cast<int>(k)};
-      return std::nullopt;
-    }
+    if (depth < 0 || opposite_depth < 0) return apart(SeparatingFaces::kPairOfP, static_cast<int>(k), 0, -btMin(depth, opposite_depth));
     depth_p[f] = depth;
     if (opposite >= 0) depth_p[opposite] = opposite_depth;
   }
@@ -331,10 +360,7 @@ std::optional<PenetrationAxis> FindPenetrationAxis(const PolyhedronFeatures& a, 
         u /= btSqrt(length2);
         if (u.dot(a0 + a1) < 0) u = -u;  // on P's arc: out of P
         const btScalar depth = u.dot(p0 - q0);
-        if (depth < 0) {
-          separating = {SeparatingFaces::kEdgePair, i, j};
-          return std::nullopt;
-        }
+        if (depth < 0) return apart(SeparatingFaces::kEdgePair, i, j, -depth);
         if (depth < edge.depth) edge = {depth, -u, i, j};
       }
     }
@@ -468,11 +494,15 @@ const PolyhedronFeatures* BoxHullCollisionCreateFunc::Features(const btCollision
   return it->second.closed ? &it->second : nullptr;
 }
 
+btDefaultCollisionConstructionInfo BoxHullCollisionCreateFunc::ConstructionInfo() {
+  btDefaultCollisionConstructionInfo info;
+  info.m_customCollisionAlgorithmMaxElementSize = static_cast<int>(sizeof(BoxHullCollisionAlgorithm));
+  return info;
+}
+
 btCollisionAlgorithm* BoxHullCollisionCreateFunc::CreateCollisionAlgorithm(btCollisionAlgorithmConstructionInfo& info,
                                                                            const btCollisionObjectWrapper* body0,
                                                                            const btCollisionObjectWrapper* body1) {
-  // The dispatcher's pool holds algorithms the size of Bullet's convex-convex one.
-  static_assert(sizeof(BoxHullCollisionAlgorithm) <= sizeof(btConvexConvexAlgorithm));
   void* memory = info.m_dispatcher1->allocateCollisionAlgorithm(sizeof(BoxHullCollisionAlgorithm));
   return new (memory) BoxHullCollisionAlgorithm(info, body0, body1, this);
 }

@@ -55,6 +55,7 @@ struct PolyhedronFeatures {
   // Every face edge has its twin in another face and the polyhedron is not flat; if not, Bullet's
   // SAT decides.
   bool closed = false;
+  btScalar max_vertex_norm = 0;  // how far the farthest vertex lies from the frame's origin
 };
 PolyhedronFeatures FeaturesOf(const btConvexPolyhedron& polyhedron);
 
@@ -70,11 +71,16 @@ struct PenetrationAxis {
 // step (most pairs the broadphase hands over) is most often apart along the same axis the next.
 // They are named in the test's own terms, so a hint only ever repeats a projection the whole test
 // would make (an edge pair's only while their arcs still cross, as the whole test requires).
+// Before any projection, a pair whose shapes have moved relative to each other by less than the
+// gap found along that axis is still apart: no point of P can have crossed it.
 struct SeparatingFaces {
   enum Kind : int { kNone, kBlockOfQ, kPairOfP, kEdgePair };
   Kind kind = kNone;
   int index = 0;      // Q's faces kColumnLanes at a time from this one, P's opposite_faces entry, or P's edge
   int q_edge = 0;     // kEdgePair: Q's edge
+  btScalar gap_m = 0;                            // the shapes' separation along the axis when it was found
+  btTransform X_QP = btTransform::getIdentity();  // and P's pose in Q's frame then
+  int kept_by_motion = 0;                        // calls answered by the motion bound alone
 };
 
 // With `last`, the faces in it go first and it is updated; the answer is the same either way.
@@ -88,6 +94,10 @@ std::optional<PenetrationAxis> FindPenetrationAxis(const PolyhedronFeatures& a, 
 // collision detection; body_pairs().Release gives the manifolds back before the dispatcher goes.
 class BoxHullCollisionCreateFunc : public btCollisionAlgorithmCreateFunc {
  public:
+  // The dispatcher's pool holds algorithms of Bullet's sizes; this one is larger than Bullet's
+  // convex-convex algorithm, so the pool must be made for it: a configuration built with these.
+  static btDefaultCollisionConstructionInfo ConstructionInfo();
+
   btCollisionAlgorithm* CreateCollisionAlgorithm(btCollisionAlgorithmConstructionInfo& info, const btCollisionObjectWrapper* body0,
                                                  const btCollisionObjectWrapper* body1) override;
   // The features of a shape's polyhedron; null for a scaled shape or one without polyhedral
@@ -95,8 +105,8 @@ class BoxHullCollisionCreateFunc : public btCollisionAlgorithmCreateFunc {
   const PolyhedronFeatures* Features(const btCollisionShape& shape);
   btConvexPenetrationDepthSolver* depth_solver() { return &depth_solver_; }
   BodyPairContacts& body_pairs() { return body_pairs_; }
-  // The contact clipping's scratch, one for the world's pairs (a world collides one pair at a time);
-  // an algorithm must stay the size of Bullet's convex-convex one, which has no room for it.
+  // The contact clipping's scratch, one for the world's pairs (a world collides one pair at a time),
+  // kept out of the algorithms, which each pad-piece pair has.
   btVertexArray clip_in, clip_out;
 
  private:

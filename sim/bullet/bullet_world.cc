@@ -549,7 +549,7 @@ class BulletWorld final : public World {
   }
 
   WorldSpec spec_;
-  btDefaultCollisionConfiguration configuration_;
+  btDefaultCollisionConfiguration configuration_{BoxHullCollisionCreateFunc::ConstructionInfo()};
   BoxHullCollisionCreateFunc box_hull_collision_;  // before the dispatcher, which holds its algorithms
   btDbvtBroadphase broadphase_;
   btSequentialImpulseConstraintSolver solver_;

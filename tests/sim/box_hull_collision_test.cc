@@ -196,6 +196,7 @@ TEST(FindPenetrationAxis, AnswersTheSameWithTheLastSeparatingFaces) {
       EXPECT_GT(apart, 1000) << points << " points";
       EXPECT_GT(settled_by_last, apart / 2) << points << " points";
       EXPECT_GT(settled_by_edges, 0) << points << " points";  // an edge pair's axis is a hint too
+      EXPECT_GT(last.kept_by_motion, 0) << points << " points";  // and far away, the motion bound
     }
   }
 }
@@ -240,6 +241,37 @@ TEST(FindPenetrationAxis, PrefersTheFaceToCoplanarEdges) {
   EXPECT_NEAR(axis->normal_W.z(), 1.0, 1e-6);
 }
 
+// A pad 1 mm above a slab: moved less than that gap since the axis was found, it is apart on the
+// motion bound alone; tilted so that its corner comes down 1.2 mm, it touches, and the bound (the
+// corner's travel exceeds the gap) leaves it to the test.
+TEST(FindPenetrationAxis, KeepsAPairApartThatMovedLessThanItsGap) {
+  const auto pad = Pad();
+  btBoxShape slab(btVector3(0.05f, 0.05f, 0.01f));
+  slab.setMargin(0.0005f);
+  slab.initializePolyhedralFeatures();
+  const PolyhedronFeatures fp = FeaturesOf(*pad->getConvexPolyhedron()), fs = FeaturesOf(*slab.getConvexPolyhedron());
+  const btScalar top = slab.getHalfExtentsWithMargin().z(), pad_half = pad->getHalfExtentsWithMargin().z();
+  const btTransform X_WSlab = btTransform::getIdentity();
+  const btTransform X_WPad(btQuaternion::getIdentity(), btVector3(0, 0, top + pad_half + 0.001f));
+  SeparatingFaces last;
+  EXPECT_FALSE(FindPenetrationAxis(fp, X_WPad, fs, X_WSlab, &last).has_value());
+  EXPECT_NEAR(last.gap_m, 0.001, 1e-6);
+  EXPECT_EQ(last.kept_by_motion, 0);
+  for (int k = 1; k <= 8; ++k) {  // 0.1 mm down a step: the gap still exceeds the travel
+    const btTransform X_WPad_lower(X_WPad.getRotation(), X_WPad.getOrigin() - btVector3(0, 0, 0.0001f * k));
+    EXPECT_FALSE(FindPenetrationAxis(fp, X_WPad_lower, fs, X_WSlab, &last).has_value());
+  }
+  EXPECT_EQ(last.kept_by_motion, 8);
+  // Tilted about its short axis: the pad's end (22.5 mm out) comes down 1.2 mm into the slab.
+  const btScalar tilt = btAsin(0.0012f / 0.0225f);
+  const btTransform X_WPad_tilted(btQuaternion(btVector3(0, 1, 0), tilt), X_WPad.getOrigin());
+  const auto axis = FindPenetrationAxis(fp, X_WPad_tilted, fs, X_WSlab, &last);
+  ASSERT_TRUE(axis.has_value());
+  EXPECT_EQ(last.kept_by_motion, 8);
+  EXPECT_EQ(last.kind, SeparatingFaces::kNone);
+  EXPECT_EQ(axis->depth_m, FindPenetrationAxis(fp, X_WPad_tilted, fs, X_WSlab)->depth_m);
+}
+
 // Every contact point the world has Bullet make, in order.
 struct Collected : btDiscreteCollisionDetectorInterface::Result {
   std::vector<btVector3> points_on_B_W;
@@ -259,7 +291,7 @@ TEST(BoxHullCollision, GivesBulletsContactPoints) {
     std::vector<btVector3> clipped, manifold;  // Bullet's clipped points; the manifold's
   };
   const auto points = [&](bool ours, const btTransform& X_WPad) {
-    btDefaultCollisionConfiguration configuration;
+    btDefaultCollisionConfiguration configuration(BoxHullCollisionCreateFunc::ConstructionInfo());
     btCollisionDispatcher dispatcher(&configuration);
     BoxHullCollisionCreateFunc create;
     if (ours) {
