@@ -113,6 +113,17 @@ std::pair<btScalar, btScalar> DepthsOfP(const PolyhedronFeatures& p, const Polyh
   return {depth, p.face_offsets[opposite] + (R_QP * p.face_normals[opposite]).dot(X_QP.getOrigin()) + highest_q};
 }
 
+// The unit axis across two edges (directions along_p and along_q), turned out of P (towards
+// out_of_p, the sum of P's edge's face normals); nothing for edges too close to parallel.
+std::optional<btVector3> AxisAcrossEdges(const btVector3& along_p, const btVector3& along_q, const btVector3& out_of_p) {
+  btVector3 u = along_p.cross(along_q);
+  const btScalar length2 = u.length2();
+  if (length2 <= kParallelSin2 * along_p.length2() * along_q.length2()) return std::nullopt;
+  u /= btSqrt(length2);
+  if (u.dot(out_of_p) < 0) u = -u;
+  return u;
+}
+
 // The depth along the axis across P's edge i and Q's edge j, when their arcs cross on the Gauss
 // maps (the test below, for one pair): then P's support along it is on its edge and Q's on its.
 std::optional<btScalar> EdgePairDepth(const PolyhedronFeatures& p, const PolyhedronFeatures& q, const btMatrix3x3& R_QP,
@@ -126,13 +137,9 @@ std::optional<btScalar> EdgePairDepth(const PolyhedronFeatures& p, const Polyhed
   if (side0 * side1 >= 0 || a0_g * a1_g >= 0 || -side0 * a1_g <= 0) return std::nullopt;
   const btVector3& p0 = vertices_p[e.vertex0];
   const btVector3& q0 = q.polyhedron->m_vertices[g.vertex0];
-  const btVector3 along_p = vertices_p[e.vertex1] - p0, along_q = q.polyhedron->m_vertices[g.vertex1] - q0;
-  btVector3 u = along_p.cross(along_q);
-  const btScalar length2 = u.length2();
-  if (length2 <= kParallelSin2 * along_p.length2() * along_q.length2()) return std::nullopt;
-  u /= btSqrt(length2);
-  if (u.dot(a0 + a1) < 0) u = -u;
-  return u.dot(p0 - q0);
+  const std::optional<btVector3> u = AxisAcrossEdges(vertices_p[e.vertex1] - p0, q.polyhedron->m_vertices[g.vertex1] - q0, a0 + a1);
+  if (!u) return std::nullopt;
+  return u->dot(p0 - q0);
 }
 
 template <typename Point>
@@ -353,15 +360,11 @@ std::optional<PenetrationAxis> FindPenetrationAxis(const PolyhedronFeatures& a, 
         const btScalar a0_g = a0.dot(g.arc_normal), a1_g = a1.dot(g.arc_normal);
         if (a0_g * a1_g >= 0 || c_a * a1_g <= 0) continue;
         const btVector3& q0 = vertices_q[g.vertex0];
-        const btVector3 along_q = vertices_q[g.vertex1] - q0;
-        btVector3 u = along_p.cross(along_q);
-        const btScalar length2 = u.length2();
-        if (length2 <= kParallelSin2 * along_p.length2() * along_q.length2()) continue;
-        u /= btSqrt(length2);
-        if (u.dot(a0 + a1) < 0) u = -u;  // on P's arc: out of P
-        const btScalar depth = u.dot(p0 - q0);
+        const std::optional<btVector3> u = AxisAcrossEdges(along_p, vertices_q[g.vertex1] - q0, a0 + a1);  // on P's arc: out of P
+        if (!u) continue;
+        const btScalar depth = u->dot(p0 - q0);
         if (depth < 0) return apart(SeparatingFaces::kEdgePair, i, j, -depth);
-        if (depth < edge.depth) edge = {depth, -u, i, j};
+        if (depth < edge.depth) edge = {depth, -*u, i, j};
       }
     }
   }
