@@ -13,6 +13,7 @@
 #include "core/check.h"
 #include "fixtures/fixture_shape.h"
 #include "sim/bullet/box_hull_collision.h"
+#include "sim/bullet/compound_collision.h"
 
 namespace ihm::sim {
 namespace {
@@ -73,6 +74,14 @@ double KineticEnergy(const btRigidBody& body) {
   return 0.5 * (1.0 / body.getInvMass()) * body.getLinearVelocity().length2() + 0.5 * w.dot(Iw);
 }
 
+// The dispatcher's pool holds algorithms of Bullet's sizes; the world's own are larger.
+btDefaultCollisionConstructionInfo CollisionConstructionInfo() {
+  btDefaultCollisionConstructionInfo info = BoxHullCollisionCreateFunc::ConstructionInfo();
+  info.m_customCollisionAlgorithmMaxElementSize =
+      std::max(info.m_customCollisionAlgorithmMaxElementSize, CompoundCollisionCreateFunc::AlgorithmSize());
+  return info;
+}
+
 struct Hand {
   fixtures::GripperModel model;
   btRigidBody* palm = nullptr;
@@ -107,6 +116,11 @@ class BulletWorld final : public World {
     dispatcher_ = std::make_unique<btCollisionDispatcher>(&configuration_);
     dispatcher_->registerCollisionCreateFunc(BOX_SHAPE_PROXYTYPE, CONVEX_HULL_SHAPE_PROXYTYPE, &box_hull_collision_);
     dispatcher_->registerCollisionCreateFunc(CONVEX_HULL_SHAPE_PROXYTYPE, BOX_SHAPE_PROXYTYPE, &box_hull_collision_);
+    for (int type = 0; type < MAX_BROADPHASE_COLLISION_TYPES; ++type) {
+      if (type == COMPOUND_SHAPE_PROXYTYPE) continue;
+      dispatcher_->registerCollisionCreateFunc(COMPOUND_SHAPE_PROXYTYPE, type, &compound_collision_);
+      dispatcher_->registerCollisionCreateFunc(type, COMPOUND_SHAPE_PROXYTYPE, &swapped_compound_collision_);
+    }
     world_ = std::make_unique<BodyPairDynamicsWorld>(dispatcher_.get(), &broadphase_, &solver_, &configuration_,
                                                      &box_hull_collision_.body_pairs());
     world_->setGravity(ToBt(spec.physics.gravity_W));
@@ -549,8 +563,10 @@ class BulletWorld final : public World {
   }
 
   WorldSpec spec_;
-  btDefaultCollisionConfiguration configuration_{BoxHullCollisionCreateFunc::ConstructionInfo()};
-  BoxHullCollisionCreateFunc box_hull_collision_;  // before the dispatcher, which holds its algorithms
+  btDefaultCollisionConfiguration configuration_{CollisionConstructionInfo()};
+  // Before the dispatcher, which holds their algorithms.
+  BoxHullCollisionCreateFunc box_hull_collision_;
+  CompoundCollisionCreateFunc compound_collision_{false}, swapped_compound_collision_{true};
   btDbvtBroadphase broadphase_;
   btSequentialImpulseConstraintSolver solver_;
   std::unique_ptr<btCollisionDispatcher> dispatcher_;
