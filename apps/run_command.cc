@@ -37,6 +37,7 @@ int RunRun(const RunCommandOptions& options) {
   if (!options.params.empty()) params = internal::ParseJson(options.params, "--params");
   strategies::MakeStrategy(options.strategy, params, "--strategy");  // a bad name or params: before any trial
   MeshCache meshes;
+  const sim::WorldMaker worlds;
   scoring::TrialScorer scorer;
   std::vector<TrialRecord> records;
   for (int i = 0; i < options.trials; ++i) {
@@ -54,7 +55,7 @@ int RunRun(const RunCommandOptions& options) {
                                           ? std::filesystem::temp_directory_path() / ("ihmbench-run-" + std::to_string(::getpid()) + ".jsonl")
                                           : PerTrialPath(options.log_file, i, options.trials);
     if (!options.log_file.empty() || temporary_log) trial.log_file = log;
-    TrialRecord record = sweep::RunCheckedTrial(task, scene, options.strategy, params, trial, meshes, scorer);
+    TrialRecord record = sweep::RunCheckedTrial(task, scene, options.strategy, params, trial, meshes, worlds, scorer);
     const TrialMetrics m = record.metrics.value_or(TrialMetrics{});
     std::printf("trial %d: %s", i, OutcomeName(*record.outcome));
     if (m.err_pos_m) std::printf(", err_pos %.2f cm", *m.err_pos_m * 100);

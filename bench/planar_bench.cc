@@ -34,11 +34,12 @@ const Case kCases[] = {
     {"011_banana/slide-0.02", "bimanual", "two_hands_franka.json"},
 };
 
-double TrialSeconds(const Task& task, const Scene& scene, const Case& c, MeshCache& meshes, scoring::TrialScorer& scorer) {
+double TrialSeconds(const Task& task, const Scene& scene, const Case& c, MeshCache& meshes, const sim::WorldMaker& worlds,
+                    scoring::TrialScorer& scorer) {
   strategies::TrialOptions options;
   options.log_file = fs::temp_directory_path() / "ihm_planar_bench.jsonl";
   const auto start = std::chrono::steady_clock::now();
-  const TrialRecord record = sweep::RunCheckedTrial(task, scene, c.strategy, nlohmann::ordered_json::object(), options, meshes, scorer);
+  const TrialRecord record = sweep::RunCheckedTrial(task, scene, c.strategy, nlohmann::ordered_json::object(), options, meshes, worlds, scorer);
   benchmark::DoNotOptimize(record);
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
@@ -49,12 +50,13 @@ void BM_PlanarTrialBox2dAgainstBullet(benchmark::State& state) {
   const Scene box2d = ReadScene(kRoot / "scenes" / "planar" / c.scene);
   const Scene bullet = ReadScene(kRoot / "scenes" / c.scene);
   MeshCache meshes;
+  const sim::WorldMaker worlds;
   scoring::TrialScorer scorer;
-  TrialSeconds(task, box2d, c, meshes, scorer);  // meshes, hulls and the scorer's precompute, once
+  TrialSeconds(task, box2d, c, meshes, worlds, scorer);  // meshes, hulls and the scorer's precompute, once
   double box2d_s = 0, bullet_s = 0;
   for (auto _ : state) {
-    box2d_s += TrialSeconds(task, box2d, c, meshes, scorer);
-    bullet_s += TrialSeconds(task, bullet, c, meshes, scorer);
+    box2d_s += TrialSeconds(task, box2d, c, meshes, worlds, scorer);
+    bullet_s += TrialSeconds(task, bullet, c, meshes, worlds, scorer);
   }
   const double n = static_cast<double>(state.iterations());
   state.SetLabel(std::string(c.task) + " " + c.strategy);

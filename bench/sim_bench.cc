@@ -1,7 +1,8 @@
 // Simulation speed: steps per second of a held object, and the real-time factor of a complete
 // trial (0.3 s setup, 5 s hold, 5 s of scripted motion, 5 s hold, logged at 100 Hz) for each
 // object of the paper's tasks in the table-edge scene, on one core; the trial's second argument
-// is the scene's sleep_at_rest_s (0: every step integrated, 0.5: the shipped scenes').
+// is the scene's sleep_at_rest_s (0: every step integrated, 0.5: the shipped scenes'). As in a
+// sweep worker, the trials share the object's collision shapes, built in an untimed first trial.
 //   build/release/bin/sim_bench
 //   build/release/bin/sim_bench --benchmark_filter=FullTrial
 #include <benchmark/benchmark.h>
@@ -61,17 +62,21 @@ void BM_FullTrial(benchmark::State& state) {
   s.scene.physics.sleep_at_rest_s = static_cast<double>(state.range(1)) / 10;
   strategies::TrialOptions options;
   options.log_file = fs::temp_directory_path() / "ihmbench_sim_bench.log.jsonl";
+  // As in a sweep worker: the object's shapes are built in its first trial, untimed here.
+  const auto make_world = sim::BulletWorldMaker();
+  const auto run = [&](strategies::Strategy& strategy) {
+    return strategies::RunTrial(s.task, s.scene, strategy, kMotion, make_world, options, meshes);
+  };
+  try {
+    run(*strategies::ScriptedStrategy::FromParams(kMotion, "bench"));
+  } catch (const InputError& e) {
+    state.SkipWithError(e.what());  // e.g. collision hulls wider than the stroke; the loop does not run
+  }
   double simulated_s = 0.0, wall_s = 0.0;
   for (auto _ : state) {
     auto strategy = strategies::ScriptedStrategy::FromParams(kMotion, "bench");
     const auto start = std::chrono::steady_clock::now();
-    TrialRecord record;
-    try {
-      record = strategies::RunTrial(s.task, s.scene, *strategy, kMotion, sim::MakeBulletWorld, options, meshes);
-    } catch (const InputError& e) {
-      state.SkipWithError(e.what());  // e.g. collision hulls wider than the stroke
-      break;
-    }
+    const TrialRecord record = run(*strategy);
     wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (record.outcome == Outcome::kDiscarded || record.outcome == Outcome::kError) {
       state.SkipWithError(("not a complete trial: " + record.cause).c_str());
@@ -97,10 +102,11 @@ void BM_HoldSteps(benchmark::State& state) {
   options.initial_hold_s = 1.0;
   options.final_hold_s = 0.0;
   strategies::HoldStrategy strategy;
+  const auto make_world = sim::BulletWorldMaker();
   long long steps = 0;
   for (auto _ : state) {
     try {
-      strategies::RunTrial(s.task, s.scene, strategy, {}, sim::MakeBulletWorld, options, meshes);
+      strategies::RunTrial(s.task, s.scene, strategy, {}, make_world, options, meshes);
     } catch (const InputError& e) {
       state.SkipWithError(e.what());
       break;

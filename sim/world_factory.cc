@@ -5,8 +5,10 @@
 
 namespace ihm::sim {
 
-std::unique_ptr<World> MakeWorld(Engine engine, const WorldSpec& spec) {
-  return engine == Engine::kBox2d ? MakeBox2dWorld(spec) : MakeBulletWorld(spec);
+WorldMaker::WorldMaker() : bullet_(BulletWorldMaker()) {}
+
+std::unique_ptr<World> WorldMaker::Make(Engine engine, const WorldSpec& spec) const {
+  return engine == Engine::kBox2d ? MakeBox2dWorld(spec) : bullet_(spec);
 }
 
 }  // namespace ihm::sim

@@ -1,6 +1,5 @@
 #include "sweep/checked_trial.h"
 
-#include "sim/world_factory.h"
 #include "strategies/strategy.h"
 
 namespace ihm::sweep {
@@ -24,9 +23,9 @@ void ApplyVerdict(const rules::Verdict& verdict, TrialRecord* record) {
 
 TrialRecord RunCheckedTrial(const Task& task, const Scene& scene, const std::string& strategy_name,
                             const nlohmann::ordered_json& params, const strategies::TrialOptions& options,
-                            MeshCache& meshes, scoring::TrialScorer& scorer) {
+                            MeshCache& meshes, const sim::WorldMaker& worlds, scoring::TrialScorer& scorer) {
   auto strategy = strategies::MakeStrategy(strategy_name, params, "strategy");
-  auto make_world = [&](const sim::WorldSpec& spec) { return sim::MakeWorld(scene.engine, spec); };
+  auto make_world = [&](const sim::WorldSpec& spec) { return worlds.Make(scene.engine, spec); };
   // The rules read the log as written, kept in memory: reading the file back cost a Box2D
   // trial a third of its time and a Bullet trial a fifth.
   strategies::TrialLog log;

@@ -12,6 +12,7 @@
 #include "core/trial.h"
 #include "rules/rule_checker.h"
 #include "scoring/trial_scorer.h"
+#include "sim/world_factory.h"
 #include "strategies/trial_runner.h"
 
 namespace ihm::sweep {
@@ -20,10 +21,10 @@ namespace ihm::sweep {
 // setup or an infeasible plan stays what it was.
 void ApplyVerdict(const rules::Verdict& verdict, TrialRecord* record);
 
-// Runs, checks and scores one trial. options.log_file must be set (the checker reads it).
-// Throws InputError for bad input (scene, params); the trial's own failures are outcomes.
+// Runs, checks and scores one trial in a world `worlds` makes. Throws InputError for bad input
+// (scene, params); the trial's own failures are outcomes.
 TrialRecord RunCheckedTrial(const Task& task, const Scene& scene, const std::string& strategy,
                             const nlohmann::ordered_json& params, const strategies::TrialOptions& options,
-                            MeshCache& meshes, scoring::TrialScorer& scorer);
+                            MeshCache& meshes, const sim::WorldMaker& worlds, scoring::TrialScorer& scorer);
 
 }  // namespace ihm::sweep

@@ -131,7 +131,7 @@ void Send(int fd, const WorkerMessage& m) {
 // One trial from start to its record in trials.jsonl: run, check, score; compress the kept log
 // before appending (a record means its log is whole).
 WorkerMessage RunOne(const SweepPlan& plan, const PlannedTrial& p, const std::filesystem::path& logs_dir, bool keep_logs,
-                     MeshCache& meshes, scoring::TrialScorer& scorer, ResultsAppender& appender) {
+                     MeshCache& meshes, const sim::WorldMaker& worlds, scoring::TrialScorer& scorer, ResultsAppender& appender) {
   const Task& task = plan.tasks[static_cast<std::size_t>(p.task)];
   const Scene& scene = plan.scenes[static_cast<std::size_t>(p.scene)];
   const auto trial_start = Clock::now();
@@ -141,7 +141,7 @@ WorkerMessage RunOne(const SweepPlan& plan, const PlannedTrial& p, const std::fi
   if (keep_logs) trial_options.log_file = log;
   TrialRecord record;
   try {
-    record = RunCheckedTrial(task, scene, p.strategy.name, p.strategy.params, trial_options, meshes, scorer);
+    record = RunCheckedTrial(task, scene, p.strategy.name, p.strategy.params, trial_options, meshes, worlds, scorer);
   } catch (const std::exception& e) {
     // A trial that cannot run is a result, with its reason; the sweep goes on.
     record = FailedTrial(p, task, scene, e.what());
@@ -176,13 +176,14 @@ WorkerMessage RunOne(const SweepPlan& plan, const PlannedTrial& p, const std::fi
   m.pid = static_cast<int>(::getpid());
   try {
     MeshCache meshes;
+    const sim::WorldMaker worlds;
     scoring::TrialScorer scorer;
     ResultsAppender appender(out_dir / "trials.jsonl");
     for (long long i; (i = (*next)++) < static_cast<long long>(pending.size());) {
       m.kind = WorkerMessage::kStarted;
       m.index = static_cast<int>(i);
       Send(report_fd, m);
-      WorkerMessage done = RunOne(plan, *pending[static_cast<std::size_t>(i)], logs_dir, keep_logs, meshes, scorer, appender);
+      WorkerMessage done = RunOne(plan, *pending[static_cast<std::size_t>(i)], logs_dir, keep_logs, meshes, worlds, scorer, appender);
       done.kind = WorkerMessage::kDone;
       done.pid = m.pid;
       done.index = m.index;

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <functional>
+#include <list>
 #include <memory>
 #include <optional>
 #include <string>
@@ -82,6 +85,100 @@ btDefaultCollisionConstructionInfo CollisionConstructionInfo() {
   return info;
 }
 
+// The object's collision shapes: its hull pieces, and a compound of them about the centre of mass
+// on the principal axes.
+struct ObjectShapes {
+  std::vector<std::unique_ptr<btConvexHullShape>> pieces;
+  std::unique_ptr<btCompoundShape> compound;
+  btTransform X_OB;   // the body frame in the task frame O
+  btVector3 inertia;  // principal moments, kg m^2
+};
+
+std::shared_ptr<ObjectShapes> BuildObjectShapes(const ObjectBodySpec& o, btScalar margin) {
+  IHM_DEMAND(!o.hulls_O.empty());
+  auto shapes = std::make_shared<ObjectShapes>();
+  btCompoundShape pieces_O;
+  std::vector<btScalar> masses;
+  double total_volume = 0.0;
+  for (const auto& hull : o.hulls_O) total_volume += std::max(EnclosedVolume(hull), 1e-12);
+  for (const auto& hull : o.hulls_O) {
+    auto convex = std::make_unique<btConvexHullShape>();
+    for (const auto& v : hull.vertices) convex->addPoint(ToBt(v), false);
+    convex->setMargin(margin);
+    convex->recalcLocalAabb();  // after the margin, which it takes in (Bullet's default is 4 cm)
+    convex->initializePolyhedralFeatures();  // for SAT contact features
+    pieces_O.addChildShape(btTransform::getIdentity(), convex.get());
+    masses.push_back(btScalar(o.mass_kg * std::max(EnclosedVolume(hull), 1e-12) / total_volume));
+    shapes->pieces.push_back(std::move(convex));
+  }
+  // The body frame sits at the centre of mass on the principal axes.
+  if (o.com_O && o.inertia_O) {
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(*o.inertia_O);
+    Eigen::Matrix3d R_OB = eigen.eigenvectors();
+    if (R_OB.determinant() < 0) R_OB.col(2) = -R_OB.col(2);
+    shapes->X_OB = ToBt(Pose(*o.com_O, Eigen::Quaterniond(R_OB)));
+    shapes->inertia = ToBt(Eigen::Vector3d(eigen.eigenvalues()));
+  } else {
+    pieces_O.calculatePrincipalAxisTransform(masses.data(), shapes->X_OB, shapes->inertia);
+  }
+  shapes->compound = std::make_unique<btCompoundShape>();
+  for (int i = 0; i < pieces_O.getNumChildShapes(); ++i) {
+    shapes->compound->addChildShape(shapes->X_OB.inverse() * pieces_O.getChildTransform(i), pieces_O.getChildShape(i));
+  }
+  shapes->compound->setMargin(margin);
+  return shapes;
+}
+
+template <class T>
+bool SameBits(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
+}
+
+template <class T>
+bool SameBits(const std::optional<T>& a, const std::optional<T>& b) {
+  return a.has_value() == b.has_value() && (!a || std::memcmp(a->data(), b->data(), sizeof(typename T::Scalar) * T::SizeAtCompileTime) == 0);
+}
+
+// Object shapes built for earlier worlds, by what they were built from (bit for bit), most
+// recently used first. Bullet only reads a shape while it collides, so worlds stepped one at a
+// time can share them.
+class ObjectShapeStore {
+ public:
+  std::shared_ptr<ObjectShapes> Get(const ObjectBodySpec& o, btScalar margin) {
+    for (auto it = entries_.begin(); it != entries_.end(); ++it) {
+      if (!it->BuiltFrom(o, margin)) continue;
+      entries_.splice(entries_.begin(), entries_, it);
+      return entries_.front().shapes;
+    }
+    entries_.push_front({o.hulls_O, o.mass_kg, o.com_O, o.inertia_O, margin, BuildObjectShapes(o, margin)});
+    if (entries_.size() > kCapacity) entries_.pop_back();
+    return entries_.front().shapes;
+  }
+
+ private:
+  static constexpr std::size_t kCapacity = 16;  // objects: a sweep of the paper's twelve keeps them all
+  struct Entry {
+    std::vector<TriangleMesh> hulls_O;
+    double mass_kg;
+    std::optional<Eigen::Vector3d> com_O;
+    std::optional<Eigen::Matrix3d> inertia_O;
+    btScalar margin;
+    std::shared_ptr<ObjectShapes> shapes;
+
+    bool BuiltFrom(const ObjectBodySpec& o, btScalar margin_m) const {
+      if (hulls_O.size() != o.hulls_O.size() || mass_kg != o.mass_kg || margin != margin_m || !SameBits(com_O, o.com_O) ||
+          !SameBits(inertia_O, o.inertia_O)) {
+        return false;
+      }
+      for (std::size_t i = 0; i < hulls_O.size(); ++i) {
+        if (!SameBits(hulls_O[i].vertices, o.hulls_O[i].vertices) || !SameBits(hulls_O[i].faces, o.hulls_O[i].faces)) return false;
+      }
+      return true;
+    }
+  };
+  std::list<Entry> entries_;
+};
+
 struct Hand {
   fixtures::GripperModel model;
   btRigidBody* palm = nullptr;
@@ -112,7 +209,8 @@ class BodyPairDynamicsWorld final : public btDiscreteDynamicsWorld {
 
 class BulletWorld final : public World {
  public:
-  explicit BulletWorld(const WorldSpec& spec) : spec_(spec) {
+  // With a store, the object's shapes come from it (and go into it when new).
+  BulletWorld(const WorldSpec& spec, ObjectShapeStore* shape_store) : spec_(spec), shape_store_(shape_store) {
     dispatcher_ = std::make_unique<btCollisionDispatcher>(&configuration_);
     dispatcher_->registerCollisionCreateFunc(BOX_SHAPE_PROXYTYPE, CONVEX_HULL_SHAPE_PROXYTYPE, &box_hull_collision_);
     dispatcher_->registerCollisionCreateFunc(CONVEX_HULL_SHAPE_PROXYTYPE, BOX_SHAPE_PROXYTYPE, &box_hull_collision_);
@@ -421,42 +519,11 @@ class BulletWorld final : public World {
 
   void BuildObject() {
     const ObjectBodySpec& o = spec_.object;
-    IHM_DEMAND(!o.hulls_O.empty());
-    auto compound = std::make_unique<btCompoundShape>();
-    std::vector<btScalar> masses;
-    double total_volume = 0.0;
-    for (const auto& hull : o.hulls_O) total_volume += std::max(EnclosedVolume(hull), 1e-12);
-    for (const auto& hull : o.hulls_O) {
-      auto convex = std::make_unique<btConvexHullShape>();
-      for (const auto& v : hull.vertices) convex->addPoint(ToBt(v), false);
-      convex->setMargin(Margin());
-      convex->recalcLocalAabb();  // after the margin, which it takes in (Bullet's default is 4 cm)
-      convex->initializePolyhedralFeatures();  // for SAT contact features
-      compound->addChildShape(btTransform::getIdentity(), convex.get());
-      masses.push_back(btScalar(o.mass_kg * std::max(EnclosedVolume(hull), 1e-12) / total_volume));
-      shapes_.push_back(std::move(convex));
-    }
-    // Put the body frame at the centre of mass on the principal axes; X_BO maps back to O.
-    btTransform principal;  // X_OB
-    btVector3 inertia;
-    if (o.com_O && o.inertia_O) {
-      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(*o.inertia_O);
-      Eigen::Matrix3d R_OB = eigen.eigenvectors();
-      if (R_OB.determinant() < 0) R_OB.col(2) = -R_OB.col(2);
-      principal = ToBt(Pose(*o.com_O, Eigen::Quaterniond(R_OB)));
-      inertia = ToBt(Eigen::Vector3d(eigen.eigenvalues()));
-    } else {
-      compound->calculatePrincipalAxisTransform(masses.data(), principal, inertia);
-    }
-    auto centred = std::make_unique<btCompoundShape>();
-    for (int i = 0; i < compound->getNumChildShapes(); ++i) {
-      centred->addChildShape(principal.inverse() * compound->getChildTransform(i), compound->getChildShape(i));
-    }
-    centred->setMargin(Margin());
+    object_shapes_ = shape_store_ != nullptr ? shape_store_->Get(o, Margin()) : BuildObjectShapes(o, Margin());
+    const btTransform& principal = object_shapes_->X_OB;
     X_BO_ = FromBt(principal).inverse();
-    shapes_.push_back(std::move(compound));
     btRigidBody::btRigidBodyConstructionInfo info(btScalar(o.mass_kg), new btDefaultMotionState(ToBt(o.X_WO) * principal),
-                                                  centred.get(), inertia);
+                                                  object_shapes_->compound.get(), object_shapes_->inertia);
     object_ = new btRigidBody(info);
     object_->setUserIndex(static_cast<int>(names_.size()));
     names_.push_back("object");
@@ -469,7 +536,6 @@ class BulletWorld final : public World {
     // residual would otherwise let it (5 mm in 5 s at 20 iterations without, 0.01 mm with).
     object_->setCollisionFlags(object_->getCollisionFlags() | btCollisionObject::CF_HAS_FRICTION_ANCHOR);
     world_->addRigidBody(object_);
-    shapes_.push_back(std::move(centred));
   }
 
   void BuildHand(int k) {
@@ -563,6 +629,8 @@ class BulletWorld final : public World {
   }
 
   WorldSpec spec_;
+  ObjectShapeStore* shape_store_;
+  std::shared_ptr<ObjectShapes> object_shapes_;  // shared with other worlds of the store
   btDefaultCollisionConfiguration configuration_{CollisionConstructionInfo()};
   // Before the dispatcher, which holds their algorithms.
   BoxHullCollisionCreateFunc box_hull_collision_;
@@ -599,7 +667,12 @@ class BulletWorld final : public World {
 
 }  // namespace
 
-std::unique_ptr<World> MakeBulletWorld(const WorldSpec& spec) { return std::make_unique<BulletWorld>(spec); }
+std::unique_ptr<World> MakeBulletWorld(const WorldSpec& spec) { return std::make_unique<BulletWorld>(spec, nullptr); }
+
+std::function<std::unique_ptr<World>(const WorldSpec&)> BulletWorldMaker() {
+  auto store = std::make_shared<ObjectShapeStore>();
+  return [store](const WorldSpec& spec) -> std::unique_ptr<World> { return std::make_unique<BulletWorld>(spec, store.get()); };
+}
 
 int BulletScalarBytes() { return static_cast<int>(sizeof(btScalar)); }
 

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <functional>
 
 #include <gtest/gtest.h>
 
@@ -26,7 +27,7 @@ struct Pinch {
 };
 
 // Sleeping off unless asked for: the hold tests measure the contact physics' own creep.
-Pinch PinchGelatinBox(double grip_force_n, const Eigen::Quaterniond& R_WO, double sleep_at_rest_s = 0.0) {
+WorldSpec GelatinBoxPinchSpec(const Eigen::Quaterniond& R_WO, double sleep_at_rest_s = 0.0) {
   const Task task = ReadTask(kTasks / "level3-009_gelatin_box-task2.json");
   MeshCache meshes;
   WorldSpec spec;
@@ -39,8 +40,13 @@ Pinch PinchGelatinBox(double grip_force_n, const Eigen::Quaterniond& R_WO, doubl
   hand.X_WH = X_WO * Pose::FromTranslation({-0.035, 0.0, -0.00115});
   hand.initial_width_m = 0.035;
   spec.hands.push_back(hand);
-  Pinch p{MakeBulletWorld(spec), hand.X_WH};
-  p.world->Command(0, {hand.X_WH, grip_force_n});
+  return spec;
+}
+
+Pinch PinchGelatinBox(double grip_force_n, const Eigen::Quaterniond& R_WO, double sleep_at_rest_s = 0.0) {
+  const WorldSpec spec = GelatinBoxPinchSpec(R_WO, sleep_at_rest_s);
+  Pinch p{MakeBulletWorld(spec), spec.hands[0].X_WH};
+  p.world->Command(0, {p.X_WH, grip_force_n});
   return p;
 }
 
@@ -103,6 +109,36 @@ TEST(BulletWorld, SameSpecSameTrajectory) {
   const Pose pa = HandInObjectAfter(*a.world, 1.0), pb = HandInObjectAfter(*b.world, 1.0);
   EXPECT_EQ(pa.translation(), pb.translation());
   EXPECT_EQ(pa.quat_wxyz(), pb.quat_wxyz());
+}
+
+// Worlds of one maker share the object's shapes: one after another, side by side, and with another
+// object in between, each steps as a world of its own does.
+TEST(BulletWorld, WorldsThatShareShapesStepAsTheirOwn) {
+  const WorldSpec box = GelatinBoxPinchSpec(kFlat);
+  WorldSpec can = box;
+  MeshCache meshes;
+  can.object = ObjectFromTask(ReadTask(kTasks / "level3-010_potted_meat_can-task4.json"), box.object.X_WO, meshes);
+  const auto hand_in_object = [](const std::unique_ptr<World>& world) {
+    world->Command(0, {world->hand_pose(0), 15.0});
+    return HandInObjectAfter(*world, 0.5);
+  };
+  const Pose box_alone = hand_in_object(MakeBulletWorld(box));
+  const Pose can_alone = hand_in_object(MakeBulletWorld(can));
+  const auto make = BulletWorldMaker();
+  const auto same = [](const Pose& a, const Pose& b) { return a.translation() == b.translation() && a.quat_wxyz() == b.quat_wxyz(); };
+  EXPECT_TRUE(same(hand_in_object(make(box)), box_alone));
+  EXPECT_TRUE(same(hand_in_object(make(can)), can_alone));
+  EXPECT_TRUE(same(hand_in_object(make(box)), box_alone));
+  std::unique_ptr<World> first = make(box), second = make(box);
+  first->Command(0, {first->hand_pose(0), 15.0});
+  second->Command(0, {second->hand_pose(0), 15.0});
+  for (int i = 0; i < 500; ++i) {
+    first->Step();
+    second->Step();
+  }
+  for (const auto& world : {std::cref(first), std::cref(second)}) {
+    EXPECT_TRUE(same(world.get()->object_pose().inverse() * world.get()->hand_pose(0), box_alone));
+  }
 }
 
 // Bit for bit where the object and the hand were `steps` steps ago.
