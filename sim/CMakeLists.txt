@@ -8,6 +8,7 @@ find_package(box2d CONFIG REQUIRED)
 add_library(ihm_sim
   object_spec.cc
   planar_geometry.cc
+  rest_judge.cc
   world.cc
   world_factory.cc
   bullet/bullet_world.cc

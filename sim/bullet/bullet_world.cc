@@ -17,6 +17,7 @@
 #include "fixtures/fixture_shape.h"
 #include "sim/bullet/box_hull_collision.h"
 #include "sim/bullet/compound_collision.h"
+#include "sim/rest_judge.h"
 
 namespace ihm::sim {
 namespace {
@@ -28,9 +29,10 @@ constexpr btScalar kRollingFriction = btScalar(1e-6);
 constexpr double kCentringStiffness = 5000.0;
 constexpr double kCentringDamping = 15.0;
 constexpr double kOpeningForce_n = 5.0;
-// At rest (PhysicsSettings::sleep_at_rest_s): how far a body may move and still count as resting.
-// In a firm grasp the contact solver's jitter moves a body by up to 10 µm and 0.0002 rad, and a
-// palm on a wrist holding the potted meat can rocks by 0.0005 rad.
+// At rest (PhysicsSettings::sleep_at_rest_s, sim/rest_judge.h): how far a body's mean pose may
+// move in a rest window and still count as resting; its jitter may reach three times as far. In a
+// firm grasp the contact solver's jitter moves a body by up to 60 µm and 0.0003 rad, and a palm on
+// a wrist holding the potted meat can rocks by 0.0005 rad.
 constexpr double kRestDrift_m = 3e-5;
 constexpr double kRestDrift_rad = 2e-4;
 constexpr double kWristWobble_rad = 1e-3;
@@ -55,14 +57,6 @@ btVector3 RotationVector(const btQuaternion& to, const btQuaternion& from) {
   const btScalar angle = dq.getAngle();
   if (angle < btScalar(1e-9)) return btVector3(0, 0, 0);
   return dq.getAxis() * angle;
-}
-
-// The angle between two orientations, from the rotation's vector part: exact near zero, where
-// single precision's acos of the scalar part cannot tell apart angles under 7e-4 rad.
-double AngleBetween(const btQuaternion& a, const btQuaternion& b) {
-  const btQuaternion dq = a * b.inverse();
-  const double s = std::sqrt(double(dq.x()) * dq.x() + double(dq.y()) * dq.y() + double(dq.z()) * dq.z());
-  return 2.0 * std::asin(std::min(1.0, s));
 }
 
 btVector3 ClampNorm(const btVector3& v, double limit) {
@@ -404,24 +398,13 @@ class BulletWorld final : public World {
   }
 
   // Sleeping, as engines put resting bodies to sleep, but judged on where the bodies are, not on
-  // their speed: a firm grasp's contact jitter keeps speeds above any useful threshold while the
-  // bodies go nowhere. The world sleeps once every watched pose has stayed within its tolerance of
-  // where it was at the start of a sleep_at_rest_s window.
+  // their speed (sim/rest_judge.h): a firm grasp's contact jitter keeps speeds above any useful
+  // threshold while the bodies go nowhere.
   void UpdateRest() {
-    if (spec_.physics.sleep_at_rest_s <= 0.0) return;
-    bool resting = rest_anchor_.size() == rest_watch_.size();
-    for (std::size_t i = 0; resting && i < rest_watch_.size(); ++i) {
-      const btTransform X = rest_watch_[i].Pose();
-      resting = X.getOrigin().distance(rest_anchor_[i].getOrigin()) <= btScalar(rest_watch_[i].drift_m) &&
-                AngleBetween(X.getRotation(), rest_anchor_[i].getRotation()) <= rest_watch_[i].drift_rad;
-    }
-    if (!resting) {
-      rest_anchor_.clear();
-      for (const RestWatch& w : rest_watch_) rest_anchor_.push_back(w.Pose());
-      rest_since_s_ = time_s_;
-      return;
-    }
-    asleep_ = time_s_ - rest_since_s_ >= spec_.physics.sleep_at_rest_s - 0.5 * spec_.physics.dt_s;
+    if (!rest_) return;
+    watched_.clear();
+    for (const RestWatch& w : rest_watch_) watched_.push_back(FromBt(w.Pose()));
+    asleep_ = rest_->Observe(time_s_, watched_);
   }
 
   // What rest means: every body within kRestDrift_m of where it was; the object's orientation
@@ -435,11 +418,15 @@ class BulletWorld final : public World {
       }
     }
     rest_watch_.push_back({object_, hands_.empty() ? nullptr : hands_[0].palm, kRestDrift_m, kRestDrift_rad});
+    if (spec_.physics.sleep_at_rest_s <= 0.0) return;
+    std::vector<RestJudge::Drift> drifts;
+    for (const RestWatch& w : rest_watch_) drifts.push_back({w.drift_m, w.drift_rad});
+    rest_.emplace(std::move(drifts), spec_.physics.sleep_at_rest_s, spec_.physics.dt_s);
   }
 
   void WakeUp() {
     asleep_ = false;
-    rest_anchor_.clear();
+    if (rest_) rest_->Restart();
   }
 
   bool OfOneHand(const btCollisionObject* a, const btCollisionObject* b) const {
@@ -660,8 +647,8 @@ class BulletWorld final : public World {
     }
   };
   std::vector<RestWatch> rest_watch_;
-  std::vector<btTransform> rest_anchor_;  // the watched poses when the current rest window began
-  double rest_since_s_ = 0.0;
+  std::optional<RestJudge> rest_;  // none when the scene never sleeps
+  std::vector<Pose> watched_;      // scratch: the watched poses of a step
   bool asleep_ = false;
 };
 
