@@ -35,6 +35,7 @@ class CompoundCollisionAlgorithm final : public btActivatingCollisionAlgorithm {
       revision_ = compound.getUpdateRevision();
     }
     if (slots_.empty()) return;
+    ++step_;
 
     // The children's own manifolds follow their bodies.
     for (const int i : active_) {
@@ -67,9 +68,11 @@ class CompoundCollisionAlgorithm final : public btActivatingCollisionAlgorithm {
     // A child whose box has left the other body's loses its algorithm (and its points with it).
     std::size_t kept = 0;
     for (const int i : active_) {
-      btVector3 child_min_W, child_max_W;
-      compound.getChildShape(i)->getAabb(compound_wrap->getWorldTransform() * compound.getChildTransform(i), child_min_W, child_max_W);
-      if (TestAabbAgainstAabb2(child_min_W, child_max_W, visitor.other_min_W, visitor.other_max_W)) {
+      ChildBox& box = child_boxes_[i];
+      if (box.step != step_) {  // not visited this step
+        compound.getChildShape(i)->getAabb(compound_wrap->getWorldTransform() * compound.getChildTransform(i), box.min_W, box.max_W);
+      }
+      if (TestAabbAgainstAabb2(box.min_W, box.max_W, visitor.other_min_W, visitor.other_max_W)) {
         active_[kept++] = i;
       } else {
         Free(i);
@@ -109,9 +112,10 @@ class CompoundCollisionAlgorithm final : public btActivatingCollisionAlgorithm {
       const btCollisionShape* child = compound.getChildShape(index);
       const btTransform& X_CS = compound.getChildTransform(index);
       const btTransform X_WS = compound_wrap->getWorldTransform() * X_CS;
-      btVector3 child_min_W, child_max_W;
-      child->getAabb(X_WS, child_min_W, child_max_W);
-      if (!TestAabbAgainstAabb2(child_min_W - widen, child_max_W + widen, other_min_W, other_max_W)) return;
+      ChildBox& box = algorithm->child_boxes_[index];
+      child->getAabb(X_WS, box.min_W, box.max_W);
+      box.step = algorithm->step_;
+      if (!TestAabbAgainstAabb2(box.min_W - widen, box.max_W + widen, other_min_W, other_max_W)) return;
       const btCollisionObjectWrapper child_wrap(compound_wrap, child, compound_wrap->getCollisionObject(), X_WS, X_CS, -1, index);
       // A closest-point query gets an algorithm for this call only, as Bullet's does.
       const bool closest_points = result->m_closestPointDistanceThreshold > 0;
@@ -155,6 +159,7 @@ class CompoundCollisionAlgorithm final : public btActivatingCollisionAlgorithm {
   void Allocate(const btCollisionObjectWrapper* compound_wrap, const btCollisionObjectWrapper* other_wrap) {
     const btCompoundShape& compound = ShapeOf(compound_wrap);
     slots_.assign(static_cast<std::size_t>(compound.getNumChildShapes()), nullptr);
+    child_boxes_.assign(slots_.size(), ChildBox{});
     active_.clear();
     if (compound.getDynamicAabbTree() != nullptr) return;
     for (int i = 0; i < compound.getNumChildShapes(); ++i) {
@@ -190,6 +195,14 @@ class CompoundCollisionAlgorithm final : public btActivatingCollisionAlgorithm {
   int revision_ = 0;
   std::vector<btCollisionAlgorithm*> slots_;  // by child index; null where the child has none
   std::vector<int> active_;                   // the children with an algorithm, in increasing order
+  // Each child's box in the world as last found, and in which call: the visit's box serves the
+  // check for overlap after it.
+  struct ChildBox {
+    btVector3 min_W, max_W;
+    long long step = -1;
+  };
+  std::vector<ChildBox> child_boxes_;
+  long long step_ = 0;  // calls of processCollision
   btManifoldArray manifolds_;                 // scratch
   btAlignedObjectArray<const btDbvtNode*> stack_;  // the tree walk's
 };
