@@ -359,8 +359,11 @@ std::string LogStepToJsonLine(const LogStep& step) {
   return out;
 }
 
-LogWriter::LogWriter(const std::filesystem::path& file, const LogHeader& header)
-    : file_(file.string()), out_(file, std::ios::binary | std::ios::trunc) {
+LogWriter::LogWriter(const std::filesystem::path& file, const LogHeader& header) : file_(file.string()) {
+  constexpr std::size_t kBufferBytes = 1 << 18;
+  buffer_ = std::make_unique<char[]>(kBufferBytes);
+  out_.rdbuf()->pubsetbuf(buffer_.get(), kBufferBytes);  // before open, or libstdc++ ignores it
+  out_.open(file, std::ios::binary | std::ios::trunc);
   if (!out_) throw InputError(file_, "", "cannot write log file");
   out_ << LogHeaderToJsonLine(header) << '\n';
 }

@@ -119,6 +119,8 @@ class LogWriter {
 
  private:
   std::string file_;
+  // A trial writes megabytes; the stream's own 8 KB buffer made that a write call every few steps.
+  std::unique_ptr<char[]> buffer_;
   std::ofstream out_;
 };
 
