@@ -359,18 +359,36 @@ std::string LogStepToJsonLine(const LogStep& step) {
   return out;
 }
 
-LogWriter::LogWriter(const std::filesystem::path& file, const LogHeader& header) : file_(file.string()) {
-  constexpr std::size_t kBufferBytes = 1 << 18;
-  buffer_ = std::make_unique<char[]>(kBufferBytes);
-  out_.rdbuf()->pubsetbuf(buffer_.get(), kBufferBytes);  // before open, or libstdc++ ignores it
-  out_.open(file, std::ios::binary | std::ios::trunc);
+namespace {
+constexpr std::size_t kLogFlushBytes = std::size_t{1} << 18;
+}  // namespace
+
+LogWriter::LogWriter(const std::filesystem::path& file, const LogHeader& header)
+    : file_(file.string()), out_(file, std::ios::binary | std::ios::trunc) {
   if (!out_) throw InputError(file_, "", "cannot write log file");
-  out_ << LogHeaderToJsonLine(header) << '\n';
+  pending_.reserve(kLogFlushBytes + (std::size_t{1} << 14));
+  pending_ += LogHeaderToJsonLine(header);
+  pending_ += '\n';
 }
 
-void LogWriter::Write(const LogStep& step) { out_ << LogStepToJsonLine(step) << '\n'; }
+LogWriter::~LogWriter() {
+  if (!closed_) Flush();  // a trial cut short keeps the steps it logged
+}
+
+void LogWriter::Flush() {
+  out_.write(pending_.data(), static_cast<std::streamsize>(pending_.size()));
+  pending_.clear();
+}
+
+void LogWriter::Write(const LogStep& step) {
+  pending_ += LogStepToJsonLine(step);
+  pending_ += '\n';
+  if (pending_.size() >= kLogFlushBytes) Flush();
+}
 
 void LogWriter::Close() {
+  Flush();
+  closed_ = true;
   out_.close();
   if (out_.fail()) throw InputError(file_, "", "write failed");
 }

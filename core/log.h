@@ -114,14 +114,21 @@ class LogReader {
 class LogWriter {
  public:
   LogWriter(const std::filesystem::path& file, const LogHeader& header);
+  ~LogWriter();  // writes what is pending
+  LogWriter(const LogWriter&) = delete;
+  LogWriter& operator=(const LogWriter&) = delete;
   void Write(const LogStep& step);
   void Close();
 
  private:
+  void Flush();
+
   std::string file_;
-  // A trial writes megabytes; the stream's own 8 KB buffer made that a write call every few steps.
-  std::unique_ptr<char[]> buffer_;
   std::ofstream out_;
+  // Lines wait here for a write of 256 KB: the stream writes any line over 1 KB (a step with
+  // contacts) straight to the file, one system call a line.
+  std::string pending_;
+  bool closed_ = false;
 };
 
 std::string LogHeaderToJsonLine(const LogHeader& header);

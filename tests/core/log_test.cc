@@ -71,6 +71,25 @@ TEST(Log, WriterOutputReadsBackTheSame) {
   EXPECT_FALSE(again.Next(&b));
 }
 
+// Lines wait in the writer for a large write; many steps past that size, or a writer gone without
+// Close (a trial cut short by an exception), leave every step in the file.
+TEST(Log, EveryStepWrittenReachesTheFile) {
+  LogReader reader(kExample);
+  LogStep step;
+  ASSERT_TRUE(reader.Next(&step));
+  const fs::path out = fs::temp_directory_path() / "ihm_log_many.jsonl";
+  for (const bool close : {true, false}) {
+    {
+      LogWriter writer(out, reader.header());
+      for (int i = 0; i < 2000; ++i) writer.Write(step);  // about 1 MB: several writes
+      if (close) writer.Close();
+    }
+    const std::vector<std::string> lines = Lines(out);
+    ASSERT_EQ(lines.size(), 2001u) << (close ? "closed" : "not closed");
+    EXPECT_EQ(lines.back(), LogStepToJsonLine(step));
+  }
+}
+
 // A step's line is what dumping the JSON tree of the format would give, byte for byte: numbers
 // as nlohmann writes them (shortest round trip, "1.0" for whole values, exponents), keys in the
 // format's order, names escaped, extra fields last.
