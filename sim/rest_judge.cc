@@ -1,5 +1,7 @@
 #include "sim/rest_judge.h"
 
+#include <utility>
+
 #include <Eigen/Geometry>
 
 #include "core/check.h"
@@ -17,6 +19,8 @@ void RestJudge::StartWindow(double t_s, const std::vector<Pose>& poses) {
   const std::size_t n = poses.size();
   sum_m_.assign(n, Eigen::Vector3d::Zero());
   sum_rad_.assign(n, Eigen::Vector3d::Zero());
+  previous_mean_m_.assign(n, Eigen::Vector3d::Zero());
+  previous_mean_rad_.assign(n, Eigen::Vector3d::Zero());
   samples_ = 0;
   has_previous_ = false;
 }
@@ -45,14 +49,8 @@ bool RestJudge::Observe(double t_s, const std::vector<Pose>& poses) {
   bool resting = has_previous_;
   for (std::size_t i = 0; i < poses.size(); ++i) {
     const Eigen::Vector3d mean_m = sum_m_[i] / samples_, mean_rad = sum_rad_[i] / samples_;
-    if (has_previous_) {
-      resting = resting && (mean_m - previous_mean_m_[i]).norm() <= drifts_[i].position_m / 2 &&
-                (mean_rad - previous_mean_rad_[i]).norm() <= drifts_[i].rotation_rad / 2;
-    }
-    if (i >= previous_mean_m_.size()) {
-      previous_mean_m_.resize(poses.size());
-      previous_mean_rad_.resize(poses.size());
-    }
+    resting = resting && (mean_m - previous_mean_m_[i]).norm() <= drifts_[i].position_m / 2 &&
+              (mean_rad - previous_mean_rad_[i]).norm() <= drifts_[i].rotation_rad / 2;
     previous_mean_m_[i] = mean_m;
     previous_mean_rad_[i] = mean_rad;
     sum_m_[i].setZero();

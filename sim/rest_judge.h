@@ -2,9 +2,9 @@
 // When a world may stop integrating (PhysicsSettings::sleep_at_rest_s): judged on where the bodies
 // are, not on their speed. A firm grasp's contact solver jitters: bodies shake by tens of
 // micrometres around a pose they keep, at speeds above any useful threshold. Rest is when the
-// mean of each watched pose over one half of the window and over the next differ by less than its
-// drift, and no pose strays farther than kJitterTimesDrift drifts from where it was when the
-// window began. A slip or a creep moves the mean; the jitter does not.
+// means of each watched pose over the window's two halves differ by at most half its drift (a
+// drift a window), and no pose strays farther than kJitterTimesDrift drifts from where it was
+// when the window began. A slip or a creep moves the mean; the jitter does not.
 #include <vector>
 
 #include <Eigen/Core>

@@ -407,9 +407,9 @@ class BulletWorld final : public World {
     asleep_ = rest_->Observe(time_s_, watched_);
   }
 
-  // What rest means: every body within kRestDrift_m of where it was; the object's orientation
-  // within kRestDrift_rad of where it was in hand 0 (a grasp that turns never sleeps), and the
-  // hands' within the wobble of a servoed wrist, which cannot drift (its PD holds the palm on its
+  // What is watched, with its drift: every body's position (kRestDrift_m); the object's orientation
+  // in hand 0 (kRestDrift_rad: a grasp that turns never sleeps), and the hands' orientation in the
+  // world, by the wobble of a servoed wrist, which cannot drift (its PD holds the palm on its
   // command, the sliders hold the fingers on the palm, and the object rocks along with them).
   void WatchRest() {
     for (const Hand& h : hands_) {
