@@ -52,7 +52,9 @@ void BM_PlanarTrialBox2dAgainstBullet(benchmark::State& state) {
   MeshCache meshes;
   const sim::WorldMaker worlds;
   scoring::TrialScorer scorer;
-  TrialSeconds(task, box2d, c, meshes, worlds, scorer);  // meshes, hulls and the scorer's precompute, once
+  // Meshes, hulls, the scorer's precompute and Bullet's object shapes, once.
+  TrialSeconds(task, box2d, c, meshes, worlds, scorer);
+  TrialSeconds(task, bullet, c, meshes, worlds, scorer);
   double box2d_s = 0, bullet_s = 0;
   for (auto _ : state) {
     box2d_s += TrialSeconds(task, box2d, c, meshes, worlds, scorer);
