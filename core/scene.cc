@@ -59,6 +59,10 @@ Scene ParseScene(const std::string& text, const std::filesystem::path& file) {
     PhysicsSettings& p = scene.physics;
     if (const auto m = physics->Find("contact_margin_m")) p.contact_margin_m = m->PositiveNumber();
     if (const auto s = physics->Find("spinning_friction_m")) p.spinning_friction_m = s->NonNegativeNumber();
+    if (const auto e = physics->Find("contact_erp")) {
+      p.contact_erp = e->PositiveNumber();
+      if (p.contact_erp > 1.0) e->Fail("must be <= 1, got " + e->json().dump());
+    }
     if (const auto d = physics->Find("max_penetration_m")) p.max_penetration_m = d->PositiveNumber();
     if (const auto v = physics->Find("max_speed_m_s")) p.max_speed_m_s = v->PositiveNumber();
     if (const auto w = physics->Find("max_spin_rad_s")) p.max_spin_rad_s = w->PositiveNumber();
@@ -160,6 +164,7 @@ std::string SceneToJsonText(const Scene& scene) {
                     {"gravity_m_s2", Vec3ToJson(scene.physics.gravity_W)},
                     {"contact_margin_m", scene.physics.contact_margin_m},
                     {"spinning_friction_m", scene.physics.spinning_friction_m},
+                    {"contact_erp", scene.physics.contact_erp},
                     {"max_penetration_m", scene.physics.max_penetration_m},
                     {"max_speed_m_s", scene.physics.max_speed_m_s},
                     {"max_spin_rad_s", scene.physics.max_spin_rad_s},

@@ -31,6 +31,9 @@ struct PhysicsSettings {
   // times the normal force, as a pad's contact patch of that size resists twisting.
   double contact_margin_m = 0.0005;
   double spinning_friction_m = 0.002;
+  // The share of a contact's penetration the Bullet solver removes per step (its contact ERP, 0.2
+  // by default; docs/simulation.md has what 0.3–0.5 did).
+  double contact_erp = 0.2;
   // Divergence: the trial ends as `error` when a body penetrates another deeper than this, the
   // object moves faster than max_speed_m_s or spins faster than max_spin_rad_s, or its kinetic
   // energy jumps by more than max_energy_jump_j in one step.

@@ -48,7 +48,15 @@ TEST(Scene, DefaultsFillWhatAFileOmits) {
   EXPECT_EQ(scene.engine, Engine::kBox2d);
   EXPECT_DOUBLE_EQ(scene.physics.dt_s, 0.001);
   EXPECT_EQ(scene.physics.solver_iterations, 30);
+  EXPECT_DOUBLE_EQ(scene.physics.contact_erp, 0.2);
   EXPECT_TRUE(scene.grippers.empty());
+}
+
+TEST(Scene, ContactErpIsReadAndWritten) {
+  const Scene scene =
+      ParseScene(R"({"format": "ihmbench.scene/1", "name": "x", "engine": "bullet", "physics": {"contact_erp": 0.4}})", "s.json");
+  EXPECT_DOUBLE_EQ(scene.physics.contact_erp, 0.4);
+  EXPECT_DOUBLE_EQ(ParseScene(SceneToJsonText(scene), "again.json").physics.contact_erp, 0.4);
 }
 
 struct Case {
@@ -85,6 +93,10 @@ INSTANTIATE_TEST_SUITE_P(
              "field 'grippers[0].mount_pose.orientation_wxyz': not a unit quaternion"},
         Case{R"({"format": "ihmbench.scene/1", "name": "x", "engine": "bullet", "physics": {"contact_margin_m": -0.001}})",
              "field 'physics.contact_margin_m': must be > 0, got -0.001"},
+        Case{R"({"format": "ihmbench.scene/1", "name": "x", "engine": "bullet", "physics": {"contact_erp": 1.5}})",
+             "field 'physics.contact_erp': must be <= 1, got 1.5"},
+        Case{R"({"format": "ihmbench.scene/1", "name": "x", "engine": "bullet", "physics": {"contact_erp": 0}})",
+             "field 'physics.contact_erp': must be > 0, got 0"},
         Case{R"({"format": "ihmbench.scene/1", "name": "x", "engine": "bullet", "physics": {"max_penetration_m": "deep"}})",
              "field 'physics.max_penetration_m'"},
         Case{R"({"format": "ihmbench.scene/1", "name": "x", "engine": "bullet",
