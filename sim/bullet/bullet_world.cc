@@ -22,7 +22,9 @@
 namespace ihm::sim {
 namespace {
 
-// Torsional friction acts only with a non-zero rolling friction (Bullet quirk).
+// Torsional friction acts only with a non-zero rolling friction (Bullet quirk). The object's
+// contacts then drop their two rolling rows (zero anisotropic rolling friction): limits of 1e-6 m
+// times the normal force resist nothing, but were a quarter of the solver's rows.
 constexpr btScalar kRollingFriction = btScalar(1e-6);
 // Finger coupling (see ApplyFingerForces): N/m and N·s/m on the pads' mean position, and the force
 // that opens a released grip.
@@ -517,6 +519,7 @@ class BulletWorld final : public World {
     names_.push_back("object");
     object_->setFriction(btScalar(o.friction));
     object_->setRollingFriction(kRollingFriction);
+    object_->setAnisotropicFriction(btVector3(0, 0, 0), btCollisionObject::CF_ANISOTROPIC_ROLLING_FRICTION);
     object_->setSpinningFriction(btScalar(spec_.physics.spinning_friction_m));
     object_->setActivationState(DISABLE_DEACTIVATION);
     // Friction anchors: a contact inside its friction cone keeps its points on both bodies, and the

@@ -2,11 +2,12 @@
 // One contact manifold per body pair. An object is a compound of convex hull pieces, and Bullet
 // gives each pad-piece pair its own manifold of up to four points, so a pad along the Lego brick's
 // side (a wall of many thin pieces) held 30-40 points where four carry the same patch. Each point
-// costs the solver six rows (normal, two friction directions, spinning, two rolling), 30 times a
-// step. Here the pieces' collision algorithms hand their points to the pair during collision
-// detection, and after it the pair's manifold keeps at most four that span the patch. A point
-// where the manifold already holds one replaces it in place, keeping its warm start and friction
-// anchor, and the choice favours such points, so a resting grasp keeps the same four.
+// costs the solver four rows (normal, two friction directions, spinning; the world drops the two
+// rolling rows Bullet would add), 30 times a step. Here the pieces' collision algorithms hand
+// their points to the pair during collision detection, and after it the pair's manifold keeps at
+// most four that span the patch. A point where the manifold already holds one replaces it in
+// place, keeping its warm start and friction anchor, and the choice favours such points, so a
+// resting grasp keeps the same four.
 #include <vector>
 
 #include <btBulletCollisionCommon.h>
