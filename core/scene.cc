@@ -63,6 +63,10 @@ Scene ParseScene(const std::string& text, const std::filesystem::path& file) {
       p.contact_erp = e->PositiveNumber();
       if (p.contact_erp > 1.0) e->Fail("must be <= 1, got " + e->json().dump());
     }
+    if (const auto e = physics->Find("friction_anchor_erp")) {
+      p.friction_anchor_erp = e->PositiveNumber();
+      if (p.friction_anchor_erp > 1.0) e->Fail("must be <= 1, got " + e->json().dump());
+    }
     if (const auto d = physics->Find("max_penetration_m")) p.max_penetration_m = d->PositiveNumber();
     if (const auto v = physics->Find("max_speed_m_s")) p.max_speed_m_s = v->PositiveNumber();
     if (const auto w = physics->Find("max_spin_rad_s")) p.max_spin_rad_s = w->PositiveNumber();
@@ -165,6 +169,7 @@ std::string SceneToJsonText(const Scene& scene) {
                     {"contact_margin_m", scene.physics.contact_margin_m},
                     {"spinning_friction_m", scene.physics.spinning_friction_m},
                     {"contact_erp", scene.physics.contact_erp},
+                    {"friction_anchor_erp", scene.physics.friction_anchor_erp},
                     {"max_penetration_m", scene.physics.max_penetration_m},
                     {"max_speed_m_s", scene.physics.max_speed_m_s},
                     {"max_spin_rad_s", scene.physics.max_spin_rad_s},

@@ -34,6 +34,10 @@ struct PhysicsSettings {
   // The share of a contact's penetration the Bullet solver removes per step (its contact ERP, 0.2
   // by default; docs/simulation.md has what 0.3–0.5 did).
   double contact_erp = 0.2;
+  // The share of an anchored contact's slide (its two points pulled apart along the surface) the
+  // solver removes per step (Bullet's friction ERP). At Bullet's 0.2 some grasps creep along the
+  // pads by millimetres in a hold; at 0.8 none of 53 measured does (docs/simulation.md).
+  double friction_anchor_erp = 0.8;
   // Divergence: the trial ends as `error` when a body penetrates another deeper than this, the
   // object moves faster than max_speed_m_s or spins faster than max_spin_rad_s, or its kinetic
   // energy jumps by more than max_energy_jump_j in one step.

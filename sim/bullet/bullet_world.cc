@@ -223,6 +223,7 @@ class BulletWorld final : public World {
     // Two friction directions per contact, or a held object creeps (ENVIRONMENT.md).
     info.m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;
     info.m_erp2 = btScalar(spec.physics.contact_erp);  // Bullet's m_erp is its joints'
+    info.m_frictionERP = btScalar(spec.physics.friction_anchor_erp);  // the anchors' pull back together
     world_->getDispatchInfo().m_enableSatConvex = true;
     BuildObject();
     for (std::size_t k = 0; k < spec.hands.size(); ++k) BuildHand(static_cast<int>(k));

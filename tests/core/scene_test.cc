@@ -49,14 +49,19 @@ TEST(Scene, DefaultsFillWhatAFileOmits) {
   EXPECT_DOUBLE_EQ(scene.physics.dt_s, 0.001);
   EXPECT_EQ(scene.physics.solver_iterations, 30);
   EXPECT_DOUBLE_EQ(scene.physics.contact_erp, 0.2);
+  EXPECT_DOUBLE_EQ(scene.physics.friction_anchor_erp, 0.8);
   EXPECT_TRUE(scene.grippers.empty());
 }
 
-TEST(Scene, ContactErpIsReadAndWritten) {
-  const Scene scene =
-      ParseScene(R"({"format": "ihmbench.scene/1", "name": "x", "engine": "bullet", "physics": {"contact_erp": 0.4}})", "s.json");
+TEST(Scene, ErrorReductionsAreReadAndWritten) {
+  const Scene scene = ParseScene(R"({"format": "ihmbench.scene/1", "name": "x", "engine": "bullet",
+                                     "physics": {"contact_erp": 0.4, "friction_anchor_erp": 0.2}})",
+                                 "s.json");
   EXPECT_DOUBLE_EQ(scene.physics.contact_erp, 0.4);
-  EXPECT_DOUBLE_EQ(ParseScene(SceneToJsonText(scene), "again.json").physics.contact_erp, 0.4);
+  EXPECT_DOUBLE_EQ(scene.physics.friction_anchor_erp, 0.2);
+  const Scene again = ParseScene(SceneToJsonText(scene), "again.json");
+  EXPECT_DOUBLE_EQ(again.physics.contact_erp, 0.4);
+  EXPECT_DOUBLE_EQ(again.physics.friction_anchor_erp, 0.2);
 }
 
 struct Case {
@@ -97,6 +102,8 @@ INSTANTIATE_TEST_SUITE_P(
              "field 'physics.contact_erp': must be <= 1, got 1.5"},
         Case{R"({"format": "ihmbench.scene/1", "name": "x", "engine": "bullet", "physics": {"contact_erp": 0}})",
              "field 'physics.contact_erp': must be > 0, got 0"},
+        Case{R"({"format": "ihmbench.scene/1", "name": "x", "engine": "bullet", "physics": {"friction_anchor_erp": 2}})",
+             "field 'physics.friction_anchor_erp': must be <= 1, got 2"},
         Case{R"({"format": "ihmbench.scene/1", "name": "x", "engine": "bullet", "physics": {"max_penetration_m": "deep"}})",
              "field 'physics.max_penetration_m'"},
         Case{R"({"format": "ihmbench.scene/1", "name": "x", "engine": "bullet",
