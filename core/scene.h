@@ -32,7 +32,7 @@ struct PhysicsSettings {
   double contact_margin_m = 0.0005;
   double spinning_friction_m = 0.002;
   // The share of a contact's penetration the Bullet solver removes per step (its contact ERP, 0.2
-  // by default; docs/simulation.md has what 0.3–0.5 did).
+  // by default; docs/simulation.md has what 0.3–0.5 did before the anchors pulled at 0.8).
   double contact_erp = 0.2;
   // The share of an anchored contact's slide (its two points pulled apart along the surface) the
   // solver removes per step (Bullet's friction ERP). At Bullet's 0.2 some grasps creep along the
