@@ -59,14 +59,8 @@ Scene ParseScene(const std::string& text, const std::filesystem::path& file) {
     PhysicsSettings& p = scene.physics;
     if (const auto m = physics->Find("contact_margin_m")) p.contact_margin_m = m->PositiveNumber();
     if (const auto s = physics->Find("spinning_friction_m")) p.spinning_friction_m = s->NonNegativeNumber();
-    if (const auto e = physics->Find("contact_erp")) {
-      p.contact_erp = e->PositiveNumber();
-      if (p.contact_erp > 1.0) e->Fail("must be <= 1, got " + e->json().dump());
-    }
-    if (const auto e = physics->Find("friction_anchor_erp")) {
-      p.friction_anchor_erp = e->PositiveNumber();
-      if (p.friction_anchor_erp > 1.0) e->Fail("must be <= 1, got " + e->json().dump());
-    }
+    if (const auto e = physics->Find("contact_erp")) p.contact_erp = e->ShareNumber();
+    if (const auto e = physics->Find("friction_anchor_erp")) p.friction_anchor_erp = e->ShareNumber();
     if (const auto d = physics->Find("max_penetration_m")) p.max_penetration_m = d->PositiveNumber();
     if (const auto v = physics->Find("max_speed_m_s")) p.max_speed_m_s = v->PositiveNumber();
     if (const auto w = physics->Find("max_spin_rad_s")) p.max_spin_rad_s = w->PositiveNumber();

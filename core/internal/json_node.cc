@@ -117,6 +117,12 @@ double JsonNode::NonNegativeNumber() const {
   return x;
 }
 
+double JsonNode::ShareNumber() const {
+  const double x = PositiveNumber();
+  if (x > 1.0) Fail("must be <= 1, got " + Shown(*value_));
+  return x;
+}
+
 int JsonNode::Int() const {
   Expect(value_->is_number_integer() ||
              (value_->is_number_float() && std::floor(value_->get<double>()) == value_->get<double>() &&

@@ -42,6 +42,7 @@ class JsonNode {
   double Number() const;  // a finite number
   double PositiveNumber() const;
   double NonNegativeNumber() const;
+  double ShareNumber() const;  // in (0, 1]: a share, as an error reduction per step
   int Int() const;
   bool Bool() const;
   std::string String() const;
