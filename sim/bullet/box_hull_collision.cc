@@ -242,6 +242,7 @@ std::optional<PenetrationAxis> FindPenetrationAxis(const PolyhedronFeatures& a, 
 
   SeparatingFaces unused;
   SeparatingFaces& separating = last != nullptr ? *last : unused;
+  separating.certified_gap_m = 0;
   if (separating.kind != SeparatingFaces::kNone && separating.gap_m > kMotionSlack_m) {
     // A point v of P moved by (R - R0) v + (t - t0): at most |t - t0| + |R - R0|_F |v|.
     const btMatrix3x3& R0 = separating.X_QP.getBasis();
@@ -250,6 +251,7 @@ std::optional<PenetrationAxis> FindPenetrationAxis(const PolyhedronFeatures& a, 
     const btScalar moved = (X_QP.getOrigin() - separating.X_QP.getOrigin()).length() + btSqrt(rotated2) * p.max_vertex_norm;
     if (moved < separating.gap_m - kMotionSlack_m) {
       ++separating.kept_by_motion;
+      separating.certified_gap_m = separating.gap_m - moved - kMotionSlack_m;
       return std::nullopt;
     }
   }
@@ -260,6 +262,7 @@ std::optional<PenetrationAxis> FindPenetrationAxis(const PolyhedronFeatures& a, 
     separating.q_edge = q_edge;
     separating.gap_m = gap;
     separating.X_QP = X_QP;
+    separating.certified_gap_m = gap;
     return std::nullopt;
   };
 
@@ -393,6 +396,33 @@ std::optional<PenetrationAxis> FindPenetrationAxis(const PolyhedronFeatures& a, 
 
 namespace {
 
+// Hands the clipped points to the body pair.
+struct ToBodyPair final : btDiscreteCollisionDetectorInterface::Result {
+  BodyPairContacts* pairs;
+  const btCollisionObjectWrapper *body0, *body1;
+  void setShapeIdentifiersA(int, int) override {}
+  void setShapeIdentifiersB(int, int) override {}
+  void addContactPoint(const btVector3& normal_on_B_W, const btVector3& point_on_B_W, btScalar distance) override {
+    pairs->Add(body0, body1, normal_on_B_W, point_on_B_W, distance);
+  }
+};
+
+}  // namespace
+
+void AddBoxHullPoints(BoxHullCollisionCreateFunc& create, const PenetrationAxis& axis, const PolyhedronFeatures& a,
+                      const btCollisionObjectWrapper* body0, const PolyhedronFeatures& b, const btCollisionObjectWrapper* body1,
+                      btScalar threshold) {
+  ToBodyPair out;
+  out.pairs = &create.body_pairs(), out.body0 = body0, out.body1 = body1;
+  // Bullet's SAT adds the edge pair's own point when the lines are more than √ε apart (0.35 mm).
+  if (axis.edge_pair && axis.depth_m * axis.depth_m > SIMD_EPSILON) out.addContactPoint(axis.normal_W, axis.point_on_B_W, -axis.depth_m);
+  btPolyhedralContactClipping::clipHullAgainstHull(axis.normal_W, *a.polyhedron, *b.polyhedron, body0->getWorldTransform(),
+                                                   body1->getWorldTransform(), btScalar(-1e30f) - threshold, threshold, create.clip_in,
+                                                   create.clip_out, out);
+}
+
+namespace {
+
 // The box-hull pair's algorithm: the test above, then Bullet's clipping, as Bullet's convex-convex
 // algorithm does after its own SAT; the points go to the body pair's manifold (contact_reduction.h),
 // which the world commits after collision detection. Shapes without features go to Bullet's
@@ -438,17 +468,6 @@ class BoxHullCollisionAlgorithm final : public btActivatingCollisionAlgorithm {
   }
 
  private:
-  // Hands the clipped points to the body pair.
-  struct ToBodyPair final : btDiscreteCollisionDetectorInterface::Result {
-    BodyPairContacts* pairs;
-    const btCollisionObjectWrapper *body0, *body1;
-    void setShapeIdentifiersA(int, int) override {}
-    void setShapeIdentifiersB(int, int) override {}
-    void addContactPoint(const btVector3& normal_on_B_W, const btVector3& point_on_B_W, btScalar distance) override {
-      pairs->Add(body0, body1, normal_on_B_W, point_on_B_W, distance);
-    }
-  };
-
   void Collide(const btCollisionObjectWrapper* body0, const btCollisionObjectWrapper* body1, btScalar closest_point_threshold) {
     const btTransform& X_WA = body0->getWorldTransform();
     const btTransform& X_WB = body1->getWorldTransform();
@@ -456,16 +475,9 @@ class BoxHullCollisionAlgorithm final : public btActivatingCollisionAlgorithm {
     const btScalar threshold =
         pairs.Manifold(*m_dispatcher, body0->getCollisionObject(), body1->getCollisionObject()).getContactBreakingThreshold() +
         closest_point_threshold;
+    ++create_->pair_tests;
     const std::optional<PenetrationAxis> axis = FindPenetrationAxis(*a_, X_WA, *b_, X_WB, &separating_);
-    if (!axis) return;  // apart: no new point
-    ToBodyPair out;
-    out.pairs = &pairs, out.body0 = body0, out.body1 = body1;
-    // Bullet's SAT adds the edge pair's own point when the lines are more than √ε apart (0.35 mm).
-    if (axis->edge_pair && axis->depth_m * axis->depth_m > SIMD_EPSILON) {
-      out.addContactPoint(axis->normal_W, axis->point_on_B_W, -axis->depth_m);
-    }
-    btPolyhedralContactClipping::clipHullAgainstHull(axis->normal_W, *a_->polyhedron, *b_->polyhedron, X_WA, X_WB, btScalar(-1e30f) - threshold,
-                                                     threshold, create_->clip_in, create_->clip_out, out);
+    if (axis) AddBoxHullPoints(*create_, *axis, *a_, body0, *b_, body1, threshold);  // else apart: no new point
   }
 
   btConvexConvexAlgorithm& Bullet(const btCollisionObjectWrapper* body0, const btCollisionObjectWrapper* body1) {
@@ -492,6 +504,9 @@ class BoxHullCollisionAlgorithm final : public btActivatingCollisionAlgorithm {
 const PolyhedronFeatures* BoxHullCollisionCreateFunc::Features(const btCollisionShape& shape) {
   const btConvexPolyhedron* polyhedron = static_cast<const btPolyhedralConvexShape&>(shape).getConvexPolyhedron();
   if (polyhedron == nullptr || shape.getLocalScaling() != btVector3(1, 1, 1)) return nullptr;
+  if (const auto* lent = static_cast<const PolyhedronFeatures*>(shape.getUserPointer()); lent != nullptr && lent->polyhedron == polyhedron) {
+    return lent->closed ? lent : nullptr;
+  }
   auto [it, inserted] = features_.try_emplace(polyhedron);
   if (inserted) it->second = FeaturesOf(*polyhedron);
   return it->second.closed ? &it->second : nullptr;

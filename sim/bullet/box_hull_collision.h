@@ -81,11 +81,23 @@ struct SeparatingFaces {
   btScalar gap_m = 0;                            // the shapes' separation along the axis when it was found
   btTransform X_QP = btTransform::getIdentity();  // and P's pose in Q's frame then
   int kept_by_motion = 0;                        // calls answered by the motion bound alone
+  // After a call: how far apart the shapes are at least (0 when they may touch), for callers that
+  // keep their own bound on the pair (box_compound_collision.h).
+  btScalar certified_gap_m = 0;
 };
 
 // With `last`, the faces in it go first and it is updated; the answer is the same either way.
 std::optional<PenetrationAxis> FindPenetrationAxis(const PolyhedronFeatures& a, const btTransform& X_WA, const PolyhedronFeatures& b,
                                                    const btTransform& X_WB, SeparatingFaces* last = nullptr);
+
+class BoxHullCollisionCreateFunc;
+
+// Bullet's contact clipping along the test's axis, plus an edge pair's own point, as Bullet's
+// convex-convex algorithm adds them after its SAT: the points of A (on body0) and B (on body1)
+// within threshold go to their body pair, whose manifold the caller has asked for first.
+void AddBoxHullPoints(BoxHullCollisionCreateFunc& create, const PenetrationAxis& axis, const PolyhedronFeatures& a,
+                      const btCollisionObjectWrapper* body0, const PolyhedronFeatures& b, const btCollisionObjectWrapper* body1,
+                      btScalar threshold);
 
 // Register with dispatcher.registerCollisionCreateFunc for (BOX, CONVEX_HULL) and
 // (CONVEX_HULL, BOX); it must outlive the dispatcher's algorithms. It keeps each polyhedron's
@@ -101,13 +113,16 @@ class BoxHullCollisionCreateFunc : public btCollisionAlgorithmCreateFunc {
   btCollisionAlgorithm* CreateCollisionAlgorithm(btCollisionAlgorithmConstructionInfo& info, const btCollisionObjectWrapper* body0,
                                                  const btCollisionObjectWrapper* body1) override;
   // The features of a shape's polyhedron; null for a scaled shape or one without polyhedral
-  // features (whose polyhedron may not be where the shape is), which go to Bullet's algorithm.
+  // features (whose polyhedron may not be where the shape is), which go to Bullet's algorithm. A
+  // shape whose user pointer holds its polyhedron's features (FeaturesOf) lends them: the world's
+  // object pieces, shared by the worlds of a shape store, have theirs built once.
   const PolyhedronFeatures* Features(const btCollisionShape& shape);
   btConvexPenetrationDepthSolver* depth_solver() { return &depth_solver_; }
   BodyPairContacts& body_pairs() { return body_pairs_; }
   // The contact clipping's scratch, one for the world's pairs (a world collides one pair at a time),
   // kept out of the algorithms, which each pad-piece pair has.
   btVertexArray clip_in, clip_out;
+  long long pair_tests = 0;  // box-hull tests run by the world's algorithms, for tests and benchmarks
 
  private:
   std::unordered_map<const btConvexPolyhedron*, PolyhedronFeatures> features_;

@@ -15,6 +15,7 @@
 
 #include "core/check.h"
 #include "fixtures/fixture_shape.h"
+#include "sim/bullet/box_compound_collision.h"
 #include "sim/bullet/box_hull_collision.h"
 #include "sim/bullet/compound_collision.h"
 #include "sim/rest_judge.h"
@@ -77,7 +78,8 @@ double KineticEnergy(const btRigidBody& body) {
 btDefaultCollisionConstructionInfo CollisionConstructionInfo() {
   btDefaultCollisionConstructionInfo info = BoxHullCollisionCreateFunc::ConstructionInfo();
   info.m_customCollisionAlgorithmMaxElementSize =
-      std::max(info.m_customCollisionAlgorithmMaxElementSize, CompoundCollisionCreateFunc::AlgorithmSize());
+      std::max({info.m_customCollisionAlgorithmMaxElementSize, CompoundCollisionCreateFunc::AlgorithmSize(),
+                BoxCompoundCollisionCreateFunc::AlgorithmSize()});
   return info;
 }
 
@@ -85,6 +87,7 @@ btDefaultCollisionConstructionInfo CollisionConstructionInfo() {
 // on the principal axes.
 struct ObjectShapes {
   std::vector<std::unique_ptr<btConvexHullShape>> pieces;
+  std::vector<PolyhedronFeatures> features;  // each piece's, lent to the box-hull test by its user pointer
   std::unique_ptr<btCompoundShape> compound;
   btTransform X_OB;   // the body frame in the task frame O
   btVector3 inertia;  // principal moments, kg m^2
@@ -116,6 +119,11 @@ std::shared_ptr<ObjectShapes> BuildObjectShapes(const ObjectBodySpec& o, btScala
     shapes->inertia = ToBt(Eigen::Vector3d(eigen.eigenvalues()));
   } else {
     pieces_O.calculatePrincipalAxisTransform(masses.data(), shapes->X_OB, shapes->inertia);
+  }
+  shapes->features.reserve(shapes->pieces.size());  // no reallocation: the pieces point into it
+  for (const auto& piece : shapes->pieces) {
+    shapes->features.push_back(FeaturesOf(*piece->getConvexPolyhedron()));
+    piece->setUserPointer(&shapes->features.back());
   }
   shapes->compound = std::make_unique<btCompoundShape>();
   for (int i = 0; i < pieces_O.getNumChildShapes(); ++i) {
@@ -215,6 +223,8 @@ class BulletWorld final : public World {
       dispatcher_->registerCollisionCreateFunc(COMPOUND_SHAPE_PROXYTYPE, type, &compound_collision_);
       dispatcher_->registerCollisionCreateFunc(type, COMPOUND_SHAPE_PROXYTYPE, &swapped_compound_collision_);
     }
+    dispatcher_->registerCollisionCreateFunc(COMPOUND_SHAPE_PROXYTYPE, BOX_SHAPE_PROXYTYPE, &box_compound_collision_);
+    dispatcher_->registerCollisionCreateFunc(BOX_SHAPE_PROXYTYPE, COMPOUND_SHAPE_PROXYTYPE, &swapped_box_compound_collision_);
     world_ = std::make_unique<BodyPairDynamicsWorld>(dispatcher_.get(), &broadphase_, &solver_, &configuration_,
                                                      &box_hull_collision_.body_pairs());
     world_->setGravity(ToBt(spec.physics.gravity_W));
@@ -627,6 +637,8 @@ class BulletWorld final : public World {
   // Before the dispatcher, which holds their algorithms.
   BoxHullCollisionCreateFunc box_hull_collision_;
   CompoundCollisionCreateFunc compound_collision_{false}, swapped_compound_collision_{true};
+  BoxCompoundCollisionCreateFunc box_compound_collision_{&box_hull_collision_, &compound_collision_, false};
+  BoxCompoundCollisionCreateFunc swapped_box_compound_collision_{&box_hull_collision_, &swapped_compound_collision_, true};
   btDbvtBroadphase broadphase_;
   btSequentialImpulseConstraintSolver solver_;
   std::unique_ptr<btCollisionDispatcher> dispatcher_;
