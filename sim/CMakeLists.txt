@@ -17,9 +17,10 @@ add_library(ihm_sim
   bullet/compound_collision.cc
   bullet/contact_reduction.cc
   bullet/convex_decomposition.cc
+  bullet/impulse_solver.cc
   box2d/box2d_world.cc
 )
 add_library(ihm::sim ALIAS ihm_sim)
 target_link_libraries(ihm_sim PUBLIC ihm::core ihm::fixtures PRIVATE PkgConfig::BULLET box2d::box2d ihm_warnings)
 # Bullet's headers shadow and cast freely.
-set_source_files_properties(bullet/bullet_world.cc bullet/box_compound_collision.cc bullet/box_hull_collision.cc bullet/compound_collision.cc bullet/contact_reduction.cc bullet/convex_decomposition.cc PROPERTIES COMPILE_OPTIONS "-Wno-shadow;-Wno-pedantic;-Wno-unused-parameter")
+set_source_files_properties(bullet/bullet_world.cc bullet/box_compound_collision.cc bullet/box_hull_collision.cc bullet/compound_collision.cc bullet/contact_reduction.cc bullet/convex_decomposition.cc bullet/impulse_solver.cc PROPERTIES COMPILE_OPTIONS "-Wno-shadow;-Wno-pedantic;-Wno-unused-parameter")

@@ -33,6 +33,7 @@ ihm_add_test(NAME sim_bullet_world_test SOURCES sim/bullet_world_test.cc LIBS ih
 ihm_add_test(NAME sim_box_hull_collision_test SOURCES sim/box_hull_collision_test.cc LIBS ihm::sim PkgConfig::BULLET)
 # Also the box-compound algorithm against the compound algorithm, on the world's body pairs.
 ihm_add_test(NAME sim_compound_collision_test SOURCES sim/compound_collision_test.cc LIBS ihm::sim PkgConfig::BULLET)
+ihm_add_test(NAME sim_impulse_solver_test SOURCES sim/impulse_solver_test.cc LIBS ihm::sim PkgConfig::BULLET)
 ihm_add_test(NAME sim_rest_judge_test SOURCES sim/rest_judge_test.cc LIBS ihm::sim)
 ihm_add_test(NAME sim_contact_reduction_test SOURCES sim/contact_reduction_test.cc LIBS ihm::sim PkgConfig::BULLET)
 ihm_add_test(NAME sim_planar_geometry_test SOURCES sim/planar_geometry_test.cc LIBS ihm::sim)

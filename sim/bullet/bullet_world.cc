@@ -18,6 +18,7 @@
 #include "sim/bullet/box_compound_collision.h"
 #include "sim/bullet/box_hull_collision.h"
 #include "sim/bullet/compound_collision.h"
+#include "sim/bullet/impulse_solver.h"
 #include "sim/rest_judge.h"
 
 namespace ihm::sim {
@@ -640,7 +641,7 @@ class BulletWorld final : public World {
   BoxCompoundCollisionCreateFunc box_compound_collision_{&box_hull_collision_, &compound_collision_, false};
   BoxCompoundCollisionCreateFunc swapped_box_compound_collision_{&box_hull_collision_, &swapped_compound_collision_, true};
   btDbvtBroadphase broadphase_;
-  btSequentialImpulseConstraintSolver solver_;
+  ImpulseSolver solver_;
   std::unique_ptr<btCollisionDispatcher> dispatcher_;
   std::unique_ptr<btDiscreteDynamicsWorld> world_;
   std::vector<std::unique_ptr<btCollisionShape>> shapes_;
