@@ -195,23 +195,6 @@ struct Hand {
   std::string name;  // "hand0"
 };
 
-// Bullet's world, whose box-hull pairs' points reach their body pairs' manifolds after collision
-// detection (contact_reduction.h).
-class BodyPairDynamicsWorld final : public btDiscreteDynamicsWorld {
- public:
-  BodyPairDynamicsWorld(btCollisionDispatcher* dispatcher, btBroadphaseInterface* broadphase, btConstraintSolver* solver,
-                        btCollisionConfiguration* configuration, BodyPairContacts* body_pairs)
-      : btDiscreteDynamicsWorld(dispatcher, broadphase, solver, configuration), body_pairs_(body_pairs) {}
-
-  void performDiscreteCollisionDetection() override {
-    btDiscreteDynamicsWorld::performDiscreteCollisionDetection();
-    body_pairs_->Commit(*getDispatcher());
-  }
-
- private:
-  BodyPairContacts* body_pairs_;
-};
-
 class BulletWorld final : public World {
  public:
   // With a store, the object's shapes come from it (and go into it when new).

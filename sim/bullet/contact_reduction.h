@@ -10,6 +10,7 @@
 // resting grasp keeps the same four.
 #include <vector>
 
+#include <BulletDynamics/Dynamics/btDiscreteDynamicsWorld.h>
 #include <btBulletCollisionCommon.h>
 
 namespace ihm::sim {
@@ -67,6 +68,22 @@ class BodyPairContacts {
   void CommitPair(Pair& pair);
 
   std::vector<Pair> pairs_;
+};
+
+// Bullet's world, whose body pairs' manifolds take their points after each collision detection.
+class BodyPairDynamicsWorld final : public btDiscreteDynamicsWorld {
+ public:
+  BodyPairDynamicsWorld(btCollisionDispatcher* dispatcher, btBroadphaseInterface* broadphase, btConstraintSolver* solver,
+                        btCollisionConfiguration* configuration, BodyPairContacts* body_pairs)
+      : btDiscreteDynamicsWorld(dispatcher, broadphase, solver, configuration), body_pairs_(body_pairs) {}
+
+  void performDiscreteCollisionDetection() override {
+    btDiscreteDynamicsWorld::performDiscreteCollisionDetection();
+    body_pairs_->Commit(*getDispatcher());
+  }
+
+ private:
+  BodyPairContacts* body_pairs_;
 };
 
 }  // namespace ihm::sim

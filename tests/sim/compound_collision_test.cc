@@ -15,6 +15,17 @@
 namespace ihm::sim {
 namespace {
 
+// A rigid body of the shape, which the world's shapes keep.
+btRigidBody* AddBody(btDiscreteDynamicsWorld& world, std::vector<std::unique_ptr<btCollisionShape>>& shapes,
+                     std::unique_ptr<btCollisionShape> shape, btScalar mass, const btTransform& X_WB) {
+  btVector3 inertia(0, 0, 0);
+  if (mass > 0) shape->calculateLocalInertia(mass, inertia);
+  auto* body = new btRigidBody(btRigidBody::btRigidBodyConstructionInfo(mass, new btDefaultMotionState(X_WB), shape.get(), inertia));
+  world.addRigidBody(body);
+  shapes.push_back(std::move(shape));
+  return body;
+}
+
 // A slab of 60 convex pieces (each a 2 cm cube, as hull points) thrown tumbling onto a floor and
 // against a cylinder, in a Bullet world with Bullet's compound algorithm or with ours.
 class World {
@@ -83,12 +94,7 @@ class World {
 
  private:
   btRigidBody* Add(std::unique_ptr<btCollisionShape> shape, btScalar mass, const btTransform& X_WB) {
-    btVector3 inertia(0, 0, 0);
-    if (mass > 0) shape->calculateLocalInertia(mass, inertia);
-    auto* body = new btRigidBody(btRigidBody::btRigidBodyConstructionInfo(mass, new btDefaultMotionState(X_WB), shape.get(), inertia));
-    world_.addRigidBody(body);
-    shapes_.push_back(std::move(shape));
-    return body;
+    return AddBody(world_, shapes_, std::move(shape), mass, X_WB);
   }
 
   btDefaultCollisionConfiguration configuration_{[] {
@@ -198,20 +204,6 @@ class BodyPairWorld {
   long long pair_tests() const { return box_hull_.pair_tests; }
 
  private:
-  class BodyPairDynamicsWorld final : public btDiscreteDynamicsWorld {
-   public:
-    BodyPairDynamicsWorld(btCollisionDispatcher* dispatcher, btBroadphaseInterface* broadphase, btConstraintSolver* solver,
-                          btCollisionConfiguration* configuration, BodyPairContacts* body_pairs)
-        : btDiscreteDynamicsWorld(dispatcher, broadphase, solver, configuration), body_pairs_(body_pairs) {}
-    void performDiscreteCollisionDetection() override {
-      btDiscreteDynamicsWorld::performDiscreteCollisionDetection();
-      body_pairs_->Commit(*getDispatcher());
-    }
-
-   private:
-    BodyPairContacts* body_pairs_;
-  };
-
   void Tumble() {
     world_.setGravity(btVector3(0, 0, -9.81f));
     Add(Box(btVector3(1, 1, 0.05f)), 0, btTransform(btQuaternion::getIdentity(), btVector3(0, 0, -0.05f)));
@@ -279,12 +271,7 @@ class BodyPairWorld {
   }
 
   btRigidBody* Add(std::unique_ptr<btCollisionShape> shape, btScalar mass, const btTransform& X_WB) {
-    btVector3 inertia(0, 0, 0);
-    if (mass > 0) shape->calculateLocalInertia(mass, inertia);
-    auto* body = new btRigidBody(btRigidBody::btRigidBodyConstructionInfo(mass, new btDefaultMotionState(X_WB), shape.get(), inertia));
-    world_.addRigidBody(body);
-    shapes_.push_back(std::move(shape));
-    return body;
+    return AddBody(world_, shapes_, std::move(shape), mass, X_WB);
   }
 
   btDefaultCollisionConfiguration configuration_{[] {
