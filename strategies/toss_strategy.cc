@@ -3,9 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <string>
 
 #include "core/input_error.h"
 #include "core/internal/json_node.h"
+#include "core/log.h"
 #include "core/mesh.h"
 #include "strategies/internal/motion.h"
 #include "strategies/motion_planner.h"
@@ -27,6 +30,26 @@ constexpr double kMinRegraspMove_m = 0.005;
 // stroke into the object at several m/s, and Bullet's contact throws it (its kinetic energy
 // jumps by over 1 J in a step: a divergence).
 constexpr double kCatchGrip_n = 80.0;
+// Caught and braked, an object still pressing on a fixture with more than this (the force the
+// rules count as a touch) is lifted off it by kClear_m along the contacts' normals, over
+// kClear_s, before the final hold: a caught fork's tines come to rest on the table below.
+constexpr double kTouch_n = 0.01;
+constexpr double kClear_m = 0.01;
+constexpr double kClear_s = 0.2;
+
+// The unit direction that takes the object off what it presses on besides the hands (the sum of
+// those contacts' normals, pointing into the object), or nothing when it touches only hands.
+std::optional<Eigen::Vector3d> AwayFromFixtures(const sim::World& world) {
+  Eigen::Vector3d away = Eigen::Vector3d::Zero();
+  for (const LogContact& c : world.object_contacts()) {
+    const bool object_is_a = c.a == "object";
+    const std::string& other = object_is_a ? c.b : c.a;
+    if (other.rfind("hand", 0) == 0 || c.normal_force_n <= kTouch_n) continue;
+    away += object_is_a ? c.normal_W : Eigen::Vector3d(-c.normal_W);  // the normal points from b into a
+  }
+  if (away.norm() < 1e-9) return std::nullopt;
+  return away.normalized();
+}
 
 // The object as boxes in its frame O: slabs of its vertices across its longest extent, so a long
 // or curved object (spatula, banana) is not one box that the open hand could never clear.
@@ -437,7 +460,20 @@ bool TossStrategy::Act(const TrialContext& context, double t_s) {
       const double s = std::min(in_stage, brake_actual_s_);
       const Eigen::Vector3d p = catch_position_W_ + catch_velocity_W_ * (s - s * s / (2 * brake_actual_s_));
       command(Pose(p, catch_rotation_W_), grip);
-      if (in_stage >= brake_actual_s_ + 0.3) stage_ = Stage::kDone;
+      if (in_stage >= brake_actual_s_ + 0.3) {
+        const std::optional<Eigen::Vector3d> away = AwayFromFixtures(world);
+        stage_ = away ? Stage::kClear : Stage::kDone;
+        stage_start_s_ = t_s;
+        clear_from_W_ = p;
+        clear_to_W_ = away ? Eigen::Vector3d(p + *away * kClear_m) : p;
+      }
+      return true;
+    }
+    case Stage::kClear: {
+      // Smoothly off the fixture, then still for as long again.
+      const double u = std::min(in_stage / kClear_s, 1.0);
+      command(Pose(clear_from_W_ + (clear_to_W_ - clear_from_W_) * (u * u * (3 - 2 * u)), catch_rotation_W_), grip);
+      if (in_stage >= 2 * kClear_s) stage_ = Stage::kDone;
       return true;
     }
     case Stage::kDone:

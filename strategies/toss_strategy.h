@@ -11,7 +11,8 @@
 // along the new approach axis to the desired grasp, where it closes. The throw is as fast as
 // that takes, and the throw and the flight must have room.
 // Neither opens where a finger would strike the object on its way out (a part behind it).
-// Both then brake to rest for the final hold. Neither lets the object or the hand run into a
+// Both then brake to rest for the final hold, lifting the object 1 cm off a fixture it still
+// presses on. Neither lets the object or the hand run into a
 // fixture (or another hand) they were clear of at the release: a spin that has fallen below the
 // release and would carry the object into one is caught there, turned or not, and a brake that
 // would run into one is made shorter, down to what the arm's force limit allows.
@@ -52,7 +53,7 @@ class TossStrategy final : public Strategy {
   nlohmann::ordered_json report() const override;
 
  private:
-  enum class Stage { kThrow, kFlight, kCatch, kBrake, kDone };
+  enum class Stage { kThrow, kFlight, kCatch, kBrake, kClear, kDone };
   // Plans the regrasp of a change that is not a turn about the grasp axis (`why_not_turn` says
   // what it is); returns why it cannot, or nothing.
   std::optional<std::string> PlanRegrasp(const TrialContext& context, const TriangleMesh& mesh_O, const std::string& why_not_turn);
@@ -102,6 +103,8 @@ class TossStrategy final : public Strategy {
   std::vector<Box> obstacles_W_;
   bool clear_at_release_ = false;
   double brake_actual_s_ = 0.0;
+  // Lifting a caught object off a fixture it rests on: from where the brake ended, to where.
+  Eigen::Vector3d clear_from_W_ = Eigen::Vector3d::Zero(), clear_to_W_ = Eigen::Vector3d::Zero();
 };
 
 }  // namespace ihm::strategies

@@ -196,6 +196,35 @@ TEST(TossStrategy, DoesNotOpenIntoThePartBehindAFinger) {
   EXPECT_NE(r.cause.find("would strike the object"), std::string::npos) << r.cause;
 }
 
+// The fork's 3 cm slide, regrasped in flight over the table-edge scene's table: braked to rest,
+// the caught fork's tines lay on the table with 0.03 N through the final hold (R-hold). A caught
+// object still pressing on a fixture is lifted off it by 1 cm before the final hold.
+TEST(TossStrategy, LiftsACaughtObjectOffTheTableBeforeTheFinalHold) {
+  const Task task = ReadTask(kRoot / "tests" / "data" / "tasks" / "030_fork-slide-0.03.json");
+  auto strategy = TossStrategy::FromParams({}, "test");
+  TrialOptions options;
+  options.log_file = fs::temp_directory_path() / "ihm_toss_fork_table.jsonl";
+  options.seed = 0;
+  options.setup_noise_position_m = 0.001;
+  options.setup_noise_orientation_rad = 0.01;
+  MeshCache meshes;
+  const TrialRecord r =
+      RunTrial(task, ReadScene(kRoot / "scenes" / "table_edge.json"), *strategy, {}, sim::MakeBulletWorld, options, meshes);
+  ASSERT_TRUE(r.outcome == std::nullopt || *r.outcome == Outcome::kSuccess) << r.cause;
+  ASSERT_TRUE(r.reached);
+  EXPECT_LT((r.reached->X_OH->translation() - task.desired.X_OH->translation()).norm(), 0.003);
+  ExpectOneCleanFlight(*options.log_file, 0.2);
+  LogReader reader(*options.log_file);
+  LogStep step;
+  int final_hold_steps = 0;
+  while (reader.Next(&step)) {
+    if (step.phase != Phase::kHoldFinal) continue;
+    ++final_hold_steps;
+    for (const LogContact& c : step.contacts) EXPECT_TRUE(c.a != "table" && c.b != "table") << "on the table at t = " << step.t_s << " s";
+  }
+  EXPECT_GT(final_hold_steps, 400);
+}
+
 // A planar task's slide: Box2D's pads do not carry a release and a catch at another grasp (the
 // gelatin box's 2 cm slide ended where it began), so neither engine regrasps it; push does it.
 TEST(TossStrategy, APlanarSlideIsNotRegrasped) {
