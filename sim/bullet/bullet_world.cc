@@ -123,7 +123,9 @@ std::shared_ptr<ObjectShapes> BuildObjectShapes(const ObjectBodySpec& o, btScala
   }
   shapes->features.reserve(shapes->pieces.size());  // no reallocation: the pieces point into it
   for (const auto& piece : shapes->pieces) {
-    shapes->features.push_back(FeaturesOf(*piece->getConvexPolyhedron()));
+    const btConvexPolyhedron* polyhedron = piece->getConvexPolyhedron();
+    if (polyhedron == nullptr) continue;  // Bullet built no polyhedron (a degenerate piece): its own algorithm collides it
+    shapes->features.push_back(FeaturesOf(*polyhedron));
     piece->setUserPointer(&shapes->features.back());
   }
   shapes->compound = std::make_unique<btCompoundShape>();
