@@ -122,7 +122,7 @@ class BoxHullCollisionCreateFunc : public btCollisionAlgorithmCreateFunc {
   // The contact clipping's scratch, one for the world's pairs (a world collides one pair at a time),
   // kept out of the algorithms, which each pad-piece pair has.
   btVertexArray clip_in, clip_out;
-  long long pair_tests = 0;  // box-hull tests run by the world's algorithms, for tests and benchmarks
+  long long pair_tests = 0;  // box-hull tests run by the world's algorithms, counted for the tests
 
  private:
   std::unordered_map<const btConvexPolyhedron*, PolyhedronFeatures> features_;

@@ -88,7 +88,7 @@ btDefaultCollisionConstructionInfo CollisionConstructionInfo() {
 // on the principal axes.
 struct ObjectShapes {
   std::vector<std::unique_ptr<btConvexHullShape>> pieces;
-  std::vector<PolyhedronFeatures> features;  // each piece's, lent to the box-hull test by its user pointer
+  std::vector<PolyhedronFeatures> features;  // of each piece that has a polyhedron, lent by the piece's user pointer
   std::unique_ptr<btCompoundShape> compound;
   btTransform X_OB;   // the body frame in the task frame O
   btVector3 inertia;  // principal moments, kg m^2

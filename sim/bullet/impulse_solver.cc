@@ -1,5 +1,7 @@
 #include "sim/bullet/impulse_solver.h"
 
+#include <type_traits>
+
 namespace ihm::sim {
 namespace {
 
@@ -40,7 +42,8 @@ btScalar ImpulseSolver::solveSingleIteration(int iteration, btCollisionObject** 
     return btSequentialImpulseConstraintSolver::solveSingleIteration(iteration, bodies, num_bodies, manifolds, num_manifolds, constraints,
                                                                      num_constraints, info, debug_drawer);
   }
-  btSolverBody* solver_bodies = &m_tmpSolverBodyPool[0];
+  const auto bodies_of_rows = [&] { return m_tmpSolverBodyPool.size() > 0 ? &m_tmpSolverBodyPool[0] : nullptr; };
+  btSolverBody* solver_bodies = bodies_of_rows();
   btScalar residual2 = 0;
   const auto solve = [&](const btSolverConstraint& row, auto lower_only) {
     const btScalar residual = SolveRow<decltype(lower_only)::value>(solver_bodies[row.m_solverBodyIdA], solver_bodies[row.m_solverBodyIdB], row);
@@ -61,7 +64,7 @@ btScalar ImpulseSolver::solveSingleIteration(int iteration, btCollisionObject** 
     const int b = getOrInitSolverBody(constraints[j]->getRigidBodyB(), info.m_timeStep);
     constraints[j]->solveConstraintObsolete(m_tmpSolverBodyPool[a], m_tmpSolverBodyPool[b], info.m_timeStep);
   }
-  solver_bodies = &m_tmpSolverBodyPool[0];  // the calls above may have added solver bodies
+  solver_bodies = bodies_of_rows();  // the calls above may have added solver bodies
   // The contacts' normal rows, then their friction rows within the friction cone of the normal
   // impulse, then their spinning (and rolling) rows within theirs, capped at the friction itself.
   for (int j = 0; j < m_tmpSolverContactConstraintPool.size(); ++j) solve(m_tmpSolverContactConstraintPool[m_orderTmpConstraintPool[j]], LowerOnly{});
