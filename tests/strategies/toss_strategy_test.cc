@@ -33,6 +33,18 @@ TrialRecord RunToss(const Task& task, const fs::path& log, const nlohmann::order
   return RunToss(task, log, params, ReadScene(kRoot / "scenes" / scene));
 }
 
+// A toss with default parameters from a grasp set up with 1 mm / 0.01 rad of noise, as the suites' trials are.
+TrialRecord RunNoisyToss(const Task& task, const fs::path& log, int seed, const std::string& scene) {
+  auto strategy = TossStrategy::FromParams({}, "test");
+  TrialOptions options;
+  options.log_file = log;
+  options.seed = seed;
+  options.setup_noise_position_m = 0.001;
+  options.setup_noise_orientation_rad = 0.01;
+  MeshCache meshes;
+  return RunTrial(task, ReadScene(kRoot / "scenes" / scene), *strategy, {}, sim::MakeBulletWorld, options, meshes);
+}
+
 // The rules see a toss of at least `min_flight_s`, allowed, and nothing else; in its flight the
 // object touches nothing (the log is written every 10 ms). A touch is what the rules count as
 // one: a logged contact pressing with more than contact_force_n (the log also lists points within
@@ -182,15 +194,7 @@ TEST(TossStrategy, ARegraspNeedsRoomAndAChangeWorthTheThrow) {
 // Opening there is refused.
 TEST(TossStrategy, DoesNotOpenIntoThePartBehindAFinger) {
   const Task task = ReadTask(kRoot / "tests" / "data" / "tasks" / "072-a_toy_airplane-slide-0.03.json");
-  auto strategy = TossStrategy::FromParams({}, "test");
-  TrialOptions options;
-  options.log_file = fs::temp_directory_path() / "ihm_toss_airplane.jsonl";
-  options.seed = 5;
-  options.setup_noise_position_m = 0.001;
-  options.setup_noise_orientation_rad = 0.01;
-  MeshCache meshes;
-  const TrialRecord r =
-      RunTrial(task, ReadScene(kRoot / "scenes" / "wall.json"), *strategy, {}, sim::MakeBulletWorld, options, meshes);
+  const TrialRecord r = RunNoisyToss(task, fs::temp_directory_path() / "ihm_toss_airplane.jsonl", 5, "wall.json");
   ASSERT_TRUE(r.outcome);
   EXPECT_EQ(*r.outcome, Outcome::kInfeasible) << r.cause;
   EXPECT_NE(r.cause.find("would strike the object"), std::string::npos) << r.cause;
@@ -201,20 +205,13 @@ TEST(TossStrategy, DoesNotOpenIntoThePartBehindAFinger) {
 // object still pressing on a fixture is lifted off it by 1 cm before the final hold.
 TEST(TossStrategy, LiftsACaughtObjectOffTheTableBeforeTheFinalHold) {
   const Task task = ReadTask(kRoot / "tests" / "data" / "tasks" / "030_fork-slide-0.03.json");
-  auto strategy = TossStrategy::FromParams({}, "test");
-  TrialOptions options;
-  options.log_file = fs::temp_directory_path() / "ihm_toss_fork_table.jsonl";
-  options.seed = 0;
-  options.setup_noise_position_m = 0.001;
-  options.setup_noise_orientation_rad = 0.01;
-  MeshCache meshes;
-  const TrialRecord r =
-      RunTrial(task, ReadScene(kRoot / "scenes" / "table_edge.json"), *strategy, {}, sim::MakeBulletWorld, options, meshes);
+  const fs::path log = fs::temp_directory_path() / "ihm_toss_fork_table.jsonl";
+  const TrialRecord r = RunNoisyToss(task, log, 0, "table_edge.json");
   ASSERT_TRUE(r.outcome == std::nullopt || *r.outcome == Outcome::kSuccess) << r.cause;
   ASSERT_TRUE(r.reached);
   EXPECT_LT((r.reached->X_OH->translation() - task.desired.X_OH->translation()).norm(), 0.003);
-  ExpectOneCleanFlight(*options.log_file, 0.2);
-  LogReader reader(*options.log_file);
+  ExpectOneCleanFlight(log, 0.2);
+  LogReader reader(log);
   LogStep step;
   int final_hold_steps = 0;
   while (reader.Next(&step)) {
