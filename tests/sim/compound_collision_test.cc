@@ -26,6 +26,16 @@ btRigidBody* AddBody(btDiscreteDynamicsWorld& world, std::vector<std::unique_ptr
   return body;
 }
 
+// Takes every body out of the world and deletes it.
+void RemoveBodies(btDiscreteDynamicsWorld& world) {
+  for (int i = world.getNumCollisionObjects() - 1; i >= 0; --i) {
+    btCollisionObject* o = world.getCollisionObjectArray()[i];
+    world.removeCollisionObject(o);
+    delete btRigidBody::upcast(o)->getMotionState();
+    delete o;
+  }
+}
+
 // A slab of 60 convex pieces (each a 2 cm cube, as hull points) thrown tumbling onto a floor and
 // against a cylinder, in a Bullet world with Bullet's compound algorithm or with ours.
 class World {
@@ -62,12 +72,7 @@ class World {
   }
 
   ~World() {
-    for (int i = world_.getNumCollisionObjects() - 1; i >= 0; --i) {
-      btCollisionObject* o = world_.getCollisionObjectArray()[i];
-      world_.removeCollisionObject(o);
-      delete btRigidBody::upcast(o)->getMotionState();
-      delete o;
-    }
+    RemoveBodies(world_);
   }
 
   void Step() { world_.stepSimulation(0.001f, 0, 0.001f); }
@@ -170,12 +175,7 @@ class BodyPairWorld {
   }
 
   ~BodyPairWorld() {
-    for (int i = world_.getNumCollisionObjects() - 1; i >= 0; --i) {
-      btCollisionObject* o = world_.getCollisionObjectArray()[i];
-      world_.removeCollisionObject(o);
-      delete btRigidBody::upcast(o)->getMotionState();
-      delete o;
-    }
+    RemoveBodies(world_);
     box_hull_.body_pairs().Release(dispatcher_);
   }
 
