@@ -25,6 +25,14 @@ constexpr double kCatch_s = 0.05;        // the hand stays on the flight while t
 // A regrasp in flight is for a change of at least this much: anything smaller, the throw is not worth.
 constexpr double kMinRegraspTurn_deg = 20.0;
 constexpr double kMinRegraspMove_m = 0.005;
+// The most a spin's open hand turns in flight to catch the object hanging.
+constexpr double kMaxHandTurn_rad = 60 * kDeg;
+// A spin is observed this long after the release, once the pads are open, and the open hand's
+// turn planned again from it by at most kMaxHandTurnChange_rad.
+constexpr double kSpinSettle_s = 0.04;
+constexpr double kMaxHandTurnChange_rad = 45 * kDeg;
+// The most the spin axis may stray in a free flight (SpinAxisStray) before a turn is regrasped.
+constexpr double kMaxSpinAxisStray_rad = 12 * kDeg;
 // The pads close on the flying object with at most this force, and grip fully once the hand
 // brakes. The Franka's 70 N catches hold; the Robotiq's 235 N drives its pads across the open
 // stroke into the object at several m/s, and Bullet's contact throws it (its kinetic energy
@@ -118,6 +126,36 @@ std::optional<Pose> BackedOff(const Pose& X_OH, const std::vector<Box>& hand_H, 
   return std::nullopt;
 }
 
+// How far the axis a free object is spun about (axis_O, its own frame) strays from where it
+// started in duration_s (radians): torque-free, by Euler's equations (RK4, 1 ms steps) about
+// the centre of mass with inertia I_O. Zero about a principal axis; a banana spun about its
+// grasp axis tumbles.
+double SpinAxisStray(const Eigen::Matrix3d& I_O, const Eigen::Vector3d& axis_O, double spin_rad_s, double duration_s) {
+  const Eigen::Matrix3d I_inv = I_O.inverse();
+  Eigen::Vector3d omega = axis_O.normalized() * spin_rad_s;  // body frame
+  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();     // body to start
+  const auto omega_dot = [&](const Eigen::Vector3d& w) -> Eigen::Vector3d { return -I_inv * w.cross(I_O * w); };
+  const auto q_dot = [](const Eigen::Quaterniond& r, const Eigen::Vector3d& w) {
+    const Eigen::Quaterniond d = r * Eigen::Quaterniond(0, w.x(), w.y(), w.z());
+    return Eigen::Vector4d(0.5 * d.coeffs());
+  };
+  const auto add = [](const Eigen::Quaterniond& r, const Eigen::Vector4d& d, double h) {
+    return Eigen::Quaterniond(Eigen::Vector4d(r.coeffs() + h * d));
+  };
+  constexpr double kStep_s = 0.001;
+  for (double t = 0.0; t < duration_s; t += kStep_s) {
+    const double h = std::min(kStep_s, duration_s - t);
+    const Eigen::Vector3d k1 = omega_dot(omega), k2 = omega_dot(omega + h / 2 * k1), k3 = omega_dot(omega + h / 2 * k2),
+                          k4 = omega_dot(omega + h * k3);
+    const Eigen::Vector4d r1 = q_dot(q, omega), r2 = q_dot(add(q, r1, h / 2), omega + h / 2 * k1),
+                          r3 = q_dot(add(q, r2, h / 2), omega + h / 2 * k2), r4 = q_dot(add(q, r3, h), omega + h * k3);
+    omega += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+    q = add(q, (r1 + 2 * r2 + 2 * r3 + r4) / 6, h).normalized();
+  }
+  const Eigen::Vector3d a = axis_O.normalized();
+  return std::acos(std::clamp((q * a).dot(a), -1.0, 1.0));
+}
+
 }  // namespace
 
 std::unique_ptr<TossStrategy> TossStrategy::FromParams(const nlohmann::ordered_json& params, const std::string& where) {
@@ -136,6 +174,13 @@ std::unique_ptr<TossStrategy> TossStrategy::FromParams(const nlohmann::ordered_j
   p.angular_accel_rad_s2 = internal::PositiveParam(params, "angular_accel_rad_s2", p.angular_accel_rad_s2, where);
   p.clearance_m = internal::PositiveParam(params, "clearance_m", p.clearance_m, where);
   p.max_flight_s = internal::PositiveParam(params, "max_flight_s", p.max_flight_s, where);
+  if (params.is_object() && params.contains("hang_at_catch")) {
+    if (!params.at("hang_at_catch").is_boolean()) {
+      throw InputError(where, "params.hang_at_catch", "must be true or false (" + params.at("hang_at_catch").dump() + ")");
+    }
+    p.hang_at_catch = params.at("hang_at_catch").get<bool>();
+  }
+  p.hang_tolerance_deg = internal::PositiveParam(params, "hang_tolerance_deg", p.hang_tolerance_deg, where);
   return std::make_unique<TossStrategy>(p);
 }
 
@@ -146,6 +191,7 @@ std::optional<std::string> TossStrategy::Plan(const TrialContext& context) {
   object_boxes_O_ = ObjectBoxes(mesh_O, 8);
   obstacles_W_ = internal::ObstacleBoxes(*context.world);
   X_WH_start_ = context.world->hand_pose(0);
+  X_HO_throw_ = X_WH_start_.inverse() * context.world->object_pose();
   stage_ = Stage::kThrow;
   stage_start_s_ = 0.0;
   previous_t_s_ = -1.0;
@@ -165,11 +211,22 @@ std::optional<std::string> TossStrategy::Plan(const TrialContext& context) {
   if (std::abs(theta) < 10 * kDeg) return "a turn under 10 degrees is too small to toss";
   target_turn_rad_ = -theta;  // the hand turns by θ relative to the object: the object by −θ
   // Up and back to the release height in flight_s; spun so that it turns −θ relative to the
-  // hand (which stops turning at the release) in that time.
+  // hand in that time, the open hand turning by hand_turn_in_flight_rad_ meanwhile.
   throw_s_ = params_.throw_s;
   throw_velocity_W_ = -kGravity_W * params_.flight_s / 2;
   spin_axis_W_ = X_WH_start_.rotation() * Eigen::Vector3d::UnitZ();
-  spin_rad_s_ = target_turn_rad_ / params_.flight_s;
+  PlanSpin(context.world->object_pose());
+  // Spun about an axis off its principal ones, a free object tumbles: the pads would close on it
+  // tilted, or miss it. Such a turn is regrasped in flight instead, thrown without spin. (Not a
+  // planar task's: the planar mode keeps the object in its plane, and it is not regrasped.)
+  const Eigen::Vector3d spin_axis_O = context.world->object_pose().rotation().inverse() * spin_axis_W_;
+  const double stray = SpinAxisStray(VolumeInertia(mesh_O, task.object.mass_kg), spin_axis_O, spin_rad_s_, params_.flight_s);
+  if (!task.planar && stray > kMaxSpinAxisStray_rad) {
+    const std::string why_not_spin = "spun about the grasp axis the object would tumble " + std::to_string(stray / kDeg) +
+                                     " degrees off it in flight (at most " + std::to_string(kMaxSpinAxisStray_rad / kDeg) + ")";
+    if (!params_.regrasp) return why_not_spin;
+    return PlanRegrasp(context, mesh_O, why_not_spin);
+  }
   // Room for the flight: the open hand and the object at eight moments of the flight as planned
   // (released where the throw ends, up and turned by half its speed and spin times throw_s; the
   // object's centre of mass then flies off at the throw's speed plus the spin's pull round the
@@ -188,7 +245,7 @@ std::optional<std::string> TossStrategy::Plan(const TrialContext& context) {
     if (ThrowRunsInto(world, X_HO_release_)) return "no room to toss: the throw would carry the object or the hand into a fixture";
     for (int k = 1; k <= 8; ++k) {  // the flight
       const Pose X_WO_flying = PredictedObject(params_.flight_s * k / 8);
-      const Pose X_WH_following(X_WO_flying * X_HO_release_.inverse().translation(), X_WH_release_.rotation());
+      const Pose X_WH_following(X_WO_flying * X_HO_release_.inverse().translation(), HandRotationInFlight(params_.flight_s * k / 8));
       if (RunsInto(world, X_WH_following, open_m, X_WO_flying)) {
         return "no room to toss: " + std::to_string(k * 100 / 8) + " % into its flight the object or the open hand would meet a fixture";
       }
@@ -269,6 +326,7 @@ std::optional<std::string> TossStrategy::PlanRegrasp(const TrialContext& context
   throw_s_ = std::max(params_.throw_s, throw_velocity_W_.norm() / params_.throw_accel_m_s2);
   spin_axis_W_ = X_WH_start_.rotation() * Eigen::Vector3d::UnitZ();
   spin_rad_s_ = 0.0;
+  hand_turn_in_flight_rad_ = 0.0;
   // Room for the throw and the flight: the hand gripping the object on its way up (8 moments),
   // then the object flying straight up and back without turning and the open hand on its way
   // round it (16 moments), clear of whatever they were clear of before the throw.
@@ -292,7 +350,11 @@ std::optional<std::string> TossStrategy::PlanRegrasp(const TrialContext& context
 }
 
 nlohmann::ordered_json TossStrategy::report() const {
-  if (!regrasp_) return nullptr;
+  if (!regrasp_) {
+    return {{"regrasp", false},
+            {"spin_deg_s", spin_rad_s_ / kDeg},
+            {"hand_turn_in_flight_deg", hand_turn_in_flight_rad_ / kDeg}};
+  }
   nlohmann::ordered_json way = nlohmann::ordered_json::array();
   for (std::size_t k = 0; k < regrasp_OH_.size(); ++k) {
     way.push_back({{"X_OH", ihm::internal::PoseToJson(regrasp_OH_[k])}, {"t_s", k == 0 ? 0.0 : regrasp_leg_end_s_[k - 1]}});
@@ -304,7 +366,59 @@ nlohmann::ordered_json TossStrategy::report() const {
           {"way_round", way}};
 }
 
-Pose TossStrategy::PredictedObject(double t) const {
+void TossStrategy::PlanSpin(const Pose& X_WO) {
+  // The object turns in the world by ψ = spin · (throw_s/2 + flight_s) from now to the catch, the
+  // hand by spin · throw_s/2 + hand_turn_in_flight; their difference is the turn −θ. Caught with
+  // the hand still, ψ is fixed; turning the open hand frees ψ to end where the centre of mass
+  // hangs (within hang_tolerance_deg), at the least turn of the hand.
+  const double to_catch_s = throw_s_ / 2 + params_.flight_s;
+  const double still_hand_psi = target_turn_rad_ * to_catch_s / params_.flight_s;
+  double psi = still_hand_psi;
+  const Eigen::Vector3d& axis = spin_axis_W_;
+  const Eigen::Vector3d down_W = kGravity_W - kGravity_W.dot(axis) * axis;  // gravity about the axis
+  Eigen::Vector3d lever_W = X_WO * com_O_ - X_WH_start_.translation();
+  lever_W -= lever_W.dot(axis) * axis;
+  constexpr double kMinLever_m = 0.01;  // nearer the axis, the weight's torque on the pads is small
+  if (params_.hang_at_catch && down_W.norm() > 0.3 * kGravity_W.norm() && lever_W.norm() > kMinLever_m) {
+    const double hanging = std::atan2(axis.dot(lever_W.cross(down_W)), lever_W.dot(down_W));
+    // Of the spins that end within the tolerance of hanging, no faster than the still hand's and
+    // the same way, the one that turns the open hand least, if by at most kMaxHandTurn_rad: a
+    // faster spin is caught harder, and a hand swinging round faster than the object strikes it.
+    const double tolerance = params_.hang_tolerance_deg * kDeg;
+    const double hand_turn_per_psi = params_.flight_s / to_catch_s;
+    double best_hand_turn = kMaxHandTurn_rad;
+    for (int k = -2; k <= 2; ++k) {
+      const double centre = hanging + 2 * M_PI * k;
+      const double candidate = std::abs(still_hand_psi - centre) <= tolerance ? still_hand_psi
+                               : still_hand_psi > centre                      ? centre + tolerance
+                                                                              : centre - tolerance;
+      if (candidate * still_hand_psi < 0 || std::abs(candidate) > std::abs(still_hand_psi)) continue;
+      const double hand_turn = std::abs(candidate * hand_turn_per_psi - target_turn_rad_);
+      if (hand_turn <= best_hand_turn) {
+        best_hand_turn = hand_turn;
+        psi = candidate;
+      }
+    }
+  }
+  spin_rad_s_ = psi / to_catch_s;
+  hand_turn_in_flight_rad_ = spin_rad_s_ * params_.flight_s - target_turn_rad_;
+  planned_hand_turn_rad_ = hand_turn_in_flight_rad_;
+  hand_turn_from_rad_ = 0.0;
+  hand_turn_from_s_ = 0.0;
+  spin_observed_ = false;
+}
+
+double TossStrategy::HandTurnAt(double t) const {
+  const double u = std::clamp((t - hand_turn_from_s_) / (params_.flight_s - hand_turn_from_s_), 0.0, 1.0);
+  return hand_turn_from_rad_ + (hand_turn_in_flight_rad_ - hand_turn_from_rad_) * u * u * (3 - 2 * u);
+}
+
+Eigen::Quaterniond TossStrategy::HandRotationInFlight(double t) const {
+  return (Eigen::Quaterniond(Eigen::AngleAxisd(HandTurnAt(t), spin_axis_W_)) * X_WH_release_.rotation()).normalized();
+}
+
+Pose TossStrategy::PredictedObject(double t_since_release) const {
+  const double t = t_since_release - predicted_from_s_;
   const Eigen::Vector3d com_W = X_WO_release_ * com_O_ + v_com_W_ * t + 0.5 * kGravity_W * t * t;
   const double angle = omega_W_.norm() * t;
   const Eigen::Quaterniond spin = angle > 1e-12 ? Eigen::Quaterniond(Eigen::AngleAxisd(angle, omega_W_.normalized()))
@@ -396,8 +510,9 @@ bool TossStrategy::Act(const TrialContext& context, double t_s) {
         X_HO_release_ = X_WH_release_.inverse() * X_WO;
         v_com_W_ = v_com;
         omega_W_ = omega;
-        last_turn_rad_ = 0.0;
+        last_turn_rad_ = PivotStrategy::TurnAboutZ(X_HO_throw_, X_HO_release_);
         release_t_s_ = t_s;
+        predicted_from_s_ = 0.0;
         regrasp_start_s_ = -1.0;
         if (regrasp_) regrasp_OH_.front() = X_HO_release_.inverse();
         clear_at_release_ = !RunsInto(world, X_WH_release_, world.gripper(0).max_width_m, X_WO_release_);
@@ -422,16 +537,36 @@ bool TossStrategy::Act(const TrialContext& context, double t_s) {
         }
         return true;
       }
-      command(Pose(grasp_point(flight), X_WH_release_.rotation()), 0.0);
-      // Close when the observed turn in the hand, led by the pads' closing time, reaches θ.
-      const double turned = PivotStrategy::TurnAboutZ(X_HO_release_, world.hand_pose(0).inverse() * X_WO);
+      // Close when the observed turn in the hand since the throw began (the object slips a little
+      // in the spinning pads), led by the pads' closing time, reaches θ.
+      const double turned = PivotStrategy::TurnAboutZ(X_HO_throw_, world.hand_pose(0).inverse() * X_WO);
+      if (!spin_observed_ && flight >= kSpinSettle_s &&
+          (world.finger_width_m(0) > world.gripper(0).max_width_m - 0.002 || flight >= kOpenBudget_s) &&
+          flight < params_.flight_s - kSpinSettle_s) {
+        // The pads are open: the spin the object flies with is seen. The hand's turn to flight_s
+        // is planned again, so that the object is turned θ in it then (the throw's spin lags on
+        // a heavy box: a cracker box's 30° turn, spun at half the plan, fell 40 cm before it).
+        spin_observed_ = true;
+        const double observed_spin = omega.dot(spin_axis_W_);
+        hand_turn_from_rad_ = HandTurnAt(flight);
+        hand_turn_from_s_ = flight;
+        // The flight is predicted from now on: the opening pads nudge it too. (The velocity over
+        // the last step is the one half a step ago.)
+        X_WO_release_ = X_WO;
+        v_com_W_ = v_com + kGravity_W * (dt / 2);
+        omega_W_ = omega;
+        predicted_from_s_ = flight;
+        const double needed = turned + observed_spin * (params_.flight_s - flight) + hand_turn_from_rad_ - target_turn_rad_;
+        hand_turn_in_flight_rad_ = std::clamp(needed, planned_hand_turn_rad_ - kMaxHandTurnChange_rad, planned_hand_turn_rad_ + kMaxHandTurnChange_rad);
+      }
+      command(Pose(grasp_point(flight), HandRotationInFlight(flight)), 0.0);
       const double rate = dt > 0 ? (turned - last_turn_rad_) / dt : 0.0;
       last_turn_rad_ = turned;
       const bool reached = (turned + rate * params_.lead_s - target_turn_rad_) * (target_turn_rad_ < 0 ? -1.0 : 1.0) >= 0.0;
       // Fallen below the release and about to carry the object into a fixture: catch it now,
       // turned or not, rather than let it land.
       const bool landing = clear_at_release_ && flight > params_.flight_s &&
-                           RunsInto(world, Pose(grasp_point(flight + kCatch_s), X_WH_release_.rotation()), world.gripper(0).max_width_m,
+                           RunsInto(world, Pose(grasp_point(flight + kCatch_s), HandRotationInFlight(flight + kCatch_s)), world.gripper(0).max_width_m,
                                     PredictedObject(flight + kCatch_s));
       if (reached || landing || flight > 2 * params_.flight_s) {
         stage_ = Stage::kCatch;
@@ -442,7 +577,7 @@ bool TossStrategy::Act(const TrialContext& context, double t_s) {
     case Stage::kCatch: {
       // Still along the flight while the pads close, then brake from there.
       const double flight = t_s - release_t_s_;
-      const Pose X_WH = regrasp_ ? X_WO * regrasp_OH_.back() : Pose(grasp_point(flight), X_WH_release_.rotation());
+      const Pose X_WH = regrasp_ ? X_WO * regrasp_OH_.back() : Pose(grasp_point(flight), HandRotationInFlight(flight));
       command(X_WH, std::min(grip, kCatchGrip_n));
       if (in_stage >= kCatch_s) {
         catch_position_W_ = X_WH.translation();

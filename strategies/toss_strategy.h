@@ -1,9 +1,13 @@
 #pragma once
 // Toss and catch (the paper's rules allow free flight caught again), in two forms.
 // A turn of the grasp about its axis by θ: the hand throws the object up while spinning it about
-// the grasp axis, opens, follows the grasp point along the flight the release state predicts
-// (ballistic centre of mass, constant spin), and closes when the object has turned θ in the open
-// hand, led by the pads' closing time.
+// the grasp axis, opens, follows the grasp point along the flight predicted from the object's
+// state once the pads are open (ballistic centre of mass, constant spin), and closes when the
+// object has turned θ in the open hand, led by the pads' closing time. The open hand turns about
+// the grasp axis in flight (and the spin is set to match) so that the object is caught with its
+// centre of mass hanging below the axis: the brake's pull and its weight then put no torque on
+// the pads. A turn whose spin would tumble the object (an axis off its principal ones) is
+// regrasped instead, as below.
 // Any other change of the grasp (a flip, a turn off the grasp axis, a slide along the pads) of
 // 20° or 5 mm or more: the hand throws the object straight up without spin, opens, and regrasps
 // it in flight: in the object's frame it backs off along its approach axis until the open hand
@@ -42,6 +46,11 @@ class TossStrategy final : public Strategy {
     double angular_accel_rad_s2 = 250.0;   // of the hand relative to the object
     double clearance_m = 0.008;            // between the open hand and the object's boxes, going round
     double max_flight_s = 1.2;             // a regrasp that needs longer is infeasible
+    // A spin is caught with the object's centre of mass within hang_tolerance_deg of hanging below
+    // the grasp axis (false: the open hand keeps its orientation, and the object is caught as it
+    // turns). Caught level, a cracker box slipped back its whole quarter turn in the brake.
+    bool hang_at_catch = true;
+    double hang_tolerance_deg = 30.0;
   };
   explicit TossStrategy(Params params) : params_(params) {}
   static std::unique_ptr<TossStrategy> FromParams(const nlohmann::ordered_json& params, const std::string& where);
@@ -57,7 +66,14 @@ class TossStrategy final : public Strategy {
   // Plans the regrasp of a change that is not a turn about the grasp axis (`why_not_turn` says
   // what it is); returns why it cannot, or nothing.
   std::optional<std::string> PlanRegrasp(const TrialContext& context, const TriangleMesh& mesh_O, const std::string& why_not_turn);
-  // Where the object is predicted t seconds after the release, from its state then.
+  // Sets spin_rad_s_ and hand_turn_in_flight_rad_ for a spin of the object, now at X_WO.
+  void PlanSpin(const Pose& X_WO);
+  // The open hand's orientation t seconds after a spin's release: turned about the spin axis,
+  // smoothly, as hand_turn_in_flight_rad_ and the two after it say.
+  Eigen::Quaterniond HandRotationInFlight(double t) const;
+  double HandTurnAt(double t) const;  // its angle about the spin axis
+  // Where the object is predicted t seconds after the release, from its state then (a spin's,
+  // from its state once the pads are open).
   Pose PredictedObject(double t) const;
   // The regrasp path's hand pose in the object frame, t seconds after it starts.
   Pose RegraspAt(double t) const;
@@ -80,7 +96,14 @@ class TossStrategy final : public Strategy {
   Eigen::Vector3d throw_velocity_W_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d spin_axis_W_ = Eigen::Vector3d::UnitZ();
   double spin_rad_s_ = 0.0;
+  // A spin's open hand turns about the spin axis from hand_turn_from_rad_ at hand_turn_from_s_
+  // after the release to hand_turn_in_flight_rad_ at flight_s: planned so that the object is
+  // caught hanging, and planned again once the pads are open, from the spin then observed.
+  double hand_turn_in_flight_rad_ = 0.0, planned_hand_turn_rad_ = 0.0;
+  double hand_turn_from_rad_ = 0.0, hand_turn_from_s_ = 0.0;
+  bool spin_observed_ = false;
   Pose X_WH_start_;
+  Pose X_HO_throw_;  // the grasp as the throw begins
   // The release: the object's pose and velocities, and where the hand was in the object frame.
   Pose X_WO_release_, X_WH_release_, X_HO_release_;
   Eigen::Vector3d v_com_W_ = Eigen::Vector3d::Zero(), omega_W_ = Eigen::Vector3d::Zero();
@@ -88,6 +111,7 @@ class TossStrategy final : public Strategy {
   double previous_t_s_ = -1.0;
   double last_turn_rad_ = 0.0;
   double release_t_s_ = 0.0;
+  double predicted_from_s_ = 0.0;  // after the release: when X_WO_release_, v_com_W_, omega_W_ were seen
   Eigen::Vector3d catch_position_W_ = Eigen::Vector3d::Zero(), catch_velocity_W_ = Eigen::Vector3d::Zero();
   Eigen::Quaterniond catch_rotation_W_ = Eigen::Quaterniond::Identity();
   // The regrasp: the hand's way round the object (object frame, at rest at each waypoint), the

@@ -70,7 +70,7 @@ TEST(AutoStrategy, SpinsATurnInsteadOfPivotingIt) {
   const TrialRecord r = RunAuto(quarter, "primitives/009_gelatin_box-pivot-90.json", "open_air.json");
   ASSERT_NE(quarter.chosen(), nullptr) << r.cause;
   EXPECT_EQ(quarter.chosen()->name(), "toss");
-  EXPECT_FALSE(r.extra["strategy_report"].contains("report")) << r.extra.dump();  // a spin: no regrasp to report
+  EXPECT_EQ(r.extra["strategy_report"]["report"]["regrasp"], false) << r.extra.dump();  // a spin
 
   AutoStrategy sixty;
   RunAuto(sixty, "primitives/009_gelatin_box-pivot-60.json", "open_air.json");

@@ -85,6 +85,45 @@ TEST(TossStrategy, TurnsTheGelatinBoxAQuarterTurnInFlightAndCatchesIt) {
   ExpectOneCleanFlight(log, 0.1);
 }
 
+// A cracker box caught a quarter turn from hanging slipped back its whole turn in the pads while
+// the hand braked (52 % err_or). The open hand turns in flight so that the box is caught
+// hanging below the grasp axis, and the turn stays made; without that it is lost.
+TEST(TossStrategy, CatchesASpinHangingSoThatTheBrakeKeepsTheTurn) {
+  const Task task = ReadTask(kSuite / "003_cracker_box-pivot-90.json");
+  const auto turned_deg = [&](const TrialRecord& r) {
+    return PivotStrategy::TurnAboutZ(task.initial.X_OH->inverse(), r.reached->X_OH->inverse()) * 180 / M_PI;
+  };
+  const fs::path log = fs::temp_directory_path() / "ihm_toss_hang.jsonl";
+  const TrialRecord hanging = RunToss(task, log, {}, "open_air_franka.json");
+  ASSERT_TRUE(hanging.outcome == std::nullopt || *hanging.outcome == Outcome::kSuccess) << hanging.cause;
+  ASSERT_TRUE(hanging.reached);
+  EXPECT_NEAR(turned_deg(hanging), -90.0, 5.0);
+  EXPECT_GT(std::abs(hanging.extra["strategy_report"]["hand_turn_in_flight_deg"].get<double>()), 10.0) << hanging.extra.dump();
+  ExpectOneCleanFlight(log, 0.1);
+
+  const TrialRecord level = RunToss(task, log, {{"hang_at_catch", false}}, "open_air_franka.json");
+  ASSERT_TRUE(level.reached) << level.cause;
+  EXPECT_GT(turned_deg(level), -45.0);
+}
+
+// Spun about its grasp axis, a banana would tumble about 20° off it in the quarter turn's flight
+// (Euler's equations on its inertia), and was caught tilted: 80 % err_or. The turn is regrasped in
+// flight instead, thrown without spin.
+TEST(TossStrategy, ATurnThatWouldTumbleIsRegrasped) {
+  const fs::path log = fs::temp_directory_path() / "ihm_toss_tumble.jsonl";
+  const Task task = ReadTask(kSuite / "011_banana-pivot-90.json");
+  const TrialRecord r = RunToss(task, log);
+  ASSERT_TRUE(r.outcome == std::nullopt || *r.outcome == Outcome::kSuccess) << r.cause;
+  EXPECT_EQ(r.extra["strategy_report"]["regrasp"], true) << r.extra.dump();
+  ASSERT_TRUE(r.reached);
+  EXPECT_LT((r.reached->X_OH->translation() - task.desired.X_OH->translation()).norm(), 0.005);
+  EXPECT_LT(r.reached->X_OH->rotation().angularDistance(task.desired.X_OH->rotation()), 5 * M_PI / 180);
+
+  // A box spun about its grasp axis, a principal one, does not tumble: it is spun.
+  const TrialRecord box = RunToss(ReadTask(kSuite / "009_gelatin_box-pivot-90.json"), log);
+  EXPECT_EQ(box.extra["strategy_report"]["regrasp"], false) << box.extra.dump();
+}
+
 // Beside the table edge, a screwdriver that has not turned its 60° by the time it falls back
 // past the release: followed further down, it landed on the floor and was pressed into it for
 // the final hold. It is caught before it lands, braked clear of the table, and from the release
