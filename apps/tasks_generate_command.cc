@@ -48,6 +48,7 @@ int RunTasksGenerate(const TasksGenerateOptions& options) {
     planning::GraspSamplingOptions sampling;
     sampling.seed = options.seed;
     sampling.friction = options.friction;
+    sampling.mass_kg = mass->second;  // grasps whose grip cannot hold it are left out
     const auto found = planning::GraspsForSmallestGripper(mesh, com, presets, sampling);
     const fixtures::GripperModel& gripper = found.gripper;
     const std::vector<planning::AntipodalGrasp>& grasps = found.grasps;

@@ -29,15 +29,30 @@ AntipodalGrasp MakeGrasp(const TriangleMesh& mesh_O, const Eigen::Vector3d& com_
   const Eigen::Vector3d z = X_OH.rotation() * Eigen::Vector3d::UnitZ();
   const Eigen::Vector3d to_com = com_O - X_OH.translation();
   g.com_distance_m = (to_com - z * z.dot(to_com)).norm();
-  g.contact_patch_m = ContactPatch(mesh_O, gripper, X_OH, g.width_m);
+  const Eigen::Vector2d patch = ContactPatchSides(mesh_O, gripper, X_OH, g.width_m);
+  g.contact_patch_m = patch.x();
+  g.twist_radius_m = 0.5 * patch.norm();
   return g;
 }
 
 }  // namespace
 
+bool GripHoldsWeight(const AntipodalGrasp& grasp, const fixtures::GripperModel& gripper, const GraspSamplingOptions& options) {
+  if (options.mass_kg <= 0.0) return true;
+  const double weight_n = options.mass_kg * 9.81;
+  const double friction_n = 2.0 * options.friction * gripper.max_force_n;
+  constexpr double kWeightSafety = 1.5;
+  if (weight_n * kWeightSafety > friction_n) return false;
+  return weight_n * grasp.com_distance_m <= friction_n * grasp.twist_radius_m;
+}
+
 double AntipodalGrasp::cost_m() const { return com_distance_m + 2.0 * std::max(0.0, kWantedPatch_m - contact_patch_m); }
 
 double ContactPatch(const TriangleMesh& mesh_O, const fixtures::GripperModel& g, const Pose& X_OH, double width_m) {
+  return ContactPatchSides(mesh_O, g, X_OH, width_m).minCoeff();
+}
+
+Eigen::Vector2d ContactPatchSides(const TriangleMesh& mesh_O, const fixtures::GripperModel& g, const Pose& X_OH, double width_m) {
   const Pose X_HO = X_OH.inverse();
   Eigen::AlignedBox2d patch[2];
   for (const auto& v_O : mesh_O.vertices) {
@@ -46,9 +61,13 @@ double ContactPatch(const TriangleMesh& mesh_O, const fixtures::GripperModel& g,
     if (std::abs(std::abs(p.z()) - width_m / 2) > kPatchTolerance_m) continue;
     patch[p.z() > 0].extend(Eigen::Vector2d(p.x(), p.y()));
   }
-  double smallest = 1e9;
-  for (const auto& box : patch) smallest = std::min(smallest, box.isEmpty() ? 0.0 : box.sizes().minCoeff());
-  return smallest;
+  // The smaller patch's sides, smaller first (zero where a pad touches nothing).
+  Eigen::Vector2d sides[2];
+  for (int k = 0; k < 2; ++k) {
+    sides[k] = patch[k].isEmpty() ? Eigen::Vector2d(Eigen::Vector2d::Zero()) : Eigen::Vector2d(patch[k].sizes());
+    if (sides[k].x() > sides[k].y()) std::swap(sides[k].x(), sides[k].y());
+  }
+  return sides[0].x() <= sides[1].x() ? sides[0] : sides[1];
 }
 
 double OpeningWidth(const std::vector<Eigen::Vector3d>& points_O, const fixtures::GripperModel& g, const Pose& X_OH,
@@ -121,7 +140,8 @@ std::vector<AntipodalGrasp> SampleAntipodalGrasps(const TriangleMesh& mesh_O, co
       }
     }
     if (!best) continue;
-    found.push_back(MakeGrasp(mesh_O, com_O, gripper, *best, s.point, p1, n1.dot(z)));
+    const AntipodalGrasp grasp = MakeGrasp(mesh_O, com_O, gripper, *best, s.point, p1, n1.dot(z));
+    if (GripHoldsWeight(grasp, gripper, options)) found.push_back(grasp);
   }
   std::stable_sort(found.begin(), found.end(), [](const AntipodalGrasp& a, const AntipodalGrasp& b) {
     // Cost in 5 mm bins, then alignment: nearly central, flat and square first.
@@ -156,7 +176,9 @@ std::optional<AntipodalGrasp> PinchAt(const TriangleMesh& mesh_O, const Eigen::V
   if (width < options.min_width_m || width + options.clearance_m > gripper.max_width_m) return std::nullopt;
   const Pose X_OH(0.5 * (p0 + p1), X_OH_guess.rotation());
   if (!HandClearsObject(mesh_O, gripper, X_OH, width)) return std::nullopt;
-  return MakeGrasp(mesh_O, com_O, gripper, X_OH, p0, p1, std::min(-n0.dot(z), n1.dot(z)));
+  const AntipodalGrasp grasp = MakeGrasp(mesh_O, com_O, gripper, X_OH, p0, p1, std::min(-n0.dot(z), n1.dot(z)));
+  if (!GripHoldsWeight(grasp, gripper, options)) return std::nullopt;
+  return grasp;
 }
 
 GripperGrasps GraspsForSmallestGripper(const TriangleMesh& mesh_O, const Eigen::Vector3d& com_O,

@@ -104,5 +104,30 @@ TEST(AntipodalGrasps, SameSeedSameGrasps) {
   for (const auto& g : a) EXPECT_LT(g.width_m, 0.035);
 }
 
+// The gelatin box in the YuMi's 20 N: at its own 97 g every grasp holds; made to weigh 1 kg, only
+// those near enough the centre of mass for the pads' friction to carry its torque, and at 1.5 kg
+// none (its weight alone needs 1.5 × 14.7 N of the pads' 20 N).
+TEST(AntipodalGrasps, WithAMassOnlyGraspsWhoseGripHoldsIt) {
+  const TriangleMesh mesh = LoadMesh(std::filesystem::path(IHM_SOURCE_ROOT) / "data/ycb/009_gelatin_box/textured.obj");
+  const Eigen::Vector3d com = VolumeCentroid(mesh);
+  GraspSamplingOptions any, own, heavy, too_heavy;
+  any.surface_samples = own.surface_samples = heavy.surface_samples = too_heavy.surface_samples = 400;
+  own.mass_kg = 0.097;
+  heavy.mass_kg = 1.0;
+  too_heavy.mass_kg = 1.5;
+  const auto all = SampleAntipodalGrasps(mesh, com, Yumi(), any);
+  ASSERT_GT(all.size(), 10u);
+  EXPECT_EQ(SampleAntipodalGrasps(mesh, com, Yumi(), own).size(), all.size());
+  const auto held = SampleAntipodalGrasps(mesh, com, Yumi(), heavy);
+  ASSERT_FALSE(held.empty());
+  EXPECT_LT(held.size(), all.size());
+  for (const auto& g : held) {
+    // The weight's torque about the contact line within the pads' friction at the patch corners.
+    EXPECT_LE(1.0 * 9.81 * g.com_distance_m, 2 * 0.5 * Yumi().max_force_n * g.twist_radius_m);
+  }
+  EXPECT_FALSE(GripHoldsWeight(all.back(), Yumi(), heavy));  // the worst: farthest from the centre
+  EXPECT_TRUE(SampleAntipodalGrasps(mesh, com, Yumi(), too_heavy).empty());
+}
+
 }  // namespace
 }  // namespace ihm::planning
