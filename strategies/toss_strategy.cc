@@ -156,6 +156,20 @@ double SpinAxisStray(const Eigen::Matrix3d& I_O, const Eigen::Vector3d& axis_O, 
   return std::acos(std::clamp((q * a).dot(a), -1.0, 1.0));
 }
 
+// Why the grip cannot throw the object up at accel_m_s2, or nothing: the pads' friction,
+// 2 μ F, must carry its weight and the throw's push, m (g + a), with a margin of 1.5 (a
+// 0.67 kg hammer thrown at 12 m/s² in the YuMi's 20 N twisted out of the pads mid-throw).
+std::optional<std::string> GripCannotThrow(const TrialContext& context, double accel_m_s2) {
+  const double mu = std::max(context.task->object.friction, 0.05);
+  const double friction_n = 2.0 * mu * context.grip_force_n;
+  const double needed_n = context.task->object.mass_kg * (-kGravity_W.z() + accel_m_s2);
+  constexpr double kThrowSafety = 1.5;
+  if (needed_n * kThrowSafety <= friction_n) return std::nullopt;
+  return "the grip's friction (" + std::to_string(friction_n) + " N) cannot throw the object (" +
+         std::to_string(needed_n) + " N for its weight and the throw's " + std::to_string(accel_m_s2) +
+         " m/s^2, with a margin of 1.5)";
+}
+
 }  // namespace
 
 std::unique_ptr<TossStrategy> TossStrategy::FromParams(const nlohmann::ordered_json& params, const std::string& where) {
@@ -214,6 +228,7 @@ std::optional<std::string> TossStrategy::Plan(const TrialContext& context) {
   // hand in that time, the open hand turning by hand_turn_in_flight_rad_ meanwhile.
   throw_s_ = params_.throw_s;
   throw_velocity_W_ = -kGravity_W * params_.flight_s / 2;
+  if (auto why = GripCannotThrow(context, throw_velocity_W_.norm() / throw_s_)) return *why;
   spin_axis_W_ = X_WH_start_.rotation() * Eigen::Vector3d::UnitZ();
   PlanSpin(context.world->object_pose());
   // Spun about an axis off its principal ones, a free object tumbles: the pads would close on it
@@ -324,6 +339,7 @@ std::optional<std::string> TossStrategy::PlanRegrasp(const TrialContext& context
   regrasp_ = true;
   throw_velocity_W_ = -kGravity_W * flight_s / 2;
   throw_s_ = std::max(params_.throw_s, throw_velocity_W_.norm() / params_.throw_accel_m_s2);
+  if (auto why = GripCannotThrow(context, throw_velocity_W_.norm() / throw_s_)) return *why;
   spin_axis_W_ = X_WH_start_.rotation() * Eigen::Vector3d::UnitZ();
   spin_rad_s_ = 0.0;
   hand_turn_in_flight_rad_ = 0.0;

@@ -14,7 +14,8 @@
 // clears the object, goes round it on a path OMPL plans among the object's boxes, and comes in
 // along the new approach axis to the desired grasp, where it closes. The throw is as fast as
 // that takes, and the throw and the flight must have room.
-// Neither opens where a finger would strike the object on its way out (a part behind it).
+// Neither opens where a finger would strike the object on its way out (a part behind it), nor
+// throws what the pads' friction cannot carry up at the throw's acceleration.
 // Both then brake to rest for the final hold, lifting the object 1 cm off a fixture it still
 // presses on. Neither lets the object or the hand run into a
 // fixture (or another hand) they were clear of at the release: a spin that has fallen below the

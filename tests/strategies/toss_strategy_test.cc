@@ -169,6 +169,22 @@ TEST(TossStrategy, FlipsTheGelatinBoxByARegraspInFlight) {
   ExpectOneCleanFlight(log, 0.5);
 }
 
+// The pads' friction must carry the object's weight and the throw's push with a margin of 1.5:
+// in the YuMi's 20 N a 97 g gelatin box is tossed, the same box made to weigh 1 kg is not
+// (a 0.67 kg hammer twisted out of the pads mid-throw), for a spin or a regrasp alike.
+TEST(TossStrategy, ThrowsOnlyWhatTheGripCanThrow) {
+  for (const char* name : {"009_gelatin_box-pivot-60.json", "009_gelatin_box-flip-180.json"}) {
+    Task task = ReadTask(kSuite / name);
+    const TrialRecord light = RunToss(task, fs::temp_directory_path() / "ihm_toss_light.jsonl");
+    EXPECT_TRUE(light.outcome == std::nullopt || *light.outcome == Outcome::kSuccess) << name << ": " << light.cause;
+    task.object.mass_kg = 1.0;
+    const TrialRecord heavy = RunToss(task, fs::temp_directory_path() / "ihm_toss_heavy.jsonl");
+    ASSERT_TRUE(heavy.outcome) << name;
+    EXPECT_EQ(*heavy.outcome, Outcome::kInfeasible) << name << ": " << heavy.cause;
+    EXPECT_NE(heavy.cause.find("cannot throw the object"), std::string::npos) << heavy.cause;
+  }
+}
+
 // The Robotiq's 235 N would drive its open pads into the flying can at several m/s (Bullet then
 // threw the can: a divergence). The catch closes with at most 80 N and grips fully once caught.
 TEST(TossStrategy, TheRobotiqCatchesWithoutSlammingItsPads) {
