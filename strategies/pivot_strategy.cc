@@ -29,6 +29,7 @@ std::unique_ptr<PivotStrategy> PivotStrategy::FromParams(const nlohmann::ordered
   p.min_lever_m = internal::PositiveParam(params, "min_lever_m", p.min_lever_m, where);
   p.max_swing_deg = internal::PositiveParam(params, "max_swing_deg", p.max_swing_deg, where);
   p.max_fall_m_s = internal::PositiveParam(params, "max_fall_m_s", p.max_fall_m_s, where);
+  p.max_turn_deg = internal::PositiveParam(params, "max_turn_deg", p.max_turn_deg, where);
   if (params.is_object() && params.contains("swing_grip")) {
     const auto& v = params["swing_grip"];
     if (!v.is_string() || (v != "weight" && v != "load")) {
@@ -57,6 +58,12 @@ std::optional<std::string> PivotStrategy::Plan(const TrialContext& context) {
   if (!turn) return why + "; pivoting keeps the contacts and turns about the grasp axis";
   const Pose& X_OH_i = *task.initial.X_OH;
   const double theta = *turn;
+  if (std::abs(theta) > params_.max_turn_deg * kDeg + 1e-9) {
+    return "a turn of " + std::to_string(std::abs(theta) / kDeg) + " degrees is over max_turn_deg (" +
+           std::to_string(params_.max_turn_deg) +
+           "): gravity turns the object about the pad contact that carries it, off the hand's axis, and the miss grows as "
+           "2 sin(θ/2) times that offset";
+  }
   target_turn_rad_ = -theta;  // the hand turns by θ relative to the object: the object by −θ
 
   // The centre of mass in the hand frame, and where it should hang when the turn is done.

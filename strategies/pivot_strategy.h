@@ -16,8 +16,12 @@
 // putting no torque on the pads during the final hold.
 // A turn larger than `max_swing_deg` is made in equal swings, the hand turned level again
 // between them.
+// Turns larger than `max_turn_deg` are infeasible: the object turns about the pad contact that
+// carries it, off the hand's axis, and the miss grows as 2 sin(θ/2) times that offset (the
+// gelatin box's quarter turn ended 1.5 cm off H_d).
 // Parameters (JSON, all optional): reorient_s 1.5, loose_factor 1.2, tolerance_deg 1.0,
-// max_swing_s 4.0, min_lever_m 0.01, swing_grip "weight" (or "load", below), max_swing_deg 60.
+// max_swing_s 4.0, min_lever_m 0.01, swing_grip "weight" (or "load", below), max_swing_deg 60,
+// max_turn_deg 60.
 #include <optional>
 #include <string>
 #include <vector>
@@ -46,6 +50,9 @@ class PivotStrategy final : public Strategy {
     // the hand's axis moves faster than this, five steps in a row. The grip then closes at once,
     // the turn short but the object kept (the fork and the toy airplane fell at 60° and 90°).
     double max_fall_m_s = 0.1;
+    // The largest turn attempted (see above): the suite's 60° turns end 0.3–1.0 cm off, its
+    // quarter turns 0.9–2.7 cm.
+    double max_turn_deg = 60.0;
   };
   explicit PivotStrategy(Params params) : params_(params) {}
   static std::unique_ptr<PivotStrategy> FromParams(const nlohmann::ordered_json& params, const std::string& where);

@@ -80,18 +80,27 @@ int LoosenedGrips(const fs::path& log, double below_n) {
   return count;
 }
 
-// A quarter turn is made in two swings of 45° (max_swing_deg 60), the hand turned level again in
-// between; with max_swing_deg 90, in one. Each swing gathers less speed, so the box slides less
-// along the pads.
+// A quarter turn is beyond pivot's default reach (max_turn_deg 60): the box would turn about the
+// loaded pad corner, off the hand's axis, and end 1.5 cm off H_d.
+TEST(PivotStrategy, AQuarterTurnIsOverMaxTurnDeg) {
+  const TrialRecord r = RunPivot("009_gelatin_box-pivot-90.json", fs::temp_directory_path() / "ihm_pivot_reach.jsonl");
+  ASSERT_TRUE(r.outcome);
+  EXPECT_EQ(*r.outcome, Outcome::kInfeasible);
+  EXPECT_NE(r.cause.find("max_turn_deg"), std::string::npos) << r.cause;
+}
+
+// Allowed (max_turn_deg 90), a quarter turn is made in two swings of 45° (max_swing_deg 60), the
+// hand turned level again in between; with max_swing_deg 90, in one. Each swing gathers less
+// speed, so the box slides less along the pads.
 TEST(PivotStrategy, AQuarterTurnIsMadeInTwoSwings) {
   const Task task = ReadTask(kSuite / "009_gelatin_box-pivot-90.json");
   const fs::path log = fs::temp_directory_path() / "ihm_pivot_quarter.jsonl";
-  const TrialRecord two = RunPivot("009_gelatin_box-pivot-90.json", log);
+  const TrialRecord two = RunPivot("009_gelatin_box-pivot-90.json", log, "open_air.json", {{"max_turn_deg", 90}});
   ASSERT_TRUE(two.reached) << two.cause;
   EXPECT_EQ(LoosenedGrips(log, 5.0), 2);
   EXPECT_NEAR(HandTurnDeg(task, two), -90.0, 6.0);
   EXPECT_TRUE(rules::CheckLog(log).violations.empty());
-  const TrialRecord one = RunPivot("009_gelatin_box-pivot-90.json", log, "open_air.json", {{"max_swing_deg", 90}});
+  const TrialRecord one = RunPivot("009_gelatin_box-pivot-90.json", log, "open_air.json", {{"max_swing_deg", 90}, {"max_turn_deg", 90}});
   ASSERT_TRUE(one.reached) << one.cause;
   EXPECT_EQ(LoosenedGrips(log, 5.0), 1);
   auto grasp_error_m = [&](const TrialRecord& r) { return (r.reached->X_OH->translation() - task.desired.X_OH->translation()).norm(); };
@@ -125,7 +134,7 @@ TEST(PivotStrategy, ALoadSwingGripKeepsTheSpatulaCloserInItsQuarterTurn) {
   const Task task = ReadTask(kSuite / "033_spatula-pivot-90.json");
   auto grasp_error_m = [&](const char* swing_grip) {
     const fs::path log = fs::temp_directory_path() / "ihm_pivot_spatula.jsonl";
-    const nlohmann::ordered_json params = {{"swing_grip", swing_grip}};
+    const nlohmann::ordered_json params = {{"swing_grip", swing_grip}, {"max_turn_deg", 90}};
     const TrialRecord r = RunPivot("033_spatula-pivot-90.json", log, "open_air.json", params);
     EXPECT_TRUE(r.reached) << swing_grip << ": " << r.cause;
     return r.reached ? (r.reached->X_OH->translation() - task.desired.X_OH->translation()).norm() : 1.0;
