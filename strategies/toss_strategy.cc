@@ -34,10 +34,10 @@ constexpr double kMaxHandTurnChange_rad = 45 * kDeg;
 // The most the spin axis may stray in a free flight (SpinAxisStray) before a turn is regrasped.
 constexpr double kMaxSpinAxisStray_rad = 12 * kDeg;
 // The pads close on the flying object with at most this force, and grip fully once the hand
-// brakes. The Franka's 70 N catches hold; the Robotiq's 235 N drives its pads across the open
-// stroke into the object at several m/s, and Bullet's contact throws it (its kinetic energy
-// jumps by over 1 J in a step: a divergence).
-constexpr double kCatchGrip_n = 80.0;
+// brakes. Driven harder across the open stroke, the pads strike the object and Bullet's contact
+// throws it (its kinetic energy jumps by over 1 J in a step: a divergence): the Robotiq's 235 N
+// on every tuna can and cracker box, the Franka's 70 N on a 0.6 kg mustard bottle.
+constexpr double kCatchGrip_n = 40.0;
 // Caught and braked, an object still pressing on a fixture with more than this (the force the
 // rules count as a touch) is lifted off it by kClear_m along the contacts' normals, over
 // kClear_s, before the final hold: a caught fork's tines come to rest on the table below.

@@ -186,7 +186,7 @@ TEST(TossStrategy, ThrowsOnlyWhatTheGripCanThrow) {
 }
 
 // The Robotiq's 235 N would drive its open pads into the flying can at several m/s (Bullet then
-// threw the can: a divergence). The catch closes with at most 80 N and grips fully once caught.
+// threw the can: a divergence). The catch closes with at most 40 N and grips fully once caught.
 TEST(TossStrategy, TheRobotiqCatchesWithoutSlammingItsPads) {
   Scene scene = ReadScene(kRoot / "scenes" / "open_air.json");
   scene.grippers[0].preset = "robotiq_2f85";
