@@ -54,9 +54,11 @@ int RunTasksGenerate(const TasksGenerateOptions& options) {
     const std::vector<planning::AntipodalGrasp>& grasps = found.grasps;
     const std::string& preset = gripper.preset;
     if (grasps.empty()) {
-      std::printf("%s: no antipodal grasp for any gripper tried; skipped\n", id.c_str());
+      std::printf("%s: no antipodal grasp for any gripper tried (or none whose grip holds it); skipped\n", id.c_str());
       continue;
     }
+    // The scene must have this gripper as hand 0: the grasps are for its stroke and grip.
+    std::printf("%s: grasps for the %s gripper\n", id.c_str(), preset.c_str());
     for (const planning::Primitive& primitive : planning::DefaultPrimitives()) {
       const auto pair = planning::MakePrimitive(mesh, com, gripper, grasps, primitive, sampling);
       if (!pair) {

@@ -101,6 +101,33 @@ std::optional<double> StruckByOpening(const TriangleMesh& mesh_O, const fixtures
   return nearest;
 }
 
+// The first turn about the hand's z axis, of those in 16 steps up to turn_rad, at which a vertex
+// of the object (held at X_HO) would be over kStrikeDepth_m inside the open hand's palm or
+// fingers; nothing if none is, or if one is before it turns. A spin turns the object that way
+// in the open hand; a vertex that only grazes them is the scan's, not the hulls' that collide.
+constexpr double kStrikeDepth_m = 0.002;
+std::optional<double> SpinStrikesHand(const TriangleMesh& mesh_O, const fixtures::GripperModel& gripper, const Pose& X_HO,
+                                      double turn_rad) {
+  const std::vector<Box> hand_H = internal::HandBoxes(gripper, gripper.max_width_m);
+  const auto inside = [&](const Eigen::Vector3d& p_H) {
+    for (const Box& b : hand_H) {
+      const Eigen::Vector3d p_B = b.X_FB.inverse() * p_H;
+      if ((p_B.cwiseAbs() - b.size_m / 2).maxCoeff() < -kStrikeDepth_m) return true;
+    }
+    return false;
+  };
+  constexpr int kSteps = 16;
+  for (int k = 0; k <= kSteps; ++k) {
+    const Eigen::AngleAxisd R(turn_rad * k / kSteps, Eigen::Vector3d::UnitZ());
+    for (const auto& v_O : mesh_O.vertices) {
+      if (!inside(R * (X_HO * v_O))) continue;
+      if (k == 0) return std::nullopt;  // touching already: nothing to judge by
+      return turn_rad * k / kSteps;
+    }
+  }
+  return std::nullopt;
+}
+
 // The hand backed off along its approach axis (−x) from X_OH until it can turn freely about
 // that axis: its fingertips `clearance_m` behind every vertex of the object within reach of its
 // turning boxes, and its boxes clear of the object's; nothing if not within 30 cm.
@@ -236,10 +263,16 @@ std::optional<std::string> TossStrategy::Plan(const TrialContext& context) {
   // planar task's: the planar mode keeps the object in its plane, and it is not regrasped.)
   const Eigen::Vector3d spin_axis_O = context.world->object_pose().rotation().inverse() * spin_axis_W_;
   const double stray = SpinAxisStray(VolumeInertia(mesh_O, task.object.mass_kg), spin_axis_O, spin_rad_s_, params_.flight_s);
+  std::string why_not_spin;
   if (!task.planar && stray > kMaxSpinAxisStray_rad) {
-    const std::string why_not_spin = "spun about the grasp axis the object would tumble " + std::to_string(stray / kDeg) +
-                                     " degrees off it in flight (at most " + std::to_string(kMaxSpinAxisStray_rad / kDeg) + ")";
-    if (!params_.regrasp) return why_not_spin;
+    why_not_spin = "spun about the grasp axis the object would tumble " + std::to_string(stray / kDeg) +
+                   " degrees off it in flight (at most " + std::to_string(kMaxSpinAxisStray_rad / kDeg) + ")";
+  } else if (const auto strikes = SpinStrikesHand(mesh_O, context.world->gripper(0), X_HO_throw_, target_turn_rad_)) {
+    // Turned in the open hand, a large object swings into the palm (a sugar box's quarter turn).
+    why_not_spin = "turned " + std::to_string(std::abs(*strikes) / kDeg) + " degrees in the open hand, the object would strike it";
+  }
+  if (!why_not_spin.empty()) {
+    if (!params_.regrasp || task.planar) return why_not_spin;
     return PlanRegrasp(context, mesh_O, why_not_spin);
   }
   // Room for the flight: the open hand and the object at eight moments of the flight as planned

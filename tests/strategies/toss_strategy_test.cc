@@ -169,6 +169,21 @@ TEST(TossStrategy, FlipsTheGelatinBoxByARegraspInFlight) {
   ExpectOneCleanFlight(log, 0.5);
 }
 
+// Turned a quarter turn in the open hand, the banana's far end swings into a finger: a planar
+// task (spun whatever its stray, never regrasped) is then infeasible, where its spin had
+// dropped the banana in every trial of the planar suites.
+TEST(TossStrategy, ASpinThatWouldStrikeTheOpenHandIsNotThrown) {
+  const Task task = ReadTask(kRoot / "scenes" / "tasks" / "planar" / "011_banana" / "pivot-90.json");
+  const TrialRecord r = RunToss(task, fs::temp_directory_path() / "ihm_toss_strike.jsonl");
+  ASSERT_TRUE(r.outcome);
+  EXPECT_EQ(*r.outcome, Outcome::kInfeasible) << r.cause;
+  EXPECT_NE(r.cause.find("would strike it"), std::string::npos) << r.cause;
+  // Its 60° turn clears the hand, and is spun.
+  const TrialRecord sixty = RunToss(ReadTask(kRoot / "scenes" / "tasks" / "planar" / "011_banana" / "pivot-60.json"),
+                                    fs::temp_directory_path() / "ihm_toss_strike.jsonl");
+  EXPECT_TRUE(sixty.outcome == std::nullopt || *sixty.outcome == Outcome::kSuccess) << sixty.cause;
+}
+
 // The pads' friction must carry the object's weight and the throw's push with a margin of 1.5:
 // in the YuMi's 20 N a 97 g gelatin box is tossed, the same box made to weigh 1 kg is not
 // (a 0.67 kg hammer twisted out of the pads mid-throw), for a spin or a regrasp alike.
