@@ -6,8 +6,8 @@
 // object has turned θ in the open hand, led by the pads' closing time. The open hand turns about
 // the grasp axis in flight (and the spin is set to match) so that the object is caught with its
 // centre of mass hanging below the axis: the brake's pull and its weight then put no torque on
-// the pads. A turn whose spin would tumble the object (an axis off its principal ones) is
-// regrasped instead, as below.
+// the pads. A turn whose spin would tumble the object (an axis off its principal ones), or swing
+// it into the open hand, is regrasped instead, as below.
 // Any other change of the grasp (a flip, a turn off the grasp axis, a slide along the pads) of
 // 20° or 5 mm or more: the hand throws the object straight up without spin, opens, and regrasps
 // it in flight: in the object's frame it backs off along its approach axis until the open hand
