@@ -17,15 +17,6 @@ namespace {
 constexpr double kDeg = M_PI / 180.0;
 constexpr double kSupportGap_m = 0.003;  // left between the hand and the support when the push is done
 
-// The box corners of the hand in its frame H at pad distance `width_m`: palm and both fingers.
-std::vector<Eigen::Vector3d> HandCorners(const fixtures::GripperModel& m, double width_m) {
-  std::vector<Eigen::Vector3d> corners;
-  for (const Box& box : internal::HandBoxes(m, width_m)) {
-    for (const Eigen::Vector3d& c : internal::BoxCorners(box)) corners.push_back(c);
-  }
-  return corners;
-}
-
 // A fixture face the object can be pushed against, in the world frame: its centre, its outward
 // normal, two axes in it with the half sizes along them (a peg's top: the square in its disk).
 struct SupportFace {
@@ -136,6 +127,8 @@ std::unique_ptr<PushStrategy> PushStrategy::FromParams(const nlohmann::ordered_j
   p.tolerance_m = internal::PositiveParam(params, "tolerance_m", p.tolerance_m, where);
   p.margin_m = internal::PositiveParam(params, "margin_m", p.margin_m, where);
   p.max_turn_deg = internal::PositiveParam(params, "max_turn_deg", p.max_turn_deg, where);
+  p.max_tilt_deg = internal::NonNegativeParam(params, "max_tilt_deg", p.max_tilt_deg, where);
+  if (p.max_tilt_deg >= 30.0) throw InputError(where, "params.max_tilt_deg", "must be below 30 (the support's friction holds the tilt)");
   p.turn_speed_deg_s = internal::PositiveParam(params, "turn_speed_deg_s", p.turn_speed_deg_s, where);
   p.turn_grip_fraction = internal::PositiveParam(params, "turn_grip_fraction", p.turn_grip_fraction, where);
   p.turn_tolerance_deg = internal::PositiveParam(params, "turn_tolerance_deg", p.turn_tolerance_deg, where);
@@ -186,6 +179,42 @@ std::string PushStrategy::PlanTravel(const sim::World& world, const TriangleMesh
   return {};
 }
 
+// The direction in the pad plane of H that a slide along `slide_H` should point into the support:
+// the slide turned about z by the tilt, within ±max_tilt, that best rests the object's end. The
+// support pushes back along the slide, through the end's footprint (its points within 1 mm of the
+// support): where the slide's line through the pads misses the footprint, the push turns the
+// object in the loosened pads (a box resting on a corner turns until its face lies flat). Untilted
+// where the line passes 5 mm inside the footprint; else, of the tilts that `leave_room`, the one
+// that puts it deepest inside, if any puts it inside.
+Eigen::Vector3d RestingDirection(const TriangleMesh& mesh_H, const Eigen::Vector3d& slide_H, double max_tilt_rad,
+                                 const std::function<bool(const Eigen::Vector3d&)>& leave_room) {
+  const Eigen::Vector3d across_H = Eigen::Vector3d::UnitZ().cross(slide_H);
+  const auto inside_footprint = [&](const Eigen::Vector3d& dir) {
+    double reach = -std::numeric_limits<double>::infinity();
+    for (const auto& v : mesh_H.vertices) reach = std::max(reach, v.dot(dir));
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (const auto& v : mesh_H.vertices) {
+      if (v.dot(dir) < reach - 0.001) continue;
+      lo = std::min(lo, v.dot(across_H));
+      hi = std::max(hi, v.dot(across_H));
+    }
+    return std::min(-lo, hi);  // > 0: the line lies that far inside
+  };
+  Eigen::Vector3d best_dir = slide_H;
+  double best = inside_footprint(slide_H);
+  if (best >= 0.005) return best_dir;
+  constexpr double kStep_rad = 0.5 * kDeg;
+  for (int k = 1; k * kStep_rad <= max_tilt_rad + 1e-9; ++k) {
+    for (double sign : {1.0, -1.0}) {
+      const Eigen::Vector3d dir = Eigen::AngleAxisd(sign * k * kStep_rad, Eigen::Vector3d::UnitZ()) * slide_H;
+      if (!leave_room(dir)) continue;
+      const double inside = inside_footprint(dir);
+      if (inside > best + 1e-4) best = inside, best_dir = dir;
+    }
+  }
+  return best > 0.0 ? best_dir : slide_H;  // no tilt puts the line inside: none helps
+}
+
 bool PushStrategy::TouchesSupport(const sim::World& world) const {
   double force = 0.0;
   for (const LogContact& c : world.object_contacts()) {
@@ -216,22 +245,27 @@ std::optional<std::string> PushStrategy::Plan(const TrialContext& context) {
   const Pose& X_OH_i = *task.initial.X_OH;
   const fixtures::GripperModel& gripper = world.gripper(0);
   const TriangleMesh mesh_H = Transformed(*internal::ObjectMesh_M(context), X_OH_i.inverse() * task.object.X_MO.inverse());
-  const std::vector<Eigen::Vector3d> hand_corners = HandCorners(gripper, world.finger_width_m(0));
+  const double width_m = world.finger_width_m(0);
   auto reach_along = [](const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& dir) {
     double reach = -std::numeric_limits<double>::infinity();
     for (const auto& p : points) reach = std::max(reach, p.dot(dir));
     return reach;
   };
-  Eigen::Vector3d down_in_plane;
+  Eigen::Vector3d down_in_plane;   // in H, what points into the support's face
+  Eigen::Vector3d slide_in_plane;  // in H, the way the hand moves in the push
   double object_reach = 0.0, hand_reach = 0.0;
   std::string hand_meets_support;
   if (turn_rad_ == 0.0) {
     slide_m_ = slide_H->norm();
     slide_O_ = X_OH_i.rotation() * *slide_H / slide_m_;
-    down_in_plane = Eigen::Vector3d(slide_H->x(), slide_H->y(), 0.0).normalized();
+    slide_in_plane = Eigen::Vector3d(slide_H->x(), slide_H->y(), 0.0).normalized();
+    const auto leaves_room = [&](const Eigen::Vector3d& dir) {
+      return reach_along(mesh_H.vertices, dir) - fixtures::HandReachAlong(gripper, width_m, dir) - kSupportGap_m >= slide_m_;
+    };
+    down_in_plane = RestingDirection(mesh_H, slide_in_plane, params_.max_tilt_deg * kDeg, leaves_room);
     // The fingers must stay short of the object's far end along the slide, by more than the slide.
     object_reach = reach_along(mesh_H.vertices, down_in_plane);
-    hand_reach = reach_along(hand_corners, down_in_plane);
+    hand_reach = fixtures::HandReachAlong(gripper, width_m, down_in_plane);
     reachable_slide_m_ = object_reach - hand_reach - kSupportGap_m;
     const double short_of_end_m = object_reach - hand_reach;  // < 0: the hand reaches past the object's end
     hand_meets_support = (short_of_end_m >= 0.0 ? "the hand reaches within " + std::to_string(short_of_end_m * 1000) +
@@ -248,7 +282,7 @@ std::optional<std::string> PushStrategy::Plan(const TrialContext& context) {
     slide_m_ = 0.0;
     const Eigen::Vector3d com_H = VolumeCentroid(mesh_H);
     com_O_ = X_OH_i * com_H;
-    swing_load_H_ = internal::HandBoxes(gripper, world.finger_width_m(0));
+    swing_load_H_ = internal::HandBoxes(gripper, width_m);
     swing_load_H_.push_back(internal::SwingBox(mesh_H));
     double best = -std::numeric_limits<double>::infinity(), best_steady = best;
     for (int k = 0; k < 72; ++k) {
@@ -257,7 +291,7 @@ std::optional<std::string> PushStrategy::Plan(const TrialContext& context) {
       const double reach = reach_along(mesh_H.vertices, dir);
       double hand = -std::numeric_limits<double>::infinity();
       for (int j = 0; j <= 12; ++j) {
-        hand = std::max(hand, reach_along(hand_corners, Eigen::AngleAxisd(-turn_rad_ * j / 12, Eigen::Vector3d::UnitZ()) * dir));
+        hand = std::max(hand, fixtures::HandReachAlong(gripper, width_m, Eigen::AngleAxisd(-turn_rad_ * j / 12, Eigen::Vector3d::UnitZ()) * dir));
       }
       double lo = std::numeric_limits<double>::infinity(), hi = -lo;
       for (const auto& v : mesh_H.vertices) {
@@ -270,6 +304,7 @@ std::optional<std::string> PushStrategy::Plan(const TrialContext& context) {
       const bool better = clear >= kSupportGap_m + 0.002 ? (best < kSupportGap_m + 0.002 || steady > best_steady) : clear > best;
       if (better) best = clear, best_steady = steady, down_in_plane = dir, object_reach = reach, hand_reach = hand;
     }
+    slide_in_plane = down_in_plane;
     reachable_slide_m_ = best - kSupportGap_m;
     hand_meets_support = "turning by " + std::to_string(turn_rad_ / kDeg) + " degrees on a support, the hand would come within " +
                          std::to_string(best * 1000) + " mm of it";
@@ -280,14 +315,14 @@ std::optional<std::string> PushStrategy::Plan(const TrialContext& context) {
   const bool clears_support_plane = slide_m_ <= reachable_slide_m_;
   X_WH_start_ = world.hand_pose(0);
   hand_reach_m_ = hand_reach;
-  // The object's low end once turned, in H: of the points within 3 mm of its far end along the
-  // slide, the one nearest the slide's line through the pads, so that the support's push passes
+  // The object's low end once turned, in H: of the points within 3 mm of its far end towards the
+  // support, the one nearest the slide's line through the pads, so that the support's push passes
   // through the grasp and does not turn the object in the loosened grip.
   Eigen::Vector3d low_H = mesh_H.vertices.front();
   double low_off_axis = std::numeric_limits<double>::infinity();
   for (const auto& v : mesh_H.vertices) {
     if (v.dot(down_in_plane) < object_reach - 0.003) continue;
-    const double off_axis = (v - v.dot(down_in_plane) * down_in_plane).norm();
+    const double off_axis = (v - v.dot(slide_in_plane) * slide_in_plane).norm();
     if (off_axis < low_off_axis) {
       low_off_axis = off_axis;
       low_H = v;
@@ -301,8 +336,8 @@ std::optional<std::string> PushStrategy::Plan(const TrialContext& context) {
   // Whether hand 0, lowered onto the support and pushed on by the slide, clears the support's
   // boxes: past a narrow support's top, it passes beside it.
   const auto ends_clear_of = [&](const std::vector<Box>& support_W) {
-    const Pose X_WH_end(X_WH_above_.translation() + push_W_ * (params_.clearance_m + slide_m_), X_WH_above_.rotation());
-    return !LoadCollides(X_WH_end, internal::HandBoxes(gripper, world.finger_width_m(0)), support_W, kSupportGap_m);
+    const Pose X_WH_end(X_WH_above_.translation() + slide_W_ * (params_.clearance_m + slide_m_), X_WH_above_.rotation());
+    return !LoadCollides(X_WH_end, internal::HandBoxes(gripper, width_m), support_W, kSupportGap_m);
   };
   hand_passes_support_ = false;
   std::optional<SupportFace> face;
@@ -312,6 +347,7 @@ std::optional<std::string> PushStrategy::Plan(const TrialContext& context) {
     if (world.hand_count() < 2) return "bimanual pushing needs a second hand in the scene (scenes/two_hands.json)";
     push_W_ = -Eigen::Vector3d::UnitZ();
     const Eigen::Quaterniond R_WH_push = internal::HorizontalAxisWithDown(X_WH_start_, down_in_plane);
+    slide_W_ = R_WH_push * slide_in_plane;
     lift_and_turn(R_WH_push);
     X_WH_above_ = X_WH_turned_;
     const Eigen::Vector3d low_W = X_WH_turned_ * low_H;
@@ -326,7 +362,7 @@ std::optional<std::string> PushStrategy::Plan(const TrialContext& context) {
     // start and pass is not checked: the goal lies under the turned object, where the unturned
     // one may have been.
     std::vector<Box> obstacles_W = internal::FixtureBoxes(world.fixtures());
-    std::vector<Box> load0_H = internal::HandBoxes(gripper, world.finger_width_m(0));
+    std::vector<Box> load0_H = internal::HandBoxes(gripper, width_m);
     Eigen::AlignedBox3d object_H;
     for (const auto& v : mesh_H.vertices) object_H.extend(v);
     load0_H.push_back({Pose::FromTranslation(object_H.center()), object_H.sizes()});
@@ -360,6 +396,7 @@ std::optional<std::string> PushStrategy::Plan(const TrialContext& context) {
       push_W_ = -f.normal_W;
       const Eigen::Quaterniond R_WH_push = f.wall ? ClosingAxisUpWithSlideAlong(X_WH_start_, down_in_plane, push_W_)
                                                   : internal::HorizontalAxisWithDown(X_WH_start_, down_in_plane);
+      slide_W_ = R_WH_push * slide_in_plane;
       lift_and_turn(R_WH_push);
       support_name_ = f.fixture->name;
       support_level_m_ = f.centre_W.dot(push_W_);
@@ -471,7 +508,7 @@ bool PushStrategy::Act(const TrialContext& context, double t_s) {
     case Stage::kLower: {
       // Down until the support carries some of the object's weight, then stay where the hand is.
       const double depth = std::min(in_stage * params_.lower_speed_m_s, 3 * params_.clearance_m);
-      world.Command(0, {Pose(X_WH_above_.translation() + push_W_ * depth, X_WH_above_.rotation()), grip});
+      world.Command(0, {Pose(X_WH_above_.translation() + slide_W_ * depth, X_WH_above_.rotation()), grip});
       if (TouchesSupport(world) || depth >= 3 * params_.clearance_m) {
         X_WH_hold_ = world.hand_pose(0);
         const Pose X_OH = world.object_pose().inverse() * world.hand_pose(0);
@@ -527,7 +564,7 @@ bool PushStrategy::Act(const TrialContext& context, double t_s) {
         Enter(Stage::kGrip, t_s);
         return true;
       }
-      world.Command(0, {Pose(X_WH_hold_.translation() + push_W_ * travel, X_WH_hold_.rotation()), loose_grip_n_});
+      world.Command(0, {Pose(X_WH_hold_.translation() + slide_W_ * travel, X_WH_hold_.rotation()), loose_grip_n_});
       return true;
     }
     case Stage::kGrip:

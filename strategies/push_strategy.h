@@ -42,6 +42,9 @@ class PushStrategy final : public Strategy {
     double tolerance_m = 0.0005;
     double margin_m = 0.05;       // from the support's edges
     double max_turn_deg = 5.0;    // the object turning this much in the hand ends the push
+    // A slide: the hand may tilt about its grasp axis by up to this much, so that the object's end
+    // rests on the support with the slide's line through its footprint (below).
+    double max_tilt_deg = 15.0;
     // A turn on the support (the fixture pusher only):
     double turn_speed_deg_s = 20.0;   // of the hand about its grasp axis
     double turn_tolerance_deg = 1.0;
@@ -92,7 +95,8 @@ class PushStrategy final : public Strategy {
   bool hand_passes_support_ = false;  // hand 0 goes beside hand 1's fingertips, below their top
   Eigen::Vector3d s_OH_start_ = Eigen::Vector3d::Zero();  // where the hand is in O before pushing
   Eigen::Quaterniond R_OH_start_ = Eigen::Quaterniond::Identity();
-  Eigen::Vector3d push_W_ = -Eigen::Vector3d::UnitZ();  // the way the hand pushes: into the support's face
+  Eigen::Vector3d push_W_ = -Eigen::Vector3d::UnitZ();  // into the support's face
+  Eigen::Vector3d slide_W_ = -Eigen::Vector3d::UnitZ();  // the way the hand moves in the push: the slide
   double support_level_m_ = 0.0;  // the support's face along push_W_
   double hand_reach_m_ = 0.0;     // the hand's farthest point along push_W_ from its origin
   double loose_grip_n_ = 0.0;

@@ -19,6 +19,15 @@ double PositiveParam(const nlohmann::ordered_json& params, const char* key, doub
   return v.get<double>();
 }
 
+double NonNegativeParam(const nlohmann::ordered_json& params, const char* key, double fallback, const std::string& where) {
+  if (!params.is_object() || !params.contains(key)) return fallback;
+  const auto& v = params.at(key);
+  if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() < 0.0) {
+    throw InputError(where, std::string("params.") + key, "must be a number, zero or more (" + v.dump() + ")");
+  }
+  return v.get<double>();
+}
+
 Eigen::Quaterniond HorizontalAxisWithDown(const Pose& X_WH, const Eigen::Vector3d& down_H) {
   Eigen::Vector3d heading = X_WH.rotation() * Eigen::Vector3d::UnitZ();
   heading.z() = 0.0;

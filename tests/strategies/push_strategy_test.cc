@@ -13,6 +13,7 @@
 #include "strategies/internal/motion.h"
 #include "strategies/pivot_strategy.h"
 #include "strategies/trial_runner.h"
+#include "tests/support/grippers.h"
 
 namespace ihm::strategies {
 namespace {
@@ -281,12 +282,65 @@ TEST(PushStrategy, TurnsTheGelatinBoxGraspSixtyDegreesOnTheTable) {
   EXPECT_LT(lever_W.normalized().z(), -0.99) << lever_W.transpose();  // and the lever straight down
 }
 
+TEST(PushStrategy, TheHandsReachAlongADirectionIsItsFarthestBoxCorner) {
+  const fixtures::GripperModel m = ihm::testing::GripperPreset("franka_hand");
+  for (const Eigen::Vector3d& dir : {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(-1, 0, 0), Eigen::Vector3d(0.6, 0.8, 0),
+                                     Eigen::Vector3d(0, -0.6, 0.8)}) {
+    double farthest = -1.0;
+    for (const Box& box : internal::HandBoxes(m, 0.05)) {
+      for (const Eigen::Vector3d& c : internal::BoxCorners(box)) farthest = std::max(farthest, c.dot(dir));
+    }
+    EXPECT_NEAR(fixtures::HandReachAlong(m, 0.05, dir), farthest, 1e-12) << dir.transpose();
+  }
+  EXPECT_NEAR(fixtures::HandReachAlong(m, 0.05, Eigen::Vector3d::UnitX()), m.pad_size_m.x() / 2, 1e-12);  // the fingertips
+}
+
+// A gelatin box grasp whose 3 cm slide rests the box's end on a rounded corner of its scan, 5 mm
+// to the side of the slide's line through the pads (a grasp from the sampler, not in the suite).
+Task GelatinBoxSlideOnACorner() {
+  Task task = ReadTask(kSuite / "009_gelatin_box-slide-0.01.json");
+  const Eigen::Quaterniond R_OH(0.9999642006965105, -0.001298269506792232, 0.0022910193983001425, -0.008041333956093);
+  task.initial.X_OH = Pose(Eigen::Vector3d(-0.036309, 0.002356, 0.014071), R_OH.normalized());
+  task.desired.X_OH = Pose(Eigen::Vector3d(-0.036792, -0.027641, 0.013976), R_OH.normalized());
+  task.initial.contacts_O = {{-0.036374, 0.002320, -0.000125}, {-0.036244, 0.002392, 0.028268}};
+  task.desired.contacts_O = {{-0.036857, -0.027677, -0.000207}, {-0.036727, -0.027604, 0.028159}};
+  return task;
+}
+
+TEST(PushStrategy, TiltsTheHandSoThatTheSlidesLinePassesThroughTheEndsFootprint) {
+  const Task task = GelatinBoxSlideOnACorner();
+  const Scene scene = ReadScene(kRoot / "scenes" / "table_edge.json");
+  const auto slid = [&](const TrialRecord& r) {
+    EXPECT_TRUE(r.outcome == std::nullopt || *r.outcome == Outcome::kSuccess) << r.cause;
+    return r.reached ? (r.reached->X_OH->translation() - task.initial.X_OH->translation()).norm() : 0.0;
+  };
+  // Untilted, the table pushes on the corner beside the line and turns the box in the loosened
+  // pads: the push stops at the 5 degree turn, barely started.
+  const TrialRecord upright = RunPushIn(task, scene, fs::temp_directory_path() / "ihm_push_corner0.jsonl",
+                                        PushStrategy::Pusher::kFixture, {{"max_tilt_deg", 0.0}});
+  EXPECT_LT(slid(upright), 0.015);
+  // Tilted (13.5 degrees), the end rests with the line through its footprint and slides the 3 cm.
+  const fs::path log = fs::temp_directory_path() / "ihm_push_corner.jsonl";
+  const TrialRecord tilted = RunPushIn(task, scene, log);
+  EXPECT_NEAR(slid(tilted), 0.03, 0.005);
+  EXPECT_LT((tilted.reached->X_OH->translation() - task.desired.X_OH->translation()).norm(), 0.005);
+  ExpectNoViolationAnd(log, "push");
+}
+
 TEST(PushStrategy, BadParamsNameTheField) {
   try {
     PushStrategy::FromParams(nlohmann::ordered_json{{"loose_fraction", 1.5}}, "suite.json");
     FAIL() << "no error";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("params.loose_fraction"), std::string::npos) << e.what();
+  }
+  for (const double tilt : {-1.0, 30.0}) {
+    try {
+      PushStrategy::FromParams(nlohmann::ordered_json{{"max_tilt_deg", tilt}}, "suite.json");
+      FAIL() << "no error for " << tilt;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("params.max_tilt_deg"), std::string::npos) << e.what();
+    }
   }
   for (const auto& fixture : {nlohmann::ordered_json(3), nlohmann::ordered_json("")}) {
     try {
