@@ -39,6 +39,7 @@ struct TasksGenerateOptions {
   long long seed = 1;
   double friction = 0.5;
   double region_radius_m = 0.01;
+  bool pushable_slides = false;  // slides only where a push against a support can make them
 };
 int RunTasksGenerate(const TasksGenerateOptions& options);
 

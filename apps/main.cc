@@ -61,6 +61,8 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber)->capture_default_str();
   generate_cmd->add_option("--region-radius", generate.region_radius_m, "Radius of the contact discs (m)")
       ->check(CLI::PositiveNumber)->capture_default_str();
+  generate_cmd->add_flag("--pushable-slides", generate.pushable_slides,
+                         "Slides only where the object reaches past the hand by more than the slide and 5 mm, for a push");
 
   TasksPlanarOptions planar;
   CLI::App* planar_cmd = tasks->add_subcommand("planar", "Write the planar (SE(2)) version of tasks whose change lies in the pad plane");

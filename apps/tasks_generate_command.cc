@@ -60,9 +60,11 @@ int RunTasksGenerate(const TasksGenerateOptions& options) {
     // The scene must have this gripper as hand 0: the grasps are for its stroke and grip.
     std::printf("%s: grasps for the %s gripper\n", id.c_str(), preset.c_str());
     for (const planning::Primitive& primitive : planning::DefaultPrimitives()) {
-      const auto pair = planning::MakePrimitive(mesh, com, gripper, grasps, primitive, sampling);
+      const auto pair = planning::MakePrimitive(mesh, com, gripper, grasps, primitive, sampling, options.pushable_slides);
       if (!pair) {
-        std::printf("%-24s %-12s no grasp allows it with %s\n", id.c_str(), primitive.name().c_str(), preset.c_str());
+        const bool push_wanted = options.pushable_slides && primitive.kind == planning::PrimitiveKind::kSlide;
+        std::printf("%-24s %-12s no grasp allows it with %s%s\n", id.c_str(), primitive.name().c_str(), preset.c_str(),
+                    push_wanted ? " (as a slide a push can make)" : "");
         ++missing;
         continue;
       }
@@ -70,7 +72,7 @@ int RunTasksGenerate(const TasksGenerateOptions& options) {
       task.name = "primitives/" + id + "/" + primitive.name();
       task.level = 3;
       task.source = "ihmbench tasks generate --seed " + std::to_string(options.seed) +
-                    " (antipodal grasps sampled on the google_16k mesh)";
+                    (options.pushable_slides ? " --pushable-slides" : "") + " (antipodal grasps sampled on the google_16k mesh)";
       task.object.id = id;
       task.file = out / (id + "-" + primitive.name() + ".json");
       task.object.mesh = fs::absolute(mesh_file).lexically_normal().lexically_relative(fs::absolute(out).lexically_normal());

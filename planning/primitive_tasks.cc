@@ -1,7 +1,9 @@
 #include "planning/primitive_tasks.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 namespace ihm::planning {
 namespace {
@@ -14,11 +16,11 @@ Pose Rotation(const Eigen::Vector3d& axis, double degrees) {
 
 Eigen::Vector3d AxisOf(const Pose& X, int k) { return X.rotation() * Eigen::Vector3d::Unit(k); }
 
-// The desired grasp for `initial`, or none.
+// The desired grasp for `initial`, or none; with `pushable_only`, only a slide a push can make.
 std::optional<AntipodalGrasp> Desired(const TriangleMesh& mesh_O, const Eigen::Vector3d& com_O,
                                       const fixtures::GripperModel& gripper, const std::vector<AntipodalGrasp>& grasps,
                                       const AntipodalGrasp& initial, const Primitive& primitive,
-                                      const GraspSamplingOptions& options) {
+                                      const GraspSamplingOptions& options, bool pushable_only) {
   switch (primitive.kind) {
     case PrimitiveKind::kPivot: {
       // Gravity can only turn an object held away from its centre of mass.
@@ -35,6 +37,7 @@ std::optional<AntipodalGrasp> Desired(const TriangleMesh& mesh_O, const Eigen::V
       const Eigen::Vector3d directions[] = {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(-1, 0, 0), Eigen::Vector3d(0, 1, 0),
                                             Eigen::Vector3d(0, -1, 0)};
       for (const Eigen::Vector3d& direction : directions) {
+        if (pushable_only && !LeavesRoomToPush(mesh_O, gripper, initial, direction, primitive.amount)) continue;
         const auto g = PinchAt(mesh_O, com_O, gripper, initial.X_OH * Pose::FromTranslation(primitive.amount * direction), options);
         if (g) return g;
       }
@@ -88,13 +91,23 @@ std::vector<Primitive> DefaultPrimitives() {
 std::optional<PrimitiveGrasps> MakePrimitive(const TriangleMesh& mesh_O, const Eigen::Vector3d& com_O,
                                              const fixtures::GripperModel& gripper,
                                              const std::vector<AntipodalGrasp>& grasps, const Primitive& primitive,
-                                             const GraspSamplingOptions& options) {
+                                             const GraspSamplingOptions& options, bool pushable_slides) {
+  const bool pushable_only = pushable_slides && primitive.kind == PrimitiveKind::kSlide;
   for (const auto& initial : grasps) {
-    if (auto desired = Desired(mesh_O, com_O, gripper, grasps, initial, primitive, options)) {
+    if (auto desired = Desired(mesh_O, com_O, gripper, grasps, initial, primitive, options, pushable_only)) {
       return PrimitiveGrasps{initial, *desired};
     }
   }
   return std::nullopt;
+}
+
+bool LeavesRoomToPush(const TriangleMesh& mesh_O, const fixtures::GripperModel& gripper, const AntipodalGrasp& grasp,
+                      const Eigen::Vector3d& direction_H, double slide_m) {
+  constexpr double kPushSlack_m = 0.005;
+  const Pose X_HO = grasp.X_OH.inverse();
+  double object_reach = -std::numeric_limits<double>::infinity();
+  for (const Eigen::Vector3d& v_O : mesh_O.vertices) object_reach = std::max(object_reach, (X_HO * v_O).dot(direction_H));
+  return object_reach - fixtures::HandReachAlong(gripper, grasp.width_m, direction_H) >= slide_m + kPushSlack_m;
 }
 
 }  // namespace ihm::planning

@@ -39,9 +39,17 @@ struct PrimitiveGrasps {
 
 // The best-ranked initial grasp for which the change gives a valid desired grasp; none when no
 // sampled grasp allows it. `grasps` is SampleAntipodalGrasps' list for this mesh and gripper.
+// With `pushable_slides`, a slide only where a push can make it: the object reaches past the
+// hand that way by more than d and 5 mm (LeavesRoomToPush), over every initial grasp in turn.
 std::optional<PrimitiveGrasps> MakePrimitive(const TriangleMesh& mesh_O, const Eigen::Vector3d& com_O,
                                              const fixtures::GripperModel& gripper,
                                              const std::vector<AntipodalGrasp>& grasps, const Primitive& primitive,
-                                             const GraspSamplingOptions& options = {});
+                                             const GraspSamplingOptions& options = {}, bool pushable_slides = false);
+
+// Whether a support on the object's end along `direction_H` (in the pad plane) leaves room to
+// push the hand at `grasp` by `slide_m` that way: the object reaches past the palm and fingers
+// by more than the slide and 5 mm (the 3 mm the push leaves short of the support, and setup noise).
+bool LeavesRoomToPush(const TriangleMesh& mesh_O, const fixtures::GripperModel& gripper, const AntipodalGrasp& grasp,
+                      const Eigen::Vector3d& direction_H, double slide_m);
 
 }  // namespace ihm::planning

@@ -648,6 +648,31 @@ TEST(Cli, GenerateWritesTheShippedPrimitiveSuiteAgain) {
   EXPECT_EQ(compared, 48);
 }
 
+TEST(Cli, GenerateWithPushableSlidesWritesSlidesAPushMakes) {
+  // The shipped gelatin box's 3 cm slide goes towards the fingertips, which reach past the box:
+  // push answers infeasible. Asked for pushable slides, the command writes one it can make.
+  const fs::path out = fs::temp_directory_path() / "ihm_cli_pushable";
+  fs::remove_all(out);
+  const Result r = RunIhmbench("tasks generate --objects 009_gelatin_box --pushable-slides --out '" + out.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const fs::path slide = out / "009_gelatin_box-slide-0.03.json";
+  ASSERT_TRUE(fs::exists(slide)) << r.out;
+  EXPECT_NE(ReadAll(slide).find("--pushable-slides"), std::string::npos);
+  const auto push = [&](const fs::path& task, const std::string& results) {
+    return RunIhmbench("run --task '" + task.string() + "' --scene scenes/table_edge.json --strategy push --out '" +
+                       (out / results).string() + "'");
+  };
+  const Result shipped = push(kRoot / "scenes" / "tasks" / "primitives" / "009_gelatin_box-slide-0.03.json", "shipped.jsonl");
+  EXPECT_NE(shipped.out.find("infeasible"), std::string::npos) << shipped.out;
+  const Result pushable = push(slide, "pushable.jsonl");
+  ASSERT_EQ(pushable.exit_code, 0) << pushable.err;
+  EXPECT_NE(pushable.out.find("trial 0: success"), std::string::npos) << pushable.out;
+  const std::string results = ReadAll(out / "pushable.jsonl");
+  const auto at = results.find("\"err_pos_m\":", results.find("\"metrics\""));
+  ASSERT_NE(at, std::string::npos) << results;
+  EXPECT_LT(std::stod(results.substr(at + 12)), 0.005) << results;  // within 5 mm of the desired grasp
+}
+
 TEST(Cli, TasksPlanarWritesTheShippedPlanarTasksAgain) {
   const fs::path out = fs::temp_directory_path() / "ihm_cli_planar";
   fs::remove_all(out);

@@ -47,6 +47,23 @@ TEST(PrimitiveTasks, ASlideMovesTheContactsAlongThePads) {
   EXPECT_TRUE(HandClearsObject(f.mesh, Yumi(), slide->desired.X_OH, slide->desired.width_m));
 }
 
+TEST(PrimitiveTasks, APushableSlideLeavesTheObjectReachingPastTheHand) {
+  const Fixture f;
+  for (const double d : {0.01, 0.02, 0.03}) {
+    const auto slide = MakePrimitive(f.mesh, f.com, Yumi(), f.grasps, {PrimitiveKind::kSlide, d}, {}, true);
+    ASSERT_TRUE(slide) << d;
+    const Eigen::Vector3d along_H = slide->initial.X_OH.inverse().rotation() *
+                                    (slide->desired.X_OH.translation() - slide->initial.X_OH.translation()) / d;
+    EXPECT_TRUE(LeavesRoomToPush(f.mesh, Yumi(), slide->initial, along_H, d)) << d;
+    // Independently: the box's corners past the YuMi's fingertips, palm and fingers that way.
+    double object = -1.0, hand = fixtures::HandReachAlong(Yumi(), slide->initial.width_m, along_H);
+    for (const auto& v : f.mesh.vertices) object = std::max(object, (slide->initial.X_OH.inverse() * v).dot(along_H));
+    EXPECT_GE(object - hand, d + 0.005) << d;
+  }
+  // The box is 8 cm long: no grasp leaves room to push it 8 cm, though a slide along the pads may exist.
+  EXPECT_FALSE(MakePrimitive(f.mesh, f.com, Yumi(), f.grasps, {PrimitiveKind::kSlide, 0.08}, {}, true));
+}
+
 TEST(PrimitiveTasks, FlipsSwapTheFingersOrTurnToAnotherFacePair) {
   const Fixture f;
   const auto half = f.Make(PrimitiveKind::kFlip, 180.0);
