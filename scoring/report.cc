@@ -261,7 +261,9 @@ ReportSummary WriteReport(const ReportInput& input, const std::map<std::string, 
   for (std::size_t i = 0; i < input.trials.size(); ++i) {
     const TrialRecord& t = input.trials[i];
     const Task& task = tasks.at(t.task);
-    const bool discarded = t.setup.discarded.value_or(false) || (t.outcome && *t.outcome == Outcome::kDiscarded);
+    // A strategy's infeasible answer stands whatever the setup error: it ran nothing.
+    const bool infeasible = t.outcome && *t.outcome == Outcome::kInfeasible;
+    const bool discarded = (t.setup.discarded.value_or(false) && !infeasible) || (t.outcome && *t.outcome == Outcome::kDiscarded);
     rows.push_back({&t, i < input.sources.size() ? input.sources[i] : "", task.level, task.object.id,
                     t.strategy_name.empty() ? "(unnamed)" : t.strategy_name, discarded,
                     discarded ? "discarded" : (t.outcome ? OutcomeName(*t.outcome) : "success"), KindOf(task)});

@@ -62,7 +62,8 @@ void TrialScorer::Score(const Task& task, TrialRecord* trial, const std::filesys
     trial->setup.errors = errors;
     const bool discarded = SetupDiscarded(setup, options_.discard_pct);
     trial->setup.discarded = discarded;
-    if (discarded) {
+    // A strategy that answered infeasible ran nothing: its answer stays the outcome.
+    if (discarded && trial->outcome != Outcome::kInfeasible) {
       trial->outcome = Outcome::kDiscarded;
       std::ostringstream cause;
       cause.precision(3);

@@ -56,6 +56,15 @@ TEST(TrialScorer, SetupAboveTenPercentIsDiscarded) {
   EXPECT_TRUE(*r.setup.discarded);
   EXPECT_EQ(*r.outcome, Outcome::kDiscarded);
   EXPECT_NE(r.cause.find("setup error above 10 %"), std::string::npos);
+
+  // A strategy that answered infeasible keeps that answer; the setup is still marked discarded.
+  TrialRecord infeasible = Record(R"({"format": "ihmbench.trial/1", "task": "paper/level3/009_gelatin_box-task2",
+      "setup": {"hand_pose": {"position": [-0.014, -0.03, -0.00115], "orientation_wxyz": [1, 0, 0, 0]}},
+      "outcome": "infeasible", "cause": "pivot turns the grasp about its axis"})");
+  scorer.Score(task, &infeasible, kExample);
+  EXPECT_TRUE(*infeasible.setup.discarded);
+  EXPECT_EQ(*infeasible.outcome, Outcome::kInfeasible);
+  EXPECT_EQ(infeasible.cause, "pivot turns the grasp about its axis");
 }
 
 TEST(TrialScorer, LevelIIIContactErrorOnAFlatFace) {
