@@ -128,6 +128,27 @@ std::optional<double> SpinStrikesHand(const TriangleMesh& mesh_O, const fixtures
   return std::nullopt;
 }
 
+// The wrist's share of its force limit a planned hand motion may ask for.
+constexpr double kWristShare = 0.9;
+
+// The largest acceleration of the palm's centre, in the object frame O of a free-falling object
+// that does not turn, as the hand goes smoothly from X_OH_a to X_OH_b in leg_s: the leg's own
+// (second differences of the palm's path, 64 steps) plus the fall's g_O: what the wrist must give
+// the palm, which feels no gravity (the arm carries its weight).
+double PalmAccelerationOnLeg(const Pose& X_OH_a, const Pose& X_OH_b, double leg_s, const fixtures::GripperModel& gripper,
+                             const Eigen::Vector3d& g_O) {
+  constexpr int kSteps = 64;
+  const Eigen::Vector3d palm_H = fixtures::X_HPalm(gripper).translation();
+  const double h = leg_s / kSteps;
+  const auto palm_O = [&](int i) { return internal::Between(X_OH_a, X_OH_b, static_cast<double>(i) / kSteps) * palm_H; };
+  double largest = 0.0;
+  for (int i = 1; i < kSteps; ++i) {
+    const Eigen::Vector3d along_O = (palm_O(i + 1) - 2 * palm_O(i) + palm_O(i - 1)) / (h * h);
+    largest = std::max(largest, (along_O + g_O).norm());
+  }
+  return largest;
+}
+
 // The hand backed off along its approach axis (−x) from X_OH until it can turn freely about
 // that axis: its fingertips `clearance_m` behind every vertex of the object within reach of its
 // turning boxes, and its boxes clear of the object's; nothing if not within 30 cm.
@@ -355,13 +376,19 @@ std::optional<std::string> TossStrategy::PlanRegrasp(const TrialContext& context
   regrasp_OH_.push_back(X_OH_d);
 
   // Each leg a smooth start-stop under the relative acceleration limits (a smoothstep over T
-  // peaks at 6·d/T²).
+  // peaks at 6·d/T²), slowed where the wrist could not carry it: the palm falls with the object
+  // and moves along the leg, and the wrist's force limit caps the sum of both accelerations.
+  const double wrist_accel_m_s2 = kWristShare * gripper.wrist_max_force_n / (gripper.wrist_mass_kg + 2 * gripper.finger_mass_kg);
+  if (wrist_accel_m_s2 <= kGravity_W.norm()) return "the wrist cannot carry the open hand as fast as the object falls";
+  const Eigen::Vector3d g_O = world.object_pose().rotation().inverse() * kGravity_W;  // a regrasped object does not turn
   regrasp_leg_end_s_.clear();
   double t = 0.0;
   for (std::size_t k = 0; k + 1 < regrasp_OH_.size(); ++k) {
     const double d = (regrasp_OH_[k + 1].translation() - regrasp_OH_[k].translation()).norm();
     const double angle = regrasp_OH_[k].rotation().angularDistance(regrasp_OH_[k + 1].rotation());
-    t += std::max({0.02, std::sqrt(6 * d / params_.accel_m_s2), std::sqrt(6 * angle / params_.angular_accel_rad_s2)});
+    double leg_s = std::max({0.02, std::sqrt(6 * d / params_.accel_m_s2), std::sqrt(6 * angle / params_.angular_accel_rad_s2)});
+    while (PalmAccelerationOnLeg(regrasp_OH_[k], regrasp_OH_[k + 1], leg_s, gripper, g_O) > wrist_accel_m_s2) leg_s *= 1.1;
+    t += leg_s;
     regrasp_leg_end_s_.push_back(t);
   }
   const double flight_s = kOpenBudget_s + t + kCloseBudget_s;

@@ -10,7 +10,9 @@
 #include "rules/rule_checker.h"
 #include "sim/bullet/bullet_world.h"
 #include "strategies/pivot_strategy.h"
+#include "strategies/internal/motion.h"
 #include "strategies/trial_runner.h"
+#include "tests/support/grippers.h"
 #include "tests/support/scenes.h"
 
 namespace ihm::strategies {
@@ -112,7 +114,12 @@ TEST(TossStrategy, CatchesASpinHangingSoThatTheBrakeKeepsTheTurn) {
 TEST(TossStrategy, ATurnThatWouldTumbleIsRegrasped) {
   const fs::path log = fs::temp_directory_path() / "ihm_toss_tumble.jsonl";
   const Task task = ReadTask(kSuite / "011_banana-pivot-90.json");
-  const TrialRecord r = RunToss(task, log);
+  // Its way round within the wrist's force takes 1.3 s in flight, over the default limit.
+  const TrialRecord over_limit = RunToss(task, log);
+  ASSERT_TRUE(over_limit.outcome);
+  EXPECT_EQ(*over_limit.outcome, Outcome::kInfeasible);
+  EXPECT_NE(over_limit.cause.find("s in flight (max_flight_s 1.2"), std::string::npos) << over_limit.cause;
+  const TrialRecord r = RunToss(task, log, {{"max_flight_s", 1.4}});
   ASSERT_TRUE(r.outcome == std::nullopt || *r.outcome == Outcome::kSuccess) << r.cause;
   EXPECT_EQ(r.extra["strategy_report"]["regrasp"], true) << r.extra.dump();
   ASSERT_TRUE(r.reached);
@@ -167,6 +174,53 @@ TEST(TossStrategy, FlipsTheGelatinBoxByARegraspInFlight) {
   EXPECT_EQ(report["regrasp"], true);
   EXPECT_LE(report["flight_s"].get<double>(), 1.2);
   ExpectOneCleanFlight(log, 0.5);
+}
+
+// The open hand goes round the falling object on the wrist's force: following the fall takes g
+// of the palm's acceleration, and the way round must leave it the rest. The banana's quarter
+// turn, regrasped (it would tumble), asked for 1.4 times what the wrist can give, and the hand
+// lagged its way; its legs are now slowed, so its flight needs 1.3 s (allowed here).
+TEST(TossStrategy, TheWayRoundAsksNoMoreOfTheWristThanItCanGive) {
+  const Task task = ReadTask(kSuite / "011_banana-pivot-90.json");
+  const fs::path log = fs::temp_directory_path() / "ihm_toss_wrist.jsonl";
+  const TrialRecord r = RunToss(task, log, {{"max_flight_s", 1.4}});
+  ASSERT_TRUE(r.outcome == std::nullopt || *r.outcome == Outcome::kSuccess) << r.cause;
+  const auto& way = r.extra["strategy_report"]["way_round"];
+  ASSERT_GE(way.size(), 3u) << r.extra.dump();
+  // The object's orientation as the flight begins (a regrasped object is thrown without a turn).
+  Eigen::Quaterniond R_WO = Eigen::Quaterniond::Identity();
+  {
+    LogReader reader(log);
+    LogStep step;
+    while (reader.Next(&step)) {
+      if (step.phase == Phase::kExecute) {
+        R_WO = step.X_WB.at("object").rotation();
+        break;
+      }
+    }
+  }
+  const Eigen::Vector3d g_O = R_WO.inverse() * Eigen::Vector3d(0, 0, -9.81);
+  const fixtures::GripperModel m = ihm::testing::GripperPreset("yumi_smart_gripper");
+  const Eigen::Vector3d palm_H = fixtures::X_HPalm(m).translation();
+  const auto pose_of = [](const nlohmann::ordered_json& j) {
+    const auto& p = j["position"];
+    const auto& q = j["orientation_wxyz"];
+    return Pose(Eigen::Vector3d(p[0], p[1], p[2]), Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized());
+  };
+  double largest = 0.0;
+  for (std::size_t k = 0; k + 1 < way.size(); ++k) {
+    const Pose a = pose_of(way[k]["X_OH"]), b = pose_of(way[k + 1]["X_OH"]);
+    const double leg_s = way[k + 1]["t_s"].get<double>() - way[k]["t_s"].get<double>();
+    const double h = leg_s / 200;
+    for (int i = 1; i < 200; ++i) {
+      const auto palm_O = [&](int j) { return internal::Between(a, b, j / 200.0) * palm_H; };
+      const Eigen::Vector3d a_O = (palm_O(i + 1) - 2 * palm_O(i) + palm_O(i - 1)) / (h * h);
+      largest = std::max(largest, (a_O + g_O).norm());
+    }
+  }
+  const double wrist_m_s2 = m.wrist_max_force_n / (m.wrist_mass_kg + 2 * m.finger_mass_kg);
+  EXPECT_LE(largest, 0.9 * wrist_m_s2 * 1.01) << "of " << wrist_m_s2;
+  EXPECT_GT(r.extra["strategy_report"]["flight_s"].get<double>(), 1.2);
 }
 
 // Turned a quarter turn in the open hand, the banana's far end swings into a finger: a planar
@@ -234,7 +288,8 @@ TEST(TossStrategy, SlidesTheBananaByARegraspInFlight) {
   ASSERT_TRUE(r.outcome == std::nullopt || *r.outcome == Outcome::kSuccess) << r.cause;
   ASSERT_TRUE(r.reached);
   EXPECT_LT((r.reached->X_OH->translation() - task.desired.X_OH->translation()).norm(), 0.003);
-  EXPECT_LT(r.reached->X_OH->rotation().angularDistance(task.desired.X_OH->rotation()), 5 * M_PI / 180);
+  // The pads closing on its curve tilt it 4–5° about the approach axis (with setup noise: 1–2°).
+  EXPECT_LT(r.reached->X_OH->rotation().angularDistance(task.desired.X_OH->rotation()), 6 * M_PI / 180);
   ASSERT_TRUE(r.extra.contains("strategy_report")) << r.extra.dump();
   EXPECT_EQ(r.extra["strategy_report"]["regrasp"], true);
   ExpectOneCleanFlight(log, 0.3);
