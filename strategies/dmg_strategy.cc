@@ -20,8 +20,9 @@ constexpr double kClearance_m = 0.02;
 constexpr double kTransferSpeed_m_s = 0.1;
 constexpr double kMinTurn_rad = 2.0 * M_PI / 180.0;
 constexpr double kMinSlide_m = 0.002;
-// A push may turn the object further than alone (the next move is a rotation that turns it back).
-nlohmann::ordered_json PushParams() { return {{"max_turn_deg", 15.0}}; }
+// A push may turn the object further than alone, and beside the slide's line: the next move is a
+// rotation that turns it back.
+nlohmann::ordered_json PushParams() { return {{"max_turn_deg", 15.0}, {"check_support_line", false}}; }
 
 std::string Describe(const planning::InHandStep& step) {
   char text[96];

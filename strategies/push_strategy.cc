@@ -16,6 +16,7 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 constexpr double kSupportGap_m = 0.003;  // left between the hand and the support when the push is done
+constexpr double kPadHold_m = 0.003;      // the loosened pads' share against a push beside the slide's line
 
 // A fixture face the object can be pushed against, in the world frame: its centre, its outward
 // normal, two axes in it with the half sizes along them (a peg's top: the square in its disk).
@@ -128,6 +129,11 @@ std::unique_ptr<PushStrategy> PushStrategy::FromParams(const nlohmann::ordered_j
   p.margin_m = internal::PositiveParam(params, "margin_m", p.margin_m, where);
   p.max_turn_deg = internal::PositiveParam(params, "max_turn_deg", p.max_turn_deg, where);
   p.max_tilt_deg = internal::NonNegativeParam(params, "max_tilt_deg", p.max_tilt_deg, where);
+  if (params.is_object() && params.contains("check_support_line")) {
+    const auto& check = params.at("check_support_line");
+    if (!check.is_boolean()) throw InputError(where, "params.check_support_line", "must be true or false (" + check.dump() + ")");
+    p.check_support_line = check.get<bool>();
+  }
   if (p.max_tilt_deg >= 30.0) throw InputError(where, "params.max_tilt_deg", "must be below 30 (the support's friction holds the tilt)");
   p.turn_speed_deg_s = internal::PositiveParam(params, "turn_speed_deg_s", p.turn_speed_deg_s, where);
   p.turn_grip_fraction = internal::PositiveParam(params, "turn_grip_fraction", p.turn_grip_fraction, where);
@@ -213,6 +219,50 @@ Eigen::Vector3d RestingDirection(const TriangleMesh& mesh_H, const Eigen::Vector
     }
   }
   return best > 0.0 ? best_dir : slide_H;  // no tilt puts the line inside: none helps
+}
+
+// How far the slide's line through the pads (along slide_H from H's origin) passes beside the
+// footprint the object's end rests on, in the plane across the slide: the distance from the line
+// to the convex hull of the object's points within 3 mm of its farthest along down_H (they take
+// the support once the end settles). Zero where the line passes through it.
+double FootprintOffLine(const TriangleMesh& mesh_H, const Eigen::Vector3d& down_H, const Eigen::Vector3d& slide_H) {
+  constexpr double kSettle_m = 0.003;
+  const Eigen::Vector3d across_H = Eigen::Vector3d::UnitZ().cross(slide_H);
+  double reach = -std::numeric_limits<double>::infinity();
+  for (const auto& v : mesh_H.vertices) reach = std::max(reach, v.dot(down_H));
+  std::vector<Eigen::Vector2d> points;
+  for (const auto& v : mesh_H.vertices) {
+    if (v.dot(down_H) >= reach - kSettle_m) points.emplace_back(v.dot(across_H), v.z());
+  }
+  // Andrew's monotone chain, counter-clockwise.
+  std::sort(points.begin(), points.end(), [](const auto& a, const auto& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
+  const auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
+  };
+  std::vector<Eigen::Vector2d> hull(2 * points.size());
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    while (n >= 2 && cross(hull[n - 2], hull[n - 1], points[i]) <= 0) --n;
+    hull[n++] = points[i];
+  }
+  for (std::size_t i = points.size() - 1, lower = n + 1; i-- > 0;) {
+    while (n >= lower && cross(hull[n - 2], hull[n - 1], points[i]) <= 0) --n;
+    hull[n++] = points[i];
+  }
+  hull.resize(n > 1 ? n - 1 : n);
+  const Eigen::Vector2d line = Eigen::Vector2d::Zero();
+  if (hull.size() >= 3) {
+    bool inside = true;
+    for (std::size_t i = 0; i < hull.size(); ++i) inside = inside && cross(hull[i], hull[(i + 1) % hull.size()], line) >= 0;
+    if (inside) return 0.0;
+  }
+  double off = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < hull.size(); ++i) {
+    const Eigen::Vector2d a = hull[i], b = hull[(i + 1) % hull.size()];
+    const double t = (b - a).squaredNorm() > 0 ? std::clamp((line - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0) : 0.0;
+    off = std::min(off, (a + t * (b - a) - line).norm());
+  }
+  return off;
 }
 
 bool PushStrategy::TouchesSupport(const sim::World& world) const {
@@ -341,6 +391,19 @@ std::optional<std::string> PushStrategy::Plan(const TrialContext& context) {
   };
   hand_passes_support_ = false;
   std::optional<SupportFace> face;
+  // Pushed beside the slide's line, the object turns in the loosened pads unless the support's
+  // friction holds its end, over the end's distance from the grasp at the end of the slide (the
+  // pads hold little more: kPadHold_m). The banana's tip is 43–58 mm beside the line; a box's end
+  // that settles flat on the support has the line through it.
+  const double off_line_m = turn_rad_ == 0.0 ? FootprintOffLine(mesh_H, down_in_plane, slide_in_plane) : 0.0;
+  const auto turns_in_pads = [&](double support_friction) -> std::string {
+    if (!params_.check_support_line || turn_rad_ != 0.0) return {};
+    const double held_m = task.object.friction * support_friction * std::max(0.0, object_reach - slide_m_) + kPadHold_m;
+    if (off_line_m <= held_m) return {};
+    return "the support would push the object's end " + std::to_string(off_line_m * 1000) +
+           " mm beside the slide's line through the pads, where its friction holds " + std::to_string(held_m * 1000) +
+           " mm at the end of the slide: the object would turn in the loosened pads, not slide";
+  };
 
   if (pusher_ == Pusher::kSecondHand) {
     // The support is hand 1's fingertips, raised under the object's low end where it is.
@@ -357,6 +420,7 @@ std::optional<std::string> PushStrategy::Plan(const TrialContext& context) {
     X_WH1_support_ = SecondHandUnder(world, Eigen::Vector3d(low_W.x(), low_W.y(), support_top_z));
     X_WH1_below_ = Pose(X_WH1_support_.translation() - Eigen::Vector3d(0, 0, 0.06), X_WH1_support_.rotation());
     support_name_ = "hand1";
+    if (const std::string why = turns_in_pads(world.gripper(1).pad_friction); !why.empty()) return why;
     // Its way there, while hand 0 lifts and turns: clear of the fixtures and of hand 0 with the
     // object where they will be when it arrives (OMPL where the straight way is not). Where they
     // start and pass is not checked: the goal lies under the turned object, where the unturned
@@ -399,6 +463,7 @@ std::optional<std::string> PushStrategy::Plan(const TrialContext& context) {
       slide_W_ = R_WH_push * slide_in_plane;
       lift_and_turn(R_WH_push);
       support_name_ = f.fixture->name;
+      if (const std::string why = turns_in_pads(f.fixture->friction); !why.empty()) return why + " (" + support_name_ + ")";
       support_level_m_ = f.centre_W.dot(push_W_);
       if (!f.wall) {
         // High enough to carry the object over the top, its low end just above it.

@@ -45,6 +45,10 @@ class PushStrategy final : public Strategy {
     // A slide: the hand may tilt about its grasp axis by up to this much, so that the object's end
     // rests on the support with the slide's line through its footprint (below).
     double max_tilt_deg = 15.0;
+    // A slide whose support pushes the object's end farther beside the slide's line than the
+    // support's friction can hold is infeasible: the object would turn in the loosened pads.
+    // dmg turns pushes back with its next rotation and does not check it.
+    bool check_support_line = true;
     // A turn on the support (the fixture pusher only):
     double turn_speed_deg_s = 20.0;   // of the hand about its grasp axis
     double turn_tolerance_deg = 1.0;

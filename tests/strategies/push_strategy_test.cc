@@ -327,12 +327,36 @@ TEST(PushStrategy, TiltsTheHandSoThatTheSlidesLinePassesThroughTheEndsFootprint)
   ExpectNoViolationAnd(log, "push");
 }
 
+// The banana's 3 cm slide rests its tip on the table 53 mm beside the slide's line through the
+// pads; the table's friction holds 23 mm of that at the end of the slide. Pushed anyway, the
+// banana turns 5° in the loosened pads within the first millimetres, and the push stops.
+TEST(PushStrategy, ASlideWhoseSupportWouldTurnTheObjectIsInfeasible) {
+  const Task task = ReadTask(kSuite / "011_banana-slide-0.03.json");
+  const Scene scene = ReadScene(kRoot / "scenes" / "table_edge.json");
+  const TrialRecord refused = RunPushIn(task, scene, fs::temp_directory_path() / "ihm_push_banana.jsonl");
+  ASSERT_TRUE(refused.outcome);
+  EXPECT_EQ(*refused.outcome, Outcome::kInfeasible);
+  EXPECT_NE(refused.cause.find("beside the slide's line through the pads"), std::string::npos) << refused.cause;
+  const TrialRecord pushed = RunPushIn(task, scene, fs::temp_directory_path() / "ihm_push_banana_anyway.jsonl",
+                                       PushStrategy::Pusher::kFixture, {{"check_support_line", false}});
+  ASSERT_TRUE(pushed.outcome == std::nullopt || *pushed.outcome == Outcome::kSuccess) << pushed.cause;
+  ASSERT_TRUE(pushed.reached);
+  EXPECT_LT((pushed.reached->X_OH->translation() - task.initial.X_OH->translation()).norm(), 0.01);  // of 3 cm
+  EXPECT_GT(pushed.reached->X_OH->rotation().angularDistance(task.initial.X_OH->rotation()), 4 * M_PI / 180);
+}
+
 TEST(PushStrategy, BadParamsNameTheField) {
   try {
     PushStrategy::FromParams(nlohmann::ordered_json{{"loose_fraction", 1.5}}, "suite.json");
     FAIL() << "no error";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("params.loose_fraction"), std::string::npos) << e.what();
+  }
+  try {
+    PushStrategy::FromParams(nlohmann::ordered_json{{"check_support_line", 1}}, "suite.json");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("params.check_support_line"), std::string::npos) << e.what();
   }
   for (const double tilt : {-1.0, 30.0}) {
     try {
