@@ -38,7 +38,7 @@ class PushStrategy final : public Strategy {
     // Instead, against a wall or a narrow top (a peg's), where the loosened pads must also keep
     // the object from tipping: its weight across the pads, or the small top under one point.
     double tip_loose_fraction = 0.5;
-    double push_speed_m_s = 0.01;
+    double push_speed_m_s = 0.005;  // at 0.01 the spatula rolled in the slipping pads and stopped short
     double tolerance_m = 0.0005;
     double margin_m = 0.05;       // from the support's edges
     double max_turn_deg = 5.0;    // the object turning this much in the hand ends the push
