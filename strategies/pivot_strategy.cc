@@ -11,7 +11,7 @@ namespace ihm::strategies {
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
-constexpr double kGripLag_s = 0.005;  // from the grip command to the pads holding again
+constexpr double kGripLag_s = 0.010;  // from the grip command to the pads holding again
 constexpr double kLoadedContact_n = 0.05;  // a finger contact carrying the object
 constexpr int kFallingSteps = 5;           // in a row, for FallingOut: a swing's contacts flicker
 
