@@ -129,12 +129,12 @@ std::unique_ptr<PushStrategy> PushStrategy::FromParams(const nlohmann::ordered_j
   p.margin_m = internal::PositiveParam(params, "margin_m", p.margin_m, where);
   p.max_turn_deg = internal::PositiveParam(params, "max_turn_deg", p.max_turn_deg, where);
   p.max_tilt_deg = internal::NonNegativeParam(params, "max_tilt_deg", p.max_tilt_deg, where);
+  if (p.max_tilt_deg >= 30.0) throw InputError(where, "params.max_tilt_deg", "must be below 30 (the support's friction holds the tilt)");
   if (params.is_object() && params.contains("check_support_line")) {
     const auto& check = params.at("check_support_line");
     if (!check.is_boolean()) throw InputError(where, "params.check_support_line", "must be true or false (" + check.dump() + ")");
     p.check_support_line = check.get<bool>();
   }
-  if (p.max_tilt_deg >= 30.0) throw InputError(where, "params.max_tilt_deg", "must be below 30 (the support's friction holds the tilt)");
   p.turn_speed_deg_s = internal::PositiveParam(params, "turn_speed_deg_s", p.turn_speed_deg_s, where);
   p.turn_grip_fraction = internal::PositiveParam(params, "turn_grip_fraction", p.turn_grip_fraction, where);
   p.turn_tolerance_deg = internal::PositiveParam(params, "turn_tolerance_deg", p.turn_tolerance_deg, where);
@@ -393,7 +393,7 @@ std::optional<std::string> PushStrategy::Plan(const TrialContext& context) {
   std::optional<SupportFace> face;
   // Pushed beside the slide's line, the object turns in the loosened pads unless the support's
   // friction holds its end, over the end's distance from the grasp at the end of the slide (the
-  // pads hold little more: kPadHold_m). The banana's tip is 43–58 mm beside the line; a box's end
+  // pads hold little more: kPadHold_m). The banana's tip is 47–53 mm beside the line; a box's end
   // that settles flat on the support has the line through it.
   const double off_line_m = turn_rad_ == 0.0 ? FootprintOffLine(mesh_H, down_in_plane, slide_in_plane) : 0.0;
   const auto turns_in_pads = [&](double support_friction) -> std::string {

@@ -42,7 +42,7 @@ class TossStrategy final : public Strategy {
     double brake_s = 0.4;     // from the catch to rest (shorter where that would run into a fixture)
     // Regrasps in flight:
     bool regrasp = true;                   // false: only turns about the grasp axis are tossed
-    double accel_m_s2 = 8.0;               // of the hand relative to the object
+    double accel_m_s2 = 8.0;               // of the hand relative to the object (slower where the wrist cannot follow the fall)
     double throw_accel_m_s2 = 12.0;        // of the throw, when flight_s's throw_s is too short
     double angular_accel_rad_s2 = 250.0;   // of the hand relative to the object
     double clearance_m = 0.008;            // between the open hand and the object's boxes, going round
