@@ -130,11 +130,7 @@ std::unique_ptr<PushStrategy> PushStrategy::FromParams(const nlohmann::ordered_j
   p.max_turn_deg = internal::PositiveParam(params, "max_turn_deg", p.max_turn_deg, where);
   p.max_tilt_deg = internal::NonNegativeParam(params, "max_tilt_deg", p.max_tilt_deg, where);
   if (p.max_tilt_deg >= 30.0) throw InputError(where, "params.max_tilt_deg", "must be below 30 (the support's friction holds the tilt)");
-  if (params.is_object() && params.contains("check_support_line")) {
-    const auto& check = params.at("check_support_line");
-    if (!check.is_boolean()) throw InputError(where, "params.check_support_line", "must be true or false (" + check.dump() + ")");
-    p.check_support_line = check.get<bool>();
-  }
+  p.check_support_line = internal::BoolParam(params, "check_support_line", p.check_support_line, where);
   p.turn_speed_deg_s = internal::PositiveParam(params, "turn_speed_deg_s", p.turn_speed_deg_s, where);
   p.turn_grip_fraction = internal::PositiveParam(params, "turn_grip_fraction", p.turn_grip_fraction, where);
   p.turn_tolerance_deg = internal::PositiveParam(params, "turn_tolerance_deg", p.turn_tolerance_deg, where);

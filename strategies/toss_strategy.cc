@@ -227,21 +227,13 @@ std::unique_ptr<TossStrategy> TossStrategy::FromParams(const nlohmann::ordered_j
   p.throw_s = internal::PositiveParam(params, "throw_s", p.throw_s, where);
   p.lead_s = internal::PositiveParam(params, "lead_s", p.lead_s, where);
   p.brake_s = internal::PositiveParam(params, "brake_s", p.brake_s, where);
-  if (params.is_object() && params.contains("regrasp")) {
-    if (!params.at("regrasp").is_boolean()) throw InputError(where, "params.regrasp", "must be true or false (" + params.at("regrasp").dump() + ")");
-    p.regrasp = params.at("regrasp").get<bool>();
-  }
+  p.regrasp = internal::BoolParam(params, "regrasp", p.regrasp, where);
   p.accel_m_s2 = internal::PositiveParam(params, "accel_m_s2", p.accel_m_s2, where);
   p.throw_accel_m_s2 = internal::PositiveParam(params, "throw_accel_m_s2", p.throw_accel_m_s2, where);
   p.angular_accel_rad_s2 = internal::PositiveParam(params, "angular_accel_rad_s2", p.angular_accel_rad_s2, where);
   p.clearance_m = internal::PositiveParam(params, "clearance_m", p.clearance_m, where);
   p.max_flight_s = internal::PositiveParam(params, "max_flight_s", p.max_flight_s, where);
-  if (params.is_object() && params.contains("hang_at_catch")) {
-    if (!params.at("hang_at_catch").is_boolean()) {
-      throw InputError(where, "params.hang_at_catch", "must be true or false (" + params.at("hang_at_catch").dump() + ")");
-    }
-    p.hang_at_catch = params.at("hang_at_catch").get<bool>();
-  }
+  p.hang_at_catch = internal::BoolParam(params, "hang_at_catch", p.hang_at_catch, where);
   p.hang_tolerance_deg = internal::PositiveParam(params, "hang_tolerance_deg", p.hang_tolerance_deg, where);
   return std::make_unique<TossStrategy>(p);
 }

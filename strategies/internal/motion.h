@@ -24,6 +24,8 @@ namespace ihm::strategies::internal {
 double PositiveParam(const nlohmann::ordered_json& params, const char* key, double fallback, const std::string& where);
 // The same, where zero is allowed too.
 double NonNegativeParam(const nlohmann::ordered_json& params, const char* key, double fallback, const std::string& where);
+// params[key] as true or false, `fallback` when absent; throws InputError likewise otherwise.
+bool BoolParam(const nlohmann::ordered_json& params, const char* key, bool fallback, const std::string& where);
 
 // A hand orientation with its closing axis horizontal (keeping the heading of `X_WH`'s z axis
 // where it can) and the hand-frame direction `down_H` (perpendicular to z) pointing down.
