@@ -4,6 +4,7 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <utility>
 
 #include "core/input_error.h"
 #include "core/mesh.h"
@@ -181,6 +182,20 @@ std::string PushStrategy::PlanTravel(const sim::World& world, const TriangleMesh
   return {};
 }
 
+// The footprint of the object (in H) resting on a support along dir_H: the range along across_H
+// of its points within 1 mm of its farthest along dir_H.
+std::pair<double, double> FootprintAcross(const TriangleMesh& mesh_H, const Eigen::Vector3d& dir_H, const Eigen::Vector3d& across_H) {
+  double reach = -std::numeric_limits<double>::infinity();
+  for (const auto& v : mesh_H.vertices) reach = std::max(reach, v.dot(dir_H));
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const auto& v : mesh_H.vertices) {
+    if (v.dot(dir_H) < reach - 0.001) continue;
+    lo = std::min(lo, v.dot(across_H));
+    hi = std::max(hi, v.dot(across_H));
+  }
+  return {lo, hi};
+}
+
 // The direction in the pad plane of H that a slide along `slide_H` should point into the support:
 // the slide turned about z by the tilt, within ±max_tilt, that best rests the object's end. The
 // support pushes back along the slide, through the end's footprint (its points within 1 mm of the
@@ -192,14 +207,7 @@ Eigen::Vector3d RestingDirection(const TriangleMesh& mesh_H, const Eigen::Vector
                                  const std::function<bool(const Eigen::Vector3d&)>& leave_room) {
   const Eigen::Vector3d across_H = Eigen::Vector3d::UnitZ().cross(slide_H);
   const auto inside_footprint = [&](const Eigen::Vector3d& dir) {
-    double reach = -std::numeric_limits<double>::infinity();
-    for (const auto& v : mesh_H.vertices) reach = std::max(reach, v.dot(dir));
-    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-    for (const auto& v : mesh_H.vertices) {
-      if (v.dot(dir) < reach - 0.001) continue;
-      lo = std::min(lo, v.dot(across_H));
-      hi = std::max(hi, v.dot(across_H));
-    }
+    const auto [lo, hi] = FootprintAcross(mesh_H, dir, across_H);
     return std::min(-lo, hi);  // > 0: the line lies that far inside
   };
   Eigen::Vector3d best_dir = slide_H;
@@ -339,12 +347,7 @@ std::optional<std::string> PushStrategy::Plan(const TrialContext& context) {
       for (int j = 0; j <= 12; ++j) {
         hand = std::max(hand, fixtures::HandReachAlong(gripper, width_m, Eigen::AngleAxisd(-turn_rad_ * j / 12, Eigen::Vector3d::UnitZ()) * dir));
       }
-      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-      for (const auto& v : mesh_H.vertices) {
-        if (v.dot(dir) < reach - 0.001) continue;
-        lo = std::min(lo, v.dot(across));
-        hi = std::max(hi, v.dot(across));
-      }
+      const auto [lo, hi] = FootprintAcross(mesh_H, dir, across);
       const double steady = std::min(com_H.dot(across) - lo, hi - com_H.dot(across));
       const double clear = reach - hand;
       const bool better = clear >= kSupportGap_m + 0.002 ? (best < kSupportGap_m + 0.002 || steady > best_steady) : clear > best;
