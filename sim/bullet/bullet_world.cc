@@ -217,6 +217,9 @@ class BulletWorld final : public World {
     dispatcher_->registerCollisionCreateFunc(BOX_SHAPE_PROXYTYPE, COMPOUND_SHAPE_PROXYTYPE, &swapped_box_compound_collision_);
     world_ = std::make_unique<BodyPairDynamicsWorld>(dispatcher_.get(), &broadphase_, &solver_, &configuration_,
                                                      &box_hull_collision_.body_pairs());
+    world_->set_velocity_cap([this] {
+      for (Hand& h : hands_) CapPalmVelocity(h), CapFingerVelocity(h);
+    });
     world_->setGravity(ToBt(spec.physics.gravity_W));
     btContactSolverInfo& info = world_->getSolverInfo();
     info.m_numIterations = spec.physics.solver_iterations;
@@ -381,6 +384,38 @@ class BulletWorld final : public World {
     const btVector3 r_HP = X_WP.getOrigin() - ToBt(HandPose(h).translation());
     h.wrench.force_W = FromBt(force);
     h.wrench.torque_W = FromBt(torque + r_HP.cross(force));
+  }
+
+  // The arm's motors turn no faster than its limits, whatever a contact does to the wrist: a
+  // struck or a released object may lag the palm behind its target or kick it, and the PD then
+  // catches up or swings back, but at no more than the arm's speed and turn rate at the hand
+  // frame's origin (applied to the solver's velocities, before they move the bodies). An ideal
+  // arm is not capped.
+  static void CapPalmVelocity(Hand& h) {
+    if (h.arm.ideal()) return;
+    const fixtures::CartesianLimits& limits = h.arm.limits;
+    const btVector3 w = ClampNorm(h.palm->getAngularVelocity(), limits.angular_speed_rad_s);
+    const btVector3 r_PH = ToBt(HandPose(h).translation()) - h.palm->getCenterOfMassPosition();
+    const btVector3 v_H = ClampNorm(h.palm->getLinearVelocity() + w.cross(r_PH), limits.speed_m_s);
+    h.palm->setAngularVelocity(w);
+    h.palm->setLinearVelocity(v_H - w.cross(r_PH));
+  }
+
+  // Nor does the finger drive move a finger faster than its half of the pads' speed, the way it
+  // drives them (closing while it grips, opening while it lets go): pads that lose what they
+  // pressed close on at the drive's speed, not at what the grip's force could give them.
+  static void CapFingerVelocity(Hand& h) {
+    const double cap_m_s = h.model.finger_speed_m_s / 2;
+    if (!std::isfinite(cap_m_s)) return;
+    const double closing = h.command.grip_force_n > 0.0 ? 1.0 : -1.0;
+    const btVector3 z = h.palm->getWorldTransform().getBasis().getColumn(2);  // closing axis, world
+    for (int side = 0; side < 2; ++side) {
+      btRigidBody* finger = h.finger[side];
+      const btVector3 palm_velocity = h.palm->getVelocityInLocalPoint(finger->getCenterOfMassPosition() - h.palm->getCenterOfMassPosition());
+      const btVector3 toward_other = z * btScalar(side == 0 ? closing : -closing);
+      const double speed = (finger->getLinearVelocity() - palm_velocity).dot(toward_other);
+      if (speed > cap_m_s) finger->setLinearVelocity(finger->getLinearVelocity() - toward_other * btScalar(speed - cap_m_s));
+    }
   }
 
   // Where the hand frame is: the palm's pose less the palm's offset behind the pads.
@@ -679,7 +714,7 @@ class BulletWorld final : public World {
   btDbvtBroadphase broadphase_;
   ImpulseSolver solver_;
   std::unique_ptr<btCollisionDispatcher> dispatcher_;
-  std::unique_ptr<btDiscreteDynamicsWorld> world_;
+  std::unique_ptr<BodyPairDynamicsWorld> world_;
   std::vector<std::unique_ptr<btCollisionShape>> shapes_;
   std::vector<std::string> names_;
   btRigidBody* object_ = nullptr;

@@ -8,6 +8,7 @@
 // most four that span the patch. A point where the manifold already holds one replaces it in
 // place, keeping its warm start and friction anchor, and the choice favours such points, so a
 // resting grasp keeps the same four.
+#include <functional>
 #include <vector>
 
 #include <BulletDynamics/Dynamics/btDiscreteDynamicsWorld.h>
@@ -70,7 +71,8 @@ class BodyPairContacts {
   std::vector<Pair> pairs_;
 };
 
-// Bullet's world, whose body pairs' manifolds take their points after each collision detection.
+// Bullet's world, whose body pairs' manifolds take their points after each collision detection,
+// and whose owner may cap the velocities the solver found before they move the bodies.
 class BodyPairDynamicsWorld final : public btDiscreteDynamicsWorld {
  public:
   BodyPairDynamicsWorld(btCollisionDispatcher* dispatcher, btBroadphaseInterface* broadphase, btConstraintSolver* solver,
@@ -82,8 +84,17 @@ class BodyPairDynamicsWorld final : public btDiscreteDynamicsWorld {
     body_pairs_->Commit(*getDispatcher());
   }
 
+  void set_velocity_cap(std::function<void()> cap) { velocity_cap_ = std::move(cap); }
+
+ protected:
+  void integrateTransforms(btScalar time_step) override {
+    if (velocity_cap_) velocity_cap_();
+    btDiscreteDynamicsWorld::integrateTransforms(time_step);
+  }
+
  private:
   BodyPairContacts* body_pairs_;
+  std::function<void()> velocity_cap_;
 };
 
 }  // namespace ihm::sim

@@ -18,8 +18,8 @@ using ihm::testing::Result;
 using ihm::testing::RunIhmbench;
 
 // Every strategy's trial of the demo's suite, once each, stays within its robots' published
-// limits, as the logs show them to the audit (`ihmbench check`): the palm's speed and
-// acceleration, the pads' rate and the reach.
+// limits, as the logs show them to the audit (`ihmbench check`): the palm's speed, acceleration
+// and turn rate, the pads' rate and the reach.
 TEST(HardwareCli, EveryDemoTrialStaysWithinItsHardware) {
   const fs::path out = fs::temp_directory_path() / "ihm_cli_hardware";
   fs::remove_all(out);
@@ -38,8 +38,6 @@ TEST(HardwareCli, EveryDemoTrialStaysWithinItsHardware) {
     ++audited;
     for (const auto& over : hardware.at("over")) {
       const std::string limit = over.at("limit");
-      // The palm's turn rate is reported but not held to here: docs/hardware.md, a known gap.
-      if (limit == "angular_speed") continue;
       ADD_FAILURE() << verdict.at("log").get<std::string>() << ": hand " << over.at("hand") << " " << limit << " "
                     << over.at("measured") << " over " << over.at("allowed") << " at " << over.at("t_s") << " s";
     }

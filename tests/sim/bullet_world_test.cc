@@ -10,6 +10,7 @@
 #include "sim/object_spec.h"
 #include "tests/support/expect_input_error.h"
 #include "tests/support/grippers.h"
+#include "tests/support/hold_until_pressed.h"
 
 namespace ihm::sim {
 namespace {
@@ -47,6 +48,7 @@ Pinch PinchGelatinBox(double grip_force_n, const Eigen::Quaterniond& R_WO, doubl
   const WorldSpec spec = GelatinBoxPinchSpec(R_WO, sleep_at_rest_s);
   Pinch p{MakeBulletWorld(spec), spec.hands[0].X_WH};
   p.world->Command(0, {p.X_WH, grip_force_n});
+  testing::HoldUntilPadsPress(*p.world, spec.physics.dt_s);
   return p;
 }
 
@@ -154,8 +156,9 @@ TEST(BulletWorld, AGraspAtRestSleepsAndWakesWhenCommanded) {
   HandInObjectAfter(*awake.world, 1.5);
   HandInObjectAfter(*sleeping.world, 1.5);
   EXPECT_FALSE(StandsStill(*awake.world, 100));  // the contact solver's jitter
+  const double asleep_from_s = sleeping.world->time_s();
   EXPECT_TRUE(StandsStill(*sleeping.world, 100));
-  EXPECT_NEAR(sleeping.world->time_s(), 1.6, 1e-9);  // asleep, time goes on
+  EXPECT_NEAR(sleeping.world->time_s(), asleep_from_s + 0.1, 1e-9);  // asleep, time goes on
   // A new command wakes it: the hand carries the box 2 cm up.
   const double z0 = sleeping.world->object_pose().translation().z();
   sleeping.world->Command(0, {Pose::FromTranslation({0, 0, 0.02}) * sleeping.X_WH, 20.0});

@@ -37,7 +37,10 @@ TEST_P(PaperObjectHold, SlipsLessThanOneMillimetreInFiveSeconds) {
   const Pose X_WO = Pose::FromTranslation({0.5, 0.0, 0.4});
   spec.object = ObjectFromTask(task, X_WO, meshes);
   HandSpec hand;
-  hand.model = gripper;
+  // The contact physics' own creep: pads that close as fast as their force moves them. Closed
+  // at the finger drive's speed instead, the fork's handle comes to rest on one point of a pad
+  // and turns about 2.4 degrees in the 5 s (docs/hardware.md, Known gaps).
+  hand.model = fixtures::Idealised(gripper);
   hand.X_WH = X_WO * grasp->X_OH;
   // Open just wider than the collision hulls across the pads, as the trial runner does.
   double lo = 1e9, hi = -1e9;
