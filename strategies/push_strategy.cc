@@ -18,6 +18,10 @@ namespace {
 constexpr double kDeg = M_PI / 180.0;
 constexpr double kSupportGap_m = 0.003;  // left between the hand and the support when the push is done
 constexpr double kPadHold_m = 0.003;      // the loosened pads' share against a push beside the slide's line
+// Loosened pads forced open by more than this within kWedgeWindow_s: the support wedges the
+// object onto one pad (a curved banana), which it slips off a moment later; grip again now.
+constexpr double kWedgeOpening_m = 0.001;
+constexpr double kWedgeWindow_s = 0.1;
 
 // A fixture face the object can be pushed against, in the world frame: its centre, its outward
 // normal, two axes in it with the half sizes along them (a peg's top: the square in its disk).
@@ -587,6 +591,7 @@ bool PushStrategy::Act(const TrialContext& context, double t_s) {
       if (in_stage >= 0.3) {
         last_turned_rad_ = 0.0;
         last_t_s_ = t_s;
+        recent_widths_.clear();
         Enter(Stage::kPush, t_s);
       }
       return true;
@@ -622,7 +627,13 @@ bool PushStrategy::Act(const TrialContext& context, double t_s) {
       // again it stays in the hand, where pushing on would tip it out.
       const double turned = Eigen::AngleAxisd(R_OH_start_.inverse() * X_OH_now.rotation()).angle();
       const bool hand_at_support = !hand_passes_support_ && hand_lead > support_level_m_ - 0.002;
-      if (slid >= slide_m_ - params_.tolerance_m || hand_at_support ||
+      const double width_m = world.finger_width_m(0);
+      recent_widths_.emplace_back(t_s, width_m);
+      std::erase_if(recent_widths_, [&](const auto& sample) { return sample.first < t_s - kWedgeWindow_s; });
+      double narrowest_m = width_m;
+      for (const auto& sample : recent_widths_) narrowest_m = std::min(narrowest_m, sample.second);
+      const bool wedged = width_m - narrowest_m > kWedgeOpening_m;
+      if (slid >= slide_m_ - params_.tolerance_m || hand_at_support || wedged ||
           in_stage * params_.push_speed_m_s > slide_m_ + 0.02 || turned > params_.max_turn_deg * kDeg) {
         X_WH_hold_ = world.hand_pose(0);
         Enter(Stage::kGrip, t_s);

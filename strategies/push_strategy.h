@@ -16,6 +16,7 @@
 // paper's rules allow a second hand that pushes with one side), and moves away afterwards.
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -95,6 +96,7 @@ class PushStrategy final : public Strategy {
   double slide_m_ = 0.0;
   double turn_rad_ = 0.0;        // a turn on the support instead of a slide (θ of H_d = H_i·Rz(θ))
   double last_turned_rad_ = 0.0, last_t_s_ = 0.0;  // the turn's last observation, for its rate
+  std::vector<std::pair<double, double>> recent_widths_;  // a slide's (t, pads' distance), the last 0.1 s
   double reachable_slide_m_ = 0.0;
   bool hand_passes_support_ = false;  // hand 0 goes beside hand 1's fingertips, below their top
   Eigen::Vector3d s_OH_start_ = Eigen::Vector3d::Zero();  // where the hand is in O before pushing
