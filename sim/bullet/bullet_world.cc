@@ -401,21 +401,23 @@ class BulletWorld final : public World {
     h.palm->setLinearVelocity(v_H - w.cross(r_PH));
   }
 
-  // Nor does the finger drive move a finger faster than its half of the pads' speed, the way it
-  // drives them (closing while it grips, opening while it lets go): pads that lose what they
-  // pressed close on at the drive's speed, not at what the grip's force could give them.
+  // Nor does the finger drive change the pads' distance faster than its speed, the way it drives
+  // them (closing while it grips, opening while it lets go): pads that lose what they pressed
+  // close on at the drive's speed, not at what the grip's force could give them. The excess is
+  // taken from both fingers alike, so the pair's sideways motion (its centring) stays as it is.
   static void CapFingerVelocity(Hand& h) {
-    const double cap_m_s = h.model.finger_speed_m_s / 2;
+    const double cap_m_s = h.model.finger_speed_m_s;
     if (!std::isfinite(cap_m_s)) return;
-    const double closing = h.command.grip_force_n > 0.0 ? 1.0 : -1.0;
     const btVector3 z = h.palm->getWorldTransform().getBasis().getColumn(2);  // closing axis, world
-    for (int side = 0; side < 2; ++side) {
-      btRigidBody* finger = h.finger[side];
-      const btVector3 palm_velocity = h.palm->getVelocityInLocalPoint(finger->getCenterOfMassPosition() - h.palm->getCenterOfMassPosition());
-      const btVector3 toward_other = z * btScalar(side == 0 ? closing : -closing);
-      const double speed = (finger->getLinearVelocity() - palm_velocity).dot(toward_other);
-      if (speed > cap_m_s) finger->setLinearVelocity(finger->getLinearVelocity() - toward_other * btScalar(speed - cap_m_s));
-    }
+    const btVector3 closing = z * btScalar(h.command.grip_force_n > 0.0 ? 1.0 : -1.0);  // finger 0's way
+    const auto relative = [&](const btRigidBody* finger) {
+      return finger->getLinearVelocity() - h.palm->getVelocityInLocalPoint(finger->getCenterOfMassPosition() - h.palm->getCenterOfMassPosition());
+    };
+    const double rate_m_s = (relative(h.finger[0]) - relative(h.finger[1])).dot(closing);
+    if (rate_m_s <= cap_m_s) return;
+    const btVector3 half_excess = closing * btScalar((rate_m_s - cap_m_s) / 2);
+    h.finger[0]->setLinearVelocity(h.finger[0]->getLinearVelocity() - half_excess);
+    h.finger[1]->setLinearVelocity(h.finger[1]->getLinearVelocity() + half_excess);
   }
 
   // Where the hand frame is: the palm's pose less the palm's offset behind the pads.
