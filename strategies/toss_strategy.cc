@@ -23,6 +23,7 @@ const Eigen::Vector3d kGravity_W(0, 0, -9.81);
 constexpr double kOpenBudget_s = 0.08;   // planned for the pads to open before the hand backs off
 constexpr double kCloseBudget_s = 0.06;  // planned for the pads to close at the new grasp
 constexpr double kCatch_s = 0.05;        // the hand stays on the flight while the pads close
+constexpr double kIdealFlight_s = 0.25;  // a spin's time in the air on an ideal arm
 // With a real finger drive: a spin's pads open wider than the object by as much as they can open
 // and close again in half the flight, from 1.5 to 4 mm a side (a potted meat can wobbling in its
 // spin stalled on pads 1.5 mm off it); the hand stays on the flight this long after they have
@@ -239,7 +240,7 @@ std::optional<std::string> GripCannotThrow(const TrialContext& context, double a
 std::unique_ptr<TossStrategy> TossStrategy::FromParams(const nlohmann::ordered_json& params, const std::string& where) {
   if (!params.is_null() && !params.is_object()) throw InputError(where, "params", "must be a JSON object");
   Params p;
-  p.flight_s = internal::PositiveParam(params, "flight_s", p.flight_s, where);
+  if (params.is_object() && params.contains("flight_s")) p.flight_s = internal::PositiveParam(params, "flight_s", kIdealFlight_s, where);
   p.throw_s = internal::PositiveParam(params, "throw_s", p.throw_s, where);
   p.lead_s = internal::PositiveParam(params, "lead_s", p.lead_s, where);
   p.brake_s = internal::PositiveParam(params, "brake_s", p.brake_s, where);
@@ -286,12 +287,12 @@ std::optional<std::string> TossStrategy::Plan(const TrialContext& context) {
   const fixtures::GripperModel& gripper = hardware.gripper(0);
   arm_limited_ = !hardware.arm(0).ideal();
   arm_turn_rate_rad_s_ = hardware.arm(0).limits.angular_speed_rad_s;
-  flight_s_ = params_.flight_s;
+  flight_s_ = params_.flight_s.value_or(kIdealFlight_s);
   spin_open_width_m_.reset();
   open_s_ = close_s_ = 0.0;
   catch_s_ = kCatch_s;
   const fixtures::ArmModel& arm = hardware.arm(0);
-  const double longest_flight_s = arm.ideal() ? params_.flight_s : 2 * kArmShare * arm.limits.speed_m_s / -kGravity_W.z();
+  const double longest_flight_s = arm.ideal() ? flight_s_ : 2 * kArmShare * arm.limits.speed_m_s / -kGravity_W.z();
   double gap_m = 0.0;
   if (std::isfinite(gripper.finger_speed_m_s)) {
     gap_m = kMinSpinGap_m;
@@ -301,9 +302,10 @@ std::optional<std::string> TossStrategy::Plan(const TrialContext& context) {
     catch_s_ = close_s_ + kCatchMargin_s;
   }
   if (!arm.ideal()) {
-    // As long as the pads need, at least flight_s, and no longer than the arm throws.
+    // As long as the arm throws (the turn caught 5 % short in 0.25 s, 2.3 % in a Franka's 0.31),
+    // or flight_s where given; at least as long as the pads need, no longer than the arm throws.
     const double speed_m_s = kArmShare * arm.limits.speed_m_s;
-    flight_s_ = std::min(std::max(flight_s_, open_s_ + close_s_ + kMinFree_s), longest_flight_s);
+    flight_s_ = std::min(std::max(params_.flight_s.value_or(longest_flight_s), open_s_ + close_s_ + kMinFree_s), longest_flight_s);
     if (flight_s_ < open_s_ + close_s_ + kMinFree_s - 1e-9) {
       char text[300];
       std::snprintf(text, sizeof text,
@@ -517,7 +519,7 @@ std::optional<std::string> TossStrategy::FitThrowToTheArm(const sim::World& worl
                   kFollowMargin_m_s2, arm.preset.c_str(), accel_m_s2, kArmShare * 100, arm.limits.accel_m_s2);
     return std::string(why);
   }
-  if (throw_speed_m_s > speed_m_s) {
+  if (throw_speed_m_s > speed_m_s * (1 + 1e-9)) {  // the longest flight's own throw is within
     char why[200];
     std::snprintf(why, sizeof why, "the toss needs a %.2f s flight, a throw at %.2f m/s; the %s arm throws at %.2f m/s at most (%.2f s)",
                   2 * throw_speed_m_s / -kGravity_W.z(), throw_speed_m_s, arm.preset.c_str(), speed_m_s, 2 * speed_m_s / -kGravity_W.z());
@@ -536,6 +538,7 @@ sim::HandCommand TossStrategy::CommandFor(const Pose& X_WH, double grip_n) const
 nlohmann::ordered_json TossStrategy::report() const {
   if (!regrasp_) {
     return {{"regrasp", false},
+            {"flight_s", flight_s_},
             {"spin_deg_s", spin_rad_s_ / kDeg},
             {"hand_turn_in_flight_deg", hand_turn_in_flight_rad_ / kDeg}};
   }
@@ -758,9 +761,14 @@ bool TossStrategy::Act(const TrialContext& context, double t_s) {
       command(Pose(grasp_point(flight), HandRotationInFlight(flight)), 0.0);
       const double rate = dt > 0 ? (turned - last_turn_rad_) / dt : 0.0;
       last_turn_rad_ = turned;
-      // Led by the pads' closing time: the finger drive's, from where they are, where it has limits.
-      const double lead_s = params_.lead_s + fixtures::FingerTravelSeconds(world.gripper(0), world.finger_width_m(0) - release_width_m_);
-      const bool reached = (turned + rate * lead_s - target_turn_rad_) * (target_turn_rad_ < 0 ? -1.0 : 1.0) >= 0.0;
+      // Led by the time the pads take to reach the object, the drive's where it has limits.
+      const double lead_s = params_.lead_s + fixtures::FingerReachSeconds(world.gripper(0), world.finger_width_m(0) - release_width_m_);
+      // The object spins on as it does, but the open hand's turn goes on as planned over the lead
+      // (slowing to rest, or turning back), not at its rate now: the turn in the hand then.
+      const double hand_rate_rad_s = (HandTurnAt(flight + 0.001) - HandTurnAt(flight - 0.001)) / 0.002;
+      const double hand_turn_in_lead_rad = HandTurnAt(flight + lead_s) - HandTurnAt(flight);
+      const double turned_at_catch = turned + rate * lead_s + (hand_rate_rad_s * lead_s - hand_turn_in_lead_rad);
+      const bool reached = (turned_at_catch - target_turn_rad_) * (target_turn_rad_ < 0 ? -1.0 : 1.0) >= 0.0;
       // Fallen below the release and about to carry the object into a fixture: catch it now,
       // turned or not, rather than let it land.
       const bool landing = clear_at_release_ && flight > flight_s_ &&

@@ -41,7 +41,9 @@ namespace ihm::strategies {
 class TossStrategy final : public Strategy {
  public:
   struct Params {
-    double flight_s = 0.25;   // the planned time in the air
+    // The planned time in the air: by default 0.25 s on an ideal arm, and on a real one the
+    // longest its speed throws (a real finger drive and the arm's turn need all of it).
+    std::optional<double> flight_s;
     double throw_s = 0.2;     // accelerating to the release speed and spin
     double lead_s = 0.02;     // closing starts this long before the turn is reached
     double brake_s = 0.4;     // from the catch to rest (shorter where that would run into a fixture)

@@ -169,6 +169,22 @@ TEST(HandLimiter, TheFingerDriveClosesTheStrokeInWidthOverSpeedSeconds) {
   EXPECT_NEAR(closed_s, expected_s, 2 * kDt);
 }
 
+// Closing on an object 20 mm in, the drive has not braked yet: it reaches it in d/v + v/(2a), as
+// fixtures::FingerReachSeconds says (and toss leads its catch by).
+TEST(HandLimiter, TheFingerDriveReachesAnObjectInFingerReachSeconds) {
+  const fixtures::GripperModel franka = testing::GripperPreset("franka_hand");
+  HandLimiter limiter(0, franka, Arm("franka_panda"), Pose(), franka.max_width_m);
+  constexpr double kGap_m = 0.02;
+  double width = franka.max_width_m, reached_s = -1;
+  for (int i = 0; i < 2000 && reached_s < 0; ++i) {
+    width = *limiter.Next({Pose(), 10.0}, width, kDt).min_width_m;
+    if (width <= franka.max_width_m - kGap_m) reached_s = (i + 1) * kDt;
+  }
+  EXPECT_NEAR(reached_s, fixtures::FingerReachSeconds(franka, kGap_m), 2 * kDt);
+  EXPECT_NEAR(fixtures::FingerReachSeconds(franka, kGap_m), kGap_m / franka.finger_speed_m_s + franka.finger_speed_m_s / (2 * franka.finger_accel_m_s2), 1e-12);
+  EXPECT_EQ(fixtures::FingerReachSeconds(fixtures::Idealised(franka), kGap_m), 0.0);
+}
+
 TEST(HandLimiter, AGripBelowTheGrippersLeastForceIsRaisedToItAndReported) {
   const fixtures::GripperModel robotiq = testing::GripperPreset("robotiq_2f85");
   HandLimiter limiter(0, robotiq, Arm("ur5e"), Pose(), 0.05);

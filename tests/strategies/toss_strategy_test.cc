@@ -420,10 +420,10 @@ TEST(TossStrategy, WithinTheHardwaresLimitsAFrankaSpinsAThirtyDegreeTurnOnly) {
   EXPECT_EQ(*r.limits, "hardware");
   const double turned_deg =
       PivotStrategy::TurnAboutZ(task.initial.X_OH->inverse(), r.reached->X_OH->inverse()) * 180 / M_PI;
-  // Short of it: the heavy box lags the throw's spin, and the arm turns the open hand too slowly
-  // to make that up before the flight it can throw is over (docs/strategies.md).
-  EXPECT_NEAR(turned_deg, -30.0, 12.0);
-  ExpectOneCleanFlight(log, 0.15);
+  // Thrown for the longest flight the arm gives (0.31 s) and caught as the pads reach the box.
+  EXPECT_NEAR(turned_deg, -30.0, 5.0);
+  EXPECT_NEAR(r.extra["strategy_report"].at("flight_s").get<double>(), 2 * 0.9 * 1.7 / 9.81, 1e-9);  // 90 % of 1.7 m/s, up and down
+  ExpectOneCleanFlight(log, 0.2);
   LogReader reader(log);
   LogStep step, previous;
   bool first = true;
