@@ -12,6 +12,7 @@
 #include "planning/antipodal_grasps.h"
 #include "sim/bullet/bullet_world.h"
 #include "sim/object_spec.h"
+#include "tests/support/hold_until_pressed.h"
 
 namespace ihm::sim {
 namespace {
@@ -37,10 +38,10 @@ TEST_P(PaperObjectHold, SlipsLessThanOneMillimetreInFiveSeconds) {
   const Pose X_WO = Pose::FromTranslation({0.5, 0.0, 0.4});
   spec.object = ObjectFromTask(task, X_WO, meshes);
   HandSpec hand;
-  // The contact physics' own creep: pads that close as fast as their force moves them. Closed
-  // at the finger drive's speed instead, the fork's handle comes to rest on one point of a pad
-  // and turns about 2.4 degrees in the 5 s (docs/hardware.md, Known gaps).
-  hand.model = fixtures::Idealised(gripper);
+  // The preset's real finger drive: the object is held where it was placed until the pads press
+  // (as the trial's setup does). Capping each finger at half the drive's speed instead of the
+  // pads' rate left the fork's handle on one point of a pad, turning 2.4 degrees in the 5 s.
+  hand.model = gripper;
   hand.X_WH = X_WO * grasp->X_OH;
   // Open just wider than the collision hulls across the pads, as the trial runner does.
   double lo = 1e9, hi = -1e9;
@@ -52,6 +53,7 @@ TEST_P(PaperObjectHold, SlipsLessThanOneMillimetreInFiveSeconds) {
   spec.hands.push_back(hand);
   auto world = MakeBulletWorld(spec);
   world->Command(0, {hand.X_WH, gripper.max_force_n});
+  testing::HoldUntilPadsPress(*world, spec.physics.dt_s);
   auto run = [&](double seconds) {
     for (int i = 0; i < static_cast<int>(std::lround(seconds / spec.physics.dt_s)); ++i) world->Step();
     return world->object_pose().inverse() * world->hand_pose(0);
