@@ -201,7 +201,7 @@ std::optional<std::string> DmgStrategy::ChooseExecutor(std::size_t index, const 
     candidates.push_back(PushStrategy::FromParams(PushParams(), "dmg", PushStrategy::Pusher::kSecondHand));
   }
   move_task_.desired = GraspSpec{X_OH_goal, {}, std::nullopt};
-  const TrialContext move_context{&move_task_, context.world, world.object_pose(), context.grip_force_n, context.meshes};
+  const TrialContext move_context{&move_task_, context.world, world.object_pose(), context.grip_force_n, context.meshes, context.gravity_W};
   const auto start = [&](std::unique_ptr<Strategy> executor, const std::string& note) {
     executor_ = std::move(executor);
     move_start_s_ = t_s;
@@ -253,7 +253,7 @@ bool DmgStrategy::Act(const TrialContext& context, double t_s) {
     return true;
   }
   if (!executor_) return false;
-  const TrialContext move_context{&move_task_, context.world, context.X_WO_setup, context.grip_force_n, context.meshes};
+  const TrialContext move_context{&move_task_, context.world, context.X_WO_setup, context.grip_force_n, context.meshes, context.gravity_W};
   if (executor_->Act(move_context, t_s - move_start_s_)) return true;
   const std::size_t next = move_ + 1;
   if (next >= moves_.size()) return Finish(context, t_s);

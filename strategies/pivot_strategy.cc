@@ -123,7 +123,7 @@ std::optional<std::string> PivotStrategy::Plan(const TrialContext& context) {
   approach_WH_ = way.waypoints_WH;
   approach_leg_ = 0;
 
-  const double weight_n = task.object.mass_kg * 9.81;
+  const double weight_n = task.object.mass_kg * context.gravity_W.norm();
   const double mu = std::max(task.object.friction, 0.05);
   loose_grip_n_ = std::min(context.grip_force_n, params_.loose_factor * weight_n / (2.0 * mu));
   grip_per_accel_n_ = params_.loose_factor * task.object.mass_kg / (2.0 * mu);

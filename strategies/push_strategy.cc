@@ -513,7 +513,7 @@ std::optional<std::string> PushStrategy::Plan(const TrialContext& context) {
     if (hand_passes_support_) reachable_slide_m_ = slide_m_;
   }
 
-  const double weight_n = task.object.mass_kg * 9.81;
+  const double weight_n = task.object.mass_kg * context.gravity_W.norm();
   const bool may_tip = face && (face->wall || !face->Wide(params_.margin_m));
   loose_grip_n_ = std::max({2.0, (may_tip ? params_.tip_loose_fraction : params_.loose_fraction) * context.grip_force_n, 0.5 * weight_n});
   Enter(Stage::kLift, 0.0);

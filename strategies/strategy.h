@@ -20,6 +20,7 @@ struct TrialContext {
   Pose X_WO_setup;        // the object's pose at the start of execution
   double grip_force_n = 0.0;
   MeshCache* meshes = nullptr;  // the trial's, so a plan loads the object's mesh once a process
+  Eigen::Vector3d gravity_W{0.0, 0.0, -9.81};  // the scene's (m/s², world frame)
 };
 
 class Strategy {

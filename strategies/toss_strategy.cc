@@ -19,7 +19,6 @@ namespace ihm::strategies {
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
-const Eigen::Vector3d kGravity_W(0, 0, -9.81);
 constexpr double kOpenBudget_s = 0.08;   // planned for the pads to open before the hand backs off
 constexpr double kCloseBudget_s = 0.06;  // planned for the pads to close at the new grasp
 constexpr double kCatch_s = 0.05;        // the hand stays on the flight while the pads close
@@ -227,7 +226,7 @@ double SpinAxisStray(const Eigen::Matrix3d& I_O, const Eigen::Vector3d& axis_O, 
 std::optional<std::string> GripCannotThrow(const TrialContext& context, double accel_m_s2) {
   const double mu = std::max(context.task->object.friction, 0.05);
   const double friction_n = 2.0 * mu * context.grip_force_n;
-  const double needed_n = context.task->object.mass_kg * (-kGravity_W.z() + accel_m_s2);
+  const double needed_n = context.task->object.mass_kg * (context.gravity_W.norm() + accel_m_s2);
   constexpr double kThrowSafety = 1.5;
   if (needed_n * kThrowSafety <= friction_n) return std::nullopt;
   return "the grip's friction (" + std::to_string(friction_n) + " N) cannot throw the object (" +
@@ -257,6 +256,11 @@ std::unique_ptr<TossStrategy> TossStrategy::FromParams(const nlohmann::ordered_j
 
 std::optional<std::string> TossStrategy::Plan(const TrialContext& context) {
   const Task& task = *context.task;
+  gravity_W_ = context.gravity_W;
+  constexpr double kLeastGravity_m_s2 = 0.1;  // below it a throw would not come back in any flight worth planning
+  if (gravity_W_.norm() < kLeastGravity_m_s2) {
+    return "a toss needs gravity to bring the object back; the scene's is " + std::to_string(gravity_W_.norm()) + " m/s^2";
+  }
   const TriangleMesh mesh_O = Transformed(*internal::ObjectMesh_M(context), task.object.X_MO.inverse());
   com_O_ = VolumeCentroid(mesh_O);
   object_boxes_O_ = ObjectBoxes(mesh_O, 8);
@@ -292,7 +296,7 @@ std::optional<std::string> TossStrategy::Plan(const TrialContext& context) {
   open_s_ = close_s_ = 0.0;
   catch_s_ = kCatch_s;
   const fixtures::ArmModel& arm = hardware.arm(0);
-  const double longest_flight_s = arm.ideal() ? flight_s_ : 2 * kArmShare * arm.limits.speed_m_s / -kGravity_W.z();
+  const double longest_flight_s = arm.ideal() ? flight_s_ : 2 * kArmShare * arm.limits.speed_m_s / gravity_W_.norm();
   double gap_m = 0.0;
   if (std::isfinite(gripper.finger_speed_m_s)) {
     gap_m = kMinSpinGap_m;
@@ -319,7 +323,7 @@ std::optional<std::string> TossStrategy::Plan(const TrialContext& context) {
   // Up and back to the release height in flight_s_; spun so that it turns −θ relative to the
   // hand in that time, the open hand turning by hand_turn_in_flight_rad_ meanwhile.
   throw_s_ = params_.throw_s;
-  throw_velocity_W_ = -kGravity_W * flight_s_ / 2;
+  throw_velocity_W_ = -gravity_W_ * flight_s_ / 2;
   if (auto cannot = FitThrowToTheArm(hardware, throw_velocity_W_.norm())) return *cannot;
   if (auto cannot = GripCannotThrow(context, throw_velocity_W_.norm() / throw_s_)) return *cannot;
   spin_axis_W_ = X_WH_start_.rotation() * Eigen::Vector3d::UnitZ();
@@ -442,11 +446,11 @@ std::optional<std::string> TossStrategy::PlanRegrasp(const TrialContext& context
   const fixtures::ArmModel& arm = world.arm(0);
   const double wrist_accel_m_s2 = std::min(kWristShare * gripper.wrist_max_force_n / (gripper.wrist_mass_kg + 2 * gripper.finger_mass_kg),
                                            kArmShare * arm.limits.accel_m_s2);
-  if (wrist_accel_m_s2 <= kGravity_W.norm()) {
+  if (wrist_accel_m_s2 <= gravity_W_.norm()) {
     return why_not_turn + "; a regrasp's open hand must follow the object's fall, but the wrist and the " + arm.preset +
-           " arm carry it at " + std::to_string(wrist_accel_m_s2) + " m/s^2 at most (the fall's 9.81)";
+           " arm carry it at " + std::to_string(wrist_accel_m_s2) + " m/s^2 at most (the fall's " + std::to_string(gravity_W_.norm()) + ")";
   }
-  const Eigen::Vector3d g_O = world.object_pose().rotation().inverse() * kGravity_W;  // a regrasped object does not turn
+  const Eigen::Vector3d g_O = world.object_pose().rotation().inverse() * gravity_W_;  // a regrasped object does not turn
   regrasp_leg_end_s_.clear();
   double t = 0.0;
   for (std::size_t k = 0; k + 1 < regrasp_OH_.size(); ++k) {
@@ -464,13 +468,13 @@ std::optional<std::string> TossStrategy::PlanRegrasp(const TrialContext& context
   close_s_ = std::max(kCloseBudget_s, fixtures::FingerTravelSeconds(gripper, open_width_m_ - desired_width_m));
   catch_s_ = std::max(kCatch_s, fixtures::FingerTravelSeconds(gripper, open_width_m_ - desired_width_m) + kCatchMargin_s);
   const double flight_s = open_s_ + t + close_s_;
-  if (!arm.ideal() && flight_s > 2 * kArmShare * arm.limits.speed_m_s / -kGravity_W.z()) {
+  if (!arm.ideal() && flight_s > 2 * kArmShare * arm.limits.speed_m_s / gravity_W_.norm()) {
     char why[400];
     std::snprintf(why, sizeof why,
                   "%s; its regrasp in flight needs %.2f s in the air (the pads open in %.2f s and close in %.2f s at the %s's "
                   "%.0f mm/s, the way round takes %.2f s), but the %s arm's %.2f m/s throw gives %.2f s",
                   why_not_turn.c_str(), flight_s, open_s_, close_s_, gripper.preset.c_str(), gripper.finger_speed_m_s * 1000, t,
-                  arm.preset.c_str(), kArmShare * arm.limits.speed_m_s, 2 * kArmShare * arm.limits.speed_m_s / -kGravity_W.z());
+                  arm.preset.c_str(), kArmShare * arm.limits.speed_m_s, 2 * kArmShare * arm.limits.speed_m_s / gravity_W_.norm());
     return std::string(why);
   }
   if (flight_s > params_.max_flight_s) {
@@ -478,7 +482,7 @@ std::optional<std::string> TossStrategy::PlanRegrasp(const TrialContext& context
            std::to_string(params_.max_flight_s) + ")";
   }
   regrasp_ = true;
-  throw_velocity_W_ = -kGravity_W * flight_s / 2;
+  throw_velocity_W_ = -gravity_W_ * flight_s / 2;
   throw_s_ = std::max(params_.throw_s, throw_velocity_W_.norm() / params_.throw_accel_m_s2);
   if (auto why = FitThrowToTheArm(world, throw_velocity_W_.norm())) return *why;
   if (auto why = GripCannotThrow(context, throw_velocity_W_.norm() / throw_s_)) return *why;
@@ -497,7 +501,7 @@ std::optional<std::string> TossStrategy::PlanRegrasp(const TrialContext& context
     for (int k = 1; k <= 16; ++k) {
       const double in_flight_s = flight_s * k / 16;
       const Pose X_WO_flying =
-          Pose::FromTranslation(throw_velocity_W_ * in_flight_s + 0.5 * kGravity_W * in_flight_s * in_flight_s) * X_WO_release;
+          Pose::FromTranslation(throw_velocity_W_ * in_flight_s + 0.5 * gravity_W_ * in_flight_s * in_flight_s) * X_WO_release;
       const Pose X_WH_round = X_WO_flying * RegraspAt(std::max(0.0, in_flight_s - open_s_));
       if (RunsInto(world, X_WH_round, open_width_m_, X_WO_flying)) {
         return "no room to toss: " + std::to_string(k * 100 / 16) + " % into its flight the object or the open hand would meet a fixture";
@@ -511,18 +515,18 @@ std::optional<std::string> TossStrategy::FitThrowToTheArm(const sim::World& worl
   const fixtures::ArmModel& arm = world.arm(0);
   if (arm.ideal()) return std::nullopt;
   const double speed_m_s = kArmShare * arm.limits.speed_m_s, accel_m_s2 = kArmShare * arm.limits.accel_m_s2;
-  if (accel_m_s2 < -kGravity_W.z() + kFollowMargin_m_s2) {
+  if (accel_m_s2 < gravity_W_.norm() + kFollowMargin_m_s2) {
     char why[300];
     std::snprintf(why, sizeof why,
-                  "the open hand must follow the object's fall at 9.81 m/s^2 with %.1f to spare, but the %s arm accelerates it at "
+                  "the open hand must follow the object's fall at %.2f m/s^2 with %.1f to spare, but the %s arm accelerates it at "
                   "%.2f m/s^2 (%.0f %% of its %.1f)",
-                  kFollowMargin_m_s2, arm.preset.c_str(), accel_m_s2, kArmShare * 100, arm.limits.accel_m_s2);
+                  gravity_W_.norm(), kFollowMargin_m_s2, arm.preset.c_str(), accel_m_s2, kArmShare * 100, arm.limits.accel_m_s2);
     return std::string(why);
   }
   if (throw_speed_m_s > speed_m_s * (1 + 1e-9)) {  // the longest flight's own throw is within
     char why[200];
     std::snprintf(why, sizeof why, "the toss needs a %.2f s flight, a throw at %.2f m/s; the %s arm throws at %.2f m/s at most (%.2f s)",
-                  2 * throw_speed_m_s / -kGravity_W.z(), throw_speed_m_s, arm.preset.c_str(), speed_m_s, 2 * speed_m_s / -kGravity_W.z());
+                  2 * throw_speed_m_s / gravity_W_.norm(), throw_speed_m_s, arm.preset.c_str(), speed_m_s, 2 * speed_m_s / gravity_W_.norm());
     return std::string(why);
   }
   throw_s_ = std::max(throw_s_, throw_speed_m_s / accel_m_s2);
@@ -547,7 +551,7 @@ nlohmann::ordered_json TossStrategy::report() const {
     way.push_back({{"X_OH", ihm::internal::PoseToJson(regrasp_OH_[k])}, {"t_s", k == 0 ? 0.0 : regrasp_leg_end_s_[k - 1]}});
   }
   return {{"regrasp", true},
-          {"flight_s", 2 * throw_velocity_W_.norm() / -kGravity_W.z()},
+          {"flight_s", 2 * throw_velocity_W_.norm() / gravity_W_.norm()},
           {"throw_speed_m_s", throw_velocity_W_.norm()},
           {"throw_s", throw_s_},
           {"way_round", way}};
@@ -562,11 +566,11 @@ void TossStrategy::PlanSpin(const Pose& X_WO) {
   const double still_hand_psi = target_turn_rad_ * to_catch_s / flight_s_;
   double psi = still_hand_psi;
   const Eigen::Vector3d& axis = spin_axis_W_;
-  const Eigen::Vector3d down_W = kGravity_W - kGravity_W.dot(axis) * axis;  // gravity about the axis
+  const Eigen::Vector3d down_W = gravity_W_ - gravity_W_.dot(axis) * axis;  // gravity about the axis
   Eigen::Vector3d lever_W = X_WO * com_O_ - X_WH_start_.translation();
   lever_W -= lever_W.dot(axis) * axis;
   constexpr double kMinLever_m = 0.01;  // nearer the axis, the weight's torque on the pads is small
-  if (params_.hang_at_catch && down_W.norm() > 0.3 * kGravity_W.norm() && lever_W.norm() > kMinLever_m) {
+  if (params_.hang_at_catch && down_W.norm() > 0.3 * gravity_W_.norm() && lever_W.norm() > kMinLever_m) {
     const double hanging = std::atan2(axis.dot(lever_W.cross(down_W)), lever_W.dot(down_W));
     // Of the spins that end within the tolerance of hanging, no faster than the still hand's and
     // the same way, the one that turns the open hand least, if by at most kMaxHandTurn_rad: a
@@ -612,7 +616,7 @@ Eigen::Quaterniond TossStrategy::HandRotationInFlight(double t) const {
 
 Pose TossStrategy::PredictedObject(double t_since_release) const {
   const double t = t_since_release - predicted_from_s_;
-  const Eigen::Vector3d com_W = X_WO_release_ * com_O_ + v_com_W_ * t + 0.5 * kGravity_W * t * t;
+  const Eigen::Vector3d com_W = X_WO_release_ * com_O_ + v_com_W_ * t + 0.5 * gravity_W_ * t * t;
   const double angle = omega_W_.norm() * t;
   const Eigen::Quaterniond spin = angle > 1e-12 ? Eigen::Quaterniond(Eigen::AngleAxisd(angle, omega_W_.normalized()))
                                                 : Eigen::Quaterniond::Identity();
@@ -749,7 +753,7 @@ bool TossStrategy::Act(const TrialContext& context, double t_s) {
         // The flight is predicted from now on: the opening pads nudge it too. (The velocity over
         // the last step is the one half a step ago.)
         X_WO_release_ = X_WO;
-        v_com_W_ = v_com + kGravity_W * (dt / 2);
+        v_com_W_ = v_com + gravity_W_ * (dt / 2);
         omega_W_ = omega;
         predicted_from_s_ = flight;
         const double needed = turned + observed_spin * (flight_s_ - flight) + hand_turn_from_rad_ - target_turn_rad_;

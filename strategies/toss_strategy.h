@@ -100,6 +100,7 @@ class TossStrategy final : public Strategy {
 
   Params params_;
   bool regrasp_ = false;          // a regrasp in flight, not a spin about the grasp axis
+  Eigen::Vector3d gravity_W_{0.0, 0.0, -9.81};  // the scene's, from the trial's context
   double throw_s_ = 0.0;          // params_.throw_s, or longer for a faster throw than that gives
   double flight_s_ = 0.0;         // a spin's planned flight: params_.flight_s, or what the arm throws
   // How wide the pads open: a spin's a few millimetres wider than the object, where the finger

@@ -333,7 +333,7 @@ TrialRecord RunTrial(const Task& task, const Scene& scene, Strategy& strategy, c
 
   // 2. The initial hold, the strategy, the final hold.
   run(Phase::kHoldInitial, steps_of(options.initial_hold_s), {});
-  TrialContext context{&task, world.get(), world->object_pose(), grip, &meshes};
+  TrialContext context{&task, world.get(), world->object_pose(), grip, &meshes, spec.physics.gravity_W};
   const auto plan_start = std::chrono::steady_clock::now();
   const std::optional<std::string> infeasible = strategy.Plan(context);
   // Offline work inside Plan (a graph built or read once per object) is reported apart.

@@ -448,4 +448,21 @@ TEST(TossStrategy, WithinTheHardwaresLimitsAFrankaSpinsAThirtyDegreeTurnOnly) {
 }
 
 }  // namespace
+// The toss plans with the scene's gravity, not Earth's: under half of it the same Franka throw
+// flies twice as long, and with none there is nothing to bring the object back.
+TEST(TossStrategy, PlansWithTheScenesGravity) {
+  Scene half_g = ReadScene(kRoot / "scenes" / "open_air_franka.json");
+  half_g.physics.gravity_W = Eigen::Vector3d(0, 0, -9.81 / 2);
+  const Task task = ReadTask(kSuite / "003_cracker_box-pivot-30.json");
+  const TrialRecord r = RunTossOnHardware(task, fs::temp_directory_path() / "ihm_toss_half_g.jsonl", {}, half_g);
+  ASSERT_TRUE(r.reached) << r.cause;
+  EXPECT_NEAR(r.extra["strategy_report"].at("flight_s").get<double>(), 2 * 0.9 * 1.7 / (9.81 / 2), 1e-9);
+  Scene no_g = half_g;
+  no_g.physics.gravity_W.setZero();
+  const TrialRecord none = RunTossOnHardware(task, fs::temp_directory_path() / "ihm_toss_no_g.jsonl", {}, no_g);
+  ASSERT_TRUE(none.outcome);
+  EXPECT_EQ(*none.outcome, Outcome::kInfeasible);
+  EXPECT_NE(none.cause.find("needs gravity"), std::string::npos) << none.cause;
+}
+
 }  // namespace ihm::strategies
