@@ -1,5 +1,6 @@
 // The ihmbench command line. The only translation unit that includes CLI11: it maps flags onto
 // the option structs of apps/commands.h and turns errors into exit codes (DESIGN.md §5).
+#include <cmath>
 #include <cstdio>
 #include <exception>
 
@@ -7,6 +8,25 @@
 
 #include "apps/commands.h"
 #include "core/input_error.h"
+
+namespace {
+
+// CLI11's number checks pass "nan" and "inf" (no comparison with them is false): these refuse them.
+CLI::Validator FiniteNumber(const char* name, bool (*accept)(double)) {
+  return CLI::Validator(
+      [accept, name](std::string& text) -> std::string {
+        double value = 0.0;
+        if (!CLI::detail::lexical_cast(text, value) || !std::isfinite(value) || !accept(value)) {
+          return "Value " + text + " is not a finite " + name + " number";
+        }
+        return {};
+      },
+      name);
+}
+const CLI::Validator kNonNegative = FiniteNumber("non-negative", [](double v) { return v >= 0.0; });
+const CLI::Validator kPositive = FiniteNumber("positive", [](double v) { return v > 0.0; });
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace ihm::apps;
@@ -42,10 +62,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   import_cmd->add_option("--region-radius", import.region_radius_m,
                          "Radius of the Level III contact discs (m)")
-      ->check(CLI::PositiveNumber)
+      ->check(kPositive)
       ->capture_default_str();
   import_cmd->add_option("--friction", import.friction, "Object friction written into the tasks")
-      ->check(CLI::NonNegativeNumber)
+      ->check(kNonNegative)
       ->capture_default_str();
 
   TasksGenerateOptions generate;
@@ -58,9 +78,9 @@ int main(int argc, char** argv) {
   generate_cmd->add_option("--ycb", generate.ycb_dir, "Folder of YCB objects with masses.csv (default: data/ycb)");
   generate_cmd->add_option("--seed", generate.seed, "Seed of the grasp sampler")->capture_default_str();
   generate_cmd->add_option("--friction", generate.friction, "Object friction (also the antipodal cone)")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
+      ->check(kNonNegative)->capture_default_str();
   generate_cmd->add_option("--region-radius", generate.region_radius_m, "Radius of the contact discs (m)")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(kPositive)->capture_default_str();
   generate_cmd->add_flag("--pushable-slides", generate.pushable_slides,
                          "Slides only where the object reaches past the hand by more than the slide and 5 mm, for a push");
 
@@ -69,9 +89,9 @@ int main(int argc, char** argv) {
   planar_cmd->add_option("--task", planar.tasks, "Task files or shipped task names")->required();
   planar_cmd->add_option("--out", planar.out_dir, "Folder for the planar tasks, one <object>/<change>.json each (default: scenes/tasks/planar)");
   planar_cmd->add_option("--max-offset-m", planar.max_offset_m, "Largest shift along the closing axis projected away")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
+      ->check(kNonNegative)->capture_default_str();
   planar_cmd->add_option("--max-tilt-deg", planar.max_tilt_deg, "Largest tilt of the turn's axis projected away")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
+      ->check(kNonNegative)->capture_default_str();
 
   ScoreCommandOptions score;
   CLI::App* score_cmd = app.add_subcommand("score", "Fill the metrics of recorded trials (simulated or real robot)");
@@ -83,7 +103,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   score_cmd->add_option("--touch-tolerance", score.touch_tolerance_m,
                         "Distance (m) under which a link touches the object without penetrating")
-      ->check(CLI::NonNegativeNumber)
+      ->check(kNonNegative)
       ->capture_default_str();
 
   ReportCommandOptions report;
@@ -107,12 +127,12 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--seed", run.seed, "Seed of the first trial (trial i uses seed + i)")->capture_default_str();
   run_cmd->add_option("--log", run.log_file, "Write the ihmbench.log/1 of each trial here");
   run_cmd->add_option("--out", run.out_file, "Results file (ihmbench.trial/1)")->capture_default_str();
-  run_cmd->add_option("--setup-noise-m", run.setup_noise_m, "Std. dev. of the setup position error (m)")->check(CLI::NonNegativeNumber);
-  run_cmd->add_option("--setup-noise-rad", run.setup_noise_rad, "Std. dev. of the setup rotation error (rad)")->check(CLI::NonNegativeNumber);
+  run_cmd->add_option("--setup-noise-m", run.setup_noise_m, "Std. dev. of the setup position error (m)")->check(kNonNegative);
+  run_cmd->add_option("--setup-noise-rad", run.setup_noise_rad, "Std. dev. of the setup rotation error (rad)")->check(kNonNegative);
   run_cmd->add_option("--initial-hold-s", run.initial_hold_s, "Initial hold (the protocol: 5 s; shorter to test the rules)")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
+      ->check(kNonNegative)->capture_default_str();
   run_cmd->add_option("--final-hold-s", run.final_hold_s, "Final hold (the protocol: 5 s; shorter to test the rules)")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
+      ->check(kNonNegative)->capture_default_str();
 
   run_cmd->add_option("--engine", run.engine, "bullet or box2d (the planar mode, planar tasks only); default: the scene's");
   run_cmd->add_option("--video", run.video_file, "Render each trial to this MP4 (as ihmbench render does)");

@@ -1,6 +1,8 @@
 #include "core/trial.h"
 
 #include <array>
+#include <cmath>
+#include <map>
 #include <set>
 
 #include "core/input_error.h"
@@ -52,25 +54,53 @@ LinkContact ReadLinkContact(const JsonNode& node) {
 Json ContactsToJson(const std::vector<LinkContact>& contacts) {
   Json out = Json::array();
   for (const auto& c : contacts) {
+    // A diverged world's points and link poses are not finite: they are left out, and so is a
+    // contact left with neither a mesh in place nor a point, which the reader would refuse.
     Json cj = {{"link", c.link}};
-    if (c.mesh) cj["mesh"] = c.mesh->generic_string();
-    if (c.X_OL) cj["pose_in_object"] = internal::PoseToJson(*c.X_OL);
-    if (!c.points_O.empty()) {
-      Json points = Json::array();
-      for (const auto& p : c.points_O) points.push_back(internal::Vec3ToJson(p));
-      cj["points"] = points;
+    const bool placed = c.X_OL && c.X_OL->translation().allFinite() && c.X_OL->rotation().coeffs().allFinite();
+    if (c.mesh && placed) cj["mesh"] = c.mesh->generic_string();
+    if (placed) cj["pose_in_object"] = internal::PoseToJson(*c.X_OL);
+    Json points = Json::array();
+    for (const auto& p : c.points_O) {
+      if (p.allFinite()) points.push_back(internal::Vec3ToJson(p));
     }
-    out.push_back(cj);
+    if (!points.empty()) cj["points"] = points;
+    if (cj.contains("mesh") || cj.contains("points")) out.push_back(cj);
   }
   return out;
 }
 
-template <typename T>
-void PutOptional(Json& j, const char* key, const std::optional<T>& value) {
-  if (value) {
+// What a record could not give a finite value for (a diverged world's poses, say) is not
+// written as a number: readers take every record the writer writes (JSON has no NaN), and
+// the record's notes say which value is missing and why.
+constexpr const char* kNotFinite = "not finite (the simulation diverged): not written";
+
+bool Finite(const Pose& X) { return X.translation().allFinite() && X.rotation().coeffs().allFinite(); }
+
+// A metric: null when absent or not finite (noted).
+void PutOptional(Json& j, const char* key, const std::optional<double>& value, const std::string& path,
+                 std::map<std::string, std::string>& notes) {
+  if (value && std::isfinite(*value)) {
     j[key] = *value;
+    return;
+  }
+  if (value) notes.emplace(path, kNotFinite);
+  j[key] = nullptr;
+}
+
+// A pose, or a number the reader requires where present: left out when not finite (noted).
+void PutPose(Json& j, const char* key, const Pose& X, const std::string& path, std::map<std::string, std::string>& notes) {
+  if (Finite(X)) {
+    j[key] = internal::PoseToJson(X);
   } else {
-    j[key] = nullptr;
+    notes.emplace(path, kNotFinite);
+  }
+}
+void PutFinite(Json& j, const char* key, double value, const std::string& path, std::map<std::string, std::string>& notes) {
+  if (std::isfinite(value)) {
+    j[key] = value;
+  } else {
+    notes.emplace(path, kNotFinite);
   }
 }
 
@@ -197,16 +227,17 @@ std::string TrialToJsonLine(const TrialRecord& r) {
   if (r.seed) j["seed"] = *r.seed;
   if (r.trial) j["trial"] = *r.trial;
 
+  std::map<std::string, std::string> notes = r.notes;
   Json setup = Json::object();
-  if (r.setup.X_OH) setup["hand_pose"] = PoseToJson(*r.setup.X_OH);
+  if (r.setup.X_OH) PutPose(setup, "hand_pose", *r.setup.X_OH, "setup.hand_pose", notes);
   if (!r.setup.contacts.empty()) setup["contacts"] = ContactsToJson(r.setup.contacts);
   if (r.setup.errors) {
     Json e = Json::object();
-    PutOptional(e, "err_pos_m", r.setup.errors->err_pos_m);
-    PutOptional(e, "err_pos_pct", r.setup.errors->err_pos_pct);
-    PutOptional(e, "err_or_pct", r.setup.errors->err_or_pct);
-    if (r.setup.errors->g_euc_m) e["g_euc_m"] = *r.setup.errors->g_euc_m;
-    if (r.setup.errors->g_geo_m) e["g_geo_m"] = *r.setup.errors->g_geo_m;
+    PutOptional(e, "err_pos_m", r.setup.errors->err_pos_m, "setup.errors.err_pos_m", notes);
+    PutOptional(e, "err_pos_pct", r.setup.errors->err_pos_pct, "setup.errors.err_pos_pct", notes);
+    PutOptional(e, "err_or_pct", r.setup.errors->err_or_pct, "setup.errors.err_or_pct", notes);
+    if (r.setup.errors->g_euc_m) PutFinite(e, "g_euc_m", *r.setup.errors->g_euc_m, "setup.errors.g_euc_m", notes);
+    if (r.setup.errors->g_geo_m) PutFinite(e, "g_geo_m", *r.setup.errors->g_geo_m, "setup.errors.g_geo_m", notes);
     setup["errors"] = e;
   }
   if (r.setup.discarded) setup["discarded"] = *r.setup.discarded;
@@ -214,7 +245,7 @@ std::string TrialToJsonLine(const TrialRecord& r) {
 
   if (r.reached) {
     Json reached = Json::object();
-    if (r.reached->X_OH) reached["hand_pose"] = PoseToJson(*r.reached->X_OH);
+    if (r.reached->X_OH) PutPose(reached, "hand_pose", *r.reached->X_OH, "reached.hand_pose", notes);
     reached["contacts"] = ContactsToJson(r.reached->contacts);
     j["reached"] = reached;
   }
@@ -235,19 +266,19 @@ std::string TrialToJsonLine(const TrialRecord& r) {
 
   if (r.metrics) {
     Json m = Json::object();
-    PutOptional(m, "err_pos_m", r.metrics->err_pos_m);
-    PutOptional(m, "err_pos_pct", r.metrics->err_pos_pct);
-    PutOptional(m, "err_or_pct", r.metrics->err_or_pct);
-    PutOptional(m, "g_euc_m", r.metrics->g_euc_m);
-    PutOptional(m, "g_geo_m", r.metrics->g_geo_m);
-    PutOptional(m, "g_min_m", r.metrics->g_min_m);
+    PutOptional(m, "err_pos_m", r.metrics->err_pos_m, "metrics.err_pos_m", notes);
+    PutOptional(m, "err_pos_pct", r.metrics->err_pos_pct, "metrics.err_pos_pct", notes);
+    PutOptional(m, "err_or_pct", r.metrics->err_or_pct, "metrics.err_or_pct", notes);
+    PutOptional(m, "g_euc_m", r.metrics->g_euc_m, "metrics.g_euc_m", notes);
+    PutOptional(m, "g_geo_m", r.metrics->g_geo_m, "metrics.g_geo_m", notes);
+    PutOptional(m, "g_min_m", r.metrics->g_min_m, "metrics.g_min_m", notes);
     if (!r.metrics->geodesic.empty()) m["geodesic"] = r.metrics->geodesic;
     j["metrics"] = m;
   }
-  if (!r.notes.empty()) {
-    Json notes = Json::object();
-    for (const auto& [key, reason] : r.notes) notes[key] = reason;
-    j["notes"] = notes;
+  if (!notes.empty()) {
+    Json notes_json = Json::object();
+    for (const auto& [key, reason] : notes) notes_json[key] = reason;
+    j["notes"] = notes_json;
   }
   for (const auto& [key, value] : r.extra.items()) j[key] = value;
   return j.dump();

@@ -85,6 +85,14 @@ Variation ParseVariation(const std::string& text) {
   } else {
     throw InputError("--vary", "", "expected KEY=LO:HI:N or KEY=VALUE, got \"" + text + "\"");
   }
+  // A mass or a grip must be there to vary; friction and noise may be none, never negative.
+  const bool positive = v.key == "mass_scale" || v.key == "grip_force_n";
+  for (double value : v.values) {
+    if (param || (positive ? value > 0.0 : value >= 0.0)) continue;
+    char number[32];
+    std::snprintf(number, sizeof number, "%g", value);
+    throw InputError("--vary", "", v.key + " must be " + (positive ? "positive" : "non-negative") + ", got " + number + " in \"" + text + "\"");
+  }
   return v;
 }
 

@@ -155,6 +155,22 @@ TEST(Cli, ScoresTheRealRobotExampleAndReports) {
   EXPECT_TRUE(fs::exists(out / "report" / "index.html"));
 }
 
+// A number that is not finite, or a variation no object or gripper can have, is bad input: a
+// NaN setup noise wrote records the sweep's own reader then refused for good (issue 34).
+TEST(Cli, NonFiniteNumbersAndImpossibleVariationsAreBadInput) {
+  const std::string out = (fs::temp_directory_path() / "ihm_cli_nonfinite").string();
+  const std::string run = "run --task primitives/009_gelatin_box/pivot-30 --scene scenes/open_air.json --out '" + out + ".jsonl' ";
+  ExpectBadInput(run + "--setup-noise-m nan", "--setup-noise-m: Value nan is not a finite non-negative number");
+  ExpectBadInput(run + "--setup-noise-rad inf", "--setup-noise-rad");
+  ExpectBadInput(run + "--initial-hold-s -inf", "--initial-hold-s");
+  const std::string sweep = "sweep scenes/suites/demo.json --trials 1 --out '" + out + "' --vary ";
+  ExpectBadInput(sweep + "mass_scale=-1", "mass_scale must be positive, got -1");
+  ExpectBadInput(sweep + "grip_force_n=0", "grip_force_n must be positive");
+  ExpectBadInput(sweep + "friction=-0.5:0.5:3", "friction must be non-negative, got -0.5");
+  EXPECT_FALSE(fs::exists(out + ".jsonl"));
+  EXPECT_FALSE(fs::exists(out));
+}
+
 TEST(Cli, ScoreNamesTheLineOfABadTrial) {
   const fs::path dir = BrokenDir();
   std::ofstream(dir / "trials.jsonl") << R"({"format": "ihmbench.trial/1", "task": "paper/level1/013_apple-i1-d1"})" << "\n"

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 #include <gtest/gtest.h>
 
@@ -78,6 +79,38 @@ TEST(Trial, UnknownFieldsAndNullMetricsSurviveARewrite) {
   EXPECT_NE(out.find("\"err_pos_pct\":null"), std::string::npos) << out;
   EXPECT_NE(out.find("\"lab\":{\"robot\":\"yumi\"}"), std::string::npos) << out;
   EXPECT_NE(out.find("\"notes\":{\"err_pos_pct\":\"s_d = s_i\"}"), std::string::npos) << out;
+}
+
+// A diverged world's values cannot be written as JSON numbers: the record leaves them out (a
+// metric as null), its notes say which, and it reads back (a sweep's own reader refused such
+// lines for good: issue 34).
+TEST(Trial, ANonFiniteValueIsLeftOutNotedAndTheRecordReadsBack) {
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  TrialRecord r;
+  r.task = "t";
+  r.setup.X_OH = Pose::FromTranslation({kNaN, 0.0, 0.0});
+  r.setup.errors = PoseErrors{};
+  r.setup.errors->err_pos_m = kNaN;
+  r.setup.errors->g_euc_m = std::numeric_limits<double>::infinity();
+  r.reached = TrialReached{};
+  r.reached->X_OH = Pose::FromTranslation({0.01, 0.0, 0.0});
+  r.reached->contacts.push_back({"hand0/finger_left", std::nullopt, std::nullopt, {{kNaN, 0, 0}, {0.01, 0, 0}}});
+  r.outcome = Outcome::kError;
+  r.metrics = TrialMetrics{};
+  r.metrics->err_or_pct = kNaN;
+  const std::string line = TrialToJsonLine(r);
+  const TrialRecord back = ParseTrialLine(line, "x");
+  EXPECT_FALSE(back.setup.X_OH.has_value()) << line;
+  EXPECT_FALSE(back.setup.errors->err_pos_m.has_value());
+  EXPECT_FALSE(back.setup.errors->g_euc_m.has_value());
+  EXPECT_FALSE(back.metrics->err_or_pct.has_value());
+  ASSERT_TRUE(back.reached && back.reached->X_OH);
+  ASSERT_EQ(back.reached->contacts.size(), 1u);
+  EXPECT_EQ(back.reached->contacts[0].points_O.size(), 1u);  // the finite point of the two
+  for (const char* field : {"setup.hand_pose", "setup.errors.err_pos_m", "setup.errors.g_euc_m", "metrics.err_or_pct"}) {
+    ASSERT_TRUE(back.notes.count(field)) << field << " in " << line;
+    EXPECT_NE(back.notes.at(field).find("not finite"), std::string::npos);
+  }
 }
 
 TEST(Trial, FileReaderNamesTheLine) {
