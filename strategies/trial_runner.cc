@@ -77,6 +77,12 @@ void PlaceArm(sim::HandSpec& hand, const GripperSpec& g, const Pose& X_WH_nomina
   if (to_object.norm() > kObjectWithin * hand.arm.reach_m) base_W += to_object.normalized() * (to_object.norm() - kObjectWithin * hand.arm.reach_m);
   hand.arm.X_WBase = g.arm.X_WBase.value_or(Pose(base_W, Eigen::Quaterniond::Identity()));
   const double from_base = (hand.X_WH.translation() - hand.arm.X_WBase.translation()).norm();
+  if (from_base > hand.arm.reach_m && (X_WH_nominal.translation() - hand.arm.X_WBase.translation()).norm() <= hand.arm.reach_m) {
+    // Within reach as the task places it: the setup noise took it out.
+    throw InputError("setup_noise_m", "", "a setup error of " + FormatMm((hand.X_WH.translation() - X_WH_nominal.translation()).norm()) +
+                                              " puts the hand " + FormatMm(from_base) + " from its arm's base, beyond the " +
+                                              hand.arm.preset + "'s reach of " + FormatMm(hand.arm.reach_m));
+  }
   if (from_base > hand.arm.reach_m) {
     const Eigen::Vector3d p = hand.arm.X_WBase.translation();
     throw InputError(scene_file, field + ".arm.base_pose",

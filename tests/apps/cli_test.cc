@@ -163,6 +163,7 @@ TEST(Cli, NonFiniteNumbersAndImpossibleVariationsAreBadInput) {
   ExpectBadInput(run + "--setup-noise-m nan", "--setup-noise-m: Value nan is not a finite non-negative number");
   ExpectBadInput(run + "--setup-noise-rad inf", "--setup-noise-rad");
   ExpectBadInput(run + "--initial-hold-s -inf", "--initial-hold-s");
+  ExpectBadInput(run + "--setup-noise-m 1000", "setup_noise_m: a setup error of");  // the hand thrown out of reach
   const std::string sweep = "sweep scenes/suites/demo.json --trials 1 --out '" + out + "' --vary ";
   ExpectBadInput(sweep + "mass_scale=-1", "mass_scale must be positive, got -1");
   ExpectBadInput(sweep + "grip_force_n=0", "grip_force_n must be positive");
