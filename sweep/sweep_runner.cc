@@ -1,6 +1,8 @@
 #include "sweep/sweep_runner.h"
 
+#include <fcntl.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <sys/mman.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
@@ -209,7 +211,36 @@ std::string DeathOf(int status) {
 
 }  // namespace
 
+// One writer to a sweep folder at a time: an exclusive flock on its .lock, taken before the
+// folder's records are read and held by this process and, through fork, by its workers until the
+// last of them has exited. A resume right after a kill -9 waits the moment a dying worker needs
+// to write its last line and go; another sweep still writing the folder is refused.
+class FolderLock {
+ public:
+  explicit FolderLock(const std::filesystem::path& out_dir) {
+    const std::filesystem::path file = out_dir / ".lock";
+    fd_ = ::open(file.c_str(), O_RDWR | O_CREAT, 0644);
+    if (fd_ < 0) throw InputError(file.string(), "", std::string("cannot open the sweep folder's lock: ") + std::strerror(errno));
+    constexpr int kTries = 300;  // 3 s, at 10 ms
+    for (int i = 0; ::flock(fd_, LOCK_EX | LOCK_NB) != 0; ++i) {
+      if (errno != EWOULDBLOCK && errno != EINTR) throw InputError(file.string(), "", std::string("cannot lock: ") + std::strerror(errno));
+      if (i == kTries) {
+        ::close(fd_);
+        throw InputError(out_dir.string(), "", "another sweep is writing this folder (it holds .lock); let it finish or stop it first");
+      }
+      ::usleep(10000);
+    }
+  }
+  ~FolderLock() { ::close(fd_); }
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
 SweepSummary RunSweep(const SweepPlan& plan, const std::filesystem::path& out_dir, const RunnerOptions& options) {
+  const FolderLock lock(out_dir);
   const auto started = Clock::now();
   SweepSummary summary;
   summary.shard_trials = static_cast<int>(plan.trials.size());

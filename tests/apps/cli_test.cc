@@ -392,6 +392,26 @@ int IdsIn(const fs::path& trials, std::set<std::string>* ids) {
   return lines;
 }
 
+// A sweep folder has one writer: a resume while the sweep still runs is refused (exit 2, one
+// line) once the running sweep (14 s here) has held the folder's lock for 3 s; no trial runs twice.
+TEST(Cli, ASecondWriterOfASweepFolderIsRefused) {
+  const fs::path dir = fs::temp_directory_path() / "ihm_cli_sweep_lock";
+  fs::remove_all(dir);
+  const fs::path err = dir.string() + ".err";
+  const Result second = RunIhmbench(
+      "sweep scenes/suites/demo.json --trials 2 --jobs 2 --out '" + dir.string() + "' >/dev/null 2>&1 & S=$!; "
+      "until [ -f '" + (dir / "manifest.json").string() + "' ] || ! kill -0 $S 2>/dev/null; do sleep 0.01; done; '" +
+      (fs::path(IHM_BINARY_DIR) / "ihmbench").string() + "' sweep --resume '" + dir.string() + "' 2>'" + err.string() +
+      "'; R=$?; wait $S; exit $R");
+  EXPECT_EQ(second.exit_code, 2);
+  const std::string message = ReadAll(err);
+  EXPECT_EQ(CountLines(message), 1) << message;
+  EXPECT_NE(message.find("another sweep is writing this folder"), std::string::npos) << message;
+  std::set<std::string> ids;
+  EXPECT_EQ(IdsIn(dir / "trials.jsonl", &ids), 228);  // 114 task-scene-strategy cells, twice
+  EXPECT_EQ(ids.size(), 228u);
+}
+
 TEST(Cli, ASweepIsTheSameWhateverItsJobsKillsAndShards) {
   const fs::path base = fs::temp_directory_path() / "ihm_cli_sweep";
   Result r = Sweep(base / "one", "--jobs 1");
