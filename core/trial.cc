@@ -51,13 +51,15 @@ LinkContact ReadLinkContact(const JsonNode& node) {
   return c;
 }
 
+bool Finite(const Pose& X) { return X.translation().allFinite() && X.rotation().coeffs().allFinite(); }
+
 Json ContactsToJson(const std::vector<LinkContact>& contacts) {
   Json out = Json::array();
   for (const auto& c : contacts) {
     // A diverged world's points and link poses are not finite: they are left out, and so is a
     // contact left with neither a mesh in place nor a point, which the reader would refuse.
     Json cj = {{"link", c.link}};
-    const bool placed = c.X_OL && c.X_OL->translation().allFinite() && c.X_OL->rotation().coeffs().allFinite();
+    const bool placed = c.X_OL && Finite(*c.X_OL);
     if (c.mesh && placed) cj["mesh"] = c.mesh->generic_string();
     if (placed) cj["pose_in_object"] = internal::PoseToJson(*c.X_OL);
     Json points = Json::array();
@@ -74,8 +76,6 @@ Json ContactsToJson(const std::vector<LinkContact>& contacts) {
 // written as a number: readers take every record the writer writes (JSON has no NaN), and
 // the record's notes say which value is missing and why.
 constexpr const char* kNotFinite = "not finite (the simulation diverged): not written";
-
-bool Finite(const Pose& X) { return X.translation().allFinite() && X.rotation().coeffs().allFinite(); }
 
 // A metric: null when absent or not finite (noted).
 void PutOptional(Json& j, const char* key, const std::optional<double>& value, const std::string& path,
