@@ -3,6 +3,8 @@
 add_library(ihm_core
   check.cc
   input_error.cc
+  input_file.cc
+  json_keys.cc
   pose.cc
   mesh.cc
   mesh_io.cc

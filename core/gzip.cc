@@ -6,6 +6,7 @@
 #include <zlib.h>
 
 #include "core/input_error.h"
+#include "core/input_file.h"
 
 namespace ihm {
 
@@ -26,6 +27,7 @@ void GzipFile(const std::filesystem::path& source, const std::filesystem::path& 
 }
 
 std::string ReadGzipFile(const std::filesystem::path& file, bool* truncated) {
+  RequireRegularFile(file, "gzip");
   std::ifstream probe(file, std::ios::binary);
   unsigned char magic[2] = {0, 0};
   probe.read(reinterpret_cast<char*>(magic), 2);
@@ -35,11 +37,22 @@ std::string ReadGzipFile(const std::filesystem::path& file, bool* truncated) {
   std::string out;
   std::vector<char> chunk(1 << 16);
   int n = 0;
-  while ((n = gzread(in, chunk.data(), static_cast<unsigned>(chunk.size()))) > 0) out.append(chunk.data(), n);
+  while ((n = gzread(in, chunk.data(), static_cast<unsigned>(chunk.size()))) > 0) {
+    if (out.size() + std::uintmax_t(n) > kMaxInputBytes) {
+      gzclose(in);
+      throw InputError(file.string(), "", "decompresses to more than the " + std::to_string(kMaxInputBytes >> 20) +
+                                              " MiB a log may hold");
+    }
+    out.append(chunk.data(), n);
+  }
   int error = Z_OK;
-  gzerror(in, &error);
-  if (truncated != nullptr) *truncated = n < 0 || (error != Z_OK && error != Z_STREAM_END);
+  const std::string message = gzerror(in, &error);
   gzclose(in);
+  // Z_BUF_ERROR: the stream stops before its end (a copy cut short); anything else is not gzip.
+  if (error != Z_OK && error != Z_STREAM_END && error != Z_BUF_ERROR) {
+    throw InputError(file.string(), "", "not a valid gzip stream (" + message + ")");
+  }
+  if (truncated != nullptr) *truncated = n < 0 || error == Z_BUF_ERROR;
   return out;
 }
 

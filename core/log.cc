@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "core/gzip.h"
+#include "core/input_file.h"
 #include "core/input_error.h"
 #include "core/internal/json_node.h"
 
@@ -146,6 +147,10 @@ LogStep ParseStep(const LogHeader& header, const std::string& line, const std::s
     }
   }
   if (const auto contacts = root.Find("contacts")) {
+    if (contacts->json().size() > kMaxLogContactsPerStep) {
+      contacts->Fail(std::to_string(contacts->json().size()) + " contacts in one step, more than the " +
+                     std::to_string(kMaxLogContactsPerStep) + " a log may hold");
+    }
     for (const auto& c : contacts->Elements()) {
       LogContact contact;
       contact.a = c.At("a").NonEmptyString();
@@ -188,10 +193,11 @@ const LogBody* LogHeader::FindBody(const std::string& name) const {
 }
 
 LogReader::LogReader(const std::filesystem::path& file) : file_(file.string()) {
+  RequireRegularFile(file, "log");
   if (file.extension() == ".gz") {
     // A kept sweep log: decompressed whole (a 15 s trial is a few MB). A file cut short reads
     // as far as it goes, and its last line is then reported as torn.
-    in_ = std::make_unique<std::istringstream>(ReadGzipFile(file));
+    in_ = std::make_unique<std::istringstream>(ReadGzipFile(file, &cut_short_));
   } else {
     in_ = std::make_unique<std::ifstream>(file, std::ios::binary);
   }

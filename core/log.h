@@ -15,6 +15,9 @@
 namespace ihm {
 
 inline constexpr const char* kLogFormat = "ihmbench.log/1";
+// The most contacts one step may list: a simulated grasp has tens, a tactile recording hundreds;
+// tens of thousands would take gigabytes to check and draw.
+inline constexpr std::size_t kMaxLogContactsPerStep = 4096;
 
 enum class BodyRole { kObject, kHand, kFixture, kGround };
 const char* BodyRoleName(BodyRole role);
@@ -109,6 +112,9 @@ class LogReader {
   bool Next(LogStep* step);
   // The line number of a torn last line, if the stream ended on one.
   std::optional<int> truncated_last_line() const { return truncated_line_; }
+  // A gzip log whose stream stops before its end-of-stream trailer: the lines read are whole, but
+  // the log's end is missing.
+  bool cut_short() const { return cut_short_; }
 
  private:
   bool ReadLine(std::string* line, bool* ends_with_newline);
@@ -121,6 +127,7 @@ class LogReader {
   LogHeader header_;
   double last_t_s_ = -1.0;
   std::optional<int> truncated_line_;
+  bool cut_short_ = false;
 };
 
 // Writes an ihmbench.log/1 file line by line.

@@ -93,6 +93,7 @@ Scene ParseScene(const std::string& text, const std::filesystem::path& file) {
   const Json doc = internal::ParseJson(text, file_name);
   internal::CheckFormat(doc, "ihmbench.scene", 1, file_name);
   const JsonNode root(doc, file_name);
+  root.ExpectKeys({"format", "name", "engine", "limits", "physics", "object_pose", "grippers", "fixtures", "cameras"});
 
   Scene scene;
   scene.file = file;
@@ -113,10 +114,20 @@ Scene ParseScene(const std::string& text, const std::filesystem::path& file) {
   }
 
   if (const auto physics = root.Find("physics")) {
-    if (const auto dt = physics->Find("dt_s")) scene.physics.dt_s = dt->PositiveNumber();
+    physics->ExpectKeys({"dt_s", "solver_iterations", "gravity_m_s2", "contact_margin_m", "spinning_friction_m",
+                         "contact_erp", "friction_anchor_erp", "max_penetration_m", "max_speed_m_s", "max_spin_rad_s",
+                         "max_energy_jump_j", "sleep_at_rest_s", "planar_outline"});
+    if (const auto dt = physics->Find("dt_s")) {
+      scene.physics.dt_s = dt->PositiveNumber();
+      if (scene.physics.dt_s < kMinDt_s || scene.physics.dt_s > kMaxDt_s) {
+        dt->Fail("must be from 0.0001 to 0.01 s (10 kHz to the logs' 100 Hz), got " + dt->json().dump());
+      }
+    }
     if (const auto it = physics->Find("solver_iterations")) {
       scene.physics.solver_iterations = it->Int();
-      if (scene.physics.solver_iterations < 1) it->Fail("must be >= 1");
+      if (scene.physics.solver_iterations < 1 || scene.physics.solver_iterations > kMaxSolverIterations) {
+        it->Fail("must be 1.." + std::to_string(kMaxSolverIterations) + ", got " + it->json().dump());
+      }
     }
     if (const auto g = physics->Find("gravity_m_s2")) scene.physics.gravity_W = g->Vec3();
     PhysicsSettings& p = scene.physics;
@@ -147,6 +158,9 @@ Scene ParseScene(const std::string& text, const std::filesystem::path& file) {
   if (const auto grippers = root.Find("grippers")) {
     for (const auto& g : grippers->Elements()) {
       GripperSpec spec;
+      g.ExpectKeys({"name", "preset", "max_width_m", "max_force_n", "min_force_n", "finger_speed_m_s",
+                    "finger_accel_m_s2", "mass_kg", "pad_size_m", "pad_friction", "wrist_max_force_n",
+                    "wrist_max_torque_nm", "mount_pose", "arm"});
       spec.name = g.At("name").NonEmptyString();
       CheckUniqueName(g.At("name"), spec.name, names);
       spec.preset = g.At("preset").NonEmptyString();
@@ -172,8 +186,13 @@ Scene ParseScene(const std::string& text, const std::filesystem::path& file) {
   if (const auto fixtures = root.Find("fixtures")) {
     for (const auto& f : fixtures->Elements()) {
       FixtureSpec spec;
+      f.ExpectKeys({"name", "type", "size_m", "pose", "friction"});
       spec.name = f.At("name").NonEmptyString();
       CheckUniqueName(f.At("name"), spec.name, names);
+      // Logs name bodies "object", "hand0/palm", ...: a fixture must not pass for one of them.
+      if (spec.name == "object" || spec.name.find('/') != std::string::npos) {
+        f.At("name").Fail("\"" + spec.name + "\" is reserved for the object and the hands' links (no \"object\", no \"/\")");
+      }
       const JsonNode type = f.At("type");
       spec.type = type.String();
       if (std::find_if(kFixtureTypes.begin(), kFixtureTypes.end(),
@@ -193,6 +212,7 @@ Scene ParseScene(const std::string& text, const std::filesystem::path& file) {
   if (const auto cameras = root.Find("cameras")) {
     for (const auto& c : cameras->Elements()) {
       CameraSpec spec;
+      c.ExpectKeys({"name", "position", "target", "up", "fov_y_deg", "width_px", "height_px"});
       spec.name = c.At("name").NonEmptyString();
       if (const auto p = c.Find("position")) spec.position_W = p->Vec3();
       if (const auto t = c.Find("target")) spec.target_W = t->Vec3();

@@ -20,6 +20,12 @@ std::optional<Engine> EngineFromName(const std::string& name);
 // The same, or InputError naming `file` and `field`: unknown engine "<name>" (expected ...).
 Engine ParseEngineName(const std::string& name, const std::string& file, const std::string& field);
 
+// The step and the solver effort a scene may ask for: beyond them a trial takes hours, not a
+// study's minutes (a typo such as 1e-9 s or 1e6 iterations).
+inline constexpr double kMinDt_s = 1e-4;
+inline constexpr double kMaxDt_s = 0.01;
+inline constexpr int kMaxSolverIterations = 1000;
+
 // Engine settings shared by every engine adapter; defaults are the ones a scene file may omit.
 struct PhysicsSettings {
   double dt_s = 0.001;                                 // fixed time step (1 kHz)

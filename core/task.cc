@@ -31,6 +31,7 @@ ContactRegion ReadContactRegion(const JsonNode& node) {
     if (region.faces.empty()) faces->Fail("must list at least one face");
   } else if (const auto around = node.Find("around_contacts")) {
     region.kind = ContactRegion::Kind::kAroundContacts;
+    around->ExpectKeys({"radius_m"});
     region.radius_m = around->At("radius_m").PositiveNumber();
   } else {
     node.Fail("unknown contact region kind " + node.json().begin().key() +
@@ -41,6 +42,7 @@ ContactRegion ReadContactRegion(const JsonNode& node) {
 
 GraspSpec ReadGrasp(const JsonNode& node, int level, const char* end_name) {
   GraspSpec grasp;
+  node.ExpectKeys({"hand_pose", "contacts", "contact_region"});
   if (const auto pose = node.Find("hand_pose")) grasp.X_OH = pose->PoseValue();
   if (const auto contacts = node.Find("contacts")) {
     for (const auto& c : contacts->Elements()) grasp.contacts_O.push_back(c.Vec3());
@@ -144,6 +146,7 @@ Task ParseTask(const std::string& text, const std::filesystem::path& file) {
   const Json doc = internal::ParseJson(text, name);
   internal::CheckFormat(doc, "ihmbench.task", 1, name);
   const JsonNode root(doc, name);
+  root.ExpectKeys({"format", "name", "level", "source", "notes", "object", "initial", "desired", "planar"});
 
   Task task;
   task.file = file;
@@ -157,6 +160,7 @@ Task ParseTask(const std::string& text, const std::filesystem::path& file) {
   if (const auto notes = root.Find("notes")) task.notes = notes->String();
 
   const JsonNode object = root.At("object");
+  object.ExpectKeys({"id", "mesh", "mass_kg", "friction", "X_MO"});
   task.object.id = object.At("id").NonEmptyString();
   task.object.mesh = object.At("mesh").NonEmptyString();
   task.object.mass_kg = object.At("mass_kg").PositiveNumber();

@@ -13,6 +13,9 @@
 namespace ihm {
 
 inline constexpr const char* kTrialFormat = "ihmbench.trial/1";
+// The most trials of one task, scene and strategy configuration that `run`, a suite or `sweep
+// --trials` asks for: beyond it a typo (2147483647), not a study.
+inline constexpr int kMaxTrialsPerCase = 100000;
 
 // The outcomes of DESIGN.md §2. A discarded trial (setup error above 10 %) is not a failure.
 // kInfeasible: the strategy cannot attempt this change (it says why in `cause`); not run.

@@ -8,7 +8,7 @@ constexpr double kSamePosition_m = 1e-9;
 
 PoseError Compare(const Pose& X_target, const Pose& X_actual, const std::optional<double>& normaliser_m) {
   PoseError e;
-  e.err_pos_m = (X_target.translation() - X_actual.translation()).norm();
+  e.err_pos_m = (X_target.translation() - X_actual.translation()).stableNorm();
   e.err_or_pct = 100.0 * QuatDistance(X_target.rotation(), X_actual.rotation());
   if (!normaliser_m) {
     e.err_pos_pct_reason = "undefined: the task has no desired hand pose to normalise by";
@@ -23,12 +23,12 @@ PoseError Compare(const Pose& X_target, const Pose& X_actual, const std::optiona
 }  // namespace
 
 PoseError ReachedPoseError(const Pose& X_OH_desired, const Pose& X_OH_reached, const Pose& X_OH_initial) {
-  return Compare(X_OH_desired, X_OH_reached, (X_OH_desired.translation() - X_OH_initial.translation()).norm());
+  return Compare(X_OH_desired, X_OH_reached, (X_OH_desired.translation() - X_OH_initial.translation()).stableNorm());
 }
 
 PoseError SetupPoseError(const Pose& X_OH_initial, const Pose& X_OH_setup, const std::optional<Pose>& X_OH_desired) {
   std::optional<double> normaliser;
-  if (X_OH_desired) normaliser = (X_OH_desired->translation() - X_OH_initial.translation()).norm();
+  if (X_OH_desired) normaliser = (X_OH_desired->translation() - X_OH_initial.translation()).stableNorm();
   return Compare(X_OH_initial, X_OH_setup, normaliser);
 }
 

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "core/input_error.h"
+#include "core/json_keys.h"
 #include "planning/dmg_task.h"
 #include "planning/graph_cache.h"
 #include "strategies/internal/motion.h"
@@ -44,6 +45,7 @@ double AngleAbout(const Eigen::Vector3d& axis, const Eigen::Vector3d& a, const E
 
 std::unique_ptr<DmgStrategy> DmgStrategy::FromParams(const nlohmann::ordered_json& params, const std::string& where) {
   if (!params.is_null() && !params.is_object()) throw InputError(where, "params", "must be a JSON object");
+  RejectUnknownKeys(params, {"area_size_m", "angle_steps", "max_turn_deg", "cache_dir"}, where, "params");
   Params p;
   p.area_size_m = internal::PositiveParam(params, "area_size_m", p.area_size_m, where);
   p.max_turn_deg = internal::PositiveParam(params, "max_turn_deg", p.max_turn_deg, where);
@@ -55,13 +57,6 @@ std::unique_ptr<DmgStrategy> DmgStrategy::FromParams(const nlohmann::ordered_jso
   if (params.is_object() && params.contains("cache_dir")) {
     if (!params["cache_dir"].is_string()) throw InputError(where, "params.cache_dir", "must be a string (a folder)");
     p.cache_dir = params["cache_dir"].get<std::string>();
-  }
-  if (params.is_object()) {
-    for (const auto& [key, value] : params.items()) {
-      if (key != "area_size_m" && key != "angle_steps" && key != "cache_dir" && key != "max_turn_deg") {
-        throw InputError(where, "params." + key, "unknown parameter of dmg (area_size_m, angle_steps, max_turn_deg, cache_dir)");
-      }
-    }
   }
   return std::make_unique<DmgStrategy>(p);
 }

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/input_error.h"
+#include "core/json_keys.h"
 #include "strategies/internal/motion.h"
 #include "strategies/motion_planner.h"
 
@@ -21,6 +22,8 @@ Eigen::Vector3d PlanarDirection(const Eigen::Vector3d& v_H) { return Eigen::Vect
 
 std::unique_ptr<PivotStrategy> PivotStrategy::FromParams(const nlohmann::ordered_json& params, const std::string& where) {
   if (!params.is_null() && !params.is_object()) throw InputError(where, "params", "must be a JSON object");
+  RejectUnknownKeys(params, {"reorient_s", "loose_factor", "tolerance_deg", "max_swing_s", "min_lever_m", "max_swing_deg",
+                             "max_fall_m_s", "max_turn_deg", "swing_grip"}, where, "params");
   Params p;
   p.reorient_s = internal::PositiveParam(params, "reorient_s", p.reorient_s, where);
   p.loose_factor = internal::PositiveParam(params, "loose_factor", p.loose_factor, where);

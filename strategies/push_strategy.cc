@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "core/input_error.h"
+#include "core/json_keys.h"
 #include "core/mesh.h"
 #include "strategies/internal/motion.h"
 #include "strategies/motion_planner.h"
@@ -122,6 +123,10 @@ Eigen::Quaterniond ClosingAxisUpWithSlideAlong(const Pose& X_WH, const Eigen::Ve
 std::unique_ptr<PushStrategy> PushStrategy::FromParams(const nlohmann::ordered_json& params, const std::string& where,
                                                        Pusher pusher) {
   if (!params.is_null() && !params.is_object()) throw InputError(where, "params", "must be a JSON object");
+  RejectUnknownKeys(params, {"lift_m", "move_s", "clearance_m", "lower_speed_m_s", "loose_fraction", "tip_loose_fraction",
+                             "push_speed_m_s", "tolerance_m", "margin_m", "max_turn_deg", "max_tilt_deg",
+                             "check_support_line", "turn_speed_deg_s", "turn_grip_fraction", "turn_tolerance_deg", "fixture"},
+                    where, "params");
   Params p;
   p.lift_m = internal::PositiveParam(params, "lift_m", p.lift_m, where);
   p.move_s = internal::PositiveParam(params, "move_s", p.move_s, where);

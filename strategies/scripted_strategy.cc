@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <numbers>
 
 #include "core/input_error.h"
+#include "core/json_keys.h"
 
 namespace ihm::strategies {
 
@@ -16,16 +19,22 @@ std::unique_ptr<ScriptedStrategy> ScriptedStrategy::FromParams(const nlohmann::o
   if (!params.is_object() || !params.contains("keyframes") || !params["keyframes"].is_array()) {
     fail("keyframes", "missing (expected a list of {t_s, translate_m, rotate_deg, grip_force_n})");
   }
+  RejectUnknownKeys(params, {"keyframes"}, where, "strategy.params");
   std::vector<Keyframe> keyframes;
   const auto& list = params["keyframes"];
   for (std::size_t i = 0; i < list.size(); ++i) {
     const auto& k = list[i];
     const std::string field = "keyframes[" + std::to_string(i) + "]";
     if (!k.is_object()) fail(field, "expected an object");
+    RejectUnknownKeys(k, {"hand", "t_s", "translate_m", "rotate_deg", "teleport_m", "grip_force_n"}, where, "strategy.params." + field);
     Keyframe frame;
     if (k.contains("hand")) {
-      if (!k["hand"].is_number_integer() || k["hand"].get<int>() < 0) fail(field + ".hand", "expected a hand index >= 0");
-      frame.hand = k["hand"].get<int>();
+      const auto& hand = k["hand"];
+      // Read as an integer only when it is one in range: 4294967296 would wrap to hand 0.
+      if (!hand.is_number_unsigned() || hand.get<std::uint64_t>() > std::uint64_t(std::numeric_limits<int>::max())) {
+        fail(field + ".hand", "expected a hand index >= 0, got " + hand.dump());
+      }
+      frame.hand = hand.get<int>();
     }
     if (!k.contains("t_s") || !k["t_s"].is_number() || !std::isfinite(k["t_s"].get<double>())) fail(field + ".t_s", "expected a number");
     frame.t_s = k["t_s"].get<double>();
@@ -74,6 +83,10 @@ std::optional<std::string> ScriptedStrategy::Plan(const TrialContext& context) {
   tracks_[0];  // hand 0 always follows, even without keyframes of its own
   for (const Keyframe& k : keyframes_) tracks_[k.hand].keyframes.push_back(k);
   for (auto& [hand, track] : tracks_) {
+    if (hand >= context.world->hand_count()) {
+      throw InputError("scripted", "strategy.params.keyframes", "a keyframe moves hand " + std::to_string(hand) + ", but the scene has " +
+                                                                    std::to_string(context.world->hand_count()) + " hand(s)");
+    }
     track.X_WH_start = context.world->hand_pose(hand);
     track.grip_force_n = hand == 0 ? context.grip_force_n : 0.0;
   }

@@ -1,4 +1,5 @@
 #include "core/input_error.h"
+#include "core/json_keys.h"
 #include "strategies/auto_strategy.h"
 #include "strategies/dmg_strategy.h"
 #include "strategies/hold_strategy.h"
@@ -12,14 +13,17 @@ namespace ihm::strategies {
 
 std::unique_ptr<Strategy> MakeStrategy(const std::string& name, const nlohmann::ordered_json& params,
                                        const std::string& where) {
-  if (name == "hold") return std::make_unique<HoldStrategy>();
+  if (name == "hold") {
+    RejectUnknownKeys(params, {}, where, "params");
+    return std::make_unique<HoldStrategy>();
+  }
   if (name == "scripted") return ScriptedStrategy::FromParams(params, where);
   if (name == "pivot") return PivotStrategy::FromParams(params, where);
   if (name == "push") return PushStrategy::FromParams(params, where);
   if (name == "bimanual") return PushStrategy::FromParams(params, where, PushStrategy::Pusher::kSecondHand);
   if (name == "toss") return TossStrategy::FromParams(params, where);
   if (name == "auto") {
-    if (params.is_object() && !params.empty()) throw InputError(where, "params", "auto takes no parameters");
+    RejectUnknownKeys(params, {}, where, "params");
     return std::make_unique<AutoStrategy>();
   }
   if (name == "dmg") return DmgStrategy::FromParams(params, where);

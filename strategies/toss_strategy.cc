@@ -8,6 +8,7 @@
 #include <string>
 
 #include "core/input_error.h"
+#include "core/json_keys.h"
 #include "core/internal/json_node.h"
 #include "core/log.h"
 #include "core/mesh.h"
@@ -238,6 +239,9 @@ std::optional<std::string> GripCannotThrow(const TrialContext& context, double a
 
 std::unique_ptr<TossStrategy> TossStrategy::FromParams(const nlohmann::ordered_json& params, const std::string& where) {
   if (!params.is_null() && !params.is_object()) throw InputError(where, "params", "must be a JSON object");
+  RejectUnknownKeys(params, {"flight_s", "throw_s", "lead_s", "brake_s", "regrasp", "accel_m_s2", "throw_accel_m_s2",
+                             "angular_accel_rad_s2", "clearance_m", "max_flight_s", "hang_at_catch", "hang_tolerance_deg"},
+                    where, "params");
   Params p;
   if (params.is_object() && params.contains("flight_s")) p.flight_s = internal::PositiveParam(params, "flight_s", kIdealFlight_s, where);
   p.throw_s = internal::PositiveParam(params, "throw_s", p.throw_s, where);

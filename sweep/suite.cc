@@ -2,6 +2,7 @@
 
 #include "core/input_error.h"
 #include "core/internal/json_node.h"
+#include "core/trial.h"
 
 namespace ihm::sweep {
 namespace {
@@ -15,6 +16,7 @@ StrategyConfig ParseStrategy(const JsonNode& node) {
     config.name = node.NonEmptyString();
     return config;
   }
+  node.ExpectKeys({"name", "params"});
   config.name = node.At("name").NonEmptyString();
   if (const auto params = node.Find("params")) {
     if (!params->json().is_object()) params->Fail("expected a JSON object of strategy parameters");
@@ -29,6 +31,7 @@ Suite ReadSuite(const std::filesystem::path& file) {
   const Json doc = internal::ReadJsonFile(file);
   internal::CheckFormat(doc, "ihmbench.suite", 1, file.string());
   const JsonNode root(doc, file.string());
+  root.ExpectKeys({"format", "name", "task_paths", "trials", "seed", "setup_noise_m", "setup_noise_rad", "entries"});
   Suite suite;
   suite.file = file;
   suite.name = root.At("name").NonEmptyString();
@@ -38,15 +41,21 @@ Suite ReadSuite(const std::filesystem::path& file) {
   }
   if (const auto trials = root.Find("trials")) {
     suite.trials = trials->Int();
-    if (suite.trials < 1) trials->Fail("must be >= 1");
+    if (suite.trials < 1 || suite.trials > kMaxTrialsPerCase) {
+      trials->Fail("must be 1.." + std::to_string(kMaxTrialsPerCase) + ", got " + std::to_string(suite.trials));
+    }
   }
-  if (const auto seed = root.Find("seed")) suite.seed = seed->Int();
+  if (const auto seed = root.Find("seed")) {
+    suite.seed = seed->Int();
+    if (suite.seed < 0) seed->Fail("must be >= 0, got " + seed->json().dump());
+  }
   if (const auto noise = root.Find("setup_noise_m")) suite.setup_noise_m = noise->NonNegativeNumber();
   if (const auto noise = root.Find("setup_noise_rad")) suite.setup_noise_rad = noise->NonNegativeNumber();
   const auto entries = root.At("entries").Elements();
   if (entries.empty()) root.At("entries").Fail("a suite needs at least one entry");
   for (const auto& e : entries) {
     SuiteEntry entry;
+    e.ExpectKeys({"tasks", "scene", "strategies"});
     for (const auto& glob : e.At("tasks").Elements()) entry.task_globs.push_back(glob.NonEmptyString());
     if (entry.task_globs.empty()) e.At("tasks").Fail("list at least one task name or pattern");
     entry.scene_file = std::filesystem::absolute(dir / e.At("scene").NonEmptyString()).lexically_normal();

@@ -33,6 +33,12 @@ double ParseNumber(const std::string& text, const std::string& whole) {
 
 // Every combination of the variations' values, the first variation slowest.
 std::vector<std::map<std::string, double>> Combinations(const std::vector<Variation>& vary) {
+  double count = 1.0;
+  for (const Variation& v : vary) count *= double(v.values.size());
+  if (count > kMaxVariationCombinations) {
+    throw InputError("--vary", "", "the variations make " + std::to_string((long long)count) + " combinations, more than " +
+                                       std::to_string(kMaxVariationCombinations) + " (use fewer values, or several sweeps)");
+  }
   std::vector<std::map<std::string, double>> out = {{}};
   for (const Variation& v : vary) {
     std::vector<std::map<std::string, double>> next;
@@ -46,6 +52,14 @@ std::vector<std::map<std::string, double>> Combinations(const std::vector<Variat
     out = std::move(next);
   }
   return out;
+}
+
+// `params` with the combination's params.NAME values set.
+Json WithVariedParams(Json params, const std::map<std::string, double>& combo) {
+  for (const auto& [key, value] : combo) {
+    if (key.rfind("params.", 0) == 0) params[key.substr(7)] = value;
+  }
+  return params;
 }
 
 std::string Hex16(const std::string& text) { return Sha256Hex(text).substr(0, 16); }
@@ -155,7 +169,9 @@ SweepPlan MakePlan(const Suite& suite, const SweepOptions& options, const std::m
     if (configs.empty() && !entry.strategies.empty()) continue;  // --strategies keeps none of this entry's
     if (configs.empty()) throw InputError(where, field + ".strategies", "no strategy to run: list some, or pass --strategies");
     for (const auto& c : configs) {
-      strategies::MakeStrategy(c.name, c.params, where + ": " + field);  // a bad name or params: now, not mid-sweep
+      for (const auto& combo : combinations) {  // a bad name or params, varied ones too: now, not mid-sweep
+        strategies::MakeStrategy(c.name, WithVariedParams(c.params, combo), where + ": " + field);
+      }
       used_strategies.insert(c.name);
     }
 
@@ -181,8 +197,8 @@ SweepPlan MakePlan(const Suite& suite, const SweepOptions& options, const std::m
             if (key == "grip_force_n") trial_options.grip_force_n = value;
             if (key == "setup_noise_m") trial_options.setup_noise_position_m = value;
             if (key == "setup_noise_rad") trial_options.setup_noise_orientation_rad = value;
-            if (key.rfind("params.", 0) == 0) strategy.params[key.substr(7)] = value;
           }
+          strategy.params = WithVariedParams(config.params, combo);
           Json vary_json = Json::object();
           for (const auto& [key, value] : combo) vary_json[key] = value;
           const std::string task_key = name + "|" + vary_json.dump();
@@ -194,6 +210,10 @@ SweepPlan MakePlan(const Suite& suite, const SweepOptions& options, const std::m
           if (!scene_slot.count(scene_key)) {
             scene_slot[scene_key] = static_cast<int>(plan.scenes.size());
             plan.scenes.push_back(varied_scene);
+          }
+          if (plan.total_trials + trials > kMaxSweepTrials) {
+            throw InputError(where, "", "the sweep plans more than " + std::to_string(kMaxSweepTrials) +
+                                            " trials (fewer trials, tasks or variations, or several sweeps)");
           }
           for (int t = 0; t < trials; ++t) {
             PlannedTrial p;

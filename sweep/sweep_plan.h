@@ -27,6 +27,11 @@ struct Variation {
 // Throws InputError naming "--vary" and the text.
 Variation ParseVariation(const std::string& text);
 
+// The most trials one sweep plans (over all its shards) and the most combinations its --vary
+// grid makes: each planned trial holds its key in memory, about a kilobyte.
+inline constexpr int kMaxSweepTrials = 1000000;
+inline constexpr int kMaxVariationCombinations = 10000;
+
 struct SweepOptions {
   std::vector<std::string> strategies;  // only these (by name); empty: the suite's
   std::optional<int> trials;            // overrides the suite's
@@ -59,7 +64,7 @@ struct SweepPlan {
   std::vector<Task> tasks;     // one per (task, variation of its object)
   std::vector<Scene> scenes;   // one per (scene, variation of its grippers)
   std::vector<PlannedTrial> trials;  // this shard's, in canonical order
-  int total_trials = 0;              // the whole sweep's
+  int total_trials = 0;              // the whole sweep's, at most kMaxSweepTrials
   std::string sweep_id;              // SHA-256 over every trial key of the whole sweep
   std::vector<InputFile> inputs;
 };

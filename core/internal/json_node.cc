@@ -1,9 +1,12 @@
 #include "core/internal/json_node.h"
 
 #include <cmath>
+#include <set>
 #include <sstream>
+#include <vector>
 
 #include "core/input_error.h"
+#include "core/json_keys.h"
 #include "core/internal/text_file.h"
 
 namespace ihm::internal {
@@ -16,11 +19,58 @@ std::string Shown(const Json& value) {
   return text;
 }
 
+// Refuses a key written twice in one object, which nlohmann would let the last one win: the
+// reader would silently take one of two values the author wrote.
+class DuplicateKeyGuard {
+ public:
+  explicit DuplicateKeyGuard(const std::string& file) : file_(&file) {}
+
+  bool operator()(int /*depth*/, nlohmann::json::parse_event_t event, Json& parsed) {
+    using Event = nlohmann::json::parse_event_t;
+    switch (event) {
+      case Event::object_start: frames_.emplace_back(false); break;
+      case Event::array_start: frames_.emplace_back(true); break;
+      case Event::key: {
+        Frame& top = frames_.back();
+        top.key = parsed.get<std::string>();
+        if (!top.keys.insert(top.key).second) throw InputError(*file_, Path(), "duplicate key");
+        break;
+      }
+      case Event::object_end:
+      case Event::array_end: frames_.pop_back(); [[fallthrough]];
+      case Event::value:
+        if (!frames_.empty() && frames_.back().array) ++frames_.back().index;
+        break;
+    }
+    return true;
+  }
+
+ private:
+  struct Frame {
+    explicit Frame(bool is_array) : array(is_array) {}
+    bool array;
+    std::size_t index = 0;
+    std::string key;
+    std::set<std::string> keys;
+  };
+
+  std::string Path() const {
+    std::string path;
+    for (const Frame& f : frames_) {
+      path += f.array ? "[" + std::to_string(f.index) + "]" : (path.empty() ? "" : ".") + f.key;
+    }
+    return path;
+  }
+
+  const std::string* file_;
+  std::vector<Frame> frames_;
+};
+
 }  // namespace
 
 Json ParseJson(const std::string& text, const std::string& file) {
   try {
-    return Json::parse(text);
+    return Json::parse(text, DuplicateKeyGuard(file));
   } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for 1e999
     std::string what = e.what();
     // "[json.exception.parse_error.101] parse error at line 3, column 5: ..." → drop the tag.
@@ -86,6 +136,10 @@ std::optional<JsonNode> JsonNode::Find(const std::string& key) const {
   const auto it = value_->find(key);
   if (it == value_->end() || it->is_null()) return std::nullopt;
   return Child(*it, path_.empty() ? key : "." + key);
+}
+
+void JsonNode::ExpectKeys(std::initializer_list<std::string_view> known) const {
+  RejectUnknownKeys(*value_, known, *file_, path_);
 }
 
 std::vector<JsonNode> JsonNode::Elements() const {
@@ -155,6 +209,7 @@ Eigen::Vector3d JsonNode::Vec3() const {
 
 Pose JsonNode::PoseValue() const {
   Expect(value_->is_object(), "a pose {\"position\": [x, y, z], \"orientation_wxyz\": [w, x, y, z]}");
+  ExpectKeys({"position", "orientation_wxyz"});
   const Eigen::Vector3d p = At("position").Vec3();
   const JsonNode q_node = At("orientation_wxyz");
   if (!q_node.json().is_array() || q_node.json().size() != 4) {

@@ -2,8 +2,10 @@
 // Typed, path-aware access to a parsed JSON document: every failure throws InputError naming the
 // file, the dotted field path (e.g. "initial.hand_pose.position[2]") and the offending value.
 #include <filesystem>
+#include <initializer_list>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
@@ -38,6 +40,8 @@ class JsonNode {
   // An optional member: nullopt when absent or JSON null.
   std::optional<JsonNode> Find(const std::string& key) const;
   std::vector<JsonNode> Elements() const;  // requires an array
+  // Refuses a member not in `known` (see core/json_keys.h); a no-op unless this is an object.
+  void ExpectKeys(std::initializer_list<std::string_view> known) const;
 
   double Number() const;  // a finite number
   double PositiveNumber() const;

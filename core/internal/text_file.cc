@@ -4,14 +4,12 @@
 #include <sstream>
 
 #include "core/input_error.h"
+#include "core/input_file.h"
 
 namespace ihm::internal {
 
 std::string ReadTextFile(const std::filesystem::path& file, const std::string& what) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(file, ec)) {
-    throw InputError(file.string(), "", "is a directory, expected a " + what + " file");
-  }
+  RequireRegularFile(file, what);
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(file.string(), "", "cannot open " + what + " file");
   std::ostringstream text;
