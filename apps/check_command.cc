@@ -78,6 +78,7 @@ int RunCheck(const CheckCommandOptions& options) {
   for (const auto& log : options.logs) {
     rules::Verdict v;
     rules::HardwareAudit audit;
+    bool cut_short = false;
     try {
       LogReader reader(log);
       std::vector<LogStep> steps;
@@ -85,6 +86,7 @@ int RunCheck(const CheckCommandOptions& options) {
       while (reader.Next(&step)) steps.push_back(step);
       v = rules::CheckSteps(reader.header(), steps);
       v.truncated_line = reader.truncated_last_line();
+      cut_short = reader.cut_short();
       audit = rules::AuditHardware(reader.header(), steps);
     } catch (const InputError& e) {
       // One line for this log; the others are still checked.
@@ -97,6 +99,7 @@ int RunCheck(const CheckCommandOptions& options) {
     if (options.json) {
       nlohmann::ordered_json j = VerdictJson(log, v);
       j["hardware"] = AuditJson(audit);
+      j["cut_short"] = cut_short;
       std::printf("%s\n", j.dump().c_str());
       continue;
     }
@@ -115,6 +118,7 @@ int RunCheck(const CheckCommandOptions& options) {
       std::printf("  note: line %d is cut short (a writer stopped mid-line?); the lines before it were checked\n",
                   *v.truncated_line);
     }
+    if (cut_short) std::printf("  note: the gzip stream stops before its end (no trailer): the log's last steps may be missing\n");
   }
   if (malformed) return 2;
   return violated ? 3 : 0;

@@ -132,6 +132,7 @@ struct SweepCommandOptions {
   std::string shard;                // K/N
   bool logs = false;                // keep each trial's log, gzip-compressed
   std::string engine;               // bullet or box2d for every scene; empty: each scene's
+  std::optional<double> trial_limit_s;  // wall-clock per trial; default sweep::kDefaultTrialLimit_s
 };
 int RunSweepCommand(const SweepCommandOptions& options);
 

@@ -116,7 +116,7 @@ int RunDemo(const DemoOptions& options) {
   std::printf("   orientation %.2f to %.2f %%, mean %.2f %%    (paper Sec. IV-A: 1.53 to 30.7 %%, mean 11.96)\n",
               o.min, o.max, o.mean);
 
-  std::filesystem::create_directories(options.out_dir);
+  MakeOutputFolder(options.out_dir, "--out");
   const std::filesystem::path csv = std::filesystem::path(options.out_dir) / "tasks.csv";
   std::ofstream out(csv);
   out << "name,level,object,goal_distance_cm,goal_rotation_pct\n";

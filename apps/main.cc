@@ -7,7 +7,9 @@
 #include <CLI/CLI.hpp>
 
 #include "apps/commands.h"
+#include "apps/paths.h"
 #include "core/input_error.h"
+#include "core/trial.h"
 
 namespace {
 
@@ -25,6 +27,11 @@ CLI::Validator FiniteNumber(const char* name, bool (*accept)(double)) {
 }
 const CLI::Validator kNonNegative = FiniteNumber("non-negative", [](double v) { return v >= 0.0; });
 const CLI::Validator kPositive = FiniteNumber("positive", [](double v) { return v > 0.0; });
+// A hold of up to ten minutes: the protocol's is 5 s; a day-long one is a typo.
+const CLI::Validator kHoldSeconds = FiniteNumber("hold time (0 to 600 s)", [](double v) { return v >= 0.0 && v <= 600.0; });
+// Seeds a JSON reader anywhere reads back exactly (doubles hold integers up to 2^53), trial seeds
+// (seed + i) included.
+const CLI::Validator kSeed = CLI::Range(0LL, (1LL << 53) - ihm::kMaxTrialsPerCase);
 
 }  // namespace
 
@@ -76,7 +83,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   generate_cmd->add_option("--out", generate.out_dir, "Folder for the task files (default: scenes/tasks/primitives)");
   generate_cmd->add_option("--ycb", generate.ycb_dir, "Folder of YCB objects with masses.csv (default: data/ycb)");
-  generate_cmd->add_option("--seed", generate.seed, "Seed of the grasp sampler")->capture_default_str();
+  generate_cmd->add_option("--seed", generate.seed, "Seed of the grasp sampler")->check(kSeed)->capture_default_str();
   generate_cmd->add_option("--friction", generate.friction, "Object friction (also the antipodal cone)")
       ->check(kNonNegative)->capture_default_str();
   generate_cmd->add_option("--region-radius", generate.region_radius_m, "Radius of the contact discs (m)")
@@ -123,16 +130,16 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--scene", run.scene_file, "Scene file (e.g. scenes/open_air.json)")->required()->check(CLI::ExistingFile);
   run_cmd->add_option("--strategy", run.strategy, "hold, scripted, pivot, push, bimanual, toss, auto or dmg")->capture_default_str();
   run_cmd->add_option("--params", run.params, "Strategy parameters as a JSON object");
-  run_cmd->add_option("--trials", run.trials, "Number of trials")->check(CLI::Range(1, 100000))->capture_default_str();
-  run_cmd->add_option("--seed", run.seed, "Seed of the first trial (trial i uses seed + i)")->capture_default_str();
+  run_cmd->add_option("--trials", run.trials, "Number of trials")->check(CLI::Range(1, ihm::kMaxTrialsPerCase))->capture_default_str();
+  run_cmd->add_option("--seed", run.seed, "Seed of the first trial (trial i uses seed + i)")->check(kSeed)->capture_default_str();
   run_cmd->add_option("--log", run.log_file, "Write the ihmbench.log/1 of each trial here");
   run_cmd->add_option("--out", run.out_file, "Results file (ihmbench.trial/1)")->capture_default_str();
   run_cmd->add_option("--setup-noise-m", run.setup_noise_m, "Std. dev. of the setup position error (m)")->check(kNonNegative);
   run_cmd->add_option("--setup-noise-rad", run.setup_noise_rad, "Std. dev. of the setup rotation error (rad)")->check(kNonNegative);
   run_cmd->add_option("--initial-hold-s", run.initial_hold_s, "Initial hold (the protocol: 5 s; shorter to test the rules)")
-      ->check(kNonNegative)->capture_default_str();
+      ->check(kHoldSeconds)->capture_default_str();
   run_cmd->add_option("--final-hold-s", run.final_hold_s, "Final hold (the protocol: 5 s; shorter to test the rules)")
-      ->check(kNonNegative)->capture_default_str();
+      ->check(kHoldSeconds)->capture_default_str();
 
   run_cmd->add_option("--engine", run.engine, "bullet or box2d (the planar mode, planar tasks only); default: the scene's");
   run_cmd->add_option("--video", run.video_file, "Render each trial to this MP4 (as ihmbench render does)");
@@ -159,12 +166,15 @@ int main(int argc, char** argv) {
   sweep_cmd->add_option("--out", sweep.out_dir, "Folder for manifest.json, trials.jsonl, results.jsonl, logs/");
   sweep_cmd->add_option("--resume", sweep.resume_dir, "Continue the sweep in this folder: run only what is missing");
   sweep_cmd->add_option("--strategies", sweep.strategies, "Only these strategies (comma-separated)")->delimiter(',');
-  sweep_cmd->add_option("--trials", sweep.trials, "Trials per task and configuration (default: the suite's)");
+  sweep_cmd->add_option("--trials", sweep.trials, "Trials per task and configuration (default: the suite's)")
+      ->check(CLI::Range(1, ihm::kMaxTrialsPerCase));
   sweep_cmd->add_option("--vary", sweep.vary, "KEY=LO:HI:N, repeatable (friction, mass_scale, pad_friction, ...)");
   sweep_cmd->add_option("--jobs", sweep.jobs, "Worker threads")->capture_default_str();
   sweep_cmd->add_option("--shard", sweep.shard, "K/N: run the K-th of N deterministic shares (for a cluster)");
   sweep_cmd->add_flag("--logs", sweep.logs, "Keep each trial's log as logs/<id>.jsonl.gz");
   sweep_cmd->add_option("--engine", sweep.engine, "bullet or box2d for every scene of the suite (default: each scene's)");
+  sweep_cmd->add_option("--trial-limit-s", sweep.trial_limit_s, "Wall-clock seconds a trial may take before it is stopped as an error (default 600)")
+      ->check(kPositive);
 
   MergeCommandOptions merge;
   CLI::App* merge_cmd = app.add_subcommand("merge", "Combine the shards of one sweep into one result set");
@@ -200,6 +210,12 @@ int main(int argc, char** argv) {
   CLI::App* demo_cmd = app.add_subcommand("demo", "Run the default job on the shipped data");
   demo_cmd->add_option("--out", demo.out_dir, "Output folder")->capture_default_str();
 
+  for (int i = 1; i < argc; ++i) {
+    if (!IsValidUtf8(argv[i])) {
+      std::fprintf(stderr, "ihmbench: argument %d is not valid UTF-8 (records and logs are JSON, which holds only UTF-8)\n", i);
+      return 2;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {

@@ -1,6 +1,7 @@
 // ihmbench render: a log replayed into an MP4 or PNG stills. What the log cannot say (the task's
 // contact regions and desired pose, the rule violations) is found here and handed to render/.
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <set>
@@ -39,8 +40,13 @@ std::string ExtraPath(const LogHeader& header, const char* key) {
 // The task named by --task, else the log's task_file, else a shipped task of the log's name.
 std::optional<Task> FindLogTask(const LogHeader& header, const std::string& task_option) {
   if (!task_option.empty()) {
-    if (IsFile(task_option)) return ReadTask(task_option);
-    return FindTask(LoadTaskIndex({(DataRoot() / "scenes" / "tasks").string()}), task_option, "--task");
+    Task task = IsFile(task_option) ? ReadTask(task_option)
+                                    : FindTask(LoadTaskIndex({(DataRoot() / "scenes" / "tasks").string()}), task_option, "--task");
+    // Another task's object and goal drawn over this log's motion would be a picture of nothing.
+    if (task.name != header.task) {
+      throw InputError("--task", "", "\"" + task.name + "\" is not the log's task (\"" + header.task + "\")");
+    }
+    return task;
   }
   const std::string task_file = ExtraPath(header, "task_file");
   if (IsFile(task_file)) return ReadTask(task_file);
@@ -88,6 +94,9 @@ std::string Lower(std::string s) {
   return s;
 }
 
+// An hour at 30 fps: a longer video of one trial is a mistyped --speed (and gigabytes of disk).
+constexpr double kMaxVideoFrames = 108000;
+
 }  // namespace
 
 int RenderLog(const RenderCommandOptions& options) {
@@ -105,6 +114,9 @@ int RenderLog(const RenderCommandOptions& options) {
     throw InputError("--speed", "", "expected a factor in (0, 100], got " + std::to_string(options.speed));
   }
 
+  CheckOutputFile(out, "--out");
+  if (!options.sheet_file.empty()) CheckOutputFile(options.sheet_file, "--sheet");
+  if (options.at_s && !std::isfinite(*options.at_s)) throw InputError("--at", "", "expected a time in seconds, got " + std::to_string(*options.at_s));
   LogReader reader(options.log_file);
   const LogHeader header = reader.header();
   std::vector<LogStep> steps;
@@ -112,6 +124,14 @@ int RenderLog(const RenderCommandOptions& options) {
   if (reader.truncated_last_line()) {
     std::fprintf(stderr, "%s:%d: the last line is cut short; rendering the %zu steps before it\n",
                  options.log_file.c_str(), *reader.truncated_last_line(), steps.size());
+  }
+
+  if (extension == ".mp4" && !steps.empty()) {
+    const double frames = (steps.back().t_s - steps.front().t_s) / options.speed * options.fps;
+    if (frames > kMaxVideoFrames) {
+      throw InputError("--speed", "", "the video would have " + std::to_string(static_cast<long long>(frames)) + " frames, more than " +
+                                          std::to_string(kMaxVideoFrames) + " (a faster --speed or a lower --fps)");
+    }
   }
 
   render::RenderOptions render;

@@ -13,6 +13,7 @@ int RunReport(const ReportCommandOptions& options) {
   if (task_paths.empty()) task_paths.push_back((DataRoot() / "scenes" / "tasks").string());
   const auto tasks = LoadTaskIndex(task_paths);
 
+  MakeOutputFolder(options.out_dir, "--out");
   scoring::ReportInput input;
   int unscored = 0;
   for (const auto& file : options.results_files) {

@@ -33,6 +33,9 @@ int RunRun(const RunCommandOptions& options) {
     throw InputError("--video", "", "expected a .mp4 file, got \"" + options.video_file + "\"");
   }
   if (!options.engine.empty()) scene.engine = ParseEngineName(options.engine, "--engine", "");
+  CheckOutputFile(options.out_file, "--out");  // before any trial: an unwritable --out must not cost the run
+  if (!options.log_file.empty()) CheckOutputFile(options.log_file, "--log");
+  if (!options.video_file.empty()) CheckOutputFile(options.video_file, "--video");
   nlohmann::ordered_json params = nlohmann::ordered_json::object();
   if (!options.params.empty()) params = internal::ParseJson(options.params, "--params");
   strategies::MakeStrategy(options.strategy, params, "--strategy");  // a bad name or params: before any trial

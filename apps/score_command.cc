@@ -27,6 +27,9 @@ int RunScore(const ScoreCommandOptions& options) {
   const std::filesystem::path in = options.trials_file;
   std::vector<int> lines;
   std::vector<TrialRecord> records = ReadTrials(in, &lines);
+  std::filesystem::path out = options.out_file;
+  if (out.empty()) out = in.parent_path() / (in.stem().string() + ".scored.jsonl");
+  CheckOutputFile(out, "--out");  // before the scoring, which can take minutes
   scoring::TrialScorer scorer(score);
   int discarded = 0;
   for (std::size_t i = 0; i < records.size(); ++i) {
@@ -41,8 +44,6 @@ int RunScore(const ScoreCommandOptions& options) {
     discarded += records[i].setup.discarded.value_or(false);
   }
 
-  std::filesystem::path out = options.out_file;
-  if (out.empty()) out = in.parent_path() / (in.stem().string() + ".scored.jsonl");
   WriteTrials(records, out);
   std::printf("scored %zu trials (%d discarded by the 10 %% setup rule, geodesic: %s) -> %s\n", records.size(),
               discarded, options.geodesic.c_str(), out.string().c_str());

@@ -33,10 +33,23 @@ sweep::SweepPlan PlanOf(const sweep::Manifest& manifest, const sweep::SweepOptio
   return plan;
 }
 
-int Run(const sweep::SweepPlan& plan, const fs::path& out, int jobs, bool keep_logs) {
-  sweep::RunnerOptions runner;
-  runner.jobs = jobs;
-  runner.keep_logs = keep_logs;
+// A new sweep (or merge) writes only into a folder of its own: new, or empty. A folder holding a
+// sweep is continued with --resume; one holding anything else (a user's trials.jsonl, say) is
+// not touched, since a sweep cuts a torn last line of its trials.jsonl.
+void RequireEmptyFolder(const fs::path& out) {
+  std::error_code ec;
+  if (fs::exists(out / "manifest.json", ec)) {
+    throw InputError(out.string(), "", "already holds a sweep: continue it with --resume " + out.string() +
+                                           ", or write to another folder");
+  }
+  if (fs::exists(out, ec) && !fs::is_directory(out, ec)) throw InputError("--out", "", out.string() + " is a file, not a folder");
+  if (fs::is_directory(out, ec) && !fs::is_empty(out, ec)) {
+    throw InputError(out.string(), "", "holds files that are not a sweep's (" + fs::directory_iterator(out)->path().filename().string() +
+                                           ", ...): name a new or empty folder");
+  }
+}
+
+int Run(const sweep::SweepPlan& plan, const fs::path& out, sweep::RunnerOptions runner) {
   runner.progress = stderr;
   runner.progress_bar = ::isatty(STDERR_FILENO) != 0;
   const sweep::SweepSummary s = sweep::RunSweep(plan, out, runner);
@@ -45,7 +58,7 @@ int Run(const sweep::SweepPlan& plan, const fs::path& out, int jobs, bool keep_l
                 (out / "trials.jsonl").string().c_str(), s.torn_line);
   }
   std::printf("sweep: %d trials (%d already done, %d run, %d failed) in %.1f s with %d jobs, %.2f trials/s\n",
-              s.shard_trials, s.already_done, s.ran, s.failed, s.wall_s, jobs, s.ran / std::max(1e-9, s.wall_s));
+              s.shard_trials, s.already_done, s.ran, s.failed, s.wall_s, runner.jobs, s.ran / std::max(1e-9, s.wall_s));
   if (s.ran > 0) {
     std::printf("sweep: a trial took %.3f s on average; the sweep's own work %.2f ms per trial (%.3f %% of a trial)\n",
                 s.trials_s / s.ran, 1e3 * s.machinery_s / s.ran, 100.0 * s.machinery_s / std::max(1e-9, s.trials_s));
@@ -60,13 +73,27 @@ int Run(const sweep::SweepPlan& plan, const fs::path& out, int jobs, bool keep_l
 int RunSweepCommand(const SweepCommandOptions& options) {
   if (options.jobs < 1 || options.jobs > 256) throw InputError("--jobs", "", "expected 1 to 256, got " + std::to_string(options.jobs));
   if (!options.resume_dir.empty()) {
+    // A resumed sweep is the sweep its manifest describes: flags that would change it are refused.
+    const std::vector<std::pair<const char*, bool>> fixed = {
+        {"a suite file", !options.suite_file.empty()}, {"--out", !options.out_dir.empty()},
+        {"--strategies", !options.strategies.empty()}, {"--trials", options.trials.has_value()},
+        {"--vary", !options.vary.empty()},             {"--shard", !options.shard.empty()},
+        {"--logs", options.logs},                      {"--engine", !options.engine.empty()},
+        {"--trial-limit-s", options.trial_limit_s.has_value()}};
+    for (const auto& [flag, given] : fixed) {
+      if (given) throw InputError("--resume", "", std::string(flag) + " is not taken with --resume: the sweep's manifest.json fixes it");
+    }
     const fs::path out = options.resume_dir;
     const fs::path manifest_file = out / "manifest.json";
     std::error_code ec;
     if (!fs::is_regular_file(manifest_file, ec)) throw InputError(out.string(), "", "holds no sweep (no manifest.json)");
     const sweep::Manifest manifest = sweep::ReadManifest(manifest_file);
     const sweep::SweepPlan plan = PlanOf(manifest, sweep::OptionsOf(manifest), manifest_file.string());
-    return Run(plan, out, options.jobs, manifest.keep_logs);
+    sweep::RunnerOptions runner;
+    runner.jobs = options.jobs;
+    runner.keep_logs = manifest.keep_logs;
+    runner.trial_limit_s = manifest.trial_limit_s;
+    return Run(plan, out, runner);
   }
   if (options.suite_file.empty()) throw InputError("sweep", "", "name a suite file, or --resume DIR");
   if (options.out_dir.empty()) throw InputError("--out", "", "name the folder the sweep writes");
@@ -81,23 +108,22 @@ int RunSweepCommand(const SweepCommandOptions& options) {
   if (!options.engine.empty()) sweep_options.engine = ParseEngineName(options.engine, "--engine", "");
 
   const fs::path out = options.out_dir;
-  std::error_code ec;
-  if (fs::exists(out / "manifest.json", ec)) {
-    throw InputError(out.string(), "", "already holds a sweep: continue it with --resume " + out.string() +
-                                           ", or write to another folder");
-  }
+  RequireEmptyFolder(out);
   const sweep::Suite suite = sweep::ReadSuite(options.suite_file);
   const sweep::SweepPlan plan = sweep::MakePlan(suite, sweep_options, TaskIndexOf(suite), DataRoot());
-  fs::create_directories(out);
-  sweep::WriteManifest(sweep::MakeManifest(plan, options.suite_file, sweep_options, options.vary, options.logs),
-                       out / "manifest.json");
+  MakeOutputFolder(out, "--out");
+  sweep::RunnerOptions runner;
+  runner.jobs = options.jobs;
+  runner.keep_logs = options.logs;
+  runner.trial_limit_s = options.trial_limit_s.value_or(sweep::kDefaultTrialLimit_s);
+  sweep::WriteManifest(sweep::MakeManifest(plan, options.suite_file, sweep_options, options.vary, runner), out / "manifest.json");
   std::printf("sweep %s: %d trials", plan.sweep_id.substr(0, 12).c_str(), static_cast<int>(plan.trials.size()));
   if (sweep_options.shard_count > 1) {
     std::printf(" (shard %d/%d of %d)", sweep_options.shard_index, sweep_options.shard_count, plan.total_trials);
   }
   std::printf(" into %s\n", out.string().c_str());
   std::fflush(stdout);
-  return Run(plan, out, options.jobs, options.logs);
+  return Run(plan, out, runner);
 }
 
 int RunMerge(const MergeCommandOptions& options) {
@@ -139,7 +165,8 @@ int RunMerge(const MergeCommandOptions& options) {
   whole.shard_count = 1;
   const sweep::SweepPlan plan = PlanOf(manifests.front(), whole, options.shard_dirs.front() + "/manifest.json");
   const fs::path out = options.out_dir;
-  fs::create_directories(out);
+  RequireEmptyFolder(out);
+  MakeOutputFolder(out, "--out");
   sweep::WriteCanonicalResults(plan, trial_files, out / "results.jsonl");
   fs::copy_file(out / "results.jsonl", out / "trials.jsonl", fs::copy_options::overwrite_existing);
   sweep::Manifest merged = manifests.front();

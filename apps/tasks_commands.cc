@@ -72,8 +72,8 @@ int RunTasksImportPaper(const TasksImportPaperOptions& options) {
   import.friction = options.friction;
   std::vector<std::filesystem::path> csv_files(options.csv_files.begin(), options.csv_files.end());
 
+  MakeOutputFolder(import.out_dir, "--out");
   const PaperImport result = ImportPaperTasks(csv_files, import);
-  std::filesystem::create_directories(import.out_dir);
   int level1 = 0, level3 = 0;
   for (const Task& task : result.tasks) {
     WriteTask(task, task.file);
@@ -106,7 +106,7 @@ int RunTasksPlanar(const TasksPlanarOptions& options) {
     // "planar/<object>/<change>" goes to <out>/<object>/<change>.json.
     const std::string relative = task.name.substr(std::string("planar/").size());
     const std::filesystem::path dir = options.out_dir.empty() ? DataRoot() / "scenes" / "tasks" / "planar" : std::filesystem::path(options.out_dir);
-    const std::filesystem::path file = std::filesystem::absolute(dir / (relative + ".json")).lexically_normal();
+    const std::filesystem::path file = std::filesystem::absolute(FileInFolder(dir, relative + ".json", task.file.string(), "name")).lexically_normal();
     // Paths inside a task are relative to it: re-anchor them at the new file.
     const std::filesystem::path mesh = std::filesystem::absolute(task.mesh_path()).lexically_normal();
     for (GraspSpec* grasp : {&task.initial, &task.desired}) {
@@ -116,7 +116,7 @@ int RunTasksPlanar(const TasksPlanarOptions& options) {
       }
     }
     task.object.mesh = mesh.lexically_relative(file.parent_path());
-    std::filesystem::create_directories(file.parent_path());
+    MakeOutputFolder(file.parent_path(), "--out");
     WriteTask(task, file);
     std::printf("%s -> %s\n", task.name.c_str(), file.string().c_str());
   }

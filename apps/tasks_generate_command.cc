@@ -37,7 +37,7 @@ int RunTasksGenerate(const TasksGenerateOptions& options) {
   const fs::path out = options.out_dir.empty() ? DataRoot() / "scenes" / "tasks" / "primitives" : fs::path(options.out_dir);
   std::vector<std::string> presets = fixtures::GripperPresetNames();  // smallest stroke first
   if (options.gripper != "auto") presets = {options.gripper};
-  fs::create_directories(out);
+  MakeOutputFolder(out, "--out");
   int written = 0, missing = 0;
   for (const std::string& id : options.objects) {
     const fs::path mesh_file = ycb / id / "textured.obj";
@@ -74,7 +74,7 @@ int RunTasksGenerate(const TasksGenerateOptions& options) {
       task.source = "ihmbench tasks generate --seed " + std::to_string(options.seed) +
                     (options.pushable_slides ? " --pushable-slides" : "") + " (antipodal grasps sampled on the google_16k mesh)";
       task.object.id = id;
-      task.file = out / (id + "-" + primitive.name() + ".json");
+      task.file = FileInFolder(out, id + "-" + primitive.name() + ".json", "--objects", "");
       task.object.mesh = fs::absolute(mesh_file).lexically_normal().lexically_relative(fs::absolute(out).lexically_normal());
       task.object.mass_kg = mass->second;
       task.object.friction = options.friction;

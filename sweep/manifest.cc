@@ -11,7 +11,7 @@ using internal::Json;
 using internal::JsonNode;
 
 Manifest MakeManifest(const SweepPlan& plan, const std::filesystem::path& suite_file, const SweepOptions& options,
-                      const std::vector<std::string>& vary_texts, bool keep_logs) {
+                      const std::vector<std::string>& vary_texts, const RunnerOptions& runner) {
   Manifest m;
   m.sweep_id = plan.sweep_id;
   m.suite_file = std::filesystem::absolute(suite_file).lexically_normal();
@@ -21,7 +21,8 @@ Manifest MakeManifest(const SweepPlan& plan, const std::filesystem::path& suite_
   m.vary = vary_texts;
   m.shard_index = options.shard_index;
   m.shard_count = options.shard_count;
-  m.keep_logs = keep_logs;
+  m.keep_logs = runner.keep_logs;
+  m.trial_limit_s = runner.trial_limit_s;
   m.total_trials = plan.total_trials;
   m.shard_trials = static_cast<int>(plan.trials.size());
   m.inputs = plan.inputs;
@@ -39,6 +40,7 @@ void WriteManifest(const Manifest& m, const std::filesystem::path& file) {
   j["vary"] = m.vary;
   j["shard"] = std::to_string(m.shard_index) + "/" + std::to_string(m.shard_count);
   j["keep_logs"] = m.keep_logs;
+  j["trial_limit_s"] = m.trial_limit_s;
   j["total_trials"] = m.total_trials;
   j["shard_trials"] = m.shard_trials;
   Json inputs = Json::array();
@@ -77,6 +79,7 @@ Manifest ReadManifest(const std::filesystem::path& file) {
   m.shard_index = shard.shard_index;
   m.shard_count = shard.shard_count;
   m.keep_logs = root.At("keep_logs").Bool();
+  if (const auto limit = root.Find("trial_limit_s")) m.trial_limit_s = limit->PositiveNumber();  // absent before it existed
   m.total_trials = root.At("total_trials").Int();
   m.shard_trials = root.At("shard_trials").Int();
   for (const auto& in : root.At("inputs").Elements()) {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "sweep/sweep_plan.h"
+#include "sweep/sweep_runner.h"
 
 namespace ihm::sweep {
 
@@ -23,13 +24,14 @@ struct Manifest {
   int shard_index = 0;
   int shard_count = 1;
   bool keep_logs = false;
+  double trial_limit_s = kDefaultTrialLimit_s;
   int total_trials = 0;               // the whole sweep's
   int shard_trials = 0;               // this folder's
   std::vector<InputFile> inputs;
 };
 
 Manifest MakeManifest(const SweepPlan& plan, const std::filesystem::path& suite_file, const SweepOptions& options,
-                      const std::vector<std::string>& vary_texts, bool keep_logs);
+                      const std::vector<std::string>& vary_texts, const RunnerOptions& runner);
 void WriteManifest(const Manifest& manifest, const std::filesystem::path& file);
 // Throws InputError naming the file and field.
 Manifest ReadManifest(const std::filesystem::path& file);

@@ -6,8 +6,10 @@
 #include <cerrno>
 #include <cstring>
 #include <fstream>
+#include <limits>
 
 #include "core/input_error.h"
+#include "core/input_file.h"
 
 namespace ihm::sweep {
 
@@ -18,11 +20,12 @@ std::string SweepIdOf(const TrialRecord& record) {
   return id != sweep->end() && id->is_string() ? id->get<std::string>() : std::string();
 }
 
-std::map<std::string, std::string> ReadCompletedTrials(const std::filesystem::path& file, int* torn_line) {
-  std::map<std::string, std::string> done;
+std::map<std::string, CompletedTrial> ReadCompletedTrials(const std::filesystem::path& file, int* torn_line) {
+  std::map<std::string, CompletedTrial> done;
   if (torn_line != nullptr) *torn_line = 0;
   std::error_code ec;
   if (!std::filesystem::exists(file, ec)) return done;
+  RequireRegularFile(file, "trials", std::numeric_limits<std::uintmax_t>::max());  // a sweep's own, as large as it grew
   std::string text;
   {
     std::ifstream in(file, std::ios::binary);
@@ -45,7 +48,8 @@ std::map<std::string, std::string> ReadCompletedTrials(const std::filesystem::pa
       if (id.empty()) {
         throw InputError(file.string() + ":" + std::to_string(line_number), "sweep.id", "missing: not a sweep's record");
       }
-      done.emplace(id, line);
+      const auto deaths = record.extra.at("sweep").find("worker_deaths");
+      done[id] = {line, deaths != record.extra.at("sweep").end() && deaths->is_number_integer() ? deaths->get<int>() : 0};
       good_end = next;
     } catch (const InputError&) {
       if (!last) throw;

@@ -13,10 +13,17 @@ namespace ihm::sweep {
 // The sweep's id of a record ("sweep": {"id": ...}); empty when it has none.
 std::string SweepIdOf(const TrialRecord& record);
 
-// The records already in `file`, by sweep id (the first of duplicates). A torn last line (no
-// newline or not parseable, as a kill leaves it) is cut off the file, and *torn_line says which
-// it was; a bad line before the last throws InputError naming file:line.
-std::map<std::string, std::string> ReadCompletedTrials(const std::filesystem::path& file, int* torn_line = nullptr);
+// A record of trials.jsonl and how often its trial's worker was killed from outside (say, by the
+// kernel's OOM killer) running it: "sweep": {"worker_deaths": n}; such a trial is run once more.
+struct CompletedTrial {
+  std::string line;
+  int worker_deaths = 0;
+};
+
+// The records already in `file`, by sweep id (the last of duplicates: a retry's). A torn last
+// line (no newline or not parseable, as a kill leaves it) is cut off the file, and *torn_line
+// says which it was; a bad line before the last throws InputError naming file:line.
+std::map<std::string, CompletedTrial> ReadCompletedTrials(const std::filesystem::path& file, int* torn_line = nullptr);
 
 class ResultsAppender {
  public:

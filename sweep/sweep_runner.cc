@@ -1,6 +1,7 @@
 #include "sweep/sweep_runner.h"
 
 #include <fcntl.h>
+#include <poll.h>
 #include <signal.h>
 #include <sys/file.h>
 #include <sys/mman.h>
@@ -209,8 +210,6 @@ std::string DeathOf(int status) {
   return "exit status " + std::to_string(WEXITSTATUS(status));
 }
 
-}  // namespace
-
 // One writer to a sweep folder at a time: an exclusive flock on its .lock, taken before the
 // folder's records are read and held by this process and, through fork, by its workers until the
 // last of them has exited. A resume right after a kill -9 waits the moment a dying worker needs
@@ -239,6 +238,26 @@ class FolderLock {
   int fd_ = -1;
 };
 
+// The record of a trial whose worker did not finish it: killed by the sweep for running past the
+// limit (not retried: it would run as long again), or died otherwise (counted, retried once on resume).
+std::string AbortedTrialLine(const SweepPlan& plan, const PlannedTrial& p, const std::string& why, int worker_deaths) {
+  TrialRecord record = FailedTrial(p, plan.tasks[static_cast<std::size_t>(p.task)], plan.scenes[static_cast<std::size_t>(p.scene)], why);
+  nlohmann::ordered_json vary = nlohmann::ordered_json::object();
+  for (const auto& [key, value] : p.vary) vary[key] = value;
+  record.extra["sweep"] = {{"id", p.id}, {"index", p.index}, {"vary", vary}};
+  if (worker_deaths > 0) record.extra["sweep"]["worker_deaths"] = worker_deaths;
+  return TrialToJsonLine(record);
+}
+
+// A worker process the sweep started: the pending trial it runs (-1: between trials), since when.
+struct Worker {
+  int index = -1;
+  Clock::time_point started;
+  bool killed_for_time = false;
+};
+
+}  // namespace
+
 SweepSummary RunSweep(const SweepPlan& plan, const std::filesystem::path& out_dir, const RunnerOptions& options) {
   const FolderLock lock(out_dir);
   const auto started = Clock::now();
@@ -247,11 +266,14 @@ SweepSummary RunSweep(const SweepPlan& plan, const std::filesystem::path& out_di
   const std::filesystem::path trials_file = out_dir / "trials.jsonl";
   const auto done = ReadCompletedTrials(trials_file, &summary.torn_line);
   std::vector<const PlannedTrial*> pending;
+  std::vector<int> deaths_before;  // per pending trial
   for (const auto& p : plan.trials) {
-    if (done.count(p.id)) {
+    const auto it = done.find(p.id);
+    if (it != done.end() && it->second.worker_deaths != 1) {
       ++summary.already_done;
     } else {
       pending.push_back(&p);
+      deaths_before.push_back(it != done.end() ? it->second.worker_deaths : 0);
     }
   }
   const std::filesystem::path logs_dir = out_dir / "logs";  // written only with --logs
@@ -260,8 +282,8 @@ SweepSummary RunSweep(const SweepPlan& plan, const std::filesystem::path& out_di
   Progress progress(options, summary.shard_trials, summary.already_done);
 
   // Worker processes, not threads: two Bullet trials in two processes run 1.9× as fast as one on
-  // two cores, in two threads of one process 1.7× (docs/sweeps.md); and a trial that crashes
-  // takes only its worker down.
+  // two cores, in two threads of one process 1.7× (docs/sweeps.md); and a trial that crashes or
+  // runs past the limit takes only its worker down, and another takes its place.
   void* shared = ::mmap(nullptr, sizeof(std::atomic<long long>), PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
   if (shared == MAP_FAILED) throw std::runtime_error("mmap of the sweep's work counter failed");
   auto* next = new (shared) std::atomic<long long>(0);
@@ -269,30 +291,29 @@ SweepSummary RunSweep(const SweepPlan& plan, const std::filesystem::path& out_di
   std::string fatal;
   const double setup_s = std::chrono::duration<double>(Clock::now() - started).count();
   const long long total = static_cast<long long>(pending.size());
-  while (fatal.empty() && next->load() < total) {
-    int report[2];
-    if (::pipe(report) != 0) throw std::runtime_error("pipe for the sweep's workers failed");
+  int report[2];
+  if (::pipe2(report, O_CLOEXEC | O_NONBLOCK) != 0) throw std::runtime_error("pipe for the sweep's workers failed");
+  std::map<pid_t, Worker> workers;
+  auto start_worker = [&] {
     std::fflush(nullptr);
-    const int jobs = static_cast<int>(std::clamp<long long>(options.jobs, 1, std::max(1LL, total - next->load())));
-    std::map<int, int> in_flight;  // worker pid → pending index (-1: between trials)
-    for (int j = 0; j < jobs; ++j) {
-      const pid_t pid = ::fork();
-      if (pid < 0) throw std::runtime_error("fork of a sweep worker failed");
-      if (pid == 0) {
-        ::close(report[0]);
-        WorkerMain(plan, pending, next, out_dir, logs_dir, options.keep_logs, report[1], ::getppid());
-      }
-      in_flight[static_cast<int>(pid)] = -1;
+    const pid_t pid = ::fork();
+    if (pid < 0) throw std::runtime_error("fork of a sweep worker failed");
+    if (pid == 0) {
+      ::close(report[0]);
+      WorkerMain(plan, pending, next, out_dir, logs_dir, options.keep_logs, report[1], ::getppid());
     }
-    ::close(report[1]);
+    workers[pid] = Worker{};
+  };
+  // Every message in the pipe now; a worker's last ones are there before its exit is seen.
+  auto read_messages = [&] {
     WorkerMessage m;
-    for (ssize_t n; (n = ::read(report[0], &m, sizeof m)) != 0;) {
-      if (n < 0 && errno == EINTR) continue;
-      if (n != static_cast<ssize_t>(sizeof m)) break;
-      if (m.kind == WorkerMessage::kStarted) in_flight[m.pid] = m.index;
+    for (ssize_t n; (n = ::read(report[0], &m, sizeof m)) == static_cast<ssize_t>(sizeof m) || (n < 0 && errno == EINTR);) {
+      if (n < 0) continue;
+      Worker& w = workers[m.pid];
+      if (m.kind == WorkerMessage::kStarted) w = {m.index, Clock::now(), false};
       if (m.kind == WorkerMessage::kFatal) fatal = m.text;
       if (m.kind == WorkerMessage::kDone) {
-        in_flight[m.pid] = -1;
+        w.index = -1;
         trial_ns += m.trial_ns;
         machinery_ns += m.machinery_ns;
         ++summary.ran;
@@ -300,26 +321,49 @@ SweepSummary RunSweep(const SweepPlan& plan, const std::filesystem::path& out_di
         progress.TrialDone(m.failed != 0);
       }
     }
-    ::close(report[0]);
-    for (const auto& [pid, index] : in_flight) {
-      int status = 0;
-      while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  };
+  const int jobs = static_cast<int>(std::clamp<long long>(options.jobs, 1, std::max(1LL, total)));
+  for (int j = 0; j < jobs && total > 0; ++j) start_worker();
+  while (!workers.empty()) {
+    pollfd readable = {report[0], POLLIN, 0};
+    ::poll(&readable, 1, 100);
+    read_messages();
+    for (auto& [pid, w] : workers) {
+      if (w.index < 0 || w.killed_for_time) continue;
+      if (std::chrono::duration<double>(Clock::now() - w.started).count() > options.trial_limit_s) {
+        ::kill(pid, SIGKILL);
+        w.killed_for_time = true;
       }
-      if (index < 0 || !fatal.empty()) continue;
-      // The worker died inside a trial: that trial is an error, and a new round takes the rest.
-      const PlannedTrial& p = *pending[static_cast<std::size_t>(index)];
-      TrialRecord record = FailedTrial(p, plan.tasks[static_cast<std::size_t>(p.task)],
-                                       plan.scenes[static_cast<std::size_t>(p.scene)],
-                                       "the worker process died (" + DeathOf(status) + ") running this trial");
-      nlohmann::ordered_json vary = nlohmann::ordered_json::object();
-      for (const auto& [key, value] : p.vary) vary[key] = value;
-      record.extra["sweep"] = {{"id", p.id}, {"index", p.index}, {"vary", vary}};
-      appender.Append(TrialToJsonLine(record));
-      ++summary.ran;
-      ++summary.failed;
-      progress.TrialDone(true);
+    }
+    std::vector<std::pair<pid_t, int>> exited;
+    for (int status = 0;;) {
+      const pid_t pid = ::waitpid(-1, &status, WNOHANG);
+      if (pid <= 0) break;
+      exited.emplace_back(pid, status);
+    }
+    if (exited.empty()) continue;
+    read_messages();
+    for (const auto& [pid, status] : exited) {
+      const Worker w = workers[pid];
+      workers.erase(pid);
+      if (w.index >= 0 && fatal.empty()) {
+        // The worker died inside a trial: that trial is an error, and another worker takes the rest.
+        const PlannedTrial& p = *pending[static_cast<std::size_t>(w.index)];
+        char limit[32];
+        std::snprintf(limit, sizeof limit, "%g", options.trial_limit_s);
+        const int deaths = deaths_before[static_cast<std::size_t>(w.index)] + 1;
+        appender.Append(w.killed_for_time
+                            ? AbortedTrialLine(plan, p, std::string("stopped: it ran past the sweep's limit of ") + limit + " s per trial", 0)
+                            : AbortedTrialLine(plan, p, "the worker process died (" + DeathOf(status) + ") running this trial", deaths));
+        ++summary.ran;
+        ++summary.failed;
+        progress.TrialDone(true);
+      }
+      if (fatal.empty() && next->load() < total) start_worker();
     }
   }
+  ::close(report[0]);
+  ::close(report[1]);
   ::munmap(shared, sizeof(std::atomic<long long>));
   progress.Finish();
   if (!fatal.empty()) throw InputError((out_dir / "trials.jsonl").string(), "", fatal);
@@ -338,7 +382,7 @@ void WriteCanonicalResults(const SweepPlan& plan, const std::vector<std::filesys
                            const std::filesystem::path& results_file) {
   std::map<std::string, std::string> lines;
   for (const auto& file : trial_files) {
-    for (auto& [id, line] : ReadCompletedTrials(file)) lines.emplace(id, std::move(line));
+    for (auto& [id, trial] : ReadCompletedTrials(file)) lines.emplace(id, std::move(trial.line));
   }
   std::string out;
   int missing = 0;

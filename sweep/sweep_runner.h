@@ -1,6 +1,6 @@
 #pragma once
-// Runs a sweep plan into a folder: the trials not yet in its trials.jsonl, on worker threads that
-// each own their world, mesh cache and scorer; then results.jsonl in canonical order.
+// Runs a sweep plan into a folder: the trials not yet in its trials.jsonl, in worker processes
+// that each own their world, mesh cache and scorer; then results.jsonl in canonical order.
 #include <cstdio>
 #include <filesystem>
 
@@ -8,8 +8,13 @@
 
 namespace ihm::sweep {
 
+// A trial's worker still running it after this long is killed and the trial recorded as an
+// error: a trial of the shipped suites takes seconds, the slowest (dmg's planning) under a minute.
+inline constexpr double kDefaultTrialLimit_s = 600.0;
+
 struct RunnerOptions {
   int jobs = 1;
+  double trial_limit_s = kDefaultTrialLimit_s;  // wall-clock, per trial
   bool keep_logs = false;         // logs/<id>.jsonl.gz per trial
   std::FILE* progress = nullptr;  // where progress goes (nullptr: nowhere)
   bool progress_bar = false;      // a redrawn bar (a terminal) rather than plain lines
@@ -27,7 +32,9 @@ struct SweepSummary {
 };
 
 // `out_dir` must hold the sweep's manifest.json already. Throws InputError for a malformed
-// trials.jsonl; a trial's own failure is recorded as its outcome and the sweep goes on.
+// trials.jsonl; a trial's own failure is recorded as its outcome and the sweep goes on, as does a
+// trial past options.trial_limit_s (an error) and one whose worker died (an error, which a later
+// RunSweep on the folder runs once more: it may have been killed from outside).
 SweepSummary RunSweep(const SweepPlan& plan, const std::filesystem::path& out_dir, const RunnerOptions& options);
 
 // Writes results.jsonl: the records of `plan` (every trial of the whole sweep, or of a shard) in
