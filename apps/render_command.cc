@@ -1,5 +1,6 @@
 // ihmbench render: a log replayed into an MP4 or PNG stills. What the log cannot say (the task's
 // contact regions and desired pose, the rule violations) is found here and handed to render/.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -158,7 +159,8 @@ int RenderLog(const RenderCommandOptions& options) {
           render.camera = render::CameraPreset::kScene;
           render.scene_camera = c;
         }
-        names.push_back(c.name);
+        // A scene's camera named like a preset is reached as the preset: listed once.
+        if (std::find(names.begin(), names.end(), c.name) == names.end()) names.push_back(c.name);
       }
     }
     if (render.camera != render::CameraPreset::kScene) {

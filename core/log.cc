@@ -271,14 +271,14 @@ std::string LogHeaderToJsonLine(const LogHeader& header) {
   }
   j["bodies"] = bodies;
   for (const auto& [key, value] : header.extra.items()) j[key] = value;
-  return j.dump();
+  return j.dump(-1, ' ', false, Json::error_handler_t::replace);  // as the trial writer: never throws on bytes
 }
 
 namespace {
 
 // The pieces of a step's line, written as nlohmann::json's dump() writes them (the same bytes as
 // building the JSON tree and dumping it, without the tree's hundreds of small allocations).
-void AppendJson(std::string* out, const Json& value) { *out += value.dump(); }
+void AppendJson(std::string* out, const Json& value) { *out += value.dump(-1, ' ', false, Json::error_handler_t::replace); }
 
 // A double as dump() writes it: null when not finite, else nlohmann's own shortest round-trip
 // digits (the function dump() calls), straight into the line instead of through a string.
@@ -322,9 +322,37 @@ void AppendVec3(std::string* out, const Eigen::Vector3d& v) {
   AppendList(out, '[', std::array<double, 3>{v.x(), v.y(), v.z()}, [&](double x) { AppendNumber(out, x); }, ']');
 }
 
+bool Finite(const Pose& X) {
+  return X.translation().allFinite() && X.rotation().coeffs().allFinite() &&
+         std::abs(X.rotation().norm() - 1.0) <= internal::kUnitQuatTolerance;
+}
+bool Finite(const GripperState& g) { return std::isfinite(g.width_m) && std::isfinite(g.force_n); }
+bool Finite(const LogContact& c) { return c.point_W.allFinite() && c.normal_W.allFinite() && std::isfinite(c.normal_force_n); }
+bool Finite(const LogLimit& l) { return std::isfinite(l.asked) && std::isfinite(l.allowed); }
+
+// The step without what a diverged world made non-finite (a body's pose, a contact): the reader
+// refuses nulls where numbers belong, and the trial's record already says it diverged.
+LogStep WithoutNonFinite(const LogStep& step) {
+  LogStep out = step;
+  std::erase_if(out.X_WB, [](const auto& named) { return !Finite(named.second); });
+  std::erase_if(out.grippers, [](const GripperState& g) { return !Finite(g); });
+  std::erase_if(out.contacts, [](const LogContact& c) { return !Finite(c); });
+  std::erase_if(out.limited, [](const LogLimit& l) { return !Finite(l); });
+  return out;
+}
+
+bool AllFinite(const LogStep& step) {
+  return std::all_of(step.X_WB.begin(), step.X_WB.end(), [](const auto& named) { return Finite(named.second); }) &&
+         std::all_of(step.grippers.begin(), step.grippers.end(), [](const GripperState& g) { return Finite(g); }) &&
+         std::all_of(step.contacts.begin(), step.contacts.end(), [](const LogContact& c) { return Finite(c); }) &&
+         std::all_of(step.limited.begin(), step.limited.end(), [](const LogLimit& l) { return Finite(l); });
+}
+
 }  // namespace
 
-std::string LogStepToJsonLine(const LogStep& step) {
+std::string LogStepToJsonLine(const LogStep& logged) {
+  if (!AllFinite(logged)) return LogStepToJsonLine(WithoutNonFinite(logged));
+  const LogStep& step = logged;
   std::string out;
   out.reserve(256 + 160 * step.X_WB.size() + 200 * step.contacts.size());
   out += "{\"t\":";

@@ -12,6 +12,7 @@
 #include <assimp/scene.h>
 
 #include "core/input_error.h"
+#include "core/input_file.h"
 
 namespace ihm {
 namespace {
@@ -61,10 +62,7 @@ std::filesystem::path DiffuseTexture(const aiScene& scene, const std::filesystem
 
 TexturedMesh Load(const std::filesystem::path& file, MeshLoadReport* report) {
   const std::string name = file.string();
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(file, ec)) {
-    throw InputError(name, "", "mesh file not found");
-  }
+  RequireRegularFile(file, "mesh");
 
   Assimp::Importer importer;
   // No vertex joining here: it would compare uv and normal too. PreTransformVertices bakes node

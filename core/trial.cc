@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <set>
 
@@ -51,7 +52,11 @@ LinkContact ReadLinkContact(const JsonNode& node) {
   return c;
 }
 
-bool Finite(const Pose& X) { return X.translation().allFinite() && X.rotation().coeffs().allFinite(); }
+// A pose the reader takes back: finite, with a unit quaternion (a diverged world's are neither).
+bool Finite(const Pose& X) {
+  return X.translation().allFinite() && X.rotation().coeffs().allFinite() &&
+         std::abs(X.rotation().norm() - 1.0) <= internal::kUnitQuatTolerance;
+}
 
 Json ContactsToJson(const std::vector<LinkContact>& contacts) {
   Json out = Json::array();
@@ -176,7 +181,8 @@ TrialRecord ParseTrialLine(const std::string& line, const std::string& where) {
     for (const auto& v : violations->Elements()) {
       Violation out;
       out.rule = v.At("rule").NonEmptyString();
-      out.t_s = v.At("t_s").Number();
+      const JsonNode t = v.At("t_s");
+      out.t_s = t.json().is_null() ? std::numeric_limits<double>::quiet_NaN() : t.Number();  // a time the writer could not say
       if (const auto detail = v.Find("detail")) out.detail = detail->String();
       r.violations.push_back(out);
     }
@@ -230,7 +236,7 @@ std::string TrialToJsonLine(const TrialRecord& r) {
   std::map<std::string, std::string> notes = r.notes;
   Json setup = Json::object();
   if (r.setup.X_OH) PutPose(setup, "hand_pose", *r.setup.X_OH, "setup.hand_pose", notes);
-  if (!r.setup.contacts.empty()) setup["contacts"] = ContactsToJson(r.setup.contacts);
+  if (Json contacts = ContactsToJson(r.setup.contacts); !contacts.empty()) setup["contacts"] = contacts;  // none finite: none
   if (r.setup.errors) {
     Json e = Json::object();
     PutOptional(e, "err_pos_m", r.setup.errors->err_pos_m, "setup.errors.err_pos_m", notes);
@@ -251,16 +257,18 @@ std::string TrialToJsonLine(const TrialRecord& r) {
   }
 
   Json times = Json::object();
-  if (r.times.plan_s) times["plan_s"] = *r.times.plan_s;
-  if (r.times.exec_s) times["exec_s"] = *r.times.exec_s;
-  if (r.times.offline_s) times["offline_s"] = *r.times.offline_s;
+  for (const auto& [key, value] : {std::pair{"plan_s", r.times.plan_s}, {"exec_s", r.times.exec_s}, {"offline_s", r.times.offline_s}}) {
+    if (value && std::isfinite(*value)) times[key] = *value;
+    if (value && !std::isfinite(*value)) notes.emplace(std::string("times.") + key, kNotFinite);
+  }
   if (!times.empty()) j["times"] = times;
 
   if (r.outcome) j["outcome"] = OutcomeName(*r.outcome);
   if (!r.cause.empty()) j["cause"] = r.cause;
   Json violations = Json::array();
   for (const auto& v : r.violations) {
-    violations.push_back({{"rule", v.rule}, {"t_s", v.t_s}, {"detail", v.detail}});
+    if (!std::isfinite(v.t_s)) notes.emplace("violations[" + std::to_string(violations.size()) + "].t_s", kNotFinite);
+    violations.push_back({{"rule", v.rule}, {"t_s", v.t_s}, {"detail", v.detail}});  // null when not finite
   }
   if (r.outcome || !r.violations.empty()) j["violations"] = violations;
 
@@ -281,7 +289,9 @@ std::string TrialToJsonLine(const TrialRecord& r) {
     j["notes"] = notes_json;
   }
   for (const auto& [key, value] : r.extra.items()) j[key] = value;
-  return j.dump();
+  // A cause quoting bytes that are not UTF-8 (an exception's path, say) is written with U+FFFD
+  // in their place: a record that cannot be written would lose the trial.
+  return j.dump(-1, ' ', false, Json::error_handler_t::replace);
 }
 
 std::vector<TrialRecord> ReadTrials(const std::filesystem::path& file, std::vector<int>* line_numbers) {

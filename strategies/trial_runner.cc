@@ -285,15 +285,17 @@ TrialRecord RunTrial(const Task& task, const Scene& scene, Strategy& strategy, c
   const double dt = spec.physics.dt_s;
   auto steps_of = [&](double seconds) { return static_cast<long long>(std::llround(seconds / dt)); };
   std::optional<double> fell_away_s;  // when the object was found fallen away from every hand
+  // Steps `phase` until `act` says it is done; true when `act` was still acting after `steps`.
   auto run = [&](Phase phase, long long steps, const std::function<bool(double)>& act) {
     const double t0 = world->time_s();
     for (long long i = 0; i < steps && !world->divergence() && !fell_away_s; ++i) {
-      if (act && !act(world->time_s() - t0)) return;
+      if (act && !act(world->time_s() - t0)) return false;
       recorder.Record(phase);
       world->Step();
       recorder.Gather();
       if (phase != Phase::kSetup && FellAway(*world)) fell_away_s = world->time_s();
     }
+    return act && !world->divergence() && !fell_away_s;
   };
 
   // 1. Setup: close the hand on the object placed at H_i, and let the grasp settle: settle_s, and
@@ -354,8 +356,10 @@ TrialRecord RunTrial(const Task& task, const Scene& scene, Strategy& strategy, c
     return record;
   }
   const double exec_start = world->time_s();
-  run(Phase::kExecute, steps_of(options.max_execute_s), [&](double t) { return strategy.Act(context, t); });
+  const bool cut_off = run(Phase::kExecute, steps_of(options.max_execute_s), [&](double t) { return strategy.Act(context, t); });
   record.times.exec_s = world->time_s() - exec_start;
+  // Not a failure by itself (the rules and metrics judge the grasp it reached), but never hidden.
+  if (cut_off) record.extra["execution_cut_off_s"] = options.max_execute_s;
   if (auto report = strategy.report(); !report.is_null()) record.extra["strategy_report"] = report;
   run(Phase::kHoldFinal, steps_of(options.final_hold_s), {});
   recorder.Record(Phase::kHoldFinal);

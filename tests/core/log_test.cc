@@ -3,6 +3,9 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
+#include <memory>
+#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -71,6 +74,28 @@ TEST(Log, WriterOutputReadsBackTheSame) {
   EXPECT_FALSE(again.Next(&b));
 }
 
+// A diverged world's non-finite values are left out of their step (its trial's record says it
+// diverged): the line still reads back, with what was finite.
+TEST(Log, ANonFiniteValueIsLeftOutOfItsStepAndTheLineReadsBack) {
+  LogReader reader(kExample);
+  LogStep step;
+  ASSERT_TRUE(reader.Next(&step));
+  const double nan = std::nan("");
+  ASSERT_GE(step.X_WB.size(), 2u);
+  ASSERT_FALSE(step.contacts.empty());
+  const std::size_t bodies = step.X_WB.size(), contacts = step.contacts.size();
+  step.X_WB.begin()->second = Pose::FromTranslation({nan, 0.0, 0.0});
+  step.contacts[0].normal_force_n = std::numeric_limits<double>::infinity();
+  if (!step.grippers.empty()) step.grippers[0].width_m = nan;
+  const std::string line = LogStepToJsonLine(step);
+  EXPECT_EQ(line.find("null"), std::string::npos) << line;
+  LogReader diverged(std::make_unique<std::istringstream>(LogHeaderToJsonLine(reader.header()) + "\n" + line + "\n"), "diverged");
+  LogStep back;
+  ASSERT_TRUE(diverged.Next(&back));
+  EXPECT_EQ(back.X_WB.size(), bodies - 1);
+  EXPECT_EQ(back.contacts.size(), contacts - 1);
+}
+
 // Lines wait in the writer for a large write; many steps past that size, or a writer gone without
 // Close (a trial cut short by an exception), leave every step in the file.
 TEST(Log, EveryStepWrittenReachesTheFile) {
@@ -101,7 +126,7 @@ TEST(Log, AStepLineIsTheDumpOfItsJsonTree) {
   step.X_WB["object \"quoted\""] = Pose::FromTranslation({1.0, 0.0, -0.3});
   step.grippers.push_back({0, 0.0299999, 20.0});
   step.grippers.push_back({1, 0.085, 1e-300});
-  step.grippers.push_back({12, -0.0, std::nan("")});  // written as dump() writes them: -0.0 and null
+  step.grippers.push_back({12, -0.0, 1e300});  // written as dump() writes them (a NaN would leave the entry out)
   step.contacts.push_back({"object", "hand0/finger_left", Eigen::Vector3d(0.1, 0.2, 0.3), Eigen::Vector3d(0, 0, -1), 19.97});
   step.contacts.push_back({"na\u00efve\ttab", "back\\slash", Eigen::Vector3d(1e21, 3.0, -1e-5), Eigen::Vector3d(0, 1, 0), 5e-324});
   step.extra["note"] = "from a robot";

@@ -177,7 +177,7 @@ TEST(LoadMesh, RejectsMissingEmptyAndGarbageFiles) {
     return "";
   };
   const fs::path missing = fs::temp_directory_path() / "ihm_no_such_mesh.obj";
-  EXPECT_NE(message_of(missing).find("mesh file not found"), std::string::npos);
+  EXPECT_NE(message_of(missing).find("no such mesh file"), std::string::npos);
   const fs::path empty = TempFile("empty.obj", "v 0 0 0\nv 1 0 0\n");
   EXPECT_NE(message_of(empty).find("empty.obj"), std::string::npos);
   const fs::path garbage = TempFile("garbage.stl", "this is not a mesh at all\n");

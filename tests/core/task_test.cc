@@ -192,7 +192,7 @@ TEST(TaskAssets, MissingAndEmptyMeshesAreNamedWithTheTaskField) {
   MeshCache cache;
   std::string message = InputErrorOf([&] { CheckTaskAssets(ReadTask(missing), cache); });
   EXPECT_NE(message.find("missing.json: field 'object.mesh': \"nowhere/missing.obj\""), std::string::npos) << message;
-  EXPECT_NE(message.find("mesh file not found"), std::string::npos) << message;
+  EXPECT_NE(message.find("no such mesh file"), std::string::npos) << message;
 
   std::ofstream(dir / "empty.obj") << "# no triangles\nv 0 0 0\n";
   const fs::path empty = dir / "empty.json";

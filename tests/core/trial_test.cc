@@ -2,7 +2,11 @@
 
 #include <filesystem>
 #include <fstream>
+#include <algorithm>
+#include <cmath>
 #include <limits>
+#include <random>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -110,6 +114,114 @@ TEST(Trial, ANonFiniteValueIsLeftOutNotedAndTheRecordReadsBack) {
   for (const char* field : {"setup.hand_pose", "setup.errors.err_pos_m", "setup.errors.g_euc_m", "metrics.err_or_pct"}) {
     ASSERT_TRUE(back.notes.count(field)) << field << " in " << line;
     EXPECT_NE(back.notes.at(field).find("not finite"), std::string::npos);
+  }
+}
+
+// Whatever a trial leaves behind (diverged numbers, huge ones, no parts, odd bytes in a cause),
+// the writer's line reads back, and what it reads rewrites to a line that reads back the same: a
+// sweep never writes a record its own reader refuses (issue 34). 3000 random records from a fixed
+// seed. Numbers compare within 1e-12 (relative): the reader normalises quaternions again.
+bool Same(const nlohmann::json& a, const nlohmann::json& b) {
+  if (a.is_number() && b.is_number()) {
+    const double x = a.get<double>(), y = b.get<double>();
+    return std::abs(x - y) <= 1e-12 * std::max({1.0, std::abs(x), std::abs(y)});
+  }
+  if (a.type() != b.type() || a.size() != b.size()) return false;
+  if (a.is_object()) {
+    for (auto it = a.begin(); it != a.end(); ++it) {
+      if (!b.contains(it.key()) || !Same(*it, b.at(it.key()))) return false;
+    }
+    return true;
+  }
+  if (a.is_array()) {
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      if (!Same(a[i], b[i])) return false;
+    }
+    return true;
+  }
+  return a == b;
+}
+
+TEST(Trial, EveryRecordTheWriterWritesReadsBack) {
+  std::mt19937 random(34);
+  auto chance = [&](double p) { return std::uniform_real_distribution<double>(0.0, 1.0)(random) < p; };
+  auto number = [&]() -> double {
+    switch (random() % 8) {
+      case 0: return std::numeric_limits<double>::quiet_NaN();
+      case 1: return chance(0.5) ? std::numeric_limits<double>::infinity() : -std::numeric_limits<double>::infinity();
+      case 2: return std::ldexp(1.0, static_cast<int>(random() % 2000) - 1000);
+      case 3: return -0.0;
+      case 4: return std::numeric_limits<double>::denorm_min();
+      default: return std::normal_distribution<double>(0.0, 1.0)(random);
+    }
+  };
+  auto text = [&] {
+    static const std::vector<std::string> pieces = {"", "a", " ", "\"", "\\", "\n", "\t", "\x01", "é", "→", "\xff", "\xc3", "\xe2\x82"};
+    std::string out;
+    for (int n = static_cast<int>(random() % 6); n > 0; --n) out += pieces[random() % pieces.size()];
+    return out;
+  };
+  auto pose = [&] {
+    Eigen::Quaterniond q(number(), number(), number(), number());
+    if (chance(0.7)) q = Eigen::Quaterniond::UnitRandom();
+    return Pose(Eigen::Vector3d(number(), number(), number()), q);
+  };
+  auto contacts = [&] {
+    std::vector<LinkContact> out(random() % 3);
+    for (LinkContact& c : out) {
+      c.link = "hand0/" + text();  // a link has a name
+      if (chance(0.3)) c.mesh = "m" + text();
+      if (chance(0.5)) c.X_OL = pose();
+      for (int n = static_cast<int>(random() % 3); n > 0; --n) c.points_O.push_back({number(), number(), number()});
+    }
+    return out;
+  };
+  auto errors = [&] {
+    PoseErrors e;
+    for (std::optional<double>* v : {&e.err_pos_m, &e.err_pos_pct, &e.err_or_pct, &e.g_euc_m, &e.g_geo_m}) {
+      if (chance(0.6)) *v = number();
+    }
+    return e;
+  };
+  for (int i = 0; i < 3000; ++i) {
+    TrialRecord r;
+    r.task = "t" + text();  // the one field a record needs
+    r.scene = text();
+    r.strategy_name = text();
+    if (chance(0.5)) r.strategy_params = {{"x", number()}, {"s", text()}};
+    r.engine = text();
+    if (chance(0.5)) r.limits = chance(0.5) ? "hardware" : "none";
+    if (chance(0.5)) r.seed = static_cast<long long>(random()) * (chance(0.5) ? 1 : -1);
+    if (chance(0.5)) r.trial = static_cast<int>(random() % 100000);
+    if (chance(0.6)) r.setup.X_OH = pose();
+    r.setup.contacts = contacts();
+    if (chance(0.5)) r.setup.errors = errors();
+    if (chance(0.5)) r.setup.discarded = chance(0.5);
+    if (chance(0.6)) r.reached = TrialReached{chance(0.7) ? std::optional<Pose>(pose()) : std::nullopt, contacts()};
+    for (std::optional<double>* v : {&r.times.plan_s, &r.times.exec_s, &r.times.offline_s}) {
+      if (chance(0.5)) *v = std::abs(number());  // clocks do not run back
+    }
+    if (chance(0.8)) r.outcome = static_cast<Outcome>(random() % 6);
+    r.cause = text();
+    for (int n = static_cast<int>(random() % 3); n > 0; --n) r.violations.push_back({"R-" + text(), number(), text()});
+    if (chance(0.6)) {
+      r.metrics = TrialMetrics{};
+      for (std::optional<double>* v : {&r.metrics->err_pos_m, &r.metrics->err_pos_pct, &r.metrics->err_or_pct, &r.metrics->g_euc_m,
+                                       &r.metrics->g_geo_m, &r.metrics->g_min_m}) {
+        if (chance(0.6)) *v = number();
+      }
+      if (chance(0.5)) r.metrics->geodesic = chance(0.5) ? "exact" : "heat";
+    }
+    if (chance(0.3)) r.notes[text()] = text();
+    if (chance(0.3)) r.extra["sweep"] = {{"id", text()}, {"index", random() % 1000}};
+    std::string line;
+    ASSERT_NO_THROW(line = TrialToJsonLine(r)) << "record " << i;
+    TrialRecord back;
+    ASSERT_NO_THROW(back = ParseTrialLine(line, "random")) << "record " << i << ": " << line;
+    const std::string rewritten = TrialToJsonLine(back);
+    const std::string again = TrialToJsonLine(ParseTrialLine(rewritten, "random"));
+    EXPECT_TRUE(Same(nlohmann::json::parse(rewritten), nlohmann::json::parse(line))) << "record " << i << "\n" << line << "\n" << rewritten;
+    EXPECT_TRUE(Same(nlohmann::json::parse(again), nlohmann::json::parse(rewritten))) << "record " << i << "\n" << rewritten << "\n" << again;
   }
 }
 

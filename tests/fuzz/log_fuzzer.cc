@@ -1,7 +1,13 @@
 // libFuzzer target for the log reader and the rule checker: any input either checks or is
-// rejected with InputError; nothing else may escape, crash or hang.
+// rejected with InputError; nothing else may escape, crash or hang. An input that starts like a
+// gzip stream is read as a kept sweep log (logs/<id>.jsonl.gz), through the decompressor and its
+// size limit.
+#include <unistd.h>
+
 #include <cstddef>
 #include <cstdint>
+#include <filesystem>
+#include <fstream>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -10,11 +16,24 @@
 #include "core/log.h"
 #include "rules/rule_checker.h"
 
+namespace {
+
+std::unique_ptr<ihm::LogReader> OpenLog(const std::string& bytes) {
+  if (bytes.size() < 2 || static_cast<unsigned char>(bytes[0]) != 0x1f || static_cast<unsigned char>(bytes[1]) != 0x8b) {
+    return std::make_unique<ihm::LogReader>(std::make_unique<std::istringstream>(bytes), "fuzz.jsonl");
+  }
+  static const std::filesystem::path file =
+      std::filesystem::temp_directory_path() / ("ihm_log_fuzz_" + std::to_string(::getpid()) + ".jsonl.gz");
+  std::ofstream(file, std::ios::binary | std::ios::trunc) << bytes;
+  return std::make_unique<ihm::LogReader>(file);
+}
+
+}  // namespace
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  auto in = std::make_unique<std::istringstream>(std::string(reinterpret_cast<const char*>(data), size));
   try {
-    ihm::LogReader reader(std::move(in), "fuzz.jsonl");
-    const ihm::rules::Verdict verdict = ihm::rules::CheckReader(reader);
+    const std::unique_ptr<ihm::LogReader> reader = OpenLog(std::string(reinterpret_cast<const char*>(data), size));
+    const ihm::rules::Verdict verdict = ihm::rules::CheckReader(*reader);
     (void)verdict.outcome();
   } catch (const ihm::InputError&) {
     // Bad input is expected; anything else is a bug and reaches libFuzzer.

@@ -1,10 +1,11 @@
-// libFuzzer target for the task and trial readers: any text either parses or is rejected with
-// InputError, and what parses writes back and parses again.
+// libFuzzer target for the readers of the files people write and of trial records: any text
+// either parses or is rejected with InputError, and what parses writes back and parses again.
 #include <cstddef>
 #include <cstdint>
 #include <string>
 
 #include "core/input_error.h"
+#include "core/scene.h"
 #include "core/task.h"
 #include "core/trial.h"
 
@@ -13,6 +14,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     const ihm::Task task = ihm::ParseTask(text, "fuzz/task.json");
     ihm::ParseTask(ihm::TaskToJsonText(task), "fuzz/task.json");
+  } catch (const ihm::InputError&) {
+  }
+  try {
+    const ihm::Scene scene = ihm::ParseScene(text, "fuzz/scene.json");
+    ihm::ParseScene(ihm::SceneToJsonText(scene), "fuzz/scene.json");
   } catch (const ihm::InputError&) {
   }
   try {
