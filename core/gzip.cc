@@ -1,6 +1,9 @@
 #include "core/gzip.h"
 
+#include <array>
 #include <fstream>
+#include <iterator>
+#include <streambuf>
 #include <vector>
 
 #include <zlib.h>
@@ -26,33 +29,72 @@ void GzipFile(const std::filesystem::path& source, const std::filesystem::path& 
   if (gzclose(out) != Z_OK || !ok) throw InputError(target.string(), "", "cannot write the compressed file");
 }
 
-std::string ReadGzipFile(const std::filesystem::path& file, bool* truncated) {
-  RequireRegularFile(file, "gzip");
-  std::ifstream probe(file, std::ios::binary);
-  unsigned char magic[2] = {0, 0};
-  probe.read(reinterpret_cast<char*>(magic), 2);
-  if (!probe || magic[0] != 0x1f || magic[1] != 0x8b) throw InputError(file.string(), "", "not a gzip file");
-  gzFile in = gzopen(file.string().c_str(), "rb");
-  if (in == nullptr) throw InputError(file.string(), "", "cannot open");
-  std::string out;
-  std::vector<char> chunk(1 << 16);
-  int n = 0;
-  while ((n = gzread(in, chunk.data(), static_cast<unsigned>(chunk.size()))) > 0) {
-    if (out.size() + std::uintmax_t(n) > kMaxInputBytes) {
-      gzclose(in);
-      throw InputError(file.string(), "", "decompresses to more than the " + std::to_string(kMaxInputBytes >> 20) +
-                                              " MiB a log may hold");
+// A std::streambuf over zlib's gzread, one 64 KiB chunk at a time.
+class GzipInputStream::Buffer : public std::streambuf {
+ public:
+  explicit Buffer(const std::filesystem::path& file) {
+    RequireRegularFile(file, "gzip");
+    std::ifstream probe(file, std::ios::binary);
+    unsigned char magic[2] = {0, 0};
+    probe.read(reinterpret_cast<char*>(magic), 2);
+    if (!probe || magic[0] != 0x1f || magic[1] != 0x8b) throw InputError(file.string(), "", "not a gzip file");
+    in_ = gzopen(file.string().c_str(), "rb");
+    if (in_ == nullptr) throw InputError(file.string(), "", "cannot open");
+  }
+  ~Buffer() override { gzclose(in_); }
+
+  std::string error;
+  bool cut_short = false;
+
+ protected:
+  int_type underflow() override {
+    if (gptr() < egptr()) return traits_type::to_int_type(*gptr());
+    if (done_) return traits_type::eof();
+    const int n = gzread(in_, chunk_.data(), static_cast<unsigned>(chunk_.size()));
+    if (n <= 0) return Finish();
+    total_ += static_cast<std::uintmax_t>(n);
+    if (total_ > kMaxInputBytes) {
+      error = "decompresses to more than the " + std::to_string(kMaxInputBytes >> 20) + " MiB a log may hold";
+      done_ = true;
+      return traits_type::eof();
     }
-    out.append(chunk.data(), n);
+    setg(chunk_.data(), chunk_.data(), chunk_.data() + n);
+    return traits_type::to_int_type(*gptr());
   }
-  int error = Z_OK;
-  const std::string message = gzerror(in, &error);
-  gzclose(in);
-  // Z_BUF_ERROR: the stream stops before its end (a copy cut short); anything else is not gzip.
-  if (error != Z_OK && error != Z_STREAM_END && error != Z_BUF_ERROR) {
-    throw InputError(file.string(), "", "not a valid gzip stream (" + message + ")");
+
+ private:
+  // The end of the stream: Z_BUF_ERROR means it stops before its end (a copy cut short);
+  // anything else but a clean end is not gzip.
+  int_type Finish() {
+    done_ = true;
+    int code = Z_OK;
+    const std::string message = gzerror(in_, &code);
+    if (code == Z_BUF_ERROR) cut_short = true;
+    if (code != Z_OK && code != Z_STREAM_END && code != Z_BUF_ERROR) error = "not a valid gzip stream (" + message + ")";
+    return traits_type::eof();
   }
-  if (truncated != nullptr) *truncated = n < 0 || error == Z_BUF_ERROR;
+
+  gzFile in_ = nullptr;
+  std::array<char, 1 << 16> chunk_{};
+  std::uintmax_t total_ = 0;
+  bool done_ = false;
+};
+
+GzipInputStream::GzipInputStream(const std::filesystem::path& file)
+    : std::istream(nullptr), buffer_(std::make_unique<Buffer>(file)) {
+  rdbuf(buffer_.get());
+}
+
+GzipInputStream::~GzipInputStream() = default;
+
+const std::string& GzipInputStream::error() const { return buffer_->error; }
+bool GzipInputStream::cut_short() const { return buffer_->cut_short; }
+
+std::string ReadGzipFile(const std::filesystem::path& file, bool* truncated) {
+  GzipInputStream in(file);
+  std::string out(std::istreambuf_iterator<char>(in), {});
+  if (!in.error().empty()) throw InputError(file.string(), "", in.error());
+  if (truncated != nullptr) *truncated = in.cut_short();
   return out;
 }
 

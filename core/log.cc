@@ -195,9 +195,10 @@ const LogBody* LogHeader::FindBody(const std::string& name) const {
 LogReader::LogReader(const std::filesystem::path& file) : file_(file.string()) {
   RequireRegularFile(file, "log");
   if (file.extension() == ".gz") {
-    // A kept sweep log: decompressed whole (a 15 s trial is a few MB). A file cut short reads
-    // as far as it goes, and its last line is then reported as torn.
-    in_ = std::make_unique<std::istringstream>(ReadGzipFile(file, &cut_short_));
+    // A kept sweep log, decompressed as it is read. A file cut short reads as far as it goes.
+    auto gzip = std::make_unique<GzipInputStream>(file);
+    gzip_ = gzip.get();
+    in_ = std::move(gzip);
   } else {
     in_ = std::make_unique<std::ifstream>(file, std::ios::binary);
   }
@@ -217,12 +218,31 @@ void LogReader::ReadHeader() {
 }
 
 bool LogReader::ReadLine(std::string* line, bool* ends_with_newline) {
+  std::streambuf& in = *in_->rdbuf();
   while (true) {
-    if (!std::getline(*in_, *line)) return false;
+    // By hand rather than std::getline: a line is bounded (a file of one endless line is not a log).
+    line->clear();
+    int c = in.sbumpc();
+    if (c == std::char_traits<char>::eof()) return EndOfStream();
+    for (; c != std::char_traits<char>::eof() && c != '\n'; c = in.sbumpc()) {
+      line->push_back(static_cast<char>(c));
+      if (line->size() > kMaxLogLineBytes) {
+        throw InputError(file_ + ":" + std::to_string(line_number_ + 1), "",
+                         "a line of more than " + std::to_string(kMaxLogLineBytes >> 20) + " MiB: not a log step");
+      }
+    }
     ++line_number_;
-    *ends_with_newline = !in_->eof();
+    *ends_with_newline = c == '\n';
+    if (!*ends_with_newline) EndOfStream();
     if (line->find_first_not_of(" \t\r") != std::string::npos) return true;
+    if (!*ends_with_newline) return false;
   }
+}
+
+bool LogReader::EndOfStream() {
+  if (gzip_ != nullptr && !gzip_->error().empty()) throw InputError(file_, "", gzip_->error());
+  if (gzip_ != nullptr) cut_short_ = gzip_->cut_short();
+  return false;
 }
 
 bool LogReader::Next(LogStep* step) {

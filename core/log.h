@@ -14,10 +14,14 @@
 
 namespace ihm {
 
+class GzipInputStream;
+
 inline constexpr const char* kLogFormat = "ihmbench.log/1";
 // The most contacts one step may list: a simulated grasp has tens, a tactile recording hundreds;
 // tens of thousands would take gigabytes to check and draw.
 inline constexpr std::size_t kMaxLogContactsPerStep = 4096;
+// The longest line a log may have: a step of 4096 contacts is about 1 MiB.
+inline constexpr std::size_t kMaxLogLineBytes = std::size_t(16) << 20;
 
 enum class BodyRole { kObject, kHand, kFixture, kGround };
 const char* BodyRoleName(BodyRole role);
@@ -118,6 +122,7 @@ class LogReader {
 
  private:
   bool ReadLine(std::string* line, bool* ends_with_newline);
+  bool EndOfStream();  // false; throws when a gzip stream ended on an error
 
   void ReadHeader();
 
@@ -128,6 +133,7 @@ class LogReader {
   double last_t_s_ = -1.0;
   std::optional<int> truncated_line_;
   bool cut_short_ = false;
+  const GzipInputStream* gzip_ = nullptr;  // in_, when the log is a .gz file
 };
 
 // Writes an ihmbench.log/1 file line by line.
