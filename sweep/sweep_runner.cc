@@ -224,11 +224,19 @@ class FolderLock {
     for (int i = 0; ::flock(fd_, LOCK_EX | LOCK_NB) != 0; ++i) {
       if (errno != EWOULDBLOCK && errno != EINTR) throw InputError(file.string(), "", std::string("cannot lock: ") + std::strerror(errno));
       if (i == kTries) {
+        char holder[32] = {};
+        const ssize_t n = ::pread(fd_, holder, sizeof holder - 1, 0);
         ::close(fd_);
-        throw InputError(out_dir.string(), "", "another sweep is writing this folder (it holds .lock); let it finish or stop it first");
+        const std::string pid = n > 0 ? std::string(holder, static_cast<std::size_t>(n)) : std::string();
+        throw InputError(out_dir.string(), "", "another sweep" + (pid.empty() ? std::string() : " (process " + pid.substr(0, pid.find('\n')) + ")") +
+                                                   " is writing this folder (it holds .lock); let it finish or stop it first");
       }
       ::usleep(10000);
     }
+    // The holder's process id, for the message a second writer gets.
+    const std::string pid = std::to_string(::getpid()) + "\n";
+    const bool named = ::ftruncate(fd_, 0) == 0 && ::pwrite(fd_, pid.data(), pid.size(), 0) == static_cast<ssize_t>(pid.size());
+    (void)named;  // unnamed, only the message lacks the holder's id: the lock itself holds
   }
   ~FolderLock() { ::close(fd_); }
   FolderLock(const FolderLock&) = delete;

@@ -406,7 +406,8 @@ TEST(Cli, ASecondWriterOfASweepFolderIsRefused) {
   EXPECT_EQ(second.exit_code, 2);
   const std::string message = ReadAll(err);
   EXPECT_EQ(CountLines(message), 1) << message;
-  EXPECT_NE(message.find("another sweep is writing this folder"), std::string::npos) << message;
+  EXPECT_NE(message.find("another sweep (process "), std::string::npos) << message;
+  EXPECT_NE(message.find(") is writing this folder"), std::string::npos) << message;
   std::set<std::string> ids;
   EXPECT_EQ(IdsIn(dir / "trials.jsonl", &ids), 228);  // 114 task-scene-strategy cells, twice
   EXPECT_EQ(ids.size(), 228u);
