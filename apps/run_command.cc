@@ -1,6 +1,8 @@
+#include <unistd.h>
+
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
-#include <unistd.h>
 
 #include "apps/commands.h"
 #include "apps/paths.h"
@@ -10,6 +12,7 @@
 #include "core/scene.h"
 #include "core/task.h"
 #include "core/trial.h"
+#include "scoring/pose_errors.h"
 #include "scoring/trial_scorer.h"
 #include "strategies/strategy.h"
 #include "strategies/trial_runner.h"
@@ -22,6 +25,22 @@ namespace {
 std::filesystem::path PerTrialPath(const std::filesystem::path& file, int trial, int trials) {
   if (trials == 1) return file;
   return file.parent_path() / (file.stem().string() + "-" + std::to_string(trial) + file.extension().string());
+}
+
+// How far the trial got from H_i toward H_d: "H_i was 0.00 cm, 18.41 % away: 92 % of the way".
+// The share is the worse of position and orientation (of those the task changes); a success that
+// went nowhere reads "0 % of the way". Empty without both hand poses or the reached errors.
+std::string ShareOfTheWay(const Task& task, const TrialMetrics& m) {
+  if (!task.initial.X_OH || !task.desired.X_OH || !m.err_pos_m || !m.err_or_pct) return {};
+  const scoring::PoseError start = scoring::ReachedPoseError(*task.desired.X_OH, *task.initial.X_OH, *task.initial.X_OH);
+  constexpr double kNoChange_m = 1e-4, kNoChange_pct = 0.05;  // a change the task does not ask for
+  double left = 0.0;
+  if (start.err_pos_m > kNoChange_m) left = std::max(left, *m.err_pos_m / start.err_pos_m);
+  if (start.err_or_pct > kNoChange_pct) left = std::max(left, *m.err_or_pct / start.err_or_pct);
+  char text[128];
+  std::snprintf(text, sizeof text, "H_i was %.2f cm, %.2f %% away: %.0f %% of the way", start.err_pos_m * 100, start.err_or_pct,
+                std::max(0.0, 100.0 * (1.0 - left)));
+  return text;
 }
 
 }  // namespace
@@ -64,6 +83,7 @@ int RunRun(const RunCommandOptions& options) {
     if (m.err_pos_m) std::printf(", err_pos %.2f cm", *m.err_pos_m * 100);
     if (m.err_or_pct) std::printf(", err_or %.2f %%", *m.err_or_pct);
     if (m.g_euc_m) std::printf(", G_euc %.2f cm", *m.g_euc_m * 100);
+    if (const std::string way = ShareOfTheWay(task, m); !way.empty()) std::printf(" (%s)", way.c_str());
     if (!record.cause.empty()) std::printf(" (%s)", record.cause.c_str());
     if (!options.log_file.empty()) std::printf(" [log %s]", log.string().c_str());
     std::printf("\n");

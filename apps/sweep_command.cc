@@ -57,8 +57,8 @@ int Run(const sweep::SweepPlan& plan, const fs::path& out, sweep::RunnerOptions 
     std::printf("%s:%d: the last line was torn (a sweep killed while writing it); cut off and that trial run again\n",
                 (out / "trials.jsonl").string().c_str(), s.torn_line);
   }
-  std::printf("sweep: %d trials (%d already done, %d run, %d failed) in %.1f s with %d jobs, %.2f trials/s\n",
-              s.shard_trials, s.already_done, s.ran, s.failed, s.wall_s, runner.jobs, s.ran / std::max(1e-9, s.wall_s));
+  std::printf("sweep: %d trials (%d already done, %d run: %s) in %.1f s with %d jobs, %.2f trials/s\n", s.shard_trials,
+              s.already_done, s.ran, s.outcomes.Text().c_str(), s.wall_s, runner.jobs, s.ran / std::max(1e-9, s.wall_s));
   if (s.ran > 0) {
     std::printf("sweep: a trial took %.3f s on average; the sweep's own work %.2f ms per trial (%.3f %% of a trial)\n",
                 s.trials_s / s.ran, 1e3 * s.machinery_s / s.ran, 100.0 * s.machinery_s / std::max(1e-9, s.trials_s));

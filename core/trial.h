@@ -20,6 +20,7 @@ inline constexpr int kMaxTrialsPerCase = 100000;
 // The outcomes of DESIGN.md §2. A discarded trial (setup error above 10 %) is not a failure.
 // kInfeasible: the strategy cannot attempt this change (it says why in `cause`); not run.
 enum class Outcome { kSuccess, kDropped, kViolation, kDiscarded, kError, kInfeasible };
+inline constexpr int kOutcomeCount = 6;
 const char* OutcomeName(Outcome outcome);
 
 struct PoseErrors {

@@ -33,6 +33,19 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+}  // namespace
+
+std::string OutcomeTally::Text() const {
+  std::string text;
+  for (int k = 0; k < kOutcomeCount; ++k) {
+    if (count[static_cast<std::size_t>(k)] == 0) continue;
+    text += (text.empty() ? "" : ", ") + std::to_string(count[static_cast<std::size_t>(k)]) + " " + OutcomeName(static_cast<Outcome>(k));
+  }
+  return text.empty() ? "none" : text;
+}
+
+namespace {
+
 std::string Duration(double seconds) {
   if (!std::isfinite(seconds) || seconds < 0) return "?";
   const long s = std::lround(seconds);
@@ -45,16 +58,16 @@ std::string Duration(double seconds) {
   return text;
 }
 
-// Progress: done/total, trials per second, ETA, failures; a bar on a terminal, lines otherwise.
+// Progress: done/total, trials per second, ETA, outcomes; a bar on a terminal, lines otherwise.
 class Progress {
  public:
   Progress(const RunnerOptions& options, int total, int done) : options_(options), total_(total), done_(done) {}
 
-  void TrialDone(bool failed) {
+  void TrialDone(Outcome outcome) {
     std::lock_guard<std::mutex> lock(mutex_);
     ++done_;
     ++ran_;
-    failed_ += failed;
+    outcomes_.Add(outcome);
     const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
     if (options_.progress_bar || done_ == total_ || elapsed - last_line_s_ >= 10.0) {
       Print(elapsed);
@@ -67,16 +80,14 @@ class Progress {
     if (options_.progress != nullptr && options_.progress_bar) std::fputc('\n', options_.progress);
   }
 
-  int failed() const { return failed_; }
-
  private:
   void Print(double elapsed) {
     if (options_.progress == nullptr) return;
     const double rate = elapsed > 0 ? ran_ / elapsed : 0.0;
     const double eta = rate > 0 ? (total_ - done_) / rate : NAN;
-    char stats[160];
-    std::snprintf(stats, sizeof stats, "%d/%d trials  %.2f trials/s  ETA %s  failed %d", done_, total_, rate,
-                  Duration(eta).c_str(), failed_);
+    char stats[256];
+    std::snprintf(stats, sizeof stats, "%d/%d trials  %.2f trials/s  ETA %s  %s", done_, total_, rate, Duration(eta).c_str(),
+                  outcomes_.Text().c_str());
     if (options_.progress_bar) {
       constexpr int kWidth = 30;
       const int filled = total_ > 0 ? kWidth * done_ / total_ : kWidth;
@@ -93,7 +104,7 @@ class Progress {
   const int total_;
   int done_;
   int ran_ = 0;
-  int failed_ = 0;
+  OutcomeTally outcomes_;
   double last_line_s_ = -1e9;
   Clock::time_point start_ = Clock::now();
   std::mutex mutex_;
@@ -118,7 +129,7 @@ struct WorkerMessage {
   enum Kind : char { kStarted = 'S', kDone = 'D', kFatal = 'F' } kind = kDone;
   int pid = 0;
   int index = -1;  // into the pending list
-  int failed = 0;
+  Outcome outcome = Outcome::kError;
   long long trial_ns = 0;
   long long machinery_ns = 0;
   char text[256] = {};
@@ -162,7 +173,7 @@ WorkerMessage RunOne(const SweepPlan& plan, const PlannedTrial& p, const std::fi
   }
   appender.Append(TrialToJsonLine(record));
   WorkerMessage done;
-  done.failed = record.outcome == Outcome::kError || record.outcome == Outcome::kInfeasible;
+  done.outcome = record.outcome.value_or(Outcome::kError);
   done.trial_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(trial_end - trial_start).count();
   done.machinery_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - trial_end).count();
   return done;
@@ -325,8 +336,8 @@ SweepSummary RunSweep(const SweepPlan& plan, const std::filesystem::path& out_di
         trial_ns += m.trial_ns;
         machinery_ns += m.machinery_ns;
         ++summary.ran;
-        summary.failed += m.failed;
-        progress.TrialDone(m.failed != 0);
+        summary.outcomes.Add(m.outcome);
+        progress.TrialDone(m.outcome);
       }
     }
   };
@@ -364,8 +375,8 @@ SweepSummary RunSweep(const SweepPlan& plan, const std::filesystem::path& out_di
                             ? AbortedTrialLine(plan, p, std::string("stopped: it ran past the sweep's limit of ") + limit + " s per trial", 0)
                             : AbortedTrialLine(plan, p, "the worker process died (" + DeathOf(status) + ") running this trial", deaths));
         ++summary.ran;
-        ++summary.failed;
-        progress.TrialDone(true);
+        summary.outcomes.Add(Outcome::kError);
+        progress.TrialDone(Outcome::kError);
       }
       if (fatal.empty() && next->load() < total) start_worker();
     }

@@ -1,8 +1,12 @@
 #pragma once
 // Runs a sweep plan into a folder: the trials not yet in its trials.jsonl, in worker processes
 // that each own their world, mesh cache and scorer; then results.jsonl in canonical order.
+#include <array>
 #include <cstdio>
 #include <filesystem>
+#include <string>
+
+#include "core/trial.h"
 
 #include "sweep/sweep_plan.h"
 
@@ -20,11 +24,19 @@ struct RunnerOptions {
   bool progress_bar = false;      // a redrawn bar (a terminal) rather than plain lines
 };
 
+// Trials counted by outcome, printed in Outcome's order without the zeros: "5 success, 1 dropped,
+// 2 infeasible". A sweep's progress and summary say what happened, not only how much "failed".
+struct OutcomeTally {
+  std::array<int, kOutcomeCount> count{};
+  void Add(Outcome outcome) { ++count[static_cast<std::size_t>(outcome)]; }
+  std::string Text() const;  // "none" when nothing was counted
+};
+
 struct SweepSummary {
   int shard_trials = 0;   // this folder's share of the sweep
   int already_done = 0;   // found in trials.jsonl
   int ran = 0;
-  int failed = 0;         // error or infeasible
+  OutcomeTally outcomes;  // of the trials run
   int torn_line = 0;      // the line number of a torn last line that was cut off, 0 if none
   double wall_s = 0.0;
   double trials_s = 0.0;     // the trials' own time (simulate, check, score), summed over workers

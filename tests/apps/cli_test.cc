@@ -310,6 +310,7 @@ TEST(Cli, RunsATrialInBulletChecksAndScoresIt) {
                                (dir / "results.jsonl").string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("trial 0: "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("away: 0 % of the way"), std::string::npos) << r.out;  // hold: a success that went nowhere
   const std::string results = ReadAll(dir / "results.jsonl");
   EXPECT_EQ(CountLines(results), 1);
   EXPECT_NE(results.find("\"engine\":\"bullet\""), std::string::npos);
@@ -417,7 +418,7 @@ TEST(Cli, ASweepIsTheSameWhateverItsJobsKillsAndShards) {
   const fs::path base = fs::temp_directory_path() / "ihm_cli_sweep";
   Result r = Sweep(base / "one", "--jobs 1");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("8 trials (0 already done, 8 run, 2 failed)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("8 trials (0 already done, 8 run: 4 success, 2 discarded, 2 error)"), std::string::npos) << r.out;
   EXPECT_NE(r.err.find("sweep: 8/8 trials"), std::string::npos) << r.err;  // plain progress lines off a terminal
   EXPECT_EQ(CountLines(ReadAll(base / "one" / "results.jsonl")), 8);
   // The cracker box is wider than the YuMi opens: that trial is an error with its reason, the rest ran.
@@ -704,6 +705,7 @@ TEST(Cli, RunsPlanarTasksInBox2dAndInBullet) {
                          log + "' --out '" + (dir / "box2d.jsonl").string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("trial 0: success"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("% of the way)"), std::string::npos) << r.out;  // how far from H_i toward H_d
   const std::string box2d = ReadAll(dir / "box2d.jsonl");
   EXPECT_NE(box2d.find("\"engine\":\"box2d\""), std::string::npos);
   const auto record = nlohmann::json::parse(box2d);

@@ -64,7 +64,7 @@ TEST(SweepFaults, ATrialPastTheTimeLimitIsStoppedAsAnErrorAndTheOthersRun) {
   // Every trial of the small suite simulates over 10 s: none finishes in 20 ms of wall-clock time.
   Result r = RunIhmbench("sweep tests/data/suites/small.json --out '" + dir.string() + "' --jobs 2 --trial-limit-s 0.02");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("8 trials (0 already done, 8 run, 8 failed)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("8 trials (0 already done, 8 run: 8 error)"), std::string::npos) << r.out;
   const std::string results = ReadAll(dir / "results.jsonl");
   EXPECT_EQ(CountLines(results), 8);
   EXPECT_NE(results.find("stopped: it ran past the sweep's limit of 0.02 s per trial"), std::string::npos) << results.substr(0, 2000);
