@@ -14,6 +14,7 @@ add_executable(ihmbench
   report_command.cc
   run_command.cc
   score_command.cc
+  strategies_command.cc
   sweep_command.cc
   task_index.cc
 )

@@ -162,6 +162,13 @@ struct PlanCommandOptions {
 };
 int RunPlan(const PlanCommandOptions& options);
 
+// ihmbench strategies [NAME]: the parameters of each strategy (or of NAME) and their defaults.
+struct StrategiesCommandOptions {
+  std::string name;  // empty: every strategy
+  bool json = false;
+};
+int RunStrategies(const StrategiesCommandOptions& options);
+
 struct DemoOptions {
   std::string out_dir = "demo-out";
 };

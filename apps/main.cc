@@ -206,6 +206,11 @@ int main(int argc, char** argv) {
   plan_cmd->add_flag("--no-cache", plan.no_cache, "Build the graph without reading or writing the cache");
   plan_cmd->add_flag("--json", plan.json, "One JSON object instead of text");
 
+  StrategiesCommandOptions strategies_options;
+  CLI::App* strategies_cmd = app.add_subcommand("strategies", "The strategies' parameters and their defaults");
+  strategies_cmd->add_option("name", strategies_options.name, "Only this strategy");
+  strategies_cmd->add_flag("--json", strategies_options.json, "One JSON object: strategy -> parameters");
+
   DemoOptions demo;
   CLI::App* demo_cmd = app.add_subcommand("demo", "Run the default job on the shipped data");
   demo_cmd->add_option("--out", demo.out_dir, "Output folder")->capture_default_str();
@@ -241,6 +246,7 @@ int main(int argc, char** argv) {
     if (merge_cmd->parsed()) return RunMerge(merge);
     if (compare_cmd->parsed()) return RunCompare(compare);
     if (plan_cmd->parsed()) return RunPlan(plan);
+    if (strategies_cmd->parsed()) return RunStrategies(strategies_options);
     if (demo_cmd->parsed()) return RunDemo(demo);
   } catch (const ihm::InputError& e) {
     std::fprintf(stderr, "%s\n", e.what());

@@ -1,9 +1,13 @@
 #pragma once
 #include <array>
+#include <numbers>
 
 #include <Eigen/Geometry>
 
 namespace ihm {
+
+// One degree in radians: angles are radians inside, degrees in files and messages.
+inline constexpr double kDeg = std::numbers::pi / 180.0;
 
 // A rigid transform X_AB: the pose of frame B expressed in frame A (Drake's monogram notation).
 // Positions in metres. The rotation is kept as a unit quaternion; every accessor that exposes its

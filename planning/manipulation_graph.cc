@@ -23,7 +23,6 @@ namespace ihm::planning {
 namespace {
 
 constexpr const char* kGraphFormat = "ihmbench.dmg/1";
-constexpr double kDeg = M_PI / 180.0;
 constexpr double kRayStart_m = 0.0005;  // finger 2's ray starts this far inside, past the scan's own bumps
 constexpr double kTurnPenalty_rad = 0.2;  // what one more rotation costs in the plan, beyond its angle
 

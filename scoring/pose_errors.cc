@@ -1,14 +1,23 @@
 #include "scoring/pose_errors.h"
 
+#include <cmath>
+
 namespace ihm::scoring {
 namespace {
 
 // ‖s_d − s_i‖ below this is "the same position": the percentage would divide by ~0.
 constexpr double kSamePosition_m = 1e-9;
 
+// ‖a − b‖, without overflow for positions far beyond any workspace (1e200 m squared is inf);
+// the plain norm otherwise, to the last bit of the results it has always given.
+double Distance(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  const double plain = (a - b).norm();
+  return std::isfinite(plain) ? plain : (a - b).stableNorm();
+}
+
 PoseError Compare(const Pose& X_target, const Pose& X_actual, const std::optional<double>& normaliser_m) {
   PoseError e;
-  e.err_pos_m = (X_target.translation() - X_actual.translation()).stableNorm();
+  e.err_pos_m = Distance(X_target.translation(), X_actual.translation());
   e.err_or_pct = 100.0 * QuatDistance(X_target.rotation(), X_actual.rotation());
   if (!normaliser_m) {
     e.err_pos_pct_reason = "undefined: the task has no desired hand pose to normalise by";
@@ -23,12 +32,12 @@ PoseError Compare(const Pose& X_target, const Pose& X_actual, const std::optiona
 }  // namespace
 
 PoseError ReachedPoseError(const Pose& X_OH_desired, const Pose& X_OH_reached, const Pose& X_OH_initial) {
-  return Compare(X_OH_desired, X_OH_reached, (X_OH_desired.translation() - X_OH_initial.translation()).stableNorm());
+  return Compare(X_OH_desired, X_OH_reached, Distance(X_OH_desired.translation(), X_OH_initial.translation()));
 }
 
 PoseError SetupPoseError(const Pose& X_OH_initial, const Pose& X_OH_setup, const std::optional<Pose>& X_OH_desired) {
   std::optional<double> normaliser;
-  if (X_OH_desired) normaliser = (X_OH_desired->translation() - X_OH_initial.translation()).stableNorm();
+  if (X_OH_desired) normaliser = Distance(X_OH_desired->translation(), X_OH_initial.translation());
   return Compare(X_OH_initial, X_OH_setup, normaliser);
 }
 

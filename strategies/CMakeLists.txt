@@ -4,6 +4,7 @@ add_library(ihm_strategies
   auto_strategy.cc
   dmg_strategy.cc
   internal/motion.cc
+  internal/param_reader.cc
   motion_planner.cc
   pivot_strategy.cc
   push_strategy.cc

@@ -5,10 +5,10 @@
 #include <cstdio>
 
 #include "core/input_error.h"
-#include "core/json_keys.h"
 #include "planning/dmg_task.h"
 #include "planning/graph_cache.h"
 #include "strategies/internal/motion.h"
+#include "strategies/internal/param_reader.h"
 #include "strategies/pivot_strategy.h"
 #include "strategies/push_strategy.h"
 #include "strategies/toss_strategy.h"
@@ -44,21 +44,20 @@ double AngleAbout(const Eigen::Vector3d& axis, const Eigen::Vector3d& a, const E
 }  // namespace
 
 std::unique_ptr<DmgStrategy> DmgStrategy::FromParams(const nlohmann::ordered_json& params, const std::string& where) {
-  if (!params.is_null() && !params.is_object()) throw InputError(where, "params", "must be a JSON object");
-  RejectUnknownKeys(params, {"area_size_m", "angle_steps", "max_turn_deg", "cache_dir"}, where, "params");
+  internal::ParamReader read(params, where);
   Params p;
-  p.area_size_m = internal::PositiveParam(params, "area_size_m", p.area_size_m, where);
-  p.max_turn_deg = internal::PositiveParam(params, "max_turn_deg", p.max_turn_deg, where);
-  const double steps = internal::PositiveParam(params, "angle_steps", p.angle_steps, where);
+  p.area_size_m = read.Positive("area_size_m", p.area_size_m);
+  p.max_turn_deg = read.Positive("max_turn_deg", p.max_turn_deg);
+  const double steps = read.Positive("angle_steps", p.angle_steps);
   if (steps < 4 || steps > 360 || steps != std::floor(steps)) {
     throw InputError(where, "params.angle_steps", "must be a whole number from 4 to 360");
   }
   p.angle_steps = static_cast<int>(steps);
-  if (params.is_object() && params.contains("cache_dir")) {
-    if (!params["cache_dir"].is_string()) throw InputError(where, "params.cache_dir", "must be a string (a folder)");
-    p.cache_dir = params["cache_dir"].get<std::string>();
-  }
-  return std::make_unique<DmgStrategy>(p);
+  p.cache_dir = read.OptionalString("cache_dir");  // null: $IHMBENCH_CACHE or ~/.cache/ihmbench
+  read.Finish();
+  auto strategy = std::make_unique<DmgStrategy>(p);
+  strategy->parameters_ = read.values();
+  return strategy;
 }
 
 std::optional<std::string> DmgStrategy::Plan(const TrialContext& context) {
@@ -238,7 +237,7 @@ bool DmgStrategy::Act(const TrialContext& context, double t_s) {
   if (transferring_) {
     const double s = (t_s - transfer_start_s_) / transfer_s_;
     context.world->Command(0, {internal::Between(transfer_from_, transfer_to_, s), context.grip_force_n});
-    if (s < 1.0 + 0.3 / transfer_s_) return true;  // there, and settled
+    if (s < 1.0 + internal::kSettle_s / transfer_s_) return true;  // there, and settled
     transferring_ = false;
     if (finishing_) return false;
     if (auto why = ChooseExecutor(move_, context, t_s)) {

@@ -4,14 +4,13 @@
 #include <cmath>
 
 #include "core/input_error.h"
-#include "core/json_keys.h"
 #include "strategies/internal/motion.h"
+#include "strategies/internal/param_reader.h"
 #include "strategies/motion_planner.h"
 
 namespace ihm::strategies {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
 constexpr double kGripLag_s = 0.010;  // from the grip command to the pads holding again
 constexpr double kLoadedContact_n = 0.05;  // a finger contact carrying the object
 constexpr int kFallingSteps = 5;           // in a row, for FallingOut: a swing's contacts flicker
@@ -21,26 +20,21 @@ Eigen::Vector3d PlanarDirection(const Eigen::Vector3d& v_H) { return Eigen::Vect
 }  // namespace
 
 std::unique_ptr<PivotStrategy> PivotStrategy::FromParams(const nlohmann::ordered_json& params, const std::string& where) {
-  if (!params.is_null() && !params.is_object()) throw InputError(where, "params", "must be a JSON object");
-  RejectUnknownKeys(params, {"reorient_s", "loose_factor", "tolerance_deg", "max_swing_s", "min_lever_m", "max_swing_deg",
-                             "max_fall_m_s", "max_turn_deg", "swing_grip"}, where, "params");
+  internal::ParamReader read(params, where);
   Params p;
-  p.reorient_s = internal::PositiveParam(params, "reorient_s", p.reorient_s, where);
-  p.loose_factor = internal::PositiveParam(params, "loose_factor", p.loose_factor, where);
-  p.tolerance_deg = internal::PositiveParam(params, "tolerance_deg", p.tolerance_deg, where);
-  p.max_swing_s = internal::PositiveParam(params, "max_swing_s", p.max_swing_s, where);
-  p.min_lever_m = internal::PositiveParam(params, "min_lever_m", p.min_lever_m, where);
-  p.max_swing_deg = internal::PositiveParam(params, "max_swing_deg", p.max_swing_deg, where);
-  p.max_fall_m_s = internal::PositiveParam(params, "max_fall_m_s", p.max_fall_m_s, where);
-  p.max_turn_deg = internal::PositiveParam(params, "max_turn_deg", p.max_turn_deg, where);
-  if (params.is_object() && params.contains("swing_grip")) {
-    const auto& v = params["swing_grip"];
-    if (!v.is_string() || (v != "weight" && v != "load")) {
-      throw InputError(where, "params.swing_grip", "must be \"weight\" or \"load\", not " + v.dump());
-    }
-    p.swing_grip = v.get<std::string>();
-  }
-  return std::make_unique<PivotStrategy>(p);
+  p.reorient_s = read.Positive("reorient_s", p.reorient_s);
+  p.loose_factor = read.Positive("loose_factor", p.loose_factor);
+  p.tolerance_deg = read.Positive("tolerance_deg", p.tolerance_deg);
+  p.max_swing_s = read.Positive("max_swing_s", p.max_swing_s);
+  p.min_lever_m = read.Positive("min_lever_m", p.min_lever_m);
+  p.max_swing_deg = read.Positive("max_swing_deg", p.max_swing_deg);
+  p.max_fall_m_s = read.Positive("max_fall_m_s", p.max_fall_m_s);
+  p.max_turn_deg = read.Positive("max_turn_deg", p.max_turn_deg);
+  p.swing_grip = read.Choice("swing_grip", p.swing_grip, {"weight", "load"});
+  read.Finish();
+  auto strategy = std::make_unique<PivotStrategy>(p);
+  strategy->parameters_ = read.values();
+  return strategy;
 }
 
 Pose PivotStrategy::LevelForSwing(const Pose& X_WH, const Pose& X_HO, double turn_rad) const {
@@ -166,7 +160,7 @@ bool PivotStrategy::Act(const TrialContext& context, double t_s) {
       if (t_s - stage_start_s_ >= leg_s && approach_leg_ + 2 < approach_WH_.size()) {
         ++approach_leg_;
         stage_start_s_ = t_s;
-      } else if (t_s - stage_start_s_ >= leg_s + 0.3) {  // and let it settle
+      } else if (t_s - stage_start_s_ >= leg_s + internal::kSettle_s) {  // and let it settle
         X_HO_start_ = X_HO_first_ = X_HO_last_ = X_HO;
         unloaded_steps_ = 0;
         stage_ = Stage::kSwing;
@@ -213,14 +207,14 @@ bool PivotStrategy::Act(const TrialContext& context, double t_s) {
     }
     case Stage::kRegrip:
       world.Command(0, {X_WH_pivot_, context.grip_force_n});
-      if (t_s - stage_start_s_ > 0.3 && swings_left_ > 1) {
+      if (t_s - stage_start_s_ > internal::kSettle_s && swings_left_ > 1) {
         // Held again, with swings to go: level for the next, aiming at what is left of the turn.
         --swings_left_;
         swing_target_rad_ = (target_turn_rad_ - TurnAboutZ(X_HO_first_, X_HO)) / swings_left_;
         X_WH_next_ = LevelForSwing(X_WH_pivot_, X_HO, swing_target_rad_);
         stage_ = Stage::kNextSwing;
         stage_start_s_ = t_s;
-      } else if (t_s - stage_start_s_ > 0.3) {
+      } else if (t_s - stage_start_s_ > internal::kSettle_s) {
         // Held again: turn so the object hangs below the grasp axis, where its weight puts no
         // torque on the pads for the final hold.
         X_WH_hang_ = Pose(X_WH_pivot_.translation(),
@@ -233,7 +227,7 @@ bool PivotStrategy::Act(const TrialContext& context, double t_s) {
       const double smooth = internal::Smooth((t_s - stage_start_s_) / params_.reorient_s);
       world.Command(0, {Pose(X_WH_pivot_.translation(), X_WH_pivot_.rotation().slerp(smooth, X_WH_next_.rotation())),
                         context.grip_force_n});
-      if (t_s - stage_start_s_ > params_.reorient_s + 0.3) {
+      if (t_s - stage_start_s_ > params_.reorient_s + internal::kSettle_s) {
         X_WH_pivot_ = X_WH_next_;
         X_HO_start_ = X_HO_last_ = X_HO;
         unloaded_steps_ = 0;
@@ -249,7 +243,7 @@ bool PivotStrategy::Act(const TrialContext& context, double t_s) {
       const double smooth = internal::Smooth((t_s - stage_start_s_) / params_.reorient_s);
       world.Command(0, {Pose(X_WH_pivot_.translation(), X_WH_pivot_.rotation().slerp(smooth, X_WH_hang_.rotation())),
                         context.grip_force_n});
-      if (t_s - stage_start_s_ > params_.reorient_s + 0.3) stage_ = Stage::kDone;
+      if (t_s - stage_start_s_ > params_.reorient_s + internal::kSettle_s) stage_ = Stage::kDone;
       return true;
     }
     case Stage::kDone:

@@ -7,16 +7,15 @@
 #include <utility>
 
 #include "core/input_error.h"
-#include "core/json_keys.h"
 #include "core/mesh.h"
 #include "strategies/internal/motion.h"
+#include "strategies/internal/param_reader.h"
 #include "strategies/motion_planner.h"
 #include "strategies/pivot_strategy.h"
 
 namespace ihm::strategies {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
 constexpr double kSupportGap_m = 0.003;  // left between the hand and the support when the push is done
 constexpr double kPadHold_m = 0.003;      // the loosened pads' share against a push beside the slide's line
 // Loosened pads forced open by more than this within kWedgeWindow_s: the support wedges the
@@ -122,39 +121,38 @@ Eigen::Quaterniond ClosingAxisUpWithSlideAlong(const Pose& X_WH, const Eigen::Ve
 
 std::unique_ptr<PushStrategy> PushStrategy::FromParams(const nlohmann::ordered_json& params, const std::string& where,
                                                        Pusher pusher) {
-  if (!params.is_null() && !params.is_object()) throw InputError(where, "params", "must be a JSON object");
-  RejectUnknownKeys(params, {"lift_m", "move_s", "clearance_m", "lower_speed_m_s", "loose_fraction", "tip_loose_fraction",
-                             "push_speed_m_s", "tolerance_m", "margin_m", "max_turn_deg", "max_tilt_deg",
-                             "check_support_line", "turn_speed_deg_s", "turn_grip_fraction", "turn_tolerance_deg", "fixture"},
-                    where, "params");
+  internal::ParamReader read(params, where);
   Params p;
-  p.lift_m = internal::PositiveParam(params, "lift_m", p.lift_m, where);
-  p.move_s = internal::PositiveParam(params, "move_s", p.move_s, where);
-  p.clearance_m = internal::PositiveParam(params, "clearance_m", p.clearance_m, where);
-  p.lower_speed_m_s = internal::PositiveParam(params, "lower_speed_m_s", p.lower_speed_m_s, where);
-  p.loose_fraction = internal::PositiveParam(params, "loose_fraction", p.loose_fraction, where);
-  p.tip_loose_fraction = internal::PositiveParam(params, "tip_loose_fraction", p.tip_loose_fraction, where);
-  p.push_speed_m_s = internal::PositiveParam(params, "push_speed_m_s", p.push_speed_m_s, where);
-  p.tolerance_m = internal::PositiveParam(params, "tolerance_m", p.tolerance_m, where);
-  p.margin_m = internal::PositiveParam(params, "margin_m", p.margin_m, where);
-  p.max_turn_deg = internal::PositiveParam(params, "max_turn_deg", p.max_turn_deg, where);
-  p.max_tilt_deg = internal::NonNegativeParam(params, "max_tilt_deg", p.max_tilt_deg, where);
+  p.lift_m = read.Positive("lift_m", p.lift_m);
+  p.move_s = read.Positive("move_s", p.move_s);
+  p.clearance_m = read.Positive("clearance_m", p.clearance_m);
+  p.lower_speed_m_s = read.Positive("lower_speed_m_s", p.lower_speed_m_s);
+  p.loose_fraction = read.Positive("loose_fraction", p.loose_fraction);
+  p.tip_loose_fraction = read.Positive("tip_loose_fraction", p.tip_loose_fraction);
+  p.push_speed_m_s = read.Positive("push_speed_m_s", p.push_speed_m_s);
+  p.tolerance_m = read.Positive("tolerance_m", p.tolerance_m);
+  p.margin_m = read.Positive("margin_m", p.margin_m);
+  p.max_turn_deg = read.Positive("max_turn_deg", p.max_turn_deg);
+  p.max_tilt_deg = read.NonNegative("max_tilt_deg", p.max_tilt_deg);
   if (p.max_tilt_deg >= 30.0) throw InputError(where, "params.max_tilt_deg", "must be below 30 (the support's friction holds the tilt)");
-  p.check_support_line = internal::BoolParam(params, "check_support_line", p.check_support_line, where);
-  p.turn_speed_deg_s = internal::PositiveParam(params, "turn_speed_deg_s", p.turn_speed_deg_s, where);
-  p.turn_grip_fraction = internal::PositiveParam(params, "turn_grip_fraction", p.turn_grip_fraction, where);
-  p.turn_tolerance_deg = internal::PositiveParam(params, "turn_tolerance_deg", p.turn_tolerance_deg, where);
+  p.check_support_line = read.Bool("check_support_line", p.check_support_line);
+  p.turn_speed_deg_s = read.Positive("turn_speed_deg_s", p.turn_speed_deg_s);
+  p.turn_grip_fraction = read.Positive("turn_grip_fraction", p.turn_grip_fraction);
+  p.turn_tolerance_deg = read.Positive("turn_tolerance_deg", p.turn_tolerance_deg);
   if (p.loose_fraction >= 1.0) throw InputError(where, "params.loose_fraction", "must be below 1");
   if (p.tip_loose_fraction >= 1.0) throw InputError(where, "params.tip_loose_fraction", "must be below 1");
-  if (params.is_object() && params.contains("fixture")) {
-    const auto& fixture = params.at("fixture");
-    if (!fixture.is_string() || fixture.get<std::string>().empty()) {
-      throw InputError(where, "params.fixture", "must be a fixture's name, not " + fixture.dump());
+  if (pusher == Pusher::kFixture) {
+    p.fixture = read.OptionalString("fixture").value_or(p.fixture);
+    if (p.fixture.empty() && params.is_object() && params.contains("fixture")) {
+      throw InputError(where, "params.fixture", "must be a fixture's name, not \"\"");
     }
-    if (pusher == Pusher::kSecondHand) throw InputError(where, "params.fixture", "bimanual pushes against the second hand, not a fixture");
-    p.fixture = fixture.get<std::string>();
+  } else if (params.is_object() && params.contains("fixture")) {
+    throw InputError(where, "params.fixture", "bimanual pushes against the second hand, not a fixture");
   }
-  return std::make_unique<PushStrategy>(p, pusher);
+  read.Finish();
+  auto strategy = std::make_unique<PushStrategy>(p, pusher);
+  strategy->parameters_ = read.values();
+  return strategy;
 }
 
 Pose PushStrategy::SecondHandUnder(const sim::World& world, const Eigen::Vector3d& p_W) const {
@@ -593,7 +591,7 @@ bool PushStrategy::Act(const TrialContext& context, double t_s) {
     }
     case Stage::kLoosen:
       world.Command(0, {X_WH_hold_, loose_grip_n_});
-      if (in_stage >= 0.3) {
+      if (in_stage >= internal::kSettle_s) {
         last_turned_rad_ = 0.0;
         last_t_s_ = t_s;
         recent_widths_.clear();
@@ -649,7 +647,7 @@ bool PushStrategy::Act(const TrialContext& context, double t_s) {
     }
     case Stage::kGrip:
       world.Command(0, {X_WH_hold_, grip});
-      if (in_stage >= 0.3) {
+      if (in_stage >= internal::kSettle_s) {
         X_WH_above_ = Pose(X_WH_hold_.translation() - push_W_ * params_.lift_m, X_WH_hold_.rotation());  // off the face
         Enter(Stage::kRaise, t_s);
       }
@@ -674,7 +672,7 @@ bool PushStrategy::Act(const TrialContext& context, double t_s) {
     case Stage::kHang:
       world.Command(0, {Pose(X_WH_above_.translation(), X_WH_above_.rotation().slerp(internal::Smooth(in_stage / params_.move_s), X_WH_hang_.rotation())),
                         grip});
-      if (in_stage >= params_.move_s + 0.3) Enter(Stage::kDone, t_s);
+      if (in_stage >= params_.move_s + internal::kSettle_s) Enter(Stage::kDone, t_s);
       return true;
     case Stage::kDone:
       return false;

@@ -40,7 +40,16 @@ class Strategy {
   virtual double offline_s() const { return 0.0; }
   // What the strategy did, for the trial record's extra "strategy_report" (null: nothing to say).
   virtual nlohmann::ordered_json report() const { return nullptr; }
+  // Every parameter the strategy takes with the value in force, given or default (null: chosen
+  // when planning); what `ihmbench strategies` lists.
+  const nlohmann::ordered_json& parameters() const { return parameters_; }
+
+ protected:
+  nlohmann::ordered_json parameters_ = nlohmann::ordered_json::object();
 };
+
+// The strategies MakeStrategy knows, in the order `ihmbench strategies` lists them.
+inline constexpr const char* kStrategyNames[] = {"hold", "scripted", "pivot", "push", "bimanual", "toss", "auto", "dmg"};
 
 // "hold" (does nothing), "scripted" (timed hand and finger commands from params), "pivot"
 // (strategies/pivot_strategy.h), "push" or "bimanual" (strategies/push_strategy.h), "toss"

@@ -8,18 +8,17 @@
 #include <string>
 
 #include "core/input_error.h"
-#include "core/json_keys.h"
 #include "core/internal/json_node.h"
 #include "core/log.h"
 #include "core/mesh.h"
 #include "strategies/internal/motion.h"
+#include "strategies/internal/param_reader.h"
 #include "strategies/motion_planner.h"
 #include "strategies/pivot_strategy.h"
 
 namespace ihm::strategies {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
 constexpr double kOpenBudget_s = 0.08;   // planned for the pads to open before the hand backs off
 constexpr double kCloseBudget_s = 0.06;  // planned for the pads to close at the new grasp
 constexpr double kCatch_s = 0.05;        // the hand stays on the flight while the pads close
@@ -238,24 +237,24 @@ std::optional<std::string> GripCannotThrow(const TrialContext& context, double a
 }  // namespace
 
 std::unique_ptr<TossStrategy> TossStrategy::FromParams(const nlohmann::ordered_json& params, const std::string& where) {
-  if (!params.is_null() && !params.is_object()) throw InputError(where, "params", "must be a JSON object");
-  RejectUnknownKeys(params, {"flight_s", "throw_s", "lead_s", "brake_s", "regrasp", "accel_m_s2", "throw_accel_m_s2",
-                             "angular_accel_rad_s2", "clearance_m", "max_flight_s", "hang_at_catch", "hang_tolerance_deg"},
-                    where, "params");
+  internal::ParamReader read(params, where);
   Params p;
-  if (params.is_object() && params.contains("flight_s")) p.flight_s = internal::PositiveParam(params, "flight_s", kIdealFlight_s, where);
-  p.throw_s = internal::PositiveParam(params, "throw_s", p.throw_s, where);
-  p.lead_s = internal::PositiveParam(params, "lead_s", p.lead_s, where);
-  p.brake_s = internal::PositiveParam(params, "brake_s", p.brake_s, where);
-  p.regrasp = internal::BoolParam(params, "regrasp", p.regrasp, where);
-  p.accel_m_s2 = internal::PositiveParam(params, "accel_m_s2", p.accel_m_s2, where);
-  p.throw_accel_m_s2 = internal::PositiveParam(params, "throw_accel_m_s2", p.throw_accel_m_s2, where);
-  p.angular_accel_rad_s2 = internal::PositiveParam(params, "angular_accel_rad_s2", p.angular_accel_rad_s2, where);
-  p.clearance_m = internal::PositiveParam(params, "clearance_m", p.clearance_m, where);
-  p.max_flight_s = internal::PositiveParam(params, "max_flight_s", p.max_flight_s, where);
-  p.hang_at_catch = internal::BoolParam(params, "hang_at_catch", p.hang_at_catch, where);
-  p.hang_tolerance_deg = internal::PositiveParam(params, "hang_tolerance_deg", p.hang_tolerance_deg, where);
-  return std::make_unique<TossStrategy>(p);
+  p.flight_s = read.OptionalPositive("flight_s");  // null: the longest the arm throws (kIdealFlight_s on an ideal one)
+  p.throw_s = read.Positive("throw_s", p.throw_s);
+  p.lead_s = read.Positive("lead_s", p.lead_s);
+  p.brake_s = read.Positive("brake_s", p.brake_s);
+  p.regrasp = read.Bool("regrasp", p.regrasp);
+  p.accel_m_s2 = read.Positive("accel_m_s2", p.accel_m_s2);
+  p.throw_accel_m_s2 = read.Positive("throw_accel_m_s2", p.throw_accel_m_s2);
+  p.angular_accel_rad_s2 = read.Positive("angular_accel_rad_s2", p.angular_accel_rad_s2);
+  p.clearance_m = read.Positive("clearance_m", p.clearance_m);
+  p.max_flight_s = read.Positive("max_flight_s", p.max_flight_s);
+  p.hang_at_catch = read.Bool("hang_at_catch", p.hang_at_catch);
+  p.hang_tolerance_deg = read.Positive("hang_tolerance_deg", p.hang_tolerance_deg);
+  read.Finish();
+  auto strategy = std::make_unique<TossStrategy>(p);
+  strategy->parameters_ = read.values();
+  return strategy;
 }
 
 std::optional<std::string> TossStrategy::Plan(const TrialContext& context) {
@@ -812,7 +811,7 @@ bool TossStrategy::Act(const TrialContext& context, double t_s) {
       const double s = std::min(in_stage, brake_actual_s_);
       const Eigen::Vector3d p = catch_position_W_ + catch_velocity_W_ * (s - s * s / (2 * brake_actual_s_));
       command(Pose(p, catch_rotation_W_), grip);
-      if (in_stage >= brake_actual_s_ + 0.3) {
+      if (in_stage >= brake_actual_s_ + internal::kSettle_s) {
         const std::optional<Eigen::Vector3d> away = AwayFromFixtures(world);
         stage_ = away ? Stage::kClear : Stage::kDone;
         stage_start_s_ = t_s;

@@ -21,7 +21,6 @@
 namespace ihm::sim {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
 // Solids that overlap by less than this along the plane's normal pass beside each other.
 constexpr double kDepthOverlap_m = 0.001;
 // The fingers' travel: closing under the grip force, opening under the drive's spring (the

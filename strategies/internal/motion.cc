@@ -10,38 +10,6 @@
 
 namespace ihm::strategies::internal {
 
-namespace {
-
-// params[key] as a number above zero (or, with allow_zero, zero too); `fallback` when absent.
-double NumberParam(const nlohmann::ordered_json& params, const char* key, double fallback, const std::string& where,
-                   bool allow_zero) {
-  if (!params.is_object() || !params.contains(key)) return fallback;
-  const auto& v = params.at(key);
-  const bool ok = v.is_number() && std::isfinite(v.get<double>()) && (allow_zero ? v.get<double>() >= 0.0 : v.get<double>() > 0.0);
-  if (!ok) {
-    throw InputError(where, std::string("params.") + key,
-                     std::string(allow_zero ? "must be a number, zero or more (" : "must be a positive number (") + v.dump() + ")");
-  }
-  return v.get<double>();
-}
-
-}  // namespace
-
-double PositiveParam(const nlohmann::ordered_json& params, const char* key, double fallback, const std::string& where) {
-  return NumberParam(params, key, fallback, where, false);
-}
-
-double NonNegativeParam(const nlohmann::ordered_json& params, const char* key, double fallback, const std::string& where) {
-  return NumberParam(params, key, fallback, where, true);
-}
-
-bool BoolParam(const nlohmann::ordered_json& params, const char* key, bool fallback, const std::string& where) {
-  if (!params.is_object() || !params.contains(key)) return fallback;
-  const auto& v = params.at(key);
-  if (!v.is_boolean()) throw InputError(where, std::string("params.") + key, "must be true or false (" + v.dump() + ")");
-  return v.get<bool>();
-}
-
 Eigen::Quaterniond HorizontalAxisWithDown(const Pose& X_WH, const Eigen::Vector3d& down_H) {
   Eigen::Vector3d heading = X_WH.rotation() * Eigen::Vector3d::UnitZ();
   heading.z() = 0.0;
@@ -76,7 +44,6 @@ std::shared_ptr<const TriangleMesh> ObjectMesh_M(const TrialContext& context) {
 }
 
 std::optional<double> TurnAboutGraspAxis(const Task& task, std::string* why) {
-  constexpr double kDeg = M_PI / 180.0;
   if (!task.initial.X_OH || !task.desired.X_OH) {
     *why = "it needs the initial and desired hand poses";
     return std::nullopt;
@@ -96,7 +63,6 @@ std::optional<double> TurnAboutGraspAxis(const Task& task, std::string* why) {
 }
 
 std::optional<Eigen::Vector3d> SlideAlongPads(const Task& task, std::string* why) {
-  constexpr double kDeg = M_PI / 180.0;
   if (!task.initial.X_OH || !task.desired.X_OH) {
     *why = "it needs the initial and desired hand poses";
     return std::nullopt;

@@ -1,5 +1,5 @@
 #pragma once
-// Small pieces the strategies share: parameter reading, hand orientations, smooth ramps.
+// Small pieces the strategies share: hand orientations, smooth ramps (parameters: param_reader.h).
 #include <memory>
 #include <optional>
 #include <string>
@@ -19,13 +19,8 @@
 
 namespace ihm::strategies::internal {
 
-// params[key] as a positive number, `fallback` when absent; throws InputError naming `where`
-// and params.key otherwise.
-double PositiveParam(const nlohmann::ordered_json& params, const char* key, double fallback, const std::string& where);
-// The same, where zero is allowed too.
-double NonNegativeParam(const nlohmann::ordered_json& params, const char* key, double fallback, const std::string& where);
-// params[key] as true or false, `fallback` when absent; throws InputError likewise otherwise.
-bool BoolParam(const nlohmann::ordered_json& params, const char* key, bool fallback, const std::string& where);
+// How long a strategy lets a grip change or a finished hand move settle before its next stage.
+inline constexpr double kSettle_s = 0.3;
 
 // A hand orientation with its closing axis horizontal (keeping the heading of `X_WH`'s z axis
 // where it can) and the hand-frame direction `down_H` (perpendicular to z) pointing down.

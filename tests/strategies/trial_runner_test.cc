@@ -318,5 +318,20 @@ TEST(TrialRunner, ASecondHandsDefaultBaseLeavesTheObjectWithinReach) {
   EXPECT_LE((base_W - scene.grippers[1].X_WMount.translation()).norm(), reach_m);
 }
 
+// Each strategy lists what it takes with its defaults (`ihmbench strategies`); given back, that
+// list is accepted as it stands, and one misspelt key beside it is refused, naming the key.
+TEST(TrialRunner, EveryStrategyTakesItsListedParametersAndRefusesOthers) {
+  for (const char* name : kStrategyNames) {
+    if (std::string(name) == "scripted") continue;  // its keyframes are required, not defaulted
+    nlohmann::ordered_json listed = MakeStrategy(name, {}, "test")->parameters();
+    for (auto it = listed.begin(); it != listed.end();) it = it->is_null() ? listed.erase(it) : std::next(it);
+    EXPECT_EQ(MakeStrategy(name, listed, "test")->parameters(), MakeStrategy(name, {}, "test")->parameters()) << name;
+    listed["reorient_sec"] = 1.0;
+    const std::string error = testing::InputErrorOf([&] { MakeStrategy(name, listed, "test"); });
+    EXPECT_NE(error.find("params.reorient_sec"), std::string::npos) << name << ": " << error;
+  }
+  EXPECT_TRUE(MakeStrategy("pivot", {}, "test")->parameters().contains("reorient_s"));
+}
+
 }  // namespace
 }  // namespace ihm::strategies
