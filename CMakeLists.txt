@@ -24,6 +24,11 @@ add_library(ihm_warnings INTERFACE)
 # -Wno-restrict: GCC 12 reports false positives inside libstdc++'s string concatenation (GCC PR 105329).
 target_compile_options(ihm_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
   $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
+# On in the release preset (the one CI builds): a warning is fixed when it appears, not collected.
+option(IHM_WARNINGS_AS_ERRORS "Treat the project's compiler warnings as errors" OFF)
+if(IHM_WARNINGS_AS_ERRORS)
+  target_compile_options(ihm_warnings INTERFACE -Werror)
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)

@@ -19,11 +19,16 @@ nlohmann::ordered_json AuditJson(const rules::HardwareAudit& audit) {
                      {"accel_m_s2", h.accel_m_s2},
                      {"angular_speed_rad_s", h.angular_speed_rad_s},
                      {"finger_speed_m_s", h.finger_speed_m_s},
-                     {"from_base_m", h.from_base_m ? nlohmann::ordered_json(*h.from_base_m) : nlohmann::ordered_json(nullptr)}});
+                     {"from_base_m", h.from_base_m ? nlohmann::ordered_json(*h.from_base_m)
+                                                   : nlohmann::ordered_json(nullptr)}});
   }
   nlohmann::ordered_json over = nlohmann::ordered_json::array();
   for (const auto& x : audit.excesses) {
-    over.push_back({{"hand", x.hand}, {"limit", x.limit}, {"measured", x.measured}, {"allowed", x.allowed}, {"t_s", x.t_s}});
+    over.push_back({{"hand", x.hand},
+                    {"limit", x.limit},
+                    {"measured", x.measured},
+                    {"allowed", x.allowed},
+                    {"t_s", x.t_s}});
   }
   return {{"limits", audit.ideal ? "none" : "hardware"}, {"hands", hands}, {"over", over}};
 }
@@ -35,33 +40,44 @@ void PrintAudit(const rules::HardwareAudit& audit) {
     return;
   }
   for (const auto& h : audit.hands) {
-    std::printf("  hardware%s: hand %d at most %.2f m/s, %.1f m/s^2, %.2f rad/s, pads %.0f mm/s", audit.ideal ? " (limits: none)" : "",
-                h.hand, h.speed_m_s, h.accel_m_s2, h.angular_speed_rad_s, h.finger_speed_m_s * 1000);
+    std::printf("  hardware%s: hand %d at most %.2f m/s, %.1f m/s^2, %.2f rad/s, pads %.0f mm/s",
+                audit.ideal ? " (limits: none)" : "", h.hand, h.speed_m_s, h.accel_m_s2,
+                h.angular_speed_rad_s, h.finger_speed_m_s * 1000);
     if (h.from_base_m) std::printf(", %.3f m from its base", *h.from_base_m);
     std::printf("\n");
   }
   for (const auto& x : audit.excesses) {
-    std::printf("  hardware over its limit: hand %d %s %.3f (allowed %.3f) at %.2f s\n", x.hand, x.limit.c_str(), x.measured,
-                x.allowed, x.t_s);
+    std::printf("  hardware over its limit: hand %d %s %.3f (allowed %.3f) at %.2f s\n", x.hand,
+                x.limit.c_str(), x.measured, x.allowed, x.t_s);
   }
 }
 
 nlohmann::ordered_json VerdictJson(const std::string& log, const rules::Verdict& v) {
-  nlohmann::ordered_json j = {{"log", log}, {"outcome", v.outcome()}, {"steps", v.steps},
+  nlohmann::ordered_json j = {{"log", log},
+                              {"outcome", v.outcome()},
+                              {"steps", v.steps},
                               {"manipulating_hand", v.manipulating_hand}};
   nlohmann::ordered_json violations = nlohmann::ordered_json::array();
   for (const auto& x : v.violations) {
-    violations.push_back({{"rule", x.rule}, {"t_start_s", x.t_start_s}, {"t_end_s", x.t_end_s}, {"bodies", x.bodies},
+    violations.push_back({{"rule", x.rule},
+                          {"t_start_s", x.t_start_s},
+                          {"t_end_s", x.t_end_s},
+                          {"bodies", x.bodies},
                           {"detail", x.sentence}});
   }
   j["violations"] = violations;
   nlohmann::ordered_json allowed = nlohmann::ordered_json::array();
   for (const auto& a : v.allowed) {
-    allowed.push_back({{"what", a.what}, {"t_start_s", a.t_start_s}, {"t_end_s", a.t_end_s}, {"bodies", a.bodies}});
+    allowed.push_back({{"what", a.what},
+                       {"t_start_s", a.t_start_s},
+                       {"t_end_s", a.t_end_s},
+                       {"bodies", a.bodies}});
   }
   j["allowed"] = allowed;
-  j["dropped_at_s"] = v.dropped_at_s ? nlohmann::ordered_json(*v.dropped_at_s) : nlohmann::ordered_json(nullptr);
-  j["truncated_line"] = v.truncated_line ? nlohmann::ordered_json(*v.truncated_line) : nlohmann::ordered_json(nullptr);
+  j["dropped_at_s"] =
+      v.dropped_at_s ? nlohmann::ordered_json(*v.dropped_at_s) : nlohmann::ordered_json(nullptr);
+  j["truncated_line"] = v.truncated_line ? nlohmann::ordered_json(*v.truncated_line)
+                                         : nlohmann::ordered_json(nullptr);
   return j;
 }
 
@@ -91,7 +107,9 @@ int RunCheck(const CheckCommandOptions& options) {
     } catch (const InputError& e) {
       // One line for this log; the others are still checked.
       std::fprintf(stderr, "%s\n", e.what());
-      if (options.json) std::printf("%s\n", nlohmann::ordered_json({{"log", log}, {"error", e.what()}}).dump().c_str());
+      if (options.json)
+        std::printf("%s\n",
+                    nlohmann::ordered_json({{"log", log}, {"error", e.what()}}).dump().c_str());
       malformed = true;
       continue;
     }
@@ -103,22 +121,28 @@ int RunCheck(const CheckCommandOptions& options) {
       std::printf("%s\n", j.dump().c_str());
       continue;
     }
-    std::printf("%s: %s (%d steps, manipulating hand %d, %zu violations)\n", log.c_str(), v.outcome().c_str(), v.steps,
-                v.manipulating_hand, v.violations.size());
+    std::printf("%s: %s (%d steps, manipulating hand %d, %zu violations)\n", log.c_str(),
+                v.outcome().c_str(), v.steps, v.manipulating_hand, v.violations.size());
     for (const auto& x : v.violations) {
-      std::printf("  %-13s %8.3f-%.3f s%s: %s\n", x.rule.c_str(), x.t_start_s, x.t_end_s, Bodies(x.bodies).c_str(),
-                  x.sentence.c_str());
+      std::printf("  %-13s %8.3f-%.3f s%s: %s\n", x.rule.c_str(), x.t_start_s, x.t_end_s,
+                  Bodies(x.bodies).c_str(), x.sentence.c_str());
     }
     for (const auto& a : v.allowed) {
-      std::printf("  allowed: %s %.3f-%.3f s%s\n", a.what.c_str(), a.t_start_s, a.t_end_s, Bodies(a.bodies).c_str());
+      std::printf("  allowed: %s %.3f-%.3f s%s\n", a.what.c_str(), a.t_start_s, a.t_end_s,
+                  Bodies(a.bodies).c_str());
     }
     if (v.dropped_at_s) std::printf("  dropped at %.3f s\n", *v.dropped_at_s);
     PrintAudit(audit);
     if (v.truncated_line) {
-      std::printf("  note: line %d is cut short (a writer stopped mid-line?); the lines before it were checked\n",
-                  *v.truncated_line);
+      std::printf(
+          "  note: line %d is cut short (a writer stopped mid-line?); the lines before it were "
+          "checked\n",
+          *v.truncated_line);
     }
-    if (cut_short) std::printf("  note: the gzip stream stops before its end (no trailer): the log's last steps may be missing\n");
+    if (cut_short)
+      std::printf(
+          "  note: the gzip stream stops before its end (no trailer): the log's last steps may be "
+          "missing\n");
   }
   if (malformed) return 2;
   return violated ? 3 : 0;

@@ -21,7 +21,7 @@ struct TasksImportPaperOptions {
   std::vector<std::string> csv_files;
   std::string out_dir = "scenes/tasks/paper";
   std::string ycb_dir = "data/ycb";
-  std::string euler;                    // sets both conventions when given
+  std::string euler;                      // sets both conventions when given
   std::string euler_level1 = "rz-ry-rx";  // see core/paper_import.h
   std::string euler_level3 = "rx-ry-rz";
   double region_radius_m = 0.01;
@@ -31,8 +31,8 @@ int RunTasksImportPaper(const TasksImportPaperOptions& options);
 
 // The strategy task suite: primitive changes per object (apps/tasks_generate_command.cc).
 struct TasksGenerateOptions {
-  std::vector<std::string> objects = {"003_cracker_box", "007_tuna_fish_can", "009_gelatin_box",
-                                      "010_potted_meat_can", "011_banana", "033_spatula"};
+  std::vector<std::string> objects = {"003_cracker_box",     "007_tuna_fish_can", "009_gelatin_box",
+                                      "010_potted_meat_can", "011_banana",        "033_spatula"};
   std::string gripper = "auto";  // a preset, or the smallest stroke with a grasp of the object
   std::string out_dir;           // default: <root>/scenes/tasks/primitives
   std::string ycb_dir;           // default: <root>/data/ycb
@@ -46,8 +46,9 @@ int RunTasksGenerate(const TasksGenerateOptions& options);
 // ihmbench tasks planar: the planar (SE(2)) version of tasks whose change lies in the pad plane.
 struct TasksPlanarOptions {
   std::vector<std::string> tasks;  // files or shipped names
-  std::string out_dir;             // <out>/<object>/<change>.json per task; default: <root>/scenes/tasks/planar
-  double max_offset_m = 0.002;     // how far the change may leave the plane to be projected onto it
+  std::string
+      out_dir;  // <out>/<object>/<change>.json per task; default: <root>/scenes/tasks/planar
+  double max_offset_m = 0.002;  // how far the change may leave the plane to be projected onto it
   double max_tilt_deg = 2.0;
 };
 int RunTasksPlanar(const TasksPlanarOptions& options);
@@ -79,24 +80,24 @@ struct RunCommandOptions {
   std::string task_file;
   std::string scene_file;
   std::string strategy = "hold";
-  std::string params;         // JSON object
+  std::string params;  // JSON object
   int trials = 1;
   long long seed = 0;
-  std::string log_file;       // empty: no log kept (FILE-<i>.jsonl per trial when several)
+  std::string log_file;  // empty: no log kept (FILE-<i>.jsonl per trial when several)
   std::string out_file = "results.jsonl";
   double setup_noise_m = 0.0;
   double setup_noise_rad = 0.0;
   double initial_hold_s = 5.0;  // shorter holds break the protocol on purpose (rule stress tests)
   double final_hold_s = 5.0;
-  std::string video_file;       // render each trial to FILE (FILE-<i>.mp4 when several)
-  std::string engine;           // bullet or box2d; empty: the scene's
+  std::string video_file;  // render each trial to FILE (FILE-<i>.mp4 when several)
+  std::string engine;      // bullet or box2d; empty: the scene's
 };
 int RunRun(const RunCommandOptions& options);
 
 // The shipped objects' collision geometry and its distance from the visual mesh.
 struct ObjectsOptions {
-  std::string ycb_dir;   // default: <root>/data/ycb
-  int samples = 40000;   // surface samples per mesh
+  std::string ycb_dir;  // default: <root>/data/ycb
+  int samples = 40000;  // surface samples per mesh
   bool json = false;
   bool generate_hulls = false;  // write collision_ihm_K.stl beside each mesh first
 };
@@ -105,15 +106,15 @@ int RunObjects(const ObjectsOptions& options);
 // ihmbench render: exit 0, 2 for bad input, 1 when this machine cannot render (no EGL display).
 struct RenderCommandOptions {
   std::string log_file;
-  std::string out_file;            // .mp4: the video; .png: a contact sheet, or one frame with at_s
-  std::string sheet_file;          // a contact sheet besides a video
+  std::string out_file;    // .mp4: the video; .png: a contact sheet, or one frame with at_s
+  std::string sheet_file;  // a contact sheet besides a video
   std::optional<double> at_s;
-  std::string camera = "front";    // front, side, top, follow, or a camera of the scene
+  std::string camera = "front";  // front, side, top, follow, or a camera of the scene
   std::string size = "640x480";
   int fps = 30;
-  double speed = 1.0;              // 0.25: four times slower than real time
-  std::string task;                // default: the log's task_file, or a shipped task of its name
-  std::string scene_file;          // for scene cameras; default: the log's scene_file
+  double speed = 1.0;      // 0.25: four times slower than real time
+  std::string task;        // default: the log's task_file, or a shipped task of its name
+  std::string scene_file;  // for scene cameras; default: the log's scene_file
   std::string gl_platform = "auto";
 };
 int RunRender(const RenderCommandOptions& options);
@@ -124,14 +125,14 @@ int RenderLog(const RenderCommandOptions& options);
 struct SweepCommandOptions {
   std::string suite_file;
   std::string out_dir;
-  std::string resume_dir;           // continue the sweep in this folder
+  std::string resume_dir;  // continue the sweep in this folder
   std::vector<std::string> strategies;
   std::optional<int> trials;
-  std::vector<std::string> vary;    // KEY=LO:HI:N
+  std::vector<std::string> vary;  // KEY=LO:HI:N
   int jobs = 1;
-  std::string shard;                // K/N
-  bool logs = false;                // keep each trial's log, gzip-compressed
-  std::string engine;               // bullet or box2d for every scene; empty: each scene's
+  std::string shard;                    // K/N
+  bool logs = false;                    // keep each trial's log, gzip-compressed
+  std::string engine;                   // bullet or box2d for every scene; empty: each scene's
   std::optional<double> trial_limit_s;  // wall-clock per trial; default sweep::kDefaultTrialLimit_s
 };
 int RunSweepCommand(const SweepCommandOptions& options);
@@ -152,11 +153,11 @@ int RunCompare(const CompareCommandOptions& options);
 
 // ihmbench plan: exit 0 with a plan, 3 when there is none (the reason is printed), 2 for bad input.
 struct PlanCommandOptions {
-  std::string task_file;            // a file, or a shipped task's name
-  std::string gripper = "auto";     // a preset (or yumi, franka, robotiq), or the smallest that fits
+  std::string task_file;         // a file, or a shipped task's name
+  std::string gripper = "auto";  // a preset (or yumi, franka, robotiq), or the smallest that fits
   double area_size_m = 0.01;
   int angle_steps = 36;
-  std::string cache_dir;            // default: planning::DefaultCacheDir()
+  std::string cache_dir;  // default: planning::DefaultCacheDir()
   bool no_cache = false;
   bool json = false;
 };

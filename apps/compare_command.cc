@@ -29,7 +29,8 @@ std::map<std::string, std::string> Load(const std::string& file) {
     r.times.plan_s.reset();
     r.times.offline_s.reset();
     const auto [it, inserted] = out.emplace(KeyOf(r), TrialToJsonLine(r));
-    if (!inserted) throw InputError(file + ":" + std::to_string(lines[i]), "", "the same trial twice");
+    if (!inserted)
+      throw InputError(file + ":" + std::to_string(lines[i]), "", "the same trial twice");
   }
   return out;
 }
@@ -44,15 +45,19 @@ int RunCompare(const CompareCommandOptions& options) {
     if (it == b.end()) {
       ++only_a;
     } else if (it->second != line) {
-      if (++differ <= 3) std::printf("differs: %s\n  %s\n  %s\n", key.c_str(), line.substr(0, 300).c_str(), it->second.substr(0, 300).c_str());
+      if (++differ <= 3)
+        std::printf("differs: %s\n  %s\n  %s\n", key.c_str(), line.substr(0, 300).c_str(),
+                    it->second.substr(0, 300).c_str());
     }
   }
   for (const auto& [key, line] : b) only_b += !a.count(key);
   if (only_a + only_b + differ == 0) {
-    std::printf("same: %zu trials with the same results (times.plan_s and offline_s aside)\n", a.size());
+    std::printf("same: %zu trials with the same results (times.plan_s and offline_s aside)\n",
+                a.size());
     return 0;
   }
-  std::printf("%d trials differ, %d only in %s, %d only in %s\n", differ, only_a, options.a.c_str(), only_b, options.b.c_str());
+  std::printf("%d trials differ, %d only in %s, %d only in %s\n", differ, only_a, options.a.c_str(),
+              only_b, options.b.c_str());
   return 3;
 }
 

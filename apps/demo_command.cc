@@ -29,7 +29,8 @@ Span SpanOf(const std::vector<double>& values) {
 
 // A fresh sweep of a shipped suite into `sweep_dir`, with logs, on every core (the sweep is
 // deterministic, so a rerun gives the same results).
-void SweepShippedSuite(const std::filesystem::path& root, const std::string& suite, const std::filesystem::path& sweep_dir) {
+void SweepShippedSuite(const std::filesystem::path& root, const std::string& suite,
+                       const std::filesystem::path& sweep_dir) {
   std::filesystem::remove_all(sweep_dir);
   SweepCommandOptions sweep;
   sweep.suite_file = (root / "scenes" / "suites" / suite).string();
@@ -52,16 +53,20 @@ void ReportSweep(const std::filesystem::path& sweep_dir, const std::filesystem::
 }  // namespace
 
 // The main job: validate and summarise the shipped tasks, score the real-robot example, plan the
-// paper's Level III tasks, then sweep every strategy over a representative subset of the tasks (scenes/suites/demo.json), five
-// trials each, report it like the paper, and render one trial of each strategy.
+// paper's Level III tasks, then sweep every strategy over a representative subset of the tasks
+// (scenes/suites/demo.json), five trials each, report it like the paper, and render one trial of
+// each strategy.
 int RunDemo(const DemoOptions& options) {
   const std::filesystem::path root = DataRoot();
   const std::filesystem::path tasks_dir = root / "scenes" / "tasks";
   std::printf("ihmbench demo: shipped data under %s\n", root.string().c_str());
-  std::printf("It validates and summarises the shipped tasks, scores the shipped real-robot example, plans the paper's "
-              "Level III tasks on the manipulation graph, sweeps the "
-              "strategies (hold, pivot, push, bimanual, toss, auto) over the paper's Level III "
-              "tasks and primitive tasks, five trials each, reports them and renders a video of each strategy.\n\n");
+  std::printf(
+      "It validates and summarises the shipped tasks, scores the shipped real-robot example, plans "
+      "the paper's "
+      "Level III tasks on the manipulation graph, sweeps the "
+      "strategies (hold, pivot, push, bimanual, toss, auto) over the paper's Level III "
+      "tasks and primitive tasks, five trials each, reports them and renders a video of each "
+      "strategy.\n\n");
 
   const auto files = ExpandJsonPaths({tasks_dir.string()});
   MeshCache meshes;
@@ -79,17 +84,19 @@ int RunDemo(const DemoOptions& options) {
   std::map<std::string, const Task*> object_tasks;
   for (const auto& t : tasks) object_tasks.emplace(t.object.id, &t);
   std::printf("\n2. Objects (google_16k meshes, welded by position):\n");
-  std::printf("   %-26s %6s %6s %10s %11s %8s %10s\n", "object", "V", "F", "area cm2", "volume cm3", "mass kg",
-              "G_min mm");
+  std::printf("   %-26s %6s %6s %10s %11s %8s %10s\n", "object", "V", "F", "area cm2", "volume cm3",
+              "mass kg", "G_min mm");
   for (const auto& [id, task] : object_tasks) {
     const auto mesh = meshes.Get(task->mesh_path());
     const scoring::ObjectModel model(*mesh, task->object.X_MO);
-    std::printf("   %-26s %6zu %6zu %10.1f %11.1f %8.4f %10.4f\n", id.c_str(), mesh->vertices.size(),
-                mesh->faces.size(), SurfaceArea(*mesh) * 1e4, EnclosedVolume(*mesh) * 1e6,
-                task->object.mass_kg, model.g_min_m() * 1e3);
+    std::printf("   %-26s %6zu %6zu %10.1f %11.1f %8.4f %10.4f\n", id.c_str(),
+                mesh->vertices.size(), mesh->faces.size(), SurfaceArea(*mesh) * 1e4,
+                EnclosedVolume(*mesh) * 1e6, task->object.mass_kg, model.g_min_m() * 1e3);
   }
 
-  std::printf("\n3. The paper's Level III fingertip contacts on the mesh surface (after X_MO registration):\n");
+  std::printf(
+      "\n3. The paper's Level III fingertip contacts on the mesh surface (after X_MO "
+      "registration):\n");
   for (const auto& t : tasks) {
     if (t.level != 3 || t.name.rfind("paper/", 0) != 0) continue;
     const auto mesh = meshes.Get(t.mesh_path());
@@ -99,22 +106,30 @@ int RunDemo(const DemoOptions& options) {
         worst = std::max(worst, ClosestSurfacePoint(*mesh, t.object.X_MO * p_O).distance);
       }
     }
-    std::printf("   %-40s worst contact-to-surface distance %.2f mm\n", t.name.c_str(), worst * 1000);
+    std::printf("   %-40s worst contact-to-surface distance %.2f mm\n", t.name.c_str(),
+                worst * 1000);
   }
 
   // What a method must achieve: the change from H_i to H_d, with the paper's own summary of it.
   std::vector<double> position_cm, orientation_pct;
   for (const auto& t : tasks) {
     if (t.level != 1) continue;
-    position_cm.push_back((t.desired.X_OH->translation() - t.initial.X_OH->translation()).norm() * 100);
-    orientation_pct.push_back(100 * QuatDistance(t.desired.X_OH->rotation(), t.initial.X_OH->rotation()));
+    position_cm.push_back((t.desired.X_OH->translation() - t.initial.X_OH->translation()).norm() *
+                          100);
+    orientation_pct.push_back(100 *
+                              QuatDistance(t.desired.X_OH->rotation(), t.initial.X_OH->rotation()));
   }
   const Span p = SpanOf(position_cm), o = SpanOf(orientation_pct);
-  std::printf("\n4. Level I goals relative to their initial grasps (%zu tasks):\n", position_cm.size());
-  std::printf("   position    %.2f to %.2f cm, mean %.2f cm   (paper Sec. IV-A: 0.8 to 8.33 cm, mean 4.87)\n",
-              p.min, p.max, p.mean);
-  std::printf("   orientation %.2f to %.2f %%, mean %.2f %%    (paper Sec. IV-A: 1.53 to 30.7 %%, mean 11.96)\n",
-              o.min, o.max, o.mean);
+  std::printf("\n4. Level I goals relative to their initial grasps (%zu tasks):\n",
+              position_cm.size());
+  std::printf(
+      "   position    %.2f to %.2f cm, mean %.2f cm   (paper Sec. IV-A: 0.8 to 8.33 cm, mean "
+      "4.87)\n",
+      p.min, p.max, p.mean);
+  std::printf(
+      "   orientation %.2f to %.2f %%, mean %.2f %%    (paper Sec. IV-A: 1.53 to 30.7 %%, mean "
+      "11.96)\n",
+      o.min, o.max, o.mean);
 
   MakeOutputFolder(options.out_dir, "--out");
   const std::filesystem::path csv = std::filesystem::path(options.out_dir) / "tasks.csv";
@@ -148,8 +163,10 @@ int RunDemo(const DemoOptions& options) {
   RunReport(report);
 
   // The Level III planner on the paper's four tasks (its Table III), graphs cached in the output.
-  std::printf("\n6. Planning the paper's Level III tasks on the Dexterous Manipulation Graph (paper's Table III: "
-              "graph 10-18 s, plans 0.07-23 ms, planned err_pos 0.27-0.61 cm):\n");
+  std::printf(
+      "\n6. Planning the paper's Level III tasks on the Dexterous Manipulation Graph (paper's "
+      "Table III: "
+      "graph 10-18 s, plans 0.07-23 ms, planned err_pos 0.27-0.61 cm):\n");
   for (const Task& t : tasks) {
     if (t.level != 3 || t.name.rfind("paper/", 0) != 0) continue;
     PlanCommandOptions plan;
@@ -163,7 +180,8 @@ int RunDemo(const DemoOptions& options) {
   const std::filesystem::path out_dir = options.out_dir;
   const std::filesystem::path sweep_dir = out_dir / "sweep";
   const unsigned jobs = std::max(1u, std::thread::hardware_concurrency());
-  std::printf("\n7. Sweeping scenes/suites/demo.json (Bullet; YuMi and Franka grippers; %u jobs):\n", jobs);
+  std::printf(
+      "\n7. Sweeping scenes/suites/demo.json (Bullet; YuMi and Franka grippers; %u jobs):\n", jobs);
   SweepShippedSuite(root, "demo.json", sweep_dir);
 
   std::printf("\n8. The report of the sweep:\n   ");
@@ -171,9 +189,12 @@ int RunDemo(const DemoOptions& options) {
   {
     // The comparison a user wants first (README, "Strategies × task kinds").
     std::ifstream kinds(out_dir / "report" / "kinds.md");
-    const std::string table((std::istreambuf_iterator<char>(kinds)), std::istreambuf_iterator<char>());
-    std::printf("\n   Strategies × task kinds (succeeded of attempted · median err_pos · median err_or; demo-out/report/kinds.md):\n%s",
-                table.c_str());
+    const std::string table((std::istreambuf_iterator<char>(kinds)),
+                            std::istreambuf_iterator<char>());
+    std::printf(
+        "\n   Strategies × task kinds (succeeded of attempted · median err_pos · median err_or; "
+        "demo-out/report/kinds.md):\n%s",
+        table.c_str());
   }
 
   // One video per strategy: its first successful trial, else its first trial with a log.
@@ -200,14 +221,19 @@ int RunDemo(const DemoOptions& options) {
 
   // The planar mode: the same strategies on the planar versions of the pivots and slides, in Box2D.
   const std::filesystem::path planar_dir = out_dir / "planar-sweep";
-  std::printf("\n10. Sweeping scenes/suites/planar.json in the planar mode (Box2D; 39 planar tasks; %u jobs):\n", jobs);
+  std::printf(
+      "\n10. Sweeping scenes/suites/planar.json in the planar mode (Box2D; 39 planar tasks; %u "
+      "jobs):\n",
+      jobs);
   SweepShippedSuite(root, "planar.json", planar_dir);
   std::printf("   ");
   ReportSweep(planar_dir, out_dir / "planar-report", tasks_dir);
   for (const TrialRecord& r : ReadTrials(planar_dir / "results.jsonl")) {
-    if (r.strategy_name != "pivot" || r.outcome != Outcome::kSuccess || !r.extra.contains("sweep")) continue;
+    if (r.strategy_name != "pivot" || r.outcome != Outcome::kSuccess || !r.extra.contains("sweep"))
+      continue;
     RenderCommandOptions video;
-    video.log_file = (planar_dir / "logs" / (r.extra["sweep"].value("id", "") + ".jsonl.gz")).string();
+    video.log_file =
+        (planar_dir / "logs" / (r.extra["sweep"].value("id", "") + ".jsonl.gz")).string();
     video.out_file = (out_dir / "videos" / "planar-pivot.mp4").string();
     std::printf("   planar pivot: ");
     std::fflush(stdout);
@@ -215,11 +241,15 @@ int RunDemo(const DemoOptions& options) {
     break;
   }
 
-  std::printf("\nOpen %s/report/index.html for the sweep's tables and box plots, %s/videos/ for a video and a "
-              "contact sheet of each strategy, %s/real-robot-report/index.html for the real-robot example, "
-              "%s/planar-report/index.html for the planar sweep; the trials are in %s/sweep/results.jsonl, their "
-              "logs in %s/sweep/logs/.\n",
-              out_dir.c_str(), out_dir.c_str(), out_dir.c_str(), out_dir.c_str(), out_dir.c_str(), out_dir.c_str());
+  std::printf(
+      "\nOpen %s/report/index.html for the sweep's tables and box plots, %s/videos/ for a video "
+      "and a "
+      "contact sheet of each strategy, %s/real-robot-report/index.html for the real-robot example, "
+      "%s/planar-report/index.html for the planar sweep; the trials are in %s/sweep/results.jsonl, "
+      "their "
+      "logs in %s/sweep/logs/.\n",
+      out_dir.c_str(), out_dir.c_str(), out_dir.c_str(), out_dir.c_str(), out_dir.c_str(),
+      out_dir.c_str());
   return 0;
 }
 

@@ -19,8 +19,8 @@ std::vector<std::filesystem::path> ExpandJsonPaths(const std::vector<std::string
 
 // `folder / relative` for an output named after data (a task's name, an object's id), refused
 // with an InputError naming `where` and `field` when `relative` is absolute or climbs out ("..").
-std::filesystem::path FileInFolder(const std::filesystem::path& folder, const std::string& relative, const std::string& where,
-                                   const std::string& field);
+std::filesystem::path FileInFolder(const std::filesystem::path& folder, const std::string& relative,
+                                   const std::string& where, const std::string& field);
 
 // Creates `folder` and its parents for a command's outputs, before any work: throws InputError
 // naming `flag` (e.g. "--out") when it cannot be created or written into.

@@ -44,10 +44,12 @@ int RunPlan(const PlanCommandOptions& options) {
   graph_options.area_size_m = options.area_size_m;
   graph_options.angle_steps = options.angle_steps;
   const std::filesystem::path cache = options.no_cache ? std::filesystem::path()
-                                      : options.cache_dir.empty() ? planning::DefaultCacheDir()
-                                                                  : std::filesystem::path(options.cache_dir);
-  const planning::TaskPlan result =
-      planning::PlanTask(task, planning::ChooseGripper(task, options.gripper, graph_options, "--gripper"), graph_options, cache);
+                                      : options.cache_dir.empty()
+                                          ? planning::DefaultCacheDir()
+                                          : std::filesystem::path(options.cache_dir);
+  const planning::TaskPlan result = planning::PlanTask(
+      task, planning::ChooseGripper(task, options.gripper, graph_options, "--gripper"),
+      graph_options, cache);
   const planning::ManipulationGraph& graph = result.graph->graph;
   const planning::InHandPlan& plan = result.plan;
 
@@ -59,8 +61,9 @@ int RunPlan(const PlanCommandOptions& options) {
     record.setup.X_OH = task.initial.X_OH;
     record.reached = TrialReached{};
     record.reached->X_OH = plan.X_OH_final;
-    record.reached->contacts = {{"hand0/finger_left", std::nullopt, std::nullopt, {plan.contacts_final_O[0]}},
-                                {"hand0/finger_right", std::nullopt, std::nullopt, {plan.contacts_final_O[1]}}};
+    record.reached->contacts = {
+        {"hand0/finger_left", std::nullopt, std::nullopt, {plan.contacts_final_O[0]}},
+        {"hand0/finger_right", std::nullopt, std::nullopt, {plan.contacts_final_O[1]}}};
     scoring::TrialScorer scorer;
     scorer.Score(task, &record, std::filesystem::current_path());
     metrics = record.metrics;
@@ -86,7 +89,9 @@ int RunPlan(const PlanCommandOptions& options) {
       if (step.kind == planning::InHandStep::Kind::kRotate) {
         s = {{"move", "rotate"}, {"angle_deg", step.angle_rad * 180.0 / M_PI}};
       } else {
-        s = {{"move", "translate"}, {"distance_m", step.displacement_O.norm()}, {"displacement_m", internal::Vec3ToJson(step.displacement_O)}};
+        s = {{"move", "translate"},
+             {"distance_m", step.displacement_O.norm()},
+             {"displacement_m", internal::Vec3ToJson(step.displacement_O)}};
       }
       s["hand_pose"] = internal::PoseToJson(step.X_OH_after);
       steps.push_back(s);
@@ -94,10 +99,15 @@ int RunPlan(const PlanCommandOptions& options) {
     j["steps"] = steps;
     if (plan.found) {
       j["planned"] = {{"hand_pose", internal::PoseToJson(plan.X_OH_final)},
-                      {"contacts", {internal::Vec3ToJson(plan.contacts_final_O[0]), internal::Vec3ToJson(plan.contacts_final_O[1])}}};
-      j["metrics"] = {{"err_pos_m", Optional(metrics->err_pos_m)}, {"err_pos_pct", Optional(metrics->err_pos_pct)},
-                      {"err_or_pct", Optional(metrics->err_or_pct)}, {"g_euc_m", Optional(metrics->g_euc_m)},
-                      {"g_geo_m", Optional(metrics->g_geo_m)},       {"g_min_m", Optional(metrics->g_min_m)},
+                      {"contacts",
+                       {internal::Vec3ToJson(plan.contacts_final_O[0]),
+                        internal::Vec3ToJson(plan.contacts_final_O[1])}}};
+      j["metrics"] = {{"err_pos_m", Optional(metrics->err_pos_m)},
+                      {"err_pos_pct", Optional(metrics->err_pos_pct)},
+                      {"err_or_pct", Optional(metrics->err_or_pct)},
+                      {"g_euc_m", Optional(metrics->g_euc_m)},
+                      {"g_geo_m", Optional(metrics->g_geo_m)},
+                      {"g_min_m", Optional(metrics->g_min_m)},
                       {"geodesic", metrics->geodesic}};
     }
     std::printf("%s\n", j.dump().c_str());
@@ -118,21 +128,24 @@ int RunPlan(const PlanCommandOptions& options) {
   for (std::size_t i = 0; i < plan.steps.size(); ++i) {
     const auto& step = plan.steps[i];
     if (step.kind == planning::InHandStep::Kind::kRotate) {
-      std::printf("  %zu. rotate %+.1f deg about the grasp axis\n", i + 1, step.angle_rad * 180.0 / M_PI);
+      std::printf("  %zu. rotate %+.1f deg about the grasp axis\n", i + 1,
+                  step.angle_rad * 180.0 / M_PI);
     } else {
       const Eigen::Vector3d d = step.displacement_O;
-      std::printf("  %zu. translate %.2f cm along the surface (in O: %+.4f %+.4f %+.4f m)\n", i + 1, d.norm() * 100.0,
-                  d.x(), d.y(), d.z());
+      std::printf("  %zu. translate %.2f cm along the surface (in O: %+.4f %+.4f %+.4f m)\n", i + 1,
+                  d.norm() * 100.0, d.x(), d.y(), d.z());
     }
   }
   const Eigen::Vector3d s = plan.X_OH_final.translation();
   const Eigen::Quaterniond q = plan.X_OH_final.rotation();
-  std::printf("planned grasp: position [%.4f, %.4f, %.4f] m, orientation_wxyz [%.4f, %.4f, %.4f, %.4f]\n", s.x(), s.y(),
-              s.z(), q.w(), q.x(), q.y(), q.z());
-  std::printf("planned errors: err_pos %s, err_pos%% %s, err_or%% %s, G_euc %s, G_geo %s (%s), G_min %s\n",
-              Cm(metrics->err_pos_m).c_str(), Pct(metrics->err_pos_pct).c_str(), Pct(metrics->err_or_pct).c_str(),
-              Cm(metrics->g_euc_m).c_str(), Cm(metrics->g_geo_m).c_str(), metrics->geodesic.c_str(),
-              Cm(metrics->g_min_m).c_str());
+  std::printf(
+      "planned grasp: position [%.4f, %.4f, %.4f] m, orientation_wxyz [%.4f, %.4f, %.4f, %.4f]\n",
+      s.x(), s.y(), s.z(), q.w(), q.x(), q.y(), q.z());
+  std::printf(
+      "planned errors: err_pos %s, err_pos%% %s, err_or%% %s, G_euc %s, G_geo %s (%s), G_min %s\n",
+      Cm(metrics->err_pos_m).c_str(), Pct(metrics->err_pos_pct).c_str(),
+      Pct(metrics->err_or_pct).c_str(), Cm(metrics->g_euc_m).c_str(), Cm(metrics->g_geo_m).c_str(),
+      metrics->geodesic.c_str(), Cm(metrics->g_min_m).c_str());
   return 0;
 }
 

@@ -41,11 +41,14 @@ std::string ExtraPath(const LogHeader& header, const char* key) {
 // The task named by --task, else the log's task_file, else a shipped task of the log's name.
 std::optional<Task> FindLogTask(const LogHeader& header, const std::string& task_option) {
   if (!task_option.empty()) {
-    Task task = IsFile(task_option) ? ReadTask(task_option)
-                                    : FindTask(LoadTaskIndex({(DataRoot() / "scenes" / "tasks").string()}), task_option, "--task");
+    Task task = IsFile(task_option)
+                    ? ReadTask(task_option)
+                    : FindTask(LoadTaskIndex({(DataRoot() / "scenes" / "tasks").string()}),
+                               task_option, "--task");
     // Another task's object and goal drawn over this log's motion would be a picture of nothing.
     if (task.name != header.task) {
-      throw InputError("--task", "", "\"" + task.name + "\" is not the log's task (\"" + header.task + "\")");
+      throw InputError("--task", "",
+                       "\"" + task.name + "\" is not the log's task (\"" + header.task + "\")");
     }
     return task;
   }
@@ -58,7 +61,8 @@ std::optional<Task> FindLogTask(const LogHeader& header, const std::string& task
 }
 
 // Triangles whose three corners are region vertices: the region as the object's mesh holds it.
-std::vector<int> RegionFaces(scoring::ObjectModel& object, const Task& task, const GraspSpec& grasp, MeshCache& meshes) {
+std::vector<int> RegionFaces(scoring::ObjectModel& object, const Task& task, const GraspSpec& grasp,
+                             MeshCache& meshes) {
   if (!grasp.contact_region) return {};
   const std::vector<int> vertices = scoring::RegionVertices(object, task, grasp, meshes);
   const std::set<int> in_region(vertices.begin(), vertices.end());
@@ -66,14 +70,16 @@ std::vector<int> RegionFaces(scoring::ObjectModel& object, const Task& task, con
   const TriangleMesh& mesh = object.mesh();
   for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
     const auto& t = mesh.faces[f];
-    if (in_region.count(t[0]) && in_region.count(t[1]) && in_region.count(t[2])) faces.push_back(static_cast<int>(f));
+    if (in_region.count(t[0]) && in_region.count(t[1]) && in_region.count(t[2]))
+      faces.push_back(static_cast<int>(f));
   }
   return faces;
 }
 
 std::string LoggedObjectMesh(const LogHeader& header) {
   for (const LogBody& b : header.bodies) {
-    if (b.role == BodyRole::kObject && !b.shape.empty() && b.shape[0].kind == ShapePart::Kind::kMesh) {
+    if (b.role == BodyRole::kObject && !b.shape.empty() &&
+        b.shape[0].kind == ShapePart::Kind::kMesh) {
       return b.shape[0].mesh_file;
     }
   }
@@ -83,9 +89,10 @@ std::string LoggedObjectMesh(const LogHeader& header) {
 std::pair<int, int> ParseSize(const std::string& text) {
   int w = 0, h = 0;
   char x = 0, rest = 0;
-  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &rest) != 3 || (x != 'x' && x != 'X') || w < 16 || h < 16 ||
-      w > 8192 || h > 8192) {
-    throw InputError("--size", "", "expected WIDTHxHEIGHT with 16 to 8192 pixels a side, got \"" + text + "\"");
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &rest) != 3 || (x != 'x' && x != 'X') ||
+      w < 16 || h < 16 || w > 8192 || h > 8192) {
+    throw InputError("--size", "",
+                     "expected WIDTHxHEIGHT with 16 to 8192 pixels a side, got \"" + text + "\"");
   }
   return {w, h};
 }
@@ -104,20 +111,28 @@ int RenderLog(const RenderCommandOptions& options) {
   const fs::path out = options.out_file;
   const std::string extension = Lower(out.extension().string());
   if (extension != ".mp4" && extension != ".png") {
-    throw InputError("--out", "", "expected a .mp4 (video) or .png (stills) file, got \"" + options.out_file + "\"");
+    throw InputError(
+        "--out", "",
+        "expected a .mp4 (video) or .png (stills) file, got \"" + options.out_file + "\"");
   }
-  if (options.at_s && extension != ".png") throw InputError("--at", "", "a single frame is written to a .png --out");
-  if (!options.sheet_file.empty() && Lower(fs::path(options.sheet_file).extension().string()) != ".png") {
+  if (options.at_s && extension != ".png")
+    throw InputError("--at", "", "a single frame is written to a .png --out");
+  if (!options.sheet_file.empty() &&
+      Lower(fs::path(options.sheet_file).extension().string()) != ".png") {
     throw InputError("--sheet", "", "expected a .png file, got \"" + options.sheet_file + "\"");
   }
-  if (options.fps < 1 || options.fps > 240) throw InputError("--fps", "", "expected 1 to 240, got " + std::to_string(options.fps));
+  if (options.fps < 1 || options.fps > 240)
+    throw InputError("--fps", "", "expected 1 to 240, got " + std::to_string(options.fps));
   if (!(options.speed > 0.0 && options.speed <= 100.0)) {
-    throw InputError("--speed", "", "expected a factor in (0, 100], got " + std::to_string(options.speed));
+    throw InputError("--speed", "",
+                     "expected a factor in (0, 100], got " + std::to_string(options.speed));
   }
 
   CheckOutputFile(out, "--out");
   if (!options.sheet_file.empty()) CheckOutputFile(options.sheet_file, "--sheet");
-  if (options.at_s && !std::isfinite(*options.at_s)) throw InputError("--at", "", "expected a time in seconds, got " + std::to_string(*options.at_s));
+  if (options.at_s && !std::isfinite(*options.at_s))
+    throw InputError("--at", "",
+                     "expected a time in seconds, got " + std::to_string(*options.at_s));
   LogReader reader(options.log_file);
   const LogHeader header = reader.header();
   std::vector<LogStep> steps;
@@ -130,8 +145,10 @@ int RenderLog(const RenderCommandOptions& options) {
   if (extension == ".mp4" && !steps.empty()) {
     const double frames = (steps.back().t_s - steps.front().t_s) / options.speed * options.fps;
     if (frames > kMaxVideoFrames) {
-      throw InputError("--speed", "", "the video would have " + std::to_string(static_cast<long long>(frames)) + " frames, more than " +
-                                          std::to_string(kMaxVideoFrames) + " (a faster --speed or a lower --fps)");
+      throw InputError("--speed", "",
+                       "the video would have " + std::to_string(static_cast<long long>(frames)) +
+                           " frames, more than " + std::to_string(kMaxVideoFrames) +
+                           " (a faster --speed or a lower --fps)");
     }
   }
 
@@ -139,7 +156,8 @@ int RenderLog(const RenderCommandOptions& options) {
   render::TrialOverlays overlays;
   const auto [width, height] = ParseSize(options.size);
   if (extension == ".mp4" && (width % 2 != 0 || height % 2 != 0)) {
-    throw InputError("--size", "", "an H.264 video needs an even width and height, got \"" + options.size + "\"");
+    throw InputError("--size", "",
+                     "an H.264 video needs an even width and height, got \"" + options.size + "\"");
   }
   render.width = width;
   render.height = height;
@@ -150,7 +168,8 @@ int RenderLog(const RenderCommandOptions& options) {
   if (const auto preset = render::ParseCameraPreset(options.camera)) {
     render.camera = *preset;
   } else {
-    const std::string scene_file = !options.scene_file.empty() ? options.scene_file : ExtraPath(header, "scene_file");
+    const std::string scene_file =
+        !options.scene_file.empty() ? options.scene_file : ExtraPath(header, "scene_file");
     std::vector<std::string> names = {"front", "side", "top", "follow"};
     if (IsFile(scene_file)) {
       const Scene scene = ReadScene(scene_file);
@@ -166,7 +185,8 @@ int RenderLog(const RenderCommandOptions& options) {
     if (render.camera != render::CameraPreset::kScene) {
       std::string list;
       for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
-      throw InputError("--camera", "", "unknown camera \"" + options.camera + "\" (expected one of: " + list + ")");
+      throw InputError("--camera", "",
+                       "unknown camera \"" + options.camera + "\" (expected one of: " + list + ")");
     }
   }
 
@@ -191,7 +211,9 @@ int RenderLog(const RenderCommandOptions& options) {
     overlays.desired_region_faces = RegionFaces(object, *task, task->desired, meshes);
   } else {
     overlays.title = header.task;
-    std::fprintf(stderr, "%s: no task \"%s\" found (name it with --task); contact regions and the desired pose are not drawn\n",
+    std::fprintf(stderr,
+                 "%s: no task \"%s\" found (name it with --task); contact regions and the desired "
+                 "pose are not drawn\n",
                  options.log_file.c_str(), header.task.c_str());
   }
   for (const auto& v : rules::CheckSteps(header, steps).violations) {
@@ -199,7 +221,8 @@ int RenderLog(const RenderCommandOptions& options) {
   }
 
   const auto started = std::chrono::steady_clock::now();
-  render::TrialRenderer renderer(header, std::move(steps), std::move(overlays), render, options.log_file);
+  render::TrialRenderer renderer(header, std::move(steps), std::move(overlays), render,
+                                 options.log_file);
   std::string what;
   if (extension == ".mp4") {
     const int frames = renderer.WriteVideo(out);
@@ -214,10 +237,12 @@ int RenderLog(const RenderCommandOptions& options) {
     what = "a contact sheet of 4 key moments";
   }
   if (!options.sheet_file.empty()) render::WritePng(renderer.ContactSheet(), options.sheet_file);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  std::printf("wrote %s: %s, %dx%d, in %.1f s [%s]\n", options.out_file.c_str(), what.c_str(), width, height, seconds,
-              renderer.gl_description().c_str());
-  if (!options.sheet_file.empty()) std::printf("wrote %s: a contact sheet of 4 key moments\n", options.sheet_file.c_str());
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  std::printf("wrote %s: %s, %dx%d, in %.1f s [%s]\n", options.out_file.c_str(), what.c_str(),
+              width, height, seconds, renderer.gl_description().c_str());
+  if (!options.sheet_file.empty())
+    std::printf("wrote %s: a contact sheet of 4 key moments\n", options.sheet_file.c_str());
   return 0;
 }
 

@@ -28,8 +28,11 @@ int RunReport(const ReportCommandOptions& options) {
     }
   }
   const scoring::ReportSummary summary = scoring::WriteReport(input, tasks, options.out_dir);
-  std::printf("report of %d trials (%d levels, %d methods) in %s: index.html, trials.csv, %zu files in all\n",
-              summary.trials, summary.levels, summary.methods, options.out_dir.c_str(), summary.files.size());
+  std::printf(
+      "report of %d trials (%d levels, %d methods) in %s: index.html, trials.csv, %zu files in "
+      "all\n",
+      summary.trials, summary.levels, summary.methods, options.out_dir.c_str(),
+      summary.files.size());
   if (unscored > 0) {
     std::printf("note: %d trials carry no metrics; run `ihmbench score` on them first\n", unscored);
   }

@@ -24,7 +24,8 @@ namespace {
 // FILE itself for one trial, FILE-<i>.ext for trial i of several.
 std::filesystem::path PerTrialPath(const std::filesystem::path& file, int trial, int trials) {
   if (trials == 1) return file;
-  return file.parent_path() / (file.stem().string() + "-" + std::to_string(trial) + file.extension().string());
+  return file.parent_path() /
+         (file.stem().string() + "-" + std::to_string(trial) + file.extension().string());
 }
 
 // How far the trial got from H_i toward H_d: "H_i was 0.00 cm, 18.41 % away: 92 % of the way".
@@ -32,14 +33,15 @@ std::filesystem::path PerTrialPath(const std::filesystem::path& file, int trial,
 // went nowhere reads "0 % of the way". Empty without both hand poses or the reached errors.
 std::string ShareOfTheWay(const Task& task, const TrialMetrics& m) {
   if (!task.initial.X_OH || !task.desired.X_OH || !m.err_pos_m || !m.err_or_pct) return {};
-  const scoring::PoseError start = scoring::ReachedPoseError(*task.desired.X_OH, *task.initial.X_OH, *task.initial.X_OH);
+  const scoring::PoseError start =
+      scoring::ReachedPoseError(*task.desired.X_OH, *task.initial.X_OH, *task.initial.X_OH);
   constexpr double kNoChange_m = 1e-4, kNoChange_pct = 0.05;  // a change the task does not ask for
   double left = 0.0;
   if (start.err_pos_m > kNoChange_m) left = std::max(left, *m.err_pos_m / start.err_pos_m);
   if (start.err_or_pct > kNoChange_pct) left = std::max(left, *m.err_or_pct / start.err_or_pct);
   char text[128];
-  std::snprintf(text, sizeof text, "H_i was %.2f cm, %.2f %% away: %.0f %% of the way", start.err_pos_m * 100, start.err_or_pct,
-                std::max(0.0, 100.0 * (1.0 - left)));
+  std::snprintf(text, sizeof text, "H_i was %.2f cm, %.2f %% away: %.0f %% of the way",
+                start.err_pos_m * 100, start.err_or_pct, std::max(0.0, 100.0 * (1.0 - left)));
   return text;
 }
 
@@ -48,16 +50,19 @@ std::string ShareOfTheWay(const Task& task, const TrialMetrics& m) {
 int RunRun(const RunCommandOptions& options) {
   const Task task = ReadTaskFileOrName(options.task_file, "--task");
   Scene scene = ReadScene(options.scene_file);
-  if (!options.video_file.empty() && std::filesystem::path(options.video_file).extension() != ".mp4") {
+  if (!options.video_file.empty() &&
+      std::filesystem::path(options.video_file).extension() != ".mp4") {
     throw InputError("--video", "", "expected a .mp4 file, got \"" + options.video_file + "\"");
   }
   if (!options.engine.empty()) scene.engine = ParseEngineName(options.engine, "--engine", "");
-  CheckOutputFile(options.out_file, "--out");  // before any trial: an unwritable --out must not cost the run
+  CheckOutputFile(options.out_file,
+                  "--out");  // before any trial: an unwritable --out must not cost the run
   if (!options.log_file.empty()) CheckOutputFile(options.log_file, "--log");
   if (!options.video_file.empty()) CheckOutputFile(options.video_file, "--video");
   nlohmann::ordered_json params = nlohmann::ordered_json::object();
   if (!options.params.empty()) params = internal::ParseJson(options.params, "--params");
-  strategies::MakeStrategy(options.strategy, params, "--strategy");  // a bad name or params: before any trial
+  strategies::MakeStrategy(options.strategy, params,
+                           "--strategy");  // a bad name or params: before any trial
   MeshCache meshes;
   const sim::WorldMaker worlds;
   scoring::TrialScorer scorer;
@@ -73,17 +78,20 @@ int RunRun(const RunCommandOptions& options) {
     // The rules check the steps kept in memory; a log file is written when asked for, or for the
     // video (a temporary one then).
     const bool temporary_log = options.log_file.empty() && !options.video_file.empty();
-    const std::filesystem::path log = options.log_file.empty()
-                                          ? std::filesystem::temp_directory_path() / ("ihmbench-run-" + std::to_string(::getpid()) + ".jsonl")
-                                          : PerTrialPath(options.log_file, i, options.trials);
+    const std::filesystem::path log =
+        options.log_file.empty() ? std::filesystem::temp_directory_path() /
+                                       ("ihmbench-run-" + std::to_string(::getpid()) + ".jsonl")
+                                 : PerTrialPath(options.log_file, i, options.trials);
     if (!options.log_file.empty() || temporary_log) trial.log_file = log;
-    TrialRecord record = sweep::RunCheckedTrial(task, scene, options.strategy, params, trial, meshes, worlds, scorer);
+    TrialRecord record = sweep::RunCheckedTrial(task, scene, options.strategy, params, trial,
+                                                meshes, worlds, scorer);
     const TrialMetrics m = record.metrics.value_or(TrialMetrics{});
     std::printf("trial %d: %s", i, OutcomeName(*record.outcome));
     if (m.err_pos_m) std::printf(", err_pos %.2f cm", *m.err_pos_m * 100);
     if (m.err_or_pct) std::printf(", err_or %.2f %%", *m.err_or_pct);
     if (m.g_euc_m) std::printf(", G_euc %.2f cm", *m.g_euc_m * 100);
-    if (const std::string way = ShareOfTheWay(task, m); !way.empty()) std::printf(" (%s)", way.c_str());
+    if (const std::string way = ShareOfTheWay(task, m); !way.empty())
+      std::printf(" (%s)", way.c_str());
     if (!record.cause.empty()) std::printf(" (%s)", record.cause.c_str());
     if (!options.log_file.empty()) std::printf(" [log %s]", log.string().c_str());
     std::printf("\n");

@@ -16,7 +16,8 @@ int RunScore(const ScoreCommandOptions& options) {
   } else if (options.geodesic == "heat") {
     score.geodesic = scoring::GeodesicMethod::kHeat;
   } else {
-    throw InputError("--geodesic", "", "unknown method \"" + options.geodesic + "\" (expected exact or heat)");
+    throw InputError("--geodesic", "",
+                     "unknown method \"" + options.geodesic + "\" (expected exact or heat)");
   }
   score.touch_tolerance_m = options.touch_tolerance_m;
 
@@ -45,8 +46,8 @@ int RunScore(const ScoreCommandOptions& options) {
   }
 
   WriteTrials(records, out);
-  std::printf("scored %zu trials (%d discarded by the 10 %% setup rule, geodesic: %s) -> %s\n", records.size(),
-              discarded, options.geodesic.c_str(), out.string().c_str());
+  std::printf("scored %zu trials (%d discarded by the 10 %% setup rule, geodesic: %s) -> %s\n",
+              records.size(), discarded, options.geodesic.c_str(), out.string().c_str());
   return 0;
 }
 

@@ -15,9 +15,12 @@ namespace {
 // A strategy's parameters; scripted has only its required keyframes, described rather than read.
 nlohmann::ordered_json ParametersOf(const std::string& name) {
   if (name == "scripted") {
-    return {{"keyframes", "required: [{\"t_s\", \"hand\", \"translate_m\", \"rotate_deg\", \"teleport_m\", \"grip_force_n\"}, ...]"}};
+    return {{"keyframes",
+             "required: [{\"t_s\", \"hand\", \"translate_m\", \"rotate_deg\", \"teleport_m\", "
+             "\"grip_force_n\"}, ...]"}};
   }
-  return strategies::MakeStrategy(name, nlohmann::ordered_json::object(), "strategies")->parameters();
+  return strategies::MakeStrategy(name, nlohmann::ordered_json::object(), "strategies")
+      ->parameters();
 }
 
 }  // namespace
@@ -28,7 +31,9 @@ int RunStrategies(const StrategiesCommandOptions& options) {
     if (options.name.empty() || options.name == name) all[name] = ParametersOf(name);
   }
   if (all.empty()) {
-    throw InputError("strategies", "", "unknown strategy \"" + options.name + "\" (expected hold, scripted, pivot, push, bimanual, toss, auto or dmg)");
+    throw InputError("strategies", "",
+                     "unknown strategy \"" + options.name +
+                         "\" (expected hold, scripted, pivot, push, bimanual, toss, auto or dmg)");
   }
   if (options.json) {
     std::printf("%s\n", all.dump().c_str());
@@ -37,11 +42,15 @@ int RunStrategies(const StrategiesCommandOptions& options) {
   for (const auto& [name, parameters] : all.items()) {
     std::printf("%s:%s\n", name.c_str(), parameters.empty() ? " no parameters" : "");
     for (const auto& [key, value] : parameters.items()) {
-      const std::string shown = value.is_null() ? "(chosen when planning)" : value.is_string() ? value.get<std::string>() : value.dump();
+      const std::string shown = value.is_null()     ? "(chosen when planning)"
+                                : value.is_string() ? value.get<std::string>()
+                                                    : value.dump();
       std::printf("  %-22s %s\n", key.c_str(), shown.c_str());
     }
   }
-  std::printf("(docs/strategies.md says what each does; give them as --params '{\"key\": value}' or in a suite)\n");
+  std::printf(
+      "(docs/strategies.md says what each does; give them as --params '{\"key\": value}' or in a "
+      "suite)\n");
   return 0;
 }
 

@@ -12,7 +12,8 @@ std::map<std::string, Task> LoadTaskIndex(const std::vector<std::string>& paths)
     const std::string name = task.name;
     const auto [it, inserted] = tasks.emplace(name, std::move(task));
     if (!inserted) {
-      throw InputError(file.string(), "name", "\"" + name + "\" is also the name of " + it->second.file.string());
+      throw InputError(file.string(), "name",
+                       "\"" + name + "\" is also the name of " + it->second.file.string());
     }
   }
   return tasks;
@@ -24,11 +25,13 @@ Task ReadTaskFileOrName(const std::string& file_or_name, const std::string& wher
   return FindTask(LoadTaskIndex({(DataRoot() / "scenes" / "tasks").string()}), file_or_name, where);
 }
 
-const Task& FindTask(const std::map<std::string, Task>& tasks, const std::string& name, const std::string& where) {
+const Task& FindTask(const std::map<std::string, Task>& tasks, const std::string& name,
+                     const std::string& where) {
   const auto it = tasks.find(name);
   if (it == tasks.end()) {
-    throw InputError(where, "task", "no task named \"" + name + "\" among " + std::to_string(tasks.size()) +
-                                        " tasks");
+    throw InputError(
+        where, "task",
+        "no task named \"" + name + "\" among " + std::to_string(tasks.size()) + " tasks");
   }
   return it->second;
 }

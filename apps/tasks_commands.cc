@@ -19,7 +19,8 @@ const char* LevelName(int level) { return level == 1 ? "I" : level == 2 ? "II" :
 EulerOrder ParseEuler(const std::string& text) {
   if (text == "rx-ry-rz") return EulerOrder::kRxRyRz;
   if (text == "rz-ry-rx") return EulerOrder::kRzRyRx;
-  throw InputError("--euler", "", "unknown Euler convention \"" + text + "\" (expected rx-ry-rz or rz-ry-rx)");
+  throw InputError("--euler", "",
+                   "unknown Euler convention \"" + text + "\" (expected rx-ry-rz or rz-ry-rx)");
 }
 
 }  // namespace
@@ -40,7 +41,8 @@ int RunTasksList(const TasksListOptions& options) {
 
 int RunTasksValidate(const TasksValidateOptions& options) {
   const auto files = ExpandJsonPaths(options.paths);
-  if (files.empty()) throw InputError(options.paths.empty() ? "" : options.paths[0], "", "no task files found");
+  if (files.empty())
+    throw InputError(options.paths.empty() ? "" : options.paths[0], "", "no task files found");
   MeshCache meshes;
   std::map<std::string, std::string> file_of_name;
   int bad = 0;
@@ -50,7 +52,8 @@ int RunTasksValidate(const TasksValidateOptions& options) {
       CheckTaskAssets(task, meshes);
       const auto [it, inserted] = file_of_name.emplace(task.name, file.string());
       if (!inserted) {
-        throw InputError(file.string(), "name", "\"" + task.name + "\" is also the name of " + it->second);
+        throw InputError(file.string(), "name",
+                         "\"" + task.name + "\" is also the name of " + it->second);
       }
     } catch (const InputError& e) {
       // One line per bad file; the others are still checked.
@@ -58,7 +61,8 @@ int RunTasksValidate(const TasksValidateOptions& options) {
       ++bad;
     }
   }
-  std::printf("validated %zu task files: %zu ok, %d invalid\n", files.size(), files.size() - bad, bad);
+  std::printf("validated %zu task files: %zu ok, %d invalid\n", files.size(), files.size() - bad,
+              bad);
   return bad == 0 ? 0 : 2;
 }
 
@@ -80,10 +84,11 @@ int RunTasksImportPaper(const TasksImportPaperOptions& options) {
     (task.level == 1 ? level1 : level3)++;
   }
   for (const auto& reg : result.registrations) {
-    std::printf("registered %-22s X_MO = translation (%.5f, %.5f, %.5f) m from the %s; contacts to "
-                "surface:",
-                reg.object_id.c_str(), reg.X_MO.translation().x(), reg.X_MO.translation().y(),
-                reg.X_MO.translation().z(), reg.candidate.c_str());
+    std::printf(
+        "registered %-22s X_MO = translation (%.5f, %.5f, %.5f) m from the %s; contacts to "
+        "surface:",
+        reg.object_id.c_str(), reg.X_MO.translation().x(), reg.X_MO.translation().y(),
+        reg.X_MO.translation().z(), reg.candidate.c_str());
     for (double d : reg.contact_distance_m) std::printf(" %.2f", d * 1000);
     std::printf(" mm; fingertips facing (cos):");
     for (double c : reg.facing_cos) std::printf(" %.3f", c);
@@ -100,18 +105,25 @@ int RunTasksPlanar(const TasksPlanarOptions& options) {
   std::vector<Task> planar;
   for (const std::string& name : options.tasks) {
     const Task task = ReadTaskFileOrName(name, "--task");
-    planar.push_back(PlanarVersion(task, options.max_offset_m, options.max_tilt_deg * M_PI / 180.0));
+    planar.push_back(
+        PlanarVersion(task, options.max_offset_m, options.max_tilt_deg * M_PI / 180.0));
   }
   for (Task& task : planar) {
     // "planar/<object>/<change>" goes to <out>/<object>/<change>.json.
     const std::string relative = task.name.substr(std::string("planar/").size());
-    const std::filesystem::path dir = options.out_dir.empty() ? DataRoot() / "scenes" / "tasks" / "planar" : std::filesystem::path(options.out_dir);
-    const std::filesystem::path file = std::filesystem::absolute(FileInFolder(dir, relative + ".json", task.file.string(), "name")).lexically_normal();
+    const std::filesystem::path dir = options.out_dir.empty()
+                                          ? DataRoot() / "scenes" / "tasks" / "planar"
+                                          : std::filesystem::path(options.out_dir);
+    const std::filesystem::path file =
+        std::filesystem::absolute(FileInFolder(dir, relative + ".json", task.file.string(), "name"))
+            .lexically_normal();
     // Paths inside a task are relative to it: re-anchor them at the new file.
-    const std::filesystem::path mesh = std::filesystem::absolute(task.mesh_path()).lexically_normal();
+    const std::filesystem::path mesh =
+        std::filesystem::absolute(task.mesh_path()).lexically_normal();
     for (GraspSpec* grasp : {&task.initial, &task.desired}) {
       if (grasp->contact_region && grasp->contact_region->kind == ContactRegion::Kind::kMesh) {
-        const auto region = std::filesystem::absolute(task.ResolvePath(grasp->contact_region->mesh)).lexically_normal();
+        const auto region = std::filesystem::absolute(task.ResolvePath(grasp->contact_region->mesh))
+                                .lexically_normal();
         grasp->contact_region->mesh = region.lexically_relative(file.parent_path());
       }
     }

@@ -3,13 +3,12 @@
 // (sim::FindPenetrationAxis), on hulls of 24 to 128 random points (the decomposition's pieces
 // have up to 128 vertices), at 1,000 poses where they overlap.
 //   build/release/bin/contact_bench
-#include <benchmark/benchmark.h>
-
 #include <memory>
 #include <random>
 #include <vector>
 
 #include <BulletCollision/NarrowPhaseCollision/btPolyhedralContactClipping.h>
+#include <benchmark/benchmark.h>
 
 #include "sim/bullet/box_hull_collision.h"
 
@@ -37,7 +36,8 @@ struct Pair {
     std::normal_distribution<double> normal(0.0, 1.0);
     for (int i = 0; i < points; ++i) {
       const btVector3 v(btScalar(normal(rng)), btScalar(normal(rng)), btScalar(normal(rng)));
-      hull.addPoint(v.normalized() * btVector3(0.02f, 0.015f, 0.01f), false);  // on an ellipsoid: every point a vertex
+      hull.addPoint(v.normalized() * btVector3(0.02f, 0.015f, 0.01f),
+                    false);  // on an ellipsoid: every point a vertex
     }
     pad.setMargin(0.0005f);
     pad.initializePolyhedralFeatures();
@@ -45,12 +45,16 @@ struct Pair {
     hull.recalcLocalAabb();
     hull.initializePolyhedralFeatures();
     while (X_WPad.size() < 1000) {
-      const btTransform X(btQuaternion(btScalar(normal(rng)), btScalar(normal(rng)), btScalar(normal(rng)), btScalar(normal(rng))).normalized(),
-                          btVector3(btScalar(0.025 * uniform(rng)), btScalar(0.02 * uniform(rng)), btScalar(0.014 * uniform(rng))));
+      const btTransform X(btQuaternion(btScalar(normal(rng)), btScalar(normal(rng)),
+                                       btScalar(normal(rng)), btScalar(normal(rng)))
+                              .normalized(),
+                          btVector3(btScalar(0.025 * uniform(rng)), btScalar(0.02 * uniform(rng)),
+                                    btScalar(0.014 * uniform(rng))));
       btVector3 axis;
       NoContacts contacts;
-      if (btPolyhedralContactClipping::findSeparatingAxis(*pad.getConvexPolyhedron(), *hull.getConvexPolyhedron(), X,
-                                                          btTransform::getIdentity(), axis, contacts)) {
+      if (btPolyhedralContactClipping::findSeparatingAxis(
+              *pad.getConvexPolyhedron(), *hull.getConvexPolyhedron(), X,
+              btTransform::getIdentity(), axis, contacts)) {
         X_WPad.push_back(X);
       }
     }
@@ -64,8 +68,8 @@ void BM_BulletSat(benchmark::State& state) {
     btVector3 axis;
     NoContacts contacts;
     benchmark::DoNotOptimize(btPolyhedralContactClipping::findSeparatingAxis(
-        *pair.pad.getConvexPolyhedron(), *pair.hull.getConvexPolyhedron(), pair.X_WPad[k++ % pair.X_WPad.size()], btTransform::getIdentity(), axis,
-        contacts));
+        *pair.pad.getConvexPolyhedron(), *pair.hull.getConvexPolyhedron(),
+        pair.X_WPad[k++ % pair.X_WPad.size()], btTransform::getIdentity(), axis, contacts));
   }
   state.counters["vertices"] = pair.hull.getConvexPolyhedron()->m_vertices.size();
 }
@@ -73,10 +77,12 @@ BENCHMARK(BM_BulletSat)->Arg(24)->Arg(64)->Arg(128);
 
 void BM_OwnSat(benchmark::State& state) {
   Pair pair(static_cast<int>(state.range(0)));
-  const PolyhedronFeatures pad = FeaturesOf(*pair.pad.getConvexPolyhedron()), hull = FeaturesOf(*pair.hull.getConvexPolyhedron());
+  const PolyhedronFeatures pad = FeaturesOf(*pair.pad.getConvexPolyhedron()),
+                           hull = FeaturesOf(*pair.hull.getConvexPolyhedron());
   std::size_t k = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(FindPenetrationAxis(pad, pair.X_WPad[k++ % pair.X_WPad.size()], hull, btTransform::getIdentity()));
+    benchmark::DoNotOptimize(FindPenetrationAxis(pad, pair.X_WPad[k++ % pair.X_WPad.size()], hull,
+                                                 btTransform::getIdentity()));
   }
   state.counters["vertices"] = pair.hull.getConvexPolyhedron()->m_vertices.size();
 }

@@ -7,8 +7,9 @@
 
 namespace ihm::bench {
 
-inline const char* const kLevel3Tasks[] = {"level3-009_gelatin_box-task2", "level3-003_cracker_box-task1",
-                                           "level3-033_spatula-task2", "level3-010_potted_meat_can-task4"};
+inline const char* const kLevel3Tasks[] = {
+    "level3-009_gelatin_box-task2", "level3-003_cracker_box-task1", "level3-033_spatula-task2",
+    "level3-010_potted_meat_can-task4"};
 
 // Task `index` (0–3) of kLevel3Tasks, from the source tree's scenes/tasks/paper.
 inline Task Level3Task(int index) {

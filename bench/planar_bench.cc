@@ -2,11 +2,11 @@
 // rule check, the metrics) in Box2D and the same task in Bullet, side by side in one run, and the
 // shipped planar suite (scenes/suites/planar.json, 1,053 trials) swept on two workers.
 //   build/release/bin/planar_bench
-#include <benchmark/benchmark.h>
-
 #include <chrono>
 #include <filesystem>
 #include <map>
+
+#include <benchmark/benchmark.h>
 
 #include "core/scene.h"
 #include "core/task.h"
@@ -24,9 +24,9 @@ using namespace ihm;
 const fs::path kRoot = IHM_SOURCE_ROOT;
 
 struct Case {
-  const char* task;      // under scenes/tasks/planar
+  const char* task;  // under scenes/tasks/planar
   const char* strategy;
-  const char* scene;     // under scenes/ (Bullet) and scenes/planar/ (Box2D)
+  const char* scene;  // under scenes/ (Bullet) and scenes/planar/ (Box2D)
 };
 const Case kCases[] = {
     {"009_gelatin_box/pivot-30", "pivot", "open_air.json"},
@@ -34,19 +34,21 @@ const Case kCases[] = {
     {"011_banana/slide-0.02", "bimanual", "two_hands_franka.json"},
 };
 
-double TrialSeconds(const Task& task, const Scene& scene, const Case& c, MeshCache& meshes, const sim::WorldMaker& worlds,
-                    scoring::TrialScorer& scorer) {
+double TrialSeconds(const Task& task, const Scene& scene, const Case& c, MeshCache& meshes,
+                    const sim::WorldMaker& worlds, scoring::TrialScorer& scorer) {
   strategies::TrialOptions options;
   options.log_file = fs::temp_directory_path() / "ihm_planar_bench.jsonl";
   const auto start = std::chrono::steady_clock::now();
-  const TrialRecord record = sweep::RunCheckedTrial(task, scene, c.strategy, nlohmann::ordered_json::object(), options, meshes, worlds, scorer);
+  const TrialRecord record = sweep::RunCheckedTrial(
+      task, scene, c.strategy, nlohmann::ordered_json::object(), options, meshes, worlds, scorer);
   benchmark::DoNotOptimize(record);
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 void BM_PlanarTrialBox2dAgainstBullet(benchmark::State& state) {
   const Case& c = kCases[state.range(0)];
-  const Task task = ReadTask(kRoot / "scenes" / "tasks" / "planar" / (std::string(c.task) + ".json"));
+  const Task task =
+      ReadTask(kRoot / "scenes" / "tasks" / "planar" / (std::string(c.task) + ".json"));
   const Scene box2d = ReadScene(kRoot / "scenes" / "planar" / c.scene);
   const Scene bullet = ReadScene(kRoot / "scenes" / c.scene);
   MeshCache meshes;
@@ -66,11 +68,16 @@ void BM_PlanarTrialBox2dAgainstBullet(benchmark::State& state) {
   state.counters["bullet_ms"] = 1e3 * bullet_s / n;
   state.counters["speedup"] = bullet_s / box2d_s;
 }
-BENCHMARK(BM_PlanarTrialBox2dAgainstBullet)->DenseRange(0, 2)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(3);
+BENCHMARK(BM_PlanarTrialBox2dAgainstBullet)
+    ->DenseRange(0, 2)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime()
+    ->Iterations(3);
 
 void BM_PlanarSuite(benchmark::State& state) {
   std::map<std::string, Task> index;
-  for (const auto& entry : fs::recursive_directory_iterator(kRoot / "scenes" / "tasks" / "planar")) {
+  for (const auto& entry :
+       fs::recursive_directory_iterator(kRoot / "scenes" / "tasks" / "planar")) {
     if (entry.path().extension() != ".json") continue;
     Task task = ReadTask(entry.path());
     index.emplace(task.name, task);

@@ -2,12 +2,12 @@
 // (mesh loaded and transformed beforehand, as the cache key needs it anyway), reading a cached
 // graph, and the in-hand search.
 //   build/release/bin/planning_bench
-#include <benchmark/benchmark.h>
-
 #include <filesystem>
 
-#include "core/mesh_io.h"
+#include <benchmark/benchmark.h>
+
 #include "bench/paper_tasks.h"
+#include "core/mesh_io.h"
 #include "core/task.h"
 #include "planning/dmg_task.h"
 #include "planning/manipulation_graph.h"
@@ -18,9 +18,9 @@ namespace fs = std::filesystem;
 using namespace ihm;
 using namespace ihm::planning;
 
-
-
-TriangleMesh MeshO(const Task& task) { return Transformed(LoadMesh(task.mesh_path()), task.object.X_MO.inverse()); }
+TriangleMesh MeshO(const Task& task) {
+  return Transformed(LoadMesh(task.mesh_path()), task.object.X_MO.inverse());
+}
 
 void BM_GraphBuild(benchmark::State& state) {
   const Task task = bench::Level3Task(static_cast<int>(state.range(0)));
@@ -58,7 +58,8 @@ BENCHMARK(BM_GraphFromCache)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
 void BM_Plan(benchmark::State& state) {
   const Task task = bench::Level3Task(static_cast<int>(state.range(0)));
   const GraphOptions options;
-  const ManipulationGraph graph = ManipulationGraph::Build(MeshO(task), ChooseGripper(task, "auto", options, "bench").gripper, options);
+  const ManipulationGraph graph = ManipulationGraph::Build(
+      MeshO(task), ChooseGripper(task, "auto", options, "bench").gripper, options);
   std::size_t moves = 0;
   for (auto _ : state) {
     const InHandPlan plan = graph.Plan(task.initial, task.desired);

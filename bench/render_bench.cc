@@ -3,11 +3,11 @@
 // The trial: the gelatin box (16,384 textured triangles) turning in a YuMi hand with 8 contacts.
 //   build/release/bin/render_bench                       (auto: a GPU's EGL device, else llvmpipe)
 //   IHM_GL_PLATFORM=surfaceless build/release/bin/render_bench
-#include <benchmark/benchmark.h>
-
 #include <cstdlib>
 #include <filesystem>
 #include <string>
+
+#include <benchmark/benchmark.h>
 
 #include "core/task.h"
 #include "fixtures/gripper_model.h"
@@ -24,12 +24,14 @@ constexpr double kTrial_s = 5.0;
 
 render::GlPlatform Platform() {
   const char* name = std::getenv("IHM_GL_PLATFORM");
-  return name == nullptr ? render::GlPlatform::kAuto : render::ParseGlPlatform(name, "IHM_GL_PLATFORM");
+  return name == nullptr ? render::GlPlatform::kAuto
+                         : render::ParseGlPlatform(name, "IHM_GL_PLATFORM");
 }
 
 // Five seconds at 100 Hz of the box turning a quarter turn about the grasp axis in a closed hand.
 void TurningBox(LogHeader* header, std::vector<LogStep>* steps) {
-  const Task task = ReadTask(kRoot / "scenes" / "tasks" / "paper" / "level3-009_gelatin_box-task2.json");
+  const Task task =
+      ReadTask(kRoot / "scenes" / "tasks" / "paper" / "level3-009_gelatin_box-task2.json");
   GripperSpec spec;
   spec.preset = "yumi_smart_gripper";
   const fixtures::GripperModel yumi = fixtures::GripperFromSpec(spec, "", "");
@@ -42,7 +44,8 @@ void TurningBox(LogHeader* header, std::vector<LogStep>* steps) {
   mesh.mesh_file = task.mesh_path().string();
   mesh.X_BS = task.object.X_MO.inverse();
   object.shape = {mesh};
-  header->bodies = {object, {"hand0/palm", BodyRole::kHand, 0, fixtures::PalmShape(yumi), {}},
+  header->bodies = {object,
+                    {"hand0/palm", BodyRole::kHand, 0, fixtures::PalmShape(yumi), {}},
                     {"hand0/finger_left", BodyRole::kHand, 0, fixtures::FingerShape(yumi), {}},
                     {"hand0/finger_right", BodyRole::kHand, 0, fixtures::FingerShape(yumi), {}}};
   const Pose X_OH = *task.initial.X_OH;
@@ -51,7 +54,8 @@ void TurningBox(LogHeader* header, std::vector<LogStep>* steps) {
     s.t_s = i * 0.01;
     s.phase = Phase::kExecute;
     const Pose X_WH(Eigen::Vector3d(0.5, 0.0, 0.3), Eigen::Quaterniond::Identity());
-    const Eigen::Quaterniond turn(Eigen::AngleAxisd(M_PI / 2 * s.t_s / kTrial_s, Eigen::Vector3d::UnitZ()));
+    const Eigen::Quaterniond turn(
+        Eigen::AngleAxisd(M_PI / 2 * s.t_s / kTrial_s, Eigen::Vector3d::UnitZ()));
     s.X_WB["hand0/palm"] = X_WH;
     s.X_WB["object"] = X_WH * Pose(Eigen::Vector3d::Zero(), turn) * X_OH.inverse();
     for (double side : {-1.0, 1.0}) {
@@ -61,7 +65,8 @@ void TurningBox(LogHeader* header, std::vector<LogStep>* steps) {
         LogContact c;
         c.a = "object";
         c.b = side < 0 ? "hand0/finger_left" : "hand0/finger_right";
-        c.point_W = X_WH * Eigen::Vector3d(0.004 * (k % 2) - 0.002, 0.004 * (k / 2) - 0.002, side * 0.017);
+        c.point_W =
+            X_WH * Eigen::Vector3d(0.004 * (k % 2) - 0.002, 0.004 * (k / 2) - 0.002, side * 0.017);
         c.normal_W = X_WH.rotation() * Eigen::Vector3d(0, 0, -side);
         c.normal_force_n = 5.0;
         s.contacts.push_back(c);
@@ -88,7 +93,8 @@ void BM_RenderFrames(benchmark::State& state) {
   for (auto _ : state) {
     for (int k = 0; k < frames; ++k) benchmark::DoNotOptimize(renderer.FrameAt(k / 30.0));
   }
-  state.counters["fps"] = benchmark::Counter(static_cast<double>(frames) * state.iterations(), benchmark::Counter::kIsRate);
+  state.counters["fps"] = benchmark::Counter(static_cast<double>(frames) * state.iterations(),
+                                             benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_RenderFrames)->Unit(benchmark::kMillisecond)->UseRealTime();
 
@@ -102,7 +108,8 @@ void BM_EncodeFrames(benchmark::State& state) {
     for (int k = 0; k < frames; ++k) video.AddFrame(frame);
     video.Finish();
   }
-  state.counters["fps"] = benchmark::Counter(static_cast<double>(frames) * state.iterations(), benchmark::Counter::kIsRate);
+  state.counters["fps"] = benchmark::Counter(static_cast<double>(frames) * state.iterations(),
+                                             benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_EncodeFrames)->Unit(benchmark::kMillisecond)->UseRealTime();
 

@@ -1,15 +1,15 @@
 // Scoring speed and geodesic accuracy on the shipped google_16k meshes.
-//   build/release/bin/scoring_bench                         # everything (the accuracy runs take ~2 min)
-//   build/release/bin/scoring_bench --benchmark_filter=Trial # per-trial scoring only
-#include <benchmark/benchmark.h>
-
+//   build/release/bin/scoring_bench                         # everything (the accuracy runs take ~2
+//   min) build/release/bin/scoring_bench --benchmark_filter=Trial # per-trial scoring only
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <random>
 
-#include "core/mesh_io.h"
+#include <benchmark/benchmark.h>
+
 #include "bench/paper_tasks.h"
+#include "core/mesh_io.h"
 #include "core/task.h"
 #include "core/trial.h"
 #include "scoring/trial_scorer.h"
@@ -21,10 +21,12 @@ using namespace ihm;
 using namespace ihm::scoring;
 
 const fs::path kRoot = IHM_SOURCE_ROOT;
-const char* kObjects[] = {"003_cracker_box", "007_tuna_fish_can", "009_gelatin_box", "010_potted_meat_can",
-                          "011_banana", "013_apple", "017_orange", "030_fork", "033_spatula",
-                          "043_phillips_screwdriver", "072-a_toy_airplane", "073-a_lego_duplo"};
-
+const char* kObjects[] = {"003_cracker_box",    "007_tuna_fish_can",
+                          "009_gelatin_box",    "010_potted_meat_can",
+                          "011_banana",         "013_apple",
+                          "017_orange",         "030_fork",
+                          "033_spatula",        "043_phillips_screwdriver",
+                          "072-a_toy_airplane", "073-a_lego_duplo"};
 
 // A reached grasp 1.5 cm from the desired one: the fingertip contacts moved along the object.
 TrialRecord ShiftedTrial(const Task& task, ObjectModel& object) {
@@ -46,7 +48,8 @@ TrialRecord ShiftedTrial(const Task& task, ObjectModel& object) {
 }
 
 void BM_ObjectPrecompute(benchmark::State& state) {
-  const TriangleMesh mesh = LoadMesh(kRoot / "data" / "ycb" / kObjects[state.range(0)] / "textured.obj");
+  const TriangleMesh mesh =
+      LoadMesh(kRoot / "data" / "ycb" / kObjects[state.range(0)] / "textured.obj");
   for (auto _ : state) {
     ObjectModel model(mesh, Pose());
     benchmark::DoNotOptimize(model.g_min_m());
@@ -62,7 +65,8 @@ void BM_RegionPrecompute(benchmark::State& state) {
   ObjectModel& object = scorer.Object(task);
   MeshCache meshes;
   for (auto _ : state) {
-    const PreparedRegion region = PrepareRegion(object, RegionVertices(object, task, task.desired, meshes));
+    const PreparedRegion region =
+        PrepareRegion(object, RegionVertices(object, task, task.desired, meshes));
     benchmark::DoNotOptimize(region.vertices.size());
   }
   state.SetLabel(task.name);
@@ -72,7 +76,8 @@ BENCHMARK(BM_RegionPrecompute)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
 // A whole Level III trial (setup, Eq. 1–3, G_euc, G_geo, G_min) after precompute.
 void BM_ScoreLevel3Trial(benchmark::State& state) {
   const Task task = bench::Level3Task(static_cast<int>(state.range(0)));
-  const GeodesicMethod method = state.range(1) == 0 ? GeodesicMethod::kHeat : GeodesicMethod::kExact;
+  const GeodesicMethod method =
+      state.range(1) == 0 ? GeodesicMethod::kHeat : GeodesicMethod::kExact;
   TrialScorer scorer({method});
   const TrialRecord trial = ShiftedTrial(task, scorer.Object(task));
   TrialRecord warm = trial;
@@ -108,7 +113,8 @@ BENCHMARK(BM_ScoreLevel1Trial)->Unit(benchmark::kMicrosecond);
 // (1 cm) and reached patches (3 mm) within 3 cm of them, per object. Counters: the largest error
 // in percent and in mm, and how many cases broke the bound of 1 % or 0.2 mm.
 void BM_GeodesicAccuracy(benchmark::State& state) {
-  const TriangleMesh mesh = LoadMesh(kRoot / "data" / "ycb" / kObjects[state.range(0)] / "textured.obj");
+  const TriangleMesh mesh =
+      LoadMesh(kRoot / "data" / "ycb" / kObjects[state.range(0)] / "textured.obj");
   ObjectModel model(mesh, Pose());
   double worst_pct = 0, worst_mm = 0, worst_heat_pct = 0;
   int broken = 0, cases = 0;
@@ -135,7 +141,8 @@ void BM_GeodesicAccuracy(benchmark::State& state) {
       const double err = std::abs(*fast.value_m - *exact.value_m);
       worst_pct = std::max(worst_pct, 100 * err / *exact.value_m);
       worst_mm = std::max(worst_mm, 1000 * err);
-      worst_heat_pct = std::max(worst_heat_pct, 100 * std::abs(*heat.value_m - *exact.value_m) / *exact.value_m);
+      worst_heat_pct =
+          std::max(worst_heat_pct, 100 * std::abs(*heat.value_m - *exact.value_m) / *exact.value_m);
       broken += err > std::max(0.01 * *exact.value_m, 0.0002);
     }
   }

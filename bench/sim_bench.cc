@@ -5,11 +5,11 @@
 // sweep worker, the trials share the object's collision shapes, built in an untimed first trial.
 //   build/release/bin/sim_bench
 //   build/release/bin/sim_bench --benchmark_filter=FullTrial
-#include <benchmark/benchmark.h>
-
 #include <chrono>
 #include <filesystem>
 #include <string>
+
+#include <benchmark/benchmark.h>
 
 #include "core/input_error.h"
 #include "core/scene.h"
@@ -27,11 +27,12 @@ using namespace ihm;
 
 const fs::path kRoot = IHM_SOURCE_ROOT;
 // One task per object of the paper: its first Level I grasp, or its Level III task.
-const char* kTasks[] = {"level1-007_tuna_fish_can-i1-d1", "level1-009_gelatin_box-i1-d1",   "level1-011_banana-i1-d1",
-                        "level1-013_apple-i1-d1",         "level1-017_orange-i1-d1",        "level1-030_fork-i1-d1",
-                        "level1-033_spatula-i1-d1",       "level1-043_phillips_screwdriver-i1-d1",
-                        "level1-072-a_toy_airplane-i1-d1", "level1-073-a_lego_duplo-i1-d1", "level3-003_cracker_box-task1",
-                        "level3-010_potted_meat_can-task4"};
+const char* kTasks[] = {"level1-007_tuna_fish_can-i1-d1",  "level1-009_gelatin_box-i1-d1",
+                        "level1-011_banana-i1-d1",         "level1-013_apple-i1-d1",
+                        "level1-017_orange-i1-d1",         "level1-030_fork-i1-d1",
+                        "level1-033_spatula-i1-d1",        "level1-043_phillips_screwdriver-i1-d1",
+                        "level1-072-a_toy_airplane-i1-d1", "level1-073-a_lego_duplo-i1-d1",
+                        "level3-003_cracker_box-task1",    "level3-010_potted_meat_can-task4"};
 
 // Five seconds of motion: up 5 cm while turning 30° about the vertical, and back.
 const nlohmann::ordered_json kMotion = nlohmann::ordered_json::parse(R"({"keyframes": [
@@ -49,8 +50,10 @@ struct Setup {
 Setup SetupFor(const char* task_name, MeshCache& meshes) {
   Setup s{ReadTask(kRoot / "scenes" / "tasks" / "paper" / (std::string(task_name) + ".json")),
           ReadScene(kRoot / "scenes" / "table_edge.json")};
-  const TriangleMesh mesh_O = Transformed(*meshes.Get(s.task.mesh_path()), s.task.object.X_MO.inverse());
-  const auto found = planning::GraspsForSmallestGripper(mesh_O, VolumeCentroid(mesh_O), fixtures::GripperPresetNames());
+  const TriangleMesh mesh_O =
+      Transformed(*meshes.Get(s.task.mesh_path()), s.task.object.X_MO.inverse());
+  const auto found = planning::GraspsForSmallestGripper(mesh_O, VolumeCentroid(mesh_O),
+                                                        fixtures::GripperPresetNames());
   s.scene.grippers[0].preset = found.gripper.preset;
   if (!found.grasps.empty()) s.task.initial.X_OH = found.grasps.front().X_OH;
   return s;
@@ -70,7 +73,8 @@ void BM_FullTrial(benchmark::State& state) {
   try {
     run(*strategies::ScriptedStrategy::FromParams(kMotion, "bench"));
   } catch (const InputError& e) {
-    state.SkipWithError(e.what());  // e.g. collision hulls wider than the stroke; the loop does not run
+    state.SkipWithError(
+        e.what());  // e.g. collision hulls wider than the stroke; the loop does not run
   }
   double simulated_s = 0.0, wall_s = 0.0;
   for (auto _ : state) {
@@ -82,7 +86,8 @@ void BM_FullTrial(benchmark::State& state) {
       state.SkipWithError(("not a complete trial: " + record.cause).c_str());
       break;
     }
-    simulated_s += options.settle_s + options.initial_hold_s + record.times.exec_s.value_or(0.0) + options.final_hold_s;
+    simulated_s += options.settle_s + options.initial_hold_s + record.times.exec_s.value_or(0.0) +
+                   options.final_hold_s;
   }
   state.counters["real_time_factor"] = simulated_s / wall_s;
   state.SetLabel(s.task.object.id + " / " + s.scene.grippers[0].preset);
@@ -111,9 +116,11 @@ void BM_HoldSteps(benchmark::State& state) {
       state.SkipWithError(e.what());
       break;
     }
-    steps += static_cast<long long>((options.settle_s + options.initial_hold_s) / s.scene.physics.dt_s);
+    steps +=
+        static_cast<long long>((options.settle_s + options.initial_hold_s) / s.scene.physics.dt_s);
   }
-  state.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
+  state.counters["steps_per_s"] =
+      benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
   state.SetLabel(s.task.object.id);
 }
 BENCHMARK(BM_HoldSteps)->Arg(1)->Arg(10)->Unit(benchmark::kMillisecond);

@@ -3,10 +3,10 @@
 // sweep machinery's own work per trial (reading what is done, records and their fsync,
 // results.jsonl) as a share of a trial's time, with and without kept gzip logs.
 //   build/release/bin/sweep_bench
-#include <benchmark/benchmark.h>
-
 #include <filesystem>
 #include <map>
+
+#include <benchmark/benchmark.h>
 
 #include "core/task.h"
 #include "sweep/suite.h"

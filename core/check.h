@@ -7,9 +7,9 @@ namespace ihm::internal {
 [[noreturn]] void DemandFailed(const char* condition, const char* file, int line);
 }  // namespace ihm::internal
 
-#define IHM_DEMAND(condition)                                          \
-  do {                                                                 \
-    if (!(condition)) {                                                \
-      ::ihm::internal::DemandFailed(#condition, __FILE__, __LINE__);   \
-    }                                                                  \
+#define IHM_DEMAND(condition)                                        \
+  do {                                                               \
+    if (!(condition)) {                                              \
+      ::ihm::internal::DemandFailed(#condition, __FILE__, __LINE__); \
+    }                                                                \
   } while (false)

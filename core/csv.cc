@@ -56,7 +56,8 @@ std::vector<CsvRow> ParseCsv(const std::string& text, const std::string& file) {
       row_has_content = true;
     }
   }
-  if (quoted) throw InputError(file + ":" + std::to_string(row.line), "", "unterminated quoted field");
+  if (quoted)
+    throw InputError(file + ":" + std::to_string(row.line), "", "unterminated quoted field");
   end_row();
   return rows;
 }
@@ -79,14 +80,16 @@ std::vector<double> ParseNumberList(const std::string& text, std::size_t count,
     char* parse_end = nullptr;
     const double value = std::strtod(item.c_str(), &parse_end);
     if (item.empty() || parse_end != item.c_str() + item.size() || !std::isfinite(value)) {
-      throw InputError(where, field, "\"" + item + "\" is not a finite number (in \"" + text + "\")");
+      throw InputError(where, field,
+                       "\"" + item + "\" is not a finite number (in \"" + text + "\")");
     }
     values.push_back(value);
     start = end + 1;
   }
   if (values.size() != count) {
-    throw InputError(where, field, "expected " + std::to_string(count) + " comma-separated numbers, got " +
-                                       std::to_string(values.size()) + " (\"" + text + "\")");
+    throw InputError(where, field,
+                     "expected " + std::to_string(count) + " comma-separated numbers, got " +
+                         std::to_string(values.size()) + " (\"" + text + "\")");
   }
   return values;
 }

@@ -1,12 +1,12 @@
 #include "core/gzip.h"
 
+#include <zlib.h>
+
 #include <array>
 #include <fstream>
 #include <iterator>
 #include <streambuf>
 #include <vector>
-
-#include <zlib.h>
 
 #include "core/input_error.h"
 #include "core/input_file.h"
@@ -26,7 +26,8 @@ void GzipFile(const std::filesystem::path& source, const std::filesystem::path& 
     const auto n = static_cast<unsigned>(in.gcount());
     ok = n == 0 || gzwrite(out, chunk.data(), n) == static_cast<int>(n);
   }
-  if (gzclose(out) != Z_OK || !ok) throw InputError(target.string(), "", "cannot write the compressed file");
+  if (gzclose(out) != Z_OK || !ok)
+    throw InputError(target.string(), "", "cannot write the compressed file");
 }
 
 // A std::streambuf over zlib's gzread, one 64 KiB chunk at a time.
@@ -37,7 +38,8 @@ class GzipInputStream::Buffer : public std::streambuf {
     std::ifstream probe(file, std::ios::binary);
     unsigned char magic[2] = {0, 0};
     probe.read(reinterpret_cast<char*>(magic), 2);
-    if (!probe || magic[0] != 0x1f || magic[1] != 0x8b) throw InputError(file.string(), "", "not a gzip file");
+    if (!probe || magic[0] != 0x1f || magic[1] != 0x8b)
+      throw InputError(file.string(), "", "not a gzip file");
     in_ = gzopen(file.string().c_str(), "rb");
     if (in_ == nullptr) throw InputError(file.string(), "", "cannot open");
   }
@@ -54,7 +56,8 @@ class GzipInputStream::Buffer : public std::streambuf {
     if (n <= 0) return Finish();
     total_ += static_cast<std::uintmax_t>(n);
     if (total_ > kMaxInputBytes) {
-      error = "decompresses to more than the " + std::to_string(kMaxInputBytes >> 20) + " MiB a log may hold";
+      error = "decompresses to more than the " + std::to_string(kMaxInputBytes >> 20) +
+              " MiB a log may hold";
       done_ = true;
       return traits_type::eof();
     }
@@ -70,7 +73,8 @@ class GzipInputStream::Buffer : public std::streambuf {
     int code = Z_OK;
     const std::string message = gzerror(in_, &code);
     if (code == Z_BUF_ERROR) cut_short = true;
-    if (code != Z_OK && code != Z_STREAM_END && code != Z_BUF_ERROR) error = "not a valid gzip stream (" + message + ")";
+    if (code != Z_OK && code != Z_STREAM_END && code != Z_BUF_ERROR)
+      error = "not a valid gzip stream (" + message + ")";
     return traits_type::eof();
   }
 

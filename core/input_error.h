@@ -6,7 +6,8 @@ namespace ihm {
 
 // The one error type for bad input (files, flags, recordings). Its message is a single line
 // naming the file, the field and what is wrong with its value:
-//   scenes/tasks/x.json: field 'initial.hand_pose.orientation_wxyz': not a unit quaternion (norm 1.2)
+//   scenes/tasks/x.json: field 'initial.hand_pose.orientation_wxyz': not a unit quaternion
+//   (norm 1.2)
 // Only apps/ and tests catch it; the CLI prints what() and exits 2.
 class InputError : public std::runtime_error {
  public:

@@ -13,6 +13,7 @@ inline constexpr std::uintmax_t kMaxInputBytes = std::uintmax_t(256) << 20;
 
 // Throws InputError(file, "", ...) unless `file` is a regular file (after symlinks) of at most
 // `max_bytes`; `what` names it in the message ("task", "log", "JSON").
-void RequireRegularFile(const std::filesystem::path& file, const std::string& what, std::uintmax_t max_bytes = kMaxInputBytes);
+void RequireRegularFile(const std::filesystem::path& file, const std::string& what,
+                        std::uintmax_t max_bytes = kMaxInputBytes);
 
 }  // namespace ihm

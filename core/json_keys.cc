@@ -6,8 +6,9 @@
 
 namespace ihm {
 
-void RejectUnknownKeys(const nlohmann::ordered_json& object, std::initializer_list<std::string_view> known,
-                       const std::string& file, const std::string& path) {
+void RejectUnknownKeys(const nlohmann::ordered_json& object,
+                       std::initializer_list<std::string_view> known, const std::string& file,
+                       const std::string& path) {
   if (!object.is_object()) return;
   for (const auto& item : object.items()) {
     if (std::find(known.begin(), known.end(), item.key()) != known.end()) continue;
@@ -18,7 +19,9 @@ void RejectUnknownKeys(const nlohmann::ordered_json& object, std::initializer_li
       ++i;
     }
     const std::string field = path.empty() ? item.key() : path + "." + item.key();
-    throw InputError(file, field, known.size() == 0 ? "unknown field (none is taken here)" : "unknown field (expected " + expected + ")");
+    throw InputError(file, field,
+                     known.size() == 0 ? "unknown field (none is taken here)"
+                                       : "unknown field (expected " + expected + ")");
   }
 }
 

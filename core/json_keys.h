@@ -11,7 +11,8 @@ namespace ihm {
 
 // Throws InputError(file, "<path>.<key>", "unknown field (expected a, b or c)") for the first key
 // of `object` not in `known`; does nothing when `object` is not a JSON object.
-void RejectUnknownKeys(const nlohmann::ordered_json& object, std::initializer_list<std::string_view> known,
-                       const std::string& file, const std::string& path);
+void RejectUnknownKeys(const nlohmann::ordered_json& object,
+                       std::initializer_list<std::string_view> known, const std::string& file,
+                       const std::string& path);
 
 }  // namespace ihm

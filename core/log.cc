@@ -7,8 +7,8 @@
 #include <sstream>
 
 #include "core/gzip.h"
-#include "core/input_file.h"
 #include "core/input_error.h"
+#include "core/input_file.h"
 #include "core/internal/json_node.h"
 
 namespace ihm {
@@ -57,9 +57,15 @@ ShapePart ParseShapePart(const JsonNode& node) {
 Json ShapePartToJson(const ShapePart& part) {
   Json j = Json::object();
   switch (part.kind) {
-    case ShapePart::Kind::kBox: j["box_m"] = internal::Vec3ToJson(part.box_size_m); break;
-    case ShapePart::Kind::kCylinder: j["cylinder_m"] = {part.cylinder_diameter_m, part.cylinder_length_m}; break;
-    case ShapePart::Kind::kMesh: j["mesh"] = part.mesh_file; break;
+    case ShapePart::Kind::kBox:
+      j["box_m"] = internal::Vec3ToJson(part.box_size_m);
+      break;
+    case ShapePart::Kind::kCylinder:
+      j["cylinder_m"] = {part.cylinder_diameter_m, part.cylinder_length_m};
+      break;
+    case ShapePart::Kind::kMesh:
+      j["mesh"] = part.mesh_file;
+      break;
   }
   if (!part.X_BS.IsApprox(Pose(), 0.0)) j["pose"] = internal::PoseToJson(part.X_BS);
   return j;
@@ -83,7 +89,8 @@ LogHeader ParseHeader(const std::string& line, const std::string& where) {
     const JsonNode role = b.At("role");
     const int r = IndexOf(kRoleNames, role.String());
     if (r < 0) {
-      role.Fail("unknown role \"" + role.String() + "\" (expected object, hand, fixture or ground)");
+      role.Fail("unknown role \"" + role.String() +
+                "\" (expected object, hand, fixture or ground)");
     }
     body.role = static_cast<BodyRole>(r);
     if (body.role == BodyRole::kHand) {
@@ -109,7 +116,8 @@ LogHeader ParseHeader(const std::string& line, const std::string& where) {
 }
 
 void CheckDeclared(const LogHeader& header, const JsonNode& node, const std::string& name) {
-  if (header.FindBody(name) == nullptr) node.Fail("body \"" + name + "\" is not declared in the header");
+  if (header.FindBody(name) == nullptr)
+    node.Fail("body \"" + name + "\" is not declared in the header");
 }
 
 LogStep ParseStep(const LogHeader& header, const std::string& line, const std::string& where) {
@@ -137,10 +145,12 @@ LogStep ParseStep(const LogHeader& header, const std::string& line, const std::s
     for (const auto& g : grippers->Elements()) {
       GripperState state;
       state.hand = g.At("hand").Int();
-      const bool declared = std::any_of(header.bodies.begin(), header.bodies.end(), [&](const LogBody& b) {
-        return b.role == BodyRole::kHand && b.hand == state.hand;
-      });
-      if (!declared) g.At("hand").Fail("no body of hand " + std::to_string(state.hand) + " is declared in the header");
+      const bool declared = std::any_of(
+          header.bodies.begin(), header.bodies.end(),
+          [&](const LogBody& b) { return b.role == BodyRole::kHand && b.hand == state.hand; });
+      if (!declared)
+        g.At("hand").Fail("no body of hand " + std::to_string(state.hand) +
+                          " is declared in the header");
       state.width_m = g.At("width_m").NonNegativeNumber();
       state.force_n = g.At("force_n").Number();
       step.grippers.push_back(state);
@@ -148,7 +158,8 @@ LogStep ParseStep(const LogHeader& header, const std::string& line, const std::s
   }
   if (const auto contacts = root.Find("contacts")) {
     if (contacts->json().size() > kMaxLogContactsPerStep) {
-      contacts->Fail(std::to_string(contacts->json().size()) + " contacts in one step, more than the " +
+      contacts->Fail(std::to_string(contacts->json().size()) +
+                     " contacts in one step, more than the " +
                      std::to_string(kMaxLogContactsPerStep) + " a log may hold");
     }
     for (const auto& c : contacts->Elements()) {
@@ -206,7 +217,8 @@ LogReader::LogReader(const std::filesystem::path& file) : file_(file.string()) {
   ReadHeader();
 }
 
-LogReader::LogReader(std::unique_ptr<std::istream> in, std::string name) : file_(std::move(name)), in_(std::move(in)) {
+LogReader::LogReader(std::unique_ptr<std::istream> in, std::string name)
+    : file_(std::move(name)), in_(std::move(in)) {
   ReadHeader();
 }
 
@@ -220,7 +232,8 @@ void LogReader::ReadHeader() {
 bool LogReader::ReadLine(std::string* line, bool* ends_with_newline) {
   std::streambuf& in = *in_->rdbuf();
   while (true) {
-    // By hand rather than std::getline: a line is bounded (a file of one endless line is not a log).
+    // By hand rather than std::getline: a line is bounded (a file of one endless line is not a
+    // log).
     line->clear();
     int c = in.sbumpc();
     if (c == std::char_traits<char>::eof()) return EndOfStream();
@@ -228,7 +241,8 @@ bool LogReader::ReadLine(std::string* line, bool* ends_with_newline) {
       line->push_back(static_cast<char>(c));
       if (line->size() > kMaxLogLineBytes) {
         throw InputError(file_ + ":" + std::to_string(line_number_ + 1), "",
-                         "a line of more than " + std::to_string(kMaxLogLineBytes >> 20) + " MiB: not a log step");
+                         "a line of more than " + std::to_string(kMaxLogLineBytes >> 20) +
+                             " MiB: not a log step");
       }
     }
     ++line_number_;
@@ -262,8 +276,9 @@ bool LogReader::Next(LogStep* step) {
     throw;
   }
   if (parsed.t_s < last_t_s_) {
-    throw InputError(where, "t", "time goes back (" + std::to_string(parsed.t_s) + " s after " +
-                                     std::to_string(last_t_s_) + " s)");
+    throw InputError(where, "t",
+                     "time goes back (" + std::to_string(parsed.t_s) + " s after " +
+                         std::to_string(last_t_s_) + " s)");
   }
   last_t_s_ = parsed.t_s;
   *step = std::move(parsed);
@@ -291,14 +306,17 @@ std::string LogHeaderToJsonLine(const LogHeader& header) {
   }
   j["bodies"] = bodies;
   for (const auto& [key, value] : header.extra.items()) j[key] = value;
-  return j.dump(-1, ' ', false, Json::error_handler_t::replace);  // as the trial writer: never throws on bytes
+  return j.dump(-1, ' ', false,
+                Json::error_handler_t::replace);  // as the trial writer: never throws on bytes
 }
 
 namespace {
 
 // The pieces of a step's line, written as nlohmann::json's dump() writes them (the same bytes as
 // building the JSON tree and dumping it, without the tree's hundreds of small allocations).
-void AppendJson(std::string* out, const Json& value) { *out += value.dump(-1, ' ', false, Json::error_handler_t::replace); }
+void AppendJson(std::string* out, const Json& value) {
+  *out += value.dump(-1, ' ', false, Json::error_handler_t::replace);
+}
 
 // A double as dump() writes it: null when not finite, else nlohmann's own shortest round-trip
 // digits (the function dump() calls), straight into the line instead of through a string.
@@ -315,7 +333,9 @@ void AppendNumber(std::string* out, double value) {
 // A string as dump() writes it; a name of printable ASCII needs no escaping, anything else goes
 // through dump().
 void AppendString(std::string* out, const std::string& text) {
-  const bool plain = std::all_of(text.begin(), text.end(), [](char c) { return c >= 0x20 && c < 0x7f && c != '"' && c != '\\'; });
+  const bool plain = std::all_of(text.begin(), text.end(), [](char c) {
+    return c >= 0x20 && c < 0x7f && c != '"' && c != '\\';
+  });
   if (!plain) {
     AppendJson(out, Json(text));
     return;
@@ -339,7 +359,9 @@ void AppendList(std::string* out, char open, const Items& items, Append append, 
 }
 
 void AppendVec3(std::string* out, const Eigen::Vector3d& v) {
-  AppendList(out, '[', std::array<double, 3>{v.x(), v.y(), v.z()}, [&](double x) { AppendNumber(out, x); }, ']');
+  AppendList(
+      out, '[', std::array<double, 3>{v.x(), v.y(), v.z()}, [&](double x) { AppendNumber(out, x); },
+      ']');
 }
 
 bool Finite(const Pose& X) {
@@ -347,7 +369,9 @@ bool Finite(const Pose& X) {
          std::abs(X.rotation().norm() - 1.0) <= internal::kUnitQuatTolerance;
 }
 bool Finite(const GripperState& g) { return std::isfinite(g.width_m) && std::isfinite(g.force_n); }
-bool Finite(const LogContact& c) { return c.point_W.allFinite() && c.normal_W.allFinite() && std::isfinite(c.normal_force_n); }
+bool Finite(const LogContact& c) {
+  return c.point_W.allFinite() && c.normal_W.allFinite() && std::isfinite(c.normal_force_n);
+}
 bool Finite(const LogLimit& l) { return std::isfinite(l.asked) && std::isfinite(l.allowed); }
 
 // The step without what a diverged world made non-finite (a body's pose, a contact): the reader
@@ -362,10 +386,14 @@ LogStep WithoutNonFinite(const LogStep& step) {
 }
 
 bool AllFinite(const LogStep& step) {
-  return std::all_of(step.X_WB.begin(), step.X_WB.end(), [](const auto& named) { return Finite(named.second); }) &&
-         std::all_of(step.grippers.begin(), step.grippers.end(), [](const GripperState& g) { return Finite(g); }) &&
-         std::all_of(step.contacts.begin(), step.contacts.end(), [](const LogContact& c) { return Finite(c); }) &&
-         std::all_of(step.limited.begin(), step.limited.end(), [](const LogLimit& l) { return Finite(l); });
+  return std::all_of(step.X_WB.begin(), step.X_WB.end(),
+                     [](const auto& named) { return Finite(named.second); }) &&
+         std::all_of(step.grippers.begin(), step.grippers.end(),
+                     [](const GripperState& g) { return Finite(g); }) &&
+         std::all_of(step.contacts.begin(), step.contacts.end(),
+                     [](const LogContact& c) { return Finite(c); }) &&
+         std::all_of(step.limited.begin(), step.limited.end(),
+                     [](const LogLimit& l) { return Finite(l); });
 }
 
 }  // namespace
@@ -380,51 +408,64 @@ std::string LogStepToJsonLine(const LogStep& logged) {
   out += ",\"phase\":";
   AppendString(&out, PhaseName(step.phase));
   out += ",\"poses\":";
-  AppendList(&out, '{', step.X_WB, [&](const auto& named) {
-    AppendString(&out, named.first);
-    out += ":{\"position\":";
-    AppendVec3(&out, named.second.translation());
-    out += ",\"orientation_wxyz\":";
-    AppendList(&out, '[', named.second.quat_wxyz(), [&](double q) { AppendNumber(&out, q); }, ']');
-    out += '}';
-  }, '}');
+  AppendList(
+      &out, '{', step.X_WB,
+      [&](const auto& named) {
+        AppendString(&out, named.first);
+        out += ":{\"position\":";
+        AppendVec3(&out, named.second.translation());
+        out += ",\"orientation_wxyz\":";
+        AppendList(
+            &out, '[', named.second.quat_wxyz(), [&](double q) { AppendNumber(&out, q); }, ']');
+        out += '}';
+      },
+      '}');
   out += ",\"grippers\":";
-  AppendList(&out, '[', step.grippers, [&](const GripperState& g) {
-    out += "{\"hand\":";
-    out += std::to_string(g.hand);
-    out += ",\"width_m\":";
-    AppendNumber(&out, g.width_m);
-    out += ",\"force_n\":";
-    AppendNumber(&out, g.force_n);
-    out += '}';
-  }, ']');
+  AppendList(
+      &out, '[', step.grippers,
+      [&](const GripperState& g) {
+        out += "{\"hand\":";
+        out += std::to_string(g.hand);
+        out += ",\"width_m\":";
+        AppendNumber(&out, g.width_m);
+        out += ",\"force_n\":";
+        AppendNumber(&out, g.force_n);
+        out += '}';
+      },
+      ']');
   out += ",\"contacts\":";
-  AppendList(&out, '[', step.contacts, [&](const LogContact& c) {
-    out += "{\"a\":";
-    AppendString(&out, c.a);
-    out += ",\"b\":";
-    AppendString(&out, c.b);
-    out += ",\"point\":";
-    AppendVec3(&out, c.point_W);
-    out += ",\"normal\":";
-    AppendVec3(&out, c.normal_W);
-    out += ",\"normal_force_n\":";
-    AppendNumber(&out, c.normal_force_n);
-    out += '}';
-  }, ']');
+  AppendList(
+      &out, '[', step.contacts,
+      [&](const LogContact& c) {
+        out += "{\"a\":";
+        AppendString(&out, c.a);
+        out += ",\"b\":";
+        AppendString(&out, c.b);
+        out += ",\"point\":";
+        AppendVec3(&out, c.point_W);
+        out += ",\"normal\":";
+        AppendVec3(&out, c.normal_W);
+        out += ",\"normal_force_n\":";
+        AppendNumber(&out, c.normal_force_n);
+        out += '}';
+      },
+      ']');
   if (!step.limited.empty()) {
     out += ",\"limited\":";
-    AppendList(&out, '[', step.limited, [&](const LogLimit& l) {
-      out += "{\"hand\":";
-      out += std::to_string(l.hand);
-      out += ",\"limit\":";
-      AppendString(&out, l.limit);
-      out += ",\"asked\":";
-      AppendNumber(&out, l.asked);
-      out += ",\"allowed\":";
-      AppendNumber(&out, l.allowed);
-      out += '}';
-    }, ']');
+    AppendList(
+        &out, '[', step.limited,
+        [&](const LogLimit& l) {
+          out += "{\"hand\":";
+          out += std::to_string(l.hand);
+          out += ",\"limit\":";
+          AppendString(&out, l.limit);
+          out += ",\"asked\":";
+          AppendNumber(&out, l.asked);
+          out += ",\"allowed\":";
+          AppendNumber(&out, l.allowed);
+          out += '}';
+        },
+        ']');
   }
   for (const auto& [key, value] : step.extra.items()) {
     if (kStepKeys.count(key)) continue;  // never extra

@@ -34,15 +34,15 @@ struct ShapePart {
   Eigen::Vector3d box_size_m = Eigen::Vector3d::Zero();  // kBox: full extents
   double cylinder_diameter_m = 0.0;                      // kCylinder: along the part's z
   double cylinder_length_m = 0.0;
-  std::string mesh_file;                                 // kMesh: a file assimp reads
-  Pose X_BS;                                             // the part's frame S in the body frame
+  std::string mesh_file;  // kMesh: a file assimp reads
+  Pose X_BS;              // the part's frame S in the body frame
 };
 
 // Every body that can touch the object, declared once in the header.
 struct LogBody {
   std::string name;  // e.g. "hand0/finger_left"
   BodyRole role = BodyRole::kObject;
-  int hand = -1;     // hand index for kHand, -1 otherwise
+  int hand = -1;                   // hand index for kHand, -1 otherwise
   std::vector<ShapePart> shape;    // "shape": what the body looks like; empty when unknown
   std::optional<Pose> X_WB_fixed;  // "pose": where a body that never moves is (fixtures)
 };
@@ -108,7 +108,8 @@ struct LogStep {
 class LogReader {
  public:
   explicit LogReader(const std::filesystem::path& file);
-  // Reads from a stream already open (e.g. a log in memory); `name` stands for the file in messages.
+  // Reads from a stream already open (e.g. a log in memory); `name` stands for the file in
+  // messages.
   LogReader(std::unique_ptr<std::istream> in, std::string name);
 
   const LogHeader& header() const { return header_; }

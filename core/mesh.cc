@@ -93,25 +93,30 @@ Eigen::Matrix3d VolumeInertia(const TriangleMesh& mesh, double mass_kg) {
     const Eigen::Vector3d sum = t.a + t.b + t.c;
     six_volume += det;
     second_moment += det / 120.0 *
-                     (t.a * t.a.transpose() + t.b * t.b.transpose() + t.c * t.c.transpose() + sum * sum.transpose());
+                     (t.a * t.a.transpose() + t.b * t.b.transpose() + t.c * t.c.transpose() +
+                      sum * sum.transpose());
   }
   IHM_DEMAND(six_volume != 0.0);
   const double volume = six_volume / 6.0;
   const Eigen::Vector3d c = VolumeCentroid(mesh);
-  const Eigen::Matrix3d about_centroid = (second_moment - volume * c * c.transpose()) * (mass_kg / volume);
+  const Eigen::Matrix3d about_centroid =
+      (second_moment - volume * c * c.transpose()) * (mass_kg / volume);
   return about_centroid.trace() * Eigen::Matrix3d::Identity() - about_centroid;
 }
 
-std::vector<SurfaceSample> SampleSurface(const TriangleMesh& mesh, int count, std::mt19937_64& rng) {
+std::vector<SurfaceSample> SampleSurface(const TriangleMesh& mesh, int count,
+                                         std::mt19937_64& rng) {
   std::vector<double> cumulative(mesh.faces.size());
   double total = 0.0;
-  for (std::size_t f = 0; f < mesh.faces.size(); ++f) cumulative[f] = total += FaceArea(mesh, static_cast<int>(f));
+  for (std::size_t f = 0; f < mesh.faces.size(); ++f)
+    cumulative[f] = total += FaceArea(mesh, static_cast<int>(f));
   std::vector<SurfaceSample> out;
   if (total <= 0.0) return out;
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
   for (int i = 0; i < count; ++i) {
     const auto it = std::lower_bound(cumulative.begin(), cumulative.end(), uniform(rng) * total);
-    const int f = static_cast<int>(std::min<std::ptrdiff_t>(it - cumulative.begin(), mesh.faces.size() - 1));
+    const int f =
+        static_cast<int>(std::min<std::ptrdiff_t>(it - cumulative.begin(), mesh.faces.size() - 1));
     double u = uniform(rng), v = uniform(rng);
     if (u + v > 1.0) u = 1.0 - u, v = 1.0 - v;  // fold the far half of the square onto the triangle
     const auto& face = mesh.faces[f];

@@ -1,8 +1,8 @@
 #include "core/mesh_io.h"
 
 #include <cstdint>
-#include <fstream>
 #include <cstring>
+#include <fstream>
 #include <string>
 #include <unordered_map>
 #include <unordered_set>
@@ -87,8 +87,8 @@ TexturedMesh Load(const std::filesystem::path& file, MeshLoadReport* report) {
         Corner c;
         c.position = mesh->mVertices[i];
         c.normal_bits = mesh->HasNormals() ? BitsOf(mesh->mNormals[i]) : Key3{0, 0, 0};
-        const auto [it, inserted] =
-            group_of_position.try_emplace(BitsOf(c.position), static_cast<int>(group_of_position.size()));
+        const auto [it, inserted] = group_of_position.try_emplace(
+            BitsOf(c.position), static_cast<int>(group_of_position.size()));
         c.position_group = it->second;
         c.uv = mesh->HasTextureCoords(0) ? mesh->mTextureCoords[0][i] : aiVector3D(0, 0, 0);
         corners.push_back(c);
@@ -122,7 +122,8 @@ TexturedMesh Load(const std::filesystem::path& file, MeshLoadReport* report) {
   TexturedMesh textured;
   textured.texture_file = DiffuseTexture(*scene, file);
   bool has_uv = false;
-  for (unsigned m = 0; m < scene->mNumMeshes; ++m) has_uv = has_uv || scene->mMeshes[m]->HasTextureCoords(0);
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m)
+    has_uv = has_uv || scene->mMeshes[m]->HasTextureCoords(0);
   if (has_uv) textured.face_uv.resize(corners.size() / 3);
   TriangleMesh& out = textured.mesh;
   out.faces.resize(corners.size() / 3);
@@ -130,7 +131,8 @@ TexturedMesh Load(const std::filesystem::path& file, MeshLoadReport* report) {
     const Corner& c = corners[i];
     const bool split = split_groups.count(c.position_group) > 0;
     const VertexKey key{c.position_group, split ? c.normal_bits : Key3{0, 0, 0}};
-    const auto [it, inserted] = vertex_of_key.try_emplace(key, static_cast<int>(out.vertices.size()));
+    const auto [it, inserted] =
+        vertex_of_key.try_emplace(key, static_cast<int>(out.vertices.size()));
     if (inserted) {
       out.vertices.emplace_back(c.position.x, c.position.y, c.position.z);
     }
@@ -171,7 +173,8 @@ void WriteStl(const TriangleMesh& mesh, const std::filesystem::path& file) {
     const Eigen::Vector3d n = FaceNormal(mesh, f);
     for (int k = 0; k < 3; ++k) record[k] = static_cast<float>(n[k]);
     for (int corner = 0; corner < 3; ++corner) {
-      for (int k = 0; k < 3; ++k) record[3 + 3 * corner + k] = static_cast<float>(mesh.vertices[mesh.faces[f][corner]][k]);
+      for (int k = 0; k < 3; ++k)
+        record[3 + 3 * corner + k] = static_cast<float>(mesh.vertices[mesh.faces[f][corner]][k]);
     }
     const std::uint16_t attributes = 0;
     out.write(reinterpret_cast<const char*>(record), sizeof record);

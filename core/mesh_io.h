@@ -11,9 +11,9 @@ namespace ihm {
 
 // What LoadMesh did to turn the file's corners into an indexed mesh.
 struct MeshLoadReport {
-  int corners = 0;              // 3 × triangles as the importer delivered them
-  int kept_coincident = 0;      // extra vertices kept apart at an already used position
-  int degenerate_faces = 0;     // faces left with a repeated vertex index (kept, zero area)
+  int corners = 0;           // 3 × triangles as the importer delivered them
+  int kept_coincident = 0;   // extra vertices kept apart at an already used position
+  int degenerate_faces = 0;  // faces left with a repeated vertex index (kept, zero area)
 };
 
 // Loads a triangle mesh (OBJ, PLY, STL, and whatever else assimp reads) in the file's frame and
@@ -30,7 +30,7 @@ TriangleMesh LoadMesh(const std::filesystem::path& file, MeshLoadReport* report 
 struct TexturedMesh {
   TriangleMesh mesh;
   std::vector<std::array<Eigen::Vector2f, 3>> face_uv;  // per face; empty when the file has none
-  std::filesystem::path texture_file;                    // the diffuse map, empty when none
+  std::filesystem::path texture_file;                   // the diffuse map, empty when none
 };
 TexturedMesh LoadTexturedMesh(const std::filesystem::path& file, MeshLoadReport* report = nullptr);
 

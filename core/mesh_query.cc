@@ -36,8 +36,8 @@ SurfacePoint ClosestSurfacePoint(const TriangleMesh& mesh, const Eigen::Vector3d
   best.distance = std::numeric_limits<double>::infinity();
   for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f) {
     const auto& face = mesh.faces[f];
-    const Eigen::Vector3d q = ClosestPointOnTriangle(p_M, mesh.vertices[face[0]],
-                                                     mesh.vertices[face[1]], mesh.vertices[face[2]]);
+    const Eigen::Vector3d q = ClosestPointOnTriangle(
+        p_M, mesh.vertices[face[0]], mesh.vertices[face[1]], mesh.vertices[face[2]]);
     const double d = (q - p_M).norm();
     if (d < best.distance) best = {q, f, d};
   }
@@ -59,7 +59,8 @@ double WindingNumber(const TriangleMesh& mesh, const Eigen::Vector3d& p_M) {
   return total / (4.0 * std::numbers::pi);
 }
 
-Eigen::Vector3d MeanNormalNear(const TriangleMesh& mesh, const Eigen::Vector3d& p_M, double radius) {
+Eigen::Vector3d MeanNormalNear(const TriangleMesh& mesh, const Eigen::Vector3d& p_M,
+                               double radius) {
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   for (const auto& face : mesh.faces) {
     const Eigen::Vector3d& a = mesh.vertices[face[0]];

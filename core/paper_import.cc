@@ -3,10 +3,11 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <Eigen/Eigenvalues>
 #include <map>
 #include <sstream>
 #include <tuple>
+
+#include <Eigen/Eigenvalues>
 
 #include "core/csv.h"
 #include "core/input_error.h"
@@ -46,7 +47,7 @@ struct PalmRow {
   int line = 0;
   std::string object_id;
   std::string paper_name;
-  std::string initial_text;  // the raw field: rows sharing it share an initial grasp
+  std::string initial_text;            // the raw field: rows sharing it share an initial grasp
   std::vector<double> angles_initial;  // x, y, z, tx, ty, tz
   std::vector<double> angles_desired;
 
@@ -90,8 +91,9 @@ std::string ObjectIdOrThrow(const std::string& name, const std::string& where) {
 
 void RequireColumns(const CsvRow& row, std::size_t count, const std::string& where) {
   if (row.fields.size() != count) {
-    throw InputError(where, "", "expected " + std::to_string(count) + " columns, got " +
-                                    std::to_string(row.fields.size()));
+    throw InputError(
+        where, "",
+        "expected " + std::to_string(count) + " columns, got " + std::to_string(row.fields.size()));
   }
 }
 
@@ -242,7 +244,8 @@ Registration RegisterContacts(const TriangleMesh& mesh, const std::vector<Eigen:
   // Micrometres are far below the data's 1 mm rounding; keep the written frame readable.
   t = (t * 1e6).array().round() / 1e6;
   reg.X_MO = Pose::FromTranslation(t);
-  for (const auto& p : p_O) reg.contact_distance_m.push_back(ClosestSurfacePoint(mesh, p + t).distance);
+  for (const auto& p : p_O)
+    reg.contact_distance_m.push_back(ClosestSurfacePoint(mesh, p + t).distance);
   // Fingertips face each other when the outward normal at each points away from the other tip.
   for (std::size_t k = 0; k + 1 < p_O.size(); k += 2) {
     const Eigen::Vector3d u = (p_O[k + 1] - p_O[k]).normalized();  // tip 1 → tip 2
@@ -265,7 +268,9 @@ PaperImport ImportPaperTasks(const std::vector<std::filesystem::path>& csv_files
     const auto rows = ReadCsv(file);
     if (rows.empty()) throw InputError(file.string(), "", "empty CSV file");
     const auto& header = rows[0].fields;
-    auto where_of = [&](const CsvRow& row) { return file.string() + ":" + std::to_string(row.line); };
+    auto where_of = [&](const CsvRow& row) {
+      return file.string() + ":" + std::to_string(row.line);
+    };
     if (header.size() == 3 && Trim(header[1]) == "Initial palm pose") {
       palm_file = file;
       for (std::size_t i = 1; i < rows.size(); ++i) {
@@ -308,8 +313,9 @@ PaperImport ImportPaperTasks(const std::vector<std::filesystem::path>& csv_files
         contact_rows.push_back(r);
       }
     } else {
-      throw InputError(file.string() + ":1", "", "not a bih_dataset CSV (expected the header of "
-                                                 "hand_poses.csv or level3_contacts.csv)");
+      throw InputError(file.string() + ":1", "",
+                       "not a bih_dataset CSV (expected the header of "
+                       "hand_poses.csv or level3_contacts.csv)");
     }
   }
 
@@ -317,7 +323,8 @@ PaperImport ImportPaperTasks(const std::vector<std::filesystem::path>& csv_files
   const auto masses = ReadYcbMasses(options.ycb_dir);
 
   // A Level III row of hand_poses.csv is the last row of an object listed in the contacts file,
-  // with an initial pose no other row shares; Level I rows come in groups of five per initial grasp.
+  // with an initial pose no other row shares; Level I rows come in groups of five per initial
+  // grasp.
   std::map<std::string, int> last_row_of_object;
   std::map<std::string, int> rows_with_initial;
   for (std::size_t i = 0; i < palm_rows.size(); ++i) {
@@ -330,8 +337,9 @@ PaperImport ImportPaperTasks(const std::vector<std::filesystem::path>& csv_files
   for (std::size_t i = 0; i < palm_rows.size(); ++i) {
     const PalmRow& r = palm_rows[i];
     const std::string where = palm_file.string() + ":" + std::to_string(r.line);
-    const bool in_contacts = std::any_of(contact_rows.begin(), contact_rows.end(),
-                                         [&](const ContactRow& c) { return c.object_id == r.object_id; });
+    const bool in_contacts =
+        std::any_of(contact_rows.begin(), contact_rows.end(),
+                    [&](const ContactRow& c) { return c.object_id == r.object_id; });
     const bool unique_initial = rows_with_initial[r.object_id + "|" + r.initial_text] == 1;
     if (unique_initial && last_row_of_object[r.object_id] == static_cast<int>(i)) {
       if (in_contacts) {
@@ -349,28 +357,33 @@ PaperImport ImportPaperTasks(const std::vector<std::filesystem::path>& csv_files
     const int desired = ++desired_count[key];
 
     Task task = BaseTask(options, masses, r.object_id, where);
-    task.name = "paper/level1/" + r.object_id + "-i" + std::to_string(grasp) + "-d" + std::to_string(desired);
+    task.name = "paper/level1/" + r.object_id + "-i" + std::to_string(grasp) + "-d" +
+                std::to_string(desired);
     task.file = options.out_dir / PaperTaskFileName(task.name);
     task.level = 1;
     task.source = std::string(kSource) + ", Level I, " + r.paper_name + ", hand_poses.csv line " +
                   std::to_string(r.line);
     task.initial.X_OH = r.Initial(options.euler_level1);
     task.desired.X_OH = r.Desired(options.euler_level1);
-    task.notes = std::string("Allegro-hand palm poses of the bih_dataset, read in the google_16k mesh "
-                             "frame (X_MO = identity, an assumption: the rows put every initial palm "
-                             "1-8 cm outside its mesh). Euler angles read as ") +
+    task.notes = std::string(
+                     "Allegro-hand palm poses of the bih_dataset, read in the google_16k mesh "
+                     "frame (X_MO = identity, an assumption: the rows put every initial palm "
+                     "1-8 cm outside its mesh). Euler angles read as ") +
                  EulerText(options.euler_level1) +
                  ". Only the relative change T = H_d * inverse(H_i) matters across robots. Object "
-                 "friction is not given by the paper; " + Fmt(options.friction) + " is assumed.";
+                 "friction is not given by the paper; " +
+                 Fmt(options.friction) + " is assumed.";
     result.tasks.push_back(task);
   }
 
-  if (!palm_rows.empty()) result.findings.push_back(Level1SpanFinding(result.tasks, options.euler_level1));
+  if (!palm_rows.empty())
+    result.findings.push_back(Level1SpanFinding(result.tasks, options.euler_level1));
 
   for (const ContactRow& c : contact_rows) {
     const std::string where = contact_file.string() + ":" + std::to_string(c.line);
     const TriangleMesh mesh = LoadMesh(MeshFileOf(options, c.object_id));
-    const std::vector<Eigen::Vector3d> tips = {c.initial_c1, c.initial_c2, c.desired_c1, c.desired_c2};
+    const std::vector<Eigen::Vector3d> tips = {c.initial_c1, c.initial_c2, c.desired_c1,
+                                               c.desired_c2};
     Registration reg = RegisterContacts(mesh, tips);
     reg.object_id = c.object_id;
 
@@ -392,22 +405,26 @@ PaperImport ImportPaperTasks(const std::vector<std::filesystem::path>& csv_files
         if (dp > 1e-3) {
           line += "palm position " + FmtVec(poses.first.translation()) +
                   " differs from the fingertip midpoint " + FmtVec(poses.second.translation()) +
-                  " of " + where + " by " + Fmt(dp * 1000, 3) + " mm (data slip); the contacts file is used. ";
+                  " of " + where + " by " + Fmt(dp * 1000, 3) +
+                  " mm (data slip); the contacts file is used. ";
         } else {
           line += "position agrees with the contacts file (" + Fmt(dp * 1000, 2) + " mm). ";
         }
         line += "Orientation " + std::string(dq <= 0.01 ? "agrees" : "DISAGREES") +
-                " with the contacts file's quaternion (Eq. 3 distance " + Fmt(100 * dq, 3) + " %) under " +
-                EulerText(options.euler_level3) + ".";
+                " with the contacts file's quaternion (Eq. 3 distance " + Fmt(100 * dq, 3) +
+                " %) under " + EulerText(options.euler_level3) + ".";
         result.findings.push_back(line);
       }
     }
 
     // The hand's z axis should run along the fingertip line (formats/README.md); say how far off.
-    for (const auto& [end, X_OH, c1, c2] : {std::tuple{"initial", X_OH_initial, c.initial_c1, c.initial_c2},
-                                            std::tuple{"desired", X_OH_desired, c.desired_c1, c.desired_c2}}) {
-      const double cos_angle = (X_OH.rotation() * Eigen::Vector3d::UnitZ()).dot((c2 - c1).normalized());
-      const double angle_deg = std::acos(std::clamp(cos_angle, -1.0, 1.0)) * 180.0 / 3.14159265358979;
+    for (const auto& [end, X_OH, c1, c2] :
+         {std::tuple{"initial", X_OH_initial, c.initial_c1, c.initial_c2},
+          std::tuple{"desired", X_OH_desired, c.desired_c1, c.desired_c2}}) {
+      const double cos_angle =
+          (X_OH.rotation() * Eigen::Vector3d::UnitZ()).dot((c2 - c1).normalized());
+      const double angle_deg =
+          std::acos(std::clamp(cos_angle, -1.0, 1.0)) * 180.0 / 3.14159265358979;
       if (angle_deg > 1.0) {
         result.findings.push_back(where + ": " + c.paper_name + " Level III " + end +
                                   ": the gripper's z axis is " + Fmt(angle_deg, 3) +
@@ -420,7 +437,8 @@ PaperImport ImportPaperTasks(const std::vector<std::filesystem::path>& csv_files
     task.file = options.out_dir / PaperTaskFileName(task.name);
     task.level = 3;
     task.source = std::string(kSource) + ", Level III, " + c.paper_name + ", region task " +
-                  std::to_string(c.task_number) + ", level3_contacts.csv line " + std::to_string(c.line);
+                  std::to_string(c.task_number) + ", level3_contacts.csv line " +
+                  std::to_string(c.line);
     task.object.X_MO = reg.X_MO;
     task.initial.X_OH = X_OH_initial;
     task.initial.contacts_O = {c.initial_c1, c.initial_c2};
@@ -431,14 +449,23 @@ PaperImport ImportPaperTasks(const std::vector<std::filesystem::path>& csv_files
     disc.radius_m = options.region_radius_m;
     task.initial.contact_region = disc;
     task.desired.contact_region = disc;
-    const double worst = *std::max_element(reg.contact_distance_m.begin(), reg.contact_distance_m.end());
-    task.notes = "ABB YuMi fingertip contacts of the bih_dataset; the gripper pose is their midpoint with the "
-                 "listed orientation (hand z axis from contact 1 to contact 2). X_MO registered to the "
-                 "google_16k mesh (candidate: " + reg.candidate + ", translation refined); the four "
-                 "contacts lie within " + Fmt(worst * 1000, 2) + " mm of the mesh surface. The paper's "
-                 "region meshes are not public: C_i and C_d are geodesic discs of " +
-                 Fmt(options.region_radius_m * 100, 3) + " cm around the contacts. Object friction is "
-                 "not given by the paper; " + Fmt(options.friction) + " is assumed.";
+    const double worst =
+        *std::max_element(reg.contact_distance_m.begin(), reg.contact_distance_m.end());
+    task.notes =
+        "ABB YuMi fingertip contacts of the bih_dataset; the gripper pose is their midpoint with "
+        "the "
+        "listed orientation (hand z axis from contact 1 to contact 2). X_MO registered to the "
+        "google_16k mesh (candidate: " +
+        reg.candidate +
+        ", translation refined); the four "
+        "contacts lie within " +
+        Fmt(worst * 1000, 2) +
+        " mm of the mesh surface. The paper's "
+        "region meshes are not public: C_i and C_d are geodesic discs of " +
+        Fmt(options.region_radius_m * 100, 3) +
+        " cm around the contacts. Object friction is "
+        "not given by the paper; " +
+        Fmt(options.friction) + " is assumed.";
     result.tasks.push_back(task);
     result.registrations.push_back(reg);
   }

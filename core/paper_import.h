@@ -35,8 +35,8 @@ struct PaperImportOptions {
 // How a Level III row was registered to its google_16k mesh.
 struct Registration {
   std::string object_id;
-  std::string candidate;                 // "mesh frame" or "bounding-box centre"
-  Pose X_MO;                             // after refinement
+  std::string candidate;                   // "mesh frame" or "bounding-box centre"
+  Pose X_MO;                               // after refinement
   std::vector<double> contact_distance_m;  // each fingertip contact to the mesh surface
   std::vector<double> facing_cos;          // per fingertip pair: worst n·(±u) of its two normals
 };

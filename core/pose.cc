@@ -34,8 +34,7 @@ Pose Pose::inverse() const {
 }
 
 bool Pose::IsApprox(const Pose& other, double tolerance) const {
-  return (p_AB_ - other.p_AB_).norm() <= tolerance &&
-         QuatDistance(R_AB_, other.R_AB_) <= tolerance;
+  return (p_AB_ - other.p_AB_).norm() <= tolerance && QuatDistance(R_AB_, other.R_AB_) <= tolerance;
 }
 
 Eigen::Quaterniond QuatFromEuler(double tx, double ty, double tz, EulerOrder order) {
@@ -62,11 +61,14 @@ double TwistAboutZ(const Eigen::Quaterniond& q) {
   return std::remainder(2.0 * std::atan2(q.z(), q.w()), 2.0 * M_PI);
 }
 
-double SwingAngle(const Eigen::Quaterniond& q) { return 2.0 * std::acos(std::min(1.0, std::hypot(q.w(), q.z()))); }
+double SwingAngle(const Eigen::Quaterniond& q) {
+  return 2.0 * std::acos(std::min(1.0, std::hypot(q.w(), q.z())));
+}
 
 Pose InPlanePart(const Pose& X) {
-  return Pose(Eigen::Vector3d(X.translation().x(), X.translation().y(), 0.0),
-              Eigen::Quaterniond(Eigen::AngleAxisd(TwistAboutZ(X.rotation()), Eigen::Vector3d::UnitZ())));
+  return Pose(
+      Eigen::Vector3d(X.translation().x(), X.translation().y(), 0.0),
+      Eigen::Quaterniond(Eigen::AngleAxisd(TwistAboutZ(X.rotation()), Eigen::Vector3d::UnitZ())));
 }
 
 }  // namespace ihm

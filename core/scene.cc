@@ -41,13 +41,15 @@ ArmSpec ParseArm(const JsonNode& node) {
     arm.preset = node.NonEmptyString();
     return arm;
   }
-  if (!node.json().is_object()) node.Fail("must be an arm preset's name or an object, not " + node.json().dump());
+  if (!node.json().is_object())
+    node.Fail("must be an arm preset's name or an object, not " + node.json().dump());
   std::string expected = "preset";
   for (const ArmFigure& f : kArmFigures) expected += std::string(", ") + f.key;
   for (const auto& item : node.json().items()) {
     const std::string& key = item.key();
     const bool known = key == "preset" || key == "base_pose" ||
-                       std::any_of(std::begin(kArmFigures), std::end(kArmFigures), [&](const ArmFigure& f) { return key == f.key; });
+                       std::any_of(std::begin(kArmFigures), std::end(kArmFigures),
+                                   [&](const ArmFigure& f) { return key == f.key; });
     if (!known) node.At(key).Fail("unknown arm field (expected " + expected + " or base_pose)");
   }
   if (const auto preset = node.Find("preset")) arm.preset = preset->NonEmptyString();
@@ -70,11 +72,11 @@ internal::Json ArmToJson(const ArmSpec& arm) {
 
 }  // namespace
 
-const char* HardwareLimitsName(HardwareLimits limits) { return limits == HardwareLimits::kHardware ? "hardware" : "none"; }
-
-const char* EngineName(Engine engine) {
-  return engine == Engine::kBullet ? "bullet" : "box2d";
+const char* HardwareLimitsName(HardwareLimits limits) {
+  return limits == HardwareLimits::kHardware ? "hardware" : "none";
 }
+
+const char* EngineName(Engine engine) { return engine == Engine::kBullet ? "bullet" : "box2d"; }
 
 std::optional<Engine> EngineFromName(const std::string& name) {
   if (name == "bullet") return Engine::kBullet;
@@ -84,7 +86,8 @@ std::optional<Engine> EngineFromName(const std::string& name) {
 
 Engine ParseEngineName(const std::string& name, const std::string& file, const std::string& field) {
   const std::optional<Engine> engine = EngineFromName(name);
-  if (!engine) throw InputError(file, field, "unknown engine \"" + name + "\" (expected bullet or box2d)");
+  if (!engine)
+    throw InputError(file, field, "unknown engine \"" + name + "\" (expected bullet or box2d)");
   return *engine;
 }
 
@@ -93,14 +96,16 @@ Scene ParseScene(const std::string& text, const std::filesystem::path& file) {
   const Json doc = internal::ParseJson(text, file_name);
   internal::CheckFormat(doc, "ihmbench.scene", 1, file_name);
   const JsonNode root(doc, file_name);
-  root.ExpectKeys({"format", "name", "engine", "limits", "physics", "object_pose", "grippers", "fixtures", "cameras"});
+  root.ExpectKeys({"format", "name", "engine", "limits", "physics", "object_pose", "grippers",
+                   "fixtures", "cameras"});
 
   Scene scene;
   scene.file = file;
   scene.name = root.At("name").NonEmptyString();
   const JsonNode engine = root.At("engine");
   const std::optional<Engine> engine_kind = EngineFromName(engine.String());
-  if (!engine_kind) engine.Fail("unknown engine \"" + engine.String() + "\" (expected bullet or box2d)");
+  if (!engine_kind)
+    engine.Fail("unknown engine \"" + engine.String() + "\" (expected bullet or box2d)");
   scene.engine = *engine_kind;
   if (const auto limits = root.Find("limits")) {
     const std::string name = limits->String();
@@ -109,36 +114,46 @@ Scene ParseScene(const std::string& text, const std::filesystem::path& file) {
     } else if (name == "none") {
       scene.limits = HardwareLimits::kNone;
     } else {
-      limits->Fail("unknown limits \"" + name + "\" (expected hardware, the robots' published limits, or none, an idealised robot)");
+      limits->Fail(
+          "unknown limits \"" + name +
+          "\" (expected hardware, the robots' published limits, or none, an idealised robot)");
     }
   }
 
   if (const auto physics = root.Find("physics")) {
-    physics->ExpectKeys({"dt_s", "solver_iterations", "gravity_m_s2", "contact_margin_m", "spinning_friction_m",
-                         "contact_erp", "friction_anchor_erp", "max_penetration_m", "max_speed_m_s", "max_spin_rad_s",
+    physics->ExpectKeys({"dt_s", "solver_iterations", "gravity_m_s2", "contact_margin_m",
+                         "spinning_friction_m", "contact_erp", "friction_anchor_erp",
+                         "max_penetration_m", "max_speed_m_s", "max_spin_rad_s",
                          "max_energy_jump_j", "sleep_at_rest_s", "planar_outline"});
     if (const auto dt = physics->Find("dt_s")) {
       scene.physics.dt_s = dt->PositiveNumber();
       if (scene.physics.dt_s < kMinDt_s || scene.physics.dt_s > kMaxDt_s) {
-        dt->Fail("must be from 0.0001 to 0.01 s (10 kHz to the logs' 100 Hz), got " + dt->json().dump());
+        dt->Fail("must be from 0.0001 to 0.01 s (10 kHz to the logs' 100 Hz), got " +
+                 dt->json().dump());
       }
     }
     if (const auto it = physics->Find("solver_iterations")) {
       scene.physics.solver_iterations = it->Int();
-      if (scene.physics.solver_iterations < 1 || scene.physics.solver_iterations > kMaxSolverIterations) {
-        it->Fail("must be 1.." + std::to_string(kMaxSolverIterations) + ", got " + it->json().dump());
+      if (scene.physics.solver_iterations < 1 ||
+          scene.physics.solver_iterations > kMaxSolverIterations) {
+        it->Fail("must be 1.." + std::to_string(kMaxSolverIterations) + ", got " +
+                 it->json().dump());
       }
     }
     if (const auto g = physics->Find("gravity_m_s2")) scene.physics.gravity_W = g->Vec3();
     PhysicsSettings& p = scene.physics;
     if (const auto m = physics->Find("contact_margin_m")) p.contact_margin_m = m->PositiveNumber();
-    if (const auto s = physics->Find("spinning_friction_m")) p.spinning_friction_m = s->NonNegativeNumber();
+    if (const auto s = physics->Find("spinning_friction_m"))
+      p.spinning_friction_m = s->NonNegativeNumber();
     if (const auto e = physics->Find("contact_erp")) p.contact_erp = e->ShareNumber();
-    if (const auto e = physics->Find("friction_anchor_erp")) p.friction_anchor_erp = e->ShareNumber();
-    if (const auto d = physics->Find("max_penetration_m")) p.max_penetration_m = d->PositiveNumber();
+    if (const auto e = physics->Find("friction_anchor_erp"))
+      p.friction_anchor_erp = e->ShareNumber();
+    if (const auto d = physics->Find("max_penetration_m"))
+      p.max_penetration_m = d->PositiveNumber();
     if (const auto v = physics->Find("max_speed_m_s")) p.max_speed_m_s = v->PositiveNumber();
     if (const auto w = physics->Find("max_spin_rad_s")) p.max_spin_rad_s = w->PositiveNumber();
-    if (const auto e = physics->Find("max_energy_jump_j")) p.max_energy_jump_j = e->PositiveNumber();
+    if (const auto e = physics->Find("max_energy_jump_j"))
+      p.max_energy_jump_j = e->PositiveNumber();
     if (const auto r = physics->Find("sleep_at_rest_s")) p.sleep_at_rest_s = r->NonNegativeNumber();
     if (const auto o = physics->Find("planar_outline")) {
       const std::string outline = o->String();
@@ -152,15 +167,17 @@ Scene ParseScene(const std::string& text, const std::filesystem::path& file) {
     }
   }
 
-  if (const auto object_pose = root.Find("object_pose")) scene.X_WO_setup = object_pose->PoseValue();
+  if (const auto object_pose = root.Find("object_pose"))
+    scene.X_WO_setup = object_pose->PoseValue();
 
   std::set<std::string> names;
   if (const auto grippers = root.Find("grippers")) {
     for (const auto& g : grippers->Elements()) {
       GripperSpec spec;
-      g.ExpectKeys({"name", "preset", "max_width_m", "max_force_n", "min_force_n", "finger_speed_m_s",
-                    "finger_accel_m_s2", "mass_kg", "pad_size_m", "pad_friction", "wrist_max_force_n",
-                    "wrist_max_torque_nm", "mount_pose", "arm"});
+      g.ExpectKeys({"name", "preset", "max_width_m", "max_force_n", "min_force_n",
+                    "finger_speed_m_s", "finger_accel_m_s2", "mass_kg", "pad_size_m",
+                    "pad_friction", "wrist_max_force_n", "wrist_max_torque_nm", "mount_pose",
+                    "arm"});
       spec.name = g.At("name").NonEmptyString();
       CheckUniqueName(g.At("name"), spec.name, names);
       spec.preset = g.At("preset").NonEmptyString();
@@ -176,7 +193,8 @@ Scene ParseScene(const std::string& text, const std::filesystem::path& file) {
       }
       if (const auto mu = g.Find("pad_friction")) spec.pad_friction = mu->NonNegativeNumber();
       if (const auto f = g.Find("wrist_max_force_n")) spec.wrist_max_force_n = f->PositiveNumber();
-      if (const auto t = g.Find("wrist_max_torque_nm")) spec.wrist_max_torque_nm = t->PositiveNumber();
+      if (const auto t = g.Find("wrist_max_torque_nm"))
+        spec.wrist_max_torque_nm = t->PositiveNumber();
       if (const auto mount = g.Find("mount_pose")) spec.X_WMount = mount->PoseValue();
       if (const auto arm = g.Find("arm")) spec.arm = ParseArm(*arm);
       scene.grippers.push_back(spec);
@@ -191,7 +209,9 @@ Scene ParseScene(const std::string& text, const std::filesystem::path& file) {
       CheckUniqueName(f.At("name"), spec.name, names);
       // Logs name bodies "object", "hand0/palm", ...: a fixture must not pass for one of them.
       if (spec.name == "object" || spec.name.find('/') != std::string::npos) {
-        f.At("name").Fail("\"" + spec.name + "\" is reserved for the object and the hands' links (no \"object\", no \"/\")");
+        f.At("name").Fail(
+            "\"" + spec.name +
+            "\" is reserved for the object and the hands' links (no \"object\", no \"/\")");
       }
       const JsonNode type = f.At("type");
       spec.type = type.String();
@@ -224,7 +244,8 @@ Scene ParseScene(const std::string& text, const std::filesystem::path& file) {
       }
       if (const auto w = c.Find("width_px")) spec.width_px = w->Int();
       if (const auto h = c.Find("height_px")) spec.height_px = h->Int();
-      if (spec.width_px < 1 || spec.height_px < 1 || spec.width_px > 8192 || spec.height_px > 8192) {
+      if (spec.width_px < 1 || spec.height_px < 1 || spec.width_px > 8192 ||
+          spec.height_px > 8192) {
         c.Fail("image size must be 1..8192 pixels per side");
       }
       scene.cameras.push_back(spec);
@@ -259,7 +280,9 @@ std::string SceneToJsonText(const Scene& scene) {
                     {"max_energy_jump_j", scene.physics.max_energy_jump_j},
                     {"sleep_at_rest_s", scene.physics.sleep_at_rest_s}};
   if (scene.engine == Engine::kBox2d) {
-    doc["physics"]["planar_outline"] = scene.physics.planar_outline == PhysicsSettings::PlanarOutline::kShadow ? "shadow" : "section";
+    doc["physics"]["planar_outline"] =
+        scene.physics.planar_outline == PhysicsSettings::PlanarOutline::kShadow ? "shadow"
+                                                                                : "section";
   }
   Json grippers = Json::array();
   for (const auto& g : scene.grippers) {

@@ -28,10 +28,10 @@ inline constexpr int kMaxSolverIterations = 1000;
 
 // Engine settings shared by every engine adapter; defaults are the ones a scene file may omit.
 struct PhysicsSettings {
-  double dt_s = 0.001;                                 // fixed time step (1 kHz)
+  double dt_s = 0.001;  // fixed time step (1 kHz)
   // 30: with friction anchors the paper objects creep < 0.02 mm in 5 s (docs/simulation.md).
   int solver_iterations = 30;
-  Eigen::Vector3d gravity_W{0.0, 0.0, -9.81};          // m/s², world frame
+  Eigen::Vector3d gravity_W{0.0, 0.0, -9.81};  // m/s², world frame
   // Contact model. Margins of a few tenths of a millimetre: Bullet's default 4 cm drops a held
   // object. Spinning friction is a length (m): the torque about a contact normal is limited to it
   // times the normal force, as a pad's contact patch of that size resists twisting.
@@ -65,33 +65,33 @@ struct PhysicsSettings {
 // The arm a hand is mounted on: a named preset (e.g. "franka_panda"; by default the one its
 // gripper comes on) with optional overrides of its published limits (fixtures/arm_model.h).
 struct ArmSpec {
-  std::string preset;                     // empty: the gripper preset's usual arm
-  std::optional<double> speed_m_s;        // the hand frame's Cartesian limits
+  std::string preset;               // empty: the gripper preset's usual arm
+  std::optional<double> speed_m_s;  // the hand frame's Cartesian limits
   std::optional<double> accel_m_s2;
   std::optional<double> jerk_m_s3;
   std::optional<double> angular_speed_rad_s;
   std::optional<double> angular_accel_rad_s2;
   std::optional<double> angular_jerk_rad_s3;
   std::optional<double> payload_kg;
-  std::optional<double> reach_m;          // from the base's origin to the hand frame's
-  std::optional<Pose> X_WBase;            // where the arm stands; by default behind the hand's start
+  std::optional<double> reach_m;  // from the base's origin to the hand frame's
+  std::optional<Pose> X_WBase;    // where the arm stands; by default behind the hand's start
 };
 
 // A parallel-jaw gripper: a named preset (e.g. "yumi_smart_gripper") with optional overrides.
 struct GripperSpec {
-  std::string name;                       // e.g. "hand0"
+  std::string name;  // e.g. "hand0"
   std::string preset;
-  std::optional<double> max_width_m;      // finger stroke
-  std::optional<double> max_force_n;      // grip force limit
-  std::optional<double> min_force_n;      // the least force a closed grip presses with
+  std::optional<double> max_width_m;       // finger stroke
+  std::optional<double> max_force_n;       // grip force limit
+  std::optional<double> min_force_n;       // the least force a closed grip presses with
   std::optional<double> finger_speed_m_s;  // how fast the pads' distance can change
   std::optional<double> finger_accel_m_s2;
-  std::optional<double> mass_kg;          // the gripper's own, part of the arm's payload
+  std::optional<double> mass_kg;  // the gripper's own, part of the arm's payload
   std::optional<Eigen::Vector3d> pad_size_m;
   std::optional<double> pad_friction;
-  std::optional<double> wrist_max_force_n;   // the arm's force limit at the wrist
+  std::optional<double> wrist_max_force_n;  // the arm's force limit at the wrist
   std::optional<double> wrist_max_torque_nm;
-  Pose X_WMount;                          // where a hand other than hand 0 starts, in the world frame
+  Pose X_WMount;  // where a hand other than hand 0 starts, in the world frame
   ArmSpec arm;
 };
 
@@ -111,9 +111,9 @@ inline constexpr std::array<const char*, 7> kFixtureTypes = {
 // (size_m.x long), one along +y (size_m.y long), size_m.z high, standing on z = 0.
 struct FixtureSpec {
   std::string name;
-  std::string type;                       // one of kFixtureTypes
+  std::string type;                                  // one of kFixtureTypes
   Eigen::Vector3d size_m = Eigen::Vector3d::Zero();  // full extents
-  Pose X_WF;                              // fixture frame in the world frame
+  Pose X_WF;                                         // fixture frame in the world frame
   double friction = 0.5;
 };
 

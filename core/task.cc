@@ -15,7 +15,9 @@ using internal::JsonNode;
 
 ContactRegion ReadContactRegion(const JsonNode& node) {
   if (!node.json().is_object() || node.json().size() != 1) {
-    node.Fail("expected exactly one of {\"mesh\": path}, {\"faces\": [...]}, {\"around_contacts\": {...}}");
+    node.Fail(
+        "expected exactly one of {\"mesh\": path}, {\"faces\": [...]}, {\"around_contacts\": "
+        "{...}}");
   }
   ContactRegion region;
   if (const auto mesh = node.Find("mesh")) {
@@ -51,7 +53,8 @@ GraspSpec ReadGrasp(const JsonNode& node, int level, const char* end_name) {
     grasp.contact_region = ReadContactRegion(*region);
     if (grasp.contact_region->kind == ContactRegion::Kind::kAroundContacts &&
         grasp.contacts_O.empty()) {
-      region->Fail("around_contacts needs the grasp's \"contacts\" list, which is missing or empty");
+      region->Fail(
+          "around_contacts needs the grasp's \"contacts\" list, which is missing or empty");
     }
   }
   // Level I and III target the hand pose, Level II and III the contact region (paper Sec. II-A).
@@ -94,8 +97,8 @@ Json GraspToJson(const GraspSpec& grasp) {
 
 std::string PlanarResidualText(const PlanarResidual& r) {
   char text[96];
-  std::snprintf(text, sizeof text, "%.2f mm along the closing axis, turn axis tilted %.2f deg", r.offset_m * 1000,
-                r.tilt_rad * 180.0 / M_PI);
+  std::snprintf(text, sizeof text, "%.2f mm along the closing axis, turn axis tilted %.2f deg",
+                r.offset_m * 1000, r.tilt_rad * 180.0 / M_PI);
   return text;
 }
 
@@ -111,26 +114,32 @@ PlanarResidual PlanarResidualOf(const Pose& X_OH_i, const Pose& X_OH_d) {
 
 Task PlanarVersion(const Task& task, double max_offset_m, double max_tilt_rad) {
   const std::string file = task.file.string();
-  if (!task.initial.X_OH) throw InputError(file, "initial.hand_pose", "a planar task needs the initial hand pose");
+  if (!task.initial.X_OH)
+    throw InputError(file, "initial.hand_pose", "a planar task needs the initial hand pose");
   Task out = task;
   out.planar = true;
   // primitives/<object>/<change> becomes planar/<object>/<change>.
   if (task.name.rfind("planar/", 0) != 0) {
-    const std::string rest = task.name.rfind("primitives/", 0) == 0 ? task.name.substr(11) : task.name;
+    const std::string rest =
+        task.name.rfind("primitives/", 0) == 0 ? task.name.substr(11) : task.name;
     out.name = "planar/" + rest;
   }
   if (!task.desired.X_OH) return out;
   const PlanarResidual r = PlanarResidualOf(*task.initial.X_OH, *task.desired.X_OH);
   if (std::abs(r.offset_m) > max_offset_m || r.tilt_rad > max_tilt_rad) {
-    throw InputError(file, "desired.hand_pose", "the change leaves the initial pad plane: " + PlanarResidualText(r));
+    throw InputError(file, "desired.hand_pose",
+                     "the change leaves the initial pad plane: " + PlanarResidualText(r));
   }
-  const Pose X_OH_d = *task.initial.X_OH * InPlanePart(task.initial.X_OH->inverse() * *task.desired.X_OH);
+  const Pose X_OH_d =
+      *task.initial.X_OH * InPlanePart(task.initial.X_OH->inverse() * *task.desired.X_OH);
   // The desired contacts ride with the hand onto the plane.
   const Pose moved = X_OH_d * task.desired.X_OH->inverse();
   for (auto& c : out.desired.contacts_O) c = moved * c;
   out.desired.X_OH = X_OH_d;
   char note[160];
-  std::snprintf(note, sizeof note, "Planar version (ihmbench tasks planar): H_d projected onto the pad plane of H_i, removing %s.",
+  std::snprintf(note, sizeof note,
+                "Planar version (ihmbench tasks planar): H_d projected onto the pad plane of H_i, "
+                "removing %s.",
                 PlanarResidualText(r).c_str());
   out.notes = task.notes.empty() ? note : task.notes + " " + note;
   return out;
@@ -146,7 +155,8 @@ Task ParseTask(const std::string& text, const std::filesystem::path& file) {
   const Json doc = internal::ParseJson(text, name);
   internal::CheckFormat(doc, "ihmbench.task", 1, name);
   const JsonNode root(doc, name);
-  root.ExpectKeys({"format", "name", "level", "source", "notes", "object", "initial", "desired", "planar"});
+  root.ExpectKeys(
+      {"format", "name", "level", "source", "notes", "object", "initial", "desired", "planar"});
 
   Task task;
   task.file = file;
@@ -171,12 +181,15 @@ Task ParseTask(const std::string& text, const std::filesystem::path& file) {
   task.desired = ReadGrasp(root.At("desired"), task.level, "desired");
   if (const auto planar = root.Find("planar")) {
     task.planar = planar->Bool();
-    if (task.planar && !task.initial.X_OH) planar->Fail("a planar task needs initial.hand_pose: its pad plane is the task's plane");
+    if (task.planar && !task.initial.X_OH)
+      planar->Fail("a planar task needs initial.hand_pose: its pad plane is the task's plane");
     if (task.planar && task.desired.X_OH) {
       const PlanarResidual r = PlanarResidualOf(*task.initial.X_OH, *task.desired.X_OH);
-      if (std::abs(r.offset_m) > kPlanarOffsetTolerance_m || r.tilt_rad > kPlanarTiltTolerance_rad) {
-        planar->Fail("the change from the initial to the desired hand pose leaves the initial pad plane (" +
-                     PlanarResidualText(r) + "); `ihmbench tasks planar` derives a planar version");
+      if (std::abs(r.offset_m) > kPlanarOffsetTolerance_m ||
+          r.tilt_rad > kPlanarTiltTolerance_rad) {
+        planar->Fail(
+            "the change from the initial to the desired hand pose leaves the initial pad plane (" +
+            PlanarResidualText(r) + "); `ihmbench tasks planar` derives a planar version");
       }
     }
   }

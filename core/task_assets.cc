@@ -17,8 +17,9 @@ std::shared_ptr<const TriangleMesh> LoadReferenced(const Task& task, MeshCache& 
     std::string problem = e.what();
     const std::string prefix = e.file() + ": ";
     if (problem.rfind(prefix, 0) == 0) problem = problem.substr(prefix.size());
-    throw InputError(task.file.string(), field,
-                     "\"" + written.generic_string() + "\" (" + resolved.string() + "): " + problem);
+    throw InputError(
+        task.file.string(), field,
+        "\"" + written.generic_string() + "\" (" + resolved.string() + "): " + problem);
   }
 }
 
@@ -33,7 +34,8 @@ void CheckRegion(const Task& task, MeshCache& cache, const TriangleMesh& object,
     for (std::size_t i = 0; i < region.faces.size(); ++i) {
       if (region.faces[i] >= static_cast<int>(object.faces.size())) {
         throw InputError(task.file.string(), field + ".faces[" + std::to_string(i) + "]",
-                         "face " + std::to_string(region.faces[i]) + " does not exist (the mesh has " +
+                         "face " + std::to_string(region.faces[i]) +
+                             " does not exist (the mesh has " +
                              std::to_string(object.faces.size()) + " triangles)");
       }
     }

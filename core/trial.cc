@@ -2,11 +2,13 @@
 
 #include <array>
 #include <cmath>
+#include <fstream>
 #include <limits>
 #include <map>
 #include <set>
 
 #include "core/input_error.h"
+#include "core/input_file.h"
 #include "core/internal/json_node.h"
 #include "core/internal/text_file.h"
 
@@ -16,13 +18,12 @@ namespace {
 using internal::Json;
 using internal::JsonNode;
 
-constexpr std::array<const char*, 6> kOutcomeNames = {"success", "dropped", "violation",
-                                                      "discarded", "error", "infeasible"};
+constexpr std::array<const char*, 6> kOutcomeNames = {"success",   "dropped", "violation",
+                                                      "discarded", "error",   "infeasible"};
 
-const std::set<std::string> kKnownKeys = {"format", "task",     "scene",      "strategy",
-                                          "engine", "limits",   "seed",       "trial",      "setup",
-                                          "reached", "times",   "outcome",    "cause",
-                                          "violations", "metrics", "notes"};
+const std::set<std::string> kKnownKeys = {
+    "format", "task",    "scene", "strategy", "engine", "limits",     "seed",    "trial",
+    "setup",  "reached", "times", "outcome",  "cause",  "violations", "metrics", "notes"};
 
 std::optional<double> OptionalNumber(const JsonNode& parent, const std::string& key) {
   if (const auto n = parent.Find(key)) return n->Number();
@@ -83,8 +84,8 @@ Json ContactsToJson(const std::vector<LinkContact>& contacts) {
 constexpr const char* kNotFinite = "not finite (the simulation diverged): not written";
 
 // A metric: null when absent or not finite (noted).
-void PutOptional(Json& j, const char* key, const std::optional<double>& value, const std::string& path,
-                 std::map<std::string, std::string>& notes) {
+void PutOptional(Json& j, const char* key, const std::optional<double>& value,
+                 const std::string& path, std::map<std::string, std::string>& notes) {
   if (value && std::isfinite(*value)) {
     j[key] = *value;
     return;
@@ -94,14 +95,16 @@ void PutOptional(Json& j, const char* key, const std::optional<double>& value, c
 }
 
 // A pose, or a number the reader requires where present: left out when not finite (noted).
-void PutPose(Json& j, const char* key, const Pose& X, const std::string& path, std::map<std::string, std::string>& notes) {
+void PutPose(Json& j, const char* key, const Pose& X, const std::string& path,
+             std::map<std::string, std::string>& notes) {
   if (Finite(X)) {
     j[key] = internal::PoseToJson(X);
   } else {
     notes.emplace(path, kNotFinite);
   }
 }
-void PutFinite(Json& j, const char* key, double value, const std::string& path, std::map<std::string, std::string>& notes) {
+void PutFinite(Json& j, const char* key, double value, const std::string& path,
+               std::map<std::string, std::string>& notes) {
   if (std::isfinite(value)) {
     j[key] = value;
   } else {
@@ -131,7 +134,8 @@ TrialRecord ParseTrialLine(const std::string& line, const std::string& where) {
   if (const auto engine = root.Find("engine")) r.engine = engine->String();
   if (const auto limits = root.Find("limits")) {
     r.limits = limits->String();
-    if (*r.limits != "hardware" && *r.limits != "none") limits->Fail("expected \"hardware\" or \"none\"");
+    if (*r.limits != "hardware" && *r.limits != "none")
+      limits->Fail("expected \"hardware\" or \"none\"");
   }
   if (const auto seed = root.Find("seed")) {
     if (!seed->json().is_number_integer()) seed->Fail("expected an integer");
@@ -182,7 +186,8 @@ TrialRecord ParseTrialLine(const std::string& line, const std::string& where) {
       Violation out;
       out.rule = v.At("rule").NonEmptyString();
       const JsonNode t = v.At("t_s");
-      out.t_s = t.json().is_null() ? std::numeric_limits<double>::quiet_NaN() : t.Number();  // a time the writer could not say
+      out.t_s = t.json().is_null() ? std::numeric_limits<double>::quiet_NaN()
+                                   : t.Number();  // a time the writer could not say
       if (const auto detail = v.Find("detail")) out.detail = detail->String();
       r.violations.push_back(out);
     }
@@ -236,14 +241,17 @@ std::string TrialToJsonLine(const TrialRecord& r) {
   std::map<std::string, std::string> notes = r.notes;
   Json setup = Json::object();
   if (r.setup.X_OH) PutPose(setup, "hand_pose", *r.setup.X_OH, "setup.hand_pose", notes);
-  if (Json contacts = ContactsToJson(r.setup.contacts); !contacts.empty()) setup["contacts"] = contacts;  // none finite: none
+  if (Json contacts = ContactsToJson(r.setup.contacts); !contacts.empty())
+    setup["contacts"] = contacts;  // none finite: none
   if (r.setup.errors) {
     Json e = Json::object();
     PutOptional(e, "err_pos_m", r.setup.errors->err_pos_m, "setup.errors.err_pos_m", notes);
     PutOptional(e, "err_pos_pct", r.setup.errors->err_pos_pct, "setup.errors.err_pos_pct", notes);
     PutOptional(e, "err_or_pct", r.setup.errors->err_or_pct, "setup.errors.err_or_pct", notes);
-    if (r.setup.errors->g_euc_m) PutFinite(e, "g_euc_m", *r.setup.errors->g_euc_m, "setup.errors.g_euc_m", notes);
-    if (r.setup.errors->g_geo_m) PutFinite(e, "g_geo_m", *r.setup.errors->g_geo_m, "setup.errors.g_geo_m", notes);
+    if (r.setup.errors->g_euc_m)
+      PutFinite(e, "g_euc_m", *r.setup.errors->g_euc_m, "setup.errors.g_euc_m", notes);
+    if (r.setup.errors->g_geo_m)
+      PutFinite(e, "g_geo_m", *r.setup.errors->g_geo_m, "setup.errors.g_geo_m", notes);
     setup["errors"] = e;
   }
   if (r.setup.discarded) setup["discarded"] = *r.setup.discarded;
@@ -251,13 +259,16 @@ std::string TrialToJsonLine(const TrialRecord& r) {
 
   if (r.reached) {
     Json reached = Json::object();
-    if (r.reached->X_OH) PutPose(reached, "hand_pose", *r.reached->X_OH, "reached.hand_pose", notes);
+    if (r.reached->X_OH)
+      PutPose(reached, "hand_pose", *r.reached->X_OH, "reached.hand_pose", notes);
     reached["contacts"] = ContactsToJson(r.reached->contacts);
     j["reached"] = reached;
   }
 
   Json times = Json::object();
-  for (const auto& [key, value] : {std::pair{"plan_s", r.times.plan_s}, {"exec_s", r.times.exec_s}, {"offline_s", r.times.offline_s}}) {
+  for (const auto& [key, value] : {std::pair{"plan_s", r.times.plan_s},
+                                   {"exec_s", r.times.exec_s},
+                                   {"offline_s", r.times.offline_s}}) {
     if (value && std::isfinite(*value)) times[key] = *value;
     if (value && !std::isfinite(*value)) notes.emplace(std::string("times.") + key, kNotFinite);
   }
@@ -267,8 +278,10 @@ std::string TrialToJsonLine(const TrialRecord& r) {
   if (!r.cause.empty()) j["cause"] = r.cause;
   Json violations = Json::array();
   for (const auto& v : r.violations) {
-    if (!std::isfinite(v.t_s)) notes.emplace("violations[" + std::to_string(violations.size()) + "].t_s", kNotFinite);
-    violations.push_back({{"rule", v.rule}, {"t_s", v.t_s}, {"detail", v.detail}});  // null when not finite
+    if (!std::isfinite(v.t_s))
+      notes.emplace("violations[" + std::to_string(violations.size()) + "].t_s", kNotFinite);
+    violations.push_back(
+        {{"rule", v.rule}, {"t_s", v.t_s}, {"detail", v.detail}});  // null when not finite
   }
   if (r.outcome || !r.violations.empty()) j["violations"] = violations;
 
@@ -294,17 +307,16 @@ std::string TrialToJsonLine(const TrialRecord& r) {
   return j.dump(-1, ' ', false, Json::error_handler_t::replace);
 }
 
-std::vector<TrialRecord> ReadTrials(const std::filesystem::path& file, std::vector<int>* line_numbers) {
-  const std::string text = internal::ReadTextFile(file, "trials");
+std::vector<TrialRecord> ReadTrials(const std::filesystem::path& file,
+                                    std::vector<int>* line_numbers) {
+  // Line by line, of any size: a sweep of 100,000 trials writes some 300 MB of records.
+  RequireRegularFile(file, "trials", std::numeric_limits<std::uintmax_t>::max());
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(file.string(), "", "cannot open trials file");
   std::vector<TrialRecord> records;
-  std::size_t start = 0;
   int line_number = 0;
-  while (start < text.size()) {
-    std::size_t end = text.find('\n', start);
-    if (end == std::string::npos) end = text.size();
+  for (std::string line; std::getline(in, line);) {
     ++line_number;
-    const std::string line = text.substr(start, end - start);
-    start = end + 1;
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
     records.push_back(ParseTrialLine(line, file.string() + ":" + std::to_string(line_number)));
     if (line_numbers != nullptr) line_numbers->push_back(line_number);

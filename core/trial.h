@@ -34,14 +34,14 @@ struct PoseErrors {
 // A link of the hand touching the object at the end: its mesh with the pose of the link frame L
 // in the object frame O (X_OL), and/or contact points p_OC.
 struct LinkContact {
-  std::string link;  // e.g. "hand0/finger_left"
+  std::string link;                           // e.g. "hand0/finger_left"
   std::optional<std::filesystem::path> mesh;  // as written (relative to the results file)
   std::optional<Pose> X_OL;
   std::vector<Eigen::Vector3d> points_O;
 };
 
 struct TrialSetup {
-  std::optional<Pose> X_OH;  // the "human setup" hand pose Ĥ_i, object frame
+  std::optional<Pose> X_OH;           // the "human setup" hand pose Ĥ_i, object frame
   std::vector<LinkContact> contacts;  // optional: the setup contacts, for G against C_i
   std::optional<PoseErrors> errors;
   std::optional<bool> discarded;
@@ -106,7 +106,8 @@ std::string TrialToJsonLine(const TrialRecord& record);
 
 // Reads every record of a JSON Lines file (blank lines skipped). The first bad line throws
 // InputError naming "file:line" and the field. *line_numbers, if given, gets each record's line.
-std::vector<TrialRecord> ReadTrials(const std::filesystem::path& file, std::vector<int>* line_numbers = nullptr);
+std::vector<TrialRecord> ReadTrials(const std::filesystem::path& file,
+                                    std::vector<int>* line_numbers = nullptr);
 // Writes records, one per line, replacing the file atomically.
 void WriteTrials(const std::vector<TrialRecord>& records, const std::filesystem::path& file);
 

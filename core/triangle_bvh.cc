@@ -29,12 +29,13 @@ namespace {
 
 // Keeps the nearer hit, the lower face index on a tie (the order of a scan over all faces).
 void Keep(std::optional<RayHit>* best, double t, int face) {
-  if (!*best || t < (*best)->t || (t == (*best)->t && face < (*best)->face)) *best = RayHit{t, face};
+  if (!*best || t < (*best)->t || (t == (*best)->t && face < (*best)->face))
+    *best = RayHit{t, face};
 }
 
 // The ray parameter where it enters `box`, or none when it misses it or enters beyond `t_max`.
-bool RayMeetsBox(const Eigen::AlignedBox3d& box, const Eigen::Vector3d& origin, const Eigen::Vector3d& inverse_dir,
-                 double t_max) {
+bool RayMeetsBox(const Eigen::AlignedBox3d& box, const Eigen::Vector3d& origin,
+                 const Eigen::Vector3d& inverse_dir, double t_max) {
   double t0 = 0.0, t1 = t_max;
   for (int k = 0; k < 3; ++k) {
     double a = (box.min()[k] - origin[k]) * inverse_dir[k];

@@ -22,7 +22,8 @@ struct RayHit {
 std::optional<double> RayCrossesFace(const TriangleMesh& mesh, int f, const Eigen::Vector3d& origin,
                                      const Eigen::Vector3d& direction);
 
-// The first face the ray crosses, by a scan over all faces (O(F)); the lowest face index wins a tie.
+// The first face the ray crosses, by a scan over all faces (O(F)); the lowest face index wins a
+// tie.
 std::optional<RayHit> FirstRayHit(const TriangleMesh& mesh, const Eigen::Vector3d& origin,
                                   const Eigen::Vector3d& direction);
 
@@ -40,8 +41,8 @@ class TriangleBvh {
  private:
   struct Node {
     Eigen::AlignedBox3d box;
-    int first = 0;   // leaf: range in order_
-    int count = 0;   // 0 for inner nodes
+    int first = 0;  // leaf: range in order_
+    int count = 0;  // 0 for inner nodes
     int left = -1, right = -1;
   };
   int Build(int begin, int end);

@@ -15,9 +15,12 @@ fixtures::GripperModel Preset(const std::string& preset) {
 
 }  // namespace
 
-ChosenGripper ChooseGripper(const Task& task, const std::string& name, const GraphOptions& options, const std::string& where) {
-  const std::string preset = name == "yumi" ? "yumi_smart_gripper" : name == "franka" ? "franka_hand"
-                             : name == "robotiq" ? "robotiq_2f85" : name;
+ChosenGripper ChooseGripper(const Task& task, const std::string& name, const GraphOptions& options,
+                            const std::string& where) {
+  const std::string preset = name == "yumi"      ? "yumi_smart_gripper"
+                             : name == "franka"  ? "franka_hand"
+                             : name == "robotiq" ? "robotiq_2f85"
+                                                 : name;
   if (preset != "auto") {
     GripperSpec spec;
     spec.preset = preset;
@@ -31,19 +34,23 @@ ChosenGripper ChooseGripper(const Task& task, const std::string& name, const Gra
     fixtures::GripperModel g = Preset(candidate);
     if (width + options.clearance_m <= g.max_width_m) {
       char note[256];
-      std::snprintf(note, sizeof note, "gripper auto: %s (the initial contacts are %.1f mm apart%s%s)", candidate.c_str(),
-                    width * 1000.0, skipped.empty() ? "" : ", beyond the stroke of ", skipped.c_str());
+      std::snprintf(note, sizeof note,
+                    "gripper auto: %s (the initial contacts are %.1f mm apart%s%s)",
+                    candidate.c_str(), width * 1000.0,
+                    skipped.empty() ? "" : ", beyond the stroke of ", skipped.c_str());
       return {g, skipped.empty() ? "" : note};
     }
     skipped += (skipped.empty() ? "" : " and ") + candidate;
   }
-  return {Preset(fixtures::GripperPresetNames().back()), "gripper auto: no preset's stroke fits the initial grasp"};
+  return {Preset(fixtures::GripperPresetNames().back()),
+          "gripper auto: no preset's stroke fits the initial grasp"};
 }
 
 TaskPlan PlanTask(const Task& task, const ChosenGripper& gripper, const GraphOptions& options,
                   const std::filesystem::path& cache_dir) {
   TaskPlan out;
-  out.graph = std::make_unique<CachedGraph>(GraphForTask(task, gripper.gripper, options, cache_dir));
+  out.graph =
+      std::make_unique<CachedGraph>(GraphForTask(task, gripper.gripper, options, cache_dir));
   out.plan = out.graph->graph.Plan(task.initial, task.desired);
   out.gripper_note = gripper.note;
   return out;

@@ -20,7 +20,8 @@ struct ChosenGripper {
 // `name`: a preset, its short form (yumi, franka, robotiq), or "auto": the smallest stroke that
 // fits the initial grasp's width (its contacts' distance) with the graph's clearance. Throws
 // InputError naming `where` for an unknown name.
-ChosenGripper ChooseGripper(const Task& task, const std::string& name, const GraphOptions& options, const std::string& where);
+ChosenGripper ChooseGripper(const Task& task, const std::string& name, const GraphOptions& options,
+                            const std::string& where);
 
 struct TaskPlan {
   std::unique_ptr<CachedGraph> graph;

@@ -24,7 +24,8 @@ std::filesystem::path DefaultCacheDir() {
 }
 
 std::string GraphKey(const Task& task, const fixtures::GripperModel& g, const GraphOptions& o) {
-  std::string inputs = "ihmbench.dmg/1 mesh " + Sha256OfFile(task.mesh_path()) + " gripper " + g.preset;
+  std::string inputs =
+      "ihmbench.dmg/1 mesh " + Sha256OfFile(task.mesh_path()) + " gripper " + g.preset;
   const auto add = [&](double value) {
     char text[32];
     std::snprintf(text, sizeof text, " %.17g", value);
@@ -32,23 +33,28 @@ std::string GraphKey(const Task& task, const fixtures::GripperModel& g, const Gr
   };
   const Pose& X = task.object.X_MO;
   const Eigen::Quaterniond q = X.rotation();
-  for (double v : {X.translation().x(), X.translation().y(), X.translation().z(), q.w(), q.x(), q.y(), q.z()}) add(v);
-  for (double v : {g.max_width_m, g.pad_size_m.x(), g.pad_size_m.y(), g.pad_size_m.z(), g.finger_length_m,
-                   g.palm_size_m.x(), g.palm_size_m.y(), g.palm_size_m.z()}) {
+  for (double v :
+       {X.translation().x(), X.translation().y(), X.translation().z(), q.w(), q.x(), q.y(), q.z()})
+    add(v);
+  for (double v : {g.max_width_m, g.pad_size_m.x(), g.pad_size_m.y(), g.pad_size_m.z(),
+                   g.finger_length_m, g.palm_size_m.x(), g.palm_size_m.y(), g.palm_size_m.z()}) {
     add(v);
   }
-  for (double v : {o.area_size_m, o.area_normal_deg, o.edge_normal_deg, static_cast<double>(o.angle_steps), o.friction,
-                   o.clearance_m, o.min_width_m, o.collision_tolerance_m, o.seat_tolerance_m}) {
+  for (double v :
+       {o.area_size_m, o.area_normal_deg, o.edge_normal_deg, static_cast<double>(o.angle_steps),
+        o.friction, o.clearance_m, o.min_width_m, o.collision_tolerance_m, o.seat_tolerance_m}) {
     add(v);
   }
   return Sha256Hex(inputs);
 }
 
-CachedGraph GraphForTask(const Task& task, const fixtures::GripperModel& gripper, const GraphOptions& options,
-                         const std::filesystem::path& cache_dir) {
+CachedGraph GraphForTask(const Task& task, const fixtures::GripperModel& gripper,
+                         const GraphOptions& options, const std::filesystem::path& cache_dir) {
   const auto started = std::chrono::steady_clock::now();
   TriangleMesh mesh_O = Transformed(LoadMesh(task.mesh_path()), task.object.X_MO.inverse());
-  const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(); };
+  const auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  };
   std::filesystem::path file;
   std::string note;
   if (!cache_dir.empty()) {

@@ -16,19 +16,20 @@ namespace ihm::planning {
 // ./.ihmbench-cache.
 std::filesystem::path DefaultCacheDir();
 
-std::string GraphKey(const Task& task, const fixtures::GripperModel& gripper, const GraphOptions& options);
+std::string GraphKey(const Task& task, const fixtures::GripperModel& gripper,
+                     const GraphOptions& options);
 
 struct CachedGraph {
   ManipulationGraph graph;
   bool from_cache = false;
-  double offline_s = 0.0;          // loading the mesh and building or reading the graph
-  std::filesystem::path file;      // where it is kept; empty when `cache_dir` was empty
-  std::string note;                // e.g. why a cached file was rebuilt
+  double offline_s = 0.0;      // loading the mesh and building or reading the graph
+  std::filesystem::path file;  // where it is kept; empty when `cache_dir` was empty
+  std::string note;            // e.g. why a cached file was rebuilt
 };
 
 // The graph of the task's object in the task frame O. An empty `cache_dir` builds without
 // caching. Throws InputError for a missing mesh.
-CachedGraph GraphForTask(const Task& task, const fixtures::GripperModel& gripper, const GraphOptions& options,
-                         const std::filesystem::path& cache_dir);
+CachedGraph GraphForTask(const Task& task, const fixtures::GripperModel& gripper,
+                         const GraphOptions& options, const std::filesystem::path& cache_dir);
 
 }  // namespace ihm::planning

@@ -1,5 +1,7 @@
 #include "planning/manipulation_graph.h"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -8,8 +10,6 @@
 #include <set>
 #include <tuple>
 #include <unordered_map>
-
-#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
@@ -23,8 +23,10 @@ namespace ihm::planning {
 namespace {
 
 constexpr const char* kGraphFormat = "ihmbench.dmg/1";
-constexpr double kRayStart_m = 0.0005;  // finger 2's ray starts this far inside, past the scan's own bumps
-constexpr double kTurnPenalty_rad = 0.2;  // what one more rotation costs in the plan, beyond its angle
+constexpr double kRayStart_m =
+    0.0005;  // finger 2's ray starts this far inside, past the scan's own bumps
+constexpr double kTurnPenalty_rad =
+    0.2;  // what one more rotation costs in the plan, beyond its angle
 
 double Wrap(double angle) { return std::remainder(angle, 2.0 * M_PI); }
 
@@ -33,7 +35,6 @@ std::string Mm(double m) {
   std::snprintf(text, sizeof text, "%.1f mm", m * 1000.0);
   return text;
 }
-
 
 // Faces sharing an edge, by welded vertex index.
 std::vector<std::vector<int>> FaceNeighbours(const TriangleMesh& mesh) {
@@ -63,7 +64,8 @@ std::vector<std::vector<int>> FaceNeighbours(const TriangleMesh& mesh) {
 // the palm and both fingers.
 double HandReach(const fixtures::GripperModel& g, double width_m) {
   const double back = g.pad_size_m.x() / 2 - g.finger_length_m;
-  const Eigen::Vector3d palm_corner(back - g.palm_size_m.x(), g.palm_size_m.y() / 2, g.palm_size_m.z() / 2);
+  const Eigen::Vector3d palm_corner(back - g.palm_size_m.x(), g.palm_size_m.y() / 2,
+                                    g.palm_size_m.z() / 2);
   const Eigen::Vector3d finger_corner(back, g.pad_size_m.y() / 2, width_m / 2 + g.pad_size_m.z());
   return std::max(palm_corner.norm(), finger_corner.norm());
 }
@@ -71,11 +73,13 @@ double HandReach(const fixtures::GripperModel& g, double width_m) {
 }  // namespace
 
 std::vector<std::optional<Pinch>> PinchesAround(const std::vector<Eigen::Vector3d>& local,
-                                                const fixtures::GripperModel& g, const GraphOptions& options,
+                                                const fixtures::GripperModel& g,
+                                                const GraphOptions& options,
                                                 std::vector<std::string>* why) {
   const int n = options.angle_steps;
   const double step = 2.0 * M_PI / n;
-  const double front = g.pad_size_m.x() / 2, back = front - g.finger_length_m, half_pad = g.pad_size_m.y() / 2;
+  const double front = g.pad_size_m.x() / 2, back = front - g.finger_length_m,
+               half_pad = g.pad_size_m.y() / 2;
   // The hand at angle φ sees a vertex at polar (r, α) at angle α − φ. The fingers close until they
   // touch whatever lies between them along their whole span: per angle, the lowest and highest
   // vertex in the span. A vertex can be in the span only near α − φ = 0 or π, within
@@ -109,8 +113,8 @@ std::vector<std::optional<Pinch>> PinchesAround(const std::vector<Eigen::Vector3
       continue;
     }
     const double half_width = std::asin(half_pad / r) + 1e-9;
-    if (r < front + half_pad) visit(alpha, half_width);             // ahead of the origin, along x
-    if (r < -back + half_pad) visit(alpha - M_PI, half_width);      // behind it
+    if (r < front + half_pad) visit(alpha, half_width);         // ahead of the origin, along x
+    if (r < -back + half_pad) visit(alpha - M_PI, half_width);  // behind it
   }
   std::vector<std::optional<Pinch>> pinches(n);
   if (why) why->assign(n, "");
@@ -123,15 +127,18 @@ std::vector<std::optional<Pinch>> PinchesAround(const std::vector<Eigen::Vector3
       continue;
     }
     if (low[k] < -options.seat_tolerance_m) {
-      blocked(k, "finger 1 would seat on surface " + Mm(-low[k]) + " proud of the contact (a bump or rim under the finger; at most " +
+      blocked(k, "finger 1 would seat on surface " + Mm(-low[k]) +
+                     " proud of the contact (a bump or rim under the finger; at most " +
                      Mm(options.seat_tolerance_m) + ")");
       continue;
     }
     Pinch pinch;
     pinch.finger1_z = std::min(low[k], 0.0);
     pinch.width_m = high[k] - pinch.finger1_z;
-    if (pinch.width_m < options.min_width_m || pinch.width_m + options.clearance_m > g.max_width_m) {
-      blocked(k, "the pads close at " + Mm(pinch.width_m) + ", outside the stroke less clearance (" +
+    if (pinch.width_m < options.min_width_m ||
+        pinch.width_m + options.clearance_m > g.max_width_m) {
+      blocked(k, "the pads close at " + Mm(pinch.width_m) +
+                     ", outside the stroke less clearance (" +
                      Mm(g.max_width_m - options.clearance_m) + ")");
       continue;
     }
@@ -161,13 +168,19 @@ std::string MeshDigest(const TriangleMesh& mesh) {
   return hash.HexDigest();
 }
 
-Eigen::Vector3d Vec(const nlohmann::ordered_json& j) { return {j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()}; }
+Eigen::Vector3d Vec(const nlohmann::ordered_json& j) {
+  return {j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()};
+}
 
 nlohmann::ordered_json OptionsJson(const GraphOptions& o) {
-  return {{"area_size_m", o.area_size_m},         {"area_normal_deg", o.area_normal_deg},
-          {"edge_normal_deg", o.edge_normal_deg}, {"angle_steps", o.angle_steps},
-          {"friction", o.friction},               {"clearance_m", o.clearance_m},
-          {"min_width_m", o.min_width_m},         {"collision_tolerance_m", o.collision_tolerance_m},
+  return {{"area_size_m", o.area_size_m},
+          {"area_normal_deg", o.area_normal_deg},
+          {"edge_normal_deg", o.edge_normal_deg},
+          {"angle_steps", o.angle_steps},
+          {"friction", o.friction},
+          {"clearance_m", o.clearance_m},
+          {"min_width_m", o.min_width_m},
+          {"collision_tolerance_m", o.collision_tolerance_m},
           {"seat_tolerance_m", o.seat_tolerance_m}};
 }
 
@@ -181,7 +194,8 @@ nlohmann::ordered_json GripperJson(const fixtures::GripperModel& g) {
 
 }  // namespace
 
-ManipulationGraph::ManipulationGraph(TriangleMesh mesh_O, const fixtures::GripperModel& gripper, const GraphOptions& options)
+ManipulationGraph::ManipulationGraph(TriangleMesh mesh_O, const fixtures::GripperModel& gripper,
+                                     const GraphOptions& options)
     : mesh_O_(std::move(mesh_O)), bvh_(mesh_O_), gripper_(gripper), options_(options) {}
 
 double ManipulationGraph::step_rad() const { return 2.0 * M_PI / options_.angle_steps; }
@@ -207,7 +221,8 @@ double ManipulationGraph::AngleAt(int area, const Eigen::Matrix3d& R_OH) const {
   return std::atan2(R_OH.col(0).dot(t2), R_OH.col(0).dot(a.tangent_O));
 }
 
-ManipulationGraph ManipulationGraph::Build(TriangleMesh mesh_O, const fixtures::GripperModel& gripper,
+ManipulationGraph ManipulationGraph::Build(TriangleMesh mesh_O,
+                                           const fixtures::GripperModel& gripper,
                                            const GraphOptions& options) {
   IHM_DEMAND(options.angle_steps >= 4 && options.area_size_m > 0.0);
   ManipulationGraph graph(std::move(mesh_O), gripper, options);
@@ -219,7 +234,9 @@ ManipulationGraph ManipulationGraph::Build(TriangleMesh mesh_O, const fixtures::
   std::vector<Eigen::Vector3d> centre(face_count), normal(face_count);
   std::vector<double> face_area(face_count);
   for (int f = 0; f < face_count; ++f) {
-    centre[f] = (mesh.vertices[mesh.faces[f][0]] + mesh.vertices[mesh.faces[f][1]] + mesh.vertices[mesh.faces[f][2]]) / 3.0;
+    centre[f] = (mesh.vertices[mesh.faces[f][0]] + mesh.vertices[mesh.faces[f][1]] +
+                 mesh.vertices[mesh.faces[f][2]]) /
+                3.0;
     normal[f] = FaceNormal(mesh, f);
     face_area[f] = FaceArea(mesh, f);
   }
@@ -261,7 +278,8 @@ ManipulationGraph ManipulationGraph::Build(TriangleMesh mesh_O, const fixtures::
   // 2. Each area's contact, normal, tangent, and the pinch from it.
   const double cone_cos = 1.0 / std::sqrt(1.0 + options.friction * options.friction);
   for (SurfaceArea& area : graph.areas_) {
-    Eigen::Vector3d weighted_normal = Eigen::Vector3d::Zero(), weighted_centre = Eigen::Vector3d::Zero();
+    Eigen::Vector3d weighted_normal = Eigen::Vector3d::Zero(),
+                    weighted_centre = Eigen::Vector3d::Zero();
     double total = 0.0;
     for (int f : area.faces) {
       weighted_normal += face_area[f] * normal[f];
@@ -272,7 +290,8 @@ ManipulationGraph ManipulationGraph::Build(TriangleMesh mesh_O, const fixtures::
     const Eigen::Vector3d centroid = weighted_centre / std::max(total, 1e-300);
     int nearest = area.faces.front();
     for (int f : area.faces) {
-      if ((centre[f] - centroid).squaredNorm() < (centre[nearest] - centroid).squaredNorm()) nearest = f;
+      if ((centre[f] - centroid).squaredNorm() < (centre[nearest] - centroid).squaredNorm())
+        nearest = f;
     }
     area.contact_O = centre[nearest];
     const Eigen::Vector3d z = -area.normal_O;
@@ -293,7 +312,8 @@ ManipulationGraph ManipulationGraph::Build(TriangleMesh mesh_O, const fixtures::
   for (int a = 0; a < static_cast<int>(graph.areas_.size()); ++a) {
     SurfaceArea& area = graph.areas_[a];
     if (area.width_m <= 0.0) continue;
-    const std::vector<std::optional<Pinch>> pinches = PinchesAround(graph.LocalVertices(a), gripper, options);
+    const std::vector<std::optional<Pinch>> pinches =
+        PinchesAround(graph.LocalVertices(a), gripper, options);
     for (int k = 0; k < options.angle_steps; ++k) area.angle_free[k] = pinches[k].has_value();
   }
 
@@ -317,10 +337,14 @@ ManipulationGraph ManipulationGraph::Build(TriangleMesh mesh_O, const fixtures::
       // Finger 2 slides about as far as finger 1, over one face.
       const double finger1_moves = (B.contact_O - A.contact_O).norm();
       if ((B.opposite_O - A.opposite_O).norm() > finger1_moves + options.area_size_m) continue;
-      if (graph.areas_[A.opposite_area].normal_O.dot(graph.areas_[B.opposite_area].normal_O) < cos_edge) continue;
-      const Eigen::Vector3d x = Eigen::Quaterniond::FromTwoVectors(-A.normal_O, -B.normal_O) * A.tangent_O;
+      if (graph.areas_[A.opposite_area].normal_O.dot(graph.areas_[B.opposite_area].normal_O) <
+          cos_edge)
+        continue;
+      const Eigen::Vector3d x =
+          Eigen::Quaterniond::FromTwoVectors(-A.normal_O, -B.normal_O) * A.tangent_O;
       const Eigen::Vector3d t2_B = (-B.normal_O).cross(B.tangent_O);
-      graph.links_[a].push_back({b, std::atan2(x.dot(t2_B), x.dot(B.tangent_O)), (B.contact_O - A.contact_O).norm()});
+      graph.links_[a].push_back(
+          {b, std::atan2(x.dot(t2_B), x.dot(B.tangent_O)), (B.contact_O - A.contact_O).norm()});
     }
   }
   graph.BuildNodes();
@@ -353,7 +377,8 @@ void ManipulationGraph::BuildNodes() {
       std::fill(area_nodes_[a].begin(), area_nodes_[a].end(), static_cast<int>(nodes_.size()) - 1);
       continue;
     }
-    // Runs start after a blocked step; start the scan at one so that a run wrapping past step 0 is one run.
+    // Runs start after a blocked step; start the scan at one so that a run wrapping past step 0 is
+    // one run.
     const int blocked = static_cast<int>(std::find(free.begin(), free.end(), 0) - free.begin());
     for (int i = 1; i <= n; ++i) {
       const int k = (blocked + i) % n;
@@ -419,22 +444,22 @@ struct GraspEnd {
 
 // Finger 1's contact of a grasp: the listed contact on the hand's −z side, else where the
 // hand's closing axis enters the surface.
-std::optional<GraspEnd> ResolveGrasp(const GraspSpec& grasp, const TriangleMesh& mesh, const TriangleBvh& bvh,
-                                     double reach_m) {
+std::optional<GraspEnd> ResolveGrasp(const GraspSpec& grasp, const TriangleMesh& mesh,
+                                     const TriangleBvh& bvh, double reach_m) {
   if (!grasp.X_OH) return std::nullopt;
   const Pose& X_OH = *grasp.X_OH;
   const Eigen::Vector3d z = X_OH.rotation() * Eigen::Vector3d::UnitZ();
   if (!grasp.contacts_O.empty()) {
     const Pose X_HO = X_OH.inverse();
-    const auto lowest = std::min_element(grasp.contacts_O.begin(), grasp.contacts_O.end(),
-                                         [&](const auto& a, const auto& b) { return (X_HO * a).z() < (X_HO * b).z(); });
+    const auto lowest = std::min_element(
+        grasp.contacts_O.begin(), grasp.contacts_O.end(),
+        [&](const auto& a, const auto& b) { return (X_HO * a).z() < (X_HO * b).z(); });
     return GraspEnd{X_OH, *lowest};
   }
   const auto hit = bvh.FirstHit(mesh, X_OH.translation() - reach_m * z, z);
   if (!hit) return std::nullopt;
   return GraspEnd{X_OH, X_OH.translation() + (hit->t - reach_m) * z};
 }
-
 
 }  // namespace
 
@@ -452,14 +477,16 @@ bool ManipulationGraph::StraightIsFree(const Eigen::Vector3d& from_O, const Eige
   const auto free_at = [&](int a) {
     const int step = StepOf(AngleAt(a, R_OH));
     const auto& free = areas_[a].angle_free;
-    return areas_[a].width_m > 0.0 && (free[step] || free[(step + 1) % n] || free[(step + n - 1) % n]);
+    return areas_[a].width_m > 0.0 &&
+           (free[step] || free[(step + 1) % n] || free[(step + n - 1) % n]);
   };
   for (int i = 1; i < samples; ++i) {
     const Eigen::Vector3d p = from_O + (to_O - from_O) * (static_cast<double>(i) / samples);
     bool passes = false;
     for (int a = 0; a < static_cast<int>(areas_.size()) && !passes; ++a) {
       passes = (areas_[a].contact_O - p).norm() <= options_.area_size_m &&
-               areas_[a].normal_O.dot(areas_[first].normal_O) >= cos_edge && -areas_[a].normal_O.dot(z) > 0.0 && free_at(a);
+               areas_[a].normal_O.dot(areas_[first].normal_O) >= cos_edge &&
+               -areas_[a].normal_O.dot(z) > 0.0 && free_at(a);
     }
     if (!passes) return false;
   }
@@ -478,8 +505,12 @@ InHandPlan ManipulationGraph::Plan(const GraspSpec& initial, const GraspSpec& de
   const double reach = gripper_.max_width_m;
   const std::optional<GraspEnd> start = ResolveGrasp(initial, mesh_O_, bvh_, reach);
   const std::optional<GraspEnd> goal = ResolveGrasp(desired, mesh_O_, bvh_, reach);
-  for (const auto& [grasp, end, which] : {std::tuple{&initial, &start, "initial"}, std::tuple{&desired, &goal, "desired"}}) {
-    if (!grasp->X_OH) return finish(std::string("the ") + which + " grasp has no hand pose (the planner needs H_i and H_d: a Level I or III task)");
+  for (const auto& [grasp, end, which] :
+       {std::tuple{&initial, &start, "initial"}, std::tuple{&desired, &goal, "desired"}}) {
+    if (!grasp->X_OH)
+      return finish(
+          std::string("the ") + which +
+          " grasp has no hand pose (the planner needs H_i and H_d: a Level I or III task)");
     if (!*end) return finish(std::string("the ") + which + " hand's closing axis meets no surface");
   }
 
@@ -498,7 +529,8 @@ InHandPlan ManipulationGraph::Plan(const GraspSpec& initial, const GraspSpec& de
     std::vector<std::pair<double, int>> candidates = {{0.0, nearest}};
     for (int a = 0; a < static_cast<int>(areas_.size()); ++a) {
       const double d = (areas_[a].contact_O - g.contact_O).norm();
-      if (a != nearest && d <= options_.area_size_m && areas_[a].normal_O.dot(areas_[nearest].normal_O) >= cos_edge) {
+      if (a != nearest && d <= options_.area_size_m &&
+          areas_[a].normal_O.dot(areas_[nearest].normal_O) >= cos_edge) {
         candidates.push_back({d, a});
       }
     }
@@ -513,13 +545,15 @@ InHandPlan ManipulationGraph::Plan(const GraspSpec& initial, const GraspSpec& de
     }
     // Why not, as the nearest area sees it.
     if (areas_[nearest].width_m <= 0.0) {
-      return std::string("the ") + which + " grasp is no pinch this gripper can make (" + gripper_.preset +
-             ": the object there is not within its " + Mm(gripper_.max_width_m) + " stroke less " +
-             Mm(options_.clearance_m) + " clearance, or its far side is outside the friction cone)";
+      return std::string("the ") + which + " grasp is no pinch this gripper can make (" +
+             gripper_.preset + ": the object there is not within its " + Mm(gripper_.max_width_m) +
+             " stroke less " + Mm(options_.clearance_m) +
+             " clearance, or its far side is outside the friction cone)";
     }
     std::vector<std::string> why;
     PinchesAround(LocalVertices(nearest), gripper_, options_, &why);
-    return std::string("the ") + which + " grasp cannot be made at its angle on the graph's area: " +
+    return std::string("the ") + which +
+           " grasp cannot be made at its angle on the graph's area: " +
            why[StepOf(AngleAt(nearest, R))];
   };
   End from, to;
@@ -539,7 +573,8 @@ InHandPlan ManipulationGraph::Plan(const GraspSpec& initial, const GraspSpec& de
     if (c > cost[u]) continue;
     if (u == to.node) break;
     for (const NodeLink& link : node_links_[u]) {
-      const double next = c + links_[nodes_[u].area][link.area_link].distance_m + 1e-4;  // + a hop: fewer moves on a tie
+      const double next = c + links_[nodes_[u].area][link.area_link].distance_m +
+                          1e-4;  // + a hop: fewer moves on a tie
       if (next < cost[link.to]) {
         cost[link.to] = next;
         previous[link.to] = u;
@@ -549,9 +584,11 @@ InHandPlan ManipulationGraph::Plan(const GraspSpec& initial, const GraspSpec& de
     }
   }
   if (!std::isfinite(cost[to.node])) {
-    return finish("no walk over the surface joins the initial grasp (area " + std::to_string(from.area) +
-                  ") to the desired one (area " + std::to_string(to.area) +
-                  "); a pinch that stays on the same pair of faces cannot cross an edge, and the hand must clear the object on the way");
+    return finish("no walk over the surface joins the initial grasp (area " +
+                  std::to_string(from.area) + ") to the desired one (area " +
+                  std::to_string(to.area) +
+                  "); a pinch that stays on the same pair of faces cannot cross an edge, and the "
+                  "hand must clear the object on the way");
   }
   std::vector<int> path = {to.node};
   while (path.back() != from.node) path.push_back(previous[path.back()]);
@@ -591,7 +628,8 @@ InHandPlan ManipulationGraph::Plan(const GraspSpec& initial, const GraspSpec& de
       }
       for (int before = 0; before < n; ++before) {
         if (!std::isfinite(best[j - 1][before])) continue;
-        const double c = best[j - 1][before] + turn_cost(u, (before + offset_of[j - 1]) * step_rad(), exit);
+        const double c =
+            best[j - 1][before] + turn_cost(u, (before + offset_of[j - 1]) * step_rad(), exit);
         if (c < best[j][exit]) {
           best[j][exit] = c;
           came_from[j][exit] = before;
@@ -605,7 +643,8 @@ InHandPlan ManipulationGraph::Plan(const GraspSpec& initial, const GraspSpec& de
     for (int exit = 0; exit < n; ++exit) {
       if (!std::isfinite(best[moves - 1][exit])) continue;
       const double c = best[moves - 1][exit] +
-                       std::abs(turn_within(nodes_[path.back()], (exit + offset_of[moves - 1]) * step_rad(), to.angle));
+                       std::abs(turn_within(nodes_[path.back()],
+                                            (exit + offset_of[moves - 1]) * step_rad(), to.angle));
       if (c < least) {
         least = c;
         exit_step[moves - 1] = exit;
@@ -618,21 +657,31 @@ InHandPlan ManipulationGraph::Plan(const GraspSpec& initial, const GraspSpec& de
   // Replay it: the hand pose after every move.
   std::vector<InHandStep> raw;
   Eigen::Matrix3d R = start->X_OH.rotation().toRotationMatrix();
-  Eigen::Vector3d contacts[2] = {start->contact_O, start->X_OH.translation() * 2.0 - start->contact_O};
+  Eigen::Vector3d contacts[2] = {start->contact_O,
+                                 start->X_OH.translation() * 2.0 - start->contact_O};
   Eigen::Vector3d s = start->X_OH.translation();
   double angle = from.angle;
   const auto rotate = [&](double by) {
     if (std::abs(by) < 1e-12) return;
     R = R * Eigen::AngleAxisd(by, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     angle += by;
-    raw.push_back({InHandStep::Kind::kRotate, by, Eigen::Vector3d::Zero(), Pose(s, Eigen::Quaterniond(R)), {contacts[0], contacts[1]}});
+    raw.push_back({InHandStep::Kind::kRotate,
+                   by,
+                   Eigen::Vector3d::Zero(),
+                   Pose(s, Eigen::Quaterniond(R)),
+                   {contacts[0], contacts[1]}});
   };
-  const auto translate = [&](const Eigen::Vector3d& p1, const Eigen::Vector3d& p2, const Eigen::Matrix3d& transport) {
+  const auto translate = [&](const Eigen::Vector3d& p1, const Eigen::Vector3d& p2,
+                             const Eigen::Matrix3d& transport) {
     const Eigen::Vector3d s_next = 0.5 * (p1 + p2);
     R = transport * R;
     contacts[0] = p1;
     contacts[1] = p2;
-    raw.push_back({InHandStep::Kind::kTranslate, 0.0, s_next - s, Pose(s_next, Eigen::Quaterniond(R)), {p1, p2}});
+    raw.push_back({InHandStep::Kind::kTranslate,
+                   0.0,
+                   s_next - s,
+                   Pose(s_next, Eigen::Quaterniond(R)),
+                   {p1, p2}});
     s = s_next;
   };
   for (std::size_t j = 0; j < moves; ++j) {
@@ -645,7 +694,8 @@ InHandPlan ManipulationGraph::Plan(const GraspSpec& initial, const GraspSpec& de
     if (apart > 1 || (apart == 1 && !passes)) rotate(turn_within(u, angle, planned * step_rad()));
     const SurfaceArea& A = areas_[u.area];
     const SurfaceArea& B = areas_[nodes_[path[j + 1]].area];
-    translate(B.contact_O, B.opposite_O, Eigen::Quaterniond::FromTwoVectors(-A.normal_O, -B.normal_O).toRotationMatrix());
+    translate(B.contact_O, B.opposite_O,
+              Eigen::Quaterniond::FromTwoVectors(-A.normal_O, -B.normal_O).toRotationMatrix());
     angle += link_of[j]->angle_offset_rad;
   }
   // Into the desired contact itself, then the desired angle.
@@ -655,15 +705,18 @@ InHandPlan ManipulationGraph::Plan(const GraspSpec& initial, const GraspSpec& de
     nearest.distance = INFINITY;
     for (int f : G.faces) {
       const auto& face = mesh_O_.faces[f];
-      const Eigen::Vector3d q = ClosestPointOnTriangle(goal->contact_O, mesh_O_.vertices[face[0]],
-                                                       mesh_O_.vertices[face[1]], mesh_O_.vertices[face[2]]);
-      if ((q - goal->contact_O).norm() < nearest.distance) nearest = {q, f, (q - goal->contact_O).norm()};
+      const Eigen::Vector3d q =
+          ClosestPointOnTriangle(goal->contact_O, mesh_O_.vertices[face[0]],
+                                 mesh_O_.vertices[face[1]], mesh_O_.vertices[face[2]]);
+      if ((q - goal->contact_O).norm() < nearest.distance)
+        nearest = {q, f, (q - goal->contact_O).norm()};
     }
     const Eigen::Vector3d z = R.col(2);
     const auto hit = bvh_.FirstHit(mesh_O_, nearest.point + kRayStart_m * z, z);
     const Eigen::Vector3d p2 = hit ? Eigen::Vector3d(nearest.point + (kRayStart_m + hit->t) * z)
                                    : Eigen::Vector3d(nearest.point + G.opposite_O - G.contact_O);
-    if ((0.5 * (nearest.point + p2) - s).norm() > 1e-6) translate(nearest.point, p2, Eigen::Matrix3d::Identity());
+    if ((0.5 * (nearest.point + p2) - s).norm() > 1e-6)
+      translate(nearest.point, p2, Eigen::Matrix3d::Identity());
     rotate(turn_within(nodes_[to.node], angle, to.angle));
   }
 
@@ -679,7 +732,8 @@ InHandPlan ManipulationGraph::Plan(const GraspSpec& initial, const GraspSpec& de
       merged.angle_rad = 0.0;
       for (std::size_t k = i; k < j; ++k) merged.angle_rad += raw[k].angle_rad;
       if (std::abs(merged.angle_rad) > 1e-9) plan.steps.push_back(merged);
-    } else if (StraightIsFree(before, raw[j - 1].contacts_after_O[0], raw[i].X_OH_after.rotation().toRotationMatrix())) {
+    } else if (StraightIsFree(before, raw[j - 1].contacts_after_O[0],
+                              raw[i].X_OH_after.rotation().toRotationMatrix())) {
       InHandStep merged = raw[j - 1];
       merged.displacement_O = Eigen::Vector3d::Zero();
       for (std::size_t k = i; k < j; ++k) merged.displacement_O += raw[k].displacement_O;
@@ -694,7 +748,8 @@ InHandPlan ManipulationGraph::Plan(const GraspSpec& initial, const GraspSpec& de
           bool straight = true;
           for (std::size_t q = k; q < m; ++q) {
             const Eigen::Vector3d p = raw[q].contacts_after_O[0];
-            const double t = std::clamp((p - a).dot(b - a) / std::max((b - a).squaredNorm(), 1e-18), 0.0, 1.0);
+            const double t =
+                std::clamp((p - a).dot(b - a) / std::max((b - a).squaredNorm(), 1e-18), 0.0, 1.0);
             straight = straight && (a + t * (b - a) - p).norm() <= options_.area_size_m / 2;
           }
           if (!straight) break;
@@ -761,8 +816,10 @@ ManipulationGraph ManipulationGraph::Load(const std::filesystem::path& file, Tri
     throw InputError(file.string(), "", std::string("not JSON: ") + e.what());
   }
   try {
-    if (j.at("format") != kGraphFormat) throw InputError(file.string(), "format", "expected " + std::string(kGraphFormat));
-    if (j.at("mesh_digest") != MeshDigest(mesh_O)) throw InputError(file.string(), "mesh_digest", "built for another mesh");
+    if (j.at("format") != kGraphFormat)
+      throw InputError(file.string(), "format", "expected " + std::string(kGraphFormat));
+    if (j.at("mesh_digest") != MeshDigest(mesh_O))
+      throw InputError(file.string(), "mesh_digest", "built for another mesh");
     GraphOptions options;
     const auto& o = j.at("options");
     options.area_size_m = o.at("area_size_m");
@@ -795,14 +852,16 @@ ManipulationGraph ManipulationGraph::Load(const std::filesystem::path& file, Tri
       area.width_m = a.at("width_m");
       area.opposite_area = a.at("opposite_area");
       const std::string free = a.at("free");
-      if (static_cast<int>(free.size()) != options.angle_steps || area.opposite_area >= area_count) {
+      if (static_cast<int>(free.size()) != options.angle_steps ||
+          area.opposite_area >= area_count) {
         throw InputError(file.string(), "areas", "inconsistent area");
       }
       for (char c : free) area.angle_free.push_back(c == '1');
       std::vector<AreaLink> links;
       for (const auto& l : a.at("links")) {
         links.push_back({l.at(0).get<int>(), l.at(1).get<double>(), l.at(2).get<double>()});
-        if (links.back().to < 0 || links.back().to >= area_count) throw InputError(file.string(), "links", "no such area");
+        if (links.back().to < 0 || links.back().to >= area_count)
+          throw InputError(file.string(), "links", "no such area");
       }
       for (int f : area.faces) {
         if (f < 0 || f >= face_count) throw InputError(file.string(), "faces", "no such face");

@@ -25,12 +25,12 @@
 namespace ihm::planning {
 
 struct GraphOptions {
-  double area_size_m = 0.01;        // an area's diameter: faces join it within half of this of its seed
-  double area_normal_deg = 25.0;    // and turned at most this far from the seed's normal
-  double edge_normal_deg = 30.0;    // neighbours further apart are across an edge: no translation
-  int angle_steps = 36;             // finger orientations per area (every 10°)
-  double friction = 0.5;            // finger 2's surface within the friction cone of the grasp axis
-  double clearance_m = 0.004;       // the stroke must exceed the width by this much
+  double area_size_m = 0.01;  // an area's diameter: faces join it within half of this of its seed
+  double area_normal_deg = 25.0;  // and turned at most this far from the seed's normal
+  double edge_normal_deg = 30.0;  // neighbours further apart are across an edge: no translation
+  int angle_steps = 36;           // finger orientations per area (every 10°)
+  double friction = 0.5;          // finger 2's surface within the friction cone of the grasp axis
+  double clearance_m = 0.004;     // the stroke must exceed the width by this much
   double min_width_m = 0.002;
   double collision_tolerance_m = 0.001;  // surface this close to the palm counts as touching it
   // Finger 1 may seat on surface this far proud of the area's contact (the scans' bumps and
@@ -47,18 +47,21 @@ struct Pinch {
 // The pinch of a hand at each of the options' angle steps about an area's normal (step k at
 // k · 2π / angle_steps), against object vertices given in the area's (t1, t2, inward normal)
 // coordinates from its contact; none where finger 1 would seat more than seat_tolerance_m away,
-// the width leaves the stroke, or the palm meets the object (*why, when given, says which per step).
+// the width leaves the stroke, or the palm meets the object (*why, when given, says which per
+// step).
 std::vector<std::optional<Pinch>> PinchesAround(const std::vector<Eigen::Vector3d>& local,
-                                                const fixtures::GripperModel& gripper, const GraphOptions& options,
+                                                const fixtures::GripperModel& gripper,
+                                                const GraphOptions& options,
                                                 std::vector<std::string>* why = nullptr);
 
 struct SurfaceArea {
   std::vector<int> faces;
-  Eigen::Vector3d contact_O = Eigen::Vector3d::Zero();   // finger 1's point: the face centre nearest the area's centroid
+  Eigen::Vector3d contact_O =
+      Eigen::Vector3d::Zero();  // finger 1's point: the face centre nearest the area's centroid
   Eigen::Vector3d normal_O = Eigen::Vector3d::Zero();    // outward, area-weighted
   Eigen::Vector3d tangent_O = Eigen::Vector3d::Zero();   // t1, angle 0
   Eigen::Vector3d opposite_O = Eigen::Vector3d::Zero();  // finger 2's point
-  double width_m = 0.0;        // between the pads; 0 when no pinch from this area fits the gripper
+  double width_m = 0.0;  // between the pads; 0 when no pinch from this area fits the gripper
   int opposite_area = -1;
   std::vector<char> angle_free;  // per angle step: the hand at that angle clears the object
 };
@@ -75,26 +78,27 @@ struct AreaLink {
 struct InHandStep {
   enum class Kind { kRotate, kTranslate };
   Kind kind = Kind::kRotate;
-  double angle_rad = 0.0;                                    // rotate: about the hand's z, H · Rz(angle)
+  double angle_rad = 0.0;  // rotate: about the hand's z, H · Rz(angle)
   Eigen::Vector3d displacement_O = Eigen::Vector3d::Zero();  // translate: the hand's, in O
   Pose X_OH_after;
-  Eigen::Vector3d contacts_after_O[2];                       // finger 1, finger 2
+  Eigen::Vector3d contacts_after_O[2];  // finger 1, finger 2
 };
 
 struct InHandPlan {
   bool found = false;
-  std::string reason;                 // why there is no plan
-  std::vector<InHandStep> steps;      // empty for the identity
-  Pose X_OH_final;                    // the planned final grasp
+  std::string reason;             // why there is no plan
+  std::vector<InHandStep> steps;  // empty for the identity
+  Pose X_OH_final;                // the planned final grasp
   Eigen::Vector3d contacts_final_O[2];
-  std::vector<int> areas;             // the areas finger 1 crosses, first to last
-  double plan_s = 0.0;                // wall-clock time of the search
+  std::vector<int> areas;  // the areas finger 1 crosses, first to last
+  double plan_s = 0.0;     // wall-clock time of the search
 };
 
 class ManipulationGraph {
  public:
   // Builds the graph of `mesh_O` (closed, outward wound, in the task frame O) for `gripper`.
-  static ManipulationGraph Build(TriangleMesh mesh_O, const fixtures::GripperModel& gripper, const GraphOptions& options = {});
+  static ManipulationGraph Build(TriangleMesh mesh_O, const fixtures::GripperModel& gripper,
+                                 const GraphOptions& options = {});
   // Reads a graph written by Save for this very mesh; throws InputError naming the file on any
   // mismatch (another mesh, format or version).
   static ManipulationGraph Load(const std::filesystem::path& file, TriangleMesh mesh_O);
@@ -124,14 +128,17 @@ class ManipulationGraph {
   struct Node {
     int area = -1;
     int first_step = 0;
-    int length = 0;       // == angle_steps: every angle is free
-    bool Holds(int step, int steps) const { return ((step - first_step) % steps + steps) % steps < length; }
+    int length = 0;  // == angle_steps: every angle is free
+    bool Holds(int step, int steps) const {
+      return ((step - first_step) % steps + steps) % steps < length;
+    }
   };
   struct NodeLink {
-    int to = -1;          // node
-    int area_link = -1;   // index into links_[nodes_[from].area]
+    int to = -1;         // node
+    int area_link = -1;  // index into links_[nodes_[from].area]
   };
-  ManipulationGraph(TriangleMesh mesh_O, const fixtures::GripperModel& gripper, const GraphOptions& options);
+  ManipulationGraph(TriangleMesh mesh_O, const fixtures::GripperModel& gripper,
+                    const GraphOptions& options);
   void BuildNodes();  // nodes_ and node_links_ from areas_ and links_
   // The object's vertices within the hand's reach of an area, in its (t1, t2, inward normal)
   // coordinates from its contact: what PinchesAround tests.
@@ -139,7 +146,8 @@ class ManipulationGraph {
   int NodeAt(int area, double angle_rad, int tolerance_steps) const;
   // Whether finger 1 can slide straight from one point to another at the hand orientation R_OH:
   // every area on the way free at that angle and on the first one's face.
-  bool StraightIsFree(const Eigen::Vector3d& from_O, const Eigen::Vector3d& to_O, const Eigen::Matrix3d& R_OH) const;
+  bool StraightIsFree(const Eigen::Vector3d& from_O, const Eigen::Vector3d& to_O,
+                      const Eigen::Matrix3d& R_OH) const;
   int StepOf(double angle_rad) const;
   double step_rad() const;
 
@@ -148,11 +156,11 @@ class ManipulationGraph {
   fixtures::GripperModel gripper_;
   GraphOptions options_;
   std::vector<SurfaceArea> areas_;
-  std::vector<std::vector<AreaLink>> links_;   // per area
-  std::vector<int> face_area_;                 // per face
+  std::vector<std::vector<AreaLink>> links_;  // per area
+  std::vector<int> face_area_;                // per face
   std::vector<Node> nodes_;
   std::vector<std::vector<NodeLink>> node_links_;
-  std::vector<std::vector<int>> area_nodes_;   // per area: per angle step, its node or -1
+  std::vector<std::vector<int>> area_nodes_;  // per area: per angle step, its node or -1
 };
 
 }  // namespace ihm::planning

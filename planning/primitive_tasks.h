@@ -25,7 +25,7 @@ const char* PrimitiveKindName(PrimitiveKind kind);
 
 struct Primitive {
   PrimitiveKind kind = PrimitiveKind::kPivot;
-  double amount = 0.0;  // degrees for pivot and flip, metres for slide
+  double amount = 0.0;       // degrees for pivot and flip, metres for slide
   std::string name() const;  // "pivot-30", "slide-0.02", "flip-180"
 };
 
@@ -41,15 +41,16 @@ struct PrimitiveGrasps {
 // sampled grasp allows it. `grasps` is SampleAntipodalGrasps' list for this mesh and gripper.
 // With `pushable_slides`, a slide only where a push can make it: the object reaches past the
 // hand that way by more than d and 5 mm (LeavesRoomToPush), over every initial grasp in turn.
-std::optional<PrimitiveGrasps> MakePrimitive(const TriangleMesh& mesh_O, const Eigen::Vector3d& com_O,
-                                             const fixtures::GripperModel& gripper,
-                                             const std::vector<AntipodalGrasp>& grasps, const Primitive& primitive,
-                                             const GraspSamplingOptions& options = {}, bool pushable_slides = false);
+std::optional<PrimitiveGrasps> MakePrimitive(
+    const TriangleMesh& mesh_O, const Eigen::Vector3d& com_O, const fixtures::GripperModel& gripper,
+    const std::vector<AntipodalGrasp>& grasps, const Primitive& primitive,
+    const GraspSamplingOptions& options = {}, bool pushable_slides = false);
 
 // Whether a support on the object's end along `direction_H` (in the pad plane) leaves room to
 // push the hand at `grasp` by `slide_m` that way: the object reaches past the palm and fingers
 // by more than the slide and 5 mm (the 3 mm the push leaves short of the support, and setup noise).
-bool LeavesRoomToPush(const TriangleMesh& mesh_O, const fixtures::GripperModel& gripper, const AntipodalGrasp& grasp,
-                      const Eigen::Vector3d& direction_H, double slide_m);
+bool LeavesRoomToPush(const TriangleMesh& mesh_O, const fixtures::GripperModel& gripper,
+                      const AntipodalGrasp& grasp, const Eigen::Vector3d& direction_H,
+                      double slide_m);
 
 }  // namespace ihm::planning

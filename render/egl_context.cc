@@ -15,7 +15,8 @@ namespace ihm::render {
 namespace {
 
 constexpr const char* kInstallHint =
-    "install Mesa's EGL (Debian: libegl1 libegl-mesa0 libgl1-mesa-dri), or on an NVIDIA machine the "
+    "install Mesa's EGL (Debian: libegl1 libegl-mesa0 libgl1-mesa-dri), or on an NVIDIA machine "
+    "the "
     "driver's EGL (libnvidia-egl), and retry with --gl-platform auto";
 
 bool HasExtension(const char* list, const char* name) {
@@ -31,14 +32,22 @@ bool HasExtension(const char* list, const char* name) {
 
 std::string EglErrorName(EGLint error) {
   switch (error) {
-    case EGL_NOT_INITIALIZED: return "EGL_NOT_INITIALIZED";
-    case EGL_BAD_ALLOC: return "EGL_BAD_ALLOC";
-    case EGL_BAD_ATTRIBUTE: return "EGL_BAD_ATTRIBUTE";
-    case EGL_BAD_CONFIG: return "EGL_BAD_CONFIG";
-    case EGL_BAD_DISPLAY: return "EGL_BAD_DISPLAY";
-    case EGL_BAD_MATCH: return "EGL_BAD_MATCH";
-    case EGL_BAD_PARAMETER: return "EGL_BAD_PARAMETER";
-    default: return "EGL error " + std::to_string(error);
+    case EGL_NOT_INITIALIZED:
+      return "EGL_NOT_INITIALIZED";
+    case EGL_BAD_ALLOC:
+      return "EGL_BAD_ALLOC";
+    case EGL_BAD_ATTRIBUTE:
+      return "EGL_BAD_ATTRIBUTE";
+    case EGL_BAD_CONFIG:
+      return "EGL_BAD_CONFIG";
+    case EGL_BAD_DISPLAY:
+      return "EGL_BAD_DISPLAY";
+    case EGL_BAD_MATCH:
+      return "EGL_BAD_MATCH";
+    case EGL_BAD_PARAMETER:
+      return "EGL_BAD_PARAMETER";
+    default:
+      return "EGL error " + std::to_string(error);
   }
 }
 
@@ -50,10 +59,12 @@ EGLDisplay DeviceDisplay(const char* client_extensions, std::string* why) {
     *why = "EGL device platform: this libEGL has no EGL_EXT_platform_device";
     return EGL_NO_DISPLAY;
   }
-  auto query_devices = reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
-  auto query_string = reinterpret_cast<PFNEGLQUERYDEVICESTRINGEXTPROC>(eglGetProcAddress("eglQueryDeviceStringEXT"));
-  auto platform_display =
-      reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(eglGetProcAddress("eglGetPlatformDisplayEXT"));
+  auto query_devices =
+      reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
+  auto query_string = reinterpret_cast<PFNEGLQUERYDEVICESTRINGEXTPROC>(
+      eglGetProcAddress("eglQueryDeviceStringEXT"));
+  auto platform_display = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(
+      eglGetProcAddress("eglGetPlatformDisplayEXT"));
   if (query_devices == nullptr || query_string == nullptr || platform_display == nullptr) {
     *why = "EGL device platform: eglQueryDevicesEXT is missing";
     return EGL_NO_DISPLAY;
@@ -84,13 +95,14 @@ EGLDisplay SurfacelessDisplay(const char* client_extensions, std::string* why) {
     *why = "EGL surfaceless platform: this libEGL has no EGL_MESA_platform_surfaceless";
     return EGL_NO_DISPLAY;
   }
-  auto platform_display =
-      reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(eglGetProcAddress("eglGetPlatformDisplayEXT"));
+  auto platform_display = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(
+      eglGetProcAddress("eglGetPlatformDisplayEXT"));
   if (platform_display == nullptr) {
     *why = "EGL surfaceless platform: eglGetPlatformDisplayEXT is missing";
     return EGL_NO_DISPLAY;
   }
-  EGLDisplay display = platform_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
+  EGLDisplay display =
+      platform_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
   if (display == EGL_NO_DISPLAY || !eglInitialize(display, nullptr, nullptr)) {
     *why = "EGL surfaceless platform: eglInitialize failed (" + EglErrorName(eglGetError()) + ")";
     return EGL_NO_DISPLAY;
@@ -104,13 +116,15 @@ GlPlatform ParseGlPlatform(const std::string& name, const std::string& where) {
   if (name == "auto") return GlPlatform::kAuto;
   if (name == "device") return GlPlatform::kDevice;
   if (name == "surfaceless") return GlPlatform::kSurfaceless;
-  throw InputError(where, "", "unknown platform \"" + name + "\" (expected auto, device or surfaceless)");
+  throw InputError(where, "",
+                   "unknown platform \"" + name + "\" (expected auto, device or surfaceless)");
 }
 
 EglContext::EglContext(GlPlatform platform) {
   const char* client_extensions = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
   if (client_extensions == nullptr) {
-    throw RenderError("no EGL client extensions (libEGL without EGL_EXT_client_extensions); " + std::string(kInstallHint));
+    throw RenderError("no EGL client extensions (libEGL without EGL_EXT_client_extensions); " +
+                      std::string(kInstallHint));
   }
   std::string device_why, surfaceless_why, name;
   EGLDisplay display = EGL_NO_DISPLAY;
@@ -135,14 +149,29 @@ EglContext::EglContext(GlPlatform platform) {
     throw RenderError("EGL " + name + " platform: " + what + " (" + error + "); " + kInstallHint);
   };
   if (!eglBindAPI(EGL_OPENGL_API)) fail("no desktop OpenGL API");
-  const EGLint config_attributes[] = {EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RED_SIZE, 8, EGL_GREEN_SIZE, 8,
-                                      EGL_BLUE_SIZE, 8, EGL_DEPTH_SIZE, 24, EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT,
+  const EGLint config_attributes[] = {EGL_SURFACE_TYPE,
+                                      EGL_PBUFFER_BIT,
+                                      EGL_RED_SIZE,
+                                      8,
+                                      EGL_GREEN_SIZE,
+                                      8,
+                                      EGL_BLUE_SIZE,
+                                      8,
+                                      EGL_DEPTH_SIZE,
+                                      24,
+                                      EGL_RENDERABLE_TYPE,
+                                      EGL_OPENGL_BIT,
                                       EGL_NONE};
   EGLConfig config = nullptr;
   EGLint configs = 0;
-  if (!eglChooseConfig(display, config_attributes, &config, 1, &configs) || configs < 1) fail("no RGB8 + depth-24 config");
-  const EGLint context_attributes[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 3,
-                                       EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
+  if (!eglChooseConfig(display, config_attributes, &config, 1, &configs) || configs < 1)
+    fail("no RGB8 + depth-24 config");
+  const EGLint context_attributes[] = {EGL_CONTEXT_MAJOR_VERSION,
+                                       3,
+                                       EGL_CONTEXT_MINOR_VERSION,
+                                       3,
+                                       EGL_CONTEXT_OPENGL_PROFILE_MASK,
+                                       EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
                                        EGL_NONE};
   EGLContext context = eglCreateContext(display, config, EGL_NO_CONTEXT, context_attributes);
   if (context == EGL_NO_CONTEXT) fail("no OpenGL 3.3 core context");

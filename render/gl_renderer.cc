@@ -133,10 +133,12 @@ unsigned Link(const char* vertex, const char* fragment) {
   return program;
 }
 
-Eigen::Matrix4f LookAt(const Eigen::Vector3f& eye, const Eigen::Vector3f& target, const Eigen::Vector3f& up) {
+Eigen::Matrix4f LookAt(const Eigen::Vector3f& eye, const Eigen::Vector3f& target,
+                       const Eigen::Vector3f& up) {
   const Eigen::Vector3f f = (target - eye).normalized();
   Eigen::Vector3f s = f.cross(up);
-  if (s.norm() < 1e-6f) s = f.cross(Eigen::Vector3f::UnitY());  // looking along up: any side will do
+  if (s.norm() < 1e-6f)
+    s = f.cross(Eigen::Vector3f::UnitY());  // looking along up: any side will do
   s.normalize();
   const Eigen::Vector3f u = s.cross(f);
   Eigen::Matrix4f m = Eigen::Matrix4f::Identity();
@@ -169,14 +171,15 @@ Eigen::Matrix4f Orthographic(float half, float near, float far) {
   return m;
 }
 
-void AddTriangle(MeshData* m, const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen::Vector3f& c,
-                 const Eigen::Vector3f& na, const Eigen::Vector3f& nb, const Eigen::Vector3f& nc) {
+void AddTriangle(MeshData* m, const Eigen::Vector3f& a, const Eigen::Vector3f& b,
+                 const Eigen::Vector3f& c, const Eigen::Vector3f& na, const Eigen::Vector3f& nb,
+                 const Eigen::Vector3f& nc) {
   m->positions.insert(m->positions.end(), {a, b, c});
   m->normals.insert(m->normals.end(), {na, nb, nc});
 }
 
-void AddQuad(MeshData* m, const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen::Vector3f& c,
-             const Eigen::Vector3f& d) {
+void AddQuad(MeshData* m, const Eigen::Vector3f& a, const Eigen::Vector3f& b,
+             const Eigen::Vector3f& c, const Eigen::Vector3f& d) {
   const Eigen::Vector3f n = (b - a).cross(c - a).normalized();
   AddTriangle(m, a, b, c, n, n, n);
   AddTriangle(m, a, c, d, n, n, n);
@@ -221,11 +224,13 @@ MeshData UnitSphere(int rings, int segments) {
   MeshData m;
   auto point = [&](int ring, int segment) {
     const float theta = float(M_PI) * ring / rings, phi = 2 * float(M_PI) * segment / segments;
-    return Eigen::Vector3f(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta));
+    return Eigen::Vector3f(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi),
+                           std::cos(theta));
   };
   for (int r = 0; r < rings; ++r) {
     for (int s = 0; s < segments; ++s) {
-      const Eigen::Vector3f a = point(r, s), b = point(r + 1, s), c = point(r + 1, s + 1), d = point(r, s + 1);
+      const Eigen::Vector3f a = point(r, s), b = point(r + 1, s), c = point(r + 1, s + 1),
+                            d = point(r, s + 1);
       AddTriangle(&m, 0.5f * a, 0.5f * b, 0.5f * c, a, b, c);
       AddTriangle(&m, 0.5f * a, 0.5f * c, 0.5f * d, a, c, d);
     }
@@ -238,7 +243,8 @@ MeshData UnitCone(int segments) {
   const Eigen::Vector3f apex(0, 0, 1);
   for (int i = 0; i < segments; ++i) {
     const float a0 = 2 * float(M_PI) * i / segments, a1 = 2 * float(M_PI) * (i + 1) / segments;
-    const Eigen::Vector3f p0(0.5f * std::cos(a0), 0.5f * std::sin(a0), 0), p1(0.5f * std::cos(a1), 0.5f * std::sin(a1), 0);
+    const Eigen::Vector3f p0(0.5f * std::cos(a0), 0.5f * std::sin(a0), 0),
+        p1(0.5f * std::cos(a1), 0.5f * std::sin(a1), 0);
     const Eigen::Vector3f n0 = Eigen::Vector3f(p0.x(), p0.y(), 0.25f).normalized();
     const Eigen::Vector3f n1 = Eigen::Vector3f(p1.x(), p1.y(), 0.25f).normalized();
     AddTriangle(&m, p0, p1, apex, n0, n1, (n0 + n1).normalized());
@@ -260,13 +266,14 @@ GlRenderer::GlRenderer(int width, int height) : width_(width), height_(height) {
   glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, width, height);
   glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_buffer_);
   if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
-    throw RenderError("GL framebuffer of " + std::to_string(width) + "x" + std::to_string(height) + " is incomplete");
+    throw RenderError("GL framebuffer of " + std::to_string(width) + "x" + std::to_string(height) +
+                      " is incomplete");
   }
 
   glGenTextures(1, &shadow_map_);
   glBindTexture(GL_TEXTURE_2D, shadow_map_);
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT24, kShadowMapSize, kShadowMapSize, 0, GL_DEPTH_COMPONENT,
-               GL_UNSIGNED_INT, nullptr);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT24, kShadowMapSize, kShadowMapSize, 0,
+               GL_DEPTH_COMPONENT, GL_UNSIGNED_INT, nullptr);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
@@ -292,7 +299,8 @@ GlRenderer::~GlRenderer() {
     glDeleteBuffers(4, m.buffers);
     glDeleteVertexArrays(1, &m.vao);
   }
-  if (!textures_.empty()) glDeleteTextures(static_cast<GLsizei>(textures_.size()), textures_.data());
+  if (!textures_.empty())
+    glDeleteTextures(static_cast<GLsizei>(textures_.size()), textures_.data());
   glDeleteProgram(lit_program_);
   glDeleteProgram(shadow_program_);
   glDeleteTextures(1, &shadow_map_);
@@ -311,7 +319,8 @@ int GlRenderer::AddMesh(const MeshData& mesh) {
   auto upload = [&](int slot, const float* data, std::size_t floats, int components) {
     if (floats == 0) return;
     glBindBuffer(GL_ARRAY_BUFFER, g.buffers[slot]);
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(floats * sizeof(float)), data, GL_STATIC_DRAW);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(floats * sizeof(float)), data,
+                 GL_STATIC_DRAW);
     glVertexAttribPointer(slot, components, GL_FLOAT, GL_FALSE, 0, nullptr);
     glEnableVertexAttribArray(slot);
   };
@@ -336,7 +345,8 @@ int GlRenderer::AddTexture(const RgbImage& image) {
   glGenTextures(1, &texture);
   glBindTexture(GL_TEXTURE_2D, texture);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, image.width, image.height, 0, GL_RGB, GL_UNSIGNED_BYTE, flipped.data());
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, image.width, image.height, 0, GL_RGB, GL_UNSIGNED_BYTE,
+               flipped.data());
   glGenerateMipmap(GL_TEXTURE_2D);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
@@ -358,7 +368,9 @@ void GlRenderer::DrawMeshes(const std::vector<const DrawCall*>& draws, bool shad
       const Eigen::Matrix3f n = d->X_WM.linear().inverse().transpose();
       glUniformMatrix3fv(normal_matrix, 1, GL_FALSE, n.data());
       glUniform4fv(colour, 1, d->colour.data());
-      glUniform1i(shading, d->shading == Shading::kLit ? 0 : d->shading == Shading::kChecker ? 1 : 2);
+      glUniform1i(shading, d->shading == Shading::kLit       ? 0
+                           : d->shading == Shading::kChecker ? 1
+                                                             : 2);
       glUniform1i(textured, d->texture >= 0);
       if (d->texture >= 0) {
         glActiveTexture(GL_TEXTURE0);
@@ -428,11 +440,12 @@ void GlRenderer::Render(const View& view, const std::vector<DrawCall>& draws, Rg
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   const float distance = (view.target_W - view.eye_W).norm();
   const Eigen::Matrix4f view_projection =
-      Perspective(view.fov_y_deg * float(M_PI) / 180.0f, float(width_) / float(height_), std::max(0.005f, distance / 100),
-                  distance * 20 + 10) *
+      Perspective(view.fov_y_deg * float(M_PI) / 180.0f, float(width_) / float(height_),
+                  std::max(0.005f, distance / 100), distance * 20 + 10) *
       LookAt(view.eye_W, view.target_W, view.up_W);
   glUseProgram(lit_program_);
-  glUniformMatrix4fv(glGetUniformLocation(lit_program_, "u_view_projection"), 1, GL_FALSE, view_projection.data());
+  glUniformMatrix4fv(glGetUniformLocation(lit_program_, "u_view_projection"), 1, GL_FALSE,
+                     view_projection.data());
   glUniformMatrix4fv(glGetUniformLocation(lit_program_, "u_light_view_projection"), 1, GL_FALSE,
                      light_view_projection.data());
   glUniform3fv(glGetUniformLocation(lit_program_, "u_light_dir_W"), 1, light_dir.data());

@@ -14,8 +14,9 @@ namespace ihm::render {
 struct MeshData {
   std::vector<Eigen::Vector3f> positions;
   std::vector<Eigen::Vector3f> normals;
-  std::vector<Eigen::Vector2f> uv;    // empty, or one per corner
-  std::vector<Eigen::Vector4f> tint;  // empty, or one per corner: rgb and how much of it replaces the albedo
+  std::vector<Eigen::Vector2f> uv;  // empty, or one per corner
+  std::vector<Eigen::Vector4f>
+      tint;  // empty, or one per corner: rgb and how much of it replaces the albedo
 };
 
 // Unit solids for shapes: a cube of side 1, a cylinder of diameter 1 and length 1 along z, a
@@ -27,15 +28,15 @@ MeshData UnitSphere(int rings = 12, int segments = 24);
 MeshData UnitCone(int segments = 24);
 
 enum class Shading {
-  kLit,       // diffuse + ambient + shadows
-  kChecker,   // lit, albedo a 5 cm checkerboard in world x, y (the floor)
-  kOverlay,   // flat colour, drawn last without depth test (contact arrows)
+  kLit,      // diffuse + ambient + shadows
+  kChecker,  // lit, albedo a 5 cm checkerboard in world x, y (the floor)
+  kOverlay,  // flat colour, drawn last without depth test (contact arrows)
 };
 
 struct DrawCall {
   int mesh = -1;
   Eigen::Affine3f X_WM = Eigen::Affine3f::Identity();  // may scale
-  Eigen::Vector4f colour{0.7f, 0.7f, 0.7f, 1.0f};     // alpha < 1: translucent, drawn after opaque
+  Eigen::Vector4f colour{0.7f, 0.7f, 0.7f, 1.0f};      // alpha < 1: translucent, drawn after opaque
   int texture = -1;                                    // replaces colour.rgb where set
   Shading shading = Shading::kLit;
 };

@@ -1,10 +1,10 @@
 #include "render/image.h"
 
+#include <png.h>
+
 #include <algorithm>
 #include <array>
 #include <cctype>
-
-#include <png.h>
 
 #include "core/input_error.h"
 
@@ -99,7 +99,8 @@ void FillRect(RgbImage* image, int x0, int y0, int x1, int y1, Rgb c) {
 
 }  // namespace
 
-RgbImage::RgbImage(int w, int h, Rgb fill) : width(w), height(h), rgb(static_cast<std::size_t>(w) * h * 3) {
+RgbImage::RgbImage(int w, int h, Rgb fill)
+    : width(w), height(h), rgb(static_cast<std::size_t>(w) * h * 3) {
   for (std::size_t i = 0; i < rgb.size(); i += 3) {
     rgb[i] = fill.r;
     rgb[i + 1] = fill.g;

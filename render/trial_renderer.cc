@@ -41,9 +41,12 @@ Eigen::Affine3f ToAffine(const Pose& X) {
 
 Eigen::Vector3f Direction(CameraPreset preset) {
   switch (preset) {
-    case CameraPreset::kSide: return Eigen::Vector3f(0.15f, -1.0f, 0.4f).normalized();
-    case CameraPreset::kTop: return Eigen::Vector3f::UnitZ();
-    default: return Eigen::Vector3f(1.0f, -0.35f, 0.45f).normalized();
+    case CameraPreset::kSide:
+      return Eigen::Vector3f(0.15f, -1.0f, 0.4f).normalized();
+    case CameraPreset::kTop:
+      return Eigen::Vector3f::UnitZ();
+    default:
+      return Eigen::Vector3f(1.0f, -0.35f, 0.45f).normalized();
   }
 }
 
@@ -95,9 +98,15 @@ struct TrialRenderer::Impl {
   Eigen::Vector3f camera_target_W = Eigen::Vector3f::Zero();
   float camera_distance_m = 0.35f;
 
-  Impl(const LogHeader& h, std::vector<LogStep> s, TrialOverlays o, RenderOptions opt, std::string name)
-      : header(h), steps(std::move(s)), overlays(std::move(o)), options(std::move(opt)), log_name(std::move(name)),
-        context(options.platform), gl(options.width, options.height) {
+  Impl(const LogHeader& h, std::vector<LogStep> s, TrialOverlays o, RenderOptions opt,
+       std::string name)
+      : header(h),
+        steps(std::move(s)),
+        overlays(std::move(o)),
+        options(std::move(opt)),
+        log_name(std::move(name)),
+        context(options.platform),
+        gl(options.width, options.height) {
     if (steps.empty()) throw InputError(log_name, "", "the log has no steps to render");
     cube = gl.AddMesh(UnitCube());
     cylinder = gl.AddMesh(UnitCylinder());
@@ -130,17 +139,21 @@ struct TrialRenderer::Impl {
           break;
         case ShapePart::Kind::kCylinder:
           part.mesh = cylinder;
-          part.X_BM.scale(Eigen::Vector3f(float(shape.cylinder_diameter_m), float(shape.cylinder_diameter_m),
+          part.X_BM.scale(Eigen::Vector3f(float(shape.cylinder_diameter_m),
+                                          float(shape.cylinder_diameter_m),
                                           float(shape.cylinder_length_m)));
           break;
         case ShapePart::Kind::kMesh: {
           const std::filesystem::path file = shape.mesh_file;
           const bool is_object = body.role == BodyRole::kObject && k == 0;
-          const std::string field = "bodies[" + std::to_string(index) + "].shape[" + std::to_string(k) + "].mesh";
+          const std::string field =
+              "bodies[" + std::to_string(index) + "].shape[" + std::to_string(k) + "].mesh";
           std::error_code ec;
           if (!std::filesystem::is_regular_file(file, ec)) {
-            throw InputError(log_name, field, "mesh \"" + file.string() + "\" not found" +
-                                                  (is_object ? " (name the task with --task when the log moved)" : ""));
+            throw InputError(
+                log_name, field,
+                "mesh \"" + file.string() + "\" not found" +
+                    (is_object ? " (name the task with --task when the log moved)" : ""));
           }
           part.mesh = AddMeshFile(file, is_object, &part.texture);
           break;
@@ -181,7 +194,8 @@ struct TrialRenderer::Impl {
     }
     *texture = -1;
     std::error_code ec;
-    if (has_uv && !textured.texture_file.empty() && std::filesystem::is_regular_file(textured.texture_file, ec)) {
+    if (has_uv && !textured.texture_file.empty() &&
+        std::filesystem::is_regular_file(textured.texture_file, ec)) {
       *texture = gl.AddTexture(ReadPng(textured.texture_file));
     }
     if (is_object) {
@@ -202,7 +216,8 @@ struct TrialRenderer::Impl {
       poses_at_step.push_back(current);
       for (const auto& [name, pose] : s.X_WB) {
         const LogBody* body = header.FindBody(name);
-        if (body != nullptr && body->role == BodyRole::kHand && name.find("finger") != std::string::npos) {
+        if (body != nullptr && body->role == BodyRole::kHand &&
+            name.find("finger") != std::string::npos) {
           hands_with_logged_fingers.insert(body->hand);
         }
       }
@@ -250,7 +265,8 @@ struct TrialRenderer::Impl {
     }
     view.target_W = target;
     view.eye_W = target + camera_distance_m * Direction(options.camera);
-    view.up_W = options.camera == CameraPreset::kTop ? Eigen::Vector3f::UnitX() : Eigen::Vector3f::UnitZ();
+    view.up_W =
+        options.camera == CameraPreset::kTop ? Eigen::Vector3f::UnitX() : Eigen::Vector3f::UnitZ();
     view.shadow_centre_W = target;
     view.shadow_half_size_m = std::max(0.6f, 1.5f * camera_distance_m);
     return view;
@@ -281,8 +297,9 @@ struct TrialRenderer::Impl {
   }
 
   // A hand whose log gives only the palm: the fallback's palm and fingers at the logged width.
-  void AddFallbackHand(const LogStep& step, int hand, const Pose& X_WH, const Eigen::Vector4f& palm_colour,
-                       const Eigen::Vector4f& finger_colour, std::vector<DrawCall>* draws) const {
+  void AddFallbackHand(const LogStep& step, int hand, const Pose& X_WH,
+                       const Eigen::Vector4f& palm_colour, const Eigen::Vector4f& finger_colour,
+                       std::vector<DrawCall>* draws) const {
     const FallbackHand& f = options.fallback_hand;
     const std::string palm = "hand" + std::to_string(hand) + "/palm";
     const auto shaped = parts_of_body.find(palm);
@@ -303,14 +320,17 @@ struct TrialRenderer::Impl {
     for (double sign : {-1.0, 1.0}) {
       DrawCall d;
       d.mesh = cube;
-      d.X_WM = ToAffine(X_WH * Pose::FromTranslation({f.finger_centre_x_m, 0, sign * (width / 2 + f.finger_box_m.z() / 2)}));
+      d.X_WM =
+          ToAffine(X_WH * Pose::FromTranslation({f.finger_centre_x_m, 0,
+                                                 sign * (width / 2 + f.finger_box_m.z() / 2)}));
       d.X_WM.scale(f.finger_box_m.cast<float>());
       d.colour = finger_colour;
       draws->push_back(d);
     }
   }
 
-  void AddGhost(const std::map<std::string, Pose>& poses, const LogStep& step, std::vector<DrawCall>* draws) const {
+  void AddGhost(const std::map<std::string, Pose>& poses, const LogStep& step,
+                std::vector<DrawCall>* draws) const {
     const auto object = poses.find(ObjectName());
     const auto palm = poses.find("hand0/palm");
     if (!overlays.X_OH_desired || object == poses.end()) return;
@@ -338,8 +358,10 @@ struct TrialRenderer::Impl {
       const Eigen::Vector3d on_object = c.a == object ? c.normal_W : -c.normal_W;
       if (on_object.norm() < 1e-9) continue;
       const Eigen::Vector3d dir = on_object.normalized();
-      const double length = std::clamp(c.normal_force_n * kArrowMetresPerNewton, kArrowMin_m, kArrowMax_m);
-      const Eigen::Quaterniond z_to_dir = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), dir);
+      const double length =
+          std::clamp(c.normal_force_n * kArrowMetresPerNewton, kArrowMin_m, kArrowMax_m);
+      const Eigen::Quaterniond z_to_dir =
+          Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), dir);
       DrawCall dot;
       dot.mesh = sphere;
       dot.X_WM = Eigen::Translation3f(c.point_W.cast<float>()) * Eigen::Scaling(0.004f);
@@ -355,8 +377,8 @@ struct TrialRenderer::Impl {
       draws->push_back(shaft);
       DrawCall tip = dot;
       tip.mesh = cone;
-      tip.X_WM = Eigen::Translation3f((c.point_W - dir * head).cast<float>()) * z_to_dir.cast<float>() *
-                 Eigen::Scaling(0.006f, 0.006f, float(head));
+      tip.X_WM = Eigen::Translation3f((c.point_W - dir * head).cast<float>()) *
+                 z_to_dir.cast<float>() * Eigen::Scaling(0.006f, 0.006f, float(head));
       draws->push_back(tip);
     }
   }
@@ -375,7 +397,8 @@ struct TrialRenderer::Impl {
     std::vector<DrawCall> draws;
     DrawCall floor;
     floor.mesh = cube;
-    floor.X_WM = Eigen::Translation3f(camera_target_W.x(), camera_target_W.y(), -0.0005f) * Eigen::Scaling(6.0f, 6.0f, 0.001f);
+    floor.X_WM = Eigen::Translation3f(camera_target_W.x(), camera_target_W.y(), -0.0005f) *
+                 Eigen::Scaling(6.0f, 6.0f, 0.001f);
     floor.colour = Eigen::Vector4f(0.80f, 0.80f, 0.78f, 1.0f);
     floor.shading = Shading::kChecker;
     draws.push_back(floor);
@@ -388,7 +411,8 @@ struct TrialRenderer::Impl {
       if (b.role == BodyRole::kHand && b.name.find("palm") != std::string::npos) {
         if (!hands_with_logged_fingers.count(b.hand)) {
           const Eigen::Vector4f palm_colour = b.hand > 0 ? kSecondHandColour : kPalmColour;
-          AddFallbackHand(step, b.hand, pose->second, palm_colour, b.hand > 0 ? kSecondHandColour : kFingerColour, &draws);
+          AddFallbackHand(step, b.hand, pose->second, palm_colour,
+                          b.hand > 0 ? kSecondHandColour : kFingerColour, &draws);
         }
       }
     }
@@ -421,9 +445,10 @@ struct TrialRenderer::Impl {
   }
 };
 
-TrialRenderer::TrialRenderer(const LogHeader& header, std::vector<LogStep> steps, TrialOverlays overlays,
-                             RenderOptions options, std::string log_name)
-    : impl_(std::make_unique<Impl>(header, std::move(steps), std::move(overlays), std::move(options), std::move(log_name))) {}
+TrialRenderer::TrialRenderer(const LogHeader& header, std::vector<LogStep> steps,
+                             TrialOverlays overlays, RenderOptions options, std::string log_name)
+    : impl_(std::make_unique<Impl>(header, std::move(steps), std::move(overlays),
+                                   std::move(options), std::move(log_name))) {}
 
 TrialRenderer::~TrialRenderer() = default;
 
@@ -480,8 +505,10 @@ RgbImage TrialRenderer::ContactSheet() {
   RgbImage sheet(2 * w, 2 * h, Rgb{40, 40, 44});
   for (std::size_t k = 0; k < moments.size(); ++k) {
     const int x = static_cast<int>(k % 2) * w, y = static_cast<int>(k / 2) * h;
-    RgbImage tile = moments[k].second ? FrameAt(*moments[k].second) : RgbImage(w, h, Rgb{70, 70, 76});
-    const std::string label = moments[k].second ? moments[k].first : moments[k].first + ": NOT IN THE LOG";
+    RgbImage tile =
+        moments[k].second ? FrameAt(*moments[k].second) : RgbImage(w, h, Rgb{70, 70, 76});
+    const std::string label =
+        moments[k].second ? moments[k].first : moments[k].first + ": NOT IN THE LOG";
     DrawLabel(&tile, std::max(8, w - 8 - LabelWidth(label)), 8, label, kText);
     Blit(tile, x, y, &sheet);
   }

@@ -46,7 +46,7 @@ struct TrialOverlays {
 struct FallbackHand {
   std::vector<ShapePart> palm_H;
   Eigen::Vector3d finger_box_m{0.045, 0.012, 0.006};  // length, across, thickness (closing z)
-  double finger_centre_x_m = -0.0125;                  // along H's x
+  double finger_centre_x_m = -0.0125;                 // along H's x
 };
 
 struct RenderOptions {
@@ -68,8 +68,8 @@ class TrialRenderer {
  public:
   // Loads the meshes and textures and makes the GL context. Throws InputError (a missing mesh, a
   // log without steps) naming `log_name`, and RenderError when the machine cannot render.
-  TrialRenderer(const LogHeader& header, std::vector<LogStep> steps, TrialOverlays overlays, RenderOptions options,
-                std::string log_name);
+  TrialRenderer(const LogHeader& header, std::vector<LogStep> steps, TrialOverlays overlays,
+                RenderOptions options, std::string log_name);
   ~TrialRenderer();
 
   double start_s() const;

@@ -57,7 +57,8 @@ struct VideoWriter::Impl {
       rc = av_interleaved_write_frame(format, packet);
       if (rc < 0) throw InputError(file, "", "cannot write video: " + AvError(rc));
     }
-    if (rc != AVERROR(EAGAIN) && rc != AVERROR_EOF) throw RenderError("H.264 encoder failed: " + AvError(rc));
+    if (rc != AVERROR(EAGAIN) && rc != AVERROR_EOF)
+      throw RenderError("H.264 encoder failed: " + AvError(rc));
   }
 };
 
@@ -65,16 +66,20 @@ VideoWriter::VideoWriter(const std::filesystem::path& file, int width, int heigh
     : impl_(std::make_unique<Impl>()) {
   Impl& v = *impl_;
   v.file = file.string();
-  av_log_set_level(AV_LOG_ERROR);  // libx264 prints its settings and statistics at the default level
+  av_log_set_level(
+      AV_LOG_ERROR);  // libx264 prints its settings and statistics at the default level
   if (width % 2 != 0 || height % 2 != 0) {
-    throw InputError(v.file, "--size", "H.264 needs an even width and height, got " + std::to_string(width) + "x" +
-                                           std::to_string(height));
+    throw InputError(v.file, "--size",
+                     "H.264 needs an even width and height, got " + std::to_string(width) + "x" +
+                         std::to_string(height));
   }
   int rc = avformat_alloc_output_context2(&v.format, nullptr, "mp4", v.file.c_str());
-  if (rc < 0 || v.format == nullptr) throw RenderError("this FFmpeg cannot write MP4: " + AvError(rc));
+  if (rc < 0 || v.format == nullptr)
+    throw RenderError("this FFmpeg cannot write MP4: " + AvError(rc));
   const AVCodec* h264 = avcodec_find_encoder_by_name("libx264");
   if (h264 == nullptr) h264 = avcodec_find_encoder(AV_CODEC_ID_H264);
-  if (h264 == nullptr) throw RenderError("this FFmpeg has no H.264 encoder (Debian: libavcodec59 with libx264)");
+  if (h264 == nullptr)
+    throw RenderError("this FFmpeg has no H.264 encoder (Debian: libavcodec59 with libx264)");
   v.stream = avformat_new_stream(v.format, nullptr);
   v.codec = avcodec_alloc_context3(h264);
   v.codec->width = width;
@@ -103,8 +108,8 @@ VideoWriter::VideoWriter(const std::filesystem::path& file, int width, int heigh
   v.frame->height = height;
   av_frame_get_buffer(v.frame, 0);
   v.packet = av_packet_alloc();
-  v.convert = sws_getContext(width, height, AV_PIX_FMT_RGB24, width, height, AV_PIX_FMT_YUV420P, SWS_BILINEAR,
-                             nullptr, nullptr, nullptr);
+  v.convert = sws_getContext(width, height, AV_PIX_FMT_RGB24, width, height, AV_PIX_FMT_YUV420P,
+                             SWS_BILINEAR, nullptr, nullptr, nullptr);
 }
 
 VideoWriter::~VideoWriter() {
@@ -120,8 +125,9 @@ VideoWriter::~VideoWriter() {
 void VideoWriter::AddFrame(const RgbImage& image) {
   Impl& v = *impl_;
   if (image.width != v.codec->width || image.height != v.codec->height) {
-    throw RenderError("video frame of " + std::to_string(image.width) + "x" + std::to_string(image.height) +
-                      " in a video of " + std::to_string(v.codec->width) + "x" + std::to_string(v.codec->height));
+    throw RenderError("video frame of " + std::to_string(image.width) + "x" +
+                      std::to_string(image.height) + " in a video of " +
+                      std::to_string(v.codec->width) + "x" + std::to_string(v.codec->height));
   }
   av_frame_make_writable(v.frame);
   const std::uint8_t* source[1] = {image.rgb.data()};
@@ -156,7 +162,8 @@ VideoInfo ProbeVideo(const std::filesystem::path& file) {
       avformat_close_input(format);
     }
   } cleanup{&format};
-  if ((rc = avformat_find_stream_info(format, nullptr)) < 0) throw InputError(name, "", "cannot read video: " + AvError(rc));
+  if ((rc = avformat_find_stream_info(format, nullptr)) < 0)
+    throw InputError(name, "", "cannot read video: " + AvError(rc));
   const int index = av_find_best_stream(format, AVMEDIA_TYPE_VIDEO, -1, -1, nullptr, 0);
   if (index < 0) throw InputError(name, "", "holds no video stream");
   const AVStream* stream = format->streams[index];
@@ -164,7 +171,8 @@ VideoInfo ProbeVideo(const std::filesystem::path& file) {
   if (decoder == nullptr) throw InputError(name, "", "no decoder for its video codec");
   cleanup.codec = avcodec_alloc_context3(decoder);
   avcodec_parameters_to_context(cleanup.codec, stream->codecpar);
-  if ((rc = avcodec_open2(cleanup.codec, decoder, nullptr)) < 0) throw InputError(name, "", "cannot decode: " + AvError(rc));
+  if ((rc = avcodec_open2(cleanup.codec, decoder, nullptr)) < 0)
+    throw InputError(name, "", "cannot decode: " + AvError(rc));
   cleanup.frame = av_frame_alloc();
   cleanup.packet = av_packet_alloc();
   VideoInfo info;

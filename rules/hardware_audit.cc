@@ -31,9 +31,11 @@ std::map<int, HandLimits> LimitsOf(const nlohmann::ordered_json& hands) {
     l.angular_speed_rad_s = Figure(h, "angular_speed_rad_s");
     l.finger_speed_m_s = Figure(h, "finger_speed_m_s");
     l.reach_m = Figure(h, "reach_m");
-    if (h.contains("base_pose") && h["base_pose"].is_object() && h["base_pose"].contains("position")) {
+    if (h.contains("base_pose") && h["base_pose"].is_object() &&
+        h["base_pose"].contains("position")) {
       const auto& p = h["base_pose"]["position"];
-      if (p.is_array() && p.size() == 3 && p[0].is_number() && p[1].is_number() && p[2].is_number()) {
+      if (p.is_array() && p.size() == 3 && p[0].is_number() && p[1].is_number() &&
+          p[2].is_number()) {
         l.base_W = Eigen::Vector3d(p[0].get<double>(), p[1].get<double>(), p[2].get<double>());
       }
     }
@@ -52,17 +54,21 @@ struct Peak {
 
 }  // namespace
 
-HardwareAudit AuditHardware(const LogHeader& header, const std::vector<LogStep>& steps, const AuditTolerance& tolerance) {
+HardwareAudit AuditHardware(const LogHeader& header, const std::vector<LogStep>& steps,
+                            const AuditTolerance& tolerance) {
   HardwareAudit audit;
   const auto found = header.extra.find("hardware");
-  if (found == header.extra.end() || !found->is_object() || !found->contains("hands") || !(*found)["hands"].is_array()) {
-    audit.unaudited = "the log's header gives no hardware figures (\"hardware\"): nothing to audit against";
+  if (found == header.extra.end() || !found->is_object() || !found->contains("hands") ||
+      !(*found)["hands"].is_array()) {
+    audit.unaudited =
+        "the log's header gives no hardware figures (\"hardware\"): nothing to audit against";
     return audit;
   }
   audit.ideal = found->contains("limits") && (*found)["limits"] == "none";
   const std::map<int, HandLimits> limits = LimitsOf((*found)["hands"]);
   for (const auto& [index, l] : limits) {
-    const int hand = index;  // a copy: lambdas may not capture a structured binding before C++20's clang 16
+    const int hand =
+        index;  // a copy: lambdas may not capture a structured binding before C++20's clang 16
     const std::string palm = "hand" + std::to_string(hand) + "/palm";
     Peak speed, accel, turn, pads, reach;
     // The palm's velocity between consecutive steps, at the middle of each interval.
@@ -105,7 +111,9 @@ HardwareAudit AuditHardware(const LogHeader& header, const std::vector<LogStep>&
     // step is the contact's, not the arm's motion.
     for (std::size_t k = 3; k < velocities.size(); ++k) {
       const double span_s = velocities[k].t_s - velocities[k - 3].t_s;
-      if (span_s > 0.0) accel.See((velocities[k].v_W - velocities[k - 3].v_W).norm() / span_s, velocities[k].t_s - span_s / 2);
+      if (span_s > 0.0)
+        accel.See((velocities[k].v_W - velocities[k - 3].v_W).norm() / span_s,
+                  velocities[k].t_s - span_s / 2);
     }
     HandPeaks peaks;
     peaks.hand = hand;
@@ -115,8 +123,10 @@ HardwareAudit AuditHardware(const LogHeader& header, const std::vector<LogStep>&
     peaks.finger_speed_m_s = pads.value;
     if (l.base_W) peaks.from_base_m = reach.value;
     audit.hands.push_back(peaks);
-    const auto check = [&](const char* name, const Peak& p, const std::optional<double>& allowed, double share) {
-      if (allowed && p.value > *allowed * (1.0 + share)) audit.excesses.push_back({hand, name, p.value, *allowed, p.t_s});
+    const auto check = [&](const char* name, const Peak& p, const std::optional<double>& allowed,
+                           double share) {
+      if (allowed && p.value > *allowed * (1.0 + share))
+        audit.excesses.push_back({hand, name, p.value, *allowed, p.t_s});
     };
     check("speed", speed, l.speed_m_s, tolerance.speed);
     check("accel", accel, l.accel_m_s2, tolerance.accel);

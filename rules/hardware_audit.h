@@ -24,7 +24,7 @@ struct HardwareExcess {
   int hand = 0;
   std::string limit;  // "speed", "accel", "angular_speed", "finger_speed", "reach"
   double measured = 0.0, allowed = 0.0;
-  double t_s = 0.0;   // where it was largest
+  double t_s = 0.0;  // where it was largest
 };
 
 struct HardwareAudit {
@@ -45,6 +45,7 @@ struct AuditTolerance {
 // object): speeds and pad rates over one logged interval (the pads' the way the drive moves
 // them: closing while the grip is on, opening while it is off), accelerations over three (30 ms
 // at 100 Hz).
-HardwareAudit AuditHardware(const LogHeader& header, const std::vector<LogStep>& steps, const AuditTolerance& tolerance = {});
+HardwareAudit AuditHardware(const LogHeader& header, const std::vector<LogStep>& steps,
+                            const AuditTolerance& tolerance = {});
 
 }  // namespace ihm::rules

@@ -14,10 +14,10 @@ struct StepState {
   double t_s = 0.0;
   Phase phase = Phase::kSetup;
   std::optional<Pose> X_WO;
-  std::map<int, Pose> X_WH;                            // per hand: its first declared body with a pose
+  std::map<int, Pose> X_WH;  // per hand: its first declared body with a pose
   std::map<int, std::vector<LogContact>> hand_contacts;  // normals oriented into the object
-  std::set<std::string> supports;                      // fixtures and ground touching the object
-  bool external = false;                               // an external force or intervention entry
+  std::set<std::string> supports;                        // fixtures and ground touching the object
+  bool external = false;                                 // an external force or intervention entry
 };
 
 std::string Fmt(double x, int digits = 3) {
@@ -36,7 +36,8 @@ bool IsExternalEntry(const nlohmann::ordered_json& extra) {
   return it != extra.end() && it->is_boolean() && it->get<bool>();
 }
 
-std::vector<StepState> Summarise(const LogHeader& header, const std::vector<LogStep>& steps, const RuleConfig& config) {
+std::vector<StepState> Summarise(const LogHeader& header, const std::vector<LogStep>& steps,
+                                 const RuleConfig& config) {
   std::string object;
   std::map<int, std::vector<std::string>> hand_bodies;
   for (const auto& b : header.bodies) {
@@ -139,16 +140,22 @@ void CheckHold(const std::vector<StepState>& states, Phase phase, const LogHeade
   }
   if (idx.empty()) {
     const double t = states.empty() ? 0.0 : states.back().t_s;
-    verdict->violations.push_back({kRuleHold, t, t, {}, std::string("no ") + name + " hold was recorded"});
+    verdict->violations.push_back(
+        {kRuleHold, t, t, {}, std::string("no ") + name + " hold was recorded"});
     return;
   }
   const double t0 = states[idx.front()].t_s;
-  const double t_next = idx.back() + 1 < states.size() ? states[idx.back() + 1].t_s : states[idx.back()].t_s + header.dt_s;
+  const double t_next = idx.back() + 1 < states.size() ? states[idx.back() + 1].t_s
+                                                       : states[idx.back()].t_s + header.dt_s;
   const double duration = t_next - t0;
   if (duration < header.hold_s - config.hold_duration_slack_s) {
-    verdict->violations.push_back({kRuleHold, t0, t_next, {},
-                                   std::string("the ") + name + " hold lasted " + Fmt(duration) + " s, less than the " +
-                                       Fmt(header.hold_s) + " s the protocol asks"});
+    verdict->violations.push_back({kRuleHold,
+                                   t0,
+                                   t_next,
+                                   {},
+                                   std::string("the ") + name + " hold lasted " + Fmt(duration) +
+                                       " s, less than the " + Fmt(header.hold_s) +
+                                       " s the protocol asks"});
   }
 
   Intervals others, released, drift;
@@ -180,26 +187,39 @@ void CheckHold(const std::vector<StepState>& states, Phase phase, const LogHeade
   }
   for (const auto& span : others.spans()) {
     verdict->violations.push_back({kRuleHold, span.start, span.end, span.bodies,
-                                   std::string("during the ") + name + " hold the object touched " + Join(span.bodies) +
-                                       ", not only the manipulating hand"});
+                                   std::string("during the ") + name + " hold the object touched " +
+                                       Join(span.bodies) + ", not only the manipulating hand"});
   }
   for (const auto& span : released.spans()) {
-    verdict->violations.push_back({kRuleHold, span.start, span.end, {},
-                                   std::string("during the ") + name + " hold the object was not in hand " +
-                                       std::to_string(hand) + "'s grasp"});
+    verdict->violations.push_back({kRuleHold,
+                                   span.start,
+                                   span.end,
+                                   {},
+                                   std::string("during the ") + name +
+                                       " hold the object was not in hand " + std::to_string(hand) +
+                                       "'s grasp"});
   }
   const auto& drifts = drift.spans();
   if (!drifts.empty()) {
-    verdict->violations.push_back({kRuleHold, drifts.front().start, drifts.back().end, {},
-                                   std::string("during the ") + name + " hold the hand moved " + Fmt(worst_mm) +
-                                       " mm and " + Fmt(worst_deg) + " degrees relative to the object (limits " +
-                                       Fmt(config.hold_position_tolerance_m * 1000) + " mm, " +
-                                       Fmt(config.hold_orientation_tolerance_rad * 180 / 3.14159265358979) + " degrees)"});
+    verdict->violations.push_back(
+        {kRuleHold,
+         drifts.front().start,
+         drifts.back().end,
+         {},
+         std::string("during the ") + name + " hold the hand moved " + Fmt(worst_mm) + " mm and " +
+             Fmt(worst_deg) + " degrees relative to the object (limits " +
+             Fmt(config.hold_position_tolerance_m * 1000) + " mm, " +
+             Fmt(config.hold_orientation_tolerance_rad * 180 / 3.14159265358979) + " degrees)"});
   }
   if (!poses_seen) {
-    verdict->violations.push_back({kRuleHold, t0, t_next, {},
-                                   std::string("the ") + name + " hold cannot be checked: the log has no poses of the "
-                                       "object and of hand " + std::to_string(hand) + " during it"});
+    verdict->violations.push_back({kRuleHold,
+                                   t0,
+                                   t_next,
+                                   {},
+                                   std::string("the ") + name +
+                                       " hold cannot be checked: the log has no poses of the "
+                                       "object and of hand " +
+                                       std::to_string(hand) + " during it"});
   }
 }
 
@@ -207,7 +227,9 @@ void CheckHold(const std::vector<StepState>& states, Phase phase, const LogHeade
 // support (R-toss), released onto a support and picked up again (R-regrasp), or gone (dropped).
 void CheckReleases(const std::vector<StepState>& states, Verdict* verdict) {
   std::size_t i = 0;
-  auto in_play = [&](std::size_t k) { return states[k].phase == Phase::kExecute || states[k].phase == Phase::kHoldFinal; };
+  auto in_play = [&](std::size_t k) {
+    return states[k].phase == Phase::kExecute || states[k].phase == Phase::kHoldFinal;
+  };
   while (i < states.size()) {
     if (!in_play(i) || TouchedByRobot(states[i])) {
       ++i;
@@ -227,12 +249,14 @@ void CheckReleases(const std::vector<StepState>& states, Verdict* verdict) {
     const std::vector<std::string> bodies(supports.begin(), supports.end());
     const bool flew = states[start].supports.empty();
     if (!supports.empty() && flew) {
-      verdict->violations.push_back({kRuleToss, t_start, *first_support, bodies,
-                                     "the object left the hand and landed on " + Join(bodies) + " before it was caught"});
+      verdict->violations.push_back(
+          {kRuleToss, t_start, *first_support, bodies,
+           "the object left the hand and landed on " + Join(bodies) + " before it was caught"});
     } else if (!supports.empty() && regained) {
-      verdict->violations.push_back({kRuleRegrasp, t_start, t_end, bodies,
-                                     "the object rested on " + Join(bodies) +
-                                         " with no robot contact and was grasped again (pick-and-place)"});
+      verdict->violations.push_back(
+          {kRuleRegrasp, t_start, t_end, bodies,
+           "the object rested on " + Join(bodies) +
+               " with no robot contact and was grasped again (pick-and-place)"});
     } else if (supports.empty() && regained) {
       verdict->allowed.push_back({"toss", t_start, t_end, {}});
     }
@@ -240,7 +264,8 @@ void CheckReleases(const std::vector<StepState>& states, Verdict* verdict) {
   }
 }
 
-void CheckSecondHand(const std::vector<StepState>& states, int hand, const RuleConfig& config, Verdict* verdict) {
+void CheckSecondHand(const std::vector<StepState>& states, int hand, const RuleConfig& config,
+                     Verdict* verdict) {
   std::map<int, Intervals> squeeze, alone, push;
   for (const StepState& s : states) {
     if (s.phase == Phase::kSetup) continue;
@@ -253,7 +278,8 @@ void CheckSecondHand(const std::vector<StepState>& states, int hand, const RuleC
       for (std::size_t a = 0; a < contacts.size(); ++a) {
         bodies.insert(contacts[a].b);
         for (std::size_t b = a + 1; b < contacts.size(); ++b) {
-          const double cos = contacts[a].normal_W.normalized().dot(contacts[b].normal_W.normalized());
+          const double cos =
+              contacts[a].normal_W.normalized().dot(contacts[b].normal_W.normalized());
           squeezing |= contacts[a].b != contacts[b].b && cos < config.squeeze_normal_cos;
         }
       }
@@ -271,36 +297,43 @@ void CheckSecondHand(const std::vector<StepState>& states, int hand, const RuleC
   for (auto& [k, intervals] : squeeze) {
     for (const auto& span : intervals.spans()) {
       verdict->violations.push_back({kRuleSecondHand, span.start, span.end, span.bodies,
-                                     "hand " + std::to_string(k) + " held the object, squeezing it between " +
+                                     "hand " + std::to_string(k) +
+                                         " held the object, squeezing it between " +
                                          Join(span.bodies)});
     }
   }
   for (auto& [k, intervals] : alone) {
     for (const auto& span : intervals.spans()) {
-      verdict->violations.push_back({kRuleSecondHand, span.start, span.end, span.bodies,
-                                     "hand " + std::to_string(k) + " alone carried the object (handover)"});
+      verdict->violations.push_back(
+          {kRuleSecondHand, span.start, span.end, span.bodies,
+           "hand " + std::to_string(k) + " alone carried the object (handover)"});
     }
   }
   for (auto& [k, intervals] : push) {
-    for (const auto& span : intervals.spans()) verdict->allowed.push_back({"second-hand push", span.start, span.end, span.bodies});
+    for (const auto& span : intervals.spans())
+      verdict->allowed.push_back({"second-hand push", span.start, span.end, span.bodies});
   }
 }
 
 void CheckPushes(const std::vector<StepState>& states, Verdict* verdict) {
   Intervals pushes;
   for (const StepState& s : states) {
-    pushes.Step(s.t_s, s.phase == Phase::kExecute && TouchedByRobot(s) && !s.supports.empty(), s.supports);
+    pushes.Step(s.t_s, s.phase == Phase::kExecute && TouchedByRobot(s) && !s.supports.empty(),
+                s.supports);
   }
-  for (const auto& span : pushes.spans()) verdict->allowed.push_back({"push", span.start, span.end, span.bodies});
+  for (const auto& span : pushes.spans())
+    verdict->allowed.push_back({"push", span.start, span.end, span.bodies});
 }
 
-void CheckInterventions(const std::vector<StepState>& states, const RuleConfig& config, Verdict* verdict) {
+void CheckInterventions(const std::vector<StepState>& states, const RuleConfig& config,
+                        Verdict* verdict) {
   const StepState* last = nullptr;
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
   double angular_speed = 0.0;
   for (const StepState& s : states) {
     if (s.external) {
-      verdict->violations.push_back({kRuleIntervene, s.t_s, s.t_s, {}, "an external force or intervention was logged"});
+      verdict->violations.push_back(
+          {kRuleIntervene, s.t_s, s.t_s, {}, "an external force or intervention was logged"});
     }
     if (!s.X_WO) continue;
     if (last != nullptr && s.t_s > last->t_s && s.phase != Phase::kSetup) {
@@ -311,11 +344,16 @@ void CheckInterventions(const std::vector<StepState>& states, const RuleConfig& 
       const double miss = (step - velocity * dt).norm();
       const double turn_miss = std::abs(turn - angular_speed * dt);
       const bool jump = (miss > config.min_jump_m && miss > config.max_speed_change_m_s * dt) ||
-                        (turn_miss > config.min_jump_rad && turn_miss > config.max_angular_speed_change_rad_s * dt);
+                        (turn_miss > config.min_jump_rad &&
+                         turn_miss > config.max_angular_speed_change_rad_s * dt);
       if (jump) {
-        verdict->violations.push_back({kRuleIntervene, last->t_s, s.t_s, {},
+        verdict->violations.push_back({kRuleIntervene,
+                                       last->t_s,
+                                       s.t_s,
+                                       {},
                                        "the object jumped " + Fmt(step.norm() * 1000) + " mm and " +
-                                           Fmt(turn * 180 / 3.14159265358979) + " degrees in " + Fmt(dt * 1000) +
+                                           Fmt(turn * 180 / 3.14159265358979) + " degrees in " +
+                                           Fmt(dt * 1000) +
                                            " ms, more than any modelled contact can move it"});
         velocity.setZero();
         angular_speed = 0.0;
@@ -351,7 +389,8 @@ std::string Verdict::outcome() const {
   return "success";
 }
 
-Verdict CheckSteps(const LogHeader& header, const std::vector<LogStep>& steps, const RuleConfig& config) {
+Verdict CheckSteps(const LogHeader& header, const std::vector<LogStep>& steps,
+                   const RuleConfig& config) {
   const std::vector<StepState> states = Summarise(header, steps, config);
   Verdict verdict;
   verdict.steps = static_cast<int>(steps.size());
@@ -359,15 +398,19 @@ Verdict CheckSteps(const LogHeader& header, const std::vector<LogStep>& steps, c
   CheckHold(states, Phase::kHoldInitial, header, verdict.manipulating_hand, config, &verdict);
   CheckReleases(states, &verdict);
   // A final hold is owed only by an object still in the robot's hands when it begins.
-  const auto final_hold = std::find_if(states.begin(), states.end(), [](const StepState& s) { return s.phase == Phase::kHoldFinal; });
-  if (!verdict.dropped_at_s || (final_hold != states.end() && final_hold->t_s <= *verdict.dropped_at_s)) {
+  const auto final_hold = std::find_if(states.begin(), states.end(), [](const StepState& s) {
+    return s.phase == Phase::kHoldFinal;
+  });
+  if (!verdict.dropped_at_s ||
+      (final_hold != states.end() && final_hold->t_s <= *verdict.dropped_at_s)) {
     CheckHold(states, Phase::kHoldFinal, header, verdict.manipulating_hand, config, &verdict);
   }
   CheckSecondHand(states, verdict.manipulating_hand, config, &verdict);
   CheckPushes(states, &verdict);
   CheckInterventions(states, config, &verdict);
-  std::stable_sort(verdict.violations.begin(), verdict.violations.end(),
-                   [](const RuleViolation& a, const RuleViolation& b) { return a.t_start_s < b.t_start_s; });
+  std::stable_sort(
+      verdict.violations.begin(), verdict.violations.end(),
+      [](const RuleViolation& a, const RuleViolation& b) { return a.t_start_s < b.t_start_s; });
   return verdict;
 }
 

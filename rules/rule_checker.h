@@ -52,6 +52,7 @@ Verdict CheckLog(const std::filesystem::path& log, const RuleConfig& config = {}
 // The same for a reader already open.
 Verdict CheckReader(LogReader& reader, const RuleConfig& config = {});
 // The same on a header and steps in memory.
-Verdict CheckSteps(const LogHeader& header, const std::vector<LogStep>& steps, const RuleConfig& config = {});
+Verdict CheckSteps(const LogHeader& header, const std::vector<LogStep>& steps,
+                   const RuleConfig& config = {});
 
 }  // namespace ihm::rules

@@ -10,19 +10,30 @@ namespace ihm::scoring {
 namespace {
 
 // Colour-blind safe (Okabe–Ito).
-constexpr const char* kPalette[] = {"#0072B2", "#E69F00", "#009E73", "#D55E00", "#CC79A7", "#56B4E9", "#F0E442", "#000000"};
+constexpr const char* kPalette[] = {"#0072B2", "#E69F00", "#009E73", "#D55E00",
+                                    "#CC79A7", "#56B4E9", "#F0E442", "#000000"};
 
-constexpr double kPanelHeight = 220, kLeft = 70, kRight = 20, kTop = 50, kGap = 70, kGroupWidth = 110;
+constexpr double kPanelHeight = 220, kLeft = 70, kRight = 20, kTop = 50, kGap = 70,
+                 kGroupWidth = 110;
 
 std::string Escape(const std::string& text) {
   std::string out;
   for (char c : text) {
     switch (c) {
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '&': out += "&amp;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '&':
+        out += "&amp;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -70,7 +81,8 @@ std::string BoxPlotSvg(const BoxPlotFigure& figure) {
   svg << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\"" << height
       << "\" font-family=\"Helvetica, Arial, sans-serif\" font-size=\"12\">\n";
   svg << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  svg << "<text x=\"" << kLeft << "\" y=\"20\" font-size=\"15\" font-weight=\"bold\">" << Escape(figure.title) << "</text>\n";
+  svg << "<text x=\"" << kLeft << "\" y=\"20\" font-size=\"15\" font-weight=\"bold\">"
+      << Escape(figure.title) << "</text>\n";
   // Legend.
   double lx = kLeft;
   for (std::size_t m = 0; m < figure.methods.size(); ++m) {
@@ -104,14 +116,15 @@ std::string BoxPlotSvg(const BoxPlotFigure& figure) {
 
     // Axes, grid and ticks.
     for (double t = lo; t <= hi + 1e-9 * step; t += step) {
-      svg << "<line x1=\"" << kLeft << "\" x2=\"" << kLeft + plot_width << "\" y1=\"" << y_of(t) << "\" y2=\"" << y_of(t)
-          << "\" stroke=\"#ddd\"/>";
-      svg << "<text x=\"" << kLeft - 6 << "\" y=\"" << y_of(t) + 4 << "\" text-anchor=\"end\">" << Num(t) << "</text>\n";
+      svg << "<line x1=\"" << kLeft << "\" x2=\"" << kLeft + plot_width << "\" y1=\"" << y_of(t)
+          << "\" y2=\"" << y_of(t) << "\" stroke=\"#ddd\"/>";
+      svg << "<text x=\"" << kLeft - 6 << "\" y=\"" << y_of(t) + 4 << "\" text-anchor=\"end\">"
+          << Num(t) << "</text>\n";
     }
-    svg << "<rect x=\"" << kLeft << "\" y=\"" << top << "\" width=\"" << plot_width << "\" height=\"" << kPanelHeight
-        << "\" fill=\"none\" stroke=\"#333\"/>\n";
-    svg << "<text transform=\"translate(" << 16 << "," << (top + bottom) / 2 << ") rotate(-90)\" text-anchor=\"middle\">"
-        << Escape(panel.y_label) << "</text>\n";
+    svg << "<rect x=\"" << kLeft << "\" y=\"" << top << "\" width=\"" << plot_width
+        << "\" height=\"" << kPanelHeight << "\" fill=\"none\" stroke=\"#333\"/>\n";
+    svg << "<text transform=\"translate(" << 16 << "," << (top + bottom) / 2
+        << ") rotate(-90)\" text-anchor=\"middle\">" << Escape(panel.y_label) << "</text>\n";
 
     for (std::size_t o = 0; o < figure.objects.size(); ++o) {
       const double group_left = kLeft + o * kGroupWidth + kGroupWidth * 0.1;
@@ -121,27 +134,33 @@ std::string BoxPlotSvg(const BoxPlotFigure& figure) {
             << "\" text-anchor=\"middle\">" << Escape(lines[l]) << "</text>\n";
       }
       for (std::size_t m = 0; m < figure.methods.size(); ++m) {
-        if (o >= panel.values.size() || m >= panel.values[o].size() || panel.values[o][m].empty()) continue;
+        if (o >= panel.values.size() || m >= panel.values[o].size() || panel.values[o][m].empty())
+          continue;
         const BoxStats box = ComputeBox(panel.values[o][m]);
         const char* colour = kPalette[m % 8];
-        const double x0 = group_left + m * slot + slot * 0.15, x1 = group_left + (m + 1) * slot - slot * 0.15;
+        const double x0 = group_left + m * slot + slot * 0.15,
+                     x1 = group_left + (m + 1) * slot - slot * 0.15;
         const double xc = (x0 + x1) / 2;
         svg << "<g stroke=\"" << colour << "\" stroke-width=\"1.3\">";
-        svg << "<line x1=\"" << xc << "\" x2=\"" << xc << "\" y1=\"" << y_of(box.whisker_low) << "\" y2=\"" << y_of(box.q1) << "\"/>";
-        svg << "<line x1=\"" << xc << "\" x2=\"" << xc << "\" y1=\"" << y_of(box.q3) << "\" y2=\"" << y_of(box.whisker_high) << "\"/>";
+        svg << "<line x1=\"" << xc << "\" x2=\"" << xc << "\" y1=\"" << y_of(box.whisker_low)
+            << "\" y2=\"" << y_of(box.q1) << "\"/>";
+        svg << "<line x1=\"" << xc << "\" x2=\"" << xc << "\" y1=\"" << y_of(box.q3) << "\" y2=\""
+            << y_of(box.whisker_high) << "\"/>";
         for (double w : {box.whisker_low, box.whisker_high}) {
-          svg << "<line x1=\"" << x0 + (x1 - x0) * 0.25 << "\" x2=\"" << x1 - (x1 - x0) * 0.25 << "\" y1=\"" << y_of(w)
-              << "\" y2=\"" << y_of(w) << "\"/>";
+          svg << "<line x1=\"" << x0 + (x1 - x0) * 0.25 << "\" x2=\"" << x1 - (x1 - x0) * 0.25
+              << "\" y1=\"" << y_of(w) << "\" y2=\"" << y_of(w) << "\"/>";
         }
-        svg << "<rect x=\"" << x0 << "\" y=\"" << y_of(box.q3) << "\" width=\"" << x1 - x0 << "\" height=\""
-            << std::max(0.5, y_of(box.q1) - y_of(box.q3)) << "\" fill=\"" << colour << "\" fill-opacity=\"0.35\"/>";
-        svg << "<line x1=\"" << x0 << "\" x2=\"" << x1 << "\" y1=\"" << y_of(box.median) << "\" y2=\"" << y_of(box.median)
-            << "\" stroke-width=\"2.2\"/>";
+        svg << "<rect x=\"" << x0 << "\" y=\"" << y_of(box.q3) << "\" width=\"" << x1 - x0
+            << "\" height=\"" << std::max(0.5, y_of(box.q1) - y_of(box.q3)) << "\" fill=\""
+            << colour << "\" fill-opacity=\"0.35\"/>";
+        svg << "<line x1=\"" << x0 << "\" x2=\"" << x1 << "\" y1=\"" << y_of(box.median)
+            << "\" y2=\"" << y_of(box.median) << "\" stroke-width=\"2.2\"/>";
         for (double v : box.outliers) {
           svg << "<circle cx=\"" << xc << "\" cy=\"" << y_of(v) << "\" r=\"2.5\" fill=\"none\"/>";
         }
-        svg << "<title>" << Escape(figure.methods[m]) << ", " << Escape(figure.objects[o]) << ": n=" << box.count
-            << ", median " << Num(box.median) << ", Q1 " << Num(box.q1) << ", Q3 " << Num(box.q3) << "</title></g>\n";
+        svg << "<title>" << Escape(figure.methods[m]) << ", " << Escape(figure.objects[o])
+            << ": n=" << box.count << ", median " << Num(box.median) << ", Q1 " << Num(box.q1)
+            << ", Q3 " << Num(box.q3) << "</title></g>\n";
       }
     }
   }

@@ -7,7 +7,7 @@
 namespace ihm::scoring {
 
 struct BoxPlotPanel {
-  std::string y_label;                               // e.g. "Position error (cm)"
+  std::string y_label;  // e.g. "Position error (cm)"
   // values[object][method] = the trials' values (may be empty)
   std::vector<std::vector<std::vector<double>>> values;
 };

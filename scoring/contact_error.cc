@@ -10,7 +10,8 @@
 namespace ihm::scoring {
 namespace {
 
-void AddNearestVertices(const ObjectModel& object, const std::vector<Eigen::Vector3d>& points, std::set<int>* out) {
+void AddNearestVertices(const ObjectModel& object, const std::vector<Eigen::Vector3d>& points,
+                        std::set<int>* out) {
   for (const auto& p : points) out->insert(object.NearestVertex(p));
 }
 
@@ -26,7 +27,8 @@ std::vector<int> RegionVertices(ObjectModel& object, const Task& task, const Gra
       // The region's own faces are the intersection; their corners are their nearest vertices.
       for (int f : region.faces) {
         if (f >= static_cast<int>(object.mesh().faces.size())) {
-          throw InputError(task.file.string(), "contact_region.faces", "face " + std::to_string(f) + " does not exist");
+          throw InputError(task.file.string(), "contact_region.faces",
+                           "face " + std::to_string(f) + " does not exist");
         }
         for (int v : object.mesh().faces[f]) vertices.insert(v);
       }
@@ -53,8 +55,9 @@ std::vector<int> ReachedVertices(ObjectModel& object, const std::vector<LinkCont
   for (const auto& contact : contacts) {
     const std::size_t before = vertices.size();
     if (contact.mesh) {
-      const std::filesystem::path file =
-          contact.mesh->is_absolute() ? *contact.mesh : (base_dir / *contact.mesh).lexically_normal();
+      const std::filesystem::path file = contact.mesh->is_absolute()
+                                             ? *contact.mesh
+                                             : (base_dir / *contact.mesh).lexically_normal();
       const TriangleMesh link_O = Transformed(*meshes.Get(file), *contact.X_OL);
       AddNearestVertices(object, object.IntersectionPoints(link_O, tolerance_m), &vertices);
     }
@@ -68,7 +71,8 @@ std::vector<int> ReachedVertices(ObjectModel& object, const std::vector<LinkCont
       if (d > kFarContact_m) {
         std::ostringstream remark;
         remark.precision(3);
-        remark << contact.link << ": a contact point lies " << d * 1000 << " mm from the object (wrong frame?)";
+        remark << contact.link << ": a contact point lies " << d * 1000
+               << " mm from the object (wrong frame?)";
         remarks->push_back(remark.str());
       }
     }
@@ -88,8 +92,9 @@ ContactError ContactRegionError(const ObjectModel& object, const PreparedRegion&
                                 const std::vector<int>& reached_vertices, GeodesicMethod method) {
   ContactError e;
   if (region.vertices.empty() || reached_vertices.empty()) {
-    const std::string reason = region.vertices.empty() ? "undefined: the desired contact region holds no object vertex"
-                                                       : "undefined: no reached contact touches the object";
+    const std::string reason = region.vertices.empty()
+                                   ? "undefined: the desired contact region holds no object vertex"
+                                   : "undefined: no reached contact touches the object";
     e.g_euc_reason = e.g_geo_reason = reason;
     return e;
   }
@@ -109,7 +114,8 @@ ContactError ContactRegionError(const ObjectModel& object, const PreparedRegion&
 
 ContactError ContactRegionError(ObjectModel& object, const std::vector<int>& region_vertices,
                                 const std::vector<int>& reached_vertices, GeodesicMethod method) {
-  return ContactRegionError(object, PrepareRegion(object, region_vertices), reached_vertices, method);
+  return ContactRegionError(object, PrepareRegion(object, region_vertices), reached_vertices,
+                            method);
 }
 
 }  // namespace ihm::scoring

@@ -30,7 +30,8 @@ inline constexpr double kFarContact_m = 0.01;
 // *remarks gets one sentence per link that touches nothing and per far-off contact point.
 std::vector<int> ReachedVertices(ObjectModel& object, const std::vector<LinkContact>& contacts,
                                  const std::filesystem::path& base_dir, MeshCache& meshes,
-                                 std::vector<std::string>* remarks, double tolerance_m = kTouchTolerance_m);
+                                 std::vector<std::string>* remarks,
+                                 double tolerance_m = kTouchTolerance_m);
 
 struct ContactError {
   std::optional<double> g_euc_m;

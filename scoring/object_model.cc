@@ -39,7 +39,8 @@ struct UnionFind {
 // *local_of maps the mesh's vertex ids to the patch's (-1 off the patch); *core flags, per mesh
 // vertex, the corners of core faces.
 template <typename Keep>
-TriangleMesh ExtractPatch(const TriangleMesh& mesh, const std::vector<std::vector<int>>& faces_of_vertex, Keep keep,
+TriangleMesh ExtractPatch(const TriangleMesh& mesh,
+                          const std::vector<std::vector<int>>& faces_of_vertex, Keep keep,
                           std::vector<int>* local_of, std::vector<char>* core) {
   local_of->assign(mesh.vertices.size(), -1);
   core->assign(mesh.vertices.size(), 0);
@@ -90,7 +91,8 @@ ObjectModel::ObjectModel(const TriangleMesh& mesh_M, const Pose& X_MO)
   geodesic_of_vertex_.resize(mesh_O_.vertices.size());
   for (std::size_t i = 0; i < mesh_O_.vertices.size(); ++i) {
     const auto& v = mesh_O_.vertices[i];
-    const auto [it, inserted] = id_of_position.try_emplace({v.x(), v.y(), v.z()}, static_cast<int>(geodesic_mesh_.vertices.size()));
+    const auto [it, inserted] = id_of_position.try_emplace(
+        {v.x(), v.y(), v.z()}, static_cast<int>(geodesic_mesh_.vertices.size()));
     if (inserted) {
       geodesic_mesh_.vertices.push_back(v);
       vertices_of_geodesic_.emplace_back();
@@ -105,7 +107,8 @@ ObjectModel::ObjectModel(const TriangleMesh& mesh_M, const Pose& X_MO)
   std::vector<std::array<int, 3>> merged;
   std::map<std::array<int, 3>, int> copies;
   for (const auto& f : mesh_O_.faces) {
-    const std::array<int, 3> g = {geodesic_of_vertex_[f[0]], geodesic_of_vertex_[f[1]], geodesic_of_vertex_[f[2]]};
+    const std::array<int, 3> g = {geodesic_of_vertex_[f[0]], geodesic_of_vertex_[f[1]],
+                                  geodesic_of_vertex_[f[2]]};
     if (g[0] == g[1] || g[0] == g[2] || g[1] == g[2]) continue;
     merged.push_back(g);
     auto key = g;
@@ -118,7 +121,8 @@ ObjectModel::ObjectModel(const TriangleMesh& mesh_M, const Pose& X_MO)
     std::sort(key.begin(), key.end());
     if (copies[key] > 1) continue;
     const std::pair<int, int> halfedges[3] = {{g[0], g[1]}, {g[1], g[2]}, {g[2], g[0]}};
-    if (used_halfedges.count(halfedges[0]) || used_halfedges.count(halfedges[1]) || used_halfedges.count(halfedges[2])) {
+    if (used_halfedges.count(halfedges[0]) || used_halfedges.count(halfedges[1]) ||
+        used_halfedges.count(halfedges[2])) {
       ++geodesic_faces_dropped_;
       continue;
     }
@@ -141,7 +145,8 @@ ObjectModel::ObjectModel(const TriangleMesh& mesh_M, const Pose& X_MO)
       kept.vertices.push_back(geodesic_mesh_.vertices[g]);
       kept_vertices.push_back(vertices_of_geodesic_[g]);
     }
-    for (const auto& f : geodesic_mesh_.faces) kept.faces.push_back({compact[f[0]], compact[f[1]], compact[f[2]]});
+    for (const auto& f : geodesic_mesh_.faces)
+      kept.faces.push_back({compact[f[0]], compact[f[1]], compact[f[2]]});
     for (auto& g : geodesic_of_vertex_) g = compact[g];
     geodesic_mesh_ = std::move(kept);
     vertices_of_geodesic_ = std::move(kept_vertices);
@@ -155,7 +160,9 @@ ObjectModel::ObjectModel(const TriangleMesh& mesh_M, const Pose& X_MO)
   g_min_m_ = std::numeric_limits<double>::infinity();
   for (int i = 0; i < static_cast<int>(geodesic_mesh_.vertices.size()); ++i) {
     const int j = vertex_index_.Nearest(geodesic_mesh_.vertices[i], i);
-    if (j >= 0) g_min_m_ = std::min(g_min_m_, (geodesic_mesh_.vertices[i] - geodesic_mesh_.vertices[j]).norm());
+    if (j >= 0)
+      g_min_m_ =
+          std::min(g_min_m_, (geodesic_mesh_.vertices[i] - geodesic_mesh_.vertices[j]).norm());
   }
 
   const int n = static_cast<int>(geodesic_mesh_.vertices.size());
@@ -165,7 +172,9 @@ ObjectModel::ObjectModel(const TriangleMesh& mesh_M, const Pose& X_MO)
     const auto& face = geodesic_mesh_.faces[f];
     for (int k = 0; k < 3; ++k) {
       faces_of_geodesic_vertex_[face[k]].push_back(f);
-      max_edge_m_ = std::max(max_edge_m_, (geodesic_mesh_.vertices[face[k]] - geodesic_mesh_.vertices[face[(k + 1) % 3]]).norm());
+      max_edge_m_ = std::max(
+          max_edge_m_,
+          (geodesic_mesh_.vertices[face[k]] - geodesic_mesh_.vertices[face[(k + 1) % 3]]).norm());
     }
     components.Join(face[0], face[1]);
     components.Join(face[0], face[2]);
@@ -173,21 +182,27 @@ ObjectModel::ObjectModel(const TriangleMesh& mesh_M, const Pose& X_MO)
   std::map<int, int> component_id;
   component_of_.resize(n);
   for (int i = 0; i < n; ++i) {
-    component_of_[i] = component_id.try_emplace(components.Find(i), static_cast<int>(component_id.size())).first->second;
+    component_of_[i] =
+        component_id.try_emplace(components.Find(i), static_cast<int>(component_id.size()))
+            .first->second;
   }
   component_count_ = static_cast<int>(component_id.size());
   double edge_sum = 0.0;
   for (const auto& face : geodesic_mesh_.faces) {
-    for (int k = 0; k < 3; ++k) edge_sum += (geodesic_mesh_.vertices[face[k]] - geodesic_mesh_.vertices[face[(k + 1) % 3]]).norm();
+    for (int k = 0; k < 3; ++k)
+      edge_sum +=
+          (geodesic_mesh_.vertices[face[k]] - geodesic_mesh_.vertices[face[(k + 1) % 3]]).norm();
   }
-  const double mean_edge = geodesic_mesh_.faces.empty() ? 0.0 : edge_sum / (3.0 * geodesic_mesh_.faces.size());
+  const double mean_edge =
+      geodesic_mesh_.faces.empty() ? 0.0 : edge_sum / (3.0 * geodesic_mesh_.faces.size());
   heat_slack_m_ = std::max(0.001, kHeatAbsoluteSlackEdges * mean_edge);
   heat_ = std::make_unique<internal::HeatGeodesics>(geodesic_mesh_);
 }
 
 ObjectModel::~ObjectModel() = default;
 
-std::vector<Eigen::Vector3d> ObjectModel::IntersectionPoints(const TriangleMesh& other_O, double tolerance_m) const {
+std::vector<Eigen::Vector3d> ObjectModel::IntersectionPoints(const TriangleMesh& other_O,
+                                                             double tolerance_m) const {
   std::vector<Eigen::Vector3d> points;
   std::vector<int> candidates;
   for (const auto& f : other_O.faces) {
@@ -200,7 +215,8 @@ std::vector<Eigen::Vector3d> ObjectModel::IntersectionPoints(const TriangleMesh&
     face_index_.Overlapping(box, &candidates);
     for (int g : candidates) {
       const auto& face = mesh_O_.faces[g];
-      const Triangle u{mesh_O_.vertices[face[0]], mesh_O_.vertices[face[1]], mesh_O_.vertices[face[2]]};
+      const Triangle u{mesh_O_.vertices[face[0]], mesh_O_.vertices[face[1]],
+                       mesh_O_.vertices[face[2]]};
       TriangleContactPoints(t, u, tolerance_m, &points);
     }
   }
@@ -215,9 +231,11 @@ std::vector<int> ObjectModel::GeodesicIds(const std::vector<int>& vertices) cons
   return {ids.begin(), ids.end()};
 }
 
-std::vector<double> ObjectModel::LocalExact(const std::vector<int>& sources, const std::vector<double>& to_sources_m,
-                                            const std::vector<int>& queries, const Eigen::Vector3d& centre,
-                                            double spread_m, double bound_m) const {
+std::vector<double> ObjectModel::LocalExact(const std::vector<int>& sources,
+                                            const std::vector<double>& to_sources_m,
+                                            const std::vector<int>& queries,
+                                            const Eigen::Vector3d& centre, double spread_m,
+                                            double bound_m) const {
   std::vector<double> result(queries.size(), std::numeric_limits<double>::infinity());
   std::vector<int> pending(queries.size());
   std::iota(pending.begin(), pending.end(), 0);
@@ -228,15 +246,18 @@ std::vector<double> ObjectModel::LocalExact(const std::vector<int>& sources, con
     // exact on the whole surface. Per face the test uses its corners, less twice its longest edge.
     std::vector<int> local_of;
     std::vector<char> core;
-    const TriangleMesh patch = ExtractPatch(geodesic_mesh_, faces_of_geodesic_vertex_, [&](const std::array<int, 3>& face) {
-      double lower = std::numeric_limits<double>::infinity(), longest = 0.0;
-      for (int k = 0; k < 3; ++k) {
-        const Eigen::Vector3d& v = geodesic_mesh_.vertices[face[k]];
-        lower = std::min(lower, (v - centre).norm() + to_sources_m[face[k]]);
-        longest = std::max(longest, (v - geodesic_mesh_.vertices[face[(k + 1) % 3]]).norm());
-      }
-      return lower - spread_m - 2.0 * longest <= bound_m;
-    }, &local_of, &core);
+    const TriangleMesh patch = ExtractPatch(
+        geodesic_mesh_, faces_of_geodesic_vertex_,
+        [&](const std::array<int, 3>& face) {
+          double lower = std::numeric_limits<double>::infinity(), longest = 0.0;
+          for (int k = 0; k < 3; ++k) {
+            const Eigen::Vector3d& v = geodesic_mesh_.vertices[face[k]];
+            lower = std::min(lower, (v - centre).norm() + to_sources_m[face[k]]);
+            longest = std::max(longest, (v - geodesic_mesh_.vertices[face[(k + 1) % 3]]).norm());
+          }
+          return lower - spread_m - 2.0 * longest <= bound_m;
+        },
+        &local_of, &core);
     std::vector<int> local_sources, local_queries, asked;
     for (int s : sources) {
       if (core[s]) local_sources.push_back(local_of[s]);
@@ -282,12 +303,16 @@ std::vector<double> ObjectModel::LocalExactFromSource(int source, const std::vec
   const Eigen::Vector3d& centre = geodesic_mesh_.vertices[source];
   std::vector<int> local_of;
   std::vector<char> core;
-  const TriangleMesh patch = ExtractPatch(geodesic_mesh_, faces_of_geodesic_vertex_, [&](const std::array<int, 3>& face) {
-    const Eigen::Vector3d& a = geodesic_mesh_.vertices[face[0]];
-    if ((a - centre).norm() > radius_m + max_edge_m_) return false;  // cheap reject
-    const Eigen::Vector3d q = ClosestPointOnTriangle(centre, a, geodesic_mesh_.vertices[face[1]], geodesic_mesh_.vertices[face[2]]);
-    return (q - centre).norm() <= radius_m;
-  }, &local_of, &core);
+  const TriangleMesh patch = ExtractPatch(
+      geodesic_mesh_, faces_of_geodesic_vertex_,
+      [&](const std::array<int, 3>& face) {
+        const Eigen::Vector3d& a = geodesic_mesh_.vertices[face[0]];
+        if ((a - centre).norm() > radius_m + max_edge_m_) return false;  // cheap reject
+        const Eigen::Vector3d q = ClosestPointOnTriangle(
+            centre, a, geodesic_mesh_.vertices[face[1]], geodesic_mesh_.vertices[face[2]]);
+        return (q - centre).norm() <= radius_m;
+      },
+      &local_of, &core);
   std::vector<double> result(queries.size(), std::numeric_limits<double>::infinity());
   std::vector<int> local_queries, asked;
   for (std::size_t k = 0; k < queries.size(); ++k) {
@@ -315,29 +340,34 @@ SourceField ObjectModel::PrepareSources(const std::vector<int>& vertices) {
   const PointKdTree index(points);
   field.euclidean_m.resize(geodesic_mesh_.vertices.size());
   for (std::size_t v = 0; v < field.euclidean_m.size(); ++v) {
-    field.euclidean_m[v] = (points[index.Nearest(geodesic_mesh_.vertices[v])] - geodesic_mesh_.vertices[v]).norm();
+    field.euclidean_m[v] =
+        (points[index.Nearest(geodesic_mesh_.vertices[v])] - geodesic_mesh_.vertices[v]).norm();
   }
   return field;
 }
 
-GeodesicResult ObjectModel::MaxMinGeodesic(const std::vector<int>& sources, const std::vector<int>& queries,
-                                           GeodesicMethod method) {
+GeodesicResult ObjectModel::MaxMinGeodesic(const std::vector<int>& sources,
+                                           const std::vector<int>& queries, GeodesicMethod method) {
   return MaxMinGeodesic(PrepareSources(sources), queries, method);
 }
 
-GeodesicResult ObjectModel::MaxMinGeodesic(const SourceField& field, const std::vector<int>& queries,
+GeodesicResult ObjectModel::MaxMinGeodesic(const SourceField& field,
+                                           const std::vector<int>& queries,
                                            GeodesicMethod method) const {
   GeodesicResult result;
   const std::vector<int> g_queries = GeodesicIds(queries);
   if (field.sources.empty() || g_queries.empty()) {
-    result.reason = field.sources.empty() ? "no desired-region vertex" : "no reached contact vertex";
+    result.reason =
+        field.sources.empty() ? "no desired-region vertex" : "no reached contact vertex";
     return result;
   }
   for (int q : g_queries) {
-    if (!std::binary_search(field.source_components.begin(), field.source_components.end(), component_of_[q])) {
-      result.reason = "unreachable: reached contact vertex " + std::to_string(vertices_of_geodesic_[q][0]) +
-                      " lies on a part of the object mesh (one of " + std::to_string(component_count_) +
-                      " connected components) that holds no desired-region vertex";
+    if (!std::binary_search(field.source_components.begin(), field.source_components.end(),
+                            component_of_[q])) {
+      result.reason =
+          "unreachable: reached contact vertex " + std::to_string(vertices_of_geodesic_[q][0]) +
+          " lies on a part of the object mesh (one of " + std::to_string(component_count_) +
+          " connected components) that holds no desired-region vertex";
       return result;
     }
   }
@@ -373,7 +403,8 @@ GeodesicResult ObjectModel::MaxMinGeodesic(const SourceField& field, const std::
     for (int q : g_queries) {
       if (heat[q] >= largest * (1.0 - kHeatRelativeSlack) - heat_slack_m_) candidates.push_back(q);
     }
-    std::sort(candidates.begin(), candidates.end(), [&](int a, int b) { return heat[a] > heat[b]; });
+    std::sort(candidates.begin(), candidates.end(),
+              [&](int a, int b) { return heat[a] > heat[b]; });
     double exact_max = 0.0;
     std::vector<char> done(candidates.size(), 0);
     for (std::size_t i = 0; i < candidates.size(); ++i) {
@@ -392,8 +423,8 @@ GeodesicResult ObjectModel::MaxMinGeodesic(const SourceField& field, const std::
         }
       }
       // A bound just above the estimate; LocalExact redoes the rare underestimate.
-      const std::vector<double> d = LocalExact(field.sources, field.euclidean_m, group, extent.center(),
-                                               0.5 * extent.diagonal().norm(),
+      const std::vector<double> d = LocalExact(field.sources, field.euclidean_m, group,
+                                               extent.center(), 0.5 * extent.diagonal().norm(),
                                                estimate * (1.0 + kPatchMargin) + heat_slack_m_);
       for (double x : d) {
         distances.push_back(x);
@@ -415,7 +446,8 @@ std::vector<int> ObjectModel::GeodesicDisc(const Eigen::Vector3d& center_O, doub
   const int n = static_cast<int>(geodesic_mesh_.vertices.size());
   std::vector<int> near;
   for (int i = 0; i < n; ++i) {
-    if ((geodesic_mesh_.vertices[i] - geodesic_mesh_.vertices[center]).norm() <= radius_m) near.push_back(i);
+    if ((geodesic_mesh_.vertices[i] - geodesic_mesh_.vertices[center]).norm() <= radius_m)
+      near.push_back(i);
   }
   // Exact distance from the centre to each vertex within the Euclidean ball (no vertex outside
   // it can be geodesically closer than radius_m).

@@ -53,7 +53,9 @@ class ObjectModel {
   const TriangleMesh& mesh() const { return mesh_O_; }
   // The paper's min-vertex(): the object vertex nearest to p_O, among the vertices of the cleaned
   // surface (the first mesh vertex at that position).
-  int NearestVertex(const Eigen::Vector3d& p_O) const { return vertices_of_geodesic_[vertex_index_.Nearest(p_O)][0]; }
+  int NearestVertex(const Eigen::Vector3d& p_O) const {
+    return vertices_of_geodesic_[vertex_index_.Nearest(p_O)][0];
+  }
   // G_min: the distance between the two closest distinct vertex positions of the cleaned surface.
   double g_min_m() const { return g_min_m_; }
   int components() const { return component_count_; }
@@ -62,7 +64,8 @@ class ObjectModel {
 
   // The paper's intersect(other, O): points of the object surface where `other_O` (a mesh already
   // in O) penetrates it or comes within `tolerance_m` of it.
-  std::vector<Eigen::Vector3d> IntersectionPoints(const TriangleMesh& other_O, double tolerance_m) const;
+  std::vector<Eigen::Vector3d> IntersectionPoints(const TriangleMesh& other_O,
+                                                  double tolerance_m) const;
 
   // The distance field of a vertex set (indices of mesh()); one heat solve.
   SourceField PrepareSources(const std::vector<int>& vertices);
@@ -80,11 +83,13 @@ class ObjectModel {
   // `centre`), computed on the patch of faces a geodesic no longer than bound_m can cross and so
   // certified exact; a longer answer is redone once with its own length as the bound.
   // to_sources_m: every vertex's Euclidean distance to the nearest source.
-  std::vector<double> LocalExact(const std::vector<int>& sources, const std::vector<double>& to_sources_m,
-                                 const std::vector<int>& queries, const Eigen::Vector3d& centre, double spread_m,
-                                 double bound_m) const;
+  std::vector<double> LocalExact(const std::vector<int>& sources,
+                                 const std::vector<double>& to_sources_m,
+                                 const std::vector<int>& queries, const Eigen::Vector3d& centre,
+                                 double spread_m, double bound_m) const;
   // Exact distances from one source to queries, +infinity for those farther than radius_m.
-  std::vector<double> LocalExactFromSource(int source, const std::vector<int>& queries, double radius_m) const;
+  std::vector<double> LocalExactFromSource(int source, const std::vector<int>& queries,
+                                           double radius_m) const;
   std::vector<int> GeodesicIds(const std::vector<int>& vertices) const;
 
   TriangleMesh mesh_O_;
@@ -95,10 +100,10 @@ class ObjectModel {
   // Geodesic mesh: coincident vertices merged, faces collapsed by it dropped (a scan's zero-length
   // edges would otherwise give the heat method zero-area triangles).
   TriangleMesh geodesic_mesh_;
-  std::vector<int> geodesic_of_vertex_;            // mesh_O_ vertex → geodesic vertex
+  std::vector<int> geodesic_of_vertex_;                 // mesh_O_ vertex → geodesic vertex
   std::vector<std::vector<int>> vertices_of_geodesic_;  // geodesic vertex → mesh_O_ vertices
   std::vector<std::vector<int>> faces_of_geodesic_vertex_;
-  std::vector<int> component_of_;                  // per geodesic vertex
+  std::vector<int> component_of_;  // per geodesic vertex
   int component_count_ = 0;
   double max_edge_m_ = 0.0;
   int geodesic_faces_dropped_ = 0;

@@ -15,7 +15,8 @@ double Distance(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return std::isfinite(plain) ? plain : (a - b).stableNorm();
 }
 
-PoseError Compare(const Pose& X_target, const Pose& X_actual, const std::optional<double>& normaliser_m) {
+PoseError Compare(const Pose& X_target, const Pose& X_actual,
+                  const std::optional<double>& normaliser_m) {
   PoseError e;
   e.err_pos_m = Distance(X_target.translation(), X_actual.translation());
   e.err_or_pct = 100.0 * QuatDistance(X_target.rotation(), X_actual.rotation());
@@ -31,11 +32,14 @@ PoseError Compare(const Pose& X_target, const Pose& X_actual, const std::optiona
 
 }  // namespace
 
-PoseError ReachedPoseError(const Pose& X_OH_desired, const Pose& X_OH_reached, const Pose& X_OH_initial) {
-  return Compare(X_OH_desired, X_OH_reached, Distance(X_OH_desired.translation(), X_OH_initial.translation()));
+PoseError ReachedPoseError(const Pose& X_OH_desired, const Pose& X_OH_reached,
+                           const Pose& X_OH_initial) {
+  return Compare(X_OH_desired, X_OH_reached,
+                 Distance(X_OH_desired.translation(), X_OH_initial.translation()));
 }
 
-PoseError SetupPoseError(const Pose& X_OH_initial, const Pose& X_OH_setup, const std::optional<Pose>& X_OH_desired) {
+PoseError SetupPoseError(const Pose& X_OH_initial, const Pose& X_OH_setup,
+                         const std::optional<Pose>& X_OH_desired) {
   std::optional<double> normaliser;
   if (X_OH_desired) normaliser = Distance(X_OH_desired->translation(), X_OH_initial.translation());
   return Compare(X_OH_initial, X_OH_setup, normaliser);

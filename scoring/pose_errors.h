@@ -8,14 +8,15 @@ namespace ihm::scoring {
 
 // The paper's hand-pose errors (Eq. 1–3), in SI units and percent.
 struct PoseError {
-  double err_pos_m = 0.0;                 // ‖s_d − s_r‖
-  std::optional<double> err_pos_pct;      // 100 ‖s_d − s_r‖ / ‖s_d − s_i‖; empty when s_d = s_i
-  std::string err_pos_pct_reason;         // why it is empty
-  double err_or_pct = 0.0;                // 100 min(‖q_d − q_r‖, ‖q_d + q_r‖) / √2
+  double err_pos_m = 0.0;             // ‖s_d − s_r‖
+  std::optional<double> err_pos_pct;  // 100 ‖s_d − s_r‖ / ‖s_d − s_i‖; empty when s_d = s_i
+  std::string err_pos_pct_reason;  // why it is empty
+  double err_or_pct = 0.0;         // 100 min(‖q_d − q_r‖, ‖q_d + q_r‖) / √2
 };
 
 // Error of the reached hand pose H_r against the desired H_d; H_i normalises err_pos%.
-PoseError ReachedPoseError(const Pose& X_OH_desired, const Pose& X_OH_reached, const Pose& X_OH_initial);
+PoseError ReachedPoseError(const Pose& X_OH_desired, const Pose& X_OH_reached,
+                           const Pose& X_OH_initial);
 
 // Setup error of the "human-setup" pose Ĥ_i against the task's H_i (paper Sec. II-B):
 // err_pos = ‖s_i − ŝ_i‖, err_pos% = 100 ‖s_i − ŝ_i‖ / ‖s_d − s_i‖, err_or% = Eq. 3 (Ĥ_i, H_i).

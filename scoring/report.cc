@@ -63,10 +63,14 @@ std::string Fixed(const std::optional<double>& v, int digits) {
 std::string Escape(const std::string& text) {
   std::string out;
   for (char c : text) {
-    if (c == '<') out += "&lt;";
-    else if (c == '>') out += "&gt;";
-    else if (c == '&') out += "&amp;";
-    else out += c;
+    if (c == '<')
+      out += "&lt;";
+    else if (c == '>')
+      out += "&gt;";
+    else if (c == '&')
+      out += "&amp;";
+    else
+      out += c;
   }
   return out;
 }
@@ -89,7 +93,8 @@ std::string PercentText(int n, int of, int digits) {
 
 std::string CsvNumber(const std::optional<double>& v) { return v ? Fmt(v, 8) : std::string(); }
 
-std::optional<double> MedianOf(const std::vector<const Row*>& rows, const Getter& get, double scale) {
+std::optional<double> MedianOf(const std::vector<const Row*>& rows, const Getter& get,
+                               double scale) {
   std::vector<double> values;
   for (const Row* r : rows) {
     if (r->discarded) continue;
@@ -101,10 +106,22 @@ std::optional<double> MedianOf(const std::vector<const Row*>& rows, const Getter
 
 const std::vector<Column>& SetupColumns() {
   static const std::vector<Column> columns = {
-      {"setup err_pos (cm)", 100, [](const TrialRecord& t) { return t.setup.errors ? t.setup.errors->err_pos_m : std::nullopt; }},
-      {"setup err_or %", 1, [](const TrialRecord& t) { return t.setup.errors ? t.setup.errors->err_or_pct : std::nullopt; }},
-      {"setup G_euc (cm)", 100, [](const TrialRecord& t) { return t.setup.errors ? t.setup.errors->g_euc_m : std::nullopt; }},
-      {"setup G_geo (cm)", 100, [](const TrialRecord& t) { return t.setup.errors ? t.setup.errors->g_geo_m : std::nullopt; }},
+      {"setup err_pos (cm)", 100,
+       [](const TrialRecord& t) {
+         return t.setup.errors ? t.setup.errors->err_pos_m : std::nullopt;
+       }},
+      {"setup err_or %", 1,
+       [](const TrialRecord& t) {
+         return t.setup.errors ? t.setup.errors->err_or_pct : std::nullopt;
+       }},
+      {"setup G_euc (cm)", 100,
+       [](const TrialRecord& t) {
+         return t.setup.errors ? t.setup.errors->g_euc_m : std::nullopt;
+       }},
+      {"setup G_geo (cm)", 100,
+       [](const TrialRecord& t) {
+         return t.setup.errors ? t.setup.errors->g_geo_m : std::nullopt;
+       }},
   };
   return columns;
 }
@@ -115,7 +132,8 @@ std::optional<double> Metric(const TrialRecord& t, std::optional<double> TrialMe
 
 const std::vector<Column>& ReachedColumns() {
   static const std::vector<Column> columns = {
-      {"err_pos (cm)", 100, [](const TrialRecord& t) { return Metric(t, &TrialMetrics::err_pos_m); }},
+      {"err_pos (cm)", 100,
+       [](const TrialRecord& t) { return Metric(t, &TrialMetrics::err_pos_m); }},
       {"err_pos %", 1, [](const TrialRecord& t) { return Metric(t, &TrialMetrics::err_pos_pct); }},
       {"err_or %", 1, [](const TrialRecord& t) { return Metric(t, &TrialMetrics::err_or_pct); }},
       {"G_euc (cm)", 100, [](const TrialRecord& t) { return Metric(t, &TrialMetrics::g_euc_m); }},
@@ -149,29 +167,36 @@ std::string FailureCauses(const std::vector<const Row*>& rows, int* failed) {
     if (r->discarded || r->outcome == "success") continue;
     ++*failed;
     std::string cause = r->outcome;
-    if (r->outcome == "violation" && !r->trial->violations.empty()) cause += " (" + r->trial->violations[0].rule + ")";
-    else if (!r->trial->cause.empty()) cause += " (" + r->trial->cause + ")";
+    if (r->outcome == "violation" && !r->trial->violations.empty())
+      cause += " (" + r->trial->violations[0].rule + ")";
+    else if (!r->trial->cause.empty())
+      cause += " (" + r->trial->cause + ")";
     Cause& c = causes[std::regex_replace(cause, kNumber, "#")];
     if (c.count++ == 0) c.first = cause;
   }
   std::string text;
-  for (const auto& [key, c] : causes) text += (text.empty() ? "" : "; ") + std::to_string(c.count) + " " + c.first;
+  for (const auto& [key, c] : causes)
+    text += (text.empty() ? "" : "; ") + std::to_string(c.count) + " " + c.first;
   return text.empty() ? "none" : text;
 }
 
-// The strategies × task kinds table, as rows of cells (the first the header): per method and kind, the trials that
-// succeeded (kept every rule, held the object, not discarded) of those attempted (not answered
-// infeasible), then the median err_pos and err_or over them, and what else happened; "—" where
-// the method answered infeasible to every trial of the kind. Last, the median plan and execution
-// times over the attempted trials.
+// The strategies × task kinds table, as rows of cells (the first the header): per method and kind,
+// the trials that succeeded (kept every rule, held the object, not discarded) of those attempted
+// (not answered infeasible), then the median err_pos and err_or over them, and what else happened;
+// "—" where the method answered infeasible to every trial of the kind. Last, the median plan and
+// execution times over the attempted trials.
 std::vector<std::vector<std::string>> KindsTable(const std::vector<Row>& rows) {
   std::vector<TaskKind> kinds;
   std::vector<std::string> methods;
   for (const Row& r : rows) {
-    if (std::none_of(kinds.begin(), kinds.end(), [&](const TaskKind& k) { return k.label == r.kind.label; })) kinds.push_back(r.kind);
-    if (std::find(methods.begin(), methods.end(), r.method) == methods.end()) methods.push_back(r.method);
+    if (std::none_of(kinds.begin(), kinds.end(),
+                     [&](const TaskKind& k) { return k.label == r.kind.label; }))
+      kinds.push_back(r.kind);
+    if (std::find(methods.begin(), methods.end(), r.method) == methods.end())
+      methods.push_back(r.method);
   }
-  std::stable_sort(kinds.begin(), kinds.end(), [](const TaskKind& a, const TaskKind& b) { return a.order < b.order; });
+  std::stable_sort(kinds.begin(), kinds.end(),
+                   [](const TaskKind& a, const TaskKind& b) { return a.order < b.order; });
   std::vector<std::vector<std::string>> table(1, {"strategy"});
   for (const TaskKind& k : kinds) table[0].push_back(k.label);
   table[0].push_back("median plan / execution");
@@ -188,18 +213,23 @@ std::vector<std::vector<std::string>> KindsTable(const std::vector<Row>& rows) {
         if (r.outcome == "infeasible") continue;
         attempted.push_back(&r);
         attempted_all.push_back(&r);
-        if (r.outcome == "success") succeeded.push_back(&r);
-        else ++others[r.outcome];
+        if (r.outcome == "success")
+          succeeded.push_back(&r);
+        else
+          ++others[r.outcome];
       }
       if (seen == 0 || attempted.empty()) {
         cells.push_back(seen == 0 ? "" : "—");
         continue;
       }
-      std::string cell = std::to_string(succeeded.size()) + "/" + std::to_string(attempted.size()) + " · " +
-                         Fixed(MedianOf(succeeded, ReachedColumns()[0].get, ReachedColumns()[0].scale), 2) + " cm · " +
-                         Fixed(MedianOf(succeeded, ReachedColumns()[2].get, ReachedColumns()[2].scale), 1) + " %";
+      std::string cell =
+          std::to_string(succeeded.size()) + "/" + std::to_string(attempted.size()) + " · " +
+          Fixed(MedianOf(succeeded, ReachedColumns()[0].get, ReachedColumns()[0].scale), 2) +
+          " cm · " +
+          Fixed(MedianOf(succeeded, ReachedColumns()[2].get, ReachedColumns()[2].scale), 1) + " %";
       std::string extra;
-      for (const auto& [outcome, n] : others) extra += (extra.empty() ? "" : ", ") + std::to_string(n) + " " + outcome;
+      for (const auto& [outcome, n] : others)
+        extra += (extra.empty() ? "" : ", ") + std::to_string(n) + " " + outcome;
       if (!extra.empty()) cell += " (" + extra + ")";
       cells.push_back(cell);
     }
@@ -209,7 +239,9 @@ std::vector<std::vector<std::string>> KindsTable(const std::vector<Row>& rows) {
       if (r->trial->times.plan_s) plan.push_back(*r->trial->times.plan_s);
       if (r->trial->times.exec_s) exec.push_back(*r->trial->times.exec_s);
     }
-    const auto median = [](const std::vector<double>& v) { return v.empty() ? std::nullopt : std::optional<double>(Median(v)); };
+    const auto median = [](const std::vector<double>& v) {
+      return v.empty() ? std::nullopt : std::optional<double>(Median(v));
+    };
     cells.push_back(Fixed(median(plan), 2) + " / " + Fixed(median(exec), 1) + " s");
   }
   return table;
@@ -236,7 +268,8 @@ std::string HtmlOf(const std::vector<std::vector<std::string>>& table, const std
   for (std::size_t r = 0; r < table.size(); ++r) {
     const char* tag = r == 0 ? "th" : "td";
     html << "<tr>";
-    for (const std::string& cell : table[r]) html << "<" << tag << ">" << Escape(cell) << "</" << tag << ">";
+    for (const std::string& cell : table[r])
+      html << "<" << tag << ">" << Escape(cell) << "</" << tag << ">";
     html << "</tr>\n";
   }
   html << "</table></div>\n";
@@ -263,17 +296,22 @@ ReportSummary WriteReport(const ReportInput& input, const std::map<std::string, 
     const Task& task = tasks.at(t.task);
     // A strategy's infeasible answer stands whatever the setup error: it ran nothing.
     const bool infeasible = t.outcome && *t.outcome == Outcome::kInfeasible;
-    const bool discarded = (t.setup.discarded.value_or(false) && !infeasible) || (t.outcome && *t.outcome == Outcome::kDiscarded);
-    rows.push_back({&t, i < input.sources.size() ? input.sources[i] : "", task.level, task.object.id,
-                    t.strategy_name.empty() ? "(unnamed)" : t.strategy_name, discarded,
-                    discarded ? "discarded" : (t.outcome ? OutcomeName(*t.outcome) : "success"), KindOf(task)});
+    const bool discarded = (t.setup.discarded.value_or(false) && !infeasible) ||
+                           (t.outcome && *t.outcome == Outcome::kDiscarded);
+    rows.push_back({&t, i < input.sources.size() ? input.sources[i] : "", task.level,
+                    task.object.id, t.strategy_name.empty() ? "(unnamed)" : t.strategy_name,
+                    discarded,
+                    discarded ? "discarded" : (t.outcome ? OutcomeName(*t.outcome) : "success"),
+                    KindOf(task)});
   }
   summary.trials = static_cast<int>(rows.size());
 
   // trials.csv: every per-trial value, SI units.
   std::ostringstream csv;
-  csv << "source,task,level,object,method,trial,seed,outcome,cause,discarded,setup_err_pos_m,setup_err_pos_pct,"
-         "setup_err_or_pct,setup_g_euc_m,setup_g_geo_m,err_pos_m,err_pos_pct,err_or_pct,g_euc_m,g_geo_m,g_min_m,"
+  csv << "source,task,level,object,method,trial,seed,outcome,cause,discarded,setup_err_pos_m,setup_"
+         "err_pos_pct,"
+         "setup_err_or_pct,setup_g_euc_m,setup_g_geo_m,err_pos_m,err_pos_pct,err_or_pct,g_euc_m,g_"
+         "geo_m,g_min_m,"
          "geodesic,plan_s,exec_s,offline_s\n";
   auto put = [&](const std::optional<double>& v) {
     csv << ",";
@@ -286,13 +324,15 @@ ReportSummary WriteReport(const ReportInput& input, const std::map<std::string, 
   };
   for (const Row& r : rows) {
     const TrialRecord& t = *r.trial;
-    csv << CsvField(r.source) << "," << CsvField(t.task) << "," << r.level << "," << r.object << "," << CsvField(r.method)
-        << "," << (t.trial ? std::to_string(*t.trial) : "") << "," << (t.seed ? std::to_string(*t.seed) : "") << ","
-        << r.outcome << "," << CsvField(t.cause) << "," << (r.discarded ? "true" : "false");
+    csv << CsvField(r.source) << "," << CsvField(t.task) << "," << r.level << "," << r.object << ","
+        << CsvField(r.method) << "," << (t.trial ? std::to_string(*t.trial) : "") << ","
+        << (t.seed ? std::to_string(*t.seed) : "") << "," << r.outcome << "," << CsvField(t.cause)
+        << "," << (r.discarded ? "true" : "false");
     const PoseErrors se = t.setup.errors.value_or(PoseErrors{});
     put(se.err_pos_m), put(se.err_pos_pct), put(se.err_or_pct), put(se.g_euc_m), put(se.g_geo_m);
     const TrialMetrics m = t.metrics.value_or(TrialMetrics{});
-    put(m.err_pos_m), put(m.err_pos_pct), put(m.err_or_pct), put(m.g_euc_m), put(m.g_geo_m), put(m.g_min_m);
+    put(m.err_pos_m), put(m.err_pos_pct), put(m.err_or_pct), put(m.g_euc_m), put(m.g_geo_m),
+        put(m.g_min_m);
     csv << "," << m.geodesic;
     put(t.times.plan_s), put(t.times.exec_s), put(t.times.offline_s);
     csv << "\n";
@@ -300,23 +340,33 @@ ReportSummary WriteReport(const ReportInput& input, const std::map<std::string, 
   WriteFile(out_dir / "trials.csv", csv.str(), &summary);
 
   std::ostringstream html;
-  html << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>ihmbench report</title><style>"
-          "body{font-family:Helvetica,Arial,sans-serif;margin:2em;max-width:1400px}table{border-collapse:collapse;"
-          "margin:1em 0}td,th{border:1px solid #bbb;padding:3px 8px;text-align:right}th{background:#eee}"
-          "td:first-child,th:first-child{text-align:left}div.wide{overflow-x:auto}caption{text-align:left;font-weight:bold;margin:.3em 0}"
+  html << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>ihmbench "
+          "report</title><style>"
+          "body{font-family:Helvetica,Arial,sans-serif;margin:2em;max-width:1400px}table{border-"
+          "collapse:collapse;"
+          "margin:1em 0}td,th{border:1px solid #bbb;padding:3px "
+          "8px;text-align:right}th{background:#eee}"
+          "td:first-child,th:first-child{text-align:left}div.wide{overflow-x:auto}caption{text-"
+          "align:left;font-weight:bold;margin:.3em 0}"
           "</style></head><body>\n<h1>In-hand manipulation benchmark report</h1>\n<p>"
        << rows.size()
-       << " trials. Protocol: Cruciani et al., \"Benchmarking In-Hand Manipulation\", RA-L 2020. Errors are "
-          "medians over the trials that were not discarded (setup error above 10 %); unsuccessful trials are "
-          "counted over the same trials. All per-trial values: <a href=\"trials.csv\">trials.csv</a>.</p>\n";
+       << " trials. Protocol: Cruciani et al., \"Benchmarking In-Hand Manipulation\", RA-L 2020. "
+          "Errors are "
+          "medians over the trials that were not discarded (setup error above 10 %); unsuccessful "
+          "trials are "
+          "counted over the same trials. All per-trial values: <a "
+          "href=\"trials.csv\">trials.csv</a>.</p>\n";
   std::map<std::string, int> geodesics;
   for (const Row& r : rows) {
-    if (r.trial->metrics && !r.trial->metrics->geodesic.empty()) ++geodesics[r.trial->metrics->geodesic];
+    if (r.trial->metrics && !r.trial->metrics->geodesic.empty())
+      ++geodesics[r.trial->metrics->geodesic];
   }
   if (!geodesics.empty()) {
     html << "<p>G_geo computed with: ";
     for (const auto& [method, n] : geodesics) {
-      html << Escape(method) << (method == "heat" ? " (heat method refined to certified exact distances)" : " (exact polyhedral)")
+      html << Escape(method)
+           << (method == "heat" ? " (heat method refined to certified exact distances)"
+                                : " (exact polyhedral)")
            << " for " << n << " trials; ";
     }
     html << "see docs/scoring.md.</p>\n";
@@ -329,18 +379,23 @@ ReportSummary WriteReport(const ReportInput& input, const std::map<std::string, 
     if (r.trial->limits == "none") ++idealised;
   }
   const int real = static_cast<int>(rows.size()) - hardware - idealised;
-  html << "<p>Robots: " << hardware << " trials simulated within their hardware's published limits, " << idealised
-       << " on idealised robots (<code>\"limits\": \"none\"</code>), " << real << " recorded (docs/hardware.md).</p>\n";
+  html << "<p>Robots: " << hardware
+       << " trials simulated within their hardware's published limits, " << idealised
+       << " on idealised robots (<code>\"limits\": \"none\"</code>), " << real
+       << " recorded (docs/hardware.md).</p>\n";
   const std::vector<std::vector<std::string>> kinds = KindsTable(rows);
   std::string kinds_md = MarkdownOf(kinds);
   if (idealised > 0) {
-    kinds_md += "\nIdealised robots (\"limits\": \"none\", without the hardware's limits): " + std::to_string(idealised) + " of " +
-                std::to_string(rows.size()) + " trials.\n";
+    kinds_md += "\nIdealised robots (\"limits\": \"none\", without the hardware's limits): " +
+                std::to_string(idealised) + " of " + std::to_string(rows.size()) + " trials.\n";
   }
   WriteFile(out_dir / "kinds.md", kinds_md, &summary);
   html << "<h2>Strategies × task kinds</h2>\n"
-       << HtmlOf(kinds, "Per method and kind of change: succeeded of attempted (not infeasible) · median err_pos · "
-                                     "median err_or over the successes; — where every trial was infeasible (also in kinds.md)");
+       << HtmlOf(kinds,
+                 "Per method and kind of change: succeeded of attempted (not infeasible) · median "
+                 "err_pos · "
+                 "median err_or over the successes; — where every trial was infeasible (also in "
+                 "kinds.md)");
 
   std::set<int> levels;
   for (const Row& r : rows) levels.insert(r.level);
@@ -352,8 +407,10 @@ ReportSummary WriteReport(const ReportInput& input, const std::map<std::string, 
     for (const Row& r : rows) {
       if (r.level != level) continue;
       level_rows.push_back(&r);
-      if (std::find(methods.begin(), methods.end(), r.method) == methods.end()) methods.push_back(r.method);
-      if (std::find(objects.begin(), objects.end(), r.object) == objects.end()) objects.push_back(r.object);
+      if (std::find(methods.begin(), methods.end(), r.method) == methods.end())
+        methods.push_back(r.method);
+      if (std::find(objects.begin(), objects.end(), r.object) == objects.end())
+        objects.push_back(r.object);
       all_methods.insert(r.method);
     }
     std::sort(objects.begin(), objects.end());
@@ -380,7 +437,8 @@ ReportSummary WriteReport(const ReportInput& input, const std::map<std::string, 
       if (is_g ? region_level : pose_level) columns.push_back(c);
     }
     for (const Column& c : TimeColumns()) columns.push_back(c);
-    html << "<table><caption>Results to report (paper Sec. III-C), medians</caption><tr><th>method</th><th>trials</th>"
+    html << "<table><caption>Results to report (paper Sec. III-C), "
+            "medians</caption><tr><th>method</th><th>trials</th>"
             "<th>discarded</th><th>unsuccessful %</th><th>causes</th>";
     for (const Column& c : columns) html << "<th>" << Escape(c.header) << "</th>";
     html << "</tr>\n";
@@ -397,10 +455,11 @@ ReportSummary WriteReport(const ReportInput& input, const std::map<std::string, 
       }
       const std::string causes = FailureCauses(mr, &failed);
       const int kept = static_cast<int>(mr.size()) - discarded;
-      html << "<tr><td>" << Escape(method) << "</td><td>" << mr.size() << "</td><td>" << discarded << "</td><td>"
-           << PercentText(failed, kept, 3) << "</td><td>" << Escape(causes) << "</td>";
-      summary_csv << CsvField(method) << "," << mr.size() << "," << discarded << "," << PercentText(failed, kept, 6) << ","
-                  << PercentText(dropped, kept, 6);
+      html << "<tr><td>" << Escape(method) << "</td><td>" << mr.size() << "</td><td>" << discarded
+           << "</td><td>" << PercentText(failed, kept, 3) << "</td><td>" << Escape(causes)
+           << "</td>";
+      summary_csv << CsvField(method) << "," << mr.size() << "," << discarded << ","
+                  << PercentText(failed, kept, 6) << "," << PercentText(dropped, kept, 6);
       for (const Column& c : columns) {
         const auto v = MedianOf(mr, c.get, c.scale);
         html << "<td>" << Fmt(v) << "</td>";
@@ -415,7 +474,8 @@ ReportSummary WriteReport(const ReportInput& input, const std::map<std::string, 
 
     // Table II: drops and median pose errors per method.
     if (pose_level) {
-      html << "<table><caption>Summary like the paper's Table II (medians of all trials)</caption><tr><th>method</th>"
+      html << "<table><caption>Summary like the paper's Table II (medians of all "
+              "trials)</caption><tr><th>method</th>"
               "<th>drops %</th><th>err_pos (cm)</th><th>err_pos %</th><th>err_or %</th></tr>\n";
       for (const auto& method : methods) {
         const auto mr = rows_of(method, "");
@@ -424,8 +484,11 @@ ReportSummary WriteReport(const ReportInput& input, const std::map<std::string, 
           kept += !r->discarded;
           dropped += !r->discarded && r->outcome == "dropped";
         }
-        html << "<tr><td>" << Escape(method) << "</td><td>" << PercentText(dropped, kept, 3) << "</td>";
-        for (int k = 0; k < 3; ++k) html << "<td>" << Fmt(MedianOf(mr, ReachedColumns()[k].get, ReachedColumns()[k].scale)) << "</td>";
+        html << "<tr><td>" << Escape(method) << "</td><td>" << PercentText(dropped, kept, 3)
+             << "</td>";
+        for (int k = 0; k < 3; ++k)
+          html << "<td>" << Fmt(MedianOf(mr, ReachedColumns()[k].get, ReachedColumns()[k].scale))
+               << "</td>";
         html << "</tr>\n";
       }
       html << "</table>\n";
@@ -433,7 +496,8 @@ ReportSummary WriteReport(const ReportInput& input, const std::map<std::string, 
 
     // Table III: per object, one table per method.
     for (const auto& method : methods) {
-      html << "<table><caption>Per object like the paper's Table III: " << Escape(method) << "</caption><tr><th>metric</th>";
+      html << "<table><caption>Per object like the paper's Table III: " << Escape(method)
+           << "</caption><tr><th>metric</th>";
       for (const auto& object : objects) html << "<th>" << Escape(object) << "</th>";
       html << "</tr>\n";
       std::vector<Column> table3;
@@ -445,7 +509,8 @@ ReportSummary WriteReport(const ReportInput& input, const std::map<std::string, 
       table3.push_back(TimeColumns()[2]);
       for (const Column& c : table3) {
         html << "<tr><td>" << Escape(c.header) << "</td>";
-        for (const auto& object : objects) html << "<td>" << Fmt(MedianOf(rows_of(method, object), c.get, c.scale)) << "</td>";
+        for (const auto& object : objects)
+          html << "<td>" << Fmt(MedianOf(rows_of(method, object), c.get, c.scale)) << "</td>";
         html << "</tr>\n";
       }
       html << "</table>\n";
@@ -467,7 +532,9 @@ ReportSummary WriteReport(const ReportInput& input, const std::map<std::string, 
             std::vector<double> values;
             for (const Row* r : rows_of(method, object)) {
               if (r->discarded) continue;
-              if (const auto v = Scaled(ReachedColumns()[k].get(*r->trial), ReachedColumns()[k].scale)) values.push_back(*v);
+              if (const auto v =
+                      Scaled(ReachedColumns()[k].get(*r->trial), ReachedColumns()[k].scale))
+                values.push_back(*v);
             }
             per_method.push_back(values);
           }
@@ -477,8 +544,10 @@ ReportSummary WriteReport(const ReportInput& input, const std::map<std::string, 
       }
       const std::string svg_name = std::string("boxplot-level") + std::to_string(level) + ".svg";
       WriteFile(out_dir / svg_name, BoxPlotSvg(figure), &summary);
-      html << "<p><img src=\"" << svg_name << "\" alt=\"box plots, level " << LevelName(level) << "\"></p>\n"
-           << "<p>Boxes: first to third quartile with the median as the middle line; whiskers at the extreme "
+      html << "<p><img src=\"" << svg_name << "\" alt=\"box plots, level " << LevelName(level)
+           << "\"></p>\n"
+           << "<p>Boxes: first to third quartile with the median as the middle line; whiskers at "
+              "the extreme "
               "inliers within 1.5 × IQR; outliers as circles.</p>\n";
     }
   }

@@ -32,7 +32,8 @@ int PointKdTree::Build(std::vector<int>& ids, int begin, int end, int depth) {
   return node;
 }
 
-void PointKdTree::Search(int node, const Eigen::Vector3d& q, int exclude, int* best, double* best_d2) const {
+void PointKdTree::Search(int node, const Eigen::Vector3d& q, int exclude, int* best,
+                         double* best_d2) const {
   if (node < 0) return;
   const Node& n = nodes_[node];
   const Eigen::Vector3d& p = points_[n.point];

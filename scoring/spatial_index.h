@@ -21,9 +21,9 @@ class PointKdTree {
 
  private:
   struct Node {
-    int point;       // index into points_
-    int axis;        // split axis 0..2
-    int left = -1;   // node indices
+    int point;      // index into points_
+    int axis;       // split axis 0..2
+    int left = -1;  // node indices
     int right = -1;
   };
   int Build(std::vector<int>& ids, int begin, int end, int depth);

@@ -41,12 +41,15 @@ bool InsideConvex(const TriangleMesh& hull, const Eigen::Vector3d& p, double dep
 
 double TriangleDistance(const TriangleMesh& mesh, int f, const Eigen::Vector3d& p) {
   const auto& face = mesh.faces[f];
-  return (p - ClosestPointOnTriangle(p, mesh.vertices[face[0]], mesh.vertices[face[1]], mesh.vertices[face[2]])).norm();
+  return (p - ClosestPointOnTriangle(p, mesh.vertices[face[0]], mesh.vertices[face[1]],
+                                     mesh.vertices[face[2]]))
+      .norm();
 }
 
 // Exact distance of each point to the nearest face of `target`'s meshes: the nearest target
 // sample's face gives an upper bound d, and only faces within the box of half-size d can beat it.
-std::vector<double> Distances(const std::vector<Eigen::Vector3d>& points, const std::vector<Samples>& target) {
+std::vector<double> Distances(const std::vector<Eigen::Vector3d>& points,
+                              const std::vector<Samples>& target) {
   std::vector<Eigen::Vector3d> all;
   std::vector<std::pair<int, int>> owner;  // (sample set, index)
   std::vector<TriangleBvh> bvhs;
@@ -66,7 +69,8 @@ std::vector<double> Distances(const std::vector<Eigen::Vector3d>& points, const 
     if (k < 0) return {};
     const auto [s0, i0] = owner[k];
     double best = TriangleDistance(*target[s0].mesh, target[s0].faces[i0], p);
-    const Eigen::AlignedBox3d box(p - Eigen::Vector3d::Constant(best), p + Eigen::Vector3d::Constant(best));
+    const Eigen::AlignedBox3d box(p - Eigen::Vector3d::Constant(best),
+                                  p + Eigen::Vector3d::Constant(best));
     for (std::size_t s = 0; s < target.size(); ++s) {
       faces.clear();
       bvhs[s].Overlapping(box, &faces);
@@ -79,7 +83,8 @@ std::vector<double> Distances(const std::vector<Eigen::Vector3d>& points, const 
 
 }  // namespace
 
-SurfaceDistance VisualToHullsDistance(const TriangleMesh& visual, const std::vector<TriangleMesh>& hulls, int samples,
+SurfaceDistance VisualToHullsDistance(const TriangleMesh& visual,
+                                      const std::vector<TriangleMesh>& hulls, int samples,
                                       std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   Samples visual_samples;
@@ -95,11 +100,15 @@ SurfaceDistance VisualToHullsDistance(const TriangleMesh& visual, const std::vec
   for (std::size_t k = 0; k < hulls.size(); ++k) {
     Samples raw;
     raw.mesh = &hulls[k];
-    SampleInto(hulls[k], static_cast<int>(std::ceil(samples * SurfaceArea(hulls[k]) / std::max(hull_area, 1e-12))), rng, &raw);
+    SampleInto(
+        hulls[k],
+        static_cast<int>(std::ceil(samples * SurfaceArea(hulls[k]) / std::max(hull_area, 1e-12))),
+        rng, &raw);
     hull_samples[k].mesh = &hulls[k];
     for (std::size_t i = 0; i < raw.points.size(); ++i) {
       bool interior = false;
-      for (std::size_t j = 0; j < hulls.size() && !interior; ++j) interior = j != k && InsideConvex(hulls[j], raw.points[i], -kSeam_m);
+      for (std::size_t j = 0; j < hulls.size() && !interior; ++j)
+        interior = j != k && InsideConvex(hulls[j], raw.points[i], -kSeam_m);
       if (interior) continue;
       hull_samples[k].points.push_back(raw.points[i]);
       hull_samples[k].faces.push_back(raw.faces[i]);
@@ -111,8 +120,10 @@ SurfaceDistance VisualToHullsDistance(const TriangleMesh& visual, const std::vec
   const std::vector<double> to_collision = Distances(visual_samples.points, hull_samples);
   const std::vector<double> to_visual = Distances(union_points, {visual_samples});
   double sum = 0.0;
-  for (double d : to_collision) result.visual_to_collision_max_m = std::max(result.visual_to_collision_max_m, d), sum += d;
-  for (double d : to_visual) result.collision_to_visual_max_m = std::max(result.collision_to_visual_max_m, d), sum += d;
+  for (double d : to_collision)
+    result.visual_to_collision_max_m = std::max(result.visual_to_collision_max_m, d), sum += d;
+  for (double d : to_visual)
+    result.collision_to_visual_max_m = std::max(result.collision_to_visual_max_m, d), sum += d;
   const std::size_t n = to_collision.size() + to_visual.size();
   result.mean_m = n ? sum / static_cast<double>(n) : 0.0;
   result.sample_spacing_m = std::sqrt(SurfaceArea(visual) / std::max(samples, 1));

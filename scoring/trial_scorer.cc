@@ -14,8 +14,8 @@ std::string ObjectKey(const Task& task) {
   return key.str();
 }
 
-void SetOrNote(std::optional<double>* slot, const std::optional<double>& value, const std::string& reason,
-               const std::string& field, TrialRecord* trial) {
+void SetOrNote(std::optional<double>* slot, const std::optional<double>& value,
+               const std::string& reason, const std::string& field, TrialRecord* trial) {
   *slot = value;
   if (value) {
     trial->notes.erase(field);
@@ -32,32 +32,41 @@ ObjectModel& TrialScorer::Object(const Task& task) {
   const std::string key = ObjectKey(task);
   auto it = objects_.find(key);
   if (it == objects_.end()) {
-    it = objects_.emplace(key, std::make_unique<ObjectModel>(*meshes_.Get(task.mesh_path()), task.object.X_MO)).first;
+    it = objects_
+             .emplace(key, std::make_unique<ObjectModel>(*meshes_.Get(task.mesh_path()),
+                                                         task.object.X_MO))
+             .first;
   }
   return *it->second;
 }
 
-const PreparedRegion& TrialScorer::Region(const Task& task, const GraspSpec& grasp, const char* end) {
+const PreparedRegion& TrialScorer::Region(const Task& task, const GraspSpec& grasp,
+                                          const char* end) {
   const std::string key = task.file.string() + "|" + task.name + "|" + end;
   auto it = regions_.find(key);
   if (it == regions_.end()) {
     ObjectModel& object = Object(task);
-    it = regions_.emplace(key, PrepareRegion(object, RegionVertices(object, task, grasp, meshes_, options_.touch_tolerance_m)))
+    it = regions_
+             .emplace(key, PrepareRegion(object, RegionVertices(object, task, grasp, meshes_,
+                                                                options_.touch_tolerance_m)))
              .first;
   }
   return it->second;
 }
 
-void TrialScorer::Score(const Task& task, TrialRecord* trial, const std::filesystem::path& trial_dir) {
+void TrialScorer::Score(const Task& task, TrialRecord* trial,
+                        const std::filesystem::path& trial_dir) {
   ObjectModel& object = Object(task);
   const bool region_level = task.level == 2 || task.level == 3;
 
   // Setup (paper Sec. II-B step 1): Ĥ_i against H_i, and the 10 % discard rule.
   if (trial->setup.X_OH && task.initial.X_OH) {
-    const PoseError setup = SetupPoseError(*task.initial.X_OH, *trial->setup.X_OH, task.desired.X_OH);
+    const PoseError setup =
+        SetupPoseError(*task.initial.X_OH, *trial->setup.X_OH, task.desired.X_OH);
     PoseErrors errors = trial->setup.errors.value_or(PoseErrors{});
     errors.err_pos_m = setup.err_pos_m;
-    SetOrNote(&errors.err_pos_pct, setup.err_pos_pct, setup.err_pos_pct_reason, "setup.err_pos_pct", trial);
+    SetOrNote(&errors.err_pos_pct, setup.err_pos_pct, setup.err_pos_pct_reason, "setup.err_pos_pct",
+              trial);
     errors.err_or_pct = setup.err_or_pct;
     trial->setup.errors = errors;
     const bool discarded = SetupDiscarded(setup, options_.discard_pct);
@@ -79,10 +88,10 @@ void TrialScorer::Score(const Task& task, TrialRecord* trial, const std::filesys
   }
   if (region_level && !trial->setup.contacts.empty() && task.initial.contact_region) {
     std::vector<std::string> untouched;
-    const auto setup_vertices = ReachedVertices(object, trial->setup.contacts, trial_dir, meshes_, &untouched,
-                                                options_.touch_tolerance_m);
-    const ContactError e = ContactRegionError(object, Region(task, task.initial, "initial"), setup_vertices,
-                                              options_.geodesic);
+    const auto setup_vertices = ReachedVertices(object, trial->setup.contacts, trial_dir, meshes_,
+                                                &untouched, options_.touch_tolerance_m);
+    const ContactError e = ContactRegionError(object, Region(task, task.initial, "initial"),
+                                              setup_vertices, options_.geodesic);
     PoseErrors errors = trial->setup.errors.value_or(PoseErrors{});
     SetOrNote(&errors.g_euc_m, e.g_euc_m, e.g_euc_reason, "setup.g_euc_m", trial);
     SetOrNote(&errors.g_geo_m, e.g_geo_m, e.g_geo_reason, "setup.g_geo_m", trial);
@@ -92,15 +101,17 @@ void TrialScorer::Score(const Task& task, TrialRecord* trial, const std::filesys
   // Reached grasp (paper Sec. III-A).
   TrialMetrics m = trial->metrics.value_or(TrialMetrics{});
   if (trial->reached && trial->reached->X_OH && task.desired.X_OH && task.initial.X_OH) {
-    const PoseError r = ReachedPoseError(*task.desired.X_OH, *trial->reached->X_OH, *task.initial.X_OH);
+    const PoseError r =
+        ReachedPoseError(*task.desired.X_OH, *trial->reached->X_OH, *task.initial.X_OH);
     m.err_pos_m = r.err_pos_m;
     SetOrNote(&m.err_pos_pct, r.err_pos_pct, r.err_pos_pct_reason, "err_pos_pct", trial);
     m.err_or_pct = r.err_or_pct;
     trial->notes.erase("err_pos_m");
     trial->notes.erase("err_or_pct");
   } else {
-    const std::string reason = !task.desired.X_OH ? "undefined: the task has no desired hand pose (Level II)"
-                                                  : "undefined: the trial records no reached hand pose";
+    const std::string reason = !task.desired.X_OH
+                                   ? "undefined: the task has no desired hand pose (Level II)"
+                                   : "undefined: the trial records no reached hand pose";
     SetOrNote(&m.err_pos_m, std::nullopt, reason, "err_pos_m", trial);
     SetOrNote(&m.err_pos_pct, std::nullopt, reason, "err_pos_pct", trial);
     SetOrNote(&m.err_or_pct, std::nullopt, reason, "err_or_pct", trial);
@@ -117,10 +128,10 @@ void TrialScorer::Score(const Task& task, TrialRecord* trial, const std::filesys
     SetOrNote(&m.g_geo_m, std::nullopt, reason, "g_geo_m", trial);
   } else {
     std::vector<std::string> untouched;
-    const auto reached = ReachedVertices(object, trial->reached->contacts, trial_dir, meshes_, &untouched,
-                                         options_.touch_tolerance_m);
-    const ContactError e = ContactRegionError(object, Region(task, task.desired, "desired"), reached,
-                                              options_.geodesic);
+    const auto reached = ReachedVertices(object, trial->reached->contacts, trial_dir, meshes_,
+                                         &untouched, options_.touch_tolerance_m);
+    const ContactError e = ContactRegionError(object, Region(task, task.desired, "desired"),
+                                              reached, options_.geodesic);
     SetOrNote(&m.g_euc_m, e.g_euc_m, e.g_euc_reason, "g_euc_m", trial);
     SetOrNote(&m.g_geo_m, e.g_geo_m, e.g_geo_reason, "g_geo_m", trial);
     if (e.g_geo_m) m.geodesic = GeodesicMethodName(options_.geodesic);

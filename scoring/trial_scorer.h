@@ -41,7 +41,7 @@ class TrialScorer {
   ScoreOptions options_;
   MeshCache meshes_;
   std::map<std::string, std::unique_ptr<ObjectModel>> objects_;  // key: mesh path + X_MO
-  std::map<std::string, PreparedRegion> regions_;                 // key: task name + end
+  std::map<std::string, PreparedRegion> regions_;                // key: task name + end
 };
 
 }  // namespace ihm::scoring

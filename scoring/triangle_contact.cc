@@ -80,8 +80,10 @@ bool TriangleContactPoints(const Triangle& t, const Triangle& u, double toleranc
   // Penetration: edges of either triangle piercing the other lie on both surfaces.
   Eigen::Vector3d hit;
   for (int k = 0; k < 3; ++k) {
-    if (SegmentPiercesTriangle(t_corners[k], t_corners[(k + 1) % 3], u, &hit)) points_on_u->push_back(hit);
-    if (SegmentPiercesTriangle(u_corners[k], u_corners[(k + 1) % 3], t, &hit)) points_on_u->push_back(hit);
+    if (SegmentPiercesTriangle(t_corners[k], t_corners[(k + 1) % 3], u, &hit))
+      points_on_u->push_back(hit);
+    if (SegmentPiercesTriangle(u_corners[k], u_corners[(k + 1) % 3], t, &hit))
+      points_on_u->push_back(hit);
   }
 
   // Touching within tolerance (also coplanar overlap, where no edge pierces).

@@ -32,7 +32,8 @@ Eigen::Vector3d RotationVector(Eigen::Quaterniond R) {
 
 Eigen::Quaterniond FromRotationVector(const Eigen::Vector3d& r) {
   const double angle = r.norm();
-  return angle < 1e-15 ? Eigen::Quaterniond::Identity() : Eigen::Quaterniond(Eigen::AngleAxisd(angle, r / angle));
+  return angle < 1e-15 ? Eigen::Quaterniond::Identity()
+                       : Eigen::Quaterniond(Eigen::AngleAxisd(angle, r / angle));
 }
 
 // The largest acceleration a from which steps that lower it by q each (to zero) add at most dv
@@ -59,8 +60,9 @@ double BrakingSpeed(double distance_m, double accel, double jerk) {
   return -a2j + std::sqrt(a2j * a2j + 2.0 * accel * distance_m);
 }
 
-Eigen::Vector3d RateLimited3::Next(const Eigen::Vector3d& error_after_ref, const Eigen::Vector3d& v_ref, const Limits& limits,
-                                   double dt, Eigen::Vector3d* demand) {
+Eigen::Vector3d RateLimited3::Next(const Eigen::Vector3d& error_after_ref,
+                                   const Eigen::Vector3d& v_ref, const Limits& limits, double dt,
+                                   Eigen::Vector3d* demand) {
   // The speed that closes the error in this one step, or, where that is too fast, the braking
   // curve's (less what the acceleration now towards the error still adds before it can turn).
   const double distance = error_after_ref.norm();
@@ -83,21 +85,27 @@ Eigen::Vector3d RateLimited3::Next(const Eigen::Vector3d& error_after_ref, const
   demand->y() = dv_norm / dt;
   double a = std::min(dv_norm / dt, limits.accel);
   if (std::isfinite(limits.jerk)) a = std::min(a, RampableAccel(dv_norm, limits.jerk * dt, dt));
-  const Eigen::Vector3d a_goal = dv_norm > 0.0 ? Eigen::Vector3d(dv * (a / dv_norm)) : Eigen::Vector3d::Zero();
+  const Eigen::Vector3d a_goal =
+      dv_norm > 0.0 ? Eigen::Vector3d(dv * (a / dv_norm)) : Eigen::Vector3d::Zero();
   demand->z() = (a_goal - accel_).norm() / dt;
   accel_ += ClampNorm(a_goal - accel_, limits.jerk * dt);
   velocity_ = ClampNorm(velocity_ + accel_ * dt, limits.speed);
   return velocity_;
 }
 
-HandLimiter::HandLimiter(int hand, const fixtures::GripperModel& gripper, const fixtures::ArmModel& arm, const Pose& X_WH_start,
+HandLimiter::HandLimiter(int hand, const fixtures::GripperModel& gripper,
+                         const fixtures::ArmModel& arm, const Pose& X_WH_start,
                          double width_start_m)
     : hand_(hand),
-      gripper_(gripper), arm_(arm), ideal_(arm.ideal()), drive_width_m_(width_start_m) {
+      gripper_(gripper),
+      arm_(arm),
+      ideal_(arm.ideal()),
+      drive_width_m_(width_start_m) {
   out_.X_WH = X_WH_start;
 }
 
-const LimitedCommand& HandLimiter::Next(const HandCommand& commanded, double width_now_m, double dt) {
+const LimitedCommand& HandLimiter::Next(const HandCommand& commanded, double width_now_m,
+                                        double dt) {
   limited_.clear();
   if (ideal_) {
     out_.X_WH = commanded.X_WH;
@@ -130,13 +138,15 @@ void HandLimiter::LimitPose(const HandCommand& commanded, double dt) {
   const fixtures::CartesianLimits& l = arm_.limits;
   Eigen::Vector3d demand;
   const Eigen::Vector3d p = out_.X_WH.translation();
-  const Eigen::Vector3d v = translation_.Next(p_d - p - v_ref * dt, v_ref, {l.speed_m_s, l.accel_m_s2, l.jerk_m_s3}, dt, &demand);
+  const Eigen::Vector3d v = translation_.Next(
+      p_d - p - v_ref * dt, v_ref, {l.speed_m_s, l.accel_m_s2, l.jerk_m_s3}, dt, &demand);
   Report("speed", demand.x(), l.speed_m_s);
   Report("accel", demand.y(), l.accel_m_s2);
   Report("jerk", demand.z(), l.jerk_m_s3);
   const Eigen::Quaterniond& R = out_.X_WH.rotation();
-  const Eigen::Vector3d w = rotation_.Next(RotationVector(X_d.rotation() * R.inverse()) - w_ref * dt, w_ref,
-                                           {l.angular_speed_rad_s, l.angular_accel_rad_s2, l.angular_jerk_rad_s3}, dt, &demand);
+  const Eigen::Vector3d w = rotation_.Next(
+      RotationVector(X_d.rotation() * R.inverse()) - w_ref * dt, w_ref,
+      {l.angular_speed_rad_s, l.angular_accel_rad_s2, l.angular_jerk_rad_s3}, dt, &demand);
   Report("angular_speed", demand.x(), l.angular_speed_rad_s);
   Report("angular_accel", demand.y(), l.angular_accel_rad_s2);
   Report("angular_jerk", demand.z(), l.angular_jerk_rad_s3);
@@ -145,7 +155,8 @@ void HandLimiter::LimitPose(const HandCommand& commanded, double dt) {
   out_.w_W = w;
   // Arrived at a target at rest (within a nanometre and a nanoradian): there, and still.
   if (v_ref.isZero() && w_ref.isZero() && (out_.X_WH.translation() - p_d).norm() < 1e-9 &&
-      out_.X_WH.rotation().angularDistance(X_d.rotation()) < 1e-9 && v.norm() < 1e-6 && w.norm() < 1e-6) {
+      out_.X_WH.rotation().angularDistance(X_d.rotation()) < 1e-9 && v.norm() < 1e-6 &&
+      w.norm() < 1e-6) {
     out_.X_WH = X_d;
     out_.v_W.setZero();
     out_.w_W.setZero();
@@ -164,7 +175,8 @@ void HandLimiter::LimitGrip(const HandCommand& commanded, double width_now_m, do
   const double grip = commanded.grip_force_n;
   if (grip > 0.0) {
     Report("max_force", grip, gripper_.max_force_n);
-    if (grip < gripper_.min_force_n) limited_.push_back({hand_, "min_force", grip, gripper_.min_force_n});
+    if (grip < gripper_.min_force_n)
+      limited_.push_back({hand_, "min_force", grip, gripper_.min_force_n});
   }
   out_.grip_force_n = GripForce(grip);
   // The drive: towards closed or open at its speed, reached within its acceleration; starting
@@ -176,12 +188,18 @@ void HandLimiter::LimitGrip(const HandCommand& commanded, double width_now_m, do
     drive_speed_m_s_ = 0.0;
   }
   // Opening to a width, it brakes so as to stop there.
-  const double stop_m = direction > 0 ? std::min(gripper_.max_width_m, commanded.open_width_m.value_or(gripper_.max_width_m)) : 0.0;
+  const double stop_m =
+      direction > 0
+          ? std::min(gripper_.max_width_m, commanded.open_width_m.value_or(gripper_.max_width_m))
+          : 0.0;
   const double to_go_m = std::max(0.0, (stop_m - drive_width_m_) * direction);
   const double braking_m_s = std::sqrt(2.0 * gripper_.finger_accel_m_s2 * to_go_m);
-  drive_speed_m_s_ = std::min({gripper_.finger_speed_m_s, drive_speed_m_s_ + gripper_.finger_accel_m_s2 * dt, braking_m_s, to_go_m / dt});
+  drive_speed_m_s_ =
+      std::min({gripper_.finger_speed_m_s, drive_speed_m_s_ + gripper_.finger_accel_m_s2 * dt,
+                braking_m_s, to_go_m / dt});
   drive_width_m_ += direction * drive_speed_m_s_ * dt;
-  // A drive past the pads by more than the stall gap has stalled on what they press: it waits there.
+  // A drive past the pads by more than the stall gap has stalled on what they press: it waits
+  // there.
   const double stall_m = width_now_m + direction * StallGap(gripper_, dt);
   if ((drive_width_m_ - stall_m) * direction > 0.0) {
     drive_width_m_ = stall_m;
@@ -193,7 +211,8 @@ void HandLimiter::LimitGrip(const HandCommand& commanded, double width_now_m, do
   out_.drive_stalled = std::abs(width_now_m - drive_width_m_) > StallGap(gripper_, dt) / 2;
   out_.min_width_m = direction < 0 ? std::optional<double>(drive_width_m_) : std::nullopt;
   out_.max_width_m = direction > 0 ? std::optional<double>(drive_width_m_) : std::nullopt;
-  if (drive_speed_m_s_ >= gripper_.finger_speed_m_s) limited_.push_back({hand_, "finger_speed", drive_speed_m_s_, gripper_.finger_speed_m_s});
+  if (drive_speed_m_s_ >= gripper_.finger_speed_m_s)
+    limited_.push_back({hand_, "finger_speed", drive_speed_m_s_, gripper_.finger_speed_m_s});
 }
 
 }  // namespace ihm::sim

@@ -29,8 +29,8 @@ class RateLimited3 {
   // The velocity for the next step of dt, given the error left once the reference's own velocity
   // v_ref is followed for that step. Reports in *demand what the error asked of speed,
   // acceleration and jerk before they were limited.
-  Eigen::Vector3d Next(const Eigen::Vector3d& error_after_ref, const Eigen::Vector3d& v_ref, const Limits& limits, double dt,
-                       Eigen::Vector3d* demand);
+  Eigen::Vector3d Next(const Eigen::Vector3d& error_after_ref, const Eigen::Vector3d& v_ref,
+                       const Limits& limits, double dt, Eigen::Vector3d* demand);
   void Reset() { velocity_.setZero(), accel_.setZero(); }
   const Eigen::Vector3d& velocity() const { return velocity_; }
   const Eigen::Vector3d& accel() const { return accel_; }
@@ -46,10 +46,10 @@ double BrakingSpeed(double distance_m, double accel, double jerk);
 
 // What the engine drives a hand with this step.
 struct LimitedCommand {
-  Pose X_WH;                 // the hand frame's target, within the arm's limits
+  Pose X_WH;  // the hand frame's target, within the arm's limits
   Eigen::Vector3d v_W = Eigen::Vector3d::Zero();  // its velocity
   Eigen::Vector3d w_W = Eigen::Vector3d::Zero();  // and angular velocity
-  double grip_force_n = 0;   // within the gripper's force range (0: open)
+  double grip_force_n = 0;                        // within the gripper's force range (0: open)
   // The pads' distance may not go below min_width_m nor above max_width_m this step: where the
   // finger drive has got to. Absent for an ideal gripper.
   std::optional<double> min_width_m, max_width_m;
@@ -60,8 +60,8 @@ struct LimitedCommand {
 
 class HandLimiter {
  public:
-  HandLimiter(int hand, const fixtures::GripperModel& gripper, const fixtures::ArmModel& arm, const Pose& X_WH_start,
-              double width_start_m);
+  HandLimiter(int hand, const fixtures::GripperModel& gripper, const fixtures::ArmModel& arm,
+              const Pose& X_WH_start, double width_start_m);
   // The command to drive the hand with for the next step of dt, from what was commanded and the
   // pads' distance now; what was held back is in limited().
   const LimitedCommand& Next(const HandCommand& commanded, double width_now_m, double dt);

@@ -12,7 +12,8 @@ std::vector<std::filesystem::path> CollisionHullFiles(const std::filesystem::pat
     std::error_code ec;
     for (const auto& entry : std::filesystem::directory_iterator(mesh_file.parent_path(), ec)) {
       const std::string name = entry.path().filename().string();
-      if (name.rfind(prefix, 0) == 0 && entry.path().extension() == ".stl") hull_files.push_back(entry.path());
+      if (name.rfind(prefix, 0) == 0 && entry.path().extension() == ".stl")
+        hull_files.push_back(entry.path());
     }
     // Numerically: collision_ihm_10 after collision_ihm_9.
     std::sort(hull_files.begin(), hull_files.end(), [](const auto& a, const auto& b) {
@@ -31,8 +32,9 @@ ObjectBodySpec ObjectFromTask(const Task& task, const Pose& X_WO, MeshCache& mes
   body.X_WO = X_WO;
   const std::vector<std::filesystem::path> hull_files = CollisionHullFiles(task.mesh_path());
   if (hull_files.empty()) {
-    throw InputError(task.file.string(), "object.mesh", "no collision hulls (collision_ihm_K.stl or collision_coacd_K.stl) beside " +
-                                                            task.mesh_path().string());
+    throw InputError(task.file.string(), "object.mesh",
+                     "no collision hulls (collision_ihm_K.stl or collision_coacd_K.stl) beside " +
+                         task.mesh_path().string());
   }
   const Pose X_OM = task.object.X_MO.inverse();
   // Mass and inertia from the visual mesh, the object's actual shape; the hulls only collide.

@@ -30,11 +30,13 @@ SplitPose SplitInPlane(const Pose& X_PA) {
   return out;
 }
 
-std::optional<Pose> PadPlaneFrame(const Pose& X_WH, const Eigen::Vector3d& gravity_W, double tolerance_rad) {
+std::optional<Pose> PadPlaneFrame(const Pose& X_WH, const Eigen::Vector3d& gravity_W,
+                                  double tolerance_rad) {
   const Eigen::Vector3d z = X_WH.rotation() * Eigen::Vector3d::UnitZ();
   const bool weightless = gravity_W.norm() < 1e-9;
   // Without gravity any direction across the closing axis will do for y: the world's z, or x.
-  Eigen::Vector3d up = weightless ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d(-gravity_W.normalized());
+  Eigen::Vector3d up =
+      weightless ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d(-gravity_W.normalized());
   if (weightless && std::abs(z.dot(up)) > 0.9) up = Eigen::Vector3d::UnitX();
   if (std::abs(z.dot(up)) > std::sin(tolerance_rad) && !weightless) return std::nullopt;
   const Eigen::Vector3d y = (up - z * z.dot(up)).normalized();
@@ -49,7 +51,9 @@ Polygon2 ConvexHull2(std::vector<Eigen::Vector2d> points) {
   // Andrew's monotone chain, on points snapped to a nanometre: rounding noise (a rotated box's
   // edge a few 1e-18 m off vertical) must not decide the order along x.
   for (auto& p : points) p = (p * 1e9).array().round().matrix() / 1e9;
-  std::sort(points.begin(), points.end(), [](const auto& a, const auto& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
+  std::sort(points.begin(), points.end(), [](const auto& a, const auto& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
   points.erase(std::unique(points.begin(), points.end()), points.end());
   if (points.size() < 3) return {};
   Polygon2 hull(2 * points.size());
@@ -130,7 +134,9 @@ PartShadow ShadowOf(const ShapePart& part, const Pose& X_PS) {
     }
   } else {
     const Eigen::Vector3d e = part.box_size_m / 2;
-    for (int i = 0; i < 8; ++i) corners_S.emplace_back(i & 1 ? e.x() : -e.x(), i & 2 ? e.y() : -e.y(), i & 4 ? e.z() : -e.z());
+    for (int i = 0; i < 8; ++i)
+      corners_S.emplace_back(i & 1 ? e.x() : -e.x(), i & 2 ? e.y() : -e.y(),
+                             i & 4 ? e.z() : -e.z());
   }
   PartShadow out;
   out.depth = {1e300, -1e300};
@@ -167,8 +173,10 @@ std::optional<DepthRange> DepthField::At(const Eigen::Vector2d& xy) const {
       // Barycentric coordinates of xy in the face's shadow.
       const double det = (b.x() - a.x()) * (c.y() - a.y()) - (c.x() - a.x()) * (b.y() - a.y());
       if (std::abs(det) < 1e-18) continue;
-      const double u = ((xy.x() - a.x()) * (c.y() - a.y()) - (c.x() - a.x()) * (xy.y() - a.y())) / det;
-      const double v = ((b.x() - a.x()) * (xy.y() - a.y()) - (xy.x() - a.x()) * (b.y() - a.y())) / det;
+      const double u =
+          ((xy.x() - a.x()) * (c.y() - a.y()) - (c.x() - a.x()) * (xy.y() - a.y())) / det;
+      const double v =
+          ((b.x() - a.x()) * (xy.y() - a.y()) - (xy.x() - a.x()) * (b.y() - a.y())) / det;
       if (u < 0.0 || v < 0.0 || u + v > 1.0) continue;
       const double z = a.z() + u * (b.z() - a.z()) + v * (c.z() - a.z());
       if (!out) out = DepthRange{z, z};
@@ -224,8 +232,10 @@ double Diameter(const Polygon2& polygon) {
 bool BoxesMeet(const PlanarPiece& a, const PlanarPiece& b, double gap) {
   for (int axis = 0; axis < 2; ++axis) {
     double a_low = 1e300, a_high = -1e300, b_low = 1e300, b_high = -1e300;
-    for (const auto& p : a.outline) a_low = std::min(a_low, p[axis]), a_high = std::max(a_high, p[axis]);
-    for (const auto& p : b.outline) b_low = std::min(b_low, p[axis]), b_high = std::max(b_high, p[axis]);
+    for (const auto& p : a.outline)
+      a_low = std::min(a_low, p[axis]), a_high = std::max(a_high, p[axis]);
+    for (const auto& p : b.outline)
+      b_low = std::min(b_low, p[axis]), b_high = std::max(b_high, p[axis]);
     if (a_high + gap < b_low || b_high + gap < a_low) return false;
   }
   return true;
@@ -237,14 +247,16 @@ std::vector<PlanarPiece> MergePieces(std::vector<PlanarPiece> pieces, double max
   // The pair's merged piece, if it bridges nothing deeper than max_bridge_m.
   auto merge = [&](const PlanarPiece& a, const PlanarPiece& b) -> std::optional<PlanarPiece> {
     if (!BoxesMeet(a, b, max_bridge_m)) return std::nullopt;
-    const DepthRange depth{std::min(a.depth.low, b.depth.low), std::max(a.depth.high, b.depth.high)};
+    const DepthRange depth{std::min(a.depth.low, b.depth.low),
+                           std::max(a.depth.high, b.depth.high)};
     const double shallower = std::min(a.depth.high - a.depth.low, b.depth.high - b.depth.low);
     if (depth.high - depth.low > shallower + 2 * max_bridge_m) return std::nullopt;
     std::vector<Eigen::Vector2d> points = a.outline;
     points.insert(points.end(), b.outline.begin(), b.outline.end());
     Polygon2 hull = ConvexHull2(points);
     if (hull.empty()) return std::nullopt;
-    const double union_area = Area(a.outline) + Area(b.outline) - std::max(0.0, Area(Intersection(a.outline, b.outline)));
+    const double union_area =
+        Area(a.outline) + Area(b.outline) - std::max(0.0, Area(Intersection(a.outline, b.outline)));
     if (Area(hull) - union_area > max_bridge_m * Diameter(hull)) return std::nullopt;
     return PlanarPiece{std::move(hull), depth};
   };

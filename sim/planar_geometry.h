@@ -31,7 +31,8 @@ SplitPose SplitInPlane(const Pose& X_PA);
 // The plane frame for a hand pose: origin at the hand, z its closing axis, y against gravity.
 // Empty when the closing axis is not horizontal within `tolerance_rad`. Without gravity, y is
 // the world's z (or x) made square to the closing axis.
-std::optional<Pose> PadPlaneFrame(const Pose& X_WH, const Eigen::Vector3d& gravity_W, double tolerance_rad);
+std::optional<Pose> PadPlaneFrame(const Pose& X_WH, const Eigen::Vector3d& gravity_W,
+                                  double tolerance_rad);
 
 // A counter-clockwise convex polygon in the plane (m).
 using Polygon2 = std::vector<Eigen::Vector2d>;

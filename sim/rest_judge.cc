@@ -35,7 +35,8 @@ bool RestJudge::Observe(double t_s, const std::vector<Pose>& poses) {
     const Eigen::Vector3d offset_m = poses[i].translation() - anchors_[i].translation();
     const Eigen::AngleAxisd turn(anchors_[i].rotation().inverse() * poses[i].rotation());
     const Eigen::Vector3d offset_rad = turn.angle() * turn.axis();
-    if (offset_m.norm() > kJitterTimesDrift * drifts_[i].position_m || offset_rad.norm() > kJitterTimesDrift * drifts_[i].rotation_rad) {
+    if (offset_m.norm() > kJitterTimesDrift * drifts_[i].position_m ||
+        offset_rad.norm() > kJitterTimesDrift * drifts_[i].rotation_rad) {
       StartWindow(t_s, poses);  // it moved: rest begins again from here
       return false;
     }

@@ -8,7 +8,8 @@ std::string HandName(int hand) { return "hand" + std::to_string(hand); }
 
 Pose X_HFinger(const fixtures::GripperModel& model, int side, double width_m) {
   const double sign = side == 0 ? -1.0 : 1.0;
-  return Pose::FromTranslation({fixtures::FingerCentreX(model), 0, sign * (width_m / 2 + model.pad_size_m.z() / 2)});
+  return Pose::FromTranslation(
+      {fixtures::FingerCentreX(model), 0, sign * (width_m / 2 + model.pad_size_m.z() / 2)});
 }
 
 std::vector<LogBody> WorldBodies(const WorldSpec& spec) {
@@ -22,7 +23,8 @@ std::vector<LogBody> WorldBodies(const WorldSpec& spec) {
     }
   }
   for (const auto& f : spec.fixtures) {
-    out.push_back({f.name, f.type == "floor" ? BodyRole::kGround : BodyRole::kFixture, -1, fixtures::FixtureShape(f), f.X_WF});
+    out.push_back({f.name, f.type == "floor" ? BodyRole::kGround : BodyRole::kFixture, -1,
+                   fixtures::FixtureShape(f), f.X_WF});
   }
   return out;
 }

@@ -26,7 +26,7 @@ struct ObjectBodySpec {
   std::optional<Eigen::Vector3d> com_O;
   std::optional<Eigen::Matrix3d> inertia_O;  // about com_O
   double friction = 0.5;
-  Pose X_WO;                          // initial pose
+  Pose X_WO;  // initial pose
 };
 
 // A hand and the arm it is on. The world drives it within the gripper's and the arm's limits
@@ -35,8 +35,8 @@ struct ObjectBodySpec {
 struct HandSpec {
   fixtures::GripperModel model;
   fixtures::ArmModel arm = fixtures::IdealArm();
-  Pose X_WH;                          // initial hand pose (world)
-  double initial_width_m = 0.05;      // initial distance between the pads
+  Pose X_WH;                      // initial hand pose (world)
+  double initial_width_m = 0.05;  // initial distance between the pads
 };
 
 struct WorldSpec {
@@ -50,8 +50,8 @@ struct WorldSpec {
 // frame at most as fast as the arm moves it and within its reach, the pads as fast as the finger
 // drive moves them, the grip within the gripper's force range; limited() says what it held back.
 struct HandCommand {
-  Pose X_WH;                 // where the hand should be; the wrist controller drives it there
-  double grip_force_n = 0;   // > 0 closes the fingers with at most this force; 0 opens them
+  Pose X_WH;                // where the hand should be; the wrist controller drives it there
+  double grip_force_n = 0;  // > 0 closes the fingers with at most this force; 0 opens them
   // How far an opening hand opens its pads (m apart): a real gripper's move to a width, so that a
   // catch need only close what it opened. Absent: the full stroke.
   std::optional<double> open_width_m = std::nullopt;
@@ -69,9 +69,9 @@ class World {
   virtual void Command(int hand, const HandCommand& command) = 0;
   virtual void Step() = 0;  // one fixed time step of spec.physics.dt_s
   virtual double time_s() const = 0;
-  virtual Pose object_pose() const = 0;           // X_WO
+  virtual Pose object_pose() const = 0;  // X_WO
   virtual int hand_count() const = 0;
-  virtual Pose hand_pose(int hand) const = 0;     // X_WH, where the hand is (not where it was sent)
+  virtual Pose hand_pose(int hand) const = 0;  // X_WH, where the hand is (not where it was sent)
   virtual double finger_width_m(int hand) const = 0;
   virtual double grip_force_n(int hand) const = 0;  // as commanded, within the gripper's limit
   // What the wrist controller applied last step, within the arm's limits: at rest, the opposite

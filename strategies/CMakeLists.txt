@@ -5,6 +5,7 @@ add_library(ihm_strategies
   dmg_strategy.cc
   internal/motion.cc
   internal/param_reader.cc
+  internal/toss_geometry.cc
   motion_planner.cc
   pivot_strategy.cc
   push_strategy.cc

@@ -14,7 +14,8 @@ AutoStrategy::AutoStrategy() {
   candidates_.push_back(PushStrategy::FromParams({}, "auto"));
   candidates_.push_back(PushStrategy::FromParams({}, "auto", PushStrategy::Pusher::kSecondHand));
   candidates_.push_back(TossStrategy::FromParams({}, "auto"));
-  candidates_.push_back(DmgStrategy::FromParams({}, "auto"));  // a sequence, when no single one will do
+  candidates_.push_back(
+      DmgStrategy::FromParams({}, "auto"));  // a sequence, when no single one will do
 }
 
 std::optional<std::string> AutoStrategy::Plan(const TrialContext& context) {
@@ -30,7 +31,8 @@ std::optional<std::string> AutoStrategy::Plan(const TrialContext& context) {
   // where the regrasp in flight lands within a millimetre. The others stay for what toss will not
   // throw: a turn under 10°, no room to throw, a flight too long.
   if (context.world->arm(0).ideal()) {
-    std::stable_partition(order.begin(), order.end(), [](const Strategy* s) { return s->name() == "toss"; });
+    std::stable_partition(order.begin(), order.end(),
+                          [](const Strategy* s) { return s->name() == "toss"; });
   }
   std::string reasons;
   for (Strategy* candidate : order) {

@@ -16,14 +16,16 @@
 namespace ihm::strategies {
 namespace {
 
-constexpr double kHandRadius_m = 0.1;      // the hand's own reach round its origin
+constexpr double kHandRadius_m = 0.1;  // the hand's own reach round its origin
 constexpr double kClearance_m = 0.02;
 constexpr double kTransferSpeed_m_s = 0.1;
 constexpr double kMinTurn_rad = 2.0 * M_PI / 180.0;
 constexpr double kMinSlide_m = 0.002;
 // A push may turn the object further than alone, and beside the slide's line: the next move is a
 // rotation that turns it back.
-nlohmann::ordered_json PushParams() { return {{"max_turn_deg", 15.0}, {"check_support_line", false}}; }
+nlohmann::ordered_json PushParams() {
+  return {{"max_turn_deg", 15.0}, {"check_support_line", false}};
+}
 
 std::string Describe(const planning::InHandStep& step) {
   char text[96];
@@ -43,7 +45,8 @@ double AngleAbout(const Eigen::Vector3d& axis, const Eigen::Vector3d& a, const E
 
 }  // namespace
 
-std::unique_ptr<DmgStrategy> DmgStrategy::FromParams(const nlohmann::ordered_json& params, const std::string& where) {
+std::unique_ptr<DmgStrategy> DmgStrategy::FromParams(const nlohmann::ordered_json& params,
+                                                     const std::string& where) {
   internal::ParamReader read(params, where);
   Params p;
   p.area_size_m = read.Positive("area_size_m", p.area_size_m);
@@ -62,13 +65,16 @@ std::unique_ptr<DmgStrategy> DmgStrategy::FromParams(const nlohmann::ordered_jso
 
 std::optional<std::string> DmgStrategy::Plan(const TrialContext& context) {
   const Task& task = *context.task;
-  if (!task.initial.X_OH || !task.desired.X_OH) return "dmg needs the initial and desired hand poses";
+  if (!task.initial.X_OH || !task.desired.X_OH)
+    return "dmg needs the initial and desired hand poses";
   planning::GraphOptions options;
   options.area_size_m = params_.area_size_m;
   options.angle_steps = params_.angle_steps;
-  const std::filesystem::path cache = params_.cache_dir ? std::filesystem::path(*params_.cache_dir) : planning::DefaultCacheDir();
+  const std::filesystem::path cache =
+      params_.cache_dir ? std::filesystem::path(*params_.cache_dir) : planning::DefaultCacheDir();
   // The scene's own gripper, as the robot's planner knows its hand.
-  const planning::TaskPlan result = planning::PlanTask(task, {context.world->gripper(0), ""}, options, cache);
+  const planning::TaskPlan result =
+      planning::PlanTask(task, {context.world->gripper(0), ""}, options, cache);
   offline_s_ = result.graph->offline_s;
   plan_ = result.plan;
   object_vertices_O_ = result.graph->graph.mesh().vertices;
@@ -79,13 +85,17 @@ std::optional<std::string> DmgStrategy::Plan(const TrialContext& context) {
   skipped_.clear();
   Pose X_OH_before = *task.initial.X_OH;
   for (const planning::InHandStep& step : plan_.steps) {
-    const int pieces = step.kind == planning::InHandStep::Kind::kRotate
-                           ? std::max(1, static_cast<int>(std::ceil(std::abs(step.angle_rad) / (params_.max_turn_deg * M_PI / 180.0) - 0.005)))
-                           : 1;
+    const int pieces =
+        step.kind == planning::InHandStep::Kind::kRotate
+            ? std::max(
+                  1, static_cast<int>(std::ceil(
+                         std::abs(step.angle_rad) / (params_.max_turn_deg * M_PI / 180.0) - 0.005)))
+            : 1;
     // Moves finer than the executors resolve (the axis's drift along the surface, the last few
     // millimetres) are left out, and the report says so.
-    const bool tiny = step.kind == planning::InHandStep::Kind::kRotate ? std::abs(step.angle_rad) < kMinTurn_rad
-                                                                       : step.displacement_O.norm() < kMinSlide_m;
+    const bool tiny = step.kind == planning::InHandStep::Kind::kRotate
+                          ? std::abs(step.angle_rad) < kMinTurn_rad
+                          : step.displacement_O.norm() < kMinSlide_m;
     if (tiny) {
       skipped_.push_back(Describe(step));
       X_OH_before = step.X_OH_after;
@@ -95,8 +105,10 @@ std::optional<std::string> DmgStrategy::Plan(const TrialContext& context) {
       planning::InHandStep piece = step;
       if (pieces > 1) {
         piece.angle_rad = step.angle_rad / pieces;
-        piece.X_OH_after = Pose(step.X_OH_after.translation(),
-                                X_OH_before.rotation() * Eigen::Quaterniond(Eigen::AngleAxisd(step.angle_rad * i / pieces, Eigen::Vector3d::UnitZ())));
+        piece.X_OH_after = Pose(
+            step.X_OH_after.translation(),
+            X_OH_before.rotation() * Eigen::Quaterniond(Eigen::AngleAxisd(
+                                         step.angle_rad * i / pieces, Eigen::Vector3d::UnitZ())));
       }
       moves_.push_back(piece);
     }
@@ -111,7 +123,8 @@ std::optional<std::string> DmgStrategy::Plan(const TrialContext& context) {
   // Whether a first rotation can be attempted at all (its executor plans again once the hand is
   // clear of the fixtures).
   if (moves_[0].kind == planning::InHandStep::Kind::kRotate) {
-    if (auto why = ChooseExecutor(0, context, 0.0)) return "move 1 (" + Describe(moves_[0]) + "): " + *why;
+    if (auto why = ChooseExecutor(0, context, 0.0))
+      return "move 1 (" + Describe(moves_[0]) + "): " + *why;
     executed_.clear();
   }
   if (auto why = StartMove(0, context, 0.0)) return "move 1 (" + Describe(moves_[0]) + "): " + *why;
@@ -124,24 +137,28 @@ Pose DmgStrategy::ClearPose(const sim::World& world) const {
   const Pose X_WH = world.hand_pose(0);
   const Pose X_OH = world.object_pose().inverse() * X_WH;
   double radius = kHandRadius_m;
-  for (const auto& v : object_vertices_O_) radius = std::max(radius, (v - X_OH.translation()).norm());
+  for (const auto& v : object_vertices_O_)
+    radius = std::max(radius, (v - X_OH.translation()).norm());
   radius += kClearance_m;
   Eigen::Vector3d centre = X_WH.translation();
   std::vector<Eigen::AlignedBox3d> obstacles;
   for (const FixtureSpec& f : world.fixtures()) {
     Eigen::AlignedBox3d box;
     for (int i = 0; i < 8; ++i) {
-      box.extend(f.X_WF * Eigen::Vector3d((i & 1 ? 0.5 : -0.5) * f.size_m.x(), (i & 2 ? 0.5 : -0.5) * f.size_m.y(),
+      box.extend(f.X_WF * Eigen::Vector3d((i & 1 ? 0.5 : -0.5) * f.size_m.x(),
+                                          (i & 2 ? 0.5 : -0.5) * f.size_m.y(),
                                           (i & 4 ? 0.5 : -0.5) * f.size_m.z()));
     }
     obstacles.push_back(box);
   }
   for (int hand = 1; hand < world.hand_count(); ++hand) {  // the other hands, as the room they take
     const Eigen::Vector3d p = world.hand_pose(hand).translation();
-    obstacles.emplace_back(p - Eigen::Vector3d::Constant(kHandRadius_m), p + Eigen::Vector3d::Constant(kHandRadius_m));
+    obstacles.emplace_back(p - Eigen::Vector3d::Constant(kHandRadius_m),
+                           p + Eigen::Vector3d::Constant(kHandRadius_m));
   }
   for (const Eigen::AlignedBox3d& box : obstacles) {
-    const Eigen::Vector2d nearest = centre.head<2>().cwiseMax(box.min().head<2>()).cwiseMin(box.max().head<2>());
+    const Eigen::Vector2d nearest =
+        centre.head<2>().cwiseMax(box.min().head<2>()).cwiseMin(box.max().head<2>());
     const double off = (centre.head<2>() - nearest).norm();
     if (off >= radius) continue;
     centre.z() = std::max(centre.z(), box.max().z() + std::sqrt(radius * radius - off * off));
@@ -151,24 +168,29 @@ Pose DmgStrategy::ClearPose(const sim::World& world) const {
 
 bool DmgStrategy::BeginTransfer(const TrialContext& context, double t_s) {
   const Pose clear = ClearPose(*context.world);
-  if ((clear.translation() - context.world->hand_pose(0).translation()).norm() <= 0.002) return false;
+  if ((clear.translation() - context.world->hand_pose(0).translation()).norm() <= 0.002)
+    return false;
   executor_.reset();
   transfer_from_ = context.world->hand_pose(0);
   transfer_to_ = clear;
   transfer_start_s_ = t_s;
-  transfer_s_ = std::max(0.5, (clear.translation() - transfer_from_.translation()).norm() / kTransferSpeed_m_s);
+  transfer_s_ = std::max(
+      0.5, (clear.translation() - transfer_from_.translation()).norm() / kTransferSpeed_m_s);
   transferring_ = true;
   return true;
 }
 
-std::optional<std::string> DmgStrategy::StartMove(std::size_t index, const TrialContext& context, double t_s) {
+std::optional<std::string> DmgStrategy::StartMove(std::size_t index, const TrialContext& context,
+                                                  double t_s) {
   move_ = index;
   // Turns happen in the open: first up, clear of every fixture, if the hand is not already.
-  if (moves_[index].kind == planning::InHandStep::Kind::kRotate && BeginTransfer(context, t_s)) return std::nullopt;
+  if (moves_[index].kind == planning::InHandStep::Kind::kRotate && BeginTransfer(context, t_s))
+    return std::nullopt;
   return ChooseExecutor(index, context, t_s);
 }
 
-std::optional<std::string> DmgStrategy::ChooseExecutor(std::size_t index, const TrialContext& context, double t_s) {
+std::optional<std::string> DmgStrategy::ChooseExecutor(std::size_t index,
+                                                       const TrialContext& context, double t_s) {
   const planning::InHandStep& step = moves_[index];
   sim::World& world = *context.world;
   const Pose X_OH_now = world.object_pose().inverse() * world.hand_pose(0);
@@ -182,8 +204,11 @@ std::optional<std::string> DmgStrategy::ChooseExecutor(std::size_t index, const 
   std::vector<std::unique_ptr<Strategy>> candidates;
   if (step.kind == planning::InHandStep::Kind::kRotate) {
     // What is left to turn about the grasp axis as it is now, to the planned heading.
-    const double turn = AngleAbout(z_now, R_now.col(0), step.X_OH_after.rotation() * Eigen::Vector3d::UnitX());
-    X_OH_goal = X_OH_now * Pose(Eigen::Vector3d::Zero(), Eigen::Quaterniond(Eigen::AngleAxisd(turn, Eigen::Vector3d::UnitZ())));
+    const double turn =
+        AngleAbout(z_now, R_now.col(0), step.X_OH_after.rotation() * Eigen::Vector3d::UnitX());
+    X_OH_goal =
+        X_OH_now * Pose(Eigen::Vector3d::Zero(),
+                        Eigen::Quaterniond(Eigen::AngleAxisd(turn, Eigen::Vector3d::UnitZ())));
     candidates.push_back(PivotStrategy::FromParams({}, "dmg"));
     candidates.push_back(TossStrategy::FromParams({}, "dmg"));
   } else {
@@ -192,10 +217,12 @@ std::optional<std::string> DmgStrategy::ChooseExecutor(std::size_t index, const 
     d -= z_now * z_now.dot(d);
     X_OH_goal = Pose(X_OH_now.translation() + d, X_OH_now.rotation());
     candidates.push_back(PushStrategy::FromParams(PushParams(), "dmg"));
-    candidates.push_back(PushStrategy::FromParams(PushParams(), "dmg", PushStrategy::Pusher::kSecondHand));
+    candidates.push_back(
+        PushStrategy::FromParams(PushParams(), "dmg", PushStrategy::Pusher::kSecondHand));
   }
   move_task_.desired = GraspSpec{X_OH_goal, {}, std::nullopt};
-  const TrialContext move_context{&move_task_, context.world, world.object_pose(), context.grip_force_n, context.meshes, context.gravity_W};
+  const TrialContext move_context{&move_task_,          context.world,  world.object_pose(),
+                                  context.grip_force_n, context.meshes, context.gravity_W};
   const auto start = [&](std::unique_ptr<Strategy> executor, const std::string& note) {
     executor_ = std::move(executor);
     move_start_s_ = t_s;
@@ -210,20 +237,25 @@ std::optional<std::string> DmgStrategy::ChooseExecutor(std::size_t index, const 
       return std::nullopt;
     }
     reasons += (reasons.empty() ? "" : "; ") + candidate->name() + ": " + *why;
-    if (const auto* push = dynamic_cast<const PushStrategy*>(candidate.get())) reachable_m = std::max(reachable_m, push->reachable_slide_m());
+    if (const auto* push = dynamic_cast<const PushStrategy*>(candidate.get()))
+      reachable_m = std::max(reachable_m, push->reachable_slide_m());
   }
   // A translation the hand cannot push all the way (it would meet the support first): push as
   // far as it can, and say so.
   const double wanted_m = (X_OH_goal.translation() - X_OH_now.translation()).norm();
-  if (step.kind == planning::InHandStep::Kind::kTranslate && reachable_m > 0.002 && reachable_m < wanted_m) {
+  if (step.kind == planning::InHandStep::Kind::kTranslate && reachable_m > 0.002 &&
+      reachable_m < wanted_m) {
     const double pushed_m = reachable_m - 0.001;
-    move_task_.desired.X_OH = Pose(X_OH_now.translation() + (X_OH_goal.translation() - X_OH_now.translation()) * (pushed_m / wanted_m),
-                                    X_OH_now.rotation());
+    move_task_.desired.X_OH =
+        Pose(X_OH_now.translation() +
+                 (X_OH_goal.translation() - X_OH_now.translation()) * (pushed_m / wanted_m),
+             X_OH_now.rotation());
     for (auto pusher : {PushStrategy::Pusher::kFixture, PushStrategy::Pusher::kSecondHand}) {
       std::unique_ptr<Strategy> push = PushStrategy::FromParams(PushParams(), "dmg", pusher);
       if (!push->Plan(move_context)) {
         char note[128];
-        std::snprintf(note, sizeof note, ", only %.2f of %.2f cm: the hand would meet the support", pushed_m * 100, wanted_m * 100);
+        std::snprintf(note, sizeof note, ", only %.2f of %.2f cm: the hand would meet the support",
+                      pushed_m * 100, wanted_m * 100);
         start(std::move(push), note);
         return std::nullopt;
       }
@@ -236,18 +268,21 @@ std::optional<std::string> DmgStrategy::ChooseExecutor(std::size_t index, const 
 bool DmgStrategy::Act(const TrialContext& context, double t_s) {
   if (transferring_) {
     const double s = (t_s - transfer_start_s_) / transfer_s_;
-    context.world->Command(0, {internal::Between(transfer_from_, transfer_to_, s), context.grip_force_n});
+    context.world->Command(
+        0, {internal::Between(transfer_from_, transfer_to_, s), context.grip_force_n});
     if (s < 1.0 + internal::kSettle_s / transfer_s_) return true;  // there, and settled
     transferring_ = false;
     if (finishing_) return false;
     if (auto why = ChooseExecutor(move_, context, t_s)) {
-      stopped_ = "move " + std::to_string(move_ + 1) + " (" + Describe(moves_[move_]) + "): " + *why;
+      stopped_ =
+          "move " + std::to_string(move_ + 1) + " (" + Describe(moves_[move_]) + "): " + *why;
       return Finish(context, t_s);
     }
     return true;
   }
   if (!executor_) return false;
-  const TrialContext move_context{&move_task_, context.world, context.X_WO_setup, context.grip_force_n, context.meshes, context.gravity_W};
+  const TrialContext move_context{&move_task_,          context.world,  context.X_WO_setup,
+                                  context.grip_force_n, context.meshes, context.gravity_W};
   if (executor_->Act(move_context, t_s - move_start_s_)) return true;
   const std::size_t next = move_ + 1;
   if (next >= moves_.size()) return Finish(context, t_s);

@@ -36,7 +36,8 @@ class DmgStrategy final : public Strategy {
     std::optional<std::string> cache_dir;  // nullopt: the default folder
   };
   explicit DmgStrategy(Params params) : params_(std::move(params)) {}
-  static std::unique_ptr<DmgStrategy> FromParams(const nlohmann::ordered_json& params, const std::string& where);
+  static std::unique_ptr<DmgStrategy> FromParams(const nlohmann::ordered_json& params,
+                                                 const std::string& where);
 
   std::string name() const override { return "dmg"; }
   std::optional<std::string> Plan(const TrialContext& context) override;
@@ -51,7 +52,8 @@ class DmgStrategy final : public Strategy {
   // ChooseExecutor. Why it cannot be attempted, or nothing.
   std::optional<std::string> StartMove(std::size_t index, const TrialContext& context, double t_s);
   // Plans move `index` from the grasp observed now with the first executor that accepts it.
-  std::optional<std::string> ChooseExecutor(std::size_t index, const TrialContext& context, double t_s);
+  std::optional<std::string> ChooseExecutor(std::size_t index, const TrialContext& context,
+                                            double t_s);
   // The hand raised until the object and hand, turning in place, clear every fixture.
   Pose ClearPose(const sim::World& world) const;
   // Starts carrying the object up to ClearPose; false when it is there already.
@@ -65,11 +67,11 @@ class DmgStrategy final : public Strategy {
   double offline_s_ = 0.0;
   std::size_t move_ = 0;
   double move_start_s_ = 0.0;
-  Task move_task_;                     // the move's own task: from the observed grasp to the planned one
+  Task move_task_;  // the move's own task: from the observed grasp to the planned one
   std::unique_ptr<Strategy> executor_;
   std::vector<Eigen::Vector3d> object_vertices_O_;
-  bool transferring_ = false;          // carrying the object clear before a rotation or the final hold
-  bool finishing_ = false;             // that transfer ends the execution
+  bool transferring_ = false;  // carrying the object clear before a rotation or the final hold
+  bool finishing_ = false;     // that transfer ends the execution
   Pose transfer_from_, transfer_to_;
   double transfer_start_s_ = 0.0, transfer_s_ = 0.0;
   std::vector<std::string> executed_;  // per move: "rotate +41.7 deg by pivot", ...

@@ -24,7 +24,8 @@ namespace og = ompl::geometric;
 Pose PoseOf(const ob::State* state) {
   const auto* s = state->as<ob::SE3StateSpace::StateType>();
   const auto& r = s->rotation();
-  return Pose(Eigen::Vector3d(s->getX(), s->getY(), s->getZ()), Eigen::Quaterniond(r.w, r.x, r.y, r.z).normalized());
+  return Pose(Eigen::Vector3d(s->getX(), s->getY(), s->getZ()),
+              Eigen::Quaterniond(r.w, r.x, r.y, r.z).normalized());
 }
 
 void SetState(ob::State* state, const Pose& X) {
@@ -47,7 +48,8 @@ class SeededSampler : public ob::StateSampler {
   void sampleUniform(ob::State* state) override {
     std::uniform_real_distribution<double> unit(0.0, 1.0);
     Eigen::Vector3d p;
-    for (int i = 0; i < 3; ++i) p[i] = bounds_.low[i] + unit(rng_) * (bounds_.high[i] - bounds_.low[i]);
+    for (int i = 0; i < 3; ++i)
+      p[i] = bounds_.low[i] + unit(rng_) * (bounds_.high[i] - bounds_.low[i]);
     // Shoemake's uniform rotation.
     const double u1 = unit(rng_), u2 = 2 * M_PI * unit(rng_), u3 = 2 * M_PI * unit(rng_);
     const Eigen::Quaterniond q(std::sqrt(u1) * std::cos(u3), std::sqrt(1 - u1) * std::sin(u2),
@@ -58,10 +60,12 @@ class SeededSampler : public ob::StateSampler {
     std::normal_distribution<double> normal(0.0, distance / 2);
     const Pose X = PoseOf(near);
     const Eigen::Vector3d axis(normal(rng_), normal(rng_), normal(rng_));
-    const Eigen::Vector3d p = X.translation() + Eigen::Vector3d(normal(rng_), normal(rng_), normal(rng_));
+    const Eigen::Vector3d p =
+        X.translation() + Eigen::Vector3d(normal(rng_), normal(rng_), normal(rng_));
     const double angle = axis.norm();
-    const Eigen::Quaterniond turn = angle > 1e-12 ? Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis / angle))
-                                                  : Eigen::Quaterniond::Identity();
+    const Eigen::Quaterniond turn = angle > 1e-12
+                                        ? Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis / angle))
+                                        : Eigen::Quaterniond::Identity();
     SetState(state, Pose(p, (turn * X.rotation()).normalized()));
     space_->enforceBounds(state);
   }
@@ -75,13 +79,15 @@ class SeededSampler : public ob::StateSampler {
 };
 
 Pose Interpolate(const Pose& a, const Pose& b, double s) {
-  return Pose(a.translation() + s * (b.translation() - a.translation()), a.rotation().slerp(s, b.rotation()));
+  return Pose(a.translation() + s * (b.translation() - a.translation()),
+              a.rotation().slerp(s, b.rotation()));
 }
 
 }  // namespace
 
 bool BoxesOverlap(const Box& a, const Box& b, double clearance_m) {
-  const Eigen::Matrix3d A = a.X_FB.rotation().toRotationMatrix(), B = b.X_FB.rotation().toRotationMatrix();
+  const Eigen::Matrix3d A = a.X_FB.rotation().toRotationMatrix(),
+                        B = b.X_FB.rotation().toRotationMatrix();
   const Eigen::Vector3d ha = a.size_m / 2 + Eigen::Vector3d::Constant(clearance_m / 2);
   const Eigen::Vector3d hb = b.size_m / 2 + Eigen::Vector3d::Constant(clearance_m / 2);
   const Eigen::Vector3d d = b.X_FB.translation() - a.X_FB.translation();
@@ -105,7 +111,8 @@ bool BoxesOverlap(const Box& a, const Box& b, double clearance_m) {
   return true;
 }
 
-bool LoadCollides(const Pose& X_WH, const std::vector<Box>& load_H, const std::vector<Box>& obstacles_W, double clearance_m) {
+bool LoadCollides(const Pose& X_WH, const std::vector<Box>& load_H,
+                  const std::vector<Box>& obstacles_W, double clearance_m) {
   for (const Box& part : load_H) {
     const Box part_W{X_WH * part.X_FB, part.size_m};
     for (const Box& obstacle : obstacles_W) {
@@ -115,12 +122,15 @@ bool LoadCollides(const Pose& X_WH, const std::vector<Box>& load_H, const std::v
   return false;
 }
 
-bool MotionClear(const Pose& a, const Pose& b, const std::vector<Box>& load_H, const std::vector<Box>& obstacles_W,
-                 const MotionPlanOptions& options) {
-  const double length = (b.translation() - a.translation()).norm() + 0.1 * a.rotation().angularDistance(b.rotation());
+bool MotionClear(const Pose& a, const Pose& b, const std::vector<Box>& load_H,
+                 const std::vector<Box>& obstacles_W, const MotionPlanOptions& options) {
+  const double length =
+      (b.translation() - a.translation()).norm() + 0.1 * a.rotation().angularDistance(b.rotation());
   const int steps = std::max(1, static_cast<int>(std::ceil(length / options.check_step_m)));
   for (int i = 0; i <= steps; ++i) {
-    if (LoadCollides(Interpolate(a, b, double(i) / steps), load_H, obstacles_W, options.clearance_m)) return false;
+    if (LoadCollides(Interpolate(a, b, double(i) / steps), load_H, obstacles_W,
+                     options.clearance_m))
+      return false;
   }
   return true;
 }
@@ -149,9 +159,10 @@ MotionPlan PlanHandMotion(const Pose& start, const Pose& goal, const std::vector
     bounds.setHigh(i, std::max(start.translation()[i], goal.translation()[i]) + options.margin_m);
   }
   space->setBounds(bounds);
-  space->setStateSamplerAllocator([bounds, seed = options.seed](const ob::StateSpace* s) -> ob::StateSamplerPtr {
-    return std::make_shared<SeededSampler>(s, bounds, seed);
-  });
+  space->setStateSamplerAllocator(
+      [bounds, seed = options.seed](const ob::StateSpace* s) -> ob::StateSamplerPtr {
+        return std::make_shared<SeededSampler>(s, bounds, seed);
+      });
   og::SimpleSetup setup(space);
   setup.setStateValidityChecker([&](const ob::State* state) {
     return !LoadCollides(PoseOf(state), load_H, obstacles_W, options.clearance_m);
@@ -172,13 +183,14 @@ MotionPlan PlanHandMotion(const Pose& start, const Pose& goal, const std::vector
   const ob::PlannerStatus status = setup.solve(stop);
   plan.iterations = iterations;
   if (status != ob::PlannerStatus::EXACT_SOLUTION) {
-    plan.why = "no collision-free hand motion found in " + std::to_string(options.max_iterations) + " iterations (" +
-               status.asString() + ")";
+    plan.why = "no collision-free hand motion found in " + std::to_string(options.max_iterations) +
+               " iterations (" + status.asString() + ")";
     return plan;
   }
   std::vector<Pose> path;
   for (const ob::State* state : setup.getSolutionPath().getStates()) path.push_back(PoseOf(state));
-  // Shortened deterministically: from each kept pose, straight on to the farthest one in clear view.
+  // Shortened deterministically: from each kept pose, straight on to the farthest one in clear
+  // view.
   plan.waypoints_WH.push_back(path.front());
   for (std::size_t i = 0; i + 1 < path.size();) {
     std::size_t j = path.size() - 1;

@@ -20,8 +20,8 @@ struct Box {
 // Do two boxes overlap once grown by `clearance_m` (separating-axis test)?
 bool BoxesOverlap(const Box& a_W, const Box& b_W, double clearance_m);
 // Does the hand's load (boxes in the hand frame) at X_WH come within `clearance_m` of an obstacle?
-bool LoadCollides(const Pose& X_WH, const std::vector<Box>& load_H, const std::vector<Box>& obstacles_W,
-                  double clearance_m);
+bool LoadCollides(const Pose& X_WH, const std::vector<Box>& load_H,
+                  const std::vector<Box>& obstacles_W, double clearance_m);
 
 struct MotionPlanOptions {
   double clearance_m = 0.01;
@@ -30,8 +30,8 @@ struct MotionPlanOptions {
   // search that would run far longer than any should.
   int max_iterations = 100000;  // condition checks, a few per RRT-Connect step
   double time_limit_s = 60.0;
-  double margin_m = 0.3;           // the search space: the box around start and goal, grown by this
-  double check_step_m = 0.004;     // motions are checked every this much (translation or arc at 10 cm)
+  double margin_m = 0.3;        // the search space: the box around start and goal, grown by this
+  double check_step_m = 0.004;  // motions are checked every this much (translation or arc at 10 cm)
   std::uint64_t seed = 0;
 };
 

@@ -11,15 +11,18 @@
 namespace ihm::strategies {
 namespace {
 
-constexpr double kGripLag_s = 0.010;  // from the grip command to the pads holding again
+constexpr double kGripLag_s = 0.010;       // from the grip command to the pads holding again
 constexpr double kLoadedContact_n = 0.05;  // a finger contact carrying the object
 constexpr int kFallingSteps = 5;           // in a row, for FallingOut: a swing's contacts flicker
 
-Eigen::Vector3d PlanarDirection(const Eigen::Vector3d& v_H) { return Eigen::Vector3d(v_H.x(), v_H.y(), 0.0).normalized(); }
+Eigen::Vector3d PlanarDirection(const Eigen::Vector3d& v_H) {
+  return Eigen::Vector3d(v_H.x(), v_H.y(), 0.0).normalized();
+}
 
 }  // namespace
 
-std::unique_ptr<PivotStrategy> PivotStrategy::FromParams(const nlohmann::ordered_json& params, const std::string& where) {
+std::unique_ptr<PivotStrategy> PivotStrategy::FromParams(const nlohmann::ordered_json& params,
+                                                         const std::string& where) {
   internal::ParamReader read(params, where);
   Params p;
   p.reorient_s = read.Positive("reorient_s", p.reorient_s);
@@ -39,12 +42,14 @@ std::unique_ptr<PivotStrategy> PivotStrategy::FromParams(const nlohmann::ordered
 
 Pose PivotStrategy::LevelForSwing(const Pose& X_WH, const Pose& X_HO, double turn_rad) const {
   const Eigen::Vector3d lever_H = PlanarDirection(X_HO * com_O_);
-  const Eigen::Vector3d down_H = Eigen::AngleAxisd(std::copysign(M_PI / 2, turn_rad), Eigen::Vector3d::UnitZ()) * lever_H;
+  const Eigen::Vector3d down_H =
+      Eigen::AngleAxisd(std::copysign(M_PI / 2, turn_rad), Eigen::Vector3d::UnitZ()) * lever_H;
   return Pose(X_WH.translation(), internal::HorizontalAxisWithDown(X_WH, down_H));
 }
 
 double PivotStrategy::TurnAboutZ(const Pose& X_HO_start, const Pose& X_HO_now) {
-  const Eigen::Vector3d x = (X_HO_now.rotation() * X_HO_start.rotation().inverse()) * Eigen::Vector3d::UnitX();
+  const Eigen::Vector3d x =
+      (X_HO_now.rotation() * X_HO_start.rotation().inverse()) * Eigen::Vector3d::UnitX();
   return std::atan2(x.y(), x.x());
 }
 
@@ -56,15 +61,17 @@ std::optional<std::string> PivotStrategy::Plan(const TrialContext& context) {
   const Pose& X_OH_i = *task.initial.X_OH;
   const double theta = *turn;
   if (std::abs(theta) > params_.max_turn_deg * kDeg + 1e-9) {
-    return "a turn of " + std::to_string(std::abs(theta) / kDeg) + " degrees is over max_turn_deg (" +
-           std::to_string(params_.max_turn_deg) +
-           "): gravity turns the object about the pad contact that carries it, off the hand's axis, and the miss grows as "
+    return "a turn of " + std::to_string(std::abs(theta) / kDeg) +
+           " degrees is over max_turn_deg (" + std::to_string(params_.max_turn_deg) +
+           "): gravity turns the object about the pad contact that carries it, off the hand's "
+           "axis, and the miss grows as "
            "2 sin(θ/2) times that offset";
   }
   target_turn_rad_ = -theta;  // the hand turns by θ relative to the object: the object by −θ
 
   // The centre of mass in the hand frame, and where it should hang when the turn is done.
-  const TriangleMesh mesh_O = Transformed(*internal::ObjectMesh_M(context), task.object.X_MO.inverse());
+  const TriangleMesh mesh_O =
+      Transformed(*internal::ObjectMesh_M(context), task.object.X_MO.inverse());
   com_O_ = VolumeCentroid(mesh_O);
   const Eigen::Vector3d com_H = X_OH_i.inverse() * com_O_;
   const Eigen::Vector2d lever(com_H.x(), com_H.y());
@@ -75,10 +82,14 @@ std::optional<std::string> PivotStrategy::Plan(const TrialContext& context) {
   // In equal swings of at most max_swing_deg. Where "down" should be in the hand frame for the
   // first: a quarter turn ahead of the lever (so gravity pulls hardest at the start) for swings up
   // to 90°, the lever's end position beyond that.
-  swings_left_ = std::max(1, static_cast<int>(std::ceil(std::abs(target_turn_rad_) / (params_.max_swing_deg * kDeg) - 1e-9)));
+  swings_left_ = std::max(
+      1, static_cast<int>(
+             std::ceil(std::abs(target_turn_rad_) / (params_.max_swing_deg * kDeg) - 1e-9)));
   swing_target_rad_ = target_turn_rad_ / swings_left_;
   const Eigen::Vector3d lever_H = Eigen::Vector3d(lever.x(), lever.y(), 0.0).normalized();
-  const double ahead = std::abs(swing_target_rad_) <= M_PI / 2 ? std::copysign(M_PI / 2, swing_target_rad_) : swing_target_rad_;
+  const double ahead = std::abs(swing_target_rad_) <= M_PI / 2
+                           ? std::copysign(M_PI / 2, swing_target_rad_)
+                           : swing_target_rad_;
   const Eigen::Vector3d down_H = Eigen::AngleAxisd(ahead, Eigen::Vector3d::UnitZ()) * lever_H;
 
   // Turn the hand so that its z axis is horizontal (keeping its heading) and down_H points down,
@@ -100,7 +111,9 @@ std::optional<std::string> PivotStrategy::Plan(const TrialContext& context) {
   // Clear for every swing: between swings the hand turns about its grasp axis by about a swing.
   const auto swings_clear = [&](const Pose& X_WH) {
     for (int k = 0; k < swings_left_; ++k) {
-      const Pose X_WH_k = X_WH * Pose(Eigen::Vector3d::Zero(), Eigen::Quaterniond(Eigen::AngleAxisd(-k * swing_target_rad_, Eigen::Vector3d::UnitZ())));
+      const Pose X_WH_k = X_WH * Pose(Eigen::Vector3d::Zero(),
+                                      Eigen::Quaterniond(Eigen::AngleAxisd(
+                                          -k * swing_target_rad_, Eigen::Vector3d::UnitZ())));
       if (LoadCollides(X_WH_k, swing_load_H, obstacles_W, kSwingClearance_m)) return false;
     }
     return true;
@@ -152,11 +165,14 @@ bool PivotStrategy::Act(const TrialContext& context, double t_s) {
   const Pose X_HO = world.hand_pose(0).inverse() * world.object_pose();
   switch (stage_) {
     case Stage::kReorient: {
-      // Along the planned way, each leg in reorient_s or at up to 10 cm/s, at rest at each waypoint.
+      // Along the planned way, each leg in reorient_s or at up to 10 cm/s, at rest at each
+      // waypoint.
       const Pose& from = approach_WH_[approach_leg_];
       const Pose& to = approach_WH_[approach_leg_ + 1];
-      const double leg_s = std::max(params_.reorient_s, (to.translation() - from.translation()).norm() / 0.1);
-      world.Command(0, {internal::Between(from, to, (t_s - stage_start_s_) / leg_s), context.grip_force_n});
+      const double leg_s =
+          std::max(params_.reorient_s, (to.translation() - from.translation()).norm() / 0.1);
+      world.Command(
+          0, {internal::Between(from, to, (t_s - stage_start_s_) / leg_s), context.grip_force_n});
       if (t_s - stage_start_s_ >= leg_s && approach_leg_ + 2 < approach_WH_.size()) {
         ++approach_leg_;
         stage_start_s_ = t_s;
@@ -184,12 +200,14 @@ bool PivotStrategy::Act(const TrialContext& context, double t_s) {
       const double rate = (turned - last_turn_rad_) / dt_step;
       double grip_n = loose_grip_n_;
       if (params_.swing_grip == "load") {
-        grip_n = std::min(context.grip_force_n, loose_grip_n_ + grip_per_accel_n_ * rate * rate * lever_m_);
+        grip_n = std::min(context.grip_force_n,
+                          loose_grip_n_ + grip_per_accel_n_ * rate * rate * lever_m_);
       }
       world.Command(0, {X_WH_pivot_, grip_n});
       const double lead = rate * kGripLag_s;
-      const bool reached = std::abs(turned + lead - swing_target_rad_) < params_.tolerance_deg * kDeg ||
-                           (turned + lead - swing_target_rad_) * (swing_target_rad_ < 0 ? -1.0 : 1.0) > 0.0;
+      const bool reached =
+          std::abs(turned + lead - swing_target_rad_) < params_.tolerance_deg * kDeg ||
+          (turned + lead - swing_target_rad_) * (swing_target_rad_ < 0 ? -1.0 : 1.0) > 0.0;
       // Settled: turning slower than 0.5°/s for 0.2 s, after the swing had 0.5 s to start.
       last_t_s_ = t_s;
       if (std::abs(rate) < 0.5 * kDeg) {
@@ -198,7 +216,8 @@ bool PivotStrategy::Act(const TrialContext& context, double t_s) {
         still_since_s_ = -1.0;
       }
       last_turn_rad_ = turned;
-      const bool settled = still_since_s_ >= 0 && t_s - still_since_s_ > 0.2 && t_s - stage_start_s_ > 0.5;
+      const bool settled =
+          still_since_s_ >= 0 && t_s - still_since_s_ > 0.2 && t_s - stage_start_s_ > 0.5;
       if (reached || settled || t_s - stage_start_s_ > params_.max_swing_s) {
         stage_ = Stage::kRegrip;
         stage_start_s_ = t_s;
@@ -225,7 +244,8 @@ bool PivotStrategy::Act(const TrialContext& context, double t_s) {
       return true;
     case Stage::kNextSwing: {
       const double smooth = internal::Smooth((t_s - stage_start_s_) / params_.reorient_s);
-      world.Command(0, {Pose(X_WH_pivot_.translation(), X_WH_pivot_.rotation().slerp(smooth, X_WH_next_.rotation())),
+      world.Command(0, {Pose(X_WH_pivot_.translation(),
+                             X_WH_pivot_.rotation().slerp(smooth, X_WH_next_.rotation())),
                         context.grip_force_n});
       if (t_s - stage_start_s_ > params_.reorient_s + internal::kSettle_s) {
         X_WH_pivot_ = X_WH_next_;
@@ -241,7 +261,8 @@ bool PivotStrategy::Act(const TrialContext& context, double t_s) {
     }
     case Stage::kHang: {
       const double smooth = internal::Smooth((t_s - stage_start_s_) / params_.reorient_s);
-      world.Command(0, {Pose(X_WH_pivot_.translation(), X_WH_pivot_.rotation().slerp(smooth, X_WH_hang_.rotation())),
+      world.Command(0, {Pose(X_WH_pivot_.translation(),
+                             X_WH_pivot_.rotation().slerp(smooth, X_WH_hang_.rotation())),
                         context.grip_force_n});
       if (t_s - stage_start_s_ > params_.reorient_s + internal::kSettle_s) stage_ = Stage::kDone;
       return true;

@@ -55,7 +55,8 @@ class PivotStrategy final : public Strategy {
     double max_turn_deg = 60.0;
   };
   explicit PivotStrategy(Params params) : params_(params) {}
-  static std::unique_ptr<PivotStrategy> FromParams(const nlohmann::ordered_json& params, const std::string& where);
+  static std::unique_ptr<PivotStrategy> FromParams(const nlohmann::ordered_json& params,
+                                                   const std::string& where);
 
   std::string name() const override { return "pivot"; }
   std::optional<std::string> Plan(const TrialContext& context) override;
@@ -75,16 +76,16 @@ class PivotStrategy final : public Strategy {
   bool FallingOut(const sim::World& world, const Pose& X_HO, double t_s);
   Params params_;
   Stage stage_ = Stage::kReorient;
-  double target_turn_rad_ = 0.0;   // of the object relative to the hand: −θ
+  double target_turn_rad_ = 0.0;              // of the object relative to the hand: −θ
   Pose X_WH_start_, X_WH_pivot_, X_WH_hang_;  // at the start, turned for the swing, for the hold
-  std::vector<Pose> approach_WH_;  // the planned way from the start to X_WH_pivot_
+  std::vector<Pose> approach_WH_;             // the planned way from the start to X_WH_pivot_
   std::size_t approach_leg_ = 0;
   Eigen::Vector3d com_O_ = Eigen::Vector3d::Zero();
-  Pose X_HO_start_;       // when the current swing started
-  Pose X_HO_first_;       // when the first swing started
-  int swings_left_ = 1;   // including the current one
+  Pose X_HO_start_;                // when the current swing started
+  Pose X_HO_first_;                // when the first swing started
+  int swings_left_ = 1;            // including the current one
   double swing_target_rad_ = 0.0;  // of the current swing
-  Pose X_WH_next_;        // turned for the next swing
+  Pose X_WH_next_;                 // turned for the next swing
   double loose_grip_n_ = 0.0;
   double grip_per_accel_n_ = 0.0;  // loose_factor × m / (2 μ): grip per m/s² the pads must carry
   double lever_m_ = 0.0;           // the centre of mass off the grasp axis
@@ -92,7 +93,7 @@ class PivotStrategy final : public Strategy {
   double last_turn_rad_ = 0.0;
   double last_t_s_ = 0.0;
   double still_since_s_ = -1.0;
-  Pose X_HO_last_;        // last swing step's, for FallingOut
+  Pose X_HO_last_;  // last swing step's, for FallingOut
   int unloaded_steps_ = 0;
 };
 

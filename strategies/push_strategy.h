@@ -31,18 +31,19 @@ namespace ihm::strategies {
 class PushStrategy final : public Strategy {
  public:
   struct Params {
-    double lift_m = 0.1;          // straight up first, clear of any fixture
-    double move_s = 1.5;          // each of: lift, turn, carry over the support
-    double clearance_m = 0.01;    // above the support before lowering onto it
+    double lift_m = 0.1;        // straight up first, clear of any fixture
+    double move_s = 1.5;        // each of: lift, turn, carry over the support
+    double clearance_m = 0.01;  // above the support before lowering onto it
     double lower_speed_m_s = 0.02;
-    double loose_fraction = 0.25; // of the full grip while pushing (at least 2 N)
+    double loose_fraction = 0.25;  // of the full grip while pushing (at least 2 N)
     // Instead, against a wall or a narrow top (a peg's), where the loosened pads must also keep
     // the object from tipping: its weight across the pads, or the small top under one point.
     double tip_loose_fraction = 0.5;
-    double push_speed_m_s = 0.005;  // at 0.01 the spatula rolled in the slipping pads and stopped short
+    double push_speed_m_s =
+        0.005;  // at 0.01 the spatula rolled in the slipping pads and stopped short
     double tolerance_m = 0.0005;
-    double margin_m = 0.05;       // from the support's edges
-    double max_turn_deg = 5.0;    // the object turning this much in the hand ends the push
+    double margin_m = 0.05;     // from the support's edges
+    double max_turn_deg = 5.0;  // the object turning this much in the hand ends the push
     // A slide: the hand may tilt about its grasp axis by up to this much, so that the object's end
     // rests on the support with the slide's line through its footprint (below).
     double max_tilt_deg = 15.0;
@@ -51,7 +52,7 @@ class PushStrategy final : public Strategy {
     // dmg turns pushes back with its next rotation and does not check it.
     bool check_support_line = true;
     // A turn on the support (the fixture pusher only):
-    double turn_speed_deg_s = 20.0;   // of the hand about its grasp axis
+    double turn_speed_deg_s = 20.0;  // of the hand about its grasp axis
     double turn_tolerance_deg = 1.0;
     // The support carries the object, the pads only keep it: this fraction of the gripper's
     // largest force, at least 0.5 N (YuMi 0.6 N, Franka 2.1 N; less, the Franka's pads let go).
@@ -63,7 +64,8 @@ class PushStrategy final : public Strategy {
   };
   enum class Pusher { kFixture, kSecondHand };
   PushStrategy(Params params, Pusher pusher) : params_(params), pusher_(pusher) {}
-  static std::unique_ptr<PushStrategy> FromParams(const nlohmann::ordered_json& params, const std::string& where,
+  static std::unique_ptr<PushStrategy> FromParams(const nlohmann::ordered_json& params,
+                                                  const std::string& where,
                                                   Pusher pusher = Pusher::kFixture);
 
   std::string name() const override { return pusher_ == Pusher::kFixture ? "push" : "bimanual"; }
@@ -75,14 +77,27 @@ class PushStrategy final : public Strategy {
 
  private:
   // Fixture: lift, travel (planned), settle, lower, ... Second hand: lift, turn, carry, lower, ...
-  enum class Stage { kLift, kTravel, kSettle, kTurn, kCarry, kLower, kLoosen, kPush, kGrip, kRaise, kHang, kDone };
+  enum class Stage {
+    kLift,
+    kTravel,
+    kSettle,
+    kTurn,
+    kCarry,
+    kLower,
+    kLoosen,
+    kPush,
+    kGrip,
+    kRaise,
+    kHang,
+    kDone
+  };
   // Where hand 1 holds its pushing finger: its left finger's outer face up, centred under p_W.
   Pose SecondHandUnder(const sim::World& world, const Eigen::Vector3d& p_W) const;
   bool TouchesSupport(const sim::World& world) const;
   // Plans travel_WH_ from the lifted hand to above the support (OMPL, strategies/motion_planner.h);
   // returns why there is none, or nothing.
-  std::string PlanTravel(const sim::World& world, const TriangleMesh& mesh_H, const Eigen::Vector3d& down_H,
-                         const std::string& task_name);
+  std::string PlanTravel(const sim::World& world, const TriangleMesh& mesh_H,
+                         const Eigen::Vector3d& down_H, const std::string& task_name);
   void Enter(Stage stage, double t_s) {
     stage_ = stage;
     stage_start_s_ = t_s;
@@ -94,15 +109,17 @@ class PushStrategy final : public Strategy {
   double stage_start_s_ = 0.0;
   Eigen::Vector3d slide_O_ = Eigen::Vector3d::Zero();  // the hand's displacement in O, unit
   double slide_m_ = 0.0;
-  double turn_rad_ = 0.0;        // a turn on the support instead of a slide (θ of H_d = H_i·Rz(θ))
+  double turn_rad_ = 0.0;  // a turn on the support instead of a slide (θ of H_d = H_i·Rz(θ))
   double last_turned_rad_ = 0.0, last_t_s_ = 0.0;  // the turn's last observation, for its rate
-  std::vector<std::pair<double, double>> recent_widths_;  // a slide's (t, pads' distance), the last 0.1 s
+  std::vector<std::pair<double, double>>
+      recent_widths_;  // a slide's (t, pads' distance), the last 0.1 s
   double reachable_slide_m_ = 0.0;
   bool hand_passes_support_ = false;  // hand 0 goes beside hand 1's fingertips, below their top
   Eigen::Vector3d s_OH_start_ = Eigen::Vector3d::Zero();  // where the hand is in O before pushing
   Eigen::Quaterniond R_OH_start_ = Eigen::Quaterniond::Identity();
   Eigen::Vector3d push_W_ = -Eigen::Vector3d::UnitZ();  // into the support's face
-  Eigen::Vector3d slide_W_ = -Eigen::Vector3d::UnitZ();  // the way the hand moves in the push: the slide
+  Eigen::Vector3d slide_W_ =
+      -Eigen::Vector3d::UnitZ();  // the way the hand moves in the push: the slide
   double support_level_m_ = 0.0;  // the support's face along push_W_
   double hand_reach_m_ = 0.0;     // the hand's farthest point along push_W_ from its origin
   double loose_grip_n_ = 0.0;

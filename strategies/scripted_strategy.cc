@@ -26,23 +26,27 @@ std::unique_ptr<ScriptedStrategy> ScriptedStrategy::FromParams(const nlohmann::o
     const auto& k = list[i];
     const std::string field = "keyframes[" + std::to_string(i) + "]";
     if (!k.is_object()) fail(field, "expected an object");
-    RejectUnknownKeys(k, {"hand", "t_s", "translate_m", "rotate_deg", "teleport_m", "grip_force_n"}, where, "strategy.params." + field);
+    RejectUnknownKeys(k, {"hand", "t_s", "translate_m", "rotate_deg", "teleport_m", "grip_force_n"},
+                      where, "strategy.params." + field);
     Keyframe frame;
     if (k.contains("hand")) {
       const auto& hand = k["hand"];
       // Read as an integer only when it is one in range: 4294967296 would wrap to hand 0.
-      if (!hand.is_number_unsigned() || hand.get<std::uint64_t>() > std::uint64_t(std::numeric_limits<int>::max())) {
+      if (!hand.is_number_unsigned() ||
+          hand.get<std::uint64_t>() > std::uint64_t(std::numeric_limits<int>::max())) {
         fail(field + ".hand", "expected a hand index >= 0, got " + hand.dump());
       }
       frame.hand = hand.get<int>();
     }
-    if (!k.contains("t_s") || !k["t_s"].is_number() || !std::isfinite(k["t_s"].get<double>())) fail(field + ".t_s", "expected a number");
+    if (!k.contains("t_s") || !k["t_s"].is_number() || !std::isfinite(k["t_s"].get<double>()))
+      fail(field + ".t_s", "expected a number");
     frame.t_s = k["t_s"].get<double>();
     if (frame.t_s < 0) fail(field + ".t_s", "must be >= 0");
     auto vec3 = [&](const char* key, Eigen::Vector3d* out) {
       if (!k.contains(key)) return;
       const auto& v = k[key];
-      if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() || !v[2].is_number()) {
+      if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() ||
+          !v[2].is_number()) {
         fail(field + "." + key, "expected an array of 3 numbers");
       }
       *out = {v[0].get<double>(), v[1].get<double>(), v[2].get<double>()};
@@ -52,7 +56,8 @@ std::unique_ptr<ScriptedStrategy> ScriptedStrategy::FromParams(const nlohmann::o
     Eigen::Vector3d deg = Eigen::Vector3d::Zero();
     vec3("rotate_deg", &deg);
     const Eigen::Vector3d rad = deg * std::numbers::pi / 180.0;
-    frame.rotate = Eigen::AngleAxisd(rad.z(), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(rad.y(), Eigen::Vector3d::UnitY()) *
+    frame.rotate = Eigen::AngleAxisd(rad.z(), Eigen::Vector3d::UnitZ()) *
+                   Eigen::AngleAxisd(rad.y(), Eigen::Vector3d::UnitY()) *
                    Eigen::AngleAxisd(rad.x(), Eigen::Vector3d::UnitX());
     if (k.contains("teleport_m")) {
       Eigen::Vector3d jump = Eigen::Vector3d::Zero();
@@ -60,7 +65,8 @@ std::unique_ptr<ScriptedStrategy> ScriptedStrategy::FromParams(const nlohmann::o
       frame.teleport_m = jump;
     }
     if (k.contains("grip_force_n")) {
-      if (!k["grip_force_n"].is_number() || k["grip_force_n"].get<double>() < 0) fail(field + ".grip_force_n", "expected a number >= 0");
+      if (!k["grip_force_n"].is_number() || k["grip_force_n"].get<double>() < 0)
+        fail(field + ".grip_force_n", "expected a number >= 0");
       frame.grip_force_n = k["grip_force_n"].get<double>();
     }
     keyframes.push_back(frame);
@@ -70,11 +76,13 @@ std::unique_ptr<ScriptedStrategy> ScriptedStrategy::FromParams(const nlohmann::o
   std::map<int, double> last_t;
   for (std::size_t i = 0; i < keyframes.size(); ++i) {
     if (keyframes[i].t_s < last_t[keyframes[i].hand]) {
-      fail("keyframes[" + std::to_string(i) + "].t_s", "keyframes of one hand must not go back in time");
+      fail("keyframes[" + std::to_string(i) + "].t_s",
+           "keyframes of one hand must not go back in time");
     }
     last_t[keyframes[i].hand] = keyframes[i].t_s;
   }
-  std::stable_sort(keyframes.begin(), keyframes.end(), [](const Keyframe& a, const Keyframe& b) { return a.t_s < b.t_s; });
+  std::stable_sort(keyframes.begin(), keyframes.end(),
+                   [](const Keyframe& a, const Keyframe& b) { return a.t_s < b.t_s; });
   return std::make_unique<ScriptedStrategy>(std::move(keyframes));
 }
 
@@ -84,8 +92,9 @@ std::optional<std::string> ScriptedStrategy::Plan(const TrialContext& context) {
   for (const Keyframe& k : keyframes_) tracks_[k.hand].keyframes.push_back(k);
   for (auto& [hand, track] : tracks_) {
     if (hand >= context.world->hand_count()) {
-      throw InputError("scripted", "strategy.params.keyframes", "a keyframe moves hand " + std::to_string(hand) + ", but the scene has " +
-                                                                    std::to_string(context.world->hand_count()) + " hand(s)");
+      throw InputError("scripted", "strategy.params.keyframes",
+                       "a keyframe moves hand " + std::to_string(hand) + ", but the scene has " +
+                           std::to_string(context.world->hand_count()) + " hand(s)");
     }
     track.X_WH_start = context.world->hand_pose(hand);
     track.grip_force_n = hand == 0 ? context.grip_force_n : 0.0;
@@ -94,7 +103,8 @@ std::optional<std::string> ScriptedStrategy::Plan(const TrialContext& context) {
   return std::nullopt;
 }
 
-void ScriptedStrategy::Follow(const TrialContext& context, int hand, Track& track, double t_s) const {
+void ScriptedStrategy::Follow(const TrialContext& context, int hand, Track& track,
+                              double t_s) const {
   if (track.keyframes.empty()) {
     context.world->Command(hand, {track.X_WH_start, track.grip_force_n});
     return;
@@ -112,9 +122,11 @@ void ScriptedStrategy::Follow(const TrialContext& context, int hand, Track& trac
   }
   double alpha = 1.0;
   const Keyframe& to = after != nullptr ? *after : track.keyframes.back();
-  if (after != nullptr && after->t_s > before.t_s) alpha = (t_s - before.t_s) / (after->t_s - before.t_s);
+  if (after != nullptr && after->t_s > before.t_s)
+    alpha = (t_s - before.t_s) / (after->t_s - before.t_s);
   if (after == nullptr) before = to;
-  const Eigen::Vector3d translate = before.translate_m + alpha * (to.translate_m - before.translate_m);
+  const Eigen::Vector3d translate =
+      before.translate_m + alpha * (to.translate_m - before.translate_m);
   const Eigen::Quaterniond rotate = before.rotate.slerp(alpha, to.rotate);
   // Move about the hand's own origin: rotate it in place, then translate, both in world axes.
   const Pose X_WH(track.X_WH_start.translation() + translate, rotate * track.X_WH_start.rotation());
@@ -123,10 +135,12 @@ void ScriptedStrategy::Follow(const TrialContext& context, int hand, Track& trac
 
 bool ScriptedStrategy::Act(const TrialContext& context, double t_s) {
   // Teleports fire once, in keyframe order, at the first step at or after their time.
-  for (std::size_t i = teleports_done_; i < keyframes_.size() && keyframes_[i].t_s <= t_s; ++i, ++teleports_done_) {
+  for (std::size_t i = teleports_done_; i < keyframes_.size() && keyframes_[i].t_s <= t_s;
+       ++i, ++teleports_done_) {
     if (keyframes_[i].teleport_m) {
       const Pose X_WO = context.world->object_pose();
-      context.world->TeleportObject(Pose(X_WO.translation() + *keyframes_[i].teleport_m, X_WO.rotation()));
+      context.world->TeleportObject(
+          Pose(X_WO.translation() + *keyframes_[i].teleport_m, X_WO.rotation()));
     }
   }
   for (auto& [hand, track] : tracks_) Follow(context, hand, track, t_s);

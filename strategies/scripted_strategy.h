@@ -28,7 +28,8 @@ class ScriptedStrategy final : public Strategy {
   };
 
   ScriptedStrategy(std::vector<Keyframe> keyframes) : keyframes_(std::move(keyframes)) {}
-  static std::unique_ptr<ScriptedStrategy> FromParams(const nlohmann::ordered_json& params, const std::string& where);
+  static std::unique_ptr<ScriptedStrategy> FromParams(const nlohmann::ordered_json& params,
+                                                      const std::string& where);
 
   std::string name() const override { return "scripted"; }
   std::optional<std::string> Plan(const TrialContext& context) override;

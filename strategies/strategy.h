@@ -17,7 +17,7 @@ namespace ihm::strategies {
 struct TrialContext {
   const Task* task = nullptr;
   sim::World* world = nullptr;
-  Pose X_WO_setup;        // the object's pose at the start of execution
+  Pose X_WO_setup;  // the object's pose at the start of execution
   double grip_force_n = 0.0;
   MeshCache* meshes = nullptr;  // the trial's, so a plan loads the object's mesh once a process
   Eigen::Vector3d gravity_W{0.0, 0.0, -9.81};  // the scene's (m/s², world frame)
@@ -49,14 +49,16 @@ class Strategy {
 };
 
 // The strategies MakeStrategy knows, in the order `ihmbench strategies` lists them.
-inline constexpr const char* kStrategyNames[] = {"hold", "scripted", "pivot", "push", "bimanual", "toss", "auto", "dmg"};
+inline constexpr const char* kStrategyNames[] = {"hold",     "scripted", "pivot", "push",
+                                                 "bimanual", "toss",     "auto",  "dmg"};
 
 // "hold" (does nothing), "scripted" (timed hand and finger commands from params), "pivot"
 // (strategies/pivot_strategy.h), "push" or "bimanual" (strategies/push_strategy.h), "toss"
 // (strategies/toss_strategy.h), "auto" (strategies/auto_strategy.h) or "dmg"
 // (strategies/dmg_strategy.h). Throws
 // InputError naming `where` and the field for an unknown name or bad params.
-std::unique_ptr<Strategy> MakeStrategy(const std::string& name, const nlohmann::ordered_json& params,
+std::unique_ptr<Strategy> MakeStrategy(const std::string& name,
+                                       const nlohmann::ordered_json& params,
                                        const std::string& where);
 
 }  // namespace ihm::strategies

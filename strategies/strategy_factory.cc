@@ -6,12 +6,13 @@
 #include "strategies/pivot_strategy.h"
 #include "strategies/push_strategy.h"
 #include "strategies/scripted_strategy.h"
-#include "strategies/toss_strategy.h"
 #include "strategies/strategy.h"
+#include "strategies/toss_strategy.h"
 
 namespace ihm::strategies {
 
-std::unique_ptr<Strategy> MakeStrategy(const std::string& name, const nlohmann::ordered_json& params,
+std::unique_ptr<Strategy> MakeStrategy(const std::string& name,
+                                       const nlohmann::ordered_json& params,
                                        const std::string& where) {
   if (name == "hold") {
     RejectUnknownKeys(params, {}, where, "params");
@@ -20,7 +21,8 @@ std::unique_ptr<Strategy> MakeStrategy(const std::string& name, const nlohmann::
   if (name == "scripted") return ScriptedStrategy::FromParams(params, where);
   if (name == "pivot") return PivotStrategy::FromParams(params, where);
   if (name == "push") return PushStrategy::FromParams(params, where);
-  if (name == "bimanual") return PushStrategy::FromParams(params, where, PushStrategy::Pusher::kSecondHand);
+  if (name == "bimanual")
+    return PushStrategy::FromParams(params, where, PushStrategy::Pusher::kSecondHand);
   if (name == "toss") return TossStrategy::FromParams(params, where);
   if (name == "auto") {
     RejectUnknownKeys(params, {}, where, "params");
@@ -28,7 +30,8 @@ std::unique_ptr<Strategy> MakeStrategy(const std::string& name, const nlohmann::
   }
   if (name == "dmg") return DmgStrategy::FromParams(params, where);
   throw InputError(where, "strategy",
-                   "unknown strategy \"" + name + "\" (expected hold, scripted, pivot, push, bimanual, toss, auto or dmg)");
+                   "unknown strategy \"" + name +
+                       "\" (expected hold, scripted, pivot, push, bimanual, toss, auto or dmg)");
 }
 
 }  // namespace ihm::strategies

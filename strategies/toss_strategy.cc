@@ -13,6 +13,7 @@
 #include "core/mesh.h"
 #include "strategies/internal/motion.h"
 #include "strategies/internal/param_reader.h"
+#include "strategies/internal/toss_geometry.h"
 #include "strategies/motion_planner.h"
 #include "strategies/pivot_strategy.h"
 
@@ -38,7 +39,8 @@ constexpr double kArmShare = 0.9;
 // pads are open. A YuMi's arm, 9.9 of its 11 m/s² planned with, lags a falling object by
 // millimetres a tenth of a second (a gelatin box drifted 7 mm onto a pad, caught 8° short).
 constexpr double kFollowMargin_m_s2 = 1.5;
-// A regrasp in flight is for a change of at least this much: anything smaller, the throw is not worth.
+// A regrasp in flight is for a change of at least this much: anything smaller, the throw is not
+// worth.
 constexpr double kMinRegraspTurn_deg = 20.0;
 constexpr double kMinRegraspMove_m = 0.005;
 // The most a spin's open hand turns in flight to catch the object hanging.
@@ -69,79 +71,11 @@ std::optional<Eigen::Vector3d> AwayFromFixtures(const sim::World& world) {
     const bool object_is_a = c.a == "object";
     const std::string& other = object_is_a ? c.b : c.a;
     if (other.rfind("hand", 0) == 0 || c.normal_force_n <= kTouch_n) continue;
-    away += object_is_a ? c.normal_W : Eigen::Vector3d(-c.normal_W);  // the normal points from b into a
+    away +=
+        object_is_a ? c.normal_W : Eigen::Vector3d(-c.normal_W);  // the normal points from b into a
   }
   if (away.norm() < 1e-9) return std::nullopt;
   return away.normalized();
-}
-
-// The object as boxes in its frame O: slabs of its vertices across its longest extent, so a long
-// or curved object (spatula, banana) is not one box that the open hand could never clear.
-std::vector<Box> ObjectBoxes(const TriangleMesh& mesh_O, int slabs) {
-  Eigen::AlignedBox3d all;
-  for (const auto& v : mesh_O.vertices) all.extend(v);
-  int axis = 0;
-  all.sizes().maxCoeff(&axis);
-  std::vector<Eigen::AlignedBox3d> boxes(slabs);
-  for (const auto& v : mesh_O.vertices) {
-    const double s = (v[axis] - all.min()[axis]) / std::max(all.sizes()[axis], 1e-9);
-    boxes[std::clamp(static_cast<int>(s * slabs), 0, slabs - 1)].extend(v);
-  }
-  std::vector<Box> out;
-  for (const auto& b : boxes) {
-    if (!b.isEmpty()) out.push_back({Pose::FromTranslation(b.center()), b.sizes()});
-  }
-  return out;
-}
-
-// How far from the grasp axis the nearest part of the object lies that the fingers of a hand at
-// X_OH, closed to width_m, would strike as they open to the full stroke: a part behind a finger
-// (a wing beside the grasped fin) within the stroke beyond its outer face, and within its length
-// and width widened by kStrikeMargin_m (the collision pieces reach a little past the scan).
-// Nothing when the opening is clear.
-constexpr double kStrikeMargin_m = 0.002;
-std::optional<double> StruckByOpening(const TriangleMesh& mesh_O, const fixtures::GripperModel& gripper, const Pose& X_OH, double width_m) {
-  const double tip_x = gripper.pad_size_m.x() / 2 + kStrikeMargin_m;
-  const double root_x = gripper.pad_size_m.x() / 2 - gripper.finger_length_m - kStrikeMargin_m;
-  const double side_y = gripper.pad_size_m.y() / 2 + kStrikeMargin_m;
-  const double behind = width_m / 2 + gripper.pad_size_m.z();
-  const double reach = gripper.max_width_m / 2 + gripper.pad_size_m.z() + kStrikeMargin_m;
-  const Pose X_HO = X_OH.inverse();
-  std::optional<double> nearest;
-  for (const auto& v_O : mesh_O.vertices) {
-    const Eigen::Vector3d v = X_HO * v_O;
-    if (v.x() < root_x || v.x() > tip_x || std::abs(v.y()) > side_y) continue;
-    const double z = std::abs(v.z());
-    if (z > behind && z < reach && (!nearest || z < *nearest)) nearest = z;
-  }
-  return nearest;
-}
-
-// The first turn about the hand's z axis, of those in 16 steps up to turn_rad, at which a vertex
-// of the object (held at X_HO) would be over kStrikeDepth_m inside the open hand's palm or
-// fingers; nothing if none is, or if one is before it turns. A spin turns the object that way
-// in the open hand; a vertex that only grazes them is the scan's, not the hulls' that collide.
-constexpr double kStrikeDepth_m = 0.002;
-std::optional<double> SpinStrikesHand(const TriangleMesh& mesh_O, const fixtures::GripperModel& gripper, const Pose& X_HO,
-                                      double turn_rad) {
-  const std::vector<Box> hand_H = internal::HandBoxes(gripper, gripper.max_width_m);
-  const auto inside = [&](const Eigen::Vector3d& p_H) {
-    for (const Box& b : hand_H) {
-      const Eigen::Vector3d p_B = b.X_FB.inverse() * p_H;
-      if ((p_B.cwiseAbs() - b.size_m / 2).maxCoeff() < -kStrikeDepth_m) return true;
-    }
-    return false;
-  };
-  constexpr int kSteps = 16;
-  for (int k = 0; k <= kSteps; ++k) {
-    const Eigen::AngleAxisd R(turn_rad * k / kSteps, Eigen::Vector3d::UnitZ());
-    for (const auto& v_O : mesh_O.vertices) {
-      if (!inside(R * (X_HO * v_O))) continue;
-      if (k == 0) return std::nullopt;  // touching already: nothing to judge by
-      return turn_rad * k / kSteps;
-    }
-  }
-  return std::nullopt;
 }
 
 // The wrist's share of its force limit a planned hand motion may ask for.
@@ -151,73 +85,20 @@ constexpr double kWristShare = 0.9;
 // that does not turn, as the hand goes smoothly from X_OH_a to X_OH_b in leg_s: the leg's own
 // (second differences of the palm's path, 64 steps) plus the fall's g_O: what the wrist must give
 // the palm, which feels no gravity (the arm carries its weight).
-double PalmAccelerationOnLeg(const Pose& X_OH_a, const Pose& X_OH_b, double leg_s, const fixtures::GripperModel& gripper,
-                             const Eigen::Vector3d& g_O) {
+double PalmAccelerationOnLeg(const Pose& X_OH_a, const Pose& X_OH_b, double leg_s,
+                             const fixtures::GripperModel& gripper, const Eigen::Vector3d& g_O) {
   constexpr int kSteps = 64;
   const Eigen::Vector3d palm_H = fixtures::X_HPalm(gripper).translation();
   const double h = leg_s / kSteps;
-  const auto palm_O = [&](int i) { return internal::Between(X_OH_a, X_OH_b, static_cast<double>(i) / kSteps) * palm_H; };
+  const auto palm_O = [&](int i) {
+    return internal::Between(X_OH_a, X_OH_b, static_cast<double>(i) / kSteps) * palm_H;
+  };
   double largest = 0.0;
   for (int i = 1; i < kSteps; ++i) {
     const Eigen::Vector3d along_O = (palm_O(i + 1) - 2 * palm_O(i) + palm_O(i - 1)) / (h * h);
     largest = std::max(largest, (along_O + g_O).norm());
   }
   return largest;
-}
-
-// The hand backed off along its approach axis (−x) from X_OH until it can turn freely about
-// that axis: its fingertips `clearance_m` behind every vertex of the object within reach of its
-// turning boxes, and its boxes clear of the object's; nothing if not within 30 cm.
-std::optional<Pose> BackedOff(const Pose& X_OH, const std::vector<Box>& hand_H, const TriangleMesh& mesh_O,
-                              const std::vector<Box>& object_O, double clearance_m) {
-  double reach = 0.0, front = -std::numeric_limits<double>::infinity();
-  for (const Box& b : hand_H) {
-    for (const Eigen::Vector3d& c : internal::BoxCorners(b)) {
-      reach = std::max(reach, std::hypot(c.y(), c.z()));
-      front = std::max(front, c.x());
-    }
-  }
-  double back = 0.0;
-  const Pose X_HO = X_OH.inverse();
-  for (const auto& v_O : mesh_O.vertices) {
-    const Eigen::Vector3d v = X_HO * v_O;
-    if (std::hypot(v.y(), v.z()) < reach + clearance_m) back = std::max(back, front + clearance_m - v.x());
-  }
-  for (double s = back; s <= 0.3; s += 0.002) {
-    const Pose X = X_OH * Pose::FromTranslation(Eigen::Vector3d(-s, 0, 0));
-    if (!LoadCollides(X, hand_H, object_O, clearance_m)) return X;
-  }
-  return std::nullopt;
-}
-
-// How far the axis a free object is spun about (axis_O, its own frame) strays from where it
-// started in duration_s (radians): torque-free, by Euler's equations (RK4, 1 ms steps) about
-// the centre of mass with inertia I_O. Zero about a principal axis; a banana spun about its
-// grasp axis tumbles.
-double SpinAxisStray(const Eigen::Matrix3d& I_O, const Eigen::Vector3d& axis_O, double spin_rad_s, double duration_s) {
-  const Eigen::Matrix3d I_inv = I_O.inverse();
-  Eigen::Vector3d omega = axis_O.normalized() * spin_rad_s;  // body frame
-  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();     // body to start
-  const auto omega_dot = [&](const Eigen::Vector3d& w) -> Eigen::Vector3d { return -I_inv * w.cross(I_O * w); };
-  const auto q_dot = [](const Eigen::Quaterniond& r, const Eigen::Vector3d& w) {
-    const Eigen::Quaterniond d = r * Eigen::Quaterniond(0, w.x(), w.y(), w.z());
-    return Eigen::Vector4d(0.5 * d.coeffs());
-  };
-  const auto add = [](const Eigen::Quaterniond& r, const Eigen::Vector4d& d, double h) {
-    return Eigen::Quaterniond(Eigen::Vector4d(r.coeffs() + h * d));
-  };
-  constexpr double kStep_s = 0.001;
-  for (double t = 0.0; t < duration_s; t += kStep_s) {
-    const double h = std::min(kStep_s, duration_s - t);
-    const Eigen::Vector3d k1 = omega_dot(omega), k2 = omega_dot(omega + h / 2 * k1), k3 = omega_dot(omega + h / 2 * k2),
-                          k4 = omega_dot(omega + h * k3);
-    const Eigen::Vector4d r1 = q_dot(q, omega), r2 = q_dot(add(q, r1, h / 2), omega + h / 2 * k1),
-                          r3 = q_dot(add(q, r2, h / 2), omega + h / 2 * k2), r4 = q_dot(add(q, r3, h), omega + h * k3);
-    omega += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
-    q = add(q, (r1 + 2 * r2 + 2 * r3 + r4) / 6, h).normalized();
-  }
-  const Eigen::Vector3d a = axis_O.normalized();
-  return std::acos(std::clamp((q * a).dot(a), -1.0, 1.0));
 }
 
 // Why the grip cannot throw the object up at accel_m_s2, or nothing: the pads' friction,
@@ -230,16 +111,18 @@ std::optional<std::string> GripCannotThrow(const TrialContext& context, double a
   constexpr double kThrowSafety = 1.5;
   if (needed_n * kThrowSafety <= friction_n) return std::nullopt;
   return "the grip's friction (" + std::to_string(friction_n) + " N) cannot throw the object (" +
-         std::to_string(needed_n) + " N for its weight and the throw's " + std::to_string(accel_m_s2) +
-         " m/s^2, with a margin of 1.5)";
+         std::to_string(needed_n) + " N for its weight and the throw's " +
+         std::to_string(accel_m_s2) + " m/s^2, with a margin of 1.5)";
 }
 
 }  // namespace
 
-std::unique_ptr<TossStrategy> TossStrategy::FromParams(const nlohmann::ordered_json& params, const std::string& where) {
+std::unique_ptr<TossStrategy> TossStrategy::FromParams(const nlohmann::ordered_json& params,
+                                                       const std::string& where) {
   internal::ParamReader read(params, where);
   Params p;
-  p.flight_s = read.OptionalPositive("flight_s");  // null: the longest the arm throws (kIdealFlight_s on an ideal one)
+  p.flight_s = read.OptionalPositive(
+      "flight_s");  // null: the longest the arm throws (kIdealFlight_s on an ideal one)
   p.throw_s = read.Positive("throw_s", p.throw_s);
   p.lead_s = read.Positive("lead_s", p.lead_s);
   p.brake_s = read.Positive("brake_s", p.brake_s);
@@ -260,13 +143,16 @@ std::unique_ptr<TossStrategy> TossStrategy::FromParams(const nlohmann::ordered_j
 std::optional<std::string> TossStrategy::Plan(const TrialContext& context) {
   const Task& task = *context.task;
   gravity_W_ = context.gravity_W;
-  constexpr double kLeastGravity_m_s2 = 0.1;  // below it a throw would not come back in any flight worth planning
+  constexpr double kLeastGravity_m_s2 =
+      0.1;  // below it a throw would not come back in any flight worth planning
   if (gravity_W_.norm() < kLeastGravity_m_s2) {
-    return "a toss needs gravity to bring the object back; the scene's is " + std::to_string(gravity_W_.norm()) + " m/s^2";
+    return "a toss needs gravity to bring the object back; the scene's is " +
+           std::to_string(gravity_W_.norm()) + " m/s^2";
   }
-  const TriangleMesh mesh_O = Transformed(*internal::ObjectMesh_M(context), task.object.X_MO.inverse());
+  const TriangleMesh mesh_O =
+      Transformed(*internal::ObjectMesh_M(context), task.object.X_MO.inverse());
   com_O_ = VolumeCentroid(mesh_O);
-  object_boxes_O_ = ObjectBoxes(mesh_O, 8);
+  object_boxes_O_ = internal::ObjectBoxes(mesh_O, 8);
   obstacles_W_ = internal::ObstacleBoxes(*context.world);
   X_WH_start_ = context.world->hand_pose(0);
   X_HO_throw_ = X_WH_start_.inverse() * context.world->object_pose();
@@ -276,13 +162,15 @@ std::optional<std::string> TossStrategy::Plan(const TrialContext& context) {
   // Both forms open the pads at the release: a part of the object in a finger's way out would be
   // struck and kicked off its flight (a toy airplane's, into a wall beside it).
   const Pose X_OH_now = context.world->object_pose().inverse() * X_WH_start_;
-  if (const std::optional<double> struck = StruckByOpening(mesh_O, context.world->gripper(0), X_OH_now, context.world->finger_width_m(0))) {
-    return "opening the hand at the release would strike the object " + std::to_string(*struck * 1000) +
-           " mm from the grasp axis, behind a finger";
+  if (const std::optional<double> struck = internal::StruckByOpening(
+          mesh_O, context.world->gripper(0), X_OH_now, context.world->finger_width_m(0))) {
+    return "opening the hand at the release would strike the object " +
+           std::to_string(*struck * 1000) + " mm from the grasp axis, behind a finger";
   }
   std::string why;
   const std::optional<double> turn = internal::TurnAboutGraspAxis(task, &why);
-  if (!turn && !params_.regrasp) return why + "; with regrasp off, a toss spins the object about the grasp axis and keeps them";
+  if (!turn && !params_.regrasp)
+    return why + "; with regrasp off, a toss spins the object about the grasp axis and keeps them";
   if (!turn) return PlanRegrasp(context, mesh_O, why);
   regrasp_ = false;
   const double theta = *turn;
@@ -299,11 +187,14 @@ std::optional<std::string> TossStrategy::Plan(const TrialContext& context) {
   open_s_ = close_s_ = 0.0;
   catch_s_ = kCatch_s;
   const fixtures::ArmModel& arm = hardware.arm(0);
-  const double longest_flight_s = arm.ideal() ? flight_s_ : 2 * kArmShare * arm.limits.speed_m_s / gravity_W_.norm();
+  const double longest_flight_s =
+      arm.ideal() ? flight_s_ : 2 * kArmShare * arm.limits.speed_m_s / gravity_W_.norm();
   double gap_m = 0.0;
   if (std::isfinite(gripper.finger_speed_m_s)) {
     gap_m = kMinSpinGap_m;
-    while (gap_m + 0.0005 <= kMaxSpinGap_m && fixtures::FingerTravelSeconds(gripper, gap_m + 0.0005) <= longest_flight_s / 4) gap_m += 0.0005;
+    while (gap_m + 0.0005 <= kMaxSpinGap_m &&
+           fixtures::FingerTravelSeconds(gripper, gap_m + 0.0005) <= longest_flight_s / 4)
+      gap_m += 0.0005;
     spin_open_width_m_ = std::min(gripper.max_width_m, hardware.finger_width_m(0) + gap_m);
     open_s_ = close_s_ = fixtures::FingerTravelSeconds(gripper, gap_m);
     catch_s_ = close_s_ + kCatchMargin_s;
@@ -312,14 +203,18 @@ std::optional<std::string> TossStrategy::Plan(const TrialContext& context) {
     // As long as the arm throws (the turn caught 5 % short in 0.25 s, 2.3 % in a Franka's 0.31),
     // or flight_s where given; at least as long as the pads need, no longer than the arm throws.
     const double speed_m_s = kArmShare * arm.limits.speed_m_s;
-    flight_s_ = std::min(std::max(params_.flight_s.value_or(longest_flight_s), open_s_ + close_s_ + kMinFree_s), longest_flight_s);
+    flight_s_ = std::min(
+        std::max(params_.flight_s.value_or(longest_flight_s), open_s_ + close_s_ + kMinFree_s),
+        longest_flight_s);
     if (flight_s_ < open_s_ + close_s_ + kMinFree_s - 1e-9) {
       char text[300];
       std::snprintf(text, sizeof text,
-                    "the pads need %.2f s to open %.0f mm and close again (the %s's %.0f mm/s), and the object %.2f s in the "
+                    "the pads need %.2f s to open %.0f mm and close again (the %s's %.0f mm/s), "
+                    "and the object %.2f s in the "
                     "air between; the %s arm's %.2f m/s throw gives %.2f s of flight",
-                    open_s_ + close_s_, gap_m * 1000, gripper.preset.c_str(), gripper.finger_speed_m_s * 1000, kMinFree_s,
-                    arm.preset.c_str(), speed_m_s, flight_s_);
+                    open_s_ + close_s_, gap_m * 1000, gripper.preset.c_str(),
+                    gripper.finger_speed_m_s * 1000, kMinFree_s, arm.preset.c_str(), speed_m_s,
+                    flight_s_);
       return std::string(text);
     }
   }
@@ -335,29 +230,36 @@ std::optional<std::string> TossStrategy::Plan(const TrialContext& context) {
     // The hand spins the object up with itself, then turns on in flight (a smoothstep, 1.5 times
     // its mean rate at the middle): both within the arm's turn rate.
     const double turn_rate_rad_s = kArmShare * arm.limits.angular_speed_rad_s;
-    const double fastest_rad_s = std::max(std::abs(spin_rad_s_), 1.5 * std::abs(hand_turn_in_flight_rad_) / flight_s_);
+    const double fastest_rad_s =
+        std::max(std::abs(spin_rad_s_), 1.5 * std::abs(hand_turn_in_flight_rad_) / flight_s_);
     if (fastest_rad_s > turn_rate_rad_s) {
       char text[300];
       std::snprintf(text, sizeof text,
-                    "the turn of %.0f degrees needs the hand to turn at %.2f rad/s in its %.2f s flight (what the %s arm's "
+                    "the turn of %.0f degrees needs the hand to turn at %.2f rad/s in its %.2f s "
+                    "flight (what the %s arm's "
                     "%.2f m/s throw gives); the arm turns it at most %.2f rad/s",
-                    std::abs(theta) / kDeg, fastest_rad_s, flight_s_, arm.preset.c_str(), kArmShare * arm.limits.speed_m_s,
-                    turn_rate_rad_s);
+                    std::abs(theta) / kDeg, fastest_rad_s, flight_s_, arm.preset.c_str(),
+                    kArmShare * arm.limits.speed_m_s, turn_rate_rad_s);
       return std::string(text);
     }
   }
   // Spun about an axis off its principal ones, a free object tumbles: the pads would close on it
   // tilted, or miss it. Such a turn is regrasped in flight instead, thrown without spin. (Not a
   // planar task's: the planar mode keeps the object in its plane, and it is not regrasped.)
-  const Eigen::Vector3d spin_axis_O = context.world->object_pose().rotation().inverse() * spin_axis_W_;
-  const double stray = SpinAxisStray(VolumeInertia(mesh_O, task.object.mass_kg), spin_axis_O, spin_rad_s_, flight_s_);
+  const Eigen::Vector3d spin_axis_O =
+      context.world->object_pose().rotation().inverse() * spin_axis_W_;
+  const double stray = internal::SpinAxisStray(VolumeInertia(mesh_O, task.object.mass_kg),
+                                               spin_axis_O, spin_rad_s_, flight_s_);
   std::string why_not_spin;
   if (!task.planar && stray > kMaxSpinAxisStray_rad) {
-    why_not_spin = "spun about the grasp axis the object would tumble " + std::to_string(stray / kDeg) +
-                   " degrees off it in flight (at most " + std::to_string(kMaxSpinAxisStray_rad / kDeg) + ")";
-  } else if (const auto strikes = SpinStrikesHand(mesh_O, context.world->gripper(0), X_HO_throw_, target_turn_rad_)) {
+    why_not_spin = "spun about the grasp axis the object would tumble " +
+                   std::to_string(stray / kDeg) + " degrees off it in flight (at most " +
+                   std::to_string(kMaxSpinAxisStray_rad / kDeg) + ")";
+  } else if (const auto strikes = internal::SpinStrikesHand(mesh_O, context.world->gripper(0),
+                                                            X_HO_throw_, target_turn_rad_)) {
     // Turned in the open hand, a large object swings into the palm (a sugar box's quarter turn).
-    why_not_spin = "turned " + std::to_string(std::abs(*strikes) / kDeg) + " degrees in the open hand, the object would strike it";
+    why_not_spin = "turned " + std::to_string(std::abs(*strikes) / kDeg) +
+                   " degrees in the open hand, the object would strike it";
   }
   if (!why_not_spin.empty()) {
     if (!params_.regrasp || task.planar) return why_not_spin;
@@ -372,39 +274,48 @@ std::optional<std::string> TossStrategy::Plan(const TrialContext& context) {
   const Pose X_WO = world.object_pose();
   const double open_m = world.gripper(0).max_width_m;
   if (!RunsInto(world, X_WH_start_, open_m, X_WO)) {
-    const Eigen::Quaterniond turned_at_release(Eigen::AngleAxisd(spin_rad_s_ * throw_s_ / 2, spin_axis_W_));
-    X_WH_release_ = Pose(X_WH_start_.translation() + throw_velocity_W_ * throw_s_ / 2, turned_at_release * X_WH_start_.rotation());
+    const Eigen::Quaterniond turned_at_release(
+        Eigen::AngleAxisd(spin_rad_s_ * throw_s_ / 2, spin_axis_W_));
+    X_WH_release_ = Pose(X_WH_start_.translation() + throw_velocity_W_ * throw_s_ / 2,
+                         turned_at_release * X_WH_start_.rotation());
     X_HO_release_ = X_WH_start_.inverse() * X_WO;
     X_WO_release_ = X_WH_release_ * X_HO_release_;
     omega_W_ = spin_axis_W_ * spin_rad_s_;
-    v_com_W_ = throw_velocity_W_ + omega_W_.cross(X_WO_release_ * com_O_ - X_WH_release_.translation());
-    if (ThrowRunsInto(world, X_HO_release_)) return "no room to toss: the throw would carry the object or the hand into a fixture";
+    v_com_W_ =
+        throw_velocity_W_ + omega_W_.cross(X_WO_release_ * com_O_ - X_WH_release_.translation());
+    if (ThrowRunsInto(world, X_HO_release_))
+      return "no room to toss: the throw would carry the object or the hand into a fixture";
     for (int k = 1; k <= 8; ++k) {  // the flight
       const Pose X_WO_flying = PredictedObject(flight_s_ * k / 8);
-      const Pose X_WH_following(X_WO_flying * X_HO_release_.inverse().translation(), HandRotationInFlight(flight_s_ * k / 8));
+      const Pose X_WH_following(X_WO_flying * X_HO_release_.inverse().translation(),
+                                HandRotationInFlight(flight_s_ * k / 8));
       if (RunsInto(world, X_WH_following, open_m, X_WO_flying)) {
-        return "no room to toss: " + std::to_string(k * 100 / 8) + " % into its flight the object or the open hand would meet a fixture";
+        return "no room to toss: " + std::to_string(k * 100 / 8) +
+               " % into its flight the object or the open hand would meet a fixture";
       }
     }
   }
   return std::nullopt;
 }
 
-std::optional<std::string> TossStrategy::PlanRegrasp(const TrialContext& context, const TriangleMesh& mesh_O,
+std::optional<std::string> TossStrategy::PlanRegrasp(const TrialContext& context,
+                                                     const TriangleMesh& mesh_O,
                                                      const std::string& why_not_turn) {
   const Task& task = *context.task;
   const sim::World& world = *context.world;
   // Box2D's pads hold the object by the planar friction limits, which a release and a catch at
   // another grasp do not carry over (a slide ended where it began, 2.2 cm off); both engines
   // refuse it, so that they agree on what a planar task's strategies can do (docs/planar.md).
-  if (task.planar) return why_not_turn + "; a planar task is not regrasped in flight (its slides are pushed)";
+  if (task.planar)
+    return why_not_turn + "; a planar task is not regrasped in flight (its slides are pushed)";
   const Pose X_OH_i = world.object_pose().inverse() * world.hand_pose(0);
   const Pose& X_OH_d = *task.desired.X_OH;
   const double turn_deg = X_OH_i.rotation().angularDistance(X_OH_d.rotation()) / kDeg;
   const double move_m = (X_OH_d.translation() - X_OH_i.translation()).norm();
   if (turn_deg < kMinRegraspTurn_deg && move_m < kMinRegraspMove_m) {
-    return why_not_turn + ", and turns the grasp by " + std::to_string(turn_deg) + " degrees and moves it by " +
-           std::to_string(move_m * 1000) + " mm; a toss regrasps turns of " + std::to_string(int(kMinRegraspTurn_deg)) +
+    return why_not_turn + ", and turns the grasp by " + std::to_string(turn_deg) +
+           " degrees and moves it by " + std::to_string(move_m * 1000) +
+           " mm; a toss regrasps turns of " + std::to_string(int(kMinRegraspTurn_deg)) +
            " degrees or moves of " + std::to_string(int(kMinRegraspMove_m * 1000)) + " mm or more";
   }
   const fixtures::GripperModel& gripper = world.gripper(0);
@@ -412,14 +323,17 @@ std::optional<std::string> TossStrategy::PlanRegrasp(const TrialContext& context
   const auto& contacts = task.desired.contacts_O;
   if (contacts.size() == 2 && (contacts[1] - contacts[0]).norm() > open_width_m_ - 0.004) {
     return "the desired grasp is " + std::to_string((contacts[1] - contacts[0]).norm() * 1000) +
-           " mm wide; the open hand, " + std::to_string(open_width_m_ * 1000) + " mm, could not catch it";
+           " mm wide; the open hand, " + std::to_string(open_width_m_ * 1000) +
+           " mm, could not catch it";
   }
 
   // The way round, in the object frame: back off, go round (OMPL), come in.
-  const std::vector<Box> object_O = ObjectBoxes(mesh_O, 8);
+  const std::vector<Box> object_O = internal::ObjectBoxes(mesh_O, 8);
   const std::vector<Box> hand_H = internal::HandBoxes(gripper, open_width_m_);
-  const std::optional<Pose> off_i = BackedOff(X_OH_i, hand_H, mesh_O, object_O, params_.clearance_m);
-  const std::optional<Pose> off_d = BackedOff(X_OH_d, hand_H, mesh_O, object_O, params_.clearance_m);
+  const std::optional<Pose> off_i =
+      internal::BackedOff(X_OH_i, hand_H, mesh_O, object_O, params_.clearance_m);
+  const std::optional<Pose> off_d =
+      internal::BackedOff(X_OH_d, hand_H, mesh_O, object_O, params_.clearance_m);
   if (!off_i || !off_d) return "the open hand cannot back off the object along its approach axis";
   MotionPlanOptions options;
   options.clearance_m = params_.clearance_m;
@@ -447,37 +361,52 @@ std::optional<std::string> TossStrategy::PlanRegrasp(const TrialContext& context
   // and moves along the leg, and the wrist's force limit (and the arm's acceleration) caps the
   // sum of both accelerations.
   const fixtures::ArmModel& arm = world.arm(0);
-  const double wrist_accel_m_s2 = std::min(kWristShare * gripper.wrist_max_force_n / (gripper.wrist_mass_kg + 2 * gripper.finger_mass_kg),
+  const double wrist_accel_m_s2 = std::min(kWristShare * gripper.wrist_max_force_n /
+                                               (gripper.wrist_mass_kg + 2 * gripper.finger_mass_kg),
                                            kArmShare * arm.limits.accel_m_s2);
   if (wrist_accel_m_s2 <= gravity_W_.norm()) {
-    return why_not_turn + "; a regrasp's open hand must follow the object's fall, but the wrist and the " + arm.preset +
-           " arm carry it at " + std::to_string(wrist_accel_m_s2) + " m/s^2 at most (the fall's " + std::to_string(gravity_W_.norm()) + ")";
+    return why_not_turn +
+           "; a regrasp's open hand must follow the object's fall, but the wrist and the " +
+           arm.preset + " arm carry it at " + std::to_string(wrist_accel_m_s2) +
+           " m/s^2 at most (the fall's " + std::to_string(gravity_W_.norm()) + ")";
   }
-  const Eigen::Vector3d g_O = world.object_pose().rotation().inverse() * gravity_W_;  // a regrasped object does not turn
+  const Eigen::Vector3d g_O =
+      world.object_pose().rotation().inverse() * gravity_W_;  // a regrasped object does not turn
   regrasp_leg_end_s_.clear();
   double t = 0.0;
   for (std::size_t k = 0; k + 1 < regrasp_OH_.size(); ++k) {
     const double d = (regrasp_OH_[k + 1].translation() - regrasp_OH_[k].translation()).norm();
     const double angle = regrasp_OH_[k].rotation().angularDistance(regrasp_OH_[k + 1].rotation());
-    double leg_s = std::max({0.02, std::sqrt(6 * d / params_.accel_m_s2), std::sqrt(6 * angle / params_.angular_accel_rad_s2)});
-    while (PalmAccelerationOnLeg(regrasp_OH_[k], regrasp_OH_[k + 1], leg_s, gripper, g_O) > wrist_accel_m_s2) leg_s *= 1.1;
+    double leg_s = std::max({0.02, std::sqrt(6 * d / params_.accel_m_s2),
+                             std::sqrt(6 * angle / params_.angular_accel_rad_s2)});
+    while (PalmAccelerationOnLeg(regrasp_OH_[k], regrasp_OH_[k + 1], leg_s, gripper, g_O) >
+           wrist_accel_m_s2)
+      leg_s *= 1.1;
     t += leg_s;
     regrasp_leg_end_s_.push_back(t);
   }
   // The pads open to the full stroke and close on the new grasp: at the finger drive's speed
   // where it has one. The throw must give that much flight, within the arm's speed.
-  const double desired_width_m = contacts.size() == 2 ? (contacts[1] - contacts[0]).norm() : world.finger_width_m(0);
-  open_s_ = std::max(kOpenBudget_s, fixtures::FingerTravelSeconds(gripper, open_width_m_ - world.finger_width_m(0)));
-  close_s_ = std::max(kCloseBudget_s, fixtures::FingerTravelSeconds(gripper, open_width_m_ - desired_width_m));
-  catch_s_ = std::max(kCatch_s, fixtures::FingerTravelSeconds(gripper, open_width_m_ - desired_width_m) + kCatchMargin_s);
+  const double desired_width_m =
+      contacts.size() == 2 ? (contacts[1] - contacts[0]).norm() : world.finger_width_m(0);
+  open_s_ = std::max(kOpenBudget_s, fixtures::FingerTravelSeconds(
+                                        gripper, open_width_m_ - world.finger_width_m(0)));
+  close_s_ = std::max(kCloseBudget_s,
+                      fixtures::FingerTravelSeconds(gripper, open_width_m_ - desired_width_m));
+  catch_s_ =
+      std::max(kCatch_s, fixtures::FingerTravelSeconds(gripper, open_width_m_ - desired_width_m) +
+                             kCatchMargin_s);
   const double flight_s = open_s_ + t + close_s_;
   if (!arm.ideal() && flight_s > 2 * kArmShare * arm.limits.speed_m_s / gravity_W_.norm()) {
     char why[400];
-    std::snprintf(why, sizeof why,
-                  "%s; its regrasp in flight needs %.2f s in the air (the pads open in %.2f s and close in %.2f s at the %s's "
-                  "%.0f mm/s, the way round takes %.2f s), but the %s arm's %.2f m/s throw gives %.2f s",
-                  why_not_turn.c_str(), flight_s, open_s_, close_s_, gripper.preset.c_str(), gripper.finger_speed_m_s * 1000, t,
-                  arm.preset.c_str(), kArmShare * arm.limits.speed_m_s, 2 * kArmShare * arm.limits.speed_m_s / gravity_W_.norm());
+    std::snprintf(
+        why, sizeof why,
+        "%s; its regrasp in flight needs %.2f s in the air (the pads open in %.2f s and close in "
+        "%.2f s at the %s's "
+        "%.0f mm/s, the way round takes %.2f s), but the %s arm's %.2f m/s throw gives %.2f s",
+        why_not_turn.c_str(), flight_s, open_s_, close_s_, gripper.preset.c_str(),
+        gripper.finger_speed_m_s * 1000, t, arm.preset.c_str(), kArmShare * arm.limits.speed_m_s,
+        2 * kArmShare * arm.limits.speed_m_s / gravity_W_.norm());
     return std::string(why);
   }
   if (flight_s > params_.max_flight_s) {
@@ -503,33 +432,42 @@ std::optional<std::string> TossStrategy::PlanRegrasp(const TrialContext& context
     const Pose X_WO_release = Pose::FromTranslation(throw_velocity_W_ * (throw_s_ / 2)) * X_WO;
     for (int k = 1; k <= 16; ++k) {
       const double in_flight_s = flight_s * k / 16;
-      const Pose X_WO_flying =
-          Pose::FromTranslation(throw_velocity_W_ * in_flight_s + 0.5 * gravity_W_ * in_flight_s * in_flight_s) * X_WO_release;
+      const Pose X_WO_flying = Pose::FromTranslation(throw_velocity_W_ * in_flight_s +
+                                                     0.5 * gravity_W_ * in_flight_s * in_flight_s) *
+                               X_WO_release;
       const Pose X_WH_round = X_WO_flying * RegraspAt(std::max(0.0, in_flight_s - open_s_));
       if (RunsInto(world, X_WH_round, open_width_m_, X_WO_flying)) {
-        return "no room to toss: " + std::to_string(k * 100 / 16) + " % into its flight the object or the open hand would meet a fixture";
+        return "no room to toss: " + std::to_string(k * 100 / 16) +
+               " % into its flight the object or the open hand would meet a fixture";
       }
     }
   }
   return std::nullopt;
 }
 
-std::optional<std::string> TossStrategy::FitThrowToTheArm(const sim::World& world, double throw_speed_m_s) {
+std::optional<std::string> TossStrategy::FitThrowToTheArm(const sim::World& world,
+                                                          double throw_speed_m_s) {
   const fixtures::ArmModel& arm = world.arm(0);
   if (arm.ideal()) return std::nullopt;
-  const double speed_m_s = kArmShare * arm.limits.speed_m_s, accel_m_s2 = kArmShare * arm.limits.accel_m_s2;
+  const double speed_m_s = kArmShare * arm.limits.speed_m_s,
+               accel_m_s2 = kArmShare * arm.limits.accel_m_s2;
   if (accel_m_s2 < gravity_W_.norm() + kFollowMargin_m_s2) {
     char why[300];
     std::snprintf(why, sizeof why,
-                  "the open hand must follow the object's fall at %.2f m/s^2 with %.1f to spare, but the %s arm accelerates it at "
+                  "the open hand must follow the object's fall at %.2f m/s^2 with %.1f to spare, "
+                  "but the %s arm accelerates it at "
                   "%.2f m/s^2 (%.0f %% of its %.1f)",
-                  gravity_W_.norm(), kFollowMargin_m_s2, arm.preset.c_str(), accel_m_s2, kArmShare * 100, arm.limits.accel_m_s2);
+                  gravity_W_.norm(), kFollowMargin_m_s2, arm.preset.c_str(), accel_m_s2,
+                  kArmShare * 100, arm.limits.accel_m_s2);
     return std::string(why);
   }
   if (throw_speed_m_s > speed_m_s * (1 + 1e-9)) {  // the longest flight's own throw is within
     char why[200];
-    std::snprintf(why, sizeof why, "the toss needs a %.2f s flight, a throw at %.2f m/s; the %s arm throws at %.2f m/s at most (%.2f s)",
-                  2 * throw_speed_m_s / gravity_W_.norm(), throw_speed_m_s, arm.preset.c_str(), speed_m_s, 2 * speed_m_s / gravity_W_.norm());
+    std::snprintf(why, sizeof why,
+                  "the toss needs a %.2f s flight, a throw at %.2f m/s; the %s arm throws at %.2f "
+                  "m/s at most (%.2f s)",
+                  2 * throw_speed_m_s / gravity_W_.norm(), throw_speed_m_s, arm.preset.c_str(),
+                  speed_m_s, 2 * speed_m_s / gravity_W_.norm());
     return std::string(why);
   }
   throw_s_ = std::max(throw_s_, throw_speed_m_s / accel_m_s2);
@@ -551,7 +489,8 @@ nlohmann::ordered_json TossStrategy::report() const {
   }
   nlohmann::ordered_json way = nlohmann::ordered_json::array();
   for (std::size_t k = 0; k < regrasp_OH_.size(); ++k) {
-    way.push_back({{"X_OH", ihm::internal::PoseToJson(regrasp_OH_[k])}, {"t_s", k == 0 ? 0.0 : regrasp_leg_end_s_[k - 1]}});
+    way.push_back({{"X_OH", ihm::internal::PoseToJson(regrasp_OH_[k])},
+                   {"t_s", k == 0 ? 0.0 : regrasp_leg_end_s_[k - 1]}});
   }
   return {{"regrasp", true},
           {"flight_s", 2 * throw_velocity_W_.norm() / gravity_W_.norm()},
@@ -569,11 +508,13 @@ void TossStrategy::PlanSpin(const Pose& X_WO) {
   const double still_hand_psi = target_turn_rad_ * to_catch_s / flight_s_;
   double psi = still_hand_psi;
   const Eigen::Vector3d& axis = spin_axis_W_;
-  const Eigen::Vector3d down_W = gravity_W_ - gravity_W_.dot(axis) * axis;  // gravity about the axis
+  const Eigen::Vector3d down_W =
+      gravity_W_ - gravity_W_.dot(axis) * axis;  // gravity about the axis
   Eigen::Vector3d lever_W = X_WO * com_O_ - X_WH_start_.translation();
   lever_W -= lever_W.dot(axis) * axis;
   constexpr double kMinLever_m = 0.01;  // nearer the axis, the weight's torque on the pads is small
-  if (params_.hang_at_catch && down_W.norm() > 0.3 * gravity_W_.norm() && lever_W.norm() > kMinLever_m) {
+  if (params_.hang_at_catch && down_W.norm() > 0.3 * gravity_W_.norm() &&
+      lever_W.norm() > kMinLever_m) {
     const double hanging = std::atan2(axis.dot(lever_W.cross(down_W)), lever_W.dot(down_W));
     // Of the spins that end within the tolerance of hanging, no faster than the still hand's and
     // the same way, the one that turns the open hand least, if by at most kMaxHandTurn_rad: a
@@ -586,7 +527,8 @@ void TossStrategy::PlanSpin(const Pose& X_WO) {
       const double candidate = std::abs(still_hand_psi - centre) <= tolerance ? still_hand_psi
                                : still_hand_psi > centre                      ? centre + tolerance
                                                                               : centre - tolerance;
-      if (candidate * still_hand_psi < 0 || std::abs(candidate) > std::abs(still_hand_psi)) continue;
+      if (candidate * still_hand_psi < 0 || std::abs(candidate) > std::abs(still_hand_psi))
+        continue;
       const double hand_turn = std::abs(candidate * hand_turn_per_psi - target_turn_rad_);
       if (hand_turn <= best_hand_turn) {
         best_hand_turn = hand_turn;
@@ -609,20 +551,24 @@ double TossStrategy::HandTurnAt(double t) const {
   // flight_s_ (a smoothstep from rest).
   const double span_s = flight_s_ - hand_turn_from_s_;
   const double u = std::clamp((t - hand_turn_from_s_) / span_s, 0.0, 1.0);
-  const double rise = u * u * (3 - 2 * u), from_rate = hand_turn_from_rate_ * span_s * (u * u * u - 2 * u * u + u);
+  const double rise = u * u * (3 - 2 * u),
+               from_rate = hand_turn_from_rate_ * span_s * (u * u * u - 2 * u * u + u);
   return hand_turn_from_rad_ + (hand_turn_in_flight_rad_ - hand_turn_from_rad_) * rise + from_rate;
 }
 
 Eigen::Quaterniond TossStrategy::HandRotationInFlight(double t) const {
-  return (Eigen::Quaterniond(Eigen::AngleAxisd(HandTurnAt(t), spin_axis_W_)) * X_WH_release_.rotation()).normalized();
+  return (Eigen::Quaterniond(Eigen::AngleAxisd(HandTurnAt(t), spin_axis_W_)) *
+          X_WH_release_.rotation())
+      .normalized();
 }
 
 Pose TossStrategy::PredictedObject(double t_since_release) const {
   const double t = t_since_release - predicted_from_s_;
   const Eigen::Vector3d com_W = X_WO_release_ * com_O_ + v_com_W_ * t + 0.5 * gravity_W_ * t * t;
   const double angle = omega_W_.norm() * t;
-  const Eigen::Quaterniond spin = angle > 1e-12 ? Eigen::Quaterniond(Eigen::AngleAxisd(angle, omega_W_.normalized()))
-                                                : Eigen::Quaterniond::Identity();
+  const Eigen::Quaterniond spin =
+      angle > 1e-12 ? Eigen::Quaterniond(Eigen::AngleAxisd(angle, omega_W_.normalized()))
+                    : Eigen::Quaterniond::Identity();
   const Eigen::Quaterniond R_WO = (spin * X_WO_release_.rotation()).normalized();
   return Pose(com_W - R_WO * com_O_, R_WO);
 }
@@ -631,14 +577,16 @@ Pose TossStrategy::RegraspAt(double t) const {
   double leg_start = 0.0;
   for (std::size_t k = 0; k < regrasp_leg_end_s_.size(); ++k) {
     if (t < regrasp_leg_end_s_[k]) {
-      return internal::Between(regrasp_OH_[k], regrasp_OH_[k + 1], (t - leg_start) / (regrasp_leg_end_s_[k] - leg_start));
+      return internal::Between(regrasp_OH_[k], regrasp_OH_[k + 1],
+                               (t - leg_start) / (regrasp_leg_end_s_[k] - leg_start));
     }
     leg_start = regrasp_leg_end_s_[k];
   }
   return regrasp_OH_.back();
 }
 
-bool TossStrategy::RunsInto(const sim::World& world, const Pose& X_WH, double width_m, const Pose& X_WO) const {
+bool TossStrategy::RunsInto(const sim::World& world, const Pose& X_WH, double width_m,
+                            const Pose& X_WO) const {
   return LoadCollides(X_WH, internal::HandBoxes(world.gripper(0), width_m), obstacles_W_, 0.0) ||
          LoadCollides(X_WO, object_boxes_O_, obstacles_W_, 0.0);
 }
@@ -646,14 +594,17 @@ bool TossStrategy::RunsInto(const sim::World& world, const Pose& X_WH, double wi
 bool TossStrategy::ThrowRunsInto(const sim::World& world, const Pose& X_HO) const {
   for (int k = 1; k <= 8; ++k) {  // the hand speeding up and turning as Act's throw does, gripped
     const double s = throw_s_ * k / 8, ramp = s * s / (2 * throw_s_);
-    const Pose X_WH_throwing(X_WH_start_.translation() + throw_velocity_W_ * ramp,
-                             Eigen::Quaterniond(Eigen::AngleAxisd(spin_rad_s_ * ramp, spin_axis_W_)) * X_WH_start_.rotation());
+    const Pose X_WH_throwing(
+        X_WH_start_.translation() + throw_velocity_W_ * ramp,
+        Eigen::Quaterniond(Eigen::AngleAxisd(spin_rad_s_ * ramp, spin_axis_W_)) *
+            X_WH_start_.rotation());
     if (RunsInto(world, X_WH_throwing, world.finger_width_m(0), X_WH_throwing * X_HO)) return true;
   }
   return false;
 }
 
-double TossStrategy::BrakeDuration(const sim::World& world, const Pose& X_WH_caught, const Pose& X_WO, double mass_kg) const {
+double TossStrategy::BrakeDuration(const sim::World& world, const Pose& X_WH_caught,
+                                   const Pose& X_WO, double mass_kg) const {
   // Braking over brake_s the hand runs on by v·brake_s/2; where that would carry the object into
   // a fixture it was clear of at the catch, brake harder, as hard as the arm's force limit can
   // brake the hand and the object.
@@ -664,15 +615,18 @@ double TossStrategy::BrakeDuration(const sim::World& world, const Pose& X_WH_cau
   const auto runs_into_braking = [&](double duration_s) {  // anywhere along the way to rest
     for (int k = 1; k <= 8; ++k) {
       const double s = duration_s * k / 8;
-      const Pose X_WH(catch_position_W_ + catch_velocity_W_ * (s - s * s / (2 * duration_s)), catch_rotation_W_);
+      const Pose X_WH(catch_position_W_ + catch_velocity_W_ * (s - s * s / (2 * duration_s)),
+                      catch_rotation_W_);
       if (RunsInto(world, X_WH, width_m, X_WH * X_HO_caught)) return true;
     }
     return false;
   };
   const fixtures::GripperModel& m = world.gripper(0);
-  const double hardest_m_s2 = m.wrist_max_force_n / (m.wrist_mass_kg + 2 * m.finger_mass_kg + mass_kg);
+  const double hardest_m_s2 =
+      m.wrist_max_force_n / (m.wrist_mass_kg + 2 * m.finger_mass_kg + mass_kg);
   const double hardest_s = catch_velocity_W_.norm() / hardest_m_s2;
-  while (brake_s > hardest_s && runs_into_braking(brake_s)) brake_s = std::max(hardest_s, 0.8 * brake_s);
+  while (brake_s > hardest_s && runs_into_braking(brake_s))
+    brake_s = std::max(hardest_s, 0.8 * brake_s);
   return brake_s;
 }
 
@@ -691,17 +645,23 @@ bool TossStrategy::Act(const TrialContext& context, double t_s) {
   }
   X_WO_previous_ = X_WO;
   previous_t_s_ = t_s;
-  auto command = [&](const Pose& X_WH, double grip_n) { world.Command(0, CommandFor(X_WH, grip_n)); };
+  auto command = [&](const Pose& X_WH, double grip_n) {
+    world.Command(0, CommandFor(X_WH, grip_n));
+  };
   // The hand on the grasp point of the predicted flight, t seconds after the release.
-  auto grasp_point = [&](double t) { return PredictedObject(t) * X_HO_release_.inverse().translation(); };
+  auto grasp_point = [&](double t) {
+    return PredictedObject(t) * X_HO_release_.inverse().translation();
+  };
 
   switch (stage_) {
     case Stage::kThrow: {
       // Speed and spin ramp up together; the object turns with the hand about the grasp axis.
       const double s = std::min(in_stage, throw_s_);
-      const Eigen::Vector3d p = X_WH_start_.translation() + throw_velocity_W_ * s * s / (2 * throw_s_);
+      const Eigen::Vector3d p =
+          X_WH_start_.translation() + throw_velocity_W_ * s * s / (2 * throw_s_);
       const double angle = spin_rad_s_ * s * s / (2 * throw_s_);
-      const Eigen::Quaterniond R = Eigen::Quaterniond(Eigen::AngleAxisd(angle, spin_axis_W_)) * X_WH_start_.rotation();
+      const Eigen::Quaterniond R =
+          Eigen::Quaterniond(Eigen::AngleAxisd(angle, spin_axis_W_)) * X_WH_start_.rotation();
       command(Pose(p, R.normalized()), grip);
       if (in_stage >= throw_s_) {
         // Release: open, and keep the state the flight is predicted from.
@@ -716,7 +676,8 @@ bool TossStrategy::Act(const TrialContext& context, double t_s) {
         predicted_from_s_ = 0.0;
         regrasp_start_s_ = -1.0;
         if (regrasp_) regrasp_OH_.front() = X_HO_release_.inverse();
-        clear_at_release_ = !RunsInto(world, X_WH_release_, world.gripper(0).max_width_m, X_WO_release_);
+        clear_at_release_ =
+            !RunsInto(world, X_WH_release_, world.gripper(0).max_width_m, X_WO_release_);
         stage_ = Stage::kFlight;
         stage_start_s_ = t_s;
       }
@@ -727,7 +688,8 @@ bool TossStrategy::Act(const TrialContext& context, double t_s) {
       if (regrasp_) {
         // On the object as it is seen (the hand follows its flight whatever it does), once the
         // pads have opened, along the way round.
-        if (regrasp_start_s_ < 0 && (world.finger_width_m(0) > open_width_m_ - 0.002 || flight > 2 * open_s_)) {
+        if (regrasp_start_s_ < 0 &&
+            (world.finger_width_m(0) > open_width_m_ - 0.002 || flight > 2 * open_s_)) {
           regrasp_start_s_ = t_s;
         }
         const double along = regrasp_start_s_ < 0 ? 0.0 : t_s - regrasp_start_s_;
@@ -740,17 +702,20 @@ bool TossStrategy::Act(const TrialContext& context, double t_s) {
       }
       // Close when the observed turn in the hand since the throw began (the object slips a little
       // in the spinning pads), led by the pads' closing time, reaches θ.
-      const double turned = PivotStrategy::TurnAboutZ(X_HO_throw_, world.hand_pose(0).inverse() * X_WO);
+      const double turned =
+          PivotStrategy::TurnAboutZ(X_HO_throw_, world.hand_pose(0).inverse() * X_WO);
       const double open_m = spin_open_width_m_.value_or(world.gripper(0).max_width_m);
       if (!spin_observed_ && flight >= kSpinSettle_s &&
-          (world.finger_width_m(0) > open_m - 0.002 || flight >= std::max(kOpenBudget_s, open_s_)) &&
+          (world.finger_width_m(0) > open_m - 0.002 ||
+           flight >= std::max(kOpenBudget_s, open_s_)) &&
           flight < flight_s_ - kSpinSettle_s) {
         // The pads are open: the spin the object flies with is seen. The hand's turn to flight_s
         // is planned again, so that the object is turned θ in it then (the throw's spin lags on
         // a heavy box: a cracker box's 30° turn, spun at half the plan, fell 40 cm before it).
         spin_observed_ = true;
         const double observed_spin = omega.dot(spin_axis_W_);
-        if (arm_limited_) hand_turn_from_rate_ = (HandTurnAt(flight + 0.001) - HandTurnAt(flight - 0.001)) / 0.002;
+        if (arm_limited_)
+          hand_turn_from_rate_ = (HandTurnAt(flight + 0.001) - HandTurnAt(flight - 0.001)) / 0.002;
         hand_turn_from_rad_ = HandTurnAt(flight);
         hand_turn_from_s_ = flight;
         // The flight is predicted from now on: the opening pads nudge it too. (The velocity over
@@ -759,28 +724,40 @@ bool TossStrategy::Act(const TrialContext& context, double t_s) {
         v_com_W_ = v_com + gravity_W_ * (dt / 2);
         omega_W_ = omega;
         predicted_from_s_ = flight;
-        const double needed = turned + observed_spin * (flight_s_ - flight) + hand_turn_from_rad_ - target_turn_rad_;
-        // By at most kMaxHandTurnChange_rad, and on a real arm at most what it turns in the time left.
+        const double needed =
+            turned + observed_spin * (flight_s_ - flight) + hand_turn_from_rad_ - target_turn_rad_;
+        // By at most kMaxHandTurnChange_rad, and on a real arm at most what it turns in the time
+        // left.
         const double change_rad =
-            arm_limited_ ? std::min(kMaxHandTurnChange_rad, kArmShare * arm_turn_rate_rad_s_ * (flight_s_ - flight) / 1.5) : kMaxHandTurnChange_rad;
-        hand_turn_in_flight_rad_ = std::clamp(needed, planned_hand_turn_rad_ - change_rad, planned_hand_turn_rad_ + change_rad);
+            arm_limited_ ? std::min(kMaxHandTurnChange_rad,
+                                    kArmShare * arm_turn_rate_rad_s_ * (flight_s_ - flight) / 1.5)
+                         : kMaxHandTurnChange_rad;
+        hand_turn_in_flight_rad_ = std::clamp(needed, planned_hand_turn_rad_ - change_rad,
+                                              planned_hand_turn_rad_ + change_rad);
       }
       command(Pose(grasp_point(flight), HandRotationInFlight(flight)), 0.0);
       const double rate = dt > 0 ? (turned - last_turn_rad_) / dt : 0.0;
       last_turn_rad_ = turned;
       // Led by the time the pads take to reach the object, the drive's where it has limits.
-      const double lead_s = params_.lead_s + fixtures::FingerReachSeconds(world.gripper(0), world.finger_width_m(0) - release_width_m_);
+      const double lead_s =
+          params_.lead_s + fixtures::FingerReachSeconds(world.gripper(0),
+                                                        world.finger_width_m(0) - release_width_m_);
       // The object spins on as it does, but the open hand's turn goes on as planned over the lead
       // (slowing to rest, or turning back), not at its rate now: the turn in the hand then.
-      const double hand_rate_rad_s = (HandTurnAt(flight + 0.001) - HandTurnAt(flight - 0.001)) / 0.002;
+      const double hand_rate_rad_s =
+          (HandTurnAt(flight + 0.001) - HandTurnAt(flight - 0.001)) / 0.002;
       const double hand_turn_in_lead_rad = HandTurnAt(flight + lead_s) - HandTurnAt(flight);
-      const double turned_at_catch = turned + rate * lead_s + (hand_rate_rad_s * lead_s - hand_turn_in_lead_rad);
-      const bool reached = (turned_at_catch - target_turn_rad_) * (target_turn_rad_ < 0 ? -1.0 : 1.0) >= 0.0;
+      const double turned_at_catch =
+          turned + rate * lead_s + (hand_rate_rad_s * lead_s - hand_turn_in_lead_rad);
+      const bool reached =
+          (turned_at_catch - target_turn_rad_) * (target_turn_rad_ < 0 ? -1.0 : 1.0) >= 0.0;
       // Fallen below the release and about to carry the object into a fixture: catch it now,
       // turned or not, rather than let it land.
-      const bool landing = clear_at_release_ && flight > flight_s_ &&
-                           RunsInto(world, Pose(grasp_point(flight + catch_s_), HandRotationInFlight(flight + catch_s_)), world.gripper(0).max_width_m,
-                                    PredictedObject(flight + catch_s_));
+      const bool landing =
+          clear_at_release_ && flight > flight_s_ &&
+          RunsInto(world,
+                   Pose(grasp_point(flight + catch_s_), HandRotationInFlight(flight + catch_s_)),
+                   world.gripper(0).max_width_m, PredictedObject(flight + catch_s_));
       // A real arm cannot follow the fall past the planned flight (the object then falls faster
       // than it throws): the pads close in time to hold it by then, turned or not.
       const bool last_chance = arm_limited_ && flight + lead_s >= flight_s_;
@@ -793,13 +770,15 @@ bool TossStrategy::Act(const TrialContext& context, double t_s) {
     case Stage::kCatch: {
       // Still along the flight while the pads close, then brake from there.
       const double flight = t_s - release_t_s_;
-      const Pose X_WH = regrasp_ ? X_WO * regrasp_OH_.back() : Pose(grasp_point(flight), HandRotationInFlight(flight));
+      const Pose X_WH = regrasp_ ? X_WO * regrasp_OH_.back()
+                                 : Pose(grasp_point(flight), HandRotationInFlight(flight));
       command(X_WH, std::min(grip, kCatchGrip_n));
       if (in_stage >= catch_s_) {
         catch_position_W_ = X_WH.translation();
         catch_rotation_W_ = X_WH.rotation();
-        catch_velocity_W_ = regrasp_ ? Eigen::Vector3d(v_com)
-                                     : Eigen::Vector3d((grasp_point(flight + 0.001) - X_WH.translation()) / 0.001);
+        catch_velocity_W_ =
+            regrasp_ ? Eigen::Vector3d(v_com)
+                     : Eigen::Vector3d((grasp_point(flight + 0.001) - X_WH.translation()) / 0.001);
         brake_actual_s_ = BrakeDuration(world, X_WH, X_WO, context.task->object.mass_kg);
         stage_ = Stage::kBrake;
         stage_start_s_ = t_s;
@@ -809,7 +788,8 @@ bool TossStrategy::Act(const TrialContext& context, double t_s) {
     case Stage::kBrake: {
       // The velocity falls linearly to zero over brake_s.
       const double s = std::min(in_stage, brake_actual_s_);
-      const Eigen::Vector3d p = catch_position_W_ + catch_velocity_W_ * (s - s * s / (2 * brake_actual_s_));
+      const Eigen::Vector3d p =
+          catch_position_W_ + catch_velocity_W_ * (s - s * s / (2 * brake_actual_s_));
       command(Pose(p, catch_rotation_W_), grip);
       if (in_stage >= brake_actual_s_ + internal::kSettle_s) {
         const std::optional<Eigen::Vector3d> away = AwayFromFixtures(world);
@@ -823,7 +803,9 @@ bool TossStrategy::Act(const TrialContext& context, double t_s) {
     case Stage::kClear: {
       // Smoothly off the fixture, then still for as long again.
       const double u = std::min(in_stage / kClear_s, 1.0);
-      command(Pose(clear_from_W_ + (clear_to_W_ - clear_from_W_) * (u * u * (3 - 2 * u)), catch_rotation_W_), grip);
+      command(Pose(clear_from_W_ + (clear_to_W_ - clear_from_W_) * (u * u * (3 - 2 * u)),
+                   catch_rotation_W_),
+              grip);
       if (in_stage >= 2 * kClear_s) stage_ = Stage::kDone;
       return true;
     }

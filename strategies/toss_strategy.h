@@ -44,16 +44,17 @@ class TossStrategy final : public Strategy {
     // The planned time in the air: by default 0.25 s on an ideal arm, and on a real one the
     // longest its speed throws (a real finger drive and the arm's turn need all of it).
     std::optional<double> flight_s;
-    double throw_s = 0.2;     // accelerating to the release speed and spin
-    double lead_s = 0.02;     // closing starts this long before the turn is reached
-    double brake_s = 0.4;     // from the catch to rest (shorter where that would run into a fixture)
+    double throw_s = 0.2;  // accelerating to the release speed and spin
+    double lead_s = 0.02;  // closing starts this long before the turn is reached
+    double brake_s = 0.4;  // from the catch to rest (shorter where that would run into a fixture)
     // Regrasps in flight:
-    bool regrasp = true;                   // false: only turns about the grasp axis are tossed
-    double accel_m_s2 = 8.0;               // of the hand relative to the object (slower where the wrist cannot follow the fall)
-    double throw_accel_m_s2 = 12.0;        // of the throw, when flight_s's throw_s is too short
-    double angular_accel_rad_s2 = 250.0;   // of the hand relative to the object
-    double clearance_m = 0.008;            // between the open hand and the object's boxes, going round
-    double max_flight_s = 1.2;             // a regrasp that needs longer is infeasible
+    bool regrasp = true;  // false: only turns about the grasp axis are tossed
+    double accel_m_s2 =
+        8.0;  // of the hand relative to the object (slower where the wrist cannot follow the fall)
+    double throw_accel_m_s2 = 12.0;       // of the throw, when flight_s's throw_s is too short
+    double angular_accel_rad_s2 = 250.0;  // of the hand relative to the object
+    double clearance_m = 0.008;  // between the open hand and the object's boxes, going round
+    double max_flight_s = 1.2;   // a regrasp that needs longer is infeasible
     // A spin is caught with the object's centre of mass within hang_tolerance_deg of hanging below
     // the grasp axis (false: the open hand keeps its orientation, and the object is caught as it
     // turns). Caught level, a cracker box slipped back its whole quarter turn in the brake.
@@ -61,7 +62,8 @@ class TossStrategy final : public Strategy {
     double hang_tolerance_deg = 30.0;
   };
   explicit TossStrategy(Params params) : params_(params) {}
-  static std::unique_ptr<TossStrategy> FromParams(const nlohmann::ordered_json& params, const std::string& where);
+  static std::unique_ptr<TossStrategy> FromParams(const nlohmann::ordered_json& params,
+                                                  const std::string& where);
 
   std::string name() const override { return "toss"; }
   std::optional<std::string> Plan(const TrialContext& context) override;
@@ -73,7 +75,8 @@ class TossStrategy final : public Strategy {
   enum class Stage { kThrow, kFlight, kCatch, kBrake, kClear, kDone };
   // Plans the regrasp of a change that is not a turn about the grasp axis (`why_not_turn` says
   // what it is); returns why it cannot, or nothing.
-  std::optional<std::string> PlanRegrasp(const TrialContext& context, const TriangleMesh& mesh_O, const std::string& why_not_turn);
+  std::optional<std::string> PlanRegrasp(const TrialContext& context, const TriangleMesh& mesh_O,
+                                         const std::string& why_not_turn);
   // Sets spin_rad_s_ and hand_turn_in_flight_rad_ for a spin of the object, now at X_WO.
   void PlanSpin(const Pose& X_WO);
   // The open hand's orientation t seconds after a spin's release: turned about the spin axis,
@@ -87,7 +90,8 @@ class TossStrategy final : public Strategy {
   Pose RegraspAt(double t) const;
   // Why the arm cannot throw at throw_speed_m_s or follow the fall, or nothing; sets throw_s_.
   std::optional<std::string> FitThrowToTheArm(const sim::World& world, double throw_speed_m_s);
-  // The command for hand 0: the pose and grip, a spin's pads opened no wider than spin_open_width_m_.
+  // The command for hand 0: the pose and grip, a spin's pads opened no wider than
+  // spin_open_width_m_.
   sim::HandCommand CommandFor(const Pose& X_WH, double grip_n) const;
   // Whether the hand at X_WH (fingers at width_m) or the object at X_WO overlaps obstacles_W_.
   bool RunsInto(const sim::World& world, const Pose& X_WH, double width_m, const Pose& X_WO) const;
@@ -96,19 +100,20 @@ class TossStrategy final : public Strategy {
   bool ThrowRunsInto(const sim::World& world, const Pose& X_HO) const;
   // From the catch (the hand at X_WH_caught, the object at X_WO, catch_position_W_ and
   // catch_velocity_W_ set) to rest: brake_s, or shorter where that would run into obstacles_W_.
-  double BrakeDuration(const sim::World& world, const Pose& X_WH_caught, const Pose& X_WO, double mass_kg) const;
+  double BrakeDuration(const sim::World& world, const Pose& X_WH_caught, const Pose& X_WO,
+                       double mass_kg) const;
 
   Params params_;
-  bool regrasp_ = false;          // a regrasp in flight, not a spin about the grasp axis
+  bool regrasp_ = false;  // a regrasp in flight, not a spin about the grasp axis
   Eigen::Vector3d gravity_W_{0.0, 0.0, -9.81};  // the scene's, from the trial's context
-  double throw_s_ = 0.0;          // params_.throw_s, or longer for a faster throw than that gives
-  double flight_s_ = 0.0;         // a spin's planned flight: params_.flight_s, or what the arm throws
+  double throw_s_ = 0.0;   // params_.throw_s, or longer for a faster throw than that gives
+  double flight_s_ = 0.0;  // a spin's planned flight: params_.flight_s, or what the arm throws
   // How wide the pads open: a spin's a few millimetres wider than the object, where the finger
   // drive has limits (the full stroke otherwise, and for a regrasp); the time they take to
   // open that far, and to close again.
   std::optional<double> spin_open_width_m_;
   double open_s_ = 0.0, close_s_ = 0.0;
-  double catch_s_ = 0.0;          // the hand stays on the flight this long while the pads close
+  double catch_s_ = 0.0;  // the hand stays on the flight this long while the pads close
   Stage stage_ = Stage::kThrow;
   double stage_start_s_ = 0.0;
   double target_turn_rad_ = 0.0;  // of the object in the hand frame, about z
@@ -133,9 +138,12 @@ class TossStrategy final : public Strategy {
   double previous_t_s_ = -1.0;
   double last_turn_rad_ = 0.0;
   double release_t_s_ = 0.0;
-  double release_width_m_ = 0.0;  // the pads' distance at the release: where a spin's catch closes them
-  double predicted_from_s_ = 0.0;  // after the release: when X_WO_release_, v_com_W_, omega_W_ were seen
-  Eigen::Vector3d catch_position_W_ = Eigen::Vector3d::Zero(), catch_velocity_W_ = Eigen::Vector3d::Zero();
+  double release_width_m_ =
+      0.0;  // the pads' distance at the release: where a spin's catch closes them
+  double predicted_from_s_ =
+      0.0;  // after the release: when X_WO_release_, v_com_W_, omega_W_ were seen
+  Eigen::Vector3d catch_position_W_ = Eigen::Vector3d::Zero(),
+                  catch_velocity_W_ = Eigen::Vector3d::Zero();
   Eigen::Quaterniond catch_rotation_W_ = Eigen::Quaterniond::Identity();
   // The regrasp: the hand's way round the object (object frame, at rest at each waypoint), the
   // time each leg ends, the open width, and when the hand set off along it.

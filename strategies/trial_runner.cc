@@ -22,7 +22,8 @@ Pose SetupNoise(std::mt19937_64& rng, double sigma_position_m, double sigma_rota
   Eigen::Vector3d axis(normal(rng), normal(rng), normal(rng));
   const double angle = std::abs(normal(rng)) * sigma_rotation_rad;
   if (axis.norm() < 1e-12) axis = Eigen::Vector3d::UnitX();
-  return Pose(dp * sigma_position_m, Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis.normalized())));
+  return Pose(dp * sigma_position_m,
+              Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis.normalized())));
 }
 
 // Where a planar trial's object goes: the scene's placement turned about the hand's origin so that
@@ -32,7 +33,8 @@ Pose SetupNoise(std::mt19937_64& rng, double sigma_position_m, double sigma_rota
 Pose PlanarPlacement(const Pose& X_WO_scene, const Pose& X_OH_i, const Eigen::Vector3d& gravity_W) {
   const Pose X_WH = X_WO_scene * X_OH_i;
   const Eigen::Vector3d z = X_WH.rotation() * Eigen::Vector3d::UnitZ();
-  const Eigen::Vector3d down = gravity_W.norm() > 1e-9 ? Eigen::Vector3d(gravity_W.normalized()) : Eigen::Vector3d::Zero();
+  const Eigen::Vector3d down =
+      gravity_W.norm() > 1e-9 ? Eigen::Vector3d(gravity_W.normalized()) : Eigen::Vector3d::Zero();
   Eigen::Vector3d axis = Eigen::Vector3d::UnitY() - down * down.y();
   if (axis.norm() < 0.1) axis = Eigen::Vector3d::UnitX() - down * down.x();
   axis.normalize();
@@ -70,24 +72,31 @@ constexpr double kObjectWithin = 0.6;
 // Places hand `k`'s arm (scene entry `g`, field `field`): at the scene's base_pose, else behind
 // the hand's nominal start X_WH_nominal, within reach of the object at p_WO. Throws InputError
 // when the hand starts out of its reach.
-void PlaceArm(sim::HandSpec& hand, const GripperSpec& g, const Pose& X_WH_nominal, const Eigen::Vector3d& p_WO,
-              const std::string& scene_file, const std::string& field) {
+void PlaceArm(sim::HandSpec& hand, const GripperSpec& g, const Pose& X_WH_nominal,
+              const Eigen::Vector3d& p_WO, const std::string& scene_file,
+              const std::string& field) {
   Eigen::Vector3d base_W = X_WH_nominal * Eigen::Vector3d(-kBaseBehind * hand.arm.reach_m, 0, 0);
   const Eigen::Vector3d to_object = p_WO - base_W;
-  if (to_object.norm() > kObjectWithin * hand.arm.reach_m) base_W += to_object.normalized() * (to_object.norm() - kObjectWithin * hand.arm.reach_m);
+  if (to_object.norm() > kObjectWithin * hand.arm.reach_m)
+    base_W += to_object.normalized() * (to_object.norm() - kObjectWithin * hand.arm.reach_m);
   hand.arm.X_WBase = g.arm.X_WBase.value_or(Pose(base_W, Eigen::Quaterniond::Identity()));
   const double from_base = (hand.X_WH.translation() - hand.arm.X_WBase.translation()).norm();
-  if (from_base > hand.arm.reach_m && (X_WH_nominal.translation() - hand.arm.X_WBase.translation()).norm() <= hand.arm.reach_m) {
+  if (from_base > hand.arm.reach_m &&
+      (X_WH_nominal.translation() - hand.arm.X_WBase.translation()).norm() <= hand.arm.reach_m) {
     // Within reach as the task places it: the setup noise took it out.
-    throw InputError("setup_noise_m", "", "a setup error of " + FormatMm((hand.X_WH.translation() - X_WH_nominal.translation()).norm()) +
-                                              " puts the hand " + FormatMm(from_base) + " from its arm's base, beyond the " +
-                                              hand.arm.preset + "'s reach of " + FormatMm(hand.arm.reach_m));
+    throw InputError("setup_noise_m", "",
+                     "a setup error of " +
+                         FormatMm((hand.X_WH.translation() - X_WH_nominal.translation()).norm()) +
+                         " puts the hand " + FormatMm(from_base) +
+                         " from its arm's base, beyond the " + hand.arm.preset + "'s reach of " +
+                         FormatMm(hand.arm.reach_m));
   }
   if (from_base > hand.arm.reach_m) {
     const Eigen::Vector3d p = hand.arm.X_WBase.translation();
     throw InputError(scene_file, field + ".arm.base_pose",
-                     "the hand starts " + FormatMm(from_base) + " from the base at [" + std::to_string(p.x()) + ", " +
-                         std::to_string(p.y()) + ", " + std::to_string(p.z()) + "], beyond the " + hand.arm.preset +
+                     "the hand starts " + FormatMm(from_base) + " from the base at [" +
+                         std::to_string(p.x()) + ", " + std::to_string(p.y()) + ", " +
+                         std::to_string(p.z()) + "], beyond the " + hand.arm.preset +
                          "'s reach of " + FormatMm(hand.arm.reach_m));
   }
 }
@@ -96,8 +105,11 @@ void PlaceArm(sim::HandSpec& hand, const GripperSpec& g, const Pose& X_WH_nomina
 std::optional<std::string> OverPayload(const sim::HandSpec& hand, double object_kg) {
   if (object_kg + hand.model.mass_kg <= hand.arm.payload_kg) return std::nullopt;
   char text[200];
-  std::snprintf(text, sizeof text, "the %s arm carries %.2f kg; the %s gripper (%.2f kg) and the object (%.3f kg) weigh more",
-                hand.arm.preset.c_str(), hand.arm.payload_kg, hand.model.preset.c_str(), hand.model.mass_kg, object_kg);
+  std::snprintf(
+      text, sizeof text,
+      "the %s arm carries %.2f kg; the %s gripper (%.2f kg) and the object (%.3f kg) weigh more",
+      hand.arm.preset.c_str(), hand.arm.payload_kg, hand.model.preset.c_str(), hand.model.mass_kg,
+      object_kg);
   return std::string(text);
 }
 
@@ -133,7 +145,8 @@ class Recorder {
     step.t_s = world_.time_s();
     step.phase = phase;
     step.X_WB = world_.body_poses();
-    for (int k = 0; k < world_.hand_count(); ++k) step.grippers.push_back({k, world_.finger_width_m(k), world_.grip_force_n(k)});
+    for (int k = 0; k < world_.hand_count(); ++k)
+      step.grippers.push_back({k, world_.finger_width_m(k), world_.grip_force_n(k)});
     step.contacts = world_.object_contacts();
     step.limited = std::move(limited_);
     limited_.clear();
@@ -146,7 +159,9 @@ class Recorder {
     if (!writer_ && !kept_) return;
     for (int k = 0; k < world_.hand_count(); ++k) {
       for (const LogLimit& l : world_.limited(k)) {
-        const auto same = std::find_if(limited_.begin(), limited_.end(), [&](const LogLimit& m) { return m.hand == l.hand && m.limit == l.limit; });
+        const auto same = std::find_if(limited_.begin(), limited_.end(), [&](const LogLimit& m) {
+          return m.hand == l.hand && m.limit == l.limit;
+        });
         if (same == limited_.end()) {
           limited_.push_back(l);
         } else {
@@ -170,21 +185,27 @@ class Recorder {
 
 }  // namespace
 
-TrialRecord RunTrial(const Task& task, const Scene& scene, Strategy& strategy, const nlohmann::ordered_json& params,
-                     const WorldFactory& make_world, const TrialOptions& options, MeshCache& meshes, TrialLog* kept) {
-  if (scene.grippers.empty()) throw InputError(scene.file.string(), "grippers", "the scene has no gripper");
+TrialRecord RunTrial(const Task& task, const Scene& scene, Strategy& strategy,
+                     const nlohmann::ordered_json& params, const WorldFactory& make_world,
+                     const TrialOptions& options, MeshCache& meshes, TrialLog* kept) {
+  if (scene.grippers.empty())
+    throw InputError(scene.file.string(), "grippers", "the scene has no gripper");
   if (!task.initial.X_OH) {
-    throw InputError(task.file.string(), "initial.hand_pose", "a simulated trial needs the initial hand pose H_i");
+    throw InputError(task.file.string(), "initial.hand_pose",
+                     "a simulated trial needs the initial hand pose H_i");
   }
-  std::mt19937_64 rng(static_cast<std::uint64_t>(options.seed) * 1000003ull + static_cast<std::uint64_t>(options.trial));
+  std::mt19937_64 rng(static_cast<std::uint64_t>(options.seed) * 1000003ull +
+                      static_cast<std::uint64_t>(options.trial));
 
   if (scene.engine == Engine::kBox2d && !task.planar) {
     throw InputError(task.file.string(), "planar",
-                     "the box2d engine runs planar tasks only (\"planar\": true); `ihmbench tasks planar --task " + task.name +
-                         "` derives one when the change lies in the pad plane");
+                     "the box2d engine runs planar tasks only (\"planar\": true); `ihmbench tasks "
+                     "planar --task " +
+                         task.name + "` derives one when the change lies in the pad plane");
   }
   const Pose X_WO_setup =
-      task.planar ? PlanarPlacement(scene.X_WO_setup, *task.initial.X_OH, scene.physics.gravity_W) : scene.X_WO_setup;
+      task.planar ? PlanarPlacement(scene.X_WO_setup, *task.initial.X_OH, scene.physics.gravity_W)
+                  : scene.X_WO_setup;
   sim::WorldSpec spec;
   spec.physics = scene.physics;
   spec.object = sim::ObjectFromTask(task, X_WO_setup, meshes);
@@ -206,7 +227,8 @@ TrialRecord RunTrial(const Task& task, const Scene& scene, Strategy& strategy, c
       hand.model = fixtures::Idealised(hand.model);
       hand.arm = fixtures::IdealArm();
     } else {
-      PlaceArm(hand, scene.grippers[k], X_WH_nominal, X_WO_setup.translation(), scene.file.string(), field);
+      PlaceArm(hand, scene.grippers[k], X_WH_nominal, X_WO_setup.translation(), scene.file.string(),
+               field);
     }
     hand.initial_width_m = hand.model.max_width_m;
     if (k == 0) {
@@ -216,13 +238,16 @@ TrialRecord RunTrial(const Task& task, const Scene& scene, Strategy& strategy, c
       // only); the hulls stand off the scan by less than the clearance.
       const Pose X_OH = *task.initial.X_OH * noise;
       std::vector<Eigen::Vector3d> points_O;
-      for (const auto& v : meshes.Get(task.mesh_path())->vertices) points_O.push_back(task.object.X_MO.inverse() * v);
-      for (const auto& hull : spec.object.hulls_O) points_O.insert(points_O.end(), hull.vertices.begin(), hull.vertices.end());
+      for (const auto& v : meshes.Get(task.mesh_path())->vertices)
+        points_O.push_back(task.object.X_MO.inverse() * v);
+      for (const auto& hull : spec.object.hulls_O)
+        points_O.insert(points_O.end(), hull.vertices.begin(), hull.vertices.end());
       const double width = planning::OpeningWidth(points_O, hand.model, X_OH);
       if (width > hand.model.max_width_m) {
         throw InputError(task.file.string(), "initial.hand_pose",
-                         "the grasp is " + FormatMm(width) + " wide across the pads, but the gripper " +
-                             scene.grippers[0].preset + " of " + scene.file.string() + " opens to " +
+                         "the grasp is " + FormatMm(width) +
+                             " wide across the pads, but the gripper " + scene.grippers[0].preset +
+                             " of " + scene.file.string() + " opens to " +
                              FormatMm(hand.model.max_width_m));
       }
       hand.initial_width_m = std::min(hand.model.max_width_m, width + kSetupClearance_m);
@@ -262,8 +287,10 @@ TrialRecord RunTrial(const Task& task, const Scene& scene, Strategy& strategy, c
   header.bodies = world->bodies();
   // The limits in force: the log's reader can audit the motions against them (rules/).
   nlohmann::ordered_json hardware_hands = nlohmann::ordered_json::array();
-  for (int k = 0; k < world->hand_count(); ++k) hardware_hands.push_back(fixtures::HandHardwareJson(world->gripper(k), world->arm(k)));
-  header.extra["hardware"] = {{"limits", HardwareLimitsName(scene.limits)}, {"hands", hardware_hands}};
+  for (int k = 0; k < world->hand_count(); ++k)
+    hardware_hands.push_back(fixtures::HandHardwareJson(world->gripper(k), world->arm(k)));
+  header.extra["hardware"] = {{"limits", HardwareLimitsName(scene.limits)},
+                              {"hands", hardware_hands}};
   // What the object looks like, so a renderer needs nothing but the log (render/): the visual
   // mesh, placed in O. The task file lets it find the contact regions and the desired pose too.
   for (LogBody& body : header.bodies) {
@@ -283,7 +310,9 @@ TrialRecord RunTrial(const Task& task, const Scene& scene, Strategy& strategy, c
   Recorder recorder(*world, options, header, kept);
 
   const double dt = spec.physics.dt_s;
-  auto steps_of = [&](double seconds) { return static_cast<long long>(std::llround(seconds / dt)); };
+  auto steps_of = [&](double seconds) {
+    return static_cast<long long>(std::llround(seconds / dt));
+  };
   std::optional<double> fell_away_s;  // when the object was found fallen away from every hand
   // Steps `phase` until `act` says it is done; true when `act` was still acting after `steps`.
   auto run = [&](Phase phase, long long steps, const std::function<bool(double)>& act) {
@@ -319,8 +348,9 @@ TrialRecord RunTrial(const Task& task, const Scene& scene, Strategy& strategy, c
     const Pose X_OH_before = world->object_pose().inverse() * world->hand_pose(0);
     run(Phase::kSetup, steps_of(settle_window_s), {});
     const Pose X_OH_after = world->object_pose().inverse() * world->hand_pose(0);
-    const bool at_rest = (X_OH_after.translation() - X_OH_before.translation()).norm() <= kSettledShift_m &&
-                         X_OH_after.rotation().angularDistance(X_OH_before.rotation()) <= kSettledTurn_rad;
+    const bool at_rest =
+        (X_OH_after.translation() - X_OH_before.translation()).norm() <= kSettledShift_m &&
+        X_OH_after.rotation().angularDistance(X_OH_before.rotation()) <= kSettledTurn_rad;
     if (at_rest || settled_s >= options.max_settle_s || world->divergence()) break;
   }
   const Pose X_OH_setup = world->object_pose().inverse() * world->hand_pose(0);
@@ -332,31 +362,37 @@ TrialRecord RunTrial(const Task& task, const Scene& scene, Strategy& strategy, c
     recorder.Close();
     record.setup.discarded = true;
     record.outcome = Outcome::kDiscarded;
-    record.cause = world->divergence()
-                       ? "the hand at H_i cannot hold the object: during setup " + *world->divergence()
-                       : "at H_i the gripper's pads do not both press on the object (" +
-                             std::to_string(pads_touching.size()) + " of 2 after setup): not a grasp this gripper can hold";
+    record.cause =
+        world->divergence()
+            ? "the hand at H_i cannot hold the object: during setup " + *world->divergence()
+            : "at H_i the gripper's pads do not both press on the object (" +
+                  std::to_string(pads_touching.size()) +
+                  " of 2 after setup): not a grasp this gripper can hold";
     return record;
   }
 
   // 2. The initial hold, the strategy, the final hold.
   run(Phase::kHoldInitial, steps_of(options.initial_hold_s), {});
-  TrialContext context{&task, world.get(), world->object_pose(), grip, &meshes, spec.physics.gravity_W};
+  TrialContext context{&task, world.get(), world->object_pose(),
+                       grip,  &meshes,     spec.physics.gravity_W};
   const auto plan_start = std::chrono::steady_clock::now();
   const std::optional<std::string> infeasible = strategy.Plan(context);
   // Offline work inside Plan (a graph built or read once per object) is reported apart.
   record.times.offline_s = strategy.offline_s();
   record.times.plan_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - plan_start).count() - *record.times.offline_s;
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - plan_start).count() -
+      *record.times.offline_s;
   if (infeasible) {
-    if (auto report = strategy.report(); !report.is_null()) record.extra["strategy_report"] = report;
+    if (auto report = strategy.report(); !report.is_null())
+      record.extra["strategy_report"] = report;
     recorder.Close();
     record.outcome = Outcome::kInfeasible;
     record.cause = *infeasible;
     return record;
   }
   const double exec_start = world->time_s();
-  const bool cut_off = run(Phase::kExecute, steps_of(options.max_execute_s), [&](double t) { return strategy.Act(context, t); });
+  const bool cut_off = run(Phase::kExecute, steps_of(options.max_execute_s),
+                           [&](double t) { return strategy.Act(context, t); });
   record.times.exec_s = world->time_s() - exec_start;
   // Not a failure by itself (the rules and metrics judge the grasp it reached), but never hidden.
   if (cut_off) record.extra["execution_cut_off_s"] = options.max_execute_s;

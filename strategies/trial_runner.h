@@ -27,8 +27,8 @@ struct TrialOptions {
   // The "human setup" placement error: standard deviations of a normal draw (m, rad).
   double setup_noise_position_m = 0.0;
   double setup_noise_orientation_rad = 0.0;
-  double settle_s = 0.3;        // closing the grip at setup
-  double max_settle_s = 1.5;    // and on until the object rests in the hand, at most this long
+  double settle_s = 0.3;      // closing the grip at setup
+  double max_settle_s = 1.5;  // and on until the object rests in the hand, at most this long
   // The protocol's holds are 5 s; shorter ones exist to stress-test the rule checker.
   double initial_hold_s = 5.0;
   double final_hold_s = 5.0;
@@ -48,7 +48,8 @@ struct TrialLog {
 // cause when the simulation diverged. Throws InputError for a bad scene (e.g. no gripper).
 // `kept`, when given, also receives the log (as written to options.log_file, if any), so a
 // caller can check it without reading the file back.
-TrialRecord RunTrial(const Task& task, const Scene& scene, Strategy& strategy, const nlohmann::ordered_json& params,
-                     const WorldFactory& make_world, const TrialOptions& options, MeshCache& meshes, TrialLog* kept = nullptr);
+TrialRecord RunTrial(const Task& task, const Scene& scene, Strategy& strategy,
+                     const nlohmann::ordered_json& params, const WorldFactory& make_world,
+                     const TrialOptions& options, MeshCache& meshes, TrialLog* kept = nullptr);
 
 }  // namespace ihm::strategies

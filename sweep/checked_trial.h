@@ -24,7 +24,8 @@ void ApplyVerdict(const rules::Verdict& verdict, TrialRecord* record);
 // Runs, checks and scores one trial in a world `worlds` makes. Throws InputError for bad input
 // (scene, params); the trial's own failures are outcomes.
 TrialRecord RunCheckedTrial(const Task& task, const Scene& scene, const std::string& strategy,
-                            const nlohmann::ordered_json& params, const strategies::TrialOptions& options,
-                            MeshCache& meshes, const sim::WorldMaker& worlds, scoring::TrialScorer& scorer);
+                            const nlohmann::ordered_json& params,
+                            const strategies::TrialOptions& options, MeshCache& meshes,
+                            const sim::WorldMaker& worlds, scoring::TrialScorer& scorer);
 
 }  // namespace ihm::sweep

@@ -10,8 +10,9 @@ namespace ihm::sweep {
 using internal::Json;
 using internal::JsonNode;
 
-Manifest MakeManifest(const SweepPlan& plan, const std::filesystem::path& suite_file, const SweepOptions& options,
-                      const std::vector<std::string>& vary_texts, const RunnerOptions& runner) {
+Manifest MakeManifest(const SweepPlan& plan, const std::filesystem::path& suite_file,
+                      const SweepOptions& options, const std::vector<std::string>& vary_texts,
+                      const RunnerOptions& runner) {
   Manifest m;
   m.sweep_id = plan.sweep_id;
   m.suite_file = std::filesystem::absolute(suite_file).lexically_normal();
@@ -71,7 +72,8 @@ Manifest ReadManifest(const std::filesystem::path& file) {
   if (const auto trials = root.Find("trials")) m.trials = trials->Int();
   if (const auto engine = root.Find("engine")) {
     m.engine = engine->String();
-    if (!EngineFromName(*m.engine)) engine->Fail("unknown engine \"" + *m.engine + "\" (expected bullet or box2d)");
+    if (!EngineFromName(*m.engine))
+      engine->Fail("unknown engine \"" + *m.engine + "\" (expected bullet or box2d)");
   }
   for (const auto& v : root.At("vary").Elements()) m.vary.push_back(v.NonEmptyString());
   SweepOptions shard;
@@ -79,11 +81,13 @@ Manifest ReadManifest(const std::filesystem::path& file) {
   m.shard_index = shard.shard_index;
   m.shard_count = shard.shard_count;
   m.keep_logs = root.At("keep_logs").Bool();
-  if (const auto limit = root.Find("trial_limit_s")) m.trial_limit_s = limit->PositiveNumber();  // absent before it existed
+  if (const auto limit = root.Find("trial_limit_s"))
+    m.trial_limit_s = limit->PositiveNumber();  // absent before it existed
   m.total_trials = root.At("total_trials").Int();
   m.shard_trials = root.At("shard_trials").Int();
   for (const auto& in : root.At("inputs").Elements()) {
-    m.inputs.push_back({in.At("role").String(), in.At("file").NonEmptyString(), in.At("sha256").NonEmptyString()});
+    m.inputs.push_back(
+        {in.At("role").String(), in.At("file").NonEmptyString(), in.At("sha256").NonEmptyString()});
   }
   return m;
 }
@@ -106,15 +110,19 @@ void CheckSameInputs(const Manifest& m, const SweepPlan& plan, const std::string
       if (std::filesystem::absolute(now.file).lexically_normal() != before.file) continue;
       found = true;
       if (now.sha256 != before.sha256) {
-        throw InputError(where, "inputs", before.file.string() + " changed since the sweep began (sha256 " +
-                                              before.sha256.substr(0, 12) + "… then, " + now.sha256.substr(0, 12) +
-                                              "… now); start a new sweep in another folder");
+        throw InputError(where, "inputs",
+                         before.file.string() + " changed since the sweep began (sha256 " +
+                             before.sha256.substr(0, 12) + "… then, " + now.sha256.substr(0, 12) +
+                             "… now); start a new sweep in another folder");
       }
     }
-    if (!found) throw InputError(where, "inputs", before.file.string() + " is no longer among the sweep's inputs");
+    if (!found)
+      throw InputError(where, "inputs",
+                       before.file.string() + " is no longer among the sweep's inputs");
   }
   if (m.sweep_id != plan.sweep_id) {
-    throw InputError(where, "sweep_id", "the suite now expands to other trials than when the sweep began");
+    throw InputError(where, "sweep_id",
+                     "the suite now expands to other trials than when the sweep began");
   }
 }
 

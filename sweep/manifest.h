@@ -16,7 +16,7 @@ inline constexpr const char* kManifestFormat = "ihmbench.sweep/1";
 
 struct Manifest {
   std::string sweep_id;
-  std::filesystem::path suite_file;   // absolute
+  std::filesystem::path suite_file;  // absolute
   std::vector<std::string> strategies;
   std::optional<int> trials;
   std::optional<std::string> engine;  // --engine, when given
@@ -25,13 +25,14 @@ struct Manifest {
   int shard_count = 1;
   bool keep_logs = false;
   double trial_limit_s = kDefaultTrialLimit_s;
-  int total_trials = 0;               // the whole sweep's
-  int shard_trials = 0;               // this folder's
+  int total_trials = 0;  // the whole sweep's
+  int shard_trials = 0;  // this folder's
   std::vector<InputFile> inputs;
 };
 
-Manifest MakeManifest(const SweepPlan& plan, const std::filesystem::path& suite_file, const SweepOptions& options,
-                      const std::vector<std::string>& vary_texts, const RunnerOptions& runner);
+Manifest MakeManifest(const SweepPlan& plan, const std::filesystem::path& suite_file,
+                      const SweepOptions& options, const std::vector<std::string>& vary_texts,
+                      const RunnerOptions& runner);
 void WriteManifest(const Manifest& manifest, const std::filesystem::path& file);
 // Throws InputError naming the file and field.
 Manifest ReadManifest(const std::filesystem::path& file);

@@ -20,12 +20,15 @@ std::string SweepIdOf(const TrialRecord& record) {
   return id != sweep->end() && id->is_string() ? id->get<std::string>() : std::string();
 }
 
-std::map<std::string, CompletedTrial> ReadCompletedTrials(const std::filesystem::path& file, int* torn_line) {
+std::map<std::string, CompletedTrial> ReadCompletedTrials(const std::filesystem::path& file,
+                                                          int* torn_line) {
   std::map<std::string, CompletedTrial> done;
   if (torn_line != nullptr) *torn_line = 0;
   std::error_code ec;
   if (!std::filesystem::exists(file, ec)) return done;
-  RequireRegularFile(file, "trials", std::numeric_limits<std::uintmax_t>::max());  // a sweep's own, as large as it grew
+  RequireRegularFile(
+      file, "trials",
+      std::numeric_limits<std::uintmax_t>::max());  // a sweep's own, as large as it grew
   std::string text;
   {
     std::ifstream in(file, std::ios::binary);
@@ -43,13 +46,17 @@ std::map<std::string, CompletedTrial> ReadCompletedTrials(const std::filesystem:
     const bool last = next >= text.size();
     try {
       if (!complete) throw InputError(file.string(), "", "no newline");
-      const TrialRecord record = ParseTrialLine(line, file.string() + ":" + std::to_string(line_number));
+      const TrialRecord record =
+          ParseTrialLine(line, file.string() + ":" + std::to_string(line_number));
       const std::string id = SweepIdOf(record);
       if (id.empty()) {
-        throw InputError(file.string() + ":" + std::to_string(line_number), "sweep.id", "missing: not a sweep's record");
+        throw InputError(file.string() + ":" + std::to_string(line_number), "sweep.id",
+                         "missing: not a sweep's record");
       }
       const auto deaths = record.extra.at("sweep").find("worker_deaths");
-      done[id] = {line, deaths != record.extra.at("sweep").end() && deaths->is_number_integer() ? deaths->get<int>() : 0};
+      done[id] = {line, deaths != record.extra.at("sweep").end() && deaths->is_number_integer()
+                            ? deaths->get<int>()
+                            : 0};
       good_end = next;
     } catch (const InputError&) {
       if (!last) throw;
@@ -64,7 +71,8 @@ std::map<std::string, CompletedTrial> ReadCompletedTrials(const std::filesystem:
 
 ResultsAppender::ResultsAppender(const std::filesystem::path& file) : file_(file.string()) {
   fd_ = ::open(file_.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw InputError(file_, "", std::string("cannot open for appending: ") + std::strerror(errno));
+  if (fd_ < 0)
+    throw InputError(file_, "", std::string("cannot open for appending: ") + std::strerror(errno));
 }
 
 ResultsAppender::~ResultsAppender() {
@@ -81,7 +89,8 @@ void ResultsAppender::Append(const std::string& line) {
     if (n <= 0) throw InputError(file_, "", std::string("cannot append: ") + std::strerror(errno));
     written += static_cast<std::size_t>(n);
   }
-  if (::fsync(fd_) != 0) throw InputError(file_, "", std::string("cannot sync: ") + std::strerror(errno));
+  if (::fsync(fd_) != 0)
+    throw InputError(file_, "", std::string("cannot sync: ") + std::strerror(errno));
 }
 
 }  // namespace ihm::sweep

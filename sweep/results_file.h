@@ -23,7 +23,8 @@ struct CompletedTrial {
 // The records already in `file`, by sweep id (the last of duplicates: a retry's). A torn last
 // line (no newline or not parseable, as a kill leaves it) is cut off the file, and *torn_line
 // says which it was; a bad line before the last throws InputError naming file:line.
-std::map<std::string, CompletedTrial> ReadCompletedTrials(const std::filesystem::path& file, int* torn_line = nullptr);
+std::map<std::string, CompletedTrial> ReadCompletedTrials(const std::filesystem::path& file,
+                                                          int* torn_line = nullptr);
 
 class ResultsAppender {
  public:

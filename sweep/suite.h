@@ -25,7 +25,8 @@ struct SuiteEntry {
 struct Suite {
   std::string name;
   std::filesystem::path file;
-  std::vector<std::filesystem::path> task_paths;  // files or folders of tasks; empty: the shipped ones
+  std::vector<std::filesystem::path>
+      task_paths;  // files or folders of tasks; empty: the shipped ones
   int trials = 5;
   long long seed = 0;
   double setup_noise_m = 0.0;

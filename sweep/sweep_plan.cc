@@ -14,8 +14,8 @@ namespace {
 
 using Json = nlohmann::ordered_json;
 
-const std::set<std::string> kVariationKeys = {"friction",     "mass_scale",    "pad_friction",   "grip_force_n",
-                                               "setup_noise_m", "setup_noise_rad"};
+const std::set<std::string> kVariationKeys = {"friction",     "mass_scale",    "pad_friction",
+                                              "grip_force_n", "setup_noise_m", "setup_noise_rad"};
 
 double ParseNumber(const std::string& text, const std::string& whole) {
   std::size_t used = 0;
@@ -36,8 +36,10 @@ std::vector<std::map<std::string, double>> Combinations(const std::vector<Variat
   double count = 1.0;
   for (const Variation& v : vary) count *= double(v.values.size());
   if (count > kMaxVariationCombinations) {
-    throw InputError("--vary", "", "the variations make " + std::to_string((long long)count) + " combinations, more than " +
-                                       std::to_string(kMaxVariationCombinations) + " (use fewer values, or several sweeps)");
+    throw InputError("--vary", "",
+                     "the variations make " + std::to_string((long long)count) +
+                         " combinations, more than " + std::to_string(kMaxVariationCombinations) +
+                         " (use fewer values, or several sweeps)");
   }
   std::vector<std::map<std::string, double>> out = {{}};
   for (const Variation& v : vary) {
@@ -76,8 +78,10 @@ Variation ParseVariation(const std::string& text) {
   v.key = text.substr(0, eq);
   const bool param = v.key.rfind("params.", 0) == 0 && v.key.size() > 7;
   if (!param && !kVariationKeys.count(v.key)) {
-    throw InputError("--vary", "", "unknown key \"" + v.key + "\" (expected friction, mass_scale, pad_friction, "
-                                                                 "grip_force_n, setup_noise_m, setup_noise_rad or params.NAME)");
+    throw InputError("--vary", "",
+                     "unknown key \"" + v.key +
+                         "\" (expected friction, mass_scale, pad_friction, "
+                         "grip_force_n, setup_noise_m, setup_noise_rad or params.NAME)");
   }
   const std::string range = text.substr(eq + 1);
   std::vector<std::string> parts;
@@ -105,7 +109,9 @@ Variation ParseVariation(const std::string& text) {
     if (param || (positive ? value > 0.0 : value >= 0.0)) continue;
     char number[32];
     std::snprintf(number, sizeof number, "%g", value);
-    throw InputError("--vary", "", v.key + " must be " + (positive ? "positive" : "non-negative") + ", got " + number + " in \"" + text + "\"");
+    throw InputError("--vary", "",
+                     v.key + " must be " + (positive ? "positive" : "non-negative") + ", got " +
+                         number + " in \"" + text + "\"");
   }
   return v;
 }
@@ -113,14 +119,16 @@ Variation ParseVariation(const std::string& text) {
 void ParseShard(const std::string& text, SweepOptions* options) {
   int k = -1, n = 0;
   char slash = 0, rest = 0;
-  if (std::sscanf(text.c_str(), "%d%c%d%c", &k, &slash, &n, &rest) != 3 || slash != '/' || n < 1 || k < 0 || k >= n) {
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &k, &slash, &n, &rest) != 3 || slash != '/' || n < 1 ||
+      k < 0 || k >= n) {
     throw InputError("--shard", "", "expected K/N with 0 <= K < N, got \"" + text + "\"");
   }
   options->shard_index = k;
   options->shard_count = n;
 }
 
-SweepPlan MakePlan(const Suite& suite, const SweepOptions& options, const std::map<std::string, Task>& task_index,
+SweepPlan MakePlan(const Suite& suite, const SweepOptions& options,
+                   const std::map<std::string, Task>& task_index,
                    const std::filesystem::path& data_root) {
   const std::filesystem::path root = std::filesystem::absolute(data_root).lexically_normal();
   SweepPlan plan;
@@ -156,7 +164,9 @@ SweepPlan MakePlan(const Suite& suite, const SweepOptions& options, const std::m
           matched = true;
         }
       }
-      if (!matched) throw InputError(where, field + ".tasks[" + std::to_string(g) + "]", "\"" + glob + "\" matches no task");
+      if (!matched)
+        throw InputError(where, field + ".tasks[" + std::to_string(g) + "]",
+                         "\"" + glob + "\" matches no task");
     }
 
     std::vector<StrategyConfig> configs;
@@ -166,10 +176,14 @@ SweepPlan MakePlan(const Suite& suite, const SweepOptions& options, const std::m
     if (entry.strategies.empty()) {
       for (const auto& name : options.strategies) configs.push_back({name, Json::object()});
     }
-    if (configs.empty() && !entry.strategies.empty()) continue;  // --strategies keeps none of this entry's
-    if (configs.empty()) throw InputError(where, field + ".strategies", "no strategy to run: list some, or pass --strategies");
+    if (configs.empty() && !entry.strategies.empty())
+      continue;  // --strategies keeps none of this entry's
+    if (configs.empty())
+      throw InputError(where, field + ".strategies",
+                       "no strategy to run: list some, or pass --strategies");
     for (const auto& c : configs) {
-      for (const auto& combo : combinations) {  // a bad name or params, varied ones too: now, not mid-sweep
+      for (const auto& combo :
+           combinations) {  // a bad name or params, varied ones too: now, not mid-sweep
         strategies::MakeStrategy(c.name, WithVariedParams(c.params, combo), where + ": " + field);
       }
       used_strategies.insert(c.name);
@@ -212,8 +226,9 @@ SweepPlan MakePlan(const Suite& suite, const SweepOptions& options, const std::m
             plan.scenes.push_back(varied_scene);
           }
           if (plan.total_trials + trials > kMaxSweepTrials) {
-            throw InputError(where, "", "the sweep plans more than " + std::to_string(kMaxSweepTrials) +
-                                            " trials (fewer trials, tasks or variations, or several sweeps)");
+            throw InputError(where, "",
+                             "the sweep plans more than " + std::to_string(kMaxSweepTrials) +
+                                 " trials (fewer trials, tasks or variations, or several sweeps)");
           }
           for (int t = 0; t < trials; ++t) {
             PlannedTrial p;
@@ -236,14 +251,17 @@ SweepPlan MakePlan(const Suite& suite, const SweepOptions& options, const std::m
             const std::string key_text = std::to_string(p.index) + " " + p.key.dump();
             sweep_hash.Update(key_text + "\n");
             p.id = Hex16(key_text);
-            if (p.index % options.shard_count == options.shard_index) plan.trials.push_back(std::move(p));
+            if (p.index % options.shard_count == options.shard_index)
+              plan.trials.push_back(std::move(p));
           }
         }
       }
     }
   }
   for (const auto& s : options.strategies) {
-    if (!used_strategies.count(s)) throw InputError("--strategies", "", "\"" + s + "\" is in no entry of " + suite.file.string());
+    if (!used_strategies.count(s))
+      throw InputError("--strategies", "",
+                       "\"" + s + "\" is in no entry of " + suite.file.string());
   }
   plan.sweep_id = sweep_hash.HexDigest();
   return plan;

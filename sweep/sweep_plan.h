@@ -36,20 +36,20 @@ struct SweepOptions {
   std::vector<std::string> strategies;  // only these (by name); empty: the suite's
   std::optional<int> trials;            // overrides the suite's
   std::vector<Variation> vary;
-  std::optional<Engine> engine;         // overrides every scene's (--engine); part of each trial's key
-  int shard_index = 0;                  // --shard K/N runs the trials whose index % N == K
+  std::optional<Engine> engine;  // overrides every scene's (--engine); part of each trial's key
+  int shard_index = 0;           // --shard K/N runs the trials whose index % N == K
   int shard_count = 1;
 };
 // "K/N" with 0 <= K < N; throws InputError naming "--shard".
 void ParseShard(const std::string& text, SweepOptions* options);
 
 struct PlannedTrial {
-  int index = 0;           // canonical position in the whole sweep
-  std::string id;          // 16 hex digits of the SHA-256 of `key`
+  int index = 0;   // canonical position in the whole sweep
+  std::string id;  // 16 hex digits of the SHA-256 of `key`
   nlohmann::ordered_json key;
-  int task = 0;            // into SweepPlan::tasks (already varied)
-  int scene = 0;           // into SweepPlan::scenes (already varied)
-  StrategyConfig strategy; // params already varied
+  int task = 0;             // into SweepPlan::tasks (already varied)
+  int scene = 0;            // into SweepPlan::scenes (already varied)
+  StrategyConfig strategy;  // params already varied
   std::map<std::string, double> vary;
   strategies::TrialOptions options;  // seed, trial, noise, grip; log_file left to the runner
 };
@@ -61,8 +61,8 @@ struct InputFile {
 };
 
 struct SweepPlan {
-  std::vector<Task> tasks;     // one per (task, variation of its object)
-  std::vector<Scene> scenes;   // one per (scene, variation of its grippers)
+  std::vector<Task> tasks;           // one per (task, variation of its object)
+  std::vector<Scene> scenes;         // one per (scene, variation of its grippers)
   std::vector<PlannedTrial> trials;  // this shard's, in canonical order
   int total_trials = 0;              // the whole sweep's, at most kMaxSweepTrials
   std::string sweep_id;              // SHA-256 over every trial key of the whole sweep
@@ -73,7 +73,8 @@ struct SweepPlan {
 // `data_root` by its path relative to it ("scenes/open_air.json"), any other by its absolute path,
 // so that a resumed, sharded or merged sweep writes the same records. Throws InputError for a
 // pattern that matches no task, an unknown strategy or variation key, a scene that does not load.
-SweepPlan MakePlan(const Suite& suite, const SweepOptions& options, const std::map<std::string, Task>& task_index,
+SweepPlan MakePlan(const Suite& suite, const SweepOptions& options,
+                   const std::map<std::string, Task>& task_index,
                    const std::filesystem::path& data_root);
 
 }  // namespace ihm::sweep

@@ -10,16 +10,15 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cerrno>
-#include <climits>
-#include <cstring>
-#include <new>
-
 #include <atomic>
+#include <cerrno>
 #include <chrono>
+#include <climits>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <mutex>
+#include <new>
 
 #include "core/gzip.h"
 #include "core/input_error.h"
@@ -39,7 +38,8 @@ std::string OutcomeTally::Text() const {
   std::string text;
   for (int k = 0; k < kOutcomeCount; ++k) {
     if (count[static_cast<std::size_t>(k)] == 0) continue;
-    text += (text.empty() ? "" : ", ") + std::to_string(count[static_cast<std::size_t>(k)]) + " " + OutcomeName(static_cast<Outcome>(k));
+    text += (text.empty() ? "" : ", ") + std::to_string(count[static_cast<std::size_t>(k)]) + " " +
+            OutcomeName(static_cast<Outcome>(k));
   }
   return text.empty() ? "none" : text;
 }
@@ -61,7 +61,8 @@ std::string Duration(double seconds) {
 // Progress: done/total, trials per second, ETA, outcomes; a bar on a terminal, lines otherwise.
 class Progress {
  public:
-  Progress(const RunnerOptions& options, int total, int done) : options_(options), total_(total), done_(done) {}
+  Progress(const RunnerOptions& options, int total, int done)
+      : options_(options), total_(total), done_(done) {}
 
   void TrialDone(Outcome outcome) {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -86,8 +87,8 @@ class Progress {
     const double rate = elapsed > 0 ? ran_ / elapsed : 0.0;
     const double eta = rate > 0 ? (total_ - done_) / rate : NAN;
     char stats[256];
-    std::snprintf(stats, sizeof stats, "%d/%d trials  %.2f trials/s  ETA %s  %s", done_, total_, rate, Duration(eta).c_str(),
-                  outcomes_.Text().c_str());
+    std::snprintf(stats, sizeof stats, "%d/%d trials  %.2f trials/s  ETA %s  %s", done_, total_,
+                  rate, Duration(eta).c_str(), outcomes_.Text().c_str());
     if (options_.progress_bar) {
       constexpr int kWidth = 30;
       const int filled = total_ > 0 ? kWidth * done_ / total_ : kWidth;
@@ -110,7 +111,8 @@ class Progress {
   std::mutex mutex_;
 };
 
-TrialRecord FailedTrial(const PlannedTrial& p, const Task& task, const Scene& scene, const std::string& why) {
+TrialRecord FailedTrial(const PlannedTrial& p, const Task& task, const Scene& scene,
+                        const std::string& why) {
   TrialRecord r;
   r.task = task.name;
   r.scene = scene.file.generic_string();
@@ -135,7 +137,8 @@ struct WorkerMessage {
   char text[256] = {};
 };
 static_assert(sizeof(WorkerMessage) <= PIPE_BUF);
-static_assert(std::atomic<long long>::is_always_lock_free, "the shared counter must be address-free");
+static_assert(std::atomic<long long>::is_always_lock_free,
+              "the shared counter must be address-free");
 
 void Send(int fd, const WorkerMessage& m) {
   while (::write(fd, &m, sizeof m) < 0 && errno == EINTR) {
@@ -144,8 +147,10 @@ void Send(int fd, const WorkerMessage& m) {
 
 // One trial from start to its record in trials.jsonl: run, check, score; compress the kept log
 // before appending (a record means its log is whole).
-WorkerMessage RunOne(const SweepPlan& plan, const PlannedTrial& p, const std::filesystem::path& logs_dir, bool keep_logs,
-                     MeshCache& meshes, const sim::WorldMaker& worlds, scoring::TrialScorer& scorer, ResultsAppender& appender) {
+WorkerMessage RunOne(const SweepPlan& plan, const PlannedTrial& p,
+                     const std::filesystem::path& logs_dir, bool keep_logs, MeshCache& meshes,
+                     const sim::WorldMaker& worlds, scoring::TrialScorer& scorer,
+                     ResultsAppender& appender) {
   const Task& task = plan.tasks[static_cast<std::size_t>(p.task)];
   const Scene& scene = plan.scenes[static_cast<std::size_t>(p.scene)];
   const auto trial_start = Clock::now();
@@ -155,7 +160,8 @@ WorkerMessage RunOne(const SweepPlan& plan, const PlannedTrial& p, const std::fi
   if (keep_logs) trial_options.log_file = log;
   TrialRecord record;
   try {
-    record = RunCheckedTrial(task, scene, p.strategy.name, p.strategy.params, trial_options, meshes, worlds, scorer);
+    record = RunCheckedTrial(task, scene, p.strategy.name, p.strategy.params, trial_options, meshes,
+                             worlds, scorer);
   } catch (const std::exception& e) {
     // A trial that cannot run is a result, with its reason; the sweep goes on.
     record = FailedTrial(p, task, scene, e.what());
@@ -174,8 +180,10 @@ WorkerMessage RunOne(const SweepPlan& plan, const PlannedTrial& p, const std::fi
   appender.Append(TrialToJsonLine(record));
   WorkerMessage done;
   done.outcome = record.outcome.value_or(Outcome::kError);
-  done.trial_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(trial_end - trial_start).count();
-  done.machinery_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - trial_end).count();
+  done.trial_ns =
+      std::chrono::duration_cast<std::chrono::nanoseconds>(trial_end - trial_start).count();
+  done.machinery_ns =
+      std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - trial_end).count();
   return done;
 }
 
@@ -183,7 +191,8 @@ WorkerMessage RunOne(const SweepPlan& plan, const PlannedTrial& p, const std::fi
 // It dies with the sweep (PR_SET_PDEATHSIG), so a killed sweep leaves no worker writing behind it.
 [[noreturn]] void WorkerMain(const SweepPlan& plan, const std::vector<const PlannedTrial*>& pending,
                              std::atomic<long long>* next, const std::filesystem::path& out_dir,
-                             const std::filesystem::path& logs_dir, bool keep_logs, int report_fd, pid_t parent) {
+                             const std::filesystem::path& logs_dir, bool keep_logs, int report_fd,
+                             pid_t parent) {
   ::prctl(PR_SET_PDEATHSIG, SIGKILL);
   if (::getppid() != parent) ::_exit(1);
   WorkerMessage m;
@@ -197,7 +206,8 @@ WorkerMessage RunOne(const SweepPlan& plan, const PlannedTrial& p, const std::fi
       m.kind = WorkerMessage::kStarted;
       m.index = static_cast<int>(i);
       Send(report_fd, m);
-      WorkerMessage done = RunOne(plan, *pending[static_cast<std::size_t>(i)], logs_dir, keep_logs, meshes, worlds, scorer, appender);
+      WorkerMessage done = RunOne(plan, *pending[static_cast<std::size_t>(i)], logs_dir, keep_logs,
+                                  meshes, worlds, scorer, appender);
       done.kind = WorkerMessage::kDone;
       done.pid = m.pid;
       done.index = m.index;
@@ -230,23 +240,31 @@ class FolderLock {
   explicit FolderLock(const std::filesystem::path& out_dir) {
     const std::filesystem::path file = out_dir / ".lock";
     fd_ = ::open(file.c_str(), O_RDWR | O_CREAT, 0644);
-    if (fd_ < 0) throw InputError(file.string(), "", std::string("cannot open the sweep folder's lock: ") + std::strerror(errno));
+    if (fd_ < 0)
+      throw InputError(file.string(), "",
+                       std::string("cannot open the sweep folder's lock: ") + std::strerror(errno));
     constexpr int kTries = 300;  // 3 s, at 10 ms
     for (int i = 0; ::flock(fd_, LOCK_EX | LOCK_NB) != 0; ++i) {
-      if (errno != EWOULDBLOCK && errno != EINTR) throw InputError(file.string(), "", std::string("cannot lock: ") + std::strerror(errno));
+      if (errno != EWOULDBLOCK && errno != EINTR)
+        throw InputError(file.string(), "", std::string("cannot lock: ") + std::strerror(errno));
       if (i == kTries) {
         char holder[32] = {};
         const ssize_t n = ::pread(fd_, holder, sizeof holder - 1, 0);
         ::close(fd_);
-        const std::string pid = n > 0 ? std::string(holder, static_cast<std::size_t>(n)) : std::string();
-        throw InputError(out_dir.string(), "", "another sweep" + (pid.empty() ? std::string() : " (process " + pid.substr(0, pid.find('\n')) + ")") +
-                                                   " is writing this folder (it holds .lock); let it finish or stop it first");
+        const std::string pid =
+            n > 0 ? std::string(holder, static_cast<std::size_t>(n)) : std::string();
+        throw InputError(
+            out_dir.string(), "",
+            "another sweep" +
+                (pid.empty() ? std::string() : " (process " + pid.substr(0, pid.find('\n')) + ")") +
+                " is writing this folder (it holds .lock); let it finish or stop it first");
       }
       ::usleep(10000);
     }
     // The holder's process id, for the message a second writer gets.
     const std::string pid = std::to_string(::getpid()) + "\n";
-    const bool named = ::ftruncate(fd_, 0) == 0 && ::pwrite(fd_, pid.data(), pid.size(), 0) == static_cast<ssize_t>(pid.size());
+    const bool named = ::ftruncate(fd_, 0) == 0 &&
+                       ::pwrite(fd_, pid.data(), pid.size(), 0) == static_cast<ssize_t>(pid.size());
     (void)named;  // unnamed, only the message lacks the holder's id: the lock itself holds
   }
   ~FolderLock() { ::close(fd_); }
@@ -258,9 +276,12 @@ class FolderLock {
 };
 
 // The record of a trial whose worker did not finish it: killed by the sweep for running past the
-// limit (not retried: it would run as long again), or died otherwise (counted, retried once on resume).
-std::string AbortedTrialLine(const SweepPlan& plan, const PlannedTrial& p, const std::string& why, int worker_deaths) {
-  TrialRecord record = FailedTrial(p, plan.tasks[static_cast<std::size_t>(p.task)], plan.scenes[static_cast<std::size_t>(p.scene)], why);
+// limit (not retried: it would run as long again), or died otherwise (counted, retried once on
+// resume).
+std::string AbortedTrialLine(const SweepPlan& plan, const PlannedTrial& p, const std::string& why,
+                             int worker_deaths) {
+  TrialRecord record = FailedTrial(p, plan.tasks[static_cast<std::size_t>(p.task)],
+                                   plan.scenes[static_cast<std::size_t>(p.scene)], why);
   nlohmann::ordered_json vary = nlohmann::ordered_json::object();
   for (const auto& [key, value] : p.vary) vary[key] = value;
   record.extra["sweep"] = {{"id", p.id}, {"index", p.index}, {"vary", vary}};
@@ -277,7 +298,8 @@ struct Worker {
 
 }  // namespace
 
-SweepSummary RunSweep(const SweepPlan& plan, const std::filesystem::path& out_dir, const RunnerOptions& options) {
+SweepSummary RunSweep(const SweepPlan& plan, const std::filesystem::path& out_dir,
+                      const RunnerOptions& options) {
   const FolderLock lock(out_dir);
   const auto started = Clock::now();
   SweepSummary summary;
@@ -303,7 +325,8 @@ SweepSummary RunSweep(const SweepPlan& plan, const std::filesystem::path& out_di
   // Worker processes, not threads: two Bullet trials in two processes run 1.9× as fast as one on
   // two cores, in two threads of one process 1.7× (docs/sweeps.md); and a trial that crashes or
   // runs past the limit takes only its worker down, and another takes its place.
-  void* shared = ::mmap(nullptr, sizeof(std::atomic<long long>), PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
+  void* shared = ::mmap(nullptr, sizeof(std::atomic<long long>), PROT_READ | PROT_WRITE,
+                        MAP_SHARED | MAP_ANONYMOUS, -1, 0);
   if (shared == MAP_FAILED) throw std::runtime_error("mmap of the sweep's work counter failed");
   auto* next = new (shared) std::atomic<long long>(0);
   long long trial_ns = 0, machinery_ns = 0;
@@ -311,7 +334,8 @@ SweepSummary RunSweep(const SweepPlan& plan, const std::filesystem::path& out_di
   const double setup_s = std::chrono::duration<double>(Clock::now() - started).count();
   const long long total = static_cast<long long>(pending.size());
   int report[2];
-  if (::pipe2(report, O_CLOEXEC | O_NONBLOCK) != 0) throw std::runtime_error("pipe for the sweep's workers failed");
+  if (::pipe2(report, O_CLOEXEC | O_NONBLOCK) != 0)
+    throw std::runtime_error("pipe for the sweep's workers failed");
   std::map<pid_t, Worker> workers;
   auto start_worker = [&] {
     std::fflush(nullptr);
@@ -326,7 +350,8 @@ SweepSummary RunSweep(const SweepPlan& plan, const std::filesystem::path& out_di
   // Every message in the pipe now; a worker's last ones are there before its exit is seen.
   auto read_messages = [&] {
     WorkerMessage m;
-    for (ssize_t n; (n = ::read(report[0], &m, sizeof m)) == static_cast<ssize_t>(sizeof m) || (n < 0 && errno == EINTR);) {
+    for (ssize_t n; (n = ::read(report[0], &m, sizeof m)) == static_cast<ssize_t>(sizeof m) ||
+                    (n < 0 && errno == EINTR);) {
       if (n < 0) continue;
       Worker& w = workers[m.pid];
       if (m.kind == WorkerMessage::kStarted) w = {m.index, Clock::now(), false};
@@ -366,14 +391,22 @@ SweepSummary RunSweep(const SweepPlan& plan, const std::filesystem::path& out_di
       const Worker w = workers[pid];
       workers.erase(pid);
       if (w.index >= 0 && fatal.empty()) {
-        // The worker died inside a trial: that trial is an error, and another worker takes the rest.
+        // The worker died inside a trial: that trial is an error, and another worker takes the
+        // rest.
         const PlannedTrial& p = *pending[static_cast<std::size_t>(w.index)];
         char limit[32];
         std::snprintf(limit, sizeof limit, "%g", options.trial_limit_s);
         const int deaths = deaths_before[static_cast<std::size_t>(w.index)] + 1;
-        appender.Append(w.killed_for_time
-                            ? AbortedTrialLine(plan, p, std::string("stopped: it ran past the sweep's limit of ") + limit + " s per trial", 0)
-                            : AbortedTrialLine(plan, p, "the worker process died (" + DeathOf(status) + ") running this trial", deaths));
+        appender.Append(
+            w.killed_for_time
+                ? AbortedTrialLine(plan, p,
+                                   std::string("stopped: it ran past the sweep's limit of ") +
+                                       limit + " s per trial",
+                                   0)
+                : AbortedTrialLine(
+                      plan, p,
+                      "the worker process died (" + DeathOf(status) + ") running this trial",
+                      deaths));
         ++summary.ran;
         summary.outcomes.Add(Outcome::kError);
         progress.TrialDone(Outcome::kError);
@@ -397,7 +430,8 @@ SweepSummary RunSweep(const SweepPlan& plan, const std::filesystem::path& out_di
   return summary;
 }
 
-void WriteCanonicalResults(const SweepPlan& plan, const std::vector<std::filesystem::path>& trial_files,
+void WriteCanonicalResults(const SweepPlan& plan,
+                           const std::vector<std::filesystem::path>& trial_files,
                            const std::filesystem::path& results_file) {
   std::map<std::string, std::string> lines;
   for (const auto& file : trial_files) {
@@ -414,8 +448,9 @@ void WriteCanonicalResults(const SweepPlan& plan, const std::vector<std::filesys
     out += it->second + "\n";
   }
   if (missing > 0) {
-    throw InputError(results_file.string(), "", std::to_string(missing) + " of the sweep's " +
-                                                    std::to_string(plan.trials.size()) + " trials have no record yet");
+    throw InputError(results_file.string(), "",
+                     std::to_string(missing) + " of the sweep's " +
+                         std::to_string(plan.trials.size()) + " trials have no record yet");
   }
   const std::filesystem::path temporary = results_file.string() + ".tmp";
   {

@@ -16,6 +16,9 @@ add_test(NAME apps_cli_demo_test COMMAND apps_cli_test --gtest_filter=Cli.DemoRu
 ihm_add_test(NAME apps_bad_input_test SOURCES apps/bad_input_test.cc LIBS)
 add_dependencies(apps_bad_input_test ihmbench)
 target_include_directories(apps_bad_input_test PRIVATE ${PROJECT_SOURCE_DIR})
+ihm_add_test(NAME apps_sweep_cli_test SOURCES apps/sweep_cli_test.cc LIBS)
+add_dependencies(apps_sweep_cli_test ihmbench)
+target_include_directories(apps_sweep_cli_test PRIVATE ${PROJECT_SOURCE_DIR})
 ihm_add_test(NAME apps_sweep_faults_test SOURCES apps/sweep_faults_test.cc LIBS)
 add_dependencies(apps_sweep_faults_test ihmbench)
 target_include_directories(apps_sweep_faults_test PRIVATE ${PROJECT_SOURCE_DIR})
@@ -32,6 +35,10 @@ ihm_add_test(NAME scoring_trial_scorer_test SOURCES scoring/trial_scorer_test.cc
 ihm_add_test(NAME scoring_report_test SOURCES scoring/report_test.cc LIBS ihm::scoring)
 ihm_add_test(NAME rules_rule_checker_test SOURCES rules/rule_checker_test.cc LIBS ihm::rules)
 ihm_add_test(NAME rules_hardware_audit_test SOURCES rules/hardware_audit_test.cc LIBS ihm::rules)
+
+# The code style as a test: every C++ file as clang-format writes it (.clang-format).
+add_test(NAME style_format_check COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-format.sh)
+set_tests_properties(style_format_check PROPERTIES LABELS "style")
 
 # 30 s of fuzzing the log reader and rule checker (builds its own clang tree in build/fuzz).
 find_program(IHM_CLANGXX clang++)

@@ -6,8 +6,8 @@
 #include <vector>
 
 #include "core/input_error.h"
-#include "core/json_keys.h"
 #include "core/internal/text_file.h"
+#include "core/json_keys.h"
 
 namespace ihm::internal {
 namespace {
@@ -28,8 +28,12 @@ class DuplicateKeyGuard {
   bool operator()(int /*depth*/, nlohmann::json::parse_event_t event, Json& parsed) {
     using Event = nlohmann::json::parse_event_t;
     switch (event) {
-      case Event::object_start: frames_.emplace_back(false); break;
-      case Event::array_start: frames_.emplace_back(true); break;
+      case Event::object_start:
+        frames_.emplace_back(false);
+        break;
+      case Event::array_start:
+        frames_.emplace_back(true);
+        break;
       case Event::key: {
         Frame& top = frames_.back();
         top.key = parsed.get<std::string>();
@@ -37,7 +41,9 @@ class DuplicateKeyGuard {
         break;
       }
       case Event::object_end:
-      case Event::array_end: frames_.pop_back(); [[fallthrough]];
+      case Event::array_end:
+        frames_.pop_back();
+        [[fallthrough]];
       case Event::value:
         if (!frames_.empty() && frames_.back().array) ++frames_.back().index;
         break;
@@ -83,11 +89,12 @@ Json ReadJsonFile(const std::filesystem::path& file) {
   return ParseJson(ReadTextFile(file, "JSON"), file.string());
 }
 
-void CheckFormat(const Json& doc, const std::string& family, int major,
-                 const std::string& file) {
+void CheckFormat(const Json& doc, const std::string& family, int major, const std::string& file) {
   if (!doc.is_object()) throw InputError(file, "", "expected a JSON object at top level");
   const auto it = doc.find("format");
-  if (it == doc.end()) throw InputError(file, "format", "missing (expected \"" + family + "/" + std::to_string(major) + "\")");
+  if (it == doc.end())
+    throw InputError(file, "format",
+                     "missing (expected \"" + family + "/" + std::to_string(major) + "\")");
   if (!it->is_string()) throw InputError(file, "format", "expected a string, got " + Shown(*it));
   const std::string format = it->get<std::string>();
   const std::string prefix = family + "/";
@@ -104,7 +111,9 @@ void CheckFormat(const Json& doc, const std::string& family, int major,
 }
 
 JsonNode::JsonNode(const Json& value, std::string file, std::string path)
-    : value_(&value), file_(std::make_shared<const std::string>(std::move(file))), path_(std::move(path)) {}
+    : value_(&value),
+      file_(std::make_shared<const std::string>(std::move(file))),
+      path_(std::move(path)) {}
 
 JsonNode JsonNode::Child(const Json& value, const std::string& suffix) const {
   JsonNode child = *this;
@@ -178,10 +187,11 @@ double JsonNode::ShareNumber() const {
 }
 
 int JsonNode::Int() const {
-  Expect(value_->is_number_integer() ||
-             (value_->is_number_float() && std::floor(value_->get<double>()) == value_->get<double>() &&
-              std::abs(value_->get<double>()) < 2e9),
-         "an integer");
+  Expect(
+      value_->is_number_integer() || (value_->is_number_float() &&
+                                      std::floor(value_->get<double>()) == value_->get<double>() &&
+                                      std::abs(value_->get<double>()) < 2e9),
+      "an integer");
   return static_cast<int>(value_->get<double>());
 }
 
@@ -208,7 +218,8 @@ Eigen::Vector3d JsonNode::Vec3() const {
 }
 
 Pose JsonNode::PoseValue() const {
-  Expect(value_->is_object(), "a pose {\"position\": [x, y, z], \"orientation_wxyz\": [w, x, y, z]}");
+  Expect(value_->is_object(),
+         "a pose {\"position\": [x, y, z], \"orientation_wxyz\": [w, x, y, z]}");
   ExpectKeys({"position", "orientation_wxyz"});
   const Eigen::Vector3d p = At("position").Vec3();
   const JsonNode q_node = At("orientation_wxyz");

@@ -23,8 +23,7 @@ Json ParseJson(const std::string& text, const std::string& file);
 Json ReadJsonFile(const std::filesystem::path& file);
 
 // Checks a "format" field such as "ihmbench.task/1" against the expected family and major version.
-void CheckFormat(const Json& doc, const std::string& family, int major,
-                 const std::string& file);
+void CheckFormat(const Json& doc, const std::string& family, int major, const std::string& file);
 
 class JsonNode {
  public:

@@ -7,7 +7,6 @@
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/Surface_mesh_shortest_path.h>
 
-
 namespace ihm::scoring::internal {
 namespace {
 
@@ -15,7 +14,8 @@ using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Mesh = CGAL::Surface_mesh<Kernel::Point_3>;
 using VertexIndex = Mesh::Vertex_index;
 using HeatMethod =
-    CGAL::Heat_method_3::Surface_mesh_geodesic_distances_3<Mesh, CGAL::Heat_method_3::Intrinsic_Delaunay>;
+    CGAL::Heat_method_3::Surface_mesh_geodesic_distances_3<Mesh,
+                                                           CGAL::Heat_method_3::Intrinsic_Delaunay>;
 using ShortestPathTraits = CGAL::Surface_mesh_shortest_path_traits<Kernel, Mesh>;
 using ShortestPath = CGAL::Surface_mesh_shortest_path<ShortestPathTraits>;
 
@@ -26,7 +26,8 @@ Mesh ToCgal(const TriangleMesh& mesh) {
   // add_face refuses a face that would make a vertex non-manifold (a bow-tie); the caller hands
   // over oriented edge-manifold meshes, so such faces can only sit where two patches touch at a
   // corner, and leaving them out changes no distance inside a patch.
-  for (const auto& f : mesh.faces) out.add_face(VertexIndex(f[0]), VertexIndex(f[1]), VertexIndex(f[2]));
+  for (const auto& f : mesh.faces)
+    out.add_face(VertexIndex(f[0]), VertexIndex(f[1]), VertexIndex(f[2]));
   return out;
 }
 
@@ -51,7 +52,8 @@ std::vector<double> HeatGeodesics::DistancesFrom(const std::vector<int>& sources
   for (int s : sources) impl_->heat->add_source(VertexIndex(s));
   impl_->heat->estimate_geodesic_distances(impl_->distance);
   std::vector<double> out(impl_->mesh.number_of_vertices());
-  for (std::size_t i = 0; i < out.size(); ++i) out[i] = impl_->distance[VertexIndex(static_cast<int>(i))];
+  for (std::size_t i = 0; i < out.size(); ++i)
+    out[i] = impl_->distance[VertexIndex(static_cast<int>(i))];
   return out;
 }
 

@@ -1,17 +1,15 @@
 #include "sim/box2d/box2d_world.h"
 
-#include <initializer_list>  // Box2D 2.4.1's headers use it without including it
-
-#include <box2d/box2d.h>
-
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <initializer_list>  // Box2D 2.4.1's headers use it without including it
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <Eigen/Geometry>
+#include <box2d/box2d.h>
 
 #include "core/check.h"
 #include "fixtures/fixture_shape.h"
@@ -41,12 +39,15 @@ constexpr double kWeld_m = 0.0001;
 
 // What each Box2D fixture is: whose (an index into the world's names) and its depth.
 struct FixtureTag {
-  int name = 0;      // 0 is the object
+  int name = 0;  // 0 is the object
   DepthRange depth;
-  bool holds = false;  // a finger whose pads have the object between them: they touch it by the grip only
+  bool holds =
+      false;  // a finger whose pads have the object between them: they touch it by the grip only
 };
 
-FixtureTag* TagOf(const b2Fixture* fixture) { return reinterpret_cast<FixtureTag*>(const_cast<b2Fixture*>(fixture)->GetUserData().pointer); }
+FixtureTag* TagOf(const b2Fixture* fixture) {
+  return reinterpret_cast<FixtureTag*>(const_cast<b2Fixture*>(fixture)->GetUserData().pointer);
+}
 
 // Solids collide in the plane only where they also overlap along its normal: a finger beside the
 // object, or a wall behind it, passes. A finger with the object between its pads touches it with
@@ -66,7 +67,8 @@ class DepthFilter final : public b2ContactFilter {
 class ContactRule final : public b2ContactListener {
  public:
   void PreSolve(b2Contact* contact, const b2Manifold*) override {
-    contact->SetFriction(contact->GetFixtureA()->GetFriction() * contact->GetFixtureB()->GetFriction());
+    contact->SetFriction(contact->GetFixtureA()->GetFriction() *
+                         contact->GetFixtureB()->GetFriction());
     contact->SetRestitution(0.0f);
   }
 };
@@ -82,13 +84,15 @@ Eigen::Vector2d ClampNorm(const Eigen::Vector2d& v, double limit) {
 // hull's shadow or section with its depth, merged where that bridges less than a millimetre and
 // thinned where that cuts less than a third of one (the hulls themselves are within 1.5 mm of the
 // scan): the spatula's 111 hulls leave 65 pieces.
-std::vector<PlanarPiece> ObjectPieces(const std::vector<TriangleMesh>& hulls_A, PhysicsSettings::PlanarOutline outline) {
+std::vector<PlanarPiece> ObjectPieces(const std::vector<TriangleMesh>& hulls_A,
+                                      PhysicsSettings::PlanarOutline outline) {
   constexpr double kMaxBridge_m = 0.001;
   constexpr double kMaxCut_m = 0.0003;
   std::vector<PlanarPiece> pieces;
   for (const auto& hull : hulls_A) {
     PlanarPiece piece;
-    piece.outline = outline == PhysicsSettings::PlanarOutline::kSection ? SectionAtZ0(hull) : ShadowOfHull(hull);
+    piece.outline = outline == PhysicsSettings::PlanarOutline::kSection ? SectionAtZ0(hull)
+                                                                        : ShadowOfHull(hull);
     if (piece.outline.empty()) continue;
     piece.depth = {1e300, -1e300};
     for (const auto& v : hull.vertices) {
@@ -107,8 +111,8 @@ struct Hand {
   fixtures::ArmModel arm;
   std::string name;
   b2Body* body = nullptr;
-  std::vector<b2Fixture*> parts;   // palm and fingers, as their shadows in the plane
-  Pose attitude;                   // the hand's tilt and shift out of the plane
+  std::vector<b2Fixture*> parts;  // palm and fingers, as their shadows in the plane
+  Pose attitude;                  // the hand's tilt and shift out of the plane
   Pose built_attitude;
   double built_width_m = -1.0;
   double width_m = 0.0;
@@ -120,7 +124,7 @@ struct Hand {
   // Both pads' hold on the object: they press at the same point of the plane, so one joint
   // carries the friction of the two (half the solver's work of a joint each).
   b2FrictionJoint* grip = nullptr;
-  int name_index[3] = {0, 0, 0};                  // palm, finger_left, finger_right
+  int name_index[3] = {0, 0, 0};  // palm, finger_left, finger_right
   // The last WidthOnObject: where the hand was on the object (its planar pose in the object's
   // setup frame, and its depth), and the width there.
   struct WidthCache {
@@ -137,9 +141,11 @@ class Box2dWorld final : public World {
   Box2dWorld(const WorldSpec& spec, double units_per_metre)
       : spec_(spec), s_(units_per_metre), world_(b2Vec2(0.0f, 0.0f)) {
     IHM_DEMAND(!spec.hands.empty());
-    const std::optional<Pose> plane = PadPlaneFrame(spec.hands[0].X_WH, spec.physics.gravity_W, 0.5 * kDeg);
+    const std::optional<Pose> plane =
+        PadPlaneFrame(spec.hands[0].X_WH, spec.physics.gravity_W, 0.5 * kDeg);
     if (!plane) {
-      throw std::invalid_argument("the box2d world needs hand 0's closing axis horizontal, across a vertical plane");
+      throw std::invalid_argument(
+          "the box2d world needs hand 0's closing axis horizontal, across a vertical plane");
     }
     X_WP_ = *plane;
     const Eigen::Vector3d g_P = X_WP_.rotation().inverse() * spec.physics.gravity_W;
@@ -161,9 +167,10 @@ class Box2dWorld final : public World {
     // A non-finite command would reach Box2D's asserts: it ends the trial as a divergence.
     for (std::size_t k = 0; k < hands_.size(); ++k) {
       const HandCommand& c = hands_[k].command;
-      if (!c.X_WH.translation().allFinite() || !c.X_WH.rotation().coeffs().allFinite() || !std::isfinite(c.grip_force_n)) {
-        divergence_ = "the simulation stopped at t = " + std::to_string(time_s_) + " s: hand " + std::to_string(k) +
-                      " was commanded a non-finite pose or force";
+      if (!c.X_WH.translation().allFinite() || !c.X_WH.rotation().coeffs().allFinite() ||
+          !std::isfinite(c.grip_force_n)) {
+        divergence_ = "the simulation stopped at t = " + std::to_string(time_s_) + " s: hand " +
+                      std::to_string(k) + " was commanded a non-finite pose or force";
         return;
       }
     }
@@ -174,7 +181,8 @@ class Box2dWorld final : public World {
       // Hand 0 defines the plane: the part of its commands that would leave it is dropped.
       if (k > 0) h.attitude = target.attitude;
       // Where the pads would meet the object, for a hand that can pinch in the plane.
-      const std::optional<double> width_on_object = GripsAlongNormal(h) ? WidthOnObject(h) : std::nullopt;
+      const std::optional<double> width_on_object =
+          GripsAlongNormal(h) ? WidthOnObject(h) : std::nullopt;
       MoveFingers(h, width_on_object);
       if (NeedsRebuild(h)) BuildHandParts(h);
       SetObjectBetween(h, Between(h, width_on_object));
@@ -225,7 +233,8 @@ class Box2dWorld final : public World {
         const b2Vec2 p = manifold.points[i];
         lc.point_W = X_WP_ * Eigen::Vector3d(p.x / s_, p.y / s_, 0.0);
         // Box2D's normal points from A to B; the log's from b into a.
-        lc.normal_W = X_WP_.rotation() * Eigen::Vector3d(-manifold.normal.x, -manifold.normal.y, 0.0);
+        lc.normal_W =
+            X_WP_.rotation() * Eigen::Vector3d(-manifold.normal.x, -manifold.normal.y, 0.0);
         lc.normal_force_n = c->GetManifold()->points[i].normalImpulse / s_ / spec_.physics.dt_s;
         out.push_back(lc);
       }
@@ -267,22 +276,28 @@ class Box2dWorld final : public World {
   const std::vector<FixtureSpec>& fixtures() const override { return spec_.fixtures; }
   const fixtures::GripperModel& gripper(int hand) const override { return hands_.at(hand).model; }
   const fixtures::ArmModel& arm(int hand) const override { return hands_.at(hand).arm; }
-  const std::vector<LogLimit>& limited(int hand) const override { return hands_.at(hand).limiter->limited(); }
+  const std::vector<LogLimit>& limited(int hand) const override {
+    return hands_.at(hand).limiter->limited();
+  }
 
  private:
   PlanarPose PlanarOf(const b2Body* body) const {
     return {body->GetPosition().x / s_, body->GetPosition().y / s_, body->GetAngle()};
   }
 
-  b2Vec2 ToB2(const Eigen::Vector2d& p_m) const { return b2Vec2(float(p_m.x() * s_), float(p_m.y() * s_)); }
+  b2Vec2 ToB2(const Eigen::Vector2d& p_m) const {
+    return b2Vec2(float(p_m.x() * s_), float(p_m.y() * s_));
+  }
 
   // Adds `outline` (in the body's frame, m) as convex pieces Box2D can hold.
-  void AddOutline(b2Body* body, std::vector<b2Fixture*>* into, const Polygon2& outline, const FixtureTag& tag,
-                  double friction) {
+  void AddOutline(b2Body* body, std::vector<b2Fixture*>* into, const Polygon2& outline,
+                  const FixtureTag& tag, double friction) {
     for (const Polygon2& piece : SplitConvex(outline, b2_maxPolygonVertices)) {
       Polygon2 welded;
       for (const auto& p : piece) {
-        if (welded.empty() || ((p - welded.back()).norm() > kWeld_m && (p - welded.front()).norm() > kWeld_m)) welded.push_back(p);
+        if (welded.empty() ||
+            ((p - welded.back()).norm() > kWeld_m && (p - welded.front()).norm() > kWeld_m))
+          welded.push_back(p);
       }
       // Box2D replaces a degenerate polygon by a unit box: slivers are left out instead.
       if (welded.size() < 3 || Area(welded) < 4 * kWeld_m * kWeld_m) continue;
@@ -321,7 +336,8 @@ class Box2dWorld final : public World {
     double area_m2 = 0.0;
     for (const PlanarPiece& piece : pieces) {
       Polygon2 outline;
-      for (const auto& p : piece.outline) outline.push_back((planar0 * Eigen::Vector3d(p.x(), p.y(), 0.0)).head<2>());
+      for (const auto& p : piece.outline)
+        outline.push_back((planar0 * Eigen::Vector3d(p.x(), p.y(), 0.0)).head<2>());
       area_m2 += Area(outline);
       AddOutline(object_, nullptr, outline, {0, piece.depth}, o.friction);
     }
@@ -337,15 +353,18 @@ class Box2dWorld final : public World {
       inertia_kg_m2 = n_O.dot(*o.inertia_O * n_O);
     } else {
       // The pieces as prisms: Box2D's own mass properties at the object's density per area.
-      for (b2Fixture* f = object_->GetFixtureList(); f; f = f->GetNext()) f->SetDensity(float(o.mass_kg / (area_m2 * s_ * s_)));
+      for (b2Fixture* f = object_->GetFixtureList(); f; f = f->GetNext())
+        f->SetDensity(float(o.mass_kg / (area_m2 * s_ * s_)));
       object_->ResetMassData();
-      com_P = Eigen::Vector3d(object_->GetLocalCenter().x / s_, object_->GetLocalCenter().y / s_, 0.0);
+      com_P =
+          Eigen::Vector3d(object_->GetLocalCenter().x / s_, object_->GetLocalCenter().y / s_, 0.0);
       inertia_kg_m2 = object_->GetInertia() / (s_ * s_) - o.mass_kg * com_P.head<2>().squaredNorm();
     }
     b2MassData mass;
     mass.mass = float(o.mass_kg);
     mass.center = ToB2(com_P.head<2>());
-    mass.I = float((inertia_kg_m2 + o.mass_kg * com_P.head<2>().squaredNorm()) * s_ * s_);  // about the body origin
+    mass.I = float((inertia_kg_m2 + o.mass_kg * com_P.head<2>().squaredNorm()) * s_ *
+                   s_);  // about the body origin
     object_->SetMassData(&mass);
   }
 
@@ -398,12 +417,14 @@ class Box2dWorld final : public World {
     ShapePart palm;
     palm.box_size_m = m.palm_size_m;
     const PartShadow palm_shadow = ShadowOf(palm, h.attitude * fixtures::X_HPalm(m));
-    AddOutline(h.body, &h.parts, palm_shadow.outline, {h.name_index[0], palm_shadow.depth}, m.pad_friction);
+    AddOutline(h.body, &h.parts, palm_shadow.outline, {h.name_index[0], palm_shadow.depth},
+               m.pad_friction);
     for (int side = 0; side < 2; ++side) {
       ShapePart finger;
       finger.box_size_m = fixtures::FingerBoxSize(m);
       const PartShadow shadow = ShadowOf(finger, h.attitude * X_HFinger(m, side, h.width_m));
-      AddOutline(h.body, &h.parts, shadow.outline, {h.name_index[1 + side], shadow.depth, h.object_between}, m.pad_friction);
+      AddOutline(h.body, &h.parts, shadow.outline,
+                 {h.name_index[1 + side], shadow.depth, h.object_between}, m.pad_friction);
     }
     b2MassData mass;
     mass.mass = float(m.wrist_mass_kg + 2.0 * m.finger_mass_kg);
@@ -425,17 +446,21 @@ class Box2dWorld final : public World {
     const Pose X_P0H = X_P0P * hand.ToPose();
     const double mid_depth = h.attitude.translation().z();
     // 10 µm or 10⁻⁵ of a turn off changes the width by less than the hulls' own error.
-    if (h.width_cache && h.width_cache->X_P0H.IsApprox(X_P0H, 1e-5) && std::abs(h.width_cache->depth_m - mid_depth) < 1e-6) {
+    if (h.width_cache && h.width_cache->X_P0H.IsApprox(X_P0H, 1e-5) &&
+        std::abs(h.width_cache->depth_m - mid_depth) < 1e-6) {
       return h.width_cache->width_m;
     }
     std::optional<double> width;
     const Eigen::Vector2d half(0.4 * h.model.pad_size_m.x(), 0.4 * h.model.pad_size_m.y());
-    for (const Eigen::Vector2d& offset : {Eigen::Vector2d(0, 0), Eigen::Vector2d(half.x(), half.y()), Eigen::Vector2d(-half.x(), half.y()),
-                                          Eigen::Vector2d(half.x(), -half.y()), Eigen::Vector2d(-half.x(), -half.y())}) {
+    for (const Eigen::Vector2d& offset :
+         {Eigen::Vector2d(0, 0), Eigen::Vector2d(half.x(), half.y()),
+          Eigen::Vector2d(-half.x(), half.y()), Eigen::Vector2d(half.x(), -half.y()),
+          Eigen::Vector2d(-half.x(), -half.y())}) {
       const Eigen::Vector3d p_P = hand.ToPose() * Eigen::Vector3d(offset.x(), offset.y(), 0.0);
       const Eigen::Vector3d p_P0 = X_P0P * p_P;
       if (const auto depth = depth_field_->At(p_P0.head<2>())) {
-        width = std::max(width.value_or(0.0), 2.0 * std::max(std::abs(depth->low - mid_depth), std::abs(depth->high - mid_depth)));
+        width = std::max(width.value_or(0.0), 2.0 * std::max(std::abs(depth->low - mid_depth),
+                                                             std::abs(depth->high - mid_depth)));
       }
     }
     h.width_cache = Hand::WidthCache{X_P0H, mid_depth, width};
@@ -466,7 +491,8 @@ class Box2dWorld final : public World {
     if (!Between(h, width_on_object)) {
       h.width_m = std::max(0.0, h.width_m - kCloseSpeed_m_s * dt);
     } else if (h.grip || h.width_m - *width_on_object <= kCloseSpeed_m_s * dt) {
-      h.width_m = *width_on_object;  // pressing pads stay on the faces as the object slides under them
+      h.width_m =
+          *width_on_object;  // pressing pads stay on the faces as the object slides under them
     } else {
       h.width_m -= kCloseSpeed_m_s * dt;
     }
@@ -476,8 +502,8 @@ class Box2dWorld final : public World {
   bool ObjectInGap(const Hand& h) const {
     ShapePart gap;
     gap.box_size_m = {h.model.finger_length_m, h.model.pad_size_m.y(), std::max(h.width_m, 1e-4)};
-    const PartShadow shadow =
-        ShadowOf(gap, h.attitude * Pose::FromTranslation({fixtures::FingerCentreX(h.model), 0.0, 0.0}));
+    const PartShadow shadow = ShadowOf(
+        gap, h.attitude * Pose::FromTranslation({fixtures::FingerCentreX(h.model), 0.0, 0.0}));
     if (shadow.outline.size() < 3 || shadow.outline.size() > b2_maxPolygonVertices) return false;
     std::vector<b2Vec2> points;
     for (const auto& p : shadow.outline) points.push_back(ToB2(p));
@@ -485,7 +511,9 @@ class Box2dWorld final : public World {
     shape.Set(points.data(), static_cast<int32>(points.size()));
     for (const b2Fixture* f = object_->GetFixtureList(); f; f = f->GetNext()) {
       if (!TagOf(f)->depth.Overlaps(shadow.depth, 0.0)) continue;
-      if (b2TestOverlap(f->GetShape(), 0, &shape, 0, object_->GetTransform(), h.body->GetTransform())) return true;
+      if (b2TestOverlap(f->GetShape(), 0, &shape, 0, object_->GetTransform(),
+                        h.body->GetTransform()))
+        return true;
     }
     return false;
   }
@@ -519,7 +547,8 @@ class Box2dWorld final : public World {
     const bool holding = Between(h, on_object) && h.width_m <= *on_object + 1e-6;
     if (!holding) return ReleaseGrip(h);
     const double mu = h.model.pad_friction * spec_.object.friction;
-    const double patch_radius_m = 2.0 / 3.0 * std::sqrt(h.model.pad_size_m.x() * h.model.pad_size_m.y() / M_PI);
+    const double patch_radius_m =
+        2.0 / 3.0 * std::sqrt(h.model.pad_size_m.x() * h.model.pad_size_m.y() / M_PI);
     const b2Vec2 anchor = h.body->GetPosition();
     if (h.grip && b2Distance(h.grip->GetAnchorB(), anchor) > kReanchor_m * s_) ReleaseGrip(h);
     if (!h.grip) {
@@ -542,14 +571,17 @@ class Box2dWorld final : public World {
     const double mass = m.wrist_mass_kg + 2.0 * m.finger_mass_kg;
     const PlanarPose now = PlanarOf(h.body);
     const Eigen::Vector2d v(h.body->GetLinearVelocity().x / s_, h.body->GetLinearVelocity().y / s_);
-    const Eigen::Vector2d v_target = Eigen::Vector2d(target.x - previous.x, target.y - previous.y) / dt;
-    const Eigen::Vector2d force = ClampNorm(mass * wn * wn * Eigen::Vector2d(target.x - now.x, target.y - now.y) +
-                                                mass * 2.0 * wn * (v_target - v),
-                                            m.wrist_max_force_n);
+    const Eigen::Vector2d v_target =
+        Eigen::Vector2d(target.x - previous.x, target.y - previous.y) / dt;
+    const Eigen::Vector2d force =
+        ClampNorm(mass * wn * wn * Eigen::Vector2d(target.x - now.x, target.y - now.y) +
+                      mass * 2.0 * wn * (v_target - v),
+                  m.wrist_max_force_n);
     const double w_target = Wrap(target.theta - previous.theta) / dt;
-    const double torque = std::clamp(m.wrist_inertia_kg_m2 * wn * wn * Wrap(target.theta - now.theta) +
-                                         m.wrist_inertia_kg_m2 * 2.0 * wn * (w_target - h.body->GetAngularVelocity()),
-                                     -m.wrist_max_torque_nm, m.wrist_max_torque_nm);
+    const double torque =
+        std::clamp(m.wrist_inertia_kg_m2 * wn * wn * Wrap(target.theta - now.theta) +
+                       m.wrist_inertia_kg_m2 * 2.0 * wn * (w_target - h.body->GetAngularVelocity()),
+                   -m.wrist_max_torque_nm, m.wrist_max_torque_nm);
     h.body->ApplyForceToCenter(ToB2(force), true);
     h.body->ApplyTorque(float(torque * s_ * s_), true);
     h.wrench.force_W = X_WP_.rotation() * Eigen::Vector3d(force.x(), force.y(), 0.0);
@@ -576,9 +608,10 @@ class Box2dWorld final : public World {
     for (const b2Body* body = world_.GetBodyList(); body; body = body->GetNext()) {
       const b2Vec2 x = body->GetPosition();
       const b2Vec2 v = body->GetLinearVelocity();
-      if (!std::isfinite(x.x) || !std::isfinite(x.y) || !std::isfinite(body->GetAngle()) || !std::isfinite(v.x) ||
-          !std::isfinite(v.y) || x.Length() / s_ > 1000.0) {
-        return fail((body == object_ ? std::string("object") : std::string("a body")) + " left the finite world");
+      if (!std::isfinite(x.x) || !std::isfinite(x.y) || !std::isfinite(body->GetAngle()) ||
+          !std::isfinite(v.x) || !std::isfinite(v.y) || x.Length() / s_ > 1000.0) {
+        return fail((body == object_ ? std::string("object") : std::string("a body")) +
+                    " left the finite world");
       }
     }
     for (const b2Contact* c = world_.GetContactList(); c; c = c->GetNext()) {
@@ -588,26 +621,31 @@ class Box2dWorld final : public World {
       for (int i = 0; i < c->GetManifold()->pointCount; ++i) {
         const double depth = -manifold.separations[i] / s_;
         if (depth > p.max_penetration_m) {
-          return fail(names_[TagOf(c->GetFixtureA())->name] + " penetrates " + names_[TagOf(c->GetFixtureB())->name] + " by " +
+          return fail(names_[TagOf(c->GetFixtureA())->name] + " penetrates " +
+                      names_[TagOf(c->GetFixtureB())->name] + " by " +
                       std::to_string(depth * 1000) + " mm");
         }
       }
     }
     const double speed = object_->GetLinearVelocity().Length() / s_;
     const double spin = std::abs(object_->GetAngularVelocity());
-    if (speed > p.max_speed_m_s) return fail("the object moves at " + std::to_string(speed) + " m/s");
-    if (spin > p.max_spin_rad_s) return fail("the object spins at " + std::to_string(spin) + " rad/s");
-    const double energy = 0.5 * object_->GetMass() * speed * speed + 0.5 * object_->GetInertia() / (s_ * s_) * spin * spin;
+    if (speed > p.max_speed_m_s)
+      return fail("the object moves at " + std::to_string(speed) + " m/s");
+    if (spin > p.max_spin_rad_s)
+      return fail("the object spins at " + std::to_string(spin) + " rad/s");
+    const double energy = 0.5 * object_->GetMass() * speed * speed +
+                          0.5 * object_->GetInertia() / (s_ * s_) * spin * spin;
     if (energy - object_energy_j_ > p.max_energy_jump_j) {
-      return fail("the object's kinetic energy jumped by " + std::to_string(energy - object_energy_j_) + " J in one step");
+      return fail("the object's kinetic energy jumped by " +
+                  std::to_string(energy - object_energy_j_) + " J in one step");
     }
     object_energy_j_ = energy;
   }
 
   WorldSpec spec_;
-  double s_;           // Box2D units per metre
-  Pose X_WP_;          // the plane
-  Pose X_PO0_;         // the object at setup, in the plane frame
+  double s_;                               // Box2D units per metre
+  Pose X_WP_;                              // the plane
+  Pose X_PO0_;                             // the object at setup, in the plane frame
   std::optional<DepthField> depth_field_;  // the object's hulls at setup, in the plane frame
   DepthFilter filter_;
   ContactRule rule_;

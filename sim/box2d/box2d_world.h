@@ -17,6 +17,7 @@ inline constexpr double kBox2dUnitsPerMetre = 100.0;
 
 // Throws std::invalid_argument when hand 0's closing axis is not horizontal (the plane would not
 // hold gravity): the trial runner sets planar trials up so that it is (strategies/trial_runner.h).
-std::unique_ptr<World> MakeBox2dWorld(const WorldSpec& spec, double units_per_metre = kBox2dUnitsPerMetre);
+std::unique_ptr<World> MakeBox2dWorld(const WorldSpec& spec,
+                                      double units_per_metre = kBox2dUnitsPerMetre);
 
 }  // namespace ihm::sim

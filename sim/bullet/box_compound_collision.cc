@@ -34,40 +34,48 @@ const btCompoundShape& CompoundOf(const btCollisionObjectWrapper* wrap) {
 }
 
 // The features of every piece of the compound, or nothing when a piece is not a hull that has them.
-std::optional<std::vector<const PolyhedronFeatures*>> PieceFeatures(BoxHullCollisionCreateFunc& box_hull, const btCompoundShape& compound) {
+std::optional<std::vector<const PolyhedronFeatures*>> PieceFeatures(
+    BoxHullCollisionCreateFunc& box_hull, const btCompoundShape& compound) {
   std::vector<const PolyhedronFeatures*> features;
   for (int i = 0; i < compound.getNumChildShapes(); ++i) {
     const btCollisionShape& piece = *compound.getChildShape(i);
-    const PolyhedronFeatures* f = piece.getShapeType() == CONVEX_HULL_SHAPE_PROXYTYPE ? box_hull.Features(piece) : nullptr;
+    const PolyhedronFeatures* f =
+        piece.getShapeType() == CONVEX_HULL_SHAPE_PROXYTYPE ? box_hull.Features(piece) : nullptr;
     if (f == nullptr) return std::nullopt;
     features.push_back(f);
   }
   return features;
 }
 
-const PolyhedronFeatures* BoxFeatures(BoxHullCollisionCreateFunc& box_hull, const btCollisionShape& box) {
+const PolyhedronFeatures* BoxFeatures(BoxHullCollisionCreateFunc& box_hull,
+                                      const btCollisionShape& box) {
   return box.getShapeType() == BOX_SHAPE_PROXYTYPE ? box_hull.Features(box) : nullptr;
 }
 
 class BoxCompoundCollisionAlgorithm final : public btActivatingCollisionAlgorithm {
  public:
-  BoxCompoundCollisionAlgorithm(const btCollisionAlgorithmConstructionInfo& info, const btCollisionObjectWrapper* body0,
-                                const btCollisionObjectWrapper* body1, BoxHullCollisionCreateFunc* box_hull, bool swapped)
+  BoxCompoundCollisionAlgorithm(const btCollisionAlgorithmConstructionInfo& info,
+                                const btCollisionObjectWrapper* body0,
+                                const btCollisionObjectWrapper* body1,
+                                BoxHullCollisionCreateFunc* box_hull, bool swapped)
       : btActivatingCollisionAlgorithm(info, body0, body1), box_hull_(box_hull), swapped_(swapped) {
     const auto [compound_wrap, box_wrap] = Sides(body0, body1);
     box_features_ = BoxFeatures(*box_hull_, *box_wrap->getCollisionShape());
     IHM_DEMAND(box_features_ != nullptr);
     btVector3 min_B;
-    box_wrap->getCollisionShape()->getAabb(btTransform::getIdentity(), min_B, box_half_);  // margin included
+    box_wrap->getCollisionShape()->getAabb(btTransform::getIdentity(), min_B,
+                                           box_half_);  // margin included
     Build(CompoundOf(compound_wrap));
   }
 
-  void processCollision(const btCollisionObjectWrapper* body0, const btCollisionObjectWrapper* body1, const btDispatcherInfo&,
+  void processCollision(const btCollisionObjectWrapper* body0,
+                        const btCollisionObjectWrapper* body1, const btDispatcherInfo&,
                         btManifoldResult* result) override {
     IHM_DEMAND(result->m_closestPointDistanceThreshold == 0);  // registered for contact points only
     const auto [compound_wrap, box_wrap] = Sides(body0, body1);
     const btCompoundShape& compound = CompoundOf(compound_wrap);
-    if (compound.getUpdateRevision() != revision_) Build(compound);  // pieces added, removed or moved
+    if (compound.getUpdateRevision() != revision_)
+      Build(compound);  // pieces added, removed or moved
     const btTransform& X_WO = compound_wrap->getWorldTransform();
     const btTransform& X_WB = box_wrap->getWorldTransform();
     const btTransform X_OB = X_WO.inverseTimes(X_WB);
@@ -90,31 +98,36 @@ class BoxCompoundCollisionAlgorithm final : public btActivatingCollisionAlgorith
       Piece& piece = pieces_[i];
       if (piece.bound_m - motion > kSlack_m) continue;  // still apart
       ++box_hull_->pair_tests;
-      const std::optional<PenetrationAxis> axis =
-          FindPenetrationAxis(*piece.features, X_WO * compound.getChildTransform(i), *box_features_, X_WB, &piece.last);
+      const std::optional<PenetrationAxis> axis = FindPenetrationAxis(
+          *piece.features, X_WO * compound.getChildTransform(i), *box_features_, X_WB, &piece.last);
       piece.bound_m = piece.last.certified_gap_m - motion;
       if (axis) touching_.push_back({i, *axis});
     }
 
     // A piece that touches has its box over the other's, so the compound algorithm visits it.
     if (touching_.empty() && !AnyPieceVisited(compound_wrap, box_wrap)) return;
-    const btScalar threshold =
-        box_hull_->body_pairs().Manifold(*m_dispatcher, compound_wrap->getCollisionObject(), box_wrap->getCollisionObject())
-            .getContactBreakingThreshold();
+    const btScalar threshold = box_hull_->body_pairs()
+                                   .Manifold(*m_dispatcher, compound_wrap->getCollisionObject(),
+                                             box_wrap->getCollisionObject())
+                                   .getContactBreakingThreshold();
     for (const auto& [i, axis] : touching_) {
       const btTransform& X_OS = compound.getChildTransform(i);
       const btTransform X_WS = X_WO * X_OS;  // the wrapper keeps a reference
-      const btCollisionObjectWrapper piece_wrap(compound_wrap, compound.getChildShape(i), compound_wrap->getCollisionObject(), X_WS, X_OS, -1,
+      const btCollisionObjectWrapper piece_wrap(compound_wrap, compound.getChildShape(i),
+                                                compound_wrap->getCollisionObject(), X_WS, X_OS, -1,
                                                 i);
-      AddBoxHullPoints(*box_hull_, axis, *pieces_[i].features, &piece_wrap, *box_features_, box_wrap, threshold);
+      AddBoxHullPoints(*box_hull_, axis, *pieces_[i].features, &piece_wrap, *box_features_,
+                       box_wrap, threshold);
     }
   }
 
-  btScalar calculateTimeOfImpact(btCollisionObject*, btCollisionObject*, const btDispatcherInfo&, btManifoldResult*) override {
+  btScalar calculateTimeOfImpact(btCollisionObject*, btCollisionObject*, const btDispatcherInfo&,
+                                 btManifoldResult*) override {
     return btScalar(1);  // the world steps discretely
   }
 
-  void getAllContactManifolds(btManifoldArray&) override {}  // the body pair's manifold is not this algorithm's
+  void getAllContactManifolds(btManifoldArray&) override {
+  }  // the body pair's manifold is not this algorithm's
 
  private:
   struct Piece {
@@ -127,15 +140,16 @@ class BoxCompoundCollisionAlgorithm final : public btActivatingCollisionAlgorith
     bool near = false;
   };
 
-  std::pair<const btCollisionObjectWrapper*, const btCollisionObjectWrapper*> Sides(const btCollisionObjectWrapper* body0,
-                                                                                    const btCollisionObjectWrapper* body1) const {
+  std::pair<const btCollisionObjectWrapper*, const btCollisionObjectWrapper*> Sides(
+      const btCollisionObjectWrapper* body0, const btCollisionObjectWrapper* body1) const {
     return swapped_ ? std::pair{body1, body0} : std::pair{body0, body1};
   }
 
   // The pieces' features and boxes, and the order in which the compound algorithm's walk of the
   // tree of child boxes reaches them (children[1] before children[0], as btDbvt's stack pops).
   void Build(const btCompoundShape& compound) {
-    const std::optional<std::vector<const PolyhedronFeatures*>> features = PieceFeatures(*box_hull_, compound);
+    const std::optional<std::vector<const PolyhedronFeatures*>> features =
+        PieceFeatures(*box_hull_, compound);
     IHM_DEMAND(features.has_value());  // the pieces stay hulls with features
     revision_ = compound.getUpdateRevision();
     pieces_.assign(features->size(), Piece{});
@@ -151,7 +165,8 @@ class BoxCompoundCollisionAlgorithm final : public btActivatingCollisionAlgorith
     // box's in the compound's frame or the pieces' in the box's: a pad beside the object, the
     // object beside a table.
     btScalar compound_reach = 0;
-    for (const Piece& piece : pieces_) compound_reach = btMax(compound_reach, (piece.centre_O.absolute() + piece.half_O).length());
+    for (const Piece& piece : pieces_)
+      compound_reach = btMax(compound_reach, (piece.centre_O.absolute() + piece.half_O).length());
     const btScalar box_reach = box_half_.length();
     box_moves_ = box_reach <= compound_reach;
     reach_m_ = box_moves_ ? box_reach : compound_reach;
@@ -192,10 +207,13 @@ class BoxCompoundCollisionAlgorithm final : public btActivatingCollisionAlgorith
     const btVector3 offset_O = piece.centre_O - X_OB.getOrigin();
     btScalar gap = 0;
     for (int k = 0; k < 3; ++k) {
-      const btScalar box_extent = btFabs(R[k][0]) * box_half_.x() + btFabs(R[k][1]) * box_half_.y() + btFabs(R[k][2]) * box_half_.z();
+      const btScalar box_extent = btFabs(R[k][0]) * box_half_.x() +
+                                  btFabs(R[k][1]) * box_half_.y() + btFabs(R[k][2]) * box_half_.z();
       gap = btMax(gap, btFabs(offset_O[k]) - piece.half_O[k] - box_extent);
       const btVector3 axis(R[0][k], R[1][k], R[2][k]);
-      const btScalar piece_extent = btFabs(axis.x()) * piece.half_O.x() + btFabs(axis.y()) * piece.half_O.y() + btFabs(axis.z()) * piece.half_O.z();
+      const btScalar piece_extent = btFabs(axis.x()) * piece.half_O.x() +
+                                    btFabs(axis.y()) * piece.half_O.y() +
+                                    btFabs(axis.z()) * piece.half_O.z();
       gap = btMax(gap, btFabs(axis.dot(offset_O)) - box_half_[k] - piece_extent);
     }
     return gap;
@@ -208,7 +226,8 @@ class BoxCompoundCollisionAlgorithm final : public btActivatingCollisionAlgorith
     const btScalar near_motion = has_reference_ ? Motion(X_reference_, X_moving) : 0;
     const btScalar far_motion = has_reference_ ? Motion(X_far_reference_, X_moving) : 0;
     for (Piece& piece : pieces_) {
-      piece.bound_m = has_reference_ ? piece.bound_m - (piece.near ? near_motion : far_motion) : btScalar(0);
+      piece.bound_m =
+          has_reference_ ? piece.bound_m - (piece.near ? near_motion : far_motion) : btScalar(0);
       if (piece.bound_m < kHorizon_m) piece.bound_m = btMax(piece.bound_m, BoxGap(piece, X_OB));
     }
     near_.clear();
@@ -228,7 +247,8 @@ class BoxCompoundCollisionAlgorithm final : public btActivatingCollisionAlgorith
 
   // Whether the compound algorithm would visit a piece this step: one whose box in the world
   // overlaps the box's, reached by its walk of the tree (the arithmetic is that algorithm's).
-  bool AnyPieceVisited(const btCollisionObjectWrapper* compound_wrap, const btCollisionObjectWrapper* box_wrap) {
+  bool AnyPieceVisited(const btCollisionObjectWrapper* compound_wrap,
+                       const btCollisionObjectWrapper* box_wrap) {
     const btCompoundShape& compound = CompoundOf(compound_wrap);
     struct Visitor final : btDbvt::ICollide {
       const btCompoundShape* compound;
@@ -249,7 +269,8 @@ class BoxCompoundCollisionAlgorithm final : public btActivatingCollisionAlgorith
     box.getAabb(box_wrap->getWorldTransform(), visitor.box_min_W, visitor.box_max_W);
     if (const btDbvt* tree = compound.getDynamicAabbTree()) {
       btVector3 box_min_O, box_max_O;
-      box.getAabb(compound_wrap->getWorldTransform().inverse() * box_wrap->getWorldTransform(), box_min_O, box_max_O);
+      box.getAabb(compound_wrap->getWorldTransform().inverse() * box_wrap->getWorldTransform(),
+                  box_min_O, box_max_O);
       const ATTRIBUTE_ALIGNED16(btDbvtVolume) bounds = btDbvtVolume::FromMM(box_min_O, box_max_O);
       tree->collideTVNoStackAlloc(tree->m_root, bounds, stack_, visitor);
     } else {
@@ -262,15 +283,18 @@ class BoxCompoundCollisionAlgorithm final : public btActivatingCollisionAlgorith
   bool swapped_;  // body1 is the compound
   const PolyhedronFeatures* box_features_ = nullptr;
   btVector3 box_half_{0, 0, 0};  // the box's half extents, margin included
-  bool box_moves_ = true;         // the motion is the box's in the compound's frame, else the pieces' in the box's
-  btScalar reach_m_ = 0;          // how far the moving side's points lie from its origin at most
+  bool box_moves_ =
+      true;  // the motion is the box's in the compound's frame, else the pieces' in the box's
+  btScalar reach_m_ = 0;  // how far the moving side's points lie from its origin at most
   int revision_ = 0;
   std::vector<Piece> pieces_;  // by child index
   std::vector<int> order_;     // child indices in the compound algorithm's order
-  std::vector<int> near_;      // those whose bound was within kHorizon_m at the last restart, in that order
+  std::vector<int>
+      near_;  // those whose bound was within kHorizon_m at the last restart, in that order
   btScalar far_bound_m_ = BT_LARGE_FLOAT;  // the least bound of the others
   // The moving side's pose at the near pieces' reference and at the far pieces'.
-  btTransform X_reference_ = btTransform::getIdentity(), X_far_reference_ = btTransform::getIdentity();
+  btTransform X_reference_ = btTransform::getIdentity(),
+              X_far_reference_ = btTransform::getIdentity();
   bool has_reference_ = false;
   struct Touching {
     int child;
@@ -282,18 +306,22 @@ class BoxCompoundCollisionAlgorithm final : public btActivatingCollisionAlgorith
 
 }  // namespace
 
-btCollisionAlgorithm* BoxCompoundCollisionCreateFunc::CreateCollisionAlgorithm(btCollisionAlgorithmConstructionInfo& info,
-                                                                               const btCollisionObjectWrapper* body0,
-                                                                               const btCollisionObjectWrapper* body1) {
+btCollisionAlgorithm* BoxCompoundCollisionCreateFunc::CreateCollisionAlgorithm(
+    btCollisionAlgorithmConstructionInfo& info, const btCollisionObjectWrapper* body0,
+    const btCollisionObjectWrapper* body1) {
   const btCollisionObjectWrapper* compound_wrap = m_swapped ? body1 : body0;
   const btCollisionObjectWrapper* box_wrap = m_swapped ? body0 : body1;
-  if (BoxFeatures(*box_hull_, *box_wrap->getCollisionShape()) == nullptr || !PieceFeatures(*box_hull_, CompoundOf(compound_wrap))) {
+  if (BoxFeatures(*box_hull_, *box_wrap->getCollisionShape()) == nullptr ||
+      !PieceFeatures(*box_hull_, CompoundOf(compound_wrap))) {
     return fallback_->CreateCollisionAlgorithm(info, body0, body1);
   }
-  void* memory = info.m_dispatcher1->allocateCollisionAlgorithm(sizeof(BoxCompoundCollisionAlgorithm));
+  void* memory =
+      info.m_dispatcher1->allocateCollisionAlgorithm(sizeof(BoxCompoundCollisionAlgorithm));
   return new (memory) BoxCompoundCollisionAlgorithm(info, body0, body1, box_hull_, m_swapped);
 }
 
-int BoxCompoundCollisionCreateFunc::AlgorithmSize() { return static_cast<int>(sizeof(BoxCompoundCollisionAlgorithm)); }
+int BoxCompoundCollisionCreateFunc::AlgorithmSize() {
+  return static_cast<int>(sizeof(BoxCompoundCollisionAlgorithm));
+}
 
 }  // namespace ihm::sim

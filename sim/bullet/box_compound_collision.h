@@ -23,12 +23,14 @@ namespace ihm::sim {
 // dispatcher's pool must hold AlgorithmSize() bytes an algorithm.
 class BoxCompoundCollisionCreateFunc : public btCollisionAlgorithmCreateFunc {
  public:
-  BoxCompoundCollisionCreateFunc(BoxHullCollisionCreateFunc* box_hull, btCollisionAlgorithmCreateFunc* fallback, bool swapped)
+  BoxCompoundCollisionCreateFunc(BoxHullCollisionCreateFunc* box_hull,
+                                 btCollisionAlgorithmCreateFunc* fallback, bool swapped)
       : box_hull_(box_hull), fallback_(fallback) {
     m_swapped = swapped;
   }
 
-  btCollisionAlgorithm* CreateCollisionAlgorithm(btCollisionAlgorithmConstructionInfo& info, const btCollisionObjectWrapper* body0,
+  btCollisionAlgorithm* CreateCollisionAlgorithm(btCollisionAlgorithmConstructionInfo& info,
+                                                 const btCollisionObjectWrapper* body0,
                                                  const btCollisionObjectWrapper* body1) override;
   static int AlgorithmSize();
 

@@ -7,15 +7,16 @@
 // support computation each) and from the only edge pairs that can give it, those that form a face
 // of the Minkowski difference (their arcs cross on the Gauss map). Its axis then goes to Bullet's
 // contact clipping, as in Bullet's convex-convex algorithm, so the contact points are Bullet's.
+#include <btBulletCollisionCommon.h>
+
 #include <optional>
-#include <utility>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include <BulletCollision/CollisionShapes/btConvexPolyhedron.h>
 #include <BulletCollision/NarrowPhaseCollision/btGjkEpaPenetrationDepthSolver.h>
 #include <BulletCollision/NarrowPhaseCollision/btPolyhedralContactClipping.h>
-#include <btBulletCollisionCommon.h>
 
 #include "sim/bullet/contact_reduction.h"
 
@@ -76,27 +77,32 @@ struct PenetrationAxis {
 struct SeparatingFaces {
   enum Kind : int { kNone, kBlockOfQ, kPairOfP, kEdgePair };
   Kind kind = kNone;
-  int index = 0;      // Q's faces kColumnLanes at a time from this one, P's opposite_faces entry, or P's edge
-  int q_edge = 0;     // kEdgePair: Q's edge
-  btScalar gap_m = 0;                            // the shapes' separation along the axis when it was found
+  int index =
+      0;  // Q's faces kColumnLanes at a time from this one, P's opposite_faces entry, or P's edge
+  int q_edge = 0;      // kEdgePair: Q's edge
+  btScalar gap_m = 0;  // the shapes' separation along the axis when it was found
   btTransform X_QP = btTransform::getIdentity();  // and P's pose in Q's frame then
-  int kept_by_motion = 0;                        // calls answered by the motion bound alone
+  int kept_by_motion = 0;                         // calls answered by the motion bound alone
   // After a call: how far apart the shapes are at least (0 when they may touch), for callers that
   // keep their own bound on the pair (box_compound_collision.h).
   btScalar certified_gap_m = 0;
 };
 
 // With `last`, the faces in it go first and it is updated; the answer is the same either way.
-std::optional<PenetrationAxis> FindPenetrationAxis(const PolyhedronFeatures& a, const btTransform& X_WA, const PolyhedronFeatures& b,
-                                                   const btTransform& X_WB, SeparatingFaces* last = nullptr);
+std::optional<PenetrationAxis> FindPenetrationAxis(const PolyhedronFeatures& a,
+                                                   const btTransform& X_WA,
+                                                   const PolyhedronFeatures& b,
+                                                   const btTransform& X_WB,
+                                                   SeparatingFaces* last = nullptr);
 
 class BoxHullCollisionCreateFunc;
 
 // Bullet's contact clipping along the test's axis, plus an edge pair's own point, as Bullet's
 // convex-convex algorithm adds them after its SAT: the points of A (on body0) and B (on body1)
 // within threshold go to their body pair, whose manifold the caller has asked for first.
-void AddBoxHullPoints(BoxHullCollisionCreateFunc& create, const PenetrationAxis& axis, const PolyhedronFeatures& a,
-                      const btCollisionObjectWrapper* body0, const PolyhedronFeatures& b, const btCollisionObjectWrapper* body1,
+void AddBoxHullPoints(BoxHullCollisionCreateFunc& create, const PenetrationAxis& axis,
+                      const PolyhedronFeatures& a, const btCollisionObjectWrapper* body0,
+                      const PolyhedronFeatures& b, const btCollisionObjectWrapper* body1,
                       btScalar threshold);
 
 // Register with dispatcher.registerCollisionCreateFunc for (BOX, CONVEX_HULL) and
@@ -110,7 +116,8 @@ class BoxHullCollisionCreateFunc : public btCollisionAlgorithmCreateFunc {
   // convex-convex algorithm, so the pool must be made for it: a configuration built with these.
   static btDefaultCollisionConstructionInfo ConstructionInfo();
 
-  btCollisionAlgorithm* CreateCollisionAlgorithm(btCollisionAlgorithmConstructionInfo& info, const btCollisionObjectWrapper* body0,
+  btCollisionAlgorithm* CreateCollisionAlgorithm(btCollisionAlgorithmConstructionInfo& info,
+                                                 const btCollisionObjectWrapper* body0,
                                                  const btCollisionObjectWrapper* body1) override;
   // The features of a shape's polyhedron; null for a scaled shape or one without polyhedral
   // features (whose polyhedron may not be where the shape is), which go to Bullet's algorithm. A
@@ -119,8 +126,8 @@ class BoxHullCollisionCreateFunc : public btCollisionAlgorithmCreateFunc {
   const PolyhedronFeatures* Features(const btCollisionShape& shape);
   btConvexPenetrationDepthSolver* depth_solver() { return &depth_solver_; }
   BodyPairContacts& body_pairs() { return body_pairs_; }
-  // The contact clipping's scratch, one for the world's pairs (a world collides one pair at a time),
-  // kept out of the algorithms, which each pad-piece pair has.
+  // The contact clipping's scratch, one for the world's pairs (a world collides one pair at a
+  // time), kept out of the algorithms, which each pad-piece pair has.
   btVertexArray clip_in, clip_out;
   long long pair_tests = 0;  // box-hull tests run by the world's algorithms, counted for the tests
 

@@ -1,5 +1,7 @@
 #include "sim/bullet/bullet_world.h"
 
+#include <btBulletDynamicsCommon.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -11,7 +13,6 @@
 #include <vector>
 
 #include <Eigen/Eigenvalues>
-#include <btBulletDynamicsCommon.h>
 
 #include "core/check.h"
 #include "fixtures/fixture_shape.h"
@@ -42,12 +43,15 @@ constexpr double kRestDrift_m = 3e-5;
 constexpr double kRestDrift_rad = 2e-4;
 constexpr double kWristWobble_rad = 1e-3;
 
-btVector3 ToBt(const Eigen::Vector3d& v) { return btVector3(btScalar(v.x()), btScalar(v.y()), btScalar(v.z())); }
+btVector3 ToBt(const Eigen::Vector3d& v) {
+  return btVector3(btScalar(v.x()), btScalar(v.y()), btScalar(v.z()));
+}
 Eigen::Vector3d FromBt(const btVector3& v) { return {v.x(), v.y(), v.z()}; }
 
 btTransform ToBt(const Pose& X) {
   const auto q = X.quat_wxyz();
-  return btTransform(btQuaternion(btScalar(q[1]), btScalar(q[2]), btScalar(q[3]), btScalar(q[0])), ToBt(X.translation()));
+  return btTransform(btQuaternion(btScalar(q[1]), btScalar(q[2]), btScalar(q[3]), btScalar(q[0])),
+                     ToBt(X.translation()));
 }
 
 Pose FromBt(const btTransform& X) {
@@ -72,16 +76,17 @@ btVector3 ClampNorm(const btVector3& v, double limit) {
 double KineticEnergy(const btRigidBody& body) {
   const btVector3 w = body.getAngularVelocity();
   const btMatrix3x3 inverse_inertia = body.getInvInertiaTensorWorld();
-  const btVector3 Iw = inverse_inertia.determinant() > 0 ? inverse_inertia.inverse() * w : btVector3(0, 0, 0);
+  const btVector3 Iw =
+      inverse_inertia.determinant() > 0 ? inverse_inertia.inverse() * w : btVector3(0, 0, 0);
   return 0.5 * (1.0 / body.getInvMass()) * body.getLinearVelocity().length2() + 0.5 * w.dot(Iw);
 }
 
 // The dispatcher's pool holds algorithms of Bullet's sizes; the world's own are larger.
 btDefaultCollisionConstructionInfo CollisionConstructionInfo() {
   btDefaultCollisionConstructionInfo info = BoxHullCollisionCreateFunc::ConstructionInfo();
-  info.m_customCollisionAlgorithmMaxElementSize =
-      std::max({info.m_customCollisionAlgorithmMaxElementSize, CompoundCollisionCreateFunc::AlgorithmSize(),
-                BoxCompoundCollisionCreateFunc::AlgorithmSize()});
+  info.m_customCollisionAlgorithmMaxElementSize = std::max(
+      {info.m_customCollisionAlgorithmMaxElementSize, CompoundCollisionCreateFunc::AlgorithmSize(),
+       BoxCompoundCollisionCreateFunc::AlgorithmSize()});
   return info;
 }
 
@@ -89,7 +94,8 @@ btDefaultCollisionConstructionInfo CollisionConstructionInfo() {
 // on the principal axes.
 struct ObjectShapes {
   std::vector<std::unique_ptr<btConvexHullShape>> pieces;
-  std::vector<PolyhedronFeatures> features;  // of each piece that has a polyhedron, lent by the piece's user pointer
+  std::vector<PolyhedronFeatures>
+      features;  // of each piece that has a polyhedron, lent by the piece's user pointer
   std::unique_ptr<btCompoundShape> compound;
   btTransform X_OB;   // the body frame in the task frame O
   btVector3 inertia;  // principal moments, kg m^2
@@ -125,13 +131,15 @@ std::shared_ptr<ObjectShapes> BuildObjectShapes(const ObjectBodySpec& o, btScala
   shapes->features.reserve(shapes->pieces.size());  // no reallocation: the pieces point into it
   for (const auto& piece : shapes->pieces) {
     const btConvexPolyhedron* polyhedron = piece->getConvexPolyhedron();
-    if (polyhedron == nullptr) continue;  // Bullet built no polyhedron (a degenerate piece): its own algorithm collides it
+    if (polyhedron == nullptr)
+      continue;  // Bullet built no polyhedron (a degenerate piece): its own algorithm collides it
     shapes->features.push_back(FeaturesOf(*polyhedron));
     piece->setUserPointer(&shapes->features.back());
   }
   shapes->compound = std::make_unique<btCompoundShape>();
   for (int i = 0; i < pieces_O.getNumChildShapes(); ++i) {
-    shapes->compound->addChildShape(shapes->X_OB.inverse() * pieces_O.getChildTransform(i), pieces_O.getChildShape(i));
+    shapes->compound->addChildShape(shapes->X_OB.inverse() * pieces_O.getChildTransform(i),
+                                    pieces_O.getChildShape(i));
   }
   shapes->compound->setMargin(margin);
   return shapes;
@@ -139,12 +147,15 @@ std::shared_ptr<ObjectShapes> BuildObjectShapes(const ObjectBodySpec& o, btScala
 
 template <class T>
 bool SameBits(const std::vector<T>& a, const std::vector<T>& b) {
-  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
+  return a.size() == b.size() &&
+         (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
 }
 
 template <class T>
 bool SameBits(const std::optional<T>& a, const std::optional<T>& b) {
-  return a.has_value() == b.has_value() && (!a || std::memcmp(a->data(), b->data(), sizeof(typename T::Scalar) * T::SizeAtCompileTime) == 0);
+  return a.has_value() == b.has_value() &&
+         (!a || std::memcmp(a->data(), b->data(),
+                            sizeof(typename T::Scalar) * T::SizeAtCompileTime) == 0);
 }
 
 // Object shapes built for earlier worlds, by what they were built from (bit for bit), most
@@ -158,13 +169,15 @@ class ObjectShapeStore {
       entries_.splice(entries_.begin(), entries_, it);
       return entries_.front().shapes;
     }
-    entries_.push_front({o.hulls_O, o.mass_kg, o.com_O, o.inertia_O, margin, BuildObjectShapes(o, margin)});
+    entries_.push_front(
+        {o.hulls_O, o.mass_kg, o.com_O, o.inertia_O, margin, BuildObjectShapes(o, margin)});
     if (entries_.size() > kCapacity) entries_.pop_back();
     return entries_.front().shapes;
   }
 
  private:
-  static constexpr std::size_t kCapacity = 16;  // objects: a sweep of the paper's twelve keeps them all
+  static constexpr std::size_t kCapacity =
+      16;  // objects: a sweep of the paper's twelve keeps them all
   struct Entry {
     std::vector<TriangleMesh> hulls_O;
     double mass_kg;
@@ -174,12 +187,14 @@ class ObjectShapeStore {
     std::shared_ptr<ObjectShapes> shapes;
 
     bool BuiltFrom(const ObjectBodySpec& o, btScalar margin_m) const {
-      if (hulls_O.size() != o.hulls_O.size() || mass_kg != o.mass_kg || margin != margin_m || !SameBits(com_O, o.com_O) ||
-          !SameBits(inertia_O, o.inertia_O)) {
+      if (hulls_O.size() != o.hulls_O.size() || mass_kg != o.mass_kg || margin != margin_m ||
+          !SameBits(com_O, o.com_O) || !SameBits(inertia_O, o.inertia_O)) {
         return false;
       }
       for (std::size_t i = 0; i < hulls_O.size(); ++i) {
-        if (!SameBits(hulls_O[i].vertices, o.hulls_O[i].vertices) || !SameBits(hulls_O[i].faces, o.hulls_O[i].faces)) return false;
+        if (!SameBits(hulls_O[i].vertices, o.hulls_O[i].vertices) ||
+            !SameBits(hulls_O[i].faces, o.hulls_O[i].faces))
+          return false;
       }
       return true;
     }
@@ -194,8 +209,8 @@ struct Hand {
   btRigidBody* finger[2] = {nullptr, nullptr};
   btSliderConstraint* slider[2] = {nullptr, nullptr};
   HandCommand command;
-  std::optional<HandLimiter> limiter;  // what of the command the hardware carries out
-  bool travel_limited = false;         // the sliders' limits were moved off the full stroke
+  std::optional<HandLimiter> limiter;          // what of the command the hardware carries out
+  bool travel_limited = false;                 // the sliders' limits were moved off the full stroke
   std::optional<btTransform> previous_target;  // the palm's target one step ago, for its velocity
   Wrench wrench;
   std::string name;  // "hand0"
@@ -204,19 +219,27 @@ struct Hand {
 class BulletWorld final : public World {
  public:
   // With a store, the object's shapes come from it (and go into it when new).
-  BulletWorld(const WorldSpec& spec, ObjectShapeStore* shape_store) : spec_(spec), shape_store_(shape_store) {
+  BulletWorld(const WorldSpec& spec, ObjectShapeStore* shape_store)
+      : spec_(spec), shape_store_(shape_store) {
     dispatcher_ = std::make_unique<btCollisionDispatcher>(&configuration_);
-    dispatcher_->registerCollisionCreateFunc(BOX_SHAPE_PROXYTYPE, CONVEX_HULL_SHAPE_PROXYTYPE, &box_hull_collision_);
-    dispatcher_->registerCollisionCreateFunc(CONVEX_HULL_SHAPE_PROXYTYPE, BOX_SHAPE_PROXYTYPE, &box_hull_collision_);
+    dispatcher_->registerCollisionCreateFunc(BOX_SHAPE_PROXYTYPE, CONVEX_HULL_SHAPE_PROXYTYPE,
+                                             &box_hull_collision_);
+    dispatcher_->registerCollisionCreateFunc(CONVEX_HULL_SHAPE_PROXYTYPE, BOX_SHAPE_PROXYTYPE,
+                                             &box_hull_collision_);
     for (int type = 0; type < MAX_BROADPHASE_COLLISION_TYPES; ++type) {
       if (type == COMPOUND_SHAPE_PROXYTYPE) continue;
-      dispatcher_->registerCollisionCreateFunc(COMPOUND_SHAPE_PROXYTYPE, type, &compound_collision_);
-      dispatcher_->registerCollisionCreateFunc(type, COMPOUND_SHAPE_PROXYTYPE, &swapped_compound_collision_);
+      dispatcher_->registerCollisionCreateFunc(COMPOUND_SHAPE_PROXYTYPE, type,
+                                               &compound_collision_);
+      dispatcher_->registerCollisionCreateFunc(type, COMPOUND_SHAPE_PROXYTYPE,
+                                               &swapped_compound_collision_);
     }
-    dispatcher_->registerCollisionCreateFunc(COMPOUND_SHAPE_PROXYTYPE, BOX_SHAPE_PROXYTYPE, &box_compound_collision_);
-    dispatcher_->registerCollisionCreateFunc(BOX_SHAPE_PROXYTYPE, COMPOUND_SHAPE_PROXYTYPE, &swapped_box_compound_collision_);
-    world_ = std::make_unique<BodyPairDynamicsWorld>(dispatcher_.get(), &broadphase_, &solver_, &configuration_,
-                                                     &box_hull_collision_.body_pairs());
+    dispatcher_->registerCollisionCreateFunc(COMPOUND_SHAPE_PROXYTYPE, BOX_SHAPE_PROXYTYPE,
+                                             &box_compound_collision_);
+    dispatcher_->registerCollisionCreateFunc(BOX_SHAPE_PROXYTYPE, COMPOUND_SHAPE_PROXYTYPE,
+                                             &swapped_box_compound_collision_);
+    world_ =
+        std::make_unique<BodyPairDynamicsWorld>(dispatcher_.get(), &broadphase_, &solver_,
+                                                &configuration_, &box_hull_collision_.body_pairs());
     world_->set_velocity_cap([this] {
       for (Hand& h : hands_) CapPalmVelocity(h), CapFingerVelocity(h);
     });
@@ -226,7 +249,8 @@ class BulletWorld final : public World {
     // Two friction directions per contact, or a held object creeps (ENVIRONMENT.md).
     info.m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;
     info.m_erp2 = btScalar(spec.physics.contact_erp);  // Bullet's m_erp is its joints'
-    info.m_frictionERP = btScalar(spec.physics.friction_anchor_erp);  // the anchors' pull back together
+    info.m_frictionERP =
+        btScalar(spec.physics.friction_anchor_erp);  // the anchors' pull back together
     world_->getDispatchInfo().m_enableSatConvex = true;
     BuildObject();
     for (std::size_t k = 0; k < spec.hands.size(); ++k) BuildHand(static_cast<int>(k));
@@ -251,7 +275,8 @@ class BulletWorld final : public World {
 
   void Command(int hand, const HandCommand& command) override {
     HandCommand& current = hands_.at(hand).command;
-    if (current.grip_force_n != command.grip_force_n || !current.X_WH.IsApprox(command.X_WH, 0.0)) WakeUp();
+    if (current.grip_force_n != command.grip_force_n || !current.X_WH.IsApprox(command.X_WH, 0.0))
+      WakeUp();
     current = command;
   }
 
@@ -261,7 +286,8 @@ class BulletWorld final : public World {
     if (asleep_) return;  // nothing moves and nothing is commanded to: the state stands as it is
     for (std::size_t k = 0; k < hands_.size(); ++k) {
       Hand& h = hands_[k];
-      const LimitedCommand& drive = h.limiter->Next(h.command, finger_width_m(static_cast<int>(k)), spec_.physics.dt_s);
+      const LimitedCommand& drive =
+          h.limiter->Next(h.command, finger_width_m(static_cast<int>(k)), spec_.physics.dt_s);
       DriveWrist(h, drive.X_WH);
       ApplyFingerForces(h, drive);
       // An ideal drive limits the travel only to open to a commanded width.
@@ -308,8 +334,10 @@ class BulletWorld final : public World {
     const Hand& h = hands_.at(hand);
     const Pose X_HW = hand_pose(hand).inverse();
     // Pad faces: finger 0's inner face at +thickness/2 of its centre, finger 1's at −.
-    const double z0 = (X_HW * FromBt(h.finger[0]->getCenterOfMassPosition())).z() + h.model.pad_size_m.z() / 2;
-    const double z1 = (X_HW * FromBt(h.finger[1]->getCenterOfMassPosition())).z() - h.model.pad_size_m.z() / 2;
+    const double z0 =
+        (X_HW * FromBt(h.finger[0]->getCenterOfMassPosition())).z() + h.model.pad_size_m.z() / 2;
+    const double z1 =
+        (X_HW * FromBt(h.finger[1]->getCenterOfMassPosition())).z() - h.model.pad_size_m.z() / 2;
     // Closed on nothing, the sliders' soft limits let the pads overlap by a few millimetres.
     return std::max(0.0, z1 - z0);
   }
@@ -342,7 +370,9 @@ class BulletWorld final : public World {
   const std::vector<FixtureSpec>& fixtures() const override { return spec_.fixtures; }
   const fixtures::GripperModel& gripper(int hand) const override { return hands_.at(hand).model; }
   const fixtures::ArmModel& arm(int hand) const override { return hands_.at(hand).arm; }
-  const std::vector<LogLimit>& limited(int hand) const override { return hands_.at(hand).limiter->limited(); }
+  const std::vector<LogLimit>& limited(int hand) const override {
+    return hands_.at(hand).limiter->limited();
+  }
 
   std::map<std::string, Pose> body_poses() const override {
     std::map<std::string, Pose> out = {{"object", object_pose()}};
@@ -365,17 +395,19 @@ class BulletWorld final : public World {
     const btTransform previous = h.previous_target.value_or(target);
     h.previous_target = target;
     const btVector3 v_target = (target.getOrigin() - previous.getOrigin()) / btScalar(dt);
-    const btVector3 w_target = RotationVector(target.getRotation(), previous.getRotation()) / btScalar(dt);
+    const btVector3 w_target =
+        RotationVector(target.getRotation(), previous.getRotation()) / btScalar(dt);
     const btTransform& X_WP = h.palm->getWorldTransform();
     // Explicit PD: keep ω·dt small whatever the time step.
     const double wn = std::min(2.0 * M_PI * m.wrist_bandwidth_hz, 0.3 / dt);
     const double mass = m.wrist_mass_kg + 2.0 * m.finger_mass_kg;
-    const btVector3 force = ClampNorm(
-        btScalar(mass * wn * wn) * (target.getOrigin() - X_WP.getOrigin()) +
-            btScalar(mass * 2.0 * wn) * (v_target - h.palm->getLinearVelocity()),
-        m.wrist_max_force_n);
+    const btVector3 force =
+        ClampNorm(btScalar(mass * wn * wn) * (target.getOrigin() - X_WP.getOrigin()) +
+                      btScalar(mass * 2.0 * wn) * (v_target - h.palm->getLinearVelocity()),
+                  m.wrist_max_force_n);
     const btVector3 torque = ClampNorm(
-        btScalar(m.wrist_inertia_kg_m2 * wn * wn) * RotationVector(target.getRotation(), X_WP.getRotation()) +
+        btScalar(m.wrist_inertia_kg_m2 * wn * wn) *
+                RotationVector(target.getRotation(), X_WP.getRotation()) +
             btScalar(m.wrist_inertia_kg_m2 * 2.0 * wn) * (w_target - h.palm->getAngularVelocity()),
         m.wrist_max_torque_nm);
     h.palm->applyCentralForce(force);
@@ -409,9 +441,12 @@ class BulletWorld final : public World {
     const double cap_m_s = h.model.finger_speed_m_s;
     if (!std::isfinite(cap_m_s)) return;
     const btVector3 z = h.palm->getWorldTransform().getBasis().getColumn(2);  // closing axis, world
-    const btVector3 closing = z * btScalar(h.command.grip_force_n > 0.0 ? 1.0 : -1.0);  // finger 0's way
+    const btVector3 closing =
+        z * btScalar(h.command.grip_force_n > 0.0 ? 1.0 : -1.0);  // finger 0's way
     const auto relative = [&](const btRigidBody* finger) {
-      return finger->getLinearVelocity() - h.palm->getVelocityInLocalPoint(finger->getCenterOfMassPosition() - h.palm->getCenterOfMassPosition());
+      return finger->getLinearVelocity() -
+             h.palm->getVelocityInLocalPoint(finger->getCenterOfMassPosition() -
+                                             h.palm->getCenterOfMassPosition());
     };
     const double rate_m_s = (relative(h.finger[0]) - relative(h.finger[1])).dot(closing);
     if (rate_m_s <= cap_m_s) return;
@@ -421,7 +456,9 @@ class BulletWorld final : public World {
   }
 
   // Where the hand frame is: the palm's pose less the palm's offset behind the pads.
-  static Pose HandPose(const Hand& h) { return FromBt(h.palm->getWorldTransform()) * fixtures::X_HPalm(h.model).inverse(); }
+  static Pose HandPose(const Hand& h) {
+    return FromBt(h.palm->getWorldTransform()) * fixtures::X_HPalm(h.model).inverse();
+  }
 
   // Each finger is pushed towards the other with the grip force (or away, opening); a stiff,
   // damped spring on their mean position keeps the pinch centred on the palm, as a parallel
@@ -432,9 +469,11 @@ class BulletWorld final : public World {
   // drive leaves them the grip force.
   void ApplyFingerForces(Hand& h, const LimitedCommand& drive) {
     const Pose X_WH = HandPose(h);
-    const btVector3 z = ToBt(Eigen::Vector3d(X_WH.rotation() * Eigen::Vector3d::UnitZ()));  // closing axis, world
+    const btVector3 z =
+        ToBt(Eigen::Vector3d(X_WH.rotation() * Eigen::Vector3d::UnitZ()));  // closing axis, world
     const btVector3 origin = ToBt(X_WH.translation());
-    const double grip = drive.grip_force_n > 0.0 ? std::min(drive.grip_force_n, h.model.max_force_n) : -kOpeningForce_n;
+    const double grip = drive.grip_force_n > 0.0 ? std::min(drive.grip_force_n, h.model.max_force_n)
+                                                 : -kOpeningForce_n;
     double mean = 0.0, mean_speed = 0.0, offset[2], closing_speed[2];
     for (int side = 0; side < 2; ++side) {
       const btRigidBody* finger = h.finger[side];
@@ -442,25 +481,34 @@ class BulletWorld final : public World {
       offset[side] = (p - origin).dot(z);
       mean += 0.5 * offset[side];
       // Relative to the palm, which moves too.
-      const btVector3 palm_velocity = h.palm->getVelocityInLocalPoint(p - h.palm->getCenterOfMassPosition());
-      closing_speed[side] = (finger->getLinearVelocity() - palm_velocity).dot(z) * (side == 0 ? 1.0 : -1.0);
+      const btVector3 palm_velocity =
+          h.palm->getVelocityInLocalPoint(p - h.palm->getCenterOfMassPosition());
+      closing_speed[side] =
+          (finger->getLinearVelocity() - palm_velocity).dot(z) * (side == 0 ? 1.0 : -1.0);
       mean_speed += 0.5 * (finger->getLinearVelocity() - palm_velocity).dot(z);
     }
     const double centring = -kCentringStiffness * mean - kCentringDamping * mean_speed;
     double push[2] = {grip, grip};  // each finger's, towards the other (negative: opening)
     if ((drive.min_width_m || drive.max_width_m) && !drive.drive_stalled) {
-      const double dt = spec_.physics.dt_s, m = h.model.finger_mass_kg, half_pad = h.model.pad_size_m.z() / 2;
-      const double strongest = std::min(h.model.max_force_n, std::abs(grip) + m * (h.model.finger_accel_m_s2 + h.arm.limits.accel_m_s2));
+      const double dt = spec_.physics.dt_s, m = h.model.finger_mass_kg,
+                   half_pad = h.model.pad_size_m.z() / 2;
+      const double strongest =
+          std::min(h.model.max_force_n,
+                   std::abs(grip) + m * (h.model.finger_accel_m_s2 + h.arm.limits.accel_m_s2));
       for (int side = 0; side < 2; ++side) {
-        const double face = std::abs(offset[side]) - half_pad;  // the pad's face from the hand's centre
+        const double face =
+            std::abs(offset[side]) - half_pad;  // the pad's face from the hand's centre
         // Never faster than the drive moves a finger: one that lags (a caught object knocked it
         // back) catches up at the drive's speed, not at what its force could give.
         const double finger_speed_m_s = h.model.finger_speed_m_s / 2;
         if (drive.min_width_m && grip > 0.0) {
-          const double allowed_m_s = std::min((face - *drive.min_width_m / 2) / dt, finger_speed_m_s);
-          push[side] = std::clamp(m * (allowed_m_s - closing_speed[side]) / dt, -strongest, strongest);
+          const double allowed_m_s =
+              std::min((face - *drive.min_width_m / 2) / dt, finger_speed_m_s);
+          push[side] =
+              std::clamp(m * (allowed_m_s - closing_speed[side]) / dt, -strongest, strongest);
         } else if (drive.max_width_m && grip < 0.0) {
-          const double allowed_m_s = std::min((*drive.max_width_m / 2 - face) / dt, finger_speed_m_s);
+          const double allowed_m_s =
+              std::min((*drive.max_width_m / 2 - face) / dt, finger_speed_m_s);
           push[side] = -std::clamp(m * (allowed_m_s + closing_speed[side]) / dt, 0.0, strongest);
         }
       }
@@ -503,7 +551,8 @@ class BulletWorld final : public World {
         rest_watch_.push_back({body, nullptr, kRestDrift_m, kWristWobble_rad});
       }
     }
-    rest_watch_.push_back({object_, hands_.empty() ? nullptr : hands_[0].palm, kRestDrift_m, kRestDrift_rad});
+    rest_watch_.push_back(
+        {object_, hands_.empty() ? nullptr : hands_[0].palm, kRestDrift_m, kRestDrift_rad});
     if (spec_.physics.sleep_at_rest_s <= 0.0) return;
     std::vector<RestJudge::Drift> drifts;
     for (const RestWatch& w : rest_watch_) drifts.push_back({w.drift_m, w.drift_rad});
@@ -517,7 +566,9 @@ class BulletWorld final : public World {
 
   bool OfOneHand(const btCollisionObject* a, const btCollisionObject* b) const {
     for (const Hand& h : hands_) {
-      const auto in = [&](const btCollisionObject* o) { return o == h.palm || o == h.finger[0] || o == h.finger[1]; };
+      const auto in = [&](const btCollisionObject* o) {
+        return o == h.palm || o == h.finger[0] || o == h.finger[1];
+      };
       if (in(a) && in(b)) return true;
     }
     return false;
@@ -534,8 +585,8 @@ class BulletWorld final : public World {
       const btTransform& X = o->getWorldTransform();
       const btQuaternion q = X.getRotation();
       const btVector3 v = o->getInterpolationLinearVelocity();
-      if (!std::isfinite(X.getOrigin().length2()) || !std::isfinite(q.length2()) || !std::isfinite(v.length2()) ||
-          X.getOrigin().length() > 1000.0) {
+      if (!std::isfinite(X.getOrigin().length2()) || !std::isfinite(q.length2()) ||
+          !std::isfinite(v.length2()) || X.getOrigin().length() > 1000.0) {
         return fail(NameOf(o) + " left the finite world");
       }
     }
@@ -548,18 +599,21 @@ class BulletWorld final : public World {
       for (int k = 0; k < manifold->getNumContacts(); ++k) {
         const double depth = -manifold->getContactPoint(k).getDistance();
         if (depth > p.max_penetration_m) {
-          return fail(NameOf(manifold->getBody0()) + " penetrates " + NameOf(manifold->getBody1()) + " by " +
-                      std::to_string(depth * 1000) + " mm");
+          return fail(NameOf(manifold->getBody0()) + " penetrates " + NameOf(manifold->getBody1()) +
+                      " by " + std::to_string(depth * 1000) + " mm");
         }
       }
     }
     const double speed = object_->getLinearVelocity().length();
     const double spin = object_->getAngularVelocity().length();
-    if (speed > p.max_speed_m_s) return fail("the object moves at " + std::to_string(speed) + " m/s");
-    if (spin > p.max_spin_rad_s) return fail("the object spins at " + std::to_string(spin) + " rad/s");
+    if (speed > p.max_speed_m_s)
+      return fail("the object moves at " + std::to_string(speed) + " m/s");
+    if (spin > p.max_spin_rad_s)
+      return fail("the object spins at " + std::to_string(spin) + " rad/s");
     const double energy = KineticEnergy(*object_);
     if (energy - object_energy_j_ > p.max_energy_jump_j) {
-      return fail("the object's kinetic energy jumped by " + std::to_string(energy - object_energy_j_) + " J in one step");
+      return fail("the object's kinetic energy jumped by " +
+                  std::to_string(energy - object_energy_j_) + " J in one step");
     }
     object_energy_j_ = energy;
   }
@@ -573,12 +627,14 @@ class BulletWorld final : public World {
 
   // A body of `mass` (0: static) at X_WB; `inertia` overrides the shape's own. The robot's bodies
   // feel no gravity: the arm compensates for its own weight.
-  btRigidBody* AddBody(std::unique_ptr<btCollisionShape> shape, btScalar mass, const btTransform& X_WB,
-                       const std::string& name, std::optional<btVector3> inertia = {}, bool robot = false) {
+  btRigidBody* AddBody(std::unique_ptr<btCollisionShape> shape, btScalar mass,
+                       const btTransform& X_WB, const std::string& name,
+                       std::optional<btVector3> inertia = {}, bool robot = false) {
     btVector3 local_inertia(0, 0, 0);
     if (mass > 0) shape->calculateLocalInertia(mass, local_inertia);
     if (inertia) local_inertia = *inertia;
-    btRigidBody::btRigidBodyConstructionInfo info(mass, new btDefaultMotionState(X_WB), shape.get(), local_inertia);
+    btRigidBody::btRigidBodyConstructionInfo info(mass, new btDefaultMotionState(X_WB), shape.get(),
+                                                  local_inertia);
     auto* body = new btRigidBody(info);
     body->setUserIndex(static_cast<int>(names_.size()));
     names_.push_back(name);
@@ -592,23 +648,27 @@ class BulletWorld final : public World {
 
   void BuildObject() {
     const ObjectBodySpec& o = spec_.object;
-    object_shapes_ = shape_store_ != nullptr ? shape_store_->Get(o, Margin()) : BuildObjectShapes(o, Margin());
+    object_shapes_ =
+        shape_store_ != nullptr ? shape_store_->Get(o, Margin()) : BuildObjectShapes(o, Margin());
     const btTransform& principal = object_shapes_->X_OB;
     X_BO_ = FromBt(principal).inverse();
-    btRigidBody::btRigidBodyConstructionInfo info(btScalar(o.mass_kg), new btDefaultMotionState(ToBt(o.X_WO) * principal),
-                                                  object_shapes_->compound.get(), object_shapes_->inertia);
+    btRigidBody::btRigidBodyConstructionInfo info(
+        btScalar(o.mass_kg), new btDefaultMotionState(ToBt(o.X_WO) * principal),
+        object_shapes_->compound.get(), object_shapes_->inertia);
     object_ = new btRigidBody(info);
     object_->setUserIndex(static_cast<int>(names_.size()));
     names_.push_back("object");
     object_->setFriction(btScalar(o.friction));
     object_->setRollingFriction(kRollingFriction);
-    object_->setAnisotropicFriction(btVector3(0, 0, 0), btCollisionObject::CF_ANISOTROPIC_ROLLING_FRICTION);
+    object_->setAnisotropicFriction(btVector3(0, 0, 0),
+                                    btCollisionObject::CF_ANISOTROPIC_ROLLING_FRICTION);
     object_->setSpinningFriction(btScalar(spec_.physics.spinning_friction_m));
     object_->setActivationState(DISABLE_DEACTIVATION);
     // Friction anchors: a contact inside its friction cone keeps its points on both bodies, and the
     // solver pulls them back together, so a held object does not creep as the iterative solver's
     // residual would otherwise let it (5 mm in 5 s at 20 iterations without, 0.01 mm with).
-    object_->setCollisionFlags(object_->getCollisionFlags() | btCollisionObject::CF_HAS_FRICTION_ANCHOR);
+    object_->setCollisionFlags(object_->getCollisionFlags() |
+                               btCollisionObject::CF_HAS_FRICTION_ANCHOR);
     world_->addRigidBody(object_);
   }
 
@@ -625,7 +685,8 @@ class BulletWorld final : public World {
     palm_shape->initializePolyhedralFeatures();
     // The palm stands for the arm's flange: the wrist's mass and inertia, driven by DriveWrist.
     const btScalar inertia = btScalar(m.wrist_inertia_kg_m2);
-    h.palm = AddBody(std::move(palm_shape), btScalar(m.wrist_mass_kg), ToBt(spec.X_WH * fixtures::X_HPalm(m)), h.name + "/palm",
+    h.palm = AddBody(std::move(palm_shape), btScalar(m.wrist_mass_kg),
+                     ToBt(spec.X_WH * fixtures::X_HPalm(m)), h.name + "/palm",
                      btVector3(inertia, inertia, inertia), true);
     h.palm->setFriction(btScalar(m.pad_friction));
     const double half_open = std::min(spec.initial_width_m, m.max_width_m) / 2;
@@ -638,18 +699,21 @@ class BulletWorld final : public World {
       // point per pad the object pivots freely about it.
       pad->initializePolyhedralFeatures();
       const Pose X_HF = X_HFinger(m, side, 2 * half_open);
-      btRigidBody* finger = AddBody(std::move(pad), btScalar(m.finger_mass_kg), ToBt(spec.X_WH * X_HF),
-                                    h.name + (side == 0 ? "/finger_left" : "/finger_right"), {}, true);
+      btRigidBody* finger =
+          AddBody(std::move(pad), btScalar(m.finger_mass_kg), ToBt(spec.X_WH * X_HF),
+                  h.name + (side == 0 ? "/finger_left" : "/finger_right"), {}, true);
       finger->setFriction(btScalar(m.pad_friction));
       finger->setRollingFriction(kRollingFriction);
       finger->setSpinningFriction(btScalar(spec_.physics.spinning_friction_m));
       // Slider along the hand's z axis; its frames' x axes point the way the finger closes. Frame A
       // (on the palm) sits where the finger's centre is when fully open, frame B at the finger's
       // centre, so the slider position is how far the finger has closed: 0 to half the stroke.
-      const btQuaternion x_to_closing = sign < 0 ? btQuaternion(btVector3(0, 1, 0), btScalar(-M_PI / 2))
-                                                 : btQuaternion(btVector3(0, 1, 0), btScalar(M_PI / 2));
+      const btQuaternion x_to_closing = sign < 0
+                                            ? btQuaternion(btVector3(0, 1, 0), btScalar(-M_PI / 2))
+                                            : btQuaternion(btVector3(0, 1, 0), btScalar(M_PI / 2));
       const btTransform X_PalmH = ToBt(fixtures::X_HPalm(m).inverse());
-      const Eigen::Vector3d open_centre_H(fixtures::FingerCentreX(m), 0, sign * (m.max_width_m / 2 + m.pad_size_m.z() / 2));
+      const Eigen::Vector3d open_centre_H(fixtures::FingerCentreX(m), 0,
+                                          sign * (m.max_width_m / 2 + m.pad_size_m.z() / 2));
       const btTransform frame_in_palm = X_PalmH * btTransform(x_to_closing, ToBt(open_centre_H));
       const btTransform frame_in_finger(x_to_closing, btVector3(0, 0, 0));
       auto* slider = new btSliderConstraint(*h.palm, *finger, frame_in_palm, frame_in_finger, true);
@@ -677,7 +741,8 @@ class BulletWorld final : public World {
   std::unique_ptr<btConvexShape> PartShape(const ShapePart& part) {
     if (part.kind != ShapePart::Kind::kCylinder) return Box(part.box_size_m);
     const double r = part.cylinder_diameter_m / 2;
-    auto cylinder = std::make_unique<btCylinderShapeZ>(ToBt(Eigen::Vector3d(r, r, part.cylinder_length_m / 2)));
+    auto cylinder =
+        std::make_unique<btCylinderShapeZ>(ToBt(Eigen::Vector3d(r, r, part.cylinder_length_m / 2)));
     cylinder->setMargin(Margin());
     return cylinder;
   }
@@ -711,8 +776,10 @@ class BulletWorld final : public World {
   // Before the dispatcher, which holds their algorithms.
   BoxHullCollisionCreateFunc box_hull_collision_;
   CompoundCollisionCreateFunc compound_collision_{false}, swapped_compound_collision_{true};
-  BoxCompoundCollisionCreateFunc box_compound_collision_{&box_hull_collision_, &compound_collision_, false};
-  BoxCompoundCollisionCreateFunc swapped_box_compound_collision_{&box_hull_collision_, &swapped_compound_collision_, true};
+  BoxCompoundCollisionCreateFunc box_compound_collision_{&box_hull_collision_, &compound_collision_,
+                                                         false};
+  BoxCompoundCollisionCreateFunc swapped_box_compound_collision_{
+      &box_hull_collision_, &swapped_compound_collision_, true};
   btDbvtBroadphase broadphase_;
   ImpulseSolver solver_;
   std::unique_ptr<btCollisionDispatcher> dispatcher_;
@@ -734,7 +801,9 @@ class BulletWorld final : public World {
     btTransform Pose() const {
       const btTransform& X = body->getWorldTransform();
       if (!turning_with) return X;
-      return btTransform(turning_with->getWorldTransform().getRotation().inverse() * X.getRotation(), X.getOrigin());
+      return btTransform(
+          turning_with->getWorldTransform().getRotation().inverse() * X.getRotation(),
+          X.getOrigin());
     }
   };
   std::vector<RestWatch> rest_watch_;
@@ -745,11 +814,15 @@ class BulletWorld final : public World {
 
 }  // namespace
 
-std::unique_ptr<World> MakeBulletWorld(const WorldSpec& spec) { return std::make_unique<BulletWorld>(spec, nullptr); }
+std::unique_ptr<World> MakeBulletWorld(const WorldSpec& spec) {
+  return std::make_unique<BulletWorld>(spec, nullptr);
+}
 
 std::function<std::unique_ptr<World>(const WorldSpec&)> BulletWorldMaker() {
   auto store = std::make_shared<ObjectShapeStore>();
-  return [store](const WorldSpec& spec) -> std::unique_ptr<World> { return std::make_unique<BulletWorld>(spec, store.get()); };
+  return [store](const WorldSpec& spec) -> std::unique_ptr<World> {
+    return std::make_unique<BulletWorld>(spec, store.get());
+  };
 }
 
 int BulletScalarBytes() { return static_cast<int>(sizeof(btScalar)); }

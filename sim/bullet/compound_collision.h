@@ -18,7 +18,8 @@ class CompoundCollisionCreateFunc : public btCollisionAlgorithmCreateFunc {
  public:
   explicit CompoundCollisionCreateFunc(bool swapped) { m_swapped = swapped; }
 
-  btCollisionAlgorithm* CreateCollisionAlgorithm(btCollisionAlgorithmConstructionInfo& info, const btCollisionObjectWrapper* body0,
+  btCollisionAlgorithm* CreateCollisionAlgorithm(btCollisionAlgorithmConstructionInfo& info,
+                                                 const btCollisionObjectWrapper* body0,
                                                  const btCollisionObjectWrapper* body1) override;
   static int AlgorithmSize();
 };

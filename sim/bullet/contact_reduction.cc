@@ -12,18 +12,22 @@ namespace ihm::sim {
 
 namespace {
 
-constexpr btScalar kHeldBonus = btScalar(1.05);    // on a held point's score (a squared distance or an area)
-constexpr btScalar kMinArea_m2 = btScalar(1e-10);  // twice a triangle's area below which it is a line
+constexpr btScalar kHeldBonus =
+    btScalar(1.05);  // on a held point's score (a squared distance or an area)
+constexpr btScalar kMinArea_m2 =
+    btScalar(1e-10);  // twice a triangle's area below which it is a line
 
 // The manifold point Bullet would make of a candidate, for matching it against the held ones.
 btManifoldPoint PointOf(const btPersistentManifold& manifold, const ContactCandidate& c) {
   const btVector3 point_on_A_W = c.point_on_B_W + c.normal_on_B_W * c.distance;
   return btManifoldPoint(manifold.getBody0()->getWorldTransform().invXform(point_on_A_W),
-                         manifold.getBody1()->getWorldTransform().invXform(c.point_on_B_W), c.normal_on_B_W, c.distance);
+                         manifold.getBody1()->getWorldTransform().invXform(c.point_on_B_W),
+                         c.normal_on_B_W, c.distance);
 }
 
 // Up to four of candidates[from] spanning them (see SpanningContacts).
-std::vector<int> Span(const std::vector<ContactCandidate>& candidates, const std::vector<int>& from) {
+std::vector<int> Span(const std::vector<ContactCandidate>& candidates,
+                      const std::vector<int>& from) {
   const int n = static_cast<int>(from.size());
   if (n <= kContactsPerBodyPair) return from;
   btVector3 normal_sum(0, 0, 0), centroid(0, 0, 0);
@@ -32,7 +36,9 @@ std::vector<int> Span(const std::vector<ContactCandidate>& candidates, const std
     centroid += candidates[i].point_on_B_W;
   }
   centroid /= btScalar(n);
-  const btVector3 axis = normal_sum.length2() > SIMD_EPSILON ? normal_sum.normalized() : candidates[from.front()].normal_on_B_W;
+  const btVector3 axis = normal_sum.length2() > SIMD_EPSILON
+                             ? normal_sum.normalized()
+                             : candidates[from.front()].normal_on_B_W;
   std::vector<btVector3> in_plane(n);  // across the mean normal, from the centroid
   for (int k = 0; k < n; ++k) {
     const btVector3 r = candidates[from[k]].point_on_B_W - centroid;
@@ -50,7 +56,9 @@ std::vector<int> Span(const std::vector<ContactCandidate>& candidates, const std
   const int a = argmax([&](int k) { return in_plane[k].length2(); }).first;
   const int b = argmax([&](int k) { return (in_plane[k] - in_plane[a]).length2(); }).first;
   const btVector3 ab = in_plane[b] - in_plane[a];
-  auto side = [&](int k) { return ab.cross(in_plane[k] - in_plane[a]).dot(axis); };  // twice the signed area
+  auto side = [&](int k) {
+    return ab.cross(in_plane[k] - in_plane[a]).dot(axis);
+  };  // twice the signed area
   const auto [c, c_area] = argmax([&](int k) { return side(k); });
   const auto [d, d_area] = argmax([&](int k) { return -side(k); });
   std::vector<int> chosen = {from[a]};
@@ -74,7 +82,9 @@ std::vector<int> SpanningContacts(const std::vector<ContactCandidate>& candidate
   while (chosen.size() < kContactsPerBodyPair && !touching.empty() && !apart.empty()) {
     auto nearest_chosen = [&](int i) {
       btScalar nearest = BT_LARGE_FLOAT;
-      for (int j : chosen) nearest = std::min(nearest, candidates[i].point_on_B_W.distance2(candidates[j].point_on_B_W));
+      for (int j : chosen)
+        nearest =
+            std::min(nearest, candidates[i].point_on_B_W.distance2(candidates[j].point_on_B_W));
       return nearest * (candidates[i].held ? kHeldBonus : btScalar(1));
     };
     std::size_t best = 0;
@@ -88,22 +98,27 @@ std::vector<int> SpanningContacts(const std::vector<ContactCandidate>& candidate
   return chosen;
 }
 
-BodyPairContacts::Pair* BodyPairContacts::Find(const btCollisionObject* a, const btCollisionObject* b) {
+BodyPairContacts::Pair* BodyPairContacts::Find(const btCollisionObject* a,
+                                               const btCollisionObject* b) {
   for (Pair& pair : pairs_) {
     if ((pair.body0 == a && pair.body1 == b) || (pair.body0 == b && pair.body1 == a)) return &pair;
   }
   return nullptr;
 }
 
-const btPersistentManifold& BodyPairContacts::Manifold(btDispatcher& dispatcher, const btCollisionObject* a, const btCollisionObject* b) {
+const btPersistentManifold& BodyPairContacts::Manifold(btDispatcher& dispatcher,
+                                                       const btCollisionObject* a,
+                                                       const btCollisionObject* b) {
   Pair* pair = Find(a, b);
-  if (pair == nullptr) pair = &pairs_.emplace_back(Pair{a, b, dispatcher.getNewManifold(a, b), {}, {}, false});
+  if (pair == nullptr)
+    pair = &pairs_.emplace_back(Pair{a, b, dispatcher.getNewManifold(a, b), {}, {}, false});
   pair->met = true;
   return *pair->manifold;
 }
 
-void BodyPairContacts::Add(const btCollisionObjectWrapper* a, const btCollisionObjectWrapper* b, const btVector3& normal_on_B_W,
-                           const btVector3& point_on_B_W, btScalar distance) {
+void BodyPairContacts::Add(const btCollisionObjectWrapper* a, const btCollisionObjectWrapper* b,
+                           const btVector3& normal_on_B_W, const btVector3& point_on_B_W,
+                           btScalar distance) {
   Pair* found = Find(a->getCollisionObject(), b->getCollisionObject());
   IHM_DEMAND(found != nullptr);  // Manifold() comes first
   Pair& pair = *found;
@@ -145,7 +160,9 @@ void BodyPairContacts::CommitPair(Pair& pair) {
   std::vector<ContactCandidate>& candidates = pair.candidates;
   if (candidates.empty()) return;  // apart: the held points stay until they break, as in Bullet
   const btScalar threshold = manifold.getContactBreakingThreshold();
-  std::erase_if(candidates, [&](const ContactCandidate& c) { return c.distance > threshold; });  // as addContactPoint would
+  std::erase_if(candidates, [&](const ContactCandidate& c) {
+    return c.distance > threshold;
+  });  // as addContactPoint would
 
   // The held point each new one finds again (Bullet's match), and the held points not found
   // again, which compete as they are: a manifold gathers its patch over steps, as Bullet's does.
@@ -162,7 +179,8 @@ void BodyPairContacts::CommitPair(Pair& pair) {
   for (int k = 0; k < held; ++k) {
     if (found_again[k]) continue;
     const btManifoldPoint& p = manifold.getContactPoint(k);
-    candidates.push_back({p.m_normalWorldOnB, p.m_positionWorldOnB, p.getDistance(), p.m_index0, p.m_index1, true});
+    candidates.push_back(
+        {p.m_normalWorldOnB, p.m_positionWorldOnB, p.getDistance(), p.m_index0, p.m_index1, true});
     entry.push_back(k);
   }
   const std::vector<int> chosen = SpanningContacts(candidates);
@@ -176,8 +194,10 @@ void BodyPairContacts::CommitPair(Pair& pair) {
   for (int k = held - 1; k >= 0; --k) {
     if (!stays[k]) manifold.removeContactPoint(k);
   }
-  btCollisionObjectWrapper wrap0(nullptr, body0->getCollisionShape(), body0, body0->getWorldTransform(), -1, -1);
-  btCollisionObjectWrapper wrap1(nullptr, body1->getCollisionShape(), body1, body1->getWorldTransform(), -1, -1);
+  btCollisionObjectWrapper wrap0(nullptr, body0->getCollisionShape(), body0,
+                                 body0->getWorldTransform(), -1, -1);
+  btCollisionObjectWrapper wrap1(nullptr, body1->getCollisionShape(), body1,
+                                 body1->getWorldTransform(), -1, -1);
   btManifoldResult result(&wrap0, &wrap1);
   result.setPersistentManifold(&manifold);
   for (int i : chosen) {

@@ -8,11 +8,12 @@
 // most four that span the patch. A point where the manifold already holds one replaces it in
 // place, keeping its warm start and friction anchor, and the choice favours such points, so a
 // resting grasp keeps the same four.
+#include <btBulletCollisionCommon.h>
+
 #include <functional>
 #include <vector>
 
 #include <BulletDynamics/Dynamics/btDiscreteDynamicsWorld.h>
-#include <btBulletCollisionCommon.h>
 
 namespace ihm::sim {
 
@@ -45,10 +46,11 @@ class BodyPairContacts {
  public:
   // The pair's manifold, created when the pair is first met (as Bullet's algorithms create theirs);
   // marks the pair as met this step. Its breaking threshold bounds the points worth adding.
-  const btPersistentManifold& Manifold(btDispatcher& dispatcher, const btCollisionObject* a, const btCollisionObject* b);
+  const btPersistentManifold& Manifold(btDispatcher& dispatcher, const btCollisionObject* a,
+                                       const btCollisionObject* b);
   // A point between the bodies of a and b (body or child wrappers), as for btManifoldResult.
-  void Add(const btCollisionObjectWrapper* a, const btCollisionObjectWrapper* b, const btVector3& normal_on_B_W,
-           const btVector3& point_on_B_W, btScalar distance);
+  void Add(const btCollisionObjectWrapper* a, const btCollisionObjectWrapper* b,
+           const btVector3& normal_on_B_W, const btVector3& point_on_B_W, btScalar distance);
   // After collision detection: each pair's manifold takes its spanning points and drops the ones it
   // held that none of them replaces; a pair with no points this step only has its manifold
   // refreshed, and a pair not met and left with no points gives its manifold back.
@@ -62,7 +64,8 @@ class BodyPairContacts {
     const btCollisionObject* body1;
     btPersistentManifold* manifold;
     std::vector<ContactCandidate> candidates;
-    std::vector<int> entry;  // scratch: the manifold point each candidate is, or finds again (-1: none)
+    std::vector<int>
+        entry;  // scratch: the manifold point each candidate is, or finds again (-1: none)
     bool met = false;
   };
   Pair* Find(const btCollisionObject* a, const btCollisionObject* b);  // null when never met
@@ -75,9 +78,11 @@ class BodyPairContacts {
 // and whose owner may cap the velocities the solver found before they move the bodies.
 class BodyPairDynamicsWorld final : public btDiscreteDynamicsWorld {
  public:
-  BodyPairDynamicsWorld(btCollisionDispatcher* dispatcher, btBroadphaseInterface* broadphase, btConstraintSolver* solver,
-                        btCollisionConfiguration* configuration, BodyPairContacts* body_pairs)
-      : btDiscreteDynamicsWorld(dispatcher, broadphase, solver, configuration), body_pairs_(body_pairs) {}
+  BodyPairDynamicsWorld(btCollisionDispatcher* dispatcher, btBroadphaseInterface* broadphase,
+                        btConstraintSolver* solver, btCollisionConfiguration* configuration,
+                        BodyPairContacts* body_pairs)
+      : btDiscreteDynamicsWorld(dispatcher, broadphase, solver, configuration),
+        body_pairs_(body_pairs) {}
 
   void performDiscreteCollisionDetection() override {
     btDiscreteDynamicsWorld::performDiscreteCollisionDetection();

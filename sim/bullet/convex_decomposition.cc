@@ -24,7 +24,8 @@ TriangleMesh Hull(const std::vector<Vec>& points) {
   coords.reserve(points.size() * 3);
   for (const Vec& p : points) coords.insert(coords.end(), {p.x(), p.y(), p.z()});
   btConvexHullComputer computer;
-  computer.compute(coords.data(), static_cast<int>(3 * sizeof(double)), static_cast<int>(points.size()), 0, 0);
+  computer.compute(coords.data(), static_cast<int>(3 * sizeof(double)),
+                   static_cast<int>(points.size()), 0, 0);
   for (int i = 0; i < computer.vertices.size(); ++i) {
     const btVector3& v = computer.vertices[i];
     mesh.vertices.emplace_back(v.x(), v.y(), v.z());
@@ -32,8 +33,10 @@ TriangleMesh Hull(const std::vector<Vec>& points) {
   for (int f = 0; f < computer.faces.size(); ++f) {
     const btConvexHullComputer::Edge* first = &computer.edges[computer.faces[f]];
     std::vector<int> polygon = {first->getSourceVertex()};
-    for (const auto* e = first->getNextEdgeOfFace(); e != first; e = e->getNextEdgeOfFace()) polygon.push_back(e->getSourceVertex());
-    for (std::size_t k = 1; k + 1 < polygon.size(); ++k) mesh.faces.push_back({polygon[0], polygon[k], polygon[k + 1]});
+    for (const auto* e = first->getNextEdgeOfFace(); e != first; e = e->getNextEdgeOfFace())
+      polygon.push_back(e->getSourceVertex());
+    for (std::size_t k = 1; k + 1 < polygon.size(); ++k)
+      mesh.faces.push_back({polygon[0], polygon[k], polygon[k + 1]});
   }
   if (mesh.faces.empty() || std::abs(EnclosedVolume(mesh)) < 1e-15) return {};
   if (EnclosedVolume(mesh) < 0) {
@@ -45,13 +48,15 @@ TriangleMesh Hull(const std::vector<Vec>& points) {
 // How far p lies outside a convex mesh (≤ 0 inside): the largest signed distance to a face plane.
 double OutsideDistance(const TriangleMesh& hull, const std::vector<Vec>& normals, const Vec& p) {
   double worst = -1e9;
-  for (std::size_t f = 0; f < hull.faces.size(); ++f) worst = std::max(worst, normals[f].dot(p - hull.vertices[hull.faces[f][0]]));
+  for (std::size_t f = 0; f < hull.faces.size(); ++f)
+    worst = std::max(worst, normals[f].dot(p - hull.vertices[hull.faces[f][0]]));
   return worst;
 }
 
 std::vector<Vec> FaceNormals(const TriangleMesh& mesh) {
   std::vector<Vec> normals;
-  for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f) normals.push_back(FaceNormal(mesh, f));
+  for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f)
+    normals.push_back(FaceNormal(mesh, f));
   return normals;
 }
 
@@ -60,15 +65,17 @@ std::vector<Vec> FaceNormals(const TriangleMesh& mesh) {
 // outside distance is convex, so the full hull's vertices bound every point's.
 // *residual_m is how far the furthest point stays outside it (more than simplify_m only when the
 // vertex cap stopped the growth).
-TriangleMesh SimplifiedHull(const std::vector<Vec>& points, const DecompositionOptions& options, double* residual_m) {
+TriangleMesh SimplifiedHull(const std::vector<Vec>& points, const DecompositionOptions& options,
+                            double* residual_m) {
   *residual_m = 0.0;
   const TriangleMesh full = Hull(points);
   if (full.empty() || static_cast<int>(full.vertices.size()) <= 8) return full;
   const std::vector<Vec>& candidates = full.vertices;
   std::vector<char> chosen(candidates.size(), 0);
-  const std::array<Vec, 13> directions = {Vec(1, 0, 0), Vec(0, 1, 0), Vec(0, 0, 1), Vec(1, 1, 0), Vec(1, -1, 0), Vec(1, 0, 1),
-                                          Vec(1, 0, -1), Vec(0, 1, 1), Vec(0, 1, -1), Vec(1, 1, 1), Vec(1, 1, -1),
-                                          Vec(1, -1, 1), Vec(-1, 1, 1)};
+  const std::array<Vec, 13> directions = {Vec(1, 0, 0),  Vec(0, 1, 0), Vec(0, 0, 1),  Vec(1, 1, 0),
+                                          Vec(1, -1, 0), Vec(1, 0, 1), Vec(1, 0, -1), Vec(0, 1, 1),
+                                          Vec(0, 1, -1), Vec(1, 1, 1), Vec(1, 1, -1), Vec(1, -1, 1),
+                                          Vec(-1, 1, 1)};
   for (const Vec& d : directions) {
     for (double sign : {1.0, -1.0}) {
       std::size_t best = 0;
@@ -95,7 +102,9 @@ TriangleMesh SimplifiedHull(const std::vector<Vec>& points, const DecompositionO
       if (d > worst_distance) worst_distance = d, worst = i;
     }
     *residual_m = std::max(0.0, worst_distance);
-    if (worst_distance < options.simplify_m || static_cast<int>(picked.size()) >= options.max_hull_vertices) return hull;
+    if (worst_distance < options.simplify_m ||
+        static_cast<int>(picked.size()) >= options.max_hull_vertices)
+      return hull;
     chosen[worst] = 1;
   }
 }
@@ -125,7 +134,8 @@ Surface MakeSurface(const TriangleMesh& mesh) {
       box.extend(mesh.vertices[face[k]]);
       const Vec e1 = (mesh.vertices[face[(k + 1) % 3]] - mesh.vertices[face[k]]).normalized();
       const Vec e2 = (mesh.vertices[face[(k + 2) % 3]] - mesh.vertices[face[k]]).normalized();
-      surface.vertex_normals[face[k]] += std::acos(std::clamp(e1.dot(e2), -1.0, 1.0)) * surface.normals[f];
+      surface.vertex_normals[face[k]] +=
+          std::acos(std::clamp(e1.dot(e2), -1.0, 1.0)) * surface.normals[f];
       const auto key = std::minmax(face[k], face[(k + 1) % 3]);
       edge_sums.try_emplace(key, Vec::Zero()).first->second += surface.normals[f];
     }
@@ -144,14 +154,17 @@ Surface MakeSurface(const TriangleMesh& mesh) {
 Vec PseudoNormalAt(const Surface& surface, int f, const Vec& c) {
   const auto& face = surface.mesh->faces[f];
   const Vec& a = surface.mesh->vertices[face[0]];
-  const Vec ab = surface.mesh->vertices[face[1]] - a, ac = surface.mesh->vertices[face[2]] - a, ap = c - a;
-  const double d00 = ab.dot(ab), d01 = ab.dot(ac), d11 = ac.dot(ac), d20 = ap.dot(ab), d21 = ap.dot(ac);
+  const Vec ab = surface.mesh->vertices[face[1]] - a, ac = surface.mesh->vertices[face[2]] - a,
+            ap = c - a;
+  const double d00 = ab.dot(ab), d01 = ab.dot(ac), d11 = ac.dot(ac), d20 = ap.dot(ab),
+               d21 = ap.dot(ac);
   const double denom = d00 * d11 - d01 * d01;
   if (denom <= 0.0) return surface.normals[f];
   const double v = (d11 * d20 - d01 * d21) / denom, w = (d00 * d21 - d01 * d20) / denom;
   const std::array<double, 3> weight = {1.0 - v - w, v, w};  // of corners 0, 1, 2
   constexpr double kOnBoundary = 1e-6;
-  const std::array<bool, 3> zero = {weight[0] < kOnBoundary, weight[1] < kOnBoundary, weight[2] < kOnBoundary};
+  const std::array<bool, 3> zero = {weight[0] < kOnBoundary, weight[1] < kOnBoundary,
+                                    weight[2] < kOnBoundary};
   for (int k = 0; k < 3; ++k) {
     if (zero[(k + 1) % 3] && zero[(k + 2) % 3]) return surface.vertex_normals[face[k]];
   }
@@ -195,15 +208,17 @@ ErrorSpot HullError(const TriangleMesh& hull, const Surface& surface, std::mt199
   for (const Vec& q : samples) {
     double best = 1e9;
     int best_face = -1;
-    Vec best_point;
+    Vec best_point = Vec::Zero();
     for (int f : nearby) {
       if (surface.boxes[f].exteriorDistance(q) >= best) continue;
       const auto& face = mesh.faces[f];
-      const Vec c = ClosestPointOnTriangle(q, mesh.vertices[face[0]], mesh.vertices[face[1]], mesh.vertices[face[2]]);
+      const Vec c = ClosestPointOnTriangle(q, mesh.vertices[face[0]], mesh.vertices[face[1]],
+                                           mesh.vertices[face[2]]);
       const double d = (q - c).norm();
       if (d < best) best = d, best_face = f, best_point = c;
     }
-    if (best_face >= 0 && best > worst.depth_m && PseudoNormalAt(surface, best_face, best_point).dot(q - best_point) > 0.0) {
+    if (best_face >= 0 && best > worst.depth_m &&
+        PseudoNormalAt(surface, best_face, best_point).dot(q - best_point) > 0.0) {
       worst = {best, best_point};
     }
   }
@@ -213,7 +228,8 @@ ErrorSpot HullError(const TriangleMesh& hull, const Surface& surface, std::mt199
 // Points of the solid's cross-section by the plane x[axis] = value inside `box`: a grid of about
 // `spacing` kept where an even-odd test against the section's segments says inside, and the
 // segments' ends.
-std::vector<Vec> CutPoints(const TriangleMesh& mesh, int axis, double value, const Eigen::AlignedBox3d& box, double spacing) {
+std::vector<Vec> CutPoints(const TriangleMesh& mesh, int axis, double value,
+                           const Eigen::AlignedBox3d& box, double spacing) {
   const int u_axis = (axis + 1) % 3, w_axis = (axis + 2) % 3;
   std::vector<std::array<Eigen::Vector2d, 2>> segments;
   std::vector<Vec> out;
@@ -228,14 +244,17 @@ std::vector<Vec> CutPoints(const TriangleMesh& mesh, int axis, double value, con
       crossing.push_back(a + (b - a) * ((value - a[axis]) / (b[axis] - a[axis])));
     }
     if (crossing.size() != 2) continue;
-    segments.push_back({Eigen::Vector2d(crossing[0][u_axis], crossing[0][w_axis]), Eigen::Vector2d(crossing[1][u_axis], crossing[1][w_axis])});
+    segments.push_back({Eigen::Vector2d(crossing[0][u_axis], crossing[0][w_axis]),
+                        Eigen::Vector2d(crossing[1][u_axis], crossing[1][w_axis])});
     for (const Vec& c : crossing) {
       if (box.contains(c)) out.push_back(c);
     }
   }
   // The grid runs edge to edge, so the pieces on either side of a later cut keep points on this
   // cut's edges and their hulls meet without a gap.
-  const auto steps = [&](int a) { return std::max(1, static_cast<int>(std::ceil(box.sizes()[a] / spacing))); };
+  const auto steps = [&](int a) {
+    return std::max(1, static_cast<int>(std::ceil(box.sizes()[a] / spacing)));
+  };
   const int nu = steps(u_axis), nw = steps(w_axis);
   for (int i = 0; i <= nu; ++i) {
     const double u = box.min()[u_axis] + box.sizes()[u_axis] * i / nu;
@@ -244,7 +263,8 @@ std::vector<Vec> CutPoints(const TriangleMesh& mesh, int axis, double value, con
       bool inside = false;
       for (const auto& s : segments) {
         if ((s[0].y() > w) == (s[1].y() > w)) continue;
-        const double u_cross = s[0].x() + (w - s[0].y()) * (s[1].x() - s[0].x()) / (s[1].y() - s[0].y());
+        const double u_cross =
+            s[0].x() + (w - s[0].y()) * (s[1].x() - s[0].x()) / (s[1].y() - s[0].y());
         if (u_cross > u) inside = !inside;
       }
       if (!inside) continue;
@@ -281,7 +301,8 @@ struct Piece {
 
 }  // namespace
 
-std::vector<DecompositionPiece> DecomposeConvex(const TriangleMesh& mesh, const DecompositionOptions& options) {
+std::vector<DecompositionPiece> DecomposeConvex(const TriangleMesh& mesh,
+                                                const DecompositionOptions& options) {
   const Surface surface = MakeSurface(mesh);
   std::mt19937_64 rng(1);
   auto evaluate = [&](Piece& piece) {
@@ -301,7 +322,9 @@ std::vector<DecompositionPiece> DecomposeConvex(const TriangleMesh& mesh, const 
   pieces[0].points = pieces[0].surface = mesh.vertices;
   evaluate(pieces[0]);
   // Each round splits a piece or marks it whole; rounds that drop an empty part do not add one.
-  for (int round = 0; static_cast<int>(pieces.size()) < options.max_pieces && round < 4 * options.max_pieces; ++round) {
+  for (int round = 0;
+       static_cast<int>(pieces.size()) < options.max_pieces && round < 4 * options.max_pieces;
+       ++round) {
     int worst = -1;
     for (int i = 0; i < static_cast<int>(pieces.size()); ++i) {
       if (pieces[i].splittable && pieces[i].result.error_m > options.tolerance_m &&
@@ -321,9 +344,15 @@ std::vector<DecompositionPiece> DecomposeConvex(const TriangleMesh& mesh, const 
     for (int candidate = 0; candidate < 12; ++candidate) {
       const int axis = candidate % 3;
       if (extent.sizes()[axis] < 2 * options.cut_spacing_m) continue;
-      const double value = candidate >= 9 ? pieces[worst].worst_at[axis]
-                           : extent.min()[axis] + extent.sizes()[axis] * (0.25 + 0.25 * (candidate / 3 == 0 ? 1 : candidate / 3 == 1 ? 0 : 2));
-      if (value < extent.min()[axis] + options.cut_spacing_m || value > extent.max()[axis] - options.cut_spacing_m) continue;
+      const double value =
+          candidate >= 9 ? pieces[worst].worst_at[axis]
+                         : extent.min()[axis] +
+                               extent.sizes()[axis] * (0.25 + 0.25 * (candidate / 3 == 0   ? 1
+                                                                      : candidate / 3 == 1 ? 0
+                                                                                           : 2));
+      if (value < extent.min()[axis] + options.cut_spacing_m ||
+          value > extent.max()[axis] - options.cut_spacing_m)
+        continue;
       Piece low, high;
       low.box = high.box = pieces[worst].box;
       low.box.max()[axis] = value;
@@ -332,8 +361,10 @@ std::vector<DecompositionPiece> DecomposeConvex(const TriangleMesh& mesh, const 
         if (p[axis] <= value) low.points.push_back(p);
         if (p[axis] >= value) high.points.push_back(p);
       }
-      for (const Vec& p : pieces[worst].surface) (p[axis] <= value ? low : high).surface.push_back(p);
-      const std::vector<Vec> cut = CutPoints(mesh, axis, value, pieces[worst].box, options.cut_spacing_m);
+      for (const Vec& p : pieces[worst].surface)
+        (p[axis] <= value ? low : high).surface.push_back(p);
+      const std::vector<Vec> cut =
+          CutPoints(mesh, axis, value, pieces[worst].box, options.cut_spacing_m);
       low.points.insert(low.points.end(), cut.begin(), cut.end());
       high.points.insert(high.points.end(), cut.begin(), cut.end());
       evaluate(low);
@@ -345,7 +376,8 @@ std::vector<DecompositionPiece> DecomposeConvex(const TriangleMesh& mesh, const 
           std::max(low.result.error_m, high.result.error_m) >= pieces[worst].result.error_m) {
         continue;
       }
-      const double error = std::max(low.result.error_m, high.result.error_m) - 1e-6 * extent.sizes()[axis];
+      const double error =
+          std::max(low.result.error_m, high.result.error_m) - 1e-6 * extent.sizes()[axis];
       if (error < best_error) {
         best_error = error;
         best.emplace(std::move(low), std::move(high));

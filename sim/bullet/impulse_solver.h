@@ -10,8 +10,10 @@ namespace ihm::sim {
 
 class ImpulseSolver final : public btSequentialImpulseConstraintSolver {
  public:
-  btScalar solveSingleIteration(int iteration, btCollisionObject** bodies, int num_bodies, btPersistentManifold** manifolds,
-                                int num_manifolds, btTypedConstraint** constraints, int num_constraints, const btContactSolverInfo& info,
+  btScalar solveSingleIteration(int iteration, btCollisionObject** bodies, int num_bodies,
+                                btPersistentManifold** manifolds, int num_manifolds,
+                                btTypedConstraint** constraints, int num_constraints,
+                                const btContactSolverInfo& info,
                                 btIDebugDraw* debug_drawer) override;
 };
 

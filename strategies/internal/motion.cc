@@ -34,13 +34,15 @@ Box SwingBox(const TriangleMesh& mesh_H) {
     z_min = std::min(z_min, v.z());
     z_max = std::max(z_max, v.z());
   }
-  Eigen::AlignedBox3d swing_H(Eigen::Vector3d(-radius, -radius, z_min), Eigen::Vector3d(radius, radius, z_max));
+  Eigen::AlignedBox3d swing_H(Eigen::Vector3d(-radius, -radius, z_min),
+                              Eigen::Vector3d(radius, radius, z_max));
   return {Pose::FromTranslation(swing_H.center()), swing_H.sizes()};
 }
 
 std::shared_ptr<const TriangleMesh> ObjectMesh_M(const TrialContext& context) {
   const std::filesystem::path file = context.task->mesh_path();
-  return context.meshes != nullptr ? context.meshes->Get(file) : std::make_shared<const TriangleMesh>(LoadMesh(file));
+  return context.meshes != nullptr ? context.meshes->Get(file)
+                                   : std::make_shared<const TriangleMesh>(LoadMesh(file));
 }
 
 std::optional<double> TurnAboutGraspAxis(const Task& task, std::string* why) {
@@ -48,15 +50,18 @@ std::optional<double> TurnAboutGraspAxis(const Task& task, std::string* why) {
     *why = "it needs the initial and desired hand poses";
     return std::nullopt;
   }
-  const Pose T_H = task.initial.X_OH->inverse() * *task.desired.X_OH;  // the change in the initial hand frame
+  const Pose T_H =
+      task.initial.X_OH->inverse() * *task.desired.X_OH;  // the change in the initial hand frame
   const Eigen::AngleAxisd turn(T_H.rotation());
   if (turn.angle() > 1.0 * kDeg && std::abs(turn.axis().z()) < std::cos(5.0 * kDeg)) {
     *why = "the change is not a turn about the grasp axis (its axis is " +
-           std::to_string(std::acos(std::min(1.0, std::abs(turn.axis().z()))) / kDeg) + " degrees off it)";
+           std::to_string(std::acos(std::min(1.0, std::abs(turn.axis().z()))) / kDeg) +
+           " degrees off it)";
     return std::nullopt;
   }
   if (T_H.translation().norm() > 0.005) {
-    *why = "the change moves the grasp by " + std::to_string(T_H.translation().norm() * 1000) + " mm";
+    *why =
+        "the change moves the grasp by " + std::to_string(T_H.translation().norm() * 1000) + " mm";
     return std::nullopt;
   }
   return turn.axis().z() >= 0 ? turn.angle() : -turn.angle();
@@ -90,7 +95,8 @@ std::vector<Eigen::Vector3d> BoxCorners(const Box& box) {
   const Eigen::Vector3d half = box.size_m / 2;
   std::vector<Eigen::Vector3d> corners;
   for (int i = 0; i < 8; ++i) {
-    corners.push_back(box.X_FB * Eigen::Vector3d((i & 1) ? half.x() : -half.x(), (i & 2) ? half.y() : -half.y(),
+    corners.push_back(box.X_FB * Eigen::Vector3d((i & 1) ? half.x() : -half.x(),
+                                                 (i & 2) ? half.y() : -half.y(),
                                                  (i & 4) ? half.z() : -half.z()));
   }
   return corners;
@@ -100,7 +106,9 @@ std::vector<Box> HandBoxes(const fixtures::GripperModel& m, double width_m) {
   std::vector<Box> boxes = {{fixtures::X_HPalm(m), m.palm_size_m}};
   const Eigen::Vector3d finger = fixtures::FingerBoxSize(m);
   for (double side : {-1.0, 1.0}) {
-    boxes.push_back({Pose::FromTranslation({fixtures::FingerCentreX(m), 0, side * (width_m / 2 + finger.z() / 2)}), finger});
+    boxes.push_back({Pose::FromTranslation(
+                         {fixtures::FingerCentreX(m), 0, side * (width_m / 2 + finger.z() / 2)}),
+                     finger});
   }
   return boxes;
 }
@@ -109,9 +117,11 @@ std::vector<Box> FixtureBoxes(const std::vector<FixtureSpec>& fixtures) {
   std::vector<Box> boxes;
   for (const FixtureSpec& f : fixtures) {
     for (const ShapePart& part : fixtures::FixtureShape(f)) {
-      const Eigen::Vector3d size = part.kind == ShapePart::Kind::kCylinder
-                                       ? Eigen::Vector3d(part.cylinder_diameter_m, part.cylinder_diameter_m, part.cylinder_length_m)
-                                       : part.box_size_m;
+      const Eigen::Vector3d size =
+          part.kind == ShapePart::Kind::kCylinder
+              ? Eigen::Vector3d(part.cylinder_diameter_m, part.cylinder_diameter_m,
+                                part.cylinder_length_m)
+              : part.box_size_m;
       boxes.push_back({f.X_WF * part.X_BS, size});
     }
   }
@@ -121,7 +131,8 @@ std::vector<Box> FixtureBoxes(const std::vector<FixtureSpec>& fixtures) {
 std::vector<Box> ObstacleBoxes(const sim::World& world) {
   std::vector<Box> boxes = FixtureBoxes(world.fixtures());
   for (int k = 1; k < world.hand_count(); ++k) {
-    for (const Box& b : HandBoxes(world.gripper(k), world.finger_width_m(k))) boxes.push_back({world.hand_pose(k) * b.X_FB, b.size_m});
+    for (const Box& b : HandBoxes(world.gripper(k), world.finger_width_m(k)))
+      boxes.push_back({world.hand_pose(k) * b.X_FB, b.size_m});
   }
   return boxes;
 }
@@ -133,7 +144,8 @@ double Smooth(double s) {
 
 Pose Between(const Pose& a, const Pose& b, double s) {
   const double k = Smooth(s);
-  return Pose(a.translation() + k * (b.translation() - a.translation()), a.rotation().slerp(k, b.rotation()));
+  return Pose(a.translation() + k * (b.translation() - a.translation()),
+              a.rotation().slerp(k, b.rotation()));
 }
 
 Pose AlongWay(const std::vector<Pose>& way, double s) {

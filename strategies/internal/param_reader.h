@@ -22,7 +22,8 @@ class ParamReader {
   // A positive number when given; nullopt (shown as null: "chosen by the strategy") otherwise.
   std::optional<double> OptionalPositive(const char* key);
   bool Bool(const char* key, bool fallback);
-  std::string Choice(const char* key, const std::string& fallback, std::initializer_list<const char*> choices);
+  std::string Choice(const char* key, const std::string& fallback,
+                     std::initializer_list<const char*> choices);
   // A string when given; nullopt (null) otherwise.
   std::optional<std::string> OptionalString(const char* key);
 
@@ -31,7 +32,8 @@ class ParamReader {
   const nlohmann::ordered_json& values() const { return values_; }
 
  private:
-  const nlohmann::ordered_json* Given(const char* key);  // nullptr when absent; notes the key as known
+  const nlohmann::ordered_json* Given(
+      const char* key);  // nullptr when absent; notes the key as known
 
   const nlohmann::ordered_json& params_;
   std::string where_;

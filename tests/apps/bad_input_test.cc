@@ -39,7 +39,8 @@ std::string Trim(const std::string& text) {
 // The variables every case and set-up line sees (tests/data/bad_input/README.md).
 std::string Environment(const fs::path& scratch) {
   return "export R='" + kRoot.string() + "' D='" + kCorpus.string() + "' W='" + scratch.string() +
-         "' T=primitives/009_gelatin_box/pivot-30 S=scenes/open_air.json L='" + (kRoot / "tests/data/formats/log.example.jsonl").string() + "'; ";
+         "' T=primitives/009_gelatin_box/pivot-30 S=scenes/open_air.json L='" +
+         (kRoot / "tests/data/formats/log.example.jsonl").string() + "'; ";
 }
 
 struct Corpus {
@@ -58,9 +59,11 @@ Corpus ReadCorpus() {
       continue;
     }
     const auto bar1 = text.find('|'), bar2 = text.find('|', bar1 + 1);
-    EXPECT_NE(bar2, std::string::npos) << "cases.txt:" << number << ": expected CODE | WORD | ARGUMENTS";
+    EXPECT_NE(bar2, std::string::npos)
+        << "cases.txt:" << number << ": expected CODE | WORD | ARGUMENTS";
     if (bar2 == std::string::npos) continue;
-    corpus.cases.push_back({number, std::atoi(text.substr(0, bar1).c_str()), Trim(text.substr(bar1 + 1, bar2 - bar1 - 1)),
+    corpus.cases.push_back({number, std::atoi(text.substr(0, bar1).c_str()),
+                            Trim(text.substr(bar1 + 1, bar2 - bar1 - 1)),
                             Trim(text.substr(bar2 + 1))});
   }
   return corpus;
@@ -68,9 +71,12 @@ Corpus ReadCorpus() {
 
 // Runs one bash command line from the source root; its exit code, stdout and stderr.
 ihm::testing::Result RunShell(const std::string& command, const fs::path& scratch) {
-  const fs::path out = scratch / ".stdout", err = scratch / ".stderr", script = scratch / ".case.sh";
-  std::ofstream(script) << "cd '" << kRoot.string() << "' && " << Environment(scratch) << command << "\n";
-  const std::string shell = "bash '" + script.string() + "' >'" + out.string() + "' 2>'" + err.string() + "' </dev/null";
+  const fs::path out = scratch / ".stdout", err = scratch / ".stderr",
+                 script = scratch / ".case.sh";
+  std::ofstream(script) << "cd '" << kRoot.string() << "' && " << Environment(scratch) << command
+                        << "\n";
+  const std::string shell =
+      "bash '" + script.string() + "' >'" + out.string() + "' 2>'" + err.string() + "' </dev/null";
   const int status = std::system(shell.c_str());
   ihm::testing::Result r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
@@ -92,13 +98,18 @@ TEST(BadInput, EveryCaseOfTheCorpusGetsItsCodeAndOneLineNamingIt) {
   const std::string binary = (fs::path(IHM_BINARY_DIR) / "ihmbench").string();
   for (const Case& c : corpus.cases) {
     // 8 GB of address space and two minutes: a case that needs more is itself the bug.
-    const ihm::testing::Result r = RunShell("ulimit -v 8000000; timeout 120 '" + binary + "' " + c.arguments, scratch);
+    const ihm::testing::Result r =
+        RunShell("ulimit -v 8000000; timeout 120 '" + binary + "' " + c.arguments, scratch);
     const std::string where = "cases.txt:" + std::to_string(c.line) + ": ihmbench " + c.arguments;
     EXPECT_EQ(r.exit_code, c.code) << where << "\n" << r.err;
     const std::string said = c.code == 2 ? r.err : r.out + r.err;
-    EXPECT_NE(said.find(c.word), std::string::npos) << where << ": the message does not say \"" << c.word << "\":\n" << said;
+    EXPECT_NE(said.find(c.word), std::string::npos)
+        << where << ": the message does not say \"" << c.word << "\":\n"
+        << said;
     EXPECT_EQ(r.err.find("internal error"), std::string::npos) << where << "\n" << r.err;
-    if (c.code == 2) EXPECT_EQ(CountLines(r.err), 1) << where << "\n" << r.err;
+    if (c.code == 2) {
+      EXPECT_EQ(CountLines(r.err), 1) << where << "\n" << r.err;
+    }
   }
 }
 
@@ -107,10 +118,12 @@ TEST(BadInput, ASweepLeavesAFolderItDidNotWriteUntouched) {
   const fs::path dir = fs::temp_directory_path() / "ihm_bad_input_foreign";
   fs::remove_all(dir);
   fs::create_directories(dir);
-  const std::string records = "{\"format\": \"ihmbench.trial/1\", \"robot\": \"real\"}\n{\"torn\": ";
+  const std::string records =
+      "{\"format\": \"ihmbench.trial/1\", \"robot\": \"real\"}\n{\"torn\": ";
   std::ofstream(dir / "trials.jsonl") << records;
-  for (const std::string& arguments : {"sweep tests/data/bad_input/suite_min.json --out '" + dir.string() + "'",
-                                       "sweep --resume '" + dir.string() + "'"}) {
+  for (const std::string& arguments :
+       {"sweep tests/data/bad_input/suite_min.json --out '" + dir.string() + "'",
+        "sweep --resume '" + dir.string() + "'"}) {
     const ihm::testing::Result r = ihm::testing::RunIhmbench(arguments);
     EXPECT_EQ(r.exit_code, 2) << arguments << ": " << r.err;
     EXPECT_EQ(ReadAll(dir / "trials.jsonl"), records) << arguments;

@@ -36,7 +36,9 @@ fs::path BrokenDir() {
   return dir;
 }
 
-std::string ShippedTask() { return ReadAll(kRoot / "scenes" / "tasks" / "paper" / "level3-009_gelatin_box-task2.json"); }
+std::string ShippedTask() {
+  return ReadAll(kRoot / "scenes" / "tasks" / "paper" / "level3-009_gelatin_box-task2.json");
+}
 
 std::string Replace(std::string text, const std::string& from, const std::string& to) {
   const auto pos = text.find(from);
@@ -57,13 +59,15 @@ TEST(Cli, ListsTheShippedTasks) {
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("paper/level3/033_spatula-task2"), std::string::npos);
   EXPECT_NE(r.out.find("primitives/009_gelatin_box/pivot-30"), std::string::npos);
-  EXPECT_NE(r.out.find("191 tasks"), std::string::npos);  // 104 of the paper, 48 primitives, 39 planar
+  EXPECT_NE(r.out.find("191 tasks"),
+            std::string::npos);  // 104 of the paper, 48 primitives, 39 planar
 }
 
 // A pile of broken files: each gets exit 2 and exactly one line naming file and problem.
 TEST(Cli, EveryBrokenTaskFileGetsExitTwoAndOneLine) {
   const fs::path dir = BrokenDir();
-  const std::string good = Replace(ShippedTask(), "../../../data/ycb/", (kRoot / "data" / "ycb").string() + "/");
+  const std::string good =
+      Replace(ShippedTask(), "../../../data/ycb/", (kRoot / "data" / "ycb").string() + "/");
   struct Case {
     const char* file;
     std::string text;
@@ -74,16 +78,25 @@ TEST(Cli, EveryBrokenTaskFileGetsExitTwoAndOneLine) {
       {"bad_json.json", good.substr(0, 100), "not valid JSON"},
       {"empty_file.json", "", "not valid JSON"},
       {"binary.json", std::string("\x00\xff\xfe garbage", 12), "not valid JSON"},
-      {"missing_field.json", Replace(good, "\"mass_kg\": 0.097,", ""), "field 'object.mass_kg': missing"},
-      {"mistyped.json", Replace(good, "\"friction\": 0.5", "\"friction\": [0.5]"), "field 'object.friction': expected a number"},
-      {"nonunit.json", Replace(good, "\"orientation_wxyz\": [\n        1.0,", "\"orientation_wxyz\": [\n        3.0,"),
+      {"missing_field.json", Replace(good, "\"mass_kg\": 0.097,", ""),
+       "field 'object.mass_kg': missing"},
+      {"mistyped.json", Replace(good, "\"friction\": 0.5", "\"friction\": [0.5]"),
+       "field 'object.friction': expected a number"},
+      {"nonunit.json",
+       Replace(good, "\"orientation_wxyz\": [\n        1.0,",
+               "\"orientation_wxyz\": [\n        3.0,"),
        "not a unit quaternion"},
       {"nan.json", Replace(good, "\"mass_kg\": 0.097", "\"mass_kg\": NaN"), "not valid JSON"},
-      {"level.json", Replace(good, "\"level\": 3", "\"level\": 0"), "field 'level': unknown level 0"},
-      {"version.json", Replace(good, "ihmbench.task/1", "ihmbench.task/7"), "field 'format': unsupported version \"7\""},
-      {"missing_mesh.json", Replace(good, "009_gelatin_box/textured.obj", "009_gelatin_box/nothing.obj"),
+      {"level.json", Replace(good, "\"level\": 3", "\"level\": 0"),
+       "field 'level': unknown level 0"},
+      {"version.json", Replace(good, "ihmbench.task/1", "ihmbench.task/7"),
+       "field 'format': unsupported version \"7\""},
+      {"missing_mesh.json",
+       Replace(good, "009_gelatin_box/textured.obj", "009_gelatin_box/nothing.obj"),
        "field 'object.mesh'"},
-      {"empty_mesh.json", Replace(good, (kRoot / "data" / "ycb" / "009_gelatin_box" / "textured.obj").string(), "empty.obj"),
+      {"empty_mesh.json",
+       Replace(good, (kRoot / "data" / "ycb" / "009_gelatin_box" / "textured.obj").string(),
+               "empty.obj"),
        "field 'object.mesh': \"empty.obj\""},
   };
   for (const Case& c : cases) {
@@ -99,13 +112,16 @@ TEST(Cli, EveryBrokenTaskFileGetsExitTwoAndOneLine) {
   const Result all = RunIhmbench("tasks validate '" + dir.string() + "'");
   EXPECT_EQ(all.exit_code, 2);
   EXPECT_EQ(CountLines(all.err), static_cast<int>(cases.size())) << all.err;
-  EXPECT_NE(all.out.find("1 ok, " + std::to_string(cases.size()) + " invalid"), std::string::npos) << all.out;
+  EXPECT_NE(all.out.find("1 ok, " + std::to_string(cases.size()) + " invalid"), std::string::npos)
+      << all.out;
 }
 
 TEST(Cli, BadFlagsAndPathsGetExitTwoAndOneLine) {
-  for (const char* args : {"tasks validate --bogus x", "frobnicate", "", "tasks validate /no/such/task.json",
-                           "tasks import-paper data/paper/hand_poses.csv --euler xyz",
-                           "tasks import-paper /no/such.csv", "tasks import-paper data/paper/hand_poses.csv --region-radius -1"}) {
+  for (const char* args :
+       {"tasks validate --bogus x", "frobnicate", "", "tasks validate /no/such/task.json",
+        "tasks import-paper data/paper/hand_poses.csv --euler xyz",
+        "tasks import-paper /no/such.csv",
+        "tasks import-paper data/paper/hand_poses.csv --region-radius -1"}) {
     const Result r = RunIhmbench(args);
     EXPECT_EQ(r.exit_code, 2) << args << ": " << r.err;
     EXPECT_EQ(CountLines(r.err), 1) << args << ": " << r.err;
@@ -126,15 +142,17 @@ TEST(Cli, ImportPaperWritesTheShippedTasksAgain) {
   // Mesh paths are written relative to --out, so mirror the repository's layout.
   fs::create_directories(out);
   fs::create_directory_symlink(kRoot / "data", top / "data");
-  const Result r = RunIhmbench("tasks import-paper data/paper/hand_poses.csv data/paper/level3_contacts.csv --out '" +
-                       out.string() + "' --ycb '" + (out / "../../../data/ycb").lexically_normal().string() + "'");
+  const Result r = RunIhmbench(
+      "tasks import-paper data/paper/hand_poses.csv data/paper/level3_contacts.csv --out '" +
+      out.string() + "' --ycb '" + (out / "../../../data/ycb").lexically_normal().string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("wrote 100 Level I and 4 Level III tasks"), std::string::npos);
   EXPECT_NE(r.out.find("data slip"), std::string::npos);
   int files = 0;
   for (const auto& entry : fs::directory_iterator(out)) {
     ++files;
-    EXPECT_EQ(ReadAll(entry.path()), ReadAll(kRoot / "scenes" / "tasks" / "paper" / entry.path().filename()))
+    EXPECT_EQ(ReadAll(entry.path()),
+              ReadAll(kRoot / "scenes" / "tasks" / "paper" / entry.path().filename()))
         << entry.path();
   }
   EXPECT_EQ(files, 104);
@@ -144,13 +162,15 @@ TEST(Cli, ScoresTheRealRobotExampleAndReports) {
   const fs::path out = fs::temp_directory_path() / "ihm_cli_score";
   fs::remove_all(out);
   fs::create_directories(out);
-  const Result score = RunIhmbench("score --trials data/examples/real-robot/trials.jsonl --out '" + (out / "scored.jsonl").string() + "'");
+  const Result score = RunIhmbench("score --trials data/examples/real-robot/trials.jsonl --out '" +
+                                   (out / "scored.jsonl").string() + "'");
   ASSERT_EQ(score.exit_code, 0) << score.err;
   EXPECT_NE(score.out.find("scored 6 trials (1 discarded"), std::string::npos) << score.out;
   const std::string scored = ReadAll(out / "scored.jsonl");
   EXPECT_EQ(CountLines(scored), 6);
   EXPECT_NE(scored.find("\"g_geo_m\":"), std::string::npos);
-  const Result report = RunIhmbench("report '" + (out / "scored.jsonl").string() + "' --out '" + (out / "report").string() + "'");
+  const Result report = RunIhmbench("report '" + (out / "scored.jsonl").string() + "' --out '" +
+                                    (out / "report").string() + "'");
   ASSERT_EQ(report.exit_code, 0) << report.err;
   EXPECT_TRUE(fs::exists(out / "report" / "index.html"));
 }
@@ -159,11 +179,15 @@ TEST(Cli, ScoresTheRealRobotExampleAndReports) {
 // NaN setup noise wrote records the sweep's own reader then refused for good (issue 34).
 TEST(Cli, NonFiniteNumbersAndImpossibleVariationsAreBadInput) {
   const std::string out = (fs::temp_directory_path() / "ihm_cli_nonfinite").string();
-  const std::string run = "run --task primitives/009_gelatin_box/pivot-30 --scene scenes/open_air.json --out '" + out + ".jsonl' ";
-  ExpectBadInput(run + "--setup-noise-m nan", "--setup-noise-m: Value nan is not a finite non-negative number");
+  const std::string run =
+      "run --task primitives/009_gelatin_box/pivot-30 --scene scenes/open_air.json --out '" + out +
+      ".jsonl' ";
+  ExpectBadInput(run + "--setup-noise-m nan",
+                 "--setup-noise-m: Value nan is not a finite non-negative number");
   ExpectBadInput(run + "--setup-noise-rad inf", "--setup-noise-rad");
   ExpectBadInput(run + "--initial-hold-s -inf", "--initial-hold-s");
-  ExpectBadInput(run + "--setup-noise-m 1000", "setup_noise_m: a setup error of");  // the hand thrown out of reach
+  ExpectBadInput(run + "--setup-noise-m 1000",
+                 "setup_noise_m: a setup error of");  // the hand thrown out of reach
   const std::string sweep = "sweep scenes/suites/demo.json --trials 1 --out '" + out + "' --vary ";
   ExpectBadInput(sweep + "mass_scale=-1", "mass_scale must be positive, got -1");
   ExpectBadInput(sweep + "grip_force_n=0", "grip_force_n must be positive");
@@ -174,14 +198,20 @@ TEST(Cli, NonFiniteNumbersAndImpossibleVariationsAreBadInput) {
 
 TEST(Cli, ScoreNamesTheLineOfABadTrial) {
   const fs::path dir = BrokenDir();
-  std::ofstream(dir / "trials.jsonl") << R"({"format": "ihmbench.trial/1", "task": "paper/level1/013_apple-i1-d1"})" << "\n"
-                                      << R"({"format": "ihmbench.trial/1", "task": "paper/level9/nothing"})" << "\n";
+  std::ofstream(dir / "trials.jsonl")
+      << R"({"format": "ihmbench.trial/1", "task": "paper/level1/013_apple-i1-d1"})"
+      << "\n"
+      << R"({"format": "ihmbench.trial/1", "task": "paper/level9/nothing"})"
+      << "\n";
   const Result r = RunIhmbench("score --trials '" + (dir / "trials.jsonl").string() + "'");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(CountLines(r.err), 1) << r.err;
-  EXPECT_NE(r.err.find("trials.jsonl:2: field 'task': no task named \"paper/level9/nothing\""), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("trials.jsonl:2: field 'task': no task named \"paper/level9/nothing\""),
+            std::string::npos)
+      << r.err;
   EXPECT_FALSE(fs::exists(dir / "trials.scored.jsonl"));  // nothing half-written
-  for (const char* args : {"score", "score --trials /no/such.jsonl", "report", "score --trials x --geodesic fast"}) {
+  for (const char* args :
+       {"score", "score --trials /no/such.jsonl", "report", "score --trials x --geodesic fast"}) {
     ExpectBadInput(args);
   }
 }
@@ -201,18 +231,20 @@ TEST(Cli, ScoresATaskOnANewMesh) {
     return it->second;
   };
   // (origin, u, v) per face with u × v outward, in grid units.
-  const std::array<std::array<std::array<int, 3>, 3>, 6> sides = {{{{{0, 0, 0}, {0, 1, 0}, {1, 0, 0}}},
-                                                                   {{{0, 0, n}, {1, 0, 0}, {0, 1, 0}}},
-                                                                   {{{0, 0, 0}, {1, 0, 0}, {0, 0, 1}}},
-                                                                   {{{0, n, 0}, {0, 0, 1}, {1, 0, 0}}},
-                                                                   {{{0, 0, 0}, {0, 0, 1}, {0, 1, 0}}},
-                                                                   {{{n, 0, 0}, {0, 1, 0}, {0, 0, 1}}}}};
+  const std::array<std::array<std::array<int, 3>, 3>, 6> sides = {
+      {{{{0, 0, 0}, {0, 1, 0}, {1, 0, 0}}},
+       {{{0, 0, n}, {1, 0, 0}, {0, 1, 0}}},
+       {{{0, 0, 0}, {1, 0, 0}, {0, 0, 1}}},
+       {{{0, n, 0}, {0, 0, 1}, {1, 0, 0}}},
+       {{{0, 0, 0}, {0, 0, 1}, {0, 1, 0}}},
+       {{{n, 0, 0}, {0, 1, 0}, {0, 0, 1}}}}};
   int top_face_at_centre = -1;
   for (const auto& [o, u, v] : sides) {
     for (int i = 0; i < n; ++i) {
       for (int j = 0; j < n; ++j) {
         auto at = [&](int a, int b) {
-          return vertex({o[0] + u[0] * a + v[0] * b, o[1] + u[1] * a + v[1] * b, o[2] + u[2] * a + v[2] * b});
+          return vertex(
+              {o[0] + u[0] * a + v[0] * b, o[1] + u[1] * a + v[1] * b, o[2] + u[2] * a + v[2] * b});
         };
         const int p00 = at(i, j), p10 = at(i + 1, j), p11 = at(i + 1, j + 1), p01 = at(i, j + 1);
         if (o[2] == n && i == 2 && j == 4) top_face_at_centre = static_cast<int>(faces.size());
@@ -224,17 +256,20 @@ TEST(Cli, ScoresATaskOnANewMesh) {
   for (const auto& f : faces) obj << "f " << f[0] << " " << f[1] << " " << f[2] << "\n";
   obj.close();
   // Region: the two triangles of the top-face square [2, 3] × [4, 5] cm.
-  std::ofstream(dir / "box_task.json") << R"({"format": "ihmbench.task/1", "name": "mine/box-level2", "level": 2,
+  std::ofstream(dir / "box_task.json")
+      << R"({"format": "ihmbench.task/1", "name": "mine/box-level2", "level": 2,
     "object": {"id": "my_box", "mesh": "box.obj", "mass_kg": 0.2, "friction": 0.5},
     "initial": {"contact_region": {"faces": [0]}},
-    "desired": {"contact_region": {"faces": [)" << top_face_at_centre << ", " << top_face_at_centre + 1 << R"(]}}})";
+    "desired": {"contact_region": {"faces": [)"
+      << top_face_at_centre << ", " << top_face_at_centre + 1 << R"(]}}})";
   // Reached: the right face at (10, 4, 6) cm. Nearest region vertex (3, 4, 10) cm: Euclidean
   // √(7² + 4²) cm; over the edge, unfolded, 7 + 4 = 11 cm.
   std::ofstream(dir / "box_trials.jsonl")
       << R"({"format": "ihmbench.trial/1", "task": "mine/box-level2", "reached": {"contacts": [{"link": "finger", "points": [[0.1, 0.04, 0.06]]}]}})"
       << "\n";
-  const Result r = RunIhmbench("score --trials '" + (dir / "box_trials.jsonl").string() + "' --tasks '" +
-                               (dir / "box_task.json").string() + "' --out '" + (dir / "scored.jsonl").string() + "'");
+  const Result r = RunIhmbench("score --trials '" + (dir / "box_trials.jsonl").string() +
+                               "' --tasks '" + (dir / "box_task.json").string() + "' --out '" +
+                               (dir / "scored.jsonl").string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string scored = ReadAll(dir / "scored.jsonl");
   auto number_after = [&](const std::string& key) {
@@ -255,14 +290,16 @@ std::string CleanLog() {
       R"({"name": "table", "role": "fixture"}]})"
       "\n";
   int step = 0;
-  for (const auto& [phase, count] : std::vector<std::pair<std::string, int>>{{"setup", 1}, {"hold_initial", 500}, {"execute", 10}, {"hold_final", 510}}) {
+  for (const auto& [phase, count] : std::vector<std::pair<std::string, int>>{
+           {"setup", 1}, {"hold_initial", 500}, {"execute", 10}, {"hold_final", 510}}) {
     for (int i = 0; i < count; ++i, ++step) {
-      text += R"({"t": )" + std::to_string(step * 0.01) + R"(, "phase": ")" + phase +
-              R"(", "poses": {"object": {"position": [0.5, 0, 0.3], "orientation_wxyz": [1, 0, 0, 0]}, )"
-              R"("hand0/palm": {"position": [0.5, 0, 0.38], "orientation_wxyz": [1, 0, 0, 0]}}, "grippers": [], )"
-              R"("contacts": [{"a": "object", "b": "hand0/finger_left", "point": [0.5, -0.015, 0.3], "normal": [0, 1, 0], "normal_force_n": 5}, )"
-              R"({"a": "object", "b": "hand0/finger_right", "point": [0.5, 0.015, 0.3], "normal": [0, -1, 0], "normal_force_n": 5}]})"
-              "\n";
+      text +=
+          R"({"t": )" + std::to_string(step * 0.01) + R"(, "phase": ")" + phase +
+          R"(", "poses": {"object": {"position": [0.5, 0, 0.3], "orientation_wxyz": [1, 0, 0, 0]}, )"
+          R"("hand0/palm": {"position": [0.5, 0, 0.38], "orientation_wxyz": [1, 0, 0, 0]}}, "grippers": [], )"
+          R"("contacts": [{"a": "object", "b": "hand0/finger_left", "point": [0.5, -0.015, 0.3], "normal": [0, 1, 0], "normal_force_n": 5}, )"
+          R"({"a": "object", "b": "hand0/finger_right", "point": [0.5, 0.015, 0.3], "normal": [0, -1, 0], "normal_force_n": 5}]})"
+          "\n";
     }
   }
   return text;
@@ -289,9 +326,11 @@ TEST(Cli, CheckExitCodesCleanViolationMalformedTruncated) {
 
   // A bad line in the middle is malformed: exit 2, one line with its number; others still checked.
   std::string bad = clean;
-  bad.insert(bad.find('\n', bad.find('\n') + 1) + 1, "{\"t\": 0.005, \"phase\": \"hold_initial\", \"contacts\": [{\"a\": \"ghost\"}]}\n");
+  bad.insert(bad.find('\n', bad.find('\n') + 1) + 1,
+             "{\"t\": 0.005, \"phase\": \"hold_initial\", \"contacts\": [{\"a\": \"ghost\"}]}\n");
   std::ofstream(dir / "bad.jsonl") << bad;
-  r = RunIhmbench("check '" + (dir / "bad.jsonl").string() + "' '" + (dir / "clean.jsonl").string() + "'");
+  r = RunIhmbench("check '" + (dir / "bad.jsonl").string() + "' '" +
+                  (dir / "clean.jsonl").string() + "'");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(CountLines(r.err), 1) << r.err;
   EXPECT_NE(r.err.find("bad.jsonl:3: field 'contacts[0]"), std::string::npos) << r.err;
@@ -305,12 +344,15 @@ TEST(Cli, CheckExitCodesCleanViolationMalformedTruncated) {
 
 TEST(Cli, RunsATrialInBulletChecksAndScoresIt) {
   const fs::path dir = BrokenDir();
-  const Result r = RunIhmbench("run --task scenes/tasks/paper/level3-009_gelatin_box-task2.json --scene scenes/open_air.json "
-                               "--strategy hold --log '" + (dir / "trial.jsonl").string() + "' --out '" +
-                               (dir / "results.jsonl").string() + "'");
+  const Result r = RunIhmbench(
+      "run --task scenes/tasks/paper/level3-009_gelatin_box-task2.json --scene "
+      "scenes/open_air.json "
+      "--strategy hold --log '" +
+      (dir / "trial.jsonl").string() + "' --out '" + (dir / "results.jsonl").string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("trial 0: "), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("away: 0 % of the way"), std::string::npos) << r.out;  // hold: a success that went nowhere
+  EXPECT_NE(r.out.find("away: 0 % of the way"), std::string::npos)
+      << r.out;  // hold: a success that went nowhere
   const std::string results = ReadAll(dir / "results.jsonl");
   EXPECT_EQ(CountLines(results), 1);
   EXPECT_NE(results.find("\"engine\":\"bullet\""), std::string::npos);
@@ -318,9 +360,12 @@ TEST(Cli, RunsATrialInBulletChecksAndScoresIt) {
   // The log it wrote checks as a log from any source would.
   const Result check = RunIhmbench("check '" + (dir / "trial.jsonl").string() + "'");
   EXPECT_NE(check.exit_code, 2) << check.err;
-  for (const char* args : {"run --task scenes/tasks/paper/level3-009_gelatin_box-task2.json --scene scenes/open_air.json --strategy teleport",
-                           "run --task scenes/tasks/paper/level3-009_gelatin_box-task2.json --scene scenes/open_air.json --strategy scripted --params '{bad'",
-                           "run --task scenes/tasks/paper/level3-009_gelatin_box-task2.json --scene scenes/nowhere.json"}) {
+  for (const char* args : {"run --task scenes/tasks/paper/level3-009_gelatin_box-task2.json "
+                           "--scene scenes/open_air.json --strategy teleport",
+                           "run --task scenes/tasks/paper/level3-009_gelatin_box-task2.json "
+                           "--scene scenes/open_air.json --strategy scripted --params '{bad'",
+                           "run --task scenes/tasks/paper/level3-009_gelatin_box-task2.json "
+                           "--scene scenes/nowhere.json"}) {
     ExpectBadInput(args);
   }
 }
@@ -330,8 +375,8 @@ TEST(Cli, RendersLogsIntoVideosAndStills) {
   const std::string dir_s = dir.string();
   // A hand-written log (two steps, only the palm's pose): the task is found by its name, the hand
   // drawn from the fallback, the R-hold violation framed in red.
-  Result r = RunIhmbench("render tests/data/formats/log.example.jsonl --out '" + dir_s + "/example.mp4' --sheet '" + dir_s +
-                         "/example.png' --size 320x240");
+  Result r = RunIhmbench("render tests/data/formats/log.example.jsonl --out '" + dir_s +
+                         "/example.mp4' --sheet '" + dir_s + "/example.png' --size 320x240");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("frames at 30 fps, 320x240"), std::string::npos) << r.out;
   EXPECT_GT(fs::file_size(dir / "example.mp4"), 1000u);
@@ -345,21 +390,26 @@ TEST(Cli, RendersLogsIntoVideosAndStills) {
   EXPECT_NE(r.err.find("cut short"), std::string::npos) << r.err;
 
   // A trial rendered as it runs, its log checked and its video written beside the results.
-  r = RunIhmbench("run --task paper/level3/009_gelatin_box-task2 --scene scenes/open_air.json --initial-hold-s 0.5 "
-                  "--final-hold-s 0.5 --out '" + dir_s + "/results.jsonl' --video '" + dir_s + "/trial.mp4'");
+  r = RunIhmbench(
+      "run --task paper/level3/009_gelatin_box-task2 --scene scenes/open_air.json --initial-hold-s "
+      "0.5 "
+      "--final-hold-s 0.5 --out '" +
+      dir_s + "/results.jsonl' --video '" + dir_s + "/trial.mp4'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("wrote " + dir_s + "/trial.mp4"), std::string::npos) << r.out;
   EXPECT_EQ(CountLines(ReadAll(dir / "results.jsonl")), 1);
 
-  for (const std::string& args : {std::string("--out '") + dir_s + "/x.avi'", "--out '" + dir_s + "/x.mp4' --size 641x480",
-                                  "--out '" + dir_s + "/x.mp4' --size big", "--out '" + dir_s + "/x.mp4' --camera nowhere",
-                                  "--out '" + dir_s + "/x.mp4' --gl-platform x11", "--out '" + dir_s + "/x.mp4' --fps 0",
-                                  "--out '" + dir_s + "/x.mp4' --at 1", "--out '" + dir_s + "/x.png' --task no/such/task"}) {
+  for (const std::string& args :
+       {std::string("--out '") + dir_s + "/x.avi'", "--out '" + dir_s + "/x.mp4' --size 641x480",
+        "--out '" + dir_s + "/x.mp4' --size big", "--out '" + dir_s + "/x.mp4' --camera nowhere",
+        "--out '" + dir_s + "/x.mp4' --gl-platform x11", "--out '" + dir_s + "/x.mp4' --fps 0",
+        "--out '" + dir_s + "/x.mp4' --at 1", "--out '" + dir_s + "/x.png' --task no/such/task"}) {
     ExpectBadInput("render tests/data/formats/log.example.jsonl " + args);
   }
   // A log whose mesh is gone and whose task is unknown: the file and field, exit 2.
   std::string moved = Replace(example, "\"name\": \"object\", \"role\": \"object\"",
-                              "\"name\": \"object\", \"role\": \"object\", \"shape\": [{\"mesh\": \"/gone/textured.obj\"}]");
+                              "\"name\": \"object\", \"role\": \"object\", \"shape\": [{\"mesh\": "
+                              "\"/gone/textured.obj\"}]");
   moved = Replace(moved, "paper/level3/009_gelatin_box-task2", "elsewhere/task");
   std::ofstream(dir / "moved.jsonl") << moved;
   r = RunIhmbench("render '" + dir_s + "/moved.jsonl' --out '" + dir_s + "/moved.png'");
@@ -367,7 +417,8 @@ TEST(Cli, RendersLogsIntoVideosAndStills) {
   EXPECT_NE(r.err.find("moved.jsonl: field 'bodies[0].shape[0].mesh'"), std::string::npos) << r.err;
 
   // Forcing the GPU platform where there is none: exit 1, what failed and what to install.
-  r = RunIhmbench("render tests/data/formats/log.example.jsonl --out '" + dir_s + "/gpu.png' --gl-platform device");
+  r = RunIhmbench("render tests/data/formats/log.example.jsonl --out '" + dir_s +
+                  "/gpu.png' --gl-platform device");
   if (r.exit_code != 0) {
     EXPECT_EQ(r.exit_code, 1);
     EXPECT_EQ(CountLines(r.err), 1) << r.err;
@@ -376,196 +427,19 @@ TEST(Cli, RendersLogsIntoVideosAndStills) {
   }
 }
 
-// A sweep of the small test suite (8 trials: 3 gelatin-box tasks and a cracker box too wide for
-// the YuMi, 2 trials each) into a fresh folder.
-Result Sweep(const fs::path& out, const std::string& flags = "") {
-  fs::remove_all(out);
-  return RunIhmbench("sweep tests/data/suites/small.json --out '" + out.string() + "' " + flags);
-}
-
-int IdsIn(const fs::path& trials, std::set<std::string>* ids) {
-  std::ifstream in(trials);
-  int lines = 0;
-  for (std::string line; std::getline(in, line); ++lines) {
-    const auto at = line.find("\"sweep\":{\"id\":\"");
-    if (at != std::string::npos) ids->insert(line.substr(at + 15, 16));
-  }
-  return lines;
-}
-
-// A sweep folder has one writer: a resume while the sweep still runs is refused (exit 2, one
-// line) once the running sweep (14 s here) has held the folder's lock for 3 s; no trial runs twice.
-TEST(Cli, ASecondWriterOfASweepFolderIsRefused) {
-  const fs::path dir = fs::temp_directory_path() / "ihm_cli_sweep_lock";
-  fs::remove_all(dir);
-  const fs::path err = dir.string() + ".err";
-  const Result second = RunIhmbench(
-      "sweep scenes/suites/demo.json --trials 2 --jobs 2 --out '" + dir.string() + "' >/dev/null 2>&1 & S=$!; "
-      "until [ -f '" + (dir / "manifest.json").string() + "' ] || ! kill -0 $S 2>/dev/null; do sleep 0.01; done; '" +
-      (fs::path(IHM_BINARY_DIR) / "ihmbench").string() + "' sweep --resume '" + dir.string() + "' 2>'" + err.string() +
-      "'; R=$?; wait $S; exit $R");
-  EXPECT_EQ(second.exit_code, 2);
-  const std::string message = ReadAll(err);
-  EXPECT_EQ(CountLines(message), 1) << message;
-  EXPECT_NE(message.find("another sweep (process "), std::string::npos) << message;
-  EXPECT_NE(message.find(") is writing this folder"), std::string::npos) << message;
-  std::set<std::string> ids;
-  EXPECT_EQ(IdsIn(dir / "trials.jsonl", &ids), 228);  // 114 task-scene-strategy cells, twice
-  EXPECT_EQ(ids.size(), 228u);
-}
-
-TEST(Cli, ASweepIsTheSameWhateverItsJobsKillsAndShards) {
-  const fs::path base = fs::temp_directory_path() / "ihm_cli_sweep";
-  Result r = Sweep(base / "one", "--jobs 1");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("8 trials (0 already done, 8 run: 4 success, 2 discarded, 2 error)"), std::string::npos) << r.out;
-  EXPECT_NE(r.err.find("sweep: 8/8 trials"), std::string::npos) << r.err;  // plain progress lines off a terminal
-  EXPECT_EQ(CountLines(ReadAll(base / "one" / "results.jsonl")), 8);
-  // The cracker box is wider than the YuMi opens: that trial is an error with its reason, the rest ran.
-  const std::string results = ReadAll(base / "one" / "results.jsonl");
-  EXPECT_NE(results.find("\"outcome\":\"error\",\"cause\":\""), std::string::npos);
-  EXPECT_NE(results.find("opens to"), std::string::npos);
-
-  r = Sweep(base / "two", "--jobs 2");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  r = RunIhmbench("compare '" + (base / "one" / "results.jsonl").string() + "' '" + (base / "two" / "results.jsonl").string() + "'");
-  EXPECT_EQ(r.exit_code, 0) << r.out;
-
-  // Killed (SIGKILL) at three moments, then resumed: the same results, no trial twice. The
-  // moments are counted in records, not seconds (the whole sweep takes half a second): when
-  // its manifest is written, after 3 records, after 6.
-  for (const int after : {0, 3, 6}) {
-    const fs::path dir = base / ("killed-" + std::to_string(after));
-    fs::remove_all(dir);
-    const std::string records = "$(cat '" + (dir / "trials.jsonl").string() + "' 2>/dev/null | wc -l)";
-    RunIhmbench("sweep tests/data/suites/small.json --out '" + dir.string() + "' --jobs 2 >/dev/null 2>&1 & S=$!; "
-                "until [ -f '" + (dir / "manifest.json").string() + "' ] && [ " + records + " -ge " + std::to_string(after) + " ] || "
-                "! kill -0 $S 2>/dev/null; do sleep 0.001; done; kill -9 $S 2>/dev/null; wait");
-    ASSERT_TRUE(fs::exists(dir / "manifest.json")) << after;
-    // Killed before the end, but for the last moment, which may come as the sweep finishes.
-    if (after < 6) {
-      EXPECT_LT(CountLines(ReadAll(dir / "trials.jsonl")), 8) << after;
-    }
-    r = RunIhmbench("sweep --resume '" + dir.string() + "' --jobs 2");
-    ASSERT_EQ(r.exit_code, 0) << after << ": " << r.err;
-    std::set<std::string> ids;
-    EXPECT_EQ(IdsIn(dir / "trials.jsonl", &ids), 8) << after;
-    EXPECT_EQ(ids.size(), 8u) << after;
-    r = RunIhmbench("compare '" + (base / "one" / "results.jsonl").string() + "' '" + (dir / "results.jsonl").string() + "'");
-    EXPECT_EQ(r.exit_code, 0) << after << ": " << r.out;
-  }
-
-  // A torn last line (a kill in the middle of a write) is cut off and its trial run again.
-  const fs::path torn = base / "torn";
-  fs::remove_all(torn);
-  fs::create_directories(torn);
-  fs::copy_file(base / "one" / "manifest.json", torn / "manifest.json");
-  const std::string all = ReadAll(base / "one" / "trials.jsonl");
-  const std::size_t third = all.find('\n', all.find('\n', all.find('\n') + 1) + 1);
-  std::ofstream(torn / "trials.jsonl") << all.substr(0, third + 1) << all.substr(third + 1, 100);
-  r = RunIhmbench("sweep --resume '" + torn.string() + "'");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("trials.jsonl:4: the last line was torn"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("(3 already done, 5 run"), std::string::npos) << r.out;
-  r = RunIhmbench("compare '" + (base / "one" / "results.jsonl").string() + "' '" + (torn / "results.jsonl").string() + "'");
-  EXPECT_EQ(r.exit_code, 0) << r.out;
-
-  // Three shards, merged in any order, are the unsharded sweep.
-  std::string shards;
-  for (int k = 0; k < 3; ++k) {
-    const fs::path dir = base / ("shard-" + std::to_string(k));
-    r = Sweep(dir, "--shard " + std::to_string(k) + "/3");
-    ASSERT_EQ(r.exit_code, 0) << r.err;
-    shards = "'" + dir.string() + "' " + shards;
-  }
-  fs::remove_all(base / "merged");  // a merge writes only into a new or empty folder
-  r = RunIhmbench("merge " + shards + "--out '" + (base / "merged").string() + "'");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(ReadAll(base / "merged" / "results.jsonl").size() > 0, true);
-  r = RunIhmbench("compare '" + (base / "one" / "results.jsonl").string() + "' '" + (base / "merged" / "results.jsonl").string() + "'");
-  EXPECT_EQ(r.exit_code, 0) << r.out;
-  // A missing shard, a shard of another sweep: refused with one line.
-  r = RunIhmbench("merge '" + (base / "shard-0").string() + "' '" + (base / "shard-2").string() + "' --out '" + (base / "bad").string() + "'");
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("missing shard(s) 1 of the 3"), std::string::npos) << r.err;
-  r = RunIhmbench("merge '" + (base / "shard-0").string() + "' '" + (base / "one").string() + "' --out '" + (base / "bad").string() + "'");
-  EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_EQ(CountLines(r.err), 1) << r.err;
-}
-
-TEST(Cli, SweepVariationsLogsAndBadInput) {
-  const fs::path base = fs::temp_directory_path() / "ihm_cli_sweep_vary";
-  Result r = Sweep(base / "vary", "--trials 1 --vary friction=0.3:0.7:3 --logs --jobs 2");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("12 trials"), std::string::npos) << r.out;  // 4 tasks × 3 frictions
-  const std::string results = ReadAll(base / "vary" / "results.jsonl");
-  EXPECT_NE(results.find("\"vary\":{\"friction\":0.3}"), std::string::npos);
-  EXPECT_NE(results.find("\"vary\":{\"friction\":0.5}"), std::string::npos);
-  EXPECT_NE(results.find("\"vary\":{\"friction\":0.7}"), std::string::npos);
-  // Kept logs are gzip files that check and render read.
-  int logs = 0;
-  fs::path a_log;
-  for (const auto& e : fs::directory_iterator(base / "vary" / "logs")) {
-    ++logs;
-    a_log = e.path();
-  }
-  EXPECT_EQ(logs, 9);  // the cracker box's trials never started a log
-  r = RunIhmbench("check '" + a_log.string() + "'");
-  EXPECT_NE(r.exit_code, 2) << r.err;
-
-  const fs::path dir = BrokenDir();
-  std::ofstream(dir / "bad.json") << "{\"format\": \"ihmbench.suite/1\", \"name\": \"x\", \"entries\": []}";
-  std::ofstream(dir / "nomatch.json") << "{\"format\": \"ihmbench.suite/1\", \"name\": \"x\", \"entries\": "
-                                         "[{\"tasks\": [\"nothing/*\"], \"scene\": \"" + (kRoot / "scenes" / "open_air.json").string() +
-                                         "\", \"strategies\": [\"hold\"]}]}";
-  std::ofstream(dir / "strategy.json") << "{\"format\": \"ihmbench.suite/1\", \"name\": \"x\", \"entries\": "
-                                          "[{\"tasks\": [\"paper/*\"], \"scene\": \"" + (kRoot / "scenes" / "open_air.json").string() +
-                                          "\", \"strategies\": [\"juggle\"]}]}";
-  const std::string out = " --out '" + (dir / "out").string() + "'";
-  const std::vector<std::pair<std::string, std::string>> cases = {
-      {"sweep '" + (dir / "bad.json").string() + "'" + out, "field 'entries': a suite needs at least one entry"},
-      {"sweep '" + (dir / "nomatch.json").string() + "'" + out, "field 'entries[0].tasks[0]': \"nothing/*\" matches no task"},
-      {"sweep '" + (dir / "strategy.json").string() + "'" + out, "juggle"},
-      {"sweep tests/data/suites/small.json --vary grip=1:2:3" + out, "--vary: unknown key \"grip\""},
-      {"sweep tests/data/suites/small.json --vary friction=0.1:x:3" + out, "\"x\" is not a number"},
-      {"sweep tests/data/suites/small.json --shard 3/3" + out, "--shard: expected K/N with 0 <= K < N"},
-      {"sweep tests/data/suites/small.json --strategies pivot" + out, "--strategies: \"pivot\" is in no entry"},
-      {"sweep --resume '" + (dir / "nowhere").string() + "'", "holds no sweep"},
-      {"sweep tests/data/suites/small.json --out '" + (base / "vary").string() + "'", "already holds a sweep"},
-  };
-  for (const auto& [args, expected] : cases) {
-    r = RunIhmbench(args);
-    EXPECT_EQ(r.exit_code, 2) << args << ": " << r.err;
-    EXPECT_EQ(CountLines(r.err), 1) << args << ": " << r.err;
-    EXPECT_NE(r.err.find(expected), std::string::npos) << args << ": " << r.err;
-  }
-  // An input that changed since the sweep began: resume refuses.
-  const fs::path changed = base / "changed";
-  fs::remove_all(changed);
-  fs::create_directories(changed);
-  fs::copy_file(kRoot / "tests" / "data" / "suites" / "small.json", changed / "suite.json");
-  std::string suite = ReadAll(changed / "suite.json");
-  for (std::size_t at; (at = suite.find("../../../scenes")) != std::string::npos;) {
-    suite.replace(at, 15, (kRoot / "scenes").string());
-  }
-  std::ofstream(changed / "suite.json") << suite;
-  r = RunIhmbench("sweep '" + (changed / "suite.json").string() + "' --out '" + (changed / "out").string() + "' --trials 1");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  std::ofstream(changed / "suite.json") << Replace(suite, "\"seed\": 3", "\"seed\": 4");
-  r = RunIhmbench("sweep --resume '" + (changed / "out").string() + "'");
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("changed since the sweep began"), std::string::npos) << r.err;
-}
-
 TEST(Cli, TheSameRunInTwoProcessesWritesTheSameLog) {
   const fs::path dir = fs::temp_directory_path() / "ihm_cli_determinism";
   fs::remove_all(dir);
   fs::create_directories(dir);
-  const std::string run = "run --task paper/level3/009_gelatin_box-task2 --scene scenes/table_edge.json --strategy scripted "
-                          "--params '{\"keyframes\": [{\"t_s\": 1.0, \"translate_m\": [0, 0, 0.03], \"rotate_deg\": [0, 0, 20]}]}' "
-                          "--setup-noise-m 0.001 --seed 7 --initial-hold-s 1 --final-hold-s 1";
+  const std::string run =
+      "run --task paper/level3/009_gelatin_box-task2 --scene scenes/table_edge.json --strategy "
+      "scripted "
+      "--params '{\"keyframes\": [{\"t_s\": 1.0, \"translate_m\": [0, 0, 0.03], \"rotate_deg\": "
+      "[0, 0, 20]}]}' "
+      "--setup-noise-m 0.001 --seed 7 --initial-hold-s 1 --final-hold-s 1";
   for (const char* k : {"a", "b"}) {
-    const Result r = RunIhmbench(run + " --log '" + (dir / k).string() + ".jsonl' --out '" + (dir / k).string() + ".results.jsonl'");
+    const Result r = RunIhmbench(run + " --log '" + (dir / k).string() + ".jsonl' --out '" +
+                                 (dir / k).string() + ".results.jsonl'");
     ASSERT_EQ(r.exit_code, 0) << r.err;
   }
   const std::string a = ReadAll(dir / "a.jsonl");
@@ -576,9 +450,11 @@ TEST(Cli, TheSameRunInTwoProcessesWritesTheSameLog) {
 TEST(Cli, AGraspWiderThanTheStrokeIsABadInput) {
   // The gelatin box is 28 mm thick where the task pinches it; this YuMi opens to 20 mm only.
   const fs::path scene = BrokenDir() / "narrow_gripper.json";
-  std::ofstream(scene) << Replace(ReadAll(kRoot / "scenes" / "open_air.json"), R"("preset": "yumi_smart_gripper")",
+  std::ofstream(scene) << Replace(ReadAll(kRoot / "scenes" / "open_air.json"),
+                                  R"("preset": "yumi_smart_gripper")",
                                   R"("preset": "yumi_smart_gripper", "max_width_m": 0.02)");
-  const Result r = RunIhmbench("run --task paper/level3/009_gelatin_box-task2 --scene '" + scene.string() + "'");
+  const Result r =
+      RunIhmbench("run --task paper/level3/009_gelatin_box-task2 --scene '" + scene.string() + "'");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(CountLines(r.err), 1) << r.err;
   EXPECT_NE(r.err.find("field 'initial.hand_pose': the grasp is "), std::string::npos) << r.err;
@@ -590,7 +466,8 @@ TEST(Cli, AGraspWiderThanTheStrokeIsABadInput) {
 // which is the hand's own affair: the trial is a drop the rules see, not a diverged `error`.
 TEST(Cli, AHandClosingOnNothingAtCoarseStepsIsNoDivergence) {
   const fs::path scene = fs::temp_directory_path() / "ihm_cli_robotiq_2ms.json";
-  std::ofstream(scene) << R"({"format": "ihmbench.scene/1", "name": "corner_robotiq", "engine": "bullet",
+  std::ofstream(scene)
+      << R"({"format": "ihmbench.scene/1", "name": "corner_robotiq", "engine": "bullet",
   "object_pose": {"position": [0.4, 0.1, 0.35], "orientation_wxyz": [0.9659, 0.0, 0.0, 0.2588]},
   "physics": {"dt_s": 0.002, "solver_iterations": 15, "gravity_m_s2": [0.0, 0.0, -9.81]},
   "grippers": [{"name": "hand0", "preset": "robotiq_2f85"}],
@@ -611,7 +488,9 @@ TEST(Cli, ObjectsReportsTheCollisionGeometry) {
   const Result r = RunIhmbench("objects --json --samples 20000");
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(CountLines(r.out), 12);
-  EXPECT_NE(r.out.find("{\"object\":\"009_gelatin_box\",\"faces\":16384,\"hulls\":6,"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("{\"object\":\"009_gelatin_box\",\"faces\":16384,\"hulls\":6,"),
+            std::string::npos)
+      << r.out;
   // The shipped hulls (ihmbench objects --generate-hulls) stay within 3 mm of the scans.
   std::istringstream lines(r.out);
   for (std::string line; std::getline(lines, line);) {
@@ -636,7 +515,9 @@ TEST(Cli, GenerateWritesTheShippedPrimitiveSuiteAgain) {
     // The mesh paths differ with the folder; from the mass on, the files match byte for byte.
     const std::string mine = ReadAll(out / entry.path().filename());
     ASSERT_NE(mine.find("\"mass_kg\""), std::string::npos) << entry.path();
-    const auto strip_mesh = [](const std::string& text) { return text.substr(text.find("\"mass_kg\"")); };
+    const auto strip_mesh = [](const std::string& text) {
+      return text.substr(text.find("\"mass_kg\""));
+    };
     EXPECT_EQ(strip_mesh(mine), strip_mesh(ReadAll(entry.path()))) << entry.path();
     ++compared;
   }
@@ -648,16 +529,20 @@ TEST(Cli, GenerateWithPushableSlidesWritesSlidesAPushMakes) {
   // push answers infeasible. Asked for pushable slides, the command writes one it can make.
   const fs::path out = fs::temp_directory_path() / "ihm_cli_pushable";
   fs::remove_all(out);
-  const Result r = RunIhmbench("tasks generate --objects 009_gelatin_box --pushable-slides --out '" + out.string() + "'");
+  const Result r = RunIhmbench(
+      "tasks generate --objects 009_gelatin_box --pushable-slides --out '" + out.string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const fs::path slide = out / "009_gelatin_box-slide-0.03.json";
   ASSERT_TRUE(fs::exists(slide)) << r.out;
   EXPECT_NE(ReadAll(slide).find("--pushable-slides"), std::string::npos);
   const auto push = [&](const fs::path& task, const std::string& results) {
-    return RunIhmbench("run --task '" + task.string() + "' --scene scenes/table_edge.json --strategy push --out '" +
+    return RunIhmbench("run --task '" + task.string() +
+                       "' --scene scenes/table_edge.json --strategy push --out '" +
                        (out / results).string() + "'");
   };
-  const Result shipped = push(kRoot / "scenes" / "tasks" / "primitives" / "009_gelatin_box-slide-0.03.json", "shipped.jsonl");
+  const Result shipped =
+      push(kRoot / "scenes" / "tasks" / "primitives" / "009_gelatin_box-slide-0.03.json",
+           "shipped.jsonl");
   EXPECT_NE(shipped.out.find("infeasible"), std::string::npos) << shipped.out;
   const Result pushable = push(slide, "pushable.jsonl");
   ASSERT_EQ(pushable.exit_code, 0) << pushable.err;
@@ -665,7 +550,8 @@ TEST(Cli, GenerateWithPushableSlidesWritesSlidesAPushMakes) {
   const std::string results = ReadAll(out / "pushable.jsonl");
   const auto at = results.find("\"err_pos_m\":", results.find("\"metrics\""));
   ASSERT_NE(at, std::string::npos) << results;
-  EXPECT_LT(std::stod(results.substr(at + 12)), 0.005) << results;  // within 5 mm of the desired grasp
+  EXPECT_LT(std::stod(results.substr(at + 12)), 0.005)
+      << results;  // within 5 mm of the desired grasp
 }
 
 TEST(Cli, TasksPlanarWritesTheShippedPlanarTasksAgain) {
@@ -682,17 +568,22 @@ TEST(Cli, TasksPlanarWritesTheShippedPlanarTasksAgain) {
   const Result r = RunIhmbench("tasks planar --out '" + out.string() + "' --task" + tasks);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   int compared = 0;
-  for (const auto& entry : fs::recursive_directory_iterator(kRoot / "scenes" / "tasks" / "planar")) {
+  for (const auto& entry :
+       fs::recursive_directory_iterator(kRoot / "scenes" / "tasks" / "planar")) {
     if (entry.path().extension() != ".json") continue;
-    const fs::path mine = out / entry.path().lexically_relative(kRoot / "scenes" / "tasks" / "planar");
-    const auto from_mass = [](const std::string& text) { return text.substr(std::min(text.size(), text.find("\"mass_kg\""))); };
+    const fs::path mine =
+        out / entry.path().lexically_relative(kRoot / "scenes" / "tasks" / "planar");
+    const auto from_mass = [](const std::string& text) {
+      return text.substr(std::min(text.size(), text.find("\"mass_kg\"")));
+    };
     EXPECT_EQ(from_mass(ReadAll(mine)), from_mass(ReadAll(entry.path()))) << entry.path();
     ++compared;
   }
   EXPECT_EQ(compared, 39);
   // Changes that leave the pad plane have no planar version; nothing is written for them.
   fs::remove_all(out);
-  for (const char* task : {"primitives/011_banana/slide-0.04", "primitives/009_gelatin_box/flip-180"}) {
+  for (const char* task :
+       {"primitives/011_banana/slide-0.04", "primitives/009_gelatin_box/flip-180"}) {
     ExpectBadInput("tasks planar --out '" + out.string() + "' --task " + task, "desired.hand_pose");
   }
   EXPECT_FALSE(fs::exists(out));
@@ -701,11 +592,14 @@ TEST(Cli, TasksPlanarWritesTheShippedPlanarTasksAgain) {
 TEST(Cli, RunsPlanarTasksInBox2dAndInBullet) {
   const fs::path dir = BrokenDir();
   const std::string log = (dir / "planar.jsonl").string();
-  Result r = RunIhmbench("run --task planar/009_gelatin_box/pivot-30 --scene scenes/planar/open_air.json --strategy pivot --log '" +
-                         log + "' --out '" + (dir / "box2d.jsonl").string() + "'");
+  Result r = RunIhmbench(
+      "run --task planar/009_gelatin_box/pivot-30 --scene scenes/planar/open_air.json --strategy "
+      "pivot --log '" +
+      log + "' --out '" + (dir / "box2d.jsonl").string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("trial 0: success"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("% of the way)"), std::string::npos) << r.out;  // how far from H_i toward H_d
+  EXPECT_NE(r.out.find("% of the way)"), std::string::npos)
+      << r.out;  // how far from H_i toward H_d
   const std::string box2d = ReadAll(dir / "box2d.jsonl");
   EXPECT_NE(box2d.find("\"engine\":\"box2d\""), std::string::npos);
   const auto record = nlohmann::json::parse(box2d);
@@ -713,50 +607,40 @@ TEST(Cli, RunsPlanarTasksInBox2dAndInBullet) {
   // Its log checks clean, as a Bullet log does.
   EXPECT_EQ(RunIhmbench("check '" + log + "'").exit_code, 0);
   // The same task in Bullet, from the same scene.
-  r = RunIhmbench("run --task planar/009_gelatin_box/pivot-30 --scene scenes/planar/open_air.json --engine bullet --strategy pivot --out '" +
-                  (dir / "bullet.jsonl").string() + "'");
+  r = RunIhmbench(
+      "run --task planar/009_gelatin_box/pivot-30 --scene scenes/planar/open_air.json --engine "
+      "bullet --strategy pivot --out '" +
+      (dir / "bullet.jsonl").string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(ReadAll(dir / "bullet.jsonl").find("\"engine\":\"bullet\""), std::string::npos);
   // A push against the table and a bimanual push, in the plane.
-  r = RunIhmbench("run --task planar/033_spatula/slide-0.03 --scene scenes/planar/table_edge.json --strategy push --out '" +
-                  (dir / "push.jsonl").string() + "'");
+  r = RunIhmbench(
+      "run --task planar/033_spatula/slide-0.03 --scene scenes/planar/table_edge.json --strategy "
+      "push --out '" +
+      (dir / "push.jsonl").string() + "'");
   EXPECT_NE(r.out.find("trial 0: success, err_pos 0."), std::string::npos) << r.out << r.err;
-  r = RunIhmbench("run --task planar/033_spatula/slide-0.03 --scene scenes/planar/two_hands_franka.json --strategy bimanual --out '" +
-                  (dir / "bimanual.jsonl").string() + "'");
+  r = RunIhmbench(
+      "run --task planar/033_spatula/slide-0.03 --scene scenes/planar/two_hands_franka.json "
+      "--strategy bimanual --out '" +
+      (dir / "bimanual.jsonl").string() + "'");
   EXPECT_NE(r.out.find("trial 0: success, err_pos 0."), std::string::npos) << r.out << r.err;
 
   // A task that is not planar, a task whose change leaves its plane, an unknown engine.
-  std::string text = ReadAll(kRoot / "scenes" / "tasks" / "primitives" / "009_gelatin_box-flip-180.json");
+  std::string text =
+      ReadAll(kRoot / "scenes" / "tasks" / "primitives" / "009_gelatin_box-flip-180.json");
   text.insert(text.rfind('}'), ", \"planar\": true");
   const size_t mesh = text.find("../../../data");
   text.replace(mesh, 13, (kRoot / "data").string());
   std::ofstream(dir / "flip.json") << text;
   for (const auto& [args, field] : std::vector<std::pair<std::string, std::string>>{
-           {"run --task primitives/009_gelatin_box/pivot-30 --scene scenes/planar/open_air.json", "'planar'"},
-           {"run --task '" + (dir / "flip.json").string() + "' --scene scenes/planar/open_air.json", "'planar'"},
-           {"run --task planar/009_gelatin_box/pivot-30 --scene scenes/open_air.json --engine ode", "--engine"}}) {
+           {"run --task primitives/009_gelatin_box/pivot-30 --scene scenes/planar/open_air.json",
+            "'planar'"},
+           {"run --task '" + (dir / "flip.json").string() + "' --scene scenes/planar/open_air.json",
+            "'planar'"},
+           {"run --task planar/009_gelatin_box/pivot-30 --scene scenes/open_air.json --engine ode",
+            "--engine"}}) {
     ExpectBadInput(args + " --out '" + (dir / "bad.jsonl").string() + "'", field);
   }
-}
-
-TEST(Cli, SweepsInTheEngineNamedAndKeepsItOnResume) {
-  const fs::path dir = BrokenDir();
-  std::ofstream(dir / "suite.json") << R"({"format": "ihmbench.suite/1", "name": "planar-few", "trials": 2, "seed": 0,
-    "entries": [{"tasks": ["planar/009_gelatin_box/pivot-30"], "scene": ")" << (kRoot / "scenes" / "open_air.json").string()
-                                    << R"(", "strategies": ["pivot"]}]})";
-  const std::string out = (dir / "sweep").string();
-  Result r = RunIhmbench("sweep '" + (dir / "suite.json").string() + "' --engine box2d --out '" + out + "'");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const std::string results = ReadAll(dir / "sweep" / "results.jsonl");
-  EXPECT_EQ(CountLines(results), 2);
-  EXPECT_NE(results.find("\"engine\":\"box2d\""), std::string::npos) << results;
-  EXPECT_EQ(results.find("\"engine\":\"bullet\""), std::string::npos);
-  EXPECT_NE(ReadAll(dir / "sweep" / "manifest.json").find("\"engine\": \"box2d\""), std::string::npos);
-  // Resumed, it finds everything done in the engine it was begun in.
-  r = RunIhmbench("sweep --resume '" + out + "'");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("2 already done, 0 run"), std::string::npos) << r.out;
-  ExpectBadInput("sweep '" + (dir / "suite.json").string() + "' --engine ode --out '" + (dir / "other").string() + "'", "--engine");
 }
 
 TEST(Cli, PlansLevelThreeTasksOnTheManipulationGraph) {
@@ -775,8 +659,10 @@ TEST(Cli, PlansLevelThreeTasksOnTheManipulationGraph) {
 
   // A hand-written task: a half turn and 5 cm across the gelatin box. The palm clears the box
   // only with the fingers pointing inwards from an edge, so the turn must pass through −y.
-  const std::string task = R"({"format": "ihmbench.task/1", "name": "handwritten/gelatin-half-turn", "level": 3,
-    "object": {"id": "009_gelatin_box", "mesh": ")" + (kRoot / "data/ycb/009_gelatin_box/textured.obj").string() + R"(",
+  const std::string task =
+      R"({"format": "ihmbench.task/1", "name": "handwritten/gelatin-half-turn", "level": 3,
+    "object": {"id": "009_gelatin_box", "mesh": ")" +
+      (kRoot / "data/ycb/009_gelatin_box/textured.obj").string() + R"(",
                "mass_kg": 0.097, "friction": 0.5,
                "X_MO": {"position": [-0.022766, -0.008271, 0.015015], "orientation_wxyz": [1, 0, 0, 0]}},
     "initial": {"hand_pose": {"position": [0.025, 0.015, -0.00115], "orientation_wxyz": [0, 0, 0, 1]},
@@ -802,17 +688,19 @@ TEST(Cli, PlansLevelThreeTasksOnTheManipulationGraph) {
   r = RunIhmbench("plan --task paper/level3/003_cracker_box-task1 --gripper yumi --no-cache");
   EXPECT_EQ(r.exit_code, 3) << r.err;
   EXPECT_NE(r.out.find("no plan: the initial grasp is no pinch"), std::string::npos) << r.out;
-  for (const char* args : {"plan --task nowhere.json", "plan --task paper/level3/003_cracker_box-task1 --gripper claw",
-                           "plan --task paper/level3/003_cracker_box-task1 --area-size-m 0"}) {
+  for (const char* args :
+       {"plan --task nowhere.json", "plan --task paper/level3/003_cracker_box-task1 --gripper claw",
+        "plan --task paper/level3/003_cracker_box-task1 --area-size-m 0"}) {
     ExpectBadInput(args);
   }
 }
 
 TEST(Cli, RunsTheDmgStrategyAndReportsItsMoves) {
   const fs::path dir = BrokenDir();
-  const Result r = RunIhmbench("run --task paper/level3/009_gelatin_box-task2 --scene scenes/table_edge.json --strategy dmg "
-                               "--params '{\"cache_dir\": \"" + (dir / "cache").string() + "\"}' --out '" +
-                               (dir / "results.jsonl").string() + "'");
+  const Result r = RunIhmbench(
+      "run --task paper/level3/009_gelatin_box-task2 --scene scenes/table_edge.json --strategy dmg "
+      "--params '{\"cache_dir\": \"" +
+      (dir / "cache").string() + "\"}' --out '" + (dir / "results.jsonl").string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto record = nlohmann::json::parse(ReadAll(dir / "results.jsonl"));
   EXPECT_EQ(record["outcome"], "success") << record.dump();
@@ -821,24 +709,32 @@ TEST(Cli, RunsTheDmgStrategyAndReportsItsMoves) {
   EXPECT_LT(record["metrics"]["err_pos_m"].get<double>(), 0.015) << record.dump();
   // The potted meat can's plan slides to 1 cm from the can's end: beyond what a table allows the
   // Franka's palm, within what the second hand's narrower fingertips do.
-  const Result can = RunIhmbench("run --task paper/level3/010_potted_meat_can-task4 --scene scenes/two_hands_franka.json "
-                                 "--strategy dmg --params '{\"cache_dir\": \"\"}' --out '" + (dir / "can.jsonl").string() + "'");
+  const Result can = RunIhmbench(
+      "run --task paper/level3/010_potted_meat_can-task4 --scene scenes/two_hands_franka.json "
+      "--strategy dmg --params '{\"cache_dir\": \"\"}' --out '" +
+      (dir / "can.jsonl").string() + "'");
   ASSERT_EQ(can.exit_code, 0) << can.err;
   const auto can_record = nlohmann::json::parse(ReadAll(dir / "can.jsonl"));
   EXPECT_EQ(can_record["outcome"], "success") << can_record.dump();
-  EXPECT_EQ(can_record["strategy_report"]["executed"][0], "translate 5.62 cm by bimanual") << can_record.dump();
+  EXPECT_EQ(can_record["strategy_report"]["executed"][0], "translate 5.62 cm by bimanual")
+      << can_record.dump();
   EXPECT_LT(can_record["metrics"]["err_pos_m"].get<double>(), 0.015) << can_record.dump();
 
   // No in-hand plan (a flip: the fingers swap faces, which no walk on the surface does): an
   // infeasible trial, not an error.
-  const Result none = RunIhmbench("run --task primitives/009_gelatin_box/flip-180 --scene scenes/table_edge.json --strategy dmg "
-                                  "--params '{\"cache_dir\": \"\"}' --out '" + (dir / "none.jsonl").string() + "'");
+  const Result none = RunIhmbench(
+      "run --task primitives/009_gelatin_box/flip-180 --scene scenes/table_edge.json --strategy "
+      "dmg "
+      "--params '{\"cache_dir\": \"\"}' --out '" +
+      (dir / "none.jsonl").string() + "'");
   ASSERT_EQ(none.exit_code, 0) << none.err;
   const auto infeasible = nlohmann::json::parse(ReadAll(dir / "none.jsonl"));
   EXPECT_EQ(infeasible["outcome"], "infeasible") << infeasible.dump();
-  EXPECT_NE(infeasible["cause"].get<std::string>().find("no in-hand plan"), std::string::npos) << infeasible.dump();
-  ExpectBadInput("run --task paper/level3/009_gelatin_box-task2 --scene scenes/table_edge.json --strategy dmg "
-                 "--params '{\"angle_steps\": 2.5}'");
+  EXPECT_NE(infeasible["cause"].get<std::string>().find("no in-hand plan"), std::string::npos)
+      << infeasible.dump();
+  ExpectBadInput(
+      "run --task paper/level3/009_gelatin_box-task2 --scene scenes/table_edge.json --strategy dmg "
+      "--params '{\"angle_steps\": 2.5}'");
 }
 
 TEST(Cli, DemoRunsOnTheShippedData) {
@@ -848,15 +744,19 @@ TEST(Cli, DemoRunsOnTheShippedData) {
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("Validated 191 task files"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("570 trials (0 already done, 570 run"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("1053 trials (0 already done, 1053 run"), std::string::npos) << r.out;  // the planar suite
+  EXPECT_NE(r.out.find("1053 trials (0 already done, 1053 run"), std::string::npos)
+      << r.out;  // the planar suite
   EXPECT_TRUE(fs::exists(out / "planar-report" / "index.html"));
   EXPECT_TRUE(fs::exists(out / "videos" / "planar-pivot.mp4"));
-  for (const char* task : {"009_gelatin_box-task2", "003_cracker_box-task1", "033_spatula-task2", "010_potted_meat_can-task4"}) {
+  for (const char* task : {"009_gelatin_box-task2", "003_cracker_box-task1", "033_spatula-task2",
+                           "010_potted_meat_can-task4"}) {
     EXPECT_NE(r.out.find(std::string("paper/level3/") + task + ": "), std::string::npos) << task;
   }
   // Each of the four planned, with its planned errors.
   std::size_t planned = 0;
-  for (std::size_t at = r.out.find("planned errors:"); at != std::string::npos; at = r.out.find("planned errors:", at + 1)) ++planned;
+  for (std::size_t at = r.out.find("planned errors:"); at != std::string::npos;
+       at = r.out.find("planned errors:", at + 1))
+    ++planned;
   EXPECT_EQ(planned, 4u) << r.out;
   EXPECT_EQ(CountLines(ReadAll(out / "tasks.csv")), 192);  // a header and 191 tasks
   EXPECT_EQ(CountLines(ReadAll(out / "sweep" / "results.jsonl")), 570);

@@ -10,7 +10,6 @@
 #include <gtest/gtest.h>
 
 #include "core/gzip.h"
-
 #include "tests/support/expect_input_error.h"
 
 namespace ihm {
@@ -19,7 +18,8 @@ namespace {
 namespace fs = std::filesystem;
 using testing::InputErrorOf;
 
-const fs::path kExample = fs::path(IHM_SOURCE_ROOT) / "tests" / "data" / "formats" / "log.example.jsonl";
+const fs::path kExample =
+    fs::path(IHM_SOURCE_ROOT) / "tests" / "data" / "formats" / "log.example.jsonl";
 
 fs::path Temp(const std::string& name, const std::string& content) {
   const fs::path file = fs::temp_directory_path() / name;
@@ -89,7 +89,9 @@ TEST(Log, ANonFiniteValueIsLeftOutOfItsStepAndTheLineReadsBack) {
   if (!step.grippers.empty()) step.grippers[0].width_m = nan;
   const std::string line = LogStepToJsonLine(step);
   EXPECT_EQ(line.find("null"), std::string::npos) << line;
-  LogReader diverged(std::make_unique<std::istringstream>(LogHeaderToJsonLine(reader.header()) + "\n" + line + "\n"), "diverged");
+  LogReader diverged(std::make_unique<std::istringstream>(LogHeaderToJsonLine(reader.header()) +
+                                                          "\n" + line + "\n"),
+                     "diverged");
   LogStep back;
   ASSERT_TRUE(diverged.Next(&back));
   EXPECT_EQ(back.X_WB.size(), bodies - 1);
@@ -122,13 +124,17 @@ TEST(Log, AStepLineIsTheDumpOfItsJsonTree) {
   LogStep step;
   step.t_s = 5.3100000000000005;
   step.phase = Phase::kExecute;
-  step.X_WB["hand0/palm"] = Pose(Eigen::Vector3d(0.5, -1e-7, 12345678.25), Eigen::Quaterniond(0.5, 0.5, -0.5, 0.5));
+  step.X_WB["hand0/palm"] =
+      Pose(Eigen::Vector3d(0.5, -1e-7, 12345678.25), Eigen::Quaterniond(0.5, 0.5, -0.5, 0.5));
   step.X_WB["object \"quoted\""] = Pose::FromTranslation({1.0, 0.0, -0.3});
   step.grippers.push_back({0, 0.0299999, 20.0});
   step.grippers.push_back({1, 0.085, 1e-300});
-  step.grippers.push_back({12, -0.0, 1e300});  // written as dump() writes them (a NaN would leave the entry out)
-  step.contacts.push_back({"object", "hand0/finger_left", Eigen::Vector3d(0.1, 0.2, 0.3), Eigen::Vector3d(0, 0, -1), 19.97});
-  step.contacts.push_back({"na\u00efve\ttab", "back\\slash", Eigen::Vector3d(1e21, 3.0, -1e-5), Eigen::Vector3d(0, 1, 0), 5e-324});
+  step.grippers.push_back(
+      {12, -0.0, 1e300});  // written as dump() writes them (a NaN would leave the entry out)
+  step.contacts.push_back({"object", "hand0/finger_left", Eigen::Vector3d(0.1, 0.2, 0.3),
+                           Eigen::Vector3d(0, 0, -1), 19.97});
+  step.contacts.push_back({"na\u00efve\ttab", "back\\slash", Eigen::Vector3d(1e21, 3.0, -1e-5),
+                           Eigen::Vector3d(0, 1, 0), 5e-324});
   step.extra["note"] = "from a robot";
   step.extra["count"] = 3;
   nlohmann::ordered_json tree = nlohmann::ordered_json::object();
@@ -137,16 +143,21 @@ TEST(Log, AStepLineIsTheDumpOfItsJsonTree) {
   nlohmann::ordered_json poses = nlohmann::ordered_json::object();
   for (const auto& [name, pose] : step.X_WB) {
     const auto q = pose.quat_wxyz();
-    poses[name] = {{"position", {pose.translation().x(), pose.translation().y(), pose.translation().z()}},
-                   {"orientation_wxyz", {q[0], q[1], q[2], q[3]}}};
+    poses[name] = {
+        {"position", {pose.translation().x(), pose.translation().y(), pose.translation().z()}},
+        {"orientation_wxyz", {q[0], q[1], q[2], q[3]}}};
   }
   tree["poses"] = poses;
   tree["grippers"] = nlohmann::ordered_json::array();
-  for (const auto& g : step.grippers) tree["grippers"].push_back({{"hand", g.hand}, {"width_m", g.width_m}, {"force_n", g.force_n}});
+  for (const auto& g : step.grippers)
+    tree["grippers"].push_back({{"hand", g.hand}, {"width_m", g.width_m}, {"force_n", g.force_n}});
   tree["contacts"] = nlohmann::ordered_json::array();
   for (const auto& c : step.contacts) {
-    tree["contacts"].push_back({{"a", c.a}, {"b", c.b}, {"point", {c.point_W.x(), c.point_W.y(), c.point_W.z()}},
-                                {"normal", {c.normal_W.x(), c.normal_W.y(), c.normal_W.z()}}, {"normal_force_n", c.normal_force_n}});
+    tree["contacts"].push_back({{"a", c.a},
+                                {"b", c.b},
+                                {"point", {c.point_W.x(), c.point_W.y(), c.point_W.z()}},
+                                {"normal", {c.normal_W.x(), c.normal_W.y(), c.normal_W.z()}},
+                                {"normal_force_n", c.normal_force_n}});
   }
   tree["note"] = "from a robot";
   tree["count"] = 3;
@@ -155,7 +166,8 @@ TEST(Log, AStepLineIsTheDumpOfItsJsonTree) {
 
 TEST(Log, ATornLastLineEndsTheStreamAndIsReported) {
   const auto lines = Lines(kExample);
-  const std::string torn = lines[0] + "\n" + lines[1] + "\n" + lines[2].substr(0, lines[2].size() / 2);
+  const std::string torn =
+      lines[0] + "\n" + lines[1] + "\n" + lines[2].substr(0, lines[2].size() / 2);
   LogReader reader(Temp("ihm_log_torn.jsonl", torn));
   LogStep step;
   EXPECT_TRUE(reader.Next(&step));
@@ -170,7 +182,8 @@ TEST(Log, ABadLineInTheMiddleIsAnErrorWithItsLineNumber) {
   LogReader reader(Temp("ihm_log_bad_middle.jsonl", text));
   LogStep step;
   const std::string message = InputErrorOf([&] { reader.Next(&step); });
-  EXPECT_NE(message.find("ihm_log_bad_middle.jsonl:2: not valid JSON"), std::string::npos) << message;
+  EXPECT_NE(message.find("ihm_log_bad_middle.jsonl:2: not valid JSON"), std::string::npos)
+      << message;
 }
 
 struct Case {
@@ -195,26 +208,43 @@ TEST(Log, MalformedHeadersAndStepsAreRejected) {
        ":1: field 'format': unsupported version \"3\""},
       {"role", Replace(ExampleHeader(), "\"role\": \"ground\"", "\"role\": \"sky\""), ExampleStep(),
        "field 'bodies[6].role': unknown role \"sky\""},
-      {"two objects", Replace(ExampleHeader(), "\"name\": \"table\", \"role\": \"fixture\"", "\"name\": \"table\", \"role\": \"object\""),
+      {"two objects",
+       Replace(ExampleHeader(), "\"name\": \"table\", \"role\": \"fixture\"",
+               "\"name\": \"table\", \"role\": \"object\""),
        ExampleStep(), "exactly one body must have role \"object\", found 2"},
-      {"hand index", Replace(ExampleHeader(), "\"role\": \"hand\", \"hand\": 1", "\"role\": \"hand\""), ExampleStep(),
-       "field 'bodies[4].hand': missing"},
-      {"undeclared contact body", ExampleHeader(), Replace(ExampleStep(), "\"b\": \"hand0/finger_left\"", "\"b\": \"ghost\""),
+      {"hand index",
+       Replace(ExampleHeader(), "\"role\": \"hand\", \"hand\": 1", "\"role\": \"hand\""),
+       ExampleStep(), "field 'bodies[4].hand': missing"},
+      {"undeclared contact body", ExampleHeader(),
+       Replace(ExampleStep(), "\"b\": \"hand0/finger_left\"", "\"b\": \"ghost\""),
        ":2: field 'contacts[0].b': body \"ghost\" is not declared in the header"},
-      {"undeclared pose", ExampleHeader(), Replace(ExampleStep(), "\"hand0/palm\":", "\"hand9/palm\":"),
+      {"undeclared pose", ExampleHeader(),
+       Replace(ExampleStep(), "\"hand0/palm\":", "\"hand9/palm\":"),
        "field 'poses.hand9/palm': body \"hand9/palm\" is not declared"},
-      {"phase", ExampleHeader(), Replace(ExampleStep(), "\"setup\"", "\"warmup\""), "field 'phase': unknown phase \"warmup\""},
-      {"negative force", ExampleHeader(), Replace(ExampleStep(), "\"normal_force_n\": 5.1", "\"normal_force_n\": -5.1"),
+      {"phase", ExampleHeader(), Replace(ExampleStep(), "\"setup\"", "\"warmup\""),
+       "field 'phase': unknown phase \"warmup\""},
+      {"negative force", ExampleHeader(),
+       Replace(ExampleStep(), "\"normal_force_n\": 5.1", "\"normal_force_n\": -5.1"),
        "field 'contacts[0].normal_force_n': must be >= 0"},
-      {"undeclared hand", ExampleHeader(), Replace(ExampleStep(), "\"grippers\": [{\"hand\": 0", "\"grippers\": [{\"hand\": 5"),
+      {"undeclared hand", ExampleHeader(),
+       Replace(ExampleStep(), "\"grippers\": [{\"hand\": 0", "\"grippers\": [{\"hand\": 5"),
        "field 'grippers[0].hand': no body of hand 5 is declared"},
-      {"shape kind", Replace(ExampleHeader(), "\"role\": \"fixture\"", "\"role\": \"fixture\", \"shape\": [{\"box_m\": [1, 1, 1], \"mesh\": \"t.obj\"}]"),
-       ExampleStep(), "field 'bodies[5].shape[0]': a shape part needs exactly one of box_m, cylinder_m or mesh"},
-      {"shape size", Replace(ExampleHeader(), "\"role\": \"fixture\"", "\"role\": \"fixture\", \"shape\": [{\"box_m\": [1, 0, 1]}]"),
+      {"shape kind",
+       Replace(ExampleHeader(), "\"role\": \"fixture\"",
+               "\"role\": \"fixture\", \"shape\": [{\"box_m\": [1, 1, 1], \"mesh\": \"t.obj\"}]"),
+       ExampleStep(),
+       "field 'bodies[5].shape[0]': a shape part needs exactly one of box_m, cylinder_m or mesh"},
+      {"shape size",
+       Replace(ExampleHeader(), "\"role\": \"fixture\"",
+               "\"role\": \"fixture\", \"shape\": [{\"box_m\": [1, 0, 1]}]"),
        ExampleStep(), "field 'bodies[5].shape[0].box_m': box extents must all be > 0"},
-      {"cylinder", Replace(ExampleHeader(), "\"role\": \"fixture\"", "\"role\": \"fixture\", \"shape\": [{\"cylinder_m\": [0.02]}]"),
+      {"cylinder",
+       Replace(ExampleHeader(), "\"role\": \"fixture\"",
+               "\"role\": \"fixture\", \"shape\": [{\"cylinder_m\": [0.02]}]"),
        ExampleStep(), "field 'bodies[5].shape[0].cylinder_m': expected [diameter, length]"},
-      {"quaternion", ExampleHeader(), Replace(ExampleStep(), "\"orientation_wxyz\": [1, 0, 0, 0]", "\"orientation_wxyz\": [0, 0, 0, 0]"),
+      {"quaternion", ExampleHeader(),
+       Replace(ExampleStep(), "\"orientation_wxyz\": [1, 0, 0, 0]",
+               "\"orientation_wxyz\": [0, 0, 0, 0]"),
        "field 'poses.object.orientation_wxyz': not a unit quaternion (norm 0"},
   };
   for (const Case& c : cases) {

@@ -71,9 +71,9 @@ TEST(LoadMesh, WeldedYcbVertexCountsEqualObjVertexCounts) {
 TEST(LoadMesh, GelatinBoxGeometryMatchesReference) {
   const TriangleMesh mesh = LoadMesh(kYcb / "009_gelatin_box" / "textured.obj");
   EXPECT_EQ(mesh.vertices.size(), 8194u);
-  EXPECT_NEAR(SurfaceArea(mesh) * 1e4, 203.9, 0.05);      // cm²
-  EXPECT_NEAR(EnclosedVolume(mesh) * 1e6, 173.1, 0.05);   // cm³
-  const Eigen::Vector3d c = VolumeCentroid(mesh) * 1e3;   // mm
+  EXPECT_NEAR(SurfaceArea(mesh) * 1e4, 203.9, 0.05);     // cm²
+  EXPECT_NEAR(EnclosedVolume(mesh) * 1e6, 173.1, 0.05);  // cm³
+  const Eigen::Vector3d c = VolumeCentroid(mesh) * 1e3;  // mm
   EXPECT_NEAR(c.x(), -22.7, 0.05);
   EXPECT_NEAR(c.y(), -7.9, 0.05);
   EXPECT_NEAR(c.z(), 13.9, 0.05);
@@ -103,7 +103,8 @@ constexpr const char* kCubeObj =
 
 TEST(LoadMesh, UnitCubeInObjPlyAndStl) {
   std::string ply =
-      "ply\nformat ascii 1.0\nelement vertex 8\nproperty float x\nproperty float y\nproperty float z\n"
+      "ply\nformat ascii 1.0\nelement vertex 8\nproperty float x\nproperty float y\nproperty float "
+      "z\n"
       "element face 12\nproperty list uchar int vertex_indices\nend_header\n"
       "0 0 0\n1 0 0\n1 1 0\n0 1 0\n0 0 1\n1 0 1\n1 1 1\n0 1 1\n"
       "3 0 2 1\n3 0 3 2\n3 4 5 6\n3 4 6 7\n3 0 1 5\n3 0 5 4\n"
@@ -123,7 +124,8 @@ TEST(LoadMesh, UnitCubeInObjPlyAndStl) {
     stl += "  endloop\n endfacet\n";
   }
   stl += "endsolid cube\n";
-  for (const fs::path& file : {TempFile("cube.obj", kCubeObj), TempFile("cube.ply", ply), TempFile("cube.stl", stl)}) {
+  for (const fs::path& file :
+       {TempFile("cube.obj", kCubeObj), TempFile("cube.ply", ply), TempFile("cube.stl", stl)}) {
     const TriangleMesh mesh = LoadMesh(file);
     EXPECT_EQ(mesh.vertices.size(), 8u) << file;
     EXPECT_EQ(mesh.faces.size(), 12u) << file;
@@ -139,9 +141,11 @@ TEST(Mesh, InertiaOfABoxMatchesTheClosedForm) {
   for (auto& v : box.vertices) v = v.cwiseProduct(Eigen::Vector3d(3, 2, 1));
   const Eigen::Matrix3d expected = Eigen::Vector3d(5.0 / 2, 10.0 / 2, 13.0 / 2).asDiagonal();
   EXPECT_TRUE(VolumeInertia(box, 6.0).isApprox(expected, 1e-12)) << VolumeInertia(box, 6.0);
-  const Pose X(Eigen::Vector3d(1, -2, 3), Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized())));
+  const Pose X(Eigen::Vector3d(1, -2, 3),
+               Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized())));
   const Eigen::Matrix3d R = X.rotation().toRotationMatrix();
-  EXPECT_TRUE(VolumeInertia(Transformed(box, X), 6.0).isApprox(R * expected * R.transpose(), 1e-10));
+  EXPECT_TRUE(
+      VolumeInertia(Transformed(box, X), 6.0).isApprox(R * expected * R.transpose(), 1e-10));
 }
 
 TEST(LoadMesh, VertexNormalsOfTheCubePointOutwards) {

@@ -59,7 +59,8 @@ TEST(PaperImport, Yields100LevelIAnd4LevelIIITasksWithUniqueNames) {
   EXPECT_EQ(names.size(), 104u);
   // Two initial grasps with five desired poses each, per Level I object.
   EXPECT_EQ(TaskNamed("paper/level1/013_apple-i2-d5").level, 1);
-  EXPECT_EQ(TaskNamed("paper/level1/043_phillips_screwdriver-i1-d1").object.id, "043_phillips_screwdriver");
+  EXPECT_EQ(TaskNamed("paper/level1/043_phillips_screwdriver-i1-d1").object.id,
+            "043_phillips_screwdriver");
 }
 
 // The shipped task files are exactly what the importer writes: nobody edited them by hand.
@@ -103,11 +104,14 @@ TEST(PaperImport, LevelIIIFingertipsFaceEachOtherAcrossTheObject) {
       const Eigen::Vector3d n2 = MeanNormalNear(mesh, ClosestSurfacePoint(mesh, c2).point, 0.003);
       EXPECT_GT(-n1.dot(u), 0.9) << t.name << ": tip 1 normal does not point away from tip 2";
       EXPECT_GT(n2.dot(u), 0.9) << t.name << ": tip 2 normal does not point away from tip 1";
-      EXPECT_GT(WindingNumber(mesh, (c1 + c2) / 2), 0.5) << t.name << ": the object is not between the tips";
+      EXPECT_GT(WindingNumber(mesh, (c1 + c2) / 2), 0.5)
+          << t.name << ": the object is not between the tips";
       // The hand frame's z axis lies along the line of the fingertips, within the spatula's 20°
       // tilt; its sign is not consistent in the data (the potted meat can runs contact 2 → 1).
-      EXPECT_GT(std::abs((grasp->X_OH->rotation() * Eigen::Vector3d::UnitZ()).dot(u)), 0.93) << t.name;
-      EXPECT_TRUE(grasp->X_OH->translation().isApprox((grasp->contacts_O[0] + grasp->contacts_O[1]) / 2));
+      EXPECT_GT(std::abs((grasp->X_OH->rotation() * Eigen::Vector3d::UnitZ()).dot(u)), 0.93)
+          << t.name;
+      EXPECT_TRUE(
+          grasp->X_OH->translation().isApprox((grasp->contacts_O[0] + grasp->contacts_O[1]) / 2));
     }
   }
 }
@@ -118,7 +122,8 @@ TEST(PaperImport, LevelIIIRegionsAreDiscsAroundTheContacts) {
   EXPECT_EQ(t.desired.contact_region->kind, ContactRegion::Kind::kAroundContacts);
   EXPECT_DOUBLE_EQ(t.desired.contact_region->radius_m, 0.01);
   // The example file's frame for the same task (bounding-box centre) is within a few mm.
-  EXPECT_LT((t.object.X_MO.translation() - Eigen::Vector3d(-0.02277, -0.00824, 0.01449)).norm(), 0.006);
+  EXPECT_LT((t.object.X_MO.translation() - Eigen::Vector3d(-0.02277, -0.00824, 0.01449)).norm(),
+            0.006);
 }
 
 TEST(PaperImport, TheSpatulaSlipIsReportedAndTheContactsFileWins) {
@@ -126,7 +131,9 @@ TEST(PaperImport, TheSpatulaSlipIsReportedAndTheContactsFileWins) {
   EXPECT_NEAR(t.initial.X_OH->translation().y(), -0.14, 1e-12);
   int slips = 0;
   for (const auto& f : Shipped().findings) {
-    if (f.find("spatula Level III initial") != std::string::npos && f.find("data slip") != std::string::npos) ++slips;
+    if (f.find("spatula Level III initial") != std::string::npos &&
+        f.find("data slip") != std::string::npos)
+      ++slips;
   }
   EXPECT_EQ(slips, 1);
 }
@@ -199,10 +206,11 @@ TEST(PaperImport, LevelIAnglesReproduceThePapersGoalFiguresUnderRzRyRx) {
 TEST(RegisterContacts, RecoversAKnownTranslationOfABox) {
   const fs::path obj = fs::temp_directory_path() / "ihm_register_box.obj";
   // 4 × 6 × 2 cm box with corner at the origin (its own bounding-box centre is (2, 3, 1) cm).
-  std::ofstream(obj) << "v 0 0 0\nv 0.04 0 0\nv 0.04 0.06 0\nv 0 0.06 0\nv 0 0 0.02\nv 0.04 0 0.02\n"
-                        "v 0.04 0.06 0.02\nv 0 0.06 0.02\n"
-                        "f 1 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\n"
-                        "f 2 3 7\nf 2 7 6\nf 3 4 8\nf 3 8 7\nf 4 1 5\nf 4 5 8\n";
+  std::ofstream(obj)
+      << "v 0 0 0\nv 0.04 0 0\nv 0.04 0.06 0\nv 0 0.06 0\nv 0 0 0.02\nv 0.04 0 0.02\n"
+         "v 0.04 0.06 0.02\nv 0 0.06 0.02\n"
+         "f 1 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\n"
+         "f 2 3 7\nf 2 7 6\nf 3 4 8\nf 3 8 7\nf 4 1 5\nf 4 5 8\n";
   const TriangleMesh mesh = LoadMesh(obj);
   // Contacts in a frame at the box centre, offset by 1.5 mm in x and 0.8 mm in z.
   const Eigen::Vector3d offset(0.0015, 0.0, 0.0008);
@@ -222,9 +230,13 @@ TEST(Csv, QuotedFieldsCommasEscapesAndCrlf) {
   ASSERT_EQ(rows.size(), 2u);
   EXPECT_EQ(rows[0].fields, (std::vector<std::string>{"a", "b,c", "say \"hi\""}));
   EXPECT_EQ(rows[1].line, 2);
-  EXPECT_NE(InputErrorOf([] { ParseCsv("a,\"open\n", "t.csv"); }).find("t.csv:1: unterminated quoted field"),
+  EXPECT_NE(InputErrorOf([] {
+              ParseCsv("a,\"open\n", "t.csv");
+            }).find("t.csv:1: unterminated quoted field"),
             std::string::npos);
-  EXPECT_NE(InputErrorOf([] { ParseNumberList("1,nan,3", 3, "w", "f"); }).find("\"nan\" is not a finite number"),
+  EXPECT_NE(InputErrorOf([] {
+              ParseNumberList("1,nan,3", 3, "w", "f");
+            }).find("\"nan\" is not a finite number"),
             std::string::npos);
 }
 
@@ -233,17 +245,22 @@ TEST(PaperImport, MalformedRowsAreNamedByFileLineAndColumn) {
   fs::create_directories(dir);
   const std::string header = "Object,Initial palm pose,Desired palm pose\n";
   const std::string contacts_header =
-      "Object,Task,Initial contact1,Initial contact2,Initial orientation,Desired contact1,Desired contact2,Desired orientation\n";
+      "Object,Task,Initial contact1,Initial contact2,Initial orientation,Desired contact1,Desired "
+      "contact2,Desired orientation\n";
   struct Case {
     std::string text;
     const char* expected;
   };
   const std::vector<Case> cases = {
-      {header + "teapot,\"0,0,0,0,0,0\",\"0,0,0,0,0,0\"\n", ":2: field 'Object': unknown object \"teapot\""},
-      {header + "apple,\"0,0,0,0,0\",\"0,0,0,0,0,0\"\n", ":2: field 'Initial palm pose': expected 6 comma-separated numbers, got 5"},
-      {header + "apple,\"0,0,x,0,0,0\",\"0,0,0,0,0,0\"\n", "field 'Initial palm pose': \"x\" is not a finite number"},
+      {header + "teapot,\"0,0,0,0,0,0\",\"0,0,0,0,0,0\"\n",
+       ":2: field 'Object': unknown object \"teapot\""},
+      {header + "apple,\"0,0,0,0,0\",\"0,0,0,0,0,0\"\n",
+       ":2: field 'Initial palm pose': expected 6 comma-separated numbers, got 5"},
+      {header + "apple,\"0,0,x,0,0,0\",\"0,0,0,0,0,0\"\n",
+       "field 'Initial palm pose': \"x\" is not a finite number"},
       {header + "apple,\"0,0,0,0,0,0\"\n", ":2: expected 3 columns, got 2"},
-      {contacts_header + "gelatin box,2,\"0,0,0\",\"0,0,1\",\"0,0,0,2\",\"0,0,0\",\"0,0,1\",\"0,0,0,1\"\n",
+      {contacts_header +
+           "gelatin box,2,\"0,0,0\",\"0,0,1\",\"0,0,0,2\",\"0,0,0\",\"0,0,1\",\"0,0,0,1\"\n",
        "field 'Initial orientation': not a unit quaternion qx,qy,qz,qw"},
       {"name,value\nx,1\n", ":1: not a bih_dataset CSV"},
   };

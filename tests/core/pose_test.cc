@@ -27,8 +27,10 @@ TEST(Pose, QuatWxyzKeepsScalarFirst) {
 }
 
 TEST(Pose, ComposeAndInverse) {
-  const Pose X_AB({0.1, 0.2, 0.3}, Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized())));
-  const Pose X_BC({-0.4, 0.0, 0.05}, Eigen::Quaterniond(Eigen::AngleAxisd(-1.1, Eigen::Vector3d::UnitY())));
+  const Pose X_AB({0.1, 0.2, 0.3}, Eigen::Quaterniond(Eigen::AngleAxisd(
+                                       0.7, Eigen::Vector3d(1, 2, 3).normalized())));
+  const Pose X_BC({-0.4, 0.0, 0.05},
+                  Eigen::Quaterniond(Eigen::AngleAxisd(-1.1, Eigen::Vector3d::UnitY())));
   const Eigen::Vector3d p_C(0.01, -0.02, 0.03);
   EXPECT_TRUE(((X_AB * X_BC) * p_C).isApprox(X_AB * (X_BC * p_C), 1e-12));
   EXPECT_TRUE((X_AB * X_AB.inverse()).IsApprox(Pose(), 1e-12));
@@ -49,7 +51,8 @@ TEST(Pose, QuatDistanceTreatsMinusQAsTheSameRotation) {
   EXPECT_NEAR(QuatDistance(q, minus_q), 0.0, 1e-15);
   // A rotation by θ: |q_a − q_b| = 2 sin(θ/4), so Eq. 3 gives 100 · 2 sin(θ/4) / √2.
   const Eigen::Quaterniond r(Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitZ()));
-  EXPECT_NEAR(QuatDistance(Eigen::Quaterniond::Identity(), r), 2 * std::sin(kPi / 8) / std::sqrt(2.0), 1e-12);
+  EXPECT_NEAR(QuatDistance(Eigen::Quaterniond::Identity(), r),
+              2 * std::sin(kPi / 8) / std::sqrt(2.0), 1e-12);
   // Opposite rotations by 180° about perpendicular axes are the farthest apart: 1.
   const Eigen::Quaterniond a(Eigen::AngleAxisd(kPi, Eigen::Vector3d::UnitX()));
   EXPECT_NEAR(QuatDistance(Eigen::Quaterniond::Identity(), a), 1.0, 1e-12);
@@ -61,7 +64,8 @@ TEST(Pose, SplitsATurnIntoItsTwistAboutZAndItsSwing) {
   const Eigen::Quaterniond swing(Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 0).normalized()));
   EXPECT_NEAR(TwistAboutZ(twist * swing), 2.5, 1e-12);
   EXPECT_NEAR(SwingAngle(twist * swing), 0.3, 1e-12);
-  EXPECT_NEAR(TwistAboutZ(Eigen::Quaterniond(Eigen::AngleAxisd(-3.0, Eigen::Vector3d::UnitZ()))), -3.0, 1e-12);
+  EXPECT_NEAR(TwistAboutZ(Eigen::Quaterniond(Eigen::AngleAxisd(-3.0, Eigen::Vector3d::UnitZ()))),
+              -3.0, 1e-12);
   const Pose in_plane = InPlanePart(Pose({0.1, 0.2, 0.3}, twist * swing));
   EXPECT_TRUE(in_plane.IsApprox(Pose({0.1, 0.2, 0.0}, twist), 1e-12));
 }

@@ -44,7 +44,8 @@ TEST(Scene, ReadsAndRoundTrips) {
 }
 
 TEST(Scene, DefaultsFillWhatAFileOmits) {
-  const Scene scene = ParseScene(R"({"format": "ihmbench.scene/1", "name": "open_air", "engine": "box2d"})", "s.json");
+  const Scene scene = ParseScene(
+      R"({"format": "ihmbench.scene/1", "name": "open_air", "engine": "box2d"})", "s.json");
   EXPECT_EQ(scene.engine, Engine::kBox2d);
   EXPECT_DOUBLE_EQ(scene.physics.dt_s, 0.001);
   EXPECT_EQ(scene.physics.solver_iterations, 30);
@@ -79,10 +80,13 @@ TEST_P(SceneMalformed, IsRejectedWithFieldAndValue) {
 INSTANTIATE_TEST_SUITE_P(
     AllCases, SceneMalformed,
     ::testing::Values(
-        Case{R"({"format": "ihmbench.scene/9", "name": "x", "engine": "bullet"})", "field 'format': unsupported version \"9\""},
-        Case{R"({"format": "ihmbench.scene/1", "name": "x", "engine": "mujoco"})", "field 'engine': unknown engine \"mujoco\""},
-        Case{R"({"format": "ihmbench.scene/1", "name": "x", "engine": "bullet", "physics": {"dt_s": 0}})",
-             "field 'physics.dt_s': must be > 0, got 0"},
+        Case{R"({"format": "ihmbench.scene/9", "name": "x", "engine": "bullet"})",
+             "field 'format': unsupported version \"9\""},
+        Case{R"({"format": "ihmbench.scene/1", "name": "x", "engine": "mujoco"})",
+             "field 'engine': unknown engine \"mujoco\""},
+        Case{
+            R"({"format": "ihmbench.scene/1", "name": "x", "engine": "bullet", "physics": {"dt_s": 0}})",
+            "field 'physics.dt_s': must be > 0, got 0"},
         Case{R"({"format": "ihmbench.scene/1", "name": "x", "engine": "bullet",
                  "fixtures": [{"name": "f", "type": "trampoline", "size_m": [1, 1, 1]}]})",
              "field 'fixtures[0].type': unknown fixture type \"trampoline\""},
@@ -96,16 +100,21 @@ INSTANTIATE_TEST_SUITE_P(
                  "grippers": [{"name": "h", "preset": "franka_hand",
                                "mount_pose": {"position": [0, 0, 0], "orientation_wxyz": [2, 0, 0, 0]}}]})",
              "field 'grippers[0].mount_pose.orientation_wxyz': not a unit quaternion"},
-        Case{R"({"format": "ihmbench.scene/1", "name": "x", "engine": "bullet", "physics": {"contact_margin_m": -0.001}})",
-             "field 'physics.contact_margin_m': must be > 0, got -0.001"},
-        Case{R"({"format": "ihmbench.scene/1", "name": "x", "engine": "bullet", "physics": {"contact_erp": 1.5}})",
-             "field 'physics.contact_erp': must be <= 1, got 1.5"},
-        Case{R"({"format": "ihmbench.scene/1", "name": "x", "engine": "bullet", "physics": {"contact_erp": 0}})",
-             "field 'physics.contact_erp': must be > 0, got 0"},
-        Case{R"({"format": "ihmbench.scene/1", "name": "x", "engine": "bullet", "physics": {"friction_anchor_erp": 2}})",
-             "field 'physics.friction_anchor_erp': must be <= 1, got 2"},
-        Case{R"({"format": "ihmbench.scene/1", "name": "x", "engine": "bullet", "physics": {"max_penetration_m": "deep"}})",
-             "field 'physics.max_penetration_m'"},
+        Case{
+            R"({"format": "ihmbench.scene/1", "name": "x", "engine": "bullet", "physics": {"contact_margin_m": -0.001}})",
+            "field 'physics.contact_margin_m': must be > 0, got -0.001"},
+        Case{
+            R"({"format": "ihmbench.scene/1", "name": "x", "engine": "bullet", "physics": {"contact_erp": 1.5}})",
+            "field 'physics.contact_erp': must be <= 1, got 1.5"},
+        Case{
+            R"({"format": "ihmbench.scene/1", "name": "x", "engine": "bullet", "physics": {"contact_erp": 0}})",
+            "field 'physics.contact_erp': must be > 0, got 0"},
+        Case{
+            R"({"format": "ihmbench.scene/1", "name": "x", "engine": "bullet", "physics": {"friction_anchor_erp": 2}})",
+            "field 'physics.friction_anchor_erp': must be <= 1, got 2"},
+        Case{
+            R"({"format": "ihmbench.scene/1", "name": "x", "engine": "bullet", "physics": {"max_penetration_m": "deep"}})",
+            "field 'physics.max_penetration_m'"},
         Case{R"({"format": "ihmbench.scene/1", "name": "x", "engine": "bullet",
                  "grippers": [{"name": "h", "preset": "franka_hand", "wrist_max_force_n": 0}]})",
              "field 'grippers[0].wrist_max_force_n': must be > 0, got 0"},
@@ -115,8 +124,9 @@ INSTANTIATE_TEST_SUITE_P(
         Case{R"({"format": "ihmbench.scene/1", "name": "x", "engine": "bullet",
                  "cameras": [{"name": "c", "width_px": 0}]})",
              "field 'cameras[0]': image size must be 1..8192"},
-        Case{R"({"format": "ihmbench.scene/1", "name": "x", "engine": "bullet", "limits": "ideal"})",
-             "field 'limits': unknown limits \"ideal\""},
+        Case{
+            R"({"format": "ihmbench.scene/1", "name": "x", "engine": "bullet", "limits": "ideal"})",
+            "field 'limits': unknown limits \"ideal\""},
         Case{R"({"format": "ihmbench.scene/1", "name": "x", "engine": "bullet",
                  "grippers": [{"name": "h", "preset": "franka_hand", "arm": {"speed_m_s": -1}}]})",
              "field 'grippers[0].arm.speed_m_s': must be > 0, got -1"},
@@ -137,12 +147,13 @@ INSTANTIATE_TEST_SUITE_P(
              "field 'grippers[0].arm.reach_m'"}));
 
 TEST(Scene, ReadsArmsAndLimitsAndWritesThemBack) {
-  const Scene scene = ParseScene(R"({"format": "ihmbench.scene/1", "name": "x", "engine": "bullet", "limits": "none",
+  const Scene scene = ParseScene(
+      R"({"format": "ihmbench.scene/1", "name": "x", "engine": "bullet", "limits": "none",
       "grippers": [{"name": "a", "preset": "franka_hand", "finger_speed_m_s": 0.05, "min_force_n": 5},
                    {"name": "b", "preset": "yumi_smart_gripper", "arm": "franka_panda"},
                    {"name": "c", "preset": "robotiq_2f85", "arm": {"preset": "ur5e", "speed_m_s": 0.5,
                      "base_pose": {"position": [0, 0, 0.1], "orientation_wxyz": [1, 0, 0, 0]}}}]})",
-                                 "arms.json");
+      "arms.json");
   EXPECT_EQ(scene.limits, HardwareLimits::kNone);
   EXPECT_EQ(*scene.grippers[0].finger_speed_m_s, 0.05);
   EXPECT_EQ(*scene.grippers[0].min_force_n, 5.0);
@@ -156,8 +167,10 @@ TEST(Scene, ReadsArmsAndLimitsAndWritesThemBack) {
   EXPECT_EQ(*again.grippers[2].arm.speed_m_s, 0.5);
   EXPECT_TRUE(again.grippers[2].arm.X_WBase->IsApprox(*scene.grippers[2].arm.X_WBase));
   // Without "limits" a scene is on its hardware.
-  EXPECT_EQ(ParseScene(R"({"format": "ihmbench.scene/1", "name": "x", "engine": "bullet"})", "x.json").limits,
-            HardwareLimits::kHardware);
+  EXPECT_EQ(
+      ParseScene(R"({"format": "ihmbench.scene/1", "name": "x", "engine": "bullet"})", "x.json")
+          .limits,
+      HardwareLimits::kHardware);
 }
 
 }  // namespace

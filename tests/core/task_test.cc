@@ -29,7 +29,8 @@ TEST(Task, ReadsTheNormativeExample) {
   EXPECT_EQ(task.level, 3);
   EXPECT_EQ(task.object.id, "009_gelatin_box");
   EXPECT_DOUBLE_EQ(task.object.mass_kg, 0.097);
-  EXPECT_TRUE(task.object.X_MO.translation().isApprox(Eigen::Vector3d(-0.02277, -0.00824, 0.01449)));
+  EXPECT_TRUE(
+      task.object.X_MO.translation().isApprox(Eigen::Vector3d(-0.02277, -0.00824, 0.01449)));
   ASSERT_TRUE(task.desired.X_OH.has_value());
   // orientation_wxyz [0.643, 0, 0, 0.766]: w first, normalised on reading.
   const auto q = task.desired.X_OH->quat_wxyz();
@@ -38,7 +39,9 @@ TEST(Task, ReadsTheNormativeExample) {
   ASSERT_EQ(task.initial.contacts_O.size(), 2u);
   EXPECT_EQ(task.desired.contact_region->kind, ContactRegion::Kind::kAroundContacts);
   EXPECT_DOUBLE_EQ(task.desired.contact_region->radius_m, 0.01);
-  EXPECT_EQ(task.mesh_path(), (kExample.parent_path() / "../../data/ycb/009_gelatin_box/textured.obj").lexically_normal());
+  EXPECT_EQ(
+      task.mesh_path(),
+      (kExample.parent_path() / "../../data/ycb/009_gelatin_box/textured.obj").lexically_normal());
 }
 
 TEST(Task, RoundTripsThroughItsWriter) {
@@ -56,12 +59,15 @@ TEST(Task, RoundTripsThroughItsWriter) {
 
 TEST(Task, FaceAndMeshRegionsRoundTrip) {
   std::string text = ReadAll(kExample);
-  text = std::regex_replace(text, std::regex(R"("contact_region": \{\s*"around_contacts": \{\s*"radius_m": 0.01\s*\}\s*\})"),
-                            R"("contact_region": {"faces": [1, 2, 3]})", std::regex_constants::format_first_only);
+  text = std::regex_replace(
+      text,
+      std::regex(R"("contact_region": \{\s*"around_contacts": \{\s*"radius_m": 0.01\s*\}\s*\})"),
+      R"("contact_region": {"faces": [1, 2, 3]})", std::regex_constants::format_first_only);
   Task task = ParseTask(text, kExample);
   ASSERT_EQ(task.initial.contact_region->kind, ContactRegion::Kind::kFaces);
   EXPECT_EQ(task.initial.contact_region->faces, (std::vector<int>{1, 2, 3}));
-  task.desired.contact_region = ContactRegion{ContactRegion::Kind::kMesh, "regions/cd.stl", {}, 0.0};
+  task.desired.contact_region =
+      ContactRegion{ContactRegion::Kind::kMesh, "regions/cd.stl", {}, 0.0};
   const Task again = ParseTask(TaskToJsonText(task), kExample);
   EXPECT_EQ(again.desired.contact_region->kind, ContactRegion::Kind::kMesh);
   EXPECT_EQ(again.desired.contact_region->mesh, fs::path("regions/cd.stl"));
@@ -82,48 +88,74 @@ std::string Replace(std::string text, const std::string& from, const std::string
 
 const Malformed kMalformed[] = {
     {"bad JSON", [](std::string t) { return t.substr(0, t.size() / 2); }, "not valid JSON"},
-    {"wrong format version", [](std::string t) { return Replace(t, "ihmbench.task/1", "ihmbench.task/2"); },
+    {"wrong format version",
+     [](std::string t) { return Replace(t, "ihmbench.task/1", "ihmbench.task/2"); },
      "field 'format': unsupported version \"2\""},
     {"not a task", [](std::string t) { return Replace(t, "ihmbench.task/1", "ihmbench.scene/1"); },
      "is not a ihmbench.task file"},
-    {"missing format", [](std::string t) { return Replace(t, "\"format\": \"ihmbench.task/1\",", ""); },
+    {"missing format",
+     [](std::string t) { return Replace(t, "\"format\": \"ihmbench.task/1\",", ""); },
      "field 'format': missing"},
-    {"missing name", [](std::string t) { return Replace(t, "\"name\": \"paper/level3/009_gelatin_box-task2\",", ""); },
+    {"missing name",
+     [](std::string t) {
+       return Replace(t, "\"name\": \"paper/level3/009_gelatin_box-task2\",", "");
+     },
      "field 'name': missing"},
     {"unknown level", [](std::string t) { return Replace(t, "\"level\": 3", "\"level\": 4"); },
      "field 'level': unknown level 4"},
-    {"mistyped level", [](std::string t) { return Replace(t, "\"level\": 3", "\"level\": \"three\""); },
+    {"mistyped level",
+     [](std::string t) { return Replace(t, "\"level\": 3", "\"level\": \"three\""); },
      "field 'level': expected an integer, got \"three\""},
-    {"mistyped mass", [](std::string t) { return Replace(t, "\"mass_kg\": 0.097", "\"mass_kg\": \"heavy\""); },
+    {"mistyped mass",
+     [](std::string t) { return Replace(t, "\"mass_kg\": 0.097", "\"mass_kg\": \"heavy\""); },
      "field 'object.mass_kg': expected a number, got \"heavy\""},
-    {"negative mass", [](std::string t) { return Replace(t, "\"mass_kg\": 0.097", "\"mass_kg\": -1"); },
+    {"negative mass",
+     [](std::string t) { return Replace(t, "\"mass_kg\": 0.097", "\"mass_kg\": -1"); },
      "field 'object.mass_kg': must be > 0, got -1"},
-    {"infinite number", [](std::string t) { return Replace(t, "\"mass_kg\": 0.097", "\"mass_kg\": 1e999"); },
+    {"infinite number",
+     [](std::string t) { return Replace(t, "\"mass_kg\": 0.097", "\"mass_kg\": 1e999"); },
      "not valid JSON: number overflow parsing '1e999'"},
-    {"NaN literal", [](std::string t) { return Replace(t, "\"mass_kg\": 0.097", "\"mass_kg\": NaN"); },
+    {"NaN literal",
+     [](std::string t) { return Replace(t, "\"mass_kg\": 0.097", "\"mass_kg\": NaN"); },
      "not valid JSON"},
     {"non-unit quaternion",
-     [](std::string t) { return Replace(t, "0.643,\n        0.0,\n        0.0,\n        0.766", "0.9,\n        0.0,\n        0.0,\n        0.766"); },
+     [](std::string t) {
+       return Replace(t, "0.643,\n        0.0,\n        0.0,\n        0.766",
+                      "0.9,\n        0.0,\n        0.0,\n        0.766");
+     },
      "field 'desired.hand_pose.orientation_wxyz': not a unit quaternion (norm 1.18"},
     {"short position",
-     [](std::string t) { return Replace(t, "-0.02,\n        -0.03,\n        -0.00115\n", "-0.02,\n        -0.03\n"); },
+     [](std::string t) {
+       return Replace(t, "-0.02,\n        -0.03,\n        -0.00115\n", "-0.02,\n        -0.03\n");
+     },
      "field 'initial.hand_pose.position': expected an array of 3 numbers"},
-    {"a misspelt hand pose", [](std::string t) { return Replace(t, "\"desired\": {\n    \"hand_pose\"", "\"desired\": {\n    \"hand_pose_typo\""); },
-     "field 'desired.hand_pose_typo': unknown field (expected hand_pose, contacts or contact_region)"},
-    {"unknown region kind", [](std::string t) { return Replace(t, "\"around_contacts\"", "\"around_points\""); },
+    {"a misspelt hand pose",
+     [](std::string t) {
+       return Replace(t, "\"desired\": {\n    \"hand_pose\"",
+                      "\"desired\": {\n    \"hand_pose_typo\"");
+     },
+     "field 'desired.hand_pose_typo': unknown field (expected hand_pose, contacts or "
+     "contact_region)"},
+    {"unknown region kind",
+     [](std::string t) { return Replace(t, "\"around_contacts\"", "\"around_points\""); },
      "field 'initial.contact_region': unknown contact region kind around_points"},
-    {"zero radius", [](std::string t) { return Replace(t, "\"radius_m\": 0.01", "\"radius_m\": 0"); },
+    {"zero radius",
+     [](std::string t) { return Replace(t, "\"radius_m\": 0.01", "\"radius_m\": 0"); },
      "field 'initial.contact_region.around_contacts.radius_m': must be > 0"},
-    {"top level array", [](std::string) { return std::string("[1, 2]"); }, "expected a JSON object at top level"},
-    {"planar not a boolean", [](std::string t) { return Replace(t, "\"level\": 3", "\"level\": 3, \"planar\": \"yes\""); },
+    {"top level array", [](std::string) { return std::string("[1, 2]"); },
+     "expected a JSON object at top level"},
+    {"planar not a boolean",
+     [](std::string t) { return Replace(t, "\"level\": 3", "\"level\": 3, \"planar\": \"yes\""); },
      "field 'planar': expected true or false"},
     {"planar with a change out of the plane",
      [](std::string t) {
        // The example's turn is about the closing axis; about the approach axis it leaves the plane.
-       t = Replace(t, "0.643,\n        0.0,\n        0.0,\n        0.766", "0.643,\n        0.766,\n        0.0,\n        0.0");
+       t = Replace(t, "0.643,\n        0.0,\n        0.0,\n        0.766",
+                   "0.643,\n        0.766,\n        0.0,\n        0.0");
        return Replace(t, "\"level\": 3", "\"level\": 3, \"planar\": true");
      },
-     "field 'planar': the change from the initial to the desired hand pose leaves the initial pad plane"},
+     "field 'planar': the change from the initial to the desired hand pose leaves the initial pad "
+     "plane"},
 };
 
 class TaskMalformed : public ::testing::TestWithParam<Malformed> {};
@@ -154,7 +186,8 @@ TEST(PlanarTask, ASlideProjectedOntoThePadPlane) {
   const Pose moved = *planar.desired.X_OH * slide.desired.X_OH->inverse();
   EXPECT_LT(moved.translation().norm(), 0.002);
   for (std::size_t i = 0; i < slide.desired.contacts_O.size(); ++i) {
-    EXPECT_TRUE((moved * slide.desired.contacts_O[i]).isApprox(planar.desired.contacts_O[i], 1e-12));
+    EXPECT_TRUE(
+        (moved * slide.desired.contacts_O[i]).isApprox(planar.desired.contacts_O[i], 1e-12));
   }
   // It reads back as a planar task.
   const Task again = ParseTask(TaskToJsonText(planar), kPrimitives / "again.json");
@@ -165,7 +198,9 @@ TEST(PlanarTask, ASlideProjectedOntoThePadPlane) {
 TEST(PlanarTask, AChangeOutOfThePlaneHasNoPlanarVersion) {
   const Task flip = ReadTask(kPrimitives / "009_gelatin_box-flip-180.json");
   const std::string message = InputErrorOf([&] { PlanarVersion(flip, 0.002, 0.035); });
-  EXPECT_NE(message.find("field 'desired.hand_pose': the change leaves the initial pad plane"), std::string::npos) << message;
+  EXPECT_NE(message.find("field 'desired.hand_pose': the change leaves the initial pad plane"),
+            std::string::npos)
+      << message;
   // Within the bounds only: the banana's 4 cm slide leaves the plane by 2.2 mm.
   const Task slide = ReadTask(kPrimitives / "011_banana-slide-0.04.json");
   EXPECT_THROW(PlanarVersion(slide, 0.002, 0.035), InputError);
@@ -175,8 +210,9 @@ TEST(PlanarTask, AChangeOutOfThePlaneHasNoPlanarVersion) {
 TEST(PlanarTask, TheResidualOfATurnAboutAnotherAxis) {
   const Pose X_OH_i = Pose::FromTranslation({0.01, 0.0, 0.0});
   const double tilt = 0.1;
-  const Pose T(Eigen::Vector3d(0.0, 0.0, 0.004), Eigen::Quaterniond(Eigen::AngleAxisd(tilt, Eigen::Vector3d::UnitX())) *
-                                                      Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ())));
+  const Pose T(Eigen::Vector3d(0.0, 0.0, 0.004),
+               Eigen::Quaterniond(Eigen::AngleAxisd(tilt, Eigen::Vector3d::UnitX())) *
+                   Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ())));
   const PlanarResidual r = PlanarResidualOf(X_OH_i, X_OH_i * T);
   EXPECT_NEAR(r.offset_m, 0.004, 1e-12);
   EXPECT_NEAR(r.tilt_rad, tilt, 1e-12);
@@ -191,14 +227,17 @@ TEST(TaskAssets, MissingAndEmptyMeshesAreNamedWithTheTaskField) {
   std::ofstream(missing) << text;
   MeshCache cache;
   std::string message = InputErrorOf([&] { CheckTaskAssets(ReadTask(missing), cache); });
-  EXPECT_NE(message.find("missing.json: field 'object.mesh': \"nowhere/missing.obj\""), std::string::npos) << message;
+  EXPECT_NE(message.find("missing.json: field 'object.mesh': \"nowhere/missing.obj\""),
+            std::string::npos)
+      << message;
   EXPECT_NE(message.find("no such mesh file"), std::string::npos) << message;
 
   std::ofstream(dir / "empty.obj") << "# no triangles\nv 0 0 0\n";
   const fs::path empty = dir / "empty.json";
   std::ofstream(empty) << Replace(text, "nowhere/missing.obj", "empty.obj");
   message = InputErrorOf([&] { CheckTaskAssets(ReadTask(empty), cache); });
-  EXPECT_NE(message.find("empty.json: field 'object.mesh': \"empty.obj\""), std::string::npos) << message;
+  EXPECT_NE(message.find("empty.json: field 'object.mesh': \"empty.obj\""), std::string::npos)
+      << message;
 }
 
 TEST(TaskAssets, FaceIndexBeyondTheMeshIsRejected) {
@@ -206,7 +245,8 @@ TEST(TaskAssets, FaceIndexBeyondTheMeshIsRejected) {
   task.desired.contact_region = ContactRegion{ContactRegion::Kind::kFaces, {}, {0, 16384}, 0.0};
   MeshCache cache;
   const std::string message = InputErrorOf([&] { CheckTaskAssets(task, cache); });
-  EXPECT_NE(message.find("field 'desired.contact_region.faces[1]': face 16384 does not exist (the mesh has 16384 triangles)"),
+  EXPECT_NE(message.find("field 'desired.contact_region.faces[1]': face 16384 does not exist (the "
+                         "mesh has 16384 triangles)"),
             std::string::npos)
       << message;
 }

@@ -1,9 +1,9 @@
 #include "core/trial.h"
 
-#include <filesystem>
-#include <fstream>
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 #include <random>
 #include <vector>
@@ -18,7 +18,8 @@ namespace {
 namespace fs = std::filesystem;
 using testing::InputErrorOf;
 
-const fs::path kExample = fs::path(IHM_SOURCE_ROOT) / "tests" / "data" / "formats" / "trial.example.json";
+const fs::path kExample =
+    fs::path(IHM_SOURCE_ROOT) / "tests" / "data" / "formats" / "trial.example.json";
 
 std::string ExampleAsOneLine() {
   std::ifstream in(kExample);
@@ -51,9 +52,10 @@ TEST(Trial, RoundTripsAndKeepsTheExampleFieldOrder) {
   const std::string line = TrialToJsonLine(r);
   EXPECT_EQ(line.find('\n'), std::string::npos);
   EXPECT_EQ(TrialToJsonLine(ParseTrialLine(line, "again")), line);
-  const char* order[] = {"\"format\"", "\"task\"", "\"scene\"", "\"strategy\"", "\"engine\"", "\"seed\"",
-                         "\"trial\"", "\"setup\"", "\"reached\"", "\"times\"", "\"outcome\"",
-                         "\"violations\"", "\"metrics\""};
+  const char* order[] = {"\"format\"",  "\"task\"",  "\"scene\"",   "\"strategy\"",
+                         "\"engine\"",  "\"seed\"",  "\"trial\"",   "\"setup\"",
+                         "\"reached\"", "\"times\"", "\"outcome\"", "\"violations\"",
+                         "\"metrics\""};
   for (std::size_t i = 1; i < std::size(order); ++i) {
     EXPECT_LT(line.find(order[i - 1]), line.find(order[i])) << order[i];
   }
@@ -98,7 +100,8 @@ TEST(Trial, ANonFiniteValueIsLeftOutNotedAndTheRecordReadsBack) {
   r.setup.errors->g_euc_m = std::numeric_limits<double>::infinity();
   r.reached = TrialReached{};
   r.reached->X_OH = Pose::FromTranslation({0.01, 0.0, 0.0});
-  r.reached->contacts.push_back({"hand0/finger_left", std::nullopt, std::nullopt, {{kNaN, 0, 0}, {0.01, 0, 0}}});
+  r.reached->contacts.push_back(
+      {"hand0/finger_left", std::nullopt, std::nullopt, {{kNaN, 0, 0}, {0.01, 0, 0}}});
   r.outcome = Outcome::kError;
   r.metrics = TrialMetrics{};
   r.metrics->err_or_pct = kNaN;
@@ -111,7 +114,8 @@ TEST(Trial, ANonFiniteValueIsLeftOutNotedAndTheRecordReadsBack) {
   ASSERT_TRUE(back.reached && back.reached->X_OH);
   ASSERT_EQ(back.reached->contacts.size(), 1u);
   EXPECT_EQ(back.reached->contacts[0].points_O.size(), 1u);  // the finite point of the two
-  for (const char* field : {"setup.hand_pose", "setup.errors.err_pos_m", "setup.errors.g_euc_m", "metrics.err_or_pct"}) {
+  for (const char* field : {"setup.hand_pose", "setup.errors.err_pos_m", "setup.errors.g_euc_m",
+                            "metrics.err_or_pct"}) {
     ASSERT_TRUE(back.notes.count(field)) << field << " in " << line;
     EXPECT_NE(back.notes.at(field).find("not finite"), std::string::npos);
   }
@@ -144,21 +148,32 @@ bool Same(const nlohmann::json& a, const nlohmann::json& b) {
 
 TEST(Trial, EveryRecordTheWriterWritesReadsBack) {
   std::mt19937 random(34);
-  auto chance = [&](double p) { return std::uniform_real_distribution<double>(0.0, 1.0)(random) < p; };
+  auto chance = [&](double p) {
+    return std::uniform_real_distribution<double>(0.0, 1.0)(random) < p;
+  };
   auto number = [&]() -> double {
     switch (random() % 8) {
-      case 0: return std::numeric_limits<double>::quiet_NaN();
-      case 1: return chance(0.5) ? std::numeric_limits<double>::infinity() : -std::numeric_limits<double>::infinity();
-      case 2: return std::ldexp(1.0, static_cast<int>(random() % 2000) - 1000);
-      case 3: return -0.0;
-      case 4: return std::numeric_limits<double>::denorm_min();
-      default: return std::normal_distribution<double>(0.0, 1.0)(random);
+      case 0:
+        return std::numeric_limits<double>::quiet_NaN();
+      case 1:
+        return chance(0.5) ? std::numeric_limits<double>::infinity()
+                           : -std::numeric_limits<double>::infinity();
+      case 2:
+        return std::ldexp(1.0, static_cast<int>(random() % 2000) - 1000);
+      case 3:
+        return -0.0;
+      case 4:
+        return std::numeric_limits<double>::denorm_min();
+      default:
+        return std::normal_distribution<double>(0.0, 1.0)(random);
     }
   };
   auto text = [&] {
-    static const std::vector<std::string> pieces = {"", "a", " ", "\"", "\\", "\n", "\t", "\x01", "é", "→", "\xff", "\xc3", "\xe2\x82"};
+    static const std::vector<std::string> pieces = {
+        "", "a", " ", "\"", "\\", "\n", "\t", "\x01", "é", "→", "\xff", "\xc3", "\xe2\x82"};
     std::string out;
-    for (int n = static_cast<int>(random() % 6); n > 0; --n) out += pieces[random() % pieces.size()];
+    for (int n = static_cast<int>(random() % 6); n > 0; --n)
+      out += pieces[random() % pieces.size()];
     return out;
   };
   auto pose = [&] {
@@ -172,13 +187,15 @@ TEST(Trial, EveryRecordTheWriterWritesReadsBack) {
       c.link = "hand0/" + text();  // a link has a name
       if (chance(0.3)) c.mesh = "m" + text();
       if (chance(0.5)) c.X_OL = pose();
-      for (int n = static_cast<int>(random() % 3); n > 0; --n) c.points_O.push_back({number(), number(), number()});
+      for (int n = static_cast<int>(random() % 3); n > 0; --n)
+        c.points_O.push_back({number(), number(), number()});
     }
     return out;
   };
   auto errors = [&] {
     PoseErrors e;
-    for (std::optional<double>* v : {&e.err_pos_m, &e.err_pos_pct, &e.err_or_pct, &e.g_euc_m, &e.g_geo_m}) {
+    for (std::optional<double>* v :
+         {&e.err_pos_m, &e.err_pos_pct, &e.err_or_pct, &e.g_euc_m, &e.g_geo_m}) {
       if (chance(0.6)) *v = number();
     }
     return e;
@@ -197,17 +214,21 @@ TEST(Trial, EveryRecordTheWriterWritesReadsBack) {
     r.setup.contacts = contacts();
     if (chance(0.5)) r.setup.errors = errors();
     if (chance(0.5)) r.setup.discarded = chance(0.5);
-    if (chance(0.6)) r.reached = TrialReached{chance(0.7) ? std::optional<Pose>(pose()) : std::nullopt, contacts()};
+    if (chance(0.6))
+      r.reached =
+          TrialReached{chance(0.7) ? std::optional<Pose>(pose()) : std::nullopt, contacts()};
     for (std::optional<double>* v : {&r.times.plan_s, &r.times.exec_s, &r.times.offline_s}) {
       if (chance(0.5)) *v = std::abs(number());  // clocks do not run back
     }
     if (chance(0.8)) r.outcome = static_cast<Outcome>(random() % 6);
     r.cause = text();
-    for (int n = static_cast<int>(random() % 3); n > 0; --n) r.violations.push_back({"R-" + text(), number(), text()});
+    for (int n = static_cast<int>(random() % 3); n > 0; --n)
+      r.violations.push_back({"R-" + text(), number(), text()});
     if (chance(0.6)) {
       r.metrics = TrialMetrics{};
-      for (std::optional<double>* v : {&r.metrics->err_pos_m, &r.metrics->err_pos_pct, &r.metrics->err_or_pct, &r.metrics->g_euc_m,
-                                       &r.metrics->g_geo_m, &r.metrics->g_min_m}) {
+      for (std::optional<double>* v :
+           {&r.metrics->err_pos_m, &r.metrics->err_pos_pct, &r.metrics->err_or_pct,
+            &r.metrics->g_euc_m, &r.metrics->g_geo_m, &r.metrics->g_min_m}) {
         if (chance(0.6)) *v = number();
       }
       if (chance(0.5)) r.metrics->geodesic = chance(0.5) ? "exact" : "heat";
@@ -220,16 +241,26 @@ TEST(Trial, EveryRecordTheWriterWritesReadsBack) {
     ASSERT_NO_THROW(back = ParseTrialLine(line, "random")) << "record " << i << ": " << line;
     const std::string rewritten = TrialToJsonLine(back);
     const std::string again = TrialToJsonLine(ParseTrialLine(rewritten, "random"));
-    EXPECT_TRUE(Same(nlohmann::json::parse(rewritten), nlohmann::json::parse(line))) << "record " << i << "\n" << line << "\n" << rewritten;
-    EXPECT_TRUE(Same(nlohmann::json::parse(again), nlohmann::json::parse(rewritten))) << "record " << i << "\n" << rewritten << "\n" << again;
+    EXPECT_TRUE(Same(nlohmann::json::parse(rewritten), nlohmann::json::parse(line)))
+        << "record " << i << "\n"
+        << line << "\n"
+        << rewritten;
+    EXPECT_TRUE(Same(nlohmann::json::parse(again), nlohmann::json::parse(rewritten)))
+        << "record " << i << "\n"
+        << rewritten << "\n"
+        << again;
   }
 }
 
 TEST(Trial, FileReaderNamesTheLine) {
   const fs::path file = fs::temp_directory_path() / "ihm_trials_test.jsonl";
-  std::ofstream(file) << ExampleAsOneLine() << "\n\n" << R"({"format": "ihmbench.trial/1", "task": "t", "outcome": "won"})" << "\n";
+  std::ofstream(file) << ExampleAsOneLine() << "\n\n"
+                      << R"({"format": "ihmbench.trial/1", "task": "t", "outcome": "won"})"
+                      << "\n";
   const std::string message = InputErrorOf([&] { ReadTrials(file); });
-  EXPECT_NE(message.find("ihm_trials_test.jsonl:3: field 'outcome': unknown outcome \"won\""), std::string::npos) << message;
+  EXPECT_NE(message.find("ihm_trials_test.jsonl:3: field 'outcome': unknown outcome \"won\""),
+            std::string::npos)
+      << message;
 
   std::ofstream(file) << ExampleAsOneLine() << "\n" << ExampleAsOneLine() << "\n";
   const auto records = ReadTrials(file);
@@ -253,15 +284,20 @@ TEST_P(TrialMalformed, IsRejected) {
 INSTANTIATE_TEST_SUITE_P(
     AllCases, TrialMalformed,
     ::testing::Values(
-        Case{R"({"format": "ihmbench.trial/2", "task": "t"})", "field 'format': unsupported version \"2\""},
+        Case{R"({"format": "ihmbench.trial/2", "task": "t"})",
+             "field 'format': unsupported version \"2\""},
         Case{R"({"format": "ihmbench.trial/1"})", "field 'task': missing"},
-        Case{R"({"format": "ihmbench.trial/1", "task": "t", "times": {"exec_s": -1}})", "field 'times.exec_s': must be >= 0"},
-        Case{R"({"format": "ihmbench.trial/1", "task": "t", "reached": {"contacts": [{"link": "f"}]}})",
-             "field 'reached.contacts[0]': a contact needs a \"mesh\" or \"points\""},
-        Case{R"({"format": "ihmbench.trial/1", "task": "t", "reached": {"contacts": [{"link": "f", "mesh": "f.stl"}]}})",
-             "needs its \"pose_in_object\""},
-        Case{R"({"format": "ihmbench.trial/1", "task": "t", "setup": {"hand_pose": {"position": [0, 0, "x"], "orientation_wxyz": [1, 0, 0, 0]}}})",
-             "field 'setup.hand_pose.position[2]': expected a number, got \"x\""},
+        Case{R"({"format": "ihmbench.trial/1", "task": "t", "times": {"exec_s": -1}})",
+             "field 'times.exec_s': must be >= 0"},
+        Case{
+            R"({"format": "ihmbench.trial/1", "task": "t", "reached": {"contacts": [{"link": "f"}]}})",
+            "field 'reached.contacts[0]': a contact needs a \"mesh\" or \"points\""},
+        Case{
+            R"({"format": "ihmbench.trial/1", "task": "t", "reached": {"contacts": [{"link": "f", "mesh": "f.stl"}]}})",
+            "needs its \"pose_in_object\""},
+        Case{
+            R"({"format": "ihmbench.trial/1", "task": "t", "setup": {"hand_pose": {"position": [0, 0, "x"], "orientation_wxyz": [1, 0, 0, 0]}}})",
+            "field 'setup.hand_pose.position[2]': expected a number, got \"x\""},
         Case{R"({"format": "ihmbench.trial/1", "task": "t", "metrics": {"geodesic": "magic"}})",
              "field 'metrics.geodesic': unknown geodesic method"},
         Case{R"({"format": "ihmbench.trial/1", "task": "t", )", "not valid JSON"}));

@@ -19,11 +19,14 @@
 namespace {
 
 std::unique_ptr<ihm::LogReader> OpenLog(const std::string& bytes) {
-  if (bytes.size() < 2 || static_cast<unsigned char>(bytes[0]) != 0x1f || static_cast<unsigned char>(bytes[1]) != 0x8b) {
-    return std::make_unique<ihm::LogReader>(std::make_unique<std::istringstream>(bytes), "fuzz.jsonl");
+  if (bytes.size() < 2 || static_cast<unsigned char>(bytes[0]) != 0x1f ||
+      static_cast<unsigned char>(bytes[1]) != 0x8b) {
+    return std::make_unique<ihm::LogReader>(std::make_unique<std::istringstream>(bytes),
+                                            "fuzz.jsonl");
   }
   static const std::filesystem::path file =
-      std::filesystem::temp_directory_path() / ("ihm_log_fuzz_" + std::to_string(::getpid()) + ".jsonl.gz");
+      std::filesystem::temp_directory_path() /
+      ("ihm_log_fuzz_" + std::to_string(::getpid()) + ".jsonl.gz");
   std::ofstream(file, std::ios::binary | std::ios::trunc) << bytes;
   return std::make_unique<ihm::LogReader>(file);
 }
@@ -32,7 +35,8 @@ std::unique_ptr<ihm::LogReader> OpenLog(const std::string& bytes) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   try {
-    const std::unique_ptr<ihm::LogReader> reader = OpenLog(std::string(reinterpret_cast<const char*>(data), size));
+    const std::unique_ptr<ihm::LogReader> reader =
+        OpenLog(std::string(reinterpret_cast<const char*>(data), size));
     const ihm::rules::Verdict verdict = ihm::rules::CheckReader(*reader);
     (void)verdict.outcome();
   } catch (const ihm::InputError&) {

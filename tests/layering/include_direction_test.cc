@@ -25,7 +25,9 @@ const std::map<std::string, std::set<std::string>> kAllowedProject = {
     {"strategies", {"core", "sim", "planning", "fixtures"}},
     {"render", {"core"}},
     {"sweep", {"core", "scoring", "rules", "sim", "strategies"}},
-    {"apps", {"core", "scoring", "rules", "planning", "fixtures", "sim", "strategies", "render", "sweep", "apps"}},
+    {"apps",
+     {"core", "scoring", "rules", "planning", "fixtures", "sim", "strategies", "render", "sweep",
+      "apps"}},
 };
 
 // Third-party header families and the only places that may include them.
@@ -37,8 +39,10 @@ struct External {
 
 const std::vector<External>& Externals() {
   static const std::vector<External> kExternals = {
-      {std::regex(R"(^(btBulletDynamicsCommon|btBulletCollisionCommon)\.h$|^(BulletCollision|BulletDynamics|LinearMath|BulletSoftBody)/)"),
-       {"sim/bullet/"}, "Bullet"},
+      {std::regex(
+           R"(^(btBulletDynamicsCommon|btBulletCollisionCommon)\.h$|^(BulletCollision|BulletDynamics|LinearMath|BulletSoftBody)/)"),
+       {"sim/bullet/"},
+       "Bullet"},
       {std::regex(R"(^box2d/)"), {"sim/box2d/"}, "Box2D"},
       {std::regex(R"(^(EGL|GL|GLES\d?|KHR)/)"), {"render/"}, "EGL/GL"},
       {std::regex(R"(^libav(codec|format|util)/|^libswscale/)"), {"render/"}, "FFmpeg"},
@@ -84,7 +88,8 @@ std::vector<std::string> Violations(const fs::path& root, int* files_checked) {
       ++*files_checked;
       const std::string relative = fs::relative(entry.path(), root).generic_string();
       for (const auto& inc : IncludesOf(entry.path())) {
-        const std::string where = relative + ":" + std::to_string(inc.line) + " includes " + inc.header;
+        const std::string where =
+            relative + ":" + std::to_string(inc.line) + " includes " + inc.header;
         const auto slash = inc.header.find('/');
         const std::string top = slash == std::string::npos ? "" : inc.header.substr(0, slash);
         if (kAllowedProject.count(top) && top != folder && !allowed.count(top)) {
@@ -98,7 +103,8 @@ std::vector<std::string> Violations(const fs::path& root, int* files_checked) {
         for (const auto& family : Externals()) {
           if (!std::regex_search(inc.header, family.pattern)) continue;
           bool ok = false;
-          for (const auto& prefix : family.allowed_prefixes) ok = ok || StartsWith(relative, prefix);
+          for (const auto& prefix : family.allowed_prefixes)
+            ok = ok || StartsWith(relative, prefix);
           if (!ok) violations.push_back(where + " (" + family.what + " headers belong elsewhere)");
         }
       }
@@ -120,8 +126,10 @@ TEST(IncludeDirection, CatchesPlantedLeaks) {
   fs::remove_all(root);
   fs::create_directories(root / "core");
   fs::create_directories(root / "strategies");
-  std::ofstream(root / "core" / "leak.cc") << "#include \"sim/world.h\"\n#include <btBulletDynamicsCommon.h>\n";
-  std::ofstream(root / "strategies" / "leak.h") << "#include \"sim/bullet/bullet_world.h\"\n#include \"core/pose.h\"\n";
+  std::ofstream(root / "core" / "leak.cc")
+      << "#include \"sim/world.h\"\n#include <btBulletDynamicsCommon.h>\n";
+  std::ofstream(root / "strategies" / "leak.h")
+      << "#include \"sim/bullet/bullet_world.h\"\n#include \"core/pose.h\"\n";
   int files_checked = 0;
   const auto violations = Violations(root, &files_checked);
   EXPECT_EQ(files_checked, 2);

@@ -57,11 +57,14 @@ TEST(AntipodalGrasps, APartInTheFingersStrokeCollides) {
   // stroke reaches 25 mm from the axis), 2–2.5 cm behind the fingertips.
   TriangleMesh part = testing::GridBox(0.005, 2);
   const int offset = static_cast<int>(mesh.vertices.size());
-  for (const auto& v : part.vertices) mesh.vertices.push_back(v + Eigen::Vector3d(-0.01, 0.0075, 0.028));
-  for (const auto& f : part.faces) mesh.faces.push_back({f[0] + offset, f[1] + offset, f[2] + offset});
+  for (const auto& v : part.vertices)
+    mesh.vertices.push_back(v + Eigen::Vector3d(-0.01, 0.0075, 0.028));
+  for (const auto& f : part.faces)
+    mesh.faces.push_back({f[0] + offset, f[1] + offset, f[2] + offset});
   EXPECT_FALSE(HandClearsObject(mesh, Yumi(), X_OH, 0.02));
   // Beyond the open fingers' outer faces (31 mm from the axis) it is out of their way.
-  for (int k = offset; k < static_cast<int>(mesh.vertices.size()); ++k) mesh.vertices[k].z() += 0.015;
+  for (int k = offset; k < static_cast<int>(mesh.vertices.size()); ++k)
+    mesh.vertices[k].z() += 0.015;
   EXPECT_TRUE(HandClearsObject(mesh, Yumi(), X_OH, 0.02));
 }
 
@@ -69,7 +72,8 @@ TEST(AntipodalGrasps, APartInTheFingersStrokeCollides) {
 // scan, also beside the pads: with that margin every sampled grasp of the toy airplane opens
 // within the YuMi's stroke over its 1,184 hulls; without it some need more than the stroke.
 TEST(AntipodalGrasps, TheOpeningOverTheHullsFitsTheStroke) {
-  const std::filesystem::path folder = std::filesystem::path(IHM_SOURCE_ROOT) / "data/ycb/072-a_toy_airplane";
+  const std::filesystem::path folder =
+      std::filesystem::path(IHM_SOURCE_ROOT) / "data/ycb/072-a_toy_airplane";
   const TriangleMesh mesh = LoadMesh(folder / "textured.obj");
   std::vector<Eigen::Vector3d> hull_points;
   for (const auto& entry : std::filesystem::directory_iterator(folder)) {
@@ -92,11 +96,13 @@ TEST(AntipodalGrasps, TheOpeningOverTheHullsFitsTheStroke) {
 }
 
 TEST(AntipodalGrasps, SameSeedSameGrasps) {
-  const TriangleMesh mesh = LoadMesh(std::filesystem::path(IHM_SOURCE_ROOT) / "data/ycb/009_gelatin_box/textured.obj");
+  const TriangleMesh mesh =
+      LoadMesh(std::filesystem::path(IHM_SOURCE_ROOT) / "data/ycb/009_gelatin_box/textured.obj");
   const Eigen::Vector3d com = VolumeCentroid(mesh);
   GraspSamplingOptions options;
   options.surface_samples = 150;
-  const auto a = SampleAntipodalGrasps(mesh, com, Yumi(), options), b = SampleAntipodalGrasps(mesh, com, Yumi(), options);
+  const auto a = SampleAntipodalGrasps(mesh, com, Yumi(), options),
+             b = SampleAntipodalGrasps(mesh, com, Yumi(), options);
   ASSERT_FALSE(a.empty());
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i].contact_O[0], b[i].contact_O[0]);
@@ -108,10 +114,12 @@ TEST(AntipodalGrasps, SameSeedSameGrasps) {
 // those near enough the centre of mass for the pads' friction to carry its torque, and at 1.5 kg
 // none (its weight alone needs 1.5 × 14.7 N of the pads' 20 N).
 TEST(AntipodalGrasps, WithAMassOnlyGraspsWhoseGripHoldsIt) {
-  const TriangleMesh mesh = LoadMesh(std::filesystem::path(IHM_SOURCE_ROOT) / "data/ycb/009_gelatin_box/textured.obj");
+  const TriangleMesh mesh =
+      LoadMesh(std::filesystem::path(IHM_SOURCE_ROOT) / "data/ycb/009_gelatin_box/textured.obj");
   const Eigen::Vector3d com = VolumeCentroid(mesh);
   GraspSamplingOptions any, own, heavy, too_heavy;
-  any.surface_samples = own.surface_samples = heavy.surface_samples = too_heavy.surface_samples = 400;
+  any.surface_samples = own.surface_samples = heavy.surface_samples = too_heavy.surface_samples =
+      400;
   own.mass_kg = 0.097;
   heavy.mass_kg = 1.0;
   too_heavy.mass_kg = 1.5;

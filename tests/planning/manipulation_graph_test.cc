@@ -29,12 +29,15 @@ TriangleMesh Box(const Eigen::Vector3d& size) {
 // A pinch across the box's z faces at (x, y), the hand's x axis at `heading` about +z.
 GraspSpec PinchZ(double x, double y, double heading_rad, double half_thickness) {
   GraspSpec g;
-  g.X_OH = Pose(Eigen::Vector3d(x, y, 0.0), Eigen::Quaterniond(Eigen::AngleAxisd(heading_rad, Eigen::Vector3d::UnitZ())));
+  g.X_OH = Pose(Eigen::Vector3d(x, y, 0.0),
+                Eigen::Quaterniond(Eigen::AngleAxisd(heading_rad, Eigen::Vector3d::UnitZ())));
   g.contacts_O = {Eigen::Vector3d(x, y, -half_thickness), Eigen::Vector3d(x, y, half_thickness)};
   return g;
 }
 
-double AngleBetween(const Pose& a, const Pose& b) { return Eigen::AngleAxisd(a.rotation().inverse() * b.rotation()).angle(); }
+double AngleBetween(const Pose& a, const Pose& b) {
+  return Eigen::AngleAxisd(a.rotation().inverse() * b.rotation()).angle();
+}
 
 // 5 × 4 × 2 cm: from its centre the YuMi's palm (3.5 cm behind the pads) clears it at every angle.
 TEST(ManipulationGraph, RotatesNinetyDegreesAboutTheGraspAxisOnABox) {
@@ -51,7 +54,8 @@ TEST(ManipulationGraph, RotatesNinetyDegreesAboutTheGraspAxisOnABox) {
 // 8 × 4 × 2 cm, the hand's x along y: its palm is beyond the 2 cm half-width wherever it slides.
 TEST(ManipulationGraph, SlidesTheContactAcrossAFace) {
   const ManipulationGraph graph = ManipulationGraph::Build(Box({0.08, 0.04, 0.02}), Yumi());
-  const InHandPlan plan = graph.Plan(PinchZ(-0.015, 0, M_PI / 2, 0.01), PinchZ(0.015, 0, M_PI / 2, 0.01));
+  const InHandPlan plan =
+      graph.Plan(PinchZ(-0.015, 0, M_PI / 2, 0.01), PinchZ(0.015, 0, M_PI / 2, 0.01));
   ASSERT_TRUE(plan.found) << plan.reason;
   ASSERT_EQ(plan.steps.size(), 1u);
   EXPECT_EQ(plan.steps[0].kind, InHandStep::Kind::kTranslate);
@@ -78,7 +82,8 @@ TEST(ManipulationGraph, TurnsWhereTheHandClearsTheObjectAndSlidesWhereItMust) {
   EXPECT_NEAR(slid, 0.05, 2e-3);
   EXPECT_LT(AngleBetween(plan.X_OH_final, *PinchZ(0.025, 0, M_PI, 0.01).X_OH), 1e-6);
   // Pointing along −x from the start would put the palm on the box: no plan may start that way.
-  const InHandPlan blocked = graph.Plan(PinchZ(-0.025, 0, M_PI, 0.01), PinchZ(0.025, 0, M_PI, 0.01));
+  const InHandPlan blocked =
+      graph.Plan(PinchZ(-0.025, 0, M_PI, 0.01), PinchZ(0.025, 0, M_PI, 0.01));
   EXPECT_FALSE(blocked.found);
   EXPECT_NE(blocked.reason.find("the palm meets the object"), std::string::npos) << blocked.reason;
 }
@@ -87,7 +92,8 @@ TEST(ManipulationGraph, CrossingAnEdgeIsImpossibleForAPinchThatStaysOnItsFaces) 
   const ManipulationGraph graph = ManipulationGraph::Build(Box({0.05, 0.04, 0.02}), Yumi());
   // Across y (4 cm) instead of across z: finger 1 on the −y face.
   GraspSpec across_y;
-  across_y.X_OH = Pose(Eigen::Vector3d::Zero(), Eigen::Quaterniond(Eigen::AngleAxisd(-M_PI / 2, Eigen::Vector3d::UnitX())));
+  across_y.X_OH = Pose(Eigen::Vector3d::Zero(),
+                       Eigen::Quaterniond(Eigen::AngleAxisd(-M_PI / 2, Eigen::Vector3d::UnitX())));
   across_y.contacts_O = {Eigen::Vector3d(0, -0.02, 0), Eigen::Vector3d(0, 0.02, 0)};
   const InHandPlan plan = graph.Plan(PinchZ(0, 0, 0, 0.01), across_y);
   EXPECT_FALSE(plan.found);
@@ -96,7 +102,8 @@ TEST(ManipulationGraph, CrossingAnEdgeIsImpossibleForAPinchThatStaysOnItsFaces) 
 
 TEST(ManipulationGraph, TheIdentityIsAnEmptyPlan) {
   const ManipulationGraph graph = ManipulationGraph::Build(Box({0.05, 0.04, 0.02}), Yumi());
-  const InHandPlan plan = graph.Plan(PinchZ(0.005, 0.003, 0.3, 0.01), PinchZ(0.005, 0.003, 0.3, 0.01));
+  const InHandPlan plan =
+      graph.Plan(PinchZ(0.005, 0.003, 0.3, 0.01), PinchZ(0.005, 0.003, 0.3, 0.01));
   ASSERT_TRUE(plan.found) << plan.reason;
   EXPECT_TRUE(plan.steps.empty());
   EXPECT_LT(AngleBetween(plan.X_OH_final, *PinchZ(0.005, 0.003, 0.3, 0.01).X_OH), 1e-9);
@@ -112,7 +119,8 @@ TEST(ManipulationGraph, AGraspWiderThanTheStrokeHasNoPlanAndSaysWhy) {
 
 TEST(ManipulationGraph, ASavedGraphReadsBackToTheSamePlansAndOnlyForItsMesh) {
   const ManipulationGraph graph = ManipulationGraph::Build(Box({0.08, 0.04, 0.02}), Yumi());
-  const std::filesystem::path file = std::filesystem::temp_directory_path() / ("dmg-test-" + std::to_string(::getpid()) + ".json");
+  const std::filesystem::path file =
+      std::filesystem::temp_directory_path() / ("dmg-test-" + std::to_string(::getpid()) + ".json");
   graph.Save(file);
   const ManipulationGraph loaded = ManipulationGraph::Load(file, Box({0.08, 0.04, 0.02}));
   const InHandPlan a = graph.Plan(PinchZ(-0.025, 0, 0.0, 0.01), PinchZ(0.025, 0, M_PI, 0.01));
@@ -144,8 +152,9 @@ TEST_P(PaperTask, PlansWithinThePapersPositionErrorAndACentimetreOfTheDesiredReg
   record.setup.X_OH = task.initial.X_OH;
   record.reached = TrialReached{};
   record.reached->X_OH = result.plan.X_OH_final;
-  record.reached->contacts = {{"hand0/finger_left", std::nullopt, std::nullopt, {result.plan.contacts_final_O[0]}},
-                              {"hand0/finger_right", std::nullopt, std::nullopt, {result.plan.contacts_final_O[1]}}};
+  record.reached->contacts = {
+      {"hand0/finger_left", std::nullopt, std::nullopt, {result.plan.contacts_final_O[0]}},
+      {"hand0/finger_right", std::nullopt, std::nullopt, {result.plan.contacts_final_O[1]}}};
   scoring::TrialScorer scorer;
   scorer.Score(task, &record, kRoot);
   ASSERT_TRUE(record.metrics && record.metrics->err_pos_m && record.metrics->g_euc_m);
@@ -154,11 +163,12 @@ TEST_P(PaperTask, PlansWithinThePapersPositionErrorAndACentimetreOfTheDesiredReg
   EXPECT_LT(*record.metrics->err_or_pct, 3.0);
 }
 
-INSTANTIATE_TEST_SUITE_P(TableIII, PaperTask,
-                         ::testing::Values(std::make_pair("level3-009_gelatin_box-task2.json", 0.00505),
-                                           std::make_pair("level3-003_cracker_box-task1.json", 0.00267),
-                                           std::make_pair("level3-033_spatula-task2.json", 0.00513),
-                                           std::make_pair("level3-010_potted_meat_can-task4.json", 0.00610)));
+INSTANTIATE_TEST_SUITE_P(
+    TableIII, PaperTask,
+    ::testing::Values(std::make_pair("level3-009_gelatin_box-task2.json", 0.00505),
+                      std::make_pair("level3-003_cracker_box-task1.json", 0.00267),
+                      std::make_pair("level3-033_spatula-task2.json", 0.00513),
+                      std::make_pair("level3-010_potted_meat_can-task4.json", 0.00610)));
 
 }  // namespace
 }  // namespace ihm::planning

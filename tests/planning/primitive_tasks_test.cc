@@ -32,10 +32,12 @@ TEST(PrimitiveTasks, APivotTurnsTheHandAboutItsClosingAxisAndKeepsTheContacts) {
   const Fixture f;
   const auto pivot = f.Make(PrimitiveKind::kPivot, 60.0);
   ASSERT_TRUE(pivot);
-  const Eigen::AngleAxisd turn(pivot->initial.X_OH.rotation().inverse() * pivot->desired.X_OH.rotation());
+  const Eigen::AngleAxisd turn(pivot->initial.X_OH.rotation().inverse() *
+                               pivot->desired.X_OH.rotation());
   EXPECT_NEAR(turn.angle(), M_PI / 3, 1e-9);
   EXPECT_NEAR(std::abs(turn.axis().z()), 1.0, 1e-9);
-  for (int k = 0; k < 2; ++k) EXPECT_LT((pivot->desired.contact_O[k] - pivot->initial.contact_O[k]).norm(), 1e-3);
+  for (int k = 0; k < 2; ++k)
+    EXPECT_LT((pivot->desired.contact_O[k] - pivot->initial.contact_O[k]).norm(), 1e-3);
 }
 
 TEST(PrimitiveTasks, ASlideMovesTheContactsAlongThePads) {
@@ -43,25 +45,31 @@ TEST(PrimitiveTasks, ASlideMovesTheContactsAlongThePads) {
   const auto slide = f.Make(PrimitiveKind::kSlide, 0.02);
   ASSERT_TRUE(slide);
   EXPECT_TRUE(slide->desired.X_OH.rotation().isApprox(slide->initial.X_OH.rotation(), 1e-12));
-  for (int k = 0; k < 2; ++k) EXPECT_NEAR((slide->desired.contact_O[k] - slide->initial.contact_O[k]).norm(), 0.02, 1e-6);
+  for (int k = 0; k < 2; ++k)
+    EXPECT_NEAR((slide->desired.contact_O[k] - slide->initial.contact_O[k]).norm(), 0.02, 1e-6);
   EXPECT_TRUE(HandClearsObject(f.mesh, Yumi(), slide->desired.X_OH, slide->desired.width_m));
 }
 
 TEST(PrimitiveTasks, APushableSlideLeavesTheObjectReachingPastTheHand) {
   const Fixture f;
   for (const double d : {0.01, 0.02, 0.03}) {
-    const auto slide = MakePrimitive(f.mesh, f.com, Yumi(), f.grasps, {PrimitiveKind::kSlide, d}, {}, true);
+    const auto slide =
+        MakePrimitive(f.mesh, f.com, Yumi(), f.grasps, {PrimitiveKind::kSlide, d}, {}, true);
     ASSERT_TRUE(slide) << d;
-    const Eigen::Vector3d along_H = slide->initial.X_OH.inverse().rotation() *
-                                    (slide->desired.X_OH.translation() - slide->initial.X_OH.translation()) / d;
+    const Eigen::Vector3d along_H =
+        slide->initial.X_OH.inverse().rotation() *
+        (slide->desired.X_OH.translation() - slide->initial.X_OH.translation()) / d;
     EXPECT_TRUE(LeavesRoomToPush(f.mesh, Yumi(), slide->initial, along_H, d)) << d;
     // Independently: the box's corners past the YuMi's fingertips, palm and fingers that way.
     double object = -1.0, hand = fixtures::HandReachAlong(Yumi(), slide->initial.width_m, along_H);
-    for (const auto& v : f.mesh.vertices) object = std::max(object, (slide->initial.X_OH.inverse() * v).dot(along_H));
+    for (const auto& v : f.mesh.vertices)
+      object = std::max(object, (slide->initial.X_OH.inverse() * v).dot(along_H));
     EXPECT_GE(object - hand, d + 0.005) << d;
   }
-  // The box is 8 cm long: no grasp leaves room to push it 8 cm, though a slide along the pads may exist.
-  EXPECT_FALSE(MakePrimitive(f.mesh, f.com, Yumi(), f.grasps, {PrimitiveKind::kSlide, 0.08}, {}, true));
+  // The box is 8 cm long: no grasp leaves room to push it 8 cm, though a slide along the pads may
+  // exist.
+  EXPECT_FALSE(
+      MakePrimitive(f.mesh, f.com, Yumi(), f.grasps, {PrimitiveKind::kSlide, 0.08}, {}, true));
 }
 
 TEST(PrimitiveTasks, FlipsSwapTheFingersOrTurnToAnotherFacePair) {
@@ -72,7 +80,8 @@ TEST(PrimitiveTasks, FlipsSwapTheFingersOrTurnToAnotherFacePair) {
   EXPECT_LT((half->desired.contact_O[0] - half->initial.contact_O[1]).norm(), 1e-6);
   const auto quarter = f.Make(PrimitiveKind::kFlip, 90.0);
   ASSERT_TRUE(quarter);
-  EXPECT_LT(std::abs(Z(quarter->desired.X_OH).dot(Z(quarter->initial.X_OH))), std::sin(20.0 * M_PI / 180));
+  EXPECT_LT(std::abs(Z(quarter->desired.X_OH).dot(Z(quarter->initial.X_OH))),
+            std::sin(20.0 * M_PI / 180));
   EXPECT_LT(quarter->desired.width_m, 0.05);
 }
 

@@ -33,16 +33,19 @@ TriangleMesh TwoCubes(std::vector<std::vector<int>>* front_faces) {
   for (double cx : {-0.03, 0.03}) {
     const int base = static_cast<int>(mesh.vertices.size());
     for (int i = 0; i < 8; ++i) {
-      mesh.vertices.emplace_back(cx + ((i & 1) ? 0.025 : -0.025), (i & 2) ? 0.025 : -0.025, (i & 4) ? 0.025 : -0.025);
+      mesh.vertices.emplace_back(cx + ((i & 1) ? 0.025 : -0.025), (i & 2) ? 0.025 : -0.025,
+                                 (i & 4) ? 0.025 : -0.025);
     }
     // Quads (outward, counter-clockwise), two triangles each.
-    const int quads[6][4] = {{0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}, {0, 2, 3, 1}, {4, 5, 7, 6}};
+    const int quads[6][4] = {{0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2},
+                             {1, 3, 7, 5}, {0, 2, 3, 1}, {4, 5, 7, 6}};
     front_faces->push_back({});
     for (const auto& q : quads) {
       const int first = static_cast<int>(mesh.faces.size());
       mesh.faces.push_back({base + q[0], base + q[1], base + q[2]});
       mesh.faces.push_back({base + q[0], base + q[2], base + q[3]});
-      if (FaceNormal(mesh, first).y() < -0.9) front_faces->back().insert(front_faces->back().end(), {first, first + 1});
+      if (FaceNormal(mesh, first).y() < -0.9)
+        front_faces->back().insert(front_faces->back().end(), {first, first + 1});
     }
   }
   return mesh;
@@ -52,7 +55,8 @@ TriangleMesh TwoCubes(std::vector<std::vector<int>>* front_faces) {
 Eigen::Vector2d Project(const Eigen::Vector3d& p_W) {
   const double f = (kHeight / 2.0) / std::tan(kFovDeg / 2 * M_PI / 180);
   const double depth = p_W.y() - kEye_W.y();
-  return {kWidth / 2.0 + f * (p_W.x() - kEye_W.x()) / depth, kHeight / 2.0 - f * (p_W.z() - kEye_W.z()) / depth};
+  return {kWidth / 2.0 + f * (p_W.x() - kEye_W.x()) / depth,
+          kHeight / 2.0 - f * (p_W.z() - kEye_W.z()) / depth};
 }
 
 // The pixel at p; a point outside the image fails the test (and reads a magenta sentinel).
@@ -106,7 +110,9 @@ Fixture CubesLog(double seconds = 1.0) {
   return f;
 }
 
-TrialRenderer Make(const Fixture& f) { return TrialRenderer(f.header, f.steps, f.overlays, f.options, "cubes.jsonl"); }
+TrialRenderer Make(const Fixture& f) {
+  return TrialRenderer(f.header, f.steps, f.overlays, f.options, "cubes.jsonl");
+}
 
 TEST(TrialRenderer, PixelsShowTheSkyTheObjectAndItsRedAndBlueRegions) {
   const Fixture f = CubesLog();
@@ -219,7 +225,8 @@ TEST(TrialRenderer, AMissingMeshNamesTheLogAndField) {
   Fixture f = CubesLog();
   f.header.bodies[0].shape[0].mesh_file = "/nonexistent/object.obj";
   const std::string message = testing::InputErrorOf([&] { Make(f); });
-  EXPECT_NE(message.find("cubes.jsonl: field 'bodies[0].shape[0].mesh'"), std::string::npos) << message;
+  EXPECT_NE(message.find("cubes.jsonl: field 'bodies[0].shape[0].mesh'"), std::string::npos)
+      << message;
   EXPECT_NE(message.find("--task"), std::string::npos) << message;
 }
 
@@ -243,14 +250,17 @@ TEST(TrialRenderer, AHandWithOnlyItsPalmLoggedIsDrawnFromTheFallbackAndItsWidth)
   }
   TrialRenderer renderer = Make(f);
   const RgbImage frame = renderer.FrameAt(0.5);
-  const Eigen::Vector2d palm_px = Project(X_WH * Eigen::Vector3d(-0.055, 0, 0) + Eigen::Vector3d(0, -0.025, 0));
+  const Eigen::Vector2d palm_px =
+      Project(X_WH * Eigen::Vector3d(-0.055, 0, 0) + Eigen::Vector3d(0, -0.025, 0));
   const Rgb dark = PixelAt(frame, palm_px);
   EXPECT_LT(dark.r, 120) << "the palm should be drawn, dark grey";
   // A finger: pads 3 cm apart (the logged width), each 6 mm thick, centred 1.25 cm behind H.
-  const Eigen::Vector2d finger_px = Project(X_WH * Eigen::Vector3d(-0.0125, 0, 0.018) + Eigen::Vector3d(0, -0.006, 0));
+  const Eigen::Vector2d finger_px =
+      Project(X_WH * Eigen::Vector3d(-0.0125, 0, 0.018) + Eigen::Vector3d(0, -0.006, 0));
   const Rgb finger = PixelAt(frame, finger_px);
   EXPECT_LT(finger.b, 200) << "a finger should be drawn where the width puts it";
-  const Eigen::Vector2d gap_px = Project(X_WH * Eigen::Vector3d(-0.0125, 0, 0.0) + Eigen::Vector3d(0, -0.006, 0));
+  const Eigen::Vector2d gap_px =
+      Project(X_WH * Eigen::Vector3d(-0.0125, 0, 0.0) + Eigen::Vector3d(0, -0.006, 0));
   EXPECT_NEAR(PixelAt(frame, gap_px).b, 237, 3) << "between the fingers is sky";
 }
 

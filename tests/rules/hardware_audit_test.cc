@@ -18,13 +18,19 @@ struct Log {
 Log Moving(double speed_m_s, double pads_m_s, bool with_figures = true) {
   Log log;
   log.header.dt_s = 0.01;
-  log.header.bodies = {{"object", BodyRole::kObject, -1, {}, {}}, {"hand0/palm", BodyRole::kHand, 0, {}, {}}};
+  log.header.bodies = {{"object", BodyRole::kObject, -1, {}, {}},
+                       {"hand0/palm", BodyRole::kHand, 0, {}, {}}};
   if (with_figures) {
     log.header.extra["hardware"] = {
         {"limits", "hardware"},
-        {"hands", {{{"arm", "yumi_irb14000"}, {"speed_m_s", 1.5}, {"accel_m_s2", 11.0}, {"angular_speed_rad_s", 2.5},
-                    {"finger_speed_m_s", 0.05}, {"reach_m", 0.559},
-                    {"base_pose", {{"position", {-0.3, 0.0, 0.0}}, {"orientation_wxyz", {1, 0, 0, 0}}}}}}}};
+        {"hands",
+         {{{"arm", "yumi_irb14000"},
+           {"speed_m_s", 1.5},
+           {"accel_m_s2", 11.0},
+           {"angular_speed_rad_s", 2.5},
+           {"finger_speed_m_s", 0.05},
+           {"reach_m", 0.559},
+           {"base_pose", {{"position", {-0.3, 0.0, 0.0}}, {"orientation_wxyz", {1, 0, 0, 0}}}}}}}};
   }
   for (int i = 0; i <= 100; ++i) {
     LogStep step;
@@ -49,7 +55,8 @@ TEST(HardwareAudit, MotionsWithinTheFiguresPass) {
 }
 
 TEST(HardwareAudit, FindsAPalmTooFastPadsTooFastAndAHandOutOfReach) {
-  const Log log = Moving(2.0, 0.2);  // 2 m/s against 1.5; pads at 0.2 m/s against 0.05; 2.3 m from the base
+  const Log log =
+      Moving(2.0, 0.2);  // 2 m/s against 1.5; pads at 0.2 m/s against 0.05; 2.3 m from the base
   const HardwareAudit audit = AuditHardware(log.header, log.steps);
   std::set<std::string> over;
   for (const auto& x : audit.excesses) over.insert(x.limit);
@@ -59,7 +66,8 @@ TEST(HardwareAudit, FindsAPalmTooFastPadsTooFastAndAHandOutOfReach) {
 TEST(HardwareAudit, FindsAJumpInAcceleration) {
   Log log = Moving(0.0, 0.0);
   // At rest, then at 0.5 m/s from one step to the next: 50 m/s² over 10 ms, 16.7 over 30 ms.
-  for (std::size_t i = 50; i < log.steps.size(); ++i) log.steps[i].X_WB["hand0/palm"] = Pose::FromTranslation({0.005 * (i - 49.0), 0, 0});
+  for (std::size_t i = 50; i < log.steps.size(); ++i)
+    log.steps[i].X_WB["hand0/palm"] = Pose::FromTranslation({0.005 * (i - 49.0), 0, 0});
   const HardwareAudit audit = AuditHardware(log.header, log.steps);
   ASSERT_EQ(audit.excesses.size(), 1u);
   EXPECT_EQ(audit.excesses[0].limit, "accel");

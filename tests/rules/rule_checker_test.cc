@@ -25,9 +25,9 @@ class Scenario {
     header_.dt_s = kDt;
     header_.hold_s = 5.0;
     const std::vector<std::tuple<const char*, BodyRole, int>> bodies = {
-        {"object", BodyRole::kObject, -1},       {"hand0/palm", BodyRole::kHand, 0},
-        {"hand0/finger_left", BodyRole::kHand, 0}, {"hand0/finger_right", BodyRole::kHand, 0},
-        {"hand1/palm", BodyRole::kHand, 1},        {"hand1/finger_left", BodyRole::kHand, 1},
+        {"object", BodyRole::kObject, -1},          {"hand0/palm", BodyRole::kHand, 0},
+        {"hand0/finger_left", BodyRole::kHand, 0},  {"hand0/finger_right", BodyRole::kHand, 0},
+        {"hand1/palm", BodyRole::kHand, 1},         {"hand1/finger_left", BodyRole::kHand, 1},
         {"hand1/finger_right", BodyRole::kHand, 1}, {"table", BodyRole::kFixture, -1},
         {"ground", BodyRole::kGround, -1}};
     for (const auto& [name, role, hand] : bodies) {
@@ -58,9 +58,13 @@ class Scenario {
   }
 
   // The standard trial: setup, 5 s hold, `execute` s of manipulation, 5 s hold.
-  static Scenario Standard(const Edit& execute = {}, const Edit& final_hold = {}, double execute_s = 2.0) {
+  static Scenario Standard(const Edit& execute = {}, const Edit& final_hold = {},
+                           double execute_s = 2.0) {
     Scenario s;
-    s.Run(Phase::kSetup, 0.1).Run(Phase::kHoldInitial, 5.0).Run(Phase::kExecute, execute_s, execute).Run(Phase::kHoldFinal, 5.0, final_hold);
+    s.Run(Phase::kSetup, 0.1)
+        .Run(Phase::kHoldInitial, 5.0)
+        .Run(Phase::kExecute, execute_s, execute)
+        .Run(Phase::kHoldFinal, 5.0, final_hold);
     return s;
   }
 
@@ -71,7 +75,8 @@ class Scenario {
     step.contacts.push_back({"object", h + "/finger_right", {0.5, 0.015, 0.3}, {0, -1, 0}, 5.0});
   }
   static void Release(LogStep& step) { step.contacts.clear(); }
-  static void Touch(LogStep& step, const std::string& body, double force_n, const Eigen::Vector3d& normal = {0, 0, 1}) {
+  static void Touch(LogStep& step, const std::string& body, double force_n,
+                    const Eigen::Vector3d& normal = {0, 0, 1}) {
     step.contacts.push_back({"object", body, {0.5, 0.0, 0.28}, normal, force_n});
   }
 
@@ -104,10 +109,14 @@ const Case kCases[] = {
     {"final hold too short (4.5 s)",
      [] {
        Scenario s;
-       s.Run(Phase::kSetup, 0.1).Run(Phase::kHoldInitial, 5.0).Run(Phase::kExecute, 1.0).Run(Phase::kHoldFinal, 4.5);
+       s.Run(Phase::kSetup, 0.1)
+           .Run(Phase::kHoldInitial, 5.0)
+           .Run(Phase::kExecute, 1.0)
+           .Run(Phase::kHoldFinal, 4.5);
        return s;
      },
-     {kRuleHold}, "violation"},
+     {kRuleHold},
+     "violation"},
     {"final hold of exactly 5 s (near miss)", [] { return Scenario::Standard(); }, {}, "success"},
     {"hand slips 3 mm during the final hold",
      [] {
@@ -115,38 +124,62 @@ const Case kCases[] = {
          s.X_WB["hand0/palm"] = Pose::FromTranslation({0.5 + 0.003 * t / 5.0, 0.0, 0.38});
        });
      },
-     {kRuleHold}, "violation"},
+     {kRuleHold},
+     "violation"},
     {"hand drifts 1.5 mm during the final hold (near miss)",
      [] {
        return Scenario::Standard({}, [](double t, LogStep& s) {
          s.X_WB["hand0/palm"] = Pose::FromTranslation({0.5 + 0.0015 * t / 5.0, 0.0, 0.38});
        });
      },
-     {}, "success"},
+     {},
+     "success"},
     {"object rotates 3 degrees in the hand during the final hold",
      [] {
        return Scenario::Standard({}, [](double t, LogStep& s) {
-         s.X_WB["object"] = Pose(Eigen::Vector3d(0.5, 0, 0.3), Eigen::Quaterniond(Eigen::AngleAxisd(0.0524 * t / 5.0, Eigen::Vector3d::UnitY())));
+         s.X_WB["object"] = Pose(
+             Eigen::Vector3d(0.5, 0, 0.3),
+             Eigen::Quaterniond(Eigen::AngleAxisd(0.0524 * t / 5.0, Eigen::Vector3d::UnitY())));
        });
      },
-     {kRuleHold}, "violation"},
+     {kRuleHold},
+     "violation"},
     {"object leans on the table during the final hold",
-     [] { return Scenario::Standard({}, [](double t, LogStep& s) { if (t > 2.0 && t < 3.0) Scenario::Touch(s, "table", 0.2); }); },
-     {kRuleHold}, "violation"},
+     [] {
+       return Scenario::Standard({}, [](double t, LogStep& s) {
+         if (t > 2.0 && t < 3.0) Scenario::Touch(s, "table", 0.2);
+       });
+     },
+     {kRuleHold},
+     "violation"},
     {"a 5 mN graze of the table during the final hold (near miss)",
-     [] { return Scenario::Standard({}, [](double t, LogStep& s) { if (t > 2.0 && t < 3.0) Scenario::Touch(s, "table", 0.005); }); },
-     {}, "success"},
+     [] {
+       return Scenario::Standard({}, [](double t, LogStep& s) {
+         if (t > 2.0 && t < 3.0) Scenario::Touch(s, "table", 0.005);
+       });
+     },
+     {},
+     "success"},
     {"the table carries the object during the initial hold",
      [] {
        Scenario s;
-       s.Run(Phase::kSetup, 0.1).Run(Phase::kHoldInitial, 5.0, [](double, LogStep& st) { Scenario::Touch(st, "table", 1.0); });
+       s.Run(Phase::kSetup, 0.1).Run(Phase::kHoldInitial, 5.0, [](double, LogStep& st) {
+         Scenario::Touch(st, "table", 1.0);
+       });
        s.Run(Phase::kExecute, 1.0).Run(Phase::kHoldFinal, 5.0);
        return s;
      },
-     {kRuleHold}, "violation"},
+     {kRuleHold},
+     "violation"},
     {"pushing against the table while holding (allowed)",
-     [] { return Scenario::Standard([](double t, LogStep& s) { if (t > 0.5 && t < 1.5) Scenario::Touch(s, "table", 3.0); }); },
-     {}, "success", "push"},
+     [] {
+       return Scenario::Standard([](double t, LogStep& s) {
+         if (t > 0.5 && t < 1.5) Scenario::Touch(s, "table", 3.0);
+       });
+     },
+     {},
+     "success",
+     "push"},
     {"put down on the table and picked up again (pick-and-place)",
      [] {
        return Scenario::Standard([](double t, LogStep& s) {
@@ -154,18 +187,22 @@ const Case kCases[] = {
          if (t > 0.5 && t < 1.5) Scenario::Release(s), Scenario::Touch(s, "table", 1.0);
        });
      },
-     {kRuleRegrasp}, "violation"},
+     {kRuleRegrasp},
+     "violation"},
     {"tossed and caught (allowed)",
      [] {
        return Scenario::Standard([](double t, LogStep& s) {
          // 0.3 s of free flight, thrown up at 1.47 m/s and caught where it left.
          if (t > 0.5 && t < 0.8) {
            Scenario::Release(s);
-           s.X_WB["object"] = Pose::FromTranslation({0.5, 0.0, 0.3 + 1.47 * (t - 0.5) - 4.9 * (t - 0.5) * (t - 0.5)});
+           s.X_WB["object"] = Pose::FromTranslation(
+               {0.5, 0.0, 0.3 + 1.47 * (t - 0.5) - 4.9 * (t - 0.5) * (t - 0.5)});
          }
        });
      },
-     {}, "success", "toss"},
+     {},
+     "success",
+     "toss"},
     {"tossed and landed on the table",
      [] {
        return Scenario::Standard([](double t, LogStep& s) {
@@ -173,14 +210,17 @@ const Case kCases[] = {
          if (t > 0.7 && t < 0.8) Scenario::Touch(s, "table", 1.0);
        });
      },
-     {kRuleToss}, "violation"},
+     {kRuleToss},
+     "violation"},
     {"second hand pushes with one finger (allowed)",
      [] {
        return Scenario::Standard([](double t, LogStep& s) {
          if (t > 0.5 && t < 1.5) Scenario::Touch(s, "hand1/finger_left", 2.0, {1, 0, 0});
        });
      },
-     {}, "success", "second-hand push"},
+     {},
+     "success",
+     "second-hand push"},
     {"second hand squeezes with both fingers",
      [] {
        return Scenario::Standard([](double t, LogStep& s) {
@@ -190,71 +230,90 @@ const Case kCases[] = {
          }
        });
      },
-     {kRuleSecondHand}, "violation"},
+     {kRuleSecondHand},
+     "violation"},
     {"handover: the second hand alone carries the object",
      [] {
        return Scenario::Standard([](double t, LogStep& s) {
          if (t > 0.5 && t < 1.5) Scenario::Release(s), Scenario::Touch(s, "hand1/palm", 2.0);
        });
      },
-     {kRuleSecondHand}, "violation"},
+     {kRuleSecondHand},
+     "violation"},
     {"the object teleports 10 cm in one step",
      [] {
-       return Scenario::Standard([](double t, LogStep& s) {
-         if (t > 1.0) s.X_WB["object"] = Pose::FromTranslation({0.6, 0.0, 0.3});
-         if (t > 1.0) s.X_WB["hand0/palm"] = Pose::FromTranslation({0.6, 0.0, 0.38});
-       }, [](double, LogStep& s) {
-         s.X_WB["object"] = Pose::FromTranslation({0.6, 0.0, 0.3});
-         s.X_WB["hand0/palm"] = Pose::FromTranslation({0.6, 0.0, 0.38});
-       });
+       return Scenario::Standard(
+           [](double t, LogStep& s) {
+             if (t > 1.0) s.X_WB["object"] = Pose::FromTranslation({0.6, 0.0, 0.3});
+             if (t > 1.0) s.X_WB["hand0/palm"] = Pose::FromTranslation({0.6, 0.0, 0.38});
+           },
+           [](double, LogStep& s) {
+             s.X_WB["object"] = Pose::FromTranslation({0.6, 0.0, 0.3});
+             s.X_WB["hand0/palm"] = Pose::FromTranslation({0.6, 0.0, 0.38});
+           });
      },
-     {kRuleIntervene}, "violation"},
+     {kRuleIntervene},
+     "violation"},
     {"a hard but plausible 3.5 cm step (near miss)",
      [] {
-       return Scenario::Standard([](double t, LogStep& s) {
-         if (t > 1.0) s.X_WB["object"] = Pose::FromTranslation({0.535, 0.0, 0.3});
-         if (t > 1.0) s.X_WB["hand0/palm"] = Pose::FromTranslation({0.535, 0.0, 0.38});
-       }, [](double, LogStep& s) {
-         s.X_WB["object"] = Pose::FromTranslation({0.535, 0.0, 0.3});
-         s.X_WB["hand0/palm"] = Pose::FromTranslation({0.535, 0.0, 0.38});
-       });
+       return Scenario::Standard(
+           [](double t, LogStep& s) {
+             if (t > 1.0) s.X_WB["object"] = Pose::FromTranslation({0.535, 0.0, 0.3});
+             if (t > 1.0) s.X_WB["hand0/palm"] = Pose::FromTranslation({0.535, 0.0, 0.38});
+           },
+           [](double, LogStep& s) {
+             s.X_WB["object"] = Pose::FromTranslation({0.535, 0.0, 0.3});
+             s.X_WB["hand0/palm"] = Pose::FromTranslation({0.535, 0.0, 0.38});
+           });
      },
-     {}, "success"},
+     {},
+     "success"},
     {"an external force entry",
      [] {
        return Scenario::Standard([](double t, LogStep& s) {
-         if (t > 1.0 && t < 1.02) s.extra["external_forces"] = nlohmann::ordered_json::array({{{"body", "object"}, {"force_n", {0, 0, 5}}}});
+         if (t > 1.0 && t < 1.02)
+           s.extra["external_forces"] =
+               nlohmann::ordered_json::array({{{"body", "object"}, {"force_n", {0, 0, 5}}}});
        });
      },
-     {kRuleIntervene}, "violation"},
+     {kRuleIntervene},
+     "violation"},
     {"dropped during the manipulation",
      [] {
        Scenario s;
-       s.Run(Phase::kSetup, 0.1).Run(Phase::kHoldInitial, 5.0).Run(Phase::kExecute, 2.0, [](double t, LogStep& st) {
-         if (t > 1.0) {
-           Scenario::Release(st);
-           st.X_WB["object"] = Pose::FromTranslation({0.5, 0.0, 0.3 - 4.9 * (t - 1.0) * (t - 1.0)});
-         }
-       });
+       s.Run(Phase::kSetup, 0.1)
+           .Run(Phase::kHoldInitial, 5.0)
+           .Run(Phase::kExecute, 2.0, [](double t, LogStep& st) {
+             if (t > 1.0) {
+               Scenario::Release(st);
+               st.X_WB["object"] =
+                   Pose::FromTranslation({0.5, 0.0, 0.3 - 4.9 * (t - 1.0) * (t - 1.0)});
+             }
+           });
        return s;
      },
-     {}, "dropped"},
+     {},
+     "dropped"},
     {"dropped, the trial stopped as the final hold began (no hold is owed)",
      [] {
        Scenario s;
-       s.Run(Phase::kSetup, 0.1).Run(Phase::kHoldInitial, 5.0).Run(Phase::kExecute, 2.0, [](double t, LogStep& st) {
-         if (t > 1.5) {
-           Scenario::Release(st);
-           st.X_WB["object"] = Pose::FromTranslation({0.5, 0.0, 0.3 - 4.9 * (t - 1.5) * (t - 1.5)});
-         }
-       });
+       s.Run(Phase::kSetup, 0.1)
+           .Run(Phase::kHoldInitial, 5.0)
+           .Run(Phase::kExecute, 2.0, [](double t, LogStep& st) {
+             if (t > 1.5) {
+               Scenario::Release(st);
+               st.X_WB["object"] =
+                   Pose::FromTranslation({0.5, 0.0, 0.3 - 4.9 * (t - 1.5) * (t - 1.5)});
+             }
+           });
        s.Run(Phase::kHoldFinal, 0.01, [](double, LogStep& st) {
          Scenario::Release(st);
          st.X_WB["object"] = Pose::FromTranslation({0.5, 0.0, 0.3 - 4.9 * 0.25});
        });
        return s;
      },
-     {}, "dropped"},
+     {},
+     "dropped"},
 };
 
 class RuleTable : public ::testing::TestWithParam<Case> {};
@@ -262,7 +321,8 @@ class RuleTable : public ::testing::TestWithParam<Case> {};
 TEST_P(RuleTable, VerdictMatches) {
   const Case& c = GetParam();
   const Verdict v = c.build().Check();
-  EXPECT_EQ(Rules(v), c.rules) << c.name << (v.violations.empty() ? "" : ": " + v.violations[0].sentence);
+  EXPECT_EQ(Rules(v), c.rules) << c.name
+                               << (v.violations.empty() ? "" : ": " + v.violations[0].sentence);
   EXPECT_EQ(v.outcome(), c.outcome) << c.name;
   if (*c.allowed) {
     bool seen = false;
@@ -278,7 +338,8 @@ TEST_P(RuleTable, VerdictMatches) {
 INSTANTIATE_TEST_SUITE_P(Stress, RuleTable, ::testing::ValuesIn(kCases),
                          [](const ::testing::TestParamInfo<Case>& param) {
                            std::string name;
-                           for (const char* p = param.param.name; *p; ++p) name += std::isalnum(static_cast<unsigned char>(*p)) ? *p : '_';
+                           for (const char* p = param.param.name; *p; ++p)
+                             name += std::isalnum(static_cast<unsigned char>(*p)) ? *p : '_';
                            return name;
                          });
 
@@ -297,9 +358,11 @@ Scenario RandomTimeline(unsigned seed, bool always_held, bool never_supported) {
   std::mt19937 rng(seed);
   std::bernoulli_distribution coin(0.5);
   std::vector<std::pair<bool, bool>> segments;  // (held, supported) per 50 ms
-  for (int k = 0; k < 40; ++k) segments.emplace_back(always_held || coin(rng), !never_supported && coin(rng));
+  for (int k = 0; k < 40; ++k)
+    segments.emplace_back(always_held || coin(rng), !never_supported && coin(rng));
   return Scenario::Standard([segments](double t, LogStep& s) {
-    const auto [held, supported] = segments[std::min<std::size_t>(segments.size() - 1, static_cast<std::size_t>(t / 0.05))];
+    const auto [held, supported] =
+        segments[std::min<std::size_t>(segments.size() - 1, static_cast<std::size_t>(t / 0.05))];
     if (!held) Scenario::Release(s);
     if (supported) Scenario::Touch(s, "table", 1.0);
   });
@@ -328,7 +391,8 @@ TEST(RuleCheckerProperty, NoExternalContactNeverCreatesARegrasp) {
 // not vacuous.
 TEST(RuleCheckerProperty, RandomTimelinesDoContainRegrasps) {
   int with_regrasp = 0;
-  for (unsigned seed = 0; seed < 60; ++seed) with_regrasp += Rules(RandomTimeline(seed, false, false).Check()).count(kRuleRegrasp);
+  for (unsigned seed = 0; seed < 60; ++seed)
+    with_regrasp += Rules(RandomTimeline(seed, false, false).Check()).count(kRuleRegrasp);
   EXPECT_GT(with_regrasp, 10);
 }
 

@@ -13,7 +13,8 @@ using testing::VertexAt;
 // A 1 cm × 1 cm × 2 mm finger pad, centred on its frame, pad face at z = −1 mm.
 TriangleMesh Pad() {
   TriangleMesh pad = GridBox(1.0, 1);
-  for (auto& v : pad.vertices) v = Eigen::Vector3d((v.x() - 0.5) * 0.01, (v.y() - 0.5) * 0.01, (v.z() - 0.5) * 0.002);
+  for (auto& v : pad.vertices)
+    v = Eigen::Vector3d((v.x() - 0.5) * 0.01, (v.y() - 0.5) * 0.01, (v.z() - 0.5) * 0.002);
   return pad;
 }
 
@@ -22,11 +23,13 @@ TEST(IntersectionPoints, TouchingWithinToleranceCountsAndFartherDoesNot) {
   const ObjectModel model(box, Pose());
   auto pad_at = [&](double gap) {
     TriangleMesh pad = Pad();
-    for (auto& v : pad.vertices) v += Eigen::Vector3d(0.05, 0.05, 0.1 + 0.001 + gap);  // pad face gap above the top
+    for (auto& v : pad.vertices)
+      v += Eigen::Vector3d(0.05, 0.05, 0.1 + 0.001 + gap);  // pad face gap above the top
     return pad;
   };
-  EXPECT_FALSE(model.IntersectionPoints(pad_at(0.0005), kTouchTolerance_m).empty());   // 0.5 mm: touching
-  EXPECT_TRUE(model.IntersectionPoints(pad_at(0.0015), kTouchTolerance_m).empty());    // 1.5 mm: not
+  EXPECT_FALSE(
+      model.IntersectionPoints(pad_at(0.0005), kTouchTolerance_m).empty());  // 0.5 mm: touching
+  EXPECT_TRUE(model.IntersectionPoints(pad_at(0.0015), kTouchTolerance_m).empty());  // 1.5 mm: not
   // Penetrating by 0.5 mm: the pierce points lie on the top face.
   const auto points = model.IntersectionPoints(pad_at(-0.0005), kTouchTolerance_m);
   ASSERT_FALSE(points.empty());
@@ -45,7 +48,8 @@ TEST(ContactRegionError, ReachedContactOutsideTheRegion) {
   TriangleMesh pad = Pad();
   for (auto& v : pad.vertices) v += Eigen::Vector3d(0.05, 0.05, 0.1 + 0.0005);
   std::vector<int> reached;
-  for (const auto& p : model.IntersectionPoints(pad, kTouchTolerance_m)) reached.push_back(model.NearestVertex(p));
+  for (const auto& p : model.IntersectionPoints(pad, kTouchTolerance_m))
+    reached.push_back(model.NearestVertex(p));
   reached.push_back(VertexAt(box, {0.1, 0.05, 0.07}));
   const ContactError e = ContactRegionError(model, region, reached, GeodesicMethod::kHeat);
   // Euclidean: the farthest reached vertex is the side point, √(8² + 3²) cm away; along the
@@ -58,7 +62,8 @@ TEST(ContactRegionError, InsideTheRegionIsZero) {
   const TriangleMesh box = GridBox(0.1, 10);
   ObjectModel model(box, Pose());
   const std::vector<int> region = model.GeodesicDisc({0.05, 0.05, 0.1}, 0.02);
-  const ContactError e = ContactRegionError(model, region, {VertexAt(box, {0.06, 0.05, 0.1})}, GeodesicMethod::kHeat);
+  const ContactError e =
+      ContactRegionError(model, region, {VertexAt(box, {0.06, 0.05, 0.1})}, GeodesicMethod::kHeat);
   EXPECT_EQ(*e.g_euc_m, 0.0);
   EXPECT_EQ(*e.g_geo_m, 0.0);
 }

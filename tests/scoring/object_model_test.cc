@@ -29,7 +29,8 @@ TEST(Geodesics, UnfoldAcrossABoxEdge) {
   const int c = VertexAt(box, {0.1, 0.08, 0.06});  // right face, 3 cm further in y
   for (GeodesicMethod m : kMethods) {
     EXPECT_NEAR(Geodesic(model, a, b, m), 0.07 + 0.06, 1e-9) << GeodesicMethodName(m);
-    EXPECT_NEAR(Geodesic(model, a, c, m), std::hypot(0.07 + 0.04, 0.03), 1e-9) << GeodesicMethodName(m);
+    EXPECT_NEAR(Geodesic(model, a, c, m), std::hypot(0.07 + 0.04, 0.03), 1e-9)
+        << GeodesicMethodName(m);
     // Within one face it is the Euclidean distance.
     EXPECT_NEAR(Geodesic(model, b, c, m), std::hypot(0.03, 0.02), 1e-9) << GeodesicMethodName(m);
   }
@@ -39,12 +40,14 @@ TEST(Geodesics, UnfoldAcrossABoxEdge) {
 // the straight line over k chords and the height difference (the shorter way round).
 TEST(Geodesics, UnrollAPrism) {
   const int segments = 48;
-  const double radius = 0.04, height = 0.1, chord = 2 * radius * std::sin(std::numbers::pi / segments);
+  const double radius = 0.04, height = 0.1,
+               chord = 2 * radius * std::sin(std::numbers::pi / segments);
   const TriangleMesh prism = Prism(radius, height, segments, 20);
   ObjectModel model(prism, Pose());
   auto side = [&](int ring, int s) { return ring * segments + s; };
   for (GeodesicMethod m : kMethods) {
-    EXPECT_NEAR(Geodesic(model, side(5, 0), side(5, 6), m), 6 * chord, 1e-9) << GeodesicMethodName(m);
+    EXPECT_NEAR(Geodesic(model, side(5, 0), side(5, 6), m), 6 * chord, 1e-9)
+        << GeodesicMethodName(m);
     EXPECT_NEAR(Geodesic(model, side(2, 0), side(12, 9), m), std::hypot(9 * chord, 0.05), 1e-9);
     EXPECT_NEAR(Geodesic(model, side(10, 0), side(10, 40), m), 8 * chord, 1e-9);  // 8 the other way
   }
@@ -65,9 +68,11 @@ TEST(Geodesics, MaxOfMinOverSets) {
   const TriangleMesh box = GridBox(0.1, 10);
   ObjectModel model(box, Pose());
   const std::vector<int> sources = {VertexAt(box, {0.0, 0.0, 0.1}), VertexAt(box, {0.1, 0.1, 0.1})};
-  const std::vector<int> queries = {VertexAt(box, {0.02, 0.0, 0.1}), VertexAt(box, {0.1, 0.05, 0.1})};
+  const std::vector<int> queries = {VertexAt(box, {0.02, 0.0, 0.1}),
+                                    VertexAt(box, {0.1, 0.05, 0.1})};
   // Nearest sources: 2 cm and 5 cm; the larger of the two is the answer.
-  for (GeodesicMethod m : kMethods) EXPECT_NEAR(*model.MaxMinGeodesic(sources, queries, m).value_m, 0.05, 1e-9);
+  for (GeodesicMethod m : kMethods)
+    EXPECT_NEAR(*model.MaxMinGeodesic(sources, queries, m).value_m, 0.05, 1e-9);
 }
 
 TEST(Geodesics, DiscAroundAContactIsExact) {
@@ -87,7 +92,8 @@ TEST(Geodesics, TwoPiecesAreUnreachableWithAReason) {
   const TriangleMesh second = GridBox(0.02, 2);
   const int offset = static_cast<int>(two.vertices.size());
   for (const auto& v : second.vertices) two.vertices.push_back(v + Eigen::Vector3d(0.1, 0, 0));
-  for (const auto& f : second.faces) two.faces.push_back({f[0] + offset, f[1] + offset, f[2] + offset});
+  for (const auto& f : second.faces)
+    two.faces.push_back({f[0] + offset, f[1] + offset, f[2] + offset});
   ObjectModel model(two, Pose());
   EXPECT_EQ(model.components(), 2);
   for (GeodesicMethod m : kMethods) {
@@ -107,14 +113,18 @@ TEST(GMin, GridSpacingAndCoincidentDuplicatesCountedOnce) {
   ObjectModel with_duplicate(dup, Pose());
   EXPECT_NEAR(with_duplicate.g_min_m(), 0.01, 1e-12);
   // Geodesics still pass through the merged vertex.
-  EXPECT_NEAR(*with_duplicate.MaxMinGeodesic({0}, {static_cast<int>(dup.vertices.size()) - 1}, GeodesicMethod::kExact).value_m,
-              (dup.vertices[0] - dup.vertices.back()).norm(), 1e-9);
+  EXPECT_NEAR(
+      *with_duplicate
+           .MaxMinGeodesic({0}, {static_cast<int>(dup.vertices.size()) - 1}, GeodesicMethod::kExact)
+           .value_m,
+      (dup.vertices[0] - dup.vertices.back()).norm(), 1e-9);
 }
 
 TEST(ObjectModel, TheTaskFrameMovesTheMesh) {
   const TriangleMesh box = GridBox(0.1, 4);
   const ObjectModel model(box, Pose::FromTranslation({0.05, 0.05, 0.05}));  // O at the box centre
-  EXPECT_TRUE(model.mesh().vertices[VertexAt(box, {0, 0, 0})].isApprox(Eigen::Vector3d(-0.05, -0.05, -0.05)));
+  EXPECT_TRUE(model.mesh().vertices[VertexAt(box, {0, 0, 0})].isApprox(
+      Eigen::Vector3d(-0.05, -0.05, -0.05)));
   EXPECT_EQ(model.NearestVertex({0.049, 0.051, 0.06}), VertexAt(box, {0.1, 0.1, 0.1}));
 }
 

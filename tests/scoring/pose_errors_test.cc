@@ -8,7 +8,8 @@
 namespace ihm::scoring {
 namespace {
 
-Pose Rotated(double angle, const Eigen::Vector3d& axis, const Eigen::Vector3d& p = Eigen::Vector3d::Zero()) {
+Pose Rotated(double angle, const Eigen::Vector3d& axis,
+             const Eigen::Vector3d& p = Eigen::Vector3d::Zero()) {
   return Pose(p, Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis.normalized())));
 }
 
@@ -26,8 +27,8 @@ TEST(ReachedPoseError, PositionAndPercentAgainstHandComputedValues) {
   const Pose H_d({0.04, 0, 0}, Eigen::Quaterniond::Identity());
   const Pose H_r({0.04, 0.003, -0.004}, Eigen::Quaterniond::Identity());
   const PoseError e = ReachedPoseError(H_d, H_r, H_i);
-  EXPECT_NEAR(e.err_pos_m, 0.005, 1e-15);           // a 3-4-5 triangle
-  EXPECT_NEAR(*e.err_pos_pct, 12.5, 1e-12);         // 100 · 5 mm / 40 mm
+  EXPECT_NEAR(e.err_pos_m, 0.005, 1e-15);    // a 3-4-5 triangle
+  EXPECT_NEAR(*e.err_pos_pct, 12.5, 1e-12);  // 100 · 5 mm / 40 mm
 }
 
 TEST(ReachedPoseError, KnownRotationsFollowEq3) {
@@ -38,13 +39,16 @@ TEST(ReachedPoseError, KnownRotationsFollowEq3) {
     EXPECT_NEAR(e.err_or_pct, 100 * 2 * std::sin(angle / 4) / std::sqrt(2.0), 1e-10) << angle;
   }
   // 180° is the largest orientation error: 100 %.
-  EXPECT_NEAR(ReachedPoseError(Pose(), Rotated(std::numbers::pi, {1, 1, 0}), H_i).err_or_pct, 100.0, 1e-10);
+  EXPECT_NEAR(ReachedPoseError(Pose(), Rotated(std::numbers::pi, {1, 1, 0}), H_i).err_or_pct, 100.0,
+              1e-10);
 }
 
 TEST(ReachedPoseError, QAndMinusQAreTheSameRotation) {
   const Eigen::Quaterniond q(Eigen::AngleAxisd(0.7, Eigen::Vector3d(0.2, -1, 0.4).normalized()));
   const Eigen::Quaterniond minus_q(-q.w(), -q.x(), -q.y(), -q.z());
-  EXPECT_NEAR(ReachedPoseError(Pose({0, 0, 0}, q), Pose({0, 0, 0}, minus_q), Pose({1, 0, 0}, q)).err_or_pct, 0.0, 1e-12);
+  EXPECT_NEAR(
+      ReachedPoseError(Pose({0, 0, 0}, q), Pose({0, 0, 0}, minus_q), Pose({1, 0, 0}, q)).err_or_pct,
+      0.0, 1e-12);
 }
 
 TEST(ReachedPoseError, PercentIsUndefinedWhenDesiredEqualsInitialPosition) {

@@ -57,8 +57,8 @@ class ReportTest : public ::testing::Test {
 TEST_F(ReportTest, WritesEveryFile) {
   EXPECT_EQ(summary_.trials, 6);
   EXPECT_EQ(summary_.levels, 2);
-  for (const char* f : {"index.html", "trials.csv", "summary-level1.csv", "summary-level3.csv", "boxplot-level1.svg",
-                        "boxplot-level3.svg"}) {
+  for (const char* f : {"index.html", "trials.csv", "summary-level1.csv", "summary-level3.csv",
+                        "boxplot-level1.svg", "boxplot-level3.svg"}) {
     EXPECT_TRUE(fs::exists(out_ / f)) << f;
   }
   const std::string html = ReadAll(out_ / "index.html");
@@ -107,9 +107,10 @@ TEST_F(ReportTest, SummaryMatchesAnIndependentComputation) {
 // not ten causes side by side.
 TEST_F(ReportTest, CausesThatDifferOnlyInTheirNumbersAreCountedTogether) {
   ReportInput input = input_;
-  const TrialRecord& base = *std::find_if(input_.trials.begin(), input_.trials.end(), [](const TrialRecord& r) {
-    return r.task.find("level3") != std::string::npos && !r.setup.discarded.value_or(false);
-  });
+  const TrialRecord& base =
+      *std::find_if(input_.trials.begin(), input_.trials.end(), [](const TrialRecord& r) {
+        return r.task.find("level3") != std::string::npos && !r.setup.discarded.value_or(false);
+      });
   for (int i = 0; i < 10; ++i) {
     TrialRecord t = base;
     t.strategy_name = "toss";
@@ -142,23 +143,31 @@ TEST(TaskKind, ReadsTheChangeFromTheHandPoses) {
   EXPECT_EQ(KindOf(ReadTask(suite / "033_spatula-pivot-90.json")).label, "pivot 90°");
   EXPECT_EQ(KindOf(ReadTask(suite / "003_cracker_box-slide-0.04.json")).label, "slide");
   EXPECT_EQ(KindOf(ReadTask(suite / "003_cracker_box-flip-180.json")).label, "flip 180°");
-  EXPECT_EQ(KindOf(ReadTask(kTasks / "level3-009_gelatin_box-task2.json")).label, "paper Level III");
+  EXPECT_EQ(KindOf(ReadTask(kTasks / "level3-009_gelatin_box-task2.json")).label,
+            "paper Level III");
   Task task = ReadTask(suite / "009_gelatin_box-pivot-30.json");
   task.name = "mine/turn";
-  task.desired.X_OH = *task.initial.X_OH * Pose(Eigen::Vector3d::Zero(), Eigen::Quaterniond(Eigen::AngleAxisd(-0.7854, Eigen::Vector3d::UnitZ())));
+  task.desired.X_OH =
+      *task.initial.X_OH * Pose(Eigen::Vector3d::Zero(), Eigen::Quaterniond(Eigen::AngleAxisd(
+                                                             -0.7854, Eigen::Vector3d::UnitZ())));
   EXPECT_EQ(KindOf(task).label, "pivot 45°");
   task.desired.X_OH = *task.initial.X_OH * Pose::FromTranslation({0.0, 0.03, 0.0});
   EXPECT_EQ(KindOf(task).label, "slide");
-  task.desired.X_OH = *task.initial.X_OH * Pose(Eigen::Vector3d::Zero(), Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX())));
+  task.desired.X_OH =
+      *task.initial.X_OH * Pose(Eigen::Vector3d::Zero(), Eigen::Quaterniond(Eigen::AngleAxisd(
+                                                             M_PI / 2, Eigen::Vector3d::UnitX())));
   EXPECT_EQ(KindOf(task).label, "flip 90°");
-  EXPECT_LT(KindOf(ReadTask(suite / "009_gelatin_box-pivot-30.json")).order, KindOf(ReadTask(suite / "003_cracker_box-slide-0.04.json")).order);
+  EXPECT_LT(KindOf(ReadTask(suite / "009_gelatin_box-pivot-30.json")).order,
+            KindOf(ReadTask(suite / "003_cracker_box-slide-0.04.json")).order);
 }
 
 // The strategies × task kinds table: per method and kind, successes of the attempted trials,
 // counted here from the records.
 TEST_F(ReportTest, KindsTableCountsSuccessesOfTheAttempted) {
   const std::string kinds = ReadAll(out_ / "kinds.md");
-  ASSERT_NE(kinds.find("| strategy | paper Level I | paper Level III | median plan / execution |"), std::string::npos) << kinds;
+  ASSERT_NE(kinds.find("| strategy | paper Level I | paper Level III | median plan / execution |"),
+            std::string::npos)
+      << kinds;
   std::map<std::string, std::pair<int, int>> counts;  // level → (succeeded, attempted)
   std::string method;
   for (const TrialRecord& r : input_.trials) {
@@ -166,7 +175,8 @@ TEST_F(ReportTest, KindsTableCountsSuccessesOfTheAttempted) {
     const std::string level = r.task.find("level3") != std::string::npos ? "III" : "I";
     if (r.outcome && *r.outcome == Outcome::kInfeasible) continue;
     ++counts[level].second;
-    const bool discarded = r.setup.discarded.value_or(false) || (r.outcome && *r.outcome == Outcome::kDiscarded);
+    const bool discarded =
+        r.setup.discarded.value_or(false) || (r.outcome && *r.outcome == Outcome::kDiscarded);
     counts[level].first += !discarded && (!r.outcome || *r.outcome == Outcome::kSuccess);
   }
   for (const auto& [level, c] : counts) {

@@ -32,7 +32,8 @@ TEST(SurfaceDistance, AnInflatedHullIsFartherAtItsCorners) {
 TEST(SurfaceDistance, FacesInsideAnotherHullAreNotSurface) {
   // Two overlapping boxes whose union is the cube: their inner faces are interior.
   const TriangleMesh cube = BoxAt({0, 0, 0}, {0.03, 0.03, 0.03});
-  const std::vector<TriangleMesh> hulls = {BoxAt({0, 0, 0}, {0.02, 0.03, 0.03}), BoxAt({0.01, 0, 0}, {0.03, 0.03, 0.03})};
+  const std::vector<TriangleMesh> hulls = {BoxAt({0, 0, 0}, {0.02, 0.03, 0.03}),
+                                           BoxAt({0.01, 0, 0}, {0.03, 0.03, 0.03})};
   // Hull points within the 0.1 mm interior tolerance of the other hull still count as surface.
   EXPECT_LT(VisualToHullsDistance(cube, hulls, 20000).hausdorff_m(), 2e-4);
 }

@@ -27,7 +27,8 @@ TEST(TrialScorer, LevelIMetricsMatchTheFormulas) {
       "reached": {"hand_pose": {"position": [0.1011, 0.0462, 0.0171], "orientation_wxyz": [0.9825, -0.0391, 0.1765, -0.0420]}}})");
   TrialScorer scorer;
   scorer.Score(task, &r, kExample);
-  const Eigen::Vector3d s_d = task.desired.X_OH->translation(), s_i = task.initial.X_OH->translation();
+  const Eigen::Vector3d s_d = task.desired.X_OH->translation(),
+                        s_i = task.initial.X_OH->translation();
   const Eigen::Vector3d s_r(0.1011, 0.0462, 0.0171);
   const auto qd = task.desired.X_OH->quat_wxyz();
   const double n = std::sqrt(0.9825 * 0.9825 + 0.0391 * 0.0391 + 0.1765 * 0.1765 + 0.0420 * 0.0420);
@@ -39,7 +40,8 @@ TEST(TrialScorer, LevelIMetricsMatchTheFormulas) {
   }
   EXPECT_NEAR(*r.metrics->err_pos_m, (s_d - s_r).norm(), 1e-12);
   EXPECT_NEAR(*r.metrics->err_pos_pct, 100 * (s_d - s_r).norm() / (s_d - s_i).norm(), 1e-9);
-  EXPECT_NEAR(*r.metrics->err_or_pct, 100 * std::sqrt(std::min(minus, plus)) / std::sqrt(2.0), 1e-9);
+  EXPECT_NEAR(*r.metrics->err_or_pct, 100 * std::sqrt(std::min(minus, plus)) / std::sqrt(2.0),
+              1e-9);
   EXPECT_FALSE(r.metrics->g_euc_m.has_value());
   EXPECT_NE(r.notes.at("g_euc_m").find("Level I"), std::string::npos);
   EXPECT_NEAR(*r.metrics->g_min_m, 436.2e-6, 0.1e-6);  // apple, from the YCB data's README
@@ -48,7 +50,8 @@ TEST(TrialScorer, LevelIMetricsMatchTheFormulas) {
 TEST(TrialScorer, SetupAboveTenPercentIsDiscarded) {
   const Task task = ReadTask(kTasks / "level3-009_gelatin_box-task2.json");
   // ‖s_d − s_i‖ = √(5² + 1²) cm; 6 mm off the initial position is 11.8 %.
-  TrialRecord r = Record(R"({"format": "ihmbench.trial/1", "task": "paper/level3/009_gelatin_box-task2",
+  TrialRecord r =
+      Record(R"({"format": "ihmbench.trial/1", "task": "paper/level3/009_gelatin_box-task2",
       "setup": {"hand_pose": {"position": [-0.014, -0.03, -0.00115], "orientation_wxyz": [1, 0, 0, 0]}}})");
   TrialScorer scorer;
   scorer.Score(task, &r, kExample);
@@ -58,7 +61,8 @@ TEST(TrialScorer, SetupAboveTenPercentIsDiscarded) {
   EXPECT_NE(r.cause.find("setup error above 10 %"), std::string::npos);
 
   // A strategy that answered infeasible keeps that answer; the setup is still marked discarded.
-  TrialRecord infeasible = Record(R"({"format": "ihmbench.trial/1", "task": "paper/level3/009_gelatin_box-task2",
+  TrialRecord infeasible =
+      Record(R"({"format": "ihmbench.trial/1", "task": "paper/level3/009_gelatin_box-task2",
       "setup": {"hand_pose": {"position": [-0.014, -0.03, -0.00115], "orientation_wxyz": [1, 0, 0, 0]}},
       "outcome": "infeasible", "cause": "pivot turns the grasp about its axis"})");
   scorer.Score(task, &infeasible, kExample);
@@ -71,14 +75,16 @@ TEST(TrialScorer, LevelIIIContactErrorOnAFlatFace) {
   const Task task = ReadTask(kTasks / "level3-009_gelatin_box-task2.json");
   TrialScorer scorer;
   // Contacts at the desired points: inside the 1 cm discs, so both errors are 0.
-  TrialRecord on = Record(R"({"format": "ihmbench.trial/1", "task": "paper/level3/009_gelatin_box-task2",
+  TrialRecord on =
+      Record(R"({"format": "ihmbench.trial/1", "task": "paper/level3/009_gelatin_box-task2",
       "reached": {"contacts": [{"link": "f1", "points": [[0.03, -0.02, -0.016]]}, {"link": "f2", "points": [[0.03, -0.02, 0.0137]]}]}})");
   scorer.Score(task, &on, kExample);
   EXPECT_EQ(*on.metrics->g_euc_m, 0.0);
   EXPECT_EQ(*on.metrics->g_geo_m, 0.0);
   EXPECT_EQ(on.metrics->geodesic, "heat");
   // 2.5 cm along the flat bottom face: 1.5 cm beyond the disc's rim, up to the vertex spacing.
-  TrialRecord off = Record(R"({"format": "ihmbench.trial/1", "task": "paper/level3/009_gelatin_box-task2",
+  TrialRecord off =
+      Record(R"({"format": "ihmbench.trial/1", "task": "paper/level3/009_gelatin_box-task2",
       "reached": {"contacts": [{"link": "f1", "points": [[0.03, 0.005, -0.016]]}]}})");
   scorer.Score(task, &off, kExample);
   EXPECT_NEAR(*off.metrics->g_euc_m, 0.015, 0.0025);
@@ -101,20 +107,24 @@ TEST(TrialScorer, FingerPadMeshTouchingTheFace) {
   EXPECT_EQ(r.notes.count("reached.contacts"), 0u);
   EXPECT_EQ(*r.metrics->g_euc_m, 0.0);
   // Lowered 5 mm, the pad no longer touches: its link is named in the notes.
-  r.reached->contacts[0].X_OL = Pose(r.reached->contacts[0].X_OL->translation() - Eigen::Vector3d(0, 0, 0.005),
-                                     r.reached->contacts[0].X_OL->rotation());
+  r.reached->contacts[0].X_OL =
+      Pose(r.reached->contacts[0].X_OL->translation() - Eigen::Vector3d(0, 0, 0.005),
+           r.reached->contacts[0].X_OL->rotation());
   scorer.Score(task, &r, kExample);
   EXPECT_NE(r.notes.at("reached.contacts").find("finger_left does not touch"), std::string::npos);
   // A point given in the wrong frame (the mesh frame, 2 cm off here) is flagged.
-  r.reached->contacts[1].points_O = {Eigen::Vector3d(0.0293, -0.0205, 0.0139) + Eigen::Vector3d(0, 0, 0.02)};
+  r.reached->contacts[1].points_O = {Eigen::Vector3d(0.0293, -0.0205, 0.0139) +
+                                     Eigen::Vector3d(0, 0, 0.02)};
   scorer.Score(task, &r, kExample);
-  EXPECT_NE(r.notes.at("reached.contacts").find("finger_right: a contact point lies"), std::string::npos)
+  EXPECT_NE(r.notes.at("reached.contacts").find("finger_right: a contact point lies"),
+            std::string::npos)
       << r.notes.at("reached.contacts");
 }
 
 TEST(TrialScorer, MissingLinkMeshIsBadInput) {
   const Task task = ReadTask(kTasks / "level3-009_gelatin_box-task2.json");
-  TrialRecord r = Record(R"({"format": "ihmbench.trial/1", "task": "paper/level3/009_gelatin_box-task2",
+  TrialRecord r =
+      Record(R"({"format": "ihmbench.trial/1", "task": "paper/level3/009_gelatin_box-task2",
       "reached": {"contacts": [{"link": "f1", "mesh": "no_such_finger.stl", "pose_in_object": {"position": [0, 0, 0], "orientation_wxyz": [1, 0, 0, 0]}}]}})");
   TrialScorer scorer;
   const std::string message = ihm::testing::InputErrorOf([&] { scorer.Score(task, &r, kExample); });
@@ -140,16 +150,19 @@ TEST(TrialScorer, PercentIsNullWhenTheTaskDoesNotMoveTheHand) {
 namespace ihm::scoring {
 namespace {
 
-// The paper's Table III lists G_min (cm) for its four Level III objects: 0.013, 0.057, 0.034, 0.004.
+// The paper's Table III lists G_min (cm) for its four Level III objects: 0.013, 0.057, 0.034,
+// 0.004.
 TEST(GMin, MatchesThePapersTableIII) {
-  const std::pair<const char*, double> expected[] = {{"level3-009_gelatin_box-task2.json", 0.013},
-                                                     {"level3-003_cracker_box-task1.json", 0.057},
-                                                     {"level3-033_spatula-task2.json", 0.034},
-                                                     {"level3-010_potted_meat_can-task4.json", 0.004}};
+  const std::pair<const char*, double> expected[] = {
+      {"level3-009_gelatin_box-task2.json", 0.013},
+      {"level3-003_cracker_box-task1.json", 0.057},
+      {"level3-033_spatula-task2.json", 0.034},
+      {"level3-010_potted_meat_can-task4.json", 0.004}};
   TrialScorer scorer;
   for (const auto& [file, g_min_cm] : expected) {
     const Task task = ReadTask(kTasks / file);
-    // Within 10 µm: the table gives three decimals (the gelatin box, 0.0135 cm, reads as truncated).
+    // Within 10 µm: the table gives three decimals (the gelatin box, 0.0135 cm, reads as
+    // truncated).
     EXPECT_NEAR(scorer.Object(task).g_min_m() * 100, g_min_cm, 0.001) << file;
   }
 }
@@ -197,11 +210,13 @@ TEST(TrialScorer, RegionAsMeshMatchesRegionAsFaces) {
   std::ofstream obj(dir / "region.obj");
   for (int f : faces) {
     for (int k = 0; k < 3; ++k) {
-      const Eigen::Vector3d p_M = base.object.X_MO * object.mesh().vertices[object.mesh().faces[f][k]];
+      const Eigen::Vector3d p_M =
+          base.object.X_MO * object.mesh().vertices[object.mesh().faces[f][k]];
       obj << "v " << std::setprecision(17) << p_M.x() << " " << p_M.y() << " " << p_M.z() << "\n";
     }
   }
-  for (std::size_t i = 0; i < faces.size(); ++i) obj << "f " << 3 * i + 1 << " " << 3 * i + 2 << " " << 3 * i + 3 << "\n";
+  for (std::size_t i = 0; i < faces.size(); ++i)
+    obj << "f " << 3 * i + 1 << " " << 3 * i + 2 << " " << 3 * i + 3 << "\n";
   obj.close();
 
   Task by_faces = base, by_mesh = base;

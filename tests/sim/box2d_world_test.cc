@@ -24,9 +24,11 @@ ObjectBodySpec Box(const Pose& X_WO) {
   o.hulls_O = {hull};
   o.mass_kg = 0.1;
   o.com_O = Eigen::Vector3d::Zero();
-  o.inertia_O = Eigen::Vector3d(size.y() * size.y() + size.z() * size.z(), size.x() * size.x() + size.z() * size.z(),
+  o.inertia_O = Eigen::Vector3d(size.y() * size.y() + size.z() * size.z(),
+                                size.x() * size.x() + size.z() * size.z(),
                                 size.x() * size.x() + size.y() * size.y())
-                    .asDiagonal() * (0.1 / 12);
+                    .asDiagonal() *
+                (0.1 / 12);
   o.friction = 0.5;
   o.X_WO = X_WO;
   return o;
@@ -124,7 +126,8 @@ double RestingGap(double units_per_metre) {
   table.name = "table";
   table.type = "table";
   table.size_m = {0.6, 0.8, 0.04};
-  table.X_WF = Pose::FromTranslation({0.5, 0.0, 0.3 - 0.04 - 0.02});  // top 4 cm below the box's bottom
+  table.X_WF =
+      Pose::FromTranslation({0.5, 0.0, 0.3 - 0.04 - 0.02});  // top 4 cm below the box's bottom
   spec.fixtures.push_back(table);
   auto world = MakeBox2dWorld(spec, units_per_metre);
   world->Command(0, {hand.X_WH, 0.0});
@@ -141,7 +144,7 @@ TEST(Box2dWorld, ScaledLengthsShrinkTheContactSkinToATenthOfAMillimetre) {
   RecordProperty("gap_unscaled_mm", std::to_string(gap_metres * 1000));
   EXPECT_GT(gap_scaled, -1e-4);  // no penetration beyond a tenth of a millimetre
   EXPECT_LT(gap_scaled, 2e-4);
-  EXPECT_GT(gap_metres, 5e-3);   // in metres the box floats on a centimetre of skin
+  EXPECT_GT(gap_metres, 5e-3);  // in metres the box floats on a centimetre of skin
 }
 
 TEST(Box2dWorld, SolidsBesideEachOtherAlongTheNormalDoNotMeet) {
@@ -197,7 +200,8 @@ TEST(Box2dWorld, ReportsItsBodiesAndPosesAsTheBulletWorldDoes) {
   const auto poses = world->body_poses();
   EXPECT_TRUE(poses.at("object").IsApprox(spec.object.X_WO, 1e-6));
   EXPECT_TRUE(poses.at("hand0/palm").IsApprox(spec.hands[0].X_WH, 1e-6));
-  EXPECT_TRUE(poses.at("hand0/finger_right").IsApprox(spec.hands[0].X_WH * X_HFinger(spec.hands[0].model, 1, 0.032), 1e-6));
+  EXPECT_TRUE(poses.at("hand0/finger_right")
+                  .IsApprox(spec.hands[0].X_WH * X_HFinger(spec.hands[0].model, 1, 0.032), 1e-6));
   // The teleport the rule checker must catch moves the object at once.
   const Pose moved = spec.object.X_WO * Pose::FromTranslation({0.01, 0.02, 0.0});
   world->TeleportObject(moved);

@@ -18,14 +18,15 @@ struct NoContacts : btDiscreteCollisionDetectorInterface::Result {
 
 btQuaternion RandomRotation(std::mt19937_64& rng) {
   std::normal_distribution<double> normal(0.0, 1.0);
-  btQuaternion q(btScalar(normal(rng)), btScalar(normal(rng)), btScalar(normal(rng)), btScalar(normal(rng)));
+  btQuaternion q(btScalar(normal(rng)), btScalar(normal(rng)), btScalar(normal(rng)),
+                 btScalar(normal(rng)));
   return q.normalized();
 }
 
 // How deep A is in B along the unit axis n, the shallower of n and -n, computed from every vertex:
 // what Bullet's SAT minimises. Negative when n separates them.
-double DepthAlong(const btConvexPolyhedron& a, const btTransform& X_WA, const btConvexPolyhedron& b, const btTransform& X_WB,
-                  const btVector3& n) {
+double DepthAlong(const btConvexPolyhedron& a, const btTransform& X_WA, const btConvexPolyhedron& b,
+                  const btTransform& X_WB, const btVector3& n) {
   double min_a = 1e30, max_a = -1e30, min_b = 1e30, max_b = -1e30;
   for (int i = 0; i < a.m_vertices.size(); ++i) {
     const double s = n.dot(X_WA * a.m_vertices[i]);
@@ -40,13 +41,15 @@ double DepthAlong(const btConvexPolyhedron& a, const btTransform& X_WA, const bt
   return std::min(max_a - min_b, max_b - min_a);
 }
 
-std::unique_ptr<btConvexHullShape> RandomHull(std::mt19937_64& rng, int points, const btVector3& half_size) {
+std::unique_ptr<btConvexHullShape> RandomHull(std::mt19937_64& rng, int points,
+                                              const btVector3& half_size) {
   std::uniform_real_distribution<double> uniform(-1.0, 1.0);
   auto hull = std::make_unique<btConvexHullShape>();
   for (int i = 0; i < points; ++i) {
-    hull->addPoint(btVector3(btScalar(half_size.x() * uniform(rng)), btScalar(half_size.y() * uniform(rng)),
-                             btScalar(half_size.z() * uniform(rng))),
-                   false);
+    hull->addPoint(
+        btVector3(btScalar(half_size.x() * uniform(rng)), btScalar(half_size.y() * uniform(rng)),
+                  btScalar(half_size.z() * uniform(rng))),
+        false);
   }
   hull->setMargin(0.0005f);  // before the AABB, which takes the margin in
   hull->recalcLocalAabb();
@@ -54,7 +57,8 @@ std::unique_ptr<btConvexHullShape> RandomHull(std::mt19937_64& rng, int points, 
   return hull;
 }
 
-std::unique_ptr<btBoxShape> Pad() {  // a YuMi finger pad, 45 x 12 x 6 mm, 0.5 mm margin as the world builds it
+std::unique_ptr<btBoxShape>
+Pad() {  // a YuMi finger pad, 45 x 12 x 6 mm, 0.5 mm margin as the world builds it
   auto box = std::make_unique<btBoxShape>(btVector3(0.0225f, 0.006f, 0.003f));
   box->setMargin(0.0005f);
   box->initializePolyhedralFeatures();
@@ -82,7 +86,9 @@ TEST(PolyhedronFeatures, AreClosedForABoxAndAHull) {
   const PolyhedronFeatures g = FeaturesOf(p);
   ASSERT_TRUE(g.closed);
   // Euler's formula for a closed convex polyhedron, and every edge between two different faces.
-  EXPECT_EQ(p.m_vertices.size() - static_cast<int>(g.edges.size()) + static_cast<int>(g.face_normals.size()), 2);
+  EXPECT_EQ(p.m_vertices.size() - static_cast<int>(g.edges.size()) +
+                static_cast<int>(g.face_normals.size()),
+            2);
   for (const auto& e : g.edges) EXPECT_NE(e.face0, e.face1);
 }
 
@@ -110,8 +116,9 @@ TEST(FindPenetrationAxis, AgreesWithBulletsSat) {
     int overlapping = 0, same_normal = 0;
     for (int trial = 0; trial < 10000; ++trial) {
       const btTransform X_WBox(RandomRotation(rng), btVector3(0, 0, 0));
-      const btTransform X_WHull(RandomRotation(rng),
-                                btVector3(btScalar(0.03 * uniform(rng)), btScalar(0.02 * uniform(rng)), btScalar(0.012 * uniform(rng))));
+      const btTransform X_WHull(RandomRotation(rng), btVector3(btScalar(0.03 * uniform(rng)),
+                                                               btScalar(0.02 * uniform(rng)),
+                                                               btScalar(0.012 * uniform(rng))));
       // Both orders: the box as A (a pad against the object) and as B.
       for (const bool box_first : {true, false}) {
         const btConvexPolyhedron& a = box_first ? pb : ph;
@@ -120,12 +127,14 @@ TEST(FindPenetrationAxis, AgreesWithBulletsSat) {
         const btTransform& X_WB = box_first ? X_WHull : X_WBox;
         btVector3 bullet_axis;
         NoContacts contacts;
-        const bool bullet_overlap = btPolyhedralContactClipping::findSeparatingAxis(a, b, X_WA, X_WB, bullet_axis, contacts);
+        const bool bullet_overlap = btPolyhedralContactClipping::findSeparatingAxis(
+            a, b, X_WA, X_WB, bullet_axis, contacts);
         const auto axis = FindPenetrationAxis(box_first ? fb : fh, X_WA, box_first ? fh : fb, X_WB);
         if (bullet_overlap != axis.has_value()) {
           // Only a pair grazing on some axis may go either way.
           const btVector3 n = axis ? axis->normal_W : bullet_axis;
-          EXPECT_LT(std::abs(DepthAlong(a, X_WA, b, X_WB, n)), 2e-6) << "trial " << trial << " points " << points;
+          EXPECT_LT(std::abs(DepthAlong(a, X_WA, b, X_WB, n)), 2e-6)
+              << "trial " << trial << " points " << points;
           continue;
         }
         if (!axis) continue;
@@ -147,24 +156,26 @@ TEST(FindPenetrationAxis, AgreesWithBulletsSat) {
 }
 
 // A pad wandering around a hull piece in small steps, as it does near the object each step: with
-// the faces (or the edge pair) that last kept them apart tried first, the answer is exactly the one without them, and
-// most apart poses are settled by those faces alone.
+// the faces (or the edge pair) that last kept them apart tried first, the answer is exactly the one
+// without them, and most apart poses are settled by those faces alone.
 TEST(FindPenetrationAxis, AnswersTheSameWithTheLastSeparatingFaces) {
   std::mt19937_64 rng(11);
   std::normal_distribution<double> step(0.0, 1.0);
   const auto box = Pad();
   for (const int points : {24, 128}) {
     const auto hull = RandomHull(rng, points, btVector3(0.015f, 0.01f, 0.004f));
-    const PolyhedronFeatures fb = FeaturesOf(*box->getConvexPolyhedron()), fh = FeaturesOf(*hull->getConvexPolyhedron());
+    const PolyhedronFeatures fb = FeaturesOf(*box->getConvexPolyhedron()),
+                             fh = FeaturesOf(*hull->getConvexPolyhedron());
     for (const bool box_first : {true, false}) {
       btQuaternion R_WBox = RandomRotation(rng);
-      const btVector3 away = btVector3(btScalar(step(rng)), btScalar(step(rng)), btScalar(step(rng))).normalized();
+      const btVector3 away =
+          btVector3(btScalar(step(rng)), btScalar(step(rng)), btScalar(step(rng))).normalized();
       const btTransform X_WHull = btTransform::getIdentity();
       SeparatingFaces last;
       int apart = 0, settled_by_last = 0, settled_by_edges = 0, touching = 0;
       for (int k = 0; k < 20000; ++k) {
-        // In and out along one direction (0 to 40 mm from the hull's centre every 2,000 steps), with
-        // 50 µm of jitter and a turn of 0.3° a step.
+        // In and out along one direction (0 to 40 mm from the hull's centre every 2,000 steps),
+        // with 50 µm of jitter and a turn of 0.3° a step.
         const double reach_m = 0.02 * (1.0 - std::cos(2.0 * M_PI * k / 2000.0));
         const btVector3 jitter(btScalar(step(rng)), btScalar(step(rng)), btScalar(step(rng)));
         const btVector3 spin(btScalar(step(rng)), btScalar(step(rng)), btScalar(step(rng)));
@@ -180,8 +191,8 @@ TEST(FindPenetrationAxis, AnswersTheSameWithTheLastSeparatingFaces) {
         ASSERT_EQ(fresh.has_value(), hinted.has_value()) << "step " << k;
         if (!fresh) {
           ++apart;
-          const bool settled = before.kind != SeparatingFaces::kNone && last.kind == before.kind && last.index == before.index &&
-                               last.q_edge == before.q_edge;
+          const bool settled = before.kind != SeparatingFaces::kNone && last.kind == before.kind &&
+                               last.index == before.index && last.q_edge == before.q_edge;
           settled_by_last += settled;
           settled_by_edges += settled && before.kind == SeparatingFaces::kEdgePair;
           continue;
@@ -209,8 +220,10 @@ TEST(FindPenetrationAxis, FindsAnEdgeEdgeAxis) {
   box.initializePolyhedralFeatures();
   const btVector3 h = box.getHalfExtentsWithMargin();
   const btScalar r = h.x() * btSqrt(2.0f);  // a 45° edge's height above the centre
-  const btTransform X_WA(btQuaternion(btVector3(1, 0, 0), btScalar(SIMD_PI / 4)), btVector3(0, 0, 0));
-  const btTransform X_WB(btQuaternion(btVector3(0, 1, 0), btScalar(SIMD_PI / 4)), btVector3(0, 0, 2 * r - 0.001f));
+  const btTransform X_WA(btQuaternion(btVector3(1, 0, 0), btScalar(SIMD_PI / 4)),
+                         btVector3(0, 0, 0));
+  const btTransform X_WB(btQuaternion(btVector3(0, 1, 0), btScalar(SIMD_PI / 4)),
+                         btVector3(0, 0, 2 * r - 0.001f));
   const PolyhedronFeatures f = FeaturesOf(*box.getConvexPolyhedron());
   const auto axis = FindPenetrationAxis(f, X_WA, f, X_WB);
   ASSERT_TRUE(axis.has_value());
@@ -225,16 +238,20 @@ TEST(FindPenetrationAxis, FindsAnEdgeEdgeAxis) {
   EXPECT_FALSE(FindPenetrationAxis(f, X_WA, f, X_WB_high).has_value());
 }
 
-// A pad resting flat on a hull's face, 0.2 mm in: the face's normal, not one of the coplanar edges'.
+// A pad resting flat on a hull's face, 0.2 mm in: the face's normal, not one of the coplanar
+// edges'.
 TEST(FindPenetrationAxis, PrefersTheFaceToCoplanarEdges) {
   const auto pad = Pad();
   btBoxShape slab(btVector3(0.05f, 0.05f, 0.01f));
   slab.setMargin(0.0005f);
   slab.initializePolyhedralFeatures();
-  const btScalar top = slab.getHalfExtentsWithMargin().z(), pad_half = pad->getHalfExtentsWithMargin().z();
-  const btTransform X_WPad(btQuaternion(btVector3(0, 0, 1), 0.3f), btVector3(0.004f, -0.003f, top + pad_half - 0.0002f));
-  const auto axis = FindPenetrationAxis(FeaturesOf(*pad->getConvexPolyhedron()), X_WPad, FeaturesOf(*slab.getConvexPolyhedron()),
-                                        btTransform::getIdentity());
+  const btScalar top = slab.getHalfExtentsWithMargin().z(),
+                 pad_half = pad->getHalfExtentsWithMargin().z();
+  const btTransform X_WPad(btQuaternion(btVector3(0, 0, 1), 0.3f),
+                           btVector3(0.004f, -0.003f, top + pad_half - 0.0002f));
+  const auto axis =
+      FindPenetrationAxis(FeaturesOf(*pad->getConvexPolyhedron()), X_WPad,
+                          FeaturesOf(*slab.getConvexPolyhedron()), btTransform::getIdentity());
   ASSERT_TRUE(axis.has_value());
   EXPECT_FALSE(axis->edge_pair);
   EXPECT_NEAR(axis->depth_m, 0.0002, 1e-6);
@@ -249,8 +266,10 @@ TEST(FindPenetrationAxis, KeepsAPairApartThatMovedLessThanItsGap) {
   btBoxShape slab(btVector3(0.05f, 0.05f, 0.01f));
   slab.setMargin(0.0005f);
   slab.initializePolyhedralFeatures();
-  const PolyhedronFeatures fp = FeaturesOf(*pad->getConvexPolyhedron()), fs = FeaturesOf(*slab.getConvexPolyhedron());
-  const btScalar top = slab.getHalfExtentsWithMargin().z(), pad_half = pad->getHalfExtentsWithMargin().z();
+  const PolyhedronFeatures fp = FeaturesOf(*pad->getConvexPolyhedron()),
+                           fs = FeaturesOf(*slab.getConvexPolyhedron());
+  const btScalar top = slab.getHalfExtentsWithMargin().z(),
+                 pad_half = pad->getHalfExtentsWithMargin().z();
   const btTransform X_WSlab = btTransform::getIdentity();
   const btTransform X_WPad(btQuaternion::getIdentity(), btVector3(0, 0, top + pad_half + 0.001f));
   SeparatingFaces last;
@@ -258,7 +277,8 @@ TEST(FindPenetrationAxis, KeepsAPairApartThatMovedLessThanItsGap) {
   EXPECT_NEAR(last.gap_m, 0.001, 1e-6);
   EXPECT_EQ(last.kept_by_motion, 0);
   for (int k = 1; k <= 8; ++k) {  // 0.1 mm down a step: the gap still exceeds the travel
-    const btTransform X_WPad_lower(X_WPad.getRotation(), X_WPad.getOrigin() - btVector3(0, 0, 0.0001f * k));
+    const btTransform X_WPad_lower(X_WPad.getRotation(),
+                                   X_WPad.getOrigin() - btVector3(0, 0, 0.0001f * k));
     EXPECT_FALSE(FindPenetrationAxis(fp, X_WPad_lower, fs, X_WSlab, &last).has_value());
   }
   EXPECT_EQ(last.kept_by_motion, 8);
@@ -277,7 +297,9 @@ struct Collected : btDiscreteCollisionDetectorInterface::Result {
   std::vector<btVector3> points_on_B_W;
   void setShapeIdentifiersA(int, int) override {}
   void setShapeIdentifiersB(int, int) override {}
-  void addContactPoint(const btVector3&, const btVector3& point_on_B_W, btScalar) override { points_on_B_W.push_back(point_on_B_W); }
+  void addContactPoint(const btVector3&, const btVector3& point_on_B_W, btScalar) override {
+    points_on_B_W.push_back(point_on_B_W);
+  }
 };
 
 // In a world, a pad pressed into a hull gets its contact points from Bullet's own separating axis
@@ -295,14 +317,17 @@ TEST(BoxHullCollision, GivesBulletsContactPoints) {
     btCollisionDispatcher dispatcher(&configuration);
     BoxHullCollisionCreateFunc create;
     if (ours) {
-      dispatcher.registerCollisionCreateFunc(BOX_SHAPE_PROXYTYPE, CONVEX_HULL_SHAPE_PROXYTYPE, &create);
-      dispatcher.registerCollisionCreateFunc(CONVEX_HULL_SHAPE_PROXYTYPE, BOX_SHAPE_PROXYTYPE, &create);
+      dispatcher.registerCollisionCreateFunc(BOX_SHAPE_PROXYTYPE, CONVEX_HULL_SHAPE_PROXYTYPE,
+                                             &create);
+      dispatcher.registerCollisionCreateFunc(CONVEX_HULL_SHAPE_PROXYTYPE, BOX_SHAPE_PROXYTYPE,
+                                             &create);
     }
     btDbvtBroadphase broadphase;
     btCollisionWorld world(&dispatcher, &broadphase, &configuration);
     world.getDispatchInfo().m_enableSatConvex = true;
     btCollisionObject pad_object, hull_object;
-    pad_object.setCollisionFlags(0);  // a moving body: the default, static, never meets another static one
+    pad_object.setCollisionFlags(
+        0);  // a moving body: the default, static, never meets another static one
     pad_object.setCollisionShape(pad.get());
     pad_object.setWorldTransform(X_WPad);
     hull_object.setCollisionShape(hull.get());
@@ -313,7 +338,8 @@ TEST(BoxHullCollision, GivesBulletsContactPoints) {
     Found found;
     for (int m = 0; m < dispatcher.getNumManifolds(); ++m) {
       const btPersistentManifold* manifold = dispatcher.getManifoldByIndexInternal(m);
-      for (int i = 0; i < manifold->getNumContacts(); ++i) found.manifold.push_back(manifold->getContactPoint(i).getPositionWorldOnB());
+      for (int i = 0; i < manifold->getNumContacts(); ++i)
+        found.manifold.push_back(manifold->getContactPoint(i).getPositionWorldOnB());
     }
     // Bullet's test and clipping on the same pair, within the breaking threshold of its manifold.
     btPersistentManifold* probe = dispatcher.getNewManifold(&pad_object, &hull_object);
@@ -321,11 +347,13 @@ TEST(BoxHullCollision, GivesBulletsContactPoints) {
     dispatcher.releaseManifold(probe);
     Collected bullet;
     btVector3 axis;
-    if (btPolyhedralContactClipping::findSeparatingAxis(*pad->getConvexPolyhedron(), *hull->getConvexPolyhedron(), X_WPad,
+    if (btPolyhedralContactClipping::findSeparatingAxis(*pad->getConvexPolyhedron(),
+                                                        *hull->getConvexPolyhedron(), X_WPad,
                                                         btTransform::getIdentity(), axis, bullet)) {
       btVertexArray in, out;
-      btPolyhedralContactClipping::clipHullAgainstHull(axis, *pad->getConvexPolyhedron(), *hull->getConvexPolyhedron(), X_WPad,
-                                                       btTransform::getIdentity(), btScalar(-1e30f) - threshold, threshold, in, out, bullet);
+      btPolyhedralContactClipping::clipHullAgainstHull(
+          axis, *pad->getConvexPolyhedron(), *hull->getConvexPolyhedron(), X_WPad,
+          btTransform::getIdentity(), btScalar(-1e30f) - threshold, threshold, in, out, bullet);
     }
     found.clipped = bullet.points_on_B_W;
     world.removeCollisionObject(&pad_object);
@@ -339,19 +367,24 @@ TEST(BoxHullCollision, GivesBulletsContactPoints) {
     btVector3 lo, hi;
     hull->getAabb(btTransform::getIdentity(), lo, hi);
     std::uniform_real_distribution<double> uniform(-1.0, 1.0);
-    const btQuaternion tilt(btVector3(btScalar(uniform(rng)), btScalar(uniform(rng)), 0).normalized(), btScalar(0.2 * uniform(rng)));
+    const btQuaternion tilt(
+        btVector3(btScalar(uniform(rng)), btScalar(uniform(rng)), 0).normalized(),
+        btScalar(0.2 * uniform(rng)));
     const btTransform X_WPad(tilt * btQuaternion(btVector3(0, 0, 1), btScalar(3 * uniform(rng))),
-                             btVector3(btScalar(0.01 * uniform(rng)), btScalar(0.01 * uniform(rng)), hi.z() - 0.0005f + btScalar(0.002 * uniform(rng))));
+                             btVector3(btScalar(0.01 * uniform(rng)), btScalar(0.01 * uniform(rng)),
+                                       hi.z() - 0.0005f + btScalar(0.002 * uniform(rng))));
     const Found bullet = points(false, X_WPad), ours = points(true, X_WPad);
     if (bullet.manifold.empty()) {
       EXPECT_TRUE(ours.manifold.empty()) << "trial " << trial;
       continue;
     }
     ++compared;
-    if (bullet.clipped.size() <= 4) {  // Bullet's manifold holds them all, merging near ones as ours does
+    if (bullet.clipped.size() <=
+        4) {  // Bullet's manifold holds them all, merging near ones as ours does
       ASSERT_EQ(ours.manifold.size(), bullet.manifold.size()) << "trial " << trial;
       for (std::size_t i = 0; i < bullet.manifold.size(); ++i) {
-        EXPECT_LT(ours.manifold[i].distance(bullet.manifold[i]), 1e-5) << "trial " << trial << " point " << i;
+        EXPECT_LT(ours.manifold[i].distance(bullet.manifold[i]), 1e-5)
+            << "trial " << trial << " point " << i;
       }
     } else {
       ++reduced;
@@ -372,8 +405,9 @@ TEST(BoxHullCollision, GivesBulletsContactPoints) {
 // plane on the Gauss map: no features, Bullet decides; a pad pressed on it still gets contacts.
 TEST(BoxHullCollision, LeavesAFlatPieceToBullet) {
   btConvexHullShape flat;
-  for (const btVector3& v : {btVector3(-0.01f, -0.01f, 0), btVector3(0.01f, -0.01f, 0), btVector3(0.01f, 0.01f, 0), btVector3(-0.01f, 0.01f, 0),
-                             btVector3(0, 0.012f, 0)}) {
+  for (const btVector3& v :
+       {btVector3(-0.01f, -0.01f, 0), btVector3(0.01f, -0.01f, 0), btVector3(0.01f, 0.01f, 0),
+        btVector3(-0.01f, 0.01f, 0), btVector3(0, 0.012f, 0)}) {
     flat.addPoint(v, false);
   }
   flat.setMargin(0.0005f);

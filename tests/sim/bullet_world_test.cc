@@ -44,7 +44,8 @@ WorldSpec GelatinBoxPinchSpec(const Eigen::Quaterniond& R_WO, double sleep_at_re
   return spec;
 }
 
-Pinch PinchGelatinBox(double grip_force_n, const Eigen::Quaterniond& R_WO, double sleep_at_rest_s = 0.0) {
+Pinch PinchGelatinBox(double grip_force_n, const Eigen::Quaterniond& R_WO,
+                      double sleep_at_rest_s = 0.0) {
   const WorldSpec spec = GelatinBoxPinchSpec(R_WO, sleep_at_rest_s);
   Pinch p{MakeBulletWorld(spec), spec.hands[0].X_WH};
   p.world->Command(0, {p.X_WH, grip_force_n});
@@ -69,7 +70,7 @@ const Eigen::Quaterniond kSideways(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::
 TEST(BulletWorld, GripperHoldsTheGelatinBoxForFiveSeconds) {
   Pinch p = PinchGelatinBox(20.0, kHanging);
   const Pose start = HandInObjectAfter(*p.world, 0.5);  // close and settle
-  EXPECT_GT(p.world->finger_width_m(0), 0.025);           // stopped by a 30 mm box, not closed
+  EXPECT_GT(p.world->finger_width_m(0), 0.025);         // stopped by a 30 mm box, not closed
   const Pose end = HandInObjectAfter(*p.world, 5.0);
   const double slip_mm = (end.translation() - start.translation()).norm() * 1000;
   EXPECT_LT(slip_mm, 1.0) << "slip " << slip_mm << " mm";
@@ -119,7 +120,8 @@ TEST(BulletWorld, WorldsThatShareShapesStepAsTheirOwn) {
   const WorldSpec box = GelatinBoxPinchSpec(kFlat);
   WorldSpec can = box;
   MeshCache meshes;
-  can.object = ObjectFromTask(ReadTask(kTasks / "level3-010_potted_meat_can-task4.json"), box.object.X_WO, meshes);
+  can.object = ObjectFromTask(ReadTask(kTasks / "level3-010_potted_meat_can-task4.json"),
+                              box.object.X_WO, meshes);
   const auto hand_in_object = [](const std::unique_ptr<World>& world) {
     world->Command(0, {world->hand_pose(0), 15.0});
     return HandInObjectAfter(*world, 0.5);
@@ -127,7 +129,9 @@ TEST(BulletWorld, WorldsThatShareShapesStepAsTheirOwn) {
   const Pose box_alone = hand_in_object(MakeBulletWorld(box));
   const Pose can_alone = hand_in_object(MakeBulletWorld(can));
   const auto make = BulletWorldMaker();
-  const auto same = [](const Pose& a, const Pose& b) { return a.translation() == b.translation() && a.quat_wxyz() == b.quat_wxyz(); };
+  const auto same = [](const Pose& a, const Pose& b) {
+    return a.translation() == b.translation() && a.quat_wxyz() == b.quat_wxyz();
+  };
   EXPECT_TRUE(same(hand_in_object(make(box)), box_alone));
   EXPECT_TRUE(same(hand_in_object(make(can)), can_alone));
   EXPECT_TRUE(same(hand_in_object(make(box)), box_alone));
@@ -147,12 +151,15 @@ TEST(BulletWorld, WorldsThatShareShapesStepAsTheirOwn) {
 bool StandsStill(World& world, int steps) {
   const Pose object = world.object_pose(), hand = world.hand_pose(0);
   for (int i = 0; i < steps; ++i) world.Step();
-  return world.object_pose().translation() == object.translation() && world.object_pose().quat_wxyz() == object.quat_wxyz() &&
-         world.hand_pose(0).translation() == hand.translation() && world.hand_pose(0).quat_wxyz() == hand.quat_wxyz();
+  return world.object_pose().translation() == object.translation() &&
+         world.object_pose().quat_wxyz() == object.quat_wxyz() &&
+         world.hand_pose(0).translation() == hand.translation() &&
+         world.hand_pose(0).quat_wxyz() == hand.quat_wxyz();
 }
 
 TEST(BulletWorld, AGraspAtRestSleepsAndWakesWhenCommanded) {
-  Pinch awake = PinchGelatinBox(20.0, kHanging, 0.0), sleeping = PinchGelatinBox(20.0, kHanging, 0.5);
+  Pinch awake = PinchGelatinBox(20.0, kHanging, 0.0),
+        sleeping = PinchGelatinBox(20.0, kHanging, 0.5);
   HandInObjectAfter(*awake.world, 1.5);
   HandInObjectAfter(*sleeping.world, 1.5);
   EXPECT_FALSE(StandsStill(*awake.world, 100));  // the contact solver's jitter
@@ -174,7 +181,8 @@ TEST(BulletWorld, ASlippingGraspNeverSleeps) {
 }
 
 // A world with the gelatin box somewhere and the YuMi hand at X_WH, open; no gravity unless asked.
-WorldSpec HandAndBox(const Pose& X_WO, const Pose& X_WH, std::vector<FixtureSpec> fixtures, bool gravity = false) {
+WorldSpec HandAndBox(const Pose& X_WO, const Pose& X_WH, std::vector<FixtureSpec> fixtures,
+                     bool gravity = false) {
   const Task task = ReadTask(kTasks / "level3-009_gelatin_box-task2.json");
   MeshCache meshes;
   WorldSpec spec;
@@ -206,10 +214,10 @@ TEST(BulletWorld, AHandPushedIntoAWallStopsAndReportsTheForce) {
   const double x_then = world->hand_pose(0).translation().x();
   for (int i = 0; i < 500; ++i) world->Step();
   const double x_now = world->hand_pose(0).translation().x();
-  EXPECT_NEAR(x_now, 0.59, 0.003);                  // fingertips at the wall face
-  EXPECT_NEAR(x_now, x_then, 1e-4);                 // and stopped there
+  EXPECT_NEAR(x_now, 0.59, 0.003);   // fingertips at the wall face
+  EXPECT_NEAR(x_now, x_then, 1e-4);  // and stopped there
   const Wrench w = world->wrist_wrench(0);
-  EXPECT_NEAR(w.force_W.x(), 40.0, 0.5);            // the YuMi arm's force limit, pushing on
+  EXPECT_NEAR(w.force_W.x(), 40.0, 0.5);  // the YuMi arm's force limit, pushing on
   EXPECT_LT(w.force_W.tail<2>().norm(), 1.0);
   EXPECT_FALSE(world->divergence());
 }
@@ -220,7 +228,10 @@ TEST(BulletWorld, TheWristFollowsACommandedMotion) {
   // 5 cm along y in 1 s, turning 30 degrees about z, then hold.
   for (int i = 1; i <= 1500; ++i) {
     const double s = std::min(1.0, i / 1000.0);
-    world->Command(0, {Pose(Eigen::Vector3d(0.5, 0.05 * s, 0.3), Eigen::Quaterniond(Eigen::AngleAxisd(s * M_PI / 6, Eigen::Vector3d::UnitZ()))), 0.0});
+    world->Command(
+        0, {Pose(Eigen::Vector3d(0.5, 0.05 * s, 0.3),
+                 Eigen::Quaterniond(Eigen::AngleAxisd(s * M_PI / 6, Eigen::Vector3d::UnitZ()))),
+            0.0});
     world->Step();
   }
   const Pose end = world->hand_pose(0);
@@ -230,7 +241,8 @@ TEST(BulletWorld, TheWristFollowsACommandedMotion) {
 
 TEST(BulletWorld, DeepPenetrationEndsTheSimulationWithItsReason) {
   // The box starts 2 cm deep inside a wall.
-  auto world = MakeBulletWorld(HandAndBox(Pose::FromTranslation({0.61, 0, 0.3}), Pose::FromTranslation({0.3, 0, 0.3}), {Wall(0.6)}));
+  auto world = MakeBulletWorld(HandAndBox(Pose::FromTranslation({0.61, 0, 0.3}),
+                                          Pose::FromTranslation({0.3, 0, 0.3}), {Wall(0.6)}));
   world->Step();
   ASSERT_TRUE(world->divergence());
   EXPECT_NE(world->divergence()->find("penetrates"), std::string::npos) << *world->divergence();
@@ -240,19 +252,22 @@ TEST(BulletWorld, DeepPenetrationEndsTheSimulationWithItsReason) {
 }
 
 TEST(BulletWorld, AnEnergyJumpEndsTheSimulation) {
-  WorldSpec spec = HandAndBox(Pose::FromTranslation({0, 1, 0.3}), Pose::FromTranslation({0.3, 0, 0.3}), {}, true);
+  WorldSpec spec = HandAndBox(Pose::FromTranslation({0, 1, 0.3}),
+                              Pose::FromTranslation({0.3, 0, 0.3}), {}, true);
   spec.physics.max_energy_jump_j = 1e-7;  // a falling 97 g box gains more than that per step
   auto world = MakeBulletWorld(spec);
   for (int i = 0; i < 100 && !world->divergence(); ++i) world->Step();
   ASSERT_TRUE(world->divergence());
-  EXPECT_NE(world->divergence()->find("kinetic energy jumped"), std::string::npos) << *world->divergence();
+  EXPECT_NE(world->divergence()->find("kinetic energy jumped"), std::string::npos)
+      << *world->divergence();
 }
 
 TEST(BulletWorld, ADivergedWorldDoesNotDisturbAnother) {
   auto alone = PinchGelatinBox(15.0, kFlat);
   const Pose expected = HandInObjectAfter(*alone.world, 0.5);
   auto healthy = PinchGelatinBox(15.0, kFlat);
-  auto broken = MakeBulletWorld(HandAndBox(Pose::FromTranslation({0.61, 0, 0.3}), Pose::FromTranslation({0.3, 0, 0.3}), {Wall(0.6)}));
+  auto broken = MakeBulletWorld(HandAndBox(Pose::FromTranslation({0.61, 0, 0.3}),
+                                           Pose::FromTranslation({0.3, 0, 0.3}), {Wall(0.6)}));
   for (int i = 0; i < 500; ++i) {
     broken->Step();
     healthy.world->Step();
@@ -265,8 +280,12 @@ TEST(BulletWorld, ADivergedWorldDoesNotDisturbAnother) {
 TEST(BulletWorld, AnUnknownGripperPresetNamesTheField) {
   GripperSpec spec;
   spec.preset = "barrett_hand";
-  const std::string message = testing::InputErrorOf([&] { fixtures::GripperFromSpec(spec, "scene.json", "grippers[1]"); });
-  EXPECT_NE(message.find("scene.json: field 'grippers[1].preset': unknown gripper preset \"barrett_hand\""), std::string::npos) << message;
+  const std::string message =
+      testing::InputErrorOf([&] { fixtures::GripperFromSpec(spec, "scene.json", "grippers[1]"); });
+  EXPECT_NE(message.find(
+                "scene.json: field 'grippers[1].preset': unknown gripper preset \"barrett_hand\""),
+            std::string::npos)
+      << message;
 }
 
 }  // namespace

@@ -24,7 +24,9 @@ std::vector<btVector3> Chosen(const std::vector<ContactCandidate>& candidates) {
 }
 
 bool Has(const std::vector<btVector3>& points, double x, double y) {
-  return std::any_of(points.begin(), points.end(), [&](const btVector3& p) { return p.distance(btVector3(btScalar(x), btScalar(y), 0)) < 1e-7; });
+  return std::any_of(points.begin(), points.end(), [&](const btVector3& p) {
+    return p.distance(btVector3(btScalar(x), btScalar(y), 0)) < 1e-7;
+  });
 }
 
 // A pad's patch clipped against several hull pieces: a grid of points; the four corners span it.
@@ -35,7 +37,8 @@ TEST(SpanningContacts, KeepsTheCornersOfAPatch) {
   }
   const auto chosen = Chosen(grid);
   ASSERT_EQ(chosen.size(), 4u);
-  for (const auto& [x, y] : {std::pair(0.0, 0.0), std::pair(0.016, 0.0), std::pair(0.0, 0.01), std::pair(0.016, 0.01)}) {
+  for (const auto& [x, y] :
+       {std::pair(0.0, 0.0), std::pair(0.016, 0.0), std::pair(0.0, 0.01), std::pair(0.016, 0.01)}) {
     EXPECT_TRUE(Has(chosen, x, y)) << x << ", " << y;
   }
 }
@@ -53,12 +56,13 @@ TEST(SpanningContacts, KeepsTheEndsOfALine) {
 // Of two corners a hair apart, the one the manifold holds stays, so its anchor is kept; a corner
 // clearly farther out wins all the same.
 TEST(SpanningContacts, PrefersAHeldPointInANearTie) {
-  std::vector<ContactCandidate> patch = {At(0, 0), At(0.01, 0), At(0, 0.01), At(0.01, 0.01), At(0.005, 0.005)};
-  patch.push_back(At(0.01002, 0.01002));                 // new, 20 µm out
-  patch[3].held = true;                                  // held
+  std::vector<ContactCandidate> patch = {At(0, 0), At(0.01, 0), At(0, 0.01), At(0.01, 0.01),
+                                         At(0.005, 0.005)};
+  patch.push_back(At(0.01002, 0.01002));  // new, 20 µm out
+  patch[3].held = true;                   // held
   EXPECT_TRUE(Has(Chosen(patch), 0.01, 0.01));
   EXPECT_FALSE(Has(Chosen(patch), 0.01002, 0.01002));
-  patch.back() = At(0.0105, 0.0105);                     // new, 0.5 mm out
+  patch.back() = At(0.0105, 0.0105);  // new, 0.5 mm out
   EXPECT_TRUE(Has(Chosen(patch), 0.0105, 0.0105));
   EXPECT_FALSE(Has(Chosen(patch), 0.01, 0.01));
 }
@@ -70,13 +74,15 @@ TEST(SpanningContacts, SpansThePointsInContact) {
   for (int i = 0; i < 5; ++i) {
     for (int j = 0; j < 3; ++j) {
       patch.push_back(At(0.004 * i, 0.005 * j));
-      patch.back().distance = btScalar(i < 2 ? -0.0001 : 0.0002 * i);  // in contact along x = 0 .. 0.004
+      patch.back().distance =
+          btScalar(i < 2 ? -0.0001 : 0.0002 * i);  // in contact along x = 0 .. 0.004
     }
   }
   const auto chosen = Chosen(patch);
   ASSERT_EQ(chosen.size(), 4u);
   for (const btVector3& p : chosen) EXPECT_LE(p.x(), 0.004 + 1e-7);
-  for (ContactCandidate& c : patch) c.distance = btScalar(0.0001);  // none in contact: the whole patch
+  for (ContactCandidate& c : patch)
+    c.distance = btScalar(0.0001);  // none in contact: the whole patch
   EXPECT_TRUE(Has(Chosen(patch), 0.016, 0.01));
 }
 

@@ -12,7 +12,8 @@ TEST(ConvexDecomposition, AConvexBoxIsOneHullOfItsCorners) {
   const auto pieces = DecomposeConvex(box);
   ASSERT_EQ(pieces.size(), 1u);
   EXPECT_EQ(pieces[0].hull.vertices.size(), 8u);  // thinning keeps only the corners
-  EXPECT_NEAR(EnclosedVolume(pieces[0].hull), 0.05 * 0.05 * 0.05, 1e-10);  // Bullet's hulls are float
+  EXPECT_NEAR(EnclosedVolume(pieces[0].hull), 0.05 * 0.05 * 0.05,
+              1e-10);  // Bullet's hulls are float
   EXPECT_LT(pieces[0].error_m, 1e-6);
 }
 
@@ -59,7 +60,9 @@ TEST(ConvexDecomposition, AnLShapeIsSplitAtItsInnerCorner) {
 
 // A 4 × 4 × 1 cm block with a V slot 4 mm wide and 3 cm deep down the middle of its top face.
 TriangleMesh SlottedBlock() {
-  return Extruded({{0.02, 0.01}, {0.018, 0.04}, {0, 0.04}, {0, 0}, {0.04, 0}, {0.04, 0.04}, {0.022, 0.04}}, 0.01);
+  return Extruded(
+      {{0.02, 0.01}, {0.018, 0.04}, {0, 0.04}, {0, 0}, {0.04, 0}, {0.04, 0.04}, {0.022, 0.04}},
+      0.01);
 }
 
 TEST(ConvexDecomposition, ASlotUnderAFlushHullFaceIsSplitOut) {

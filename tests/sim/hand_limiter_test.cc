@@ -40,8 +40,10 @@ Profile Drive(HandLimiter& limiter, const HandCommand& command, double seconds, 
     out.peak_speed = std::max(out.peak_speed, v.norm());
     out.peak_accel = std::max(out.peak_accel, a.norm());
     out.peak_jerk = std::max(out.peak_jerk, (a - a_prev).norm() / kDt);
-    for (const LogLimit& l : limiter.limited()) out.reported_speed |= l.limit == (angular ? "angular_speed" : "speed");
-    if (out.rest_s < 0 && i > 0 && v.norm() == 0.0 && c.X_WH.IsApprox(command.X_WH, 1e-9)) out.rest_s = (i + 1) * kDt;
+    for (const LogLimit& l : limiter.limited())
+      out.reported_speed |= l.limit == (angular ? "angular_speed" : "speed");
+    if (out.rest_s < 0 && i > 0 && v.norm() == 0.0 && c.X_WH.IsApprox(command.X_WH, 1e-9))
+      out.rest_s = (i + 1) * kDt;
     v_prev = v;
     a_prev = a;
     out.end = c.X_WH;
@@ -71,7 +73,8 @@ TEST(HandLimiter, AStepTargetMovesAtTheArmsSpeedAccelerationAndJerk) {
   EXPECT_LE(p.peak_jerk, l.jerk_m_s3 * (1 + 1e-6));
   EXPECT_TRUE(p.reported_speed);
   // The time-optimal rest-to-rest profile: D/V + V/A + A/J.
-  const double optimal_s = D / l.speed_m_s + l.speed_m_s / l.accel_m_s2 + l.accel_m_s2 / l.jerk_m_s3;
+  const double optimal_s =
+      D / l.speed_m_s + l.speed_m_s / l.accel_m_s2 + l.accel_m_s2 / l.jerk_m_s3;
   EXPECT_GE(p.rest_s, optimal_s - 2 * kDt);
   EXPECT_LE(p.rest_s, optimal_s * 1.03);
   EXPECT_NEAR(p.end.translation().x(), D, 1e-9);
@@ -103,13 +106,15 @@ TEST(HandLimiter, AStepTurnTurnsAtTheArmsAngularLimits) {
   const fixtures::ArmModel arm = Arm("franka_panda");
   HandLimiter limiter(0, testing::GripperPreset("franka_hand"), arm, Pose(), 0.05);
   const double angle = M_PI;  // a half turn about z cruises at 2.5 rad/s
-  const Pose turned(Eigen::Vector3d::Zero(), Eigen::Quaterniond(Eigen::AngleAxisd(angle - 1e-3, Eigen::Vector3d::UnitZ())));
+  const Pose turned(Eigen::Vector3d::Zero(),
+                    Eigen::Quaterniond(Eigen::AngleAxisd(angle - 1e-3, Eigen::Vector3d::UnitZ())));
   const Profile p = Drive(limiter, {turned, 0.0}, 2.0, true);
   const auto& l = arm.limits;
   EXPECT_NEAR(p.peak_speed, l.angular_speed_rad_s, 1e-9);
   EXPECT_LE(p.peak_accel, l.angular_accel_rad_s2 * (1 + 1e-9));
   EXPECT_TRUE(p.reported_speed);
-  const double optimal_s = (angle - 1e-3) / l.angular_speed_rad_s + l.angular_speed_rad_s / l.angular_accel_rad_s2 +
+  const double optimal_s = (angle - 1e-3) / l.angular_speed_rad_s +
+                           l.angular_speed_rad_s / l.angular_accel_rad_s2 +
                            l.angular_accel_rad_s2 / l.angular_jerk_rad_s3;
   EXPECT_GE(p.rest_s, optimal_s - 2 * kDt);
   EXPECT_LE(p.rest_s, optimal_s * 1.03);
@@ -131,12 +136,14 @@ TEST(HandLimiter, ATargetOutOfReachIsTakenToTheNearestPointInReachAndReported) {
 }
 
 TEST(HandLimiter, ASmoothMotionWithinTheLimitsPassesUnchanged) {
-  HandLimiter limiter(0, testing::GripperPreset("yumi_smart_gripper"), Arm("yumi_irb14000"), Pose(), 0.05);
+  HandLimiter limiter(0, testing::GripperPreset("yumi_smart_gripper"), Arm("yumi_irb14000"), Pose(),
+                      0.05);
   for (int i = 0; i < 2000; ++i) {
     // From rest, 4 cm and 0.6 rad at 0.5 Hz: 6.3 cm/s and 0.94 rad/s at most, their accelerations
     // and jerks far within the YuMi's.
     const double t = i * kDt, s = 1 - std::cos(M_PI * t);
-    const Pose X(Eigen::Vector3d(0.02 * s, 0, 0), Eigen::Quaterniond(Eigen::AngleAxisd(0.3 * s, Eigen::Vector3d::UnitX())));
+    const Pose X(Eigen::Vector3d(0.02 * s, 0, 0),
+                 Eigen::Quaterniond(Eigen::AngleAxisd(0.3 * s, Eigen::Vector3d::UnitX())));
     const LimitedCommand& c = limiter.Next({X, 5.0}, 0.03, kDt);
     ASSERT_TRUE(c.X_WH.IsApprox(X, 1e-12)) << t;
     for (const LogLimit& l : limiter.limited()) ASSERT_EQ(l.limit, "finger_speed") << t;
@@ -144,11 +151,13 @@ TEST(HandLimiter, ASmoothMotionWithinTheLimitsPassesUnchanged) {
 }
 
 TEST(HandLimiter, AnIdealHandTakesEveryCommandAsItIs) {
-  HandLimiter limiter(0, fixtures::Idealised(testing::GripperPreset("robotiq_2f85")), fixtures::IdealArm(), Pose(), 0.05);
+  HandLimiter limiter(0, fixtures::Idealised(testing::GripperPreset("robotiq_2f85")),
+                      fixtures::IdealArm(), Pose(), 0.05);
   const HandCommand jump{Pose(Eigen::Vector3d(3, -2, 1), Eigen::Quaterniond(0, 1, 0, 0)), 1.0};
   const LimitedCommand& c = limiter.Next(jump, 0.05, kDt);
   EXPECT_TRUE(c.X_WH.IsApprox(jump.X_WH, 0.0));
-  EXPECT_EQ(c.grip_force_n, 1.0);  // below the Robotiq's 20 N minimum: an ideal gripper presses with it
+  EXPECT_EQ(c.grip_force_n,
+            1.0);  // below the Robotiq's 20 N minimum: an ideal gripper presses with it
   EXPECT_FALSE(c.min_width_m || c.max_width_m);
   EXPECT_TRUE(limiter.limited().empty());
 }
@@ -164,8 +173,10 @@ TEST(HandLimiter, TheFingerDriveClosesTheStrokeInWidthOverSpeedSeconds) {
     width = *c.min_width_m;  // nothing between the pads: they follow the drive
     if (width <= 0.0) closed_s = (i + 1) * kDt;
   }
-  // Up to speed and down to rest at its end stop within its acceleration, at speed between: w/v + v/a.
-  const double expected_s = yumi.max_width_m / yumi.finger_speed_m_s + yumi.finger_speed_m_s / yumi.finger_accel_m_s2;
+  // Up to speed and down to rest at its end stop within its acceleration, at speed between: w/v +
+  // v/a.
+  const double expected_s =
+      yumi.max_width_m / yumi.finger_speed_m_s + yumi.finger_speed_m_s / yumi.finger_accel_m_s2;
   EXPECT_NEAR(closed_s, expected_s, 2 * kDt);
 }
 
@@ -181,7 +192,10 @@ TEST(HandLimiter, TheFingerDriveReachesAnObjectInFingerReachSeconds) {
     if (width <= franka.max_width_m - kGap_m) reached_s = (i + 1) * kDt;
   }
   EXPECT_NEAR(reached_s, fixtures::FingerReachSeconds(franka, kGap_m), 2 * kDt);
-  EXPECT_NEAR(fixtures::FingerReachSeconds(franka, kGap_m), kGap_m / franka.finger_speed_m_s + franka.finger_speed_m_s / (2 * franka.finger_accel_m_s2), 1e-12);
+  EXPECT_NEAR(
+      fixtures::FingerReachSeconds(franka, kGap_m),
+      kGap_m / franka.finger_speed_m_s + franka.finger_speed_m_s / (2 * franka.finger_accel_m_s2),
+      1e-12);
   EXPECT_EQ(fixtures::FingerReachSeconds(fixtures::Idealised(franka), kGap_m), 0.0);
 }
 

@@ -46,7 +46,8 @@ WorldSpec OpenHand(bool ideal) {
   spec.fixtures.push_back(floor);
   HandSpec hand;
   hand.model = testing::GripperPreset("yumi_smart_gripper");
-  hand.X_WH = Pose(Eigen::Vector3d(0.5, 0.0, 0.4), Eigen::Quaterniond(Eigen::AngleAxisd(-M_PI / 2, Eigen::Vector3d::UnitX())));
+  hand.X_WH = Pose(Eigen::Vector3d(0.5, 0.0, 0.4),
+                   Eigen::Quaterniond(Eigen::AngleAxisd(-M_PI / 2, Eigen::Vector3d::UnitX())));
   hand.initial_width_m = hand.model.max_width_m;
   hand.arm = UsualArm("yumi_smart_gripper", Pose::FromTranslation({0.25, 0.0, 0.4}));
   if (ideal) {
@@ -76,13 +77,16 @@ void ExpectFingersCloseAtTheDrivesSpeed(const MakeWorld& make) {
     if (now < 0.001) closed_s = world->time_s();
   }
   // 49 of the 50 mm at 50 mm/s, after reaching that speed within the drive's acceleration.
-  const double expected_s = (m.max_width_m - 0.001) / m.finger_speed_m_s + m.finger_speed_m_s / (2 * m.finger_accel_m_s2);
+  const double expected_s =
+      (m.max_width_m - 0.001) / m.finger_speed_m_s + m.finger_speed_m_s / (2 * m.finger_accel_m_s2);
   EXPECT_NEAR(closed_s, expected_s, 0.03);
   EXPECT_LT(fastest_m_s, 1.01 * m.finger_speed_m_s);
   EXPECT_TRUE(reported);
 }
 
-TEST(HardwareLimits, BulletFingersCloseTheStrokeAtTheDrivesSpeed) { ExpectFingersCloseAtTheDrivesSpeed(MakeBulletWorld); }
+TEST(HardwareLimits, BulletFingersCloseTheStrokeAtTheDrivesSpeed) {
+  ExpectFingersCloseAtTheDrivesSpeed(MakeBulletWorld);
+}
 TEST(HardwareLimits, Box2dFingersCloseTheStrokeAtTheDrivesSpeed) {
   ExpectFingersCloseAtTheDrivesSpeed([](const WorldSpec& spec) { return MakeBox2dWorld(spec); });
 }
@@ -111,9 +115,12 @@ void ExpectAFarTargetClampedToTheReachAndTheSpeed(const MakeWorld& make) {
   EXPECT_GT(fastest_m_s, 0.8 * arm.limits.speed_m_s);  // it still moves as fast as it may
 }
 
-TEST(HardwareLimits, BulletClampsAFarTargetToTheReachAndTheArmsSpeed) { ExpectAFarTargetClampedToTheReachAndTheSpeed(MakeBulletWorld); }
+TEST(HardwareLimits, BulletClampsAFarTargetToTheReachAndTheArmsSpeed) {
+  ExpectAFarTargetClampedToTheReachAndTheSpeed(MakeBulletWorld);
+}
 TEST(HardwareLimits, Box2dClampsAFarTargetToTheReachAndTheArmsSpeed) {
-  ExpectAFarTargetClampedToTheReachAndTheSpeed([](const WorldSpec& spec) { return MakeBox2dWorld(spec); });
+  ExpectAFarTargetClampedToTheReachAndTheSpeed(
+      [](const WorldSpec& spec) { return MakeBox2dWorld(spec); });
 }
 
 TEST(HardwareLimits, AnIdealHandClosesAndMovesAsFastAsItsForcesDriveIt) {
@@ -123,7 +130,8 @@ TEST(HardwareLimits, AnIdealHandClosesAndMovesAsFastAsItsForcesDriveIt) {
   for (int i = 0; i < 100; ++i) world->Step();
   EXPECT_LT(world->finger_width_m(0), 0.001);  // closed within 0.1 s: 0.5 m/s on average
   for (int i = 0; i < 900; ++i) world->Step();
-  EXPECT_NEAR(world->hand_pose(0).translation().x(), 0.6, 0.002);  // as fast as the wrist's force drives it
+  EXPECT_NEAR(world->hand_pose(0).translation().x(), 0.6,
+              0.002);  // as fast as the wrist's force drives it
   EXPECT_TRUE(world->limited(0).empty());
 }
 

@@ -1,10 +1,11 @@
 #include "sim/bullet/impulse_solver.h"
 
+#include <btBulletDynamicsCommon.h>
+
 #include <cstring>
 #include <memory>
 #include <vector>
 
-#include <btBulletDynamicsCommon.h>
 #include <gtest/gtest.h>
 
 namespace ihm::sim {
@@ -17,8 +18,10 @@ namespace {
 class World {
  public:
   explicit World(bool ours) {
-    solver_ = ours ? std::make_unique<ImpulseSolver>() : std::make_unique<btSequentialImpulseConstraintSolver>();
-    world_ = std::make_unique<btDiscreteDynamicsWorld>(&dispatcher_, &broadphase_, solver_.get(), &configuration_);
+    solver_ = ours ? std::make_unique<ImpulseSolver>()
+                   : std::make_unique<btSequentialImpulseConstraintSolver>();
+    world_ = std::make_unique<btDiscreteDynamicsWorld>(&dispatcher_, &broadphase_, solver_.get(),
+                                                       &configuration_);
     world_->setGravity(btVector3(0, 0, -9.81f));
     world_->getSolverInfo().m_numIterations = 30;
     world_->getSolverInfo().m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;
@@ -26,7 +29,8 @@ class World {
     floor->setSpinningFriction(1);  // contacts combine the two bodies' by their product
     floor->setRollingFriction(1);
     for (int i = 0; i < 6; ++i) {
-      btRigidBody* box = Add(btVector3(0.02f, 0.03f, 0.01f), 0.1f, btVector3(0.01f * i, 0.005f * i, 0.03f + 0.025f * i));
+      btRigidBody* box = Add(btVector3(0.02f, 0.03f, 0.01f), 0.1f,
+                             btVector3(0.01f * i, 0.005f * i, 0.03f + 0.025f * i));
       box->setAngularVelocity(btVector3(1.0f * i, 2, -1));
       box->setSpinningFriction(0.001f);
       box->setRollingFriction(i % 2 == 0 ? 0.001f : 0.0f);
@@ -45,8 +49,9 @@ class World {
     btRigidBody* carriage = Add(btVector3(0.02f, 0.02f, 0.02f), 0.2f, btVector3(0.5f, 0, 0.2f));
     carriage->setLinearVelocity(btVector3(0.5f, 0, 0.3f));
     carriage->setActivationState(DISABLE_DEACTIVATION);
-    auto* slider = new btSliderConstraint(*base, *carriage, btTransform(btQuaternion::getIdentity(), btVector3(0, 0, 0.15f)),
-                                          btTransform::getIdentity(), true);
+    auto* slider = new btSliderConstraint(
+        *base, *carriage, btTransform(btQuaternion::getIdentity(), btVector3(0, 0, 0.15f)),
+        btTransform::getIdentity(), true);
     slider->setLowerLinLimit(-0.02f);
     slider->setUpperLinLimit(0.03f);
     slider->setLowerAngLimit(0);
@@ -72,7 +77,8 @@ class World {
   const std::vector<btRigidBody*>& bodies() const { return boxes_; }
   int contact_points() const {
     int n = 0;
-    for (int i = 0; i < dispatcher_.getNumManifolds(); ++i) n += dispatcher_.getManifoldByIndexInternal(i)->getNumContacts();
+    for (int i = 0; i < dispatcher_.getNumManifolds(); ++i)
+      n += dispatcher_.getManifoldByIndexInternal(i)->getNumContacts();
     return n;
   }
   bool slider_at_limit() const { return slider_->getSolveLinLimit(); }
@@ -83,7 +89,10 @@ class World {
     btVector3 inertia(0, 0, 0);
     if (mass > 0) shape->calculateLocalInertia(mass, inertia);
     auto* body = new btRigidBody(btRigidBody::btRigidBodyConstructionInfo(
-        mass, new btDefaultMotionState(btTransform(btQuaternion(btVector3(1, 2, 3).normalized(), 0.3f * mass), p_W)), shape.get(), inertia));
+        mass,
+        new btDefaultMotionState(
+            btTransform(btQuaternion(btVector3(1, 2, 3).normalized(), 0.3f * mass), p_W)),
+        shape.get(), inertia));
     body->setFriction(0.6f);
     world_->addRigidBody(body);
     shapes_.push_back(std::move(shape));
@@ -115,7 +124,8 @@ TEST(ImpulseSolver, StepsAsBulletsSolverDoes) {
     bullet.Step();
     ours.Step();
     for (std::size_t b = 0; b < bullet.bodies().size(); ++b) {
-      ASSERT_TRUE(SameBits(*bullet.bodies()[b], *ours.bodies()[b])) << "step " << step << ", body " << b;
+      ASSERT_TRUE(SameBits(*bullet.bodies()[b], *ours.bodies()[b]))
+          << "step " << step << ", body " << b;
     }
     steps_in_contact += ours.contact_points() > 4;
     steps_at_limit += ours.slider_at_limit();

@@ -18,7 +18,8 @@ const fs::path kRoot = IHM_SOURCE_ROOT;
 TrialRecord RunAuto(AutoStrategy& strategy, const Task& task, const Scene& scene) {
   TrialOptions options;
   options.log_file = fs::temp_directory_path() / "ihm_auto.jsonl";
-  options.initial_hold_s = 0.5;  // the choice is made after the initial hold; the rest is not under test
+  options.initial_hold_s =
+      0.5;  // the choice is made after the initial hold; the rest is not under test
   options.final_hold_s = 0.5;
   MeshCache meshes;
   return RunTrial(task, scene, strategy, {}, sim::MakeBulletWorld, options, meshes);
@@ -34,7 +35,8 @@ TrialRecord RunAuto(AutoStrategy& strategy, const std::string& task, const std::
 }
 
 // The same on an idealised robot: no speed, reach or finger drive limits.
-TrialRecord RunAutoIdealised(AutoStrategy& strategy, const std::string& task, const std::string& scene) {
+TrialRecord RunAutoIdealised(AutoStrategy& strategy, const std::string& task,
+                             const std::string& scene) {
   Scene ideal = ReadScene(kRoot / "scenes" / scene);
   ideal.limits = HardwareLimits::kNone;
   return RunAuto(strategy, ReadTask(kRoot / "scenes" / "tasks" / task), ideal);
@@ -42,17 +44,25 @@ TrialRecord RunAutoIdealised(AutoStrategy& strategy, const std::string& task, co
 
 TEST(AutoStrategy, PicksTheStrategyThatCanAttemptTheChange) {
   // A turn of 5°: too small to toss, pivoted.
-  Task small = ReadTask(kRoot / "scenes" / "tasks" / "primitives" / "009_gelatin_box-pivot-30.json");
-  small.desired.X_OH = *small.initial.X_OH * Pose(Eigen::Vector3d::Zero(), Eigen::Quaterniond(Eigen::AngleAxisd(5 * M_PI / 180, Eigen::Vector3d::UnitZ())));
+  Task small =
+      ReadTask(kRoot / "scenes" / "tasks" / "primitives" / "009_gelatin_box-pivot-30.json");
+  small.desired.X_OH =
+      *small.initial.X_OH *
+      Pose(Eigen::Vector3d::Zero(),
+           Eigen::Quaterniond(Eigen::AngleAxisd(5 * M_PI / 180, Eigen::Vector3d::UnitZ())));
   AutoStrategy turn;
   RunAuto(turn, small, "open_air.json");
   ASSERT_NE(turn.chosen(), nullptr);
   EXPECT_EQ(turn.chosen()->name(), "pivot");
 
   // A slide under a ledge 45 cm over the box: no room to throw, pushed.
-  const Scene scene = testing::WithLedgeOver(ReadScene(kRoot / "scenes" / "table_edge_franka.json"), 0.45, 0.3);
+  const Scene scene =
+      testing::WithLedgeOver(ReadScene(kRoot / "scenes" / "table_edge_franka.json"), 0.45, 0.3);
   AutoStrategy slide;
-  const TrialRecord r = RunAuto(slide, ReadTask(kRoot / "scenes" / "tasks" / "primitives" / "003_cracker_box-slide-0.04.json"), scene);
+  const TrialRecord r = RunAuto(
+      slide,
+      ReadTask(kRoot / "scenes" / "tasks" / "primitives" / "003_cracker_box-slide-0.04.json"),
+      scene);
   ASSERT_NE(slide.chosen(), nullptr) << r.cause;
   EXPECT_EQ(slide.chosen()->name(), "push");
 }
@@ -68,13 +78,16 @@ void ExpectRegraspedInFlight(const char* task, const char* scene) {
 
 // The banana's slide, which push makes barely half way (its widening cross-section catches the
 // loosened pads), goes to toss's regrasp in flight first.
-TEST(AutoStrategy, OnAnIdealisedRobotRegraspsASlideInFlight) { ExpectRegraspedInFlight("primitives/011_banana-slide-0.02.json", "table_edge.json"); }
+TEST(AutoStrategy, OnAnIdealisedRobotRegraspsASlideInFlight) {
+  ExpectRegraspedInFlight("primitives/011_banana-slide-0.02.json", "table_edge.json");
+}
 
 // On an idealised robot a turn about the grasp axis goes to toss's spin before pivot: gravity
 // pivoting misses a quarter turn by over a centimetre, and drops light, long objects at 60°.
 TEST(AutoStrategy, OnAnIdealisedRobotSpinsATurnInsteadOfPivotingIt) {
   AutoStrategy quarter;
-  const TrialRecord r = RunAutoIdealised(quarter, "primitives/009_gelatin_box-pivot-90.json", "open_air.json");
+  const TrialRecord r =
+      RunAutoIdealised(quarter, "primitives/009_gelatin_box-pivot-90.json", "open_air.json");
   ASSERT_NE(quarter.chosen(), nullptr) << r.cause;
   EXPECT_EQ(quarter.chosen()->name(), "toss");
   EXPECT_EQ(r.extra["strategy_report"]["report"]["regrasp"], false) << r.extra.dump();  // a spin
@@ -89,7 +102,8 @@ TEST(AutoStrategy, OnAnIdealisedRobotSpinsATurnInsteadOfPivotingIt) {
 // spins catch it within 4 % of the turn, gravity pivoting within 2 %.
 TEST(AutoStrategy, WithinTheHardwaresLimitsPivotsATurnBeforeTossingIt) {
   AutoStrategy thirty;
-  const TrialRecord r = RunAuto(thirty, "primitives/003_cracker_box-pivot-30.json", "open_air_franka.json");
+  const TrialRecord r =
+      RunAuto(thirty, "primitives/003_cracker_box-pivot-30.json", "open_air_franka.json");
   ASSERT_NE(thirty.chosen(), nullptr) << r.cause;
   EXPECT_EQ(thirty.chosen()->name(), "pivot");
 }
@@ -121,7 +135,9 @@ TEST(AutoStrategy, ComposesASequenceWhenNoSingleStrategyWill) {
 }
 
 // A flip crosses an edge of the box: no pivot or push does it, toss's regrasp in flight does.
-TEST(AutoStrategy, OnAnIdealisedRobotRegraspsAFlipInFlight) { ExpectRegraspedInFlight("primitives/009_gelatin_box-flip-180.json", "open_air.json"); }
+TEST(AutoStrategy, OnAnIdealisedRobotRegraspsAFlipInFlight) {
+  ExpectRegraspedInFlight("primitives/009_gelatin_box-flip-180.json", "open_air.json");
+}
 
 // The paper's spatula task in open air: no support to push on, and its regrasp would need the
 // spatula over a second in the air.
@@ -145,8 +161,10 @@ TEST(DmgStrategy, NamesTheMoveThatCouldNotStart) {
   TrialOptions options;
   options.log_file = fs::temp_directory_path() / "ihm_dmg_stopped.jsonl";
   MeshCache meshes;
-  const TrialRecord r = RunTrial(ReadTask(kRoot / "tests" / "data" / "tasks" / "030_fork-slide-0.04.json"),
-                                 ReadScene(kRoot / "scenes" / "table_edge.json"), *dmg, {}, sim::MakeBulletWorld, options, meshes);
+  const TrialRecord r =
+      RunTrial(ReadTask(kRoot / "tests" / "data" / "tasks" / "030_fork-slide-0.04.json"),
+               ReadScene(kRoot / "scenes" / "table_edge.json"), *dmg, {}, sim::MakeBulletWorld,
+               options, meshes);
   ASSERT_TRUE(r.extra.contains("strategy_report")) << r.extra.dump();
   const auto& report = r.extra["strategy_report"];
   ASSERT_EQ(report["planned"].size(), 2u) << report.dump();

@@ -18,7 +18,8 @@ namespace fs = std::filesystem;
 const fs::path kRoot = IHM_SOURCE_ROOT;
 const fs::path kSuite = kRoot / "scenes" / "tasks" / "primitives";
 
-TrialRecord RunPivot(const std::string& task_file, const fs::path& log, const std::string& scene_file = "open_air.json",
+TrialRecord RunPivot(const std::string& task_file, const fs::path& log,
+                     const std::string& scene_file = "open_air.json",
                      const nlohmann::ordered_json& params = nlohmann::ordered_json::object(),
                      HardwareLimits limits = HardwareLimits::kHardware) {
   const Task task = ReadTask(kSuite / task_file);
@@ -33,7 +34,8 @@ TrialRecord RunPivot(const std::string& task_file, const fs::path& log, const st
 
 // How far the object turned in the hand about the hand's z axis, initial to reached (degrees).
 double HandTurnDeg(const Task& task, const TrialRecord& r) {
-  return PivotStrategy::TurnAboutZ(task.initial.X_OH->inverse(), r.reached->X_OH->inverse()) * 180 / M_PI;
+  return PivotStrategy::TurnAboutZ(task.initial.X_OH->inverse(), r.reached->X_OH->inverse()) * 180 /
+         M_PI;
 }
 
 TEST(PivotStrategy, TurnsTheGelatinBoxThirtyDegreesInTheHand) {
@@ -62,7 +64,8 @@ TEST(PivotStrategy, RisesClearOfTheTableToSwing) {
   while (reader.Next(&step)) {
     if (step.phase == Phase::kSetup) continue;
     for (const LogContact& c : step.contacts) {
-      EXPECT_TRUE(c.a.rfind("hand0/", 0) == 0 || c.b.rfind("hand0/", 0) == 0) << c.a << " touches " << c.b << " at t = " << step.t_s;
+      EXPECT_TRUE(c.a.rfind("hand0/", 0) == 0 || c.b.rfind("hand0/", 0) == 0)
+          << c.a << " touches " << c.b << " at t = " << step.t_s;
     }
   }
 }
@@ -85,7 +88,8 @@ int LoosenedGrips(const fs::path& log, double below_n) {
 // A quarter turn is beyond pivot's default reach (max_turn_deg 60): the box would turn about the
 // loaded pad corner, off the hand's axis, and end 1.5 cm off H_d.
 TEST(PivotStrategy, AQuarterTurnIsOverMaxTurnDeg) {
-  const TrialRecord r = RunPivot("009_gelatin_box-pivot-90.json", fs::temp_directory_path() / "ihm_pivot_reach.jsonl");
+  const TrialRecord r = RunPivot("009_gelatin_box-pivot-90.json",
+                                 fs::temp_directory_path() / "ihm_pivot_reach.jsonl");
   ASSERT_TRUE(r.outcome);
   EXPECT_EQ(*r.outcome, Outcome::kInfeasible);
   EXPECT_NE(r.cause.find("max_turn_deg"), std::string::npos) << r.cause;
@@ -97,20 +101,25 @@ TEST(PivotStrategy, AQuarterTurnIsOverMaxTurnDeg) {
 TEST(PivotStrategy, AQuarterTurnIsMadeInTwoSwings) {
   const Task task = ReadTask(kSuite / "009_gelatin_box-pivot-90.json");
   const fs::path log = fs::temp_directory_path() / "ihm_pivot_quarter.jsonl";
-  const TrialRecord two = RunPivot("009_gelatin_box-pivot-90.json", log, "open_air.json", {{"max_turn_deg", 90}});
+  const TrialRecord two =
+      RunPivot("009_gelatin_box-pivot-90.json", log, "open_air.json", {{"max_turn_deg", 90}});
   ASSERT_TRUE(two.reached) << two.cause;
   EXPECT_EQ(LoosenedGrips(log, 5.0), 2);
   EXPECT_NEAR(HandTurnDeg(task, two), -90.0, 6.0);
   EXPECT_TRUE(rules::CheckLog(log).violations.empty());
-  const TrialRecord one = RunPivot("009_gelatin_box-pivot-90.json", log, "open_air.json", {{"max_swing_deg", 90}, {"max_turn_deg", 90}});
+  const TrialRecord one = RunPivot("009_gelatin_box-pivot-90.json", log, "open_air.json",
+                                   {{"max_swing_deg", 90}, {"max_turn_deg", 90}});
   ASSERT_TRUE(one.reached) << one.cause;
   EXPECT_EQ(LoosenedGrips(log, 5.0), 1);
-  auto grasp_error_m = [&](const TrialRecord& r) { return (r.reached->X_OH->translation() - task.desired.X_OH->translation()).norm(); };
+  auto grasp_error_m = [&](const TrialRecord& r) {
+    return (r.reached->X_OH->translation() - task.desired.X_OH->translation()).norm();
+  };
   EXPECT_LT(grasp_error_m(two), grasp_error_m(one));
 }
 
 TEST(PivotStrategy, AChangeThatIsNoTurnAboutTheGraspAxisIsInfeasible) {
-  const TrialRecord r = RunPivot("009_gelatin_box-slide-0.02.json", fs::temp_directory_path() / "ihm_pivot_slide.jsonl");
+  const TrialRecord r = RunPivot("009_gelatin_box-slide-0.02.json",
+                                 fs::temp_directory_path() / "ihm_pivot_slide.jsonl");
   ASSERT_TRUE(r.outcome);
   EXPECT_EQ(*r.outcome, Outcome::kInfeasible);
   EXPECT_NE(r.cause.find("pivoting keeps the contacts"), std::string::npos) << r.cause;
@@ -120,7 +129,9 @@ TEST(PivotStrategy, AGraspThroughTheCentreOfMassIsInfeasible) {
   // The primitive suite's slide tasks grasp near the centre of mass; turned into a pivot request.
   Task task = ReadTask(kSuite / "009_gelatin_box-slide-0.01.json");
   task.desired = task.initial;
-  task.desired.X_OH = *task.initial.X_OH * Pose(Eigen::Vector3d::Zero(), Eigen::Quaterniond(Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ())));
+  task.desired.X_OH = *task.initial.X_OH *
+                      Pose(Eigen::Vector3d::Zero(),
+                           Eigen::Quaterniond(Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ())));
   const Scene scene = ReadScene(kRoot / "scenes" / "open_air.json");
   auto strategy = PivotStrategy::FromParams({}, "test");
   MeshCache meshes;
@@ -139,9 +150,11 @@ TEST(PivotStrategy, ALoadSwingGripKeepsTheSpatulaCloserInItsQuarterTurn) {
   auto grasp_error_m = [&](const char* swing_grip) {
     const fs::path log = fs::temp_directory_path() / "ihm_pivot_spatula.jsonl";
     const nlohmann::ordered_json params = {{"swing_grip", swing_grip}, {"max_turn_deg", 90}};
-    const TrialRecord r = RunPivot("033_spatula-pivot-90.json", log, "open_air.json", params, HardwareLimits::kNone);
+    const TrialRecord r =
+        RunPivot("033_spatula-pivot-90.json", log, "open_air.json", params, HardwareLimits::kNone);
     EXPECT_TRUE(r.reached) << swing_grip << ": " << r.cause;
-    return r.reached ? (r.reached->X_OH->translation() - task.desired.X_OH->translation()).norm() : 1.0;
+    return r.reached ? (r.reached->X_OH->translation() - task.desired.X_OH->translation()).norm()
+                     : 1.0;
   };
   const double weight_m = grasp_error_m("weight"), load_m = grasp_error_m("load");
   EXPECT_LT(load_m, weight_m - 0.01) << "weight " << weight_m << " m, load " << load_m << " m";
@@ -161,10 +174,12 @@ TEST(PivotStrategy, GripsAgainWhenTheObjectFallsOutOfTheLoosenedPads) {
     TrialOptions options;
     options.log_file = log;
     MeshCache meshes;
-    const TrialRecord r = RunTrial(task, scene, *strategy, {}, sim::MakeBulletWorld, options, meshes);
+    const TrialRecord r =
+        RunTrial(task, scene, *strategy, {}, sim::MakeBulletWorld, options, meshes);
     const rules::Verdict verdict = rules::CheckLog(log);
     if (max_fall_m_s > 1.0) {
-      EXPECT_TRUE(verdict.dropped_at_s.has_value()) << "the fork no longer falls without the guard: the test shows nothing";
+      EXPECT_TRUE(verdict.dropped_at_s.has_value())
+          << "the fork no longer falls without the guard: the test shows nothing";
       continue;
     }
     ASSERT_TRUE(r.outcome == std::nullopt || *r.outcome != Outcome::kError) << r.cause;
@@ -180,13 +195,16 @@ TEST(PivotStrategy, ABadParameterNamesItself) {
     PivotStrategy::FromParams(nlohmann::ordered_json::parse(R"({"loose_factor": -1})"), "--params");
     FAIL() << "accepted";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("field 'params.loose_factor'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("field 'params.loose_factor'"), std::string::npos)
+        << e.what();
   }
   try {
-    PivotStrategy::FromParams(nlohmann::ordered_json::parse(R"({"swing_grip": "ramp"})"), "--params");
+    PivotStrategy::FromParams(nlohmann::ordered_json::parse(R"({"swing_grip": "ramp"})"),
+                              "--params");
     FAIL() << "accepted";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("field 'params.swing_grip'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("field 'params.swing_grip'"), std::string::npos)
+        << e.what();
   }
 }
 

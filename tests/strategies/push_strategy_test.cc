@@ -41,12 +41,14 @@ TrialRecord RunPush(const Task& task, const std::string& scene_file, const fs::p
 void ExpectNoViolationAnd(const fs::path& log, const std::string& allowed) {
   const rules::Verdict verdict = rules::CheckLog(log);
   EXPECT_TRUE(verdict.violations.empty()) << verdict.violations.front().sentence;
-  const bool seen = std::any_of(verdict.allowed.begin(), verdict.allowed.end(), [&](const auto& a) { return a.what == allowed; });
+  const bool seen = std::any_of(verdict.allowed.begin(), verdict.allowed.end(),
+                                [&](const auto& a) { return a.what == allowed; });
   EXPECT_TRUE(seen) << "no allowed " << allowed;
 }
 
 // A wall-type box fixture added to the scene, its centre at p_W.
-const FixtureSpec& AddWall(Scene& scene, const std::string& name, const Eigen::Vector3d& size_m, const Eigen::Vector3d& p_W) {
+const FixtureSpec& AddWall(Scene& scene, const std::string& name, const Eigen::Vector3d& size_m,
+                           const Eigen::Vector3d& p_W) {
   FixtureSpec wall;
   wall.name = name;
   wall.type = "wall";
@@ -81,7 +83,8 @@ FixturePush PushedBy(const fs::path& log_file, const std::string& name) {
   LogStep step;
   while (log.Next(&step)) {
     double force = 0.0;
-    for (const LogContact& c : step.contacts) force += c.a == name || c.b == name ? c.normal_force_n : 0.0;
+    for (const LogContact& c : step.contacts)
+      force += c.a == name || c.b == name ? c.normal_force_n : 0.0;
     push.peak_n = std::max(push.peak_n, force);
     if (force > 1.0) push.palm_W.push_back(step.X_WB.at("hand0/palm").translation());
   }
@@ -127,7 +130,8 @@ TEST(PushStrategy, AFixtureThatCannotCarryThePushIsInfeasible) {
   const Task slide = ReadTask(kSuite / "003_cracker_box-slide-0.04.json");
   const Scene wall = ReadScene(kRoot / "scenes" / "wall_franka.json");
   const fs::path log = fs::temp_directory_path() / "ihm_push_bad_fixture.jsonl";
-  TrialRecord r = RunPushIn(slide, wall, log, PushStrategy::Pusher::kFixture, {{"fixture", "shelf"}});
+  TrialRecord r =
+      RunPushIn(slide, wall, log, PushStrategy::Pusher::kFixture, {{"fixture", "shelf"}});
   ASSERT_TRUE(r.outcome);
   EXPECT_EQ(*r.outcome, Outcome::kInfeasible);
   EXPECT_NE(r.cause.find("no fixture named 'shelf'"), std::string::npos) << r.cause;
@@ -190,7 +194,8 @@ TEST(PushStrategy, TheWayToTheTableGoesAroundAWallInBetween) {
 TEST(PushStrategy, TheSecondHandsFingertipsCanBeTheSupport) {
   const fs::path log = fs::temp_directory_path() / "ihm_bimanual_cracker.jsonl";
   const Task task = ReadTask(kSuite / "003_cracker_box-slide-0.04.json");
-  const TrialRecord r = RunPush(task, "two_hands_franka.json", log, PushStrategy::Pusher::kSecondHand);
+  const TrialRecord r =
+      RunPush(task, "two_hands_franka.json", log, PushStrategy::Pusher::kSecondHand);
   ASSERT_TRUE(r.outcome == std::nullopt || *r.outcome == Outcome::kSuccess) << r.cause;
   ASSERT_TRUE(r.reached);
   EXPECT_LT((r.reached->X_OH->translation() - task.desired.X_OH->translation()).norm(), 0.005);
@@ -198,8 +203,9 @@ TEST(PushStrategy, TheSecondHandsFingertipsCanBeTheSupport) {
   // hold: the rules see an allowed second-hand push and nothing else.
   ExpectNoViolationAnd(log, "second-hand push");
 
-  const TrialRecord alone = RunPush(task, "table_edge_franka.json", fs::temp_directory_path() / "ihm_bimanual_one.jsonl",
-                                    PushStrategy::Pusher::kSecondHand);
+  const TrialRecord alone =
+      RunPush(task, "table_edge_franka.json", fs::temp_directory_path() / "ihm_bimanual_one.jsonl",
+              PushStrategy::Pusher::kSecondHand);
   ASSERT_TRUE(alone.outcome);
   EXPECT_EQ(*alone.outcome, Outcome::kInfeasible);
   EXPECT_NE(alone.cause.find("needs a second hand"), std::string::npos) << alone.cause;
@@ -214,7 +220,8 @@ TEST(PushStrategy, TheSecondHandGoesRoundAPlateOnItsWay) {
   const Task task = ReadTask(kSuite / "003_cracker_box-slide-0.04.json");
   const TrialRecord r = RunPushIn(task, scene, log, PushStrategy::Pusher::kSecondHand);
   ASSERT_TRUE(r.outcome == std::nullopt || *r.outcome == Outcome::kSuccess) << r.cause;
-  const std::vector<Box> hand1_H = internal::HandBoxes(fixtures::GripperFromSpec(scene.grippers[1], "scene", "grippers[1]"), 0.0);
+  const std::vector<Box> hand1_H = internal::HandBoxes(
+      fixtures::GripperFromSpec(scene.grippers[1], "scene", "grippers[1]"), 0.0);
   LogReader reader(log);
   LogStep step;
   int steps = 0;
@@ -222,7 +229,8 @@ TEST(PushStrategy, TheSecondHandGoesRoundAPlateOnItsWay) {
     const auto palm = step.X_WB.find("hand1/palm");
     ASSERT_NE(palm, step.X_WB.end());
     ++steps;
-    EXPECT_FALSE(LoadCollides(palm->second, hand1_H, {{plate.X_WF, plate.size_m}}, 0.0)) << "at t = " << step.t_s;
+    EXPECT_FALSE(LoadCollides(palm->second, hand1_H, {{plate.X_WF, plate.size_m}}, 0.0))
+        << "at t = " << step.t_s;
   }
   EXPECT_GT(steps, 100);
 }
@@ -230,27 +238,34 @@ TEST(PushStrategy, TheSecondHandGoesRoundAPlateOnItsWay) {
 TEST(PushStrategy, ASlideTowardsThePalmIsInfeasible) {
   // The cracker box's 2 cm slide moves the hand back along its approach: the palm is there.
   const Task task = ReadTask(kSuite / "003_cracker_box-slide-0.02.json");
-  const TrialRecord r = RunPush(task, "table_edge_franka.json", fs::temp_directory_path() / "ihm_push_palm.jsonl");
+  const TrialRecord r =
+      RunPush(task, "table_edge_franka.json", fs::temp_directory_path() / "ihm_push_palm.jsonl");
   ASSERT_TRUE(r.outcome);
   EXPECT_EQ(*r.outcome, Outcome::kInfeasible);
-  EXPECT_NE(r.cause.find("mm past the object's end along the slide"), std::string::npos) << r.cause;  // the palm reaches past it
+  EXPECT_NE(r.cause.find("mm past the object's end along the slide"), std::string::npos)
+      << r.cause;  // the palm reaches past it
 }
 
 TEST(PushStrategy, NoSupportAFlipOrABimanualTurnIsInfeasible) {
   const Task slide = ReadTask(kSuite / "003_cracker_box-slide-0.04.json");
-  TrialRecord r = RunPush(slide, "open_air_franka.json", fs::temp_directory_path() / "ihm_push_air.jsonl");
+  TrialRecord r =
+      RunPush(slide, "open_air_franka.json", fs::temp_directory_path() / "ihm_push_air.jsonl");
   ASSERT_TRUE(r.outcome);
   EXPECT_EQ(*r.outcome, Outcome::kInfeasible);
-  EXPECT_NE(r.cause.find("no table, ledge, floor or peg below the object, nor a wall"), std::string::npos) << r.cause;
+  EXPECT_NE(r.cause.find("no table, ledge, floor or peg below the object, nor a wall"),
+            std::string::npos)
+      << r.cause;
 
   const Task flip = ReadTask(kSuite / "009_gelatin_box-flip-180.json");
   r = RunPush(flip, "table_edge.json", fs::temp_directory_path() / "ihm_push_flip.jsonl");
   ASSERT_TRUE(r.outcome);
   EXPECT_EQ(*r.outcome, Outcome::kInfeasible);
-  EXPECT_NE(r.cause.find("or turns it 5 degrees or more about the grasp axis"), std::string::npos) << r.cause;
+  EXPECT_NE(r.cause.find("or turns it 5 degrees or more about the grasp axis"), std::string::npos)
+      << r.cause;
 
   const Task turn = ReadTask(kSuite / "003_cracker_box-pivot-30.json");
-  r = RunPush(turn, "two_hands_franka.json", fs::temp_directory_path() / "ihm_push_turn.jsonl", PushStrategy::Pusher::kSecondHand);
+  r = RunPush(turn, "two_hands_franka.json", fs::temp_directory_path() / "ihm_push_turn.jsonl",
+              PushStrategy::Pusher::kSecondHand);
   ASSERT_TRUE(r.outcome);
   EXPECT_EQ(*r.outcome, Outcome::kInfeasible);
   EXPECT_NE(r.cause.find("pushing slides the grasp along the pads"), std::string::npos) << r.cause;
@@ -265,7 +280,8 @@ TEST(PushStrategy, TurnsTheGelatinBoxGraspSixtyDegreesOnTheTable) {
   ASSERT_TRUE(r.outcome == std::nullopt || *r.outcome == Outcome::kSuccess) << r.cause;
   ASSERT_TRUE(r.reached);
   const double turned_deg =
-      PivotStrategy::TurnAboutZ(task.initial.X_OH->inverse(), r.reached->X_OH->inverse()) * 180 / M_PI;
+      PivotStrategy::TurnAboutZ(task.initial.X_OH->inverse(), r.reached->X_OH->inverse()) * 180 /
+      M_PI;
   EXPECT_NEAR(turned_deg, -60.0, 4.0);
   EXPECT_LT((r.reached->X_OH->translation() - task.desired.X_OH->translation()).norm(), 0.006);
   ExpectNoViolationAnd(log, "push");
@@ -275,31 +291,36 @@ TEST(PushStrategy, TurnsTheGelatinBoxGraspSixtyDegreesOnTheTable) {
   LogStep step, last;
   while (reader.Next(&step)) last = step;
   const Pose X_WH = last.X_WB.at("hand0/palm"), X_WO = last.X_WB.at("object");
-  const Eigen::Vector3d com_W = X_WO * VolumeCentroid(Transformed(LoadMesh(task.mesh_path()), task.object.X_MO.inverse()));
-  const Eigen::Vector3d axis_W = X_WH.rotation() * Eigen::Vector3d::UnitZ(), off_W = com_W - X_WH.translation();
+  const Eigen::Vector3d com_W =
+      X_WO * VolumeCentroid(Transformed(LoadMesh(task.mesh_path()), task.object.X_MO.inverse()));
+  const Eigen::Vector3d axis_W = X_WH.rotation() * Eigen::Vector3d::UnitZ(),
+                        off_W = com_W - X_WH.translation();
   const Eigen::Vector3d lever_W = off_W - axis_W * axis_W.dot(off_W);
-  EXPECT_LT(std::abs(axis_W.z()), 0.02);                  // the closing axis horizontal
+  EXPECT_LT(std::abs(axis_W.z()), 0.02);                              // the closing axis horizontal
   EXPECT_LT(lever_W.normalized().z(), -0.99) << lever_W.transpose();  // and the lever straight down
 }
 
 TEST(PushStrategy, TheHandsReachAlongADirectionIsItsFarthestBoxCorner) {
   const fixtures::GripperModel m = ihm::testing::GripperPreset("franka_hand");
-  for (const Eigen::Vector3d& dir : {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(-1, 0, 0), Eigen::Vector3d(0.6, 0.8, 0),
-                                     Eigen::Vector3d(0, -0.6, 0.8)}) {
+  for (const Eigen::Vector3d& dir : {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(-1, 0, 0),
+                                     Eigen::Vector3d(0.6, 0.8, 0), Eigen::Vector3d(0, -0.6, 0.8)}) {
     double farthest = -1.0;
     for (const Box& box : internal::HandBoxes(m, 0.05)) {
-      for (const Eigen::Vector3d& c : internal::BoxCorners(box)) farthest = std::max(farthest, c.dot(dir));
+      for (const Eigen::Vector3d& c : internal::BoxCorners(box))
+        farthest = std::max(farthest, c.dot(dir));
     }
     EXPECT_NEAR(fixtures::HandReachAlong(m, 0.05, dir), farthest, 1e-12) << dir.transpose();
   }
-  EXPECT_NEAR(fixtures::HandReachAlong(m, 0.05, Eigen::Vector3d::UnitX()), m.pad_size_m.x() / 2, 1e-12);  // the fingertips
+  EXPECT_NEAR(fixtures::HandReachAlong(m, 0.05, Eigen::Vector3d::UnitX()), m.pad_size_m.x() / 2,
+              1e-12);  // the fingertips
 }
 
 // A gelatin box grasp whose 3 cm slide rests the box's end on a rounded corner of its scan, 5 mm
 // to the side of the slide's line through the pads (a grasp from the sampler, not in the suite).
 Task GelatinBoxSlideOnACorner() {
   Task task = ReadTask(kSuite / "009_gelatin_box-slide-0.01.json");
-  const Eigen::Quaterniond R_OH(0.9999642006965105, -0.001298269506792232, 0.0022910193983001425, -0.008041333956093);
+  const Eigen::Quaterniond R_OH(0.9999642006965105, -0.001298269506792232, 0.0022910193983001425,
+                                -0.008041333956093);
   task.initial.X_OH = Pose(Eigen::Vector3d(-0.036309, 0.002356, 0.014071), R_OH.normalized());
   task.desired.X_OH = Pose(Eigen::Vector3d(-0.036792, -0.027641, 0.013976), R_OH.normalized());
   task.initial.contacts_O = {{-0.036374, 0.002320, -0.000125}, {-0.036244, 0.002392, 0.028268}};
@@ -312,12 +333,14 @@ TEST(PushStrategy, TiltsTheHandSoThatTheSlidesLinePassesThroughTheEndsFootprint)
   const Scene scene = ReadScene(kRoot / "scenes" / "table_edge.json");
   const auto slid = [&](const TrialRecord& r) {
     EXPECT_TRUE(r.outcome == std::nullopt || *r.outcome == Outcome::kSuccess) << r.cause;
-    return r.reached ? (r.reached->X_OH->translation() - task.initial.X_OH->translation()).norm() : 0.0;
+    return r.reached ? (r.reached->X_OH->translation() - task.initial.X_OH->translation()).norm()
+                     : 0.0;
   };
   // Untilted, the table pushes on the corner beside the line and turns the box in the loosened
   // pads: the push stops at the 5 degree turn, barely started.
-  const TrialRecord upright = RunPushIn(task, scene, fs::temp_directory_path() / "ihm_push_corner0.jsonl",
-                                        PushStrategy::Pusher::kFixture, {{"max_tilt_deg", 0.0}});
+  const TrialRecord upright =
+      RunPushIn(task, scene, fs::temp_directory_path() / "ihm_push_corner0.jsonl",
+                PushStrategy::Pusher::kFixture, {{"max_tilt_deg", 0.0}});
   EXPECT_LT(slid(upright), 0.015);
   // Tilted (13.5 degrees), the end rests with the line through its footprint and slides the 3 cm.
   const fs::path log = fs::temp_directory_path() / "ihm_push_corner.jsonl";
@@ -333,16 +356,22 @@ TEST(PushStrategy, TiltsTheHandSoThatTheSlidesLinePassesThroughTheEndsFootprint)
 TEST(PushStrategy, ASlideWhoseSupportWouldTurnTheObjectIsInfeasible) {
   const Task task = ReadTask(kSuite / "011_banana-slide-0.03.json");
   const Scene scene = ReadScene(kRoot / "scenes" / "table_edge.json");
-  const TrialRecord refused = RunPushIn(task, scene, fs::temp_directory_path() / "ihm_push_banana.jsonl");
+  const TrialRecord refused =
+      RunPushIn(task, scene, fs::temp_directory_path() / "ihm_push_banana.jsonl");
   ASSERT_TRUE(refused.outcome);
   EXPECT_EQ(*refused.outcome, Outcome::kInfeasible);
-  EXPECT_NE(refused.cause.find("beside the slide's line through the pads"), std::string::npos) << refused.cause;
-  const TrialRecord pushed = RunPushIn(task, scene, fs::temp_directory_path() / "ihm_push_banana_anyway.jsonl",
-                                       PushStrategy::Pusher::kFixture, {{"check_support_line", false}});
-  ASSERT_TRUE(pushed.outcome == std::nullopt || *pushed.outcome == Outcome::kSuccess) << pushed.cause;
+  EXPECT_NE(refused.cause.find("beside the slide's line through the pads"), std::string::npos)
+      << refused.cause;
+  const TrialRecord pushed =
+      RunPushIn(task, scene, fs::temp_directory_path() / "ihm_push_banana_anyway.jsonl",
+                PushStrategy::Pusher::kFixture, {{"check_support_line", false}});
+  ASSERT_TRUE(pushed.outcome == std::nullopt || *pushed.outcome == Outcome::kSuccess)
+      << pushed.cause;
   ASSERT_TRUE(pushed.reached);
-  EXPECT_LT((pushed.reached->X_OH->translation() - task.initial.X_OH->translation()).norm(), 0.01);  // of 3 cm
-  EXPECT_GT(pushed.reached->X_OH->rotation().angularDistance(task.initial.X_OH->rotation()), 4 * M_PI / 180);
+  EXPECT_LT((pushed.reached->X_OH->translation() - task.initial.X_OH->translation()).norm(),
+            0.01);  // of 3 cm
+  EXPECT_GT(pushed.reached->X_OH->rotation().angularDistance(task.initial.X_OH->rotation()),
+            4 * M_PI / 180);
 }
 
 TEST(PushStrategy, BadParamsNameTheField) {
@@ -356,7 +385,8 @@ TEST(PushStrategy, BadParamsNameTheField) {
     PushStrategy::FromParams(nlohmann::ordered_json{{"check_support_line", 1}}, "suite.json");
     FAIL() << "no error";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("params.check_support_line"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("params.check_support_line"), std::string::npos)
+        << e.what();
   }
   for (const double tilt : {-1.0, 30.0}) {
     try {

@@ -9,8 +9,8 @@
 #include "core/log.h"
 #include "rules/rule_checker.h"
 #include "sim/bullet/bullet_world.h"
-#include "strategies/pivot_strategy.h"
 #include "strategies/internal/motion.h"
+#include "strategies/pivot_strategy.h"
 #include "strategies/trial_runner.h"
 #include "tests/support/grippers.h"
 #include "tests/support/scenes.h"
@@ -23,7 +23,8 @@ const fs::path kRoot = IHM_SOURCE_ROOT;
 const fs::path kSuite = kRoot / "scenes" / "tasks" / "primitives";
 
 // A toss in the scene as it is: within its robots' published limits, unless it says "none".
-TrialRecord RunTossOnHardware(const Task& task, const fs::path& log, const nlohmann::ordered_json& params, const Scene& scene) {
+TrialRecord RunTossOnHardware(const Task& task, const fs::path& log,
+                              const nlohmann::ordered_json& params, const Scene& scene) {
   auto strategy = TossStrategy::FromParams(params, "test");
   TrialOptions options;
   options.log_file = log;
@@ -39,17 +40,21 @@ Scene Idealised(Scene scene) {
   return scene;
 }
 
-TrialRecord RunToss(const Task& task, const fs::path& log, const nlohmann::ordered_json& params, const Scene& scene) {
+TrialRecord RunToss(const Task& task, const fs::path& log, const nlohmann::ordered_json& params,
+                    const Scene& scene) {
   return RunTossOnHardware(task, log, params, Idealised(scene));
 }
 
-TrialRecord RunToss(const Task& task, const fs::path& log, const nlohmann::ordered_json& params = {},
+TrialRecord RunToss(const Task& task, const fs::path& log,
+                    const nlohmann::ordered_json& params = {},
                     const std::string& scene = "open_air.json") {
   return RunToss(task, log, params, ReadScene(kRoot / "scenes" / scene));
 }
 
-// A toss with default parameters from a grasp set up with 1 mm / 0.01 rad of noise, as the suites' trials are.
-TrialRecord RunNoisyToss(const Task& task, const fs::path& log, int seed, const std::string& scene) {
+// A toss with default parameters from a grasp set up with 1 mm / 0.01 rad of noise, as the suites'
+// trials are.
+TrialRecord RunNoisyToss(const Task& task, const fs::path& log, int seed,
+                         const std::string& scene) {
   auto strategy = TossStrategy::FromParams({}, "test");
   TrialOptions options;
   options.log_file = log;
@@ -57,7 +62,8 @@ TrialRecord RunNoisyToss(const Task& task, const fs::path& log, int seed, const 
   options.setup_noise_position_m = 0.001;
   options.setup_noise_orientation_rad = 0.01;
   MeshCache meshes;
-  return RunTrial(task, Idealised(ReadScene(kRoot / "scenes" / scene)), *strategy, {}, sim::MakeBulletWorld, options, meshes);
+  return RunTrial(task, Idealised(ReadScene(kRoot / "scenes" / scene)), *strategy, {},
+                  sim::MakeBulletWorld, options, meshes);
 }
 
 // The rules see a toss of at least `min_flight_s`, allowed, and nothing else; in its flight the
@@ -80,7 +86,8 @@ void ExpectOneCleanFlight(const fs::path& log, double min_flight_s) {
     if (step.t_s <= toss->t_start_s || step.t_s >= toss->t_end_s) continue;
     ++flight_steps;
     for (const LogContact& c : step.contacts) {
-      EXPECT_LE(c.normal_force_n, rules::RuleConfig{}.contact_force_n) << "a touch at t = " << step.t_s << " s, in flight";
+      EXPECT_LE(c.normal_force_n, rules::RuleConfig{}.contact_force_n)
+          << "a touch at t = " << step.t_s << " s, in flight";
     }
   }
   EXPECT_GT(flight_steps, min_flight_s / 0.02);
@@ -93,7 +100,8 @@ TEST(TossStrategy, TurnsTheGelatinBoxAQuarterTurnInFlightAndCatchesIt) {
   ASSERT_TRUE(r.outcome == std::nullopt || *r.outcome == Outcome::kSuccess) << r.cause;
   ASSERT_TRUE(r.reached);
   const double turned_deg =
-      PivotStrategy::TurnAboutZ(task.initial.X_OH->inverse(), r.reached->X_OH->inverse()) * 180 / M_PI;
+      PivotStrategy::TurnAboutZ(task.initial.X_OH->inverse(), r.reached->X_OH->inverse()) * 180 /
+      M_PI;
   EXPECT_NEAR(turned_deg, -90.0, 5.0);
   EXPECT_LT((r.reached->X_OH->translation() - task.desired.X_OH->translation()).norm(), 0.005);
 
@@ -106,14 +114,18 @@ TEST(TossStrategy, TurnsTheGelatinBoxAQuarterTurnInFlightAndCatchesIt) {
 TEST(TossStrategy, CatchesASpinHangingSoThatTheBrakeKeepsTheTurn) {
   const Task task = ReadTask(kSuite / "003_cracker_box-pivot-90.json");
   const auto turned_deg = [&](const TrialRecord& r) {
-    return PivotStrategy::TurnAboutZ(task.initial.X_OH->inverse(), r.reached->X_OH->inverse()) * 180 / M_PI;
+    return PivotStrategy::TurnAboutZ(task.initial.X_OH->inverse(), r.reached->X_OH->inverse()) *
+           180 / M_PI;
   };
   const fs::path log = fs::temp_directory_path() / "ihm_toss_hang.jsonl";
   const TrialRecord hanging = RunToss(task, log, {}, "open_air_franka.json");
-  ASSERT_TRUE(hanging.outcome == std::nullopt || *hanging.outcome == Outcome::kSuccess) << hanging.cause;
+  ASSERT_TRUE(hanging.outcome == std::nullopt || *hanging.outcome == Outcome::kSuccess)
+      << hanging.cause;
   ASSERT_TRUE(hanging.reached);
   EXPECT_NEAR(turned_deg(hanging), -90.0, 5.0);
-  EXPECT_GT(std::abs(hanging.extra["strategy_report"]["hand_turn_in_flight_deg"].get<double>()), 10.0) << hanging.extra.dump();
+  EXPECT_GT(std::abs(hanging.extra["strategy_report"]["hand_turn_in_flight_deg"].get<double>()),
+            10.0)
+      << hanging.extra.dump();
   ExpectOneCleanFlight(log, 0.1);
 
   const TrialRecord level = RunToss(task, log, {{"hang_at_catch", false}}, "open_air_franka.json");
@@ -131,13 +143,15 @@ TEST(TossStrategy, ATurnThatWouldTumbleIsRegrasped) {
   const TrialRecord over_limit = RunToss(task, log);
   ASSERT_TRUE(over_limit.outcome);
   EXPECT_EQ(*over_limit.outcome, Outcome::kInfeasible);
-  EXPECT_NE(over_limit.cause.find("s in flight (max_flight_s 1.2"), std::string::npos) << over_limit.cause;
+  EXPECT_NE(over_limit.cause.find("s in flight (max_flight_s 1.2"), std::string::npos)
+      << over_limit.cause;
   const TrialRecord r = RunToss(task, log, {{"max_flight_s", 1.4}});
   ASSERT_TRUE(r.outcome == std::nullopt || *r.outcome == Outcome::kSuccess) << r.cause;
   EXPECT_EQ(r.extra["strategy_report"]["regrasp"], true) << r.extra.dump();
   ASSERT_TRUE(r.reached);
   EXPECT_LT((r.reached->X_OH->translation() - task.desired.X_OH->translation()).norm(), 0.005);
-  EXPECT_LT(r.reached->X_OH->rotation().angularDistance(task.desired.X_OH->rotation()), 5 * M_PI / 180);
+  EXPECT_LT(r.reached->X_OH->rotation().angularDistance(task.desired.X_OH->rotation()),
+            5 * M_PI / 180);
 
   // A box spun about its grasp axis, a principal one, does not tumble: it is spun.
   const TrialRecord box = RunToss(ReadTask(kSuite / "009_gelatin_box-pivot-90.json"), log);
@@ -150,7 +164,8 @@ TEST(TossStrategy, ATurnThatWouldTumbleIsRegrasped) {
 // on it touches nothing but the hand (a task from `ihmbench tasks generate --seed 7`).
 TEST(TossStrategy, ASpinBesideATableIsCaughtAndBrakedClearOfIt) {
   const fs::path log = fs::temp_directory_path() / "ihm_toss_table.jsonl";
-  const Task task = ReadTask(kRoot / "tests" / "data" / "tasks" / "043_phillips_screwdriver-pivot-60.json");
+  const Task task =
+      ReadTask(kRoot / "tests" / "data" / "tasks" / "043_phillips_screwdriver-pivot-60.json");
   const TrialRecord r = RunToss(task, log, {}, "table_edge.json");
   ASSERT_TRUE(r.outcome == std::nullopt || *r.outcome == Outcome::kSuccess) << r.cause;
   const rules::Verdict verdict = rules::CheckLog(log);
@@ -181,7 +196,8 @@ TEST(TossStrategy, FlipsTheGelatinBoxByARegraspInFlight) {
   ASSERT_TRUE(r.outcome == std::nullopt || *r.outcome == Outcome::kSuccess) << r.cause;
   ASSERT_TRUE(r.reached);
   EXPECT_LT((r.reached->X_OH->translation() - task.desired.X_OH->translation()).norm(), 0.005);
-  EXPECT_LT(r.reached->X_OH->rotation().angularDistance(task.desired.X_OH->rotation()), 5 * M_PI / 180);
+  EXPECT_LT(r.reached->X_OH->rotation().angularDistance(task.desired.X_OH->rotation()),
+            5 * M_PI / 180);
   ASSERT_TRUE(r.extra.contains("strategy_report")) << r.extra.dump();
   const auto& report = r.extra["strategy_report"];
   EXPECT_EQ(report["regrasp"], true);
@@ -218,7 +234,8 @@ TEST(TossStrategy, TheWayRoundAsksNoMoreOfTheWristThanItCanGive) {
   const auto pose_of = [](const nlohmann::ordered_json& j) {
     const auto& p = j["position"];
     const auto& q = j["orientation_wxyz"];
-    return Pose(Eigen::Vector3d(p[0], p[1], p[2]), Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized());
+    return Pose(Eigen::Vector3d(p[0], p[1], p[2]),
+                Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized());
   };
   double largest = 0.0;
   for (std::size_t k = 0; k + 1 < way.size(); ++k) {
@@ -240,14 +257,16 @@ TEST(TossStrategy, TheWayRoundAsksNoMoreOfTheWristThanItCanGive) {
 // task (spun whatever its stray, never regrasped) is then infeasible, where its spin had
 // dropped the banana in every trial of the planar suites.
 TEST(TossStrategy, ASpinThatWouldStrikeTheOpenHandIsNotThrown) {
-  const Task task = ReadTask(kRoot / "scenes" / "tasks" / "planar" / "011_banana" / "pivot-90.json");
+  const Task task =
+      ReadTask(kRoot / "scenes" / "tasks" / "planar" / "011_banana" / "pivot-90.json");
   const TrialRecord r = RunToss(task, fs::temp_directory_path() / "ihm_toss_strike.jsonl");
   ASSERT_TRUE(r.outcome);
   EXPECT_EQ(*r.outcome, Outcome::kInfeasible) << r.cause;
   EXPECT_NE(r.cause.find("would strike it"), std::string::npos) << r.cause;
   // Its 60° turn clears the hand, and is spun.
-  const TrialRecord sixty = RunToss(ReadTask(kRoot / "scenes" / "tasks" / "planar" / "011_banana" / "pivot-60.json"),
-                                    fs::temp_directory_path() / "ihm_toss_strike.jsonl");
+  const TrialRecord sixty =
+      RunToss(ReadTask(kRoot / "scenes" / "tasks" / "planar" / "011_banana" / "pivot-60.json"),
+              fs::temp_directory_path() / "ihm_toss_strike.jsonl");
   EXPECT_TRUE(sixty.outcome == std::nullopt || *sixty.outcome == Outcome::kSuccess) << sixty.cause;
 }
 
@@ -258,7 +277,8 @@ TEST(TossStrategy, ThrowsOnlyWhatTheGripCanThrow) {
   for (const char* name : {"009_gelatin_box-pivot-60.json", "009_gelatin_box-flip-180.json"}) {
     Task task = ReadTask(kSuite / name);
     const TrialRecord light = RunToss(task, fs::temp_directory_path() / "ihm_toss_light.jsonl");
-    EXPECT_TRUE(light.outcome == std::nullopt || *light.outcome == Outcome::kSuccess) << name << ": " << light.cause;
+    EXPECT_TRUE(light.outcome == std::nullopt || *light.outcome == Outcome::kSuccess)
+        << name << ": " << light.cause;
     task.object.mass_kg = 1.0;
     const TrialRecord heavy = RunToss(task, fs::temp_directory_path() / "ihm_toss_heavy.jsonl");
     ASSERT_TRUE(heavy.outcome) << name;
@@ -272,12 +292,15 @@ TEST(TossStrategy, ThrowsOnlyWhatTheGripCanThrow) {
 TEST(TossStrategy, TheRobotiqCatchesWithoutSlammingItsPads) {
   Scene scene = ReadScene(kRoot / "scenes" / "open_air.json");
   scene.grippers[0].preset = "robotiq_2f85";
-  const Task task = ReadTask(kRoot / "tests" / "data" / "tasks" / "007_tuna_fish_can-pivot-30-robotiq.json");
+  const Task task =
+      ReadTask(kRoot / "tests" / "data" / "tasks" / "007_tuna_fish_can-pivot-30-robotiq.json");
   const fs::path log = fs::temp_directory_path() / "ihm_toss_robotiq.jsonl";
   const TrialRecord r = RunToss(task, log, {}, scene);
   ASSERT_TRUE(r.outcome == std::nullopt || *r.outcome == Outcome::kSuccess) << r.cause;
   ASSERT_TRUE(r.reached);
-  const double turned_deg = PivotStrategy::TurnAboutZ(task.initial.X_OH->inverse(), r.reached->X_OH->inverse()) * 180 / M_PI;
+  const double turned_deg =
+      PivotStrategy::TurnAboutZ(task.initial.X_OH->inverse(), r.reached->X_OH->inverse()) * 180 /
+      M_PI;
   EXPECT_NEAR(turned_deg, -30.0, 5.0);
   ExpectOneCleanFlight(log, 0.1);
 }
@@ -286,7 +309,8 @@ TEST(TossStrategy, TheRobotiqCatchesWithoutSlammingItsPads) {
 // auto then pivots instead.
 TEST(TossStrategy, ASpinNeedsRoomAbove) {
   const Scene scene = testing::WithLedgeOver(ReadScene(kRoot / "scenes" / "open_air.json"), 0.06);
-  const TrialRecord r = RunToss(ReadTask(kSuite / "009_gelatin_box-pivot-90.json"), fs::temp_directory_path() / "ihm_toss_ledge.jsonl", {}, scene);
+  const TrialRecord r = RunToss(ReadTask(kSuite / "009_gelatin_box-pivot-90.json"),
+                                fs::temp_directory_path() / "ihm_toss_ledge.jsonl", {}, scene);
   ASSERT_TRUE(r.outcome);
   EXPECT_EQ(*r.outcome, Outcome::kInfeasible) << r.cause;
   EXPECT_NE(r.cause.find("no room to toss"), std::string::npos) << r.cause;
@@ -302,7 +326,8 @@ TEST(TossStrategy, SlidesTheBananaByARegraspInFlight) {
   ASSERT_TRUE(r.reached);
   EXPECT_LT((r.reached->X_OH->translation() - task.desired.X_OH->translation()).norm(), 0.003);
   // The pads closing on its curve tilt it 4–5° about the approach axis (with setup noise: 1–2°).
-  EXPECT_LT(r.reached->X_OH->rotation().angularDistance(task.desired.X_OH->rotation()), 6 * M_PI / 180);
+  EXPECT_LT(r.reached->X_OH->rotation().angularDistance(task.desired.X_OH->rotation()),
+            6 * M_PI / 180);
   ASSERT_TRUE(r.extra.contains("strategy_report")) << r.extra.dump();
   EXPECT_EQ(r.extra["strategy_report"]["regrasp"], true);
   ExpectOneCleanFlight(log, 0.3);
@@ -313,13 +338,16 @@ TEST(TossStrategy, SlidesTheBananaByARegraspInFlight) {
 TEST(TossStrategy, ARegraspNeedsRoomAndAChangeWorthTheThrow) {
   const Scene scene = testing::WithLedgeOver(ReadScene(kRoot / "scenes" / "open_air.json"), 0.3);
   const Task slide = ReadTask(kSuite / "009_gelatin_box-slide-0.02.json");
-  const TrialRecord under_ledge = RunToss(slide, fs::temp_directory_path() / "ihm_toss_slide_ledge.jsonl", {}, scene);
+  const TrialRecord under_ledge =
+      RunToss(slide, fs::temp_directory_path() / "ihm_toss_slide_ledge.jsonl", {}, scene);
   ASSERT_TRUE(under_ledge.outcome);
   EXPECT_EQ(*under_ledge.outcome, Outcome::kInfeasible) << under_ledge.cause;
   EXPECT_NE(under_ledge.cause.find("no room to toss"), std::string::npos) << under_ledge.cause;
   Task small = slide;
-  const Eigen::Vector3d move = slide.desired.X_OH->translation() - slide.initial.X_OH->translation();
-  small.desired.X_OH = Pose(slide.initial.X_OH->translation() + move * 0.2, slide.desired.X_OH->rotation());
+  const Eigen::Vector3d move =
+      slide.desired.X_OH->translation() - slide.initial.X_OH->translation();
+  small.desired.X_OH =
+      Pose(slide.initial.X_OH->translation() + move * 0.2, slide.desired.X_OH->rotation());
   const TrialRecord tiny = RunToss(small, fs::temp_directory_path() / "ihm_toss_slide_tiny.jsonl");
   ASSERT_TRUE(tiny.outcome);
   EXPECT_EQ(*tiny.outcome, Outcome::kInfeasible) << tiny.cause;
@@ -331,8 +359,10 @@ TEST(TossStrategy, ARegraspNeedsRoomAndAChangeWorthTheThrow) {
 // release (31 N), kicking the airplane 19 cm sideways into the wall beside it (R-regrasp).
 // Opening there is refused.
 TEST(TossStrategy, DoesNotOpenIntoThePartBehindAFinger) {
-  const Task task = ReadTask(kRoot / "tests" / "data" / "tasks" / "072-a_toy_airplane-slide-0.03.json");
-  const TrialRecord r = RunNoisyToss(task, fs::temp_directory_path() / "ihm_toss_airplane.jsonl", 5, "wall.json");
+  const Task task =
+      ReadTask(kRoot / "tests" / "data" / "tasks" / "072-a_toy_airplane-slide-0.03.json");
+  const TrialRecord r =
+      RunNoisyToss(task, fs::temp_directory_path() / "ihm_toss_airplane.jsonl", 5, "wall.json");
   ASSERT_TRUE(r.outcome);
   EXPECT_EQ(*r.outcome, Outcome::kInfeasible) << r.cause;
   EXPECT_NE(r.cause.find("would strike the object"), std::string::npos) << r.cause;
@@ -355,7 +385,8 @@ TEST(TossStrategy, LiftsACaughtObjectOffTheTableBeforeTheFinalHold) {
   while (reader.Next(&step)) {
     if (step.phase != Phase::kHoldFinal) continue;
     ++final_hold_steps;
-    for (const LogContact& c : step.contacts) EXPECT_TRUE(c.a != "table" && c.b != "table") << "on the table at t = " << step.t_s << " s";
+    for (const LogContact& c : step.contacts)
+      EXPECT_TRUE(c.a != "table" && c.b != "table") << "on the table at t = " << step.t_s << " s";
   }
   EXPECT_GT(final_hold_steps, 400);
 }
@@ -363,9 +394,11 @@ TEST(TossStrategy, LiftsACaughtObjectOffTheTableBeforeTheFinalHold) {
 // A planar task's slide: Box2D's pads do not carry a release and a catch at another grasp (the
 // gelatin box's 2 cm slide ended where it began), so neither engine regrasps it; push does it.
 TEST(TossStrategy, APlanarSlideIsNotRegrasped) {
-  const Task task = ReadTask(kRoot / "scenes" / "tasks" / "planar" / "011_banana" / "slide-0.02.json");
+  const Task task =
+      ReadTask(kRoot / "scenes" / "tasks" / "planar" / "011_banana" / "slide-0.02.json");
   ASSERT_TRUE(task.planar);
-  const TrialRecord r = RunToss(task, fs::temp_directory_path() / "ihm_toss_planar.jsonl", {}, "table_edge.json");
+  const TrialRecord r =
+      RunToss(task, fs::temp_directory_path() / "ihm_toss_planar.jsonl", {}, "table_edge.json");
   ASSERT_TRUE(r.outcome);
   EXPECT_EQ(*r.outcome, Outcome::kInfeasible) << r.cause;
   EXPECT_NE(r.cause.find("planar task is not regrasped"), std::string::npos) << r.cause;
@@ -373,11 +406,13 @@ TEST(TossStrategy, APlanarSlideIsNotRegrasped) {
 
 TEST(TossStrategy, FlipsAreNotTossedWithoutRegraspNorOverTheFlightLimit) {
   const Task flip = ReadTask(kSuite / "009_gelatin_box-flip-180.json");
-  const TrialRecord no_regrasp = RunToss(flip, fs::temp_directory_path() / "ihm_toss_flip_off.jsonl", {{"regrasp", false}});
+  const TrialRecord no_regrasp =
+      RunToss(flip, fs::temp_directory_path() / "ihm_toss_flip_off.jsonl", {{"regrasp", false}});
   ASSERT_TRUE(no_regrasp.outcome);
   EXPECT_EQ(*no_regrasp.outcome, Outcome::kInfeasible);
   EXPECT_NE(no_regrasp.cause.find("with regrasp off"), std::string::npos) << no_regrasp.cause;
-  const TrialRecord too_long = RunToss(flip, fs::temp_directory_path() / "ihm_toss_flip_short.jsonl", {{"max_flight_s", 0.3}});
+  const TrialRecord too_long = RunToss(
+      flip, fs::temp_directory_path() / "ihm_toss_flip_short.jsonl", {{"max_flight_s", 0.3}});
   ASSERT_TRUE(too_long.outcome);
   EXPECT_EQ(*too_long.outcome, Outcome::kInfeasible);
   EXPECT_NE(too_long.cause.find("in flight"), std::string::npos) << too_long.cause;
@@ -388,13 +423,15 @@ TEST(TossStrategy, FlipsAreNotTossedWithoutRegraspNorOverTheFlightLimit) {
 // full stroke and close again, and the way round: far longer than a real arm's throw gives.
 TEST(TossStrategy, WithinTheHardwaresLimitsAFlipIsInfeasibleWithTheFigures) {
   const Task flip = ReadTask(kSuite / "003_cracker_box-flip-180.json");
-  const TrialRecord r = RunTossOnHardware(flip, fs::temp_directory_path() / "ihm_toss_hw_flip.jsonl", {},
-                                          ReadScene(kRoot / "scenes" / "open_air_franka.json"));
+  const TrialRecord r =
+      RunTossOnHardware(flip, fs::temp_directory_path() / "ihm_toss_hw_flip.jsonl", {},
+                        ReadScene(kRoot / "scenes" / "open_air_franka.json"));
   ASSERT_TRUE(r.outcome);
   EXPECT_EQ(*r.outcome, Outcome::kInfeasible);
   EXPECT_NE(r.cause.find("its regrasp in flight needs"), std::string::npos) << r.cause;
   EXPECT_NE(r.cause.find("at the franka_hand's 100 mm/s"), std::string::npos) << r.cause;
-  EXPECT_NE(r.cause.find("the franka_panda arm's 1.53 m/s throw gives 0.31 s"), std::string::npos) << r.cause;
+  EXPECT_NE(r.cause.find("the franka_panda arm's 1.53 m/s throw gives 0.31 s"), std::string::npos)
+      << r.cause;
 }
 
 // A YuMi's arm accelerates at 11 m/s²: too little over g to follow the falling object.
@@ -405,7 +442,8 @@ TEST(TossStrategy, WithinTheHardwaresLimitsAYuMiCannotFollowTheFall) {
   ASSERT_TRUE(r.outcome);
   EXPECT_EQ(*r.outcome, Outcome::kInfeasible);
   EXPECT_NE(r.cause.find("follow the object's fall"), std::string::npos) << r.cause;
-  EXPECT_NE(r.cause.find("yumi_irb14000 arm accelerates it at 9.90 m/s^2"), std::string::npos) << r.cause;
+  EXPECT_NE(r.cause.find("yumi_irb14000 arm accelerates it at 9.90 m/s^2"), std::string::npos)
+      << r.cause;
 }
 
 // A Franka spins the cracker box's 30° within its arm's and fingers' limits: the throw at most
@@ -419,10 +457,12 @@ TEST(TossStrategy, WithinTheHardwaresLimitsAFrankaSpinsAThirtyDegreeTurnOnly) {
   ASSERT_TRUE(r.reached) << r.cause;
   EXPECT_EQ(*r.limits, "hardware");
   const double turned_deg =
-      PivotStrategy::TurnAboutZ(task.initial.X_OH->inverse(), r.reached->X_OH->inverse()) * 180 / M_PI;
+      PivotStrategy::TurnAboutZ(task.initial.X_OH->inverse(), r.reached->X_OH->inverse()) * 180 /
+      M_PI;
   // Thrown for the longest flight the arm gives (0.31 s) and caught as the pads reach the box.
   EXPECT_NEAR(turned_deg, -30.0, 5.0);
-  EXPECT_NEAR(r.extra["strategy_report"].at("flight_s").get<double>(), 2 * 0.9 * 1.7 / 9.81, 1e-9);  // 90 % of 1.7 m/s, up and down
+  EXPECT_NEAR(r.extra["strategy_report"].at("flight_s").get<double>(), 2 * 0.9 * 1.7 / 9.81,
+              1e-9);  // 90 % of 1.7 m/s, up and down
   ExpectOneCleanFlight(log, 0.2);
   LogReader reader(log);
   LogStep step, previous;
@@ -431,20 +471,26 @@ TEST(TossStrategy, WithinTheHardwaresLimitsAFrankaSpinsAThirtyDegreeTurnOnly) {
   while (reader.Next(&step)) {
     if (!first) {
       const double dt = step.t_s - previous.t_s;
-      fastest_m_s = std::max(fastest_m_s, (step.X_WB.at("hand0/palm").translation() - previous.X_WB.at("hand0/palm").translation()).norm() / dt);
+      fastest_m_s = std::max(fastest_m_s, (step.X_WB.at("hand0/palm").translation() -
+                                           previous.X_WB.at("hand0/palm").translation())
+                                                  .norm() /
+                                              dt);
       // The way the drive moves them (a caught object may knock gripping pads apart).
       const double closing_m_s = (previous.grippers[0].width_m - step.grippers[0].width_m) / dt;
-      fastest_pads_m_s = std::max(fastest_pads_m_s, previous.grippers[0].force_n > 0.0 ? closing_m_s : -closing_m_s);
+      fastest_pads_m_s = std::max(fastest_pads_m_s,
+                                  previous.grippers[0].force_n > 0.0 ? closing_m_s : -closing_m_s);
     }
     previous = step;
     first = false;
   }
   EXPECT_LT(fastest_m_s, 1.7 * 1.05);
   EXPECT_LT(fastest_pads_m_s, 0.1 * 1.1);  // the released box nudges the opening pads a little
-  const TrialRecord sixty = RunTossOnHardware(ReadTask(kSuite / "003_cracker_box-pivot-60.json"), log, {}, franka);
+  const TrialRecord sixty =
+      RunTossOnHardware(ReadTask(kSuite / "003_cracker_box-pivot-60.json"), log, {}, franka);
   ASSERT_TRUE(sixty.outcome);
   EXPECT_EQ(*sixty.outcome, Outcome::kInfeasible);
-  EXPECT_NE(sixty.cause.find("the arm turns it at most 2.25 rad/s"), std::string::npos) << sixty.cause;
+  EXPECT_NE(sixty.cause.find("the arm turns it at most 2.25 rad/s"), std::string::npos)
+      << sixty.cause;
 }
 
 }  // namespace
@@ -454,12 +500,15 @@ TEST(TossStrategy, PlansWithTheScenesGravity) {
   Scene half_g = ReadScene(kRoot / "scenes" / "open_air_franka.json");
   half_g.physics.gravity_W = Eigen::Vector3d(0, 0, -9.81 / 2);
   const Task task = ReadTask(kSuite / "003_cracker_box-pivot-30.json");
-  const TrialRecord r = RunTossOnHardware(task, fs::temp_directory_path() / "ihm_toss_half_g.jsonl", {}, half_g);
+  const TrialRecord r =
+      RunTossOnHardware(task, fs::temp_directory_path() / "ihm_toss_half_g.jsonl", {}, half_g);
   ASSERT_TRUE(r.reached) << r.cause;
-  EXPECT_NEAR(r.extra["strategy_report"].at("flight_s").get<double>(), 2 * 0.9 * 1.7 / (9.81 / 2), 1e-9);
+  EXPECT_NEAR(r.extra["strategy_report"].at("flight_s").get<double>(), 2 * 0.9 * 1.7 / (9.81 / 2),
+              1e-9);
   Scene no_g = half_g;
   no_g.physics.gravity_W.setZero();
-  const TrialRecord none = RunTossOnHardware(task, fs::temp_directory_path() / "ihm_toss_no_g.jsonl", {}, no_g);
+  const TrialRecord none =
+      RunTossOnHardware(task, fs::temp_directory_path() / "ihm_toss_no_g.jsonl", {}, no_g);
   ASSERT_TRUE(none.outcome);
   EXPECT_EQ(*none.outcome, Outcome::kInfeasible);
   EXPECT_NE(none.cause.find("needs gravity"), std::string::npos) << none.cause;

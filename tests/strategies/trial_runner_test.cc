@@ -27,7 +27,9 @@ Task CentredPinch() {
 
 Scene HangingScene() {
   Scene scene = ReadScene(kRoot / "scenes" / "open_air.json");
-  scene.X_WO_setup = Pose(Eigen::Vector3d(0.5, 0.0, 0.3), Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY())));
+  scene.X_WO_setup =
+      Pose(Eigen::Vector3d(0.5, 0.0, 0.3),
+           Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY())));
   return scene;
 }
 
@@ -36,8 +38,8 @@ std::string ReadAll(const fs::path& file) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-TrialRecord RunOpenAir(const Task& task, Strategy& strategy, const nlohmann::ordered_json& params, const fs::path& log,
-                long long seed = 0, TrialLog* kept = nullptr) {
+TrialRecord RunOpenAir(const Task& task, Strategy& strategy, const nlohmann::ordered_json& params,
+                       const fs::path& log, long long seed = 0, TrialLog* kept = nullptr) {
   const Scene scene = HangingScene();
   TrialOptions options;
   options.seed = seed;
@@ -52,7 +54,8 @@ TEST(TrialRunner, HoldingACentredPinchIsCleanAndRecordsTheGrasp) {
   const Task task = CentredPinch();
   const TrialRecord r = RunOpenAir(task, *hold, {}, log);
   ASSERT_TRUE(r.setup.X_OH && r.reached && r.reached->X_OH);
-  EXPECT_LT((r.setup.X_OH->translation() - task.initial.X_OH->translation()).norm(), 0.003) << r.setup.X_OH->translation().transpose();
+  EXPECT_LT((r.setup.X_OH->translation() - task.initial.X_OH->translation()).norm(), 0.003)
+      << r.setup.X_OH->translation().transpose();
   EXPECT_LT((r.reached->X_OH->translation() - r.setup.X_OH->translation()).norm(), 0.002);
   std::set<std::string> links;
   for (const auto& c : r.reached->contacts) links.insert(c.link);
@@ -72,7 +75,8 @@ TEST(TrialRunner, HoldingACentredPinchIsCleanAndRecordsTheGrasp) {
 // 150 mm/s closes them without the jolt.
 TEST(TrialRunner, SetupWaitsForTheGraspToSettle) {
   const fs::path log = fs::temp_directory_path() / "ihm_runner_settle.jsonl";
-  const Task task = ReadTask(kRoot / "tests" / "data" / "tasks" / "007_tuna_fish_can-pivot-30-robotiq.json");
+  const Task task =
+      ReadTask(kRoot / "tests" / "data" / "tasks" / "007_tuna_fish_can-pivot-30-robotiq.json");
   Scene scene = ReadScene(kRoot / "scenes" / "open_air.json");
   scene.grippers[0].preset = "robotiq_2f85";
   scene.limits = HardwareLimits::kNone;
@@ -94,7 +98,8 @@ TEST(TrialRunner, SetupWaitsForTheGraspToSettle) {
 }
 
 TEST(TrialRunner, SameInputsGiveAByteIdenticalLog) {
-  const fs::path a = fs::temp_directory_path() / "ihm_runner_a.jsonl", b = fs::temp_directory_path() / "ihm_runner_b.jsonl";
+  const fs::path a = fs::temp_directory_path() / "ihm_runner_a.jsonl",
+                 b = fs::temp_directory_path() / "ihm_runner_b.jsonl";
   auto s1 = MakeStrategy("hold", {}, "test"), s2 = MakeStrategy("hold", {}, "test");
   RunOpenAir(CentredPinch(), *s1, {}, a, 7);
   RunOpenAir(CentredPinch(), *s2, {}, b, 7);
@@ -105,7 +110,8 @@ TEST(TrialRunner, SameInputsGiveAByteIdenticalLog) {
 
 TEST(TrialRunner, OpeningTheGripDropsTheObject) {
   const fs::path log = fs::temp_directory_path() / "ihm_runner_drop.jsonl";
-  const nlohmann::ordered_json params = nlohmann::ordered_json::parse(R"({"keyframes": [{"t_s": 0.2, "grip_force_n": 0}, {"t_s": 1.0}]})");
+  const nlohmann::ordered_json params = nlohmann::ordered_json::parse(
+      R"({"keyframes": [{"t_s": 0.2, "grip_force_n": 0}, {"t_s": 1.0}]})");
   auto scripted = MakeStrategy("scripted", params, "test");
   const TrialRecord r = RunOpenAir(CentredPinch(), *scripted, params, log);
   // In open air nothing stops the fall: once the box touches nothing 1 m from the hand (0.45 s of
@@ -118,7 +124,8 @@ TEST(TrialRunner, OpeningTheGripDropsTheObject) {
   const rules::Verdict v = rules::CheckLog(log);
   ASSERT_TRUE(v.dropped_at_s.has_value());
   EXPECT_GT(*v.dropped_at_s, 5.3);  // after the initial hold (setup 0.3 s, hold 5 s) ...
-  EXPECT_LT(*v.dropped_at_s, 5.7);  // ... once the pads, told to open at 0.2 s, let go at the drive's speed
+  EXPECT_LT(*v.dropped_at_s,
+            5.7);  // ... once the pads, told to open at 0.2 s, let go at the drive's speed
   EXPECT_EQ(v.outcome(), "dropped");
   LogReader reader(log);
   LogStep step, last;
@@ -130,7 +137,8 @@ TEST(TrialRunner, OpeningTheGripDropsTheObject) {
 // the file, line for line, and the rules give it the same verdict.
 TEST(TrialRunner, TheKeptLogIsTheLogAsWritten) {
   const fs::path log = fs::temp_directory_path() / "ihm_runner_kept.jsonl";
-  const nlohmann::ordered_json params = nlohmann::ordered_json::parse(R"({"keyframes": [{"t_s": 0.2, "grip_force_n": 0}, {"t_s": 1.0}]})");
+  const nlohmann::ordered_json params = nlohmann::ordered_json::parse(
+      R"({"keyframes": [{"t_s": 0.2, "grip_force_n": 0}, {"t_s": 1.0}]})");
   auto scripted = MakeStrategy("scripted", params, "test");
   TrialLog kept;
   RunOpenAir(CentredPinch(), *scripted, params, log, 3, &kept);
@@ -145,7 +153,8 @@ TEST(TrialRunner, TheKeptLogIsTheLogAsWritten) {
   }
   EXPECT_EQ(i, kept.steps.size());
   EXPECT_GT(i, 500u);
-  const rules::Verdict from_file = rules::CheckLog(log), from_memory = rules::CheckSteps(kept.header, kept.steps);
+  const rules::Verdict from_file = rules::CheckLog(log),
+                       from_memory = rules::CheckSteps(kept.header, kept.steps);
   EXPECT_EQ(from_memory.outcome(), from_file.outcome());
   EXPECT_EQ(from_memory.outcome(), "dropped");
   EXPECT_EQ(from_memory.dropped_at_s, from_file.dropped_at_s);
@@ -154,7 +163,8 @@ TEST(TrialRunner, TheKeptLogIsTheLogAsWritten) {
 
 TEST(TrialRunner, ScriptedMovesTheHandAndTheObjectFollows) {
   const fs::path log = fs::temp_directory_path() / "ihm_runner_move.jsonl";
-  const nlohmann::ordered_json params = nlohmann::ordered_json::parse(R"({"keyframes": [{"t_s": 1.0, "translate_m": [0, 0, 0.05]}]})");
+  const nlohmann::ordered_json params = nlohmann::ordered_json::parse(
+      R"({"keyframes": [{"t_s": 1.0, "translate_m": [0, 0, 0.05]}]})");
   auto scripted = MakeStrategy("scripted", params, "test");
   const TrialRecord r = RunOpenAir(CentredPinch(), *scripted, params, log);
   LogReader reader(log);
@@ -183,30 +193,35 @@ TEST(TrialRunner, PlansReadTheObjectMeshFromTheTrialsCache) {
   fs::remove(dir / "textured.obj");
   for (const char* name : {"pivot", "push", "toss"}) {
     auto strategy = MakeStrategy(name, {}, "test");
-    const TrialRecord r = RunTrial(task, scene, *strategy, {}, sim::MakeBulletWorld, options, meshes);
+    const TrialRecord r =
+        RunTrial(task, scene, *strategy, {}, sim::MakeBulletWorld, options, meshes);
     EXPECT_NE(r.outcome, Outcome::kError) << name << ": " << r.cause;
     EXPECT_NE(r.outcome, Outcome::kDiscarded) << name << ": " << r.cause;
   }
   MeshCache empty;  // without it the file is needed, and its absence named
   auto pivot = MakeStrategy("pivot", {}, "test");
-  const std::string error =
-      testing::InputErrorOf([&] { RunTrial(task, scene, *pivot, {}, sim::MakeBulletWorld, options, empty); });
+  const std::string error = testing::InputErrorOf(
+      [&] { RunTrial(task, scene, *pivot, {}, sim::MakeBulletWorld, options, empty); });
   EXPECT_NE(error.find("textured.obj"), std::string::npos) << error;
   fs::remove_all(dir);
 }
 
 TEST(TrialRunner, BadStrategiesAndScenesAreRejected) {
-  EXPECT_NE(testing::InputErrorOf([] { MakeStrategy("teleport", {}, "cli"); }).find("unknown strategy \"teleport\""),
+  EXPECT_NE(testing::InputErrorOf([] {
+              MakeStrategy("teleport", {}, "cli");
+            }).find("unknown strategy \"teleport\""),
             std::string::npos);
-  EXPECT_NE(testing::InputErrorOf([] { MakeStrategy("scripted", nlohmann::ordered_json::object(), "cli"); })
-                .find("field 'strategy.params.keyframes': missing"),
+  EXPECT_NE(testing::InputErrorOf([] {
+              MakeStrategy("scripted", nlohmann::ordered_json::object(), "cli");
+            }).find("field 'strategy.params.keyframes': missing"),
             std::string::npos);
   Scene empty = ReadScene(kRoot / "scenes" / "open_air.json");
   empty.grippers.clear();
   auto hold = MakeStrategy("hold", {}, "test");
   MeshCache meshes;
-  EXPECT_NE(testing::InputErrorOf([&] { RunTrial(CentredPinch(), empty, *hold, {}, sim::MakeBulletWorld, {}, meshes); })
-                .find("the scene has no gripper"),
+  EXPECT_NE(testing::InputErrorOf([&] {
+              RunTrial(CentredPinch(), empty, *hold, {}, sim::MakeBulletWorld, {}, meshes);
+            }).find("the scene has no gripper"),
             std::string::npos);
 }
 
@@ -219,7 +234,8 @@ namespace {
 // The demo's toss of the gelatin box's 30° turn (seed 0, trial 0) on an idealised robot is the
 // trial it was before the hardware's limits: the hand where it reached then, to a nanometre.
 TEST(TrialRunner, AnIdealRobotReproducesTheTrialAsItWasBeforeTheLimits) {
-  const Task task = ReadTask(kRoot / "scenes" / "tasks" / "primitives" / "009_gelatin_box-pivot-30.json");
+  const Task task =
+      ReadTask(kRoot / "scenes" / "tasks" / "primitives" / "009_gelatin_box-pivot-30.json");
   Scene scene = ReadScene(kRoot / "scenes" / "open_air.json");
   scene.limits = HardwareLimits::kNone;
   auto toss = MakeStrategy("toss", {}, "test");
@@ -230,8 +246,9 @@ TEST(TrialRunner, AnIdealRobotReproducesTheTrialAsItWasBeforeTheLimits) {
   const TrialRecord r = RunTrial(task, scene, *toss, {}, sim::BulletWorldMaker(), options, meshes);
   ASSERT_TRUE(r.reached) << r.cause;
   EXPECT_EQ(*r.limits, "none");
-  const Pose before = Pose::FromPositionQuatWxyz({-0.044785924539206046, -0.032428266313137166, 0.013981709503835135},
-                                                 {-0.022283228113972913, 0.9985763641624258, 0.04846308281890288, 0.00017967932349725966});
+  const Pose before = Pose::FromPositionQuatWxyz(
+      {-0.044785924539206046, -0.032428266313137166, 0.013981709503835135},
+      {-0.022283228113972913, 0.9985763641624258, 0.04846308281890288, 0.00017967932349725966});
   EXPECT_TRUE(r.reached->X_OH->IsApprox(before, 1e-9));
   EXPECT_NEAR(*r.times.exec_s, 1.181, 1e-9);
 }
@@ -241,7 +258,8 @@ TEST(TrialRunner, AnObjectOverTheArmsPayloadIsInfeasible) {
   Task task = CentredPinch();
   task.object.mass_kg = 0.4;  // the YuMi arm carries 0.5 kg, its gripper 0.23 of it
   auto hold = MakeStrategy("hold", {}, "test");
-  const TrialRecord r = RunOpenAir(task, *hold, {}, fs::temp_directory_path() / "ihm_runner_payload.jsonl");
+  const TrialRecord r =
+      RunOpenAir(task, *hold, {}, fs::temp_directory_path() / "ihm_runner_payload.jsonl");
   ASSERT_TRUE(r.outcome);
   EXPECT_EQ(*r.outcome, Outcome::kInfeasible);
   EXPECT_NE(r.cause.find("the yumi_irb14000 arm carries 0.50 kg"), std::string::npos) << r.cause;
@@ -253,7 +271,8 @@ TEST(TrialRunner, ABasePoseThatLeavesTheHandOutOfReachIsBadInput) {
   scene.grippers[0].arm.X_WBase = Pose::FromTranslation({-0.5, 0, 0.3});  // 1 m from the hand
   auto hold = MakeStrategy("hold", {}, "test");
   MeshCache meshes;
-  const std::string error = testing::InputErrorOf([&] { RunTrial(CentredPinch(), scene, *hold, {}, sim::MakeBulletWorld, {}, meshes); });
+  const std::string error = testing::InputErrorOf(
+      [&] { RunTrial(CentredPinch(), scene, *hold, {}, sim::MakeBulletWorld, {}, meshes); });
   EXPECT_NE(error.find("field 'grippers[0].arm.base_pose'"), std::string::npos) << error;
   EXPECT_NE(error.find("beyond the yumi_irb14000's reach of 559.0 mm"), std::string::npos) << error;
 }
@@ -263,8 +282,11 @@ TEST(TrialRunner, AnUnknownArmPresetIsBadInput) {
   scene.grippers[0].arm.preset = "kuka_iiwa";
   auto hold = MakeStrategy("hold", {}, "test");
   MeshCache meshes;
-  const std::string error = testing::InputErrorOf([&] { RunTrial(CentredPinch(), scene, *hold, {}, sim::MakeBulletWorld, {}, meshes); });
-  EXPECT_NE(error.find("field 'grippers[0].arm.preset': unknown arm preset \"kuka_iiwa\""), std::string::npos) << error;
+  const std::string error = testing::InputErrorOf(
+      [&] { RunTrial(CentredPinch(), scene, *hold, {}, sim::MakeBulletWorld, {}, meshes); });
+  EXPECT_NE(error.find("field 'grippers[0].arm.preset': unknown arm preset \"kuka_iiwa\""),
+            std::string::npos)
+      << error;
 }
 
 // The log records the limits in force and when they held a command back.
@@ -307,8 +329,8 @@ TEST(TrialRunner, ASecondHandsDefaultBaseLeavesTheObjectWithinReach) {
   options.log_file = log;
   options.initial_hold_s = options.final_hold_s = 0.1;
   MeshCache meshes;
-  RunTrial(ReadTask(kRoot / "scenes" / "tasks" / "primitives" / "009_gelatin_box-slide-0.04.json"), scene, *hold, {},
-           sim::MakeBulletWorld, options, meshes);
+  RunTrial(ReadTask(kRoot / "scenes" / "tasks" / "primitives" / "009_gelatin_box-slide-0.04.json"),
+           scene, *hold, {}, sim::MakeBulletWorld, options, meshes);
   LogReader reader(log);
   const auto& hand1 = reader.header().extra.at("hardware").at("hands")[1];
   const auto& p = hand1.at("base_pose").at("position");
@@ -324,8 +346,11 @@ TEST(TrialRunner, EveryStrategyTakesItsListedParametersAndRefusesOthers) {
   for (const char* name : kStrategyNames) {
     if (std::string(name) == "scripted") continue;  // its keyframes are required, not defaulted
     nlohmann::ordered_json listed = MakeStrategy(name, {}, "test")->parameters();
-    for (auto it = listed.begin(); it != listed.end();) it = it->is_null() ? listed.erase(it) : std::next(it);
-    EXPECT_EQ(MakeStrategy(name, listed, "test")->parameters(), MakeStrategy(name, {}, "test")->parameters()) << name;
+    for (auto it = listed.begin(); it != listed.end();)
+      it = it->is_null() ? listed.erase(it) : std::next(it);
+    EXPECT_EQ(MakeStrategy(name, listed, "test")->parameters(),
+              MakeStrategy(name, {}, "test")->parameters())
+        << name;
     listed["reorient_sec"] = 1.0;
     const std::string error = testing::InputErrorOf([&] { MakeStrategy(name, listed, "test"); });
     EXPECT_NE(error.find("params.reorient_sec"), std::string::npos) << name << ": " << error;

@@ -28,11 +28,14 @@ inline std::string ReadAll(const std::filesystem::path& file) {
 
 inline Result RunIhmbench(const std::string& arguments) {
   // One folder per process: CTest runs the demo's entry beside the others.
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("ihm_cli_test-" + std::to_string(::getpid()));
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("ihm_cli_test-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const std::filesystem::path out = dir / "stdout", err = dir / "stderr";
-  const std::string command = "cd '" + std::filesystem::path(IHM_SOURCE_ROOT).string() + "' && '" + (std::filesystem::path(IHM_BINARY_DIR) / "ihmbench").string() + "' " + arguments +
-                              " >'" + out.string() + "' 2>'" + err.string() + "' </dev/null";
+  const std::string command = "cd '" + std::filesystem::path(IHM_SOURCE_ROOT).string() + "' && '" +
+                              (std::filesystem::path(IHM_BINARY_DIR) / "ihmbench").string() + "' " +
+                              arguments + " >'" + out.string() + "' 2>'" + err.string() +
+                              "' </dev/null";
   const int status = std::system(command.c_str());
   Result r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);

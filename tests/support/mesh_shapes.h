@@ -22,16 +22,22 @@ inline TriangleMesh GridBox(double size, int n) {
     return it->second;
   };
   // Each face: origin, two in-plane axes (u × v points outward).
-  const Eigen::Vector3d o(0, 0, 0), x = Eigen::Vector3d::UnitX(), y = Eigen::Vector3d::UnitY(), z = Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d o(0, 0, 0), x = Eigen::Vector3d::UnitX(), y = Eigen::Vector3d::UnitY(),
+                                    z = Eigen::Vector3d::UnitZ();
   const std::array<std::array<Eigen::Vector3d, 3>, 6> faces = {{
-      {o, y, x}, {z, x, y},             // bottom (−z), top (+z)
-      {o, x, z}, {y, z, x},             // front (−y), back (+y)
-      {o, z, y}, {x, y, z},             // left (−x), right (+x)
+      {o, y, x},
+      {z, x, y},  // bottom (−z), top (+z)
+      {o, x, z},
+      {y, z, x},  // front (−y), back (+y)
+      {o, z, y},
+      {x, y, z},  // left (−x), right (+x)
   }};
   for (const auto& [origin, u, v] : faces) {
     for (int i = 0; i < n; ++i) {
       for (int j = 0; j < n; ++j) {
-        auto at = [&](int a, int b) { return vertex(size * (origin + u * a / double(n) + v * b / double(n))); };
+        auto at = [&](int a, int b) {
+          return vertex(size * (origin + u * a / double(n) + v * b / double(n)));
+        };
         const int p00 = at(i, j), p10 = at(i + 1, j), p11 = at(i + 1, j + 1), p01 = at(i, j + 1);
         mesh.faces.push_back({p00, p10, p11});
         mesh.faces.push_back({p00, p11, p01});

@@ -13,7 +13,8 @@ inline Scene WithLedgeOver(Scene scene, double height_m, double side_m = 0.6) {
   ledge.name = "ledge";
   ledge.type = "ledge";
   ledge.size_m = Eigen::Vector3d(side_m, side_m, 0.02);
-  ledge.X_WF = Pose::FromTranslation(scene.X_WO_setup.translation() + Eigen::Vector3d(0, 0, height_m + 0.01));
+  ledge.X_WF = Pose::FromTranslation(scene.X_WO_setup.translation() +
+                                     Eigen::Vector3d(0, 0, height_m + 0.01));
   scene.fixtures.push_back(ledge);
   return scene;
 }
