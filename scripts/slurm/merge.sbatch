@@ -9,5 +9,8 @@ shards=$2
 ihmbench=${IHMBENCH:-ihmbench}
 dirs=()
 for ((k = 0; k < shards; k++)); do dirs+=("$out/shard-$k"); done
+# The merge is derived from the shards, and merge writes only into a new folder: a requeued job
+# starts it again from them.
+rm -rf "$out/merged"
 "$ihmbench" merge "${dirs[@]}" --out "$out/merged"
 "$ihmbench" report "$out/merged/results.jsonl" --out "$out/report"
