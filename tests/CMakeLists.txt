@@ -16,6 +16,7 @@ add_test(NAME apps_cli_demo_test COMMAND apps_cli_test --gtest_filter=Cli.DemoRu
 ihm_add_test(NAME apps_bad_input_test SOURCES apps/bad_input_test.cc LIBS)
 add_dependencies(apps_bad_input_test ihmbench)
 target_include_directories(apps_bad_input_test PRIVATE ${PROJECT_SOURCE_DIR})
+ihm_add_test(NAME sweep_parts_test SOURCES sweep/sweep_parts_test.cc LIBS ihm::sweep)
 ihm_add_test(NAME apps_sweep_cli_test SOURCES apps/sweep_cli_test.cc LIBS)
 add_dependencies(apps_sweep_cli_test ihmbench)
 target_include_directories(apps_sweep_cli_test PRIVATE ${PROJECT_SOURCE_DIR})
