@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "core/log.h"
+
 namespace ihm::apps {
 
 struct TasksListOptions {
@@ -87,8 +89,9 @@ struct RunCommandOptions {
   std::string out_file = "results.jsonl";
   double setup_noise_m = 0.0;
   double setup_noise_rad = 0.0;
-  double initial_hold_s = 5.0;  // shorter holds break the protocol on purpose (rule stress tests)
-  double final_hold_s = 5.0;
+  double initial_hold_s =
+      kProtocolHold_s;  // shorter holds break the protocol on purpose (rule stress tests)
+  double final_hold_s = kProtocolHold_s;
   std::string video_file;  // render each trial to FILE (FILE-<i>.mp4 when several)
   std::string engine;      // bullet or box2d; empty: the scene's
 };

@@ -17,6 +17,9 @@ namespace ihm {
 class GzipInputStream;
 
 inline constexpr const char* kLogFormat = "ihmbench.log/1";
+// The protocol's initial and final holds (paper Sec. II-E): what a trial runs and a log's header
+// says its holds should be, whatever a rule stress test shortens them to.
+inline constexpr double kProtocolHold_s = 5.0;
 // The most contacts one step may list: a simulated grasp has tens, a tactile recording hundreds;
 // tens of thousands would take gigabytes to check and draw.
 inline constexpr std::size_t kMaxLogContactsPerStep = 4096;
@@ -51,7 +54,7 @@ struct LogHeader {
   std::string task;
   std::string engine;
   double dt_s = 0.0;
-  double hold_s = 5.0;
+  double hold_s = kProtocolHold_s;
   std::vector<LogBody> bodies;
   nlohmann::ordered_json extra = nlohmann::ordered_json::object();
 

@@ -283,7 +283,7 @@ TrialRecord RunTrial(const Task& task, const Scene& scene, Strategy& strategy,
   header.task = task.name;
   header.engine = record.engine;
   header.dt_s = spec.physics.dt_s * std::max(1, options.log_every_steps);
-  header.hold_s = 5.0;
+  header.hold_s = kProtocolHold_s;  // the protocol's, even when a stress test runs shorter holds
   header.bodies = world->bodies();
   // The limits in force: the log's reader can audit the motions against them (rules/).
   nlohmann::ordered_json hardware_hands = nlohmann::ordered_json::array();

@@ -30,8 +30,8 @@ struct TrialOptions {
   double settle_s = 0.3;      // closing the grip at setup
   double max_settle_s = 1.5;  // and on until the object rests in the hand, at most this long
   // The protocol's holds are 5 s; shorter ones exist to stress-test the rule checker.
-  double initial_hold_s = 5.0;
-  double final_hold_s = 5.0;
+  double initial_hold_s = kProtocolHold_s;
+  double final_hold_s = kProtocolHold_s;
   double max_execute_s = 90.0;  // a strategy still acting then is stopped (dmg runs several moves)
   int log_every_steps = 10;     // 100 Hz at the default 1 kHz step
   std::optional<std::filesystem::path> log_file;
