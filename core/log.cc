@@ -364,10 +364,7 @@ void AppendVec3(std::string* out, const Eigen::Vector3d& v) {
       ']');
 }
 
-bool Finite(const Pose& X) {
-  return X.translation().allFinite() && X.rotation().coeffs().allFinite() &&
-         std::abs(X.rotation().norm() - 1.0) <= internal::kUnitQuatTolerance;
-}
+bool Finite(const Pose& X) { return internal::ReadablePose(X); }
 bool Finite(const GripperState& g) { return std::isfinite(g.width_m) && std::isfinite(g.force_n); }
 bool Finite(const LogContact& c) {
   return c.point_W.allFinite() && c.normal_W.allFinite() && std::isfinite(c.normal_force_n);

@@ -53,11 +53,7 @@ LinkContact ReadLinkContact(const JsonNode& node) {
   return c;
 }
 
-// A pose the reader takes back: finite, with a unit quaternion (a diverged world's are neither).
-bool Finite(const Pose& X) {
-  return X.translation().allFinite() && X.rotation().coeffs().allFinite() &&
-         std::abs(X.rotation().norm() - 1.0) <= internal::kUnitQuatTolerance;
-}
+bool Finite(const Pose& X) { return internal::ReadablePose(X); }
 
 Json ContactsToJson(const std::vector<LinkContact>& contacts) {
   Json out = Json::array();

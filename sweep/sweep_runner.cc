@@ -111,6 +111,13 @@ class Progress {
   std::mutex mutex_;
 };
 
+// A record's "sweep" member: the trial's id, its place in the canonical order, its variation.
+nlohmann::ordered_json SweepMember(const PlannedTrial& p) {
+  nlohmann::ordered_json vary = nlohmann::ordered_json::object();
+  for (const auto& [key, value] : p.vary) vary[key] = value;
+  return {{"id", p.id}, {"index", p.index}, {"vary", vary}};
+}
+
 TrialRecord FailedTrial(const PlannedTrial& p, const Task& task, const Scene& scene,
                         const std::string& why) {
   TrialRecord r;
@@ -167,9 +174,7 @@ WorkerMessage RunOne(const SweepPlan& plan, const PlannedTrial& p,
     record = FailedTrial(p, task, scene, e.what());
   }
   const auto trial_end = Clock::now();
-  nlohmann::ordered_json vary = nlohmann::ordered_json::object();
-  for (const auto& [key, value] : p.vary) vary[key] = value;
-  record.extra["sweep"] = {{"id", p.id}, {"index", p.index}, {"vary", vary}};
+  record.extra["sweep"] = SweepMember(p);
   std::error_code ec;
   if (keep_logs && std::filesystem::exists(log, ec)) {
     const std::filesystem::path gz = log.string() + ".gz";
@@ -282,9 +287,7 @@ std::string AbortedTrialLine(const SweepPlan& plan, const PlannedTrial& p, const
                              int worker_deaths) {
   TrialRecord record = FailedTrial(p, plan.tasks[static_cast<std::size_t>(p.task)],
                                    plan.scenes[static_cast<std::size_t>(p.scene)], why);
-  nlohmann::ordered_json vary = nlohmann::ordered_json::object();
-  for (const auto& [key, value] : p.vary) vary[key] = value;
-  record.extra["sweep"] = {{"id", p.id}, {"index", p.index}, {"vary", vary}};
+  record.extra["sweep"] = SweepMember(p);
   if (worker_deaths > 0) record.extra["sweep"]["worker_deaths"] = worker_deaths;
   return TrialToJsonLine(record);
 }

@@ -237,6 +237,11 @@ Pose JsonNode::PoseValue() const {
   return Pose::FromPositionQuatWxyz(p, {q[0] / norm, q[1] / norm, q[2] / norm, q[3] / norm});
 }
 
+bool ReadablePose(const Pose& X) {
+  return X.translation().allFinite() && X.rotation().coeffs().allFinite() &&
+         std::abs(X.rotation().norm() - 1.0) <= kUnitQuatTolerance;
+}
+
 Json Vec3ToJson(const Eigen::Vector3d& v) { return Json::array({v.x(), v.y(), v.z()}); }
 
 Json PoseToJson(const Pose& pose) {

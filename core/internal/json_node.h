@@ -70,6 +70,10 @@ class JsonNode {
 // copy them from a tracker's display) are off by up to 0.01; anything further is a mistake.
 inline constexpr double kUnitQuatTolerance = 1e-2;
 
+// Whether PoseValue would read `X` back as written: finite, its quaternion unit within
+// kUnitQuatTolerance (a diverged world's poses are neither). The writers leave out what is not.
+bool ReadablePose(const Pose& X);
+
 // {"position": [...], "orientation_wxyz": [...]}.
 Json PoseToJson(const Pose& pose);
 Json Vec3ToJson(const Eigen::Vector3d& v);

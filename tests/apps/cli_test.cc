@@ -26,25 +26,14 @@ const fs::path kRoot = IHM_SOURCE_ROOT;
 using ihm::testing::CountLines;
 using ihm::testing::ExpectBadInput;
 using ihm::testing::ReadAll;
+using ihm::testing::Replace;
 using ihm::testing::Result;
 using ihm::testing::RunIhmbench;
 
-fs::path BrokenDir() {
-  const fs::path dir = fs::temp_directory_path() / "ihm_cli_broken";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path BrokenDir() { return ihm::testing::FreshDir("ihm_cli_broken"); }
 
 std::string ShippedTask() {
   return ReadAll(kRoot / "scenes" / "tasks" / "paper" / "level3-009_gelatin_box-task2.json");
-}
-
-std::string Replace(std::string text, const std::string& from, const std::string& to) {
-  const auto pos = text.find(from);
-  EXPECT_NE(pos, std::string::npos) << from;
-  if (pos != std::string::npos) text.replace(pos, from.size(), to);
-  return text;
 }
 
 TEST(Cli, ValidatesAllShippedTasks) {

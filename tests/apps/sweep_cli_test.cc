@@ -22,22 +22,11 @@ const fs::path kRoot = IHM_SOURCE_ROOT;
 using ihm::testing::CountLines;
 using ihm::testing::ExpectBadInput;
 using ihm::testing::ReadAll;
+using ihm::testing::Replace;
 using ihm::testing::Result;
 using ihm::testing::RunIhmbench;
 
-fs::path BrokenDir() {
-  const fs::path dir = fs::temp_directory_path() / "ihm_sweep_cli_broken";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-std::string Replace(std::string text, const std::string& from, const std::string& to) {
-  const auto pos = text.find(from);
-  EXPECT_NE(pos, std::string::npos) << from;
-  if (pos != std::string::npos) text.replace(pos, from.size(), to);
-  return text;
-}
+fs::path BrokenDir() { return ihm::testing::FreshDir("ihm_sweep_cli_broken"); }
 
 // A sweep of the small test suite (8 trials: 3 gelatin-box tasks and a cracker box too wide for
 // the YuMi, 2 trials each) into a fresh folder.
