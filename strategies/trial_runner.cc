@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <random>
 #include <set>
 
@@ -147,7 +148,9 @@ class Recorder {
     step.X_WB = world_.body_poses();
     for (int k = 0; k < world_.hand_count(); ++k)
       step.grippers.push_back({k, world_.finger_width_m(k), world_.grip_force_n(k)});
-    step.contacts = world_.object_contacts();
+    step.contacts = interval_steps_ > 0 ? IntervalContacts() : world_.object_contacts();
+    interval_.clear();
+    interval_steps_ = 0;
     step.limited = std::move(limited_);
     limited_.clear();
     if (writer_) writer_->Write(step);
@@ -157,6 +160,7 @@ class Recorder {
   // largest ask of each limit of each hand).
   void Gather() {
     if (!writer_ && !kept_) return;
+    GatherContacts();
     for (int k = 0; k < world_.hand_count(); ++k) {
       for (const LogLimit& l : world_.limited(k)) {
         const auto same = std::find_if(limited_.begin(), limited_.end(), [&](const LogLimit& m) {
@@ -175,9 +179,46 @@ class Recorder {
   }
 
  private:
+  // A recorded step stands for the steps since the last one, so that a contact that chatters at
+  // the physics rate is not lost between samples: each body pair that touched in any of them, with
+  // its points from the last step it touched in and its normal force the mean over the interval.
+  struct PairContacts {
+    std::vector<LogContact> last;  // the pair's points in the last step it touched in
+    double force_sum_n = 0.0;      // its total normal force, summed over the interval's steps
+  };
+
+  void GatherContacts() {
+    ++interval_steps_;
+    std::map<std::pair<std::string, std::string>, std::vector<LogContact>> now;
+    for (LogContact& c : world_.object_contacts()) now[{c.a, c.b}].push_back(std::move(c));
+    for (auto& [pair, points] : now) {
+      PairContacts& seen = interval_[pair];
+      for (const LogContact& c : points) seen.force_sum_n += c.normal_force_n;
+      seen.last = std::move(points);
+    }
+  }
+
+  std::vector<LogContact> IntervalContacts() const {
+    std::vector<LogContact> out;
+    for (const auto& [pair, seen] : interval_) {
+      const double mean_n = seen.force_sum_n / interval_steps_;
+      double last_n = 0.0;
+      for (const LogContact& c : seen.last) last_n += c.normal_force_n;
+      for (LogContact c : seen.last) {
+        // The mean shared among the last points as their forces were (evenly where all were 0).
+        c.normal_force_n = last_n > 0.0 ? c.normal_force_n * mean_n / last_n
+                                        : mean_n / static_cast<double>(seen.last.size());
+        out.push_back(std::move(c));
+      }
+    }
+    return out;
+  }
+
   sim::World& world_;
   int every_;
   long long count_ = 0;
+  std::map<std::pair<std::string, std::string>, PairContacts> interval_;
+  int interval_steps_ = 0;  // the steps gathered since the last recorded step
   std::vector<LogLimit> limited_;
   std::optional<LogWriter> writer_;
   TrialLog* kept_;

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -159,6 +161,45 @@ TEST(TrialRunner, TheKeptLogIsTheLogAsWritten) {
   EXPECT_EQ(from_memory.outcome(), "dropped");
   EXPECT_EQ(from_memory.dropped_at_s, from_file.dropped_at_s);
   EXPECT_EQ(from_memory.violations.size(), from_file.violations.size());
+}
+
+// A recorded step stands for the physics steps since the one before: every body pair that touched
+// in any of them, at its mean normal force. Checked against the same trial recorded every step,
+// while the scripted grip lets go and the box slides out of the pads (the contacts change often).
+TEST(TrialRunner, ARecordedStepHoldsTheContactsOfItsWholeInterval) {
+  const nlohmann::ordered_json params = nlohmann::ordered_json::parse(
+      R"({"keyframes": [{"t_s": 0.2, "grip_force_n": 0}, {"t_s": 1.0}]})");
+  TrialLog every, tenth;
+  for (auto [log, steps] : {std::pair{&every, 1}, std::pair{&tenth, 10}}) {
+    auto scripted = MakeStrategy("scripted", params, "test");
+    TrialOptions options;
+    options.log_every_steps = steps;
+    MeshCache meshes;
+    RunTrial(CentredPinch(), HangingScene(), *scripted, params, sim::MakeBulletWorld, options,
+             meshes, log);
+  }
+  ASSERT_EQ(every.steps.size(), 10 * (tenth.steps.size() - 1) + 1);
+  using Pair = std::pair<std::string, std::string>;
+  auto forces = [](const LogStep& step) {
+    std::map<Pair, double> out;
+    for (const LogContact& c : step.contacts) out[{c.a, c.b}] += c.normal_force_n;
+    return out;
+  };
+  int pairs_seen_only_between_samples = 0;
+  for (std::size_t k = 1; k < tenth.steps.size(); ++k) {
+    std::map<Pair, double> mean;
+    for (std::size_t i = 10 * k - 9; i <= 10 * k; ++i) {
+      for (const auto& [pair, f] : forces(every.steps[i])) mean[pair] += f / 10;
+    }
+    const std::map<Pair, double> recorded = forces(tenth.steps[k]);
+    ASSERT_EQ(recorded.size(), mean.size()) << "step " << k;
+    for (const auto& [pair, f] : mean) {
+      ASSERT_TRUE(recorded.count(pair)) << pair.first << "-" << pair.second << " at step " << k;
+      EXPECT_NEAR(recorded.at(pair), f, 1e-9 + 1e-9 * f) << "step " << k;
+      pairs_seen_only_between_samples += !forces(every.steps[10 * k]).count(pair);
+    }
+  }
+  EXPECT_GT(pairs_seen_only_between_samples, 0);  // the case a sample at the step alone would miss
 }
 
 TEST(TrialRunner, ScriptedMovesTheHandAndTheObjectFollows) {
