@@ -47,6 +47,7 @@ add_subdirectory(sim)
 add_subdirectory(planning)
 add_subdirectory(strategies)
 add_subdirectory(render)
+add_subdirectory(trial)
 add_subdirectory(sweep)
 add_subdirectory(apps)
 

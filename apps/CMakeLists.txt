@@ -18,5 +18,5 @@ add_executable(ihmbench
   sweep_command.cc
   task_index.cc
 )
-target_link_libraries(ihmbench PRIVATE ihm::core ihm::scoring ihm::rules ihm::sim ihm::strategies ihm::planning ihm::render ihm::sweep CLI11::CLI11 ihm_warnings)
+target_link_libraries(ihmbench PRIVATE ihm::core ihm::scoring ihm::rules ihm::sim ihm::strategies ihm::planning ihm::render ihm::trial ihm::sweep CLI11::CLI11 ihm_warnings)
 target_compile_definitions(ihmbench PRIVATE IHM_SOURCE_ROOT="${IHM_SOURCE_ROOT}")

@@ -15,8 +15,7 @@
 #include "scoring/pose_errors.h"
 #include "scoring/trial_scorer.h"
 #include "strategies/strategy.h"
-#include "strategies/trial_runner.h"
-#include "sweep/checked_trial.h"
+#include "trial/judged_trial.h"
 
 namespace ihm::apps {
 namespace {
@@ -68,7 +67,7 @@ int RunRun(const RunCommandOptions& options) {
   scoring::TrialScorer scorer;
   std::vector<TrialRecord> records;
   for (int i = 0; i < options.trials; ++i) {
-    strategies::TrialOptions trial;
+    trial::TrialOptions trial;
     trial.trial = i;
     trial.seed = options.seed + i;
     trial.setup_noise_position_m = options.setup_noise_m;
@@ -83,8 +82,8 @@ int RunRun(const RunCommandOptions& options) {
                                        ("ihmbench-run-" + std::to_string(::getpid()) + ".jsonl")
                                  : PerTrialPath(options.log_file, i, options.trials);
     if (!options.log_file.empty() || temporary_log) trial.log_file = log;
-    TrialRecord record = sweep::RunCheckedTrial(task, scene, options.strategy, params, trial,
-                                                meshes, worlds, scorer);
+    TrialRecord record =
+        trial::RunJudgedTrial(task, scene, options.strategy, params, trial, meshes, worlds, scorer);
     const TrialMetrics m = record.metrics.value_or(TrialMetrics{});
     std::printf("trial %d: %s", i, OutcomeName(*record.outcome));
     if (m.err_pos_m) std::printf(", err_pos %.2f cm", *m.err_pos_m * 100);

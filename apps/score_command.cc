@@ -6,6 +6,7 @@
 #include "core/input_error.h"
 #include "core/trial.h"
 #include "scoring/trial_scorer.h"
+#include "trial/judge.h"
 
 namespace ihm::apps {
 
@@ -38,6 +39,7 @@ int RunScore(const ScoreCommandOptions& options) {
     const Task& task = FindTask(tasks, records[i].task, where);
     try {
       scorer.Score(task, &records[i], in.parent_path());
+      trial::JudgeRecorded(&records[i]);
     } catch (const InputError& e) {
       // Name the trial's line as well as the file that failed (a link mesh, say).
       throw InputError(where, "", e.what());

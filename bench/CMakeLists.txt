@@ -4,7 +4,7 @@ target_link_libraries(scoring_bench PRIVATE ihm::scoring benchmark::benchmark ih
 target_compile_definitions(scoring_bench PRIVATE IHM_SOURCE_ROOT="${IHM_SOURCE_ROOT}")
 
 add_executable(sim_bench sim_bench.cc)
-target_link_libraries(sim_bench PRIVATE ihm::strategies ihm::sim ihm::planning benchmark::benchmark ihm_warnings)
+target_link_libraries(sim_bench PRIVATE ihm::strategies ihm::trial ihm::sim ihm::planning benchmark::benchmark ihm_warnings)
 target_compile_definitions(sim_bench PRIVATE IHM_SOURCE_ROOT="${IHM_SOURCE_ROOT}")
 
 add_executable(render_bench render_bench.cc)

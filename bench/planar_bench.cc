@@ -11,10 +11,10 @@
 #include "core/scene.h"
 #include "core/task.h"
 #include "scoring/trial_scorer.h"
-#include "sweep/checked_trial.h"
 #include "sweep/suite.h"
 #include "sweep/sweep_plan.h"
 #include "sweep/sweep_runner.h"
+#include "trial/judged_trial.h"
 
 namespace {
 
@@ -36,10 +36,10 @@ const Case kCases[] = {
 
 double TrialSeconds(const Task& task, const Scene& scene, const Case& c, MeshCache& meshes,
                     const sim::WorldMaker& worlds, scoring::TrialScorer& scorer) {
-  strategies::TrialOptions options;
+  trial::TrialOptions options;
   options.log_file = fs::temp_directory_path() / "ihm_planar_bench.jsonl";
   const auto start = std::chrono::steady_clock::now();
-  const TrialRecord record = sweep::RunCheckedTrial(
+  const TrialRecord record = trial::RunJudgedTrial(
       task, scene, c.strategy, nlohmann::ordered_json::object(), options, meshes, worlds, scorer);
   benchmark::DoNotOptimize(record);
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -18,7 +18,7 @@
 #include "sim/bullet/bullet_world.h"
 #include "strategies/hold_strategy.h"
 #include "strategies/scripted_strategy.h"
-#include "strategies/trial_runner.h"
+#include "trial/protocol.h"
 
 namespace {
 
@@ -63,12 +63,12 @@ void BM_FullTrial(benchmark::State& state) {
   MeshCache meshes;
   Setup s = SetupFor(kTasks[state.range(0)], meshes);
   s.scene.physics.sleep_at_rest_s = static_cast<double>(state.range(1)) / 10;
-  strategies::TrialOptions options;
+  trial::TrialOptions options;
   options.log_file = fs::temp_directory_path() / "ihmbench_sim_bench.log.jsonl";
   // As in a sweep worker: the object's shapes are built in its first trial, untimed here.
   const auto make_world = sim::BulletWorldMaker();
   const auto run = [&](strategies::Strategy& strategy) {
-    return strategies::RunTrial(s.task, s.scene, strategy, kMotion, make_world, options, meshes);
+    return trial::RunProtocol(s.task, s.scene, strategy, kMotion, make_world, options, meshes);
   };
   try {
     run(*strategies::ScriptedStrategy::FromParams(kMotion, "bench"));
@@ -80,12 +80,13 @@ void BM_FullTrial(benchmark::State& state) {
   for (auto _ : state) {
     auto strategy = strategies::ScriptedStrategy::FromParams(kMotion, "bench");
     const auto start = std::chrono::steady_clock::now();
-    const TrialRecord record = run(*strategy);
+    const trial::ProtocolRun trial_run = run(*strategy);
     wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (record.outcome == Outcome::kDiscarded || record.outcome == Outcome::kError) {
-      state.SkipWithError(("not a complete trial: " + record.cause).c_str());
+    if (trial_run.stop) {
+      state.SkipWithError(("not a complete trial: " + trial_run.stop->why).c_str());
       break;
     }
+    const TrialRecord& record = trial_run.record;
     simulated_s += options.settle_s + options.initial_hold_s + record.times.exec_s.value_or(0.0) +
                    options.final_hold_s;
   }
@@ -103,7 +104,7 @@ void BM_HoldSteps(benchmark::State& state) {
   MeshCache meshes;
   Setup s = SetupFor(kTasks[state.range(0)], meshes);
   s.scene.physics.sleep_at_rest_s = 0.0;
-  strategies::TrialOptions options;
+  trial::TrialOptions options;
   options.initial_hold_s = 1.0;
   options.final_hold_s = 0.0;
   strategies::HoldStrategy strategy;
@@ -111,7 +112,7 @@ void BM_HoldSteps(benchmark::State& state) {
   long long steps = 0;
   for (auto _ : state) {
     try {
-      strategies::RunTrial(s.task, s.scene, strategy, {}, make_world, options, meshes);
+      trial::RunProtocol(s.task, s.scene, strategy, {}, make_world, options, meshes);
     } catch (const InputError& e) {
       state.SkipWithError(e.what());
       break;

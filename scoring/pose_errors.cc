@@ -1,6 +1,7 @@
 #include "scoring/pose_errors.h"
 
 #include <cmath>
+#include <sstream>
 
 namespace ihm::scoring {
 namespace {
@@ -47,6 +48,20 @@ PoseError SetupPoseError(const Pose& X_OH_initial, const Pose& X_OH_setup,
 
 bool SetupDiscarded(const PoseError& setup, double limit_pct) {
   return setup.err_or_pct > limit_pct || (setup.err_pos_pct && *setup.err_pos_pct > limit_pct);
+}
+
+std::string SetupDiscardReason(const std::optional<double>& err_pos_pct, double err_or_pct,
+                               double limit_pct) {
+  std::ostringstream cause;
+  cause.precision(3);
+  cause << "setup error above " << limit_pct << " %: position ";
+  if (err_pos_pct) {
+    cause << *err_pos_pct << " %";
+  } else {
+    cause << "n/a";
+  }
+  cause << ", orientation " << err_or_pct << " %";
+  return cause.str();
 }
 
 }  // namespace ihm::scoring

@@ -27,5 +27,8 @@ PoseError SetupPoseError(const Pose& X_OH_initial, const Pose& X_OH_setup,
 // The paper's discard rule: either setup percentage above 10 % discards the trial.
 inline constexpr double kSetupDiscardPct = 10.0;
 bool SetupDiscarded(const PoseError& setup, double limit_pct = kSetupDiscardPct);
+// Why: "setup error above 10 %: position 12.5 %, orientation 0.31 %" (position "n/a" without H_d).
+std::string SetupDiscardReason(const std::optional<double>& err_pos_pct, double err_or_pct,
+                               double limit_pct = kSetupDiscardPct);
 
 }  // namespace ihm::scoring

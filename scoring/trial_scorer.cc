@@ -69,22 +69,7 @@ void TrialScorer::Score(const Task& task, TrialRecord* trial,
               trial);
     errors.err_or_pct = setup.err_or_pct;
     trial->setup.errors = errors;
-    const bool discarded = SetupDiscarded(setup, options_.discard_pct);
-    trial->setup.discarded = discarded;
-    // A strategy that answered infeasible ran nothing: its answer stays the outcome.
-    if (discarded && trial->outcome != Outcome::kInfeasible) {
-      trial->outcome = Outcome::kDiscarded;
-      std::ostringstream cause;
-      cause.precision(3);
-      cause << "setup error above " << options_.discard_pct << " %: position ";
-      if (setup.err_pos_pct) {
-        cause << *setup.err_pos_pct << " %";
-      } else {
-        cause << "n/a";
-      }
-      cause << ", orientation " << setup.err_or_pct << " %";
-      trial->cause = cause.str();
-    }
+    trial->setup.discarded = SetupDiscarded(setup);
   }
   if (region_level && !trial->setup.contacts.empty() && task.initial.contact_region) {
     std::vector<std::string> untouched;

@@ -17,10 +17,10 @@ namespace ihm::scoring {
 struct ScoreOptions {
   GeodesicMethod geodesic = GeodesicMethod::kHeat;
   double touch_tolerance_m = kTouchTolerance_m;
-  double discard_pct = kSetupDiscardPct;
 };
 
-// Fills the setup errors, the discard decision and the metrics of trial records. Objects are
+// Fills the setup errors, the 10 % rule's setup.discarded and the metrics of trial records (the
+// outcome is the judge's: trial/judge.h). Objects are
 // prepared once (ObjectModel) and desired regions once per task, then reused for every trial.
 // Not thread-safe: one scorer per thread.
 class TrialScorer {

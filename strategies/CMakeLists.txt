@@ -1,5 +1,5 @@
-# strategies: what a trial does between its holds, and the trial procedure that runs them. They
-# see sim::World only, never an engine (the engine comes in as a factory from apps/).
+# strategies: what a trial does between its holds (the trial itself is trial/'s). They see
+# sim::World only, never an engine.
 add_library(ihm_strategies
   auto_strategy.cc
   dmg_strategy.cc
@@ -12,7 +12,6 @@ add_library(ihm_strategies
   scripted_strategy.cc
   strategy_factory.cc
   toss_strategy.cc
-  trial_runner.cc
 )
 add_library(ihm::strategies ALIAS ihm_strategies)
 target_link_libraries(ihm_strategies PUBLIC ihm::core ihm::sim ihm::fixtures ihm::planning PRIVATE ihm_warnings)

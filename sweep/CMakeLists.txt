@@ -1,7 +1,6 @@
-# sweep: many trials of a suite, in parallel, resumable, sharded; and the one checked trial that
-# run, sweep and demo share. Orchestration only: the physics, rules and metrics live elsewhere.
+# sweep: many trials of a suite, in parallel, resumable, sharded. Orchestration only: each trial
+# is trial/'s.
 add_library(ihm_sweep
-  checked_trial.cc
   suite.cc
   sweep_plan.cc
   manifest.cc
@@ -10,5 +9,5 @@ add_library(ihm_sweep
 )
 add_library(ihm::sweep ALIAS ihm_sweep)
 target_link_libraries(ihm_sweep
-  PUBLIC ihm::core ihm::rules ihm::scoring ihm::strategies
+  PUBLIC ihm::core ihm::rules ihm::scoring ihm::strategies ihm::trial
   PRIVATE ihm::sim ihm_warnings)

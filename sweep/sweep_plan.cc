@@ -199,7 +199,7 @@ SweepPlan MakePlan(const Suite& suite, const SweepOptions& options,
           Task task = base_task;
           Scene varied_scene = scene;
           StrategyConfig strategy = config;
-          strategies::TrialOptions trial_options;
+          trial::TrialOptions trial_options;
           trial_options.setup_noise_position_m = suite.setup_noise_m;
           trial_options.setup_noise_orientation_rad = suite.setup_noise_rad;
           for (const auto& [key, value] : combo) {

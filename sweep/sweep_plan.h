@@ -11,8 +11,8 @@
 
 #include "core/scene.h"
 #include "core/task.h"
-#include "strategies/trial_runner.h"
 #include "sweep/suite.h"
+#include "trial/protocol.h"
 
 namespace ihm::sweep {
 
@@ -51,7 +51,7 @@ struct PlannedTrial {
   int scene = 0;            // into SweepPlan::scenes (already varied)
   StrategyConfig strategy;  // params already varied
   std::map<std::string, double> vary;
-  strategies::TrialOptions options;  // seed, trial, noise, grip; log_file left to the runner
+  trial::TrialOptions options;  // seed, trial, noise, grip; log_file left to the runner
 };
 
 struct InputFile {

@@ -24,8 +24,8 @@
 #include "core/input_error.h"
 #include "core/task_assets.h"
 #include "scoring/trial_scorer.h"
-#include "sweep/checked_trial.h"
 #include "sweep/results_file.h"
+#include "trial/judged_trial.h"
 
 namespace ihm::sweep {
 namespace {
@@ -161,14 +161,14 @@ WorkerMessage RunOne(const SweepPlan& plan, const PlannedTrial& p,
   const Task& task = plan.tasks[static_cast<std::size_t>(p.task)];
   const Scene& scene = plan.scenes[static_cast<std::size_t>(p.scene)];
   const auto trial_start = Clock::now();
-  strategies::TrialOptions trial_options = p.options;
+  trial::TrialOptions trial_options = p.options;
   // The rules check the steps kept in memory: a log no one keeps is not written at all.
   const std::filesystem::path log = logs_dir / (p.id + ".jsonl");
   if (keep_logs) trial_options.log_file = log;
   TrialRecord record;
   try {
-    record = RunCheckedTrial(task, scene, p.strategy.name, p.strategy.params, trial_options, meshes,
-                             worlds, scorer);
+    record = trial::RunJudgedTrial(task, scene, p.strategy.name, p.strategy.params, trial_options,
+                                   meshes, worlds, scorer);
   } catch (const std::exception& e) {
     // A trial that cannot run is a result, with its reason; the sweep goes on.
     record = FailedTrial(p, task, scene, e.what());

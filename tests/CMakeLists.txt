@@ -62,8 +62,9 @@ ihm_add_test(NAME sim_hardware_limits_test SOURCES sim/hardware_limits_test.cc L
 ihm_add_test(NAME sim_contact_reduction_test SOURCES sim/contact_reduction_test.cc LIBS ihm::sim PkgConfig::BULLET)
 ihm_add_test(NAME sim_planar_geometry_test SOURCES sim/planar_geometry_test.cc LIBS ihm::sim)
 ihm_add_test(NAME sim_box2d_world_test SOURCES sim/box2d_world_test.cc LIBS ihm::sim)
-ihm_add_test(NAME strategies_trial_runner_test SOURCES strategies/trial_runner_test.cc LIBS ihm::strategies ihm::rules ihm::sim)
-ihm_add_test(NAME strategies_cheats_test SOURCES strategies/cheats_test.cc LIBS ihm::strategies ihm::rules ihm::sim)
+ihm_add_test(NAME trial_protocol_test SOURCES trial/protocol_test.cc LIBS ihm::trial ihm::rules ihm::sim)
+ihm_add_test(NAME trial_judged_trial_test SOURCES trial/judged_trial_test.cc LIBS ihm::trial ihm::sim)
+ihm_add_test(NAME strategies_cheats_test SOURCES strategies/cheats_test.cc LIBS ihm::strategies ihm::trial ihm::rules ihm::sim)
 ihm_add_test(NAME planning_antipodal_grasps_test SOURCES planning/antipodal_grasps_test.cc LIBS ihm::planning)
 # About 30 s (12 objects × 5.5 s simulated): in CI, labelled slow so `ctest -LE slow` skips it locally.
 ihm_add_test(NAME sim_paper_objects_hold_test SOURCES sim/paper_objects_hold_test.cc LIBS ihm::sim ihm::planning LABELS unit slow)
@@ -71,7 +72,7 @@ ihm_add_test(NAME scoring_surface_distance_test SOURCES scoring/surface_distance
 ihm_add_test(NAME sim_convex_decomposition_test SOURCES sim/convex_decomposition_test.cc LIBS ihm::sim)
 ihm_add_test(NAME planning_primitive_tasks_test SOURCES planning/primitive_tasks_test.cc LIBS ihm::planning)
 ihm_add_test(NAME planning_manipulation_graph_test SOURCES planning/manipulation_graph_test.cc LIBS ihm::planning ihm::scoring)
-ihm_add_test(NAME strategies_pivot_strategy_test SOURCES strategies/pivot_strategy_test.cc LIBS ihm::strategies ihm::rules ihm::sim)
+ihm_add_test(NAME strategies_pivot_strategy_test SOURCES strategies/pivot_strategy_test.cc LIBS ihm::strategies ihm::trial ihm::rules ihm::sim)
 ihm_add_test(NAME render_trial_renderer_test SOURCES render/trial_renderer_test.cc LIBS ihm::render)
 
 # A single-node Slurm cluster on localhost runs a 2-shard array sweep and the merge (root; installs
@@ -79,7 +80,7 @@ ihm_add_test(NAME render_trial_renderer_test SOURCES render/trial_renderer_test.
 add_test(NAME sweep_slurm_test COMMAND ${PROJECT_SOURCE_DIR}/tests/slurm/slurm_sweep_test.sh
          $<TARGET_FILE:ihmbench> ${PROJECT_SOURCE_DIR})
 set_tests_properties(sweep_slurm_test PROPERTIES LABELS "slurm" TIMEOUT 600 SKIP_RETURN_CODE 77)
-ihm_add_test(NAME strategies_push_strategy_test SOURCES strategies/push_strategy_test.cc LIBS ihm::strategies ihm::rules ihm::sim)
-ihm_add_test(NAME strategies_motion_planner_test SOURCES strategies/motion_planner_test.cc LIBS ihm::strategies)
-ihm_add_test(NAME strategies_auto_strategy_test SOURCES strategies/auto_strategy_test.cc LIBS ihm::strategies ihm::sim)
-ihm_add_test(NAME strategies_toss_strategy_test SOURCES strategies/toss_strategy_test.cc LIBS ihm::strategies ihm::rules ihm::sim)
+ihm_add_test(NAME strategies_push_strategy_test SOURCES strategies/push_strategy_test.cc LIBS ihm::strategies ihm::trial ihm::rules ihm::sim)
+ihm_add_test(NAME strategies_motion_planner_test SOURCES strategies/motion_planner_test.cc LIBS ihm::strategies ihm::trial)
+ihm_add_test(NAME strategies_auto_strategy_test SOURCES strategies/auto_strategy_test.cc LIBS ihm::strategies ihm::trial ihm::sim)
+ihm_add_test(NAME strategies_toss_strategy_test SOURCES strategies/toss_strategy_test.cc LIBS ihm::strategies ihm::trial ihm::rules ihm::sim)

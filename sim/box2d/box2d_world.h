@@ -16,7 +16,7 @@ namespace ihm::sim {
 inline constexpr double kBox2dUnitsPerMetre = 100.0;
 
 // Throws std::invalid_argument when hand 0's closing axis is not horizontal (the plane would not
-// hold gravity): the trial runner sets planar trials up so that it is (strategies/trial_runner.h).
+// hold gravity): the trial protocol sets planar trials up so that it is (trial/protocol.h).
 std::unique_ptr<World> MakeBox2dWorld(const WorldSpec& spec,
                                       double units_per_metre = kBox2dUnitsPerMetre);
 

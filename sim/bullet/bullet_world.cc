@@ -359,7 +359,7 @@ class BulletWorld final : public World {
         c.point_W = FromBt(point.getPositionWorldOnB());
         c.normal_W = FromBt(point.m_normalWorldOnB);  // on B, pointing towards A: from b into a
         c.normal_force_n = point.getAppliedImpulse() / spec_.physics.dt_s;
-        out.push_back(c);
+        out.push_back(std::move(c));
       }
     }
     return out;
@@ -618,9 +618,10 @@ class BulletWorld final : public World {
     object_energy_j_ = energy;
   }
 
-  std::string NameOf(const btCollisionObject* o) const {
+  const std::string& NameOf(const btCollisionObject* o) const {
+    static const std::string kUnknown = "?";
     const int index = o->getUserIndex();
-    return index >= 0 && index < static_cast<int>(names_.size()) ? names_[index] : "?";
+    return index >= 0 && index < static_cast<int>(names_.size()) ? names_[index] : kUnknown;
   }
 
   btScalar Margin() const { return btScalar(spec_.physics.contact_margin_m); }

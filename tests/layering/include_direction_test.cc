@@ -24,10 +24,11 @@ const std::map<std::string, std::set<std::string>> kAllowedProject = {
     {"sim", {"core", "fixtures"}},
     {"strategies", {"core", "sim", "planning", "fixtures"}},
     {"render", {"core"}},
-    {"sweep", {"core", "scoring", "rules", "sim", "strategies"}},
+    {"trial", {"core", "scoring", "rules", "planning", "fixtures", "sim", "strategies"}},
+    {"sweep", {"core", "scoring", "rules", "sim", "strategies", "trial"}},
     {"apps",
-     {"core", "scoring", "rules", "planning", "fixtures", "sim", "strategies", "render", "sweep",
-      "apps"}},
+     {"core", "scoring", "rules", "planning", "fixtures", "sim", "strategies", "render", "trial",
+      "sweep", "apps"}},
 };
 
 // Third-party header families and the only places that may include them.
@@ -95,10 +96,10 @@ std::vector<std::string> Violations(const fs::path& root, int* files_checked) {
         if (kAllowedProject.count(top) && top != folder && !allowed.count(top)) {
           violations.push_back(where + " (" + folder + "/ may not depend on " + top + "/)");
         }
-        // Strategies see the world interface only, never an engine adapter.
-        if (folder == "strategies" &&
+        // Strategies and the trial see the world interface only, never an engine adapter.
+        if ((folder == "strategies" || folder == "trial") &&
             (StartsWith(inc.header, "sim/bullet/") || StartsWith(inc.header, "sim/box2d/"))) {
-          violations.push_back(where + " (strategies see sim/ interfaces only)");
+          violations.push_back(where + " (" + folder + "/ sees sim/ interfaces only)");
         }
         for (const auto& family : Externals()) {
           if (!std::regex_search(inc.header, family.pattern)) continue;

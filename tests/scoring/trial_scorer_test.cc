@@ -47,7 +47,8 @@ TEST(TrialScorer, LevelIMetricsMatchTheFormulas) {
   EXPECT_NEAR(*r.metrics->g_min_m, 436.2e-6, 0.1e-6);  // apple, from the YCB data's README
 }
 
-TEST(TrialScorer, SetupAboveTenPercentIsDiscarded) {
+// The scorer marks the setup; the outcome is the judge's (trial/judge.h, its tests).
+TEST(TrialScorer, SetupAboveTenPercentIsMarkedDiscarded) {
   const Task task = ReadTask(kTasks / "level3-009_gelatin_box-task2.json");
   // ‖s_d − s_i‖ = √(5² + 1²) cm; 6 mm off the initial position is 11.8 %.
   TrialRecord r =
@@ -57,10 +58,9 @@ TEST(TrialScorer, SetupAboveTenPercentIsDiscarded) {
   scorer.Score(task, &r, kExample);
   EXPECT_NEAR(*r.setup.errors->err_pos_pct, 100 * 0.006 / std::hypot(0.05, 0.01), 1e-9);
   EXPECT_TRUE(*r.setup.discarded);
-  EXPECT_EQ(*r.outcome, Outcome::kDiscarded);
-  EXPECT_NE(r.cause.find("setup error above 10 %"), std::string::npos);
+  EXPECT_FALSE(r.outcome);
 
-  // A strategy that answered infeasible keeps that answer; the setup is still marked discarded.
+  // A recorded answer stays as it was; the setup is still marked discarded.
   TrialRecord infeasible =
       Record(R"({"format": "ihmbench.trial/1", "task": "paper/level3/009_gelatin_box-task2",
       "setup": {"hand_pose": {"position": [-0.014, -0.03, -0.00115], "orientation_wxyz": [1, 0, 0, 0]}},

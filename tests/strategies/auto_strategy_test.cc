@@ -6,8 +6,9 @@
 
 #include "sim/bullet/bullet_world.h"
 #include "strategies/dmg_strategy.h"
-#include "strategies/trial_runner.h"
+#include "tests/support/protocol_record.h"
 #include "tests/support/scenes.h"
+#include "trial/protocol.h"
 
 namespace ihm::strategies {
 namespace {
@@ -16,13 +17,14 @@ namespace fs = std::filesystem;
 const fs::path kRoot = IHM_SOURCE_ROOT;
 
 TrialRecord RunAuto(AutoStrategy& strategy, const Task& task, const Scene& scene) {
-  TrialOptions options;
+  trial::TrialOptions options;
   options.log_file = fs::temp_directory_path() / "ihm_auto.jsonl";
   options.initial_hold_s =
       0.5;  // the choice is made after the initial hold; the rest is not under test
   options.final_hold_s = 0.5;
   MeshCache meshes;
-  return RunTrial(task, scene, strategy, {}, sim::MakeBulletWorld, options, meshes);
+  return testing::RunProtocolRecord(task, scene, strategy, {}, sim::MakeBulletWorld, options,
+                                    meshes);
 }
 
 TrialRecord RunAuto(AutoStrategy& strategy, const Task& task, const std::string& scene) {
@@ -158,13 +160,13 @@ TEST(AutoStrategy, SaysWhyNoneCanAttemptIt) {
 // (It named the move after it, past the plan's end, until 2026-12-17.)
 TEST(DmgStrategy, NamesTheMoveThatCouldNotStart) {
   auto dmg = DmgStrategy::FromParams({}, "test");
-  TrialOptions options;
+  trial::TrialOptions options;
   options.log_file = fs::temp_directory_path() / "ihm_dmg_stopped.jsonl";
   MeshCache meshes;
-  const TrialRecord r =
-      RunTrial(ReadTask(kRoot / "tests" / "data" / "tasks" / "030_fork-slide-0.04.json"),
-               ReadScene(kRoot / "scenes" / "table_edge.json"), *dmg, {}, sim::MakeBulletWorld,
-               options, meshes);
+  const TrialRecord r = testing::RunProtocolRecord(
+      ReadTask(kRoot / "tests" / "data" / "tasks" / "030_fork-slide-0.04.json"),
+      ReadScene(kRoot / "scenes" / "table_edge.json"), *dmg, {}, sim::MakeBulletWorld, options,
+      meshes);
   ASSERT_TRUE(r.extra.contains("strategy_report")) << r.extra.dump();
   const auto& report = r.extra["strategy_report"];
   ASSERT_EQ(report["planned"].size(), 2u) << report.dump();

@@ -10,7 +10,8 @@
 #include "core/internal/text_file.h"
 #include "rules/rule_checker.h"
 #include "sim/bullet/bullet_world.h"
-#include "strategies/trial_runner.h"
+#include "tests/support/protocol_record.h"
+#include "trial/protocol.h"
 
 namespace ihm::strategies {
 namespace {
@@ -27,11 +28,11 @@ std::set<std::string> RulesOf(const std::string& scene_file, const std::string& 
       ReadTask(kRoot / "scenes" / "tasks" / "paper" / "level3-009_gelatin_box-task2.json");
   const Scene scene = ReadScene(kCheats / scene_file);
   auto strategy = MakeStrategy(strategy_name, params, "test");
-  TrialOptions options;
+  trial::TrialOptions options;
   options.log_file = fs::temp_directory_path() / log_name;
   options.final_hold_s = final_hold_s;
   MeshCache meshes;
-  RunTrial(task, scene, *strategy, params, sim::MakeBulletWorld, options, meshes);
+  testing::RunProtocolRecord(task, scene, *strategy, params, sim::MakeBulletWorld, options, meshes);
   std::set<std::string> rules;
   for (const auto& v : rules::CheckLog(*options.log_file).violations) {
     rules.insert(v.rule);

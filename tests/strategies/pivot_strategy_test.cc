@@ -9,7 +9,8 @@
 #include "core/log.h"
 #include "rules/rule_checker.h"
 #include "sim/bullet/bullet_world.h"
-#include "strategies/trial_runner.h"
+#include "tests/support/protocol_record.h"
+#include "trial/protocol.h"
 
 namespace ihm::strategies {
 namespace {
@@ -26,10 +27,11 @@ TrialRecord RunPivot(const std::string& task_file, const fs::path& log,
   Scene scene = ReadScene(kRoot / "scenes" / scene_file);
   scene.limits = limits;
   auto strategy = PivotStrategy::FromParams(params, "test");
-  TrialOptions options;
+  trial::TrialOptions options;
   options.log_file = log;
   MeshCache meshes;
-  return RunTrial(task, scene, *strategy, params, sim::MakeBulletWorld, options, meshes);
+  return testing::RunProtocolRecord(task, scene, *strategy, params, sim::MakeBulletWorld, options,
+                                    meshes);
 }
 
 // How far the object turned in the hand about the hand's z axis, initial to reached (degrees).
@@ -135,7 +137,8 @@ TEST(PivotStrategy, AGraspThroughTheCentreOfMassIsInfeasible) {
   const Scene scene = ReadScene(kRoot / "scenes" / "open_air.json");
   auto strategy = PivotStrategy::FromParams({}, "test");
   MeshCache meshes;
-  const TrialRecord r = RunTrial(task, scene, *strategy, {}, sim::MakeBulletWorld, {}, meshes);
+  const TrialRecord r =
+      testing::RunProtocolRecord(task, scene, *strategy, {}, sim::MakeBulletWorld, {}, meshes);
   ASSERT_TRUE(r.outcome);
   EXPECT_EQ(*r.outcome, Outcome::kInfeasible);
   EXPECT_NE(r.cause.find("from the grasp axis"), std::string::npos) << r.cause;
@@ -171,11 +174,11 @@ TEST(PivotStrategy, GripsAgainWhenTheObjectFallsOutOfTheLoosenedPads) {
   const fs::path log = fs::temp_directory_path() / "ihm_pivot_fork.jsonl";
   for (const double max_fall_m_s : {100.0, 0.1}) {  // the guard off, then at its default
     auto strategy = PivotStrategy::FromParams({{"max_fall_m_s", max_fall_m_s}}, "test");
-    TrialOptions options;
+    trial::TrialOptions options;
     options.log_file = log;
     MeshCache meshes;
-    const TrialRecord r =
-        RunTrial(task, scene, *strategy, {}, sim::MakeBulletWorld, options, meshes);
+    const TrialRecord r = testing::RunProtocolRecord(task, scene, *strategy, {},
+                                                     sim::MakeBulletWorld, options, meshes);
     const rules::Verdict verdict = rules::CheckLog(log);
     if (max_fall_m_s > 1.0) {
       EXPECT_TRUE(verdict.dropped_at_s.has_value())

@@ -12,8 +12,9 @@
 #include "sim/bullet/bullet_world.h"
 #include "strategies/internal/motion.h"
 #include "strategies/pivot_strategy.h"
-#include "strategies/trial_runner.h"
 #include "tests/support/grippers.h"
+#include "tests/support/protocol_record.h"
+#include "trial/protocol.h"
 
 namespace ihm::strategies {
 namespace {
@@ -26,10 +27,11 @@ TrialRecord RunPushIn(const Task& task, const Scene& scene, const fs::path& log,
                       PushStrategy::Pusher pusher = PushStrategy::Pusher::kFixture,
                       const nlohmann::ordered_json& params = {}) {
   auto strategy = PushStrategy::FromParams(params, "test", pusher);
-  TrialOptions options;
+  trial::TrialOptions options;
   options.log_file = log;
   MeshCache meshes;
-  return RunTrial(task, scene, *strategy, {}, sim::MakeBulletWorld, options, meshes);
+  return testing::RunProtocolRecord(task, scene, *strategy, {}, sim::MakeBulletWorld, options,
+                                    meshes);
 }
 
 TrialRecord RunPush(const Task& task, const std::string& scene_file, const fs::path& log,

@@ -11,9 +11,10 @@
 #include "sim/bullet/bullet_world.h"
 #include "strategies/internal/motion.h"
 #include "strategies/pivot_strategy.h"
-#include "strategies/trial_runner.h"
 #include "tests/support/grippers.h"
+#include "tests/support/protocol_record.h"
 #include "tests/support/scenes.h"
+#include "trial/protocol.h"
 
 namespace ihm::strategies {
 namespace {
@@ -26,10 +27,11 @@ const fs::path kSuite = kRoot / "scenes" / "tasks" / "primitives";
 TrialRecord RunTossOnHardware(const Task& task, const fs::path& log,
                               const nlohmann::ordered_json& params, const Scene& scene) {
   auto strategy = TossStrategy::FromParams(params, "test");
-  TrialOptions options;
+  trial::TrialOptions options;
   options.log_file = log;
   MeshCache meshes;
-  return RunTrial(task, scene, *strategy, {}, sim::MakeBulletWorld, options, meshes);
+  return testing::RunProtocolRecord(task, scene, *strategy, {}, sim::MakeBulletWorld, options,
+                                    meshes);
 }
 
 // Most tests here are of the toss's mechanics, which only an idealised robot can carry out: a real
@@ -56,14 +58,14 @@ TrialRecord RunToss(const Task& task, const fs::path& log,
 TrialRecord RunNoisyToss(const Task& task, const fs::path& log, int seed,
                          const std::string& scene) {
   auto strategy = TossStrategy::FromParams({}, "test");
-  TrialOptions options;
+  trial::TrialOptions options;
   options.log_file = log;
   options.seed = seed;
   options.setup_noise_position_m = 0.001;
   options.setup_noise_orientation_rad = 0.01;
   MeshCache meshes;
-  return RunTrial(task, Idealised(ReadScene(kRoot / "scenes" / scene)), *strategy, {},
-                  sim::MakeBulletWorld, options, meshes);
+  return testing::RunProtocolRecord(task, Idealised(ReadScene(kRoot / "scenes" / scene)), *strategy,
+                                    {}, sim::MakeBulletWorld, options, meshes);
 }
 
 // The rules see a toss of at least `min_flight_s`, allowed, and nothing else; in its flight the

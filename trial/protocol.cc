@@ -1,4 +1,4 @@
-#include "strategies/trial_runner.h"
+#include "trial/protocol.h"
 
 #include <algorithm>
 #include <chrono>
@@ -11,9 +11,10 @@
 #include "core/input_error.h"
 #include "fixtures/arm_model.h"
 #include "planning/antipodal_grasps.h"
+#include "scoring/pose_errors.h"
 #include "sim/object_spec.h"
 
-namespace ihm::strategies {
+namespace ihm::trial {
 namespace {
 
 // A placement error drawn from the trial's own generator (no global RNG).
@@ -183,24 +184,32 @@ class Recorder {
   // the physics rate is not lost between samples: each body pair that touched in any of them, with
   // its points from the last step it touched in and its normal force the mean over the interval.
   struct PairContacts {
+    std::string a, b;
     std::vector<LogContact> last;  // the pair's points in the last step it touched in
+    long long last_step = -1;      // that step, counted over the interval
     double force_sum_n = 0.0;      // its total normal force, summed over the interval's steps
   };
 
   void GatherContacts() {
-    ++interval_steps_;
-    std::map<std::pair<std::string, std::string>, std::vector<LogContact>> now;
-    for (LogContact& c : world_.object_contacts()) now[{c.a, c.b}].push_back(std::move(c));
-    for (auto& [pair, points] : now) {
-      PairContacts& seen = interval_[pair];
-      for (const LogContact& c : points) seen.force_sum_n += c.normal_force_n;
-      seen.last = std::move(points);
+    const long long step = interval_steps_++;
+    for (LogContact& c : world_.object_contacts()) {
+      auto seen = std::find_if(interval_.begin(), interval_.end(),
+                               [&](const PairContacts& p) { return p.a == c.a && p.b == c.b; });
+      if (seen == interval_.end()) {
+        seen = interval_.insert(interval_.end(), PairContacts{});
+        seen->a = c.a;
+        seen->b = c.b;
+      }
+      if (seen->last_step != step) seen->last.clear();
+      seen->last_step = step;
+      seen->force_sum_n += c.normal_force_n;
+      seen->last.push_back(std::move(c));
     }
   }
 
   std::vector<LogContact> IntervalContacts() const {
     std::vector<LogContact> out;
-    for (const auto& [pair, seen] : interval_) {
+    for (const PairContacts& seen : interval_) {
       const double mean_n = seen.force_sum_n / interval_steps_;
       double last_n = 0.0;
       for (const LogContact& c : seen.last) last_n += c.normal_force_n;
@@ -217,8 +226,8 @@ class Recorder {
   sim::World& world_;
   int every_;
   long long count_ = 0;
-  std::map<std::pair<std::string, std::string>, PairContacts> interval_;
-  int interval_steps_ = 0;  // the steps gathered since the last recorded step
+  std::vector<PairContacts> interval_;  // in the order the pairs first touched
+  int interval_steps_ = 0;              // the steps gathered since the last recorded step
   std::vector<LogLimit> limited_;
   std::optional<LogWriter> writer_;
   TrialLog* kept_;
@@ -226,9 +235,9 @@ class Recorder {
 
 }  // namespace
 
-TrialRecord RunTrial(const Task& task, const Scene& scene, Strategy& strategy,
-                     const nlohmann::ordered_json& params, const WorldFactory& make_world,
-                     const TrialOptions& options, MeshCache& meshes, TrialLog* kept) {
+ProtocolRun RunProtocol(const Task& task, const Scene& scene, strategies::Strategy& strategy,
+                        const nlohmann::ordered_json& params, const WorldFactory& make_world,
+                        const TrialOptions& options, MeshCache& meshes, TrialLog* kept) {
   if (scene.grippers.empty())
     throw InputError(scene.file.string(), "grippers", "the scene has no gripper");
   if (!task.initial.X_OH) {
@@ -297,7 +306,12 @@ TrialRecord RunTrial(const Task& task, const Scene& scene, Strategy& strategy,
   }
   const double grip = options.grip_force_n.value_or(spec.hands[0].model.max_force_n);
 
-  TrialRecord record;
+  ProtocolRun run_result;
+  TrialRecord& record = run_result.record;
+  auto stopped = [&](Stop stop, std::string why) {
+    run_result.stop = ProtocolStop{stop, std::move(why)};
+    return run_result;
+  };
   record.task = task.name;
   record.scene = scene.file.empty() ? scene.name : scene.file.generic_string();
   record.strategy_name = strategy.name();
@@ -308,9 +322,7 @@ TrialRecord RunTrial(const Task& task, const Scene& scene, Strategy& strategy,
   record.trial = options.trial;
   // A robot that cannot lift the object does not serve the task (and is never set up).
   if (const std::optional<std::string> over = OverPayload(spec.hands[0], task.object.mass_kg)) {
-    record.outcome = Outcome::kInfeasible;
-    record.cause = "setup: " + *over;
-    return record;
+    return stopped(Stop::kCannotHold, "setup: " + *over);
   }
 
   std::unique_ptr<sim::World> world;
@@ -394,28 +406,34 @@ TrialRecord RunTrial(const Task& task, const Scene& scene, Strategy& strategy,
         X_OH_after.rotation().angularDistance(X_OH_before.rotation()) <= kSettledTurn_rad;
     if (at_rest || settled_s >= options.max_settle_s || world->divergence()) break;
   }
-  const Pose X_OH_setup = world->object_pose().inverse() * world->hand_pose(0);
-  record.setup.X_OH = X_OH_setup;
   // A pose whose pads do not both press on the object is no grasp: the person setting up the
   // trial would not start it (e.g. the paper's Level I poses are palms of a multi-fingered hand).
+  // The task is infeasible for this hand; no setup pose is recorded (its error would be absurd).
   const std::set<std::string> pads_touching = PadsPressing(*world);
   if (world->divergence() || pads_touching.size() < 2) {
     recorder.Close();
-    record.setup.discarded = true;
-    record.outcome = Outcome::kDiscarded;
-    record.cause =
+    return stopped(
+        Stop::kCannotHold,
         world->divergence()
             ? "the hand at H_i cannot hold the object: during setup " + *world->divergence()
             : "at H_i the gripper's pads do not both press on the object (" +
                   std::to_string(pads_touching.size()) +
-                  " of 2 after setup): not a grasp this gripper can hold";
-    return record;
+                  " of 2 after setup): not a grasp this gripper can hold");
   }
+  const Pose X_OH_setup = world->object_pose().inverse() * world->hand_pose(0);
+  record.setup.X_OH = X_OH_setup;
+  // The paper's 10 % rule, as soon as Ĥ_i is known: a discarded trial runs no hold and no
+  // motion. Its strategy is still asked for a plan, as an infeasible answer says more than the
+  // setup's error (a change the strategy cannot make is one whatever the setup).
+  const scoring::PoseError setup_error =
+      scoring::SetupPoseError(*task.initial.X_OH, X_OH_setup, task.desired.X_OH);
+  const bool discarded = scoring::SetupDiscarded(setup_error);
+  if (discarded) record.setup.discarded = true;
 
   // 2. The initial hold, the strategy, the final hold.
-  run(Phase::kHoldInitial, steps_of(options.initial_hold_s), {});
-  TrialContext context{&task, world.get(), world->object_pose(),
-                       grip,  &meshes,     spec.physics.gravity_W};
+  if (!discarded) run(Phase::kHoldInitial, steps_of(options.initial_hold_s), {});
+  strategies::TrialContext context{&task, world.get(), world->object_pose(),
+                                   grip,  &meshes,     spec.physics.gravity_W};
   const auto plan_start = std::chrono::steady_clock::now();
   const std::optional<std::string> infeasible = strategy.Plan(context);
   // Offline work inside Plan (a graph built or read once per object) is reported apart.
@@ -423,13 +441,13 @@ TrialRecord RunTrial(const Task& task, const Scene& scene, Strategy& strategy,
   record.times.plan_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - plan_start).count() -
       *record.times.offline_s;
-  if (infeasible) {
+  if (infeasible || discarded) {
     if (auto report = strategy.report(); !report.is_null())
       record.extra["strategy_report"] = report;
     recorder.Close();
-    record.outcome = Outcome::kInfeasible;
-    record.cause = *infeasible;
-    return record;
+    if (infeasible) return stopped(Stop::kInfeasible, *infeasible);
+    return stopped(Stop::kSetupDiscarded,
+                   scoring::SetupDiscardReason(setup_error.err_pos_pct, setup_error.err_or_pct));
   }
   const double exec_start = world->time_s();
   const bool cut_off = run(Phase::kExecute, steps_of(options.max_execute_s),
@@ -444,16 +462,13 @@ TrialRecord RunTrial(const Task& task, const Scene& scene, Strategy& strategy,
 
   // 3. The reached grasp: the hand pose in the object frame and the fingers' contact points.
   if (const auto diverged = world->divergence()) {
-    record.outcome = Outcome::kError;
-    record.cause = *diverged;
-    return record;
+    return stopped(Stop::kDiverged, *diverged);
   }
   if (fell_away_s) {
     // No grasp was reached; the trial stopped there rather than let the object fall for ever.
-    record.outcome = Outcome::kDropped;
-    record.cause = "the object fell away from the hand: at " + std::to_string(*fell_away_s) +
-                   " s it touched nothing and was 1 m from every hand";
-    return record;
+    return stopped(Stop::kFellAway, "the object fell away from the hand: at " +
+                                        std::to_string(*fell_away_s) +
+                                        " s it touched nothing and was 1 m from every hand");
   }
   TrialReached reached;
   const Pose X_OW = world->object_pose().inverse();
@@ -468,7 +483,7 @@ TrialRecord RunTrial(const Task& task, const Scene& scene, Strategy& strategy,
   }
   for (auto& [name, link] : links) reached.contacts.push_back(link);
   record.reached = reached;
-  return record;
+  return run_result;
 }
 
-}  // namespace ihm::strategies
+}  // namespace ihm::trial

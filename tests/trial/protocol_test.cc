@@ -1,4 +1,4 @@
-#include "strategies/trial_runner.h"
+#include "trial/protocol.h"
 
 #include <cmath>
 #include <filesystem>
@@ -11,8 +11,9 @@
 #include "rules/rule_checker.h"
 #include "sim/bullet/bullet_world.h"
 #include "tests/support/expect_input_error.h"
+#include "tests/support/protocol_record.h"
 
-namespace ihm::strategies {
+namespace ihm::trial {
 namespace {
 
 namespace fs = std::filesystem;
@@ -40,19 +41,21 @@ std::string ReadAll(const fs::path& file) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-TrialRecord RunOpenAir(const Task& task, Strategy& strategy, const nlohmann::ordered_json& params,
-                       const fs::path& log, long long seed = 0, TrialLog* kept = nullptr) {
+TrialRecord RunOpenAir(const Task& task, strategies::Strategy& strategy,
+                       const nlohmann::ordered_json& params, const fs::path& log,
+                       long long seed = 0, TrialLog* kept = nullptr) {
   const Scene scene = HangingScene();
   TrialOptions options;
   options.seed = seed;
   options.log_file = log;
   MeshCache meshes;
-  return RunTrial(task, scene, strategy, params, sim::MakeBulletWorld, options, meshes, kept);
+  return testing::RunProtocolRecord(task, scene, strategy, params, sim::MakeBulletWorld, options,
+                                    meshes, kept);
 }
 
-TEST(TrialRunner, HoldingACentredPinchIsCleanAndRecordsTheGrasp) {
+TEST(Protocol, HoldingACentredPinchIsCleanAndRecordsTheGrasp) {
   const fs::path log = fs::temp_directory_path() / "ihm_runner_hold.jsonl";
-  auto hold = MakeStrategy("hold", {}, "test");
+  auto hold = strategies::MakeStrategy("hold", {}, "test");
   const Task task = CentredPinch();
   const TrialRecord r = RunOpenAir(task, *hold, {}, log);
   ASSERT_TRUE(r.setup.X_OH && r.reached && r.reached->X_OH);
@@ -75,18 +78,19 @@ TEST(TrialRunner, HoldingACentredPinchIsCleanAndRecordsTheGrasp) {
 // past the first 0.3 s: setup goes on until the can rests in the hand, so the initial hold does
 // not slip (it slipped 2.2 mm and 1.85°, R-hold, when setup stopped at 0.3 s). The real drive's
 // 150 mm/s closes them without the jolt.
-TEST(TrialRunner, SetupWaitsForTheGraspToSettle) {
+TEST(Protocol, SetupWaitsForTheGraspToSettle) {
   const fs::path log = fs::temp_directory_path() / "ihm_runner_settle.jsonl";
   const Task task =
       ReadTask(kRoot / "tests" / "data" / "tasks" / "007_tuna_fish_can-pivot-30-robotiq.json");
   Scene scene = ReadScene(kRoot / "scenes" / "open_air.json");
   scene.grippers[0].preset = "robotiq_2f85";
   scene.limits = HardwareLimits::kNone;
-  auto hold = MakeStrategy("hold", {}, "test");
+  auto hold = strategies::MakeStrategy("hold", {}, "test");
   TrialOptions options;
   options.log_file = log;
   MeshCache meshes;
-  const TrialRecord r = RunTrial(task, scene, *hold, {}, sim::MakeBulletWorld, options, meshes);
+  const TrialRecord r =
+      testing::RunProtocolRecord(task, scene, *hold, {}, sim::MakeBulletWorld, options, meshes);
   const rules::Verdict v = rules::CheckLog(log);
   EXPECT_EQ(v.outcome(), "success") << (v.violations.empty() ? "" : v.violations[0].sentence);
   double setup_end_s = 0.0;
@@ -99,10 +103,11 @@ TEST(TrialRunner, SetupWaitsForTheGraspToSettle) {
   EXPECT_LE(setup_end_s, options.max_settle_s);
 }
 
-TEST(TrialRunner, SameInputsGiveAByteIdenticalLog) {
+TEST(Protocol, SameInputsGiveAByteIdenticalLog) {
   const fs::path a = fs::temp_directory_path() / "ihm_runner_a.jsonl",
                  b = fs::temp_directory_path() / "ihm_runner_b.jsonl";
-  auto s1 = MakeStrategy("hold", {}, "test"), s2 = MakeStrategy("hold", {}, "test");
+  auto s1 = strategies::MakeStrategy("hold", {}, "test"),
+       s2 = strategies::MakeStrategy("hold", {}, "test");
   RunOpenAir(CentredPinch(), *s1, {}, a, 7);
   RunOpenAir(CentredPinch(), *s2, {}, b, 7);
   const std::string la = ReadAll(a), lb = ReadAll(b);
@@ -110,11 +115,11 @@ TEST(TrialRunner, SameInputsGiveAByteIdenticalLog) {
   EXPECT_TRUE(la == lb) << "logs differ";
 }
 
-TEST(TrialRunner, OpeningTheGripDropsTheObject) {
+TEST(Protocol, OpeningTheGripDropsTheObject) {
   const fs::path log = fs::temp_directory_path() / "ihm_runner_drop.jsonl";
   const nlohmann::ordered_json params = nlohmann::ordered_json::parse(
       R"({"keyframes": [{"t_s": 0.2, "grip_force_n": 0}, {"t_s": 1.0}]})");
-  auto scripted = MakeStrategy("scripted", params, "test");
+  auto scripted = strategies::MakeStrategy("scripted", params, "test");
   const TrialRecord r = RunOpenAir(CentredPinch(), *scripted, params, log);
   // In open air nothing stops the fall: once the box touches nothing 1 m from the hand (0.45 s of
   // free fall after the pads let go) the trial stops as a drop, with no reached grasp.
@@ -137,11 +142,11 @@ TEST(TrialRunner, OpeningTheGripDropsTheObject) {
 
 // Sweeps and `ihmbench run` check the log kept in memory instead of reading the file back: it is
 // the file, line for line, and the rules give it the same verdict.
-TEST(TrialRunner, TheKeptLogIsTheLogAsWritten) {
+TEST(Protocol, TheKeptLogIsTheLogAsWritten) {
   const fs::path log = fs::temp_directory_path() / "ihm_runner_kept.jsonl";
   const nlohmann::ordered_json params = nlohmann::ordered_json::parse(
       R"({"keyframes": [{"t_s": 0.2, "grip_force_n": 0}, {"t_s": 1.0}]})");
-  auto scripted = MakeStrategy("scripted", params, "test");
+  auto scripted = strategies::MakeStrategy("scripted", params, "test");
   TrialLog kept;
   RunOpenAir(CentredPinch(), *scripted, params, log, 3, &kept);
   std::ifstream in(log);
@@ -166,17 +171,17 @@ TEST(TrialRunner, TheKeptLogIsTheLogAsWritten) {
 // A recorded step stands for the physics steps since the one before: every body pair that touched
 // in any of them, at its mean normal force. Checked against the same trial recorded every step,
 // while the scripted grip lets go and the box slides out of the pads (the contacts change often).
-TEST(TrialRunner, ARecordedStepHoldsTheContactsOfItsWholeInterval) {
+TEST(Protocol, ARecordedStepHoldsTheContactsOfItsWholeInterval) {
   const nlohmann::ordered_json params = nlohmann::ordered_json::parse(
       R"({"keyframes": [{"t_s": 0.2, "grip_force_n": 0}, {"t_s": 1.0}]})");
   TrialLog every, tenth;
   for (auto [log, steps] : {std::pair{&every, 1}, std::pair{&tenth, 10}}) {
-    auto scripted = MakeStrategy("scripted", params, "test");
+    auto scripted = strategies::MakeStrategy("scripted", params, "test");
     TrialOptions options;
     options.log_every_steps = steps;
     MeshCache meshes;
-    RunTrial(CentredPinch(), HangingScene(), *scripted, params, sim::MakeBulletWorld, options,
-             meshes, log);
+    testing::RunProtocolRecord(CentredPinch(), HangingScene(), *scripted, params,
+                               sim::MakeBulletWorld, options, meshes, log);
   }
   ASSERT_EQ(every.steps.size(), 10 * (tenth.steps.size() - 1) + 1);
   using Pair = std::pair<std::string, std::string>;
@@ -202,11 +207,11 @@ TEST(TrialRunner, ARecordedStepHoldsTheContactsOfItsWholeInterval) {
   EXPECT_GT(pairs_seen_only_between_samples, 0);  // the case a sample at the step alone would miss
 }
 
-TEST(TrialRunner, ScriptedMovesTheHandAndTheObjectFollows) {
+TEST(Protocol, ScriptedMovesTheHandAndTheObjectFollows) {
   const fs::path log = fs::temp_directory_path() / "ihm_runner_move.jsonl";
   const nlohmann::ordered_json params = nlohmann::ordered_json::parse(
       R"({"keyframes": [{"t_s": 1.0, "translate_m": [0, 0, 0.05]}]})");
-  auto scripted = MakeStrategy("scripted", params, "test");
+  auto scripted = strategies::MakeStrategy("scripted", params, "test");
   const TrialRecord r = RunOpenAir(CentredPinch(), *scripted, params, log);
   LogReader reader(log);
   LogStep step, last;
@@ -218,7 +223,7 @@ TEST(TrialRunner, ScriptedMovesTheHandAndTheObjectFollows) {
 
 // A strategy's plan reads the object's mesh through the trial's cache, as the world's setup does:
 // once a process, not once a trial. With the mesh in the cache, its file may even be gone.
-TEST(TrialRunner, PlansReadTheObjectMeshFromTheTrialsCache) {
+TEST(Protocol, PlansReadTheObjectMeshFromTheTrialsCache) {
   const fs::path dir = fs::temp_directory_path() / "ihm_runner_cached_mesh";
   fs::remove_all(dir);
   fs::copy(kRoot / "data" / "ycb" / "009_gelatin_box", dir);
@@ -228,63 +233,67 @@ TEST(TrialRunner, PlansReadTheObjectMeshFromTheTrialsCache) {
   TrialOptions options;
   options.initial_hold_s = options.final_hold_s = 0.5;
   MeshCache meshes;
-  auto hold = MakeStrategy("hold", {}, "test");
-  const TrialRecord held = RunTrial(task, scene, *hold, {}, sim::MakeBulletWorld, options, meshes);
+  auto hold = strategies::MakeStrategy("hold", {}, "test");
+  const TrialRecord held =
+      testing::RunProtocolRecord(task, scene, *hold, {}, sim::MakeBulletWorld, options, meshes);
   EXPECT_FALSE(held.outcome) << held.cause;  // ran to its end, for the rules to judge
   fs::remove(dir / "textured.obj");
   for (const char* name : {"pivot", "push", "toss"}) {
-    auto strategy = MakeStrategy(name, {}, "test");
-    const TrialRecord r =
-        RunTrial(task, scene, *strategy, {}, sim::MakeBulletWorld, options, meshes);
+    auto strategy = strategies::MakeStrategy(name, {}, "test");
+    const TrialRecord r = testing::RunProtocolRecord(task, scene, *strategy, {},
+                                                     sim::MakeBulletWorld, options, meshes);
     EXPECT_NE(r.outcome, Outcome::kError) << name << ": " << r.cause;
     EXPECT_NE(r.outcome, Outcome::kDiscarded) << name << ": " << r.cause;
   }
   MeshCache empty;  // without it the file is needed, and its absence named
-  auto pivot = MakeStrategy("pivot", {}, "test");
-  const std::string error = testing::InputErrorOf(
-      [&] { RunTrial(task, scene, *pivot, {}, sim::MakeBulletWorld, options, empty); });
+  auto pivot = strategies::MakeStrategy("pivot", {}, "test");
+  const std::string error = testing::InputErrorOf([&] {
+    testing::RunProtocolRecord(task, scene, *pivot, {}, sim::MakeBulletWorld, options, empty);
+  });
   EXPECT_NE(error.find("textured.obj"), std::string::npos) << error;
   fs::remove_all(dir);
 }
 
-TEST(TrialRunner, BadStrategiesAndScenesAreRejected) {
+TEST(Protocol, BadStrategiesAndScenesAreRejected) {
   EXPECT_NE(testing::InputErrorOf([] {
-              MakeStrategy("teleport", {}, "cli");
+              strategies::MakeStrategy("teleport", {}, "cli");
             }).find("unknown strategy \"teleport\""),
             std::string::npos);
   EXPECT_NE(testing::InputErrorOf([] {
-              MakeStrategy("scripted", nlohmann::ordered_json::object(), "cli");
+              strategies::MakeStrategy("scripted", nlohmann::ordered_json::object(), "cli");
             }).find("field 'strategy.params.keyframes': missing"),
             std::string::npos);
   Scene empty = ReadScene(kRoot / "scenes" / "open_air.json");
   empty.grippers.clear();
-  auto hold = MakeStrategy("hold", {}, "test");
+  auto hold = strategies::MakeStrategy("hold", {}, "test");
   MeshCache meshes;
   EXPECT_NE(testing::InputErrorOf([&] {
-              RunTrial(CentredPinch(), empty, *hold, {}, sim::MakeBulletWorld, {}, meshes);
+              testing::RunProtocolRecord(CentredPinch(), empty, *hold, {}, sim::MakeBulletWorld, {},
+                                         meshes);
             }).find("the scene has no gripper"),
             std::string::npos);
 }
 
 }  // namespace
-}  // namespace ihm::strategies
+}  // namespace ihm::trial
 
-namespace ihm::strategies {
+namespace ihm::trial {
 namespace {
 
 // The demo's toss of the gelatin box's 30° turn (seed 0, trial 0) on an idealised robot is the
 // trial it was before the hardware's limits: the hand where it reached then, to a nanometre.
-TEST(TrialRunner, AnIdealRobotReproducesTheTrialAsItWasBeforeTheLimits) {
+TEST(Protocol, AnIdealRobotReproducesTheTrialAsItWasBeforeTheLimits) {
   const Task task =
       ReadTask(kRoot / "scenes" / "tasks" / "primitives" / "009_gelatin_box-pivot-30.json");
   Scene scene = ReadScene(kRoot / "scenes" / "open_air.json");
   scene.limits = HardwareLimits::kNone;
-  auto toss = MakeStrategy("toss", {}, "test");
+  auto toss = strategies::MakeStrategy("toss", {}, "test");
   TrialOptions options;
   options.setup_noise_position_m = 0.001;
   options.setup_noise_orientation_rad = 0.01;
   MeshCache meshes;
-  const TrialRecord r = RunTrial(task, scene, *toss, {}, sim::BulletWorldMaker(), options, meshes);
+  const TrialRecord r =
+      testing::RunProtocolRecord(task, scene, *toss, {}, sim::BulletWorldMaker(), options, meshes);
   ASSERT_TRUE(r.reached) << r.cause;
   EXPECT_EQ(*r.limits, "none");
   const Pose before = Pose::FromPositionQuatWxyz(
@@ -294,11 +303,29 @@ TEST(TrialRunner, AnIdealRobotReproducesTheTrialAsItWasBeforeTheLimits) {
   EXPECT_NEAR(*r.times.exec_s, 1.181, 1e-9);
 }
 
+// The paper's Level I poses are an Allegro hand's palm poses: a parallel gripper put there holds
+// nothing. That is an infeasible task for this hand (the 10 % rule is about a person's setup
+// error), stopped at setup with the reason and no setup pose, whose error would be absurd.
+TEST(Protocol, AHandThatCannotHoldTheObjectAtHiMakesTheTaskInfeasible) {
+  const Task task = ReadTask(kRoot / "scenes" / "tasks" / "paper" / "level1-013_apple-i1-d1.json");
+  const Scene scene = ReadScene(kRoot / "scenes" / "open_air_franka.json");
+  auto hold = strategies::MakeStrategy("hold", {}, "test");
+  MeshCache meshes;
+  const ProtocolRun run =
+      RunProtocol(task, scene, *hold, {}, sim::MakeBulletWorld, TrialOptions{}, meshes);
+  ASSERT_TRUE(run.stop);
+  EXPECT_EQ(run.stop->stop, Stop::kCannotHold);
+  EXPECT_EQ(OutcomeOf(run.stop->stop), Outcome::kInfeasible);
+  EXPECT_EQ(run.stop->why.rfind("the hand at H_i cannot hold the object", 0), 0u) << run.stop->why;
+  EXPECT_FALSE(run.record.setup.X_OH);
+  EXPECT_FALSE(run.record.setup.discarded.value_or(false));
+}
+
 // A robot that cannot lift the object does not serve the task: infeasible, never set up.
-TEST(TrialRunner, AnObjectOverTheArmsPayloadIsInfeasible) {
+TEST(Protocol, AnObjectOverTheArmsPayloadIsInfeasible) {
   Task task = CentredPinch();
   task.object.mass_kg = 0.4;  // the YuMi arm carries 0.5 kg, its gripper 0.23 of it
-  auto hold = MakeStrategy("hold", {}, "test");
+  auto hold = strategies::MakeStrategy("hold", {}, "test");
   const TrialRecord r =
       RunOpenAir(task, *hold, {}, fs::temp_directory_path() / "ihm_runner_payload.jsonl");
   ASSERT_TRUE(r.outcome);
@@ -307,36 +334,38 @@ TEST(TrialRunner, AnObjectOverTheArmsPayloadIsInfeasible) {
   EXPECT_FALSE(r.setup.X_OH);
 }
 
-TEST(TrialRunner, ABasePoseThatLeavesTheHandOutOfReachIsBadInput) {
+TEST(Protocol, ABasePoseThatLeavesTheHandOutOfReachIsBadInput) {
   Scene scene = HangingScene();
   scene.grippers[0].arm.X_WBase = Pose::FromTranslation({-0.5, 0, 0.3});  // 1 m from the hand
-  auto hold = MakeStrategy("hold", {}, "test");
+  auto hold = strategies::MakeStrategy("hold", {}, "test");
   MeshCache meshes;
-  const std::string error = testing::InputErrorOf(
-      [&] { RunTrial(CentredPinch(), scene, *hold, {}, sim::MakeBulletWorld, {}, meshes); });
+  const std::string error = testing::InputErrorOf([&] {
+    testing::RunProtocolRecord(CentredPinch(), scene, *hold, {}, sim::MakeBulletWorld, {}, meshes);
+  });
   EXPECT_NE(error.find("field 'grippers[0].arm.base_pose'"), std::string::npos) << error;
   EXPECT_NE(error.find("beyond the yumi_irb14000's reach of 559.0 mm"), std::string::npos) << error;
 }
 
-TEST(TrialRunner, AnUnknownArmPresetIsBadInput) {
+TEST(Protocol, AnUnknownArmPresetIsBadInput) {
   Scene scene = HangingScene();
   scene.grippers[0].arm.preset = "kuka_iiwa";
-  auto hold = MakeStrategy("hold", {}, "test");
+  auto hold = strategies::MakeStrategy("hold", {}, "test");
   MeshCache meshes;
-  const std::string error = testing::InputErrorOf(
-      [&] { RunTrial(CentredPinch(), scene, *hold, {}, sim::MakeBulletWorld, {}, meshes); });
+  const std::string error = testing::InputErrorOf([&] {
+    testing::RunProtocolRecord(CentredPinch(), scene, *hold, {}, sim::MakeBulletWorld, {}, meshes);
+  });
   EXPECT_NE(error.find("field 'grippers[0].arm.preset': unknown arm preset \"kuka_iiwa\""),
             std::string::npos)
       << error;
 }
 
 // The log records the limits in force and when they held a command back.
-TEST(TrialRunner, TheLogRecordsTheHardwareAndWhatItHeldBack) {
+TEST(Protocol, TheLogRecordsTheHardwareAndWhatItHeldBack) {
   const fs::path log = fs::temp_directory_path() / "ihm_runner_limited.jsonl";
   // A jump of 30 cm in one step: far faster than the YuMi's arm moves.
   const nlohmann::ordered_json params = nlohmann::ordered_json::parse(
       R"({"keyframes": [{"t_s": 0.001, "translate_m": [0, 0, 0.3]}, {"t_s": 1.0, "translate_m": [0, 0, 0.3]}]})");
-  auto scripted = MakeStrategy("scripted", params, "test");
+  auto scripted = strategies::MakeStrategy("scripted", params, "test");
   RunOpenAir(CentredPinch(), *scripted, params, log);
   LogReader reader(log);
   const auto& hardware = reader.header().extra.at("hardware");
@@ -355,23 +384,24 @@ TEST(TrialRunner, TheLogRecordsTheHardwareAndWhatItHeldBack) {
 }
 
 }  // namespace
-}  // namespace ihm::strategies
+}  // namespace ihm::trial
 
-namespace ihm::strategies {
+namespace ihm::trial {
 namespace {
 
 // A second hand waiting aside gets its arm's base where it can still come under the object: by
 // default within 0.6 of its reach from the object's place, its start within reach.
-TEST(TrialRunner, ASecondHandsDefaultBaseLeavesTheObjectWithinReach) {
+TEST(Protocol, ASecondHandsDefaultBaseLeavesTheObjectWithinReach) {
   const fs::path log = fs::temp_directory_path() / "ihm_runner_second_base.jsonl";
   const Scene scene = ReadScene(kRoot / "scenes" / "two_hands.json");
-  auto hold = MakeStrategy("hold", {}, "test");
+  auto hold = strategies::MakeStrategy("hold", {}, "test");
   TrialOptions options;
   options.log_file = log;
   options.initial_hold_s = options.final_hold_s = 0.1;
   MeshCache meshes;
-  RunTrial(ReadTask(kRoot / "scenes" / "tasks" / "primitives" / "009_gelatin_box-slide-0.04.json"),
-           scene, *hold, {}, sim::MakeBulletWorld, options, meshes);
+  testing::RunProtocolRecord(
+      ReadTask(kRoot / "scenes" / "tasks" / "primitives" / "009_gelatin_box-slide-0.04.json"),
+      scene, *hold, {}, sim::MakeBulletWorld, options, meshes);
   LogReader reader(log);
   const auto& hand1 = reader.header().extra.at("hardware").at("hands")[1];
   const auto& p = hand1.at("base_pose").at("position");
@@ -383,21 +413,22 @@ TEST(TrialRunner, ASecondHandsDefaultBaseLeavesTheObjectWithinReach) {
 
 // Each strategy lists what it takes with its defaults (`ihmbench strategies`); given back, that
 // list is accepted as it stands, and one misspelt key beside it is refused, naming the key.
-TEST(TrialRunner, EveryStrategyTakesItsListedParametersAndRefusesOthers) {
-  for (const char* name : kStrategyNames) {
+TEST(Protocol, EveryStrategyTakesItsListedParametersAndRefusesOthers) {
+  for (const char* name : strategies::kStrategyNames) {
     if (std::string(name) == "scripted") continue;  // its keyframes are required, not defaulted
-    nlohmann::ordered_json listed = MakeStrategy(name, {}, "test")->parameters();
+    nlohmann::ordered_json listed = strategies::MakeStrategy(name, {}, "test")->parameters();
     for (auto it = listed.begin(); it != listed.end();)
       it = it->is_null() ? listed.erase(it) : std::next(it);
-    EXPECT_EQ(MakeStrategy(name, listed, "test")->parameters(),
-              MakeStrategy(name, {}, "test")->parameters())
+    EXPECT_EQ(strategies::MakeStrategy(name, listed, "test")->parameters(),
+              strategies::MakeStrategy(name, {}, "test")->parameters())
         << name;
     listed["reorient_sec"] = 1.0;
-    const std::string error = testing::InputErrorOf([&] { MakeStrategy(name, listed, "test"); });
+    const std::string error =
+        testing::InputErrorOf([&] { strategies::MakeStrategy(name, listed, "test"); });
     EXPECT_NE(error.find("params.reorient_sec"), std::string::npos) << name << ": " << error;
   }
-  EXPECT_TRUE(MakeStrategy("pivot", {}, "test")->parameters().contains("reorient_s"));
+  EXPECT_TRUE(strategies::MakeStrategy("pivot", {}, "test")->parameters().contains("reorient_s"));
 }
 
 }  // namespace
-}  // namespace ihm::strategies
+}  // namespace ihm::trial

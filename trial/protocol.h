@@ -1,9 +1,10 @@
 #pragma once
 // The paper's trial procedure (Sec. II-B, II-E) in a simulated world: setup (the object placed in
-// the closed hand at H_i, with optional "human setup" noise; Ĥ_i recorded), the initial 5 s hold,
-// the strategy (planning timed by the wall clock, execution in simulated time), the final 5 s
-// hold, and the reached grasp. Every phase is written to an ihmbench.log/1 file when asked; the
-// rule checker and scoring then judge the record (apps/run_command.cc).
+// the closed hand at H_i, with optional "human setup" noise; Ĥ_i recorded and the 10 % rule
+// applied), the initial 5 s hold, the strategy (planning timed by the wall clock, execution in
+// simulated time), the final 5 s hold, and the reached grasp. Every phase is written to an
+// ihmbench.log/1 file when asked. The protocol sets no outcome: it says what stopped it early,
+// and the judge decides (trial/judged_trial.h runs the two with the rules and metrics).
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -16,8 +17,9 @@
 #include "core/trial.h"
 #include "sim/world.h"
 #include "strategies/strategy.h"
+#include "trial/judge.h"
 
-namespace ihm::strategies {
+namespace ihm::trial {
 
 using WorldFactory = std::function<std::unique_ptr<sim::World>(const sim::WorldSpec&)>;
 
@@ -44,12 +46,18 @@ struct TrialLog {
   std::vector<LogStep> steps;
 };
 
-// Runs one trial; the record has setup, reached and times filled, and outcome "error" with a
-// cause when the simulation diverged. Throws InputError for a bad scene (e.g. no gripper).
-// `kept`, when given, also receives the log (as written to options.log_file, if any), so a
-// caller can check it without reading the file back.
-TrialRecord RunTrial(const Task& task, const Scene& scene, Strategy& strategy,
-                     const nlohmann::ordered_json& params, const WorldFactory& make_world,
-                     const TrialOptions& options, MeshCache& meshes, TrialLog* kept = nullptr);
+// A trial as the protocol ran it: the record's setup, reached grasp and times, and what stopped
+// it before the end of the final hold, if anything.
+struct ProtocolRun {
+  TrialRecord record;  // no outcome yet
+  std::optional<ProtocolStop> stop;
+};
 
-}  // namespace ihm::strategies
+// Runs one trial. Throws InputError for a bad scene (e.g. no gripper) or task. `kept`, when given,
+// also receives the log (as written to options.log_file, if any), so a caller can check it without
+// reading the file back.
+ProtocolRun RunProtocol(const Task& task, const Scene& scene, strategies::Strategy& strategy,
+                        const nlohmann::ordered_json& params, const WorldFactory& make_world,
+                        const TrialOptions& options, MeshCache& meshes, TrialLog* kept = nullptr);
+
+}  // namespace ihm::trial
