@@ -6,6 +6,7 @@ add_executable(ihmbench
   paths.cc
   plan_command.cc
   tasks_commands.cc
+  tasks_adapt_command.cc
   tasks_generate_command.cc
   check_command.cc
   compare_command.cc

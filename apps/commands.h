@@ -55,6 +55,15 @@ struct TasksPlanarOptions {
 };
 int RunTasksPlanar(const TasksPlanarOptions& options);
 
+// ihmbench tasks adapt: Level I tasks adapted to a parallel gripper (the paper's Sec. II-C).
+struct TasksAdaptOptions {
+  std::string gripper;                   // a preset
+  std::string tasks = "paper/level1/*";  // a pattern over the shipped tasks' names
+  std::string out_dir;                   // default: <root>/scenes/tasks/adapted/<gripper>
+  long long seed = 1;                    // of the grasp sampler
+};
+int RunTasksAdapt(const TasksAdaptOptions& options);
+
 struct ScoreCommandOptions {
   std::string trials_file;
   std::string out_file;                 // default: <trials>.scored.jsonl beside the input

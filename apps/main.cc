@@ -83,6 +83,22 @@ int main(int argc, char** argv) {
       ->check(kNonNegative)
       ->capture_default_str();
 
+  TasksAdaptOptions adapt;
+  CLI::App* adapt_cmd = tasks->add_subcommand(
+      "adapt",
+      "Adapt Level I tasks to a parallel gripper: the pinch nearest H_i, the same change T");
+  adapt_cmd
+      ->add_option("--gripper", adapt.gripper, "yumi_smart_gripper, franka_hand or robotiq_2f85")
+      ->required()
+      ->check(CLI::IsMember({"yumi_smart_gripper", "franka_hand", "robotiq_2f85"}));
+  adapt_cmd->add_option("--tasks", adapt.tasks, "A pattern over the shipped tasks' names")
+      ->capture_default_str();
+  adapt_cmd->add_option("--out", adapt.out_dir,
+                        "Folder for the adapted tasks (default: scenes/tasks/adapted/<gripper>)");
+  adapt_cmd->add_option("--seed", adapt.seed, "Seed of the grasp sampler")
+      ->check(kSeed)
+      ->capture_default_str();
+
   TasksGenerateOptions generate;
   CLI::App* generate_cmd = tasks->add_subcommand(
       "generate", "Write the strategy task suite: pivot, slide and flip tasks per object");
@@ -352,6 +368,7 @@ int main(int argc, char** argv) {
     if (import_cmd->parsed()) return RunTasksImportPaper(import);
     if (generate_cmd->parsed()) return RunTasksGenerate(generate);
     if (planar_cmd->parsed()) return RunTasksPlanar(planar);
+    if (adapt_cmd->parsed()) return RunTasksAdapt(adapt);
     if (score_cmd->parsed()) return RunScore(score);
     if (report_cmd->parsed()) return RunReport(report);
     if (objects_cmd->parsed()) return RunObjects(objects);

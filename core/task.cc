@@ -102,6 +102,18 @@ std::string PlanarResidualText(const PlanarResidual& r) {
   return text;
 }
 
+TaskAdaptation ReadAdaptation(const JsonNode& node) {
+  node.ExpectKeys({"from", "gripper", "T", "source_hand_pose", "distance_m", "rotation_deg"});
+  TaskAdaptation a;
+  a.from = node.At("from").NonEmptyString();
+  a.gripper = node.At("gripper").NonEmptyString();
+  a.T = node.At("T").PoseValue();
+  a.X_OH_source = node.At("source_hand_pose").PoseValue();
+  a.distance_m = node.At("distance_m").NonNegativeNumber();
+  a.rotation_deg = node.At("rotation_deg").NonNegativeNumber();
+  return a;
+}
+
 }  // namespace
 
 PlanarResidual PlanarResidualOf(const Pose& X_OH_i, const Pose& X_OH_d) {
@@ -155,8 +167,8 @@ Task ParseTask(const std::string& text, const std::filesystem::path& file) {
   const Json doc = internal::ParseJson(text, name);
   internal::CheckFormat(doc, "ihmbench.task", 1, name);
   const JsonNode root(doc, name);
-  root.ExpectKeys(
-      {"format", "name", "level", "source", "notes", "object", "initial", "desired", "planar"});
+  root.ExpectKeys({"format", "name", "level", "source", "notes", "object", "initial", "desired",
+                   "planar", "adaptation"});
 
   Task task;
   task.file = file;
@@ -193,6 +205,8 @@ Task ParseTask(const std::string& text, const std::filesystem::path& file) {
       }
     }
   }
+  if (const auto adaptation = root.Find("adaptation"))
+    task.adaptation = ReadAdaptation(*adaptation);
   return task;
 }
 
@@ -216,6 +230,14 @@ std::string TaskToJsonText(const Task& task) {
   doc["desired"] = GraspToJson(task.desired);
   if (task.planar) doc["planar"] = true;
   if (!task.notes.empty()) doc["notes"] = task.notes;
+  if (const auto& a = task.adaptation) {
+    doc["adaptation"] = {{"from", a->from},
+                         {"gripper", a->gripper},
+                         {"T", internal::PoseToJson(a->T)},
+                         {"source_hand_pose", internal::PoseToJson(a->X_OH_source)},
+                         {"distance_m", a->distance_m},
+                         {"rotation_deg", a->rotation_deg}};
+  }
   return doc.dump(2) + "\n";
 }
 

@@ -40,6 +40,18 @@ struct ObjectSpec {
 
 // An in-hand manipulation task (paper Sec. II-A). Level I targets H_d only, Level II C_d only,
 // Level III both. Read-only once loaded.
+// Where an adapted task came from (`ihmbench tasks adapt`, the paper's Sec. II-C): its source
+// task's relative change T = H_d · H_i⁻¹, kept exactly (H_d = T · H_i here), for a robot whose
+// initial grasp lies where the source's could not be made.
+struct TaskAdaptation {
+  std::string from;           // the source task's name
+  std::string gripper;        // the preset whose pinches H_i and H_d are
+  Pose T;                     // the source's H_d · H_i⁻¹, in O
+  Pose X_OH_source;           // the source's H_i
+  double distance_m = 0.0;    // ‖s_i − s_i(source)‖
+  double rotation_deg = 0.0;  // the angle between the two initial hand orientations
+};
+
 struct Task {
   std::string name;
   int level = 1;
@@ -52,6 +64,7 @@ struct Task {
   // normal to the closing axis z): a turn about z and a shift across it. The box2d engine runs
   // these only; docs/planar.md.
   bool planar = false;
+  std::optional<TaskAdaptation> adaptation;
 
   // Where the task was read from; relative paths inside it resolve against its folder.
   std::filesystem::path file;

@@ -3,6 +3,7 @@
 add_library(ihm_planning
   antipodal_grasps.cc
   primitive_tasks.cc
+  task_adaptation.cc
   manipulation_graph.cc
   graph_cache.cc
   dmg_task.cc

@@ -13,6 +13,12 @@ namespace {
 constexpr double kPatchTolerance_m = 0.0005;  // surface this close to a pad plane touches it
 constexpr double kWantedPatch_m = 0.006;
 
+std::optional<RayHit> FirstHit(const TriangleMesh& mesh_O, const GraspSamplingOptions& options,
+                               const Eigen::Vector3d& origin, const Eigen::Vector3d& direction) {
+  return options.bvh ? options.bvh->FirstHit(mesh_O, origin, direction)
+                     : FirstRayHit(mesh_O, origin, direction);
+}
+
 }  // namespace
 
 namespace {
@@ -126,7 +132,7 @@ std::vector<AntipodalGrasp> SampleAntipodalGrasps(const TriangleMesh& mesh_O,
     const Eigen::Vector3d n0 = FaceNormal(mesh_O, s.face);
     if (n0.squaredNorm() < 0.5) continue;
     const Eigen::Vector3d z = -n0;  // into the object, from finger 0 towards finger 1
-    const auto hit = FirstRayHit(mesh_O, s.point, z);
+    const auto hit = FirstHit(mesh_O, options, s.point, z);
     if (!hit) continue;
     const Eigen::Vector3d n1 = FaceNormal(mesh_O, hit->face);
     const double width = hit->t;
@@ -185,8 +191,8 @@ std::optional<AntipodalGrasp> PinchAt(const TriangleMesh& mesh_O, const Eigen::V
   const Eigen::Vector3d origin = X_OH_guess.translation();
   const double start =
       gripper.max_width_m / 2 + gripper.pad_size_m.z();  // the open pads' outer faces
-  const auto hit0 = FirstRayHit(mesh_O, origin - start * z, z);
-  const auto hit1 = FirstRayHit(mesh_O, origin + start * z, -z);
+  const auto hit0 = FirstHit(mesh_O, options, origin - start * z, z);
+  const auto hit1 = FirstHit(mesh_O, options, origin + start * z, -z);
   if (!hit0 || !hit1) return std::nullopt;
   const double cone_cos = 1.0 / std::sqrt(1.0 + options.friction * options.friction);
   const Eigen::Vector3d n0 = FaceNormal(mesh_O, hit0->face), n1 = FaceNormal(mesh_O, hit1->face);

@@ -9,6 +9,7 @@
 
 #include "core/mesh.h"
 #include "core/pose.h"
+#include "core/triangle_bvh.h"
 #include "fixtures/gripper_model.h"
 
 namespace ihm::planning {
@@ -26,6 +27,9 @@ struct GraspSamplingOptions {
   // The object's mass; when set, grasps whose grip could not hold its weight are left out
   // (GripHoldsWeight). 0: unknown, every grasp kept.
   double mass_kg = 0.0;
+  // The mesh's bounding-volume hierarchy, when the caller keeps one: the same ray hits (ties
+  // included) in O(log F) instead of a scan of every face.
+  const TriangleBvh* bvh = nullptr;
 };
 
 struct AntipodalGrasp {

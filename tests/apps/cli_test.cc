@@ -48,8 +48,8 @@ TEST(Cli, ListsTheShippedTasks) {
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("paper/level3/033_spatula-task2"), std::string::npos);
   EXPECT_NE(r.out.find("primitives/009_gelatin_box/pivot-30"), std::string::npos);
-  EXPECT_NE(r.out.find("191 tasks"),
-            std::string::npos);  // 104 of the paper, 48 primitives, 39 planar
+  EXPECT_NE(r.out.find("195 tasks"),
+            std::string::npos);  // 104 of the paper, 4 adapted, 48 primitives, 39 planar
 }
 
 // A pile of broken files: each gets exit 2 and exactly one line naming file and problem.
@@ -731,7 +731,7 @@ TEST(Cli, DemoRunsOnTheShippedData) {
   fs::remove_all(out);
   const Result r = RunIhmbench("demo --out '" + out.string() + "'");
   EXPECT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("Validated 191 task files"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("Validated 195 task files"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("570 trials (0 already done, 570 run"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("1053 trials (0 already done, 1053 run"), std::string::npos)
       << r.out;  // the planar suite
@@ -747,7 +747,7 @@ TEST(Cli, DemoRunsOnTheShippedData) {
        at = r.out.find("planned errors:", at + 1))
     ++planned;
   EXPECT_EQ(planned, 4u) << r.out;
-  EXPECT_EQ(CountLines(ReadAll(out / "tasks.csv")), 192);  // a header and 191 tasks
+  EXPECT_EQ(CountLines(ReadAll(out / "tasks.csv")), 196);  // a header and 195 tasks
   EXPECT_EQ(CountLines(ReadAll(out / "sweep" / "results.jsonl")), 570);
   EXPECT_TRUE(fs::exists(out / "report" / "index.html"));
   EXPECT_TRUE(fs::exists(out / "real-robot-report" / "index.html"));

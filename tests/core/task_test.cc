@@ -57,6 +57,34 @@ TEST(Task, RoundTripsThroughItsWriter) {
   EXPECT_NE(text.find("\"orientation_wxyz\""), std::string::npos);
 }
 
+// An adapted task keeps its provenance, T to the last bit; a key it does not know is refused.
+TEST(Task, AnAdaptationRoundTripsAndIsReadStrictly) {
+  Task task = ReadTask(kExample);
+  TaskAdaptation a;
+  a.from = "paper/level1/013_apple-i1-d1";
+  a.gripper = "franka_hand";
+  a.T = Pose(Eigen::Vector3d(0.01, -0.02, 0.0301),
+             Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized())));
+  a.X_OH_source = Pose::FromTranslation({0.05, 0.04, 0.05});
+  a.distance_m = 0.0123;
+  a.rotation_deg = 41.5;
+  task.adaptation = a;
+  const std::string text = TaskToJsonText(task);
+  const Task back = ParseTask(text, kExample);
+  ASSERT_TRUE(back.adaptation);
+  EXPECT_EQ(back.adaptation->from, a.from);
+  EXPECT_EQ(back.adaptation->gripper, a.gripper);
+  EXPECT_EQ(back.adaptation->T.translation(), a.T.translation());
+  EXPECT_TRUE(back.adaptation->T.IsApprox(a.T, 1e-15));
+  EXPECT_EQ(back.adaptation->distance_m, a.distance_m);
+  EXPECT_EQ(TaskToJsonText(back), text);
+  std::string typo = text;
+  typo.replace(typo.find("\"rotation_deg\""), 14, "\"rotation_dg\"");
+  const std::string error = testing::InputErrorOf([&] { ParseTask(typo, kExample); });
+  EXPECT_NE(error.find("adaptation"), std::string::npos) << error;
+  EXPECT_NE(error.find("rotation_dg"), std::string::npos) << error;
+}
+
 TEST(Task, FaceAndMeshRegionsRoundTrip) {
   std::string text = ReadAll(kExample);
   text = std::regex_replace(
