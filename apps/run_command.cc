@@ -1,6 +1,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
@@ -27,20 +28,16 @@ std::filesystem::path PerTrialPath(const std::filesystem::path& file, int trial,
          (file.stem().string() + "-" + std::to_string(trial) + file.extension().string());
 }
 
-// How far the trial got from H_i toward H_d: "H_i was 0.00 cm, 18.41 % away: 92 % of the way".
-// The share is the worse of position and orientation (of those the task changes); a success that
-// went nowhere reads "0 % of the way". Empty without both hand poses or the reached errors.
+// How far the trial got from H_i toward H_d: "H_i was 0.00 cm, 18.41 % away: 92 % of the way"
+// (metrics.progress; a success that went nowhere reads "0 % of the way", one that went the
+// wrong way a negative share). Empty without both hand poses or the progress.
 std::string ShareOfTheWay(const Task& task, const TrialMetrics& m) {
-  if (!task.initial.X_OH || !task.desired.X_OH || !m.err_pos_m || !m.err_or_pct) return {};
+  if (!task.initial.X_OH || !task.desired.X_OH || !m.progress) return {};
   const scoring::PoseError start =
       scoring::ReachedPoseError(*task.desired.X_OH, *task.initial.X_OH, *task.initial.X_OH);
-  constexpr double kNoChange_m = 1e-4, kNoChange_pct = 0.05;  // a change the task does not ask for
-  double left = 0.0;
-  if (start.err_pos_m > kNoChange_m) left = std::max(left, *m.err_pos_m / start.err_pos_m);
-  if (start.err_or_pct > kNoChange_pct) left = std::max(left, *m.err_or_pct / start.err_or_pct);
   char text[128];
-  std::snprintf(text, sizeof text, "H_i was %.2f cm, %.2f %% away: %.0f %% of the way",
-                start.err_pos_m * 100, start.err_or_pct, std::max(0.0, 100.0 * (1.0 - left)));
+  std::snprintf(text, sizeof text, "H_i was %.2f cm, %.2f %% away: %ld %% of the way",
+                start.err_pos_m * 100, start.err_or_pct, std::lround(100.0 * *m.progress));
   return text;
 }
 

@@ -196,6 +196,7 @@ TrialRecord ParseTrialLine(const std::string& line, const std::string& where) {
     m.g_euc_m = OptionalNumber(*metrics, "g_euc_m");
     m.g_geo_m = OptionalNumber(*metrics, "g_geo_m");
     m.g_min_m = OptionalNumber(*metrics, "g_min_m");
+    m.progress = OptionalNumber(*metrics, "progress");
     if (const auto geodesic = metrics->Find("geodesic")) {
       m.geodesic = geodesic->String();
       if (m.geodesic != "exact" && m.geodesic != "heat") {
@@ -289,6 +290,7 @@ std::string TrialToJsonLine(const TrialRecord& r) {
     PutOptional(m, "g_euc_m", r.metrics->g_euc_m, "metrics.g_euc_m", notes);
     PutOptional(m, "g_geo_m", r.metrics->g_geo_m, "metrics.g_geo_m", notes);
     PutOptional(m, "g_min_m", r.metrics->g_min_m, "metrics.g_min_m", notes);
+    PutOptional(m, "progress", r.metrics->progress, "metrics.progress", notes);
     if (!r.metrics->geodesic.empty()) m["geodesic"] = r.metrics->geodesic;
     j["metrics"] = m;
   }

@@ -71,6 +71,9 @@ struct TrialMetrics {
   std::optional<double> g_euc_m;
   std::optional<double> g_geo_m;
   std::optional<double> g_min_m;
+  // How much of the task's hand-pose change the trial made: 1 at H_d, 0 where it ended as far
+  // from H_d as H_i is, negative farther (scoring::Progress). A success with none is visible.
+  std::optional<double> progress;
   std::string geodesic;  // "exact" or "heat"; empty when no geodesic was computed
 };
 

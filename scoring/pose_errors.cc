@@ -1,5 +1,6 @@
 #include "scoring/pose_errors.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -44,6 +45,18 @@ PoseError SetupPoseError(const Pose& X_OH_initial, const Pose& X_OH_setup,
   std::optional<double> normaliser;
   if (X_OH_desired) normaliser = Distance(X_OH_desired->translation(), X_OH_initial.translation());
   return Compare(X_OH_initial, X_OH_setup, normaliser);
+}
+
+std::optional<double> Progress(const Pose& X_OH_initial, const Pose& X_OH_desired,
+                               const PoseError& reached) {
+  const PoseError start = ReachedPoseError(X_OH_desired, X_OH_initial, X_OH_initial);
+  constexpr double kNoChange_m = 1e-4, kNoChange_pct = 0.05;  // a change the task does not ask for
+  std::optional<double> left;
+  if (start.err_pos_m > kNoChange_m) left = reached.err_pos_m / start.err_pos_m;
+  if (start.err_or_pct > kNoChange_pct)
+    left = std::max(left.value_or(0.0), reached.err_or_pct / start.err_or_pct);
+  if (!left) return std::nullopt;
+  return 1.0 - *left;
 }
 
 bool SetupDiscarded(const PoseError& setup, double limit_pct) {

@@ -18,6 +18,13 @@ struct PoseError {
 PoseError ReachedPoseError(const Pose& X_OH_desired, const Pose& X_OH_reached,
                            const Pose& X_OH_initial);
 
+// How much of the change H_i → H_d a reached pose made: 1 − the larger share of the change still
+// left, over the parts the task changes (position by more than 0.1 mm, orientation by more than
+// 0.05 % of Eq. 3): 1 at H_d, 0 as far from H_d as H_i is, negative farther. Empty for a task
+// that changes neither.
+std::optional<double> Progress(const Pose& X_OH_initial, const Pose& X_OH_desired,
+                               const PoseError& reached);
+
 // Setup error of the "human-setup" pose Ĥ_i against the task's H_i (paper Sec. II-B):
 // err_pos = ‖s_i − ŝ_i‖, err_pos% = 100 ‖s_i − ŝ_i‖ / ‖s_d − s_i‖, err_or% = Eq. 3 (Ĥ_i, H_i).
 // Without H_d (a Level II task) err_pos% is empty.

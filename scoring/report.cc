@@ -18,6 +18,9 @@
 namespace ihm::scoring {
 namespace {
 
+// A success that made less of its change than this is counted apart in the strategies table.
+constexpr double kLittleProgress = 0.1;
+
 const char* LevelName(int level) { return level == 1 ? "I" : level == 2 ? "II" : "III"; }
 
 // One trial, flattened, with what the tables need.
@@ -205,7 +208,7 @@ std::vector<std::vector<std::string>> KindsTable(const std::vector<Row>& rows) {
     std::vector<const Row*> attempted_all;
     for (const TaskKind& k : kinds) {
       std::vector<const Row*> attempted, succeeded;
-      int seen = 0;
+      int seen = 0, no_progress = 0;
       std::map<std::string, int> others;
       for (const Row& r : rows) {
         if (r.method != method || r.kind.label != k.label) continue;
@@ -213,10 +216,13 @@ std::vector<std::vector<std::string>> KindsTable(const std::vector<Row>& rows) {
         if (r.outcome == "infeasible") continue;
         attempted.push_back(&r);
         attempted_all.push_back(&r);
-        if (r.outcome == "success")
+        if (r.outcome == "success") {
           succeeded.push_back(&r);
-        else
+          const auto& m = r.trial->metrics;
+          no_progress += m && m->progress && *m->progress < kLittleProgress;
+        } else {
           ++others[r.outcome];
+        }
       }
       if (seen == 0 || attempted.empty()) {
         cells.push_back(seen == 0 ? "" : "—");
@@ -228,12 +234,13 @@ std::vector<std::vector<std::string>> KindsTable(const std::vector<Row>& rows) {
           " cm · " +
           Fixed(MedianOf(succeeded, ReachedColumns()[2].get, ReachedColumns()[2].scale), 1) + " %";
       std::string extra;
+      if (no_progress > 0) extra = std::to_string(no_progress) + " went < 10 % of the way";
       for (const auto& [outcome, n] : others)
         extra += (extra.empty() ? "" : ", ") + std::to_string(n) + " " + outcome;
       if (!extra.empty()) cell += " (" + extra + ")";
       cells.push_back(cell);
     }
-    // Times over every attempted trial, discarded ones included: they ran the strategy.
+    // Times over every attempted trial (a discarded one ran no strategy and has none).
     std::vector<double> plan, exec;
     for (const Row* r : attempted_all) {
       if (r->trial->times.plan_s) plan.push_back(*r->trial->times.plan_s);

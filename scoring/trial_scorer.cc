@@ -91,6 +91,7 @@ void TrialScorer::Score(const Task& task, TrialRecord* trial,
     m.err_pos_m = r.err_pos_m;
     SetOrNote(&m.err_pos_pct, r.err_pos_pct, r.err_pos_pct_reason, "err_pos_pct", trial);
     m.err_or_pct = r.err_or_pct;
+    m.progress = Progress(*task.initial.X_OH, *task.desired.X_OH, r);
     trial->notes.erase("err_pos_m");
     trial->notes.erase("err_or_pct");
   } else {
@@ -100,6 +101,7 @@ void TrialScorer::Score(const Task& task, TrialRecord* trial,
     SetOrNote(&m.err_pos_m, std::nullopt, reason, "err_pos_m", trial);
     SetOrNote(&m.err_pos_pct, std::nullopt, reason, "err_pos_pct", trial);
     SetOrNote(&m.err_or_pct, std::nullopt, reason, "err_or_pct", trial);
+    m.progress.reset();
   }
 
   m.geodesic.clear();
