@@ -27,6 +27,10 @@ constexpr double kRayStart_m =
     0.0005;  // finger 2's ray starts this far inside, past the scan's own bumps
 constexpr double kTurnPenalty_rad =
     0.2;  // what one more rotation costs in the plan, beyond its angle
+// The last move lays the pads on the desired hand's closing axis when it is within this of the
+// surface's: a scan's face leans a few degrees off the one a robot's pads recorded (the paper's
+// gelatin box 3°), and H_d is the robot's.
+constexpr double kMaxFinalTilt_rad = 5.0 * M_PI / 180.0;
 
 double Wrap(double angle) { return std::remainder(angle, 2.0 * M_PI); }
 
@@ -698,7 +702,8 @@ InHandPlan ManipulationGraph::Plan(const GraspSpec& initial, const GraspSpec& de
               Eigen::Quaterniond::FromTwoVectors(-A.normal_O, -B.normal_O).toRotationMatrix());
     angle += link_of[j]->angle_offset_rad;
   }
-  // Into the desired contact itself, then the desired angle.
+  // Into the desired contact itself, the closing axis onto the desired one (kMaxFinalTilt_rad),
+  // then the desired angle exactly, not the graph's step.
   {
     const SurfaceArea& G = areas_[to.area];
     SurfacePoint nearest;
@@ -711,13 +716,18 @@ InHandPlan ManipulationGraph::Plan(const GraspSpec& initial, const GraspSpec& de
       if ((q - goal->contact_O).norm() < nearest.distance)
         nearest = {q, f, (q - goal->contact_O).norm()};
     }
-    const Eigen::Vector3d z = R.col(2);
+    const Eigen::Matrix3d R_d = goal->X_OH.rotation().toRotationMatrix();
+    Eigen::Matrix3d tilt = Eigen::Matrix3d::Identity();
+    if (std::acos(std::clamp(R.col(2).dot(R_d.col(2)), -1.0, 1.0)) <= kMaxFinalTilt_rad)
+      tilt = Eigen::Quaterniond::FromTwoVectors(R.col(2), R_d.col(2)).toRotationMatrix();
+    const Eigen::Vector3d z = tilt * R.col(2);
     const auto hit = bvh_.FirstHit(mesh_O_, nearest.point + kRayStart_m * z, z);
     const Eigen::Vector3d p2 = hit ? Eigen::Vector3d(nearest.point + (kRayStart_m + hit->t) * z)
                                    : Eigen::Vector3d(nearest.point + G.opposite_O - G.contact_O);
-    if ((0.5 * (nearest.point + p2) - s).norm() > 1e-6)
-      translate(nearest.point, p2, Eigen::Matrix3d::Identity());
-    rotate(turn_within(nodes_[to.node], angle, to.angle));
+    if ((0.5 * (nearest.point + p2) - s).norm() > 1e-6 || !tilt.isIdentity(1e-12))
+      translate(nearest.point, p2, tilt);
+    const Eigen::Matrix3d left = R.transpose() * R_d;  // about z alone once tilted
+    rotate(turn_within(nodes_[to.node], angle, angle + std::atan2(left(1, 0), left(0, 0))));
   }
 
   // Merge: rotations in a row into one; translations in a row into one straight translation

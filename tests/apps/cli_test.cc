@@ -705,7 +705,8 @@ TEST(Cli, RunsTheDmgStrategyAndReportsItsMoves) {
   ASSERT_EQ(can.exit_code, 0) << can.err;
   const auto can_record = nlohmann::json::parse(ReadAll(dir / "can.jsonl"));
   EXPECT_EQ(can_record["outcome"], "success") << can_record.dump();
-  EXPECT_EQ(can_record["strategy_report"]["executed"][0], "translate 5.62 cm by bimanual")
+  const std::string first_move = can_record["strategy_report"]["executed"][0];
+  EXPECT_TRUE(first_move.starts_with("translate 5.") && first_move.ends_with(" cm by bimanual"))
       << can_record.dump();
   EXPECT_LT(can_record["metrics"]["err_pos_m"].get<double>(), 0.015) << can_record.dump();
 

@@ -51,6 +51,27 @@ TEST(ManipulationGraph, RotatesNinetyDegreesAboutTheGraspAxisOnABox) {
   EXPECT_LT(plan.X_OH_final.translation().norm(), 1e-3);
 }
 
+// A desired hand that leans 3° off the face (as a robot's recorded pose leans off a scan's face)
+// is reached exactly, angle and lean; one that leans 10° is not: the pads stay on the face.
+TEST(ManipulationGraph, TheLastMoveFollowsASmallLeanOfTheDesiredHandOnly) {
+  const ManipulationGraph graph = ManipulationGraph::Build(Box({0.05, 0.04, 0.02}), Yumi());
+  for (const double lean_deg : {3.0, 10.0}) {
+    GraspSpec desired = PinchZ(0, 0, M_PI / 3, 0.01);
+    desired.X_OH =
+        Pose(desired.X_OH->translation(),
+             desired.X_OH->rotation() * Eigen::Quaterniond(Eigen::AngleAxisd(
+                                            lean_deg * M_PI / 180.0, Eigen::Vector3d::UnitX())));
+    const InHandPlan plan = graph.Plan(PinchZ(0, 0, 0, 0.01), desired);
+    ASSERT_TRUE(plan.found) << plan.reason;
+    const double off = AngleBetween(plan.X_OH_final, *desired.X_OH);
+    if (lean_deg < 5.0) {
+      EXPECT_LT(off, 1e-9) << lean_deg;
+    } else {
+      EXPECT_NEAR(off, lean_deg * M_PI / 180.0, 1e-3) << lean_deg;
+    }
+  }
+}
+
 // 8 × 4 × 2 cm, the hand's x along y: its palm is beyond the 2 cm half-width wherever it slides.
 TEST(ManipulationGraph, SlidesTheContactAcrossAFace) {
   const ManipulationGraph graph = ManipulationGraph::Build(Box({0.08, 0.04, 0.02}), Yumi());
@@ -138,10 +159,16 @@ TEST(ManipulationGraph, ASavedGraphReadsBackToTheSamePlansAndOnlyForItsMesh) {
 }
 
 // The paper's four Level III tasks (its Table III): planned, then scored like a trial.
-class PaperTask : public ::testing::TestWithParam<std::pair<const char*, double>> {};
+// The paper's figures: err_pos (m) and err_or (%).
+struct TableIII {
+  const char* file;
+  double err_pos_m;
+  double err_or_pct;
+};
+class PaperTask : public ::testing::TestWithParam<TableIII> {};
 
-TEST_P(PaperTask, PlansWithinThePapersPositionErrorAndACentimetreOfTheDesiredRegion) {
-  const auto [file, paper_err_pos_m] = GetParam();
+TEST_P(PaperTask, PlansAtOrBelowThePapersErrorsAndWithinACentimetreOfTheDesiredRegion) {
+  const auto [file, paper_err_pos_m, paper_err_or_pct] = GetParam();
   const Task task = ReadTask(kRoot / "scenes" / "tasks" / "paper" / file);
   const GraphOptions options;
   const TaskPlan result = PlanTask(task, ChooseGripper(task, "auto", options, "test"), options, "");
@@ -160,15 +187,16 @@ TEST_P(PaperTask, PlansWithinThePapersPositionErrorAndACentimetreOfTheDesiredReg
   ASSERT_TRUE(record.metrics && record.metrics->err_pos_m && record.metrics->g_euc_m);
   EXPECT_LE(*record.metrics->err_pos_m, paper_err_pos_m);
   EXPECT_LE(*record.metrics->g_euc_m, 0.01);
-  EXPECT_LT(*record.metrics->err_or_pct, 3.0);
+  // The last move lays the pads on H_d's closing axis and turns to its angle, not a graph step.
+  EXPECT_LE(*record.metrics->err_or_pct, paper_err_or_pct);
 }
 
 INSTANTIATE_TEST_SUITE_P(
     TableIII, PaperTask,
-    ::testing::Values(std::make_pair("level3-009_gelatin_box-task2.json", 0.00505),
-                      std::make_pair("level3-003_cracker_box-task1.json", 0.00267),
-                      std::make_pair("level3-033_spatula-task2.json", 0.00513),
-                      std::make_pair("level3-010_potted_meat_can-task4.json", 0.00610)));
+    ::testing::Values(TableIII{"level3-009_gelatin_box-task2.json", 0.00505, 0.016},
+                      TableIII{"level3-003_cracker_box-task1.json", 0.00267, 0.044},
+                      TableIII{"level3-033_spatula-task2.json", 0.00513, 0.023},
+                      TableIII{"level3-010_potted_meat_can-task4.json", 0.00610, 0.049}));
 
 }  // namespace
 }  // namespace ihm::planning
