@@ -86,6 +86,9 @@ std::optional<std::string> PivotStrategy::Plan(const TrialContext& context) {
       1, static_cast<int>(
              std::ceil(std::abs(target_turn_rad_) / (params_.max_swing_deg * kDeg) - 1e-9)));
   swing_target_rad_ = target_turn_rad_ / swings_left_;
+  swings_planned_ = swings_left_;
+  swings_done_.clear();
+  turned_rad_.reset();
   const Eigen::Vector3d lever_H = Eigen::Vector3d(lever.x(), lever.y(), 0.0).normalized();
   const double ahead = std::abs(swing_target_rad_) <= M_PI / 2
                            ? std::copysign(M_PI / 2, swing_target_rad_)
@@ -189,6 +192,9 @@ bool PivotStrategy::Act(const TrialContext& context, double t_s) {
     case Stage::kSwing: {
       if (FallingOut(world, X_HO, t_s)) {
         // Grip at once: the turn stops short, but the object stays in the hand.
+        swings_done_.push_back({swing_target_rad_, TurnAboutZ(X_HO_start_, X_HO),
+                                t_s - stage_start_s_,
+                                "falling out: no pad carried the object as it moved"});
         stage_ = Stage::kRegrip;
         stage_start_s_ = t_s;
         world.Command(0, {X_WH_pivot_, context.grip_force_n});
@@ -219,6 +225,10 @@ bool PivotStrategy::Act(const TrialContext& context, double t_s) {
       const bool settled =
           still_since_s_ >= 0 && t_s - still_since_s_ > 0.2 && t_s - stage_start_s_ > 0.5;
       if (reached || settled || t_s - stage_start_s_ > params_.max_swing_s) {
+        swings_done_.push_back({swing_target_rad_, turned, t_s - stage_start_s_,
+                                reached   ? "reached its aim"
+                                : settled ? "stopped turning short of its aim"
+                                          : "ran out of time (max_swing_s)"});
         stage_ = Stage::kRegrip;
         stage_start_s_ = t_s;
       }
@@ -236,6 +246,7 @@ bool PivotStrategy::Act(const TrialContext& context, double t_s) {
       } else if (t_s - stage_start_s_ > internal::kSettle_s) {
         // Held again: turn so the object hangs below the grasp axis, where its weight puts no
         // torque on the pads for the final hold.
+        turned_rad_ = TurnAboutZ(X_HO_first_, X_HO);
         X_WH_hang_ = Pose(X_WH_pivot_.translation(),
                           internal::HorizontalAxisWithBelow(X_WH_pivot_, X_HO * com_O_));
         stage_ = Stage::kHang;
@@ -271,6 +282,24 @@ bool PivotStrategy::Act(const TrialContext& context, double t_s) {
       return false;
   }
   return false;
+}
+
+nlohmann::ordered_json PivotStrategy::report() const {
+  // The hand's turn in the object is the object's in the hand, negated: the task's θ.
+  nlohmann::ordered_json swings = nlohmann::ordered_json::array();
+  for (const SwingDone& s : swings_done_) {
+    swings.push_back({{"aimed_deg", -s.aimed_rad / kDeg},
+                      {"turned_deg", -s.turned_rad / kDeg},
+                      {"duration_s", s.duration_s},
+                      {"stopped", s.stopped}});
+  }
+  nlohmann::ordered_json j = {{"planned_turn_deg", -target_turn_rad_ / kDeg},
+                              {"planned_swings", swings_planned_},
+                              {"lever_m", lever_m_},
+                              {"loose_grip_n", loose_grip_n_},
+                              {"swings", swings}};
+  j["turned_deg"] = turned_rad_ ? nlohmann::ordered_json(-*turned_rad_ / kDeg) : nullptr;
+  return j;
 }
 
 }  // namespace ihm::strategies

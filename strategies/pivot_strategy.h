@@ -61,6 +61,9 @@ class PivotStrategy final : public Strategy {
   std::string name() const override { return "pivot"; }
   std::optional<std::string> Plan(const TrialContext& context) override;
   bool Act(const TrialContext& context, double t_s) override;
+  // What it planned (the turn, its swings, the lever and loosened grip) and, per swing, the turn
+  // aimed at, the turn made and why the swing stopped; the turn made in all.
+  nlohmann::ordered_json report() const override;
 
   // The turn the object has made relative to the hand about the hand's z axis since `X_HO_start`
   // (radians, right-handed about z).
@@ -95,6 +98,13 @@ class PivotStrategy final : public Strategy {
   double still_since_s_ = -1.0;
   Pose X_HO_last_;  // last swing step's, for FallingOut
   int unloaded_steps_ = 0;
+  struct SwingDone {
+    double aimed_rad, turned_rad, duration_s;
+    std::string stopped;
+  };
+  std::vector<SwingDone> swings_done_;
+  int swings_planned_ = 0;
+  std::optional<double> turned_rad_;  // of the object in the hand, all swings, once held again
 };
 
 }  // namespace ihm::strategies

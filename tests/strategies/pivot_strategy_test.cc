@@ -50,6 +50,15 @@ TEST(PivotStrategy, TurnsTheGelatinBoxThirtyDegreesInTheHand) {
   EXPECT_NEAR(HandTurnDeg(task, r), -30.0, 3.0);
   EXPECT_LT((r.reached->X_OH->translation() - task.desired.X_OH->translation()).norm(), 0.005);
   EXPECT_TRUE(rules::CheckLog(log).violations.empty());  // a pivot in the hand breaks no rule
+  // The record says what it planned and what each swing did.
+  ASSERT_TRUE(r.extra.contains("strategy_report"));
+  const auto& report = r.extra.at("strategy_report");
+  EXPECT_NEAR(report["planned_turn_deg"].get<double>(), 30.0, 1e-9);
+  EXPECT_EQ(report["planned_swings"], 1);
+  ASSERT_EQ(report["swings"].size(), 1u);
+  EXPECT_EQ(report["swings"][0]["stopped"], "reached its aim");
+  // Its own measure of the turn agrees with the reached grasp's (the hand's turn, +30°).
+  EXPECT_NEAR(report["turned_deg"].get<double>(), -HandTurnDeg(task, r), 1.0);
 }
 
 // Beside the table the box would swing into it: the hand first goes up, on a planned way, to
