@@ -6,6 +6,7 @@
 #include "core/input_error.h"
 #include "rules/hardware_audit.h"
 #include "rules/rule_checker.h"
+#include "rules/rule_set.h"
 
 namespace ihm::apps {
 namespace {
@@ -54,6 +55,7 @@ void PrintAudit(const rules::HardwareAudit& audit) {
 
 nlohmann::ordered_json VerdictJson(const std::string& log, const rules::Verdict& v) {
   nlohmann::ordered_json j = {{"log", log},
+                              {"rules", v.rules},
                               {"outcome", v.outcome()},
                               {"steps", v.steps},
                               {"manipulating_hand", v.manipulating_hand}};
@@ -90,6 +92,7 @@ std::string Bodies(const std::vector<std::string>& bodies) {
 }  // namespace
 
 int RunCheck(const CheckCommandOptions& options) {
+  const rules::RuleConfig rule_set = rules::ReadRuleSet(options.rules);  // bad: nothing checked
   bool malformed = false, violated = false;
   for (const auto& log : options.logs) {
     rules::Verdict v;
@@ -100,7 +103,7 @@ int RunCheck(const CheckCommandOptions& options) {
       std::vector<LogStep> steps;
       LogStep step;
       while (reader.Next(&step)) steps.push_back(step);
-      v = rules::CheckSteps(reader.header(), steps);
+      v = rules::CheckSteps(reader.header(), steps, rule_set);
       v.truncated_line = reader.truncated_last_line();
       cut_short = reader.cut_short();
       audit = rules::AuditHardware(reader.header(), steps);
@@ -121,8 +124,9 @@ int RunCheck(const CheckCommandOptions& options) {
       std::printf("%s\n", j.dump().c_str());
       continue;
     }
-    std::printf("%s: %s (%d steps, manipulating hand %d, %zu violations)\n", log.c_str(),
-                v.outcome().c_str(), v.steps, v.manipulating_hand, v.violations.size());
+    std::printf("%s: %s by the rule set %s (%d steps, manipulating hand %d, %zu violations)\n",
+                log.c_str(), v.outcome().c_str(), v.rules.c_str(), v.steps, v.manipulating_hand,
+                v.violations.size());
     for (const auto& x : v.violations) {
       std::printf("  %-13s %8.3f-%.3f s%s: %s\n", x.rule.c_str(), x.t_start_s, x.t_end_s,
                   Bodies(x.bodies).c_str(), x.sentence.c_str());

@@ -84,6 +84,7 @@ int RunReport(const ReportCommandOptions& options);
 struct CheckCommandOptions {
   std::vector<std::string> logs;
   bool json = false;
+  std::string rules = "paper-2020";  // a rule set: the built-in one, or an ihmbench.rules/1 file
 };
 int RunCheck(const CheckCommandOptions& options);
 

@@ -180,6 +180,10 @@ int main(int argc, char** argv) {
       app.add_subcommand("check", "Rule-check ihmbench.log/1 files (exit 3 when a rule is broken)");
   check_cmd->add_option("logs", check.logs, "Log files")->required()->check(CLI::ExistingFile);
   check_cmd->add_flag("--json", check.json, "One JSON verdict per log, one per line");
+  check_cmd
+      ->add_option("--rules", check.rules,
+                   "The rule set: paper-2020 (the paper's), or an ihmbench.rules/1 file")
+      ->capture_default_str();
 
   RunCommandOptions run;
   CLI::App* run_cmd =

@@ -148,14 +148,14 @@ void CheckHold(const std::vector<StepState>& states, Phase phase, const LogHeade
   const double t_next = idx.back() + 1 < states.size() ? states[idx.back() + 1].t_s
                                                        : states[idx.back()].t_s + header.dt_s;
   const double duration = t_next - t0;
-  if (duration < header.hold_s - config.hold_duration_slack_s) {
+  if (duration < config.hold_s - config.hold_duration_slack_s) {
     verdict->violations.push_back({kRuleHold,
                                    t0,
                                    t_next,
                                    {},
                                    std::string("the ") + name + " hold lasted " + Fmt(duration) +
-                                       " s, less than the " + Fmt(header.hold_s) +
-                                       " s the protocol asks"});
+                                       " s, less than the " + Fmt(config.hold_s) +
+                                       " s of the rule set " + config.name});
   }
 
   Intervals others, released, drift;
@@ -393,6 +393,7 @@ Verdict CheckSteps(const LogHeader& header, const std::vector<LogStep>& steps,
                    const RuleConfig& config) {
   const std::vector<StepState> states = Summarise(header, steps, config);
   Verdict verdict;
+  verdict.rules = config.name;
   verdict.steps = static_cast<int>(steps.size());
   verdict.manipulating_hand = ManipulatingHand(states);
   CheckHold(states, Phase::kHoldInitial, header, verdict.manipulating_hand, config, &verdict);

@@ -36,6 +36,7 @@ struct AllowedEvent {
 };
 
 struct Verdict {
+  std::string rules;  // the rule set judged by (RuleConfig::name)
   std::vector<RuleViolation> violations;
   std::vector<AllowedEvent> allowed;
   std::optional<double> dropped_at_s;  // the object left the robot for good

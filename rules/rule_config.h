@@ -1,10 +1,17 @@
 #pragma once
 // Thresholds of the rule checker (DESIGN.md §2, the paper's Sec. II-E), one struct with its
-// defaults. Each is a parameter because real recordings and simulators differ in noise.
+// defaults: the rule set "paper-2020". Each is a parameter because real recordings and
+// simulators differ in noise; another rule set is an explicit file (rules/rule_set.h), named in
+// every verdict. The protocol's parameters come from the rule set, never from the log.
+#include <string>
 
 namespace ihm::rules {
 
 struct RuleConfig {
+  std::string name = "paper-2020";
+  // R-hold: the initial and final holds last this long (s): the paper's Sec. II-E. A log's own
+  // hold_s does not shorten them.
+  double hold_s = 5.0;
   // A contact counts when its normal force exceeds this (N): below it a logged pair is a graze
   // or solver noise.
   double contact_force_n = 0.01;
@@ -13,7 +20,7 @@ struct RuleConfig {
   // a slipping grasp.
   double hold_position_tolerance_m = 0.002;
   double hold_orientation_tolerance_rad = 0.0349;
-  // A hold may be this much shorter than the log header's hold_s (s), for a recording's rounding.
+  // A hold may be this much shorter than hold_s (s), for a recording's rounding.
   double hold_duration_slack_s = 0.002;
   // R-intervene: between two recorded steps the object moves as its last velocity predicts, up
   // to what a contact or gravity can change: a velocity change of at most this much (m/s, rad/s).

@@ -42,6 +42,7 @@ ihm_add_test(NAME scoring_trial_scorer_test SOURCES scoring/trial_scorer_test.cc
 ihm_add_test(NAME scoring_report_test SOURCES scoring/report_test.cc LIBS ihm::scoring)
 ihm_add_test(NAME rules_rule_checker_test SOURCES rules/rule_checker_test.cc LIBS ihm::rules)
 ihm_add_test(NAME rules_hardware_audit_test SOURCES rules/hardware_audit_test.cc LIBS ihm::rules)
+ihm_add_test(NAME rules_rule_set_test SOURCES rules/rule_set_test.cc LIBS ihm::rules)
 
 # The code style as a test: every C++ file as clang-format writes it (.clang-format).
 add_test(NAME style_format_check COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-format.sh)

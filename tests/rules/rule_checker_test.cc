@@ -353,6 +353,30 @@ TEST(RuleChecker, ThresholdsAreParameters) {
   EXPECT_FALSE(drift.Check().violations.empty());
 }
 
+// The log does not set its own protocol: a header saying "hold_s": 1 over 1 s holds is still
+// judged by the paper's 5 s, and the verdict names the rule set; a 1 s rule set accepts it.
+TEST(RuleChecker, TheHoldsAreTheRuleSetsNotTheLogs) {
+  Scenario s;
+  s.header().hold_s = 1.0;
+  s.Run(Phase::kSetup, 0.1)
+      .Run(Phase::kHoldInitial, 1.0)
+      .Run(Phase::kExecute, 1.0)
+      .Run(Phase::kHoldFinal, 1.0);
+  const Verdict paper = s.Check();
+  EXPECT_EQ(paper.rules, "paper-2020");
+  ASSERT_EQ(Rules(paper), std::set<std::string>{"R-hold"});
+  ASSERT_EQ(paper.violations.size(), 2u);
+  EXPECT_NE(paper.violations[0].sentence.find("less than the 5 s of the rule set paper-2020"),
+            std::string::npos)
+      << paper.violations[0].sentence;
+  RuleConfig short_holds;
+  short_holds.name = "lab-1s";
+  short_holds.hold_s = 1.0;
+  const Verdict lab = s.Check(short_holds);
+  EXPECT_EQ(lab.rules, "lab-1s");
+  EXPECT_TRUE(lab.violations.empty()) << lab.violations[0].sentence;
+}
+
 // Random timelines during the manipulation: hand contact, support contact, flight, at random.
 Scenario RandomTimeline(unsigned seed, bool always_held, bool never_supported) {
   std::mt19937 rng(seed);
