@@ -68,6 +68,7 @@ nlohmann::ordered_json VerdictJson(const std::string& log, const rules::Verdict&
                           {"detail", x.sentence}});
   }
   j["violations"] = violations;
+  j["undecided"] = v.undecided;
   nlohmann::ordered_json allowed = nlohmann::ordered_json::array();
   for (const auto& a : v.allowed) {
     allowed.push_back({{"what", a.what},
@@ -93,7 +94,7 @@ std::string Bodies(const std::vector<std::string>& bodies) {
 
 int RunCheck(const CheckCommandOptions& options) {
   const rules::RuleConfig rule_set = rules::ReadRuleSet(options.rules);  // bad: nothing checked
-  bool malformed = false, violated = false;
+  bool malformed = false, violated = false, undecided = false;
   for (const auto& log : options.logs) {
     rules::Verdict v;
     rules::HardwareAudit audit;
@@ -117,6 +118,7 @@ int RunCheck(const CheckCommandOptions& options) {
       continue;
     }
     violated |= !v.violations.empty();
+    undecided |= !v.undecided.empty();
     if (options.json) {
       nlohmann::ordered_json j = VerdictJson(log, v);
       j["hardware"] = AuditJson(audit);
@@ -136,6 +138,7 @@ int RunCheck(const CheckCommandOptions& options) {
                   Bodies(a.bodies).c_str());
     }
     if (v.dropped_at_s) std::printf("  dropped at %.3f s\n", *v.dropped_at_s);
+    for (const auto& u : v.undecided) std::printf("  undecided: %s\n", u.c_str());
     PrintAudit(audit);
     if (v.truncated_line) {
       std::printf(
@@ -149,7 +152,8 @@ int RunCheck(const CheckCommandOptions& options) {
           "missing\n");
   }
   if (malformed) return 2;
-  return violated ? 3 : 0;
+  if (violated) return 3;
+  return undecided ? 4 : 0;
 }
 
 }  // namespace ihm::apps

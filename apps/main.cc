@@ -176,8 +176,8 @@ int main(int argc, char** argv) {
                          "Task files or folders (default: the shipped tasks)");
 
   CheckCommandOptions check;
-  CLI::App* check_cmd =
-      app.add_subcommand("check", "Rule-check ihmbench.log/1 files (exit 3 when a rule is broken)");
+  CLI::App* check_cmd = app.add_subcommand(
+      "check", "Rule-check ihmbench.log/1 files (exit 3: a rule broken, 4: undecided)");
   check_cmd->add_option("logs", check.logs, "Log files")->required()->check(CLI::ExistingFile);
   check_cmd->add_flag("--json", check.json, "One JSON verdict per log, one per line");
   check_cmd

@@ -132,7 +132,7 @@ std::string Join(const std::vector<std::string>& names) {
 }
 
 void CheckHold(const std::vector<StepState>& states, Phase phase, const LogHeader& header, int hand,
-               const RuleConfig& config, Verdict* verdict) {
+               bool contacts_logged, const RuleConfig& config, Verdict* verdict) {
   const char* name = phase == Phase::kHoldInitial ? "initial" : "final";
   std::vector<std::size_t> idx;
   for (std::size_t i = 0; i < states.size(); ++i) {
@@ -184,6 +184,11 @@ void CheckHold(const std::vector<StepState>& states, Phase phase, const LogHeade
       drifted = dp > config.hold_position_tolerance_m || dr > config.hold_orientation_tolerance_rad;
     }
     drift.Step(s.t_s, drifted);
+  }
+  // Without contacts the log cannot say who touched the object, only how the hand moved on it.
+  if (!contacts_logged) {
+    others = Intervals();
+    released = Intervals();
   }
   for (const auto& span : others.spans()) {
     verdict->violations.push_back({kRuleHold, span.start, span.end, span.bodies,
@@ -385,6 +390,7 @@ int ManipulatingHand(const std::vector<StepState>& states) {
 
 std::string Verdict::outcome() const {
   if (!violations.empty()) return "violation";
+  if (!undecided.empty()) return "undecided";
   if (dropped_at_s) return "dropped";
   return "success";
 }
@@ -396,7 +402,26 @@ Verdict CheckSteps(const LogHeader& header, const std::vector<LogStep>& steps,
   verdict.rules = config.name;
   verdict.steps = static_cast<int>(steps.size());
   verdict.manipulating_hand = ManipulatingHand(states);
-  CheckHold(states, Phase::kHoldInitial, header, verdict.manipulating_hand, config, &verdict);
+  const bool contacts_logged =
+      std::any_of(steps.begin(), steps.end(), [](const LogStep& s) { return !s.contacts.empty(); });
+  CheckHold(states, Phase::kHoldInitial, header, verdict.manipulating_hand, contacts_logged, config,
+            &verdict);
+  if (!contacts_logged) {
+    // A poses-only recording: the hold's drift, its length and teleports are decided; what needs
+    // to know who touched the object is not (geometry from the bodies' shapes is not built yet).
+    const std::string missing = "the log records no contacts (a poses-only recording?)";
+    for (const char* rule : {"R-hold (who touched the object in the holds)", "R-regrasp", "R-toss",
+                             "R-second-hand", "drops"}) {
+      verdict.undecided.push_back(std::string(rule) + ": " + missing);
+    }
+    CheckHold(states, Phase::kHoldFinal, header, verdict.manipulating_hand, false, config,
+              &verdict);
+    CheckInterventions(states, config, &verdict);
+    std::stable_sort(
+        verdict.violations.begin(), verdict.violations.end(),
+        [](const RuleViolation& a, const RuleViolation& b) { return a.t_start_s < b.t_start_s; });
+    return verdict;
+  }
   CheckReleases(states, &verdict);
   // A final hold is owed only by an object still in the robot's hands when it begins.
   const auto final_hold = std::find_if(states.begin(), states.end(), [](const StepState& s) {
@@ -404,7 +429,7 @@ Verdict CheckSteps(const LogHeader& header, const std::vector<LogStep>& steps,
   });
   if (!verdict.dropped_at_s ||
       (final_hold != states.end() && final_hold->t_s <= *verdict.dropped_at_s)) {
-    CheckHold(states, Phase::kHoldFinal, header, verdict.manipulating_hand, config, &verdict);
+    CheckHold(states, Phase::kHoldFinal, header, verdict.manipulating_hand, true, config, &verdict);
   }
   CheckSecondHand(states, verdict.manipulating_hand, config, &verdict);
   CheckPushes(states, &verdict);

@@ -43,8 +43,11 @@ struct Verdict {
   int manipulating_hand = 0;
   int steps = 0;
   std::optional<int> truncated_line;  // the log ended on a torn line (earlier lines were used)
+  // Rules the log cannot decide, each "RULE: what is missing" (a poses-only recording has no
+  // contacts): never a silent pass.
+  std::vector<std::string> undecided;
 
-  // "violation" beats "dropped" beats "success".
+  // "violation" beats "undecided" beats "dropped" beats "success".
   std::string outcome() const;
 };
 

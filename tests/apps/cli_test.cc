@@ -325,6 +325,21 @@ TEST(Cli, CheckExitCodesCleanViolationMalformedTruncated) {
   EXPECT_NE(r.err.find("bad.jsonl:3: field 'contacts[0]"), std::string::npos) << r.err;
   EXPECT_NE(r.out.find("clean.jsonl: success"), std::string::npos) << r.out;
 
+  // A poses-only recording (the clean log with every contact taken out): undecided, exit 4.
+  std::istringstream lines(clean);
+  std::ofstream poses_only(dir / "poses_only.jsonl");
+  for (std::string line; std::getline(lines, line);) {
+    auto j = nlohmann::ordered_json::parse(line);
+    if (j.contains("contacts")) j["contacts"] = nlohmann::ordered_json::array();
+    poses_only << j.dump() << "\n";
+  }
+  poses_only.close();
+  r = RunIhmbench("check '" + (dir / "poses_only.jsonl").string() + "'");
+  EXPECT_EQ(r.exit_code, 4) << r.out << r.err;
+  EXPECT_NE(r.out.find("undecided by the rule set paper-2020"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("undecided: R-regrasp: the log records no contacts"), std::string::npos)
+      << r.out;
+
   r = RunIhmbench("check --json tests/data/formats/log.example.jsonl");
   EXPECT_EQ(r.exit_code, 3);
   EXPECT_NE(r.out.find("\"outcome\":\"violation\""), std::string::npos) << r.out;

@@ -377,6 +377,34 @@ TEST(RuleChecker, TheHoldsAreTheRuleSetsNotTheLogs) {
   EXPECT_TRUE(lab.violations.empty()) << lab.violations[0].sentence;
 }
 
+// A poses-only recording (no contacts at all): the holds' drift and length and teleports are
+// judged, who touched the object is not: "undecided", with what is missing, never "success".
+TEST(RuleChecker, APosesOnlyLogIsUndecidedOnWhatNeedsContacts) {
+  const auto strip = [](double, LogStep& st) { st.contacts.clear(); };
+  Scenario still;
+  still.Run(Phase::kSetup, 0.1, strip)
+      .Run(Phase::kHoldInitial, 5.0, strip)
+      .Run(Phase::kExecute, 1.0, strip)
+      .Run(Phase::kHoldFinal, 5.0, strip);
+  const Verdict v = still.Check();
+  EXPECT_TRUE(v.violations.empty()) << v.violations[0].sentence;
+  EXPECT_EQ(v.outcome(), "undecided");
+  ASSERT_FALSE(v.undecided.empty());
+  EXPECT_NE(v.undecided[1].find("R-regrasp: the log records no contacts"), std::string::npos)
+      << v.undecided[1];
+  EXPECT_FALSE(v.dropped_at_s);
+  Scenario drifting;
+  drifting.Run(Phase::kSetup, 0.1, strip)
+      .Run(Phase::kHoldInitial, 5.0, strip)
+      .Run(Phase::kExecute, 1.0, strip)
+      .Run(Phase::kHoldFinal, 5.0, [&](double t, LogStep& st) {
+        strip(t, st);
+        st.X_WB["hand0/palm"] = Pose::FromTranslation({0.5 + 0.003 * t / 5.0, 0.0, 0.38});
+      });
+  EXPECT_EQ(Rules(drifting.Check()), std::set<std::string>{"R-hold"});
+  EXPECT_EQ(drifting.Check().outcome(), "violation");
+}
+
 // Random timelines during the manipulation: hand contact, support contact, flight, at random.
 Scenario RandomTimeline(unsigned seed, bool always_held, bool never_supported) {
   std::mt19937 rng(seed);
