@@ -1,0 +1,147 @@
+// Edited logs (issue 37's tamper tests): a clean simulated trial's log, edited as someone
+// making a trial look better or worse might, each edit with the verdict `ihmbench check` owes it.
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "tests/support/cli_runner.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using ihm::testing::ReadAll;
+using ihm::testing::Result;
+using ihm::testing::RunIhmbench;
+using Json = nlohmann::ordered_json;
+
+// The log as its header and steps, and back.
+struct Log {
+  Json header;
+  std::vector<Json> steps;
+};
+
+Log Parse(const std::string& text) {
+  Log log;
+  std::istringstream lines(text);
+  std::string line;
+  std::getline(lines, line);
+  log.header = Json::parse(line);
+  while (std::getline(lines, line)) log.steps.push_back(Json::parse(line));
+  return log;
+}
+
+std::string Text(const Log& log) {
+  std::string out = log.header.dump() + "\n";
+  for (const Json& step : log.steps) out += step.dump() + "\n";
+  return out;
+}
+
+struct Tamper {
+  const char* name;
+  std::function<void(Log&)> edit;
+  int exit_code;
+  const char* words;  // in the verdict
+};
+
+// The gelatin box turned 30° by pivot in open air: a clean trial (checked below).
+const Log& CleanPivot() {
+  static const Log log = [] {
+    const fs::path file = ihm::testing::FreshDir("ihm_tamper") / "clean.jsonl";
+    const Result r = RunIhmbench(
+        "run --task primitives/009_gelatin_box/pivot-30 --scene scenes/open_air.json --strategy "
+        "pivot --log '" +
+        file.string() + "' --out '" + (file.parent_path() / "r.jsonl").string() + "'");
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return Parse(ReadAll(file));
+  }();
+  return log;
+}
+
+double T(const Json& step) { return step.at("t").get<double>(); }
+
+const Tamper kTampers[] = {
+    {"untouched", [](Log&) {}, 0, "success by the rule set paper-2020"},
+    {"the initial hold cut to 1 s, and the header saying 1 s",
+     [](Log& log) {
+       log.header["hold_s"] = 1.0;
+       double t0 = -1;
+       for (Json& s : log.steps) {
+         if (s["phase"] != "hold_initial") continue;
+         if (t0 < 0) t0 = T(s);
+         if (T(s) >= t0 + 1.0) s["phase"] = "execute";
+       }
+     },
+     3, "less than the 5 s of the rule set paper-2020"},
+    {"the final hold cut short by dropping its last 3 s",
+     [](Log& log) {
+       const double end = T(log.steps.back());
+       std::erase_if(log.steps, [&](const Json& s) { return T(s) > end - 3.0; });
+     },
+     3, "final hold lasted"},
+    {"the object teleported 5 cm in one step of the execution",
+     [](Log& log) {
+       for (Json& s : log.steps) {
+         if (s["phase"] != "execute" || !s.contains("poses")) continue;
+         s["poses"]["object"]["position"][2] =
+             s["poses"]["object"]["position"][2].get<double>() + 0.05;
+         break;
+       }
+     },
+     3, "R-intervene"},
+    {"a table declared and its contact invented in the final hold",
+     [](Log& log) {
+       log.header["bodies"].push_back({{"name", "table"}, {"role", "fixture"}});
+       for (Json& s : log.steps) {
+         if (s["phase"] != "hold_final") continue;
+         s["contacts"].push_back({{"a", "object"},
+                                  {"b", "table"},
+                                  {"point", {0.5, 0.0, 0.0}},
+                                  {"normal", {0.0, 0.0, 1.0}},
+                                  {"normal_force_n", 1.0}});
+       }
+     },
+     3, "touched table, not only the manipulating hand"},
+    {"a contact with a body the header does not declare",
+     [](Log& log) {
+       log.steps[log.steps.size() / 2]["contacts"].push_back({{"a", "object"},
+                                                              {"b", "hand7/finger_left"},
+                                                              {"point", {0.0, 0.0, 0.0}},
+                                                              {"normal", {0.0, 0.0, 1.0}},
+                                                              {"normal_force_n", 1.0}});
+     },
+     2, "hand7/finger_left"},
+    {"a step moved back in time", [](Log& log) { std::swap(log.steps[600], log.steps[601]); }, 2,
+     "time goes back"},
+    {"every contact taken out (a poses-only recording)",
+     [](Log& log) {
+       for (Json& s : log.steps) s["contacts"] = Json::array();
+     },
+     4, "undecided: R-regrasp"},
+};
+
+class TamperedLog : public ::testing::TestWithParam<Tamper> {};
+
+TEST_P(TamperedLog, GetsTheVerdictItOwes) {
+  const Tamper& t = GetParam();
+  Log log = CleanPivot();
+  ASSERT_GT(log.steps.size(), 1000u);  // 0.3 s setup, two 5 s holds, the turn: over 10 s
+  t.edit(log);
+  const fs::path file = fs::temp_directory_path() / "ihm_tampered.jsonl";
+  std::ofstream(file) << Text(log);
+  const Result r = RunIhmbench("check '" + file.string() + "'");
+  EXPECT_EQ(r.exit_code, t.exit_code) << t.name << "\n" << r.out << r.err;
+  EXPECT_NE((r.out + r.err).find(t.words), std::string::npos) << t.name << "\n" << r.out << r.err;
+}
+
+INSTANTIATE_TEST_SUITE_P(Edits, TamperedLog, ::testing::ValuesIn(kTampers),
+                         [](const ::testing::TestParamInfo<Tamper>& param) {
+                           return "edit" + std::to_string(param.index);
+                         });
+
+}  // namespace
