@@ -85,30 +85,35 @@ int RunTasksAdapt(const TasksAdaptOptions& options) {
                            : fs::path(options.out_dir);
   MakeOutputFolder(out, "--out");
 
-  // The pinches of each object, shared by its tasks.
-  std::map<std::string, planning::PinchCandidates> candidates;
-  std::map<std::string, TriangleMesh> meshes;
-  std::map<std::string, std::unique_ptr<TriangleBvh>> bvhs;
+  // Each object's mesh in O and its pinches, shared by its tasks.
+  struct Object {
+    TriangleMesh mesh_O;
+    std::unique_ptr<TriangleBvh> bvh;
+    Eigen::Vector3d com_O;
+    planning::PinchCandidates candidates;
+  };
+  std::map<std::string, Object> objects;
   std::map<std::string, std::string> unserved;  // by source name: why
   int written = 0;
   for (const Task& source : sources) {
-    const std::string key = source.object.id + "|" + source.mesh_path().string();
     planning::AdaptationOptions adapt;
     adapt.sampling.seed = static_cast<std::uint64_t>(options.seed);
     adapt.sampling.friction = source.object.friction;
     adapt.sampling.mass_kg = source.object.mass_kg;
-    if (!meshes.count(key)) {
-      meshes[key] = Transformed(LoadMesh(source.mesh_path()), source.object.X_MO.inverse());
-      bvhs[key] = std::make_unique<TriangleBvh>(meshes[key]);
-      adapt.sampling.bvh = bvhs[key].get();
-      candidates[key] =
-          planning::CandidatePinches(meshes[key], VolumeCentroid(meshes[key]), gripper, adapt);
+    const std::string key = source.object.id + "|" + source.mesh_path().string();
+    auto [it, first] = objects.try_emplace(key);
+    Object& object = it->second;
+    if (first) {
+      object.mesh_O = Transformed(LoadMesh(source.mesh_path()), source.object.X_MO.inverse());
+      object.bvh = std::make_unique<TriangleBvh>(object.mesh_O);
+      object.com_O = VolumeCentroid(object.mesh_O);
     }
-    adapt.sampling.bvh = bvhs[key].get();
-    const TriangleMesh& mesh_O = meshes[key];
+    adapt.sampling.bvh = object.bvh.get();
+    if (first)
+      object.candidates = planning::CandidatePinches(object.mesh_O, object.com_O, gripper, adapt);
     const planning::AdaptationResult result =
-        planning::AdaptChange(*source.initial.X_OH, *source.desired.X_OH, candidates[key], mesh_O,
-                              VolumeCentroid(mesh_O), gripper, adapt);
+        planning::AdaptChange(*source.initial.X_OH, *source.desired.X_OH, object.candidates,
+                              object.mesh_O, object.com_O, gripper, adapt);
     if (!result.adaptation) {
       unserved[source.name] = result.why_not;
       continue;

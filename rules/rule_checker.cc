@@ -402,37 +402,33 @@ Verdict CheckSteps(const LogHeader& header, const std::vector<LogStep>& steps,
   verdict.rules = config.name;
   verdict.steps = static_cast<int>(steps.size());
   verdict.manipulating_hand = ManipulatingHand(states);
+  // A poses-only recording: the holds' drift and length and teleports are decided; what needs to
+  // know who touched the object is not (geometry from the bodies' shapes is not built yet).
   const bool contacts_logged =
       std::any_of(steps.begin(), steps.end(), [](const LogStep& s) { return !s.contacts.empty(); });
-  CheckHold(states, Phase::kHoldInitial, header, verdict.manipulating_hand, contacts_logged, config,
-            &verdict);
   if (!contacts_logged) {
-    // A poses-only recording: the hold's drift, its length and teleports are decided; what needs
-    // to know who touched the object is not (geometry from the bodies' shapes is not built yet).
-    const std::string missing = "the log records no contacts (a poses-only recording?)";
     for (const char* rule : {"R-hold (who touched the object in the holds)", "R-regrasp", "R-toss",
                              "R-second-hand", "drops"}) {
-      verdict.undecided.push_back(std::string(rule) + ": " + missing);
+      verdict.undecided.push_back(std::string(rule) +
+                                  ": the log records no contacts (a poses-only recording?)");
     }
-    CheckHold(states, Phase::kHoldFinal, header, verdict.manipulating_hand, false, config,
-              &verdict);
-    CheckInterventions(states, config, &verdict);
-    std::stable_sort(
-        verdict.violations.begin(), verdict.violations.end(),
-        [](const RuleViolation& a, const RuleViolation& b) { return a.t_start_s < b.t_start_s; });
-    return verdict;
   }
-  CheckReleases(states, &verdict);
+  CheckHold(states, Phase::kHoldInitial, header, verdict.manipulating_hand, contacts_logged, config,
+            &verdict);
+  if (contacts_logged) CheckReleases(states, &verdict);
   // A final hold is owed only by an object still in the robot's hands when it begins.
   const auto final_hold = std::find_if(states.begin(), states.end(), [](const StepState& s) {
     return s.phase == Phase::kHoldFinal;
   });
   if (!verdict.dropped_at_s ||
       (final_hold != states.end() && final_hold->t_s <= *verdict.dropped_at_s)) {
-    CheckHold(states, Phase::kHoldFinal, header, verdict.manipulating_hand, true, config, &verdict);
+    CheckHold(states, Phase::kHoldFinal, header, verdict.manipulating_hand, contacts_logged, config,
+              &verdict);
   }
-  CheckSecondHand(states, verdict.manipulating_hand, config, &verdict);
-  CheckPushes(states, &verdict);
+  if (contacts_logged) {
+    CheckSecondHand(states, verdict.manipulating_hand, config, &verdict);
+    CheckPushes(states, &verdict);
+  }
   CheckInterventions(states, config, &verdict);
   std::stable_sort(
       verdict.violations.begin(), verdict.violations.end(),
