@@ -63,11 +63,25 @@ struct Wrench {
   Eigen::Vector3d torque_W = Eigen::Vector3d::Zero();
 };
 
-class World {
+// A contact of the object with another body, told apart by role and index rather than by name.
+enum class HandLink { kPalm, kFingerLeft, kFingerRight };
+struct ObjectTouch {
+  BodyRole role = BodyRole::kHand;  // of the other body: kHand, kFixture or kGround
+  int hand = -1;                    // kHand: which hand
+  HandLink link = HandLink::kPalm;  // kHand: which of its links
+  int fixture = -1;                 // kFixture: its index in fixtures()
+  Eigen::Vector3d point_W = Eigen::Vector3d::Zero();
+  Eigen::Vector3d normal_W = Eigen::Vector3d::UnitZ();  // into the object
+  double normal_force_n = 0.0;
+  bool is_finger() const { return role == BodyRole::kHand && link != HandLink::kPalm; }
+};
+
+// What a strategy sees of the world: the state of this step and what the world was built from,
+// read-only. A strategy plans and acts through this and a command sink only
+// (strategies/strategy.h).
+class WorldView {
  public:
-  virtual ~World() = default;
-  virtual void Command(int hand, const HandCommand& command) = 0;
-  virtual void Step() = 0;  // one fixed time step of spec.physics.dt_s
+  virtual ~WorldView() = default;
   virtual double time_s() const = 0;
   virtual Pose object_pose() const = 0;  // X_WO
   virtual int hand_count() const = 0;
@@ -77,11 +91,31 @@ class World {
   // What the wrist controller applied last step, within the arm's limits: at rest, the opposite
   // of what the world pushes on the hand with (a hand pressed into a wall reads the wall's push).
   virtual Wrench wrist_wrench(int hand) const = 0;
+  // The object's contacts this step, as the log writes them (normal from b into a, force in N).
+  virtual std::vector<LogContact> object_contacts() const = 0;
+  // What the world was built from: a strategy plans with the scene's fixtures and the hands'
+  // dimensions as a robot's planner knows its cell.
+  virtual const std::vector<FixtureSpec>& fixtures() const = 0;
+  virtual const fixtures::GripperModel& gripper(int hand) const = 0;
+  // The arm a hand is on: its limits, reach and base, for strategies to plan within.
+  virtual const fixtures::ArmModel& arm(int hand) const = 0;
+  virtual const Eigen::Vector3d& gravity_W() const = 0;  // the scene's (m/s², world frame)
+  // The limits that held the hand's command back in the last step, and by how much (empty when
+  // the command was within them).
+  virtual const std::vector<LogLimit>& limited(int hand) const = 0;
+};
+
+// The object's contacts this step, each with the other body's role and index.
+std::vector<ObjectTouch> ObjectTouches(const WorldView& world);
+
+// One trial's world: the view, and what the trial (not a strategy) does to it.
+class World : public WorldView {
+ public:
+  virtual void Command(int hand, const HandCommand& command) = 0;
+  virtual void Step() = 0;  // one fixed time step of spec.physics.dt_s
   // Why the simulation can no longer be trusted (NaN, deep penetration, energy blow-up), once it
   // happened; the world then refuses to step further.
   virtual std::optional<std::string> divergence() const = 0;
-  // The object's contacts this step, as the log writes them (normal from b into a, force in N).
-  virtual std::vector<LogContact> object_contacts() const = 0;
   // Every body that can touch the object, with its role, for log headers.
   virtual std::vector<LogBody> bodies() const = 0;
   // Moves the object to X_WO at once, at rest: the intervention the protocol forbids (R-intervene),
@@ -89,15 +123,6 @@ class World {
   virtual void TeleportObject(const Pose& X_WO) = 0;
   // Poses of every body, for log steps.
   virtual std::map<std::string, Pose> body_poses() const = 0;
-  // What the world was built from, read-only: a strategy plans with the scene's fixtures and the
-  // hands' dimensions as a robot's planner knows its cell.
-  virtual const std::vector<FixtureSpec>& fixtures() const = 0;
-  virtual const fixtures::GripperModel& gripper(int hand) const = 0;
-  // The arm a hand is on: its limits, reach and base, for strategies to plan within.
-  virtual const fixtures::ArmModel& arm(int hand) const = 0;
-  // The limits that held the hand's command back in the last step, and by how much (empty when
-  // the command was within them).
-  virtual const std::vector<LogLimit>& limited(int hand) const = 0;
 };
 
 // The bodies every engine builds from `spec`, with their roles and shapes, in the order the log

@@ -18,7 +18,7 @@ AutoStrategy::AutoStrategy() {
       DmgStrategy::FromParams({}, "auto"));  // a sequence, when no single one will do
 }
 
-std::optional<std::string> AutoStrategy::Plan(const TrialContext& context) {
+std::optional<std::string> AutoStrategy::Plan(const PlanContext& context) {
   std::vector<Strategy*> order;
   for (auto& candidate : candidates_) order.push_back(candidate.get());
   // Within the hardware's limits, pivot, push and bimanual first, toss after them: a real arm's
@@ -30,7 +30,7 @@ std::optional<std::string> AutoStrategy::Plan(const TrialContext& context) {
   // demo within 0.3 cm; push slides a widening object (the banana, the spatula) barely half way,
   // where the regrasp in flight lands within a millimetre. The others stay for what toss will not
   // throw: a turn under 10°, no room to throw, a flight too long.
-  if (context.world->arm(0).ideal()) {
+  if (context.world.arm(0).ideal()) {
     std::stable_partition(order.begin(), order.end(),
                           [](const Strategy* s) { return s->name() == "toss"; });
   }
@@ -59,8 +59,8 @@ nlohmann::ordered_json AutoStrategy::report() const {
   return j;
 }
 
-bool AutoStrategy::Act(const TrialContext& context, double t_s) {
-  return chosen_ != nullptr && chosen_->Act(context, t_s);
+bool AutoStrategy::Act(const Observation& now, CommandSink& commands) {
+  return chosen_ != nullptr && chosen_->Act(now, commands);
 }
 
 }  // namespace ihm::strategies

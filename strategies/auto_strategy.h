@@ -20,9 +20,12 @@ class AutoStrategy final : public Strategy {
  public:
   AutoStrategy();
   std::string name() const override { return "auto"; }
-  std::optional<std::string> Plan(const TrialContext& context) override;
-  bool Act(const TrialContext& context, double t_s) override;
+  std::optional<std::string> Plan(const PlanContext& context) override;
+  bool Act(const Observation& now, CommandSink& commands) override;
   double offline_s() const override;
+  double execution_plan_s() const override {
+    return chosen_ != nullptr ? chosen_->execution_plan_s() : 0.0;
+  }
   nlohmann::ordered_json report() const override;
   // The strategy Plan chose, or nullptr before Plan or when none could.
   const Strategy* chosen() const { return chosen_; }

@@ -1,6 +1,7 @@
 #include "strategies/dmg_strategy.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 
@@ -63,8 +64,13 @@ std::unique_ptr<DmgStrategy> DmgStrategy::FromParams(const nlohmann::ordered_jso
   return strategy;
 }
 
-std::optional<std::string> DmgStrategy::Plan(const TrialContext& context) {
-  const Task& task = *context.task;
+std::optional<std::string> DmgStrategy::Plan(const PlanContext& context) {
+  const Task& task = context.task;
+  task_ = &task;
+  meshes_ = &context.meshes;
+  grip_force_n_ = context.grip_force_n;
+  move_rng_.seed(context.rng());
+  execution_plan_s_ = 0.0;
   if (!task.initial.X_OH || !task.desired.X_OH)
     return "dmg needs the initial and desired hand poses";
   planning::GraphOptions options;
@@ -74,7 +80,7 @@ std::optional<std::string> DmgStrategy::Plan(const TrialContext& context) {
       params_.cache_dir ? std::filesystem::path(*params_.cache_dir) : planning::DefaultCacheDir();
   // The scene's own gripper, as the robot's planner knows its hand.
   const planning::TaskPlan result =
-      planning::PlanTask(task, {context.world->gripper(0), ""}, options, cache);
+      planning::PlanTask(task, {context.world.gripper(0), ""}, options, cache);
   offline_s_ = result.graph->offline_s;
   plan_ = result.plan;
   object_vertices_O_ = result.graph->graph.mesh().vertices;
@@ -123,15 +129,16 @@ std::optional<std::string> DmgStrategy::Plan(const TrialContext& context) {
   // Whether a first rotation can be attempted at all (its executor plans again once the hand is
   // clear of the fixtures).
   if (moves_[0].kind == planning::InHandStep::Kind::kRotate) {
-    if (auto why = ChooseExecutor(0, context, 0.0))
+    if (auto why = ChooseExecutor(0, context.world, 0.0))
       return "move 1 (" + Describe(moves_[0]) + "): " + *why;
     executed_.clear();
   }
-  if (auto why = StartMove(0, context, 0.0)) return "move 1 (" + Describe(moves_[0]) + "): " + *why;
+  if (auto why = StartMove(0, context.world, 0.0))
+    return "move 1 (" + Describe(moves_[0]) + "): " + *why;
   return std::nullopt;
 }
 
-Pose DmgStrategy::ClearPose(const sim::World& world) const {
+Pose DmgStrategy::ClearPose(const sim::WorldView& world) const {
   // A sphere round the hand that holds the object and the hand, raised until it clears every
   // fixture's bounding box and the room the other hands take.
   const Pose X_WH = world.hand_pose(0);
@@ -166,12 +173,11 @@ Pose DmgStrategy::ClearPose(const sim::World& world) const {
   return Pose(centre, X_WH.rotation());
 }
 
-bool DmgStrategy::BeginTransfer(const TrialContext& context, double t_s) {
-  const Pose clear = ClearPose(*context.world);
-  if ((clear.translation() - context.world->hand_pose(0).translation()).norm() <= 0.002)
-    return false;
+bool DmgStrategy::BeginTransfer(const sim::WorldView& world, double t_s) {
+  const Pose clear = ClearPose(world);
+  if ((clear.translation() - world.hand_pose(0).translation()).norm() <= 0.002) return false;
   executor_.reset();
-  transfer_from_ = context.world->hand_pose(0);
+  transfer_from_ = world.hand_pose(0);
   transfer_to_ = clear;
   transfer_start_s_ = t_s;
   transfer_s_ = std::max(
@@ -180,22 +186,21 @@ bool DmgStrategy::BeginTransfer(const TrialContext& context, double t_s) {
   return true;
 }
 
-std::optional<std::string> DmgStrategy::StartMove(std::size_t index, const TrialContext& context,
+std::optional<std::string> DmgStrategy::StartMove(std::size_t index, const sim::WorldView& world,
                                                   double t_s) {
   move_ = index;
   // Turns happen in the open: first up, clear of every fixture, if the hand is not already.
-  if (moves_[index].kind == planning::InHandStep::Kind::kRotate && BeginTransfer(context, t_s))
+  if (moves_[index].kind == planning::InHandStep::Kind::kRotate && BeginTransfer(world, t_s))
     return std::nullopt;
-  return ChooseExecutor(index, context, t_s);
+  return ChooseExecutor(index, world, t_s);
 }
 
 std::optional<std::string> DmgStrategy::ChooseExecutor(std::size_t index,
-                                                       const TrialContext& context, double t_s) {
+                                                       const sim::WorldView& world, double t_s) {
   const planning::InHandStep& step = moves_[index];
-  sim::World& world = *context.world;
   const Pose X_OH_now = world.object_pose().inverse() * world.hand_pose(0);
-  move_task_ = *context.task;
-  move_task_.name = context.task->name + " (move " + std::to_string(index + 1) + ")";
+  move_task_ = *task_;
+  move_task_.name = task_->name + " (move " + std::to_string(index + 1) + ")";
   move_task_.level = 1;
   move_task_.initial = GraspSpec{X_OH_now, {}, std::nullopt};
   const Eigen::Matrix3d R_now = X_OH_now.rotation().toRotationMatrix();
@@ -221,8 +226,7 @@ std::optional<std::string> DmgStrategy::ChooseExecutor(std::size_t index,
         PushStrategy::FromParams(PushParams(), "dmg", PushStrategy::Pusher::kSecondHand));
   }
   move_task_.desired = GraspSpec{X_OH_goal, {}, std::nullopt};
-  const TrialContext move_context{&move_task_,          context.world,  world.object_pose(),
-                                  context.grip_force_n, context.meshes, context.gravity_W};
+  const PlanContext move_context{move_task_, world, grip_force_n_, *meshes_, move_rng_};
   const auto start = [&](std::unique_ptr<Strategy> executor, const std::string& note) {
     executor_ = std::move(executor);
     move_start_s_ = t_s;
@@ -265,38 +269,46 @@ std::optional<std::string> DmgStrategy::ChooseExecutor(std::size_t index,
   return reasons;
 }
 
-bool DmgStrategy::Act(const TrialContext& context, double t_s) {
+bool DmgStrategy::Act(const Observation& now, CommandSink& commands) {
+  const double t_s = now.t_s;
   if (transferring_) {
     const double s = (t_s - transfer_start_s_) / transfer_s_;
-    context.world->Command(
-        0, {internal::Between(transfer_from_, transfer_to_, s), context.grip_force_n});
+    commands.Command(0, {internal::Between(transfer_from_, transfer_to_, s), grip_force_n_});
     if (s < 1.0 + internal::kSettle_s / transfer_s_) return true;  // there, and settled
     transferring_ = false;
     if (finishing_) return false;
-    if (auto why = ChooseExecutor(move_, context, t_s)) {
+    if (auto why = PlanTimed([&] { return ChooseExecutor(move_, now.world, t_s); })) {
       stopped_ =
           "move " + std::to_string(move_ + 1) + " (" + Describe(moves_[move_]) + "): " + *why;
-      return Finish(context, t_s);
+      return Finish(now.world, t_s);
     }
     return true;
   }
   if (!executor_) return false;
-  const TrialContext move_context{&move_task_,          context.world,  context.X_WO_setup,
-                                  context.grip_force_n, context.meshes, context.gravity_W};
-  if (executor_->Act(move_context, t_s - move_start_s_)) return true;
+  if (executor_->Act({t_s - move_start_s_, now.world}, commands)) return true;
   const std::size_t next = move_ + 1;
-  if (next >= moves_.size()) return Finish(context, t_s);
-  if (auto why = StartMove(next, context, t_s)) {  // StartMove makes move_ the next one
+  if (next >= moves_.size()) return Finish(now.world, t_s);
+  // StartMove makes move_ the next one.
+  if (auto why = PlanTimed([&] { return StartMove(next, now.world, t_s); })) {
     stopped_ = "move " + std::to_string(next + 1) + " (" + Describe(moves_[next]) + "): " + *why;
-    return Finish(context, t_s);
+    return Finish(now.world, t_s);
   }
   return true;
 }
 
-bool DmgStrategy::Finish(const TrialContext& context, double t_s) {
+std::optional<std::string> DmgStrategy::PlanTimed(
+    const std::function<std::optional<std::string>()>& plan) {
+  const auto start = std::chrono::steady_clock::now();
+  std::optional<std::string> why = plan();
+  execution_plan_s_ +=
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return why;
+}
+
+bool DmgStrategy::Finish(const sim::WorldView& world, double t_s) {
   // The final hold is the hand's alone: the object is carried clear of the fixtures for it.
   executor_.reset();
-  finishing_ = BeginTransfer(context, t_s);
+  finishing_ = BeginTransfer(world, t_s);
   return finishing_;
 }
 

@@ -8,7 +8,7 @@ namespace ihm::strategies {
 class HoldStrategy final : public Strategy {
  public:
   std::string name() const override { return "hold"; }
-  bool Act(const TrialContext&, double) override { return false; }
+  bool Act(const Observation&, CommandSink&) override { return false; }
 };
 
 }  // namespace ihm::strategies

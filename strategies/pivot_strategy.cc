@@ -53,8 +53,8 @@ double PivotStrategy::TurnAboutZ(const Pose& X_HO_start, const Pose& X_HO_now) {
   return std::atan2(x.y(), x.x());
 }
 
-std::optional<std::string> PivotStrategy::Plan(const TrialContext& context) {
-  const Task& task = *context.task;
+std::optional<std::string> PivotStrategy::Plan(const PlanContext& context) {
+  const Task& task = context.task;
   std::string why;
   const std::optional<double> turn = internal::TurnAboutGraspAxis(task, &why);
   if (!turn) return why + "; pivoting keeps the contacts and turns about the grasp axis";
@@ -99,7 +99,7 @@ std::optional<std::string> PivotStrategy::Plan(const TrialContext& context) {
   // where the object can swing round the grasp axis clear of every fixture and other hand (its
   // swing as the square prism round the axis that holds it): in place if it can, else raised
   // until it can, on an OMPL-planned way there (strategies/motion_planner.h).
-  const sim::World& world = *context.world;
+  const sim::WorldView& world = context.world;
   X_WH_start_ = world.hand_pose(0);
   const Eigen::Quaterniond R_WH_pivot = internal::HorizontalAxisWithDown(X_WH_start_, down_H);
   const TriangleMesh mesh_H = Transformed(mesh_O, X_OH_i.inverse());
@@ -130,14 +130,15 @@ std::optional<std::string> PivotStrategy::Plan(const TrialContext& context) {
   X_WH_pivot_ = *swing_pose;
   MotionPlanOptions options;
   options.clearance_m = kSwingClearance_m / 2;
-  options.seed = std::hash<std::string>{}(task.name);
+  options.seed = context.rng();
   const MotionPlan way = PlanHandMotion(X_WH_start_, X_WH_pivot_, load_H, obstacles_W, options);
   if (!way.solved) return "no way to where the object can swing: " + way.why;
   approach_WH_ = way.waypoints_WH;
   approach_leg_ = 0;
 
-  const double weight_n = task.object.mass_kg * context.gravity_W.norm();
+  const double weight_n = task.object.mass_kg * world.gravity_W().norm();
   const double mu = std::max(task.object.friction, 0.05);
+  grip_force_n_ = context.grip_force_n;
   loose_grip_n_ = std::min(context.grip_force_n, params_.loose_factor * weight_n / (2.0 * mu));
   grip_per_accel_n_ = params_.loose_factor * task.object.mass_kg / (2.0 * mu);
   lever_m_ = lever.norm();
@@ -148,23 +149,21 @@ std::optional<std::string> PivotStrategy::Plan(const TrialContext& context) {
   return std::nullopt;
 }
 
-bool PivotStrategy::FallingOut(const sim::World& world, const Pose& X_HO, double t_s) {
+bool PivotStrategy::FallingOut(const sim::WorldView& world, const Pose& X_HO, double t_s) {
   const double dt = std::max(t_s - last_t_s_, 1e-6);
   // Where the object's point at the hand's axis went since the last step.
   const double speed = (X_HO * X_HO_last_.inverse()).translation().norm() / dt;
   X_HO_last_ = X_HO;
-  const std::string fingers = sim::HandName(0) + "/finger";
   bool loaded = false;
-  for (const LogContact& c : world.object_contacts()) {
-    const std::string& other = c.a == "object" ? c.b : c.a;
-    loaded |= other.rfind(fingers, 0) == 0 && c.normal_force_n >= kLoadedContact_n;
-  }
+  for (const sim::ObjectTouch& touch : sim::ObjectTouches(world))
+    loaded |= touch.is_finger() && touch.hand == 0 && touch.normal_force_n >= kLoadedContact_n;
   unloaded_steps_ = !loaded && speed > params_.max_fall_m_s ? unloaded_steps_ + 1 : 0;
   return unloaded_steps_ >= kFallingSteps;
 }
 
-bool PivotStrategy::Act(const TrialContext& context, double t_s) {
-  sim::World& world = *context.world;
+bool PivotStrategy::Act(const Observation& now, CommandSink& commands) {
+  const sim::WorldView& world = now.world;
+  const double t_s = now.t_s;
   const Pose X_HO = world.hand_pose(0).inverse() * world.object_pose();
   switch (stage_) {
     case Stage::kReorient: {
@@ -174,8 +173,8 @@ bool PivotStrategy::Act(const TrialContext& context, double t_s) {
       const Pose& to = approach_WH_[approach_leg_ + 1];
       const double leg_s =
           std::max(params_.reorient_s, (to.translation() - from.translation()).norm() / 0.1);
-      world.Command(
-          0, {internal::Between(from, to, (t_s - stage_start_s_) / leg_s), context.grip_force_n});
+      commands.Command(
+          0, {internal::Between(from, to, (t_s - stage_start_s_) / leg_s), grip_force_n_});
       if (t_s - stage_start_s_ >= leg_s && approach_leg_ + 2 < approach_WH_.size()) {
         ++approach_leg_;
         stage_start_s_ = t_s;
@@ -197,7 +196,7 @@ bool PivotStrategy::Act(const TrialContext& context, double t_s) {
                                 "falling out: no pad carried the object as it moved"});
         stage_ = Stage::kRegrip;
         stage_start_s_ = t_s;
-        world.Command(0, {X_WH_pivot_, context.grip_force_n});
+        commands.Command(0, {X_WH_pivot_, grip_force_n_});
         return true;
       }
       const double turned = TurnAboutZ(X_HO_start_, X_HO);
@@ -206,10 +205,10 @@ bool PivotStrategy::Act(const TrialContext& context, double t_s) {
       const double rate = (turned - last_turn_rad_) / dt_step;
       double grip_n = loose_grip_n_;
       if (params_.swing_grip == "load") {
-        grip_n = std::min(context.grip_force_n,
-                          loose_grip_n_ + grip_per_accel_n_ * rate * rate * lever_m_);
+        grip_n =
+            std::min(grip_force_n_, loose_grip_n_ + grip_per_accel_n_ * rate * rate * lever_m_);
       }
-      world.Command(0, {X_WH_pivot_, grip_n});
+      commands.Command(0, {X_WH_pivot_, grip_n});
       const double lead = rate * kGripLag_s;
       const bool reached =
           std::abs(turned + lead - swing_target_rad_) < params_.tolerance_deg * kDeg ||
@@ -235,7 +234,7 @@ bool PivotStrategy::Act(const TrialContext& context, double t_s) {
       return true;
     }
     case Stage::kRegrip:
-      world.Command(0, {X_WH_pivot_, context.grip_force_n});
+      commands.Command(0, {X_WH_pivot_, grip_force_n_});
       if (t_s - stage_start_s_ > internal::kSettle_s && swings_left_ > 1) {
         // Held again, with swings to go: level for the next, aiming at what is left of the turn.
         --swings_left_;
@@ -255,9 +254,9 @@ bool PivotStrategy::Act(const TrialContext& context, double t_s) {
       return true;
     case Stage::kNextSwing: {
       const double smooth = internal::Smooth((t_s - stage_start_s_) / params_.reorient_s);
-      world.Command(0, {Pose(X_WH_pivot_.translation(),
-                             X_WH_pivot_.rotation().slerp(smooth, X_WH_next_.rotation())),
-                        context.grip_force_n});
+      commands.Command(0, {Pose(X_WH_pivot_.translation(),
+                                X_WH_pivot_.rotation().slerp(smooth, X_WH_next_.rotation())),
+                           grip_force_n_});
       if (t_s - stage_start_s_ > params_.reorient_s + internal::kSettle_s) {
         X_WH_pivot_ = X_WH_next_;
         X_HO_start_ = X_HO_last_ = X_HO;
@@ -272,9 +271,9 @@ bool PivotStrategy::Act(const TrialContext& context, double t_s) {
     }
     case Stage::kHang: {
       const double smooth = internal::Smooth((t_s - stage_start_s_) / params_.reorient_s);
-      world.Command(0, {Pose(X_WH_pivot_.translation(),
-                             X_WH_pivot_.rotation().slerp(smooth, X_WH_hang_.rotation())),
-                        context.grip_force_n});
+      commands.Command(0, {Pose(X_WH_pivot_.translation(),
+                                X_WH_pivot_.rotation().slerp(smooth, X_WH_hang_.rotation())),
+                           grip_force_n_});
       if (t_s - stage_start_s_ > params_.reorient_s + internal::kSettle_s) stage_ = Stage::kDone;
       return true;
     }

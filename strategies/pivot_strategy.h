@@ -59,8 +59,8 @@ class PivotStrategy final : public Strategy {
                                                    const std::string& where);
 
   std::string name() const override { return "pivot"; }
-  std::optional<std::string> Plan(const TrialContext& context) override;
-  bool Act(const TrialContext& context, double t_s) override;
+  std::optional<std::string> Plan(const PlanContext& context) override;
+  bool Act(const Observation& now, CommandSink& commands) override;
   // What it planned (the turn, its swings, the lever and loosened grip) and, per swing, the turn
   // aimed at, the turn made and why the swing stopped; the turn made in all.
   nlohmann::ordered_json report() const override;
@@ -76,7 +76,7 @@ class PivotStrategy final : public Strategy {
   Pose LevelForSwing(const Pose& X_WH, const Pose& X_HO, double turn_rad) const;
   // Whether the object is falling out of the loosened pads rather than swinging in them (see
   // Params::max_fall_m_s); called every swing step.
-  bool FallingOut(const sim::World& world, const Pose& X_HO, double t_s);
+  bool FallingOut(const sim::WorldView& world, const Pose& X_HO, double t_s);
   Params params_;
   Stage stage_ = Stage::kReorient;
   double target_turn_rad_ = 0.0;              // of the object relative to the hand: −θ
@@ -89,6 +89,7 @@ class PivotStrategy final : public Strategy {
   int swings_left_ = 1;            // including the current one
   double swing_target_rad_ = 0.0;  // of the current swing
   Pose X_WH_next_;                 // turned for the next swing
+  double grip_force_n_ = 0.0;      // the trial's firm grip
   double loose_grip_n_ = 0.0;
   double grip_per_accel_n_ = 0.0;  // loose_factor × m / (2 μ): grip per m/s² the pads must carry
   double lever_m_ = 0.0;           // the centre of mass off the grasp axis

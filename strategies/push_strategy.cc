@@ -178,7 +178,7 @@ std::unique_ptr<PushStrategy> PushStrategy::FromParams(const nlohmann::ordered_j
   return strategy;
 }
 
-Pose PushStrategy::SecondHandUnder(const sim::World& world, const Eigen::Vector3d& p_W) const {
+Pose PushStrategy::SecondHandUnder(const sim::WorldView& world, const Eigen::Vector3d& p_W) const {
   // Fingertips up, closed on nothing: the two pads' front faces side by side make a flat top.
   const fixtures::GripperModel& m = world.gripper(1);
   Eigen::Vector3d side = p_W - world.hand_pose(1).translation();
@@ -192,8 +192,8 @@ Pose PushStrategy::SecondHandUnder(const sim::World& world, const Eigen::Vector3
   return Pose(p_W - R_WH1 * Eigen::Vector3d(m.pad_size_m.x() / 2, 0, 0), R_WH1);
 }
 
-std::string PushStrategy::PlanTravel(const sim::World& world, const TriangleMesh& mesh_H,
-                                     const Eigen::Vector3d& down_H, const std::string& task_name) {
+std::string PushStrategy::PlanTravel(const sim::WorldView& world, const TriangleMesh& mesh_H,
+                                     const Eigen::Vector3d& down_H, std::uint64_t seed) {
   // The load: palm, fingers and the object's box, this one aligned with the slide so that it is
   // tight along it (the object's end must come within a centimetre of the support's top).
   std::vector<Box> load_H = internal::HandBoxes(world.gripper(0), world.finger_width_m(0));
@@ -205,7 +205,7 @@ std::string PushStrategy::PlanTravel(const sim::World& world, const TriangleMesh
   const std::vector<Box> obstacles_W = internal::FixtureBoxes(world.fixtures());
   MotionPlanOptions options;
   options.clearance_m = params_.clearance_m / 2;
-  options.seed = std::hash<std::string>{}(task_name);
+  options.seed = seed;
   const MotionPlan plan = PlanHandMotion(X_WH_lifted_, X_WH_above_, load_H, obstacles_W, options);
   if (!plan.solved) return "no way to the support: " + plan.why;
   travel_WH_ = plan.waypoints_WH;
@@ -309,20 +309,20 @@ double FootprintOffLine(const TriangleMesh& mesh_H, const Eigen::Vector3d& down_
   return off;
 }
 
-bool PushStrategy::TouchesSupport(const sim::World& world) const {
+bool PushStrategy::TouchesSupport(const sim::WorldView& world) const {
   double force = 0.0;
-  for (const LogContact& c : world.object_contacts()) {
+  for (const sim::ObjectTouch& touch : sim::ObjectTouches(world)) {
     const bool support = pusher_ == Pusher::kFixture
-                             ? (c.a == support_name_ || c.b == support_name_)
-                             : (c.a.rfind("hand1/", 0) == 0 || c.b.rfind("hand1/", 0) == 0);
-    if (support) force += c.normal_force_n;
+                             ? touch.fixture == support_fixture_
+                             : touch.role == BodyRole::kHand && touch.hand == 1;
+    if (support) force += touch.normal_force_n;
   }
   return force > 0.2;
 }
 
-std::optional<std::string> PushStrategy::Plan(const TrialContext& context) {
-  const Task& task = *context.task;
-  sim::World& world = *context.world;
+std::optional<std::string> PushStrategy::Plan(const PlanContext& context) {
+  const Task& task = context.task;
+  const sim::WorldView& world = context.world;
   std::string why_not;
   const std::optional<Eigen::Vector3d> slide_H = internal::SlideAlongPads(task, &why_not);
   turn_rad_ = 0.0;
@@ -502,7 +502,7 @@ std::optional<std::string> PushStrategy::Plan(const TrialContext& context) {
     for (const Box& b : load0_H) obstacles_W.push_back({X_WH_turned_ * b.X_FB, b.size_m});
     MotionPlanOptions options;
     options.clearance_m = params_.clearance_m / 2;
-    options.seed = std::hash<std::string>{}(task.name + "/hand1");
+    options.seed = context.rng();
     const MotionPlan way1 =
         PlanHandMotion(X_WH1_start_, X_WH1_below_, internal::HandBoxes(world.gripper(1), 0.0),
                        obstacles_W, options);
@@ -537,6 +537,7 @@ std::optional<std::string> PushStrategy::Plan(const TrialContext& context) {
       slide_W_ = R_WH_push * slide_in_plane;
       lift_and_turn(R_WH_push);
       support_name_ = f.fixture->name;
+      support_fixture_ = static_cast<int>(f.fixture - world.fixtures().data());
       if (const std::string why = turns_in_pads(f.fixture->friction); !why.empty())
         return why + " (" + support_name_ + ")";
       support_level_m_ = f.centre_W.dot(push_W_);
@@ -569,7 +570,7 @@ std::optional<std::string> PushStrategy::Plan(const TrialContext& context) {
                "'s sides)";  // a narrow top the hand cannot pass
       }
       // From the lifted hand to in front of the face: a collision-free motion among the fixtures.
-      return PlanTravel(world, mesh_H, down_in_plane, task.name);
+      return PlanTravel(world, mesh_H, down_in_plane, context.rng());
     };
     std::string why;
     const std::vector<SupportFace> faces = SupportCandidates(
@@ -588,7 +589,8 @@ std::optional<std::string> PushStrategy::Plan(const TrialContext& context) {
     if (hand_passes_support_) reachable_slide_m_ = slide_m_;
   }
 
-  const double weight_n = task.object.mass_kg * context.gravity_W.norm();
+  const double weight_n = task.object.mass_kg * world.gravity_W().norm();
+  grip_force_n_ = context.grip_force_n;
   const bool may_tip = face && (face->wall || !face->Wide(params_.margin_m));
   loose_grip_n_ = std::max(
       {2.0, (may_tip ? params_.tip_loose_fraction : params_.loose_fraction) * context.grip_force_n,
@@ -597,9 +599,10 @@ std::optional<std::string> PushStrategy::Plan(const TrialContext& context) {
   return std::nullopt;
 }
 
-bool PushStrategy::Act(const TrialContext& context, double t_s) {
-  sim::World& world = *context.world;
-  const double grip = context.grip_force_n;
+bool PushStrategy::Act(const Observation& now, CommandSink& commands) {
+  const sim::WorldView& world = now.world;
+  const double t_s = now.t_s;
+  const double grip = grip_force_n_;
   const double in_stage = t_s - stage_start_s_;
   // The second hand: under the object while hand 0 lifts and turns it, up to it while hand 0
   // waits, still while it pushes, and down and away once hand 0 grips again.
@@ -616,11 +619,11 @@ bool PushStrategy::Act(const TrialContext& context, double t_s) {
       X_WH1 = internal::Between(X_WH1_support_, X_WH1_below_,
                                 stage_ == Stage::kDone ? 1.0 : in_stage / params_.move_s);
     }
-    world.Command(1, {X_WH1, kCloseOnNothing_n});
+    commands.Command(1, {X_WH1, kCloseOnNothing_n});
   }
   switch (stage_) {
     case Stage::kLift:
-      world.Command(
+      commands.Command(
           0, {internal::Between(X_WH_start_, X_WH_lifted_, in_stage / params_.move_s), grip});
       if (in_stage >= params_.move_s) {
         travel_leg_ = 0;
@@ -633,7 +636,7 @@ bool PushStrategy::Act(const TrialContext& context, double t_s) {
       const Pose& to = travel_WH_[travel_leg_ + 1];
       const double leg_s = std::max({0.3, (to.translation() - from.translation()).norm() / 0.1,
                                      from.rotation().angularDistance(to.rotation()) / 1.0});
-      world.Command(0, {internal::Between(from, to, in_stage / leg_s), grip});
+      commands.Command(0, {internal::Between(from, to, in_stage / leg_s), grip});
       if (in_stage >= leg_s) {
         if (++travel_leg_ + 1 < travel_WH_.size()) {
           Enter(Stage::kTravel, t_s);
@@ -644,23 +647,23 @@ bool PushStrategy::Act(const TrialContext& context, double t_s) {
       return true;
     }
     case Stage::kSettle:
-      world.Command(0, {X_WH_above_, grip});
+      commands.Command(0, {X_WH_above_, grip});
       if (in_stage >= 0.2) Enter(Stage::kLower, t_s);
       return true;
     case Stage::kTurn:
-      world.Command(
+      commands.Command(
           0, {internal::Between(X_WH_lifted_, X_WH_turned_, in_stage / params_.move_s), grip});
       if (in_stage >= params_.move_s) Enter(Stage::kCarry, t_s);
       return true;
     case Stage::kCarry:
-      world.Command(
+      commands.Command(
           0, {internal::Between(X_WH_turned_, X_WH_above_, in_stage / params_.move_s), grip});
       if (in_stage >= params_.move_s + 0.2) Enter(Stage::kLower, t_s);
       return true;
     case Stage::kLower: {
       // Down until the support carries some of the object's weight, then stay where the hand is.
       const double depth = std::min(in_stage * params_.lower_speed_m_s, 3 * params_.clearance_m);
-      world.Command(
+      commands.Command(
           0, {Pose(X_WH_above_.translation() + slide_W_ * depth, X_WH_above_.rotation()), grip});
       if (TouchesSupport(world) || depth >= 3 * params_.clearance_m) {
         X_WH_hold_ = world.hand_pose(0);
@@ -672,7 +675,7 @@ bool PushStrategy::Act(const TrialContext& context, double t_s) {
       return true;
     }
     case Stage::kLoosen:
-      world.Command(0, {X_WH_hold_, loose_grip_n_});
+      commands.Command(0, {X_WH_hold_, loose_grip_n_});
       if (in_stage >= internal::kSettle_s) {
         last_turned_rad_ = 0.0;
         last_t_s_ = t_s;
@@ -702,7 +705,7 @@ bool PushStrategy::Act(const TrialContext& context, double t_s) {
           return true;
         }
         const double signed_turn = turn_rad_ < 0 ? -hand_turn : hand_turn;
-        world.Command(
+        commands.Command(
             0, {X_WH_hold_ *
                     Pose(Eigen::Vector3d::Zero(), Eigen::Quaterniond(Eigen::AngleAxisd(
                                                       signed_turn, Eigen::Vector3d::UnitZ()))),
@@ -731,12 +734,13 @@ bool PushStrategy::Act(const TrialContext& context, double t_s) {
         Enter(Stage::kGrip, t_s);
         return true;
       }
-      world.Command(0, {Pose(X_WH_hold_.translation() + slide_W_ * travel, X_WH_hold_.rotation()),
+      commands.Command(0,
+                       {Pose(X_WH_hold_.translation() + slide_W_ * travel, X_WH_hold_.rotation()),
                         loose_grip_n_});
       return true;
     }
     case Stage::kGrip:
-      world.Command(0, {X_WH_hold_, grip});
+      commands.Command(0, {X_WH_hold_, grip});
       if (in_stage >= internal::kSettle_s) {
         X_WH_above_ = Pose(X_WH_hold_.translation() - push_W_ * params_.lift_m,
                            X_WH_hold_.rotation());  // off the face
@@ -744,8 +748,8 @@ bool PushStrategy::Act(const TrialContext& context, double t_s) {
       }
       return true;
     case Stage::kRaise:
-      world.Command(0,
-                    {internal::Between(X_WH_hold_, X_WH_above_, in_stage / params_.move_s), grip});
+      commands.Command(
+          0, {internal::Between(X_WH_hold_, X_WH_above_, in_stage / params_.move_s), grip});
       if (in_stage >= params_.move_s + 0.2) {
         // After a turn the object's weight may twist it in the pads through the final hold: where
         // its swing is clear of the fixtures, the hand turns about its grasp axis so that it hangs
@@ -764,11 +768,11 @@ bool PushStrategy::Act(const TrialContext& context, double t_s) {
       }
       return true;
     case Stage::kHang:
-      world.Command(0,
-                    {Pose(X_WH_above_.translation(),
-                          X_WH_above_.rotation().slerp(internal::Smooth(in_stage / params_.move_s),
-                                                       X_WH_hang_.rotation())),
-                     grip});
+      commands.Command(
+          0, {Pose(X_WH_above_.translation(),
+                   X_WH_above_.rotation().slerp(internal::Smooth(in_stage / params_.move_s),
+                                                X_WH_hang_.rotation())),
+              grip});
       if (in_stage >= params_.move_s + internal::kSettle_s) Enter(Stage::kDone, t_s);
       return true;
     case Stage::kDone:

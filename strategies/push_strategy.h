@@ -69,8 +69,8 @@ class PushStrategy final : public Strategy {
                                                   Pusher pusher = Pusher::kFixture);
 
   std::string name() const override { return pusher_ == Pusher::kFixture ? "push" : "bimanual"; }
-  std::optional<std::string> Plan(const TrialContext& context) override;
-  bool Act(const TrialContext& context, double t_s) override;
+  std::optional<std::string> Plan(const PlanContext& context) override;
+  bool Act(const Observation& now, CommandSink& commands) override;
   // After Plan, even one that refused for it: how far the slide's direction allows pushing before
   // the hand would meet the support (negative when not at all; 0 before Plan got that far).
   double reachable_slide_m() const { return reachable_slide_m_; }
@@ -92,12 +92,12 @@ class PushStrategy final : public Strategy {
     kDone
   };
   // Where hand 1 holds its pushing finger: its left finger's outer face up, centred under p_W.
-  Pose SecondHandUnder(const sim::World& world, const Eigen::Vector3d& p_W) const;
-  bool TouchesSupport(const sim::World& world) const;
+  Pose SecondHandUnder(const sim::WorldView& world, const Eigen::Vector3d& p_W) const;
+  bool TouchesSupport(const sim::WorldView& world) const;
   // Plans travel_WH_ from the lifted hand to above the support (OMPL, strategies/motion_planner.h);
   // returns why there is none, or nothing.
-  std::string PlanTravel(const sim::World& world, const TriangleMesh& mesh_H,
-                         const Eigen::Vector3d& down_H, const std::string& task_name);
+  std::string PlanTravel(const sim::WorldView& world, const TriangleMesh& mesh_H,
+                         const Eigen::Vector3d& down_H, std::uint64_t seed);
   void Enter(Stage stage, double t_s) {
     stage_ = stage;
     stage_start_s_ = t_s;
@@ -122,8 +122,10 @@ class PushStrategy final : public Strategy {
       -Eigen::Vector3d::UnitZ();  // the way the hand moves in the push: the slide
   double support_level_m_ = 0.0;  // the support's face along push_W_
   double hand_reach_m_ = 0.0;     // the hand's farthest point along push_W_ from its origin
+  double grip_force_n_ = 0.0;     // the trial's firm grip
   double loose_grip_n_ = 0.0;
   std::string support_name_;
+  int support_fixture_ = -1;  // the fixture pushed against (-1: the second hand)
   Pose X_WH_start_, X_WH_lifted_, X_WH_turned_, X_WH_above_, X_WH_hold_, X_WH_hang_;
   // After a turn: the object's centre of mass, and its swing about the grasp axis (the box round
   // the axis that holds every turn of it), for turning it to hang below the axis in the air.

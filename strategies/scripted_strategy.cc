@@ -86,27 +86,26 @@ std::unique_ptr<ScriptedStrategy> ScriptedStrategy::FromParams(const nlohmann::o
   return std::make_unique<ScriptedStrategy>(std::move(keyframes));
 }
 
-std::optional<std::string> ScriptedStrategy::Plan(const TrialContext& context) {
+std::optional<std::string> ScriptedStrategy::Plan(const PlanContext& context) {
   tracks_.clear();
   tracks_[0];  // hand 0 always follows, even without keyframes of its own
   for (const Keyframe& k : keyframes_) tracks_[k.hand].keyframes.push_back(k);
   for (auto& [hand, track] : tracks_) {
-    if (hand >= context.world->hand_count()) {
+    if (hand >= context.world.hand_count()) {
       throw InputError("scripted", "strategy.params.keyframes",
                        "a keyframe moves hand " + std::to_string(hand) + ", but the scene has " +
-                           std::to_string(context.world->hand_count()) + " hand(s)");
+                           std::to_string(context.world.hand_count()) + " hand(s)");
     }
-    track.X_WH_start = context.world->hand_pose(hand);
+    track.X_WH_start = context.world.hand_pose(hand);
     track.grip_force_n = hand == 0 ? context.grip_force_n : 0.0;
   }
   teleports_done_ = 0;
   return std::nullopt;
 }
 
-void ScriptedStrategy::Follow(const TrialContext& context, int hand, Track& track,
-                              double t_s) const {
+void ScriptedStrategy::Follow(CommandSink& commands, int hand, Track& track, double t_s) const {
   if (track.keyframes.empty()) {
-    context.world->Command(hand, {track.X_WH_start, track.grip_force_n});
+    commands.Command(hand, {track.X_WH_start, track.grip_force_n});
     return;
   }
   // The keyframe pair around t (a virtual keyframe at t = 0 holds the start pose).
@@ -130,20 +129,20 @@ void ScriptedStrategy::Follow(const TrialContext& context, int hand, Track& trac
   const Eigen::Quaterniond rotate = before.rotate.slerp(alpha, to.rotate);
   // Move about the hand's own origin: rotate it in place, then translate, both in world axes.
   const Pose X_WH(track.X_WH_start.translation() + translate, rotate * track.X_WH_start.rotation());
-  context.world->Command(hand, {X_WH, track.grip_force_n});
+  commands.Command(hand, {X_WH, track.grip_force_n});
 }
 
-bool ScriptedStrategy::Act(const TrialContext& context, double t_s) {
+bool ScriptedStrategy::Act(const Observation& now, CommandSink& commands) {
+  const double t_s = now.t_s;
   // Teleports fire once, in keyframe order, at the first step at or after their time.
   for (std::size_t i = teleports_done_; i < keyframes_.size() && keyframes_[i].t_s <= t_s;
        ++i, ++teleports_done_) {
     if (keyframes_[i].teleport_m) {
-      const Pose X_WO = context.world->object_pose();
-      context.world->TeleportObject(
-          Pose(X_WO.translation() + *keyframes_[i].teleport_m, X_WO.rotation()));
+      const Pose X_WO = now.world.object_pose();
+      commands.Intervene(Pose(X_WO.translation() + *keyframes_[i].teleport_m, X_WO.rotation()));
     }
   }
-  for (auto& [hand, track] : tracks_) Follow(context, hand, track, t_s);
+  for (auto& [hand, track] : tracks_) Follow(commands, hand, track, t_s);
   double last = 0.0;
   for (const Keyframe& k : keyframes_) last = std::max(last, k.t_s);
   return t_s < last;

@@ -32,8 +32,8 @@ class ScriptedStrategy final : public Strategy {
                                                       const std::string& where);
 
   std::string name() const override { return "scripted"; }
-  std::optional<std::string> Plan(const TrialContext& context) override;
-  bool Act(const TrialContext& context, double t_s) override;
+  std::optional<std::string> Plan(const PlanContext& context) override;
+  bool Act(const Observation& now, CommandSink& commands) override;
 
  private:
   // One hand's timeline: its keyframes in time order, its pose at the start, its current grip.
@@ -42,7 +42,7 @@ class ScriptedStrategy final : public Strategy {
     Pose X_WH_start;
     double grip_force_n = 0.0;
   };
-  void Follow(const TrialContext& context, int hand, Track& track, double t_s) const;
+  void Follow(CommandSink& commands, int hand, Track& track, double t_s) const;
 
   std::vector<Keyframe> keyframes_;
   std::map<int, Track> tracks_;

@@ -1,8 +1,9 @@
 #pragma once
-// What a strategy is: it plans (timed by the wall clock) and then acts on the world every step
-// of the execution phase (timed in simulated seconds), through sim::World only.
+// What a strategy is: it plans (timed by the wall clock) from a read-only view of the world, then
+// acts every step of the execution phase (timed in simulated seconds) by commanding its hands.
 #include <memory>
 #include <optional>
+#include <random>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -13,31 +14,54 @@
 
 namespace ihm::strategies {
 
-// What a strategy knows about its trial.
-struct TrialContext {
-  const Task* task = nullptr;
-  sim::World* world = nullptr;
-  Pose X_WO_setup;  // the object's pose at the start of execution
-  double grip_force_n = 0.0;
-  MeshCache* meshes = nullptr;  // the trial's, so a plan loads the object's mesh once a process
-  Eigen::Vector3d gravity_W{0.0, 0.0, -9.81};  // the scene's (m/s², world frame)
+// What a strategy plans with: the task, the world read-only (the scene at the start of
+// execution: poses, fixtures, the hands' grippers and arms, gravity) and the trial's generator.
+struct PlanContext {
+  const Task& task;
+  const sim::WorldView& world;
+  double grip_force_n;  // the trial's grip (N)
+  MeshCache& meshes;    // the trial's, so a plan loads the object's mesh once a process
+  // The trial's planning stream (seeded from the trial's seed and index): every random choice a
+  // plan makes, a motion planner's seed included, draws from it, so a trial replays exactly.
+  std::mt19937_64& rng;
+};
+
+// What a strategy sees at each step of execution.
+struct Observation {
+  double t_s;  // since execution began
+  const sim::WorldView& world;
+};
+
+// What a strategy may do while it acts: command its hands (the world holds each command within
+// the hardware's limits), or intervene.
+class CommandSink {
+ public:
+  virtual ~CommandSink() = default;
+  virtual void Command(int hand, const sim::HandCommand& command) = 0;
+  // Moves the object to X_WO at once: the intervention the protocol forbids (R-intervene). It
+  // exists so the rule checker can be shown to catch it (scenes/cheats/); the trial record lists
+  // every use under "interventions".
+  virtual void Intervene(const Pose& X_WO) = 0;
 };
 
 class Strategy {
  public:
   virtual ~Strategy() = default;
   virtual std::string name() const = 0;
-  // Before execution; the runner times it as planning. Returns why the strategy cannot attempt
+  // Before execution; the trial times it as planning. Returns why the strategy cannot attempt
   // the task's change (the trial's outcome is then `infeasible`), or nothing.
-  virtual std::optional<std::string> Plan(const TrialContext& context) {
+  virtual std::optional<std::string> Plan(const PlanContext& context) {
     (void)context;
     return std::nullopt;
   }
-  // One step of execution at t_s seconds since it began: command the world, return false when done.
-  virtual bool Act(const TrialContext& context, double t_s) = 0;
+  // One step of execution: command the hands through `commands`, return false when done.
+  virtual bool Act(const Observation& now, CommandSink& commands) = 0;
   // Of Plan's time, what was offline work (a graph built or read once per object); the trial
   // reports it as times.offline_s and the rest as times.plan_s.
   virtual double offline_s() const { return 0.0; }
+  // Planning done while acting (a move planned when it starts, from the grasp observed then), in
+  // wall seconds; the trial adds it to times.plan_s.
+  virtual double execution_plan_s() const { return 0.0; }
   // What the strategy did, for the trial record's extra "strategy_report" (null: nothing to say).
   virtual nlohmann::ordered_json report() const { return nullptr; }
   // Every parameter the strategy takes with the value in force, given or default (null: chosen

@@ -65,14 +65,10 @@ constexpr double kClear_s = 0.2;
 
 // The unit direction that takes the object off what it presses on besides the hands (the sum of
 // those contacts' normals, pointing into the object), or nothing when it touches only hands.
-std::optional<Eigen::Vector3d> AwayFromFixtures(const sim::World& world) {
+std::optional<Eigen::Vector3d> AwayFromFixtures(const sim::WorldView& world) {
   Eigen::Vector3d away = Eigen::Vector3d::Zero();
-  for (const LogContact& c : world.object_contacts()) {
-    const bool object_is_a = c.a == "object";
-    const std::string& other = object_is_a ? c.b : c.a;
-    if (other.rfind("hand", 0) == 0 || c.normal_force_n <= kTouch_n) continue;
-    away +=
-        object_is_a ? c.normal_W : Eigen::Vector3d(-c.normal_W);  // the normal points from b into a
+  for (const sim::ObjectTouch& touch : sim::ObjectTouches(world)) {
+    if (touch.role != BodyRole::kHand && touch.normal_force_n > kTouch_n) away += touch.normal_W;
   }
   if (away.norm() < 1e-9) return std::nullopt;
   return away.normalized();
@@ -104,10 +100,11 @@ double PalmAccelerationOnLeg(const Pose& X_OH_a, const Pose& X_OH_b, double leg_
 // Why the grip cannot throw the object up at accel_m_s2, or nothing: the pads' friction,
 // 2 μ F, must carry its weight and the throw's push, m (g + a), with a margin of 1.5 (a
 // 0.67 kg hammer thrown at 12 m/s² in the YuMi's 20 N twisted out of the pads mid-throw).
-std::optional<std::string> GripCannotThrow(const TrialContext& context, double accel_m_s2) {
-  const double mu = std::max(context.task->object.friction, 0.05);
+std::optional<std::string> GripCannotThrow(const PlanContext& context, double accel_m_s2) {
+  const double mu = std::max(context.task.object.friction, 0.05);
   const double friction_n = 2.0 * mu * context.grip_force_n;
-  const double needed_n = context.task->object.mass_kg * (context.gravity_W.norm() + accel_m_s2);
+  const double needed_n =
+      context.task.object.mass_kg * (context.world.gravity_W().norm() + accel_m_s2);
   constexpr double kThrowSafety = 1.5;
   if (needed_n * kThrowSafety <= friction_n) return std::nullopt;
   return "the grip's friction (" + std::to_string(friction_n) + " N) cannot throw the object (" +
@@ -140,9 +137,11 @@ std::unique_ptr<TossStrategy> TossStrategy::FromParams(const nlohmann::ordered_j
   return strategy;
 }
 
-std::optional<std::string> TossStrategy::Plan(const TrialContext& context) {
-  const Task& task = *context.task;
-  gravity_W_ = context.gravity_W;
+std::optional<std::string> TossStrategy::Plan(const PlanContext& context) {
+  const Task& task = context.task;
+  gravity_W_ = context.world.gravity_W();
+  grip_force_n_ = context.grip_force_n;
+  mass_kg_ = task.object.mass_kg;
   constexpr double kLeastGravity_m_s2 =
       0.1;  // below it a throw would not come back in any flight worth planning
   if (gravity_W_.norm() < kLeastGravity_m_s2) {
@@ -153,17 +152,17 @@ std::optional<std::string> TossStrategy::Plan(const TrialContext& context) {
       Transformed(*internal::ObjectMesh_M(context), task.object.X_MO.inverse());
   com_O_ = VolumeCentroid(mesh_O);
   object_boxes_O_ = internal::ObjectBoxes(mesh_O, 8);
-  obstacles_W_ = internal::ObstacleBoxes(*context.world);
-  X_WH_start_ = context.world->hand_pose(0);
-  X_HO_throw_ = X_WH_start_.inverse() * context.world->object_pose();
+  obstacles_W_ = internal::ObstacleBoxes(context.world);
+  X_WH_start_ = context.world.hand_pose(0);
+  X_HO_throw_ = X_WH_start_.inverse() * context.world.object_pose();
   stage_ = Stage::kThrow;
   stage_start_s_ = 0.0;
   previous_t_s_ = -1.0;
   // Both forms open the pads at the release: a part of the object in a finger's way out would be
   // struck and kicked off its flight (a toy airplane's, into a wall beside it).
-  const Pose X_OH_now = context.world->object_pose().inverse() * X_WH_start_;
+  const Pose X_OH_now = context.world.object_pose().inverse() * X_WH_start_;
   if (const std::optional<double> struck = internal::StruckByOpening(
-          mesh_O, context.world->gripper(0), X_OH_now, context.world->finger_width_m(0))) {
+          mesh_O, context.world.gripper(0), X_OH_now, context.world.finger_width_m(0))) {
     return "opening the hand at the release would strike the object " +
            std::to_string(*struck * 1000) + " mm from the grasp axis, behind a finger";
   }
@@ -178,7 +177,7 @@ std::optional<std::string> TossStrategy::Plan(const TrialContext& context) {
   target_turn_rad_ = -theta;  // the hand turns by θ relative to the object: the object by −θ
   // The pads open a few millimetres where the finger drive takes its time (the full stroke
   // where it does not), and the flight is no longer than the arm can throw.
-  const sim::World& hardware = *context.world;
+  const sim::WorldView& hardware = context.world;
   const fixtures::GripperModel& gripper = hardware.gripper(0);
   arm_limited_ = !hardware.arm(0).ideal();
   arm_turn_rate_rad_s_ = hardware.arm(0).limits.angular_speed_rad_s;
@@ -225,7 +224,7 @@ std::optional<std::string> TossStrategy::Plan(const TrialContext& context) {
   if (auto cannot = FitThrowToTheArm(hardware, throw_velocity_W_.norm())) return *cannot;
   if (auto cannot = GripCannotThrow(context, throw_velocity_W_.norm() / throw_s_)) return *cannot;
   spin_axis_W_ = X_WH_start_.rotation() * Eigen::Vector3d::UnitZ();
-  PlanSpin(context.world->object_pose());
+  PlanSpin(context.world.object_pose());
   if (!arm.ideal()) {
     // The hand spins the object up with itself, then turns on in flight (a smoothstep, 1.5 times
     // its mean rate at the middle): both within the arm's turn rate.
@@ -247,7 +246,7 @@ std::optional<std::string> TossStrategy::Plan(const TrialContext& context) {
   // tilted, or miss it. Such a turn is regrasped in flight instead, thrown without spin. (Not a
   // planar task's: the planar mode keeps the object in its plane, and it is not regrasped.)
   const Eigen::Vector3d spin_axis_O =
-      context.world->object_pose().rotation().inverse() * spin_axis_W_;
+      context.world.object_pose().rotation().inverse() * spin_axis_W_;
   const double stray = internal::SpinAxisStray(VolumeInertia(mesh_O, task.object.mass_kg),
                                                spin_axis_O, spin_rad_s_, flight_s_);
   std::string why_not_spin;
@@ -255,7 +254,7 @@ std::optional<std::string> TossStrategy::Plan(const TrialContext& context) {
     why_not_spin = "spun about the grasp axis the object would tumble " +
                    std::to_string(stray / kDeg) + " degrees off it in flight (at most " +
                    std::to_string(kMaxSpinAxisStray_rad / kDeg) + ")";
-  } else if (const auto strikes = internal::SpinStrikesHand(mesh_O, context.world->gripper(0),
+  } else if (const auto strikes = internal::SpinStrikesHand(mesh_O, context.world.gripper(0),
                                                             X_HO_throw_, target_turn_rad_)) {
     // Turned in the open hand, a large object swings into the palm (a sugar box's quarter turn).
     why_not_spin = "turned " + std::to_string(std::abs(*strikes) / kDeg) +
@@ -270,7 +269,7 @@ std::optional<std::string> TossStrategy::Plan(const TrialContext& context) {
   // object's centre of mass then flies off at the throw's speed plus the spin's pull round the
   // grasp axis; the hand on its grasp point), clear of whatever they were clear of before the
   // throw: a ledge over the hand, a wall the spinning object would drift or swing into.
-  const sim::World& world = *context.world;
+  const sim::WorldView& world = context.world;
   const Pose X_WO = world.object_pose();
   const double open_m = world.gripper(0).max_width_m;
   if (!RunsInto(world, X_WH_start_, open_m, X_WO)) {
@@ -298,11 +297,11 @@ std::optional<std::string> TossStrategy::Plan(const TrialContext& context) {
   return std::nullopt;
 }
 
-std::optional<std::string> TossStrategy::PlanRegrasp(const TrialContext& context,
+std::optional<std::string> TossStrategy::PlanRegrasp(const PlanContext& context,
                                                      const TriangleMesh& mesh_O,
                                                      const std::string& why_not_turn) {
-  const Task& task = *context.task;
-  const sim::World& world = *context.world;
+  const Task& task = context.task;
+  const sim::WorldView& world = context.world;
   // Box2D's pads hold the object by the planar friction limits, which a release and a catch at
   // another grasp do not carry over (a slide ended where it began, 2.2 cm off); both engines
   // refuse it, so that they agree on what a planar task's strategies can do (docs/planar.md).
@@ -338,7 +337,7 @@ std::optional<std::string> TossStrategy::PlanRegrasp(const TrialContext& context
   MotionPlanOptions options;
   options.clearance_m = params_.clearance_m;
   options.margin_m = 0.15;
-  options.seed = std::hash<std::string>{}(task.name);
+  options.seed = context.rng();
   // The straight turn from one backed-off pose to the other, backed off further where that
   // clears it (the object's boxes reach past its vertices); else OMPL's way between them.
   std::vector<Pose> way;
@@ -445,7 +444,7 @@ std::optional<std::string> TossStrategy::PlanRegrasp(const TrialContext& context
   return std::nullopt;
 }
 
-std::optional<std::string> TossStrategy::FitThrowToTheArm(const sim::World& world,
+std::optional<std::string> TossStrategy::FitThrowToTheArm(const sim::WorldView& world,
                                                           double throw_speed_m_s) {
   const fixtures::ArmModel& arm = world.arm(0);
   if (arm.ideal()) return std::nullopt;
@@ -585,13 +584,13 @@ Pose TossStrategy::RegraspAt(double t) const {
   return regrasp_OH_.back();
 }
 
-bool TossStrategy::RunsInto(const sim::World& world, const Pose& X_WH, double width_m,
+bool TossStrategy::RunsInto(const sim::WorldView& world, const Pose& X_WH, double width_m,
                             const Pose& X_WO) const {
   return LoadCollides(X_WH, internal::HandBoxes(world.gripper(0), width_m), obstacles_W_, 0.0) ||
          LoadCollides(X_WO, object_boxes_O_, obstacles_W_, 0.0);
 }
 
-bool TossStrategy::ThrowRunsInto(const sim::World& world, const Pose& X_HO) const {
+bool TossStrategy::ThrowRunsInto(const sim::WorldView& world, const Pose& X_HO) const {
   for (int k = 1; k <= 8; ++k) {  // the hand speeding up and turning as Act's throw does, gripped
     const double s = throw_s_ * k / 8, ramp = s * s / (2 * throw_s_);
     const Pose X_WH_throwing(
@@ -603,7 +602,7 @@ bool TossStrategy::ThrowRunsInto(const sim::World& world, const Pose& X_HO) cons
   return false;
 }
 
-double TossStrategy::BrakeDuration(const sim::World& world, const Pose& X_WH_caught,
+double TossStrategy::BrakeDuration(const sim::WorldView& world, const Pose& X_WH_caught,
                                    const Pose& X_WO, double mass_kg) const {
   // Braking over brake_s the hand runs on by v·brake_s/2; where that would carry the object into
   // a fixture it was clear of at the catch, brake harder, as hard as the arm's force limit can
@@ -630,9 +629,10 @@ double TossStrategy::BrakeDuration(const sim::World& world, const Pose& X_WH_cau
   return brake_s;
 }
 
-bool TossStrategy::Act(const TrialContext& context, double t_s) {
-  sim::World& world = *context.world;
-  const double grip = context.grip_force_n;
+bool TossStrategy::Act(const Observation& now, CommandSink& commands) {
+  const sim::WorldView& world = now.world;
+  const double t_s = now.t_s;
+  const double grip = grip_force_n_;
   const double in_stage = t_s - stage_start_s_;
   const Pose X_WO = world.object_pose();
   // The object's velocities, from this step's pose and the last one's.
@@ -646,7 +646,7 @@ bool TossStrategy::Act(const TrialContext& context, double t_s) {
   X_WO_previous_ = X_WO;
   previous_t_s_ = t_s;
   auto command = [&](const Pose& X_WH, double grip_n) {
-    world.Command(0, CommandFor(X_WH, grip_n));
+    commands.Command(0, CommandFor(X_WH, grip_n));
   };
   // The hand on the grasp point of the predicted flight, t seconds after the release.
   auto grasp_point = [&](double t) {
@@ -779,7 +779,7 @@ bool TossStrategy::Act(const TrialContext& context, double t_s) {
         catch_velocity_W_ =
             regrasp_ ? Eigen::Vector3d(v_com)
                      : Eigen::Vector3d((grasp_point(flight + 0.001) - X_WH.translation()) / 0.001);
-        brake_actual_s_ = BrakeDuration(world, X_WH, X_WO, context.task->object.mass_kg);
+        brake_actual_s_ = BrakeDuration(world, X_WH, X_WO, mass_kg_);
         stage_ = Stage::kBrake;
         stage_start_s_ = t_s;
       }

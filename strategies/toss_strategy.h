@@ -66,8 +66,8 @@ class TossStrategy final : public Strategy {
                                                   const std::string& where);
 
   std::string name() const override { return "toss"; }
-  std::optional<std::string> Plan(const TrialContext& context) override;
-  bool Act(const TrialContext& context, double t_s) override;
+  std::optional<std::string> Plan(const PlanContext& context) override;
+  bool Act(const Observation& now, CommandSink& commands) override;
   // For a regrasp: the planned flight, throw speed and the way round (object frame).
   nlohmann::ordered_json report() const override;
 
@@ -75,7 +75,7 @@ class TossStrategy final : public Strategy {
   enum class Stage { kThrow, kFlight, kCatch, kBrake, kClear, kDone };
   // Plans the regrasp of a change that is not a turn about the grasp axis (`why_not_turn` says
   // what it is); returns why it cannot, or nothing.
-  std::optional<std::string> PlanRegrasp(const TrialContext& context, const TriangleMesh& mesh_O,
+  std::optional<std::string> PlanRegrasp(const PlanContext& context, const TriangleMesh& mesh_O,
                                          const std::string& why_not_turn);
   // Sets spin_rad_s_ and hand_turn_in_flight_rad_ for a spin of the object, now at X_WO.
   void PlanSpin(const Pose& X_WO);
@@ -89,23 +89,26 @@ class TossStrategy final : public Strategy {
   // The regrasp path's hand pose in the object frame, t seconds after it starts.
   Pose RegraspAt(double t) const;
   // Why the arm cannot throw at throw_speed_m_s or follow the fall, or nothing; sets throw_s_.
-  std::optional<std::string> FitThrowToTheArm(const sim::World& world, double throw_speed_m_s);
+  std::optional<std::string> FitThrowToTheArm(const sim::WorldView& world, double throw_speed_m_s);
   // The command for hand 0: the pose and grip, a spin's pads opened no wider than
   // spin_open_width_m_.
   sim::HandCommand CommandFor(const Pose& X_WH, double grip_n) const;
   // Whether the hand at X_WH (fingers at width_m) or the object at X_WO overlaps obstacles_W_.
-  bool RunsInto(const sim::World& world, const Pose& X_WH, double width_m, const Pose& X_WO) const;
+  bool RunsInto(const sim::WorldView& world, const Pose& X_WH, double width_m,
+                const Pose& X_WO) const;
   // Whether the throw, planned (throw_s_, throw_velocity_W_, spin_rad_s_ set), would carry the hand
   // gripping the object at X_HO into something it was clear of, at eight moments of it.
-  bool ThrowRunsInto(const sim::World& world, const Pose& X_HO) const;
+  bool ThrowRunsInto(const sim::WorldView& world, const Pose& X_HO) const;
   // From the catch (the hand at X_WH_caught, the object at X_WO, catch_position_W_ and
   // catch_velocity_W_ set) to rest: brake_s, or shorter where that would run into obstacles_W_.
-  double BrakeDuration(const sim::World& world, const Pose& X_WH_caught, const Pose& X_WO,
+  double BrakeDuration(const sim::WorldView& world, const Pose& X_WH_caught, const Pose& X_WO,
                        double mass_kg) const;
 
   Params params_;
   bool regrasp_ = false;  // a regrasp in flight, not a spin about the grasp axis
-  Eigen::Vector3d gravity_W_{0.0, 0.0, -9.81};  // the scene's, from the trial's context
+  Eigen::Vector3d gravity_W_ = Eigen::Vector3d::Zero();  // the scene's, from the world
+  double grip_force_n_ = 0.0;                            // the trial's firm grip
+  double mass_kg_ = 0.0;                                 // the object's
   double throw_s_ = 0.0;   // params_.throw_s, or longer for a faster throw than that gives
   double flight_s_ = 0.0;  // a spin's planned flight: params_.flight_s, or what the arm throws
   // How wide the pads open: a spin's a few millimetres wider than the object, where the finger

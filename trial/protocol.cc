@@ -17,6 +17,25 @@
 namespace ihm::trial {
 namespace {
 
+// A strategy's commands, passed on to the world; an intervention is applied and written down,
+// so that the record says the trial was tampered with.
+class WorldCommands final : public strategies::CommandSink {
+ public:
+  explicit WorldCommands(sim::World& world) : world_(world) {}
+  void Command(int hand, const sim::HandCommand& command) override {
+    world_.Command(hand, command);
+  }
+  void Intervene(const Pose& X_WO) override {
+    interventions_.push_back({{"t_s", world_.time_s()}, {"kind", "teleport"}});
+    world_.TeleportObject(X_WO);
+  }
+  const nlohmann::ordered_json& interventions() const { return interventions_; }
+
+ private:
+  sim::World& world_;
+  nlohmann::ordered_json interventions_ = nlohmann::ordered_json::array();
+};
+
 // A placement error drawn from the trial's own generator (no global RNG).
 Pose SetupNoise(std::mt19937_64& rng, double sigma_position_m, double sigma_rotation_rad) {
   std::normal_distribution<double> normal(0.0, 1.0);
@@ -264,6 +283,8 @@ ProtocolRun RunProtocol(const Task& task, const Scene& scene, strategies::Strate
   // A planar task's setup error stays in the hand's pad plane (SE(2)), so both engines start the
   // same planar trial.
   if (task.planar) noise = InPlanePart(noise);
+  // The strategy's planning stream, drawn from the trial's after the setup noise.
+  std::mt19937_64 plan_rng(rng());
   const bool ideal = scene.limits == HardwareLimits::kNone;
   for (std::size_t k = 0; k < scene.grippers.size(); ++k) {
     sim::HandSpec hand;
@@ -432,8 +453,7 @@ ProtocolRun RunProtocol(const Task& task, const Scene& scene, strategies::Strate
 
   // 2. The initial hold, the strategy, the final hold.
   if (!discarded) run(Phase::kHoldInitial, steps_of(options.initial_hold_s), {});
-  strategies::TrialContext context{&task, world.get(), world->object_pose(),
-                                   grip,  &meshes,     spec.physics.gravity_W};
+  const strategies::PlanContext context{task, *world, grip, meshes, plan_rng};
   const auto plan_start = std::chrono::steady_clock::now();
   const std::optional<std::string> infeasible = strategy.Plan(context);
   // Offline work inside Plan (a graph built or read once per object) is reported apart.
@@ -450,9 +470,13 @@ ProtocolRun RunProtocol(const Task& task, const Scene& scene, strategies::Strate
                    scoring::SetupDiscardReason(setup_error.err_pos_pct, setup_error.err_or_pct));
   }
   const double exec_start = world->time_s();
-  const bool cut_off = run(Phase::kExecute, steps_of(options.max_execute_s),
-                           [&](double t) { return strategy.Act(context, t); });
+  WorldCommands commands(*world);
+  const bool cut_off = run(Phase::kExecute, steps_of(options.max_execute_s), [&](double t) {
+    return strategy.Act({t, *world}, commands);
+  });
   record.times.exec_s = world->time_s() - exec_start;
+  *record.times.plan_s += strategy.execution_plan_s();
+  if (!commands.interventions().empty()) record.extra["interventions"] = commands.interventions();
   // Not a failure by itself (the rules and metrics judge the grasp it reached), but never hidden.
   if (cut_off) record.extra["execution_cut_off_s"] = options.max_execute_s;
   if (auto report = strategy.report(); !report.is_null()) record.extra["strategy_report"] = report;

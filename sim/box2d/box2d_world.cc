@@ -274,6 +274,7 @@ class Box2dWorld final : public World {
   }
 
   const std::vector<FixtureSpec>& fixtures() const override { return spec_.fixtures; }
+  const Eigen::Vector3d& gravity_W() const override { return spec_.physics.gravity_W; }
   const fixtures::GripperModel& gripper(int hand) const override { return hands_.at(hand).model; }
   const fixtures::ArmModel& arm(int hand) const override { return hands_.at(hand).arm; }
   const std::vector<LogLimit>& limited(int hand) const override {

@@ -368,6 +368,7 @@ class BulletWorld final : public World {
   std::vector<LogBody> bodies() const override { return WorldBodies(spec_); }
 
   const std::vector<FixtureSpec>& fixtures() const override { return spec_.fixtures; }
+  const Eigen::Vector3d& gravity_W() const override { return spec_.physics.gravity_W; }
   const fixtures::GripperModel& gripper(int hand) const override { return hands_.at(hand).model; }
   const fixtures::ArmModel& arm(int hand) const override { return hands_.at(hand).arm; }
   const std::vector<LogLimit>& limited(int hand) const override {

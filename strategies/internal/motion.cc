@@ -39,10 +39,8 @@ Box SwingBox(const TriangleMesh& mesh_H) {
   return {Pose::FromTranslation(swing_H.center()), swing_H.sizes()};
 }
 
-std::shared_ptr<const TriangleMesh> ObjectMesh_M(const TrialContext& context) {
-  const std::filesystem::path file = context.task->mesh_path();
-  return context.meshes != nullptr ? context.meshes->Get(file)
-                                   : std::make_shared<const TriangleMesh>(LoadMesh(file));
+std::shared_ptr<const TriangleMesh> ObjectMesh_M(const PlanContext& context) {
+  return context.meshes.Get(context.task.mesh_path());
 }
 
 std::optional<double> TurnAboutGraspAxis(const Task& task, std::string* why) {
@@ -128,7 +126,7 @@ std::vector<Box> FixtureBoxes(const std::vector<FixtureSpec>& fixtures) {
   return boxes;
 }
 
-std::vector<Box> ObstacleBoxes(const sim::World& world) {
+std::vector<Box> ObstacleBoxes(const sim::WorldView& world) {
   std::vector<Box> boxes = FixtureBoxes(world.fixtures());
   for (int k = 1; k < world.hand_count(); ++k) {
     for (const Box& b : HandBoxes(world.gripper(k), world.finger_width_m(k)))

@@ -53,10 +53,10 @@ std::vector<Eigen::Vector3d> BoxCorners(const Box& box);
 std::vector<Box> FixtureBoxes(const std::vector<FixtureSpec>& fixtures);
 
 // What hand 0 must keep clear of: the world's fixtures and its other hands where they are now.
-std::vector<Box> ObstacleBoxes(const sim::World& world);
+std::vector<Box> ObstacleBoxes(const sim::WorldView& world);
 
 // The task's object mesh in its mesh frame M, from the trial's cache (from its file without one).
-std::shared_ptr<const TriangleMesh> ObjectMesh_M(const TrialContext& context);
+std::shared_ptr<const TriangleMesh> ObjectMesh_M(const PlanContext& context);
 
 // A 0 → 1 ramp with zero speed at both ends (smoothstep), for s in [0, 1] and clamped outside.
 double Smooth(double s);
