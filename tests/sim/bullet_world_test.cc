@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <functional>
+#include <map>
 
 #include <gtest/gtest.h>
 
@@ -86,6 +87,27 @@ TEST(BulletWorld, GripperHoldsTheGelatinBoxForFiveSeconds) {
   }
   EXPECT_GE(pad_contacts, 2);
   EXPECT_GT(force, 10.0);
+}
+
+// A strategy tells the object's contacts apart by role and link, each normal into the object:
+// the left pad (on the hand's −z) pushes along +z, the right one along −z.
+TEST(BulletWorld, ObjectTouchesNameTheHandLinkAndPointIntoTheObject) {
+  Pinch p = PinchGelatinBox(20.0, kHanging);
+  HandInObjectAfter(*p.world, 0.5);
+  const Eigen::Vector3d z_W = p.world->hand_pose(0).rotation() * Eigen::Vector3d::UnitZ();
+  std::map<HandLink, int> seen;
+  for (const ObjectTouch& touch : ObjectTouches(*p.world)) {
+    ASSERT_EQ(touch.role, BodyRole::kHand);
+    EXPECT_EQ(touch.hand, 0);
+    ++seen[touch.link];
+    if (touch.link == HandLink::kFingerLeft) {
+      EXPECT_GT(touch.normal_W.dot(z_W), 0.9);
+    } else if (touch.link == HandLink::kFingerRight) {
+      EXPECT_LT(touch.normal_W.dot(z_W), -0.9);
+    }
+  }
+  EXPECT_GT(seen[HandLink::kFingerLeft], 0);
+  EXPECT_GT(seen[HandLink::kFingerRight], 0);
 }
 
 // With the grasp axis horizontal, friction at the pads carries the whole weight.

@@ -221,6 +221,22 @@ TEST(Protocol, ScriptedMovesTheHandAndTheObjectFollows) {
   EXPECT_EQ(rules::CheckLog(log).outcome(), "success");
 }
 
+// The one intervention a strategy can make is written into its record, whatever the rules say.
+TEST(Protocol, AnInterventionIsListedInTheRecord) {
+  const fs::path log = fs::temp_directory_path() / "ihm_runner_intervene.jsonl";
+  const nlohmann::ordered_json params = nlohmann::ordered_json::parse(
+      R"({"keyframes": [{"t_s": 0.5, "teleport_m": [0, 0, 0.05]}, {"t_s": 1.0}]})");
+  auto scripted = strategies::MakeStrategy("scripted", params, "test");
+  const TrialRecord r = RunOpenAir(CentredPinch(), *scripted, params, log);
+  ASSERT_TRUE(r.extra.contains("interventions"));
+  ASSERT_EQ(r.extra["interventions"].size(), 1u);
+  EXPECT_EQ(r.extra["interventions"][0]["kind"], "teleport");
+  const double t_s = r.extra["interventions"][0]["t_s"].get<double>();
+  EXPECT_GT(t_s, 5.5);  // after setup and the initial hold, half a second into execution
+
+  auto hold = strategies::MakeStrategy("hold", {}, "test");
+  EXPECT_FALSE(RunOpenAir(CentredPinch(), *hold, {}, log).extra.contains("interventions"));
+}
 // A strategy's plan reads the object's mesh through the trial's cache, as the world's setup does:
 // once a process, not once a trial. With the mesh in the cache, its file may even be gone.
 TEST(Protocol, PlansReadTheObjectMeshFromTheTrialsCache) {
