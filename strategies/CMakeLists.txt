@@ -1,10 +1,12 @@
 # strategies: what a trial does between its holds (the trial itself is trial/'s). They see
-# sim::World only, never an engine.
+# sim::WorldView only, never an engine.
 add_library(ihm_strategies
   auto_strategy.cc
+  bimanual_strategy.cc
   dmg_strategy.cc
   internal/motion.cc
   internal/param_reader.cc
+  internal/support_push.cc
   internal/toss_geometry.cc
   motion_planner.cc
   pivot_strategy.cc

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "strategies/bimanual_strategy.h"
 #include "strategies/dmg_strategy.h"
 #include "strategies/pivot_strategy.h"
 #include "strategies/push_strategy.h"
@@ -12,7 +13,7 @@ namespace ihm::strategies {
 AutoStrategy::AutoStrategy() {
   candidates_.push_back(PivotStrategy::FromParams({}, "auto"));
   candidates_.push_back(PushStrategy::FromParams({}, "auto"));
-  candidates_.push_back(PushStrategy::FromParams({}, "auto", PushStrategy::Pusher::kSecondHand));
+  candidates_.push_back(BimanualStrategy::FromParams({}, "auto"));
   candidates_.push_back(TossStrategy::FromParams({}, "auto"));
   candidates_.push_back(
       DmgStrategy::FromParams({}, "auto"));  // a sequence, when no single one will do

@@ -8,6 +8,7 @@
 #include "core/input_error.h"
 #include "planning/dmg_task.h"
 #include "planning/graph_cache.h"
+#include "strategies/bimanual_strategy.h"
 #include "strategies/internal/motion.h"
 #include "strategies/internal/param_reader.h"
 #include "strategies/pivot_strategy.h"
@@ -26,6 +27,13 @@ constexpr double kMinSlide_m = 0.002;
 // rotation that turns it back.
 nlohmann::ordered_json PushParams() {
   return {{"max_turn_deg", 15.0}, {"check_support_line", false}};
+}
+// The two pushers, the fixture first.
+std::vector<std::unique_ptr<Strategy>> Pushers() {
+  std::vector<std::unique_ptr<Strategy>> pushers;
+  pushers.push_back(PushStrategy::FromParams(PushParams(), "dmg"));
+  pushers.push_back(BimanualStrategy::FromParams(PushParams(), "dmg"));
+  return pushers;
 }
 
 std::string Describe(const planning::InHandStep& step) {
@@ -221,9 +229,7 @@ std::optional<std::string> DmgStrategy::ChooseExecutor(std::size_t index,
     Eigen::Vector3d d = step.X_OH_after.translation() - X_OH_now.translation();
     d -= z_now * z_now.dot(d);
     X_OH_goal = Pose(X_OH_now.translation() + d, X_OH_now.rotation());
-    candidates.push_back(PushStrategy::FromParams(PushParams(), "dmg"));
-    candidates.push_back(
-        PushStrategy::FromParams(PushParams(), "dmg", PushStrategy::Pusher::kSecondHand));
+    candidates = Pushers();
   }
   move_task_.desired = GraspSpec{X_OH_goal, {}, std::nullopt};
   const PlanContext move_context{move_task_, world, grip_force_n_, *meshes_, move_rng_};
@@ -241,7 +247,7 @@ std::optional<std::string> DmgStrategy::ChooseExecutor(std::size_t index,
       return std::nullopt;
     }
     reasons += (reasons.empty() ? "" : "; ") + candidate->name() + ": " + *why;
-    if (const auto* push = dynamic_cast<const PushStrategy*>(candidate.get()))
+    if (const auto* push = dynamic_cast<const internal::SupportPush*>(candidate.get()))
       reachable_m = std::max(reachable_m, push->reachable_slide_m());
   }
   // A translation the hand cannot push all the way (it would meet the support first): push as
@@ -254,8 +260,7 @@ std::optional<std::string> DmgStrategy::ChooseExecutor(std::size_t index,
         Pose(X_OH_now.translation() +
                  (X_OH_goal.translation() - X_OH_now.translation()) * (pushed_m / wanted_m),
              X_OH_now.rotation());
-    for (auto pusher : {PushStrategy::Pusher::kFixture, PushStrategy::Pusher::kSecondHand}) {
-      std::unique_ptr<Strategy> push = PushStrategy::FromParams(PushParams(), "dmg", pusher);
+    for (std::unique_ptr<Strategy>& push : Pushers()) {
       if (!push->Plan(move_context)) {
         char note[128];
         std::snprintf(note, sizeof note, ", only %.2f of %.2f cm: the hand would meet the support",

@@ -77,10 +77,10 @@ inline constexpr const char* kStrategyNames[] = {"hold",     "scripted", "pivot"
                                                  "bimanual", "toss",     "auto",  "dmg"};
 
 // "hold" (does nothing), "scripted" (timed hand and finger commands from params), "pivot"
-// (strategies/pivot_strategy.h), "push" or "bimanual" (strategies/push_strategy.h), "toss"
-// (strategies/toss_strategy.h), "auto" (strategies/auto_strategy.h) or "dmg"
-// (strategies/dmg_strategy.h). Throws
-// InputError naming `where` and the field for an unknown name or bad params.
+// (strategies/pivot_strategy.h), "push" (strategies/push_strategy.h), "bimanual"
+// (strategies/bimanual_strategy.h), "toss" (strategies/toss_strategy.h), "auto"
+// (strategies/auto_strategy.h) or "dmg" (strategies/dmg_strategy.h). Throws InputError naming
+// `where` and the field for an unknown name or bad params.
 std::unique_ptr<Strategy> MakeStrategy(const std::string& name,
                                        const nlohmann::ordered_json& params,
                                        const std::string& where);

@@ -1,6 +1,7 @@
 #include "core/input_error.h"
 #include "core/json_keys.h"
 #include "strategies/auto_strategy.h"
+#include "strategies/bimanual_strategy.h"
 #include "strategies/dmg_strategy.h"
 #include "strategies/hold_strategy.h"
 #include "strategies/pivot_strategy.h"
@@ -21,8 +22,7 @@ std::unique_ptr<Strategy> MakeStrategy(const std::string& name,
   if (name == "scripted") return ScriptedStrategy::FromParams(params, where);
   if (name == "pivot") return PivotStrategy::FromParams(params, where);
   if (name == "push") return PushStrategy::FromParams(params, where);
-  if (name == "bimanual")
-    return PushStrategy::FromParams(params, where, PushStrategy::Pusher::kSecondHand);
+  if (name == "bimanual") return BimanualStrategy::FromParams(params, where);
   if (name == "toss") return TossStrategy::FromParams(params, where);
   if (name == "auto") {
     RejectUnknownKeys(params, {}, where, "params");

@@ -23,10 +23,11 @@ namespace fs = std::filesystem;
 const fs::path kRoot = IHM_SOURCE_ROOT;
 const fs::path kSuite = kRoot / "scenes" / "tasks" / "primitives";
 
+// `pusher` is "push" (a fixture) or "bimanual" (the second hand).
 TrialRecord RunPushIn(const Task& task, const Scene& scene, const fs::path& log,
-                      PushStrategy::Pusher pusher = PushStrategy::Pusher::kFixture,
+                      const std::string& pusher = "push",
                       const nlohmann::ordered_json& params = {}) {
-  auto strategy = PushStrategy::FromParams(params, "test", pusher);
+  auto strategy = MakeStrategy(pusher, params, "test");
   trial::TrialOptions options;
   options.log_file = log;
   MeshCache meshes;
@@ -35,7 +36,7 @@ TrialRecord RunPushIn(const Task& task, const Scene& scene, const fs::path& log,
 }
 
 TrialRecord RunPush(const Task& task, const std::string& scene_file, const fs::path& log,
-                    PushStrategy::Pusher pusher = PushStrategy::Pusher::kFixture) {
+                    const std::string& pusher = "push") {
   return RunPushIn(task, ReadScene(kRoot / "scenes" / scene_file), log, pusher);
 }
 
@@ -98,7 +99,7 @@ TEST(PushStrategy, SlidesTheCrackerBoxGraspAgainstAWall) {
   const fs::path log = fs::temp_directory_path() / "ihm_push_wall.jsonl";
   const Task task = ReadTask(kSuite / "003_cracker_box-slide-0.04.json");
   const TrialRecord r = RunPushIn(task, ReadScene(kRoot / "scenes" / "wall_franka.json"), log,
-                                  PushStrategy::Pusher::kFixture, {{"fixture", "wall"}});
+                                  "push", {{"fixture", "wall"}});
   ASSERT_TRUE(r.outcome == std::nullopt || *r.outcome == Outcome::kSuccess) << r.cause;
   ASSERT_TRUE(r.reached);
   EXPECT_LT((r.reached->X_OH->translation() - task.desired.X_OH->translation()).norm(), 0.004);
@@ -118,7 +119,7 @@ TEST(PushStrategy, SlidesTheCrackerBoxGraspOnAPegsTop) {
   const fs::path log = fs::temp_directory_path() / "ihm_push_peg.jsonl";
   const Task task = ReadTask(kSuite / "003_cracker_box-slide-0.05.json");
   const TrialRecord r = RunPushIn(task, ReadScene(kRoot / "scenes" / "peg_franka.json"), log,
-                                  PushStrategy::Pusher::kFixture, {{"fixture", "peg"}});
+                                  "push", {{"fixture", "peg"}});
   ASSERT_TRUE(r.outcome == std::nullopt || *r.outcome == Outcome::kSuccess) << r.cause;
   ASSERT_TRUE(r.reached);
   EXPECT_LT((r.reached->X_OH->translation() - task.desired.X_OH->translation()).norm(), 0.004);
@@ -132,14 +133,13 @@ TEST(PushStrategy, AFixtureThatCannotCarryThePushIsInfeasible) {
   const Task slide = ReadTask(kSuite / "003_cracker_box-slide-0.04.json");
   const Scene wall = ReadScene(kRoot / "scenes" / "wall_franka.json");
   const fs::path log = fs::temp_directory_path() / "ihm_push_bad_fixture.jsonl";
-  TrialRecord r =
-      RunPushIn(slide, wall, log, PushStrategy::Pusher::kFixture, {{"fixture", "shelf"}});
+  TrialRecord r = RunPushIn(slide, wall, log, "push", {{"fixture", "shelf"}});
   ASSERT_TRUE(r.outcome);
   EXPECT_EQ(*r.outcome, Outcome::kInfeasible);
   EXPECT_NE(r.cause.find("no fixture named 'shelf'"), std::string::npos) << r.cause;
   // Turning the grasp needs a top to stand the object on, not a wall.
   const Task turn = ReadTask(kSuite / "003_cracker_box-pivot-30.json");
-  r = RunPushIn(turn, wall, log, PushStrategy::Pusher::kFixture, {{"fixture", "wall"}});
+  r = RunPushIn(turn, wall, log, "push", {{"fixture", "wall"}});
   ASSERT_TRUE(r.outcome);
   EXPECT_EQ(*r.outcome, Outcome::kInfeasible);
   EXPECT_NE(r.cause.find("needs a wide top"), std::string::npos) << r.cause;
@@ -196,8 +196,7 @@ TEST(PushStrategy, TheWayToTheTableGoesAroundAWallInBetween) {
 TEST(PushStrategy, TheSecondHandsFingertipsCanBeTheSupport) {
   const fs::path log = fs::temp_directory_path() / "ihm_bimanual_cracker.jsonl";
   const Task task = ReadTask(kSuite / "003_cracker_box-slide-0.04.json");
-  const TrialRecord r =
-      RunPush(task, "two_hands_franka.json", log, PushStrategy::Pusher::kSecondHand);
+  const TrialRecord r = RunPush(task, "two_hands_franka.json", log, "bimanual");
   ASSERT_TRUE(r.outcome == std::nullopt || *r.outcome == Outcome::kSuccess) << r.cause;
   ASSERT_TRUE(r.reached);
   EXPECT_LT((r.reached->X_OH->translation() - task.desired.X_OH->translation()).norm(), 0.005);
@@ -207,7 +206,7 @@ TEST(PushStrategy, TheSecondHandsFingertipsCanBeTheSupport) {
 
   const TrialRecord alone =
       RunPush(task, "table_edge_franka.json", fs::temp_directory_path() / "ihm_bimanual_one.jsonl",
-              PushStrategy::Pusher::kSecondHand);
+              "bimanual");
   ASSERT_TRUE(alone.outcome);
   EXPECT_EQ(*alone.outcome, Outcome::kInfeasible);
   EXPECT_NE(alone.cause.find("needs a second hand"), std::string::npos) << alone.cause;
@@ -220,7 +219,7 @@ TEST(PushStrategy, TheSecondHandGoesRoundAPlateOnItsWay) {
   const FixtureSpec plate = AddWall(scene, "plate", {0.2, 0.01, 0.12}, {0.5, 0.14, 0.26});
   const fs::path log = fs::temp_directory_path() / "ihm_bimanual_plate.jsonl";
   const Task task = ReadTask(kSuite / "003_cracker_box-slide-0.04.json");
-  const TrialRecord r = RunPushIn(task, scene, log, PushStrategy::Pusher::kSecondHand);
+  const TrialRecord r = RunPushIn(task, scene, log, "bimanual");
   ASSERT_TRUE(r.outcome == std::nullopt || *r.outcome == Outcome::kSuccess) << r.cause;
   const std::vector<Box> hand1_H = internal::HandBoxes(
       fixtures::GripperFromSpec(scene.grippers[1], "scene", "grippers[1]"), 0.0);
@@ -267,7 +266,7 @@ TEST(PushStrategy, NoSupportAFlipOrABimanualTurnIsInfeasible) {
 
   const Task turn = ReadTask(kSuite / "003_cracker_box-pivot-30.json");
   r = RunPush(turn, "two_hands_franka.json", fs::temp_directory_path() / "ihm_push_turn.jsonl",
-              PushStrategy::Pusher::kSecondHand);
+              "bimanual");
   ASSERT_TRUE(r.outcome);
   EXPECT_EQ(*r.outcome, Outcome::kInfeasible);
   EXPECT_NE(r.cause.find("pushing slides the grasp along the pads"), std::string::npos) << r.cause;
@@ -341,8 +340,8 @@ TEST(PushStrategy, TiltsTheHandSoThatTheSlidesLinePassesThroughTheEndsFootprint)
   // Untilted, the table pushes on the corner beside the line and turns the box in the loosened
   // pads: the push stops at the 5 degree turn, barely started.
   const TrialRecord upright =
-      RunPushIn(task, scene, fs::temp_directory_path() / "ihm_push_corner0.jsonl",
-                PushStrategy::Pusher::kFixture, {{"max_tilt_deg", 0.0}});
+      RunPushIn(task, scene, fs::temp_directory_path() / "ihm_push_corner0.jsonl", "push",
+                {{"max_tilt_deg", 0.0}});
   EXPECT_LT(slid(upright), 0.015);
   // Tilted (13.5 degrees), the end rests with the line through its footprint and slides the 3 cm.
   const fs::path log = fs::temp_directory_path() / "ihm_push_corner.jsonl";
@@ -365,8 +364,8 @@ TEST(PushStrategy, ASlideWhoseSupportWouldTurnTheObjectIsInfeasible) {
   EXPECT_NE(refused.cause.find("beside the slide's line through the pads"), std::string::npos)
       << refused.cause;
   const TrialRecord pushed =
-      RunPushIn(task, scene, fs::temp_directory_path() / "ihm_push_banana_anyway.jsonl",
-                PushStrategy::Pusher::kFixture, {{"check_support_line", false}});
+      RunPushIn(task, scene, fs::temp_directory_path() / "ihm_push_banana_anyway.jsonl", "push",
+                {{"check_support_line", false}});
   ASSERT_TRUE(pushed.outcome == std::nullopt || *pushed.outcome == Outcome::kSuccess)
       << pushed.cause;
   ASSERT_TRUE(pushed.reached);
