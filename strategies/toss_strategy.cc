@@ -629,190 +629,223 @@ double TossStrategy::BrakeDuration(const sim::WorldView& world, const Pose& X_WH
   return brake_s;
 }
 
-bool TossStrategy::Act(const Observation& now, CommandSink& commands) {
-  const sim::WorldView& world = now.world;
-  const double t_s = now.t_s;
-  const double grip = grip_force_n_;
-  const double in_stage = t_s - stage_start_s_;
-  const Pose X_WO = world.object_pose();
-  // The object's velocities, from this step's pose and the last one's.
-  const double dt = previous_t_s_ >= 0 ? t_s - previous_t_s_ : 0.0;
-  Eigen::Vector3d v_com = Eigen::Vector3d::Zero(), omega = Eigen::Vector3d::Zero();
-  if (dt > 0) {
-    v_com = (X_WO * com_O_ - X_WO_previous_ * com_O_) / dt;
-    const Eigen::AngleAxisd d(X_WO.rotation() * X_WO_previous_.rotation().inverse());
-    omega = d.axis() * d.angle() / dt;
+// The object's state this step, from its pose now and the last step's.
+TossStrategy::Seen TossStrategy::See(const Observation& now) {
+  Seen seen;
+  seen.t_s = now.t_s;
+  seen.in_stage = now.t_s - stage_start_s_;
+  seen.X_WO = now.world.object_pose();
+  seen.dt = previous_t_s_ >= 0 ? now.t_s - previous_t_s_ : 0.0;
+  if (seen.dt > 0) {
+    seen.v_com = (seen.X_WO * com_O_ - X_WO_previous_ * com_O_) / seen.dt;
+    const Eigen::AngleAxisd d(seen.X_WO.rotation() * X_WO_previous_.rotation().inverse());
+    seen.omega = d.axis() * d.angle() / seen.dt;
   }
-  X_WO_previous_ = X_WO;
-  previous_t_s_ = t_s;
-  auto command = [&](const Pose& X_WH, double grip_n) {
-    commands.Command(0, CommandFor(X_WH, grip_n));
-  };
-  // The hand on the grasp point of the predicted flight, t seconds after the release.
-  auto grasp_point = [&](double t) {
-    return PredictedObject(t) * X_HO_release_.inverse().translation();
-  };
+  X_WO_previous_ = seen.X_WO;
+  previous_t_s_ = now.t_s;
+  return seen;
+}
 
+void TossStrategy::Command(CommandSink& commands, const Pose& X_WH, double grip_n) const {
+  commands.Command(0, CommandFor(X_WH, grip_n));
+}
+
+Eigen::Vector3d TossStrategy::GraspPointAt(double t) const {
+  return PredictedObject(t) * X_HO_release_.inverse().translation();
+}
+
+void TossStrategy::Enter(Stage stage, double t_s) {
+  stage_ = stage;
+  stage_start_s_ = t_s;
+}
+
+bool TossStrategy::Act(const Observation& now, CommandSink& commands) {
+  const Seen seen = See(now);
   switch (stage_) {
-    case Stage::kThrow: {
-      // Speed and spin ramp up together; the object turns with the hand about the grasp axis.
-      const double s = std::min(in_stage, throw_s_);
-      const Eigen::Vector3d p =
-          X_WH_start_.translation() + throw_velocity_W_ * s * s / (2 * throw_s_);
-      const double angle = spin_rad_s_ * s * s / (2 * throw_s_);
-      const Eigen::Quaterniond R =
-          Eigen::Quaterniond(Eigen::AngleAxisd(angle, spin_axis_W_)) * X_WH_start_.rotation();
-      command(Pose(p, R.normalized()), grip);
-      if (in_stage >= throw_s_) {
-        // Release: open, and keep the state the flight is predicted from.
-        X_WO_release_ = X_WO;
-        X_WH_release_ = world.hand_pose(0);
-        X_HO_release_ = X_WH_release_.inverse() * X_WO;
-        v_com_W_ = v_com;
-        omega_W_ = omega;
-        last_turn_rad_ = PivotStrategy::TurnAboutZ(X_HO_throw_, X_HO_release_);
-        release_t_s_ = t_s;
-        release_width_m_ = world.finger_width_m(0);
-        predicted_from_s_ = 0.0;
-        regrasp_start_s_ = -1.0;
-        if (regrasp_) regrasp_OH_.front() = X_HO_release_.inverse();
-        clear_at_release_ =
-            !RunsInto(world, X_WH_release_, world.gripper(0).max_width_m, X_WO_release_);
-        stage_ = Stage::kFlight;
-        stage_start_s_ = t_s;
-      }
-      return true;
-    }
-    case Stage::kFlight: {
-      const double flight = t_s - release_t_s_;
-      if (regrasp_) {
-        // On the object as it is seen (the hand follows its flight whatever it does), once the
-        // pads have opened, along the way round.
-        if (regrasp_start_s_ < 0 &&
-            (world.finger_width_m(0) > open_width_m_ - 0.002 || flight > 2 * open_s_)) {
-          regrasp_start_s_ = t_s;
-        }
-        const double along = regrasp_start_s_ < 0 ? 0.0 : t_s - regrasp_start_s_;
-        command(X_WO * RegraspAt(along), 0.0);
-        if (along >= regrasp_leg_end_s_.back()) {
-          stage_ = Stage::kCatch;
-          stage_start_s_ = t_s;
-        }
-        return true;
-      }
-      // Close when the observed turn in the hand since the throw began (the object slips a little
-      // in the spinning pads), led by the pads' closing time, reaches θ.
-      const double turned =
-          PivotStrategy::TurnAboutZ(X_HO_throw_, world.hand_pose(0).inverse() * X_WO);
-      const double open_m = spin_open_width_m_.value_or(world.gripper(0).max_width_m);
-      if (!spin_observed_ && flight >= kSpinSettle_s &&
-          (world.finger_width_m(0) > open_m - 0.002 ||
-           flight >= std::max(kOpenBudget_s, open_s_)) &&
-          flight < flight_s_ - kSpinSettle_s) {
-        // The pads are open: the spin the object flies with is seen. The hand's turn to flight_s
-        // is planned again, so that the object is turned θ in it then (the throw's spin lags on
-        // a heavy box: a cracker box's 30° turn, spun at half the plan, fell 40 cm before it).
-        spin_observed_ = true;
-        const double observed_spin = omega.dot(spin_axis_W_);
-        if (arm_limited_)
-          hand_turn_from_rate_ = (HandTurnAt(flight + 0.001) - HandTurnAt(flight - 0.001)) / 0.002;
-        hand_turn_from_rad_ = HandTurnAt(flight);
-        hand_turn_from_s_ = flight;
-        // The flight is predicted from now on: the opening pads nudge it too. (The velocity over
-        // the last step is the one half a step ago.)
-        X_WO_release_ = X_WO;
-        v_com_W_ = v_com + gravity_W_ * (dt / 2);
-        omega_W_ = omega;
-        predicted_from_s_ = flight;
-        const double needed =
-            turned + observed_spin * (flight_s_ - flight) + hand_turn_from_rad_ - target_turn_rad_;
-        // By at most kMaxHandTurnChange_rad, and on a real arm at most what it turns in the time
-        // left.
-        const double change_rad =
-            arm_limited_ ? std::min(kMaxHandTurnChange_rad,
-                                    kArmShare * arm_turn_rate_rad_s_ * (flight_s_ - flight) / 1.5)
-                         : kMaxHandTurnChange_rad;
-        hand_turn_in_flight_rad_ = std::clamp(needed, planned_hand_turn_rad_ - change_rad,
-                                              planned_hand_turn_rad_ + change_rad);
-      }
-      command(Pose(grasp_point(flight), HandRotationInFlight(flight)), 0.0);
-      const double rate = dt > 0 ? (turned - last_turn_rad_) / dt : 0.0;
-      last_turn_rad_ = turned;
-      // Led by the time the pads take to reach the object, the drive's where it has limits.
-      const double lead_s =
-          params_.lead_s + fixtures::FingerReachSeconds(world.gripper(0),
-                                                        world.finger_width_m(0) - release_width_m_);
-      // The object spins on as it does, but the open hand's turn goes on as planned over the lead
-      // (slowing to rest, or turning back), not at its rate now: the turn in the hand then.
-      const double hand_rate_rad_s =
-          (HandTurnAt(flight + 0.001) - HandTurnAt(flight - 0.001)) / 0.002;
-      const double hand_turn_in_lead_rad = HandTurnAt(flight + lead_s) - HandTurnAt(flight);
-      const double turned_at_catch =
-          turned + rate * lead_s + (hand_rate_rad_s * lead_s - hand_turn_in_lead_rad);
-      const bool reached =
-          (turned_at_catch - target_turn_rad_) * (target_turn_rad_ < 0 ? -1.0 : 1.0) >= 0.0;
-      // Fallen below the release and about to carry the object into a fixture: catch it now,
-      // turned or not, rather than let it land.
-      const bool landing =
-          clear_at_release_ && flight > flight_s_ &&
-          RunsInto(world,
-                   Pose(grasp_point(flight + catch_s_), HandRotationInFlight(flight + catch_s_)),
-                   world.gripper(0).max_width_m, PredictedObject(flight + catch_s_));
-      // A real arm cannot follow the fall past the planned flight (the object then falls faster
-      // than it throws): the pads close in time to hold it by then, turned or not.
-      const bool last_chance = arm_limited_ && flight + lead_s >= flight_s_;
-      if (reached || landing || last_chance || flight > 2 * flight_s_) {
-        stage_ = Stage::kCatch;
-        stage_start_s_ = t_s;
-      }
-      return true;
-    }
-    case Stage::kCatch: {
-      // Still along the flight while the pads close, then brake from there.
-      const double flight = t_s - release_t_s_;
-      const Pose X_WH = regrasp_ ? X_WO * regrasp_OH_.back()
-                                 : Pose(grasp_point(flight), HandRotationInFlight(flight));
-      command(X_WH, std::min(grip, kCatchGrip_n));
-      if (in_stage >= catch_s_) {
-        catch_position_W_ = X_WH.translation();
-        catch_rotation_W_ = X_WH.rotation();
-        catch_velocity_W_ =
-            regrasp_ ? Eigen::Vector3d(v_com)
-                     : Eigen::Vector3d((grasp_point(flight + 0.001) - X_WH.translation()) / 0.001);
-        brake_actual_s_ = BrakeDuration(world, X_WH, X_WO, mass_kg_);
-        stage_ = Stage::kBrake;
-        stage_start_s_ = t_s;
-      }
-      return true;
-    }
-    case Stage::kBrake: {
-      // The velocity falls linearly to zero over brake_s.
-      const double s = std::min(in_stage, brake_actual_s_);
-      const Eigen::Vector3d p =
-          catch_position_W_ + catch_velocity_W_ * (s - s * s / (2 * brake_actual_s_));
-      command(Pose(p, catch_rotation_W_), grip);
-      if (in_stage >= brake_actual_s_ + internal::kSettle_s) {
-        const std::optional<Eigen::Vector3d> away = AwayFromFixtures(world);
-        stage_ = away ? Stage::kClear : Stage::kDone;
-        stage_start_s_ = t_s;
-        clear_from_W_ = p;
-        clear_to_W_ = away ? Eigen::Vector3d(p + *away * kClear_m) : p;
-      }
-      return true;
-    }
-    case Stage::kClear: {
-      // Smoothly off the fixture, then still for as long again.
-      const double u = std::min(in_stage / kClear_s, 1.0);
-      command(Pose(clear_from_W_ + (clear_to_W_ - clear_from_W_) * (u * u * (3 - 2 * u)),
-                   catch_rotation_W_),
-              grip);
-      if (in_stage >= 2 * kClear_s) stage_ = Stage::kDone;
-      return true;
-    }
+    case Stage::kThrow:
+      return ThrowStep(now.world, commands, seen);
+    case Stage::kFlight:
+      return regrasp_ ? RegraspFlightStep(now.world, commands, seen)
+                      : SpinFlightStep(now.world, commands, seen);
+    case Stage::kCatch:
+      return CatchStep(now.world, commands, seen);
+    case Stage::kBrake:
+      return BrakeStep(now.world, commands, seen);
+    case Stage::kClear:
+      return ClearStep(commands, seen);
     case Stage::kDone:
       return false;
   }
   return false;
+}
+
+// Speed and spin ramp up together; the object turns with the hand about the grasp axis. At the
+// end, release: open, and keep the state the flight is predicted from.
+bool TossStrategy::ThrowStep(const sim::WorldView& world, CommandSink& commands, const Seen& seen) {
+  const double grip = grip_force_n_;
+  const double s = std::min(seen.in_stage, throw_s_);
+  const Eigen::Vector3d p = X_WH_start_.translation() + throw_velocity_W_ * s * s / (2 * throw_s_);
+  const double angle = spin_rad_s_ * s * s / (2 * throw_s_);
+  const Eigen::Quaterniond R =
+      Eigen::Quaterniond(Eigen::AngleAxisd(angle, spin_axis_W_)) * X_WH_start_.rotation();
+  Command(commands, Pose(p, R.normalized()), grip);
+  if (seen.in_stage >= throw_s_) {
+    // Release: open, and keep the state the flight is predicted from.
+    X_WO_release_ = seen.X_WO;
+    X_WH_release_ = world.hand_pose(0);
+    X_HO_release_ = X_WH_release_.inverse() * seen.X_WO;
+    v_com_W_ = seen.v_com;
+    omega_W_ = seen.omega;
+    last_turn_rad_ = PivotStrategy::TurnAboutZ(X_HO_throw_, X_HO_release_);
+    release_t_s_ = seen.t_s;
+    release_width_m_ = world.finger_width_m(0);
+    predicted_from_s_ = 0.0;
+    regrasp_start_s_ = -1.0;
+    if (regrasp_) regrasp_OH_.front() = X_HO_release_.inverse();
+    clear_at_release_ =
+        !RunsInto(world, X_WH_release_, world.gripper(0).max_width_m, X_WO_release_);
+    Enter(Stage::kFlight, seen.t_s);
+  }
+  return true;
+}
+
+// On the object as it is seen (the hand follows its flight whatever it does), once the pads have
+// opened, along the way round.
+bool TossStrategy::RegraspFlightStep(const sim::WorldView& world, CommandSink& commands,
+                                     const Seen& seen) {
+  const double flight = seen.t_s - release_t_s_;
+  if (regrasp_start_s_ < 0 &&
+      (world.finger_width_m(0) > open_width_m_ - 0.002 || flight > 2 * open_s_)) {
+    regrasp_start_s_ = seen.t_s;
+  }
+  const double along = regrasp_start_s_ < 0 ? 0.0 : seen.t_s - regrasp_start_s_;
+  Command(commands, seen.X_WO * RegraspAt(along), 0.0);
+  if (along >= regrasp_leg_end_s_.back()) {
+    Enter(Stage::kCatch, seen.t_s);
+  }
+  return true;
+}
+
+// The open hand follows the predicted flight, turning; the pads close when the observed turn in
+// the hand, led by their closing time, reaches θ (or the object is about to land, or a real arm
+// can follow no longer).
+bool TossStrategy::SpinFlightStep(const sim::WorldView& world, CommandSink& commands,
+                                  const Seen& seen) {
+  const double flight = seen.t_s - release_t_s_;
+  // Close when the observed turn in the hand since the throw began (the object slips a little
+  // in the spinning pads), led by the pads' closing time, reaches θ.
+  const double turned =
+      PivotStrategy::TurnAboutZ(X_HO_throw_, world.hand_pose(0).inverse() * seen.X_WO);
+  const double open_m = spin_open_width_m_.value_or(world.gripper(0).max_width_m);
+  if (!spin_observed_ && flight >= kSpinSettle_s &&
+      (world.finger_width_m(0) > open_m - 0.002 || flight >= std::max(kOpenBudget_s, open_s_)) &&
+      flight < flight_s_ - kSpinSettle_s) {
+    ReplanHandTurn(seen, flight, turned);
+  }
+  Command(commands, Pose(GraspPointAt(flight), HandRotationInFlight(flight)), 0.0);
+  const double rate = seen.dt > 0 ? (turned - last_turn_rad_) / seen.dt : 0.0;
+  last_turn_rad_ = turned;
+  // Led by the time the pads take to reach the object, the drive's where it has limits.
+  const double lead_s =
+      params_.lead_s +
+      fixtures::FingerReachSeconds(world.gripper(0), world.finger_width_m(0) - release_width_m_);
+  // The object spins on as it does, but the open hand's turn goes on as planned over the lead
+  // (slowing to rest, or turning back), not at its rate now: the turn in the hand then.
+  const double hand_rate_rad_s = (HandTurnAt(flight + 0.001) - HandTurnAt(flight - 0.001)) / 0.002;
+  const double hand_turn_in_lead_rad = HandTurnAt(flight + lead_s) - HandTurnAt(flight);
+  const double turned_at_catch =
+      turned + rate * lead_s + (hand_rate_rad_s * lead_s - hand_turn_in_lead_rad);
+  const bool reached =
+      (turned_at_catch - target_turn_rad_) * (target_turn_rad_ < 0 ? -1.0 : 1.0) >= 0.0;
+  // Fallen below the release and about to carry the object into a fixture: catch it now,
+  // turned or not, rather than let it land.
+  const bool landing =
+      clear_at_release_ && flight > flight_s_ &&
+      RunsInto(world,
+               Pose(GraspPointAt(flight + catch_s_), HandRotationInFlight(flight + catch_s_)),
+               world.gripper(0).max_width_m, PredictedObject(flight + catch_s_));
+  // A real arm cannot follow the fall past the planned flight (the object then falls faster
+  // than it throws): the pads close in time to hold it by then, turned or not.
+  const bool last_chance = arm_limited_ && flight + lead_s >= flight_s_;
+  if (reached || landing || last_chance || flight > 2 * flight_s_) {
+    Enter(Stage::kCatch, seen.t_s);
+  }
+  return true;
+}
+
+// The pads are open: the hand's turn to flight_s is planned again from the spin now seen, so that
+// the object is turned θ in it then (the throw's spin lags on a heavy box: a cracker box's 30°
+// turn, spun at half the plan, fell 40 cm before it).
+void TossStrategy::ReplanHandTurn(const Seen& seen, double flight, double turned) {
+  spin_observed_ = true;
+  const double observed_spin = seen.omega.dot(spin_axis_W_);
+  if (arm_limited_)
+    hand_turn_from_rate_ = (HandTurnAt(flight + 0.001) - HandTurnAt(flight - 0.001)) / 0.002;
+  hand_turn_from_rad_ = HandTurnAt(flight);
+  hand_turn_from_s_ = flight;
+  // The flight is predicted from now on: the opening pads nudge it too. (The velocity over
+  // the last step is the one half a step ago.)
+  X_WO_release_ = seen.X_WO;
+  v_com_W_ = seen.v_com + gravity_W_ * (seen.dt / 2);
+  omega_W_ = seen.omega;
+  predicted_from_s_ = flight;
+  const double needed =
+      turned + observed_spin * (flight_s_ - flight) + hand_turn_from_rad_ - target_turn_rad_;
+  // By at most kMaxHandTurnChange_rad, and on a real arm at most what it turns in the time
+  // left.
+  const double change_rad =
+      arm_limited_ ? std::min(kMaxHandTurnChange_rad,
+                              kArmShare * arm_turn_rate_rad_s_ * (flight_s_ - flight) / 1.5)
+                   : kMaxHandTurnChange_rad;
+  hand_turn_in_flight_rad_ =
+      std::clamp(needed, planned_hand_turn_rad_ - change_rad, planned_hand_turn_rad_ + change_rad);
+}
+
+// Still along the flight while the pads close, then brake from there.
+bool TossStrategy::CatchStep(const sim::WorldView& world, CommandSink& commands, const Seen& seen) {
+  const double grip = grip_force_n_;
+  const double flight = seen.t_s - release_t_s_;
+  const Pose X_WH = regrasp_ ? seen.X_WO * regrasp_OH_.back()
+                             : Pose(GraspPointAt(flight), HandRotationInFlight(flight));
+  Command(commands, X_WH, std::min(grip, kCatchGrip_n));
+  if (seen.in_stage >= catch_s_) {
+    catch_position_W_ = X_WH.translation();
+    catch_rotation_W_ = X_WH.rotation();
+    catch_velocity_W_ =
+        regrasp_ ? Eigen::Vector3d(seen.v_com)
+                 : Eigen::Vector3d((GraspPointAt(flight + 0.001) - X_WH.translation()) / 0.001);
+    brake_actual_s_ = BrakeDuration(world, X_WH, seen.X_WO, mass_kg_);
+    Enter(Stage::kBrake, seen.t_s);
+  }
+  return true;
+}
+
+// The velocity falls linearly to zero over the brake; then off any fixture the object presses on.
+bool TossStrategy::BrakeStep(const sim::WorldView& world, CommandSink& commands, const Seen& seen) {
+  const double grip = grip_force_n_;
+  const double s = std::min(seen.in_stage, brake_actual_s_);
+  const Eigen::Vector3d p =
+      catch_position_W_ + catch_velocity_W_ * (s - s * s / (2 * brake_actual_s_));
+  Command(commands, Pose(p, catch_rotation_W_), grip);
+  if (seen.in_stage >= brake_actual_s_ + internal::kSettle_s) {
+    const std::optional<Eigen::Vector3d> away = AwayFromFixtures(world);
+    Enter(away ? Stage::kClear : Stage::kDone, seen.t_s);
+    clear_from_W_ = p;
+    clear_to_W_ = away ? Eigen::Vector3d(p + *away * kClear_m) : p;
+  }
+  return true;
+}
+
+// Smoothly off the fixture, then still for as long again.
+bool TossStrategy::ClearStep(CommandSink& commands, const Seen& seen) {
+  const double grip = grip_force_n_;
+  const double u = std::min(seen.in_stage / kClear_s, 1.0);
+  Command(commands,
+          Pose(clear_from_W_ + (clear_to_W_ - clear_from_W_) * (u * u * (3 - 2 * u)),
+               catch_rotation_W_),
+          grip);
+  if (seen.in_stage >= 2 * kClear_s) Enter(Stage::kDone, seen.t_s);
+  return true;
 }
 
 }  // namespace ihm::strategies

@@ -73,6 +73,25 @@ class TossStrategy final : public Strategy {
 
  private:
   enum class Stage { kThrow, kFlight, kCatch, kBrake, kClear, kDone };
+  // What Act sees of the object each step: its pose, and its velocities from the last step's.
+  struct Seen {
+    double t_s = 0.0, in_stage = 0.0, dt = 0.0;
+    Pose X_WO;
+    Eigen::Vector3d v_com = Eigen::Vector3d::Zero(), omega = Eigen::Vector3d::Zero();
+  };
+  Seen See(const Observation& now);
+  void Enter(Stage stage, double t_s);
+  // The stages of the execution, one step each; false when done.
+  bool ThrowStep(const sim::WorldView& world, CommandSink& commands, const Seen& seen);
+  bool RegraspFlightStep(const sim::WorldView& world, CommandSink& commands, const Seen& seen);
+  bool SpinFlightStep(const sim::WorldView& world, CommandSink& commands, const Seen& seen);
+  void ReplanHandTurn(const Seen& seen, double flight, double turned);
+  bool CatchStep(const sim::WorldView& world, CommandSink& commands, const Seen& seen);
+  bool BrakeStep(const sim::WorldView& world, CommandSink& commands, const Seen& seen);
+  bool ClearStep(CommandSink& commands, const Seen& seen);
+  void Command(CommandSink& commands, const Pose& X_WH, double grip_n) const;
+  // The hand on the grasp point of the predicted flight, t seconds after the release.
+  Eigen::Vector3d GraspPointAt(double t) const;
   // Plans the regrasp of a change that is not a turn about the grasp axis (`why_not_turn` says
   // what it is); returns why it cannot, or nothing.
   std::optional<std::string> PlanRegrasp(const PlanContext& context, const TriangleMesh& mesh_O,
