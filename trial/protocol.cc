@@ -135,12 +135,10 @@ std::optional<std::string> OverPayload(const sim::HandSpec& hand, double object_
 }
 
 // Which of hand 0's fingers press on the object.
-std::set<std::string> PadsPressing(const sim::World& world) {
-  std::set<std::string> pads;
-  for (const auto& c : world.object_contacts()) {
-    for (const std::string* link : {&c.a, &c.b}) {
-      if (c.normal_force_n > 0.0 && link->find("hand0/finger") == 0) pads.insert(*link);
-    }
+std::set<sim::HandLink> PadsPressing(const sim::World& world) {
+  std::set<sim::HandLink> pads;
+  for (const sim::ObjectTouch& touch : sim::ObjectTouches(world)) {
+    if (touch.is_finger() && touch.hand == 0 && touch.normal_force_n > 0.0) pads.insert(touch.link);
   }
   return pads;
 }
@@ -252,40 +250,45 @@ class Recorder {
   TrialLog* kept_;
 };
 
-}  // namespace
+// What a trial starts from: the world's spec (the object where the scene puts it, hand 0 at H_i
+// with the setup error, every hand on its arm), and the strategy's planning stream.
+struct TrialSetup {
+  sim::WorldSpec spec;
+  std::uint64_t plan_seed = 0;
+  bool ideal = false;  // the scene's "limits": "none"
+};
 
-ProtocolRun RunProtocol(const Task& task, const Scene& scene, strategies::Strategy& strategy,
-                        const nlohmann::ordered_json& params, const WorldFactory& make_world,
-                        const TrialOptions& options, MeshCache& meshes, TrialLog* kept) {
+TrialSetup PlanSetup(const Task& task, const Scene& scene, const TrialOptions& options,
+                     MeshCache& meshes) {
   if (scene.grippers.empty())
     throw InputError(scene.file.string(), "grippers", "the scene has no gripper");
   if (!task.initial.X_OH) {
     throw InputError(task.file.string(), "initial.hand_pose",
                      "a simulated trial needs the initial hand pose H_i");
   }
-  std::mt19937_64 rng(static_cast<std::uint64_t>(options.seed) * 1000003ull +
-                      static_cast<std::uint64_t>(options.trial));
-
   if (scene.engine == Engine::kBox2d && !task.planar) {
     throw InputError(task.file.string(), "planar",
                      "the box2d engine runs planar tasks only (\"planar\": true); `ihmbench tasks "
                      "planar --task " +
                          task.name + "` derives one when the change lies in the pad plane");
   }
+  std::mt19937_64 rng(static_cast<std::uint64_t>(options.seed) * 1000003ull +
+                      static_cast<std::uint64_t>(options.trial));
   const Pose X_WO_setup =
       task.planar ? PlanarPlacement(scene.X_WO_setup, *task.initial.X_OH, scene.physics.gravity_W)
                   : scene.X_WO_setup;
-  sim::WorldSpec spec;
-  spec.physics = scene.physics;
-  spec.object = sim::ObjectFromTask(task, X_WO_setup, meshes);
-  spec.fixtures = scene.fixtures;
+  TrialSetup setup;
+  setup.spec.physics = scene.physics;
+  setup.spec.object = sim::ObjectFromTask(task, X_WO_setup, meshes);
+  setup.spec.fixtures = scene.fixtures;
   Pose noise = SetupNoise(rng, options.setup_noise_position_m, options.setup_noise_orientation_rad);
   // A planar task's setup error stays in the hand's pad plane (SE(2)), so both engines start the
   // same planar trial.
   if (task.planar) noise = InPlanePart(noise);
   // The strategy's planning stream, drawn from the trial's after the setup noise.
-  std::mt19937_64 plan_rng(rng());
-  const bool ideal = scene.limits == HardwareLimits::kNone;
+  setup.plan_seed = rng();
+  setup.ideal = scene.limits == HardwareLimits::kNone;
+  const bool ideal = setup.ideal;
   for (std::size_t k = 0; k < scene.grippers.size(); ++k) {
     sim::HandSpec hand;
     const std::string field = "grippers[" + std::to_string(k) + "]";
@@ -311,7 +314,7 @@ ProtocolRun RunProtocol(const Task& task, const Scene& scene, strategies::Strate
       std::vector<Eigen::Vector3d> points_O;
       for (const auto& v : meshes.Get(task.mesh_path())->vertices)
         points_O.push_back(task.object.X_MO.inverse() * v);
-      for (const auto& hull : spec.object.hulls_O)
+      for (const auto& hull : setup.spec.object.hulls_O)
         points_O.insert(points_O.end(), hull.vertices.begin(), hull.vertices.end());
       const double width = planning::OpeningWidth(points_O, hand.model, X_OH);
       if (width > hand.model.max_width_m) {
@@ -323,16 +326,15 @@ ProtocolRun RunProtocol(const Task& task, const Scene& scene, strategies::Strate
       }
       hand.initial_width_m = std::min(hand.model.max_width_m, width + kSetupClearance_m);
     }
-    spec.hands.push_back(hand);
+    setup.spec.hands.push_back(hand);
   }
-  const double grip = options.grip_force_n.value_or(spec.hands[0].model.max_force_n);
+  return setup;
+}
 
-  ProtocolRun run_result;
-  TrialRecord& record = run_result.record;
-  auto stopped = [&](Stop stop, std::string why) {
-    run_result.stop = ProtocolStop{stop, std::move(why)};
-    return run_result;
-  };
+// The record's identity: what ran, where, with which seed.
+TrialRecord NewRecord(const Task& task, const Scene& scene, const strategies::Strategy& strategy,
+                      const nlohmann::ordered_json& params, const TrialOptions& options) {
+  TrialRecord record;
   record.task = task.name;
   record.scene = scene.file.empty() ? scene.name : scene.file.generic_string();
   record.strategy_name = strategy.name();
@@ -341,28 +343,23 @@ ProtocolRun RunProtocol(const Task& task, const Scene& scene, strategies::Strate
   record.limits = HardwareLimitsName(scene.limits);
   record.seed = options.seed;
   record.trial = options.trial;
-  // A robot that cannot lift the object does not serve the task (and is never set up).
-  if (const std::optional<std::string> over = OverPayload(spec.hands[0], task.object.mass_kg)) {
-    return stopped(Stop::kCannotHold, "setup: " + *over);
-  }
+  return record;
+}
 
-  std::unique_ptr<sim::World> world;
-  try {
-    world = make_world(spec);
-  } catch (const std::invalid_argument& e) {  // a world its engine cannot build from this setup
-    throw InputError(scene.file.string(), "engine", e.what());
-  }
-
+// The log's header: the bodies with their shapes, the hardware's limits, where the task and the
+// scene came from.
+LogHeader NewLogHeader(const sim::World& world, const Task& task, const Scene& scene,
+                       const TrialOptions& options) {
   LogHeader header;
   header.task = task.name;
-  header.engine = record.engine;
-  header.dt_s = spec.physics.dt_s * std::max(1, options.log_every_steps);
+  header.engine = EngineName(scene.engine);
+  header.dt_s = scene.physics.dt_s * std::max(1, options.log_every_steps);
   header.hold_s = kProtocolHold_s;  // the protocol's, even when a stress test runs shorter holds
-  header.bodies = world->bodies();
+  header.bodies = world.bodies();
   // The limits in force: the log's reader can audit the motions against them (rules/).
   nlohmann::ordered_json hardware_hands = nlohmann::ordered_json::array();
-  for (int k = 0; k < world->hand_count(); ++k)
-    hardware_hands.push_back(fixtures::HandHardwareJson(world->gripper(k), world->arm(k)));
+  for (int k = 0; k < world.hand_count(); ++k)
+    hardware_hands.push_back(fixtures::HandHardwareJson(world.gripper(k), world.arm(k)));
   header.extra["hardware"] = {{"limits", HardwareLimitsName(scene.limits)},
                               {"hands", hardware_hands}};
   // What the object looks like, so a renderer needs nothing but the log (render/): the visual
@@ -381,65 +378,135 @@ ProtocolRun RunProtocol(const Task& task, const Scene& scene, strategies::Strate
   if (!scene.file.empty()) {
     header.extra["scene_file"] = std::filesystem::absolute(scene.file).lexically_normal().string();
   }
-  Recorder recorder(*world, options, header, kept);
+  return header;
+}
 
-  const double dt = spec.physics.dt_s;
-  auto steps_of = [&](double seconds) {
-    return static_cast<long long>(std::llround(seconds / dt));
-  };
-  std::optional<double> fell_away_s;  // when the object was found fallen away from every hand
-  // Steps `phase` until `act` says it is done; true when `act` was still acting after `steps`.
-  auto run = [&](Phase phase, long long steps, const std::function<bool(double)>& act) {
-    const double t0 = world->time_s();
-    for (long long i = 0; i < steps && !world->divergence() && !fell_away_s; ++i) {
-      if (act && !act(world->time_s() - t0)) return false;
-      recorder.Record(phase);
-      world->Step();
-      recorder.Gather();
-      if (phase != Phase::kSetup && FellAway(*world)) fell_away_s = world->time_s();
+// Steps the world through the protocol's phases, each step logged, watching for a fall away.
+class PhaseRunner {
+ public:
+  PhaseRunner(sim::World& world, Recorder& recorder, double dt_s)
+      : world_(world), recorder_(recorder), dt_s_(dt_s) {}
+  // Steps `phase` for `seconds`, or until `act` says it is done; true when `act` was still acting
+  // then.
+  bool Run(Phase phase, double seconds, const std::function<bool(double)>& act) {
+    const long long steps = std::llround(seconds / dt_s_);
+    const double t0 = world_.time_s();
+    for (long long i = 0; i < steps && !world_.divergence() && !fell_away_s_; ++i) {
+      if (act && !act(world_.time_s() - t0)) return false;
+      recorder_.Record(phase);
+      world_.Step();
+      recorder_.Gather();
+      if (phase != Phase::kSetup && FellAway(world_)) fell_away_s_ = world_.time_s();
     }
-    return act && !world->divergence() && !fell_away_s;
-  };
+    return act && !world_.divergence() && !fell_away_s_;
+  }
+  // When the object was found fallen away from every hand.
+  const std::optional<double>& fell_away_s() const { return fell_away_s_; }
 
-  // 1. Setup: close the hand on the object placed at H_i, and let the grasp settle: settle_s, and
-  // on while the object still moves in the hand by more than kSettledShift_m or kSettledTurn_rad
-  // in a window (a high force's pads jolt it into a turn that lasts longer), at most
-  // max_settle_s. Ĥ_i is where it came to rest.
-  world->Command(0, {spec.hands[0].X_WH, grip});
-  if (!ideal) {
+ private:
+  sim::World& world_;
+  Recorder& recorder_;
+  double dt_s_;
+  std::optional<double> fell_away_s_;
+};
+
+// Setup: close the hand on the object placed at H_i, and let the grasp settle: settle_s, and on
+// while the object still moves in the hand by more than kSettledShift_m or kSettledTurn_rad in a
+// window (a high force's pads jolt it into a turn that lasts longer), at most max_settle_s. Why
+// the hand cannot hold the object there, or nothing.
+std::optional<std::string> CloseAndSettle(sim::World& world, PhaseRunner& phases,
+                                          const TrialSetup& setup, double grip,
+                                          const TrialOptions& options) {
+  world.Command(0, {setup.spec.hands[0].X_WH, grip});
+  if (!setup.ideal) {
     // Real pads take tens of milliseconds to close the clearance, and the object would fall
     // meanwhile: the person setting it up holds it where it was placed until both press on it.
-    const Pose X_WO_placed = world->object_pose();
-    run(Phase::kSetup, steps_of(options.max_settle_s), [&](double) {
-      if (PadsPressing(*world).size() >= 2) return false;
-      world->TeleportObject(X_WO_placed);
+    const Pose X_WO_placed = world.object_pose();
+    phases.Run(Phase::kSetup, options.max_settle_s, [&](double) {
+      if (PadsPressing(world).size() >= 2) return false;
+      world.TeleportObject(X_WO_placed);
       return true;
     });
   }
   const double settle_window_s = std::min(kSettleWindow_s, options.settle_s);
-  run(Phase::kSetup, steps_of(options.settle_s - settle_window_s), {});
+  phases.Run(Phase::kSetup, options.settle_s - settle_window_s, {});
   for (double settled_s = options.settle_s;; settled_s += settle_window_s) {
-    const Pose X_OH_before = world->object_pose().inverse() * world->hand_pose(0);
-    run(Phase::kSetup, steps_of(settle_window_s), {});
-    const Pose X_OH_after = world->object_pose().inverse() * world->hand_pose(0);
+    const Pose X_OH_before = world.object_pose().inverse() * world.hand_pose(0);
+    phases.Run(Phase::kSetup, settle_window_s, {});
+    const Pose X_OH_after = world.object_pose().inverse() * world.hand_pose(0);
     const bool at_rest =
         (X_OH_after.translation() - X_OH_before.translation()).norm() <= kSettledShift_m &&
         X_OH_after.rotation().angularDistance(X_OH_before.rotation()) <= kSettledTurn_rad;
-    if (at_rest || settled_s >= options.max_settle_s || world->divergence()) break;
+    if (at_rest || settled_s >= options.max_settle_s || world.divergence()) break;
   }
   // A pose whose pads do not both press on the object is no grasp: the person setting up the
   // trial would not start it (e.g. the paper's Level I poses are palms of a multi-fingered hand).
   // The task is infeasible for this hand; no setup pose is recorded (its error would be absurd).
-  const std::set<std::string> pads_touching = PadsPressing(*world);
-  if (world->divergence() || pads_touching.size() < 2) {
+  const std::set<sim::HandLink> pads_touching = PadsPressing(world);
+  if (world.divergence()) {
+    return "the hand at H_i cannot hold the object: during setup " + *world.divergence();
+  }
+  if (pads_touching.size() < 2) {
+    return "at H_i the gripper's pads do not both press on the object (" +
+           std::to_string(pads_touching.size()) +
+           " of 2 after setup): not a grasp this gripper can hold";
+  }
+  return std::nullopt;
+}
+
+// The reached grasp: the hand pose in the object frame and the fingers' contact points.
+TrialReached ReachedGrasp(const sim::World& world) {
+  TrialReached reached;
+  const Pose X_OW = world.object_pose().inverse();
+  reached.X_OH = X_OW * world.hand_pose(0);
+  std::map<std::string, LinkContact> links;
+  for (const auto& c : world.object_contacts()) {
+    const std::string& other = c.a == "object" ? c.b : c.a;
+    if (other.rfind("hand", 0) != 0 || c.normal_force_n <= 0.0) continue;
+    LinkContact& link = links[other];
+    link.link = other;
+    link.points_O.push_back(X_OW * c.point_W);
+  }
+  for (auto& [name, link] : links) reached.contacts.push_back(link);
+  return reached;
+}
+
+}  // namespace
+
+// The protocol end to end (paper Sec. II-B): setup (Ĥ_i, and the 10 % rule at once), the initial
+// hold, the strategy's plan and execution, the final hold, the reached grasp. It sets no outcome:
+// what stopped it early is in the run's stop, and trial/judge.h decides.
+ProtocolRun RunProtocol(const Task& task, const Scene& scene, strategies::Strategy& strategy,
+                        const nlohmann::ordered_json& params, const WorldFactory& make_world,
+                        const TrialOptions& options, MeshCache& meshes, TrialLog* kept) {
+  const TrialSetup setup = PlanSetup(task, scene, options, meshes);
+  const double grip = options.grip_force_n.value_or(setup.spec.hands[0].model.max_force_n);
+  ProtocolRun run_result;
+  run_result.record = NewRecord(task, scene, strategy, params, options);
+  TrialRecord& record = run_result.record;
+  auto stopped = [&](Stop stop, std::string why) {
+    run_result.stop = ProtocolStop{stop, std::move(why)};
+    return run_result;
+  };
+  // A robot that cannot lift the object does not serve the task (and is never set up).
+  if (const std::optional<std::string> over =
+          OverPayload(setup.spec.hands[0], task.object.mass_kg)) {
+    return stopped(Stop::kCannotHold, "setup: " + *over);
+  }
+  std::unique_ptr<sim::World> world;
+  try {
+    world = make_world(setup.spec);
+  } catch (const std::invalid_argument& e) {  // a world its engine cannot build from this setup
+    throw InputError(scene.file.string(), "engine", e.what());
+  }
+  Recorder recorder(*world, options, NewLogHeader(*world, task, scene, options), kept);
+  PhaseRunner phases(*world, recorder, setup.spec.physics.dt_s);
+
+  // 1. Setup: Ĥ_i is where the object came to rest in the closed hand.
+  if (const std::optional<std::string> cannot =
+          CloseAndSettle(*world, phases, setup, grip, options)) {
     recorder.Close();
-    return stopped(
-        Stop::kCannotHold,
-        world->divergence()
-            ? "the hand at H_i cannot hold the object: during setup " + *world->divergence()
-            : "at H_i the gripper's pads do not both press on the object (" +
-                  std::to_string(pads_touching.size()) +
-                  " of 2 after setup): not a grasp this gripper can hold");
+    return stopped(Stop::kCannotHold, *cannot);
   }
   const Pose X_OH_setup = world->object_pose().inverse() * world->hand_pose(0);
   record.setup.X_OH = X_OH_setup;
@@ -452,7 +519,8 @@ ProtocolRun RunProtocol(const Task& task, const Scene& scene, strategies::Strate
   if (discarded) record.setup.discarded = true;
 
   // 2. The initial hold, the strategy, the final hold.
-  if (!discarded) run(Phase::kHoldInitial, steps_of(options.initial_hold_s), {});
+  if (!discarded) phases.Run(Phase::kHoldInitial, options.initial_hold_s, {});
+  std::mt19937_64 plan_rng(setup.plan_seed);
   const strategies::PlanContext context{task, *world, grip, meshes, plan_rng};
   const auto plan_start = std::chrono::steady_clock::now();
   const std::optional<std::string> infeasible = strategy.Plan(context);
@@ -471,7 +539,7 @@ ProtocolRun RunProtocol(const Task& task, const Scene& scene, strategies::Strate
   }
   const double exec_start = world->time_s();
   WorldCommands commands(*world);
-  const bool cut_off = run(Phase::kExecute, steps_of(options.max_execute_s), [&](double t) {
+  const bool cut_off = phases.Run(Phase::kExecute, options.max_execute_s, [&](double t) {
     return strategy.Act({t, *world}, commands);
   });
   record.times.exec_s = world->time_s() - exec_start;
@@ -480,33 +548,21 @@ ProtocolRun RunProtocol(const Task& task, const Scene& scene, strategies::Strate
   // Not a failure by itself (the rules and metrics judge the grasp it reached), but never hidden.
   if (cut_off) record.extra["execution_cut_off_s"] = options.max_execute_s;
   if (auto report = strategy.report(); !report.is_null()) record.extra["strategy_report"] = report;
-  run(Phase::kHoldFinal, steps_of(options.final_hold_s), {});
+  phases.Run(Phase::kHoldFinal, options.final_hold_s, {});
   recorder.Record(Phase::kHoldFinal);
   recorder.Close();
 
-  // 3. The reached grasp: the hand pose in the object frame and the fingers' contact points.
+  // 3. The reached grasp.
   if (const auto diverged = world->divergence()) {
     return stopped(Stop::kDiverged, *diverged);
   }
-  if (fell_away_s) {
+  if (const std::optional<double>& fell_away_s = phases.fell_away_s()) {
     // No grasp was reached; the trial stopped there rather than let the object fall for ever.
     return stopped(Stop::kFellAway, "the object fell away from the hand: at " +
                                         std::to_string(*fell_away_s) +
                                         " s it touched nothing and was 1 m from every hand");
   }
-  TrialReached reached;
-  const Pose X_OW = world->object_pose().inverse();
-  reached.X_OH = X_OW * world->hand_pose(0);
-  std::map<std::string, LinkContact> links;
-  for (const auto& c : world->object_contacts()) {
-    const std::string& other = c.a == "object" ? c.b : c.a;
-    if (other.rfind("hand", 0) != 0 || c.normal_force_n <= 0.0) continue;
-    LinkContact& link = links[other];
-    link.link = other;
-    link.points_O.push_back(X_OW * c.point_W);
-  }
-  for (auto& [name, link] : links) reached.contacts.push_back(link);
-  record.reached = reached;
+  record.reached = ReachedGrasp(*world);
   return run_result;
 }
 
