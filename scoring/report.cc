@@ -291,12 +291,8 @@ void WriteFile(const std::filesystem::path& file, const std::string& text, Repor
   summary->files.push_back(file);
 }
 
-}  // namespace
-
-ReportSummary WriteReport(const ReportInput& input, const std::map<std::string, Task>& tasks,
-                          const std::filesystem::path& out_dir) {
-  std::filesystem::create_directories(out_dir);
-  ReportSummary summary;
+// One row per trial, with what the tables group it by.
+std::vector<Row> RowsOf(const ReportInput& input, const std::map<std::string, Task>& tasks) {
   std::vector<Row> rows;
   for (std::size_t i = 0; i < input.trials.size(); ++i) {
     const TrialRecord& t = input.trials[i];
@@ -311,9 +307,11 @@ ReportSummary WriteReport(const ReportInput& input, const std::map<std::string, 
                     discarded ? "discarded" : (t.outcome ? OutcomeName(*t.outcome) : "success"),
                     KindOf(task)});
   }
-  summary.trials = static_cast<int>(rows.size());
+  return rows;
+}
 
-  // trials.csv: every per-trial value, SI units.
+// trials.csv: every per-trial value, SI units.
+std::string TrialsCsv(const std::vector<Row>& rows) {
   std::ostringstream csv;
   csv << "source,task,level,object,method,trial,seed,outcome,cause,discarded,setup_err_pos_m,setup_"
          "err_pos_pct,"
@@ -344,8 +342,14 @@ ReportSummary WriteReport(const ReportInput& input, const std::map<std::string, 
     put(t.times.plan_s), put(t.times.exec_s), put(t.times.offline_s);
     csv << "\n";
   }
-  WriteFile(out_dir / "trials.csv", csv.str(), &summary);
+  return csv.str();
+}
 
+// The page's head: what the report holds, the geodesic method, the robots the trials ran on;
+// *idealised_out counts the trials on idealised robots.
+std::string ReportHead(const std::vector<Row>& rows, int* idealised_out) {
+  int& idealised = *idealised_out;
+  idealised = 0;
   std::ostringstream html;
   html << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>ihmbench "
           "report</title><style>"
@@ -380,7 +384,7 @@ ReportSummary WriteReport(const ReportInput& input, const std::map<std::string, 
   }
 
   // Which robots the trials ran on: within their hardware's limits, idealised, or real ones.
-  int hardware = 0, idealised = 0;
+  int hardware = 0;
   for (const Row& r : rows) {
     if (r.trial->limits == "hardware") ++hardware;
     if (r.trial->limits == "none") ++idealised;
@@ -390,6 +394,187 @@ ReportSummary WriteReport(const ReportInput& input, const std::map<std::string, 
        << " trials simulated within their hardware's published limits, " << idealised
        << " on idealised robots (<code>\"limits\": \"none\"</code>), " << real
        << " recorded (docs/hardware.md).</p>\n";
+  return html.str();
+}
+
+// One level's rows, with the methods and objects among them.
+struct LevelRows {
+  int level = 1;
+  std::vector<const Row*> rows;
+  std::vector<std::string> methods, objects;  // methods as they first appear; objects sorted
+  bool region_level = false;                  // Levels II and III: contact-region metrics
+  bool pose_level = false;                    // Levels I and III: pose metrics
+  // The rows of `method` (and of `object`, unless empty).
+  std::vector<const Row*> Of(const std::string& method, const std::string& object) const {
+    std::vector<const Row*> out;
+    for (const Row* r : rows) {
+      if (r->method == method && (object.empty() || r->object == object)) out.push_back(r);
+    }
+    return out;
+  }
+  // Whether a column belongs in this level's tables: G_ columns where regions count, the others
+  // where poses do.
+  bool Shows(const Column& c) const {
+    const bool is_g = std::string(c.header).find("G_") != std::string::npos;
+    return is_g ? region_level : pose_level;
+  }
+};
+
+LevelRows RowsAtLevel(const std::vector<Row>& rows, int level) {
+  LevelRows l;
+  l.level = level;
+  for (const Row& r : rows) {
+    if (r.level != level) continue;
+    l.rows.push_back(&r);
+    if (std::find(l.methods.begin(), l.methods.end(), r.method) == l.methods.end())
+      l.methods.push_back(r.method);
+    if (std::find(l.objects.begin(), l.objects.end(), r.object) == l.objects.end())
+      l.objects.push_back(r.object);
+  }
+  std::sort(l.objects.begin(), l.objects.end());
+  l.region_level = level != 1;
+  l.pose_level = level != 2;
+  return l;
+}
+
+// The results to report (paper Sec. III-C), one row per method: the page's table, and the same
+// figures for summary-level<k>.csv in *csv_out.
+std::string ResultsTable(const LevelRows& l, std::string* csv_out) {
+  std::ostringstream html;
+  std::vector<Column> columns;
+  for (const Column& c : SetupColumns()) {
+    if (l.Shows(c)) columns.push_back(c);
+  }
+  for (const Column& c : ReachedColumns()) {
+    if (l.Shows(c)) columns.push_back(c);
+  }
+  for (const Column& c : TimeColumns()) columns.push_back(c);
+  html << "<table><caption>Results to report (paper Sec. III-C), "
+          "medians</caption><tr><th>method</th><th>trials</th>"
+          "<th>discarded</th><th>unsuccessful %</th><th>causes</th>";
+  for (const Column& c : columns) html << "<th>" << Escape(c.header) << "</th>";
+  html << "</tr>\n";
+  std::ostringstream summary_csv;
+  summary_csv << "method,trials,discarded,unsuccessful_pct,drops_pct";
+  for (const Column& c : columns) summary_csv << "," << CsvField(c.header);
+  summary_csv << "\n";
+  for (const auto& method : l.methods) {
+    const auto mr = l.Of(method, "");
+    int discarded = 0, failed = 0, dropped = 0;
+    for (const Row* r : mr) {
+      discarded += r->discarded;
+      dropped += !r->discarded && r->outcome == "dropped";
+    }
+    const std::string causes = FailureCauses(mr, &failed);
+    const int kept = static_cast<int>(mr.size()) - discarded;
+    html << "<tr><td>" << Escape(method) << "</td><td>" << mr.size() << "</td><td>" << discarded
+         << "</td><td>" << PercentText(failed, kept, 3) << "</td><td>" << Escape(causes) << "</td>";
+    summary_csv << CsvField(method) << "," << mr.size() << "," << discarded << ","
+                << PercentText(failed, kept, 6) << "," << PercentText(dropped, kept, 6);
+    for (const Column& c : columns) {
+      const auto v = MedianOf(mr, c.get, c.scale);
+      html << "<td>" << Fmt(v) << "</td>";
+      summary_csv << "," << CsvNumber(v);
+    }
+    html << "</tr>\n";
+    summary_csv << "\n";
+  }
+  html << "</table>\n";
+  *csv_out = summary_csv.str();
+  return html.str();
+}
+
+// Drops and median pose errors per method, like the paper's Table II.
+std::string TableII(const LevelRows& l) {
+  std::ostringstream html;
+  // Table II: drops and median pose errors per method.
+  html << "<table><caption>Summary like the paper's Table II (medians of all "
+          "trials)</caption><tr><th>method</th>"
+          "<th>drops %</th><th>err_pos (cm)</th><th>err_pos %</th><th>err_or %</th></tr>\n";
+  for (const auto& method : l.methods) {
+    const auto mr = l.Of(method, "");
+    int kept = 0, dropped = 0;
+    for (const Row* r : mr) {
+      kept += !r->discarded;
+      dropped += !r->discarded && r->outcome == "dropped";
+    }
+    html << "<tr><td>" << Escape(method) << "</td><td>" << PercentText(dropped, kept, 3) << "</td>";
+    for (int k = 0; k < 3; ++k)
+      html << "<td>" << Fmt(MedianOf(mr, ReachedColumns()[k].get, ReachedColumns()[k].scale))
+           << "</td>";
+    html << "</tr>\n";
+  }
+  html << "</table>\n";
+  return html.str();
+}
+
+// Per object, one table per method, like the paper's Table III.
+std::string TableIII(const LevelRows& l) {
+  std::ostringstream html;
+  for (const auto& method : l.methods) {
+    html << "<table><caption>Per object like the paper's Table III: " << Escape(method)
+         << "</caption><tr><th>metric</th>";
+    for (const auto& object : l.objects) html << "<th>" << Escape(object) << "</th>";
+    html << "</tr>\n";
+    std::vector<Column> table3;
+    for (const Column& c : ReachedColumns()) {
+      if (l.Shows(c)) table3.push_back(c);
+    }
+    table3.push_back(TimeColumns()[0]);
+    table3.push_back(TimeColumns()[2]);
+    for (const Column& c : table3) {
+      html << "<tr><td>" << Escape(c.header) << "</td>";
+      for (const auto& object : l.objects)
+        html << "<td>" << Fmt(MedianOf(l.Of(method, object), c.get, c.scale)) << "</td>";
+      html << "</tr>\n";
+    }
+    html << "</table>\n";
+  }
+
+  return html.str();
+}
+
+// err_pos, err_pos % and err_or % per object and method, like the paper's Fig. 7.
+BoxPlotFigure ErrorFigure(const LevelRows& l) {
+  BoxPlotFigure figure;
+  figure.title = std::string("Level ") + LevelName(l.level) + ": errors per object and method";
+  figure.objects = l.objects;
+  figure.methods = l.methods;
+  const char* labels[] = {"Position error (cm)", "Position error %", "Orientation error %"};
+  for (int k = 0; k < 3; ++k) {
+    BoxPlotPanel panel;
+    panel.y_label = labels[k];
+    for (const auto& object : l.objects) {
+      std::vector<std::vector<double>> per_method;
+      for (const auto& method : l.methods) {
+        std::vector<double> values;
+        for (const Row* r : l.Of(method, object)) {
+          if (r->discarded) continue;
+          if (const auto v = Scaled(ReachedColumns()[k].get(*r->trial), ReachedColumns()[k].scale))
+            values.push_back(*v);
+        }
+        per_method.push_back(values);
+      }
+      panel.values.push_back(per_method);
+    }
+    figure.panels.push_back(panel);
+  }
+  return figure;
+}
+
+}  // namespace
+
+ReportSummary WriteReport(const ReportInput& input, const std::map<std::string, Task>& tasks,
+                          const std::filesystem::path& out_dir) {
+  std::filesystem::create_directories(out_dir);
+  ReportSummary summary;
+  const std::vector<Row> rows = RowsOf(input, tasks);
+  summary.trials = static_cast<int>(rows.size());
+  WriteFile(out_dir / "trials.csv", TrialsCsv(rows), &summary);
+
+  int idealised = 0;
+  std::ostringstream html;
+  html << ReportHead(rows, &idealised);
   const std::vector<std::vector<std::string>> kinds = KindsTable(rows);
   std::string kinds_md = MarkdownOf(kinds);
   if (idealised > 0) {
@@ -409,148 +594,18 @@ ReportSummary WriteReport(const ReportInput& input, const std::map<std::string, 
   summary.levels = static_cast<int>(levels.size());
   std::set<std::string> all_methods;
   for (int level : levels) {
-    std::vector<const Row*> level_rows;
-    std::vector<std::string> methods, objects;
-    for (const Row& r : rows) {
-      if (r.level != level) continue;
-      level_rows.push_back(&r);
-      if (std::find(methods.begin(), methods.end(), r.method) == methods.end())
-        methods.push_back(r.method);
-      if (std::find(objects.begin(), objects.end(), r.object) == objects.end())
-        objects.push_back(r.object);
-      all_methods.insert(r.method);
-    }
-    std::sort(objects.begin(), objects.end());
-    const bool region_level = level != 1;
-    const bool pose_level = level != 2;
-    auto rows_of = [&](const std::string& method, const std::string& object) {
-      std::vector<const Row*> out;
-      for (const Row* r : level_rows) {
-        if (r->method == method && (object.empty() || r->object == object)) out.push_back(r);
-      }
-      return out;
-    };
+    const LevelRows l = RowsAtLevel(rows, level);
+    all_methods.insert(l.methods.begin(), l.methods.end());
     html << "<h2>Level " << LevelName(level) << "</h2>\n";
-
-    // Results to report (Sec. III-C), one row per method.
-    std::vector<Column> columns;
-    for (const Column& c : SetupColumns()) {
-      const bool is_g = std::string(c.header).find("G_") != std::string::npos;
-      if (is_g ? region_level : pose_level) columns.push_back(c);
-    }
-    for (const Column& c : ReachedColumns()) {
-      const std::string h = c.header;
-      const bool is_g = h.find("G_") != std::string::npos;
-      if (is_g ? region_level : pose_level) columns.push_back(c);
-    }
-    for (const Column& c : TimeColumns()) columns.push_back(c);
-    html << "<table><caption>Results to report (paper Sec. III-C), "
-            "medians</caption><tr><th>method</th><th>trials</th>"
-            "<th>discarded</th><th>unsuccessful %</th><th>causes</th>";
-    for (const Column& c : columns) html << "<th>" << Escape(c.header) << "</th>";
-    html << "</tr>\n";
-    std::ostringstream summary_csv;
-    summary_csv << "method,trials,discarded,unsuccessful_pct,drops_pct";
-    for (const Column& c : columns) summary_csv << "," << CsvField(c.header);
-    summary_csv << "\n";
-    for (const auto& method : methods) {
-      const auto mr = rows_of(method, "");
-      int discarded = 0, failed = 0, dropped = 0;
-      for (const Row* r : mr) {
-        discarded += r->discarded;
-        dropped += !r->discarded && r->outcome == "dropped";
-      }
-      const std::string causes = FailureCauses(mr, &failed);
-      const int kept = static_cast<int>(mr.size()) - discarded;
-      html << "<tr><td>" << Escape(method) << "</td><td>" << mr.size() << "</td><td>" << discarded
-           << "</td><td>" << PercentText(failed, kept, 3) << "</td><td>" << Escape(causes)
-           << "</td>";
-      summary_csv << CsvField(method) << "," << mr.size() << "," << discarded << ","
-                  << PercentText(failed, kept, 6) << "," << PercentText(dropped, kept, 6);
-      for (const Column& c : columns) {
-        const auto v = MedianOf(mr, c.get, c.scale);
-        html << "<td>" << Fmt(v) << "</td>";
-        summary_csv << "," << CsvNumber(v);
-      }
-      html << "</tr>\n";
-      summary_csv << "\n";
-    }
-    html << "</table>\n";
-    const std::string summary_name = std::string("summary-level") + std::to_string(level) + ".csv";
-    WriteFile(out_dir / summary_name, summary_csv.str(), &summary);
-
-    // Table II: drops and median pose errors per method.
-    if (pose_level) {
-      html << "<table><caption>Summary like the paper's Table II (medians of all "
-              "trials)</caption><tr><th>method</th>"
-              "<th>drops %</th><th>err_pos (cm)</th><th>err_pos %</th><th>err_or %</th></tr>\n";
-      for (const auto& method : methods) {
-        const auto mr = rows_of(method, "");
-        int kept = 0, dropped = 0;
-        for (const Row* r : mr) {
-          kept += !r->discarded;
-          dropped += !r->discarded && r->outcome == "dropped";
-        }
-        html << "<tr><td>" << Escape(method) << "</td><td>" << PercentText(dropped, kept, 3)
-             << "</td>";
-        for (int k = 0; k < 3; ++k)
-          html << "<td>" << Fmt(MedianOf(mr, ReachedColumns()[k].get, ReachedColumns()[k].scale))
-               << "</td>";
-        html << "</tr>\n";
-      }
-      html << "</table>\n";
-    }
-
-    // Table III: per object, one table per method.
-    for (const auto& method : methods) {
-      html << "<table><caption>Per object like the paper's Table III: " << Escape(method)
-           << "</caption><tr><th>metric</th>";
-      for (const auto& object : objects) html << "<th>" << Escape(object) << "</th>";
-      html << "</tr>\n";
-      std::vector<Column> table3;
-      for (const Column& c : ReachedColumns()) {
-        const bool is_g = std::string(c.header).find("G_") != std::string::npos;
-        if (is_g ? region_level : pose_level) table3.push_back(c);
-      }
-      table3.push_back(TimeColumns()[0]);
-      table3.push_back(TimeColumns()[2]);
-      for (const Column& c : table3) {
-        html << "<tr><td>" << Escape(c.header) << "</td>";
-        for (const auto& object : objects)
-          html << "<td>" << Fmt(MedianOf(rows_of(method, object), c.get, c.scale)) << "</td>";
-        html << "</tr>\n";
-      }
-      html << "</table>\n";
-    }
-
-    // Fig. 7: err_pos, err_pos %, err_or % per object and method.
-    if (pose_level) {
-      BoxPlotFigure figure;
-      figure.title = std::string("Level ") + LevelName(level) + ": errors per object and method";
-      figure.objects = objects;
-      figure.methods = methods;
-      const char* labels[] = {"Position error (cm)", "Position error %", "Orientation error %"};
-      for (int k = 0; k < 3; ++k) {
-        BoxPlotPanel panel;
-        panel.y_label = labels[k];
-        for (const auto& object : objects) {
-          std::vector<std::vector<double>> per_method;
-          for (const auto& method : methods) {
-            std::vector<double> values;
-            for (const Row* r : rows_of(method, object)) {
-              if (r->discarded) continue;
-              if (const auto v =
-                      Scaled(ReachedColumns()[k].get(*r->trial), ReachedColumns()[k].scale))
-                values.push_back(*v);
-            }
-            per_method.push_back(values);
-          }
-          panel.values.push_back(per_method);
-        }
-        figure.panels.push_back(panel);
-      }
+    std::string summary_csv;
+    html << ResultsTable(l, &summary_csv);
+    WriteFile(out_dir / (std::string("summary-level") + std::to_string(level) + ".csv"),
+              summary_csv, &summary);
+    if (l.pose_level) html << TableII(l);
+    html << TableIII(l);
+    if (l.pose_level) {
       const std::string svg_name = std::string("boxplot-level") + std::to_string(level) + ".svg";
-      WriteFile(out_dir / svg_name, BoxPlotSvg(figure), &summary);
+      WriteFile(out_dir / svg_name, BoxPlotSvg(ErrorFigure(l)), &summary);
       html << "<p><img src=\"" << svg_name << "\" alt=\"box plots, level " << LevelName(level)
            << "\"></p>\n"
            << "<p>Boxes: first to third quartile with the median as the middle line; whiskers at "
