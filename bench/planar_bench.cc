@@ -1,6 +1,8 @@
 // The planar mode's speed: one full planar trial (setup, 5 s holds, the strategy, the log, the
-// rule check, the metrics) in Box2D and the same task in Bullet, side by side in one run, and the
-// shipped planar suite (scenes/suites/planar.json, 1,053 trials) swept on two workers.
+// rule check, the metrics) in Box2D and the same task in Bullet, side by side in one run; the same
+// Box2D trial judged as a sweep runs it against its world stepped bare (the protocol and the
+// strategy, nothing recorded); and the shipped planar suite (scenes/suites/planar.json, 1,053
+// trials) swept on two workers.
 //   build/release/bin/planar_bench
 #include <chrono>
 #include <filesystem>
@@ -11,10 +13,12 @@
 #include "core/scene.h"
 #include "core/task.h"
 #include "scoring/trial_scorer.h"
+#include "strategies/strategy.h"
 #include "sweep/suite.h"
 #include "sweep/sweep_plan.h"
 #include "sweep/sweep_runner.h"
 #include "trial/judged_trial.h"
+#include "trial/protocol.h"
 
 namespace {
 
@@ -73,6 +77,53 @@ BENCHMARK(BM_PlanarTrialBox2dAgainstBullet)
     ->Unit(benchmark::kSecond)
     ->UseRealTime()
     ->Iterations(3);
+
+// The judged trial as a sweep runs it (its log kept in memory for the rules, then the metrics)
+// against the protocol alone, nothing logged, checked or scored: what the pipeline adds to Box2D
+// stepping the trial. Target: judged / bare ≤ 1.5.
+void BM_PlanarTrialJudgedAgainstBare(benchmark::State& state) {
+  const Case& c = kCases[state.range(0)];
+  const Task task =
+      ReadTask(kRoot / "scenes" / "tasks" / "planar" / (std::string(c.task) + ".json"));
+  const Scene box2d = ReadScene(kRoot / "scenes" / "planar" / c.scene);
+  MeshCache meshes;
+  const sim::WorldMaker worlds;
+  scoring::TrialScorer scorer;
+  const trial::TrialOptions options;  // no log file, as a sweep without --logs
+  const auto judged = [&] {
+    const auto start = std::chrono::steady_clock::now();
+    const TrialRecord record =
+        trial::RunJudgedTrial(task, box2d, c.strategy, {}, options, meshes, worlds, scorer);
+    benchmark::DoNotOptimize(record);
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  const auto bare = [&] {
+    const auto start = std::chrono::steady_clock::now();
+    auto strategy = strategies::MakeStrategy(c.strategy, {}, "bench");
+    const trial::ProtocolRun run = trial::RunProtocol(
+        task, box2d, *strategy, {},
+        [&](const sim::WorldSpec& spec) { return worlds.Make(box2d.engine, spec); }, options,
+        meshes, nullptr);
+    benchmark::DoNotOptimize(run);
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  judged();  // meshes, hulls and the scorer's precompute, once
+  double judged_s = 0, bare_s = 0;
+  for (auto _ : state) {
+    judged_s += judged();
+    bare_s += bare();
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.SetLabel(std::string(c.task) + " " + c.strategy);
+  state.counters["judged_ms"] = 1e3 * judged_s / n;
+  state.counters["bare_ms"] = 1e3 * bare_s / n;
+  state.counters["judged_over_bare"] = judged_s / bare_s;
+}
+BENCHMARK(BM_PlanarTrialJudgedAgainstBare)
+    ->DenseRange(0, 2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(5);
 
 void BM_PlanarSuite(benchmark::State& state) {
   std::map<std::string, Task> index;

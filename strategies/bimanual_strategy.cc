@@ -40,8 +40,7 @@ std::string BimanualStrategy::PlanSupport(const PlanContext& context, const Geom
   X_WH1_below_ =
       Pose(X_WH1_support_.translation() - Eigen::Vector3d(0, 0, 0.06), X_WH1_support_.rotation());
   support_name_ = "hand1";
-  if (const std::string why = TurnsInPads(context.task, g, world.gripper(1).pad_friction);
-      !why.empty())
+  if (std::string why = TurnsInPads(context.task, g, world.gripper(1).pad_friction); !why.empty())
     return why;
   // Its way there, while hand 0 lifts and turns: clear of the fixtures and of hand 0 with the
   // object where they will be when it arrives (OMPL where the straight way is not). Where they

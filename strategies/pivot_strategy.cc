@@ -161,6 +161,87 @@ bool PivotStrategy::FallingOut(const sim::WorldView& world, const Pose& X_HO, do
   return unloaded_steps_ >= kFallingSteps;
 }
 
+void PivotStrategy::StartSwing(const Pose& X_HO, double t_s) {
+  X_HO_start_ = X_HO_last_ = X_HO;
+  unloaded_steps_ = 0;
+  stage_ = Stage::kSwing;
+  stage_start_s_ = t_s;
+  last_turn_rad_ = 0.0;
+  last_t_s_ = t_s;
+  still_since_s_ = -1.0;
+}
+
+// One step of a swing: the loosened grip (grown with the swing's pull for "load"), and the regrip
+// when the turn, led by the grip's lag, reaches its aim, the swing stops or runs out of time, or
+// the object falls out rather than swings.
+bool PivotStrategy::SwingStep(const sim::WorldView& world, CommandSink& commands, const Pose& X_HO,
+                              double t_s) {
+  if (FallingOut(world, X_HO, t_s)) {
+    // Grip at once: the turn stops short, but the object stays in the hand.
+    swings_done_.push_back({swing_target_rad_, TurnAboutZ(X_HO_start_, X_HO), t_s - stage_start_s_,
+                            "falling out: no pad carried the object as it moved"});
+    stage_ = Stage::kRegrip;
+    stage_start_s_ = t_s;
+    commands.Command(0, {X_WH_pivot_, grip_force_n_});
+    return true;
+  }
+  const double turned = TurnAboutZ(X_HO_start_, X_HO);
+  // Close early by what the swing turns while the pads take hold.
+  const double dt_step = std::max(t_s - last_t_s_, 1e-6);
+  const double rate = (turned - last_turn_rad_) / dt_step;
+  double grip_n = loose_grip_n_;
+  if (params_.swing_grip == "load") {
+    grip_n = std::min(grip_force_n_, loose_grip_n_ + grip_per_accel_n_ * rate * rate * lever_m_);
+  }
+  commands.Command(0, {X_WH_pivot_, grip_n});
+  const double lead = rate * kGripLag_s;
+  const bool reached =
+      std::abs(turned + lead - swing_target_rad_) < params_.tolerance_deg * kDeg ||
+      (turned + lead - swing_target_rad_) * (swing_target_rad_ < 0 ? -1.0 : 1.0) > 0.0;
+  // Settled: turning slower than 0.5°/s for 0.2 s, after the swing had 0.5 s to start.
+  last_t_s_ = t_s;
+  if (std::abs(rate) < 0.5 * kDeg) {
+    if (still_since_s_ < 0) still_since_s_ = t_s;
+  } else {
+    still_since_s_ = -1.0;
+  }
+  last_turn_rad_ = turned;
+  const bool settled =
+      still_since_s_ >= 0 && t_s - still_since_s_ > 0.2 && t_s - stage_start_s_ > 0.5;
+  if (reached || settled || t_s - stage_start_s_ > params_.max_swing_s) {
+    swings_done_.push_back({swing_target_rad_, turned, t_s - stage_start_s_,
+                            reached   ? "reached its aim"
+                            : settled ? "stopped turning short of its aim"
+                                      : "ran out of time (max_swing_s)"});
+    stage_ = Stage::kRegrip;
+    stage_start_s_ = t_s;
+  }
+  return true;
+}
+
+// Gripped again: level for the next swing, aiming at what is left of the turn, or (the last one
+// done) turn so the object hangs below the grasp axis.
+bool PivotStrategy::RegripStep(CommandSink& commands, const Pose& X_HO, double t_s) {
+  commands.Command(0, {X_WH_pivot_, grip_force_n_});
+  if (t_s - stage_start_s_ > internal::kSettle_s && swings_left_ > 1) {
+    // Held again, with swings to go: level for the next, aiming at what is left of the turn.
+    --swings_left_;
+    swing_target_rad_ = (target_turn_rad_ - TurnAboutZ(X_HO_first_, X_HO)) / swings_left_;
+    X_WH_next_ = LevelForSwing(X_WH_pivot_, X_HO, swing_target_rad_);
+    stage_ = Stage::kNextSwing;
+    stage_start_s_ = t_s;
+  } else if (t_s - stage_start_s_ > internal::kSettle_s) {
+    // Held again: turn so the object hangs below the grasp axis, where its weight puts no
+    // torque on the pads for the final hold.
+    turned_rad_ = TurnAboutZ(X_HO_first_, X_HO);
+    X_WH_hang_ = Pose(X_WH_pivot_.translation(),
+                      internal::HorizontalAxisWithBelow(X_WH_pivot_, X_HO * com_O_));
+    stage_ = Stage::kHang;
+    stage_start_s_ = t_s;
+  }
+  return true;
+}
+
 bool PivotStrategy::Act(const Observation& now, CommandSink& commands) {
   const sim::WorldView& world = now.world;
   const double t_s = now.t_s;
@@ -179,79 +260,15 @@ bool PivotStrategy::Act(const Observation& now, CommandSink& commands) {
         ++approach_leg_;
         stage_start_s_ = t_s;
       } else if (t_s - stage_start_s_ >= leg_s + internal::kSettle_s) {  // and let it settle
-        X_HO_start_ = X_HO_first_ = X_HO_last_ = X_HO;
-        unloaded_steps_ = 0;
-        stage_ = Stage::kSwing;
-        stage_start_s_ = t_s;
-        last_turn_rad_ = 0.0;
-        last_t_s_ = t_s;
+        X_HO_first_ = X_HO;
+        StartSwing(X_HO, t_s);
       }
       return true;
     }
-    case Stage::kSwing: {
-      if (FallingOut(world, X_HO, t_s)) {
-        // Grip at once: the turn stops short, but the object stays in the hand.
-        swings_done_.push_back({swing_target_rad_, TurnAboutZ(X_HO_start_, X_HO),
-                                t_s - stage_start_s_,
-                                "falling out: no pad carried the object as it moved"});
-        stage_ = Stage::kRegrip;
-        stage_start_s_ = t_s;
-        commands.Command(0, {X_WH_pivot_, grip_force_n_});
-        return true;
-      }
-      const double turned = TurnAboutZ(X_HO_start_, X_HO);
-      // Close early by what the swing turns while the pads take hold.
-      const double dt_step = std::max(t_s - last_t_s_, 1e-6);
-      const double rate = (turned - last_turn_rad_) / dt_step;
-      double grip_n = loose_grip_n_;
-      if (params_.swing_grip == "load") {
-        grip_n =
-            std::min(grip_force_n_, loose_grip_n_ + grip_per_accel_n_ * rate * rate * lever_m_);
-      }
-      commands.Command(0, {X_WH_pivot_, grip_n});
-      const double lead = rate * kGripLag_s;
-      const bool reached =
-          std::abs(turned + lead - swing_target_rad_) < params_.tolerance_deg * kDeg ||
-          (turned + lead - swing_target_rad_) * (swing_target_rad_ < 0 ? -1.0 : 1.0) > 0.0;
-      // Settled: turning slower than 0.5°/s for 0.2 s, after the swing had 0.5 s to start.
-      last_t_s_ = t_s;
-      if (std::abs(rate) < 0.5 * kDeg) {
-        if (still_since_s_ < 0) still_since_s_ = t_s;
-      } else {
-        still_since_s_ = -1.0;
-      }
-      last_turn_rad_ = turned;
-      const bool settled =
-          still_since_s_ >= 0 && t_s - still_since_s_ > 0.2 && t_s - stage_start_s_ > 0.5;
-      if (reached || settled || t_s - stage_start_s_ > params_.max_swing_s) {
-        swings_done_.push_back({swing_target_rad_, turned, t_s - stage_start_s_,
-                                reached   ? "reached its aim"
-                                : settled ? "stopped turning short of its aim"
-                                          : "ran out of time (max_swing_s)"});
-        stage_ = Stage::kRegrip;
-        stage_start_s_ = t_s;
-      }
-      return true;
-    }
+    case Stage::kSwing:
+      return SwingStep(world, commands, X_HO, t_s);
     case Stage::kRegrip:
-      commands.Command(0, {X_WH_pivot_, grip_force_n_});
-      if (t_s - stage_start_s_ > internal::kSettle_s && swings_left_ > 1) {
-        // Held again, with swings to go: level for the next, aiming at what is left of the turn.
-        --swings_left_;
-        swing_target_rad_ = (target_turn_rad_ - TurnAboutZ(X_HO_first_, X_HO)) / swings_left_;
-        X_WH_next_ = LevelForSwing(X_WH_pivot_, X_HO, swing_target_rad_);
-        stage_ = Stage::kNextSwing;
-        stage_start_s_ = t_s;
-      } else if (t_s - stage_start_s_ > internal::kSettle_s) {
-        // Held again: turn so the object hangs below the grasp axis, where its weight puts no
-        // torque on the pads for the final hold.
-        turned_rad_ = TurnAboutZ(X_HO_first_, X_HO);
-        X_WH_hang_ = Pose(X_WH_pivot_.translation(),
-                          internal::HorizontalAxisWithBelow(X_WH_pivot_, X_HO * com_O_));
-        stage_ = Stage::kHang;
-        stage_start_s_ = t_s;
-      }
-      return true;
+      return RegripStep(commands, X_HO, t_s);
     case Stage::kNextSwing: {
       const double smooth = internal::Smooth((t_s - stage_start_s_) / params_.reorient_s);
       commands.Command(0, {Pose(X_WH_pivot_.translation(),
@@ -259,13 +276,7 @@ bool PivotStrategy::Act(const Observation& now, CommandSink& commands) {
                            grip_force_n_});
       if (t_s - stage_start_s_ > params_.reorient_s + internal::kSettle_s) {
         X_WH_pivot_ = X_WH_next_;
-        X_HO_start_ = X_HO_last_ = X_HO;
-        unloaded_steps_ = 0;
-        stage_ = Stage::kSwing;
-        stage_start_s_ = t_s;
-        last_turn_rad_ = 0.0;
-        last_t_s_ = t_s;
-        still_since_s_ = -1.0;
+        StartSwing(X_HO, t_s);
       }
       return true;
     }

@@ -77,6 +77,10 @@ class PivotStrategy final : public Strategy {
   // Whether the object is falling out of the loosened pads rather than swinging in them (see
   // Params::max_fall_m_s); called every swing step.
   bool FallingOut(const sim::WorldView& world, const Pose& X_HO, double t_s);
+  // The stages of the execution that take more than a line; false when done.
+  void StartSwing(const Pose& X_HO, double t_s);
+  bool SwingStep(const sim::WorldView& world, CommandSink& commands, const Pose& X_HO, double t_s);
+  bool RegripStep(CommandSink& commands, const Pose& X_HO, double t_s);
   Params params_;
   Stage stage_ = Stage::kReorient;
   double target_turn_rad_ = 0.0;              // of the object relative to the hand: −θ

@@ -85,6 +85,12 @@ ihm::testing::Result RunShell(const std::string& command, const fs::path& scratc
   return r;
 }
 
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kAddressSanitizer = true;
+#else
+constexpr bool kAddressSanitizer = false;
+#endif
+
 TEST(BadInput, EveryCaseOfTheCorpusGetsItsCodeAndOneLineNamingIt) {
   const Corpus corpus = ReadCorpus();
   ASSERT_GT(corpus.cases.size(), 100u);
@@ -97,9 +103,11 @@ TEST(BadInput, EveryCaseOfTheCorpusGetsItsCodeAndOneLineNamingIt) {
   }
   const std::string binary = (fs::path(IHM_BINARY_DIR) / "ihmbench").string();
   for (const Case& c : corpus.cases) {
-    // 8 GB of address space and two minutes: a case that needs more is itself the bug.
+    // 8 GB of address space and two minutes: a case that needs more is itself the bug. (Under
+    // AddressSanitizer, whose shadow memory reserves terabytes of address space, time only.)
+    const std::string limit = kAddressSanitizer ? "" : "ulimit -v 8000000; ";
     const ihm::testing::Result r =
-        RunShell("ulimit -v 8000000; timeout 120 '" + binary + "' " + c.arguments, scratch);
+        RunShell(limit + "timeout 120 '" + binary + "' " + c.arguments, scratch);
     const std::string where = "cases.txt:" + std::to_string(c.line) + ": ihmbench " + c.arguments;
     EXPECT_EQ(r.exit_code, c.code) << where << "\n" << r.err;
     const std::string said = c.code == 2 ? r.err : r.out + r.err;
