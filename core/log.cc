@@ -1,5 +1,7 @@
 #include "core/log.h"
 
+#include <zlib.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -479,20 +481,37 @@ namespace {
 constexpr std::size_t kLogFlushBytes = std::size_t{1} << 18;
 }  // namespace
 
-LogWriter::LogWriter(const std::filesystem::path& file, const LogHeader& header)
-    : file_(file.string()), out_(file, std::ios::binary | std::ios::trunc) {
-  if (!out_) throw InputError(file_, "", "cannot write log file");
+LogWriter::LogWriter(const std::filesystem::path& file, const LogHeader& header,
+                     LogCompression compression)
+    : file_(file.string()) {
+  if (compression == LogCompression::kGzip) {
+    // Level 1: a log compresses about 6× in a third of the time level 6 takes.
+    gz_ = gzopen(file_.c_str(), "wb1");
+    if (gz_ == nullptr) throw InputError(file_, "", "cannot write log file");
+  } else {
+    out_.open(file, std::ios::binary | std::ios::trunc);
+    if (!out_) throw InputError(file_, "", "cannot write log file");
+  }
   pending_.reserve(kLogFlushBytes + (std::size_t{1} << 14));
   pending_ += LogHeaderToJsonLine(header);
   pending_ += '\n';
 }
 
 LogWriter::~LogWriter() {
-  if (!closed_) Flush();  // a trial cut short keeps the steps it logged
+  if (closed_) return;
+  Flush();  // a trial cut short keeps the steps it logged
+  if (gz_ != nullptr) gzclose(gz_);
 }
 
 void LogWriter::Flush() {
-  out_.write(pending_.data(), static_cast<std::streamsize>(pending_.size()));
+  if (gz_ != nullptr) {
+    if (!pending_.empty() &&
+        gzwrite(gz_, pending_.data(), static_cast<unsigned>(pending_.size())) <= 0) {
+      throw InputError(file_, "", "write failed");
+    }
+  } else {
+    out_.write(pending_.data(), static_cast<std::streamsize>(pending_.size()));
+  }
   pending_.clear();
 }
 
@@ -505,6 +524,12 @@ void LogWriter::Write(const LogStep& step) {
 void LogWriter::Close() {
   Flush();
   closed_ = true;
+  if (gz_ != nullptr) {
+    const int status = gzclose(gz_);
+    gz_ = nullptr;
+    if (status != Z_OK) throw InputError(file_, "", "write failed");
+    return;
+  }
   out_.close();
   if (out_.fail()) throw InputError(file_, "", "write failed");
 }

@@ -12,6 +12,8 @@
 
 #include "core/pose.h"
 
+struct gzFile_s;  // zlib's, for LogWriter
+
 namespace ihm {
 
 class GzipInputStream;
@@ -141,9 +143,14 @@ class LogReader {
 };
 
 // Writes an ihmbench.log/1 file line by line.
+// Writes a log, plain or gzip-compressed as it goes (what a sweep keeps: no plain copy to read
+// back and compress after the trial).
+enum class LogCompression { kNone, kGzip };
+
 class LogWriter {
  public:
-  LogWriter(const std::filesystem::path& file, const LogHeader& header);
+  LogWriter(const std::filesystem::path& file, const LogHeader& header,
+            LogCompression compression = LogCompression::kNone);
   ~LogWriter();  // writes what is pending
   LogWriter(const LogWriter&) = delete;
   LogWriter& operator=(const LogWriter&) = delete;
@@ -155,6 +162,7 @@ class LogWriter {
 
   std::string file_;
   std::ofstream out_;
+  ::gzFile_s* gz_ = nullptr;  // when compressed (zlib's gzFile)
   // Lines wait here for a write of 256 KB: the stream writes any line over 1 KB (a step with
   // contacts) straight to the file, one system call a line.
   std::string pending_;

@@ -20,7 +20,6 @@
 #include <mutex>
 #include <new>
 
-#include "core/gzip.h"
 #include "core/input_error.h"
 #include "core/task_assets.h"
 #include "scoring/trial_scorer.h"
@@ -152,8 +151,8 @@ void Send(int fd, const WorkerMessage& m) {
   }
 }
 
-// One trial from start to its record in trials.jsonl: run, check, score; compress the kept log
-// before appending (a record means its log is whole).
+// One trial from start to its record in trials.jsonl: run, check, score; the kept log, written
+// compressed, renamed into place before the record is appended (a record means its log is whole).
 WorkerMessage RunOne(const SweepPlan& plan, const PlannedTrial& p,
                      const std::filesystem::path& logs_dir, bool keep_logs, MeshCache& meshes,
                      const sim::WorldMaker& worlds, scoring::TrialScorer& scorer,
@@ -162,9 +161,14 @@ WorkerMessage RunOne(const SweepPlan& plan, const PlannedTrial& p,
   const Scene& scene = plan.scenes[static_cast<std::size_t>(p.scene)];
   const auto trial_start = Clock::now();
   trial::TrialOptions trial_options = p.options;
-  // The rules check the steps kept in memory: a log no one keeps is not written at all.
-  const std::filesystem::path log = logs_dir / (p.id + ".jsonl");
-  if (keep_logs) trial_options.log_file = log;
+  // The rules check the steps kept in memory: a log no one keeps is not written at all. A kept
+  // one is written compressed, and renamed into place once the trial is done.
+  const std::filesystem::path log = logs_dir / (p.id + ".jsonl.gz");
+  const std::filesystem::path log_tmp = log.string() + ".tmp";
+  if (keep_logs) {
+    trial_options.log_file = log_tmp;
+    trial_options.log_compression = LogCompression::kGzip;
+  }
   TrialRecord record;
   try {
     record = trial::RunJudgedTrial(task, scene, p.strategy.name, p.strategy.params, trial_options,
@@ -176,12 +180,7 @@ WorkerMessage RunOne(const SweepPlan& plan, const PlannedTrial& p,
   const auto trial_end = Clock::now();
   record.extra["sweep"] = SweepMember(p);
   std::error_code ec;
-  if (keep_logs && std::filesystem::exists(log, ec)) {
-    const std::filesystem::path gz = log.string() + ".gz";
-    GzipFile(log, gz.string() + ".tmp");
-    std::filesystem::rename(gz.string() + ".tmp", gz);
-    std::filesystem::remove(log, ec);
-  }
+  if (keep_logs && std::filesystem::exists(log_tmp, ec)) std::filesystem::rename(log_tmp, log);
   appender.Append(TrialToJsonLine(record));
   WorkerMessage done;
   done.outcome = record.outcome.value_or(Outcome::kError);

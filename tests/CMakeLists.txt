@@ -92,3 +92,22 @@ ihm_add_test(NAME strategies_push_strategy_test SOURCES strategies/push_strategy
 ihm_add_test(NAME strategies_motion_planner_test SOURCES strategies/motion_planner_test.cc LIBS ihm::strategies ihm::trial)
 ihm_add_test(NAME strategies_auto_strategy_test SOURCES strategies/auto_strategy_test.cc LIBS ihm::strategies ihm::trial ihm::sim)
 ihm_add_test(NAME strategies_toss_strategy_test SOURCES strategies/toss_strategy_test.cc LIBS ihm::strategies ihm::trial ihm::rules ihm::sim)
+
+# The tests CI runs again under AddressSanitizer and UndefinedBehaviorSanitizer (the asan-ubsan
+# workflow): those that take at most about two minutes in its debug build. The ones that simulate
+# many trials or search large graphs (the CLI's sweeps, most strategies, the planners) take 2-20
+# minutes there and run in the release workflow only.
+set(IHM_SANITIZED_TESTS
+  core_pose_test core_task_test core_scene_test core_mesh_io_test core_log_test core_trial_test
+  core_sha256_test core_paper_import_test include_direction_test sweep_parts_test
+  scoring_pose_errors_test scoring_object_model_test scoring_contact_error_test
+  scoring_statistics_test scoring_trial_scorer_test scoring_report_test scoring_surface_distance_test
+  rules_hardware_audit_test rules_rule_set_test rules_rule_checker_test
+  sim_box_hull_collision_test sim_compound_collision_test sim_impulse_solver_test
+  sim_rest_judge_test sim_hand_limiter_test sim_hardware_limits_test sim_contact_reduction_test
+  sim_planar_geometry_test sim_box2d_world_test sim_bullet_world_test sim_convex_decomposition_test
+  trial_judged_trial_test trial_protocol_test planning_task_adaptation_test
+  strategies_pivot_strategy_test render_trial_renderer_test)
+foreach(test ${IHM_SANITIZED_TESTS})
+  set_property(TEST ${test} APPEND PROPERTY LABELS sanitize)
+endforeach()

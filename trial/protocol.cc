@@ -155,7 +155,7 @@ class Recorder {
  public:
   Recorder(sim::World& world, const TrialOptions& options, const LogHeader& header, TrialLog* kept)
       : world_(world), every_(options.log_every_steps), kept_(kept) {
-    if (options.log_file) writer_.emplace(*options.log_file, header);
+    if (options.log_file) writer_.emplace(*options.log_file, header, options.log_compression);
     if (kept_) kept_->header = header;
   }
   void Record(Phase phase) {

@@ -37,7 +37,8 @@ struct TrialOptions {
   double max_execute_s = 90.0;  // a strategy still acting then is stopped (dmg runs several moves)
   int log_every_steps = 10;     // 100 Hz at the default 1 kHz step
   std::optional<std::filesystem::path> log_file;
-  std::optional<double> grip_force_n;  // default: the gripper's largest force
+  LogCompression log_compression = LogCompression::kNone;  // of log_file
+  std::optional<double> grip_force_n;                      // default: the gripper's largest force
 };
 
 // The log of a trial as it was written: its header and every logged step.

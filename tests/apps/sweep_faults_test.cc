@@ -20,7 +20,8 @@ using ihm::testing::RunIhmbench;
 // inside a trial: one that has the trial's log open (kept logs are written while the trial runs).
 std::string SignalAWorkerInsideATrial(const std::string& signal) {
   return "while kill -0 $S 2>/dev/null; do for p in $(pgrep -P $S); do "
-         "if ls -l /proc/$p/fd 2>/dev/null | grep -q 'logs/[^/]*[.]jsonl$'; then kill -" +
+         "if ls -l /proc/$p/fd 2>/dev/null | grep -q 'logs/[^/]*[.]jsonl[.]gz[.]tmp$'; then kill "
+         "-" +
          signal +
          " $p; break 2; fi; "
          "done; sleep 0.002; done; wait $S";

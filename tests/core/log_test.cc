@@ -331,6 +331,27 @@ TEST(Log, AGzipLogReadsAsThePlainOneAndACutOneEndsOnATornLine) {
   EXPECT_NE(InputErrorOf([&] { ReadGzipFile(plain); }).find("not a gzip file"), std::string::npos);
 }
 
+// A log written compressed as it goes (a sweep's kept log) is the plain one, byte for byte.
+TEST(Log, AWriterThatCompressesWritesThePlainLogsBytes) {
+  LogReader example(kExample);
+  const fs::path plain = fs::temp_directory_path() / "ihm_log_written.jsonl";
+  const fs::path gz = fs::temp_directory_path() / "ihm_log_written.jsonl.gz";
+  {
+    LogWriter a(plain, example.header());
+    LogWriter b(gz, example.header(), LogCompression::kGzip);
+    for (LogStep step; example.Next(&step);) {
+      a.Write(step);
+      b.Write(step);
+    }
+    a.Close();
+    b.Close();
+  }
+  std::ifstream in(plain, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(ReadGzipFile(gz), bytes);
+  EXPECT_LT(fs::file_size(gz), fs::file_size(plain));
+}
+
 TEST(Log, TimeGoingBackIsRejected) {
   const auto lines = Lines(kExample);
   const std::string text = lines[0] + "\n" + lines[2] + "\n" + lines[1] + "\n";
