@@ -30,6 +30,27 @@ void GzipFile(const std::filesystem::path& source, const std::filesystem::path& 
     throw InputError(target.string(), "", "cannot write the compressed file");
 }
 
+GzipOutputFile::GzipOutputFile(const std::filesystem::path& file)
+    : file_(file.string()), gz_(gzopen(file_.c_str(), "wb1")) {
+  if (gz_ == nullptr) throw InputError(file_, "", "cannot write");
+}
+
+GzipOutputFile::~GzipOutputFile() {
+  if (gz_ != nullptr) gzclose(static_cast<gzFile>(gz_));
+}
+
+void GzipOutputFile::Write(const std::string& bytes) {
+  if (bytes.empty()) return;
+  if (gzwrite(static_cast<gzFile>(gz_), bytes.data(), static_cast<unsigned>(bytes.size())) <= 0)
+    throw InputError(file_, "", "write failed");
+}
+
+void GzipOutputFile::Close() {
+  const int status = gzclose(static_cast<gzFile>(gz_));
+  gz_ = nullptr;
+  if (status != Z_OK) throw InputError(file_, "", "write failed");
+}
+
 // A std::streambuf over zlib's gzread, one 64 KiB chunk at a time.
 class GzipInputStream::Buffer : public std::streambuf {
  public:

@@ -1,7 +1,5 @@
 #include "core/log.h"
 
-#include <zlib.h>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -485,9 +483,7 @@ LogWriter::LogWriter(const std::filesystem::path& file, const LogHeader& header,
                      LogCompression compression)
     : file_(file.string()) {
   if (compression == LogCompression::kGzip) {
-    // Level 1: a log compresses about 6× in a third of the time level 6 takes.
-    gz_ = gzopen(file_.c_str(), "wb1");
-    if (gz_ == nullptr) throw InputError(file_, "", "cannot write log file");
+    gz_ = std::make_unique<GzipOutputFile>(file);
   } else {
     out_.open(file, std::ios::binary | std::ios::trunc);
     if (!out_) throw InputError(file_, "", "cannot write log file");
@@ -498,17 +494,12 @@ LogWriter::LogWriter(const std::filesystem::path& file, const LogHeader& header,
 }
 
 LogWriter::~LogWriter() {
-  if (closed_) return;
-  Flush();  // a trial cut short keeps the steps it logged
-  if (gz_ != nullptr) gzclose(gz_);
+  if (!closed_) Flush();  // a trial cut short keeps the steps it logged
 }
 
 void LogWriter::Flush() {
-  if (gz_ != nullptr) {
-    if (!pending_.empty() &&
-        gzwrite(gz_, pending_.data(), static_cast<unsigned>(pending_.size())) <= 0) {
-      throw InputError(file_, "", "write failed");
-    }
+  if (gz_) {
+    gz_->Write(pending_);
   } else {
     out_.write(pending_.data(), static_cast<std::streamsize>(pending_.size()));
   }
@@ -524,10 +515,8 @@ void LogWriter::Write(const LogStep& step) {
 void LogWriter::Close() {
   Flush();
   closed_ = true;
-  if (gz_ != nullptr) {
-    const int status = gzclose(gz_);
-    gz_ = nullptr;
-    if (status != Z_OK) throw InputError(file_, "", "write failed");
+  if (gz_) {
+    gz_->Close();
     return;
   }
   out_.close();

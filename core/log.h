@@ -10,9 +10,8 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include "core/gzip.h"
 #include "core/pose.h"
-
-struct gzFile_s;  // zlib's, for LogWriter
 
 namespace ihm {
 
@@ -162,7 +161,7 @@ class LogWriter {
 
   std::string file_;
   std::ofstream out_;
-  ::gzFile_s* gz_ = nullptr;  // when compressed (zlib's gzFile)
+  std::unique_ptr<GzipOutputFile> gz_;  // when compressed
   // Lines wait here for a write of 256 KB: the stream writes any line over 1 KB (a step with
   // contacts) straight to the file, one system call a line.
   std::string pending_;

@@ -12,7 +12,7 @@ packages=(
   libegl-dev libgles-dev libgl-dev libegl-mesa0 libgl1-mesa-dri libosmesa6-dev libpng-dev
   libavcodec-dev libavformat-dev libavutil-dev libswscale-dev ffmpeg
   libgtest-dev libbenchmark-dev
-  clang libclang-rt-14-dev clang-format
+  clang libclang-rt-14-dev clang-format clang-tidy
 )
 
 missing=()

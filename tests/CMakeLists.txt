@@ -50,6 +50,9 @@ ihm_add_test(NAME rules_rule_set_test SOURCES rules/rule_set_test.cc LIBS ihm::r
 # The code style as a test: every C++ file as clang-format writes it (.clang-format).
 add_test(NAME style_format_check COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-format.sh)
 set_tests_properties(style_format_check PROPERTIES LABELS "style")
+# And clang-tidy's curated checks (.clang-tidy) over strategies/, trial/ and sweep/ (about 2 min).
+add_test(NAME style_tidy_check COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-tidy.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(style_tidy_check PROPERTIES LABELS "style" TIMEOUT 900)
 
 # 30 s of fuzzing the log reader and rule checker (builds its own clang tree in build/fuzz).
 find_program(IHM_CLANGXX clang++)
