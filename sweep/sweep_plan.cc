@@ -182,10 +182,10 @@ SweepPlan MakePlan(const Suite& suite, const SweepOptions& options,
       throw InputError(where, field + ".strategies",
                        "no strategy to run: list some, or pass --strategies");
     for (const auto& c : configs) {
-      for (const auto& combo :
-           combinations) {  // a bad name or params, varied ones too: now, not mid-sweep
-        strategies::MakeStrategy(c.name, WithVariedParams(c.params, combo), where + ": " + field);
-      }
+      // A bad name or params, varied ones too: now, not mid-sweep.
+      const std::string strategy_where = where + ": " + field;
+      for (const auto& combo : combinations)
+        strategies::MakeStrategy(c.name, WithVariedParams(c.params, combo), strategy_where);
       used_strategies.insert(c.name);
     }
 

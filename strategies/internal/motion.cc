@@ -76,7 +76,7 @@ std::optional<Eigen::Vector3d> SlideAlongPads(const Task& task, std::string* why
     *why = "the change turns the grasp by " + std::to_string(turn_deg) + " degrees";
     return std::nullopt;
   }
-  const Eigen::Vector3d slide_H = T_H.translation();
+  const Eigen::Vector3d& slide_H = T_H.translation();
   if (slide_H.norm() < 0.001) {
     *why = "the change slides the grasp by less than 1 mm";
     return std::nullopt;
@@ -92,6 +92,7 @@ std::optional<Eigen::Vector3d> SlideAlongPads(const Task& task, std::string* why
 std::vector<Eigen::Vector3d> BoxCorners(const Box& box) {
   const Eigen::Vector3d half = box.size_m / 2;
   std::vector<Eigen::Vector3d> corners;
+  corners.reserve(8);
   for (int i = 0; i < 8; ++i) {
     corners.push_back(box.X_FB * Eigen::Vector3d((i & 1) ? half.x() : -half.x(),
                                                  (i & 2) ? half.y() : -half.y(),
