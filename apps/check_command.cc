@@ -65,10 +65,13 @@ nlohmann::ordered_json VerdictJson(const std::string& log, const rules::Verdict&
                           {"t_start_s", x.t_start_s},
                           {"t_end_s", x.t_end_s},
                           {"bodies", x.bodies},
-                          {"detail", x.sentence}});
+                          {"detail", x.sentence},
+                          {"evidence", x.evidence}});
   }
   j["violations"] = violations;
   j["undecided"] = v.undecided;
+  j["contact_evidence"] = v.contact_evidence;
+  j["notes"] = v.notes;
   nlohmann::ordered_json allowed = nlohmann::ordered_json::array();
   for (const auto& a : v.allowed) {
     allowed.push_back({{"what", a.what},
@@ -104,7 +107,11 @@ int RunCheck(const CheckCommandOptions& options) {
       std::vector<LogStep> steps;
       LogStep step;
       while (reader.Next(&step)) steps.push_back(step);
-      v = rules::CheckSteps(reader.header(), steps, rule_set);
+      std::string no_geometry;
+      const std::unique_ptr<rules::LogGeometry> geometry =
+          options.geometry ? rules::LoadLogGeometry(reader.header(), log, &no_geometry) : nullptr;
+      v = rules::CheckSteps(reader.header(), steps, rule_set, geometry.get());
+      if (!no_geometry.empty()) v.notes.push_back(no_geometry);
       v.truncated_line = reader.truncated_last_line();
       cut_short = reader.cut_short();
       audit = rules::AuditHardware(reader.header(), steps);
@@ -126,12 +133,14 @@ int RunCheck(const CheckCommandOptions& options) {
       std::printf("%s\n", j.dump().c_str());
       continue;
     }
-    std::printf("%s: %s by the rule set %s (%d steps, manipulating hand %d, %zu violations)\n",
-                log.c_str(), v.outcome().c_str(), v.rules.c_str(), v.steps, v.manipulating_hand,
-                v.violations.size());
+    std::printf(
+        "%s: %s by the rule set %s (%d steps, manipulating hand %d, %zu violations; contacts "
+        "from %s)\n",
+        log.c_str(), v.outcome().c_str(), v.rules.c_str(), v.steps, v.manipulating_hand,
+        v.violations.size(), v.contact_evidence.c_str());
     for (const auto& x : v.violations) {
-      std::printf("  %-13s %8.3f-%.3f s%s: %s\n", x.rule.c_str(), x.t_start_s, x.t_end_s,
-                  Bodies(x.bodies).c_str(), x.sentence.c_str());
+      std::printf("  %-13s %8.3f-%.3f s%s: %s (%s)\n", x.rule.c_str(), x.t_start_s, x.t_end_s,
+                  Bodies(x.bodies).c_str(), x.sentence.c_str(), x.evidence.c_str());
     }
     for (const auto& a : v.allowed) {
       std::printf("  allowed: %s %.3f-%.3f s%s\n", a.what.c_str(), a.t_start_s, a.t_end_s,
@@ -139,6 +148,7 @@ int RunCheck(const CheckCommandOptions& options) {
     }
     if (v.dropped_at_s) std::printf("  dropped at %.3f s\n", *v.dropped_at_s);
     for (const auto& u : v.undecided) std::printf("  undecided: %s\n", u.c_str());
+    for (const auto& n : v.notes) std::printf("  note: %s\n", n.c_str());
     PrintAudit(audit);
     if (v.truncated_line) {
       std::printf(

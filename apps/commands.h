@@ -85,8 +85,10 @@ struct CheckCommandOptions {
   std::vector<std::string> logs;
   bool json = false;
   std::string rules = "paper-2020";  // a rule set: the built-in one, or an ihmbench.rules/1 file
+  bool geometry = true;              // cross-check the contacts against the bodies' shapes
 };
 int RunCheck(const CheckCommandOptions& options);
+
 
 struct RunCommandOptions {
   std::string task_file;

@@ -184,6 +184,8 @@ int main(int argc, char** argv) {
       ->add_option("--rules", check.rules,
                    "The rule set: paper-2020 (the paper's), or an ihmbench.rules/1 file")
       ->capture_default_str();
+  check_cmd->add_flag("!--no-geometry", check.geometry,
+                      "Judge on the logged contacts alone, without the bodies' shapes");
 
   RunCommandOptions run;
   CLI::App* run_cmd =

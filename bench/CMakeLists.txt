@@ -27,3 +27,7 @@ target_compile_definitions(planar_bench PRIVATE IHM_SOURCE_ROOT="${IHM_SOURCE_RO
 add_executable(contact_bench contact_bench.cc)
 target_link_libraries(contact_bench PRIVATE ihm::sim PkgConfig::BULLET benchmark::benchmark ihm_warnings)
 set_source_files_properties(contact_bench.cc PROPERTIES COMPILE_OPTIONS "-Wno-shadow;-Wno-pedantic;-Wno-unused-parameter")
+
+add_executable(rules_bench rules_bench.cc)
+target_link_libraries(rules_bench PRIVATE ihm::rules benchmark::benchmark ihm_warnings)
+target_compile_definitions(rules_bench PRIVATE IHM_SOURCE_ROOT="${IHM_SOURCE_ROOT}")

@@ -9,6 +9,7 @@ add_library(ihm_core
   mesh.cc
   mesh_io.cc
   mesh_query.cc
+  mesh_distance.cc
   triangle_bvh.cc
   task.cc
   task_assets.cc

@@ -1,6 +1,8 @@
 #include "core/mesh.h"
 
 #include <algorithm>
+#include <cmath>
+#include <numbers>
 
 #include "core/check.h"
 
@@ -124,6 +126,39 @@ std::vector<SurfaceSample> SampleSurface(const TriangleMesh& mesh, int count,
     out.push_back({a + u * (mesh.vertices[face[1]] - a) + v * (mesh.vertices[face[2]] - a), f});
   }
   return out;
+}
+
+TriangleMesh BoxSurface(const Eigen::Vector3d& size) {
+  TriangleMesh box;
+  for (int i = 0; i < 8; ++i) {
+    box.vertices.push_back(
+        0.5 * size.cwiseProduct(Eigen::Vector3d(i & 1 ? 1 : -1, i & 2 ? 1 : -1, i & 4 ? 1 : -1)));
+  }
+  // Two triangles per side, counter-clockwise seen from outside.
+  box.faces = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+               {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  return box;
+}
+
+TriangleMesh CylinderSurface(double diameter, double length, int sides) {
+  TriangleMesh cylinder;
+  const double r = diameter / 2, h = length / 2;
+  for (int i = 0; i < sides; ++i) {
+    const double a = 2 * std::numbers::pi * i / sides;
+    cylinder.vertices.emplace_back(r * std::cos(a), r * std::sin(a), -h);
+    cylinder.vertices.emplace_back(r * std::cos(a), r * std::sin(a), h);
+  }
+  const int bottom = 2 * sides, top = bottom + 1;
+  cylinder.vertices.emplace_back(0, 0, -h);
+  cylinder.vertices.emplace_back(0, 0, h);
+  for (int i = 0; i < sides; ++i) {
+    const int b0 = 2 * i, t0 = b0 + 1, b1 = 2 * ((i + 1) % sides), t1 = b1 + 1;
+    cylinder.faces.push_back({b0, b1, t1});
+    cylinder.faces.push_back({b0, t1, t0});
+    cylinder.faces.push_back({bottom, b1, b0});
+    cylinder.faces.push_back({top, t0, t1});
+  }
+  return cylinder;
 }
 
 TriangleMesh Transformed(const TriangleMesh& mesh, const Pose& X_AM) {

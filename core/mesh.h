@@ -45,6 +45,11 @@ struct SurfaceSample {
 };
 std::vector<SurfaceSample> SampleSurface(const TriangleMesh& mesh, int count, std::mt19937_64& rng);
 
+// Closed, outward-wound surfaces of a box (full extents, centred on the origin; 12 triangles) and
+// of a cylinder along z (centred; `sides` facets round it), as the logs' box_m and cylinder_m.
+TriangleMesh BoxSurface(const Eigen::Vector3d& size);
+TriangleMesh CylinderSurface(double diameter, double length, int sides = 32);
+
 // The mesh with every vertex mapped from its frame M into A by X_AM.
 TriangleMesh Transformed(const TriangleMesh& mesh, const Pose& X_AM);
 

@@ -151,4 +151,47 @@ std::optional<RayHit> TriangleBvh::FirstHit(const TriangleMesh& mesh, const Eige
   return best;
 }
 
+std::optional<SurfacePoint> TriangleBvh::Closest(const TriangleMesh& mesh, const Eigen::Vector3d& p,
+                                                 double max_distance) const {
+  std::optional<SurfacePoint> best;
+  if (root_ < 0) return best;
+  double best_sq = max_distance * max_distance;
+  int stack[64];
+  int top = 0;
+  stack[top++] = root_;
+  while (top > 0) {
+    const Node& n = nodes_[stack[--top]];
+    if (n.box.squaredExteriorDistance(p) > best_sq) continue;
+    if (n.count > 0) {
+      for (int i = n.first; i < n.first + n.count; ++i) {
+        const int f = order_[i];
+        if (face_boxes_[f].squaredExteriorDistance(p) > best_sq) continue;
+        const auto& face = mesh.faces[f];
+        const Eigen::Vector3d q = ClosestPointOnTriangle(
+            p, mesh.vertices[face[0]], mesh.vertices[face[1]], mesh.vertices[face[2]]);
+        const double d_sq = (q - p).squaredNorm();
+        if (d_sq <= best_sq && (!best || d_sq < best_sq || f < best->face)) {
+          best_sq = d_sq;
+          best = SurfacePoint{q, f, 0.0};
+        }
+      }
+      continue;
+    }
+    // The nearer child first, so the bound tightens sooner.
+    const int near = n.left, far = n.right;
+    const bool swap =
+        near >= 0 && far >= 0 &&
+        nodes_[near].box.squaredExteriorDistance(p) < nodes_[far].box.squaredExteriorDistance(p);
+    if (swap) {
+      stack[top++] = far;
+      stack[top++] = near;
+    } else {
+      if (near >= 0) stack[top++] = near;
+      if (far >= 0) stack[top++] = far;
+    }
+  }
+  if (best) best->distance = std::sqrt(best_sq);
+  return best;
+}
+
 }  // namespace ihm

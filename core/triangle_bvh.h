@@ -1,7 +1,8 @@
 #pragma once
 // A bounding-volume hierarchy over a mesh's triangles, built once and only read afterwards:
-// which faces a box overlaps (candidate face pairs of scoring's intersect()) and where a ray
-// first crosses the surface (the opposite finger of a pinch, planning/).
+// which faces a box overlaps (candidate face pairs of scoring's intersect()), where a ray first
+// crosses the surface (the opposite finger of a pinch, planning/) and the nearest surface point
+// (the rule checker's distances, core/mesh_distance.h).
 #include <optional>
 #include <vector>
 
@@ -9,6 +10,7 @@
 #include <Eigen/Geometry>
 
 #include "core/mesh.h"
+#include "core/mesh_query.h"
 
 namespace ihm {
 
@@ -37,6 +39,10 @@ class TriangleBvh {
   // is the one the hierarchy was built from.
   std::optional<RayHit> FirstHit(const TriangleMesh& mesh, const Eigen::Vector3d& origin,
                                  const Eigen::Vector3d& direction) const;
+  // The surface point nearest p within max_distance (branch and bound), or none; `mesh` is the
+  // one the hierarchy was built from.
+  std::optional<SurfacePoint> Closest(const TriangleMesh& mesh, const Eigen::Vector3d& p,
+                                      double max_distance) const;
 
  private:
   struct Node {

@@ -6,10 +6,12 @@
 #include <set>
 #include <sstream>
 
+#include "core/input_error.h"
+
 namespace ihm::rules {
 namespace {
 
-// One step as the rules see it: who touches the object, and the poses they need.
+// One step as the rules see it: who touches the object, on what evidence, and the poses.
 struct StepState {
   double t_s = 0.0;
   Phase phase = Phase::kSetup;
@@ -17,7 +19,10 @@ struct StepState {
   std::map<int, Pose> X_WH;  // per hand: its first declared body with a pose
   std::map<int, std::vector<LogContact>> hand_contacts;  // normals oriented into the object
   std::set<std::string> supports;                        // fixtures and ground touching the object
-  bool external = false;                                 // an external force or intervention entry
+  std::vector<LogContact> support_contacts;              // theirs, normals into the object
+  std::map<std::string, int> touch_evidence;  // each body counted as touching: Evidence bits
+  int apart_evidence = 0;  // what says the bodies not counted do not touch: Evidence bits
+  bool external = false;   // an external force or intervention entry
 };
 
 std::string Fmt(double x, int digits = 3) {
@@ -36,8 +41,220 @@ bool IsExternalEntry(const nlohmann::ordered_json& extra) {
   return it != extra.end() && it->is_boolean() && it->get<bool>();
 }
 
+// Counts `contact` (a = the object, normal into it) as a touch by `body` on `evidence`.
+void CountTouch(const LogBody& body, const LogContact& contact, int evidence, StepState* s) {
+  s->touch_evidence[body.name] |= evidence;
+  if (body.role == BodyRole::kHand) {
+    s->hand_contacts[body.hand].push_back(contact);
+  } else {
+    s->supports.insert(body.name);
+    s->support_contacts.push_back(contact);
+  }
+}
+
+// The log's own contacts of one step, over the force threshold.
+void CountLoggedContacts(const LogHeader& header, const LogStep& step, const std::string& object,
+                         const RuleConfig& config, StepState* s) {
+  for (const auto& c : step.contacts) {
+    if (c.normal_force_n <= config.contact_force_n) continue;
+    if (c.a != object && c.b != object) continue;
+    const std::string& other = c.a == object ? c.b : c.a;
+    // The log's normal points from b into a: turn it to point into the object.
+    LogContact oriented = c;
+    if (c.b == object) oriented.normal_W = -c.normal_W;
+    oriented.a = object;
+    oriented.b = other;
+    CountTouch(*header.FindBody(other), oriented, kEvidenceLogged, s);
+  }
+}
+
+// Merges consecutive steps that share a condition into intervals.
+class Intervals {
+ public:
+  // Call once per step in order; `active` says whether the condition holds at this step, and
+  // `evidence` (Evidence bits) what says so.
+  void Step(double t_s, bool active, const std::set<std::string>& bodies = {}, int evidence = 0) {
+    if (active) {
+      if (!open_) {
+        open_ = true;
+        start_ = t_s;
+        bodies_.clear();
+        evidence_ = 0;
+      }
+      end_ = t_s;
+      bodies_.insert(bodies.begin(), bodies.end());
+      evidence_ |= evidence;
+    } else {
+      Close();
+    }
+  }
+  void Close() {
+    if (open_) done_.push_back({start_, end_, {bodies_.begin(), bodies_.end()}, evidence_});
+    open_ = false;
+  }
+  struct Span {
+    double start, end;
+    std::vector<std::string> bodies;
+    int evidence;
+  };
+  const std::vector<Span>& spans() {
+    Close();
+    return done_;
+  }
+
+ private:
+  bool open_ = false;
+  double start_ = 0.0, end_ = 0.0;
+  std::set<std::string> bodies_;
+  int evidence_ = 0;
+  std::vector<Span> done_;
+};
+
+// What the shapes say of each step: touches the log left out, logged contacts between bodies
+// that are apart, and overlaps no rigid bodies can have.
+class GeometricCrossCheck {
+ public:
+  GeometricCrossCheck(const LogHeader& header, const LogGeometry& geometry,
+                      const RuleConfig& config, bool contacts_logged)
+      : header_(header), geometry_(geometry), config_(config), contacts_logged_(contacts_logged) {}
+
+  void Step(const LogStep& step, const std::string& object, StepState* s) {
+    if (!s->X_WO) return;
+    s->apart_evidence |= kEvidenceGeometry;
+    std::set<std::string> listed;  // a logged contact with the object, whatever its force
+    std::set<int> hands_listed;
+    for (const auto& c : step.contacts) {
+      if (c.a != object && c.b != object) continue;
+      const LogBody* body = header_.FindBody(c.a == object ? c.b : c.a);
+      listed.insert(body->name);
+      if (body->role == BodyRole::kHand) hands_listed.insert(body->hand);
+    }
+    std::map<int, std::vector<std::pair<const LogBody*, BodyGap>>> near_by_hand;
+    std::vector<std::string> measured;
+    std::set<std::string> unlogged;  // touches counted where the log lists none
+    for (const LogBody& body : header_.bodies) {
+      if (body.role == BodyRole::kObject || !geometry_.Measures(body.name)) continue;
+      const auto pose = step.X_WB.find(body.name);
+      if (pose == step.X_WB.end() && !body.X_WB_fixed) continue;
+      const Pose& X_WB = pose != step.X_WB.end() ? pose->second : *body.X_WB_fixed;
+      measured.push_back(body.name);
+      const bool counted = s->touch_evidence.count(body.name) > 0;
+      auto gap = Measure(body.name, *s->X_WO, X_WB, config_.geometry_touch_m);
+      if (counted && !gap) gap = Measure(body.name, *s->X_WO, X_WB, config_.geometry_apart_m);
+      apart_[body.name].Step(s->t_s, counted && !gap, {body.name},
+                             kEvidenceLogged | kEvidenceGeometry);
+      const double depth = gap ? -gap->gap_m : 0.0;
+      if (depth > config_.geometry_penetration_m)
+        worst_depth_[body.name] = std::max(worst_depth_[body.name], depth);
+      deep_[body.name].Step(s->t_s, depth > config_.geometry_penetration_m, {body.name},
+                            kEvidenceGeometry);
+      if (counted) {
+        if (gap) s->touch_evidence[body.name] |= kEvidenceGeometry;
+        continue;
+      }
+      const bool touches = gap && (contacts_logged_ ? depth > config_.geometry_overlap_m
+                                                    : gap->gap_m <= config_.geometry_touch_m);
+      const bool unlisted = !listed.count(body.name);
+      if (touches && unlisted) {
+        CountTouch(body, AsContact(object, body, *gap), kEvidenceGeometry, s);
+        if (contacts_logged_) unlogged.insert(body.name);
+      }
+      if (!touches && gap && gap->gap_m <= config_.geometry_touch_m &&
+          body.role == BodyRole::kHand && !hands_listed.count(body.hand))
+        near_by_hand[body.hand].emplace_back(&body, *gap);
+    }
+    CountPinches(step, near_by_hand, object, s, &unlogged);
+    // Pads closing on the object at setup come within touch before the engine's contact.
+    for (const auto& name : measured)
+      unlogged_[name].Step(s->t_s, s->phase != Phase::kSetup && unlogged.count(name) > 0);
+  }
+
+  // R-log findings, and a note per body whose touches the log left out.
+  void Report(Verdict* verdict) {
+    for (auto& [body, intervals] : apart_) {
+      for (const auto& span : intervals.spans()) {
+        verdict->violations.push_back({kRuleLog, span.start, span.end, span.bodies,
+                                       "the log lists a contact of the object with " + body +
+                                           " while its poses hold them "
+                                           "more than " +
+                                           Fmt(config_.geometry_apart_m * 1000) + " mm apart",
+                                       EvidenceName(span.evidence)});
+      }
+    }
+    for (auto& [body, intervals] : deep_) {
+      for (const auto& span : intervals.spans()) {
+        verdict->violations.push_back({kRuleLog, span.start, span.end, span.bodies,
+                                       "the object overlaps " + body + " by at least " +
+                                           Fmt(worst_depth_[body] * 1000) +
+                                           " mm, deeper than rigid bodies can (" +
+                                           Fmt(config_.geometry_penetration_m * 1000) + " mm)",
+                                       EvidenceName(span.evidence)});
+      }
+    }
+    for (auto& [body, intervals] : unlogged_) {
+      for (const auto& span : intervals.spans()) {
+        verdict->notes.push_back("geometry: " + body + " touches the object at " + Fmt(span.start) +
+                                 "-" + Fmt(span.end) +
+                                 " s, where the log lists no contact (counted)");
+      }
+    }
+  }
+
+ private:
+  // The gap within `reach`; an overlap as deep as the reach (where the measure stops) measured
+  // again, deeper, to see how deep it goes.
+  std::optional<BodyGap> Measure(const std::string& body, const Pose& X_WO, const Pose& X_WB,
+                                 double reach) const {
+    auto gap = geometry_.Gap(body, X_WO, X_WB, reach);
+    const double deep_reach = 2 * config_.geometry_penetration_m;
+    if (gap && gap->gap_m <= -0.999 * reach && reach < deep_reach)
+      gap = geometry_.Gap(body, X_WO, X_WB, deep_reach);
+    return gap;
+  }
+
+  static LogContact AsContact(const std::string& object, const LogBody& body, const BodyGap& gap) {
+    return {object, body.name, gap.point_W, gap.normal_W, 0.0};
+  }
+
+  // Two bodies of one hand, each within touch of the object on opposite sides and with the
+  // gripper's force on (where the log gives it), hold it: the log's missing contacts are not
+  // believed for that hand.
+  void CountPinches(
+      const LogStep& step,
+      const std::map<int, std::vector<std::pair<const LogBody*, BodyGap>>>& near_by_hand,
+      const std::string& object, StepState* s, std::set<std::string>* unlogged) const {
+    for (const auto& [hand, near] : near_by_hand) {
+      // Pads near the object with no force behind them (a grip let go) do not hold it.
+      const bool let_go = std::any_of(step.grippers.begin(), step.grippers.end(),
+                                      [&, k = hand](const GripperState& g) {
+                                        return g.hand == k && g.force_n <= config_.contact_force_n;
+                                      });
+      if (let_go) continue;
+      bool pinch = false;
+      for (std::size_t a = 0; a < near.size(); ++a) {
+        for (std::size_t b = a + 1; b < near.size(); ++b)
+          pinch |=
+              near[a].second.normal_W.dot(near[b].second.normal_W) < config_.squeeze_normal_cos;
+      }
+      if (!pinch) continue;
+      for (const auto& [body, gap] : near) {
+        CountTouch(*body, AsContact(object, *body, gap), kEvidenceGeometry, s);
+        unlogged->insert(body->name);
+      }
+    }
+  }
+
+  const LogHeader& header_;
+  const LogGeometry& geometry_;
+  const RuleConfig& config_;
+  bool contacts_logged_;
+  std::map<std::string, Intervals> apart_, deep_, unlogged_;
+  std::map<std::string, double> worst_depth_;
+};
+
 std::vector<StepState> Summarise(const LogHeader& header, const std::vector<LogStep>& steps,
-                                 const RuleConfig& config) {
+                                 const RuleConfig& config, bool contacts_logged,
+                                 GeometricCrossCheck* cross_check) {
   std::string object;
   std::map<int, std::vector<std::string>> hand_bodies;
   for (const auto& b : header.bodies) {
@@ -59,64 +276,14 @@ std::vector<StepState> Summarise(const LogHeader& header, const std::vector<LogS
         }
       }
     }
-    for (const auto& c : step.contacts) {
-      if (c.normal_force_n <= config.contact_force_n) continue;
-      if (c.a != object && c.b != object) continue;
-      const std::string& other = c.a == object ? c.b : c.a;
-      const LogBody* body = header.FindBody(other);
-      // The log's normal points from b into a: turn it to point into the object.
-      LogContact oriented = c;
-      if (c.b == object) oriented.normal_W = -c.normal_W;
-      oriented.a = object;
-      oriented.b = other;
-      if (body->role == BodyRole::kHand) {
-        s.hand_contacts[body->hand].push_back(oriented);
-      } else {
-        s.supports.insert(other);
-      }
-    }
+    if (contacts_logged) s.apart_evidence |= kEvidenceLogged;
+    CountLoggedContacts(header, step, object, config, &s);
+    if (cross_check != nullptr) cross_check->Step(step, object, &s);
     s.external = IsExternalEntry(step.extra);
     out.push_back(std::move(s));
   }
   return out;
 }
-
-// Merges consecutive steps that share a condition into intervals.
-class Intervals {
- public:
-  // Call once per step in order; `active` says whether the condition holds at this step.
-  void Step(double t_s, bool active, const std::set<std::string>& bodies = {}) {
-    if (active) {
-      if (!open_) {
-        open_ = true;
-        start_ = t_s;
-        bodies_.clear();
-      }
-      end_ = t_s;
-      bodies_.insert(bodies.begin(), bodies.end());
-    } else {
-      Close();
-    }
-  }
-  void Close() {
-    if (open_) done_.push_back({start_, end_, {bodies_.begin(), bodies_.end()}});
-    open_ = false;
-  }
-  struct Span {
-    double start, end;
-    std::vector<std::string> bodies;
-  };
-  const std::vector<Span>& spans() {
-    Close();
-    return done_;
-  }
-
- private:
-  bool open_ = false;
-  double start_ = 0.0, end_ = 0.0;
-  std::set<std::string> bodies_;
-  std::vector<Span> done_;
-};
 
 bool TouchedBy(const StepState& s, int hand) {
   const auto it = s.hand_contacts.find(hand);
@@ -125,6 +292,45 @@ bool TouchedBy(const StepState& s, int hand) {
 
 bool TouchedByRobot(const StepState& s) { return !s.hand_contacts.empty(); }
 
+// Whether two bodies of one hand press on the object from opposite sides (their normals into it
+// point against each other): the hand holds it, where one pad grazing it does not.
+bool Pinches(const std::vector<LogContact>& contacts, const RuleConfig& config) {
+  for (std::size_t a = 0; a < contacts.size(); ++a) {
+    for (std::size_t b = a + 1; b < contacts.size(); ++b) {
+      if (contacts[a].b != contacts[b].b &&
+          contacts[a].normal_W.normalized().dot(contacts[b].normal_W.normalized()) <
+              config.squeeze_normal_cos)
+        return true;
+    }
+  }
+  return false;
+}
+
+// Held: pinched by a hand, or pressed by one against a support (a pad pushing the object onto
+// the table holds it there; a pad grazing it while the table carries it does not).
+bool HeldByRobot(const StepState& s, const RuleConfig& config) {
+  for (const auto& [hand, contacts] : s.hand_contacts) {
+    if (Pinches(contacts, config)) return true;
+    for (const auto& c : contacts) {
+      for (const auto& support : s.support_contacts) {
+        if (c.normal_W.normalized().dot(support.normal_W.normalized()) < config.squeeze_normal_cos)
+          return true;
+      }
+    }
+  }
+  return false;
+}
+
+// The evidence for the touches of `bodies` in step s.
+int EvidenceOf(const StepState& s, const std::set<std::string>& bodies) {
+  int evidence = 0;
+  for (const auto& b : bodies) {
+    if (const auto it = s.touch_evidence.find(b); it != s.touch_evidence.end())
+      evidence |= it->second;
+  }
+  return evidence;
+}
+
 std::string Join(const std::vector<std::string>& names) {
   std::string out;
   for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
@@ -132,7 +338,7 @@ std::string Join(const std::vector<std::string>& names) {
 }
 
 void CheckHold(const std::vector<StepState>& states, Phase phase, const LogHeader& header, int hand,
-               bool contacts_logged, const RuleConfig& config, Verdict* verdict) {
+               bool touches_known, const RuleConfig& config, Verdict* verdict) {
   const char* name = phase == Phase::kHoldInitial ? "initial" : "final";
   std::vector<std::size_t> idx;
   for (std::size_t i = 0; i < states.size(); ++i) {
@@ -140,8 +346,12 @@ void CheckHold(const std::vector<StepState>& states, Phase phase, const LogHeade
   }
   if (idx.empty()) {
     const double t = states.empty() ? 0.0 : states.back().t_s;
-    verdict->violations.push_back(
-        {kRuleHold, t, t, {}, std::string("no ") + name + " hold was recorded"});
+    verdict->violations.push_back({kRuleHold,
+                                   t,
+                                   t,
+                                   {},
+                                   std::string("no ") + name + " hold was recorded",
+                                   EvidenceName(kEvidencePoses)});
     return;
   }
   const double t0 = states[idx.front()].t_s;
@@ -155,7 +365,8 @@ void CheckHold(const std::vector<StepState>& states, Phase phase, const LogHeade
                                    {},
                                    std::string("the ") + name + " hold lasted " + Fmt(duration) +
                                        " s, less than the " + Fmt(config.hold_s) +
-                                       " s of the rule set " + config.name});
+                                       " s of the rule set " + config.name,
+                                   EvidenceName(kEvidencePoses)});
   }
 
   Intervals others, released, drift;
@@ -169,8 +380,8 @@ void CheckHold(const std::vector<StepState>& states, Phase phase, const LogHeade
       if (k == hand) continue;
       for (const auto& c : contacts) foreign.insert(c.b);
     }
-    others.Step(s.t_s, !foreign.empty(), foreign);
-    released.Step(s.t_s, !TouchedBy(s, hand));
+    others.Step(s.t_s, !foreign.empty(), foreign, EvidenceOf(s, foreign));
+    released.Step(s.t_s, !TouchedBy(s, hand), {}, s.apart_evidence);
     const auto palm = s.X_WH.find(hand);
     bool drifted = false;
     if (s.X_WO && palm != s.X_WH.end()) {
@@ -185,15 +396,17 @@ void CheckHold(const std::vector<StepState>& states, Phase phase, const LogHeade
     }
     drift.Step(s.t_s, drifted);
   }
-  // Without contacts the log cannot say who touched the object, only how the hand moved on it.
-  if (!contacts_logged) {
+  // Without contacts or shapes the log cannot say who touched the object, only how the hand
+  // moved on it.
+  if (!touches_known) {
     others = Intervals();
     released = Intervals();
   }
   for (const auto& span : others.spans()) {
     verdict->violations.push_back({kRuleHold, span.start, span.end, span.bodies,
                                    std::string("during the ") + name + " hold the object touched " +
-                                       Join(span.bodies) + ", not only the manipulating hand"});
+                                       Join(span.bodies) + ", not only the manipulating hand",
+                                   EvidenceName(span.evidence)});
   }
   for (const auto& span : released.spans()) {
     verdict->violations.push_back({kRuleHold,
@@ -202,7 +415,8 @@ void CheckHold(const std::vector<StepState>& states, Phase phase, const LogHeade
                                    {},
                                    std::string("during the ") + name +
                                        " hold the object was not in hand " + std::to_string(hand) +
-                                       "'s grasp"});
+                                       "'s grasp",
+                                   EvidenceName(span.evidence)});
   }
   const auto& drifts = drift.spans();
   if (!drifts.empty()) {
@@ -214,7 +428,8 @@ void CheckHold(const std::vector<StepState>& states, Phase phase, const LogHeade
          std::string("during the ") + name + " hold the hand moved " + Fmt(worst_mm) + " mm and " +
              Fmt(worst_deg) + " degrees relative to the object (limits " +
              Fmt(config.hold_position_tolerance_m * 1000) + " mm, " +
-             Fmt(config.hold_orientation_tolerance_rad * 180 / 3.14159265358979) + " degrees)"});
+             Fmt(config.hold_orientation_tolerance_rad * 180 / 3.14159265358979) + " degrees)",
+         EvidenceName(kEvidencePoses)});
   }
   if (!poses_seen) {
     verdict->violations.push_back({kRuleHold,
@@ -224,27 +439,32 @@ void CheckHold(const std::vector<StepState>& states, Phase phase, const LogHeade
                                    std::string("the ") + name +
                                        " hold cannot be checked: the log has no poses of the "
                                        "object and of hand " +
-                                       std::to_string(hand) + " during it"});
+                                       std::to_string(hand) + " during it",
+                                   EvidenceName(kEvidencePoses)});
   }
 }
 
-// Stretches without robot contact after the initial hold: tossed and caught (allowed), landed on a
-// support (R-toss), released onto a support and picked up again (R-regrasp), or gone (dropped).
-void CheckReleases(const std::vector<StepState>& states, Verdict* verdict) {
+// Stretches in which no hand holds the object after the initial hold: tossed and caught
+// (allowed), landed on a support (R-toss), released onto a support and picked up again
+// (R-regrasp: a pad left grazing it does not hold it), or gone (dropped).
+void CheckReleases(const std::vector<StepState>& states, const RuleConfig& config,
+                   Verdict* verdict) {
   std::size_t i = 0;
   auto in_play = [&](std::size_t k) {
     return states[k].phase == Phase::kExecute || states[k].phase == Phase::kHoldFinal;
   };
   while (i < states.size()) {
-    if (!in_play(i) || TouchedByRobot(states[i])) {
+    if (!in_play(i) || HeldByRobot(states[i], config)) {
       ++i;
       continue;
     }
     const std::size_t start = i;
     std::set<std::string> supports;
     std::optional<double> first_support;
-    while (i < states.size() && in_play(i) && !TouchedByRobot(states[i])) {
+    int evidence = 0;
+    while (i < states.size() && in_play(i) && !HeldByRobot(states[i], config)) {
       if (!states[i].supports.empty() && !first_support) first_support = states[i].t_s;
+      evidence |= states[i].apart_evidence | EvidenceOf(states[i], states[i].supports);
       supports.insert(states[i].supports.begin(), states[i].supports.end());
       ++i;
     }
@@ -256,12 +476,14 @@ void CheckReleases(const std::vector<StepState>& states, Verdict* verdict) {
     if (!supports.empty() && flew) {
       verdict->violations.push_back(
           {kRuleToss, t_start, *first_support, bodies,
-           "the object left the hand and landed on " + Join(bodies) + " before it was caught"});
-    } else if (!supports.empty() && regained) {
+           "the object left the hand and landed on " + Join(bodies) + " before it was caught",
+           EvidenceName(evidence)});
+    } else if (!supports.empty() && regained && t_end - t_start >= config.regrasp_min_s) {
       verdict->violations.push_back(
           {kRuleRegrasp, t_start, t_end, bodies,
            "the object rested on " + Join(bodies) +
-               " with no robot contact and was grasped again (pick-and-place)"});
+               " with no hand holding it and was grasped again (pick-and-place)",
+           EvidenceName(evidence)});
     } else if (supports.empty() && regained) {
       verdict->allowed.push_back({"toss", t_start, t_end, {}});
     }
@@ -278,19 +500,13 @@ void CheckSecondHand(const std::vector<StepState>& states, int hand, const RuleC
     for (const auto& [k, contacts] : s.hand_contacts) {
       if (k == hand) continue;
       seen.insert(k);
-      bool squeezing = false;
+      const bool squeezing = Pinches(contacts, config);
       std::set<std::string> bodies;
-      for (std::size_t a = 0; a < contacts.size(); ++a) {
-        bodies.insert(contacts[a].b);
-        for (std::size_t b = a + 1; b < contacts.size(); ++b) {
-          const double cos =
-              contacts[a].normal_W.normalized().dot(contacts[b].normal_W.normalized());
-          squeezing |= contacts[a].b != contacts[b].b && cos < config.squeeze_normal_cos;
-        }
-      }
+      for (const auto& c : contacts) bodies.insert(c.b);
       const bool carried_alone = !TouchedBy(s, hand);
-      squeeze[k].Step(s.t_s, squeezing, bodies);
-      alone[k].Step(s.t_s, carried_alone && !squeezing, bodies);
+      const int evidence = EvidenceOf(s, bodies);
+      squeeze[k].Step(s.t_s, squeezing, bodies, evidence);
+      alone[k].Step(s.t_s, carried_alone && !squeezing, bodies, evidence | s.apart_evidence);
       push[k].Step(s.t_s, !squeezing && !carried_alone, bodies);
     }
     for (auto* group : {&squeeze, &alone, &push}) {
@@ -304,14 +520,16 @@ void CheckSecondHand(const std::vector<StepState>& states, int hand, const RuleC
       verdict->violations.push_back({kRuleSecondHand, span.start, span.end, span.bodies,
                                      "hand " + std::to_string(k) +
                                          " held the object, squeezing it between " +
-                                         Join(span.bodies)});
+                                         Join(span.bodies),
+                                     EvidenceName(span.evidence)});
     }
   }
   for (auto& [k, intervals] : alone) {
     for (const auto& span : intervals.spans()) {
       verdict->violations.push_back(
           {kRuleSecondHand, span.start, span.end, span.bodies,
-           "hand " + std::to_string(k) + " alone carried the object (handover)"});
+           "hand " + std::to_string(k) + " alone carried the object (handover)",
+           EvidenceName(span.evidence)});
     }
   }
   for (auto& [k, intervals] : push) {
@@ -337,8 +555,12 @@ void CheckInterventions(const std::vector<StepState>& states, const RuleConfig& 
   double angular_speed = 0.0;
   for (const StepState& s : states) {
     if (s.external) {
-      verdict->violations.push_back(
-          {kRuleIntervene, s.t_s, s.t_s, {}, "an external force or intervention was logged"});
+      verdict->violations.push_back({kRuleIntervene,
+                                     s.t_s,
+                                     s.t_s,
+                                     {},
+                                     "an external force or intervention was logged",
+                                     EvidenceName(kEvidenceLogged)});
     }
     if (!s.X_WO) continue;
     if (last != nullptr && s.t_s > last->t_s && s.phase != Phase::kSetup) {
@@ -359,7 +581,8 @@ void CheckInterventions(const std::vector<StepState>& states, const RuleConfig& 
                                        "the object jumped " + Fmt(step.norm() * 1000) + " mm and " +
                                            Fmt(turn * 180 / 3.14159265358979) + " degrees in " +
                                            Fmt(dt * 1000) +
-                                           " ms, more than any modelled contact can move it"});
+                                           " ms, more than any modelled contact can move it",
+                                       EvidenceName(kEvidencePoses)});
         velocity.setZero();
         angular_speed = 0.0;
       } else {
@@ -386,7 +609,38 @@ int ManipulatingHand(const std::vector<StepState>& states) {
   return 0;
 }
 
+// What the contact rules can be judged on, and why not where they cannot (*missing).
+int TouchEvidence(bool contacts_logged, const LogGeometry* geometry, std::string* missing) {
+  if (contacts_logged) return kEvidenceLogged | (geometry != nullptr ? kEvidenceGeometry : 0);
+  if (geometry == nullptr) {
+    *missing = "the log records no contacts and its bodies no shapes (a poses-only recording?)";
+    return 0;
+  }
+  if (!geometry->object_has_shape()) {
+    *missing = "the log records no contacts and the object no shape";
+    return 0;
+  }
+  if (!geometry->unmeasured().empty()) {
+    std::string names;
+    for (const auto& b : geometry->unmeasured()) names += (names.empty() ? "" : ", ") + b;
+    *missing = "the log records no contacts and no shape for " + names;
+    return 0;
+  }
+  return kEvidenceGeometry;
+}
+
 }  // namespace
+
+std::string EvidenceName(int evidence) {
+  std::string out;
+  const auto add = [&](int bit, const char* name) {
+    if (evidence & bit) out += (out.empty() ? "" : " and ") + std::string(name);
+  };
+  add(kEvidenceLogged, "logged contacts");
+  add(kEvidenceGeometry, "geometry");
+  add(kEvidencePoses, "poses");
+  return out.empty() ? "nothing" : out;
+}
 
 std::string Verdict::outcome() const {
   if (!violations.empty()) return "violation";
@@ -396,56 +650,101 @@ std::string Verdict::outcome() const {
 }
 
 Verdict CheckSteps(const LogHeader& header, const std::vector<LogStep>& steps,
-                   const RuleConfig& config) {
-  const std::vector<StepState> states = Summarise(header, steps, config);
+                   const RuleConfig& config, const LogGeometry* geometry) {
+  const bool contacts_logged =
+      std::any_of(steps.begin(), steps.end(), [](const LogStep& s) { return !s.contacts.empty(); });
   Verdict verdict;
+  std::string missing;
+  const int touch_evidence = TouchEvidence(contacts_logged, geometry, &missing);
+  const bool touches_known = touch_evidence != 0;
+  std::optional<GeometricCrossCheck> cross_check;
+  if (geometry != nullptr && (contacts_logged || touches_known))
+    cross_check.emplace(header, *geometry, config, contacts_logged);
+  const std::vector<StepState> states =
+      Summarise(header, steps, config, contacts_logged, cross_check ? &*cross_check : nullptr);
   verdict.rules = config.name;
   verdict.steps = static_cast<int>(steps.size());
   verdict.manipulating_hand = ManipulatingHand(states);
-  // A poses-only recording: the holds' drift and length and teleports are decided; what needs to
-  // know who touched the object is not (geometry from the bodies' shapes is not built yet).
-  const bool contacts_logged =
-      std::any_of(steps.begin(), steps.end(), [](const LogStep& s) { return !s.contacts.empty(); });
-  if (!contacts_logged) {
+  verdict.contact_evidence = EvidenceName(touch_evidence);
+  // Without contacts or shapes, the holds' drift and length and teleports are decided; what needs
+  // to know who touched the object is not.
+  if (!touches_known) {
     for (const char* rule : {"R-hold (who touched the object in the holds)", "R-regrasp", "R-toss",
                              "R-second-hand", "drops"}) {
-      verdict.undecided.push_back(std::string(rule) +
-                                  ": the log records no contacts (a poses-only recording?)");
+      verdict.undecided.push_back(std::string(rule) + ": " + missing);
     }
   }
-  CheckHold(states, Phase::kHoldInitial, header, verdict.manipulating_hand, contacts_logged, config,
+  CheckHold(states, Phase::kHoldInitial, header, verdict.manipulating_hand, touches_known, config,
             &verdict);
-  if (contacts_logged) CheckReleases(states, &verdict);
+  if (touches_known) CheckReleases(states, config, &verdict);
   // A final hold is owed only by an object still in the robot's hands when it begins.
   const auto final_hold = std::find_if(states.begin(), states.end(), [](const StepState& s) {
     return s.phase == Phase::kHoldFinal;
   });
   if (!verdict.dropped_at_s ||
       (final_hold != states.end() && final_hold->t_s <= *verdict.dropped_at_s)) {
-    CheckHold(states, Phase::kHoldFinal, header, verdict.manipulating_hand, contacts_logged, config,
+    CheckHold(states, Phase::kHoldFinal, header, verdict.manipulating_hand, touches_known, config,
               &verdict);
   }
-  if (contacts_logged) {
+  if (touches_known) {
     CheckSecondHand(states, verdict.manipulating_hand, config, &verdict);
     CheckPushes(states, &verdict);
   }
   CheckInterventions(states, config, &verdict);
+  if (cross_check) cross_check->Report(&verdict);
+  if (geometry != nullptr && touches_known && contacts_logged) {
+    for (const auto& b : geometry->unmeasured())
+      verdict.notes.push_back("geometry: no shape for " + b);
+  }
   std::stable_sort(
       verdict.violations.begin(), verdict.violations.end(),
       [](const RuleViolation& a, const RuleViolation& b) { return a.t_start_s < b.t_start_s; });
   return verdict;
 }
 
-Verdict CheckLog(const std::filesystem::path& log, const RuleConfig& config) {
-  LogReader reader(log);
-  return CheckReader(reader, config);
+std::unique_ptr<LogGeometry> LoadLogGeometry(const LogHeader& header,
+                                             const std::filesystem::path& log, std::string* why) {
+  constexpr std::uintmax_t kMaxMeshBytes = std::uintmax_t(256) << 20;
+  const std::filesystem::path dir = log.parent_path();
+  bool any = false;
+  for (const auto& body : header.bodies) {
+    for (const auto& part : body.shape) {
+      any = true;
+      if (part.kind != ShapePart::Kind::kMesh) continue;
+      std::filesystem::path file = part.mesh_file;
+      if (file.is_relative()) file = dir / file;
+      std::error_code ec;
+      // Only a regular file of sane size: a log naming /dev/zero must not hang the checker.
+      if (!std::filesystem::is_regular_file(file, ec) ||
+          std::filesystem::file_size(file, ec) > kMaxMeshBytes || ec) {
+        *why = "geometry not checked: the mesh of " + body.name + " (" + file.string() +
+               ") is not a readable file of at most 256 MiB";
+        return nullptr;
+      }
+    }
+  }
+  if (!any) return nullptr;
+  try {
+    return std::make_unique<LogGeometry>(header, log.string(), dir);
+  } catch (const InputError& e) {
+    *why = std::string("geometry not checked: ") + e.what();
+    return nullptr;
+  }
 }
 
-Verdict CheckReader(LogReader& reader, const RuleConfig& config) {
+Verdict CheckLog(const std::filesystem::path& log, const RuleConfig& config) {
+  LogReader reader(log);
+  return CheckReader(reader, config, log);
+}
+
+Verdict CheckReader(LogReader& reader, const RuleConfig& config, const std::filesystem::path& log) {
   std::vector<LogStep> steps;
   LogStep step;
   while (reader.Next(&step)) steps.push_back(step);
-  Verdict verdict = CheckSteps(reader.header(), steps, config);
+  std::string why;
+  const std::unique_ptr<LogGeometry> geometry = LoadLogGeometry(reader.header(), log, &why);
+  Verdict verdict = CheckSteps(reader.header(), steps, config, geometry.get());
+  if (!why.empty()) verdict.notes.push_back(why);
   verdict.truncated_line = reader.truncated_last_line();
   return verdict;
 }

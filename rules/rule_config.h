@@ -30,9 +30,26 @@ struct RuleConfig {
   double max_angular_speed_change_rad_s = 100.0;
   double min_jump_m = 0.005;
   double min_jump_rad = 0.1;
+  // R-regrasp: a stretch resting on a support with no hand holding the object counts from this
+  // long (s). A wedged object springing free between the pads leaves one pad for 20 ms in the
+  // strategy suite; no gripper opens and closes again round an object that fast.
+  double regrasp_min_s = 0.05;
   // R-second-hand: two bodies of one hand whose contact normals on the object point against
   // each other (cos below this) squeeze it, i.e. hold it.
   double squeeze_normal_cos = -0.5;
+  // The geometric cross-check, where the header gives the bodies' shapes (docs/rules.md). The
+  // strategy suite's logged contacts lie within 1.1 mm of touching on the scanned meshes, and
+  // bodies the engine saw apart overlap them by at most 0.5 mm (the collision hulls are not the
+  // scans): every tolerance below keeps a margin of four or more over those figures.
+  // Bodies this close touch, in a log that records no contacts; two bodies of one hand this
+  // close on opposite sides pinch the object, in any log (m).
+  double geometry_touch_m = 0.001;
+  // A logged contact between bodies farther apart than this contradicts the log's poses (m).
+  double geometry_apart_m = 0.005;
+  // An overlap deeper than this where the log lists no contact is a touch it left out (m).
+  double geometry_overlap_m = 0.002;
+  // Solids overlapping deeper than this contradict the log: rigid bodies cannot (m).
+  double geometry_penetration_m = 0.005;
 };
 
 }  // namespace ihm::rules

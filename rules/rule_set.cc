@@ -19,7 +19,8 @@ RuleConfig ReadRuleSet(const std::string& name_or_file) {
   root.ExpectKeys({"format", "name", "hold_s", "contact_force_n", "hold_position_tolerance_m",
                    "hold_orientation_tolerance_rad", "hold_duration_slack_s",
                    "max_speed_change_m_s", "max_angular_speed_change_rad_s", "min_jump_m",
-                   "min_jump_rad", "squeeze_normal_cos"});
+                   "min_jump_rad", "regrasp_min_s", "squeeze_normal_cos", "geometry_touch_m",
+                   "geometry_apart_m", "geometry_overlap_m", "geometry_penetration_m"});
   config.name = root.At("name").NonEmptyString();
   if (config.name == RuleConfig{}.name)
     root.At("name").Fail("\"paper-2020\" is the built-in rule set; a file names its own");
@@ -38,6 +39,11 @@ RuleConfig ReadRuleSet(const std::string& name_or_file) {
   positive("max_angular_speed_change_rad_s", &config.max_angular_speed_change_rad_s);
   positive("min_jump_m", &config.min_jump_m);
   positive("min_jump_rad", &config.min_jump_rad);
+  non_negative("regrasp_min_s", &config.regrasp_min_s);
+  positive("geometry_touch_m", &config.geometry_touch_m);
+  positive("geometry_apart_m", &config.geometry_apart_m);
+  positive("geometry_overlap_m", &config.geometry_overlap_m);
+  positive("geometry_penetration_m", &config.geometry_penetration_m);
   if (const auto node = root.Find("squeeze_normal_cos")) {
     config.squeeze_normal_cos = node->Number();
     if (config.squeeze_normal_cos < -1.0 || config.squeeze_normal_cos > 1.0)

@@ -7,6 +7,7 @@ ihm_add_test(NAME core_trial_test SOURCES core/trial_test.cc LIBS ihm::core)
 ihm_add_test(NAME core_log_test SOURCES core/log_test.cc LIBS ihm::core)
 ihm_add_test(NAME core_paper_import_test SOURCES core/paper_import_test.cc LIBS ihm::core)
 ihm_add_test(NAME core_sha256_test SOURCES core/sha256_test.cc LIBS ihm::core)
+ihm_add_test(NAME core_mesh_distance_test SOURCES core/mesh_distance_test.cc LIBS ihm::core)
 ihm_add_test(NAME apps_cli_test SOURCES apps/cli_test.cc LIBS)
 add_dependencies(apps_cli_test ihmbench)
 target_include_directories(apps_cli_test PRIVATE ${PROJECT_SOURCE_DIR})
@@ -46,6 +47,7 @@ ihm_add_test(NAME scoring_report_test SOURCES scoring/report_test.cc LIBS ihm::s
 ihm_add_test(NAME rules_rule_checker_test SOURCES rules/rule_checker_test.cc LIBS ihm::rules)
 ihm_add_test(NAME rules_hardware_audit_test SOURCES rules/hardware_audit_test.cc LIBS ihm::rules)
 ihm_add_test(NAME rules_rule_set_test SOURCES rules/rule_set_test.cc LIBS ihm::rules)
+ihm_add_test(NAME rules_log_geometry_test SOURCES rules/log_geometry_test.cc LIBS ihm::rules)
 
 # The code style as a test: every C++ file as clang-format writes it (.clang-format).
 add_test(NAME style_format_check COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-format.sh)
@@ -102,10 +104,12 @@ ihm_add_test(NAME strategies_toss_strategy_test SOURCES strategies/toss_strategy
 # minutes there and run in the release workflow only.
 set(IHM_SANITIZED_TESTS
   core_pose_test core_task_test core_scene_test core_mesh_io_test core_log_test core_trial_test
-  core_sha256_test core_paper_import_test include_direction_test sweep_parts_test
+  core_sha256_test core_paper_import_test core_mesh_distance_test
+  include_direction_test
+  sweep_parts_test
   scoring_pose_errors_test scoring_object_model_test scoring_contact_error_test
   scoring_statistics_test scoring_trial_scorer_test scoring_report_test scoring_surface_distance_test
-  rules_hardware_audit_test rules_rule_set_test rules_rule_checker_test
+  rules_hardware_audit_test rules_rule_set_test rules_rule_checker_test rules_log_geometry_test
   sim_box_hull_collision_test sim_compound_collision_test sim_impulse_solver_test
   sim_rest_judge_test sim_hand_limiter_test sim_hardware_limits_test sim_contact_reduction_test
   sim_planar_geometry_test sim_box2d_world_test sim_bullet_world_test sim_convex_decomposition_test

@@ -46,7 +46,8 @@ struct Tamper {
   const char* name;
   std::function<void(Log&)> edit;
   int exit_code;
-  const char* words;  // in the verdict
+  std::vector<const char*> words;        // in the verdict
+  std::vector<const char*> absent = {};  // not in it
 };
 
 // The gelatin box turned 30° by pivot in open air: a clean trial (checked below).
@@ -66,7 +67,7 @@ const Log& CleanPivot() {
 double T(const Json& step) { return step.at("t").get<double>(); }
 
 const Tamper kTampers[] = {
-    {"untouched", [](Log&) {}, 0, "success by the rule set paper-2020"},
+    {"untouched", [](Log&) {}, 0, {"success by the rule set paper-2020"}},
     {"the initial hold cut to 1 s, and the header saying 1 s",
      [](Log& log) {
        log.header["hold_s"] = 1.0;
@@ -77,13 +78,15 @@ const Tamper kTampers[] = {
          if (T(s) >= t0 + 1.0) s["phase"] = "execute";
        }
      },
-     3, "less than the 5 s of the rule set paper-2020"},
+     3,
+     {"less than the 5 s of the rule set paper-2020"}},
     {"the final hold cut short by dropping its last 3 s",
      [](Log& log) {
        const double end = T(log.steps.back());
        std::erase_if(log.steps, [&](const Json& s) { return T(s) > end - 3.0; });
      },
-     3, "final hold lasted"},
+     3,
+     {"final hold lasted"}},
     {"the object teleported 5 cm in one step of the execution",
      [](Log& log) {
        for (Json& s : log.steps) {
@@ -93,7 +96,8 @@ const Tamper kTampers[] = {
          break;
        }
      },
-     3, "R-intervene"},
+     3,
+     {"R-intervene"}},
     {"a table declared and its contact invented in the final hold",
      [](Log& log) {
        log.header["bodies"].push_back({{"name", "table"}, {"role", "fixture"}});
@@ -106,7 +110,8 @@ const Tamper kTampers[] = {
                                   {"normal_force_n", 1.0}});
        }
      },
-     3, "touched table, not only the manipulating hand"},
+     3,
+     {"touched table, not only the manipulating hand"}},
     {"a contact with a body the header does not declare",
      [](Log& log) {
        log.steps[log.steps.size() / 2]["contacts"].push_back({{"a", "object"},
@@ -115,14 +120,70 @@ const Tamper kTampers[] = {
                                                               {"normal", {0.0, 0.0, 1.0}},
                                                               {"normal_force_n", 1.0}});
      },
-     2, "hand7/finger_left"},
-    {"a step moved back in time", [](Log& log) { std::swap(log.steps[600], log.steps[601]); }, 2,
-     "time goes back"},
-    {"every contact taken out (a poses-only recording)",
+     2,
+     {"hand7/finger_left"}},
+    {"a step moved back in time",
+     [](Log& log) { std::swap(log.steps[600], log.steps[601]); },
+     2,
+     {"time goes back"}},
+    {"every contact taken out: a poses-only recording, judged from the shapes",
      [](Log& log) {
        for (Json& s : log.steps) s["contacts"] = Json::array();
      },
-     4, "undecided: R-regrasp"},
+     0,
+     {"success", "contacts from geometry"}},
+    {"every contact and every shape taken out",
+     [](Log& log) {
+       for (Json& s : log.steps) s["contacts"] = Json::array();
+       for (Json& b : log.header["bodies"]) b.erase("shape");
+     },
+     4,
+     {"undecided: R-regrasp"}},
+    {"the contacts of one second of the turn deleted while the pads still hold the object",
+     [](Log& log) {
+       double t0 = -1;
+       for (Json& s : log.steps) {
+         if (s["phase"] != "execute") continue;
+         if (t0 < 0) t0 = T(s);
+         if (T(s) >= t0 + 0.5 && T(s) < t0 + 1.5) s["contacts"] = Json::array();
+       }
+     },
+     0,
+     {"success", "where the log lists no contact (counted)"},
+     {"allowed: toss"}},
+    {"a second hand declared 20 cm away and its contact invented in the final hold",
+     [](Log& log) {
+       log.header["bodies"].push_back({{"name", "hand1/finger_left"},
+                                       {"role", "hand"},
+                                       {"hand", 1},
+                                       {"shape", {{{"box_m", {0.02, 0.02, 0.02}}}}}});
+       for (Json& s : log.steps) {
+         Json at = s["poses"]["object"];
+         at["position"][1] = at["position"][1].get<double>() + 0.2;
+         s["poses"]["hand1/finger_left"] = at;
+         if (s["phase"] != "hold_final") continue;
+         s["contacts"].push_back({{"a", "object"},
+                                  {"b", "hand1/finger_left"},
+                                  {"point", s["poses"]["object"]["position"]},
+                                  {"normal", {0.0, 0.0, 1.0}},
+                                  {"normal_force_n", 1.0}});
+       }
+     },
+     3,
+     {"R-log", "while its poses hold them more than 5 mm apart"}},
+    {"a table declared 5 mm into the object, with no contact logged",
+     [](Log& log) {
+       const Json& at = log.steps.front()["poses"]["object"]["position"];
+       log.header["bodies"].push_back(
+           {{"name", "table"},
+            {"role", "fixture"},
+            {"shape", {{{"box_m", {1.0, 1.0, 0.1}}}}},
+            {"pose",
+             {{"position", {at[0], at[1], at[2].get<double>() + 0.005 - 0.05}},
+              {"orientation_wxyz", {1.0, 0.0, 0.0, 0.0}}}}});
+     },
+     3,
+     {"touched table, not only the manipulating hand (geometry)"}},
 };
 
 class TamperedLog : public ::testing::TestWithParam<Tamper> {};
@@ -136,7 +197,10 @@ TEST_P(TamperedLog, GetsTheVerdictItOwes) {
   std::ofstream(file) << Text(log);
   const Result r = RunIhmbench("check '" + file.string() + "'");
   EXPECT_EQ(r.exit_code, t.exit_code) << t.name << "\n" << r.out << r.err;
-  EXPECT_NE((r.out + r.err).find(t.words), std::string::npos) << t.name << "\n" << r.out << r.err;
+  for (const char* words : t.words)
+    EXPECT_NE((r.out + r.err).find(words), std::string::npos) << t.name << "\n" << r.out << r.err;
+  for (const char* words : t.absent)
+    EXPECT_EQ((r.out + r.err).find(words), std::string::npos) << t.name << "\n" << r.out << r.err;
 }
 
 INSTANTIATE_TEST_SUITE_P(Edits, TamperedLog, ::testing::ValuesIn(kTampers),

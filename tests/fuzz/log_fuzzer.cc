@@ -1,7 +1,7 @@
-// libFuzzer target for the log reader and the rule checker: any input either checks or is
-// rejected with InputError; nothing else may escape, crash or hang. An input that starts like a
-// gzip stream is read as a kept sweep log (logs/<id>.jsonl.gz), through the decompressor and its
-// size limit.
+// libFuzzer target for the log reader and the rule checker, its geometric cross-check included:
+// any input either checks or is rejected with InputError; nothing else may escape, crash or hang.
+// An input that starts like a gzip stream is read as a kept sweep log (logs/<id>.jsonl.gz), through
+// the decompressor and its size limit.
 #include <unistd.h>
 
 #include <cstddef>
@@ -11,6 +11,7 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "core/input_error.h"
 #include "core/log.h"
@@ -31,13 +32,30 @@ std::unique_ptr<ihm::LogReader> OpenLog(const std::string& bytes) {
   return std::make_unique<ihm::LogReader>(file);
 }
 
+// The geometric cross-check on the input's own boxes and cylinders; a log naming a mesh is
+// checked without it, as a fuzzed path would make the fuzzer read whatever file it names.
+std::unique_ptr<ihm::rules::LogGeometry> PrimitiveGeometry(const ihm::LogHeader& header) {
+  for (const auto& body : header.bodies) {
+    for (const auto& part : body.shape) {
+      if (part.kind == ihm::ShapePart::Kind::kMesh) return nullptr;
+    }
+  }
+  std::string why;
+  return ihm::rules::LoadLogGeometry(header, "fuzz.jsonl", &why);
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   try {
     const std::unique_ptr<ihm::LogReader> reader =
         OpenLog(std::string(reinterpret_cast<const char*>(data), size));
-    const ihm::rules::Verdict verdict = ihm::rules::CheckReader(*reader);
+    std::vector<ihm::LogStep> steps;
+    ihm::LogStep step;
+    while (reader->Next(&step)) steps.push_back(step);
+    const auto geometry = PrimitiveGeometry(reader->header());
+    const ihm::rules::Verdict verdict =
+        ihm::rules::CheckSteps(reader->header(), steps, {}, geometry.get());
     (void)verdict.outcome();
   } catch (const ihm::InputError&) {
     // Bad input is expected; anything else is a bug and reaches libFuzzer.

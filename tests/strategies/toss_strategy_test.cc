@@ -1,5 +1,6 @@
 #include "strategies/toss_strategy.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -68,10 +69,11 @@ TrialRecord RunNoisyToss(const Task& task, const fs::path& log, int seed,
                                     {}, sim::MakeBulletWorld, options, meshes);
 }
 
-// The rules see a toss of at least `min_flight_s`, allowed, and nothing else; in its flight the
-// object touches nothing (the log is written every 10 ms). A touch is what the rules count as
-// one: a logged contact pressing with more than contact_force_n (the log also lists points within
-// the contact margin that carry no force).
+// The rules see a toss of at least `min_flight_s`, allowed, and nothing else. The toss lasts
+// until a hand holds the object again: it flies touching nothing (the log is written every
+// 10 ms), then the catch's first pad meets it and stays on it until the other closes. A touch is
+// what the rules count as one: a logged contact pressing with more than contact_force_n (the log
+// also lists points within the contact margin that carry no force).
 void ExpectOneCleanFlight(const fs::path& log, double min_flight_s) {
   const rules::Verdict verdict = rules::CheckLog(log);
   EXPECT_TRUE(verdict.violations.empty()) << verdict.violations.front().sentence;
@@ -80,19 +82,21 @@ void ExpectOneCleanFlight(const fs::path& log, double min_flight_s) {
     if (a.what == "toss") toss = a;
   }
   ASSERT_TRUE(toss);
-  EXPECT_GT(toss->t_end_s - toss->t_start_s, min_flight_s);
   LogReader reader(log);
   LogStep step;
   int flight_steps = 0;
+  std::optional<double> caught_s;  // the catch's first touch
   while (reader.Next(&step)) {
     if (step.t_s <= toss->t_start_s || step.t_s >= toss->t_end_s) continue;
-    ++flight_steps;
-    for (const LogContact& c : step.contacts) {
-      EXPECT_LE(c.normal_force_n, rules::RuleConfig{}.contact_force_n)
-          << "a touch at t = " << step.t_s << " s, in flight";
-    }
+    const bool touched = std::any_of(
+        step.contacts.begin(), step.contacts.end(),
+        [](const LogContact& c) { return c.normal_force_n > rules::RuleConfig{}.contact_force_n; });
+    if (touched && !caught_s) caught_s = step.t_s;
+    if (!caught_s) ++flight_steps;
+    EXPECT_TRUE(touched || !caught_s) << "the catch let go at t = " << step.t_s << " s";
   }
   EXPECT_GT(flight_steps, min_flight_s / 0.02);
+  EXPECT_GT((caught_s ? *caught_s : toss->t_end_s) - toss->t_start_s, min_flight_s);
 }
 
 TEST(TossStrategy, TurnsTheGelatinBoxAQuarterTurnInFlightAndCatchesIt) {

@@ -15,7 +15,8 @@ const fs::path kRoot = IHM_SOURCE_ROOT;
 
 rules::Verdict WithViolation() {
   rules::Verdict verdict;
-  verdict.violations.push_back({"R-regrasp", 7.5, 7.6, {"table"}, "picked and placed"});
+  verdict.violations.push_back(
+      {"R-regrasp", 7.5, 7.6, {"table"}, "picked and placed", "logged contacts"});
   verdict.dropped_at_s = 8.0;
   return verdict;
 }
