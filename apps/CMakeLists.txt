@@ -9,6 +9,7 @@ add_executable(ihmbench
   tasks_adapt_command.cc
   tasks_generate_command.cc
   check_command.cc
+  logs_import_command.cc
   compare_command.cc
   demo_command.cc
   render_command.cc

@@ -89,6 +89,11 @@ struct CheckCommandOptions {
 };
 int RunCheck(const CheckCommandOptions& options);
 
+struct LogsImportOptions {
+  std::string recording;  // an ihmbench.recording/1 file
+  std::string out_file;
+};
+int RunLogsImport(const LogsImportOptions& options);
 
 struct RunCommandOptions {
   std::string task_file;

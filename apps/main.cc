@@ -175,6 +175,16 @@ int main(int argc, char** argv) {
   report_cmd->add_option("--tasks", report.task_paths,
                          "Task files or folders (default: the shipped tasks)");
 
+  CLI::App* logs = app.add_subcommand("logs", "Make logs from other sources");
+  logs->require_subcommand(1);
+  LogsImportOptions logs_import;
+  CLI::App* logs_import_cmd = logs->add_subcommand(
+      "import", "A recording's timestamped poses and shapes as an ihmbench.log/1 (docs/rules.md)");
+  logs_import_cmd->add_option("recording", logs_import.recording, "An ihmbench.recording/1 file")
+      ->required()
+      ->check(CLI::ExistingFile);
+  logs_import_cmd->add_option("--out", logs_import.out_file, "The log to write")->required();
+
   CheckCommandOptions check;
   CLI::App* check_cmd = app.add_subcommand(
       "check", "Rule-check ihmbench.log/1 files (exit 3: a rule broken, 4: undecided)");
@@ -379,6 +389,7 @@ int main(int argc, char** argv) {
     if (report_cmd->parsed()) return RunReport(report);
     if (objects_cmd->parsed()) return RunObjects(objects);
     if (check_cmd->parsed()) return RunCheck(check);
+    if (logs_import_cmd->parsed()) return RunLogsImport(logs_import);
     if (run_cmd->parsed()) return RunRun(run);
     if (render_cmd->parsed()) return RunRender(render);
     if (sweep_cmd->parsed()) return RunSweepCommand(sweep);

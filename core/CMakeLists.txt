@@ -20,6 +20,7 @@ add_library(ihm_core
   sha256.cc
   gzip.cc
   paper_import.cc
+  recording.cc
   internal/json_node.cc
   internal/text_file.cc
 )

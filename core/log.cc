@@ -10,6 +10,7 @@
 #include "core/input_error.h"
 #include "core/input_file.h"
 #include "core/internal/json_node.h"
+#include "core/internal/log_bodies.h"
 
 namespace ihm {
 namespace {
@@ -71,18 +72,15 @@ Json ShapePartToJson(const ShapePart& part) {
   return j;
 }
 
-LogHeader ParseHeader(const std::string& line, const std::string& where) {
-  const Json doc = internal::ParseJson(line, where);
-  internal::CheckFormat(doc, "ihmbench.log", 1, where);
-  const JsonNode root(doc, where);
-  LogHeader h;
-  h.task = root.At("task").String();
-  h.engine = root.At("engine").String();
-  h.dt_s = root.At("dt_s").PositiveNumber();
-  if (const auto hold = root.Find("hold_s")) h.hold_s = hold->PositiveNumber();
+}  // namespace
+
+namespace internal {
+
+std::vector<LogBody> ParseLogBodies(const JsonNode& list) {
+  std::vector<LogBody> bodies;
   std::set<std::string> names;
   int objects = 0;
-  for (const auto& b : root.At("bodies").Elements()) {
+  for (const auto& b : list.Elements()) {
     LogBody body;
     body.name = b.At("name").NonEmptyString();
     if (!names.insert(body.name).second) b.At("name").Fail("duplicate body \"" + body.name + "\"");
@@ -103,12 +101,27 @@ LogHeader ParseHeader(const std::string& line, const std::string& where) {
       for (const auto& part : shape->Elements()) body.shape.push_back(ParseShapePart(part));
     }
     if (const auto pose = b.Find("pose")) body.X_WB_fixed = pose->PoseValue();
-    h.bodies.push_back(body);
+    bodies.push_back(body);
   }
-  if (objects != 1) {
-    root.At("bodies").Fail("exactly one body must have role \"object\", found " +
-                           std::to_string(objects));
-  }
+  if (objects != 1)
+    list.Fail("exactly one body must have role \"object\", found " + std::to_string(objects));
+  return bodies;
+}
+
+}  // namespace internal
+
+namespace {
+
+LogHeader ParseHeader(const std::string& line, const std::string& where) {
+  const Json doc = internal::ParseJson(line, where);
+  internal::CheckFormat(doc, "ihmbench.log", 1, where);
+  const JsonNode root(doc, where);
+  LogHeader h;
+  h.task = root.At("task").String();
+  h.engine = root.At("engine").String();
+  h.dt_s = root.At("dt_s").PositiveNumber();
+  if (const auto hold = root.Find("hold_s")) h.hold_s = hold->PositiveNumber();
+  h.bodies = internal::ParseLogBodies(root.At("bodies"));
   for (const auto& [key, value] : doc.items()) {
     if (!kHeaderKeys.count(key)) h.extra[key] = value;
   }

@@ -8,6 +8,7 @@ ihm_add_test(NAME core_log_test SOURCES core/log_test.cc LIBS ihm::core)
 ihm_add_test(NAME core_paper_import_test SOURCES core/paper_import_test.cc LIBS ihm::core)
 ihm_add_test(NAME core_sha256_test SOURCES core/sha256_test.cc LIBS ihm::core)
 ihm_add_test(NAME core_mesh_distance_test SOURCES core/mesh_distance_test.cc LIBS ihm::core)
+ihm_add_test(NAME core_recording_test SOURCES core/recording_test.cc LIBS ihm::core)
 ihm_add_test(NAME apps_cli_test SOURCES apps/cli_test.cc LIBS)
 add_dependencies(apps_cli_test ihmbench)
 target_include_directories(apps_cli_test PRIVATE ${PROJECT_SOURCE_DIR})
@@ -104,7 +105,7 @@ ihm_add_test(NAME strategies_toss_strategy_test SOURCES strategies/toss_strategy
 # minutes there and run in the release workflow only.
 set(IHM_SANITIZED_TESTS
   core_pose_test core_task_test core_scene_test core_mesh_io_test core_log_test core_trial_test
-  core_sha256_test core_paper_import_test core_mesh_distance_test
+  core_sha256_test core_paper_import_test core_mesh_distance_test core_recording_test
   include_direction_test
   sweep_parts_test
   scoring_pose_errors_test scoring_object_model_test scoring_contact_error_test

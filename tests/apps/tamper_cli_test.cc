@@ -208,4 +208,28 @@ INSTANTIATE_TEST_SUITE_P(Edits, TamperedLog, ::testing::ValuesIn(kTampers),
                            return "edit" + std::to_string(param.index);
                          });
 
+// The worked example (data/examples/recordings/): motion-capture-style recordings, poses only,
+// judged from the shapes: the pivot allowed, the pick-and-place caught.
+TEST(Recordings, TheShippedExamplesImportAndGetTheirVerdicts) {
+  const fs::path dir = ihm::testing::FreshDir("ihm_recordings");
+  const fs::path examples = fs::path(IHM_SOURCE_ROOT) / "data" / "examples" / "recordings";
+  const struct {
+    const char* name;
+    int exit_code;
+    const char* words;
+  } kExamples[] = {{"pivot", 0, "success by the rule set paper-2020"},
+                   {"pick-and-place", 3, "R-regrasp"}};
+  for (const auto& example : kExamples) {
+    const fs::path log = dir / (std::string(example.name) + ".jsonl");
+    const Result imported =
+        RunIhmbench("logs import '" + (examples / (std::string(example.name) + ".json")).string() +
+                    "' --out '" + log.string() + "'");
+    ASSERT_EQ(imported.exit_code, 0) << imported.err;
+    const Result checked = RunIhmbench("check '" + log.string() + "'");
+    EXPECT_EQ(checked.exit_code, example.exit_code) << example.name << "\n" << checked.out;
+    EXPECT_NE(checked.out.find(example.words), std::string::npos) << checked.out;
+    EXPECT_NE(checked.out.find("contacts from geometry"), std::string::npos) << checked.out;
+  }
+}
+
 }  // namespace
