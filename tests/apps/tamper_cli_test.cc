@@ -126,6 +126,23 @@ const Tamper kTampers[] = {
      [](Log& log) { std::swap(log.steps[600], log.steps[601]); },
      2,
      {"time goes back"}},
+    {"every timestamp shifted by 100 s (a recording's clock: changes nothing)",
+     [](Log& log) {
+       for (Json& s : log.steps) s["t"] = T(s) + 100.0;
+     },
+     0,
+     {"success by the rule set paper-2020"}},
+    {"the palm teleported 3 cm for one step of the final hold",
+     [](Log& log) {
+       for (Json& s : log.steps) {
+         if (s["phase"] != "hold_final") continue;
+         s["poses"]["hand0/palm"]["position"][0] =
+             s["poses"]["hand0/palm"]["position"][0].get<double>() + 0.03;
+         break;
+       }
+     },
+     3,
+     {"during the final hold the hand moved 30"}},
     {"every contact taken out: a poses-only recording, judged from the shapes",
      [](Log& log) {
        for (Json& s : log.steps) s["contacts"] = Json::array();
