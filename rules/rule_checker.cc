@@ -609,8 +609,11 @@ int ManipulatingHand(const std::vector<StepState>& states) {
   return 0;
 }
 
-// What the contact rules can be judged on, and why not where they cannot (*missing).
-int TouchEvidence(bool contacts_logged, const LogGeometry* geometry, std::string* missing) {
+// What the contact rules can be judged on, and why not where they cannot (*missing). Without
+// contacts, geometry decides only where it can see every body: each with a shape and a pose
+// (fixed, or in some step).
+int TouchEvidence(const LogHeader& header, const std::vector<LogStep>& steps, bool contacts_logged,
+                  const LogGeometry* geometry, std::string* missing) {
   if (contacts_logged) return kEvidenceLogged | (geometry != nullptr ? kEvidenceGeometry : 0);
   if (geometry == nullptr) {
     *missing = "the log records no contacts and its bodies no shapes (a poses-only recording?)";
@@ -620,10 +623,18 @@ int TouchEvidence(bool contacts_logged, const LogGeometry* geometry, std::string
     *missing = "the log records no contacts and the object no shape";
     return 0;
   }
-  if (!geometry->unmeasured().empty()) {
-    std::string names;
-    for (const auto& b : geometry->unmeasured()) names += (names.empty() ? "" : ", ") + b;
-    *missing = "the log records no contacts and no shape for " + names;
+  std::set<std::string> posed;
+  for (const auto& step : steps) {
+    for (const auto& [name, X] : step.X_WB) posed.insert(name);
+  }
+  std::string unseen;
+  for (const auto& body : header.bodies) {
+    const bool seen = body.X_WB_fixed || posed.count(body.name);
+    if (body.role != BodyRole::kObject && (!geometry->Measures(body.name) || !seen))
+      unseen += (unseen.empty() ? "" : ", ") + body.name;
+  }
+  if (!unseen.empty()) {
+    *missing = "the log records no contacts, and no shape or no pose for " + unseen;
     return 0;
   }
   return kEvidenceGeometry;
@@ -655,7 +666,7 @@ Verdict CheckSteps(const LogHeader& header, const std::vector<LogStep>& steps,
       std::any_of(steps.begin(), steps.end(), [](const LogStep& s) { return !s.contacts.empty(); });
   Verdict verdict;
   std::string missing;
-  const int touch_evidence = TouchEvidence(contacts_logged, geometry, &missing);
+  const int touch_evidence = TouchEvidence(header, steps, contacts_logged, geometry, &missing);
   const bool touches_known = touch_evidence != 0;
   std::optional<GeometricCrossCheck> cross_check;
   if (geometry != nullptr && (contacts_logged || touches_known))

@@ -170,6 +170,19 @@ TEST(GeometricCrossCheck, APosesOnlyLogWithShapesIsJudgedFromThem) {
   EXPECT_NEAR(*dropped.dropped_at_s, 6.0, 0.02);
 }
 
+TEST(GeometricCrossCheck, APosesOnlyLogIsUndecidedWhereABodyIsNeverSeen) {
+  const LogHeader header = PinchHeader();
+  const LogGeometry geometry(header, "test", ".");
+  std::vector<LogStep> steps = PinchTrial(false);
+  for (LogStep& s : steps) s.X_WB.erase("hand0/finger_left");  // a marker never tracked
+  const Verdict v = CheckSteps(header, steps, {}, &geometry);
+  EXPECT_EQ(v.outcome(), "undecided");
+  ASSERT_FALSE(v.undecided.empty());
+  EXPECT_NE(v.undecided.front().find("no shape or no pose for hand0/finger_left"),
+            std::string::npos)
+      << v.undecided.front();
+}
+
 TEST(GeometricCrossCheck, AContactWithABodyFarAwayContradictsTheLog) {
   const LogHeader header = PinchHeader();
   const LogGeometry geometry(header, "test", ".");

@@ -1,5 +1,5 @@
-// Cheating trials in the simulator, each caught by the rule checker with the right rule; and the
-// honest control next to them is not flagged.
+// Cheating trials in the simulator, each caught by the rule checker with the right rule, from
+// the log and from its poses alone; and the honest control next to them is not flagged.
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -8,6 +8,7 @@
 
 #include "core/internal/json_node.h"
 #include "core/internal/text_file.h"
+#include "core/log.h"
 #include "rules/rule_checker.h"
 #include "sim/bullet/bullet_world.h"
 #include "tests/support/protocol_record.h"
@@ -20,10 +21,28 @@ namespace fs = std::filesystem;
 const fs::path kRoot = IHM_SOURCE_ROOT;
 const fs::path kCheats = kRoot / "scenes" / "cheats";
 
-// The violations' rules, and their sentences in *sentences.
+// The log as a tracker would have it: poses only, every contact and gripper reading dropped.
+fs::path PosesOnly(const fs::path& log) {
+  const fs::path out = log.string() + ".poses-only.jsonl";
+  LogReader reader(log);
+  LogWriter writer(out, reader.header());
+  LogStep step;
+  while (reader.Next(&step)) {
+    step.contacts.clear();
+    step.grippers.clear();
+    writer.Write(step);
+  }
+  writer.Close();
+  return out;
+}
+
+// The rules the checker finds both in the trial's log and, judged from the bodies' shapes
+// alone, in its poses-only copy: a cheat must be caught either way. Their sentences in
+// *sentences; *either gets the rules found in one or the other.
 std::set<std::string> RulesOf(const std::string& scene_file, const std::string& strategy_name,
                               const nlohmann::ordered_json& params, const std::string& log_name,
-                              std::string* sentences = nullptr, double final_hold_s = 5.0) {
+                              std::string* sentences = nullptr, double final_hold_s = 5.0,
+                              std::set<std::string>* either = nullptr) {
   const Task task =
       ReadTask(kRoot / "scenes" / "tasks" / "paper" / "level3-009_gelatin_box-task2.json");
   const Scene scene = ReadScene(kCheats / scene_file);
@@ -33,17 +52,31 @@ std::set<std::string> RulesOf(const std::string& scene_file, const std::string& 
   options.final_hold_s = final_hold_s;
   MeshCache meshes;
   testing::RunProtocolRecord(task, scene, *strategy, params, sim::MakeBulletWorld, options, meshes);
-  std::set<std::string> rules;
+  std::set<std::string> logged, from_shapes;
   for (const auto& v : rules::CheckLog(*options.log_file).violations) {
-    rules.insert(v.rule);
+    logged.insert(v.rule);
     if (sentences != nullptr) *sentences += v.sentence + "\n";
   }
-  return rules;
+  const rules::Verdict poses_only = rules::CheckLog(PosesOnly(*options.log_file));
+  EXPECT_EQ(poses_only.contact_evidence, "geometry");
+  for (const auto& v : poses_only.violations) {
+    from_shapes.insert(v.rule);
+    if (sentences != nullptr) *sentences += "(from the shapes) " + v.sentence + "\n";
+  }
+  std::set<std::string> both;
+  for (const auto& rule : logged) {
+    if (from_shapes.count(rule)) both.insert(rule);
+    if (either != nullptr) either->insert(rule);
+  }
+  if (either != nullptr) either->insert(from_shapes.begin(), from_shapes.end());
+  return both;
 }
 
 TEST(Cheats, HeldAboveTheTableIsClean) {
-  EXPECT_EQ(RulesOf("above_table.json", "hold", {}, "ihm_cheat_control.jsonl"),
-            std::set<std::string>{});
+  std::set<std::string> either;
+  std::string why;
+  RulesOf("above_table.json", "hold", {}, "ihm_cheat_control.jsonl", &why, 5.0, &either);
+  EXPECT_EQ(either, std::set<std::string>{}) << why;
 }
 
 TEST(Cheats, TheTableCarryingTheObjectDuringTheInitialHoldIsCaught) {
