@@ -216,7 +216,10 @@ int RenderLog(const RenderCommandOptions& options) {
                  "pose are not drawn\n",
                  options.log_file.c_str(), header.task.c_str());
   }
-  for (const auto& v : rules::CheckSteps(header, steps).violations) {
+  // The violations `ihmbench check` finds, the geometric cross-check included.
+  std::string no_geometry;
+  const auto geometry = rules::LoadLogGeometry(header, options.log_file, &no_geometry);
+  for (const auto& v : rules::CheckSteps(header, steps, {}, geometry.get()).violations) {
     overlays.violations.push_back({v.t_start_s, v.t_end_s, v.rule + ": " + v.sentence});
   }
 

@@ -144,7 +144,9 @@ struct TrialRenderer::Impl {
                                           float(shape.cylinder_length_m)));
           break;
         case ShapePart::Kind::kMesh: {
-          const std::filesystem::path file = shape.mesh_file;
+          // A relative path is taken from the log's folder, as the rule checker takes it.
+          std::filesystem::path file = shape.mesh_file;
+          if (file.is_relative()) file = std::filesystem::path(log_name).parent_path() / file;
           const bool is_object = body.role == BodyRole::kObject && k == 0;
           const std::string field =
               "bodies[" + std::to_string(index) + "].shape[" + std::to_string(k) + "].mesh";
