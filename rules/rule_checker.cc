@@ -7,30 +7,17 @@
 #include <sstream>
 
 #include "core/input_error.h"
+#include "rules/internal/geometric_cross_check.h"
+#include "rules/internal/step_state.h"
 
 namespace ihm::rules {
 namespace {
 
-// One step as the rules see it: who touches the object, on what evidence, and the poses.
-struct StepState {
-  double t_s = 0.0;
-  Phase phase = Phase::kSetup;
-  std::optional<Pose> X_WO;
-  std::map<int, Pose> X_WH;  // per hand: its first declared body with a pose
-  std::map<int, std::vector<LogContact>> hand_contacts;  // normals oriented into the object
-  std::set<std::string> supports;                        // fixtures and ground touching the object
-  std::vector<LogContact> support_contacts;              // theirs, normals into the object
-  std::map<std::string, int> touch_evidence;  // each body counted as touching: Evidence bits
-  int apart_evidence = 0;  // what says the bodies not counted do not touch: Evidence bits
-  bool external = false;   // an external force or intervention entry
-};
-
-std::string Fmt(double x, int digits = 3) {
-  std::ostringstream out;
-  out.precision(digits);
-  out << x;
-  return out.str();
-}
+using internal::CountTouch;
+using internal::Fmt;
+using internal::GeometricCrossCheck;
+using internal::Intervals;
+using internal::StepState;
 
 bool IsExternalEntry(const nlohmann::ordered_json& extra) {
   for (const char* key : {"external_forces", "external_wrenches"}) {
@@ -39,17 +26,6 @@ bool IsExternalEntry(const nlohmann::ordered_json& extra) {
   }
   const auto it = extra.find("intervention");
   return it != extra.end() && it->is_boolean() && it->get<bool>();
-}
-
-// Counts `contact` (a = the object, normal into it) as a touch by `body` on `evidence`.
-void CountTouch(const LogBody& body, const LogContact& contact, int evidence, StepState* s) {
-  s->touch_evidence[body.name] |= evidence;
-  if (body.role == BodyRole::kHand) {
-    s->hand_contacts[body.hand].push_back(contact);
-  } else {
-    s->supports.insert(body.name);
-    s->support_contacts.push_back(contact);
-  }
 }
 
 // The log's own contacts of one step, over the force threshold.
@@ -67,190 +43,6 @@ void CountLoggedContacts(const LogHeader& header, const LogStep& step, const std
     CountTouch(*header.FindBody(other), oriented, kEvidenceLogged, s);
   }
 }
-
-// Merges consecutive steps that share a condition into intervals.
-class Intervals {
- public:
-  // Call once per step in order; `active` says whether the condition holds at this step, and
-  // `evidence` (Evidence bits) what says so.
-  void Step(double t_s, bool active, const std::set<std::string>& bodies = {}, int evidence = 0) {
-    if (active) {
-      if (!open_) {
-        open_ = true;
-        start_ = t_s;
-        bodies_.clear();
-        evidence_ = 0;
-      }
-      end_ = t_s;
-      bodies_.insert(bodies.begin(), bodies.end());
-      evidence_ |= evidence;
-    } else {
-      Close();
-    }
-  }
-  void Close() {
-    if (open_) done_.push_back({start_, end_, {bodies_.begin(), bodies_.end()}, evidence_});
-    open_ = false;
-  }
-  struct Span {
-    double start, end;
-    std::vector<std::string> bodies;
-    int evidence;
-  };
-  const std::vector<Span>& spans() {
-    Close();
-    return done_;
-  }
-
- private:
-  bool open_ = false;
-  double start_ = 0.0, end_ = 0.0;
-  std::set<std::string> bodies_;
-  int evidence_ = 0;
-  std::vector<Span> done_;
-};
-
-// What the shapes say of each step: touches the log left out, logged contacts between bodies
-// that are apart, and overlaps no rigid bodies can have.
-class GeometricCrossCheck {
- public:
-  GeometricCrossCheck(const LogHeader& header, const LogGeometry& geometry,
-                      const RuleConfig& config, bool contacts_logged)
-      : header_(header), geometry_(geometry), config_(config), contacts_logged_(contacts_logged) {}
-
-  void Step(const LogStep& step, const std::string& object, StepState* s) {
-    if (!s->X_WO) return;
-    s->apart_evidence |= kEvidenceGeometry;
-    std::set<std::string> listed;  // a logged contact with the object, whatever its force
-    std::set<int> hands_listed;
-    for (const auto& c : step.contacts) {
-      if (c.a != object && c.b != object) continue;
-      const LogBody* body = header_.FindBody(c.a == object ? c.b : c.a);
-      listed.insert(body->name);
-      if (body->role == BodyRole::kHand) hands_listed.insert(body->hand);
-    }
-    std::map<int, std::vector<std::pair<const LogBody*, BodyGap>>> near_by_hand;
-    std::vector<std::string> measured;
-    std::set<std::string> unlogged;  // touches counted where the log lists none
-    for (const LogBody& body : header_.bodies) {
-      if (body.role == BodyRole::kObject || !geometry_.Measures(body.name)) continue;
-      const auto pose = step.X_WB.find(body.name);
-      if (pose == step.X_WB.end() && !body.X_WB_fixed) continue;
-      const Pose& X_WB = pose != step.X_WB.end() ? pose->second : *body.X_WB_fixed;
-      measured.push_back(body.name);
-      const bool counted = s->touch_evidence.count(body.name) > 0;
-      auto gap = Measure(body.name, *s->X_WO, X_WB, config_.geometry_touch_m);
-      if (counted && !gap) gap = Measure(body.name, *s->X_WO, X_WB, config_.geometry_apart_m);
-      apart_[body.name].Step(s->t_s, counted && !gap, {body.name},
-                             kEvidenceLogged | kEvidenceGeometry);
-      const double depth = gap ? -gap->gap_m : 0.0;
-      if (depth > config_.geometry_penetration_m)
-        worst_depth_[body.name] = std::max(worst_depth_[body.name], depth);
-      deep_[body.name].Step(s->t_s, depth > config_.geometry_penetration_m, {body.name},
-                            kEvidenceGeometry);
-      if (counted) {
-        if (gap) s->touch_evidence[body.name] |= kEvidenceGeometry;
-        continue;
-      }
-      const bool touches = gap && (contacts_logged_ ? depth > config_.geometry_overlap_m
-                                                    : gap->gap_m <= config_.geometry_touch_m);
-      const bool unlisted = !listed.count(body.name);
-      if (touches && unlisted) {
-        CountTouch(body, AsContact(object, body, *gap), kEvidenceGeometry, s);
-        if (contacts_logged_) unlogged.insert(body.name);
-      }
-      if (!touches && gap && gap->gap_m <= config_.geometry_touch_m &&
-          body.role == BodyRole::kHand && !hands_listed.count(body.hand))
-        near_by_hand[body.hand].emplace_back(&body, *gap);
-    }
-    CountPinches(step, near_by_hand, object, s, &unlogged);
-    // Pads closing on the object at setup come within touch before the engine's contact.
-    for (const auto& name : measured)
-      unlogged_[name].Step(s->t_s, s->phase != Phase::kSetup && unlogged.count(name) > 0);
-  }
-
-  // R-log findings, and a note per body whose touches the log left out.
-  void Report(Verdict* verdict) {
-    for (auto& [body, intervals] : apart_) {
-      for (const auto& span : intervals.spans()) {
-        verdict->violations.push_back({kRuleLog, span.start, span.end, span.bodies,
-                                       "the log lists a contact of the object with " + body +
-                                           " while its poses hold them "
-                                           "more than " +
-                                           Fmt(config_.geometry_apart_m * 1000) + " mm apart",
-                                       EvidenceName(span.evidence)});
-      }
-    }
-    for (auto& [body, intervals] : deep_) {
-      for (const auto& span : intervals.spans()) {
-        verdict->violations.push_back({kRuleLog, span.start, span.end, span.bodies,
-                                       "the object overlaps " + body + " by at least " +
-                                           Fmt(worst_depth_[body] * 1000) +
-                                           " mm, deeper than rigid bodies can (" +
-                                           Fmt(config_.geometry_penetration_m * 1000) + " mm)",
-                                       EvidenceName(span.evidence)});
-      }
-    }
-    for (auto& [body, intervals] : unlogged_) {
-      for (const auto& span : intervals.spans()) {
-        verdict->notes.push_back("geometry: " + body + " touches the object at " + Fmt(span.start) +
-                                 "-" + Fmt(span.end) +
-                                 " s, where the log lists no contact (counted)");
-      }
-    }
-  }
-
- private:
-  // The gap within `reach`; an overlap as deep as the reach (where the measure stops) measured
-  // again, deeper, to see how deep it goes.
-  std::optional<BodyGap> Measure(const std::string& body, const Pose& X_WO, const Pose& X_WB,
-                                 double reach) const {
-    auto gap = geometry_.Gap(body, X_WO, X_WB, reach);
-    const double deep_reach = 2 * config_.geometry_penetration_m;
-    if (gap && gap->gap_m <= -0.999 * reach && reach < deep_reach)
-      gap = geometry_.Gap(body, X_WO, X_WB, deep_reach);
-    return gap;
-  }
-
-  static LogContact AsContact(const std::string& object, const LogBody& body, const BodyGap& gap) {
-    return {object, body.name, gap.point_W, gap.normal_W, 0.0};
-  }
-
-  // Two bodies of one hand, each within touch of the object on opposite sides and with the
-  // gripper's force on (where the log gives it), hold it: the log's missing contacts are not
-  // believed for that hand.
-  void CountPinches(
-      const LogStep& step,
-      const std::map<int, std::vector<std::pair<const LogBody*, BodyGap>>>& near_by_hand,
-      const std::string& object, StepState* s, std::set<std::string>* unlogged) const {
-    for (const auto& [hand, near] : near_by_hand) {
-      // Pads near the object with no force behind them (a grip let go) do not hold it.
-      const bool let_go = std::any_of(step.grippers.begin(), step.grippers.end(),
-                                      [&, k = hand](const GripperState& g) {
-                                        return g.hand == k && g.force_n <= config_.contact_force_n;
-                                      });
-      if (let_go) continue;
-      bool pinch = false;
-      for (std::size_t a = 0; a < near.size(); ++a) {
-        for (std::size_t b = a + 1; b < near.size(); ++b)
-          pinch |=
-              near[a].second.normal_W.dot(near[b].second.normal_W) < config_.squeeze_normal_cos;
-      }
-      if (!pinch) continue;
-      for (const auto& [body, gap] : near) {
-        CountTouch(*body, AsContact(object, *body, gap), kEvidenceGeometry, s);
-        unlogged->insert(body->name);
-      }
-    }
-  }
-
-  const LogHeader& header_;
-  const LogGeometry& geometry_;
-  const RuleConfig& config_;
-  bool contacts_logged_;
-  std::map<std::string, Intervals> apart_, deep_, unlogged_;
-  std::map<std::string, double> worst_depth_;
-};
 
 std::vector<StepState> Summarise(const LogHeader& header, const std::vector<LogStep>& steps,
                                  const RuleConfig& config, bool contacts_logged,
