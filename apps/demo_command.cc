@@ -9,6 +9,7 @@
 #include "apps/paths.h"
 #include "core/input_error.h"
 #include "core/mesh_query.h"
+#include "core/recording.h"
 #include "core/task.h"
 #include "core/task_assets.h"
 #include "core/trial.h"
@@ -161,6 +162,19 @@ int RunDemo(const DemoOptions& options) {
   report.task_paths = score.task_paths;
   std::printf("   ");
   RunReport(report);
+  // A tracker's recordings (poses only), made logs and judged from the bodies' shapes.
+  std::printf(
+      "   The motion-capture recordings (data/examples/recordings), judged from geometry:\n");
+  CheckCommandOptions check;
+  const std::filesystem::path recordings = std::filesystem::path(options.out_dir) / "recordings";
+  std::filesystem::create_directories(recordings);
+  for (const std::string name : {"pivot", "pick-and-place"}) {
+    const std::filesystem::path log = recordings / (name + ".jsonl");
+    ImportRecording(root / "data" / "examples" / "recordings" / (name + ".json"), log);
+    check.logs.push_back(log.string());
+  }
+  std::fflush(stdout);
+  RunCheck(check);  // 3: the pick-and-place breaks R-regrasp, as it should
 
   // The Level III planner on the paper's four tasks (its Table III), graphs cached in the output.
   std::printf(
