@@ -2,6 +2,7 @@
 # nlohmann_json and zlib only; nothing here knows a physics engine.
 add_library(ihm_core
   check.cc
+  format.cc
   input_error.cc
   input_file.cc
   json_keys.cc

@@ -6,6 +6,7 @@
 #include <set>
 #include <sstream>
 
+#include "core/format.h"
 #include "core/input_error.h"
 #include "rules/internal/geometric_cross_check.h"
 #include "rules/internal/step_state.h"
@@ -14,7 +15,6 @@ namespace ihm::rules {
 namespace {
 
 using internal::CountTouch;
-using internal::Fmt;
 using internal::GeometricCrossCheck;
 using internal::Intervals;
 using internal::StepState;
@@ -155,9 +155,10 @@ void CheckHold(const std::vector<StepState>& states, Phase phase, const LogHeade
                                    t0,
                                    t_next,
                                    {},
-                                   std::string("the ") + name + " hold lasted " + Fmt(duration) +
-                                       " s, less than the " + Fmt(config.hold_s) +
-                                       " s of the rule set " + config.name,
+                                   std::string("the ") + name + " hold lasted " +
+                                       FormatNumber(duration, 3) + " s, less than the " +
+                                       FormatNumber(config.hold_s, 3) + " s of the rule set " +
+                                       config.name,
                                    EvidenceName(kEvidencePoses)});
   }
 
@@ -217,10 +218,11 @@ void CheckHold(const std::vector<StepState>& states, Phase phase, const LogHeade
          drifts.front().start,
          drifts.back().end,
          {},
-         std::string("during the ") + name + " hold the hand moved " + Fmt(worst_mm) + " mm and " +
-             Fmt(worst_deg) + " degrees relative to the object (limits " +
-             Fmt(config.hold_position_tolerance_m * 1000) + " mm, " +
-             Fmt(config.hold_orientation_tolerance_rad * 180 / 3.14159265358979) + " degrees)",
+         std::string("during the ") + name + " hold the hand moved " + FormatNumber(worst_mm, 3) +
+             " mm and " + FormatNumber(worst_deg, 3) + " degrees relative to the object (limits " +
+             FormatNumber(config.hold_position_tolerance_m * 1000, 3) + " mm, " +
+             FormatNumber(config.hold_orientation_tolerance_rad * 180 / 3.14159265358979, 3) +
+             " degrees)",
          EvidenceName(kEvidencePoses)});
   }
   if (!poses_seen) {
@@ -366,15 +368,15 @@ void CheckInterventions(const std::vector<StepState>& states, const RuleConfig& 
                         (turn_miss > config.min_jump_rad &&
                          turn_miss > config.max_angular_speed_change_rad_s * dt);
       if (jump) {
-        verdict->violations.push_back({kRuleIntervene,
-                                       last->t_s,
-                                       s.t_s,
-                                       {},
-                                       "the object jumped " + Fmt(step.norm() * 1000) + " mm and " +
-                                           Fmt(turn * 180 / 3.14159265358979) + " degrees in " +
-                                           Fmt(dt * 1000) +
-                                           " ms, more than any modelled contact can move it",
-                                       EvidenceName(kEvidencePoses)});
+        verdict->violations.push_back(
+            {kRuleIntervene,
+             last->t_s,
+             s.t_s,
+             {},
+             "the object jumped " + FormatNumber(step.norm() * 1000, 3) + " mm and " +
+                 FormatNumber(turn * 180 / 3.14159265358979, 3) + " degrees in " +
+                 FormatNumber(dt * 1000, 3) + " ms, more than any modelled contact can move it",
+             EvidenceName(kEvidencePoses)});
         velocity.setZero();
         angular_speed = 0.0;
       } else {

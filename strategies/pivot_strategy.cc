@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/format.h"
 #include "core/input_error.h"
 #include "strategies/internal/motion.h"
 #include "strategies/internal/param_reader.h"
@@ -61,8 +62,8 @@ std::optional<std::string> PivotStrategy::Plan(const PlanContext& context) {
   const Pose& X_OH_i = *task.initial.X_OH;
   const double theta = *turn;
   if (std::abs(theta) > params_.max_turn_deg * kDeg + 1e-9) {
-    return "a turn of " + std::to_string(std::abs(theta) / kDeg) +
-           " degrees is over max_turn_deg (" + std::to_string(params_.max_turn_deg) +
+    return "a turn of " + FormatNumber(std::abs(theta) / kDeg) + " degrees is over max_turn_deg (" +
+           FormatNumber(params_.max_turn_deg) +
            "): gravity turns the object about the pad contact that carries it, off the hand's "
            "axis, and the miss grows as "
            "2 sin(θ/2) times that offset";
@@ -76,7 +77,7 @@ std::optional<std::string> PivotStrategy::Plan(const PlanContext& context) {
   const Eigen::Vector3d com_H = X_OH_i.inverse() * com_O_;
   const Eigen::Vector2d lever(com_H.x(), com_H.y());
   if (lever.norm() < params_.min_lever_m) {
-    return "the centre of mass is " + std::to_string(lever.norm() * 1000) +
+    return "the centre of mass is " + FormatNumber(lever.norm() * 1000) +
            " mm from the grasp axis: too little for gravity to turn the object";
   }
   // In equal swings of at most max_swing_deg. Where "down" should be in the hand frame for the

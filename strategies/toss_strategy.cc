@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "core/format.h"
 #include "core/input_error.h"
 #include "core/internal/json_node.h"
 #include "core/log.h"
@@ -107,9 +108,9 @@ std::optional<std::string> GripCannotThrow(const PlanContext& context, double ac
       context.task.object.mass_kg * (context.world.gravity_W().norm() + accel_m_s2);
   constexpr double kThrowSafety = 1.5;
   if (needed_n * kThrowSafety <= friction_n) return std::nullopt;
-  return "the grip's friction (" + std::to_string(friction_n) + " N) cannot throw the object (" +
-         std::to_string(needed_n) + " N for its weight and the throw's " +
-         std::to_string(accel_m_s2) + " m/s^2, with a margin of 1.5)";
+  return "the grip's friction (" + FormatNumber(friction_n) + " N) cannot throw the object (" +
+         FormatNumber(needed_n) + " N for its weight and the throw's " + FormatNumber(accel_m_s2) +
+         " m/s^2, with a margin of 1.5)";
 }
 
 }  // namespace
@@ -146,7 +147,7 @@ std::optional<std::string> TossStrategy::Plan(const PlanContext& context) {
       0.1;  // below it a throw would not come back in any flight worth planning
   if (gravity_W_.norm() < kLeastGravity_m_s2) {
     return "a toss needs gravity to bring the object back; the scene's is " +
-           std::to_string(gravity_W_.norm()) + " m/s^2";
+           FormatNumber(gravity_W_.norm()) + " m/s^2";
   }
   const TriangleMesh mesh_O =
       Transformed(*internal::ObjectMesh_M(context), task.object.X_MO.inverse());
@@ -164,7 +165,7 @@ std::optional<std::string> TossStrategy::Plan(const PlanContext& context) {
   if (const std::optional<double> struck = internal::StruckByOpening(
           mesh_O, context.world.gripper(0), X_OH_now, context.world.finger_width_m(0))) {
     return "opening the hand at the release would strike the object " +
-           std::to_string(*struck * 1000) + " mm from the grasp axis, behind a finger";
+           FormatNumber(*struck * 1000) + " mm from the grasp axis, behind a finger";
   }
   std::string why;
   const std::optional<double> turn = internal::TurnAboutGraspAxis(task, &why);
@@ -252,12 +253,12 @@ std::optional<std::string> TossStrategy::Plan(const PlanContext& context) {
   std::string why_not_spin;
   if (!task.planar && stray > kMaxSpinAxisStray_rad) {
     why_not_spin = "spun about the grasp axis the object would tumble " +
-                   std::to_string(stray / kDeg) + " degrees off it in flight (at most " +
-                   std::to_string(kMaxSpinAxisStray_rad / kDeg) + ")";
+                   FormatNumber(stray / kDeg) + " degrees off it in flight (at most " +
+                   FormatNumber(kMaxSpinAxisStray_rad / kDeg) + ")";
   } else if (const auto strikes = internal::SpinStrikesHand(mesh_O, context.world.gripper(0),
                                                             X_HO_throw_, target_turn_rad_)) {
     // Turned in the open hand, a large object swings into the palm (a sugar box's quarter turn).
-    why_not_spin = "turned " + std::to_string(std::abs(*strikes) / kDeg) +
+    why_not_spin = "turned " + FormatNumber(std::abs(*strikes) / kDeg) +
                    " degrees in the open hand, the object would strike it";
   }
   if (!why_not_spin.empty()) {
@@ -289,7 +290,7 @@ std::optional<std::string> TossStrategy::Plan(const PlanContext& context) {
       const Pose X_WH_following(X_WO_flying * X_HO_release_.inverse().translation(),
                                 HandRotationInFlight(flight_s_ * k / 8));
       if (RunsInto(world, X_WH_following, open_m, X_WO_flying)) {
-        return "no room to toss: " + std::to_string(k * 100 / 8) +
+        return "no room to toss: " + FormatNumber(k * 100 / 8) +
                " % into its flight the object or the open hand would meet a fixture";
       }
     }
@@ -312,8 +313,8 @@ std::optional<std::string> TossStrategy::PlanRegrasp(const PlanContext& context,
   const double turn_deg = X_OH_i.rotation().angularDistance(X_OH_d.rotation()) / kDeg;
   const double move_m = (X_OH_d.translation() - X_OH_i.translation()).norm();
   if (turn_deg < kMinRegraspTurn_deg && move_m < kMinRegraspMove_m) {
-    return why_not_turn + ", and turns the grasp by " + std::to_string(turn_deg) +
-           " degrees and moves it by " + std::to_string(move_m * 1000) +
+    return why_not_turn + ", and turns the grasp by " + FormatNumber(turn_deg) +
+           " degrees and moves it by " + FormatNumber(move_m * 1000) +
            " mm; a toss regrasps turns of " + std::to_string(int(kMinRegraspTurn_deg)) +
            " degrees or moves of " + std::to_string(int(kMinRegraspMove_m * 1000)) + " mm or more";
   }
@@ -321,8 +322,8 @@ std::optional<std::string> TossStrategy::PlanRegrasp(const PlanContext& context,
   open_width_m_ = gripper.max_width_m;
   const auto& contacts = task.desired.contacts_O;
   if (contacts.size() == 2 && (contacts[1] - contacts[0]).norm() > open_width_m_ - 0.004) {
-    return "the desired grasp is " + std::to_string((contacts[1] - contacts[0]).norm() * 1000) +
-           " mm wide; the open hand, " + std::to_string(open_width_m_ * 1000) +
+    return "the desired grasp is " + FormatNumber((contacts[1] - contacts[0]).norm() * 1000) +
+           " mm wide; the open hand, " + FormatNumber(open_width_m_ * 1000) +
            " mm, could not catch it";
   }
 
@@ -366,8 +367,8 @@ std::optional<std::string> TossStrategy::PlanRegrasp(const PlanContext& context,
   if (wrist_accel_m_s2 <= gravity_W_.norm()) {
     return why_not_turn +
            "; a regrasp's open hand must follow the object's fall, but the wrist and the " +
-           arm.preset + " arm carry it at " + std::to_string(wrist_accel_m_s2) +
-           " m/s^2 at most (the fall's " + std::to_string(gravity_W_.norm()) + ")";
+           arm.preset + " arm carry it at " + FormatNumber(wrist_accel_m_s2) +
+           " m/s^2 at most (the fall's " + FormatNumber(gravity_W_.norm()) + ")";
   }
   const Eigen::Vector3d g_O =
       world.object_pose().rotation().inverse() * gravity_W_;  // a regrasped object does not turn
@@ -409,8 +410,8 @@ std::optional<std::string> TossStrategy::PlanRegrasp(const PlanContext& context,
     return std::string(why);
   }
   if (flight_s > params_.max_flight_s) {
-    return "the regrasp needs " + std::to_string(flight_s) + " s in flight (max_flight_s " +
-           std::to_string(params_.max_flight_s) + ")";
+    return "the regrasp needs " + FormatNumber(flight_s) + " s in flight (max_flight_s " +
+           FormatNumber(params_.max_flight_s) + ")";
   }
   regrasp_ = true;
   throw_velocity_W_ = -gravity_W_ * flight_s / 2;
@@ -436,7 +437,7 @@ std::optional<std::string> TossStrategy::PlanRegrasp(const PlanContext& context,
                                X_WO_release;
       const Pose X_WH_round = X_WO_flying * RegraspAt(std::max(0.0, in_flight_s - open_s_));
       if (RunsInto(world, X_WH_round, open_width_m_, X_WO_flying)) {
-        return "no room to toss: " + std::to_string(k * 100 / 16) +
+        return "no room to toss: " + FormatNumber(k * 100 / 16) +
                " % into its flight the object or the open hand would meet a fixture";
       }
     }

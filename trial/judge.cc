@@ -1,5 +1,6 @@
 #include "trial/judge.h"
 
+#include "core/format.h"
 #include "scoring/pose_errors.h"
 
 namespace ihm::trial {
@@ -34,7 +35,7 @@ void Judge(const std::optional<ProtocolStop>& stop, const rules::Verdict& verdic
     record->cause = verdict.violations.front().rule + ": " + verdict.violations.front().sentence;
   } else if (verdict.dropped_at_s) {
     record->outcome = Outcome::kDropped;
-    record->cause = "the object left the hand at " + std::to_string(*verdict.dropped_at_s) + " s";
+    record->cause = "the object left the hand at " + FormatNumber(*verdict.dropped_at_s) + " s";
   } else if (fell_away) {
     record->outcome = Outcome::kDropped;  // gone, whatever the log's last steps showed
     record->cause = stop->why;

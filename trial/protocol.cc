@@ -8,6 +8,7 @@
 #include <random>
 #include <set>
 
+#include "core/format.h"
 #include "core/input_error.h"
 #include "fixtures/arm_model.h"
 #include "planning/antipodal_grasps.h"
@@ -116,9 +117,9 @@ void PlaceArm(sim::HandSpec& hand, const GripperSpec& g, const Pose& X_WH_nomina
     const Eigen::Vector3d p = hand.arm.X_WBase.translation();
     throw InputError(scene_file, field + ".arm.base_pose",
                      "the hand starts " + FormatMm(from_base) + " from the base at [" +
-                         std::to_string(p.x()) + ", " + std::to_string(p.y()) + ", " +
-                         std::to_string(p.z()) + "], beyond the " + hand.arm.preset +
-                         "'s reach of " + FormatMm(hand.arm.reach_m));
+                         FormatNumber(p.x()) + ", " + FormatNumber(p.y()) + ", " +
+                         FormatNumber(p.z()) + "], beyond the " + hand.arm.preset + "'s reach of " +
+                         FormatMm(hand.arm.reach_m));
   }
 }
 
@@ -559,7 +560,7 @@ ProtocolRun RunProtocol(const Task& task, const Scene& scene, strategies::Strate
   if (const std::optional<double>& fell_away_s = phases.fell_away_s()) {
     // No grasp was reached; the trial stopped there rather than let the object fall for ever.
     return stopped(Stop::kFellAway, "the object fell away from the hand: at " +
-                                        std::to_string(*fell_away_s) +
+                                        FormatNumber(*fell_away_s) +
                                         " s it touched nothing and was 1 m from every hand");
   }
   record.reached = ReachedGrasp(*world);

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "core/format.h"
+
 namespace ihm::rules::internal {
 namespace {
 
@@ -69,27 +71,27 @@ void GeometricCrossCheck::MeasureBody(const LogBody& body, const Pose& X_WB, con
 void GeometricCrossCheck::Report(Verdict* verdict) {
   for (auto& [body, intervals] : apart_) {
     for (const auto& span : intervals.spans()) {
-      verdict->violations.push_back({kRuleLog, span.start, span.end, span.bodies,
-                                     "the log lists a contact of the object with " + body +
-                                         " while its poses hold them " + "more than " +
-                                         Fmt(config_.geometry_apart_m * 1000) + " mm apart",
-                                     EvidenceName(span.evidence)});
+      verdict->violations.push_back(
+          {kRuleLog, span.start, span.end, span.bodies,
+           "the log lists a contact of the object with " + body + " while its poses hold them " +
+               "more than " + FormatNumber(config_.geometry_apart_m * 1000, 3) + " mm apart",
+           EvidenceName(span.evidence)});
     }
   }
   for (auto& [body, intervals] : deep_) {
     for (const auto& span : intervals.spans()) {
-      verdict->violations.push_back({kRuleLog, span.start, span.end, span.bodies,
-                                     "the object overlaps " + body + " by at least " +
-                                         Fmt(worst_depth_[body] * 1000) +
-                                         " mm, deeper than rigid bodies can (" +
-                                         Fmt(config_.geometry_penetration_m * 1000) + " mm)",
-                                     EvidenceName(span.evidence)});
+      verdict->violations.push_back(
+          {kRuleLog, span.start, span.end, span.bodies,
+           "the object overlaps " + body + " by at least " +
+               FormatNumber(worst_depth_[body] * 1000, 3) + " mm, deeper than rigid bodies can (" +
+               FormatNumber(config_.geometry_penetration_m * 1000, 3) + " mm)",
+           EvidenceName(span.evidence)});
     }
   }
   for (auto& [body, intervals] : unlogged_) {
     for (const auto& span : intervals.spans()) {
-      verdict->notes.push_back("geometry: " + body + " touches the object at " + Fmt(span.start) +
-                               "-" + Fmt(span.end) +
+      verdict->notes.push_back("geometry: " + body + " touches the object at " +
+                               FormatNumber(span.start, 3) + "-" + FormatNumber(span.end, 3) +
                                " s, where the log lists no contact (counted)");
     }
   }

@@ -1,15 +1,6 @@
 #include "rules/internal/step_state.h"
 
-#include <sstream>
-
 namespace ihm::rules::internal {
-
-std::string Fmt(double x, int digits) {
-  std::ostringstream out;
-  out.precision(digits);
-  out << x;
-  return out.str();
-}
 
 // Counts `contact` (a = the object, normal into it) as a touch by `body` on `evidence`.
 void CountTouch(const LogBody& body, const LogContact& contact, int evidence, StepState* s) {

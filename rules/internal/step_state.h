@@ -26,9 +26,6 @@ struct StepState {
   bool external = false;   // an external force or intervention entry
 };
 
-// x with `digits` significant digits, for the verdicts' sentences.
-std::string Fmt(double x, int digits = 3);
-
 // Counts `contact` (a = the object, normal into it) as a touch by `body` on `evidence`.
 void CountTouch(const LogBody& body, const LogContact& contact, int evidence, StepState* s);
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "core/format.h"
 #include "core/input_error.h"
 #include "core/mesh_io.h"
 #include "fixtures/fixture_shape.h"
@@ -53,13 +54,12 @@ std::optional<double> TurnAboutGraspAxis(const Task& task, std::string* why) {
   const Eigen::AngleAxisd turn(T_H.rotation());
   if (turn.angle() > 1.0 * kDeg && std::abs(turn.axis().z()) < std::cos(5.0 * kDeg)) {
     *why = "the change is not a turn about the grasp axis (its axis is " +
-           std::to_string(std::acos(std::min(1.0, std::abs(turn.axis().z()))) / kDeg) +
+           FormatNumber(std::acos(std::min(1.0, std::abs(turn.axis().z()))) / kDeg) +
            " degrees off it)";
     return std::nullopt;
   }
   if (T_H.translation().norm() > 0.005) {
-    *why =
-        "the change moves the grasp by " + std::to_string(T_H.translation().norm() * 1000) + " mm";
+    *why = "the change moves the grasp by " + FormatNumber(T_H.translation().norm() * 1000) + " mm";
     return std::nullopt;
   }
   return turn.axis().z() >= 0 ? turn.angle() : -turn.angle();
@@ -73,7 +73,7 @@ std::optional<Eigen::Vector3d> SlideAlongPads(const Task& task, std::string* why
   const Pose T_H = task.initial.X_OH->inverse() * *task.desired.X_OH;
   const double turn_deg = Eigen::AngleAxisd(T_H.rotation()).angle() / kDeg;
   if (turn_deg > 2.0) {
-    *why = "the change turns the grasp by " + std::to_string(turn_deg) + " degrees";
+    *why = "the change turns the grasp by " + FormatNumber(turn_deg) + " degrees";
     return std::nullopt;
   }
   const Eigen::Vector3d& slide_H = T_H.translation();

@@ -5,6 +5,7 @@
 #include <functional>
 #include <limits>
 
+#include "core/format.h"
 #include "core/input_error.h"
 #include "strategies/internal/motion.h"
 #include "strategies/pivot_strategy.h"
@@ -216,11 +217,11 @@ void SupportPush::AimSlide(const Pose& X_OH_i, Geometry& g) {
   const double short_of_end_m =
       object_reach - hand_reach;  // < 0: the hand reaches past the object's end
   hand_meets_support =
-      (short_of_end_m >= 0.0 ? "the hand reaches within " + std::to_string(short_of_end_m * 1000) +
+      (short_of_end_m >= 0.0 ? "the hand reaches within " + FormatNumber(short_of_end_m * 1000) +
                                    " mm of the object's end along the slide"
-                             : "the hand reaches " + std::to_string(-short_of_end_m * 1000) +
+                             : "the hand reaches " + FormatNumber(-short_of_end_m * 1000) +
                                    " mm past the object's end along the slide") +
-      "; sliding " + std::to_string(slide_m_ * 1000) + " mm would put it on the support";
+      "; sliding " + FormatNumber(slide_m_ * 1000) + " mm would put it on the support";
 }
 
 // A turn on the support: the object's end that stands on it while the hand turns by θ about z.
@@ -267,9 +268,9 @@ void SupportPush::AimTurn(const Pose& X_OH_i, Geometry& g) {
   }
   slide_in_plane = down_in_plane;
   reachable_slide_m_ = best - kSupportGap_m;
-  hand_meets_support = "turning by " + std::to_string(turn_rad_ / kDeg) +
+  hand_meets_support = "turning by " + FormatNumber(turn_rad_ / kDeg) +
                        " degrees on a support, the hand would come within " +
-                       std::to_string(best * 1000) + " mm of it";
+                       FormatNumber(best * 1000) + " mm of it";
 }
 
 SupportPush::Geometry SupportPush::PlanGeometry(const PlanContext& context) {
@@ -333,9 +334,9 @@ std::string SupportPush::TurnsInPads(const Task& task, const Geometry& g,
       task.object.friction * support_friction * std::max(0.0, g.object_reach_m - slide_m_) +
       kPadHold_m;
   if (g.off_line_m <= held_m) return {};
-  return "the support would push the object's end " + std::to_string(g.off_line_m * 1000) +
+  return "the support would push the object's end " + FormatNumber(g.off_line_m * 1000) +
          " mm beside the slide's line through the pads, where its friction holds " +
-         std::to_string(held_m * 1000) +
+         FormatNumber(held_m * 1000) +
          " mm at the end of the slide: the object would turn in the loosened pads, not slide";
 }
 
