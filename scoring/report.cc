@@ -291,8 +291,24 @@ void WriteFile(const std::filesystem::path& file, const std::string& text, Repor
   summary->files.push_back(file);
 }
 
+// What a table calls a trial's method: the strategy's name, and its parameters where the input
+// runs that strategy in more than one configuration (two configurations are two methods).
+std::map<const TrialRecord*, std::string> MethodLabels(const std::vector<TrialRecord>& trials) {
+  std::map<std::string, std::set<std::string>> configurations;
+  for (const TrialRecord& t : trials)
+    configurations[t.strategy_name].insert(t.strategy_params.dump());
+  std::map<const TrialRecord*, std::string> labels;
+  for (const TrialRecord& t : trials) {
+    std::string label = t.strategy_name.empty() ? "(unnamed)" : t.strategy_name;
+    if (configurations[t.strategy_name].size() > 1) label += " " + t.strategy_params.dump();
+    labels[&t] = label;
+  }
+  return labels;
+}
+
 // One row per trial, with what the tables group it by.
 std::vector<Row> RowsOf(const ReportInput& input, const std::map<std::string, Task>& tasks) {
+  const std::map<const TrialRecord*, std::string> methods = MethodLabels(input.trials);
   std::vector<Row> rows;
   for (std::size_t i = 0; i < input.trials.size(); ++i) {
     const TrialRecord& t = input.trials[i];
@@ -302,8 +318,7 @@ std::vector<Row> RowsOf(const ReportInput& input, const std::map<std::string, Ta
     const bool discarded = (t.setup.discarded.value_or(false) && !infeasible) ||
                            (t.outcome && *t.outcome == Outcome::kDiscarded);
     rows.push_back({&t, i < input.sources.size() ? input.sources[i] : "", task.level,
-                    task.object.id, t.strategy_name.empty() ? "(unnamed)" : t.strategy_name,
-                    discarded,
+                    task.object.id, methods.at(&t), discarded,
                     discarded ? "discarded" : (t.outcome ? OutcomeName(*t.outcome) : "success"),
                     KindOf(task)});
   }

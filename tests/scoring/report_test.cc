@@ -186,6 +186,23 @@ TEST_F(ReportTest, KindsTableCountsSuccessesOfTheAttempted) {
   EXPECT_NE(ReadAll(out_ / "index.html").find("Strategies × task kinds"), std::string::npos);
 }
 
+// Two configurations of one strategy are two methods, each labelled with its parameters; one
+// configuration keeps the bare name.
+TEST_F(ReportTest, TwoConfigurationsOfAStrategyAreTwoMethods) {
+  ReportInput input = input_;
+  for (std::size_t i = 0; i < input.trials.size(); ++i) {
+    input.trials[i].strategy_name = "pivot";
+    input.trials[i].strategy_params = {{"max_turn_deg", i % 2 ? 45 : 60}};
+  }
+  const fs::path out = fs::temp_directory_path() / "ihm_report_test_configs";
+  fs::remove_all(out);
+  WriteReport(input, tasks_, out);
+  const std::string kinds = ReadAll(out / "kinds.md");
+  EXPECT_NE(kinds.find("| pivot {\"max_turn_deg\":45} |"), std::string::npos) << kinds;
+  EXPECT_NE(kinds.find("| pivot {\"max_turn_deg\":60} |"), std::string::npos) << kinds;
+  EXPECT_EQ(ReadAll(out_ / "kinds.md").find("max_turn_deg"), std::string::npos);
+}
+
 // One box per object, method and panel; the paper's three panels.
 TEST_F(ReportTest, BoxPlotsHaveOneBoxPerObjectMethodAndPanel) {
   const std::string svg = ReadAll(out_ / "boxplot-level1.svg");
