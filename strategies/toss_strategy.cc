@@ -290,7 +290,7 @@ std::optional<std::string> TossStrategy::Plan(const PlanContext& context) {
       const Pose X_WH_following(X_WO_flying * X_HO_release_.inverse().translation(),
                                 HandRotationInFlight(flight_s_ * k / 8));
       if (RunsInto(world, X_WH_following, open_m, X_WO_flying)) {
-        return "no room to toss: " + FormatNumber(k * 100 / 8) +
+        return "no room to toss: " + std::to_string(k * 100 / 8) +
                " % into its flight the object or the open hand would meet a fixture";
       }
     }
@@ -437,7 +437,7 @@ std::optional<std::string> TossStrategy::PlanRegrasp(const PlanContext& context,
                                X_WO_release;
       const Pose X_WH_round = X_WO_flying * RegraspAt(std::max(0.0, in_flight_s - open_s_));
       if (RunsInto(world, X_WH_round, open_width_m_, X_WO_flying)) {
-        return "no room to toss: " + FormatNumber(k * 100 / 16) +
+        return "no room to toss: " + std::to_string(k * 100 / 16) +
                " % into its flight the object or the open hand would meet a fixture";
       }
     }
