@@ -5,6 +5,8 @@ add_library(ihm_planning
   primitive_tasks.cc
   task_adaptation.cc
   manipulation_graph.cc
+  in_hand_search.cc
+  region_goal.cc
   graph_cache.cc
   dmg_task.cc
 )

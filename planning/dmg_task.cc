@@ -51,7 +51,11 @@ TaskPlan PlanTask(const Task& task, const ChosenGripper& gripper, const GraphOpt
   TaskPlan out;
   out.graph =
       std::make_unique<CachedGraph>(GraphForTask(task, gripper.gripper, options, cache_dir));
-  out.plan = out.graph->graph.Plan(task.initial, task.desired);
+  const ManipulationGraph& graph = out.graph->graph;
+  // A Level II task's goal is its region alone: the hand pose there is free.
+  out.plan = !task.desired.X_OH && task.desired.contact_region
+                 ? graph.PlanToRegion(task.initial, RegionGoalOf(task, task.desired, graph.mesh()))
+                 : graph.Plan(task.initial, task.desired);
   out.gripper_note = gripper.note;
   return out;
 }

@@ -28,6 +28,7 @@ struct TaskPlan {
   InHandPlan plan;
   std::string gripper_note;
 };
+// The in-hand plan to the desired grasp H_d, or (a Level II task, no H_d) to its region C_d.
 TaskPlan PlanTask(const Task& task, const ChosenGripper& gripper, const GraphOptions& options,
                   const std::filesystem::path& cache_dir);
 

@@ -21,6 +21,7 @@
 #include "core/task.h"
 #include "core/triangle_bvh.h"
 #include "fixtures/gripper_model.h"
+#include "planning/region_goal.h"
 
 namespace ihm::planning {
 
@@ -110,6 +111,13 @@ class ManipulationGraph {
   // resolution, not the execution's. No plan, with the reason, when a grasp is not a pinch this
   // gripper can make or no walk joins them.
   InHandPlan Plan(const GraspSpec& initial, const GraspSpec& desired) const;
+  // A path from the initial grasp to a pinch with both pads in a desired region (a Level II
+  // task: the hand pose is free): of the pinches a walk reaches, the one whose farther pad lies
+  // least outside the region, then the shortest walk; the pads end on that area's contacts, the
+  // hand at the angle it arrives at. No plan, with the reason, when every reachable pinch has a pad
+  // more than a quarter of an area outside the region (areas are the graph's resolution; their
+  // contacts lie about half an area apart).
+  InHandPlan PlanToRegion(const GraspSpec& initial, const RegionGoal& region) const;
 
   const std::vector<SurfaceArea>& areas() const { return areas_; }
   const std::vector<std::vector<AreaLink>>& links() const { return links_; }
@@ -149,6 +157,12 @@ class ManipulationGraph {
   bool StraightIsFree(const Eigen::Vector3d& from_O, const Eigen::Vector3d& to_O,
                       const Eigen::Matrix3d& R_OH) const;
   int StepOf(double angle_rad) const;
+  // Plan and PlanToRegion: exactly one of desired and region is given.
+  InHandPlan Search(const GraspSpec& initial, const GraspSpec* desired,
+                    const RegionGoal* region) const;
+  // PlanToRegion's goal node among those the walk reached (finite `cost`), or why there is none.
+  std::string NearestInRegion(const RegionGoal& region, const std::vector<double>& cost,
+                              int* node) const;
   double step_rad() const;
 
   TriangleMesh mesh_O_;

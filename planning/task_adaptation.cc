@@ -85,6 +85,10 @@ AdaptationResult AdaptChange(const Pose& X_OH_i, const Pose& X_OH_d,
     a.X_OH_desired = X_OH_d_rob;
     a.position_m = (X_OH_rob.translation() - X_OH_i.translation()).norm();
     a.rotation_rad = X_OH_rob.rotation().angularDistance(X_OH_i.rotation());
+    for (int f = 0; f < 2; ++f) {
+      a.contacts_initial_O[f] = candidates.pinches[k].contact_O[f];
+      a.contacts_desired_O[f] = goal->contact_O[f];
+    }
     result.adaptation = a;
     return result;
   }

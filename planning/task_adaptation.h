@@ -44,6 +44,9 @@ struct Adaptation {
   Pose X_OH_desired;          // T · H_i^rob
   double position_m = 0.0;    // ‖s^rob − s_i‖
   double rotation_rad = 0.0;  // ∠(R^rob, R_i)
+  // Where the pads touch at H_i^rob and at T · H_i^rob: finger 0 (−z side), then finger 1.
+  Eigen::Vector3d contacts_initial_O[2];
+  Eigen::Vector3d contacts_desired_O[2];
 };
 
 // The adaptation of the change H_i → H_d, or why there is none.

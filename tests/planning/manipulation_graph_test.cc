@@ -130,6 +130,73 @@ TEST(ManipulationGraph, TheIdentityIsAnEmptyPlan) {
   EXPECT_LT(AngleBetween(plan.X_OH_final, *PinchZ(0.005, 0.003, 0.3, 0.01).X_OH), 1e-9);
 }
 
+// Level II: a goal of discs round two points across the box's z faces, 3 cm along x from the
+// start. The plan ends with both pads in the discs (to the graph's resolution: a quarter area),
+// the closing axis still across z; the hand's heading there is the planner's choice.
+RegionGoal DiscsAcrossZ(double x, double radius_m) {
+  RegionGoal region;
+  region.centres_O = {Eigen::Vector3d(x, 0, -0.01), Eigen::Vector3d(x, 0, 0.01)};
+  region.radius_m = radius_m;
+  return region;
+}
+
+TEST(ManipulationGraph, ARegionGoalEndsWithBothPadsInTheRegion) {
+  const ManipulationGraph graph = ManipulationGraph::Build(Box({0.05, 0.04, 0.02}), Yumi());
+  const RegionGoal region = DiscsAcrossZ(0.015, 0.005);
+  const InHandPlan plan = graph.PlanToRegion(PinchZ(-0.015, 0, M_PI, 0.01), region);
+  ASSERT_TRUE(plan.found) << plan.reason;
+  ASSERT_FALSE(plan.steps.empty());
+  for (const auto& contact : plan.contacts_final_O)
+    EXPECT_LE(region.Outside(contact), graph.options().area_size_m / 4) << contact.transpose();
+  EXPECT_NEAR(plan.X_OH_final.translation().x(), 0.015, 0.005);
+  EXPECT_GT(std::abs((plan.X_OH_final.rotation() * Eigen::Vector3d::UnitZ()).z()), 0.999);
+  EXPECT_EQ(plan.steps.back().kind, InHandStep::Kind::kTranslate);  // no turn to a set heading
+}
+
+TEST(ManipulationGraph, ARegionTheStartLiesInIsAnEmptyPlan) {
+  const ManipulationGraph graph = ManipulationGraph::Build(Box({0.05, 0.04, 0.02}), Yumi());
+  const InHandPlan plan = graph.PlanToRegion(PinchZ(0.01, 0, 0.3, 0.01), DiscsAcrossZ(0.01, 0.01));
+  ASSERT_TRUE(plan.found) << plan.reason;
+  EXPECT_TRUE(plan.steps.empty());
+}
+
+// A region on the ±y faces: a pinch across z cannot cross the edge to it.
+TEST(ManipulationGraph, ARegionNoWalkReachesHasNoPlanAndSaysHowFar) {
+  const ManipulationGraph graph = ManipulationGraph::Build(Box({0.05, 0.04, 0.02}), Yumi());
+  RegionGoal across_y;
+  across_y.centres_O = {Eigen::Vector3d(0, -0.02, 0), Eigen::Vector3d(0, 0.02, 0)};
+  across_y.radius_m = 0.005;
+  const InHandPlan plan = graph.PlanToRegion(PinchZ(0, 0, 0, 0.01), across_y);
+  EXPECT_FALSE(plan.found);
+  EXPECT_NE(plan.reason.find("reaches the desired region"), std::string::npos) << plan.reason;
+  EXPECT_NE(plan.reason.find("mm outside it"), std::string::npos) << plan.reason;
+}
+
+// A region given as the box's own triangles (the +x third of both z faces): RegionGoalOf takes
+// the task's face indices on the graph's mesh.
+TEST(ManipulationGraph, ARegionOfFacesIsReachedOnThoseFaces) {
+  const TriangleMesh box = Box({0.05, 0.04, 0.02});
+  const ManipulationGraph graph = ManipulationGraph::Build(box, Yumi());
+  Task task;
+  task.file = "region-faces.json";
+  task.desired.contact_region = ContactRegion{};
+  for (int f = 0; f < static_cast<int>(box.faces.size()); ++f) {
+    const auto& face = box.faces[f];
+    const Eigen::Vector3d c =
+        (box.vertices[face[0]] + box.vertices[face[1]] + box.vertices[face[2]]) / 3;
+    if (c.x() > 0.01 && std::abs(c.z()) > 0.0099) task.desired.contact_region->faces.push_back(f);
+  }
+  const RegionGoal region = RegionGoalOf(task, task.desired, graph.mesh());
+  const InHandPlan plan = graph.PlanToRegion(PinchZ(-0.015, 0, M_PI, 0.01), region);
+  ASSERT_TRUE(plan.found) << plan.reason;
+  for (const auto& contact : plan.contacts_final_O) {
+    EXPECT_LT(region.Outside(contact), 1e-6) << contact.transpose();
+    EXPECT_GT(contact.x(), 0.01);
+  }
+  task.desired.contact_region->faces.push_back(static_cast<int>(box.faces.size()));
+  EXPECT_THROW(RegionGoalOf(task, task.desired, graph.mesh()), InputError);
+}
+
 TEST(ManipulationGraph, AGraspWiderThanTheStrokeHasNoPlanAndSaysWhy) {
   // 6 cm thick: beyond the YuMi's 50 mm.
   const ManipulationGraph graph = ManipulationGraph::Build(Box({0.05, 0.04, 0.06}), Yumi());
