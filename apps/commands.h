@@ -58,7 +58,7 @@ int RunTasksPlanar(const TasksPlanarOptions& options);
 // ihmbench tasks adapt: Level I tasks adapted to a parallel gripper (the paper's Sec. II-C).
 struct TasksAdaptOptions {
   std::string gripper;                   // a preset
-  std::string tasks = "paper/level1/*";  // a pattern over the shipped tasks' names
+  std::string tasks = "paper/level1/*";  // a task file or folder, or a pattern over shipped names
   std::string out_dir;                   // default: <root>/scenes/tasks/adapted/<gripper>
   long long seed = 1;                    // of the grasp sampler
 };

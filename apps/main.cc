@@ -91,7 +91,10 @@ int main(int argc, char** argv) {
       ->add_option("--gripper", adapt.gripper, "yumi_smart_gripper, franka_hand or robotiq_2f85")
       ->required()
       ->check(CLI::IsMember({"yumi_smart_gripper", "franka_hand", "robotiq_2f85"}));
-  adapt_cmd->add_option("--tasks", adapt.tasks, "A pattern over the shipped tasks' names")
+  adapt_cmd
+      ->add_option(
+          "--tasks", adapt.tasks,
+          "A task file or folder of Level I tasks, or a pattern over the shipped tasks' names")
       ->capture_default_str();
   adapt_cmd->add_option("--out", adapt.out_dir,
                         "Folder for the adapted tasks (default: scenes/tasks/adapted/<gripper>)");

@@ -25,11 +25,14 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The shipped tasks the pattern names, each a Level I one (hand poses only).
+// The tasks `pattern` names, each a Level I one (hand poses only): a task file or a folder of them
+// (a user's own), else a pattern over the shipped tasks' names.
 std::vector<Task> SourceTasks(const std::string& pattern) {
+  const bool own = fs::exists(pattern);
   std::vector<Task> out;
-  for (const auto& [name, task] : LoadTaskIndex({(DataRoot() / "scenes" / "tasks").string()})) {
-    if (fnmatch(pattern.c_str(), name.c_str(), 0) != 0) continue;
+  for (const auto& [name, task] :
+       LoadTaskIndex({own ? pattern : (DataRoot() / "scenes" / "tasks").string()})) {
+    if (!own && fnmatch(pattern.c_str(), name.c_str(), 0) != 0) continue;
     if (task.level != 1) {
       throw InputError("--tasks", pattern,
                        name + " is a Level " + std::to_string(task.level) +
@@ -37,7 +40,8 @@ std::vector<Task> SourceTasks(const std::string& pattern) {
     }
     out.push_back(task);
   }
-  if (out.empty()) throw InputError("--tasks", pattern, "matches no shipped task");
+  if (out.empty())
+    throw InputError("--tasks", pattern, own ? "holds no task file" : "matches no shipped task");
   return out;
 }
 
@@ -70,6 +74,39 @@ Task AdaptedTask(const Task& source, const planning::Adaptation& a, const std::s
   provenance.distance_m = a.position_m;
   provenance.rotation_deg = a.rotation_rad * 180.0 / M_PI;
   task.adaptation = provenance;
+  return task;
+}
+
+// The Level II version of an adapted task (paper Sec. II-A): C_i and C_d are discs of
+// kRegionRadius_m round the pads' contacts at H_i^rob and T · H_i^rob; H_i stays as the grasp the
+// setup makes, the hand pose at the goal is free. Named "adapted/<preset>/level2/...", written
+// beside the Level I one as level2-<...>.json.
+constexpr double kRegionRadius_m = 0.01;  // as the paper's own Level III tasks (paper-tasks.md)
+
+Task RegionTaskOf(const Task& adapted, const planning::Adaptation& a, const fs::path& file) {
+  Task task = adapted;
+  task.level = 2;
+  const std::string level1 = "/level1/";
+  const std::size_t at = task.name.find(level1);
+  if (at != std::string::npos) {
+    task.name.replace(at, level1.size(), "/level2/");
+  } else {
+    task.name += "-level2";  // a user's own Level I task
+  }
+  task.file = file;
+  ContactRegion disc;
+  disc.kind = ContactRegion::Kind::kAroundContacts;
+  disc.radius_m = kRegionRadius_m;
+  task.initial.contacts_O = {a.contacts_initial_O[0], a.contacts_initial_O[1]};
+  task.initial.contact_region = disc;
+  task.desired = GraspSpec{};
+  task.desired.contacts_O = {a.contacts_desired_O[0], a.contacts_desired_O[1]};
+  task.desired.contact_region = disc;
+  task.notes = "The Level II version of " + adapted.name +
+               ": C_i and C_d are discs of 1 cm round the pads' contacts at H_i and at T * H_i; "
+               "the goal is C_d, the hand pose there is free, and H_i is kept as the grasp the "
+               "setup makes. " +
+               adapted.notes;
   return task;
 }
 
@@ -120,7 +157,13 @@ int RunTasksAdapt(const TasksAdaptOptions& options) {
     }
     std::string stem = source.file.stem().string();
     const fs::path file = FileInFolder(out, stem + ".json", source.file.string(), "name");
-    WriteTask(AdaptedTask(source, *result.adaptation, options.gripper, file), file);
+    const Task adapted = AdaptedTask(source, *result.adaptation, options.gripper, file);
+    WriteTask(adapted, file);
+    const std::string region_stem =
+        stem.rfind("level1-", 0) == 0 ? "level2-" + stem.substr(7) : stem + "-level2";
+    const fs::path region_file =
+        FileInFolder(out, region_stem + ".json", source.file.string(), "name");
+    WriteTask(RegionTaskOf(adapted, *result.adaptation, region_file), region_file);
     ++written;
   }
   std::ofstream list(out / "unserved.txt");
@@ -128,9 +171,11 @@ int RunTasksAdapt(const TasksAdaptOptions& options) {
        << options.tasks << "'` could not adapt, and why.\n";
   for (const auto& [name, why] : unserved) list << name << ": " << why << "\n";
   if (!list) throw InputError((out / "unserved.txt").string(), "", "cannot be written");
-  std::printf("adapted %d of %zu tasks to the %s in %s; %zu unserved, listed in %s\n", written,
-              sources.size(), options.gripper.c_str(), out.string().c_str(), unserved.size(),
-              (out / "unserved.txt").string().c_str());
+  std::printf(
+      "adapted %d of %zu tasks to the %s in %s, each also as a Level II task; %zu "
+      "unserved, listed in %s\n",
+      written, sources.size(), options.gripper.c_str(), out.string().c_str(), unserved.size(),
+      (out / "unserved.txt").string().c_str());
   return 0;
 }
 

@@ -78,10 +78,10 @@ int RunTasksImportPaper(const TasksImportPaperOptions& options) {
 
   MakeOutputFolder(import.out_dir, "--out");
   const PaperImport result = ImportPaperTasks(csv_files, import);
-  int level1 = 0, level3 = 0;
+  int count[4] = {0, 0, 0, 0};
   for (const Task& task : result.tasks) {
     WriteTask(task, task.file);
-    (task.level == 1 ? level1 : level3)++;
+    ++count[task.level];
   }
   for (const auto& reg : result.registrations) {
     std::printf(
@@ -95,8 +95,8 @@ int RunTasksImportPaper(const TasksImportPaperOptions& options) {
     std::printf("\n");
   }
   for (const auto& finding : result.findings) std::printf("note: %s\n", finding.c_str());
-  std::printf("wrote %d Level I and %d Level III tasks to %s\n", level1, level3,
-              import.out_dir.string().c_str());
+  std::printf("wrote %d Level I, %d Level II and %d Level III tasks to %s\n", count[1], count[2],
+              count[3], import.out_dir.string().c_str());
   return 0;
 }
 

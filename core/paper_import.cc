@@ -142,6 +142,22 @@ std::string Level1SpanFinding(const std::vector<Task>& tasks, EulerOrder euler) 
          " tasks (the paper, Sec. IV-A: 1.53 to 30.7 %, mean 11.96 %)";
 }
 
+// The Level II task of a Level III one: its contact regions alone are the change (paper
+// Sec. II-A). H_i stays, as the grasp a setup makes; the hand pose at the goal is free.
+Task RegionTaskOf(const Task& level3, const std::filesystem::path& out_dir) {
+  Task task = level3;
+  task.level = 2;
+  task.name = "paper/level2/" + level3.name.substr(std::string("paper/level3/").size());
+  task.file = out_dir / PaperTaskFileName(task.name);
+  task.source = level3.source + "; its Level II version (the contact regions alone)";
+  task.desired.X_OH.reset();
+  task.notes = "The Level II version of " + level3.name +
+               ": the desired contact region C_d is the goal and the hand pose there is free; "
+               "H_i is kept as the grasp the setup makes. " +
+               level3.notes;
+  return task;
+}
+
 }  // namespace
 
 std::map<std::string, double> ReadYcbMasses(const std::filesystem::path& ycb_dir) {
@@ -467,6 +483,7 @@ PaperImport ImportPaperTasks(const std::vector<std::filesystem::path>& csv_files
         "not given by the paper; " +
         Fmt(options.friction) + " is assumed.";
     result.tasks.push_back(task);
+    result.tasks.push_back(RegionTaskOf(task, options.out_dir));
     result.registrations.push_back(reg);
   }
   return result;

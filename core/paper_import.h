@@ -42,8 +42,8 @@ struct Registration {
 };
 
 struct PaperImport {
-  // 100 Level I + 4 Level III for the shipped CSVs; each task's `file` is where it belongs in
-  // out_dir, so its relative mesh path already resolves.
+  // 100 Level I, 4 Level III and their 4 Level II versions for the shipped CSVs; each task's `file`
+  // is where it belongs in out_dir, so its relative mesh path already resolves.
   std::vector<Task> tasks;
   std::vector<Registration> registrations;
   std::vector<std::string> findings;  // data slips and cross-check results, one line each

@@ -73,6 +73,8 @@ struct TrialMetrics {
   std::optional<double> g_min_m;
   // How much of the task's hand-pose change the trial made: 1 at H_d, 0 where it ended as far
   // from H_d as H_i is, negative farther (scoring::Progress). A success with none is visible.
+  // A Level II task's (no H_d): of its region error, 1 − G_euc(reached) / G_euc(setup), both
+  // against C_d; none where the setup already lay within 1 mm of C_d.
   std::optional<double> progress;
   std::string geodesic;  // "exact" or "heat"; empty when no geodesic was computed
 };

@@ -11,6 +11,7 @@ TaskKind KindOf(const Task& task) {
                                                              : "III"),
             task.level};
   }
+  if (task.level == 2) return {"to a region", 50000};  // Level II: the hand pose is free
   if (!task.initial.X_OH || !task.desired.X_OH) return {"regrasp", 100000};
   const Pose T = task.initial.X_OH->inverse() * *task.desired.X_OH;
   const Eigen::AngleAxisd turn(T.rotation());

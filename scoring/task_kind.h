@@ -13,7 +13,8 @@ struct TaskKind {
   int order = 0;  // for sorting the columns: paper tasks, pivots by angle, slides, flips, the rest
 };
 
-// "paper Level <k>" for the paper's tasks (named paper/...); else, from T:
+// "paper Level <k>" for the paper's tasks (named paper/...); "to a region" for any other Level II
+// task (its hand pose at the goal is free); else, from T:
 // - a turn of θ about the grasp axis (within 5°, the grasp moving under 5 mm): "pivot <θ>°";
 // - a translation of at least 2 mm with under 2° of turn: "slide";
 // - a turn of 45° or more about another axis: "flip <θ>°"; anything else, or no hand poses:

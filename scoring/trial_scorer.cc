@@ -24,6 +24,15 @@ void SetOrNote(std::optional<double>* slot, const std::optional<double>& value,
   }
 }
 
+// A Level II trial's progress: 1 − G_euc(reached, C_d) / G_euc(setup, C_d); none when the setup
+// already lay within kRegionProgressFloor_m of C_d (there was no way to go).
+constexpr double kRegionProgressFloor_m = 0.001;
+std::optional<double> RegionProgress(const std::optional<double>& setup_g_m,
+                                     const std::optional<double>& reached_g_m) {
+  if (!setup_g_m || !reached_g_m || *setup_g_m < kRegionProgressFloor_m) return std::nullopt;
+  return 1.0 - *reached_g_m / *setup_g_m;
+}
+
 }  // namespace
 
 TrialScorer::TrialScorer(ScoreOptions options) : options_(options) {}
@@ -71,6 +80,8 @@ void TrialScorer::Score(const Task& task, TrialRecord* trial,
     trial->setup.errors = errors;
     trial->setup.discarded = SetupDiscarded(setup);
   }
+  // A Level II task's progress is the region error's: how far the setup's contacts lay from C_d.
+  std::optional<double> setup_g_desired_m;
   if (region_level && !trial->setup.contacts.empty() && task.initial.contact_region) {
     std::vector<std::string> untouched;
     const auto setup_vertices = ReachedVertices(object, trial->setup.contacts, trial_dir, meshes_,
@@ -81,6 +92,11 @@ void TrialScorer::Score(const Task& task, TrialRecord* trial,
     SetOrNote(&errors.g_euc_m, e.g_euc_m, e.g_euc_reason, "setup.g_euc_m", trial);
     SetOrNote(&errors.g_geo_m, e.g_geo_m, e.g_geo_reason, "setup.g_geo_m", trial);
     trial->setup.errors = errors;
+    if (!task.desired.X_OH && task.desired.contact_region) {
+      setup_g_desired_m = ContactRegionError(object, Region(task, task.desired, "desired"),
+                                             setup_vertices, options_.geodesic)
+                              .g_euc_m;
+    }
   }
 
   // Reached grasp (paper Sec. III-A).
@@ -122,6 +138,7 @@ void TrialScorer::Score(const Task& task, TrialRecord* trial,
     SetOrNote(&m.g_euc_m, e.g_euc_m, e.g_euc_reason, "g_euc_m", trial);
     SetOrNote(&m.g_geo_m, e.g_geo_m, e.g_geo_reason, "g_geo_m", trial);
     if (e.g_geo_m) m.geodesic = GeodesicMethodName(options_.geodesic);
+    if (!task.desired.X_OH) m.progress = RegionProgress(setup_g_desired_m, e.g_euc_m);
     if (!untouched.empty()) {
       std::string text;
       for (const auto& remark : untouched) text += (text.empty() ? "" : "; ") + remark;

@@ -79,8 +79,9 @@ std::optional<std::string> DmgStrategy::Plan(const PlanContext& context) {
   grip_force_n_ = context.grip_force_n;
   move_rng_.seed(context.rng());
   execution_plan_s_ = 0.0;
-  if (!task.initial.X_OH || !task.desired.X_OH)
-    return "dmg needs the initial and desired hand poses";
+  if (!task.initial.X_OH) return "dmg needs the initial hand pose";
+  if (!task.desired.X_OH && !task.desired.contact_region)
+    return "dmg needs the desired hand pose or the desired contact region";
   planning::GraphOptions options;
   options.area_size_m = params_.area_size_m;
   options.angle_steps = params_.angle_steps;

@@ -308,6 +308,7 @@ std::optional<std::string> TossStrategy::PlanRegrasp(const PlanContext& context,
   // refuse it, so that they agree on what a planar task's strategies can do (docs/planar.md).
   if (task.planar)
     return why_not_turn + "; a planar task is not regrasped in flight (its slides are pushed)";
+  if (!task.desired.X_OH) return why_not_turn;  // a Level II task: no grasp to catch at
   const Pose X_OH_i = world.object_pose().inverse() * world.hand_pose(0);
   const Pose& X_OH_d = *task.desired.X_OH;
   const double turn_deg = X_OH_i.rotation().angularDistance(X_OH_d.rotation()) / kDeg;

@@ -455,7 +455,8 @@ std::optional<std::string> CloseAndSettle(sim::World& world, PhaseRunner& phases
   return std::nullopt;
 }
 
-// The reached grasp: the hand pose in the object frame and the fingers' contact points.
+// The grasp as it is now (the reached one at the end): the hand pose in the object frame and the
+// fingers' contact points.
 TrialReached ReachedGrasp(const sim::World& world) {
   TrialReached reached;
   const Pose X_OW = world.object_pose().inverse();
@@ -511,6 +512,8 @@ ProtocolRun RunProtocol(const Task& task, const Scene& scene, strategies::Strate
   }
   const Pose X_OH_setup = world->object_pose().inverse() * world->hand_pose(0);
   record.setup.X_OH = X_OH_setup;
+  // Where the pads touch after setup, for G against C_i (and a Level II trial's progress).
+  if (task.initial.contact_region) record.setup.contacts = ReachedGrasp(*world).contacts;
   // The paper's 10 % rule, as soon as Ĥ_i is known: a discarded trial runs no hold and no
   // motion. Its strategy is still asked for a plan, as an infeasible answer says more than the
   // setup's error (a change the strategy cannot make is one whatever the setup).

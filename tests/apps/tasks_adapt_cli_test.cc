@@ -1,5 +1,6 @@
 // `ihmbench tasks adapt`: the shipped adapted tasks are its output, and its bad input.
 #include <filesystem>
+#include <fstream>
 #include <regex>
 #include <set>
 #include <string>
@@ -49,6 +50,36 @@ TEST(TasksAdapt, TheShippedAdaptedTasksAreTheCommandsOutput) {
                             << "`";
     }
   }
+}
+
+// A user's own Level I task (a palm 5 cm above the gelatin box turned 30° about the box's thin
+// axis): adapted to a YuMi pinch that keeps T, and written with its Level II version.
+TEST(TasksAdapt, AUsersOwnTaskFileIsAdaptedWithItsLevelIIVersion) {
+  const fs::path dir = FreshDir("ihm_adapt_own");
+  const std::string mesh = (kRoot / "data" / "ycb" / "009_gelatin_box" / "textured.obj").string();
+  std::ofstream(dir / "turn.json") << R"({"format": "ihmbench.task/1", "name": "mine/turn",
+      "level": 1, "object": {"id": "009_gelatin_box", "mesh": ")"
+                                   << mesh << R"(", "mass_kg": 0.097, "friction": 0.5},
+      "initial": {"hand_pose": {"position": [0, 0, 0.05], "orientation_wxyz": [1, 0, 0, 0]}},
+      "desired": {"hand_pose": {"position": [0, 0, 0.05],
+                                "orientation_wxyz": [0.9659258, 0, 0, 0.2588190]}}})";
+  const fs::path out = dir / "out";
+  const Result r = RunIhmbench("tasks adapt --gripper yumi_smart_gripper --tasks '" +
+                               (dir / "turn.json").string() + "' --out '" + out.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("adapted 1 of 1 tasks"), std::string::npos) << r.out;
+  const std::string level1 = ReadAll(out / "turn.json");
+  EXPECT_NE(level1.find("\"adapted/yumi_smart_gripper/mine/turn\""), std::string::npos) << level1;
+  EXPECT_NE(level1.find("\"from\": \"mine/turn\""), std::string::npos) << level1;
+  const std::string level2 = ReadAll(out / "turn-level2.json");
+  EXPECT_NE(level2.find("\"level\": 2"), std::string::npos) << level2;
+  EXPECT_NE(level2.find("\"around_contacts\""), std::string::npos) << level2;
+  const Result validated = RunIhmbench("tasks validate '" + out.string() + "'");
+  EXPECT_EQ(validated.exit_code, 0) << validated.out << validated.err;
+  const Result empty = RunIhmbench("tasks adapt --gripper yumi_smart_gripper --tasks '" +
+                                   FreshDir("ihm_adapt_none").string() + "'");
+  EXPECT_EQ(empty.exit_code, 2);
+  EXPECT_NE(empty.err.find("holds no task file"), std::string::npos) << empty.err;
 }
 
 TEST(TasksAdapt, BadInputIsOneLineAndExitTwo) {

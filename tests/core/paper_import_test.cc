@@ -47,16 +47,17 @@ std::string ReadAll(const fs::path& file) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-TEST(PaperImport, Yields100LevelIAnd4LevelIIITasksWithUniqueNames) {
-  int level1 = 0, level3 = 0;
+TEST(PaperImport, Yields100LevelI4LevelIIAnd4LevelIIITasksWithUniqueNames) {
+  int count[4] = {0, 0, 0, 0};
   std::set<std::string> names;
   for (const Task& t : Shipped().tasks) {
-    (t.level == 1 ? level1 : level3)++;
+    ++count[t.level];
     names.insert(t.name);
   }
-  EXPECT_EQ(level1, 100);
-  EXPECT_EQ(level3, 4);
-  EXPECT_EQ(names.size(), 104u);
+  EXPECT_EQ(count[1], 100);
+  EXPECT_EQ(count[2], 4);
+  EXPECT_EQ(count[3], 4);
+  EXPECT_EQ(names.size(), 108u);
   // Two initial grasps with five desired poses each, per Level I object.
   EXPECT_EQ(TaskNamed("paper/level1/013_apple-i2-d5").level, 1);
   EXPECT_EQ(TaskNamed("paper/level1/043_phillips_screwdriver-i1-d1").object.id,
@@ -73,7 +74,24 @@ TEST(PaperImport, ShippedTaskFilesAreTheImportersOutput) {
     EXPECT_EQ(ReadAll(file), TaskToJsonText(t)) << file;
     ++compared;
   }
-  EXPECT_EQ(compared, 104);
+  EXPECT_EQ(compared, 108);
+}
+
+// A Level II task is its Level III task's regions alone: the same object, H_i, contacts and
+// regions, and no desired hand pose (paper Sec. II-A: the hand pose there is free).
+TEST(PaperImport, LevelIITasksAreTheLevelIIIRegionsWithoutTheDesiredHandPose) {
+  for (const Task& t : Shipped().tasks) {
+    if (t.level != 2) continue;
+    const std::string rest = t.name.substr(std::string("paper/level2/").size());
+    const Task& level3 = TaskNamed("paper/level3/" + rest);
+    EXPECT_FALSE(t.desired.X_OH.has_value()) << t.name;
+    ASSERT_TRUE(t.initial.X_OH.has_value()) << t.name;  // the grasp a setup makes
+    EXPECT_TRUE(t.initial.X_OH->IsApprox(*level3.initial.X_OH)) << t.name;
+    EXPECT_EQ(t.desired.contacts_O, level3.desired.contacts_O) << t.name;
+    ASSERT_TRUE(t.desired.contact_region.has_value()) << t.name;
+    EXPECT_EQ(t.desired.contact_region->radius_m, level3.desired.contact_region->radius_m);
+    EXPECT_TRUE(t.object.X_MO.IsApprox(level3.object.X_MO)) << t.name;
+  }
 }
 
 // Stated tolerance: every Level III fingertip contact within 4 mm of the google_16k surface (the

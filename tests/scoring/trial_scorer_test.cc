@@ -191,6 +191,38 @@ TEST(TrialScorer, LevelIITaskScoresContactsOnly) {
   EXPECT_EQ(*r.metrics->g_geo_m, 0.0);
 }
 
+// A Level II trial's progress is of the region error: 1 − G_euc(reached) / G_euc(setup), both
+// against C_d; none when the setup already touched C_d (nothing to do).
+TEST(TrialScorer, LevelIIProgressIsOfTheRegionError) {
+  Task task = ReadTask(kTasks / "level2-009_gelatin_box-task2.json");
+  const auto record = [](const char* setup_point, const char* reached_point) {
+    return Record(std::string(R"({"format": "ihmbench.trial/1",
+        "task": "paper/level2/009_gelatin_box-task2",
+        "setup": {"hand_pose": {"position": [-0.02, -0.03, 0], "orientation_wxyz": [1, 0, 0, 0]},
+                  "contacts": [{"link": "f1", "points": [)") +
+                  setup_point + R"(]}]},
+        "reached": {"hand_pose": {"position": [0.03, -0.02, 0], "orientation_wxyz": [1, 0, 0, 0]},
+                    "contacts": [{"link": "f1", "points": [)" +
+                  reached_point + "]}]}}");
+  };
+  TrialScorer scorer;
+  // Set up on C_i's contact, reached C_d's contact: all the way.
+  TrialRecord done = record("[-0.02, -0.03, -0.016]", "[0.03, -0.02, -0.016]");
+  scorer.Score(task, &done, kExample);
+  ASSERT_TRUE(done.metrics->progress.has_value());
+  EXPECT_NEAR(*done.metrics->progress, 1.0, 1e-9);
+  // Reached where it was set up: none of the way, as far as G says.
+  TrialRecord still = record("[-0.02, -0.03, -0.016]", "[-0.02, -0.03, -0.016]");
+  scorer.Score(task, &still, kExample);
+  ASSERT_TRUE(still.metrics->progress.has_value());
+  EXPECT_NEAR(*still.metrics->progress, 0.0, 1e-9);
+  EXPECT_GT(*still.metrics->g_euc_m, 0.03);
+  // Set up inside C_d already: no progress to measure.
+  TrialRecord there = record("[0.03, -0.02, -0.016]", "[0.03, -0.02, -0.016]");
+  scorer.Score(task, &there, kExample);
+  EXPECT_FALSE(there.metrics->progress.has_value());
+}
+
 // The same region given as the object's faces and as a mesh of those faces (in the mesh frame M)
 // yields the same error; the mesh form reaches at most a touch tolerance further.
 TEST(TrialScorer, RegionAsMeshMatchesRegionAsFaces) {
