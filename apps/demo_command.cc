@@ -67,7 +67,7 @@ int RunDemo(const DemoOptions& options) {
       "Level III tasks on the manipulation graph, sweeps the "
       "strategies (hold, pivot, push, bimanual, toss, auto) over the paper's Level III "
       "tasks and primitive tasks, five trials each, reports them and renders a video of each "
-      "strategy.\n\n");
+      "strategy, then runs the planar mode and the paper's own benchmark.\n\n");
 
   const auto files = ExpandJsonPaths({tasks_dir.string()});
   MeshCache meshes;
@@ -255,15 +255,29 @@ int RunDemo(const DemoOptions& options) {
     break;
   }
 
+  // The paper's own benchmark, as far as a parallel gripper can run it (docs/paper-tasks.md).
+  const std::filesystem::path paper_dir = out_dir / "paper-sweep";
+  std::printf(
+      "\n11. Sweeping scenes/suites/paper.json: every strategy on the paper's Level I tasks "
+      "adapted to the YuMi and the Franka, their Level II versions, and the paper's Level II and "
+      "III tasks (%u jobs):\n",
+      jobs);
+  SweepShippedSuite(root, "paper.json", paper_dir);
+  std::printf("   ");
+  ReportSweep(paper_dir, out_dir / "paper-report", tasks_dir);
+  std::printf(
+      "   Its Table II and III layouts stand beside the paper's own figures there (a real Allegro "
+      "hand and the DMG's plans for a real YuMi: other robots, not simulations), also as CSV and "
+      "LaTeX.\n");
+
   std::printf(
       "\nOpen %s/report/index.html for the sweep's tables and box plots, %s/videos/ for a video "
-      "and a "
-      "contact sheet of each strategy, %s/real-robot-report/index.html for the real-robot example, "
-      "%s/planar-report/index.html for the planar sweep; the trials are in %s/sweep/results.jsonl, "
-      "their "
-      "logs in %s/sweep/logs/.\n",
+      "and a contact sheet of each strategy, %s/real-robot-report/index.html for the real-robot "
+      "example, %s/planar-report/index.html for the planar sweep, %s/paper-report/index.html for "
+      "the paper's benchmark; the trials are in %s/sweep/results.jsonl, their logs in "
+      "%s/sweep/logs/.\n",
       out_dir.c_str(), out_dir.c_str(), out_dir.c_str(), out_dir.c_str(), out_dir.c_str(),
-      out_dir.c_str());
+      out_dir.c_str(), out_dir.c_str());
   return 0;
 }
 

@@ -14,6 +14,7 @@ add_library(ihm_scoring
   box_plot_svg.cc
   report.cc
   task_kind.cc
+  internal/text_table.cc
   internal/cgal_geodesics.cc
 )
 add_library(ihm::scoring ALIAS ihm_scoring)

@@ -12,11 +12,19 @@
 
 #include "core/input_error.h"
 #include "scoring/box_plot_svg.h"
+#include "scoring/internal/text_table.h"
+#include "scoring/paper_figures.h"
 #include "scoring/statistics.h"
 #include "scoring/task_kind.h"
 
 namespace ihm::scoring {
 namespace {
+
+using internal::CsvField;
+using internal::Escape;
+using internal::HtmlOf;
+using internal::MarkdownOf;
+using internal::TextTable;
 
 // A success that made less of its change than this is counted apart in the strategies table.
 constexpr double kLittleProgress = 0.1;
@@ -61,28 +69,6 @@ std::string Fixed(const std::optional<double>& v, int digits) {
   std::ostringstream out;
   out << std::fixed << std::setprecision(digits) << *v;
   return out.str();
-}
-
-std::string Escape(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    if (c == '<')
-      out += "&lt;";
-    else if (c == '>')
-      out += "&gt;";
-    else if (c == '&')
-      out += "&amp;";
-    else
-      out += c;
-  }
-  return out;
-}
-
-std::string CsvField(const std::string& text) {
-  if (text.find_first_of(",\"\n") == std::string::npos) return text;
-  std::string out = "\"";
-  for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
 }
 
 // A percentage of `of` trials, or a dash when there are none.
@@ -188,7 +174,7 @@ std::string FailureCauses(const std::vector<const Row*>& rows, int* failed) {
 // (not answered infeasible), then the median err_pos and err_or over them, and what else happened;
 // "—" where the method answered infeasible to every trial of the kind. Last, the median plan and
 // execution times over the attempted trials.
-std::vector<std::vector<std::string>> KindsTable(const std::vector<Row>& rows) {
+TextTable KindsTable(const std::vector<Row>& rows) {
   std::vector<TaskKind> kinds;
   std::vector<std::string> methods;
   for (const Row& r : rows) {
@@ -200,7 +186,7 @@ std::vector<std::vector<std::string>> KindsTable(const std::vector<Row>& rows) {
   }
   std::stable_sort(kinds.begin(), kinds.end(),
                    [](const TaskKind& a, const TaskKind& b) { return a.order < b.order; });
-  std::vector<std::vector<std::string>> table(1, {"strategy"});
+  TextTable table(1, {"strategy"});
   for (const TaskKind& k : kinds) table[0].push_back(k.label);
   table[0].push_back("median plan / execution");
   for (const std::string& method : methods) {
@@ -228,11 +214,14 @@ std::vector<std::vector<std::string>> KindsTable(const std::vector<Row>& rows) {
         cells.push_back(seen == 0 ? "" : "—");
         continue;
       }
+      // A Level II kind has no pose errors: its cell gives the region error G_euc.
+      const auto median = [&](int column) {
+        return MedianOf(succeeded, ReachedColumns()[column].get, ReachedColumns()[column].scale);
+      };
       std::string cell =
           std::to_string(succeeded.size()) + "/" + std::to_string(attempted.size()) + " · " +
-          Fixed(MedianOf(succeeded, ReachedColumns()[0].get, ReachedColumns()[0].scale), 2) +
-          " cm · " +
-          Fixed(MedianOf(succeeded, ReachedColumns()[2].get, ReachedColumns()[2].scale), 1) + " %";
+          (attempted[0]->level == 2 ? "G_euc " + Fixed(median(3), 2) + " cm"
+                                    : Fixed(median(0), 2) + " cm · " + Fixed(median(2), 1) + " %");
       std::string extra;
       if (no_progress > 0) extra = std::to_string(no_progress) + " went < 10 % of the way";
       for (const auto& [outcome, n] : others)
@@ -252,35 +241,6 @@ std::vector<std::vector<std::string>> KindsTable(const std::vector<Row>& rows) {
     cells.push_back(Fixed(median(plan), 2) + " / " + Fixed(median(exec), 1) + " s");
   }
   return table;
-}
-
-std::string MarkdownOf(const std::vector<std::vector<std::string>>& table) {
-  std::ostringstream md;
-  for (std::size_t r = 0; r < table.size(); ++r) {
-    md << "|";
-    for (const std::string& cell : table[r]) md << (cell.empty() ? "" : " " + cell) << " |";
-    md << "\n";
-    if (r == 0) {
-      md << "|";
-      for (std::size_t c = 0; c < table[0].size(); ++c) md << "---|";
-      md << "\n";
-    }
-  }
-  return md.str();
-}
-
-std::string HtmlOf(const std::vector<std::vector<std::string>>& table, const std::string& caption) {
-  std::ostringstream html;
-  html << "<div class=\"wide\"><table><caption>" << Escape(caption) << "</caption>\n";
-  for (std::size_t r = 0; r < table.size(); ++r) {
-    const char* tag = r == 0 ? "th" : "td";
-    html << "<tr>";
-    for (const std::string& cell : table[r])
-      html << "<" << tag << ">" << Escape(cell) << "</" << tag << ">";
-    html << "</tr>\n";
-  }
-  html << "</table></div>\n";
-  return html.str();
 }
 
 void WriteFile(const std::filesystem::path& file, const std::string& text, ReportSummary* summary) {
@@ -500,12 +460,8 @@ std::string ResultsTable(const LevelRows& l, std::string* csv_out) {
 }
 
 // Drops and median pose errors per method, like the paper's Table II.
-std::string TableII(const LevelRows& l) {
-  std::ostringstream html;
-  // Table II: drops and median pose errors per method.
-  html << "<table><caption>Summary like the paper's Table II (medians of all "
-          "trials)</caption><tr><th>method</th>"
-          "<th>drops %</th><th>err_pos (cm)</th><th>err_pos %</th><th>err_or %</th></tr>\n";
+TextTable TableII(const LevelRows& l) {
+  TextTable table = {{"method", "drops %", "err_pos (cm)", "err_pos %", "err_or %"}};
   for (const auto& method : l.methods) {
     const auto mr = l.Of(method, "");
     int kept = 0, dropped = 0;
@@ -513,39 +469,117 @@ std::string TableII(const LevelRows& l) {
       kept += !r->discarded;
       dropped += !r->discarded && r->outcome == "dropped";
     }
-    html << "<tr><td>" << Escape(method) << "</td><td>" << PercentText(dropped, kept, 3) << "</td>";
+    std::vector<std::string>& row = table.emplace_back();
+    row = {method, PercentText(dropped, kept, 3)};
     for (int k = 0; k < 3; ++k)
-      html << "<td>" << Fmt(MedianOf(mr, ReachedColumns()[k].get, ReachedColumns()[k].scale))
-           << "</td>";
-    html << "</tr>\n";
+      row.push_back(Fmt(MedianOf(mr, ReachedColumns()[k].get, ReachedColumns()[k].scale)));
   }
-  html << "</table>\n";
-  return html.str();
+  return table;
 }
 
-// Per object, one table per method, like the paper's Table III.
-std::string TableIII(const LevelRows& l) {
-  std::ostringstream html;
-  for (const auto& method : l.methods) {
-    html << "<table><caption>Per object like the paper's Table III: " << Escape(method)
-         << "</caption><tr><th>metric</th>";
-    for (const auto& object : l.objects) html << "<th>" << Escape(object) << "</th>";
-    html << "</tr>\n";
-    std::vector<Column> table3;
-    for (const Column& c : ReachedColumns()) {
-      if (l.Shows(c)) table3.push_back(c);
-    }
-    table3.push_back(TimeColumns()[0]);
-    table3.push_back(TimeColumns()[2]);
-    for (const Column& c : table3) {
-      html << "<tr><td>" << Escape(c.header) << "</td>";
-      for (const auto& object : l.objects)
-        html << "<td>" << Fmt(MedianOf(l.Of(method, object), c.get, c.scale)) << "</td>";
-      html << "</tr>\n";
-    }
-    html << "</table>\n";
+TextTable PaperTableII() {
+  TextTable table = {{"method (the paper)", "drops %", "err_pos (cm)", "err_pos %", "err_or %"}};
+  for (const PaperTableIIRow& r : kPaperTableII) {
+    table.push_back({std::string(r.method), Fmt(r.drops_pct), Fmt(r.err_pos_cm),
+                     Fmt(r.err_pos_pct, 4), Fmt(r.err_or_pct)});
   }
+  return table;
+}
 
+// The rows of a Table III: this level's metrics, the plan and offline times.
+std::vector<Column> TableIIIColumns(const LevelRows& l) {
+  std::vector<Column> columns;
+  for (const Column& c : ReachedColumns()) {
+    if (l.Shows(c)) columns.push_back(c);
+  }
+  columns.push_back(TimeColumns()[0]);
+  columns.push_back(TimeColumns()[2]);
+  return columns;
+}
+
+// One method's medians per object, like the paper's Table III.
+TextTable TableIII(const LevelRows& l, const std::string& method) {
+  TextTable table = {{"metric"}};
+  for (const auto& object : l.objects) table[0].push_back(object);
+  for (const Column& c : TableIIIColumns(l)) {
+    std::vector<std::string>& row = table.emplace_back(1, c.header);
+    for (const auto& object : l.objects)
+      row.push_back(Fmt(MedianOf(l.Of(method, object), c.get, c.scale)));
+  }
+  return table;
+}
+
+// The paper's own Table III for the objects of this level that it has; empty when none.
+TextTable PaperTableIII(const LevelRows& l) {
+  std::vector<const PaperTableIIIColumn*> columns;
+  for (const auto& object : l.objects) {
+    for (const PaperTableIIIColumn& c : kPaperTableIII) {
+      if (c.object_id == object) columns.push_back(&c);
+    }
+  }
+  if (columns.empty()) return {};
+  TextTable table = {{"metric"}};
+  for (const auto* c : columns) table[0].emplace_back(c->object_id);
+  const std::pair<const char*, double PaperTableIIIColumn::*> rows[] = {
+      {"err_pos (cm)", &PaperTableIIIColumn::err_pos_cm},
+      {"err_pos %", &PaperTableIIIColumn::err_pos_pct},
+      {"err_or %", &PaperTableIIIColumn::err_or_pct},
+      {"G_euc (cm)", &PaperTableIIIColumn::g_euc_cm},
+      {"G_geo (cm)", &PaperTableIIIColumn::g_geo_cm},
+      {"G_min (cm)", &PaperTableIIIColumn::g_min_cm},
+      {"plan (s)", &PaperTableIIIColumn::plan_s},
+      {"DMG offline (s)", &PaperTableIIIColumn::dmg_s}};
+  for (const auto& [name, field] : rows) {
+    std::vector<std::string>& row = table.emplace_back(1, name);
+    for (const auto* c : columns) row.push_back(Fmt(c->*field, 4));
+  }
+  return table;
+}
+
+// Table II and Table III of one level in the page, and as CSV and LaTeX beside it:
+// table2-level<k>.{csv,tex}, table3-level<k>.{csv,tex} (every method, one after another).
+std::string PaperTables(const LevelRows& l, const std::filesystem::path& out_dir,
+                        ReportSummary* summary) {
+  std::ostringstream html;
+  const std::string level = std::to_string(l.level);
+  if (l.pose_level) {
+    const TextTable table2 = TableII(l);
+    const std::string caption = std::string("Level ") + LevelName(l.level) +
+                                ": summary like the paper's Table II (medians of all trials)";
+    html << HtmlOf(table2, caption + "; also table2-level" + level + ".csv and .tex");
+    WriteFile(out_dir / ("table2-level" + level + ".csv"), internal::CsvOf(table2), summary);
+    WriteFile(out_dir / ("table2-level" + level + ".tex"), internal::LatexOf(table2, caption),
+              summary);
+    if (l.level == 1) {
+      html << HtmlOf(PaperTableII(),
+                     "The paper's Table II, for comparison: four methods on a real Allegro hand "
+                     "(a multi-fingered hand, not this robot), on its own Level I tasks, 500 "
+                     "trials each; not a simulation");
+    }
+  }
+  std::string csv, tex;
+  for (const auto& method : l.methods) {
+    const TextTable table3 = TableIII(l, method);
+    const std::string caption = std::string("Level ") + LevelName(l.level) +
+                                ": per object like the paper's Table III: " + method;
+    html << HtmlOf(table3, caption);
+    TextTable with_method = table3;
+    for (std::size_t r = 0; r < with_method.size(); ++r)
+      with_method[r].insert(with_method[r].begin(), r == 0 ? "method" : method);
+    // One header for all methods: their tables have the same objects.
+    csv += internal::CsvOf(csv.empty() ? with_method
+                                       : TextTable(with_method.begin() + 1, with_method.end()));
+    tex += internal::LatexOf(table3, caption);
+  }
+  WriteFile(out_dir / ("table3-level" + level + ".csv"), csv, summary);
+  WriteFile(out_dir / ("table3-level" + level + ".tex"), tex, summary);
+  if (l.level == 3) {
+    if (const TextTable paper = PaperTableIII(l); !paper.empty()) {
+      html << HtmlOf(paper,
+                     "The paper's Table III, for comparison: the DMG planner's planned paths for "
+                     "a real ABB YuMi (planned, not executed), on the paper's own Level III tasks");
+    }
+  }
   return html.str();
 }
 
@@ -590,7 +624,7 @@ ReportSummary WriteReport(const ReportInput& input, const std::map<std::string, 
   int idealised = 0;
   std::ostringstream html;
   html << ReportHead(rows, &idealised);
-  const std::vector<std::vector<std::string>> kinds = KindsTable(rows);
+  const TextTable kinds = KindsTable(rows);
   std::string kinds_md = MarkdownOf(kinds);
   if (idealised > 0) {
     kinds_md += "\nIdealised robots (\"limits\": \"none\", without the hardware's limits): " +
@@ -616,8 +650,7 @@ ReportSummary WriteReport(const ReportInput& input, const std::map<std::string, 
     html << ResultsTable(l, &summary_csv);
     WriteFile(out_dir / (std::string("summary-level") + std::to_string(level) + ".csv"),
               summary_csv, &summary);
-    if (l.pose_level) html << TableII(l);
-    html << TableIII(l);
+    html << PaperTables(l, out_dir, &summary);
     if (l.pose_level) {
       const std::string svg_name = std::string("boxplot-level") + std::to_string(level) + ".svg";
       WriteFile(out_dir / svg_name, BoxPlotSvg(ErrorFigure(l)), &summary);

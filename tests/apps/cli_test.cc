@@ -39,7 +39,7 @@ std::string ShippedTask() {
 TEST(Cli, ValidatesAllShippedTasks) {
   const Result r = RunIhmbench("tasks validate scenes/tasks/paper");
   EXPECT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("validated 104 task files: 104 ok, 0 invalid"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("validated 108 task files: 108 ok, 0 invalid"), std::string::npos) << r.out;
   EXPECT_TRUE(r.err.empty()) << r.err;
 }
 
@@ -48,8 +48,8 @@ TEST(Cli, ListsTheShippedTasks) {
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("paper/level3/033_spatula-task2"), std::string::npos);
   EXPECT_NE(r.out.find("primitives/009_gelatin_box/pivot-30"), std::string::npos);
-  EXPECT_NE(r.out.find("195 tasks"),
-            std::string::npos);  // 104 of the paper, 4 adapted, 48 primitives, 39 planar
+  // 108 of the paper, 4 adapted and their 4 Level II versions, 48 primitives, 39 planar
+  EXPECT_NE(r.out.find("203 tasks"), std::string::npos);
 }
 
 // A pile of broken files: each gets exit 2 and exactly one line naming file and problem.
@@ -135,7 +135,7 @@ TEST(Cli, ImportPaperWritesTheShippedTasksAgain) {
       "tasks import-paper data/paper/hand_poses.csv data/paper/level3_contacts.csv --out '" +
       out.string() + "' --ycb '" + (out / "../../../data/ycb").lexically_normal().string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("wrote 100 Level I and 4 Level III tasks"), std::string::npos);
+  EXPECT_NE(r.out.find("wrote 100 Level I, 4 Level II and 4 Level III tasks"), std::string::npos);
   EXPECT_NE(r.out.find("data slip"), std::string::npos);
   int files = 0;
   for (const auto& entry : fs::directory_iterator(out)) {
@@ -144,7 +144,7 @@ TEST(Cli, ImportPaperWritesTheShippedTasksAgain) {
               ReadAll(kRoot / "scenes" / "tasks" / "paper" / entry.path().filename()))
         << entry.path();
   }
-  EXPECT_EQ(files, 104);
+  EXPECT_EQ(files, 108);
 }
 
 TEST(Cli, ScoresTheRealRobotExampleAndReports) {
@@ -747,7 +747,7 @@ TEST(Cli, DemoRunsOnTheShippedData) {
   fs::remove_all(out);
   const Result r = RunIhmbench("demo --out '" + out.string() + "'");
   EXPECT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("Validated 195 task files"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("Validated 203 task files"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("570 trials (0 already done, 570 run"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("1053 trials (0 already done, 1053 run"), std::string::npos)
       << r.out;  // the planar suite
@@ -763,7 +763,7 @@ TEST(Cli, DemoRunsOnTheShippedData) {
        at = r.out.find("planned errors:", at + 1))
     ++planned;
   EXPECT_EQ(planned, 4u) << r.out;
-  EXPECT_EQ(CountLines(ReadAll(out / "tasks.csv")), 196);  // a header and 195 tasks
+  EXPECT_EQ(CountLines(ReadAll(out / "tasks.csv")), 204);  // a header and 203 tasks
   EXPECT_EQ(CountLines(ReadAll(out / "sweep" / "results.jsonl")), 570);
   EXPECT_TRUE(fs::exists(out / "report" / "index.html"));
   EXPECT_TRUE(fs::exists(out / "real-robot-report" / "index.html"));
@@ -771,6 +771,13 @@ TEST(Cli, DemoRunsOnTheShippedData) {
     EXPECT_GT(fs::file_size(out / "videos" / (std::string(strategy) + ".mp4")), 10000u) << strategy;
     EXPECT_TRUE(fs::exists(out / "videos" / (std::string(strategy) + ".png"))) << strategy;
   }
+  // The paper's benchmark: 7 strategies × 16 tasks × 5 trials, its tables beside the paper's.
+  EXPECT_EQ(CountLines(ReadAll(out / "paper-sweep" / "results.jsonl")), 560);
+  const std::string paper = ReadAll(out / "paper-report" / "index.html");
+  EXPECT_NE(paper.find("The paper's Table II"), std::string::npos);
+  EXPECT_NE(paper.find("The paper's Table III"), std::string::npos);
+  EXPECT_NE(paper.find("Level II"), std::string::npos);
+  EXPECT_TRUE(fs::exists(out / "paper-report" / "table3-level3.tex"));
 }
 
 }  // namespace

@@ -103,6 +103,29 @@ TEST_F(ReportTest, SummaryMatchesAnIndependentComputation) {
   EXPECT_NEAR(value("err_pos (cm)"), median, 1e-6);
 }
 
+// Table II and III also as CSV and LaTeX, the paper's own figures beside them: its Table II with
+// Level I, its Table III for the paper objects of Level III.
+TEST_F(ReportTest, PaperTablesAsCsvAndLatexBesideThePapersFigures) {
+  for (const char* f : {"table2-level1.csv", "table2-level1.tex", "table3-level1.csv",
+                        "table2-level3.csv", "table3-level3.csv", "table3-level3.tex"}) {
+    EXPECT_TRUE(fs::exists(out_ / f)) << f;
+  }
+  const std::string tex = ReadAll(out_ / "table2-level1.tex");
+  EXPECT_NE(tex.find("\\toprule"), std::string::npos) << tex;
+  EXPECT_NE(tex.find("err\\_pos \\%"), std::string::npos) << tex;  // LaTeX's specials escaped
+  EXPECT_EQ(tex.find("–"), std::string::npos) << tex;              // a missing value is "--"
+  // One header, then each method's metric rows; a missing median is an empty field.
+  const std::string csv = ReadAll(out_ / "table3-level3.csv");
+  EXPECT_EQ(csv.rfind("method,metric,009_gelatin_box\n", 0), 0u) << csv;
+  EXPECT_EQ(Count(csv, "method,metric"), 1);
+  EXPECT_EQ(csv.find("–"), std::string::npos) << csv;
+  const std::string html = ReadAll(out_ / "index.html");
+  EXPECT_NE(html.find("The paper's Table II"), std::string::npos);
+  EXPECT_NE(html.find("relaxed-rigidity</td><td>0</td><td>1.32</td>"), std::string::npos);
+  EXPECT_NE(html.find("The paper's Table III"), std::string::npos);
+  EXPECT_NE(html.find("<td>err_or %</td><td>0.016</td>"), std::string::npos);  // gelatin box
+}
+
 // Ten infeasible trials whose reasons differ only in a number are one cause, counted ten times,
 // not ten causes side by side.
 TEST_F(ReportTest, CausesThatDifferOnlyInTheirNumbersAreCountedTogether) {
@@ -145,6 +168,10 @@ TEST(TaskKind, ReadsTheChangeFromTheHandPoses) {
   EXPECT_EQ(KindOf(ReadTask(suite / "003_cracker_box-flip-180.json")).label, "flip 180°");
   EXPECT_EQ(KindOf(ReadTask(kTasks / "level3-009_gelatin_box-task2.json")).label,
             "paper Level III");
+  EXPECT_EQ(KindOf(ReadTask(kTasks / "level2-009_gelatin_box-task2.json")).label, "paper Level II");
+  const fs::path adapted =
+      fs::path(IHM_SOURCE_ROOT) / "scenes" / "tasks" / "adapted" / "yumi_smart_gripper";
+  EXPECT_EQ(KindOf(ReadTask(adapted / "level2-009_gelatin_box-i2-d3.json")).label, "to a region");
   Task task = ReadTask(suite / "009_gelatin_box-pivot-30.json");
   task.name = "mine/turn";
   task.desired.X_OH =
