@@ -25,6 +25,8 @@ const Eigen::Vector4f kSecondHandColour(0.30f, 0.40f, 0.62f, 1.0f);
 const Eigen::Vector4f kFixtureColour(0.62f, 0.50f, 0.38f, 1.0f);
 const Eigen::Vector4f kGhostColour(0.20f, 0.55f, 1.00f, 0.30f);
 const Eigen::Vector4f kContactColour(1.00f, 0.80f, 0.10f, 1.0f);
+constexpr float kHandRadius_m = 0.06f;  // a gripper's palm and fingers round its origin, to frame
+constexpr float kFrameMargin = 1.2f;    // the framed paths' sphere a fifth inside the image
 const Rgb kViolationRed{220, 30, 30};
 const Rgb kText{240, 240, 240};
 
@@ -97,6 +99,7 @@ struct TrialRenderer::Impl {
   std::set<int> hands_with_logged_fingers;
   Eigen::Vector3f camera_target_W = Eigen::Vector3f::Zero();
   float camera_distance_m = 0.35f;
+  float object_radius_m = 0.0f;  // half its bounding box's diagonal
 
   Impl(const LogHeader& h, std::vector<LogStep> s, TrialOverlays o, RenderOptions opt,
        std::string name)
@@ -201,8 +204,8 @@ struct TrialRenderer::Impl {
       *texture = gl.AddTexture(ReadPng(textured.texture_file));
     }
     if (is_object) {
-      const Eigen::AlignedBox3d box = BoundingBox(mesh);
-      camera_distance_m = std::clamp(float(5.0 * box.diagonal().norm() / 2), 0.22f, 1.5f);
+      object_radius_m = float(BoundingBox(mesh).diagonal().norm() / 2);
+      camera_distance_m = std::clamp(5.0f * object_radius_m, 0.22f, 1.5f);
     }
     return gl.AddMesh(data);
   }
@@ -226,14 +229,26 @@ struct TrialRenderer::Impl {
     }
   }
 
+  // The presets keep the object and hand 0 in view for the whole trial: aimed at the middle of
+  // their paths, and far enough back that a sphere round both paths, widened by the object's size
+  // and a hand's, fits the narrower field of view with a margin for the labels ("follow" aims at
+  // the hand from there).
   void AimCamera() {
+    Eigen::AlignedBox3f path;
+    const std::string object = ObjectName();
     for (const auto& pose_map : poses_at_step) {
-      const auto it = pose_map.find(ObjectName());
-      if (it != pose_map.end()) {
-        camera_target_W = it->second.translation().cast<float>();
-        return;
+      for (const std::string& name : {object, std::string("hand0/palm")}) {
+        if (const auto it = pose_map.find(name); it != pose_map.end())
+          path.extend(it->second.translation().cast<float>());
       }
     }
+    if (path.isEmpty()) return;
+    camera_target_W = path.center();
+    const float radius = path.diagonal().norm() / 2 + std::max(object_radius_m, kHandRadius_m);
+    const float aspect = float(options.width) / float(options.height);
+    const float half_fov_rad = 0.5f * View{}.fov_y_deg * float(M_PI) / 180 * std::min(1.0f, aspect);
+    camera_distance_m = std::clamp(
+        std::max(camera_distance_m, kFrameMargin * radius / std::sin(half_fov_rad)), 0.22f, 4.0f);
   }
 
   std::string ObjectName() const {

@@ -163,6 +163,35 @@ TEST(TrialRenderer, AnActiveViolationFramesTheImageInRed) {
   EXPECT_NEAR(after.b, 237, 3);
 }
 
+// Pixels tinted like a region (red or blue), away from the image's border and its labels.
+int RegionPixels(const RgbImage& image) {
+  int n = 0;
+  for (int y = 24; y < image.height - 4; ++y) {
+    for (int x = 4; x < image.width - 4; ++x) {
+      const Rgb p = image.At(x, y);
+      n += (p.r > p.g + 50 && p.r > p.b + 50) || (p.b > p.r + 50 && p.b > p.g + 30);
+    }
+  }
+  return n;
+}
+
+// A toss: the object rises 0.6 m and falls back. Every preset keeps it in view throughout, where a
+// camera aimed at where it began would lose it at the top.
+TEST(TrialRenderer, ThePresetCamerasKeepAThrownObjectInView) {
+  Fixture f = CubesLog(1.0);
+  for (LogStep& s : f.steps) {
+    const double t = s.t_s;
+    s.X_WB["object"] = Pose::FromTranslation(kObject_W + Eigen::Vector3d(0, 0, 2.4 * t * (1 - t)));
+  }
+  for (const CameraPreset camera : {CameraPreset::kFront, CameraPreset::kSide}) {
+    f.options.camera = camera;
+    TrialRenderer renderer = Make(f);
+    for (const double t : {0.0, 0.5, 1.0}) {
+      EXPECT_GT(RegionPixels(renderer.FrameAt(t)), 20) << "camera " << int(camera) << " at " << t;
+    }
+  }
+}
+
 TEST(TrialRenderer, TheContactSheetHoldsFourTilesAndSaysWhichPhasesAreMissing) {
   const Fixture f = CubesLog();
   TrialRenderer renderer = Make(f);
