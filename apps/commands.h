@@ -77,6 +77,7 @@ struct ReportCommandOptions {
   std::vector<std::string> results_files;
   std::string out_dir = "report";
   std::vector<std::string> task_paths;  // default: <root>/scenes/tasks
+  bool plot_baseline = false;           // the hold baseline in the box plots too
 };
 int RunReport(const ReportCommandOptions& options);
 

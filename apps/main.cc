@@ -177,6 +177,8 @@ int main(int argc, char** argv) {
   report_cmd->add_option("--out", report.out_dir, "Output folder")->capture_default_str();
   report_cmd->add_option("--tasks", report.task_paths,
                          "Task files or folders (default: the shipped tasks)");
+  report_cmd->add_flag("--plot-baseline", report.plot_baseline,
+                       "Draw the hold baseline in the box plots too (it sets their scale)");
 
   CLI::App* logs = app.add_subcommand("logs", "Make logs from other sources");
   logs->require_subcommand(1);

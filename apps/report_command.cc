@@ -15,6 +15,7 @@ int RunReport(const ReportCommandOptions& options) {
 
   MakeOutputFolder(options.out_dir, "--out");
   scoring::ReportInput input;
+  input.plot_baseline = options.plot_baseline;
   int unscored = 0;
   for (const auto& file : options.results_files) {
     std::vector<int> lines;
@@ -29,8 +30,8 @@ int RunReport(const ReportCommandOptions& options) {
   }
   const scoring::ReportSummary summary = scoring::WriteReport(input, tasks, options.out_dir);
   std::printf(
-      "report of %d trials (%d levels, %d methods) in %s: index.html, trials.csv, %zu files in "
-      "all\n",
+      "report of %d trials (%d levels, %d methods) in %s: index.html, a page per level, "
+      "trials.csv, %zu files in all\n",
       summary.trials, summary.levels, summary.methods, options.out_dir.c_str(),
       summary.files.size());
   if (unscored > 0) {

@@ -322,20 +322,26 @@ std::string TrialsCsv(const std::vector<Row>& rows) {
 
 // The page's head: what the report holds, the geodesic method, the robots the trials ran on;
 // *idealised_out counts the trials on idealised robots.
+// The start of a page of the report: its style, its title as the heading.
+std::string PageStart(const std::string& title) {
+  std::ostringstream html;
+  html << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>" << Escape(title)
+       << "</title><style>"
+          "body{font-family:Helvetica,Arial,sans-serif;margin:2em;max-width:1400px}table{border-"
+          "collapse:collapse;margin:1em 0}td,th{border:1px solid #bbb;padding:3px "
+          "8px;text-align:right}th{background:#eee}"
+          "td:first-child,th:first-child{text-align:left}div.wide{overflow-x:auto}caption{text-"
+          "align:left;font-weight:bold;margin:.3em 0}img{max-width:100%}"
+          "</style></head><body>\n<h1>"
+       << Escape(title) << "</h1>\n";
+  return html.str();
+}
+
 std::string ReportHead(const std::vector<Row>& rows, int* idealised_out) {
   int& idealised = *idealised_out;
   idealised = 0;
   std::ostringstream html;
-  html << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>ihmbench "
-          "report</title><style>"
-          "body{font-family:Helvetica,Arial,sans-serif;margin:2em;max-width:1400px}table{border-"
-          "collapse:collapse;"
-          "margin:1em 0}td,th{border:1px solid #bbb;padding:3px "
-          "8px;text-align:right}th{background:#eee}"
-          "td:first-child,th:first-child{text-align:left}div.wide{overflow-x:auto}caption{text-"
-          "align:left;font-weight:bold;margin:.3em 0}"
-          "</style></head><body>\n<h1>In-hand manipulation benchmark report</h1>\n<p>"
-       << rows.size()
+  html << PageStart("In-hand manipulation benchmark report") << "<p>" << rows.size()
        << " trials. Protocol: Cruciani et al., \"Benchmarking In-Hand Manipulation\", RA-L 2020. "
           "Errors are "
           "medians over the trials that were not discarded (setup error above 10 %); unsuccessful "
@@ -372,20 +378,31 @@ std::string ReportHead(const std::vector<Row>& rows, int* idealised_out) {
   return html.str();
 }
 
-// One level's rows, with the methods and objects among them.
+// What the per-group tables and box plots split a level's rows by: the object, or the kind of
+// change (a 30° and a 60° turn of one object are two groups).
+enum class GroupBy { kObject, kKind };
+
+// One level's rows, with the methods, objects and kinds among them.
 struct LevelRows {
   int level = 1;
   std::vector<const Row*> rows;
-  std::vector<std::string> methods, objects;  // methods as they first appear; objects sorted
-  bool region_level = false;                  // Levels II and III: contact-region metrics
-  bool pose_level = false;                    // Levels I and III: pose metrics
-  // The rows of `method` (and of `object`, unless empty).
-  std::vector<const Row*> Of(const std::string& method, const std::string& object) const {
+  std::vector<std::string> methods;  // as they first appear
+  std::vector<std::string> objects;  // sorted
+  std::vector<std::string> kinds;    // in the kinds table's order
+  bool region_level = false;         // Levels II and III: contact-region metrics
+  bool pose_level = false;           // Levels I and III: pose metrics
+  // The rows of `method` (and of `group`, an object or a kind, unless empty).
+  std::vector<const Row*> Of(const std::string& method, const std::string& group,
+                             GroupBy by = GroupBy::kObject) const {
     std::vector<const Row*> out;
     for (const Row* r : rows) {
-      if (r->method == method && (object.empty() || r->object == object)) out.push_back(r);
+      const std::string& its = by == GroupBy::kObject ? r->object : r->kind.label;
+      if (r->method == method && (group.empty() || its == group)) out.push_back(r);
     }
     return out;
+  }
+  const std::vector<std::string>& Groups(GroupBy by) const {
+    return by == GroupBy::kObject ? objects : kinds;
   }
   // Whether a column belongs in this level's tables: G_ columns where regions count, the others
   // where poses do.
@@ -407,6 +424,15 @@ LevelRows RowsAtLevel(const std::vector<Row>& rows, int level) {
       l.objects.push_back(r.object);
   }
   std::sort(l.objects.begin(), l.objects.end());
+  std::vector<TaskKind> kinds;
+  for (const Row* r : l.rows) {
+    if (std::none_of(kinds.begin(), kinds.end(),
+                     [&](const TaskKind& k) { return k.label == r->kind.label; }))
+      kinds.push_back(r->kind);
+  }
+  std::stable_sort(kinds.begin(), kinds.end(),
+                   [](const TaskKind& a, const TaskKind& b) { return a.order < b.order; });
+  for (const TaskKind& k : kinds) l.kinds.push_back(k.label);
   l.region_level = level != 1;
   l.pose_level = level != 2;
   return l;
@@ -497,14 +523,14 @@ std::vector<Column> TableIIIColumns(const LevelRows& l) {
   return columns;
 }
 
-// One method's medians per object, like the paper's Table III.
-TextTable TableIII(const LevelRows& l, const std::string& method) {
+// One method's medians per object (or per kind of change), like the paper's Table III.
+TextTable TableIII(const LevelRows& l, const std::string& method, GroupBy by = GroupBy::kObject) {
   TextTable table = {{"metric"}};
-  for (const auto& object : l.objects) table[0].push_back(object);
+  for (const auto& group : l.Groups(by)) table[0].push_back(group);
   for (const Column& c : TableIIIColumns(l)) {
     std::vector<std::string>& row = table.emplace_back(1, c.header);
-    for (const auto& object : l.objects)
-      row.push_back(Fmt(MedianOf(l.Of(method, object), c.get, c.scale)));
+    for (const auto& group : l.Groups(by))
+      row.push_back(Fmt(MedianOf(l.Of(method, group, by), c.get, c.scale)));
   }
   return table;
 }
@@ -563,6 +589,11 @@ std::string PaperTables(const LevelRows& l, const std::filesystem::path& out_dir
     const std::string caption = std::string("Level ") + LevelName(l.level) +
                                 ": per object like the paper's Table III: " + method;
     html << HtmlOf(table3, caption);
+    if (l.kinds.size() > 1) {
+      html << HtmlOf(TableIII(l, method, GroupBy::kKind),
+                     std::string("Level ") + LevelName(l.level) +
+                         ": per kind of change, the same medians: " + method);
+    }
     TextTable with_method = table3;
     for (std::size_t r = 0; r < with_method.size(); ++r)
       with_method[r].insert(with_method[r].begin(), r == 0 ? "method" : method);
@@ -583,21 +614,30 @@ std::string PaperTables(const LevelRows& l, const std::filesystem::path& out_dir
   return html.str();
 }
 
-// err_pos, err_pos % and err_or % per object and method, like the paper's Fig. 7.
-BoxPlotFigure ErrorFigure(const LevelRows& l) {
+// The hold baseline (a strategy that does nothing): its errors are the whole change, and drawn
+// beside the methods compared they set the box plots' scale.
+bool IsBaseline(const std::string& method) { return method.rfind("hold", 0) == 0; }
+
+// err_pos, err_pos % and err_or % per object (or kind) and method, like the paper's Fig. 7; the
+// hold baseline left out unless `with_baseline` (or it is the only method).
+BoxPlotFigure ErrorFigure(const LevelRows& l, GroupBy by, bool with_baseline) {
   BoxPlotFigure figure;
-  figure.title = std::string("Level ") + LevelName(l.level) + ": errors per object and method";
-  figure.objects = l.objects;
-  figure.methods = l.methods;
+  figure.title = std::string("Level ") + LevelName(l.level) + ": errors per " +
+                 (by == GroupBy::kObject ? "object" : "kind of change") + " and method";
+  figure.objects = l.Groups(by);
+  for (const auto& method : l.methods) {
+    if (with_baseline || !IsBaseline(method)) figure.methods.push_back(method);
+  }
+  if (figure.methods.empty()) figure.methods = l.methods;
   const char* labels[] = {"Position error (cm)", "Position error %", "Orientation error %"};
   for (int k = 0; k < 3; ++k) {
     BoxPlotPanel panel;
     panel.y_label = labels[k];
-    for (const auto& object : l.objects) {
+    for (const auto& group : figure.objects) {
       std::vector<std::vector<double>> per_method;
-      for (const auto& method : l.methods) {
+      for (const auto& method : figure.methods) {
         std::vector<double> values;
-        for (const Row* r : l.Of(method, object)) {
+        for (const Row* r : l.Of(method, group, by)) {
           if (r->discarded) continue;
           if (const auto v = Scaled(ReachedColumns()[k].get(*r->trial), ReachedColumns()[k].scale))
             values.push_back(*v);
@@ -609,6 +649,49 @@ BoxPlotFigure ErrorFigure(const LevelRows& l) {
     figure.panels.push_back(panel);
   }
   return figure;
+}
+
+// A level's box plots per object and per kind, as SVG files beside the page.
+std::string BoxPlots(const LevelRows& l, bool with_baseline, const std::filesystem::path& out_dir,
+                     ReportSummary* summary) {
+  std::ostringstream html;
+  const std::string level = std::to_string(l.level);
+  for (const GroupBy by : {GroupBy::kObject, GroupBy::kKind}) {
+    if (by == GroupBy::kKind && l.kinds.size() < 2) continue;
+    const std::string svg_name =
+        "boxplot-level" + level + (by == GroupBy::kKind ? "-kinds" : "") + ".svg";
+    WriteFile(out_dir / svg_name, BoxPlotSvg(ErrorFigure(l, by, with_baseline)), summary);
+    html << "<p><img src=\"" << svg_name << "\" alt=\"box plots, level " << LevelName(l.level)
+         << (by == GroupBy::kKind ? ", per kind" : "") << "\"></p>\n";
+  }
+  const bool baseline_left_out = !with_baseline &&
+                                 std::any_of(l.methods.begin(), l.methods.end(), IsBaseline) &&
+                                 !std::all_of(l.methods.begin(), l.methods.end(), IsBaseline);
+  html << "<p>Boxes: first to third quartile with the median as the middle line; whiskers at the "
+          "extreme inliers within 1.5 × IQR; outliers as circles."
+       << (baseline_left_out ? " The hold baseline is left out so that the methods compared set "
+                               "the scale (its figures are in the tables; "
+                               "<code>ihmbench report --plot-baseline</code> draws it)."
+                             : "")
+       << "</p>\n";
+  return html.str();
+}
+
+// The page of one level: the results to report, Tables II and III, the box plots.
+std::string LevelPage(const LevelRows& l, bool plot_baseline, const std::filesystem::path& out_dir,
+                      ReportSummary* summary) {
+  std::ostringstream html;
+  html << PageStart(std::string("Level ") + LevelName(l.level) + " — ihmbench report")
+       << "<p><a href=\"index.html\">All levels and the strategies × task kinds table</a>. "
+       << l.rows.size()
+       << " trials; errors are medians over the trials not discarded (docs/scoring.md).</p>\n";
+  std::string summary_csv;
+  html << ResultsTable(l, &summary_csv);
+  WriteFile(out_dir / ("summary-level" + std::to_string(l.level) + ".csv"), summary_csv, summary);
+  html << PaperTables(l, out_dir, summary);
+  if (l.pose_level) html << BoxPlots(l, plot_baseline, out_dir, summary);
+  html << "</body></html>\n";
+  return html.str();
 }
 
 }  // namespace
@@ -642,25 +725,17 @@ ReportSummary WriteReport(const ReportInput& input, const std::map<std::string, 
   for (const Row& r : rows) levels.insert(r.level);
   summary.levels = static_cast<int>(levels.size());
   std::set<std::string> all_methods;
+  html << "<h2>Levels</h2>\n<ul>\n";
   for (int level : levels) {
     const LevelRows l = RowsAtLevel(rows, level);
     all_methods.insert(l.methods.begin(), l.methods.end());
-    html << "<h2>Level " << LevelName(level) << "</h2>\n";
-    std::string summary_csv;
-    html << ResultsTable(l, &summary_csv);
-    WriteFile(out_dir / (std::string("summary-level") + std::to_string(level) + ".csv"),
-              summary_csv, &summary);
-    html << PaperTables(l, out_dir, &summary);
-    if (l.pose_level) {
-      const std::string svg_name = std::string("boxplot-level") + std::to_string(level) + ".svg";
-      WriteFile(out_dir / svg_name, BoxPlotSvg(ErrorFigure(l)), &summary);
-      html << "<p><img src=\"" << svg_name << "\" alt=\"box plots, level " << LevelName(level)
-           << "\"></p>\n"
-           << "<p>Boxes: first to third quartile with the median as the middle line; whiskers at "
-              "the extreme "
-              "inliers within 1.5 × IQR; outliers as circles.</p>\n";
-    }
+    const std::string page = "level" + std::to_string(level) + ".html";
+    html << "<li><a href=\"" << page << "\">Level " << LevelName(level) << "</a>: " << l.rows.size()
+         << " trials, " << l.methods.size() << " methods, " << l.objects.size() << " objects, "
+         << l.kinds.size() << " kinds of change</li>\n";
+    WriteFile(out_dir / page, LevelPage(l, input.plot_baseline, out_dir, &summary), &summary);
   }
+  html << "</ul>\n";
   summary.methods = static_cast<int>(all_methods.size());
   html << "</body></html>\n";
   WriteFile(out_dir / "index.html", html.str(), &summary);

@@ -17,6 +17,7 @@ namespace ihm::scoring {
 struct ReportInput {
   std::vector<TrialRecord> trials;
   std::vector<std::string> sources;  // "file:line" of each trial, for the CSV
+  bool plot_baseline = false;        // draw the hold baseline in the box plots too
 };
 
 struct ReportSummary {
@@ -26,8 +27,10 @@ struct ReportSummary {
   std::vector<std::filesystem::path> files;  // everything written
 };
 
-// Writes index.html, trials.csv, kinds.md (the strategies × task kinds table), one summary CSV
-// and one box-plot SVG per level into `out_dir`.
+// Writes into `out_dir`: index.html (the strategies × task kinds table, a link to each level's
+// page), level<k>.html per level (the results to report, Tables II and III per object and per kind
+// of change beside the paper's own, box plots), trials.csv, kinds.md, and per level
+// summary-level<k>.csv, table2/table3-level<k>.csv and .tex, boxplot-level<k>[-kinds].svg.
 // Every trial's task must be in `tasks` (the caller checks). A record without an outcome counts
 // as completed; discarded trials are reported but left out of errors and failure rates.
 ReportSummary WriteReport(const ReportInput& input, const std::map<std::string, Task>& tasks,

@@ -773,7 +773,9 @@ TEST(Cli, DemoRunsOnTheShippedData) {
   }
   // The paper's benchmark: 7 strategies × 16 tasks × 5 trials, its tables beside the paper's.
   EXPECT_EQ(CountLines(ReadAll(out / "paper-sweep" / "results.jsonl")), 560);
-  const std::string paper = ReadAll(out / "paper-report" / "index.html");
+  const std::string paper = ReadAll(out / "paper-report" / "level1.html") +
+                            ReadAll(out / "paper-report" / "level2.html") +
+                            ReadAll(out / "paper-report" / "level3.html");
   EXPECT_NE(paper.find("The paper's Table II"), std::string::npos);
   EXPECT_NE(paper.find("The paper's Table III"), std::string::npos);
   EXPECT_NE(paper.find("Level II"), std::string::npos);

@@ -57,14 +57,20 @@ class ReportTest : public ::testing::Test {
 TEST_F(ReportTest, WritesEveryFile) {
   EXPECT_EQ(summary_.trials, 6);
   EXPECT_EQ(summary_.levels, 2);
-  for (const char* f : {"index.html", "trials.csv", "summary-level1.csv", "summary-level3.csv",
-                        "boxplot-level1.svg", "boxplot-level3.svg"}) {
+  for (const char* f :
+       {"index.html", "level1.html", "level3.html", "trials.csv", "summary-level1.csv",
+        "summary-level3.csv", "boxplot-level1.svg", "boxplot-level3.svg"}) {
     EXPECT_TRUE(fs::exists(out_ / f)) << f;
   }
-  const std::string html = ReadAll(out_ / "index.html");
+  // One page per level, the index linking each.
+  const std::string index = ReadAll(out_ / "index.html");
+  EXPECT_NE(index.find("<a href=\"level1.html\">Level I</a>"), std::string::npos) << index;
+  EXPECT_NE(index.find("<a href=\"level3.html\">Level III</a>"), std::string::npos) << index;
+  const std::string html = ReadAll(out_ / "level3.html");
   EXPECT_NE(html.find("Table II"), std::string::npos);
   EXPECT_NE(html.find("Table III"), std::string::npos);
   EXPECT_NE(html.find("boxplot-level3.svg"), std::string::npos);
+  EXPECT_NE(html.find("href=\"index.html\""), std::string::npos);
   EXPECT_EQ(Count(ReadAll(out_ / "trials.csv"), "\n"), 7);  // header + 6 trials
 }
 
@@ -119,11 +125,12 @@ TEST_F(ReportTest, PaperTablesAsCsvAndLatexBesideThePapersFigures) {
   EXPECT_EQ(csv.rfind("method,metric,009_gelatin_box\n", 0), 0u) << csv;
   EXPECT_EQ(Count(csv, "method,metric"), 1);
   EXPECT_EQ(csv.find("–"), std::string::npos) << csv;
-  const std::string html = ReadAll(out_ / "index.html");
-  EXPECT_NE(html.find("The paper's Table II"), std::string::npos);
-  EXPECT_NE(html.find("relaxed-rigidity</td><td>0</td><td>1.32</td>"), std::string::npos);
-  EXPECT_NE(html.find("The paper's Table III"), std::string::npos);
-  EXPECT_NE(html.find("<td>err_or %</td><td>0.016</td>"), std::string::npos);  // gelatin box
+  const std::string level1 = ReadAll(out_ / "level1.html");
+  EXPECT_NE(level1.find("The paper's Table II"), std::string::npos);
+  EXPECT_NE(level1.find("relaxed-rigidity</td><td>0</td><td>1.32</td>"), std::string::npos);
+  const std::string level3 = ReadAll(out_ / "level3.html");
+  EXPECT_NE(level3.find("The paper's Table III"), std::string::npos);
+  EXPECT_NE(level3.find("<td>err_or %</td><td>0.016</td>"), std::string::npos);  // gelatin box
 }
 
 // Ten infeasible trials whose reasons differ only in a number are one cause, counted ten times,
@@ -153,7 +160,7 @@ TEST_F(ReportTest, CausesThatDifferOnlyInTheirNumbersAreCountedTogether) {
   const fs::path out = fs::temp_directory_path() / "ihm_report_causes_test";
   fs::remove_all(out);
   WriteReport(input, tasks_, out);
-  const std::string html = ReadAll(out / "index.html");
+  const std::string html = ReadAll(out / "level3.html");
   EXPECT_EQ(Count(html, "10 infeasible (the regrasp needs 1.210 s in flight)"), 1) << html;
   EXPECT_EQ(Count(html, "needs 1.211 s"), 0);
   EXPECT_EQ(Count(html, "1 infeasible (the scene has no table)"), 1);
@@ -238,6 +245,48 @@ TEST_F(ReportTest, BoxPlotsHaveOneBoxPerObjectMethodAndPanel) {
   EXPECT_NE(svg.find("Position error (cm)"), std::string::npos);
   EXPECT_NE(svg.find("Position error %"), std::string::npos);
   EXPECT_NE(svg.find("Orientation error %"), std::string::npos);
+}
+
+// The hold baseline's errors are the whole change: drawn beside the methods compared it would set
+// the scale, so the box plots leave it out (and say so) unless asked; its figures stay in the
+// tables. A level with two kinds of change gets its tables and box plots per kind as well.
+TEST_F(ReportTest, BoxPlotsLeaveTheBaselineOutAndSplitByKind) {
+  ReportInput input = input_;
+  const std::size_t n = input_.trials.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    TrialRecord hold = input_.trials[i];
+    hold.strategy_name = "hold";
+    input.trials.push_back(hold);
+    input.sources.push_back("synthetic");
+  }
+  std::map<std::string, Task> tasks = tasks_;
+  const Task turn = ReadTask(fs::path(IHM_SOURCE_ROOT) / "scenes" / "tasks" / "primitives" /
+                             "009_gelatin_box-pivot-30.json");
+  tasks.emplace(turn.name, turn);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (input_.trials[i].task.find("level3") == std::string::npos) continue;
+    TrialRecord other_kind = input_.trials[i];
+    other_kind.task = turn.name;
+    input.trials.push_back(other_kind);
+    input.sources.push_back("synthetic");
+  }
+  for (const bool with_baseline : {false, true}) {
+    input.plot_baseline = with_baseline;
+    const fs::path out = fs::temp_directory_path() / "ihm_report_baseline_test";
+    fs::remove_all(out);
+    WriteReport(input, tasks, out);
+    // Level I: 1 object, 1 method (+ hold when asked), 3 panels.
+    EXPECT_EQ(Count(ReadAll(out / "boxplot-level1.svg"), "fill-opacity=\"0.35\""),
+              with_baseline ? 6 : 3);
+    const std::string level1 = ReadAll(out / "level1.html");
+    EXPECT_EQ(level1.find("The hold baseline is left out") != std::string::npos, !with_baseline);
+    EXPECT_NE(level1.find("<td>hold</td>"), std::string::npos);  // in the tables either way
+    // Level III: two kinds (the paper's task and a 30° turn).
+    EXPECT_TRUE(fs::exists(out / "boxplot-level3-kinds.svg"));
+    const std::string level3 = ReadAll(out / "level3.html");
+    EXPECT_NE(level3.find("per kind of change"), std::string::npos);
+    EXPECT_NE(level3.find("<th>pivot 30°</th>"), std::string::npos) << level3;
+  }
 }
 
 }  // namespace
