@@ -52,6 +52,24 @@ double AngleAbout(const Eigen::Vector3d& axis, const Eigen::Vector3d& a, const E
   return std::atan2(axis.dot(pa.cross(pb)), pa.dot(pb));
 }
 
+// What a move did to the grasp, as observed from its start to its end: the turn about the grasp
+// axis, or the slide across it (", observed +38.2 deg"), so that a move that did nothing shows.
+std::string Observed(const planning::InHandStep& step, const Pose& X_OH_before,
+                     const Pose& X_OH_after) {
+  const Eigen::Matrix3d R = X_OH_before.rotation().toRotationMatrix();
+  char text[64];
+  if (step.kind == planning::InHandStep::Kind::kRotate) {
+    const double turn =
+        AngleAbout(R.col(2), R.col(0), X_OH_after.rotation() * Eigen::Vector3d::UnitX());
+    std::snprintf(text, sizeof text, ", observed %+.1f deg", turn * 180.0 / M_PI);
+  } else {
+    Eigen::Vector3d d = X_OH_after.translation() - X_OH_before.translation();
+    d -= R.col(2) * R.col(2).dot(d);
+    std::snprintf(text, sizeof text, ", observed %.2f cm", d.norm() * 100.0);
+  }
+  return text;
+}
+
 }  // namespace
 
 std::unique_ptr<DmgStrategy> DmgStrategy::FromParams(const nlohmann::ordered_json& params,
@@ -292,6 +310,8 @@ bool DmgStrategy::Act(const Observation& now, CommandSink& commands) {
   }
   if (!executor_) return false;
   if (executor_->Act({t_s - move_start_s_, now.world}, commands)) return true;
+  executed_.back() += Observed(moves_[move_], *move_task_.initial.X_OH,
+                               now.world.object_pose().inverse() * now.world.hand_pose(0));
   const std::size_t next = move_ + 1;
   if (next >= moves_.size()) return Finish(now.world, t_s);
   // StartMove makes move_ the next one.

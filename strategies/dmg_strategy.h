@@ -85,7 +85,7 @@ class DmgStrategy final : public Strategy {
   bool finishing_ = false;     // that transfer ends the execution
   Pose transfer_from_, transfer_to_;
   double transfer_start_s_ = 0.0, transfer_s_ = 0.0;
-  std::vector<std::string> executed_;  // per move: "rotate +41.7 deg by pivot", ...
+  std::vector<std::string> executed_;  // "rotate +41.7 deg by pivot, observed +38.2 deg", ...
   std::vector<std::string> skipped_;   // planned moves too small to execute
   std::string stopped_;                // why execution stopped before the last move
 };

@@ -44,9 +44,21 @@ std::shared_ptr<const TriangleMesh> ObjectMesh_M(const PlanContext& context) {
   return context.meshes.Get(context.task.mesh_path());
 }
 
+namespace {
+
+// Why a change of hand poses cannot be read from the task.
+std::string MissingPoses(const Task& task) {
+  return task.desired.contact_region && !task.desired.X_OH
+             ? "it needs the initial and desired hand poses (a Level II task gives the desired "
+               "contact region only)"
+             : "it needs the initial and desired hand poses";
+}
+
+}  // namespace
+
 std::optional<double> TurnAboutGraspAxis(const Task& task, std::string* why) {
   if (!task.initial.X_OH || !task.desired.X_OH) {
-    *why = "it needs the initial and desired hand poses";
+    *why = MissingPoses(task);
     return std::nullopt;
   }
   const Pose T_H =
@@ -67,7 +79,7 @@ std::optional<double> TurnAboutGraspAxis(const Task& task, std::string* why) {
 
 std::optional<Eigen::Vector3d> SlideAlongPads(const Task& task, std::string* why) {
   if (!task.initial.X_OH || !task.desired.X_OH) {
-    *why = "it needs the initial and desired hand poses";
+    *why = MissingPoses(task);
     return std::nullopt;
   }
   const Pose T_H = task.initial.X_OH->inverse() * *task.desired.X_OH;

@@ -720,10 +720,25 @@ TEST(Cli, RunsTheDmgStrategyAndReportsItsMoves) {
   ASSERT_EQ(can.exit_code, 0) << can.err;
   const auto can_record = nlohmann::json::parse(ReadAll(dir / "can.jsonl"));
   EXPECT_EQ(can_record["outcome"], "success") << can_record.dump();
+  // Each executed move says what it was seen to do: the can slid most of its 5.5 cm.
   const std::string first_move = can_record["strategy_report"]["executed"][0];
-  EXPECT_TRUE(first_move.starts_with("translate 5.") && first_move.ends_with(" cm by bimanual"))
+  const std::string by = " cm by bimanual, observed ";
+  ASSERT_TRUE(first_move.starts_with("translate 5.") && first_move.find(by) != std::string::npos)
       << can_record.dump();
+  EXPECT_GT(std::stod(first_move.substr(first_move.find(by) + by.size())), 3.0) << first_move;
   EXPECT_LT(can_record["metrics"]["err_pos_m"].get<double>(), 0.015) << can_record.dump();
+
+  // Level II: the region alone; planned to it, pushed and turned there, the region error shrinks.
+  const Result region = RunIhmbench(
+      "run --task paper/level2/009_gelatin_box-task2 --scene scenes/table_edge.json --strategy dmg "
+      "--params '{\"cache_dir\": \"\"}' --out '" +
+      (dir / "region.jsonl").string() + "'");
+  ASSERT_EQ(region.exit_code, 0) << region.err;
+  const auto region_record = nlohmann::json::parse(ReadAll(dir / "region.jsonl"));
+  EXPECT_EQ(region_record["outcome"], "success") << region_record.dump();
+  EXPECT_TRUE(region_record["metrics"]["err_pos_m"].is_null());
+  EXPECT_LT(region_record["metrics"]["g_euc_m"].get<double>(), 0.01) << region_record.dump();
+  EXPECT_GT(region_record["metrics"]["progress"].get<double>(), 0.5) << region_record.dump();
 
   // No in-hand plan (a flip: the fingers swap faces, which no walk on the surface does): an
   // infeasible trial, not an error.
