@@ -12,6 +12,7 @@ add_executable(ihmbench
   logs_import_command.cc
   compare_command.cc
   demo_command.cc
+  log_overlays.cc
   render_command.cc
   report_command.cc
   run_command.cc
@@ -19,6 +20,7 @@ add_executable(ihmbench
   strategies_command.cc
   sweep_command.cc
   task_index.cc
+  view_command.cc
 )
-target_link_libraries(ihmbench PRIVATE ihm::core ihm::scoring ihm::rules ihm::sim ihm::strategies ihm::planning ihm::render ihm::trial ihm::sweep CLI11::CLI11 ihm_warnings)
+target_link_libraries(ihmbench PRIVATE ihm::core ihm::scoring ihm::rules ihm::sim ihm::strategies ihm::planning ihm::render ihm::view ihm::trial ihm::sweep CLI11::CLI11 ihm_warnings)
 target_compile_definitions(ihmbench PRIVATE IHM_SOURCE_ROOT="${IHM_SOURCE_ROOT}")

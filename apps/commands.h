@@ -142,6 +142,15 @@ int RunRender(const RenderCommandOptions& options);
 // The same, with RenderError left to the caller.
 int RenderLog(const RenderCommandOptions& options);
 
+// ihmbench view: a log as one self-contained HTML page that replays it in 3-D.
+struct ViewCommandOptions {
+  std::string log_file;
+  std::string out_file;  // .html
+  int fps = 30;
+  std::string task;  // default: the log's task_file, or a shipped task of its name
+};
+int RunView(const ViewCommandOptions& options);
+
 // ihmbench sweep: exit 0 once every trial has a record (failed trials are results too).
 struct SweepCommandOptions {
   std::string suite_file;

@@ -277,6 +277,17 @@ int main(int argc, char** argv) {
                    "EGL platform: auto, device (GPU) or surfaceless (Mesa)")
       ->capture_default_str();
 
+  ViewCommandOptions view;
+  CLI::App* view_cmd = app.add_subcommand(
+      "view", "Replay a log in the browser: one self-contained HTML page (three.js, offline)");
+  view_cmd->add_option("log", view.log_file, "ihmbench.log/1 file")
+      ->required()
+      ->check(CLI::ExistingFile);
+  view_cmd->add_option("--out", view.out_file, "trial.html")->required();
+  view_cmd->add_option("--fps", view.fps, "Frames a second of the replay")->capture_default_str();
+  view_cmd->add_option("--task", view.task,
+                       "The log's task (file or shipped name), when the log does not lead to it");
+
   SweepCommandOptions sweep;
   CLI::App* sweep_cmd = app.add_subcommand(
       "sweep", "Run a suite's trials in parallel into a folder (resumable, shardable)");
@@ -397,6 +408,7 @@ int main(int argc, char** argv) {
     if (logs_import_cmd->parsed()) return RunLogsImport(logs_import);
     if (run_cmd->parsed()) return RunRun(run);
     if (render_cmd->parsed()) return RunRender(render);
+    if (view_cmd->parsed()) return RunView(view);
     if (sweep_cmd->parsed()) return RunSweepCommand(sweep);
     if (merge_cmd->parsed()) return RunMerge(merge);
     if (compare_cmd->parsed()) return RunCompare(compare);

@@ -5,86 +5,22 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <set>
 
 #include "apps/commands.h"
+#include "apps/log_overlays.h"
 #include "apps/paths.h"
-#include "apps/task_index.h"
 #include "core/input_error.h"
 #include "core/log.h"
 #include "core/scene.h"
-#include "core/task.h"
-#include "core/task_assets.h"
 #include "fixtures/gripper_model.h"
 #include "render/image.h"
 #include "render/render_error.h"
 #include "render/trial_renderer.h"
-#include "rules/rule_checker.h"
-#include "scoring/contact_error.h"
-#include "scoring/object_model.h"
 
 namespace ihm::apps {
 namespace {
 
 namespace fs = std::filesystem;
-
-bool IsFile(const fs::path& path) {
-  std::error_code ec;
-  return !path.empty() && fs::is_regular_file(path, ec);
-}
-
-std::string ExtraPath(const LogHeader& header, const char* key) {
-  const auto it = header.extra.find(key);
-  return it != header.extra.end() && it->is_string() ? it->get<std::string>() : std::string();
-}
-
-// The task named by --task, else the log's task_file, else a shipped task of the log's name.
-std::optional<Task> FindLogTask(const LogHeader& header, const std::string& task_option) {
-  if (!task_option.empty()) {
-    Task task = IsFile(task_option)
-                    ? ReadTask(task_option)
-                    : FindTask(LoadTaskIndex({(DataRoot() / "scenes" / "tasks").string()}),
-                               task_option, "--task");
-    // Another task's object and goal drawn over this log's motion would be a picture of nothing.
-    if (task.name != header.task) {
-      throw InputError("--task", "",
-                       "\"" + task.name + "\" is not the log's task (\"" + header.task + "\")");
-    }
-    return task;
-  }
-  const std::string task_file = ExtraPath(header, "task_file");
-  if (IsFile(task_file)) return ReadTask(task_file);
-  const auto tasks = LoadTaskIndex({(DataRoot() / "scenes" / "tasks").string()});
-  const auto it = tasks.find(header.task);
-  if (it != tasks.end()) return it->second;
-  return std::nullopt;
-}
-
-// Triangles whose three corners are region vertices: the region as the object's mesh holds it.
-std::vector<int> RegionFaces(scoring::ObjectModel& object, const Task& task, const GraspSpec& grasp,
-                             MeshCache& meshes) {
-  if (!grasp.contact_region) return {};
-  const std::vector<int> vertices = scoring::RegionVertices(object, task, grasp, meshes);
-  const std::set<int> in_region(vertices.begin(), vertices.end());
-  std::vector<int> faces;
-  const TriangleMesh& mesh = object.mesh();
-  for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
-    const auto& t = mesh.faces[f];
-    if (in_region.count(t[0]) && in_region.count(t[1]) && in_region.count(t[2]))
-      faces.push_back(static_cast<int>(f));
-  }
-  return faces;
-}
-
-std::string LoggedObjectMesh(const LogHeader& header) {
-  for (const LogBody& b : header.bodies) {
-    if (b.role == BodyRole::kObject && !b.shape.empty() &&
-        b.shape[0].kind == ShapePart::Kind::kMesh) {
-      return b.shape[0].mesh_file;
-    }
-  }
-  return {};
-}
 
 std::pair<int, int> ParseSize(const std::string& text) {
   int w = 0, h = 0;
@@ -133,14 +69,7 @@ int RenderLog(const RenderCommandOptions& options) {
   if (options.at_s && !std::isfinite(*options.at_s))
     throw InputError("--at", "",
                      "expected a time in seconds, got " + std::to_string(*options.at_s));
-  LogReader reader(options.log_file);
-  const LogHeader header = reader.header();
-  std::vector<LogStep> steps;
-  for (LogStep step; reader.Next(&step);) steps.push_back(step);
-  if (reader.truncated_last_line()) {
-    std::fprintf(stderr, "%s:%d: the last line is cut short; rendering the %zu steps before it\n",
-                 options.log_file.c_str(), *reader.truncated_last_line(), steps.size());
-  }
+  auto [header, steps] = ReadWholeLog(options.log_file, "rendering");
 
   if (extension == ".mp4" && !steps.empty()) {
     const double frames = (steps.back().t_s - steps.front().t_s) / options.speed * options.fps;
@@ -153,7 +82,6 @@ int RenderLog(const RenderCommandOptions& options) {
   }
 
   render::RenderOptions render;
-  render::TrialOverlays overlays;
   const auto [width, height] = ParseSize(options.size);
   if (extension == ".mp4" && (width % 2 != 0 || height % 2 != 0)) {
     throw InputError("--size", "",
@@ -169,7 +97,7 @@ int RenderLog(const RenderCommandOptions& options) {
     render.camera = *preset;
   } else {
     const std::string scene_file =
-        !options.scene_file.empty() ? options.scene_file : ExtraPath(header, "scene_file");
+        !options.scene_file.empty() ? options.scene_file : LogExtraPath(header, "scene_file");
     std::vector<std::string> names = {"front", "side", "top", "follow"};
     if (IsFile(scene_file)) {
       const Scene scene = ReadScene(scene_file);
@@ -197,31 +125,10 @@ int RenderLog(const RenderCommandOptions& options) {
   render.fallback_hand.finger_box_m = fixtures::FingerBoxSize(yumi);
   render.fallback_hand.finger_centre_x_m = fixtures::FingerCentreX(yumi);
 
-  if (const std::optional<Task> task = FindLogTask(header, options.task)) {
-    overlays.title = task->name;
-    overlays.X_OH_desired = task->desired.X_OH;
-    // The task's mesh is the one its region face indices refer to; it wins when named.
-    if (!options.task.empty() || !IsFile(LoggedObjectMesh(header))) {
-      render.object_mesh = task->mesh_path();
-      render.X_OM = task->object.X_MO.inverse();
-    }
-    MeshCache meshes;
-    scoring::ObjectModel object(*meshes.Get(task->mesh_path()), task->object.X_MO);
-    overlays.initial_region_faces = RegionFaces(object, *task, task->initial, meshes);
-    overlays.desired_region_faces = RegionFaces(object, *task, task->desired, meshes);
-  } else {
-    overlays.title = header.task;
-    std::fprintf(stderr,
-                 "%s: no task \"%s\" found (name it with --task); contact regions and the desired "
-                 "pose are not drawn\n",
-                 options.log_file.c_str(), header.task.c_str());
-  }
-  // The violations `ihmbench check` finds, the geometric cross-check included.
-  std::string no_geometry;
-  const auto geometry = rules::LoadLogGeometry(header, options.log_file, &no_geometry);
-  for (const auto& v : rules::CheckSteps(header, steps, {}, geometry.get()).violations) {
-    overlays.violations.push_back({v.t_start_s, v.t_end_s, v.rule + ": " + v.sentence});
-  }
+  LogOverlays found = OverlaysForLog(header, steps, options.log_file, options.task);
+  render::TrialOverlays overlays = std::move(found.overlays);
+  render.object_mesh = found.object_mesh;
+  render.X_OM = found.X_OM;
 
   const auto started = std::chrono::steady_clock::now();
   render::TrialRenderer renderer(header, std::move(steps), std::move(overlays), render,

@@ -12,6 +12,7 @@
 #include "core/log.h"
 #include "core/pose.h"
 #include "core/scene.h"
+#include "core/trial_overlays.h"
 #include "render/egl_context.h"
 #include "render/image.h"
 
@@ -27,19 +28,7 @@ enum class CameraPreset {
 // "front", "side", "top", "follow"; nullopt for another name (which may be a scene camera's).
 std::optional<CameraPreset> ParseCameraPreset(const std::string& name);
 
-// What the log cannot say, found by the caller in the task and the rule checker's verdict.
-struct TrialOverlays {
-  std::vector<int> initial_region_faces;  // triangles of the object's mesh (the task's C_i)
-  std::vector<int> desired_region_faces;  // the task's C_d
-  std::optional<Pose> X_OH_desired;       // the task's H_d: a ghost of hand 0 placed there
-  struct Violation {
-    double t_start_s = 0.0;
-    double t_end_s = 0.0;
-    std::string label;  // e.g. "R-hold: the object slid 4 mm in the final hold"
-  };
-  std::vector<Violation> violations;
-  std::string title;  // a line at the top, e.g. the task's name
-};
+using ihm::TrialOverlays;  // core/trial_overlays.h
 
 // A hand's look when the log gives no shape for its bodies (a real robot's log with only the
 // palm's pose): parts in the hand frame H, and the fingers drawn from the logged width.

@@ -12,7 +12,7 @@ fi
 bad=()
 while IFS= read -r -d '' file; do
   "$format" --dry-run -Werror "$file" > /dev/null 2>&1 || bad+=("$file")
-done < <(find apps bench core fixtures planning render rules scoring sim strategies sweep tests trial \
+done < <(find apps bench core fixtures planning render rules scoring sim strategies sweep tests trial view \
            \( -name '*.cc' -o -name '*.h' \) -print0 | sort -z)
 if [ ${#bad[@]} -gt 0 ]; then
   echo "check-format: ${#bad[@]} files are not clang-formatted:" >&2

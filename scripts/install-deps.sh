@@ -13,6 +13,7 @@ packages=(
   libavcodec-dev libavformat-dev libavutil-dev libswscale-dev ffmpeg
   libgtest-dev libbenchmark-dev
   clang libclang-rt-14-dev clang-format clang-tidy
+  chromium
 )
 
 missing=()

@@ -35,6 +35,10 @@ ihm_add_test(NAME apps_tamper_cli_test SOURCES apps/tamper_cli_test.cc LIBS)
 add_dependencies(apps_tamper_cli_test ihmbench)
 target_include_directories(apps_tamper_cli_test PRIVATE ${PROJECT_SOURCE_DIR})
 ihm_add_test(NAME apps_hardware_cli_test SOURCES apps/hardware_cli_test.cc LIBS)
+# ihmbench view's pages in headless Chromium (Debian's chromium, installed by install-deps.sh).
+ihm_add_test(NAME apps_view_browser_test SOURCES apps/view_browser_test.cc LIBS ihm::render)
+add_dependencies(apps_view_browser_test ihmbench)
+target_include_directories(apps_view_browser_test PRIVATE ${PROJECT_SOURCE_DIR})
 add_dependencies(apps_hardware_cli_test ihmbench)
 target_include_directories(apps_hardware_cli_test PRIVATE ${PROJECT_SOURCE_DIR})
 set_tests_properties(apps_cli_demo_test PROPERTIES LABELS "unit;slow" TIMEOUT 1800)
@@ -49,6 +53,7 @@ ihm_add_test(NAME rules_rule_checker_test SOURCES rules/rule_checker_test.cc LIB
 ihm_add_test(NAME rules_hardware_audit_test SOURCES rules/hardware_audit_test.cc LIBS ihm::rules)
 ihm_add_test(NAME rules_rule_set_test SOURCES rules/rule_set_test.cc LIBS ihm::rules)
 ihm_add_test(NAME rules_log_geometry_test SOURCES rules/log_geometry_test.cc LIBS ihm::rules)
+ihm_add_test(NAME view_trial_page_test SOURCES view/trial_page_test.cc LIBS ihm::view)
 
 # The code style as a test: every C++ file as clang-format writes it (.clang-format).
 add_test(NAME style_format_check COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-format.sh)

@@ -24,11 +24,12 @@ const std::map<std::string, std::set<std::string>> kAllowedProject = {
     {"sim", {"core", "fixtures"}},
     {"strategies", {"core", "sim", "planning", "fixtures"}},
     {"render", {"core"}},
+    {"view", {"core"}},
     {"trial", {"core", "scoring", "rules", "planning", "fixtures", "sim", "strategies"}},
     {"sweep", {"core", "scoring", "rules", "sim", "strategies", "trial"}},
     {"apps",
-     {"core", "scoring", "rules", "planning", "fixtures", "sim", "strategies", "render", "trial",
-      "sweep", "apps"}},
+     {"core", "scoring", "rules", "planning", "fixtures", "sim", "strategies", "render", "view",
+      "trial", "sweep", "apps"}},
 };
 
 // Third-party header families and the only places that may include them.

@@ -1,0 +1,142 @@
+// `ihmbench view` in a real browser: headless Chromium (Debian's chromium, CPU rendering through
+// SwiftShader) opens the pages from file://. A page must report no error (window errors and
+// console.error land in #ihm-errors), mark itself drawn, and its screenshot must show the object,
+// its red and blue regions, the phases on the timeline and a violation's mark.
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "render/image.h"
+#include "tests/support/cli_runner.h"
+
+namespace ihm::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Chromium() {
+  for (const char* name : {"chromium", "chromium-browser"}) {
+    if (std::system((std::string("command -v ") + name + " >/dev/null 2>&1").c_str()) == 0)
+      return name;
+  }
+  return {};
+}
+
+// Chromium headless on `page` (a URL fragment may follow), 1000 × 750: the DOM once loaded, or a
+// screenshot written to `png`.
+std::string Open(const fs::path& page, const std::string& fragment, const fs::path& png = {}) {
+  const fs::path dir = page.parent_path();
+  const fs::path dom = dir / "dom.html";
+  const std::string flags =
+      " --headless=new --no-sandbox --disable-gpu --use-angle=swiftshader "
+      "--enable-unsafe-swiftshader --window-size=1000,750 --virtual-time-budget=8000 "
+      "--user-data-dir='" +
+      (dir / "profile").string() + "' ";
+  const std::string url = "'file://" + fs::absolute(page).string() + fragment + "'";
+  const std::string what = png.empty() ? "--dump-dom " : "--screenshot='" + png.string() + "' ";
+  const std::string command = "timeout 120 " + Chromium() + flags + what + url + " >'" +
+                              dom.string() + "' 2>'" + (dir / "chromium.err").string() + "'";
+  EXPECT_EQ(std::system(command.c_str()), 0) << command << "\n" << ReadAll(dir / "chromium.err");
+  return ReadAll(dom);
+}
+
+struct Counts {
+  int phases = 0, violation = 0, object = 0;
+};
+
+Counts CountPixels(const fs::path& png) {
+  const render::RgbImage image = render::ReadPng(png);
+  Counts c;
+  for (int y = 0; y < image.height; ++y) {
+    for (int x = 0; x < image.width; ++x) {
+      const render::Rgb p = image.At(x, y);
+      const bool scene = y < image.height - 130;  // above the controls and the timeline
+      // The timeline's phase colours: hold_initial #6c9bd2, execute #e0a030.
+      const auto near = [&](int r, int g, int b) {
+        return std::abs(p.r - r) < 6 && std::abs(p.g - g) < 6 && std::abs(p.b - b) < 6;
+      };
+      c.phases += !scene && (near(0x6c, 0x9b, 0xd2) || near(0xe0, 0xa0, 0x30));
+      c.violation += !scene && near(0xd0, 0x10, 0x10);
+      // Anything in the scene's middle that is not the sky: the object and the hand.
+      c.object +=
+          scene && x > image.width / 4 && x < 3 * image.width / 4 && !near(0xdb, 0xe3, 0xed);
+    }
+  }
+  return c;
+}
+
+TEST(ViewBrowser, ATrialsPageDrawsTheObjectItsRegionsAndTheTimeline) {
+  ASSERT_FALSE(Chromium().empty()) << "no chromium: scripts/install-deps.sh installs it";
+  const fs::path dir = FreshDir("ihm_view_browser");
+  // A Level III trial: the paper's gelatin box held beside a table, C_i under the pads and C_d 5 cm
+  // away on the box.
+  const Result run = RunIhmbench(
+      "run --task paper/level3/009_gelatin_box-task2 --scene scenes/table_edge.json --strategy "
+      "hold --log '" +
+      (dir / "trial.jsonl").string() + "' --out '" + (dir / "results.jsonl").string() + "'");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const Result view = RunIhmbench("view '" + (dir / "trial.jsonl").string() + "' --out '" +
+                                  (dir / "trial.html").string() + "'");
+  ASSERT_EQ(view.exit_code, 0) << view.err;
+  EXPECT_LT(fs::file_size(dir / "trial.html"), 5u * 1000 * 1000);
+  const std::string dom = Open(dir / "trial.html", "#t=6");
+  EXPECT_NE(dom.find("data-ready=\"1\""), std::string::npos) << dom.substr(0, 2000);
+  EXPECT_NE(dom.find("<pre id=\"ihm-errors\" style=\"color:#b00;padding:0 10px\"></pre>"),
+            std::string::npos)
+      << dom.substr(dom.find("ihm-errors"), 600);
+  Open(dir / "trial.html", "#t=6&ghost=0", dir / "shot.png");
+  const Counts c = CountPixels(dir / "shot.png");
+  EXPECT_GT(c.object, 2000) << "the object and hand";
+  EXPECT_GT(c.phases, 2000) << "the timeline's phases";
+  EXPECT_EQ(c.violation, 0) << "a clean trial has no violation mark";
+  // The regions tint the object: against the same frame without them, pixels turn red (C_i) and
+  // blue (C_d), and nothing else changes.
+  Open(dir / "trial.html", "#t=6&ghost=0&regions=0", dir / "plain.png");
+  const render::RgbImage with = render::ReadPng(dir / "shot.png");
+  const render::RgbImage without = render::ReadPng(dir / "plain.png");
+  int redder = 0, bluer = 0;
+  for (int y = 0; y < with.height; ++y) {
+    for (int x = 0; x < with.width; ++x) {
+      const render::Rgb a = with.At(x, y), b = without.At(x, y);
+      redder += a.r - b.r > 40 && b.b - a.b > 10;
+      bluer += a.b - b.b > 40 && b.r - a.r > 10;
+    }
+  }
+  EXPECT_GT(redder, 30) << "C_i";
+  EXPECT_GT(bluer, 100) << "C_d";
+}
+
+// A recorded pick-and-place breaks R-regrasp: its page marks the violation on the timeline.
+TEST(ViewBrowser, ARecordingsViolationIsMarkedOnTheTimeline) {
+  ASSERT_FALSE(Chromium().empty()) << "no chromium: scripts/install-deps.sh installs it";
+  const fs::path dir = FreshDir("ihm_view_browser_violation");
+  const Result imported =
+      RunIhmbench("logs import data/examples/recordings/pick-and-place.json --out '" +
+                  (dir / "log.jsonl").string() + "'");
+  ASSERT_EQ(imported.exit_code, 0) << imported.err;
+  const Result view = RunIhmbench("view '" + (dir / "log.jsonl").string() + "' --out '" +
+                                  (dir / "page.html").string() + "'");
+  ASSERT_EQ(view.exit_code, 0) << view.err;
+  const std::string dom = Open(dir / "page.html", "");
+  EXPECT_NE(dom.find("data-ready=\"1\""), std::string::npos) << dom.substr(0, 2000);
+  EXPECT_NE(dom.find("R-regrasp"), std::string::npos);
+  Open(dir / "page.html", "", dir / "shot.png");
+  EXPECT_GT(CountPixels(dir / "shot.png").violation, 20);
+}
+
+TEST(ViewBrowser, BadInputIsOneLineAndExitTwo) {
+  const fs::path dir = FreshDir("ihm_view_bad");
+  const Result not_html = RunIhmbench("view tests/data/formats/log.example.jsonl --out '" +
+                                      (dir / "x.mp4").string() + "'");
+  EXPECT_EQ(not_html.exit_code, 2);
+  EXPECT_NE(not_html.err.find("expected an .html file"), std::string::npos) << not_html.err;
+  const Result fps = RunIhmbench("view tests/data/formats/log.example.jsonl --fps 0 --out '" +
+                                 (dir / "x.html").string() + "'");
+  EXPECT_EQ(fps.exit_code, 2);
+  EXPECT_FALSE(fs::exists(dir / "x.html"));
+}
+
+}  // namespace
+}  // namespace ihm::testing
