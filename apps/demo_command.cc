@@ -51,6 +51,14 @@ void ReportSweep(const std::filesystem::path& sweep_dir, const std::filesystem::
   RunReport(report);
 }
 
+void SweepAndReport(const std::filesystem::path& root, const std::string& suite,
+                    const std::filesystem::path& sweep_dir, const std::filesystem::path& report_dir,
+                    const std::filesystem::path& tasks_dir) {
+  SweepShippedSuite(root, suite, sweep_dir);
+  std::printf("   ");
+  ReportSweep(sweep_dir, report_dir, tasks_dir);
+}
+
 }  // namespace
 
 // The main job: validate and summarise the shipped tasks, score the real-robot example, plan the
@@ -212,7 +220,7 @@ int RunDemo(const DemoOptions& options) {
   }
 
   // One video per strategy: its first successful trial, else its first trial with a log.
-  std::printf("\n9. A video of each strategy (from the sweep's kept logs):\n");
+  std::printf("\n9. A video and a browser replay of each strategy (from the sweep's kept logs):\n");
   std::filesystem::create_directories(out_dir / "videos");
   std::map<std::string, std::pair<int, std::string>> chosen;  // strategy → (rank, sweep id)
   for (const TrialRecord& r : ReadTrials(sweep_dir / "results.jsonl")) {
@@ -231,6 +239,12 @@ int RunDemo(const DemoOptions& options) {
     std::printf("   %s: ", strategy.c_str());
     std::fflush(stdout);
     RunRender(video);
+    ViewCommandOptions page;  // the same trial to replay in a browser
+    page.log_file = video.log_file;
+    page.out_file = (out_dir / "videos" / (strategy + ".html")).string();
+    std::printf("   %s: ", strategy.c_str());
+    std::fflush(stdout);
+    RunView(page);
   }
 
   // The planar mode: the same strategies on the planar versions of the pivots and slides, in Box2D.
@@ -239,9 +253,7 @@ int RunDemo(const DemoOptions& options) {
       "\n10. Sweeping scenes/suites/planar.json in the planar mode (Box2D; 39 planar tasks; %u "
       "jobs):\n",
       jobs);
-  SweepShippedSuite(root, "planar.json", planar_dir);
-  std::printf("   ");
-  ReportSweep(planar_dir, out_dir / "planar-report", tasks_dir);
+  SweepAndReport(root, "planar.json", planar_dir, out_dir / "planar-report", tasks_dir);
   for (const TrialRecord& r : ReadTrials(planar_dir / "results.jsonl")) {
     if (r.strategy_name != "pivot" || r.outcome != Outcome::kSuccess || !r.extra.contains("sweep"))
       continue;
@@ -262,17 +274,16 @@ int RunDemo(const DemoOptions& options) {
       "adapted to the YuMi and the Franka, their Level II versions, and the paper's Level II and "
       "III tasks (%u jobs):\n",
       jobs);
-  SweepShippedSuite(root, "paper.json", paper_dir);
-  std::printf("   ");
-  ReportSweep(paper_dir, out_dir / "paper-report", tasks_dir);
+  SweepAndReport(root, "paper.json", paper_dir, out_dir / "paper-report", tasks_dir);
   std::printf(
       "   Its Table II and III layouts stand beside the paper's own figures there (a real Allegro "
       "hand and the DMG's plans for a real YuMi: other robots, not simulations), also as CSV and "
       "LaTeX.\n");
 
   std::printf(
-      "\nOpen %s/report/index.html for the sweep's tables and box plots, %s/videos/ for a video "
-      "and a contact sheet of each strategy, %s/real-robot-report/index.html for the real-robot "
+      "\nOpen %s/report/index.html for the sweep's tables and box plots, %s/videos/ for a video, "
+      "a contact sheet and a 3-D replay (.html) of each strategy, %s/real-robot-report/index.html "
+      "for the real-robot "
       "example, %s/planar-report/index.html for the planar sweep, %s/paper-report/index.html for "
       "the paper's benchmark; the trials are in %s/sweep/results.jsonl, their logs in "
       "%s/sweep/logs/.\n",

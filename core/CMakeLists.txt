@@ -17,6 +17,7 @@ add_library(ihm_core
   scene.cc
   trial.cc
   log.cc
+  trial_overlays.cc
   csv.cc
   sha256.cc
   gzip.cc

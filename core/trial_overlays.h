@@ -2,10 +2,12 @@
 // What a replay of a log shows that the log cannot say, found by the caller in the task and the
 // rule checker's verdict: the contact regions, the desired hand pose, the violations. The video
 // renderer (render/) and the browser viewer (view/) draw the same.
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "core/log.h"
 #include "core/pose.h"
 
 namespace ihm {
@@ -22,5 +24,13 @@ struct TrialOverlays {
   std::vector<Violation> violations;
   std::string title;  // a line at the top, e.g. the task's name
 };
+
+// A body's shapes as a replay draws them: the object's first shape replaced by `object_mesh` at
+// X_OM (the mesh file's frame M in the object frame O) when one is given, as the task's mesh is
+// (its region faces name its triangles).
+std::vector<ShapePart> ReplayShapes(const LogBody& body, const std::filesystem::path& object_mesh,
+                                    const Pose& X_OM);
+// A mesh part's file: a relative path is taken from the log's folder, as the rule checker takes it.
+std::filesystem::path ReplayMeshFile(const ShapePart& part, const std::string& log_name);
 
 }  // namespace ihm

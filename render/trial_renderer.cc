@@ -122,15 +122,7 @@ struct TrialRenderer::Impl {
 
   void LoadBody(const LogBody& body, std::size_t index) {
     std::vector<Part>& parts = parts_of_body[body.name];
-    std::vector<ShapePart> shapes = body.shape;
-    if (body.role == BodyRole::kObject && !options.object_mesh.empty()) {
-      ShapePart mesh;
-      mesh.kind = ShapePart::Kind::kMesh;
-      mesh.mesh_file = options.object_mesh.string();
-      mesh.X_BS = options.X_OM;
-      if (shapes.empty()) shapes.push_back(mesh);
-      shapes[0] = mesh;
-    }
+    const std::vector<ShapePart> shapes = ReplayShapes(body, options.object_mesh, options.X_OM);
     for (std::size_t k = 0; k < shapes.size(); ++k) {
       const ShapePart& shape = shapes[k];
       Part part;
@@ -147,9 +139,7 @@ struct TrialRenderer::Impl {
                                           float(shape.cylinder_length_m)));
           break;
         case ShapePart::Kind::kMesh: {
-          // A relative path is taken from the log's folder, as the rule checker takes it.
-          std::filesystem::path file = shape.mesh_file;
-          if (file.is_relative()) file = std::filesystem::path(log_name).parent_path() / file;
+          const std::filesystem::path file = ReplayMeshFile(shape, log_name);
           const bool is_object = body.role == BodyRole::kObject && k == 0;
           const std::string field =
               "bodies[" + std::to_string(index) + "].shape[" + std::to_string(k) + "].mesh";

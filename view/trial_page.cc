@@ -88,17 +88,9 @@ SceneShapes Shapes(const LogHeader& header, const PageOptions& options,
   SceneShapes out;
   for (std::size_t b = 0; b < header.bodies.size(); ++b) {
     const LogBody& body = header.bodies[b];
-    std::vector<ShapePart> shapes = body.shape;
+    const std::vector<ShapePart> shapes = ReplayShapes(body, options.object_mesh, options.X_OM);
     const bool is_object = body.role == BodyRole::kObject;
     if (is_object) out.object = static_cast<int>(b);
-    if (is_object && !options.object_mesh.empty()) {
-      ShapePart mesh;
-      mesh.kind = ShapePart::Kind::kMesh;
-      mesh.mesh_file = options.object_mesh.string();
-      mesh.X_BS = options.X_OM;
-      if (shapes.empty()) shapes.push_back(mesh);
-      shapes[0] = mesh;
-    }
     Json parts = Json::array();
     for (std::size_t k = 0; k < shapes.size(); ++k) {
       const ShapePart& s = shapes[k];
@@ -111,9 +103,7 @@ SceneShapes Shapes(const LogHeader& header, const PageOptions& options,
         part["diameter"] = s.cylinder_diameter_m;
         part["length"] = s.cylinder_length_m;
       } else {
-        // A relative path is taken from the log's folder, as the rule checker takes it.
-        std::filesystem::path file = s.mesh_file;
-        if (file.is_relative()) file = std::filesystem::path(log_name).parent_path() / file;
+        const std::filesystem::path file = ReplayMeshFile(s, log_name);
         std::error_code ec;
         if (!std::filesystem::is_regular_file(file, ec)) {
           throw InputError(
@@ -192,6 +182,13 @@ Track Frames(const LogHeader& header, const std::vector<LogStep>& steps, int fps
   return track;
 }
 
+std::string HtmlText(const std::string& text) {
+  std::string out;
+  for (char c : text)
+    out += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : std::string(1, c);
+  return out;
+}
+
 // Keeps a script from closing the page's <script> element early.
 std::string InlineScript(const std::string& js) {
   std::string out = js;
@@ -230,13 +227,13 @@ std::string TrialPageHtml(const LogHeader& header, const std::vector<LogStep>& s
       {"contacts", track.contacts},
       {"violations", violations},
   };
-  std::string html = "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>" + header.task +
-                     " — ihmbench view</title></head>\n<body>\n"
-                     "<!-- three.js (MIT licence, third_party/three/LICENSE) -->\n<script>" +
-                     InlineScript(scripts.three_js) +
-                     "</script>\n<script>const ihmScene = " + InlineScript(scene.dump()) +
-                     ";</script>\n<script>" + InlineScript(scripts.viewer_js) +
-                     "</script>\n</body></html>\n";
+  std::string html =
+      "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>" + HtmlText(header.task) +
+      " — ihmbench view</title></head>\n<body>\n"
+      "<!-- three.js (MIT licence, third_party/three/LICENSE) -->\n<script>" +
+      InlineScript(scripts.three_js) +
+      "</script>\n<script>const ihmScene = " + InlineScript(scene.dump()) + ";</script>\n<script>" +
+      InlineScript(scripts.viewer_js) + "</script>\n</body></html>\n";
   return html;
 }
 

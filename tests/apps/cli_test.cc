@@ -15,6 +15,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "tests/support/browser.h"
 #include "tests/support/cli_runner.h"
 
 namespace {
@@ -23,12 +24,15 @@ namespace fs = std::filesystem;
 
 const fs::path kRoot = IHM_SOURCE_ROOT;
 
+using ihm::testing::Chromium;
 using ihm::testing::CountLines;
 using ihm::testing::ExpectBadInput;
+using ihm::testing::OpenInChromium;
 using ihm::testing::ReadAll;
 using ihm::testing::Replace;
 using ihm::testing::Result;
 using ihm::testing::RunIhmbench;
+using ihm::testing::ViewerDrewWithoutError;
 
 fs::path BrokenDir() { return ihm::testing::FreshDir("ihm_cli_broken"); }
 
@@ -786,6 +790,14 @@ TEST(Cli, DemoRunsOnTheShippedData) {
     EXPECT_GT(fs::file_size(out / "videos" / (std::string(strategy) + ".mp4")), 10000u) << strategy;
     EXPECT_TRUE(fs::exists(out / "videos" / (std::string(strategy) + ".png"))) << strategy;
   }
+  // The pages it writes open in a browser: a viewer per strategy, the report.
+  ASSERT_FALSE(Chromium().empty()) << "no chromium: scripts/install-deps.sh installs it";
+  for (const char* strategy : {"pivot", "toss"}) {
+    const std::string dom = OpenInChromium(out / "videos" / (std::string(strategy) + ".html"), "");
+    EXPECT_TRUE(ViewerDrewWithoutError(dom)) << strategy << ": " << dom.substr(0, 3000);
+  }
+  EXPECT_NE(OpenInChromium(out / "report" / "index.html", "").find("Strategies × task kinds"),
+            std::string::npos);
   // The paper's benchmark: 7 strategies × 16 tasks × 5 trials, its tables beside the paper's.
   EXPECT_EQ(CountLines(ReadAll(out / "paper-sweep" / "results.jsonl")), 560);
   const std::string paper = ReadAll(out / "paper-report" / "level1.html") +

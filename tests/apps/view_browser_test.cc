@@ -9,38 +9,13 @@
 #include <gtest/gtest.h>
 
 #include "render/image.h"
+#include "tests/support/browser.h"
 #include "tests/support/cli_runner.h"
 
 namespace ihm::testing {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string Chromium() {
-  for (const char* name : {"chromium", "chromium-browser"}) {
-    if (std::system((std::string("command -v ") + name + " >/dev/null 2>&1").c_str()) == 0)
-      return name;
-  }
-  return {};
-}
-
-// Chromium headless on `page` (a URL fragment may follow), 1000 × 750: the DOM once loaded, or a
-// screenshot written to `png`.
-std::string Open(const fs::path& page, const std::string& fragment, const fs::path& png = {}) {
-  const fs::path dir = page.parent_path();
-  const fs::path dom = dir / "dom.html";
-  const std::string flags =
-      " --headless=new --no-sandbox --disable-gpu --use-angle=swiftshader "
-      "--enable-unsafe-swiftshader --window-size=1000,750 --virtual-time-budget=8000 "
-      "--user-data-dir='" +
-      (dir / "profile").string() + "' ";
-  const std::string url = "'file://" + fs::absolute(page).string() + fragment + "'";
-  const std::string what = png.empty() ? "--dump-dom " : "--screenshot='" + png.string() + "' ";
-  const std::string command = "timeout 120 " + Chromium() + flags + what + url + " >'" +
-                              dom.string() + "' 2>'" + (dir / "chromium.err").string() + "'";
-  EXPECT_EQ(std::system(command.c_str()), 0) << command << "\n" << ReadAll(dir / "chromium.err");
-  return ReadAll(dom);
-}
 
 struct Counts {
   int phases = 0, violation = 0, object = 0;
@@ -81,19 +56,16 @@ TEST(ViewBrowser, ATrialsPageDrawsTheObjectItsRegionsAndTheTimeline) {
                                   (dir / "trial.html").string() + "'");
   ASSERT_EQ(view.exit_code, 0) << view.err;
   EXPECT_LT(fs::file_size(dir / "trial.html"), 5u * 1000 * 1000);
-  const std::string dom = Open(dir / "trial.html", "#t=6");
-  EXPECT_NE(dom.find("data-ready=\"1\""), std::string::npos) << dom.substr(0, 2000);
-  EXPECT_NE(dom.find("<pre id=\"ihm-errors\" style=\"color:#b00;padding:0 10px\"></pre>"),
-            std::string::npos)
-      << dom.substr(dom.find("ihm-errors"), 600);
-  Open(dir / "trial.html", "#t=6&ghost=0", dir / "shot.png");
+  const std::string dom = OpenInChromium(dir / "trial.html", "#t=6");
+  EXPECT_TRUE(ViewerDrewWithoutError(dom)) << dom.substr(dom.find("ihm-errors"), 600);
+  OpenInChromium(dir / "trial.html", "#t=6&ghost=0", dir / "shot.png");
   const Counts c = CountPixels(dir / "shot.png");
   EXPECT_GT(c.object, 2000) << "the object and hand";
   EXPECT_GT(c.phases, 2000) << "the timeline's phases";
   EXPECT_EQ(c.violation, 0) << "a clean trial has no violation mark";
   // The regions tint the object: against the same frame without them, pixels turn red (C_i) and
   // blue (C_d), and nothing else changes.
-  Open(dir / "trial.html", "#t=6&ghost=0&regions=0", dir / "plain.png");
+  OpenInChromium(dir / "trial.html", "#t=6&ghost=0&regions=0", dir / "plain.png");
   const render::RgbImage with = render::ReadPng(dir / "shot.png");
   const render::RgbImage without = render::ReadPng(dir / "plain.png");
   int redder = 0, bluer = 0;
@@ -119,10 +91,10 @@ TEST(ViewBrowser, ARecordingsViolationIsMarkedOnTheTimeline) {
   const Result view = RunIhmbench("view '" + (dir / "log.jsonl").string() + "' --out '" +
                                   (dir / "page.html").string() + "'");
   ASSERT_EQ(view.exit_code, 0) << view.err;
-  const std::string dom = Open(dir / "page.html", "");
-  EXPECT_NE(dom.find("data-ready=\"1\""), std::string::npos) << dom.substr(0, 2000);
+  const std::string dom = OpenInChromium(dir / "page.html", "");
+  EXPECT_TRUE(ViewerDrewWithoutError(dom)) << dom.substr(dom.find("ihm-errors"), 600);
   EXPECT_NE(dom.find("R-regrasp"), std::string::npos);
-  Open(dir / "page.html", "", dir / "shot.png");
+  OpenInChromium(dir / "page.html", "", dir / "shot.png");
   EXPECT_GT(CountPixels(dir / "shot.png").violation, 20);
 }
 
