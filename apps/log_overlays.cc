@@ -7,6 +7,7 @@
 #include "apps/task_index.h"
 #include "core/input_error.h"
 #include "core/task_assets.h"
+#include "fixtures/gripper_model.h"
 #include "rules/log_geometry.h"
 #include "rules/rule_checker.h"
 #include "scoring/contact_error.h"
@@ -77,6 +78,17 @@ std::string LoggedObjectMesh(const LogHeader& header) {
 }
 
 }  // namespace
+
+FallbackHand YumiFallbackHand() {
+  GripperSpec spec;
+  spec.preset = "yumi_smart_gripper";
+  const fixtures::GripperModel yumi = fixtures::GripperFromSpec(spec, "", "");
+  FallbackHand hand;
+  hand.palm_H = fixtures::PalmShape(yumi);
+  hand.finger_box_m = fixtures::FingerBoxSize(yumi);
+  hand.finger_centre_x_m = fixtures::FingerCentreX(yumi);
+  return hand;
+}
 
 ReadLogResult ReadWholeLog(const std::string& log_file, const char* doing) {
   LogReader reader(log_file);

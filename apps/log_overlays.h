@@ -27,6 +27,9 @@ bool IsFile(const std::filesystem::path& path);  // an existing regular file
 // A path the log's header carries among its extra fields ("task_file", "scene_file"), or "".
 std::string LogExtraPath(const LogHeader& header, const char* key);
 
+// The YuMi's palm and fingers, for a hand whose log gives only the palm's pose.
+FallbackHand YumiFallbackHand();
+
 // The log read whole: its header, its steps, and a note on stderr when its last line is cut short.
 struct ReadLogResult {
   LogHeader header;

@@ -12,7 +12,6 @@
 #include "core/input_error.h"
 #include "core/log.h"
 #include "core/scene.h"
-#include "fixtures/gripper_model.h"
 #include "render/image.h"
 #include "render/render_error.h"
 #include "render/trial_renderer.h"
@@ -118,12 +117,7 @@ int RenderLog(const RenderCommandOptions& options) {
     }
   }
 
-  GripperSpec fallback;
-  fallback.preset = "yumi_smart_gripper";
-  const fixtures::GripperModel yumi = fixtures::GripperFromSpec(fallback, "", "");
-  render.fallback_hand.palm_H = fixtures::PalmShape(yumi);
-  render.fallback_hand.finger_box_m = fixtures::FingerBoxSize(yumi);
-  render.fallback_hand.finger_centre_x_m = fixtures::FingerCentreX(yumi);
+  render.fallback_hand = YumiFallbackHand();
 
   LogOverlays found = OverlaysForLog(header, steps, options.log_file, options.task);
   render::TrialOverlays overlays = std::move(found.overlays);

@@ -37,6 +37,7 @@ int RunView(const ViewCommandOptions& options) {
   page.fps = options.fps;
   page.object_mesh = found.object_mesh;
   page.X_OM = found.X_OM;
+  page.fallback_hand = YumiFallbackHand();
   const view::PageScripts scripts = {
       ReadScript(DataRoot() / "third_party" / "three" / "three.min.js"),
       ReadScript(DataRoot() / "view" / "viewer.js")};

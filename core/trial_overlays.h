@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "core/log.h"
 #include "core/pose.h"
 
@@ -25,6 +27,13 @@ struct TrialOverlays {
   std::string title;  // a line at the top, e.g. the task's name
 };
 
+// A hand's look when the log gives no shape for its bodies (a real robot's log with only the
+// palm's pose): parts in the hand frame H, and the fingers drawn from the logged width.
+struct FallbackHand {
+  std::vector<ShapePart> palm_H;
+  Eigen::Vector3d finger_box_m{0.045, 0.012, 0.006};  // length, across, thickness (closing z)
+  double finger_centre_x_m = -0.0125;                 // along H's x
+};
 // A body's shapes as a replay draws them: the object's first shape replaced by `object_mesh` at
 // X_OM (the mesh file's frame M in the object frame O) when one is given, as the task's mesh is
 // (its region faces name its triangles).

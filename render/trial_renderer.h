@@ -30,13 +30,7 @@ std::optional<CameraPreset> ParseCameraPreset(const std::string& name);
 
 using ihm::TrialOverlays;  // core/trial_overlays.h
 
-// A hand's look when the log gives no shape for its bodies (a real robot's log with only the
-// palm's pose): parts in the hand frame H, and the fingers drawn from the logged width.
-struct FallbackHand {
-  std::vector<ShapePart> palm_H;
-  Eigen::Vector3d finger_box_m{0.045, 0.012, 0.006};  // length, across, thickness (closing z)
-  double finger_centre_x_m = -0.0125;                 // along H's x
-};
+using ihm::FallbackHand;  // core/trial_overlays.h
 
 struct RenderOptions {
   int width = 640;

@@ -76,6 +76,20 @@ Json MeshJson(const std::filesystem::path& file) {
   return mesh;
 }
 
+// A box or cylinder part in its body's frame.
+Json PrimitivePartJson(const ShapePart& s) {
+  Json part = {{"pose", PoseJson(s.X_BS)}};
+  if (s.kind == ShapePart::Kind::kCylinder) {
+    part["kind"] = "cylinder";
+    part["diameter"] = s.cylinder_diameter_m;
+    part["length"] = s.cylinder_length_m;
+  } else {
+    part["kind"] = "box";
+    part["size"] = {s.box_size_m.x(), s.box_size_m.y(), s.box_size_m.z()};
+  }
+  return part;
+}
+
 // The bodies' parts, the meshes they draw (the object's first), and the object's index.
 struct SceneShapes {
   Json bodies = Json::array();
@@ -94,15 +108,8 @@ SceneShapes Shapes(const LogHeader& header, const PageOptions& options,
     Json parts = Json::array();
     for (std::size_t k = 0; k < shapes.size(); ++k) {
       const ShapePart& s = shapes[k];
-      Json part = {{"pose", PoseJson(s.X_BS)}};
-      if (s.kind == ShapePart::Kind::kBox) {
-        part["kind"] = "box";
-        part["size"] = {s.box_size_m.x(), s.box_size_m.y(), s.box_size_m.z()};
-      } else if (s.kind == ShapePart::Kind::kCylinder) {
-        part["kind"] = "cylinder";
-        part["diameter"] = s.cylinder_diameter_m;
-        part["length"] = s.cylinder_length_m;
-      } else {
+      Json part = PrimitivePartJson(s);
+      if (s.kind == ShapePart::Kind::kMesh) {
         const std::filesystem::path file = ReplayMeshFile(s, log_name);
         std::error_code ec;
         if (!std::filesystem::is_regular_file(file, ec)) {
@@ -135,6 +142,7 @@ struct Track {
   std::map<std::string, Json> poses;  // per body: 7 numbers a frame
   Json contacts = Json::array();      // per frame: 6 numbers a contact
   Json phases = Json::array();        // [name, t_start_s, t_end_s]
+  std::map<int, Json> widths;         // per hand: its gripper's width each frame (m)
 };
 
 Track Frames(const LogHeader& header, const std::vector<LogStep>& steps, int fps) {
@@ -170,6 +178,16 @@ Track Frames(const LogHeader& header, const std::vector<LogStep>& steps, int fps
         contacts.push_back(Rounded(x));
     }
     track.contacts.push_back(contacts);
+    for (const GripperState& g : step.grippers) {
+      Json& widths = track.widths[g.hand];
+      while (widths.size() + 1 < track.times.size())  // a hand first logged late: closed before
+        widths.push_back(0.0);
+      widths.push_back(Rounded(g.width_m));
+    }
+    for (auto& [hand, widths] : track.widths) {  // a step that leaves a hand out: as it was
+      if (widths.size() < track.times.size())
+        widths.push_back(widths.empty() ? Json(0.0) : widths.back());
+    }
   }
   for (const LogStep& s : steps) {
     const std::string name = PhaseName(s.phase);
@@ -208,6 +226,15 @@ std::string TrialPageHtml(const LogHeader& header, const std::vector<LogStep>& s
   Track track = Frames(header, steps, options.fps);
   Json violations = Json::array();
   for (const auto& v : overlays.violations) violations.push_back({v.t_start_s, v.t_end_s, v.label});
+  Json widths = Json::object();
+  for (const auto& [hand, w] : track.widths) widths[std::to_string(hand)] = w;
+  Json fallback = {{"palm", Json::array()},
+                   {"finger",
+                    {options.fallback_hand.finger_box_m.x(), options.fallback_hand.finger_box_m.y(),
+                     options.fallback_hand.finger_box_m.z()}},
+                   {"finger_x", options.fallback_hand.finger_centre_x_m}};
+  for (const ShapePart& s : options.fallback_hand.palm_H)
+    fallback["palm"].push_back(PrimitivePartJson(s));
   Json bodies = shapes.bodies;
   for (Json& b : bodies) {
     if (!b.contains("fixed")) b["poses"] = track.poses[b["name"].get<std::string>()];
@@ -226,6 +253,8 @@ std::string TrialPageHtml(const LogHeader& header, const std::vector<LogStep>& s
       {"phases", track.phases},
       {"contacts", track.contacts},
       {"violations", violations},
+      {"widths", widths},
+      {"fallback", fallback},
   };
   std::string html =
       "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>" + HtmlText(header.task) +

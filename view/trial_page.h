@@ -25,6 +25,7 @@ struct PageOptions {
   // name), at X_OM: the mesh file's frame M in the object frame O.
   std::filesystem::path object_mesh;
   Pose X_OM;
+  FallbackHand fallback_hand;  // a hand whose log gives only its palm's pose
 };
 
 // Throws InputError naming `log_name` and the field for a mesh that is not where the log says, and

@@ -163,10 +163,31 @@
     return o;
   }
   const regionMeshes = [];
+  // A hand whose log gives only its palm's pose: the fallback palm where the palm has no shape,
+  // and two fingers at the logged width where no finger of that hand is logged.
+  const loggedFingers = new Set(S.bodies.filter((b) => b.role === 'hand' &&
+    b.name.includes('finger') && b.poses && b.poses.length).map((b) => b.hand));
+  const fallbackFingers = [];  // [hand, left mesh, right mesh]
+  function addFallback(body, group) {
+    const fingerMaterial = new THREE.MeshLambertMaterial({ color: body.hand > 0 ? COLOURS.hand1 : COLOURS.finger });
+    if (!body.parts.length) {
+      const palmMaterial = new THREE.MeshLambertMaterial({ color: body.hand > 0 ? COLOURS.hand1 : COLOURS.palm });
+      for (const part of S.fallback.palm) group.add(partObject(part, palmMaterial, body));
+    }
+    if (loggedFingers.has(body.hand)) return;
+    const f = S.fallback.finger;
+    const fingers = [-1, 1].map(() => {
+      const m = new THREE.Mesh(new THREE.BoxGeometry(f[0], f[1], f[2]), fingerMaterial);
+      group.add(m);
+      return m;
+    });
+    fallbackFingers.push([body.hand, fingers[0], fingers[1]]);
+  }
   const groups = S.bodies.map((body) => {
     const group = new THREE.Group();
     const material = new THREE.MeshLambertMaterial({ color: colourOf(body) });
     for (const part of body.parts) group.add(partObject(part, material, body));
+    if (body.role === 'hand' && body.name.endsWith('/palm')) addFallback(body, group);
     if (body.fixed) setPose(group, body.fixed, 0);
     scene.add(group);
     return group;
@@ -256,6 +277,13 @@
     camera.aspect = w / Math.max(1, h);
     camera.updateProjectionMatrix();
     S.bodies.forEach((body, i) => { if (body.poses && body.poses.length >= 7 * (frame + 1)) setPose(groups[i], body.poses, 7 * frame); });
+    for (const [hand, left, right] of fallbackFingers) {
+      const widths = S.widths[String(hand)] || [];
+      const w = widths.length ? widths[Math.min(frame, widths.length - 1)] : 0;
+      const half = w / 2 + S.fallback.finger[2] / 2;
+      left.position.set(S.fallback.finger_x, 0, -half);
+      right.position.set(S.fallback.finger_x, 0, half);
+    }
     // The ghost follows the object: each hand-0 body at X_WO · H_d · X_WH⁻¹ · X_WB.
     const showGhost = document.getElementById('ihm-ghost').checked;
     for (const r of regionMeshes) r.visible = document.getElementById('ihm-regions').checked;

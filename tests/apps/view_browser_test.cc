@@ -98,6 +98,31 @@ TEST(ViewBrowser, ARecordingsViolationIsMarkedOnTheTimeline) {
   EXPECT_GT(CountPixels(dir / "shot.png").violation, 20);
 }
 
+// A hand-written log with only the palm's pose and no shapes (tests/data/formats): the object
+// drawn from the task's mesh, the hand from the fallback palm and fingers at the logged width,
+// the R-hold findings listed.
+TEST(ViewBrowser, APalmOnlyLogDrawsTheFallbackHand) {
+  ASSERT_FALSE(Chromium().empty()) << "no chromium: scripts/install-deps.sh installs it";
+  const fs::path dir = FreshDir("ihm_view_browser_palm");
+  const Result view = RunIhmbench("view tests/data/formats/log.example.jsonl --out '" +
+                                  (dir / "page.html").string() + "'");
+  ASSERT_EQ(view.exit_code, 0) << view.err;
+  const std::string dom = OpenInChromium(dir / "page.html", "");
+  EXPECT_TRUE(ViewerDrewWithoutError(dom)) << dom.substr(dom.find("ihm-errors"), 600);
+  EXPECT_NE(dom.find("R-hold"), std::string::npos);
+  OpenInChromium(dir / "page.html", "", dir / "shot.png");
+  const render::RgbImage image = render::ReadPng(dir / "shot.png");
+  int dark_grey = 0;  // the palm's colour, shaded
+  for (int y = 0; y < image.height - 130; ++y) {
+    for (int x = 0; x < image.width; ++x) {
+      const render::Rgb p = image.At(x, y);
+      dark_grey += p.r < 100 && p.g < 100 && p.b < 110 && std::abs(p.r - p.g) < 15 &&
+                   std::abs(p.g - p.b) < 20;
+    }
+  }
+  EXPECT_GT(dark_grey, 1000);
+}
+
 TEST(ViewBrowser, BadInputIsOneLineAndExitTwo) {
   const fs::path dir = FreshDir("ihm_view_bad");
   const Result not_html = RunIhmbench("view tests/data/formats/log.example.jsonl --out '" +
