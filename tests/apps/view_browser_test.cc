@@ -2,6 +2,7 @@
 // SwiftShader) opens the pages from file://. A page must report no error (window errors and
 // console.error land in #ihm-errors), mark itself drawn, and its screenshot must show the object,
 // its red and blue regions, the phases on the timeline and a violation's mark.
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -57,7 +58,8 @@ TEST(ViewBrowser, ATrialsPageDrawsTheObjectItsRegionsAndTheTimeline) {
   ASSERT_EQ(view.exit_code, 0) << view.err;
   EXPECT_LT(fs::file_size(dir / "trial.html"), 5u * 1000 * 1000);
   const std::string dom = OpenInChromium(dir / "trial.html", "#t=6");
-  EXPECT_TRUE(ViewerDrewWithoutError(dom)) << dom.substr(dom.find("ihm-errors"), 600);
+  EXPECT_TRUE(ViewerDrewWithoutError(dom))
+      << dom.substr(std::min(dom.find("ihm-errors"), dom.size()), 600);
   OpenInChromium(dir / "trial.html", "#t=6&ghost=0", dir / "shot.png");
   const Counts c = CountPixels(dir / "shot.png");
   EXPECT_GT(c.object, 2000) << "the object and hand";
@@ -92,7 +94,8 @@ TEST(ViewBrowser, ARecordingsViolationIsMarkedOnTheTimeline) {
                                   (dir / "page.html").string() + "'");
   ASSERT_EQ(view.exit_code, 0) << view.err;
   const std::string dom = OpenInChromium(dir / "page.html", "");
-  EXPECT_TRUE(ViewerDrewWithoutError(dom)) << dom.substr(dom.find("ihm-errors"), 600);
+  EXPECT_TRUE(ViewerDrewWithoutError(dom))
+      << dom.substr(std::min(dom.find("ihm-errors"), dom.size()), 600);
   EXPECT_NE(dom.find("R-regrasp"), std::string::npos);
   OpenInChromium(dir / "page.html", "", dir / "shot.png");
   EXPECT_GT(CountPixels(dir / "shot.png").violation, 20);
@@ -108,7 +111,8 @@ TEST(ViewBrowser, APalmOnlyLogDrawsTheFallbackHand) {
                                   (dir / "page.html").string() + "'");
   ASSERT_EQ(view.exit_code, 0) << view.err;
   const std::string dom = OpenInChromium(dir / "page.html", "");
-  EXPECT_TRUE(ViewerDrewWithoutError(dom)) << dom.substr(dom.find("ihm-errors"), 600);
+  EXPECT_TRUE(ViewerDrewWithoutError(dom))
+      << dom.substr(std::min(dom.find("ihm-errors"), dom.size()), 600);
   EXPECT_NE(dom.find("R-hold"), std::string::npos);
   OpenInChromium(dir / "page.html", "", dir / "shot.png");
   const render::RgbImage image = render::ReadPng(dir / "shot.png");

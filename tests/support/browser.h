@@ -1,6 +1,8 @@
 #pragma once
 // Headless Chromium for the tests of the pages ihmbench writes (Debian's chromium; WebGL through
 // SwiftShader on the CPU). A page opened here runs its scripts for up to 8 s of virtual time.
+#include <stdlib.h>  // mkdtemp
+
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -21,7 +23,9 @@ inline std::string Chromium() {
 }
 
 // Opens `page` (a URL fragment may follow) at 1000 × 750 from file://: the DOM once its scripts
-// have run, or, with `png`, a screenshot written there. Files of the run go beside the page.
+// have run, or, with `png`, a screenshot written there. Files of the run go beside the page; its
+// TMPDIR is a short folder of its own, as Chromium's singleton socket path must fit 108 bytes
+// (a test's private TMPDIR in a deep checkout does not).
 inline std::string OpenInChromium(const std::filesystem::path& page, const std::string& fragment,
                                   const std::filesystem::path& png = {}) {
   const std::filesystem::path dir = page.parent_path();
@@ -33,9 +37,14 @@ inline std::string OpenInChromium(const std::filesystem::path& page, const std::
       (dir / "chromium-profile").string() + "' ";
   const std::string url = "'file://" + std::filesystem::absolute(page).string() + fragment + "'";
   const std::string what = png.empty() ? "--dump-dom " : "--screenshot='" + png.string() + "' ";
-  const std::string command = "timeout 120 " + Chromium() + flags + what + url + " >'" +
-                              dom.string() + "' 2>'" + (dir / "chromium.err").string() + "'";
+  char tmp[] = "/tmp/ihm-chromium-XXXXXX";
+  EXPECT_NE(::mkdtemp(tmp), nullptr);
+  const std::string command = "TMPDIR='" + std::string(tmp) + "' timeout 120 " + Chromium() +
+                              flags + what + url + " >'" + dom.string() + "' 2>'" +
+                              (dir / "chromium.err").string() + "'";
   EXPECT_EQ(std::system(command.c_str()), 0) << command << "\n" << ReadAll(dir / "chromium.err");
+  std::error_code ec;
+  std::filesystem::remove_all(tmp, ec);
   return ReadAll(dom);
 }
 
